@@ -1,0 +1,120 @@
+//! The arena: posts drawn to scale, the snake's segments, nose, tail and joints, and the head
+//! trail. Drag to pan, scroll to zoom.
+
+use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
+use sim::Simulation;
+use sim::glam::DVec2;
+
+/// World-to-screen mapping: metres to points, `+z` up the screen.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct Camera {
+    /// World point `(x, z)` at the centre of the view, in m.
+    pub centre: [f64; 2],
+    /// Screen points per metre.
+    pub scale: f32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            centre: [0.0, 0.05],
+            scale: 600.0,
+        }
+    }
+}
+
+impl Camera {
+    fn to_screen(self, rect: Rect, p: DVec2) -> Pos2 {
+        let d = (p - DVec2::from(self.centre)).as_vec2() * self.scale;
+        rect.center() + Vec2::new(d.x, -d.y)
+    }
+}
+
+/// Draws `sim` and its head `trail` filling `ui`, and handles pan and zoom of `camera`.
+pub fn show(ui: &mut egui::Ui, camera: &mut Camera, sim: &Simulation, trail: &[DVec2]) {
+    let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::drag());
+    let rect = response.rect;
+    if response.dragged() {
+        let d = response.drag_delta() / camera.scale;
+        camera.centre[0] -= d.x as f64;
+        camera.centre[1] += d.y as f64;
+    }
+    if response.hovered() {
+        let zoom = ui.input(|i| i.zoom_delta());
+        if zoom != 1.0 {
+            camera.scale = (camera.scale * zoom).clamp(50.0, 20_000.0);
+        }
+    }
+    let visuals = ui.visuals();
+    painter.rect_filled(rect, 0.0, visuals.extreme_bg_color);
+    let cam = *camera;
+    let to = |p: DVec2| cam.to_screen(rect, p);
+
+    // A 10 cm grid, so that sizes read at a glance.
+    let grid = Stroke::new(1.0, visuals.widgets.noninteractive.bg_stroke.color);
+    let half = rect.size() / cam.scale / 2.0;
+    let half = DVec2::new(half.x as f64, half.y as f64);
+    let (lo, hi) = (
+        DVec2::from(cam.centre) - half,
+        DVec2::from(cam.centre) + half,
+    );
+    let step = 0.1;
+    let mut x = (lo.x / step).floor() * step;
+    while x <= hi.x {
+        painter.line_segment([to(DVec2::new(x, lo.y)), to(DVec2::new(x, hi.y))], grid);
+        x += step;
+    }
+    let mut z = (lo.y / step).floor() * step;
+    while z <= hi.y {
+        painter.line_segment([to(DVec2::new(lo.x, z)), to(DVec2::new(hi.x, z))], grid);
+        z += step;
+    }
+
+    let post_colour = visuals.widgets.inactive.fg_stroke.color;
+    for post in sim.posts() {
+        painter.circle_filled(to(post.centre), post.radius as f32 * cam.scale, post_colour);
+    }
+
+    if trail.len() > 1 {
+        let points: Vec<Pos2> = trail.iter().map(|p| to(*p)).collect();
+        painter.add(Shape::line(
+            points,
+            Stroke::new(1.5, Color32::from_rgb(230, 120, 40)),
+        ));
+    }
+
+    let body = if visuals.dark_mode {
+        Color32::from_rgb(90, 160, 220)
+    } else {
+        Color32::from_rgb(30, 90, 160)
+    };
+    let outline = Stroke::new(1.0, visuals.strong_text_color());
+    for (k, shape) in sim.shapes().iter().enumerate() {
+        let (centre, axis) = sim.segment_pose(k);
+        let along = axis * shape.box_half_length;
+        let across = axis.perp() * shape.half_width;
+        let mid = centre + axis * shape.box_offset;
+        let corners = [
+            mid + along + across,
+            mid - along + across,
+            mid - along - across,
+            mid + along - across,
+        ];
+        painter.add(Shape::convex_polygon(
+            corners.iter().map(|p| to(*p)).collect(),
+            body,
+            outline,
+        ));
+        for disc in &shape.discs {
+            painter.circle(
+                to(centre + axis * disc.offset),
+                disc.radius as f32 * cam.scale,
+                body,
+                outline,
+            );
+        }
+    }
+    // The head point, where trails and measurements are taken.
+    painter.circle_filled(to(sim.head()), 3.0, Color32::from_rgb(230, 120, 40));
+}

@@ -1,0 +1,11 @@
+//! The eframe/egui lab for undulatory active collisions.
+//!
+//! The same [`LabApp`] runs natively (`cargo run -p app --release`) and in the browser (the
+//! `web` crate). Physics comes from the UI-free `sim` crate; this crate only holds UI state,
+//! panels and painting.
+
+mod arena_view;
+mod lab;
+mod live;
+
+pub use lab::{LabApp, StatusSink};

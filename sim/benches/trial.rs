@@ -1,0 +1,69 @@
+//! Prints the cost of one trial at the default settings: `cargo bench -p sim --bench trial`.
+//!
+//! No criterion: it would double the build. Each figure is the median of repeated runs, with
+//! the minimum and maximum beside it, because this machine is shared and noisy.
+
+use sim::glam::DVec2;
+use sim::simulation::StartPose;
+use sim::{PhysicsConfig, PostLayout, Simulation};
+use std::time::Instant;
+
+/// Runs `duration` s of `config` from `start`; returns seconds of wall time and steps taken.
+fn run(config: &PhysicsConfig, start: StartPose, duration: f64) -> (f64, u64) {
+    let began = Instant::now();
+    let Ok(mut sim) = Simulation::new(config.clone(), start) else {
+        return (f64::NAN, 0);
+    };
+    while sim.time() < duration {
+        if sim.step().is_err() {
+            break;
+        }
+    }
+    (began.elapsed().as_secs_f64(), sim.steps())
+}
+
+fn summary(mut samples: Vec<f64>) -> (f64, f64, f64) {
+    samples.sort_by(f64::total_cmp);
+    (
+        samples[samples.len() / 2],
+        samples[0],
+        samples[samples.len() - 1],
+    )
+}
+
+fn main() {
+    let repeats: usize = std::env::var("BENCH_REPEATS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(9);
+    let free = PhysicsConfig {
+        posts: PostLayout::None,
+        ..Default::default()
+    };
+    let single = PhysicsConfig::default();
+    let start = StartPose {
+        head: DVec2::new(-0.10, -0.12),
+        heading: 65f64.to_radians(),
+    };
+    println!(
+        "dt = 1/{:.0} s, {} solver iterations; {repeats} runs each, one core",
+        1.0 / single.integrator.dt,
+        single.integrator.solver_iterations
+    );
+    println!("| trial (40 s) | median ms | min ms | max ms | us per step |");
+    println!("| --- | --- | --- | --- | --- |");
+    for (name, config) in [("free run", &free), ("single post", &single)] {
+        let mut wall = Vec::new();
+        let mut steps = 0;
+        for _ in 0..repeats {
+            let (seconds, n) = run(config, start, 40.0);
+            wall.push(seconds * 1e3);
+            steps = n;
+        }
+        let (median, min, max) = summary(wall);
+        println!(
+            "| {name} | {median:.1} | {min:.1} | {max:.1} | {:.1} |",
+            median * 1e3 / steps as f64
+        );
+    }
+}

@@ -1,0 +1,88 @@
+//! Prints the calibration table of `docs/physics.md`: the real robot's tracked free run beside
+//! the simulation at the default parameters.
+//!
+//! `cargo run --release -p sim --example calibration [path/to/free_run_markers.csv]`
+//! (default: `../shared/data/free_run_markers.csv`, beside this checkout).
+
+use sim::PhysicsConfig;
+use sim::free_run::{self, GaitFigures};
+use sim::glam::DVec2;
+use sim::simulation::StartPose;
+
+/// A table row: the quantity, how to read it from the figures, and its unit.
+type Row = (&'static str, fn(&GaitFigures) -> f64, &'static str);
+
+fn main() {
+    let path = std::env::args().nth(1).unwrap_or_else(|| {
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../shared/data/free_run_markers.csv"
+        )
+        .into()
+    });
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(err) => {
+            eprintln!("cannot read {path}: {err}");
+            std::process::exit(2);
+        }
+    };
+    let robot = match sim::markers::parse(&text)
+        .map_err(|e| e.to_string())
+        .and_then(|tracks| {
+            // The real robot's markers: m0 at the head, m7 mid-body, m13 at the tail end.
+            free_run::measure(&tracks, 7).map_err(|e| e.to_string())
+        }) {
+        Ok(figures) => figures,
+        Err(err) => {
+            eprintln!("{path}: {err}");
+            std::process::exit(2);
+        }
+    };
+    let config = PhysicsConfig::default();
+    let start = StartPose {
+        head: DVec2::ZERO,
+        heading: 0.0,
+    };
+    let simulated = match free_run::simulate(&config, start, 37.0)
+        .map_err(|e| e.to_string())
+        .and_then(|run| free_run::measure(&run.tracks, 7).map_err(|e| e.to_string()))
+    {
+        Ok(figures) => figures,
+        Err(err) => {
+            eprintln!("simulation: {err}");
+            std::process::exit(1);
+        }
+    };
+    let rows: [Row; 7] = [
+        ("mean speed", |f| f.speed * 100.0, "cm/s"),
+        ("period", |f| f.period, "s"),
+        ("advance per cycle", |f| f.advance_per_cycle * 100.0, "cm"),
+        (
+            "head path lateral amplitude, peak to peak",
+            |f| f.lateral_amplitude * 100.0,
+            "cm",
+        ),
+        (
+            "slip: mid-body marker from the head path, mean",
+            |f| f.slip_mid * 100.0,
+            "cm",
+        ),
+        (
+            "slip: tail marker from the head path, mean",
+            |f| f.slip_tail * 100.0,
+            "cm",
+        ),
+        (
+            "slip: tail marker from the head path, max",
+            |f| f.slip_tail_max * 100.0,
+            "cm",
+        ),
+    ];
+    println!("| quantity | robot | simulation | simulation / robot |");
+    println!("| --- | --- | --- | --- |");
+    for (name, get, unit) in rows {
+        let (r, s) = (get(&robot), get(&simulated));
+        println!("| {name} ({unit}) | {r:.2} | {s:.2} | {:.2} |", s / r);
+    }
+}

@@ -1,0 +1,83 @@
+//! The serpenoid travelling wave that the twelve joint servos follow (SPEC §2).
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// The commanded gait: `zeta_i(t) = zeta_max * sin(2 pi i / N - 2 pi f t)`, `i = 1` at the head.
+///
+/// The bends start at the head and run down to the tail, which drives the robot forward.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Gait {
+    /// `zeta_max`, the joint amplitude in radians. The paper's simulation value is 0.605 rad.
+    pub amplitude: f64,
+    /// `f`, the undulation frequency in Hz. Default 0.15 Hz.
+    pub frequency: f64,
+}
+
+impl Default for Gait {
+    fn default() -> Self {
+        Self {
+            amplitude: 0.605,
+            frequency: 0.15,
+        }
+    }
+}
+
+impl Gait {
+    /// `omega = 2 pi f`, in rad/s.
+    pub fn omega(&self) -> f64 {
+        TAU * self.frequency
+    }
+
+    /// The undulation period `T = 1/f`, in seconds.
+    pub fn period(&self) -> f64 {
+        1.0 / self.frequency
+    }
+
+    /// The wave phase of joint `i` (1-based, of `n` joints) at time `t`.
+    fn phase(&self, i: usize, n: usize, t: f64) -> f64 {
+        TAU * i as f64 / n as f64 - self.omega() * t
+    }
+
+    /// The commanded relative angle of joint `i` (1-based, of `n` joints) at time `t`, in rad.
+    ///
+    /// Positive means the segment behind the joint is turned counter-clockwise relative to the
+    /// one in front of it.
+    pub fn angle(&self, i: usize, n: usize, t: f64) -> f64 {
+        self.amplitude * self.phase(i, n, t).sin()
+    }
+
+    /// The time derivative of [`Self::angle`], in rad/s: the servos' feed-forward velocity.
+    pub fn rate(&self, i: usize, n: usize, t: f64) -> f64 {
+        -self.amplitude * self.omega() * self.phase(i, n, t).cos()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_wave_travels_from_head_to_tail() {
+        let gait = Gait::default();
+        // A crest at joint i now is at joint i+1 one twelfth of a period later.
+        let dt = gait.period() / 12.0;
+        for i in 1..12 {
+            let now = gait.angle(i, 12, 1.0);
+            let later = gait.angle(i + 1, 12, 1.0 + dt);
+            assert!((now - later).abs() < 1e-12, "joint {i}: {now} vs {later}");
+        }
+    }
+
+    #[test]
+    fn rate_is_the_derivative_of_angle() {
+        let gait = Gait::default();
+        let h = 1e-6;
+        for i in 1..=12 {
+            let t = 0.37 * i as f64;
+            let numeric = (gait.angle(i, 12, t + h) - gait.angle(i, 12, t - h)) / (2.0 * h);
+            assert!((numeric - gait.rate(i, 12, t)).abs() < 1e-6);
+        }
+    }
+}

@@ -1,0 +1,35 @@
+//! The physics of undulatory active collisions, after Rieser et al., PRE 2019.
+//!
+//! This crate has no UI. The command line, the egui app and the tests all call it, natively
+//! and compiled to wasm32. Units are SI throughout (metres, seconds, radians, newtons); the UI
+//! converts to the paper's cm, s and degrees.
+//!
+//! Coordinates follow the paper: `x` is lateral (the posts' row runs along it) and `z` is the
+//! robot's initial heading. In code a [`glam::DVec2`] holds `(x, z)`, and rapier's 2-D `y` axis
+//! is the paper's `z`.
+//!
+//! How the modules fit together:
+//! - [`robot`] and [`gait`] say what the snake is and how it moves its joints;
+//! - [`medium`] is the ground: wheels, granular drag or viscous drag, behind one interface;
+//! - [`arena`] places the posts;
+//! - [`simulation`] builds all of it in rapier2d and steps it, exposing poses, joint tracking
+//!   and contact forces per segment, per post, per step;
+//! - [`free_run`] measures an unobstructed gait (speed, period, amplitude, slip) from any
+//!   trajectory, simulated or tracked, and [`markers`] reads the real robot's tracked run.
+
+pub mod arena;
+pub mod free_run;
+pub mod gait;
+pub mod markers;
+pub mod medium;
+pub mod robot;
+pub mod simulation;
+
+pub use arena::{Post, PostLayout};
+pub use gait::Gait;
+pub use medium::Medium;
+pub use robot::Robot;
+pub use simulation::{Integrator, PhysicsConfig, SimError, Simulation};
+
+/// Re-exported so that callers use the same vector types as this crate.
+pub use glam;

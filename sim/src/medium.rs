@@ -1,0 +1,267 @@
+//! The ground: three dissipative media behind one interface (SPEC §2).
+//!
+//! Each medium gives, for a segment moving with velocity `v` in its own frame (`x` along the
+//! rolling direction, `y` along the axle), a force opposing each component of the motion.
+//!
+//! The simulation never applies these forces explicitly: that makes the stiff, Coulomb-like
+//! wheel law depend on the time step. Instead [`GroundModel::resistance`] turns the law into
+//! per-axis damping coefficients and force caps, which rapier enforces *implicitly* as joint
+//! motors between each segment and the ground (see [`crate::simulation`]). The damping is the
+//! secant of the law at the segment's current velocity, `D = F(v) / |v|`, so the implicit
+//! force equals the law whenever the velocity at the end of the step equals the one at its
+//! start, and it is dissipative and stable at any step.
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// Coefficients of the measured wheel law, with `psi` in degrees and forces in newtons.
+mod wheel {
+    pub const A: f64 = 0.0011;
+    pub const B: f64 = 0.47;
+    pub const C: f64 = 1.1;
+    pub const E: f64 = -0.19;
+    pub const P: [f64; 5] = [-7.8e-9, 1.2e-6, -8.7e-5, 0.0030, 0.097];
+}
+
+/// The ground the robot moves on.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Medium {
+    /// Passive wheels on a hard floor: the measured law of SPEC §2.
+    Wheels {
+        /// Scale on `F_perp`. The paper used 1.2 to match its experiment; so does this default.
+        perp_scale: f64,
+    },
+    /// Resistive-force drag on a rod in 300-micron glass beads, scaled so that its largest
+    /// `F_par` equals the wheels'.
+    Granular,
+    /// Viscous slender-body drag, force proportional to velocity with the perpendicular
+    /// coefficient twice the parallel one.
+    Viscous {
+        /// Speed in m/s at which the parallel drag equals the wheels' largest `F_par`.
+        reference_speed: f64,
+    },
+}
+
+impl Default for Medium {
+    fn default() -> Self {
+        Self::Wheels { perp_scale: 1.2 }
+    }
+}
+
+/// The medium's name, for tables and the UI.
+impl std::fmt::Display for Medium {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Wheels { .. } => "wheels",
+            Self::Granular => "granular",
+            Self::Viscous { .. } => "viscous",
+        })
+    }
+}
+
+/// `F_par(psi)` of the wheels, in N, `psi` in degrees.
+pub fn wheel_parallel(psi: f64) -> f64 {
+    wheel::P.iter().fold(0.0, |acc, p| acc * psi + p)
+}
+
+/// `F_perp(psi)` of the wheels before any scale, in N, `psi` in degrees.
+pub fn wheel_perpendicular(psi: f64) -> f64 {
+    wheel::A * psi + wheel::B / (1.0 + (-psi / wheel::C).exp()) + wheel::E
+}
+
+/// The largest `F_par` of the wheels over `psi` in [0, 90] degrees (about 0.135 N near 33°),
+/// the scale the other media are matched to.
+pub fn wheel_parallel_max() -> f64 {
+    (0..=900)
+        .map(|i| wheel_parallel(i as f64 / 10.0))
+        .fold(0.0, f64::max)
+}
+
+/// Granular resistive-force theory (Maladen et al., Science 2009) in shape only.
+///
+/// `F_perp = C_S sin(beta0)` with `tan(beta0) = cot(gamma0) sin(psi)`, and
+/// `F_par = C_F cos(psi) + C_ext (1 - sin(psi))`. The coefficients are our reading of the fits
+/// for 0.3 mm glass beads; only their ratios matter, since the law is rescaled.
+mod granular {
+    pub const C_S: f64 = 3.21;
+    pub const C_F: f64 = 1.34;
+    pub const C_EXT: f64 = 0.59;
+    pub const GAMMA0_DEG: f64 = 13.5;
+}
+
+fn granular_unscaled(psi_deg: f64) -> (f64, f64) {
+    let psi = psi_deg.to_radians();
+    let beta0 = (psi.sin() / granular::GAMMA0_DEG.to_radians().tan()).atan();
+    (
+        granular::C_F * psi.cos() + granular::C_EXT * (1.0 - psi.sin()),
+        granular::C_S * beta0.sin(),
+    )
+}
+
+/// The sign of `x`, zero at zero (unlike `f64::signum`).
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Per-axis implicit resistance for one segment and one step, in the segment's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resistance {
+    /// Damping coefficients `(along the rolling direction, along the axle)`, in N s/m.
+    pub damping: DVec2,
+    /// The largest force the ground can give along each axis, in N.
+    pub max_force: DVec2,
+}
+
+/// A [`Medium`] with its constant scales worked out once, ready for per-step use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroundModel {
+    medium: Medium,
+    /// `(F_par, F_perp)` caps, the law's largest values over `psi`.
+    caps: DVec2,
+    /// Scale on the granular law, so its largest `F_par` equals the wheels'.
+    granular_scale: f64,
+    /// Regularisation speed, m/s (see [`Self::resistance`]).
+    regularization: f64,
+}
+
+impl GroundModel {
+    /// Prepares `medium` with a zero-speed regularisation of `regularization` m/s.
+    pub fn new(medium: Medium, regularization: f64) -> Self {
+        let par_max = wheel_parallel_max();
+        // The granular F_par is largest at psi = 0.
+        let (granular_par0, _) = granular_unscaled(0.0);
+        let granular_scale = par_max / granular_par0;
+        let caps = match medium {
+            Medium::Wheels { perp_scale } => {
+                DVec2::new(par_max, perp_scale * wheel_perpendicular(90.0))
+            }
+            Medium::Granular => {
+                let (_, perp90) = granular_unscaled(90.0);
+                DVec2::new(par_max, granular_scale * perp90)
+            }
+            Medium::Viscous { .. } => DVec2::splat(f64::INFINITY),
+        };
+        Self {
+            medium,
+            caps,
+            granular_scale,
+            regularization,
+        }
+    }
+
+    /// The medium this model was built from.
+    pub fn medium(&self) -> Medium {
+        self.medium
+    }
+
+    /// The law's force magnitudes `(F_par, F_perp)` for a velocity at angle `psi` degrees
+    /// from the rolling direction, for the Coulomb-like media.
+    fn magnitudes(&self, psi: f64) -> DVec2 {
+        match self.medium {
+            Medium::Wheels { perp_scale } => {
+                DVec2::new(wheel_parallel(psi), perp_scale * wheel_perpendicular(psi))
+            }
+            Medium::Granular => {
+                let (par, perp) = granular_unscaled(psi);
+                DVec2::new(par, perp) * self.granular_scale
+            }
+            Medium::Viscous { .. } => DVec2::ZERO,
+        }
+    }
+
+    /// The force the law gives at velocity `v` (segment frame), each component opposing its
+    /// own component of `v`. This is the explicit law, for plots and tests.
+    pub fn force(&self, v: DVec2) -> DVec2 {
+        if let Medium::Viscous { reference_speed } = self.medium {
+            let c = self.caps_viscous(reference_speed);
+            return -DVec2::new(c * v.x, 2.0 * c * v.y);
+        }
+        if v == DVec2::ZERO {
+            return DVec2::ZERO;
+        }
+        let psi = v.y.abs().atan2(v.x.abs()).to_degrees();
+        let m = self.magnitudes(psi);
+        -DVec2::new(m.x * sign(v.x), m.y * sign(v.y))
+    }
+
+    fn caps_viscous(&self, reference_speed: f64) -> f64 {
+        wheel_parallel_max() / reference_speed
+    }
+
+    /// The implicit resistance for a segment whose current velocity is `v` (segment frame).
+    ///
+    /// Coulomb-like media use the secant damping `F_axis(psi) / max(|v_axis|, v_reg)`: below
+    /// the regularisation speed `v_reg` the law turns viscous, which is what lets a segment at
+    /// rest stay at rest. Viscous drag is linear already and needs no secant.
+    pub fn resistance(&self, v: DVec2) -> Resistance {
+        if let Medium::Viscous { reference_speed } = self.medium {
+            let c = self.caps_viscous(reference_speed);
+            return Resistance {
+                damping: DVec2::new(c, 2.0 * c),
+                max_force: self.caps,
+            };
+        }
+        let psi = v.y.abs().atan2(v.x.abs()).to_degrees();
+        let m = self.magnitudes(psi).max(DVec2::ZERO);
+        let speed = v.abs().max(DVec2::splat(self.regularization));
+        Resistance {
+            damping: m / speed,
+            max_force: self.caps,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wheel_law_values_at_the_ends() {
+        // F_perp(0) = b/2 + e, F_par(0) = p5.
+        assert!((wheel_perpendicular(0.0) - 0.045).abs() < 1e-12);
+        assert!((wheel_parallel(0.0) - 0.097).abs() < 1e-12);
+        let max = wheel_parallel_max();
+        assert!((max - 0.1351).abs() < 1e-3, "{max}");
+    }
+
+    #[test]
+    fn secant_damping_reproduces_the_law_at_the_current_velocity() {
+        for medium in [
+            Medium::default(),
+            Medium::Granular,
+            Medium::Viscous {
+                reference_speed: 0.05,
+            },
+        ] {
+            let ground = GroundModel::new(medium, 1e-4);
+            for v in [
+                DVec2::new(0.05, 0.004),
+                DVec2::new(-0.02, 0.03),
+                DVec2::new(0.001, -0.06),
+            ] {
+                let r = ground.resistance(v);
+                let implicit = -r.damping * v;
+                let law = ground.force(v);
+                assert!(
+                    (implicit - law).length() < 1e-12,
+                    "{medium}: {implicit} vs {law}"
+                );
+                assert!(law.abs().cmple(r.max_force + 1e-12).all());
+            }
+        }
+    }
+
+    #[test]
+    fn granular_is_matched_to_the_wheels_largest_parallel_force() {
+        let ground = GroundModel::new(Medium::Granular, 1e-4);
+        let f = ground.force(DVec2::new(0.05, 0.0));
+        assert!((-f.x - wheel_parallel_max()).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,185 @@
+//! The robophysical snake's geometry and mass (SPEC §2).
+//!
+//! Thirteen rigid segments joined by twelve joints. Each segment is described in its own
+//! frame: the origin at the middle of its span (which is also its centre of mass) and `+x`
+//! pointing toward the head. The head's span runs from the nose tip to joint 1, an interior
+//! segment's from joint to joint, and the tail's from joint 12 to the tail tip.
+
+use serde::{Deserialize, Serialize};
+
+/// A disc collider on a segment: the nose, the tail cap or a joint disc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disc {
+    /// Offset of the disc centre along the segment's axis from the segment origin, in m.
+    pub offset: f64,
+    /// Radius in m.
+    pub radius: f64,
+}
+
+/// One rigid segment, ready to be built into a physics engine.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Length of the span (nose tip to joint, joint to joint, or joint to tail tip), in m.
+    pub span: f64,
+    /// Centre of the box collider along the axis, in m from the segment origin.
+    pub box_offset: f64,
+    /// Half the box's length along the axis, in m.
+    pub box_half_length: f64,
+    /// Half the body width, in m.
+    pub half_width: f64,
+    /// Disc colliders: the nose, the tail cap and the disc at the segment's front joint.
+    pub discs: Vec<Disc>,
+    /// Mass in kg: density times the span's slab volume (`span x width x height`).
+    pub mass: f64,
+    /// Moment of inertia about the centre of mass for rotation in the plane, in kg m^2.
+    pub inertia: f64,
+}
+
+/// The robot's dimensions and density, with the paper's simulation values as defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Robot {
+    /// Number of joints (motors) `N`; there are `N + 1` segments.
+    pub joints: usize,
+    /// Interior segment length `l`, joint to joint, in m.
+    pub segment_length: f64,
+    /// Body width in m (the real robot is 3.7 cm wide).
+    pub width: f64,
+    /// Body height in m. Only the mass depends on it in 2-D.
+    pub height: f64,
+    /// Head length from the nose tip to joint 1, in m.
+    pub head_length: f64,
+    /// Radius of the round nose, in m.
+    pub nose_radius: f64,
+    /// Tail length from joint `N` to the tail tip, in m.
+    pub tail_length: f64,
+    /// Radius of the round tail cap, in m.
+    pub tail_radius: f64,
+    /// Radius of the disc at every joint, in m. The discs cover the boxes' corners so that
+    /// the body touches posts smoothly.
+    pub joint_radius: f64,
+    /// Density in kg/m^3.
+    pub density: f64,
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Self {
+            joints: 12,
+            segment_length: 0.051,
+            width: 0.032,
+            height: 0.035,
+            head_length: 0.060,
+            nose_radius: 0.0192,
+            tail_length: 0.075,
+            tail_radius: 0.018,
+            joint_radius: 0.0185,
+            density: 1200.0,
+        }
+    }
+}
+
+impl Robot {
+    /// Number of segments, `N + 1`.
+    pub fn segment_count(&self) -> usize {
+        self.joints + 1
+    }
+
+    /// Length along the straightened body from the nose tip to the tail tip, in m.
+    pub fn body_length(&self) -> f64 {
+        self.head_length + (self.joints - 1) as f64 * self.segment_length + self.tail_length
+    }
+
+    /// The span of segment `k` (0 is the head), in m.
+    pub fn span(&self, k: usize) -> f64 {
+        if k == 0 {
+            self.head_length
+        } else if k == self.joints {
+            self.tail_length
+        } else {
+            self.segment_length
+        }
+    }
+
+    /// The segments from head (index 0) to tail, with colliders and mass properties.
+    pub fn segments(&self) -> Vec<Segment> {
+        (0..self.segment_count()).map(|k| self.segment(k)).collect()
+    }
+
+    /// Total mass in kg.
+    pub fn mass(&self) -> f64 {
+        self.segments().iter().map(|s| s.mass).sum()
+    }
+
+    fn segment(&self, k: usize) -> Segment {
+        let span = self.span(k);
+        let half = span / 2.0;
+        // The box runs over the span, except where a round cap replaces its end.
+        let (mut front, mut back) = (half, -half);
+        let mut discs = Vec::new();
+        if k == 0 {
+            front = half - self.nose_radius;
+            discs.push(Disc {
+                offset: front,
+                radius: self.nose_radius,
+            });
+        } else {
+            // The disc at the joint in front of this segment.
+            discs.push(Disc {
+                offset: half,
+                radius: self.joint_radius,
+            });
+        }
+        if k == self.joints {
+            back = -half + self.tail_radius;
+            discs.push(Disc {
+                offset: back,
+                radius: self.tail_radius,
+            });
+        }
+        let mass = self.density * span * self.width * self.height;
+        Segment {
+            span,
+            box_offset: (front + back) / 2.0,
+            box_half_length: (front - back) / 2.0,
+            half_width: self.width / 2.0,
+            discs,
+            mass,
+            inertia: mass * (span * span + self.width * self.width) / 12.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_robot_matches_the_spec_table() {
+        let robot = Robot::default();
+        let segments = robot.segments();
+        assert_eq!(segments.len(), 13);
+        // 6.0 + 11 * 5.1 + 7.5 cm.
+        assert!((robot.body_length() - 0.696).abs() < 1e-12);
+        // The nose tip is 6.0 cm in front of joint 1.
+        let head = &segments[0];
+        let nose = head.discs[0];
+        assert!((nose.offset + nose.radius - head.span / 2.0).abs() < 1e-12);
+        // The tail tip is 7.5 cm behind joint 12.
+        let tail = &segments[12];
+        let cap = tail.discs[1];
+        assert!((cap.offset - cap.radius + tail.span / 2.0).abs() < 1e-12);
+        // 1.2 g/cm^3 over the slabs: about 0.94 kg (the real robot is 1.13 kg).
+        assert!((robot.mass() - 0.9354).abs() < 1e-3, "{}", robot.mass());
+    }
+
+    #[test]
+    fn caps_do_not_leave_box_corners_outside() {
+        let robot = Robot::default();
+        for s in robot.segments() {
+            let front = s.box_offset + s.box_half_length;
+            let back = s.box_offset - s.box_half_length;
+            assert!(front <= s.span / 2.0 + 1e-12 && back >= -s.span / 2.0 - 1e-12);
+        }
+    }
+}

@@ -1,0 +1,52 @@
+// End-to-end test of the built page: load it in headless Chromium, wait for the app's ready
+// hook (data-ready="true" on the canvas), check that the simulation runs in the browser with no
+// console error and no panic, and save a screenshot.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { chromium } from 'playwright-core';
+
+const url = process.env.LAB_URL ?? 'http://127.0.0.1:8080/';
+const shots = process.env.SHOT_DIR ?? '.';
+
+const ARGS = [
+  '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
+];
+
+async function openLab(path = '') {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const problems = [];
+  page.on('console', (msg) => { if (msg.type() === 'error') problems.push(`console: ${msg.text()}`); });
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  const started = Date.now();
+  await page.goto(url + path);
+  await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+  const firstFrameMs = Date.now() - started;
+  return { browser, page, problems, firstFrameMs };
+}
+
+const canvasData = (page, key) =>
+  page.$eval('#lab_canvas', (c, k) => c.getAttribute(`data-${k}`), key);
+
+test('the lab starts, simulates and shows no error', async () => {
+  const { browser, page, problems, firstFrameMs } = await openLab();
+  try {
+    console.log(`first frame after ${firstFrameMs} ms`);
+    assert.equal(await page.$('#loading'), null, 'the loading message is removed');
+    const t0 = Number(await canvasData(page, 'sim-time'));
+    const f0 = Number(await canvasData(page, 'frames'));
+    await page.waitForTimeout(3000);
+    const t1 = Number(await canvasData(page, 'sim-time'));
+    const f1 = Number(await canvasData(page, 'frames'));
+    console.log(`in 3 s: ${f1 - f0} frames, ${(t1 - t0).toFixed(2)} s simulated`);
+    assert.ok(f1 > f0, 'frames keep coming');
+    assert.ok(t1 > t0, 'the simulation advances in the browser');
+    assert.equal(await canvasData(page, 'error'), null, 'no error reported by the app');
+    assert.equal(await page.isVisible('#error'), false, 'no error overlay');
+    await page.screenshot({ path: `${shots}/lab.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});

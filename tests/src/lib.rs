@@ -1,0 +1,42 @@
+//! Shared helpers for the cross-crate tests in `tests/tests/`, native and wasm32.
+
+use sim::glam::DVec2;
+use sim::simulation::StartPose;
+use sim::{PhysicsConfig, Simulation};
+
+/// A start that sends the head into the single default post within a few seconds.
+pub fn collision_start() -> StartPose {
+    StartPose {
+        head: DVec2::new(-0.10, -0.12),
+        heading: 65f64.to_radians(),
+    }
+}
+
+/// Steps the default single-post scene `steps` times and folds every segment's position and
+/// axis, bit for bit, into an FNV-1a hash. Also returns how many steps had a post contact.
+pub fn fingerprint(steps: usize) -> (u64, usize) {
+    let Ok(mut sim) = Simulation::new(PhysicsConfig::default(), collision_start()) else {
+        return (0, 0);
+    };
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut fold = |x: f64| {
+        for byte in x.to_bits().to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    let mut contact_steps = 0;
+    for _ in 0..steps {
+        if sim.step().is_err() {
+            return (0, contact_steps);
+        }
+        contact_steps += usize::from(!sim.contacts().is_empty());
+        for k in 0..sim.shapes().len() {
+            let (centre, axis): (DVec2, DVec2) = sim.segment_pose(k);
+            for x in [centre.x, centre.y, axis.x, axis.y] {
+                fold(x);
+            }
+        }
+    }
+    (hash, contact_steps)
+}

@@ -1,0 +1,22 @@
+//! The same parameters give bit-identical trajectories: run against itself natively, and
+//! against a golden hash that the wasm32 suite (`tests/tests/wasm.rs`) checks too.
+
+use integration::fingerprint;
+
+/// The fingerprint of 600 steps (5 s) of the default single-post scene. Native and wasm32
+/// must both produce it; if the physics changes on purpose, update it here and in `wasm.rs`.
+pub const GOLDEN: u64 = 0x9a50_d4cc_b6a1_0eb7;
+
+#[test]
+fn a_run_repeats_bit_for_bit() {
+    let (a, contacts) = fingerprint(600);
+    let (b, _) = fingerprint(600);
+    assert_eq!(a, b);
+    assert!(contacts > 0, "the scene should include a post contact");
+}
+
+#[test]
+fn native_matches_the_golden_fingerprint() {
+    let (hash, _) = fingerprint(600);
+    assert_eq!(hash, GOLDEN, "native fingerprint is {hash:#x}");
+}

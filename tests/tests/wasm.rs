@@ -1,0 +1,24 @@
+//! wasm-bindgen-test suite, run in headless Chromium by `scripts/test`.
+#![cfg(target_arch = "wasm32")]
+
+use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+/// Must equal `determinism.rs`'s `GOLDEN`: wasm32 steps the physics bit for bit as natively.
+const GOLDEN: u64 = 0x9a50_d4cc_b6a1_0eb7;
+
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_fingerprint() {
+    let (hash, contacts) = integration::fingerprint(600);
+    assert!(contacts > 0, "the scene should include a post contact");
+    assert_eq!(hash, GOLDEN, "wasm fingerprint is {hash:#x}");
+}
+
+#[wasm_bindgen_test]
+fn a_bad_config_is_an_error_in_the_browser_too() {
+    let mut config = sim::PhysicsConfig::default();
+    config.gait.frequency = -1.0;
+    let result = sim::Simulation::new(config, integration::collision_start());
+    assert!(result.is_err());
+}
