@@ -1,5 +1,6 @@
-//! The desktop build of the lab.
+//! The desktop build of the lab: `cargo run -p app --release`.
 
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
     env_logger::init();
     let options = eframe::NativeOptions {
@@ -14,3 +15,7 @@ fn main() -> eframe::Result {
         Box::new(|cc| Ok(Box::new(app::LabApp::new(cc, None)))),
     )
 }
+
+/// In the browser the `web` crate is the entry point; this binary is desktop-only.
+#[cfg(target_arch = "wasm32")]
+fn main() {}
