@@ -2,7 +2,8 @@
 //! the simulation at the default parameters.
 //!
 //! `cargo run --release -p sim --example calibration [path/to/free_run_markers.csv]`
-//! (default: `../shared/data/free_run_markers.csv`, beside this checkout).
+//! (default: `../shared/data/free_run_markers.csv`, beside this checkout). The environment
+//! variables `AMPLITUDE` (rad) and `PERP_SCALE` override those parameters.
 
 use sim::PhysicsConfig;
 use sim::free_run::{self, GaitFigures};
@@ -13,6 +14,8 @@ use sim::simulation::StartPose;
 type Row = (&'static str, fn(&GaitFigures) -> f64, &'static str);
 
 fn main() {
+    // Optional overrides, to see which knob closes a gap: AMPLITUDE (rad) and PERP_SCALE.
+    let knob = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<f64>().ok());
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -39,7 +42,13 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let config = PhysicsConfig::default();
+    let mut config = PhysicsConfig::default();
+    if let Some(amplitude) = knob("AMPLITUDE") {
+        config.gait.amplitude = amplitude;
+    }
+    if let Some(perp_scale) = knob("PERP_SCALE") {
+        config.medium = sim::Medium::Wheels { perp_scale };
+    }
     let start = StartPose {
         head: DVec2::ZERO,
         heading: 0.0,

@@ -2,22 +2,28 @@
 //! `cargo run --release -p sim --example convergence`.
 //!
 //! For each dt it runs a 40 s free run (advance per cycle, the head path's lateral amplitude,
-//! slip, joint tracking) and a 40 s run into the single post from a fixed start (the final
-//! heading). The finest step is the reference. A second table varies the zero-speed
-//! regularisation of the ground law at the default step.
+//! slip, joint tracking) and 40 s runs into the single post from three fixed starts (the final
+//! heading, and how long the head touched the post). The finest step is the reference. A
+//! second table varies the zero-speed regularisation of the ground law at the default step.
 
-use sim::PhysicsConfig;
 use sim::free_run::{self, GaitFigures};
 use sim::glam::DVec2;
 use sim::simulation::{StartPose, Tracking};
+use sim::{PhysicsConfig, Simulation};
 use std::time::Instant;
 
 const DURATION: f64 = 40.0;
 
+/// Head start offsets `x` (m) for the collision runs, all from `z = -0.30 m`. The first two
+/// give clean head collisions; the third grazes the post for over a second near the split
+/// between turning left and right, and shows how sensitive such a trial is.
+const STARTS: [f64; 3] = [0.09, 0.11, 0.07];
+
 struct Row {
     figures: GaitFigures,
     tracking: Tracking,
-    final_heading: f64,
+    /// Final heading (rad) and head contact time (s) for each of `STARTS`.
+    collisions: Vec<(f64, f64)>,
     millis: f64,
 }
 
@@ -30,18 +36,34 @@ fn measure(config: &PhysicsConfig) -> Result<Row, String> {
     let free = free_run::simulate(config, free_start, DURATION).map_err(|e| e.to_string())?;
     let millis = began.elapsed().as_secs_f64() * 1e3;
     let figures = free_run::measure(&free.tracks, 7).map_err(|e| e.to_string())?;
-    let post_start = StartPose {
-        head: DVec2::new(-0.10, -0.12),
-        heading: 65f64.to_radians(),
-    };
-    let hit = free_run::record(config.clone(), post_start, DURATION).map_err(|e| e.to_string())?;
+    // The start heading that sends a free run along +z, at the reference step.
+    let heading =
+        free_run::calibrate_heading(&PhysicsConfig::default()).map_err(|e| e.to_string())?;
     let period = config.gait.period();
-    let final_heading = free_run::heading_between(&hit.tracks, DURATION - 3.0 * period, DURATION)
-        .ok_or("no final heading")?;
+    let mut collisions = Vec::new();
+    for x in STARTS {
+        let start = StartPose {
+            head: DVec2::new(x, -0.30),
+            heading,
+        };
+        let hit = free_run::record(config.clone(), start, DURATION).map_err(|e| e.to_string())?;
+        let final_heading =
+            free_run::heading_between(&hit.tracks, period, DURATION - 3.0 * period, DURATION)
+                .ok_or("no final heading")?;
+        let mut sim = Simulation::new(config.clone(), start).map_err(|e| e.to_string())?;
+        let mut touching = 0.0;
+        while sim.time() < DURATION {
+            sim.step().map_err(|e| e.to_string())?;
+            if sim.contacts().iter().any(|c| c.segment == 0) {
+                touching += config.integrator.dt;
+            }
+        }
+        collisions.push((final_heading, touching));
+    }
     Ok(Row {
         figures,
         tracking: free.tracking,
-        final_heading,
+        collisions,
         millis,
     })
 }
@@ -61,14 +83,27 @@ fn main() {
         }
     }
     let reference = rows[0].1.figures.advance_per_cycle;
+    let starts: Vec<String> = STARTS
+        .iter()
+        .map(|x| format!("x = {:+.0} cm: heading (deg), head contact (s)", x * 100.0))
+        .collect();
     println!(
-        "| dt (s) | advance per cycle (cm) | vs 1/2000 | head amplitude p-p (cm) | slip mid / tail (cm) | joint tracking rms / max (deg) | heading after the post (deg) | ms per 40 s free run |"
+        "| dt (s) | advance per cycle (cm) | vs 1/2000 | head amplitude p-p (cm) | slip mid / tail (cm) | joint tracking rms / max (deg) | {} | ms per 40 s free run |",
+        starts.join(" | ")
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| --- | --- | --- | --- | --- | ---{} | --- |",
+        " | ---".repeat(STARTS.len())
+    );
     for (inv, row) in &rows {
         let f = &row.figures;
+        let collisions: Vec<String> = row
+            .collisions
+            .iter()
+            .map(|(h, t)| format!("{:+.2}, {t:.2}", h.to_degrees()))
+            .collect();
         println!(
-            "| 1/{inv:.0} | {:.2} | {:+.2} % | {:.2} | {:.2} / {:.2} | {:.2} / {:.2} | {:.1} | {:.0} |",
+            "| 1/{inv:.0} | {:.2} | {:+.2} % | {:.2} | {:.2} / {:.2} | {:.2} / {:.2} | {} | {:.0} |",
             f.advance_per_cycle * 100.0,
             (f.advance_per_cycle / reference - 1.0) * 100.0,
             f.lateral_amplitude * 100.0,
@@ -76,7 +111,7 @@ fn main() {
             f.slip_tail * 100.0,
             row.tracking.rms.to_degrees(),
             row.tracking.max.to_degrees(),
-            row.final_heading.to_degrees(),
+            collisions.join(" | "),
             row.millis,
         );
     }

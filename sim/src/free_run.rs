@@ -96,25 +96,32 @@ pub fn record(config: PhysicsConfig, start: StartPose, duration: f64) -> Result<
 }
 
 /// The mean direction of travel of the head between `t0` and `t1`, in rad from `+z` toward
-/// `+x`, from straight-line fits of its `x` and `z` against time. Over a whole number of
-/// undulation periods the oscillation averages out.
-pub fn heading_between(tracks: &Tracks, t0: f64, t1: f64) -> Option<f64> {
+/// `+x`, for a gait of period `period`.
+///
+/// It averages the head's displacement over whole periods, `p(s + nT) - p(s)`, for `s` across
+/// one period: the undulation cancels exactly, which a straight-line fit over a window does
+/// not (the fit's slope picks up the oscillation's phase). Needs `t1 - t0 >= 2 T`.
+pub fn heading_between(tracks: &Tracks, period: f64, t0: f64, t1: f64) -> Option<f64> {
     let head = tracks.markers.first()?;
-    let (times, points): (Vec<f64>, Vec<DVec2>) = tracks
-        .times
-        .iter()
-        .zip(head)
-        .filter(|(t, p)| (t0..=t1).contains(*t) && p.is_finite())
-        .map(|(t, p)| (*t, *p))
-        .unzip();
-    if times.len() < 3 {
+    let (times, points) = finite(&tracks.times, head);
+    if times.len() < 2 || !(period > 0.0) {
         return None;
     }
-    let xs: Vec<f64> = points.iter().map(|p| p.x).collect();
-    let zs: Vec<f64> = points.iter().map(|p| p.y).collect();
-    let (_, vx) = fit_line(&times, &xs);
-    let (_, vz) = fit_line(&times, &zs);
-    Some(vx.atan2(vz))
+    // Clamp to the samples, allowing for rounding in the step count.
+    let (t0, t1) = (t0.max(times[0]), t1.min(times[times.len() - 1]));
+    let whole = ((t1 - t0) / period - 1.0 + 1e-9).floor();
+    if whole < 1.0 {
+        return None;
+    }
+    let span = whole * period;
+    let samples = 32;
+    let travel: DVec2 = (0..samples)
+        .map(|k| {
+            let s = t0 + period * k as f64 / samples as f64;
+            at(&times, &points, s + span) - at(&times, &points, s)
+        })
+        .sum();
+    Some(travel.x.atan2(travel.y))
 }
 
 /// The start heading that makes an unobstructed run travel along `+z` on average (SPEC §4).
@@ -129,7 +136,7 @@ pub fn calibrate_heading(config: &PhysicsConfig) -> Result<f64, SimError> {
         heading: 0.0,
     };
     let run = simulate(config, start, 3.0 * period)?;
-    let alpha = heading_between(&run.tracks, period, 3.0 * period).unwrap_or(0.0);
+    let alpha = heading_between(&run.tracks, period, period, 3.0 * period).unwrap_or(0.0);
     Ok(-alpha)
 }
 
@@ -378,6 +385,23 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
 mod tests {
     use super::*;
     use std::f64::consts::TAU;
+
+    #[test]
+    fn heading_between_ignores_the_undulation() {
+        let tracks = synthetic();
+        for (t0, t1) in [(0.0, 12.0), (1.7, 19.0), (3.0, 30.0)] {
+            let h = heading_between(&tracks, 6.0, t0, t1).expect("long enough");
+            assert!(
+                (h.to_degrees() - 20.0).abs() < 1e-6,
+                "{t0}..{t1}: {}",
+                h.to_degrees()
+            );
+        }
+        assert!(
+            heading_between(&tracks, 6.0, 0.0, 10.0).is_none(),
+            "needs two periods"
+        );
+    }
 
     /// A head that moves at 5 cm/s along a heading of 20 degrees, swinging 10 cm peak to peak
     /// every 6 s, followed exactly by a tail 60 cm behind on the same path.
