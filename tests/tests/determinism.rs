@@ -5,7 +5,7 @@ use integration::fingerprint;
 
 /// The fingerprint of 600 steps (5 s) of the default single-post scene. Native and wasm32
 /// must both produce it; if the physics changes on purpose, update it here and in `wasm.rs`.
-pub const GOLDEN: u64 = 0x9a50_d4cc_b6a1_0eb7;
+pub const GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
 
 #[test]
 fn a_run_repeats_bit_for_bit() {

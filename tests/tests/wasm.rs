@@ -6,7 +6,7 @@ use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 wasm_bindgen_test_configure!(run_in_browser);
 
 /// Must equal `determinism.rs`'s `GOLDEN`: wasm32 steps the physics bit for bit as natively.
-const GOLDEN: u64 = 0x9a50_d4cc_b6a1_0eb7;
+const GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_fingerprint() {

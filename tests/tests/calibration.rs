@@ -1,0 +1,136 @@
+//! The simulated robot against the real one (SPEC §2, `docs/physics.md`).
+//!
+//! The real robot's figures were measured from `../shared/data/free_run_markers.csv` with the
+//! same code (`cargo run --release -p sim --example calibration`); the SPEC allows them to be
+//! written here as facts. The simulation's figures are regression-tested at the default
+//! parameters, with the tolerances stated beside each.
+
+use sim::PhysicsConfig;
+use sim::free_run::{self, GaitFigures};
+use sim::glam::DVec2;
+use sim::simulation::StartPose;
+
+/// The real robot's free run, measured from the marker file.
+const ROBOT_SPEED: f64 = 0.0569; // m/s
+const ROBOT_PERIOD: f64 = 6.76; // s
+const ROBOT_ADVANCE: f64 = 0.3849; // m per cycle
+const ROBOT_AMPLITUDE: f64 = 0.2079; // m, head path peak to peak
+
+fn simulated() -> GaitFigures {
+    let start = StartPose {
+        head: DVec2::ZERO,
+        heading: 0.0,
+    };
+    let run = free_run::simulate(&PhysicsConfig::default(), start, 37.0).expect("free run");
+    free_run::measure(&run.tracks, 7).expect("measurable")
+}
+
+fn within(value: f64, target: f64, relative: f64) -> bool {
+    (value / target - 1.0).abs() <= relative
+}
+
+#[test]
+fn the_default_gait_matches_its_calibrated_figures() {
+    let f = simulated();
+    // The period is the commanded one, 1/f, to 0.5 %.
+    assert!(within(f.period, 1.0 / 0.15, 0.005), "period {}", f.period);
+    // Advance per cycle 39.80 cm at the default step (converged: 39.88), to 1 %.
+    assert!(
+        within(f.advance_per_cycle, 0.3980, 0.01),
+        "advance {}",
+        f.advance_per_cycle
+    );
+    // Head path amplitude 18.58 cm peak to peak (converged: 19.12), to 2 %.
+    assert!(
+        within(f.lateral_amplitude, 0.1858, 0.02),
+        "amplitude {}",
+        f.lateral_amplitude
+    );
+    // Low slip (SPEC §1, finding 1): every marker stays within 5 cm of the head's path, and
+    // on average the tail is 2.2 cm from it, to 15 %.
+    assert!(f.slip_tail_max < 0.05, "tail slip max {}", f.slip_tail_max);
+    assert!(
+        within(f.slip_tail, 0.0218, 0.15),
+        "tail slip {}",
+        f.slip_tail
+    );
+    assert!(f.slip_mid < f.slip_tail, "slip grows toward the tail");
+}
+
+#[test]
+fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
+    let f = simulated();
+    // docs/physics.md explains each gap. Speed and advance agree to 6 %; the head swings
+    // 11 % less wide than the robot's (the paper's simulation amplitude is 0.605 rad, the
+    // robot was commanded 40 degrees).
+    assert!(within(f.speed, ROBOT_SPEED, 0.06), "speed {}", f.speed);
+    assert!(
+        within(f.advance_per_cycle, ROBOT_ADVANCE, 0.06),
+        "advance {}",
+        f.advance_per_cycle
+    );
+    assert!(within(f.period, ROBOT_PERIOD, 0.02), "period {}", f.period);
+    assert!(
+        within(f.lateral_amplitude, ROBOT_AMPLITUDE, 0.13),
+        "amplitude {}",
+        f.lateral_amplitude
+    );
+}
+
+#[test]
+fn the_real_run_reads_as_documented() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/data/free_run_markers.csv"
+    );
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| {
+        panic!("{path}: {e}. The real robot's data lives in shared/, beside this checkout.")
+    });
+    let tracks = sim::markers::parse(&text).expect("the marker file parses");
+    assert_eq!(tracks.markers.len(), 14);
+    let f = free_run::measure(&tracks, 7).expect("measurable");
+    assert!(within(f.speed, ROBOT_SPEED, 0.005), "speed {}", f.speed);
+    assert!(within(f.period, ROBOT_PERIOD, 0.005), "period {}", f.period);
+    assert!(
+        within(f.advance_per_cycle, ROBOT_ADVANCE, 0.005),
+        "advance {}",
+        f.advance_per_cycle
+    );
+    assert!(
+        within(f.lateral_amplitude, ROBOT_AMPLITUDE, 0.005),
+        "amplitude {}",
+        f.lateral_amplitude
+    );
+}
+
+#[test]
+fn every_medium_moves_the_robot_forward() {
+    for medium in [
+        sim::Medium::default(),
+        sim::Medium::Granular,
+        sim::Medium::Viscous {
+            reference_speed: 0.06,
+        },
+    ] {
+        let config = PhysicsConfig {
+            medium,
+            ..Default::default()
+        };
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let run = free_run::simulate(&config, start, 34.0).expect("free run");
+        let f = free_run::measure(&run.tracks, 7).expect("measurable");
+        // A sane advance for every medium: wheels 39.8, granular 21.8, viscous 11.8 cm.
+        assert!(
+            f.advance_per_cycle > 0.05 && f.advance_per_cycle < 0.6,
+            "{medium}: {f:?}"
+        );
+        assert!(
+            run.tracking.max < 0.1,
+            "{medium}: tracking {:?}",
+            run.tracking
+        );
+    }
+}
