@@ -104,7 +104,7 @@ pub fn record(config: PhysicsConfig, start: StartPose, duration: f64) -> Result<
 pub fn heading_between(tracks: &Tracks, period: f64, t0: f64, t1: f64) -> Option<f64> {
     let head = tracks.markers.first()?;
     let (times, points) = finite(&tracks.times, head);
-    if times.len() < 2 || !(period > 0.0) {
+    if times.len() < 2 || period.is_nan() || period <= 0.0 {
         return None;
     }
     // Clamp to the samples, allowing for rounding in the step count.
