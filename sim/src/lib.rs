@@ -15,15 +15,19 @@
 //! - [`simulation`] builds all of it in rapier2d and steps it, exposing poses, joint tracking
 //!   and contact forces per segment, per post, per step;
 //! - [`free_run`] measures an unobstructed gait (speed, period, amplitude, slip) from any
-//!   trajectory, simulated or tracked, and [`markers`] reads the real robot's tracked run.
+//!   trajectory, simulated or tracked, and [`markers`] reads the real robot's tracked run;
+//! - [`trial`] places the robot in front of the posts, runs one collision and measures it with
+//!   [`measure`] (scattering angle, contact windows, collision state).
 
 pub mod arena;
 pub mod free_run;
 pub mod gait;
 pub mod markers;
+pub mod measure;
 pub mod medium;
 pub mod robot;
 pub mod simulation;
+pub mod trial;
 
 pub use arena::{Post, PostLayout};
 pub use gait::Gait;

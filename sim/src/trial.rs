@@ -1,0 +1,446 @@
+//! One trial (SPEC §4–5): place the head in the box in front of the posts, run until the tail
+//! has passed the row and three more undulations, and measure the collision.
+//!
+//! A [`Setup`] holds what a configuration's free run says (the calibrated start heading, the
+//! placement box, the free head speed); it is computed once and shared by every trial of the
+//! configuration. A trial is then fully determined by `(setup, index, head start)`, and the
+//! head start by `(placement, seed, index)`.
+
+use crate::arena::PostLayout;
+use crate::free_run;
+use crate::measure::{self, Window};
+use crate::simulation::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// How heads are placed in the box.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Placement {
+    /// Uniformly at random, from the seed and the trial's index.
+    #[default]
+    Random,
+    /// On an even grid over the box, in index order.
+    Grid,
+}
+
+/// The rectangle in front of the posts where heads start, `(x, z)` in m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlacementBox {
+    /// Corner with the smallest `x` and `z`.
+    pub min: DVec2,
+    /// Size `(L_x, L_z)`.
+    pub size: DVec2,
+}
+
+/// A configuration's free-run figures and placement box, shared by all its trials.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Setup {
+    /// The physics every trial runs.
+    pub physics: PhysicsConfig,
+    /// Start heading that sends a free run along `+z`, rad.
+    pub heading: f64,
+    /// The calibrated free run's actual travel direction, rad (the calibration's residual).
+    pub free_heading: f64,
+    /// Advance per undulation cycle of the free run, m (`L_z`).
+    pub advance: f64,
+    /// Peak-to-peak lateral amplitude of the free head path, m.
+    pub lateral_amplitude: f64,
+    /// Lateral offset of the free head's mean path from its start, m.
+    pub mean_offset: f64,
+    /// The free head's largest speed, m/s (for the unphysical-trial test).
+    pub max_head_speed: f64,
+    /// Where heads start.
+    pub placement_box: PlacementBox,
+    /// `z` of the row's leading edge (smallest post `z - r`), m.
+    pub row_front: f64,
+    /// `z` of the row's trailing edge (largest post `z + r`), m.
+    pub row_back: f64,
+    /// Longest a trial may run, s.
+    pub time_cap: f64,
+}
+
+/// Why a trial has no measurements.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Failure {
+    /// The physics went non-finite.
+    BlewUp(String),
+    /// The robot left the arena.
+    Escaped,
+    /// The time cap came before the tail had passed the row and three undulations.
+    TimedOut,
+    /// Too few turning points after the row to fit the final heading.
+    NoHeading,
+}
+
+/// Which parts of the robot touched a post (SPEC §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interaction {
+    /// No segment touched a post.
+    None,
+    /// The head touched a post.
+    Head,
+    /// Some segment touched, never the head.
+    BodyOnly,
+}
+
+/// What one trial measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Measures {
+    /// Scattering angle `theta`, rad: final heading minus the free heading; positive toward `+x`.
+    pub theta: f64,
+    /// Which parts touched.
+    pub interaction: Interaction,
+    /// Side of the post that was touched: `+1` its `+x` (right) side, `-1` its left, 0 none.
+    pub side: i8,
+    /// Whether the robot turned toward the side of the post it touched.
+    pub attractive: bool,
+    /// The head's contact windows, in time order.
+    pub head_windows: Vec<Window>,
+    /// `tau_max`: the longest head contact, s (0 without one).
+    pub tau_max: f64,
+    /// The second-longest head contact, s (0 without one).
+    pub tau_second: f64,
+    /// `tau_body`: the sum of every segment's contact windows, s.
+    pub tau_body: f64,
+    /// From the nose tip crossing the row's leading edge to the tail tip crossing its trailing
+    /// edge, s.
+    pub t_transit: f64,
+    /// Impact location `phi` at the start of the longest head contact, rad.
+    pub phi: Option<f64>,
+    /// Wave phase `eta` at the start of the longest head contact, rad.
+    pub eta: Option<f64>,
+    /// Index of the post of the longest head contact.
+    pub post: Option<usize>,
+    /// Head speed after the row reached twice the free maximum with no force on the head: the
+    /// tail snagged and the body whipped round. Left out of statistics.
+    pub unphysical: bool,
+    /// Joint tracking over the trial.
+    pub tracking: Tracking,
+}
+
+/// One trial's record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// Index within the ensemble.
+    pub index: u64,
+    /// Head start `(x, z)`, m.
+    pub start: DVec2,
+    /// Measurements, or why there are none.
+    pub outcome: Result<Measures, Failure>,
+    /// The head path, every [`PATH_STRIDE`] steps, `(x, z)` in m.
+    pub path: Vec<[f32; 2]>,
+    /// Simulated duration, s.
+    pub duration: f64,
+}
+
+/// The head path keeps one sample in this many steps.
+pub const PATH_STRIDE: usize = 4;
+
+/// How far (m) the head may stray from the posts before the trial counts as escaped.
+const ARENA_RADIUS: f64 = 5.0;
+
+/// SplitMix64: a tiny, well-mixed hash that turns `(seed, index)` into uniform numbers, the same
+/// on every platform.
+fn splitmix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
+}
+
+fn unit(x: u64) -> f64 {
+    (x >> 11) as f64 / (1u64 << 53) as f64
+}
+
+impl Setup {
+    /// Runs the free run that calibrates the start heading and sizes the placement box.
+    pub fn new(physics: PhysicsConfig, time_cap: f64) -> Result<Self, SimError> {
+        let period = physics.gait.period();
+        let heading = free_run::calibrate_heading(&physics)?;
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading,
+        };
+        let run = free_run::simulate(&physics, start, 4.0 * period)?;
+        let figures = free_run::measure(&run.tracks, 7)
+            .map_err(|e| SimError::Invalid(format!("the free run cannot be measured: {e}")))?;
+        let free_heading =
+            free_run::heading_between(&run.tracks, period, period, 4.0 * period).unwrap_or(0.0);
+        let head = &run.tracks.markers[0];
+        let times = &run.tracks.times;
+        let settled: Vec<(f64, DVec2)> = times
+            .iter()
+            .zip(head)
+            .filter(|(t, _)| **t >= period && **t <= 3.0 * period)
+            .map(|(t, p)| (*t, *p))
+            .collect();
+        let mean_offset =
+            settled.iter().map(|(_, p)| p.x).sum::<f64>() / settled.len().max(1) as f64;
+        let max_head_speed = times
+            .windows(2)
+            .zip(head.windows(2))
+            .filter(|(t, _)| t[0] >= period)
+            .map(|(t, p)| p[0].distance(p[1]) / (t[1] - t[0]))
+            .fold(0.0, f64::max);
+
+        let posts = physics.posts.posts();
+        let row_front = posts
+            .iter()
+            .map(|p| p.centre.y - p.radius)
+            .fold(f64::INFINITY, f64::min);
+        let row_back = posts
+            .iter()
+            .map(|p| p.centre.y + p.radius)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (row_front, row_back) = if posts.is_empty() {
+            (0.0, 0.0)
+        } else {
+            (row_front, row_back)
+        };
+        let row_centre = if posts.is_empty() {
+            0.0
+        } else {
+            posts.iter().map(|p| p.centre.x).sum::<f64>() / posts.len() as f64
+        };
+        let width = match physics.posts {
+            PostLayout::Row { gap, radius, .. } => gap + 2.0 * radius,
+            _ => figures.lateral_amplitude,
+        };
+        // Nothing may touch a post at t = 0: the box's front edge keeps the robot's front-most
+        // point (in the start shape) a centimetre short of the row.
+        let shape = Simulation::new(physics.clone(), start)?;
+        let reach = physics.robot.joint_radius.max(physics.robot.nose_radius);
+        let front = (0..shape.shapes().len())
+            .map(|k| {
+                let s = &shape.shapes()[k];
+                shape
+                    .segment_point(k, s.span / 2.0)
+                    .y
+                    .max(shape.segment_point(k, -s.span / 2.0).y)
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+            + reach
+            - shape.head().y;
+        let front_z = row_front - front - 0.01;
+        let placement_box = PlacementBox {
+            min: DVec2::new(
+                row_centre - mean_offset - width / 2.0,
+                front_z - figures.advance_per_cycle,
+            ),
+            size: DVec2::new(width, figures.advance_per_cycle),
+        };
+        Ok(Self {
+            physics,
+            heading,
+            free_heading,
+            advance: figures.advance_per_cycle,
+            lateral_amplitude: figures.lateral_amplitude,
+            mean_offset,
+            max_head_speed,
+            placement_box,
+            row_front,
+            row_back,
+            time_cap,
+        })
+    }
+
+    /// The head start of trial `index` of `count`, by `placement` from `seed`.
+    pub fn place(&self, placement: Placement, seed: u64, index: u64, count: u64) -> DVec2 {
+        let b = self.placement_box;
+        let (u, v) = match placement {
+            Placement::Random => {
+                let h = splitmix(seed ^ splitmix(index));
+                (unit(h), unit(splitmix(h)))
+            }
+            Placement::Grid => {
+                // Columns and rows in proportion to the box's sides.
+                let count = count.max(1) as f64;
+                let aspect = b.size.x / b.size.y.max(1e-9);
+                let nx = (count * aspect).sqrt().ceil().max(1.0);
+                let nz = (count / nx).ceil().max(1.0);
+                let i = index as f64;
+                (((i % nx) + 0.5) / nx, ((i / nx).floor() + 0.5) / nz)
+            }
+        };
+        b.min + b.size * DVec2::new(u, v)
+    }
+
+    /// Runs the trial whose head starts at `start`.
+    pub fn run(&self, index: u64, start: DVec2) -> TrialRecord {
+        let mut record = TrialRecord {
+            index,
+            start,
+            outcome: Err(Failure::TimedOut),
+            path: Vec::new(),
+            duration: 0.0,
+        };
+        match self.simulate(start, &mut record) {
+            Ok(measures) => record.outcome = Ok(measures),
+            Err(failure) => record.outcome = Err(failure),
+        }
+        record
+    }
+
+    fn simulate(&self, start: DVec2, record: &mut TrialRecord) -> Result<Measures, Failure> {
+        let pose = StartPose {
+            head: start,
+            heading: self.heading,
+        };
+        let mut sim = Simulation::new(self.physics.clone(), pose)
+            .map_err(|e| Failure::BlewUp(e.to_string()))?;
+        let dt = self.physics.integrator.dt;
+        let segments = sim.shapes().len();
+        let period = self.physics.gait.period();
+        let posts = sim.posts().to_vec();
+
+        let mut times = Vec::new();
+        let mut head_path = Vec::new();
+        let mut head_touch = Vec::new();
+        let mut segment_touch = vec![Vec::new(); segments];
+        // Per step: the head's contact (point, post) and force, if any.
+        let mut head_contact: Vec<Option<(DVec2, usize)>> = Vec::new();
+        let mut head_force = Vec::new();
+        let mut side_weight = 0.0;
+        let (mut nose_in, mut tail_out) = (None, None);
+        loop {
+            sim.step().map_err(|e| Failure::BlewUp(e.to_string()))?;
+            let t = sim.time();
+            let head = sim.head();
+            if head.distance(DVec2::new(0.0, self.row_back)) > ARENA_RADIUS {
+                record.duration = t;
+                return Err(Failure::Escaped);
+            }
+            times.push(t);
+            head_path.push(head);
+            if sim.steps().is_multiple_of(PATH_STRIDE as u64) {
+                record.path.push([head.x as f32, head.y as f32]);
+            }
+            let mut touched = vec![false; segments];
+            let mut on_head = None;
+            let mut force = 0.0;
+            for c in sim.contacts() {
+                touched[c.segment] = true;
+                let post = posts[c.post].centre;
+                side_weight += c.force.length() * (c.point.x - post.x).signum();
+                if c.segment == 0 {
+                    force += c.force.length();
+                    on_head = Some((c.point, c.post));
+                }
+            }
+            head_touch.push(touched[0]);
+            head_contact.push(on_head);
+            head_force.push(force);
+            for (k, on) in touched.into_iter().enumerate() {
+                segment_touch[k].push(on);
+            }
+            if nose_in.is_none() && sim.nose_tip().y >= self.row_front {
+                nose_in = Some(t);
+            }
+            if tail_out.is_none() && sim.tail_tip().y >= self.row_back {
+                tail_out = Some(t);
+            }
+            if let Some(out) = tail_out
+                && t >= out + 3.0 * period
+            {
+                break;
+            }
+            if t >= self.time_cap {
+                record.duration = t;
+                return Err(Failure::TimedOut);
+            }
+        }
+        record.duration = sim.time();
+        let (Some(t_in), Some(t_out)) = (nose_in, tail_out) else {
+            return Err(Failure::TimedOut);
+        };
+
+        // The final heading, from the head's turning points after the tail has passed.
+        let after: Vec<measure::Sample> = times
+            .iter()
+            .zip(&head_path)
+            .filter(|(t, _)| **t >= t_out)
+            .map(|(t, p)| (*t, *p))
+            .collect();
+        let tracks = free_run::Tracks {
+            times: after.iter().map(|(t, _)| *t).collect(),
+            markers: vec![after.iter().map(|(_, p)| *p).collect()],
+        };
+        let rough = free_run::heading_between(&tracks, period, t_out, t_out + 3.0 * period)
+            .map(|h| DVec2::new(h.sin(), h.cos()))
+            .ok_or(Failure::NoHeading)?;
+        let heading = measure::heading_from_extrema(&after, rough).ok_or(Failure::NoHeading)?;
+        let theta = measure::wrap(heading - self.free_heading);
+
+        let head_windows = measure::windows(&times, &head_touch, dt);
+        let tau_body: f64 = segment_touch
+            .iter()
+            .flat_map(|touch| measure::windows(&times, touch, dt))
+            .map(|w| w.duration())
+            .sum::<f64>()
+            + 0.0; // An empty sum is -0.0.
+        let any_touch = segment_touch.iter().any(|t| t.iter().any(|&on| on));
+        let interaction = if !head_windows.is_empty() {
+            Interaction::Head
+        } else if any_touch {
+            Interaction::BodyOnly
+        } else {
+            Interaction::None
+        };
+        let mut durations: Vec<f64> = head_windows.iter().map(Window::duration).collect();
+        durations.sort_by(|a, b| b.total_cmp(a));
+        let tau_max = durations.first().copied().unwrap_or(0.0);
+        let tau_second = durations.get(1).copied().unwrap_or(0.0);
+
+        // The collision state at the start of the longest head contact.
+        let longest = head_windows
+            .iter()
+            .max_by(|a, b| a.duration().total_cmp(&b.duration()));
+        let (mut phi, mut eta, mut post, mut side) = (None, None, None, 0i8);
+        if let Some(w) = longest {
+            let i = times.partition_point(|&t| t < w.start + dt - 1e-9);
+            if let Some(&Some((point, p))) = head_contact.get(i) {
+                let centre = posts[p].centre;
+                phi = Some(measure::impact_location(point, centre));
+                post = Some(p);
+                side = if point.x >= centre.x { 1 } else { -1 };
+                // Lateral offset from the free mean path, and lateral velocity, just before.
+                let before = i.saturating_sub(1);
+                let x = head_path[before].x - (start.x + self.mean_offset);
+                let xdot = if before >= 1 {
+                    (head_path[before].x - head_path[before - 1].x) / dt
+                } else {
+                    0.0
+                };
+                eta = Some(measure::wave_phase(x, xdot, self.physics.gait.omega()));
+            }
+        } else if any_touch {
+            side = if side_weight >= 0.0 { 1 } else { -1 };
+        }
+        let attractive = side != 0 && theta * f64::from(side) < 0.0;
+
+        let unphysical = times.iter().enumerate().skip(1).any(|(i, _)| {
+            head_path[i].y > self.row_back
+                && head_path[i].distance(head_path[i - 1]) / dt >= 2.0 * self.max_head_speed
+                && head_force[i] <= 0.01
+        });
+
+        Ok(Measures {
+            theta,
+            interaction,
+            side,
+            attractive,
+            head_windows,
+            tau_max,
+            tau_second,
+            tau_body,
+            t_transit: t_out - t_in,
+            phi,
+            eta,
+            post,
+            unphysical,
+            tracking: sim.tracking(),
+        })
+    }
+}
