@@ -3,13 +3,19 @@
 //! Every subcommand writes JSON to stdout (or to `--out DIR`). A bad argument or configuration
 //! prints one line to stderr and exits with code 2.
 
+mod output;
+
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use rayon::prelude::*;
+use sim::ensemble::{Ensemble, MapGrid};
 use sim::glam::DVec2;
 use sim::simulation::StartPose;
 use sim::trial::{Placement, Setup};
 use sim::{Medium, PhysicsConfig, PostLayout};
+use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Batch runs of undulatory active collisions (Rieser et al., PRE 2019).
 #[derive(Parser)]
@@ -50,6 +56,46 @@ enum Command {
         /// Explicit head start `X,Z` in cm, relative to the first post's centre.
         #[arg(long, value_parser = parse_place)]
         place: Option<DVec2>,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// An ensemble of trials: summary JSON, a CSV of trials, and the probability map as PNG
+    /// and CSV.
+    Ensemble {
+        #[command(flatten)]
+        physics: PhysicsArgs,
+        /// Number of trials.
+        #[arg(long, default_value_t = 100)]
+        trials: u64,
+        /// Seed for random placement and for the bootstrap.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Place on an even grid instead of at random.
+        #[arg(long)]
+        grid: bool,
+        /// Run only shard `i` of `n` (trials with index % n == i), e.g. `--shard 0/4`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(u64, u64)>,
+        /// Worker threads (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Resamples for the placement-noise model (the paper used 10,000).
+        #[arg(long, default_value_t = 10_000)]
+        noise_resamples: usize,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Merges the `ensemble.json` files of shards into one ensemble, written like `ensemble`.
+    Merge {
+        /// The shards' `ensemble.json` files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Seed for the bootstrap.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Resamples for the placement-noise model.
+        #[arg(long, default_value_t = 10_000)]
+        noise_resamples: usize,
         #[command(flatten)]
         output: OutputArgs,
     },
@@ -112,6 +158,16 @@ struct OutputArgs {
     /// Write the JSON into this directory instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+fn parse_shard(text: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("expected i/n with 0 <= i < n, e.g. --shard 0/4, got {text:?}");
+    let (i, n) = text.split_once('/').ok_or_else(bad)?;
+    let (i, n) = (
+        i.trim().parse::<u64>().map_err(|_| bad())?,
+        n.trim().parse::<u64>().map_err(|_| bad())?,
+    );
+    if i < n { Ok((i, n)) } else { Err(bad()) }
 }
 
 fn parse_place(text: &str) -> Result<DVec2, String> {
@@ -198,6 +254,103 @@ fn emit(output: &OutputArgs, name: &str, value: &impl serde::Serialize) -> Resul
     }
 }
 
+/// What an ensemble or merge writes: everything into `--out`, or the summary to stdout.
+fn write_ensemble(
+    output: &OutputArgs,
+    setup: &Setup,
+    ensemble: &Ensemble,
+    seed: u64,
+    noise_resamples: usize,
+) -> Result<(), String> {
+    let omega = setup.physics.gait.omega();
+    let statistics = ensemble.statistics(omega, seed);
+    let used: Vec<f64> = ensemble.used().map(|t| t.theta).collect();
+    let deg = std::f64::consts::PI / 180.0;
+    let mut stream = sim::ensemble::Stream::new(seed ^ 0x5eed);
+    let noisy = sim::ensemble::noisy_theta_histogram(
+        &used,
+        noise_resamples,
+        &mut stream,
+        -60.0 * deg,
+        60.0 * deg,
+        60,
+    );
+    let summary = serde_json::json!({
+        "schema": "scatter.summary/1",
+        "setup": setup,
+        "seed": seed,
+        "statistics": statistics,
+        "theta_all_with_placement_noise": noisy,
+        "map_colour_scale_top": output::map_scale(ensemble),
+    });
+    let Some(dir) = &output.out else {
+        return emit(output, "summary.json", &summary);
+    };
+    emit(output, "summary.json", &summary)?;
+    let write = |name: &str, text: String| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    write("trials.csv", output::trials_csv(ensemble))?;
+    write("map.csv", output::map_csv(ensemble))?;
+    let shard =
+        serde_json::json!({ "schema": "scatter.ensemble/1", "setup": setup, "ensemble": ensemble });
+    write(
+        "ensemble.json",
+        serde_json::to_string(&shard).map_err(|e| e.to_string())?,
+    )?;
+    output::map_png(ensemble, setup, &dir.join("map.png"))
+}
+
+/// Runs `indices` on every worker, with a progress line on a terminal's stderr.
+fn run_trials(setup: &Setup, starts: &[(u64, DVec2)]) -> Ensemble {
+    let done = AtomicUsize::new(0);
+    let total = starts.len();
+    let began = std::time::Instant::now();
+    let show = std::io::stderr().is_terminal();
+    let records: Vec<_> = std::thread::scope(|scope| {
+        let progress = show.then(|| {
+            scope.spawn(|| {
+                loop {
+                    let n = done.load(Ordering::Relaxed);
+                    let elapsed = began.elapsed().as_secs_f64();
+                    let eta = if n > 0 {
+                        elapsed / n as f64 * (total - n) as f64
+                    } else {
+                        f64::NAN
+                    };
+                    eprint!(
+                        "\r{n}/{total} trials, {:.1} trials/s, ETA {eta:.0} s   ",
+                        n as f64 / elapsed.max(1e-9)
+                    );
+                    if n >= total {
+                        eprintln!();
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(250));
+                }
+            })
+        });
+        let records = starts
+            .par_iter()
+            .map(|&(index, start)| {
+                let record = setup.run(index, start);
+                done.fetch_add(1, Ordering::Relaxed);
+                record
+            })
+            .collect();
+        if let Some(p) = progress {
+            let _ = p.join();
+        }
+        records
+    });
+    let mut ensemble = Ensemble::new(MapGrid::default());
+    for r in &records {
+        ensemble.add(r);
+    }
+    ensemble
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Free {
@@ -266,6 +419,81 @@ fn run(cli: Cli) -> Result<(), String> {
                     "record": record,
                 }),
             )
+        }
+        Command::Ensemble {
+            physics,
+            trials,
+            seed,
+            grid,
+            shard,
+            threads,
+            noise_resamples,
+            output,
+        } => {
+            if !(1..=10_000_000).contains(&trials) {
+                return Err(format!("--trials must be 1 to 10000000, got {trials}"));
+            }
+            if threads == Some(0) {
+                return Err("--threads must be at least 1".into());
+            }
+            let config = physics.config()?;
+            if let Some(n) = threads {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build_global()
+                    .map_err(|e| e.to_string())?;
+            }
+            let setup = Setup::new(config, physics.time_cap).map_err(|e| e.to_string())?;
+            let placement = if grid {
+                Placement::Grid
+            } else {
+                Placement::Random
+            };
+            let (i, n) = shard.unwrap_or((0, 1));
+            let starts: Vec<(u64, DVec2)> = (0..trials)
+                .filter(|k| k % n == i)
+                .map(|k| (k, setup.place(placement, seed, k, trials)))
+                .collect();
+            let ensemble = run_trials(&setup, &starts);
+            write_ensemble(&output, &setup, &ensemble, seed, noise_resamples)
+        }
+        Command::Merge {
+            inputs,
+            seed,
+            noise_resamples,
+            output,
+        } => {
+            let mut merged: Option<(Setup, Ensemble)> = None;
+            for path in &inputs {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                let value: serde_json::Value = serde_json::from_str(&text)
+                    .map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+                if value["schema"] != "scatter.ensemble/1" {
+                    return Err(format!("{}: not a scatter.ensemble/1 file", path.display()));
+                }
+                let setup: Setup = serde_json::from_value(value["setup"].clone())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                let ensemble: Ensemble = serde_json::from_value(value["ensemble"].clone())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                match &mut merged {
+                    None => merged = Some((setup, ensemble)),
+                    Some((first, all)) => {
+                        if *first != setup {
+                            return Err(format!(
+                                "{}: a shard of a different set-up",
+                                path.display()
+                            ));
+                        }
+                        all.merge(&ensemble)
+                            .map_err(|e| format!("{}: {e}", path.display()))?;
+                    }
+                }
+            }
+            let Some((setup, ensemble)) = merged else {
+                return Err("nothing to merge".into());
+            };
+            write_ensemble(&output, &setup, &ensemble, seed, noise_resamples)
         }
     }
 }

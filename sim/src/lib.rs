@@ -20,6 +20,7 @@
 //!   [`measure`] (scattering angle, contact windows, collision state).
 
 pub mod arena;
+pub mod ensemble;
 pub mod free_run;
 pub mod gait;
 pub mod markers;

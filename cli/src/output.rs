@@ -1,0 +1,138 @@
+//! Files the command line writes: CSV tables and the probability map as PNG.
+
+use sim::ensemble::{Ensemble, Summary};
+use sim::trial::Setup;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One row per trial.
+pub fn trials_csv(ensemble: &Ensemble) -> String {
+    let mut out = String::from(
+        "index,start_x_m,start_z_m,failure,interaction,side,attractive,theta_deg,tau_max_s,tau_second_s,head_contacts,tau_body_s,t_transit_s,phi_deg,eta_deg,unphysical\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{:.4}", v.to_degrees()));
+    for t in &ensemble.trials {
+        let Summary {
+            index,
+            start,
+            failure,
+            theta,
+            interaction,
+            side,
+            attractive,
+            tau_max,
+            tau_second,
+            head_contacts,
+            tau_body,
+            t_transit,
+            phi,
+            eta,
+            unphysical,
+        } = t;
+        let failure = failure.as_ref().map_or(String::new(), |f| format!("{f:?}"));
+        let _ = writeln!(
+            out,
+            "{index},{:.5},{:.5},{failure},{interaction:?},{side},{attractive},{:.4},{tau_max:.4},{tau_second:.4},{head_contacts},{tau_body:.4},{t_transit:.4},{},{},{unphysical}",
+            start.x,
+            start.y,
+            theta.to_degrees(),
+            opt(*phi),
+            opt(*eta),
+        );
+    }
+    out
+}
+
+/// The probability map as CSV: one line per row of pixels, from the smallest `z`, after a
+/// comment line giving the grid.
+pub fn map_csv(ensemble: &Ensemble) -> String {
+    let g = ensemble.grid;
+    let p = ensemble.probability();
+    let mut out = format!(
+        "# probability map: {} x {} pixels of {} m from x = {} m, z = {} m; rows by increasing z\n",
+        g.nx, g.nz, g.pixel, g.min.x, g.min.y
+    );
+    for row in p.chunks(g.nx) {
+        let line: Vec<String> = row.iter().map(|v| format!("{v:.4}")).collect();
+        out += &line.join(",");
+        out.push('\n');
+    }
+    out
+}
+
+/// The probability at the top of the map's colour scale: the 99.5th percentile of the
+/// non-zero pixels.
+pub fn map_scale(ensemble: &Ensemble) -> f64 {
+    let mut lit: Vec<f64> = ensemble
+        .probability()
+        .into_iter()
+        .filter(|&v| v > 0.0)
+        .collect();
+    lit.sort_by(f64::total_cmp);
+    sim::ensemble::quantile(&lit, 0.995).max(1e-12)
+}
+
+/// A perceptual dark-to-bright colour ramp (black, purple, orange, pale yellow).
+fn ramp(v: f64) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 5] = [
+        [0.0, 0.0, 0.02],
+        [0.34, 0.06, 0.43],
+        [0.73, 0.21, 0.33],
+        [0.98, 0.55, 0.04],
+        [0.99, 1.0, 0.64],
+    ];
+    let x = v.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let w = x - i as f64;
+    let c = |k: usize| ((STOPS[i][k] * (1.0 - w) + STOPS[i + 1][k] * w) * 255.0).round() as u8;
+    [c(0), c(1), c(2)]
+}
+
+/// The probability map as a PNG, `z` up, posts in grey, the placement box outlined, and a
+/// colour bar along the bottom from 0 (left) to [`map_scale`] (right): the 99.5th percentile
+/// of the non-zero pixels, so that the few pixels hugging a post do not wash out the rest.
+pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), String> {
+    let g = ensemble.grid;
+    let scale = 2;
+    let bar = 12;
+    let (w, h) = (g.nx * scale, g.nz * scale + bar);
+    let p = ensemble.probability();
+    let top = map_scale(ensemble);
+    let mut image = vec![0u8; w * h * 3];
+    let posts = setup.physics.posts.posts();
+    let b = setup.placement_box;
+    for py in 0..g.nz * scale {
+        for px in 0..w {
+            let (i, j) = (px / scale, g.nz - 1 - py / scale);
+            let world = g.min
+                + sim::glam::DVec2::new(
+                    (px as f64 + 0.5) / scale as f64,
+                    (g.nz * scale - py) as f64 / scale as f64,
+                ) * g.pixel;
+            let mut rgb = ramp(p[j * g.nx + i] / top);
+            if posts.iter().any(|q| q.centre.distance(world) <= q.radius) {
+                rgb = [150, 150, 150];
+            }
+            let edge = g.pixel / scale as f64;
+            let inside = world.cmpge(b.min).all() && world.cmple(b.min + b.size).all();
+            let near = (world - b.min).abs().min_element() < edge
+                || (world - b.min - b.size).abs().min_element() < edge;
+            if inside && near {
+                rgb = [80, 200, 255];
+            }
+            image[(py * w + px) * 3..][..3].copy_from_slice(&rgb);
+        }
+    }
+    for py in g.nz * scale..h {
+        for px in 0..w {
+            let rgb = ramp(px as f64 / (w - 1) as f64);
+            image[(py * w + px) * 3..][..3].copy_from_slice(&rgb);
+        }
+    }
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(&image).map_err(|e| e.to_string())
+}
