@@ -48,7 +48,7 @@ pub struct Setup {
     pub lateral_amplitude: f64,
     /// Lateral offset of the free head's mean path from its start, m.
     pub mean_offset: f64,
-    /// The free head's largest speed, m/s (for the unphysical-trial test).
+    /// The free head's largest speed over 0.1 s, m/s (for the unphysical-trial test).
     pub max_head_speed: f64,
     /// Where heads start.
     pub placement_box: PlacementBox,
@@ -113,8 +113,9 @@ pub struct Measures {
     pub eta: Option<f64>,
     /// Index of the post of the longest head contact.
     pub post: Option<usize>,
-    /// Head speed after the row reached twice the free maximum with no force on the head: the
-    /// tail snagged and the body whipped round. Left out of statistics.
+    /// After the head passed the row, its speed (over 0.1 s) reached twice the free maximum
+    /// with no force (at most 0.01 N) on the head: the tail snagged and the body whipped
+    /// round. Left out of statistics.
     pub unphysical: bool,
     /// Joint tracking over the trial.
     pub tracking: Tracking,
@@ -178,11 +179,11 @@ impl Setup {
             .collect();
         let mean_offset =
             settled.iter().map(|(_, p)| p.x).sum::<f64>() / settled.len().max(1) as f64;
-        let max_head_speed = times
-            .windows(2)
-            .zip(head.windows(2))
-            .filter(|(t, _)| t[0] >= period)
-            .map(|(t, p)| p[0].distance(p[1]) / (t[1] - t[0]))
+        // Over 0.1 s, as the unphysical-trial test measures it.
+        let lag = ((0.1 / physics.integrator.dt).ceil() as usize).max(1);
+        let max_head_speed = (lag..times.len())
+            .filter(|&i| times[i - lag] >= period)
+            .map(|i| head[i].distance(head[i - lag]) / (times[i] - times[i - lag]))
             .fold(0.0, f64::max);
 
         let posts = physics.posts.posts();
@@ -420,10 +421,13 @@ impl Setup {
         }
         let attractive = side != 0 && theta * f64::from(side) < 0.0;
 
-        let unphysical = times.iter().enumerate().skip(1).any(|(i, _)| {
+        // Speeds over 0.1 s, so that a single step's jitter is not read as a whip.
+        let lag = ((0.1 / dt).ceil() as usize).max(1);
+        let unphysical = (lag..times.len()).any(|i| {
             head_path[i].y > self.row_back
-                && head_path[i].distance(head_path[i - 1]) / dt >= 2.0 * self.max_head_speed
-                && head_force[i] <= 0.01
+                && head_path[i].distance(head_path[i - lag]) / (lag as f64 * dt)
+                    >= 2.0 * self.max_head_speed
+                && head_force[i - lag..=i].iter().all(|&f| f <= 0.01)
         });
 
         Ok(Measures {
