@@ -41,3 +41,65 @@ fn a_trial_writes_its_record_as_json() {
     assert!((start[0].as_f64().unwrap_or(f64::NAN) - 0.02).abs() < 1e-12);
     assert!(json["record"]["outcome"]["Ok"]["theta"].is_number());
 }
+
+#[test]
+fn shards_merge_into_the_whole_ensemble() {
+    let dir = std::env::temp_dir().join(format!("scatter-merge-{}", std::process::id()));
+    let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    let common = [
+        "ensemble",
+        "--trials",
+        "6",
+        "--seed",
+        "4",
+        "--noise-resamples",
+        "50",
+    ];
+    for (shard, out) in [(Some("0/2"), "a"), (Some("1/2"), "b"), (None, "whole")] {
+        let mut args: Vec<String> = common.iter().map(|s| s.to_string()).collect();
+        if let Some(shard) = shard {
+            args.extend(["--shard".into(), shard.into()]);
+        }
+        args.extend(["--out".into(), path(out)]);
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = scatter(&refs);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    let (a, b, merged) = (
+        path("a/ensemble.json"),
+        path("b/ensemble.json"),
+        path("merged"),
+    );
+    let run = scatter(&[
+        "merge",
+        &a,
+        &b,
+        "--seed",
+        "4",
+        "--noise-resamples",
+        "50",
+        "--out",
+        &merged,
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for file in ["summary.json", "trials.csv", "map.csv", "map.png"] {
+        let whole = std::fs::read(dir.join("whole").join(file)).expect("whole");
+        let merged = std::fs::read(dir.join("merged").join(file)).expect("merged");
+        assert!(
+            whole == merged,
+            "{file} differs between the merged shards and the whole"
+        );
+    }
+    // The same shard twice is refused.
+    let again = scatter(&["merge", &a, &a, "--out", &path("twice")]);
+    assert_eq!(again.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
