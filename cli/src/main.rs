@@ -4,6 +4,8 @@
 //! prints one line to stderr and exits with code 2.
 
 mod output;
+mod plot;
+mod sweep_cmd;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rayon::prelude::*;
@@ -85,6 +87,33 @@ enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
+    /// The §7 sweeps: theta_70 against the gap for each amplitude and frequency, with the
+    /// fit theta_70 = (180/pi) D/d and its 95 % prediction band, D against 2 l sin(zeta_max),
+    /// and the collapse of theta_70/zeta_max against omega tau_max,70.
+    Sweep {
+        #[command(flatten)]
+        physics: PhysicsArgs,
+        /// Gaps between post surfaces, cm.
+        #[arg(long, value_delimiter = ',', default_value = "4,5,5.7,6.9,9,12,16,20")]
+        gaps: Vec<f64>,
+        /// Amplitudes zeta_max, rad (default: --amplitude).
+        #[arg(long, value_delimiter = ',')]
+        amplitudes: Vec<f64>,
+        /// Frequencies, Hz (default: --frequency).
+        #[arg(long, value_delimiter = ',')]
+        frequencies: Vec<f64>,
+        /// Trials per ensemble.
+        #[arg(long, default_value_t = 200)]
+        trials: u64,
+        /// Seed for placement and bootstrap.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
     /// Merges the `ensemble.json` files of shards into one ensemble, written like `ensemble`.
     Merge {
         /// The shards' `ensemble.json` files.
@@ -151,6 +180,10 @@ struct PhysicsArgs {
     /// Longest a trial may run, s.
     #[arg(long, default_value_t = 120.0)]
     time_cap: f64,
+    /// Read the physics from this JSON configuration (the format the app exports); the
+    /// options above are then ignored.
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -187,6 +220,13 @@ fn parse_place(text: &str) -> Result<DVec2, String> {
 
 impl PhysicsArgs {
     fn config(&self) -> Result<PhysicsConfig, String> {
+        if let Some(path) = &self.config {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            return sim::Config::from_json(&text)
+                .map(|c| c.physics)
+                .map_err(|e| format!("{}: {e}", path.display()));
+        }
         let cm = |v: f64, name: &str| {
             if v.is_finite() && v > 0.0 {
                 Ok(v / 100.0)
@@ -299,6 +339,11 @@ fn write_ensemble(
         "ensemble.json",
         serde_json::to_string(&shard).map_err(|e| e.to_string())?,
     )?;
+    write("theta.svg", output::theta_plot(&statistics, &noisy))?;
+    write(
+        "theta_vs_omega_tau.svg",
+        output::omega_tau_plot(ensemble, &statistics, omega),
+    )?;
     output::map_png(ensemble, setup, &dir.join("map.png"))
 }
 
@@ -349,6 +394,17 @@ fn run_trials(setup: &Setup, starts: &[(u64, DVec2)]) -> Ensemble {
         ensemble.add(r);
     }
     ensemble
+}
+
+fn limit_threads(threads: Option<usize>) -> Result<(), String> {
+    match threads {
+        Some(0) => Err("--threads must be at least 1".into()),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| e.to_string()),
+        None => Ok(()),
+    }
 }
 
 fn run(cli: Cli) -> Result<(), String> {
@@ -433,16 +489,8 @@ fn run(cli: Cli) -> Result<(), String> {
             if !(1..=10_000_000).contains(&trials) {
                 return Err(format!("--trials must be 1 to 10000000, got {trials}"));
             }
-            if threads == Some(0) {
-                return Err("--threads must be at least 1".into());
-            }
             let config = physics.config()?;
-            if let Some(n) = threads {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build_global()
-                    .map_err(|e| e.to_string())?;
-            }
+            limit_threads(threads)?;
             let setup = Setup::new(config, physics.time_cap).map_err(|e| e.to_string())?;
             let placement = if grid {
                 Placement::Grid
@@ -456,6 +504,59 @@ fn run(cli: Cli) -> Result<(), String> {
                 .collect();
             let ensemble = run_trials(&setup, &starts);
             write_ensemble(&output, &setup, &ensemble, seed, noise_resamples)
+        }
+        Command::Sweep {
+            physics,
+            gaps,
+            amplitudes,
+            frequencies,
+            trials,
+            seed,
+            threads,
+            output,
+        } => {
+            let base = physics.config()?;
+            limit_threads(threads)?;
+            if !(2..=100_000).contains(&trials) {
+                return Err(format!("--trials must be 2 to 100000, got {trials}"));
+            }
+            let amplitudes = if amplitudes.is_empty() {
+                vec![base.gait.amplitude]
+            } else {
+                amplitudes
+            };
+            let frequencies = if frequencies.is_empty() {
+                vec![base.gait.frequency]
+            } else {
+                frequencies
+            };
+            let gaps: Vec<f64> = gaps.iter().map(|g| g / 100.0).collect();
+            // Check every combination before running any.
+            for &a in &amplitudes {
+                for &f in &frequencies {
+                    for &g in &gaps {
+                        let mut c = base.clone();
+                        c.gait.amplitude = a;
+                        c.gait.frequency = f;
+                        c.posts = PostLayout::Row {
+                            count: 5,
+                            gap: g,
+                            radius: sim::arena::POST_RADIUS,
+                        };
+                        c.validate().map_err(|e| e.to_string())?;
+                    }
+                }
+            }
+            sweep_cmd::run(
+                base,
+                &gaps,
+                &amplitudes,
+                &frequencies,
+                trials,
+                seed,
+                physics.time_cap,
+                output.out.as_deref(),
+            )
         }
         Command::Merge {
             inputs,

@@ -1,6 +1,8 @@
 //! Files the command line writes: CSV tables and the probability map as PNG.
 
-use sim::ensemble::{Ensemble, Summary};
+use crate::plot::{Layer, Plot};
+use sim::ensemble::{Ensemble, Histogram, Statistics, Summary};
+use sim::trial::Interaction;
 use sim::trial::Setup;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -135,4 +137,98 @@ pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), St
     encoder.set_depth(png::BitDepth::Eight);
     let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
     writer.write_image_data(&image).map_err(|e| e.to_string())
+}
+
+fn bars(h: &Histogram) -> Vec<(f64, f64, f64)> {
+    h.edges
+        .windows(2)
+        .zip(&h.counts)
+        .map(|(e, c)| (e[0].to_degrees(), e[1].to_degrees(), *c))
+        .collect()
+}
+
+/// The theta distributions: every trial, head trials by side hit, body-only trials, and the
+/// whole set with the paper's placement noise.
+pub fn theta_plot(stats: &Statistics, noisy: &Histogram) -> String {
+    let line = |h: &Histogram| -> Vec<(f64, f64)> {
+        h.edges
+            .windows(2)
+            .zip(&h.counts)
+            .map(|(e, c)| ((e[0] + e[1]).to_degrees() / 2.0, *c))
+            .collect()
+    };
+    Plot {
+        title: format!("Scattering angles ({} trials)", stats.used),
+        x_label: "theta (degrees), positive toward +x".into(),
+        y_label: "trials per 2-degree bin".into(),
+        layers: vec![
+            Layer::Bars {
+                bars: bars(&stats.theta_all),
+                colour: "#999999",
+                label: "all trials".into(),
+            },
+            Layer::Line {
+                points: line(&stats.theta_head_left),
+                colour: "#1f77b4",
+                dashed: false,
+                label: "head hit the post's left (-x) side".into(),
+            },
+            Layer::Line {
+                points: line(&stats.theta_head_right),
+                colour: "#d62728",
+                dashed: false,
+                label: "head hit the post's right (+x) side".into(),
+            },
+            Layer::Line {
+                points: line(&stats.theta_body_only),
+                colour: "#2ca02c",
+                dashed: false,
+                label: "body only".into(),
+            },
+            Layer::Line {
+                points: line(noisy),
+                colour: "#000000",
+                dashed: true,
+                label: "all, with placement noise".into(),
+            },
+        ],
+    }
+    .svg()
+}
+
+/// |theta| against omega tau_max over head trials, with the linear fit.
+pub fn omega_tau_plot(ensemble: &Ensemble, stats: &Statistics, omega: f64) -> String {
+    let points: Vec<(f64, f64, Option<(f64, f64)>)> = ensemble
+        .used()
+        .filter(|t| t.interaction == Interaction::Head)
+        .map(|t| (omega * t.tau_max, t.theta.abs().to_degrees(), None))
+        .collect();
+    let mut layers = vec![Layer::Points {
+        points: points.clone(),
+        colour: "#1f77b4",
+        label: "head trials".into(),
+    }];
+    if let Some(fit) = stats.theta_vs_omega_tau {
+        let x1 = points.iter().map(|p| p.0).fold(0.0, f64::max);
+        layers.push(Layer::Line {
+            points: [0.0, x1]
+                .iter()
+                .map(|&x| (x, (fit.intercept + fit.slope * x).to_degrees()))
+                .collect(),
+            colour: "#d62728",
+            dashed: false,
+            label: format!(
+                "fit: {:.1} deg per rad, r = {:.2}",
+                fit.slope.to_degrees(),
+                fit.r
+            ),
+        });
+    }
+    Plot {
+        title: "The turn grows with the head's contact time".into(),
+        x_label: "omega tau_max (rad)".into(),
+        y_label: "|theta| (degrees)".into(),
+        layers,
+    }
+    .svg()
 }

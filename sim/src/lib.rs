@@ -17,9 +17,13 @@
 //! - [`free_run`] measures an unobstructed gait (speed, period, amplitude, slip) from any
 //!   trajectory, simulated or tracked, and [`markers`] reads the real robot's tracked run;
 //! - [`trial`] places the robot in front of the posts, runs one collision and measures it with
-//!   [`measure`] (scattering angle, contact windows, collision state).
+//!   [`measure`] (scattering angle, contact windows, collision state);
+//! - [`ensemble`] gathers trials into maps and statistics, and [`sweep`] fits them across
+//!   gaps, amplitudes and frequencies;
+//! - [`config`] is the one configuration the CLI, the app and imported JSON share.
 
 pub mod arena;
+pub mod config;
 pub mod ensemble;
 pub mod free_run;
 pub mod gait;
@@ -28,9 +32,11 @@ pub mod measure;
 pub mod medium;
 pub mod robot;
 pub mod simulation;
+pub mod sweep;
 pub mod trial;
 
 pub use arena::{Post, PostLayout};
+pub use config::Config;
 pub use gait::Gait;
 pub use medium::Medium;
 pub use robot::Robot;

@@ -169,88 +169,119 @@ fn vec2(v: DVec2) -> Vec2 {
     v.as_vec2()
 }
 
-/// Checks the ranges the model supports, so that a bad value gets a message, not a panic.
-fn validate(config: &PhysicsConfig) -> Result<(), SimError> {
-    let bad = |what: String| Err(SimError::Invalid(what));
-    let r = &config.robot;
-    let i = &config.integrator;
-    let positive = [
-        ("robot.segment_length", r.segment_length),
-        ("robot.width", r.width),
-        ("robot.height", r.height),
-        ("robot.head_length", r.head_length),
-        ("robot.nose_radius", r.nose_radius),
-        ("robot.tail_length", r.tail_length),
-        ("robot.tail_radius", r.tail_radius),
-        ("robot.joint_radius", r.joint_radius),
-        ("robot.density", r.density),
-        ("gait.frequency", config.gait.frequency),
-        ("integrator.dt", i.dt),
-        ("integrator.servo_frequency", i.servo_frequency),
-        ("integrator.servo_damping_ratio", i.servo_damping_ratio),
-        ("integrator.contact_frequency", i.contact_frequency),
-        ("integrator.contact_damping_ratio", i.contact_damping_ratio),
-        ("integrator.regularization", i.regularization),
-    ];
-    for (name, value) in positive {
-        if !(value.is_finite() && value > 0.0) {
-            return bad(format!("{name} must be a positive number, got {value}"));
+impl PhysicsConfig {
+    /// Checks every value against the range the model supports, so that a bad value gets a
+    /// message naming it, never a panic. [`Simulation::new`] calls this.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |what: String| Err(SimError::Invalid(what));
+        let within = |name: &str, value: f64, lo: f64, hi: f64, unit: &str| {
+            if value.is_finite() && value >= lo && value <= hi {
+                Ok(())
+            } else {
+                Err(SimError::Invalid(format!(
+                    "{name} must be {lo} to {hi}{unit}, got {value}"
+                )))
+            }
+        };
+        let r = &self.robot;
+        let i = &self.integrator;
+        for (name, value) in [
+            ("robot.segment_length", r.segment_length),
+            ("robot.width", r.width),
+            ("robot.height", r.height),
+            ("robot.head_length", r.head_length),
+            ("robot.nose_radius", r.nose_radius),
+            ("robot.tail_length", r.tail_length),
+            ("robot.tail_radius", r.tail_radius),
+            ("robot.joint_radius", r.joint_radius),
+        ] {
+            within(name, value, 0.001, 1.0, " m")?;
         }
-    }
-    if !(2..=64).contains(&r.joints) {
-        return bad(format!("robot.joints must be 2 to 64, got {}", r.joints));
-    }
-    if r.nose_radius * 2.0 > r.head_length || r.tail_radius * 2.0 > r.tail_length {
-        return bad("the nose and tail caps must fit inside the head and tail".into());
-    }
-    let amplitude = config.gait.amplitude;
-    if !(amplitude.is_finite() && (0.0..=1.5).contains(&amplitude)) {
-        return bad(format!(
-            "gait.amplitude must be 0 to 1.5 rad, got {amplitude}"
-        ));
-    }
-    if i.dt > 0.1 {
-        return bad(format!("integrator.dt must be at most 0.1 s, got {}", i.dt));
-    }
-    if !(1..=64).contains(&i.pgs_iterations) {
-        return bad(format!(
-            "integrator.pgs_iterations must be 1 to 64, got {}",
-            i.pgs_iterations
-        ));
-    }
-    if !(1..=64).contains(&i.solver_iterations) {
-        return bad(format!(
-            "integrator.solver_iterations must be 1 to 64, got {}",
-            i.solver_iterations
-        ));
-    }
-    let mu = config.post_friction;
-    if !(mu.is_finite() && (0.0..=2.0).contains(&mu)) {
-        return bad(format!("post_friction must be 0 to 2, got {mu}"));
-    }
-    match config.medium {
-        Medium::Wheels { perp_scale } if !(perp_scale.is_finite() && perp_scale > 0.0) => {
-            return bad(format!(
-                "medium.perp_scale must be positive, got {perp_scale}"
-            ));
+        within("robot.density", r.density, 1.0, 1e5, " kg/m^3")?;
+        if !(2..=64).contains(&r.joints) {
+            return bad(format!("robot.joints must be 2 to 64, got {}", r.joints));
         }
-        Medium::Viscous { reference_speed }
-            if !(reference_speed.is_finite() && reference_speed > 0.0) =>
+        if r.nose_radius * 2.0 > r.head_length || r.tail_radius * 2.0 > r.tail_length {
+            return bad("the nose and tail caps must fit inside the head and tail".into());
+        }
+        within("gait.amplitude", self.gait.amplitude, 0.0, 1.5, " rad")?;
+        within("gait.frequency", self.gait.frequency, 0.001, 10.0, " Hz")?;
+        within("integrator.dt", i.dt, 1e-5, 0.1, " s")?;
+        within(
+            "integrator.servo_frequency",
+            i.servo_frequency,
+            1.0,
+            1e5,
+            " Hz",
+        )?;
+        within(
+            "integrator.servo_damping_ratio",
+            i.servo_damping_ratio,
+            0.01,
+            100.0,
+            "",
+        )?;
+        within(
+            "integrator.contact_frequency",
+            i.contact_frequency,
+            1.0,
+            1e4,
+            " Hz",
+        )?;
+        within(
+            "integrator.contact_damping_ratio",
+            i.contact_damping_ratio,
+            0.01,
+            1000.0,
+            "",
+        )?;
+        within(
+            "integrator.regularization",
+            i.regularization,
+            1e-7,
+            0.1,
+            " m/s",
+        )?;
+        for (name, n) in [
+            ("integrator.solver_iterations", i.solver_iterations),
+            ("integrator.pgs_iterations", i.pgs_iterations),
+        ] {
+            if !(1..=64).contains(&n) {
+                return bad(format!("{name} must be 1 to 64, got {n}"));
+            }
+        }
+        within("post_friction", self.post_friction, 0.0, 2.0, "")?;
+        match self.medium {
+            Medium::Wheels { perp_scale } => {
+                within("medium.perp_scale", perp_scale, 0.01, 10.0, "")?
+            }
+            Medium::Viscous { reference_speed } => within(
+                "medium.reference_speed",
+                reference_speed,
+                1e-4,
+                10.0,
+                " m/s",
+            )?,
+            Medium::Granular => {}
+        }
+        if let PostLayout::Row { count, gap, .. } = self.posts {
+            if !(1..=1000).contains(&count) {
+                return bad(format!("posts.count must be 1 to 1000, got {count}"));
+            }
+            within("posts.gap", gap, 0.0, 10.0, " m")?;
+        }
+        if let PostLayout::Custom { posts } = &self.posts
+            && posts.len() > 1000
         {
-            return bad(format!(
-                "medium.reference_speed must be positive, got {reference_speed}"
-            ));
+            return bad(format!("at most 1000 posts, got {}", posts.len()));
         }
-        _ => {}
-    }
-    for (k, post) in config.posts.posts().iter().enumerate() {
-        if !(post.centre.is_finite() && post.radius.is_finite() && post.radius > 0.0) {
-            return bad(format!(
-                "post {k} needs a finite centre and a positive radius"
-            ));
+        for (k, post) in self.posts.posts().iter().enumerate() {
+            within(&format!("post {k}'s radius"), post.radius, 0.001, 1.0, " m")?;
+            within(&format!("post {k}'s x"), post.centre.x, -100.0, 100.0, " m")?;
+            within(&format!("post {k}'s z"), post.centre.y, -100.0, 100.0, " m")?;
         }
+        Ok(())
     }
-    Ok(())
 }
 
 /// Centres and axis angles (rapier convention, from `+x`) of the segments in the gait's shape
@@ -279,7 +310,7 @@ fn start_shape(
 impl Simulation {
     /// Builds the world for `config` with the robot at `start`.
     pub fn new(config: PhysicsConfig, start: StartPose) -> Result<Self, SimError> {
-        validate(&config)?;
+        config.validate()?;
         if !(start.head.is_finite() && start.heading.is_finite()) {
             return Err(SimError::Invalid("the start pose must be finite".into()));
         }

@@ -1,0 +1,296 @@
+//! `scatter sweep`: the §7 sweeps over gap, amplitude and frequency, with fits and plots.
+
+use crate::plot::{Layer, Plot};
+use sim::ensemble::Estimate;
+use sim::sweep::{IntervalFit, InverseGapFit, SweepPoint};
+use sim::trial::{Placement, Setup};
+use sim::{PhysicsConfig, PostLayout};
+use std::path::Path;
+
+/// Colours for successive amplitudes or frequencies.
+const COLOURS: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+];
+
+fn degrees(e: &Estimate) -> (f64, f64, f64) {
+    (
+        e.value.to_degrees(),
+        e.low.to_degrees(),
+        e.high.to_degrees(),
+    )
+}
+
+/// Runs one ensemble of `trials` for `physics` and reduces it to a sweep point.
+fn point(
+    physics: PhysicsConfig,
+    gap: Option<f64>,
+    trials: u64,
+    seed: u64,
+    time_cap: f64,
+) -> Result<SweepPoint, String> {
+    let setup = Setup::new(physics, time_cap).map_err(|e| e.to_string())?;
+    let starts: Vec<_> = (0..trials)
+        .map(|k| (k, setup.place(Placement::Random, seed, k, trials)))
+        .collect();
+    let ensemble = crate::run_trials(&setup, &starts);
+    let stats = ensemble.statistics(setup.physics.gait.omega(), seed);
+    Ok(SweepPoint {
+        amplitude: setup.physics.gait.amplitude,
+        frequency: setup.physics.gait.frequency,
+        gap,
+        used: stats.used,
+        theta_70: stats.theta_70,
+        tau_max_70: stats.tau_max_70,
+    })
+}
+
+/// The sweep's results, as written to `sweep.json`.
+#[derive(serde::Serialize)]
+struct Results {
+    schema: &'static str,
+    trials_per_point: u64,
+    seed: u64,
+    points: Vec<SweepPoint>,
+    /// One fit of theta_70 = (180/pi) D/d per (amplitude, frequency).
+    inverse_gap_fits: Vec<(f64, f64, Option<InverseGapFit>)>,
+    /// D against 2 l sin(zeta_max), over amplitudes (at the first frequency).
+    d_against_sweep: Option<IntervalFit>,
+    /// theta_70 / zeta_max against omega tau_max,70 over every point with head contacts.
+    collapse: Option<IntervalFit>,
+}
+
+/// Runs the sweep and writes its files.
+#[allow(clippy::too_many_arguments)]
+pub fn run(
+    base: PhysicsConfig,
+    gaps: &[f64],
+    amplitudes: &[f64],
+    frequencies: &[f64],
+    trials: u64,
+    seed: u64,
+    time_cap: f64,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    let radius = match base.posts {
+        PostLayout::Single { radius } | PostLayout::Row { radius, .. } => radius,
+        _ => sim::arena::POST_RADIUS,
+    };
+    let mut points = Vec::new();
+    let mut fits = Vec::new();
+    for &frequency in frequencies {
+        for &amplitude in amplitudes {
+            let mut physics = base.clone();
+            physics.gait.amplitude = amplitude;
+            physics.gait.frequency = frequency;
+            physics.posts = PostLayout::Single { radius };
+            eprintln!("amplitude {amplitude} rad, f {frequency} Hz: single post");
+            points.push(point(physics.clone(), None, trials, seed, time_cap)?);
+            let mut at_gaps = Vec::new();
+            for &gap in gaps {
+                eprintln!(
+                    "amplitude {amplitude} rad, f {frequency} Hz: gap {:.1} cm",
+                    gap * 100.0
+                );
+                physics.posts = PostLayout::Row {
+                    count: 5,
+                    gap,
+                    radius,
+                };
+                let p = point(physics.clone(), Some(gap), trials, seed, time_cap)?;
+                if let Some(t) = p.theta_70 {
+                    at_gaps.push((gap, t.value));
+                }
+                points.push(p);
+            }
+            fits.push((amplitude, frequency, InverseGapFit::of(&at_gaps)));
+        }
+    }
+    let l = base.robot.segment_length;
+    let d_points: Vec<(f64, f64)> = fits
+        .iter()
+        .filter(|(_, f, _)| *f == frequencies[0])
+        .filter_map(|(a, _, fit)| Some((2.0 * l * a.sin(), fit.as_ref()?.d)))
+        .collect();
+    let collapse_points: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| {
+            let omega = std::f64::consts::TAU * p.frequency;
+            let tau = p.tau_max_70?.value;
+            let theta = p.theta_70?.value;
+            (p.amplitude > 0.0).then(|| (omega * tau, theta / p.amplitude))
+        })
+        .collect();
+    let results = Results {
+        schema: "scatter.sweep/1",
+        trials_per_point: trials,
+        seed,
+        points,
+        inverse_gap_fits: fits,
+        d_against_sweep: IntervalFit::of(&d_points),
+        collapse: IntervalFit::of(&collapse_points),
+    };
+    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
+    let Some(dir) = out else {
+        println!("{json}");
+        return Ok(());
+    };
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let write = |name: &str, text: String| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    write("sweep.json", json)?;
+    let mut csv = String::from(
+        "amplitude_rad,frequency_hz,gap_cm,used,theta70_deg,theta70_low_deg,theta70_high_deg,tau_max70_s\n",
+    );
+    for p in &results.points {
+        let gap = p
+            .gap
+            .map_or("single".to_string(), |g| format!("{:.2}", g * 100.0));
+        let (t, lo, hi) = p
+            .theta_70
+            .as_ref()
+            .map_or((f64::NAN, f64::NAN, f64::NAN), degrees);
+        let tau = p.tau_max_70.map_or(f64::NAN, |e| e.value);
+        csv += &format!(
+            "{},{},{gap},{},{t:.3},{lo:.3},{hi:.3},{tau:.4}\n",
+            p.amplitude, p.frequency, p.used
+        );
+    }
+    write("sweep.csv", csv)?;
+
+    // theta_70 against d, with each fit, its band, and the single-post reference.
+    let mut layers = Vec::new();
+    for (k, (amplitude, frequency, fit)) in results.inverse_gap_fits.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let label = format!("zeta_max {amplitude} rad, f {frequency} Hz");
+        let mine = |p: &&SweepPoint| p.amplitude == *amplitude && p.frequency == *frequency;
+        if let Some(fit) = fit {
+            let (g0, g1) = gaps
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &g| (a.min(g), b.max(g)));
+            let curve: Vec<(f64, f64, f64, f64)> = (0..=60)
+                .map(|i| {
+                    let g = g0 + (g1 - g0) * i as f64 / 60.0;
+                    let (y, lo, hi) = fit.predict(g);
+                    (g * 100.0, y.to_degrees(), lo.to_degrees(), hi.to_degrees())
+                })
+                .collect();
+            layers.push(Layer::Band {
+                points: curve.iter().map(|&(g, _, lo, hi)| (g, lo, hi)).collect(),
+                colour,
+                label: String::new(),
+            });
+            layers.push(Layer::Line {
+                points: curve.iter().map(|&(g, y, _, _)| (g, y)).collect(),
+                colour,
+                dashed: false,
+                label: format!("fit D = {:.2} cm", fit.d * 100.0),
+            });
+        }
+        if let Some(single) = results.points.iter().filter(mine).find(|p| p.gap.is_none())
+            && let Some(t) = single.theta_70
+        {
+            layers.push(Layer::Line {
+                points: gaps
+                    .iter()
+                    .map(|g| (g * 100.0, t.value.to_degrees()))
+                    .collect(),
+                colour,
+                dashed: true,
+                label: "single post".into(),
+            });
+        }
+        layers.push(Layer::Points {
+            points: results
+                .points
+                .iter()
+                .filter(mine)
+                .filter_map(|p| {
+                    let (t, lo, hi) = degrees(p.theta_70.as_ref()?);
+                    Some((p.gap? * 100.0, t, Some((lo, hi))))
+                })
+                .collect(),
+            colour,
+            label,
+        });
+    }
+    write(
+        "theta70_vs_gap.svg",
+        Plot {
+            title: "Spread behind a row of five posts".into(),
+            x_label: "gap d between post surfaces (cm)".into(),
+            y_label: "theta_70 (degrees), 95 % CI; fit with 95 % prediction band".into(),
+            layers,
+        }
+        .svg(),
+    )?;
+    if let Some(fit) = &results.d_against_sweep {
+        let xs: Vec<f64> = d_points.iter().map(|p| p.0).collect();
+        let (x0, x1) = xs
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        write(
+            "d_vs_sweep.svg",
+            Plot {
+                title: "Fitted D against the lateral sweep of a segment".into(),
+                x_label: "2 l sin(zeta_max) (cm)".into(),
+                y_label: "D (cm)".into(),
+                layers: vec![
+                    Layer::Line {
+                        points: [x0, x1]
+                            .iter()
+                            .map(|&x| (x * 100.0, (fit.fit.intercept + fit.fit.slope * x) * 100.0))
+                            .collect(),
+                        colour: COLOURS[1],
+                        dashed: false,
+                        label: format!("slope {:.2} (r = {:.2})", fit.fit.slope, fit.fit.r),
+                    },
+                    Layer::Points {
+                        points: d_points
+                            .iter()
+                            .map(|&(x, d)| (x * 100.0, d * 100.0, None))
+                            .collect(),
+                        colour: COLOURS[0],
+                        label: "one fit per amplitude".into(),
+                    },
+                ],
+            }
+            .svg(),
+        )?;
+    }
+    if let Some(fit) = &results.collapse {
+        let (x0, x1) = collapse_points
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &(x, _)| (a.min(x), b.max(x)));
+        write(
+            "collapse.svg",
+            Plot {
+                title: "Collapse over amplitude, frequency and gap".into(),
+                x_label: "omega tau_max,70 (rad)".into(),
+                y_label: "theta_70 / zeta_max".into(),
+                layers: vec![
+                    Layer::Line {
+                        points: [x0, x1]
+                            .iter()
+                            .map(|&x| (x, fit.fit.intercept + fit.fit.slope * x))
+                            .collect(),
+                        colour: COLOURS[1],
+                        dashed: false,
+                        label: format!(
+                            "slope {:.3} [{:.3}, {:.3}]",
+                            fit.fit.slope, fit.slope_interval.0, fit.slope_interval.1
+                        ),
+                    },
+                    Layer::Points {
+                        points: collapse_points.iter().map(|&(x, y)| (x, y, None)).collect(),
+                        colour: COLOURS[0],
+                        label: "one ensemble".into(),
+                    },
+                ],
+            }
+            .svg(),
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,229 @@
+//! The one configuration the command line, the app, URLs and imported JSON share: the physics
+//! (robot, gait, medium, posts, integrator), the placement and the run size.
+//!
+//! [`Config::validate`] is the one place values are checked; [`Config::from_json`] parses and
+//! validates, and turns any problem into one clear message, never a panic.
+
+use crate::simulation::{PhysicsConfig, SimError};
+use crate::trial::Placement;
+use serde::{Deserialize, Serialize};
+
+/// The largest ensemble a configuration may ask for.
+pub const MAX_TRIALS: u64 = 10_000_000;
+
+/// Everything that fixes an ensemble.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// Schema version of this format.
+    pub version: u32,
+    /// The physics.
+    pub physics: PhysicsConfig,
+    /// How heads are placed.
+    pub placement: Placement,
+    /// Number of trials.
+    pub trials: u64,
+    /// Seed of the random placement and the bootstrap.
+    pub seed: u64,
+    /// Longest a trial may run, s.
+    pub time_cap: f64,
+}
+
+/// The current [`Config::version`].
+pub const CONFIG_VERSION: u32 = 1;
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            version: CONFIG_VERSION,
+            physics: PhysicsConfig::default(),
+            placement: Placement::Random,
+            trials: 200,
+            seed: 1,
+            time_cap: 120.0,
+        }
+    }
+}
+
+/// Why a configuration was refused.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum ConfigError {
+    /// Not valid JSON for this format.
+    #[error("not a valid configuration: {0}")]
+    Parse(String),
+    /// A value is out of range.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl Config {
+    /// Checks every value, and says which is wrong and what it may be.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.version != CONFIG_VERSION {
+            return Err(ConfigError::Invalid(format!(
+                "version must be {CONFIG_VERSION}, got {}",
+                self.version
+            )));
+        }
+        self.physics.validate().map_err(|e| match e {
+            SimError::Invalid(m) => ConfigError::Invalid(m),
+            other => ConfigError::Invalid(other.to_string()),
+        })?;
+        if !(1..=MAX_TRIALS).contains(&self.trials) {
+            return Err(ConfigError::Invalid(format!(
+                "trials must be 1 to {MAX_TRIALS}, got {}",
+                self.trials
+            )));
+        }
+        if !(self.time_cap.is_finite() && (1.0..=3600.0).contains(&self.time_cap)) {
+            return Err(ConfigError::Invalid(format!(
+                "time_cap must be 1 to 3600 s, got {}",
+                self.time_cap
+            )));
+        }
+        Ok(())
+    }
+
+    /// Parses JSON text and validates it.
+    pub fn from_json(text: &str) -> Result<Self, ConfigError> {
+        let config: Self =
+            serde_json::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// The configuration as JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ensemble::Stream;
+
+    #[test]
+    fn the_default_round_trips_and_is_valid() {
+        let config = Config::default();
+        assert_eq!(Config::from_json(&config.to_json()), Ok(config));
+    }
+
+    #[test]
+    fn out_of_range_values_name_the_field() {
+        for (field, value, name) in [
+            ("trials", "0", "trials"),
+            ("time_cap", "-1", "time_cap"),
+            ("version", "9", "version"),
+        ] {
+            let text = format!("{{\"{field}\": {value}}}");
+            let Err(err) = Config::from_json(&text) else {
+                panic!("{text} was accepted");
+            };
+            assert!(err.to_string().contains(name), "{text}: {err}");
+        }
+        let Err(err) = Config::from_json(r#"{"physics": {"gait": {"amplitude": 3}}}"#) else {
+            panic!("accepted");
+        };
+        assert!(err.to_string().contains("gait.amplitude"), "{err}");
+        assert!(
+            Config::from_json(r#"{"trails": 5}"#).is_err(),
+            "unknown fields are refused"
+        );
+    }
+
+    /// Property test: arbitrary values in every numeric field, and arbitrary mutations of
+    /// valid JSON, give a configuration or a message, never a panic; and whatever validates
+    /// can be simulated.
+    #[test]
+    fn arbitrary_input_never_panics() {
+        let mut stream = Stream::new(0xf00d);
+        let specials = [
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            0.0,
+            -0.0,
+            -1.0,
+            1e-300,
+            1e300,
+            f64::MIN_POSITIVE,
+        ];
+        let base = serde_json::to_value(Config::default()).unwrap_or_default();
+        let mut numeric_paths = Vec::new();
+        collect_numbers(&base, String::new(), &mut numeric_paths);
+        assert!(numeric_paths.len() > 20, "{numeric_paths:?}");
+        let (mut accepted, mut refused) = (0, 0);
+        for round in 0..3000 {
+            let mut value = base.clone();
+            for _ in 0..1 + round % 3 {
+                let path = &numeric_paths[stream.next_u64() as usize % numeric_paths.len()];
+                let Some(current) = value.pointer(path).and_then(serde_json::Value::as_f64) else {
+                    continue;
+                };
+                // Near the valid value (mostly still valid), a special, or anything at all.
+                let x = match stream.next_u64() % 3 {
+                    0 => current * (0.5 + 1.5 * stream.uniform()),
+                    1 => specials[stream.next_u64() as usize % specials.len()],
+                    _ => (stream.uniform() - 0.5) * 10f64.powi((stream.next_u64() % 12) as i32 - 6),
+                };
+                if let Some(slot) = value.pointer_mut(path) {
+                    *slot = serde_json::Number::from_f64(x)
+                        .map_or(serde_json::Value::Null, serde_json::Value::Number);
+                }
+            }
+            let text = value.to_string();
+            // Also cut the text short or flip a character, now and then.
+            let text = match round % 7 {
+                0 => text[..(stream.next_u64() as usize % text.len().max(1))].to_string(),
+                1 => {
+                    let mut bytes = text.into_bytes();
+                    let i = stream.next_u64() as usize % bytes.len().max(1);
+                    bytes[i] = b"{}[]:,\"0-e."[stream.next_u64() as usize % 11];
+                    String::from_utf8_lossy(&bytes).into_owned()
+                }
+                _ => text,
+            };
+            let Ok(config) = Config::from_json(&text) else {
+                refused += 1;
+                continue;
+            };
+            accepted += 1;
+            {
+                let start = crate::simulation::StartPose {
+                    head: glam::DVec2::ZERO,
+                    heading: 0.0,
+                };
+                let mut sim = crate::Simulation::new(config.physics, start)
+                    .unwrap_or_else(|e| panic!("validated but refused: {e}: {text}"));
+                for _ in 0..3 {
+                    if sim.step().is_err() {
+                        break;
+                    }
+                }
+            }
+        }
+        // Both paths were exercised.
+        assert!(
+            accepted > 100 && refused > 100,
+            "{accepted} accepted, {refused} refused"
+        );
+    }
+
+    fn collect_numbers(value: &serde_json::Value, path: String, out: &mut Vec<String>) {
+        match value {
+            serde_json::Value::Number(_) => out.push(path),
+            serde_json::Value::Object(map) => {
+                for (k, v) in map {
+                    collect_numbers(v, format!("{path}/{k}"), out);
+                }
+            }
+            serde_json::Value::Array(items) => {
+                for (i, v) in items.iter().enumerate() {
+                    collect_numbers(v, format!("{path}/{i}"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+}

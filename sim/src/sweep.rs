@@ -1,0 +1,185 @@
+//! Sweeps (SPEC §7): theta_70 against the gap `d` with the fit `theta_70 = (180/pi) D/d` and its
+//! 95 % prediction band, `D` against `2 l sin(zeta_max)`, and the collapse of
+//! `theta_70 / zeta_max` against `omega tau_max,70`.
+//!
+//! This module holds the statistics; running the ensembles is the caller's (the CLI runs them
+//! on every core).
+
+use crate::ensemble::{Estimate, LineFit};
+use serde::{Deserialize, Serialize};
+
+/// One ensemble of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    /// `zeta_max`, rad.
+    pub amplitude: f64,
+    /// `f`, Hz.
+    pub frequency: f64,
+    /// Gap between post surfaces in a five-post row, m; `None` for a single post.
+    pub gap: Option<f64>,
+    /// Trials counted.
+    pub used: usize,
+    /// theta_70, rad, with its bootstrap interval.
+    pub theta_70: Option<Estimate>,
+    /// tau_max,70 over head trials, s.
+    pub tau_max_70: Option<Estimate>,
+}
+
+/// The two-sided 97.5 % quantile of Student's t with `df` degrees of freedom.
+pub fn t_975(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::INFINITY,
+        1..=30 => TABLE[df - 1],
+        _ => 1.96 + 2.4 / df as f64,
+    }
+}
+
+/// The fit `theta_70 = D / d` (theta in rad), through the origin in `1/d`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InverseGapFit {
+    /// `D`, m.
+    pub d: f64,
+    /// 95 % confidence interval on `D`, m.
+    pub d_interval: (f64, f64),
+    /// Residual standard deviation, rad.
+    pub residual_sd: f64,
+    /// Points fitted.
+    pub n: usize,
+    /// Sum of `1/d^2` over the points, 1/m^2 (for the prediction band).
+    pub sum_inverse_square: f64,
+}
+
+impl InverseGapFit {
+    /// Fits `(gap m, theta_70 rad)` points. Needs two or more.
+    pub fn of(points: &[(f64, f64)]) -> Option<Self> {
+        let n = points.len();
+        if n < 2 {
+            return None;
+        }
+        let sxx: f64 = points.iter().map(|(g, _)| (1.0 / g).powi(2)).sum();
+        let sxy: f64 = points.iter().map(|(g, y)| y / g).sum();
+        let d = sxy / sxx;
+        let ss: f64 = points.iter().map(|(g, y)| (y - d / g).powi(2)).sum();
+        let residual_sd = (ss / (n - 1) as f64).sqrt();
+        let half = t_975(n - 1) * residual_sd / sxx.sqrt();
+        Some(Self {
+            d,
+            d_interval: (d - half, d + half),
+            residual_sd,
+            n,
+            sum_inverse_square: sxx,
+        })
+    }
+
+    /// The fitted theta_70 (rad) at `gap` (m), and its 95 % prediction band `(low, high)`.
+    pub fn predict(&self, gap: f64) -> (f64, f64, f64) {
+        let x = 1.0 / gap;
+        let y = self.d * x;
+        let half =
+            t_975(self.n - 1) * self.residual_sd * (1.0 + x * x / self.sum_inverse_square).sqrt();
+        (y, y - half, y + half)
+    }
+}
+
+/// A straight-line fit with 95 % confidence intervals on its coefficients.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IntervalFit {
+    /// The fit.
+    pub fit: LineFit,
+    /// 95 % interval on the slope.
+    pub slope_interval: (f64, f64),
+    /// 95 % interval on the intercept.
+    pub intercept_interval: (f64, f64),
+}
+
+impl IntervalFit {
+    /// Fits `(x, y)` points. Needs three or more.
+    pub fn of(points: &[(f64, f64)]) -> Option<Self> {
+        let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
+        let fit = crate::ensemble::fit(&xs, &ys)?;
+        let n = xs.len();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let sxx: f64 = xs.iter().map(|x| (x - mean).powi(2)).sum();
+        let ss: f64 = xs
+            .iter()
+            .zip(&ys)
+            .map(|(x, y)| (y - fit.intercept - fit.slope * x).powi(2))
+            .sum();
+        let s = (ss / (n - 2).max(1) as f64).sqrt();
+        let t = t_975(n - 2);
+        let slope = t * s / sxx.sqrt();
+        let intercept = t * s * (1.0 / n as f64 + mean * mean / sxx).sqrt();
+        Some(Self {
+            slope_interval: (fit.slope - slope, fit.slope + slope),
+            intercept_interval: (fit.intercept - intercept, fit.intercept + intercept),
+            fit,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_exact_inverse_law_fits_exactly() {
+        let points: Vec<(f64, f64)> = [0.04, 0.057, 0.069, 0.09, 0.12]
+            .iter()
+            .map(|&g| (g, 0.012 / g))
+            .collect();
+        let Some(fit) = InverseGapFit::of(&points) else {
+            panic!("enough points");
+        };
+        assert!((fit.d - 0.012).abs() < 1e-12);
+        assert!(fit.residual_sd < 1e-12);
+        let (y, lo, hi) = fit.predict(0.1);
+        assert!((y - 0.12).abs() < 1e-12 && hi - lo < 1e-9);
+    }
+
+    #[test]
+    fn noisy_points_get_a_band_that_covers_them() {
+        let points: Vec<(f64, f64)> = [0.04, 0.05, 0.057, 0.069, 0.09, 0.12, 0.16, 0.2]
+            .iter()
+            .enumerate()
+            .map(|(i, &g)| (g, 0.012 / g * (1.0 + if i % 2 == 0 { 0.05 } else { -0.05 })))
+            .collect();
+        let Some(fit) = InverseGapFit::of(&points) else {
+            panic!("enough points");
+        };
+        assert!(
+            fit.d_interval.0 < 0.012 && 0.012 < fit.d_interval.1,
+            "{fit:?}"
+        );
+        for (g, y) in &points {
+            let (_, lo, hi) = fit.predict(*g);
+            assert!(lo <= *y && *y <= hi, "{g}: {y} outside [{lo}, {hi}]");
+        }
+        assert!((t_975(10) - 2.228).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_line_with_noise_has_intervals_around_the_truth() {
+        let points: Vec<(f64, f64)> = (0..20)
+            .map(|i| {
+                let x = i as f64;
+                (x, 1.0 + 0.5 * x + if i % 2 == 0 { 0.1 } else { -0.1 })
+            })
+            .collect();
+        let Some(f) = IntervalFit::of(&points) else {
+            panic!("enough points");
+        };
+        assert!(
+            f.slope_interval.0 < 0.5 && 0.5 < f.slope_interval.1,
+            "{f:?}"
+        );
+        assert!(
+            f.intercept_interval.0 < 1.0 && 1.0 < f.intercept_interval.1,
+            "{f:?}"
+        );
+    }
+}
