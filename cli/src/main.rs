@@ -111,12 +111,17 @@ enum Command {
         /// Worker threads (default: every core).
         #[arg(long)]
         threads: Option<usize>,
+        /// Run only the sweep's points whose number modulo n is i (points are numbered over
+        /// frequencies, then amplitudes, then the single post and each gap), e.g. `--shard 0/4`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(u64, u64)>,
         #[command(flatten)]
         output: OutputArgs,
     },
-    /// Merges the `ensemble.json` files of shards into one ensemble, written like `ensemble`.
+    /// Merges shards: the `ensemble.json` files of an ensemble's shards into one ensemble,
+    /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep.
     Merge {
-        /// The shards' `ensemble.json` files.
+        /// The shards' `ensemble.json` or `sweep.json` files.
         #[arg(required = true)]
         inputs: Vec<PathBuf>,
         /// Seed for the bootstrap.
@@ -513,6 +518,7 @@ fn run(cli: Cli) -> Result<(), String> {
             trials,
             seed,
             threads,
+            shard,
             output,
         } => {
             let base = physics.config()?;
@@ -547,16 +553,17 @@ fn run(cli: Cli) -> Result<(), String> {
                     }
                 }
             }
-            sweep_cmd::run(
+            let plan = sweep_cmd::Plan {
                 base,
-                &gaps,
-                &amplitudes,
-                &frequencies,
+                gaps: &gaps,
+                amplitudes: &amplitudes,
+                frequencies: &frequencies,
                 trials,
                 seed,
-                physics.time_cap,
-                output.out.as_deref(),
-            )
+                time_cap: physics.time_cap,
+                shard: shard.unwrap_or((0, 1)),
+            };
+            sweep_cmd::run(&plan, output.out.as_deref())
         }
         Command::Merge {
             inputs,
@@ -565,11 +572,50 @@ fn run(cli: Cli) -> Result<(), String> {
             output,
         } => {
             let mut merged: Option<(Setup, Ensemble)> = None;
+            let mut sweep: Option<sweep_cmd::Results> = None;
             for path in &inputs {
                 let text = std::fs::read_to_string(path)
                     .map_err(|e| format!("{}: {e}", path.display()))?;
                 let value: serde_json::Value = serde_json::from_str(&text)
                     .map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+                if value["schema"] == "scatter.sweep/1" {
+                    if merged.is_some() {
+                        return Err("cannot merge sweeps with ensembles".into());
+                    }
+                    let part: sweep_cmd::Results = serde_json::from_value(value)
+                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                    match &mut sweep {
+                        None => sweep = Some(part),
+                        Some(all) => {
+                            if (all.trials_per_point, all.seed, all.segment_length)
+                                != (part.trials_per_point, part.seed, part.segment_length)
+                            {
+                                return Err(format!(
+                                    "{}: a shard of another sweep",
+                                    path.display()
+                                ));
+                            }
+                            for p in part.points {
+                                let key = (p.amplitude, p.frequency, p.gap);
+                                if all
+                                    .points
+                                    .iter()
+                                    .any(|q| (q.amplitude, q.frequency, q.gap) == key)
+                                {
+                                    return Err(format!(
+                                        "{}: a point is in two shards",
+                                        path.display()
+                                    ));
+                                }
+                                all.points.push(p);
+                            }
+                        }
+                    }
+                    continue;
+                }
+                if sweep.is_some() {
+                    return Err("cannot merge sweeps with ensembles".into());
+                }
                 if value["schema"] != "scatter.ensemble/1" {
                     return Err(format!("{}: not a scatter.ensemble/1 file", path.display()));
                 }
@@ -590,6 +636,15 @@ fn run(cli: Cli) -> Result<(), String> {
                             .map_err(|e| format!("{}: {e}", path.display()))?;
                     }
                 }
+            }
+            if let Some(all) = sweep {
+                return sweep_cmd::finish(
+                    all.points,
+                    all.trials_per_point,
+                    all.seed,
+                    all.segment_length,
+                    output.out.as_deref(),
+                );
             }
             let Some((setup, ensemble)) = merged else {
                 return Err("nothing to merge".into());

@@ -1,6 +1,6 @@
 //! Files the command line writes: CSV tables and the probability map as PNG.
 
-use crate::plot::{Layer, Plot};
+use crate::plot::{ErrorPoint, Layer, Plot};
 use sim::ensemble::{Ensemble, Histogram, Statistics, Summary};
 use sim::trial::Interaction;
 use sim::trial::Setup;
@@ -198,7 +198,7 @@ pub fn theta_plot(stats: &Statistics, noisy: &Histogram) -> String {
 
 /// |theta| against omega tau_max over head trials, with the linear fit.
 pub fn omega_tau_plot(ensemble: &Ensemble, stats: &Statistics, omega: f64) -> String {
-    let points: Vec<(f64, f64, Option<(f64, f64)>)> = ensemble
+    let points: Vec<ErrorPoint> = ensemble
         .used()
         .filter(|t| t.interaction == Interaction::Head)
         .map(|t| (omega * t.tau_max, t.theta.abs().to_degrees(), None))

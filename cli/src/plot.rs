@@ -3,12 +3,15 @@
 
 use std::fmt::Write as _;
 
+/// A point `(x, y)` with an optional vertical error bar `(low, high)`.
+pub type ErrorPoint = (f64, f64, Option<(f64, f64)>);
+
 /// One thing drawn on a plot, in data coordinates.
 pub enum Layer {
     /// Points with optional vertical error bars `(x, y, low, high)`.
     Points {
         /// The points.
-        points: Vec<(f64, f64, Option<(f64, f64)>)>,
+        points: Vec<ErrorPoint>,
         /// CSS colour.
         colour: &'static str,
         /// Legend label.

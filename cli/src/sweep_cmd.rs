@@ -45,70 +45,133 @@ fn point(
 }
 
 /// The sweep's results, as written to `sweep.json`.
-#[derive(serde::Serialize)]
-struct Results {
-    schema: &'static str,
-    trials_per_point: u64,
-    seed: u64,
-    points: Vec<SweepPoint>,
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct Results {
+    /// `scatter.sweep/1`.
+    pub schema: String,
+    /// Trials per point.
+    pub trials_per_point: u64,
+    /// The robot's segment length `l`, m.
+    pub segment_length: f64,
+    /// Seed.
+    pub seed: u64,
+    /// One per ensemble.
+    pub points: Vec<SweepPoint>,
     /// One fit of theta_70 = (180/pi) D/d per (amplitude, frequency).
-    inverse_gap_fits: Vec<(f64, f64, Option<InverseGapFit>)>,
+    pub inverse_gap_fits: Vec<(f64, f64, Option<InverseGapFit>)>,
     /// D against 2 l sin(zeta_max), over amplitudes (at the first frequency).
-    d_against_sweep: Option<IntervalFit>,
+    pub d_against_sweep: Option<IntervalFit>,
     /// theta_70 / zeta_max against omega tau_max,70 over every point with head contacts.
-    collapse: Option<IntervalFit>,
+    pub collapse: Option<IntervalFit>,
 }
 
-/// Runs the sweep and writes its files.
-#[allow(clippy::too_many_arguments)]
-pub fn run(
-    base: PhysicsConfig,
-    gaps: &[f64],
-    amplitudes: &[f64],
-    frequencies: &[f64],
-    trials: u64,
-    seed: u64,
-    time_cap: f64,
-    out: Option<&Path>,
-) -> Result<(), String> {
-    let radius = match base.posts {
+/// What to sweep.
+pub struct Plan<'a> {
+    /// The physics every point starts from.
+    pub base: PhysicsConfig,
+    /// Gaps, m.
+    pub gaps: &'a [f64],
+    /// Amplitudes, rad.
+    pub amplitudes: &'a [f64],
+    /// Frequencies, Hz.
+    pub frequencies: &'a [f64],
+    /// Trials per point.
+    pub trials: u64,
+    /// Seed.
+    pub seed: u64,
+    /// Time cap per trial, s.
+    pub time_cap: f64,
+    /// Run only the points whose number modulo `n` is `i`: `(i, n)`.
+    pub shard: (u64, u64),
+}
+
+/// Runs the sweep's points (those of its shard) and writes the results.
+pub fn run(plan: &Plan, out: Option<&Path>) -> Result<(), String> {
+    let radius = match plan.base.posts {
         PostLayout::Single { radius } | PostLayout::Row { radius, .. } => radius,
         _ => sim::arena::POST_RADIUS,
     };
     let mut points = Vec::new();
-    let mut fits = Vec::new();
-    for &frequency in frequencies {
-        for &amplitude in amplitudes {
-            let mut physics = base.clone();
-            physics.gait.amplitude = amplitude;
-            physics.gait.frequency = frequency;
-            physics.posts = PostLayout::Single { radius };
-            eprintln!("amplitude {amplitude} rad, f {frequency} Hz: single post");
-            points.push(point(physics.clone(), None, trials, seed, time_cap)?);
-            let mut at_gaps = Vec::new();
-            for &gap in gaps {
-                eprintln!(
-                    "amplitude {amplitude} rad, f {frequency} Hz: gap {:.1} cm",
-                    gap * 100.0
-                );
-                physics.posts = PostLayout::Row {
-                    count: 5,
-                    gap,
-                    radius,
-                };
-                let p = point(physics.clone(), Some(gap), trials, seed, time_cap)?;
-                if let Some(t) = p.theta_70 {
-                    at_gaps.push((gap, t.value));
+    let mut number = 0u64;
+    let chatty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    for &frequency in plan.frequencies {
+        for &amplitude in plan.amplitudes {
+            let gaps = std::iter::once(None).chain(plan.gaps.iter().map(|&g| Some(g)));
+            for gap in gaps {
+                number += 1;
+                if (number - 1) % plan.shard.1 != plan.shard.0 {
+                    continue;
                 }
-                points.push(p);
+                let mut physics = plan.base.clone();
+                physics.gait.amplitude = amplitude;
+                physics.gait.frequency = frequency;
+                physics.posts = match gap {
+                    None => PostLayout::Single { radius },
+                    Some(gap) => PostLayout::Row {
+                        count: 5,
+                        gap,
+                        radius,
+                    },
+                };
+                if chatty {
+                    let what =
+                        gap.map_or("single post".into(), |g| format!("gap {:.1} cm", g * 100.0));
+                    eprintln!("amplitude {amplitude} rad, f {frequency} Hz: {what}");
+                }
+                points.push(point(physics, gap, plan.trials, plan.seed, plan.time_cap)?);
             }
-            fits.push((amplitude, frequency, InverseGapFit::of(&at_gaps)));
         }
     }
-    let l = base.robot.segment_length;
+    finish(
+        points,
+        plan.trials,
+        plan.seed,
+        plan.base.robot.segment_length,
+        out,
+    )
+}
+
+/// Fits and writes the results of `points` (a whole sweep, or merged shards of one).
+pub fn finish(
+    mut points: Vec<SweepPoint>,
+    trials: u64,
+    seed: u64,
+    segment_length: f64,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    // One order however the points were run or merged: frequency, amplitude, then the single
+    // post before the gaps.
+    points.sort_by(|a, b| {
+        (a.frequency, a.amplitude, a.gap.unwrap_or(-1.0))
+            .partial_cmp(&(b.frequency, b.amplitude, b.gap.unwrap_or(-1.0)))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let mut combos: Vec<(f64, f64)> = Vec::new();
+    for p in &points {
+        if !combos.contains(&(p.amplitude, p.frequency)) {
+            combos.push((p.amplitude, p.frequency));
+        }
+    }
+    let fits: Vec<(f64, f64, Option<InverseGapFit>)> = combos
+        .iter()
+        .map(|&(a, f)| {
+            let at: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|p| p.amplitude == a && p.frequency == f)
+                .filter_map(|p| Some((p.gap?, p.theta_70?.value)))
+                .collect();
+            (a, f, InverseGapFit::of(&at))
+        })
+        .collect();
+    let mut gaps: Vec<f64> = points.iter().filter_map(|p| p.gap).collect();
+    gaps.sort_by(f64::total_cmp);
+    gaps.dedup();
+    let gaps = gaps.as_slice();
+    let first_frequency = combos.first().map_or(0.0, |c| c.1);
+    let l = segment_length;
     let d_points: Vec<(f64, f64)> = fits
         .iter()
-        .filter(|(_, f, _)| *f == frequencies[0])
+        .filter(|(_, f, _)| *f == first_frequency)
         .filter_map(|(a, _, fit)| Some((2.0 * l * a.sin(), fit.as_ref()?.d)))
         .collect();
     let collapse_points: Vec<(f64, f64)> = points
@@ -121,8 +184,9 @@ pub fn run(
         })
         .collect();
     let results = Results {
-        schema: "scatter.sweep/1",
+        schema: "scatter.sweep/1".into(),
         trials_per_point: trials,
+        segment_length,
         seed,
         points,
         inverse_gap_fits: fits,

@@ -103,3 +103,48 @@ fn shards_merge_into_the_whole_ensemble() {
     assert_eq!(again.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sweep_shards_merge_into_the_whole_sweep() {
+    let dir = std::env::temp_dir().join(format!("scatter-sweep-{}", std::process::id()));
+    let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    let common = ["sweep", "--gaps", "6,9,12", "--trials", "3", "--seed", "2"];
+    for (shard, out) in [(Some("0/2"), "a"), (Some("1/2"), "b"), (None, "whole")] {
+        let mut args: Vec<String> = common.iter().map(|s| s.to_string()).collect();
+        if let Some(shard) = shard {
+            args.extend(["--shard".into(), shard.into()]);
+        }
+        args.extend(["--out".into(), path(out)]);
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = scatter(&refs);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    let (a, b, merged) = (path("a/sweep.json"), path("b/sweep.json"), path("merged"));
+    let run = scatter(&["merge", &a, &b, "--out", &merged]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for file in ["sweep.json", "sweep.csv", "theta70_vs_gap.svg"] {
+        let whole = std::fs::read(dir.join("whole").join(file)).expect("whole");
+        let merged = std::fs::read(dir.join("merged").join(file)).expect("merged");
+        assert!(
+            whole == merged,
+            "{file} differs between the merged shards and the whole"
+        );
+    }
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("whole/sweep.json")).expect("json"))
+            .expect("valid");
+    assert_eq!(
+        json["points"].as_array().map(Vec::len),
+        Some(4),
+        "single post and three gaps"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
