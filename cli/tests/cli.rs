@@ -42,6 +42,24 @@ fn a_trial_writes_its_record_as_json() {
     assert!(json["record"]["outcome"]["Ok"]["theta"].is_number());
 }
 
+/// Runs `common` three times into `dir`: as shard 0/2 (`a`), shard 1/2 (`b`), and whole.
+fn run_shards(common: &[&str], dir: &std::path::Path) {
+    for (shard, out) in [(Some("0/2"), "a"), (Some("1/2"), "b"), (None, "whole")] {
+        let mut args: Vec<String> = common.iter().map(|s| s.to_string()).collect();
+        if let Some(shard) = shard {
+            args.extend(["--shard".into(), shard.into()]);
+        }
+        args.extend(["--out".into(), dir.join(out).to_string_lossy().into_owned()]);
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = scatter(&refs);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+}
+
 #[test]
 fn shards_merge_into_the_whole_ensemble() {
     let dir = std::env::temp_dir().join(format!("scatter-merge-{}", std::process::id()));
@@ -55,20 +73,7 @@ fn shards_merge_into_the_whole_ensemble() {
         "--noise-resamples",
         "50",
     ];
-    for (shard, out) in [(Some("0/2"), "a"), (Some("1/2"), "b"), (None, "whole")] {
-        let mut args: Vec<String> = common.iter().map(|s| s.to_string()).collect();
-        if let Some(shard) = shard {
-            args.extend(["--shard".into(), shard.into()]);
-        }
-        args.extend(["--out".into(), path(out)]);
-        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-        let run = scatter(&refs);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-    }
+    run_shards(&common, &dir);
     let (a, b, merged) = (
         path("a/ensemble.json"),
         path("b/ensemble.json"),
@@ -109,20 +114,7 @@ fn sweep_shards_merge_into_the_whole_sweep() {
     let dir = std::env::temp_dir().join(format!("scatter-sweep-{}", std::process::id()));
     let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let common = ["sweep", "--gaps", "6,9,12", "--trials", "3", "--seed", "2"];
-    for (shard, out) in [(Some("0/2"), "a"), (Some("1/2"), "b"), (None, "whole")] {
-        let mut args: Vec<String> = common.iter().map(|s| s.to_string()).collect();
-        if let Some(shard) = shard {
-            args.extend(["--shard".into(), shard.into()]);
-        }
-        args.extend(["--out".into(), path(out)]);
-        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-        let run = scatter(&refs);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-    }
+    run_shards(&common, &dir);
     let (a, b, merged) = (path("a/sweep.json"), path("b/sweep.json"), path("merged"));
     let run = scatter(&["merge", &a, &b, "--out", &merged]);
     assert!(

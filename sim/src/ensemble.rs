@@ -8,6 +8,7 @@
 //! Statistics ([`Ensemble::statistics`]) are computed on demand from the kept summaries.
 
 use crate::measure;
+pub use crate::random::Stream;
 use crate::trial::{Failure, Interaction, TrialRecord};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -383,37 +384,6 @@ pub fn quantile(sorted: &[f64], q: f64) -> f64 {
         sorted[i] * (1.0 - w) + sorted[i + 1] * w
     } else {
         sorted[i]
-    }
-}
-
-/// A deterministic stream of uniform numbers in [0, 1) (SplitMix64).
-pub struct Stream(u64);
-
-impl Stream {
-    /// A stream from `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next raw 64-bit value.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// The next uniform number in [0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// The next standard normal number (Box-Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u = 1.0 - self.uniform();
-        let v = self.uniform();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
     }
 }
 

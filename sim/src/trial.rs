@@ -9,6 +9,7 @@
 use crate::arena::PostLayout;
 use crate::free_run;
 use crate::measure::{self, Window};
+use crate::random::{splitmix, unit};
 use crate::simulation::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -141,19 +142,6 @@ pub const PATH_STRIDE: usize = 4;
 
 /// How far (m) the head may stray from the posts before the trial counts as escaped.
 const ARENA_RADIUS: f64 = 5.0;
-
-/// SplitMix64: a tiny, well-mixed hash that turns `(seed, index)` into uniform numbers, the same
-/// on every platform.
-fn splitmix(mut x: u64) -> u64 {
-    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    x ^ (x >> 31)
-}
-
-fn unit(x: u64) -> f64 {
-    (x >> 11) as f64 / (1u64 << 53) as f64
-}
 
 impl Setup {
     /// Runs the free run that calibrates the start heading and sizes the placement box.
