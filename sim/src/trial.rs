@@ -256,91 +256,186 @@ impl Setup {
         b.min + b.size * DVec2::new(u, v)
     }
 
-    /// Runs the trial whose head starts at `start`.
+    /// Runs the trial whose head starts at `start`, to the end.
     pub fn run(&self, index: u64, start: DVec2) -> TrialRecord {
-        let mut record = TrialRecord {
+        self.start(index, start).finish()
+    }
+
+    /// Starts the trial whose head starts at `start`; step it with [`TrialRun::advance`].
+    pub fn start(&self, index: u64, start: DVec2) -> TrialRun {
+        let pose = StartPose {
+            head: start,
+            heading: self.heading,
+        };
+        let record = TrialRecord {
             index,
             start,
             outcome: Err(Failure::TimedOut),
             path: Vec::new(),
             duration: 0.0,
         };
-        match self.simulate(start, &mut record) {
-            Ok(measures) => record.outcome = Ok(measures),
-            Err(failure) => record.outcome = Err(failure),
+        let (sim, failure) = match Simulation::new(self.physics.clone(), pose) {
+            Ok(sim) => (Some(sim), None),
+            Err(e) => (None, Some(Failure::BlewUp(e.to_string()))),
+        };
+        let segments = self.physics.robot.segment_count();
+        TrialRun {
+            setup: self.clone(),
+            record,
+            done: failure.is_some(),
+            failure,
+            sim,
+            log: Log {
+                segment_touch: vec![Vec::new(); segments],
+                ..Log::default()
+            },
         }
-        record
+    }
+}
+
+/// What a trial in progress has recorded, step by step.
+#[derive(Default)]
+struct Log {
+    times: Vec<f64>,
+    head_path: Vec<DVec2>,
+    head_touch: Vec<bool>,
+    segment_touch: Vec<Vec<bool>>,
+    /// Per step: the head's contact (point, post), if any.
+    head_contact: Vec<Option<(DVec2, usize)>>,
+    head_force: Vec<f64>,
+    side_weight: f64,
+    nose_in: Option<f64>,
+    tail_out: Option<f64>,
+}
+
+/// A trial in progress, advanced a few steps at a time so that a UI can draw between them.
+/// [`Setup::run`] is `start` then [`TrialRun::finish`].
+pub struct TrialRun {
+    setup: Setup,
+    record: TrialRecord,
+    sim: Option<Simulation>,
+    log: Log,
+    failure: Option<Failure>,
+    done: bool,
+}
+
+impl TrialRun {
+    /// The simulation, for drawing (none if it could not be built).
+    pub fn sim(&self) -> Option<&Simulation> {
+        self.sim.as_ref()
     }
 
-    fn simulate(&self, start: DVec2, record: &mut TrialRecord) -> Result<Measures, Failure> {
-        let pose = StartPose {
-            head: start,
-            heading: self.heading,
-        };
-        let mut sim = Simulation::new(self.physics.clone(), pose)
-            .map_err(|e| Failure::BlewUp(e.to_string()))?;
-        let dt = self.physics.integrator.dt;
-        let segments = sim.shapes().len();
-        let period = self.physics.gait.period();
-        let posts = sim.posts().to_vec();
+    /// Whether the trial has ended (finished, failed or timed out).
+    pub fn done(&self) -> bool {
+        self.done
+    }
 
-        let mut times = Vec::new();
-        let mut head_path = Vec::new();
-        let mut head_touch = Vec::new();
-        let mut segment_touch = vec![Vec::new(); segments];
-        // Per step: the head's contact (point, post) and force, if any.
-        let mut head_contact: Vec<Option<(DVec2, usize)>> = Vec::new();
-        let mut head_force = Vec::new();
-        let mut side_weight = 0.0;
-        let (mut nose_in, mut tail_out) = (None, None);
-        loop {
-            sim.step().map_err(|e| Failure::BlewUp(e.to_string()))?;
-            let t = sim.time();
-            let head = sim.head();
-            if head.distance(DVec2::new(0.0, self.row_back)) > ARENA_RADIUS {
-                record.duration = t;
-                return Err(Failure::Escaped);
-            }
-            times.push(t);
-            head_path.push(head);
-            if sim.steps().is_multiple_of(PATH_STRIDE as u64) {
-                record.path.push([head.x as f32, head.y as f32]);
-            }
-            let mut touched = vec![false; segments];
-            let mut on_head = None;
-            let mut force = 0.0;
-            for c in sim.contacts() {
-                touched[c.segment] = true;
-                let post = posts[c.post].centre;
-                side_weight += c.force.length() * (c.point.x - post.x).signum();
-                if c.segment == 0 {
-                    force += c.force.length();
-                    on_head = Some((c.point, c.post));
-                }
-            }
-            head_touch.push(touched[0]);
-            head_contact.push(on_head);
-            head_force.push(force);
-            for (k, on) in touched.into_iter().enumerate() {
-                segment_touch[k].push(on);
-            }
-            if nose_in.is_none() && sim.nose_tip().y >= self.row_front {
-                nose_in = Some(t);
-            }
-            if tail_out.is_none() && sim.tail_tip().y >= self.row_back {
-                tail_out = Some(t);
-            }
-            if let Some(out) = tail_out
-                && t >= out + 3.0 * period
-            {
+    /// The head path so far, every [`PATH_STRIDE`] steps.
+    pub fn path(&self) -> &[[f32; 2]] {
+        &self.record.path
+    }
+
+    /// Takes up to `steps` steps; returns whether the trial has ended.
+    pub fn advance(&mut self, steps: usize) -> bool {
+        for _ in 0..steps {
+            if self.done {
                 break;
             }
-            if t >= self.time_cap {
-                record.duration = t;
-                return Err(Failure::TimedOut);
+            if let Err(failure) = self.step() {
+                self.failure = failure;
+                self.done = true;
             }
         }
-        record.duration = sim.time();
+        self.done
+    }
+
+    /// One step. `Err(None)` ends the trial normally, `Err(Some(f))` with a failure.
+    fn step(&mut self) -> Result<(), Option<Failure>> {
+        let Some(sim) = &mut self.sim else {
+            return Err(Some(Failure::BlewUp("no simulation".into())));
+        };
+        let setup = &self.setup;
+        let log = &mut self.log;
+        sim.step()
+            .map_err(|e| Some(Failure::BlewUp(e.to_string())))?;
+        let t = sim.time();
+        self.record.duration = t;
+        let head = sim.head();
+        if head.distance(DVec2::new(0.0, setup.row_back)) > ARENA_RADIUS {
+            return Err(Some(Failure::Escaped));
+        }
+        log.times.push(t);
+        log.head_path.push(head);
+        if sim.steps().is_multiple_of(PATH_STRIDE as u64) {
+            self.record.path.push([head.x as f32, head.y as f32]);
+        }
+        let posts = sim.posts();
+        let mut touched = vec![false; log.segment_touch.len()];
+        let mut on_head = None;
+        let mut force = 0.0;
+        for c in sim.contacts() {
+            touched[c.segment] = true;
+            let post = posts[c.post].centre;
+            log.side_weight += c.force.length() * (c.point.x - post.x).signum();
+            if c.segment == 0 {
+                force += c.force.length();
+                on_head = Some((c.point, c.post));
+            }
+        }
+        log.head_touch.push(touched[0]);
+        log.head_contact.push(on_head);
+        log.head_force.push(force);
+        for (k, on) in touched.into_iter().enumerate() {
+            log.segment_touch[k].push(on);
+        }
+        if log.nose_in.is_none() && sim.nose_tip().y >= setup.row_front {
+            log.nose_in = Some(t);
+        }
+        if log.tail_out.is_none() && sim.tail_tip().y >= setup.row_back {
+            log.tail_out = Some(t);
+        }
+        if let Some(out) = log.tail_out
+            && t >= out + 3.0 * setup.physics.gait.period()
+        {
+            return Err(None);
+        }
+        if t >= setup.time_cap {
+            return Err(Some(Failure::TimedOut));
+        }
+        Ok(())
+    }
+
+    /// Runs the trial to its end and measures it.
+    pub fn finish(mut self) -> TrialRecord {
+        while !self.advance(1 << 16) {}
+        self.record.outcome = match self.failure.take() {
+            Some(failure) => Err(failure),
+            None => self.measure(),
+        };
+        self.record
+    }
+
+    fn measure(&self) -> Result<Measures, Failure> {
+        let Some(sim) = &self.sim else {
+            return Err(Failure::BlewUp("no simulation".into()));
+        };
+        let setup = &self.setup;
+        let Log {
+            times,
+            head_path,
+            head_touch,
+            segment_touch,
+            head_contact,
+            head_force,
+            side_weight,
+            nose_in,
+            tail_out,
+        } = &self.log;
+        let (side_weight, nose_in, tail_out) = (*side_weight, *nose_in, *tail_out);
+        let dt = setup.physics.integrator.dt;
+        let period = setup.physics.gait.period();
+        let posts = sim.posts();
+        let start = self.record.start;
         let (Some(t_in), Some(t_out)) = (nose_in, tail_out) else {
             return Err(Failure::TimedOut);
         };
@@ -348,7 +443,7 @@ impl Setup {
         // The final heading, from the head's turning points after the tail has passed.
         let after: Vec<measure::Sample> = times
             .iter()
-            .zip(&head_path)
+            .zip(head_path)
             .filter(|(t, _)| **t >= t_out)
             .map(|(t, p)| (*t, *p))
             .collect();
@@ -360,12 +455,12 @@ impl Setup {
             .map(|h| DVec2::new(h.sin(), h.cos()))
             .ok_or(Failure::NoHeading)?;
         let heading = measure::heading_from_extrema(&after, rough).ok_or(Failure::NoHeading)?;
-        let theta = measure::wrap(heading - self.free_heading);
+        let theta = measure::wrap(heading - setup.free_heading);
 
-        let head_windows = measure::windows(&times, &head_touch, dt);
+        let head_windows = measure::windows(times, head_touch, dt);
         let tau_body: f64 = segment_touch
             .iter()
-            .flat_map(|touch| measure::windows(&times, touch, dt))
+            .flat_map(|touch| measure::windows(times, touch, dt))
             .map(|w| w.duration())
             .sum::<f64>()
             + 0.0; // An empty sum is -0.0.
@@ -396,13 +491,13 @@ impl Setup {
                 side = if point.x >= centre.x { 1 } else { -1 };
                 // Lateral offset from the free mean path, and lateral velocity, just before.
                 let before = i.saturating_sub(1);
-                let x = head_path[before].x - (start.x + self.mean_offset);
+                let x = head_path[before].x - (start.x + setup.mean_offset);
                 let xdot = if before >= 1 {
                     (head_path[before].x - head_path[before - 1].x) / dt
                 } else {
                     0.0
                 };
-                eta = Some(measure::wave_phase(x, xdot, self.physics.gait.omega()));
+                eta = Some(measure::wave_phase(x, xdot, setup.physics.gait.omega()));
             }
         } else if any_touch {
             side = if side_weight >= 0.0 { 1 } else { -1 };
@@ -412,9 +507,9 @@ impl Setup {
         // Speeds over 0.1 s, so that a single step's jitter is not read as a whip.
         let lag = ((0.1 / dt).ceil() as usize).max(1);
         let unphysical = (lag..times.len()).any(|i| {
-            head_path[i].y > self.row_back
+            head_path[i].y > setup.row_back
                 && head_path[i].distance(head_path[i - lag]) / (lag as f64 * dt)
-                    >= 2.0 * self.max_head_speed
+                    >= 2.0 * setup.max_head_speed
                 && head_force[i - lag..=i].iter().all(|&f| f <= 0.01)
         });
 
