@@ -1,9 +1,11 @@
-//! The arena: posts drawn to scale, the snake's segments, nose, tail and joints, and the head
-//! trail. Drag to pan, scroll to zoom.
+//! The arena: posts drawn to scale, the probability map as a heat map, the placement box, the
+//! snake's segments, nose, tail and joints, and the head trail. Drag to pan, scroll to zoom.
 
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
-use sim::Simulation;
+use sim::ensemble::MapGrid;
 use sim::glam::DVec2;
+use sim::trial::PlacementBox;
+use sim::{Post, Simulation};
 
 /// World-to-screen mapping: metres to points, `+z` up the screen.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -31,8 +33,22 @@ impl Camera {
     }
 }
 
-/// Draws `sim` and its head `trail` filling `ui`, and handles pan and zoom of `camera`.
-pub fn show(ui: &mut egui::Ui, camera: &mut Camera, sim: &Simulation, trail: &[DVec2]) {
+/// What the arena shows.
+pub struct Scene<'a> {
+    /// The posts.
+    pub posts: &'a [Post],
+    /// The robot, if one is moving.
+    pub sim: Option<&'a Simulation>,
+    /// The head's trail.
+    pub trail: &'a [DVec2],
+    /// The probability map's texture and grid.
+    pub map: Option<(&'a egui::TextureHandle, MapGrid)>,
+    /// The placement box.
+    pub placement_box: Option<PlacementBox>,
+}
+
+/// Draws `scene` filling `ui`, and handles pan and zoom of `camera`.
+pub fn show(ui: &mut egui::Ui, camera: &mut Camera, scene: &Scene) {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::drag());
     let rect = response.rect;
     if response.dragged() {
@@ -50,6 +66,18 @@ pub fn show(ui: &mut egui::Ui, camera: &mut Camera, sim: &Simulation, trail: &[D
     painter.rect_filled(rect, 0.0, visuals.extreme_bg_color);
     let cam = *camera;
     let to = |p: DVec2| cam.to_screen(rect, p);
+
+    if let Some((texture, grid)) = scene.map {
+        let size = DVec2::new(grid.nx as f64, grid.nz as f64) * grid.pixel;
+        // Image row 0 is the largest z: the top of the screen.
+        let corners = Rect::from_two_pos(to(grid.min), to(grid.min + size));
+        painter.image(
+            texture.id(),
+            corners,
+            Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+            Color32::WHITE,
+        );
+    }
 
     // A 10 cm grid, so that sizes read at a glance.
     let grid = Stroke::new(1.0, visuals.widgets.noninteractive.bg_stroke.color);
@@ -71,19 +99,24 @@ pub fn show(ui: &mut egui::Ui, camera: &mut Camera, sim: &Simulation, trail: &[D
         z += step;
     }
 
+    if let Some(b) = scene.placement_box {
+        let r = Rect::from_two_pos(to(b.min), to(b.min + b.size));
+        painter.rect_stroke(
+            r,
+            0.0,
+            Stroke::new(1.5, Color32::from_rgb(80, 200, 255)),
+            egui::StrokeKind::Middle,
+        );
+    }
+
     let post_colour = visuals.widgets.inactive.fg_stroke.color;
-    for post in sim.posts() {
+    for post in scene.posts {
         painter.circle_filled(to(post.centre), post.radius as f32 * cam.scale, post_colour);
     }
 
-    if trail.len() > 1 {
-        let points: Vec<Pos2> = trail.iter().map(|p| to(*p)).collect();
-        painter.add(Shape::line(
-            points,
-            Stroke::new(1.5, Color32::from_rgb(230, 120, 40)),
-        ));
-    }
-
+    let Some(sim) = scene.sim else {
+        return;
+    };
     let body = if visuals.dark_mode {
         Color32::from_rgb(90, 160, 220)
     } else {
@@ -115,6 +148,34 @@ pub fn show(ui: &mut egui::Ui, camera: &mut Camera, sim: &Simulation, trail: &[D
             );
         }
     }
+    if scene.trail.len() > 1 {
+        let points: Vec<Pos2> = scene.trail.iter().map(|p| to(*p)).collect();
+        painter.add(Shape::line(
+            points,
+            Stroke::new(1.5, Color32::from_rgb(230, 120, 40)),
+        ));
+    }
     // The head point, where trails and measurements are taken.
     painter.circle_filled(to(sim.head()), 3.0, Color32::from_rgb(230, 120, 40));
+}
+
+/// The probability map as an image for a texture, with the shared colour ramp, transparent
+/// where no trial passed.
+pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> egui::ColorImage {
+    let g = ensemble.grid;
+    let p = ensemble.probability();
+    let top = ensemble.colour_scale();
+    let mut pixels = Vec::with_capacity(g.nx * g.nz);
+    for j in (0..g.nz).rev() {
+        for i in 0..g.nx {
+            let v = p[j * g.nx + i];
+            pixels.push(if v > 0.0 {
+                let [r, gr, b] = sim::palette::ramp(v / top);
+                Color32::from_rgb(r, gr, b)
+            } else {
+                Color32::TRANSPARENT
+            });
+        }
+    }
+    egui::ColorImage::new([g.nx, g.nz], pixels)
 }

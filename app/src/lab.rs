@@ -1,8 +1,11 @@
 //! The application: saved state, the live run, and the panels around the arena.
 
-use crate::arena_view::{self, Camera};
+use crate::arena_view::{self, Camera, Scene};
 use crate::live::LiveRun;
+use crate::live_ensemble::LiveEnsemble;
 use sim::PhysicsConfig;
+use sim::glam::DVec2;
+use sim::trial::Placement;
 
 /// Receives `(key, value)` status pairs after each frame, for hosts that report them (the web
 /// page sets them as `data-` attributes on the canvas; see the README's test hook).
@@ -15,6 +18,12 @@ struct State {
     camera: Camera,
     /// Playback speed, simulated seconds per real second.
     speed: f64,
+    /// Trials in an ensemble.
+    trials: u64,
+    /// Seed of the random placement.
+    seed: u64,
+    /// Place on an even grid instead of at random.
+    grid: bool,
 }
 
 impl Default for State {
@@ -22,6 +31,9 @@ impl Default for State {
         Self {
             camera: Camera::default(),
             speed: 2.0,
+            trials: 100,
+            seed: 1,
+            grid: false,
         }
     }
 }
@@ -30,6 +42,9 @@ impl Default for State {
 pub struct LabApp {
     state: State,
     live: Option<LiveRun>,
+    ensemble: Option<LiveEnsemble>,
+    map: Option<egui::TextureHandle>,
+    map_revision: u64,
     message: Option<String>,
     paused: bool,
     frames: u64,
@@ -47,6 +62,9 @@ impl LabApp {
         let mut app = Self {
             state,
             live: None,
+            ensemble: None,
+            map: None,
+            map_revision: 0,
             message: None,
             paused: false,
             frames: 0,
@@ -103,7 +121,117 @@ impl LabApp {
             ui.colored_label(ui.visuals().error_fg_color, message);
         }
         ui.separator();
-        ui.weak("Ensembles, scattering maps and the post editor come next.");
+        self.ensemble_controls(ui);
+    }
+
+    fn ensemble_controls(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Scattering ensemble");
+        ui.label(
+            "Run many trials from starts spread over the blue box, one undulation deep and one \
+             swing wide, and watch where the heads go.",
+        );
+        let running = self.ensemble.as_ref().is_some_and(|e| !e.finished());
+        ui.add_enabled_ui(!running, |ui| {
+            ui.add(egui::Slider::new(&mut self.state.trials, 10..=1000).text("trials"))
+                .on_hover_text("How many collisions to run. More trials, smoother maps.");
+            ui.horizontal(|ui| {
+                ui.add(egui::DragValue::new(&mut self.state.seed).range(0..=u64::MAX))
+                    .on_hover_text("The same seed places the robot at the same starts.");
+                ui.label("seed");
+                ui.checkbox(&mut self.state.grid, "even grid")
+                    .on_hover_text("Starts on an even grid over the box instead of at random.");
+            });
+        });
+        ui.horizontal(|ui| {
+            if running {
+                if ui.button("Stop").clicked() {
+                    self.ensemble = None;
+                    self.map = None;
+                }
+            } else if ui.button("Run ensemble").clicked() {
+                self.start_ensemble(ui.ctx());
+            }
+            if !running && self.ensemble.is_some() && ui.button("Clear").clicked() {
+                self.ensemble = None;
+                self.map = None;
+            }
+        });
+        let Some(run) = &self.ensemble else {
+            return;
+        };
+        let f = run.figures();
+        let total = run.total();
+        let eta = if f.rate > 0.0 {
+            (total - f.done) as f64 / f.rate
+        } else {
+            f64::NAN
+        };
+        ui.add(
+            egui::ProgressBar::new(f.done as f32 / total.max(1) as f32).text(format!(
+                "{}/{total} trials, {:.1}/s, ETA {eta:.0} s",
+                f.done, f.rate
+            )),
+        );
+        if f.used > 0 {
+            ui.label(format!(
+                "theta_70 = {:.1}° (spread of |theta|)",
+                f.theta_70_deg
+            ));
+            ui.label(format!(
+                "no contact {:.0} %, head {:.0} %, body only {:.0} %",
+                f.fractions[0] * 100.0,
+                f.fractions[1] * 100.0,
+                f.fractions[2] * 100.0
+            ));
+        }
+        ui.weak(
+            "Map: the fraction of trials whose head crossed each 5 mm pixel, dark purple (few) \
+             to pale yellow (most). Behind the post, empty 'images' of it repeat every cycle.",
+        );
+    }
+
+    fn start_ensemble(&mut self, ctx: &egui::Context) {
+        let placement = if self.state.grid {
+            Placement::Grid
+        } else {
+            Placement::Random
+        };
+        match LiveEnsemble::new(
+            PhysicsConfig::default(),
+            placement,
+            self.state.seed,
+            self.state.trials,
+        ) {
+            Ok(run) => {
+                self.ensemble = Some(run);
+                self.map = None;
+                self.map_revision = 0;
+                self.message = None;
+                // Show the box and what follows it.
+                self.state.camera.centre = [0.0, 0.2];
+                self.state.camera.scale = self.state.camera.scale.min(450.0);
+            }
+            Err(err) => self.message = Some(format!("Could not start the ensemble: {err}")),
+        }
+        ctx.request_repaint();
+    }
+
+    fn refresh_map(&mut self, ctx: &egui::Context) {
+        let Some(run) = &self.ensemble else {
+            return;
+        };
+        if run.revision == self.map_revision && self.map.is_some() {
+            return;
+        }
+        self.map_revision = run.revision;
+        let image = arena_view::map_image(run.ensemble());
+        match &mut self.map {
+            Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
+            None => {
+                self.map =
+                    Some(ctx.load_texture("probability map", image, egui::TextureOptions::NEAREST));
+            }
+        }
     }
 
     fn report_status(&mut self) {
@@ -117,6 +245,9 @@ impl LabApp {
         }
         let time = self.live.as_ref().map_or(0.0, |r| r.sim().time());
         sink("sim-time", &format!("{time:.2}"));
+        if let Some(run) = &self.ensemble {
+            sink("trials", &run.figures().done.to_string());
+        }
         if let Some(message) = &self.message {
             sink("error", message);
         }
@@ -126,6 +257,13 @@ impl LabApp {
 impl eframe::App for LabApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         if self.paused {
+            return;
+        }
+        if let Some(run) = &mut self.ensemble {
+            if !run.finished() {
+                run.advance();
+                ctx.request_repaint();
+            }
             return;
         }
         let dt = ctx.input(|i| i.stable_dt) as f64;
@@ -145,9 +283,36 @@ impl eframe::App for LabApp {
             .resizable(true)
             .default_size(280.0)
             .show(ui, |ui| self.controls(ui));
+        self.refresh_map(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {
-            if let Some(run) = &self.live {
-                arena_view::show(ui, &mut self.state.camera, run.sim(), run.trail());
+            if let Some(run) = &self.ensemble {
+                let trail: Vec<DVec2> = run
+                    .current()
+                    .map(|t| {
+                        t.path()
+                            .iter()
+                            .map(|p| DVec2::new(p[0].into(), p[1].into()))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let posts = run.setup().physics.posts.posts();
+                let scene = Scene {
+                    posts: &posts,
+                    sim: run.current().and_then(|t| t.sim()),
+                    trail: &trail,
+                    map: self.map.as_ref().map(|m| (m, run.ensemble().grid)),
+                    placement_box: Some(run.setup().placement_box),
+                };
+                arena_view::show(ui, &mut self.state.camera, &scene);
+            } else if let Some(run) = &self.live {
+                let scene = Scene {
+                    posts: run.sim().posts(),
+                    sim: Some(run.sim()),
+                    trail: run.trail(),
+                    map: None,
+                    placement_box: None,
+                };
+                arena_view::show(ui, &mut self.state.camera, &scene);
             }
         });
         self.report_status();

@@ -7,5 +7,6 @@
 mod arena_view;
 mod lab;
 mod live;
+mod live_ensemble;
 
 pub use lab::{LabApp, StatusSink};

@@ -326,7 +326,7 @@ fn write_ensemble(
         "seed": seed,
         "statistics": statistics,
         "theta_all_with_placement_noise": noisy,
-        "map_colour_scale_top": output::map_scale(ensemble),
+        "map_colour_scale_top": ensemble.colour_scale(),
     });
     let Some(dir) = &output.out else {
         return emit(output, "summary.json", &summary);

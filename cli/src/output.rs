@@ -62,44 +62,15 @@ pub fn map_csv(ensemble: &Ensemble) -> String {
     out
 }
 
-/// The probability at the top of the map's colour scale: the 99.5th percentile of the
-/// non-zero pixels.
-pub fn map_scale(ensemble: &Ensemble) -> f64 {
-    let mut lit: Vec<f64> = ensemble
-        .probability()
-        .into_iter()
-        .filter(|&v| v > 0.0)
-        .collect();
-    lit.sort_by(f64::total_cmp);
-    sim::ensemble::quantile(&lit, 0.995).max(1e-12)
-}
-
-/// A perceptual dark-to-bright colour ramp (black, purple, orange, pale yellow).
-fn ramp(v: f64) -> [u8; 3] {
-    const STOPS: [[f64; 3]; 5] = [
-        [0.0, 0.0, 0.02],
-        [0.34, 0.06, 0.43],
-        [0.73, 0.21, 0.33],
-        [0.98, 0.55, 0.04],
-        [0.99, 1.0, 0.64],
-    ];
-    let x = v.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
-    let i = (x.floor() as usize).min(STOPS.len() - 2);
-    let w = x - i as f64;
-    let c = |k: usize| ((STOPS[i][k] * (1.0 - w) + STOPS[i + 1][k] * w) * 255.0).round() as u8;
-    [c(0), c(1), c(2)]
-}
-
 /// The probability map as a PNG, `z` up, posts in grey, the placement box outlined, and a
-/// colour bar along the bottom from 0 (left) to [`map_scale`] (right): the 99.5th percentile
-/// of the non-zero pixels, so that the few pixels hugging a post do not wash out the rest.
+/// colour bar along the bottom from 0 (left) to [`Ensemble::colour_scale`] (right).
 pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), String> {
     let g = ensemble.grid;
     let scale = 2;
     let bar = 12;
     let (w, h) = (g.nx * scale, g.nz * scale + bar);
     let p = ensemble.probability();
-    let top = map_scale(ensemble);
+    let top = ensemble.colour_scale();
     let mut image = vec![0u8; w * h * 3];
     let posts = setup.physics.posts.posts();
     let b = setup.placement_box;
@@ -111,7 +82,7 @@ pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), St
                     (px as f64 + 0.5) / scale as f64,
                     (g.nz * scale - py) as f64 / scale as f64,
                 ) * g.pixel;
-            let mut rgb = ramp(p[j * g.nx + i] / top);
+            let mut rgb = sim::palette::ramp(p[j * g.nx + i] / top);
             if posts.iter().any(|q| q.centre.distance(world) <= q.radius) {
                 rgb = [150, 150, 150];
             }
@@ -127,7 +98,7 @@ pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), St
     }
     for py in g.nz * scale..h {
         for px in 0..w {
-            let rgb = ramp(px as f64 / (w - 1) as f64);
+            let rgb = sim::palette::ramp(px as f64 / (w - 1) as f64);
             image[(py * w + px) * 3..][..3].copy_from_slice(&rgb);
         }
     }

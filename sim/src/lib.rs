@@ -30,6 +30,7 @@ pub mod gait;
 pub mod markers;
 pub mod measure;
 pub mod medium;
+pub mod palette;
 pub mod random;
 pub mod robot;
 pub mod simulation;
