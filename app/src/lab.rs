@@ -3,7 +3,6 @@
 use crate::arena_view::{self, Camera, Scene};
 use crate::live::LiveRun;
 use crate::live_ensemble::LiveEnsemble;
-use sim::PhysicsConfig;
 use sim::glam::DVec2;
 use sim::trial::Placement;
 
@@ -18,12 +17,8 @@ struct State {
     camera: Camera,
     /// Playback speed, simulated seconds per real second.
     speed: f64,
-    /// Trials in an ensemble.
-    trials: u64,
-    /// Seed of the random placement.
-    seed: u64,
-    /// Place on an even grid instead of at random.
-    grid: bool,
+    /// The set-up of the next ensemble: physics, placement, trials, seed.
+    config: sim::Config,
 }
 
 impl Default for State {
@@ -31,11 +26,21 @@ impl Default for State {
         Self {
             camera: Camera::default(),
             speed: 2.0,
-            trials: 100,
-            seed: 1,
-            grid: false,
+            config: sim::Config {
+                trials: 100,
+                ..Default::default()
+            },
         }
     }
+}
+
+/// How the host asks the lab to start.
+#[derive(Default)]
+pub struct Startup {
+    /// A set-up from the page's URL: parsed and validated, or the reason it was refused.
+    pub config: Option<Result<sim::Config, String>>,
+    /// Start the set-up's ensemble at once.
+    pub run: bool,
 }
 
 /// The active-collision lab.
@@ -54,11 +59,28 @@ pub struct LabApp {
 impl LabApp {
     /// Creates the app, restoring saved state if there is any. `status` receives the ready
     /// hook's values.
-    pub fn new(cc: &eframe::CreationContext<'_>, status: Option<StatusSink>) -> Self {
-        let state = cc
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        status: Option<StatusSink>,
+        startup: Startup,
+    ) -> Self {
+        let mut state: State = cc
             .storage
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
+        let mut message = None;
+        match startup.config {
+            Some(Ok(config)) => state.config = config,
+            Some(Err(why)) => {
+                message = Some(format!("The link's set-up was not used: {why}"));
+            }
+            None => {}
+        }
+        // A remembered set-up from an older version may no longer validate.
+        if let Err(why) = state.config.validate() {
+            message = Some(format!("The saved set-up was reset: {why}"));
+            state.config = State::default().config;
+        }
         let mut app = Self {
             state,
             live: None,
@@ -71,11 +93,17 @@ impl LabApp {
             status,
         };
         app.restart();
+        if message.is_some() {
+            app.message = message;
+        }
+        if startup.run && app.message.is_none() {
+            app.start_ensemble(&cc.egui_ctx);
+        }
         app
     }
 
     fn restart(&mut self) {
-        match LiveRun::new(PhysicsConfig::default()) {
+        match LiveRun::new(self.state.config.physics.clone()) {
             Ok(run) => {
                 self.live = Some(run);
                 self.message = None;
@@ -132,14 +160,24 @@ impl LabApp {
         );
         let running = self.ensemble.as_ref().is_some_and(|e| !e.finished());
         ui.add_enabled_ui(!running, |ui| {
-            ui.add(egui::Slider::new(&mut self.state.trials, 10..=1000).text("trials"))
+            ui.add(egui::Slider::new(&mut self.state.config.trials, 10..=1000).text("trials"))
                 .on_hover_text("How many collisions to run. More trials, smoother maps.");
             ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut self.state.seed).range(0..=u64::MAX))
+                ui.add(egui::DragValue::new(&mut self.state.config.seed).range(0..=u64::MAX))
                     .on_hover_text("The same seed places the robot at the same starts.");
                 ui.label("seed");
-                ui.checkbox(&mut self.state.grid, "even grid")
-                    .on_hover_text("Starts on an even grid over the box instead of at random.");
+                let mut grid = self.state.config.placement == Placement::Grid;
+                if ui
+                    .checkbox(&mut grid, "even grid")
+                    .on_hover_text("Starts on an even grid over the box instead of at random.")
+                    .changed()
+                {
+                    self.state.config.placement = if grid {
+                        Placement::Grid
+                    } else {
+                        Placement::Random
+                    };
+                }
             });
         });
         ui.horizontal(|ui| {
@@ -191,16 +229,13 @@ impl LabApp {
     }
 
     fn start_ensemble(&mut self, ctx: &egui::Context) {
-        let placement = if self.state.grid {
-            Placement::Grid
-        } else {
-            Placement::Random
-        };
+        let config = &self.state.config;
         match LiveEnsemble::new(
-            PhysicsConfig::default(),
-            placement,
-            self.state.seed,
-            self.state.trials,
+            config.physics.clone(),
+            config.placement,
+            config.seed,
+            config.trials,
+            config.time_cap,
         ) {
             Ok(run) => {
                 self.ensemble = Some(run);
@@ -247,10 +282,10 @@ impl LabApp {
         sink("sim-time", &format!("{time:.2}"));
         if let Some(run) = &self.ensemble {
             sink("trials", &run.figures().done.to_string());
+            let lit = run.ensemble().counts.iter().filter(|&&c| c > 0).count();
+            sink("map-lit", &lit.to_string());
         }
-        if let Some(message) = &self.message {
-            sink("error", message);
-        }
+        sink("message", self.message.as_deref().unwrap_or(""));
     }
 }
 

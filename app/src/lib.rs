@@ -6,7 +6,8 @@
 
 mod arena_view;
 mod lab;
+pub mod link;
 mod live;
 mod live_ensemble;
 
-pub use lab::{LabApp, StatusSink};
+pub use lab::{LabApp, Startup, StatusSink};

@@ -50,8 +50,9 @@ impl LiveEnsemble {
         placement: Placement,
         seed: u64,
         total: u64,
+        time_cap: f64,
     ) -> Result<Self, SimError> {
-        let setup = Setup::new(physics, 120.0)?;
+        let setup = Setup::new(physics, time_cap)?;
         Ok(Self {
             setup,
             placement,

@@ -12,7 +12,13 @@ fn main() -> eframe::Result {
     eframe::run_native(
         "active-collisions-lab",
         options,
-        Box::new(|cc| Ok(Box::new(app::LabApp::new(cc, None)))),
+        Box::new(|cc| {
+            Ok(Box::new(app::LabApp::new(
+                cc,
+                None,
+                app::Startup::default(),
+            )))
+        }),
     )
 }
 

@@ -42,9 +42,46 @@ test('the lab starts, simulates and shows no error', async () => {
     console.log(`in 3 s: ${f1 - f0} frames, ${(t1 - t0).toFixed(2)} s simulated`);
     assert.ok(f1 > f0, 'frames keep coming');
     assert.ok(t1 > t0, 'the simulation advances in the browser');
-    assert.equal(await canvasData(page, 'error'), null, 'no error reported by the app');
+    assert.equal(await canvasData(page, 'error'), null, 'no start-up error or panic');
+    assert.equal(await canvasData(page, 'message'), '', 'no message from the app');
     assert.equal(await page.isVisible('#error'), false, 'no error overlay');
     await page.screenshot({ path: `${shots}/lab.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a link loads a set-up, runs 20 trials and builds a map', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&run`);
+  try {
+    await page.waitForFunction(
+      () => document.querySelector('#lab_canvas')?.getAttribute('data-trials') === '20',
+      null,
+      { timeout: 180_000, polling: 500 },
+    );
+    const lit = Number(await canvasData(page, 'map-lit'));
+    console.log(`20 trials, ${lit} map pixels lit`);
+    assert.ok(lit > 100, 'the probability map is not empty');
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    await page.screenshot({ path: `${shots}/ensemble.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a bad link gives a clear message and the lab keeps working', async () => {
+  const { browser, page, problems } = await openLab('?config=%7B%22trials%22%3A0%7D&run');
+  try {
+    const message = await canvasData(page, 'message');
+    assert.match(message, /link's set-up was not used: trials must be/);
+    const f0 = Number(await canvasData(page, 'frames'));
+    await page.waitForTimeout(1500);
+    assert.ok(Number(await canvasData(page, 'frames')) > f0, 'still drawing');
+    assert.equal(await page.isVisible('#error'), false, 'no error overlay');
+    await page.screenshot({ path: `${shots}/bad-link.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

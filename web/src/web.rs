@@ -56,7 +56,17 @@ pub fn start() {
             .start(
                 canvas,
                 eframe::WebOptions::default(),
-                Box::new(|cc| Ok(Box::new(app::LabApp::new(cc, Some(Box::new(set_status)))))),
+                Box::new(|cc| {
+                    let query = web_sys::window()
+                        .and_then(|w| w.location().search().ok())
+                        .unwrap_or_default();
+                    let startup = app::link::from_query(&query);
+                    Ok(Box::new(app::LabApp::new(
+                        cc,
+                        Some(Box::new(set_status)),
+                        startup,
+                    )))
+                }),
             )
             .await;
         match result {

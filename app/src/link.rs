@@ -1,0 +1,118 @@
+//! Set-ups in links: the page's query `?config=<JSON, percent-encoded>&run` carries a whole
+//! [`sim::Config`], so a link reproduces a set-up. Parsing never panics: a bad link gives a
+//! message, and the lab starts with its remembered set-up instead.
+
+use crate::lab::Startup;
+
+/// The query string (without `?`) that reproduces `config`; with `run`, it starts at once.
+pub fn to_query(config: &sim::Config, run: bool) -> String {
+    let json = serde_json::to_string(config).unwrap_or_default();
+    let mut query = format!("config={}", encode(&json));
+    if run {
+        query.push_str("&run");
+    }
+    query
+}
+
+/// Reads a page query (with or without the leading `?`).
+pub fn from_query(query: &str) -> Startup {
+    let mut startup = Startup::default();
+    for pair in query
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| !p.is_empty())
+    {
+        let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
+        match key {
+            "config" => {
+                startup.config = Some(
+                    decode(value)
+                        .ok_or_else(|| {
+                            "the config in the link is not valid percent-encoding".into()
+                        })
+                        .and_then(|json| sim::Config::from_json(&json).map_err(|e| e.to_string())),
+                );
+            }
+            "run" => startup.run = true,
+            _ => {}
+        }
+    }
+    startup
+}
+
+/// Percent-encodes everything but unreserved characters.
+fn encode(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() * 3);
+    for byte in text.bytes() {
+        if byte.is_ascii_alphanumeric() || b"-_.~".contains(&byte) {
+            out.push(byte as char);
+        } else {
+            out.push_str(&format!("%{byte:02X}"));
+        }
+    }
+    out
+}
+
+/// Decodes percent-encoding (and `+` as a space); `None` if malformed or not UTF-8.
+fn decode(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'%' => {
+                let hex = bytes.get(i + 1..i + 3)?;
+                let hex = std::str::from_utf8(hex).ok()?;
+                out.push(u8::from_str_radix(hex, 16).ok()?);
+                i += 3;
+            }
+            b'+' => {
+                out.push(b' ');
+                i += 1;
+            }
+            b => {
+                out.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_link_round_trips_the_whole_set_up() {
+        let mut config = sim::Config {
+            trials: 20,
+            seed: 7,
+            ..Default::default()
+        };
+        config.physics.gait.amplitude = 0.5;
+        config.physics.posts = sim::PostLayout::row_of_five(0.069);
+        let startup = from_query(&format!("?{}", to_query(&config, true)));
+        assert!(startup.run);
+        assert_eq!(startup.config, Some(Ok(config)));
+    }
+
+    #[test]
+    fn a_bad_link_is_a_message_not_a_panic() {
+        for query in [
+            "config=%7B%22trials%22%3A0%7D",
+            "config=%ZZ",
+            "config={",
+            "config=%E2%28",
+        ] {
+            let startup = from_query(query);
+            let Some(Err(message)) = startup.config else {
+                panic!("{query} was accepted");
+            };
+            assert!(!message.is_empty());
+        }
+        // Unknown keys and an empty query are ignored.
+        let startup = from_query("?lang=en&&");
+        assert!(startup.config.is_none() && !startup.run);
+    }
+}
