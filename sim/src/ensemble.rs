@@ -442,12 +442,12 @@ pub fn fit(xs: &[f64], ys: &[f64]) -> Option<LineFit> {
     let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
     let syy: f64 = ys.iter().map(|y| (y - my).powi(2)).sum();
     let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    if sxx <= 0.0 || syy <= 0.0 {
+    if syy <= 0.0 {
         return None;
     }
-    let slope = sxy / sxx;
+    let (intercept, slope) = measure::least_squares(xs, ys)?;
     Some(LineFit {
-        intercept: my - slope * mx,
+        intercept,
         slope,
         r: sxy / (sxx * syy).sqrt(),
         n,

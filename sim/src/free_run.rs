@@ -140,27 +140,10 @@ pub fn calibrate_heading(config: &PhysicsConfig) -> Result<f64, SimError> {
     Ok(-alpha)
 }
 
-/// Least-squares line `y = a + b x`; returns `(a, b)`.
+/// Least-squares line `y = a + b x`, as `(a, b)`; flat through the mean if `x` has no spread.
 fn fit_line(xs: &[f64], ys: &[f64]) -> (f64, f64) {
-    let n = xs.len() as f64;
-    let mx = xs.iter().sum::<f64>() / n;
-    let my = ys.iter().sum::<f64>() / n;
-    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
-    (my - b * mx, b)
-}
-
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        (values[n / 2 - 1] + values[n / 2]) / 2.0
-    }
+    crate::measure::least_squares(xs, ys)
+        .unwrap_or_else(|| (ys.iter().sum::<f64>() / ys.len().max(1) as f64, 0.0))
 }
 
 /// Linear interpolation of a finite-sampled path at time `t`.
@@ -370,7 +353,10 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
         speed,
         period,
         advance_per_cycle: speed * period,
-        lateral_amplitude: median(&mut amplitudes),
+        lateral_amplitude: {
+            amplitudes.sort_by(f64::total_cmp);
+            crate::ensemble::quantile(&amplitudes, 0.5)
+        },
         heading: {
             let travel = mean_path[mean_path.len() - 1] - mean_path[0];
             travel.x.atan2(travel.y)
