@@ -51,6 +51,8 @@ pub struct LabApp {
     map: Option<egui::TextureHandle>,
     map_revision: u64,
     message: Option<String>,
+    /// Says what the last set-up change did to the results.
+    notice: Option<String>,
     paused: bool,
     frames: u64,
     status: Option<StatusSink>,
@@ -88,6 +90,7 @@ impl LabApp {
             map: None,
             map_revision: 0,
             message: None,
+            notice: None,
             paused: false,
             frames: 0,
             status,
@@ -147,6 +150,24 @@ impl LabApp {
         }
         if let Some(message) = &self.message {
             ui.colored_label(ui.visuals().error_fg_color, message);
+        }
+        ui.separator();
+        let running = self.ensemble.as_ref().is_some_and(|e| !e.finished());
+        let changed = ui
+            .add_enabled_ui(!running, |ui| {
+                crate::setup_panel::ui(ui, &mut self.state.config.physics)
+            })
+            .inner;
+        if changed {
+            if self.ensemble.take().is_some() {
+                self.map = None;
+                self.notice =
+                    Some("The set-up changed, so the ensemble's results were cleared.".into());
+            }
+            self.restart();
+        }
+        if let Some(notice) = &self.notice {
+            ui.colored_label(ui.visuals().warn_fg_color, notice);
         }
         ui.separator();
         self.ensemble_controls(ui);
@@ -230,6 +251,10 @@ impl LabApp {
 
     fn start_ensemble(&mut self, ctx: &egui::Context) {
         let config = &self.state.config;
+        if let Err(why) = config.validate() {
+            self.message = Some(format!("This set-up cannot run: {why}"));
+            return;
+        }
         match LiveEnsemble::new(
             config.physics.clone(),
             config.placement,
@@ -239,6 +264,7 @@ impl LabApp {
         ) {
             Ok(run) => {
                 self.ensemble = Some(run);
+                self.notice = None;
                 self.map = None;
                 self.map_revision = 0;
                 self.message = None;
@@ -317,7 +343,9 @@ impl eframe::App for LabApp {
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(280.0)
-            .show(ui, |ui| self.controls(ui));
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            });
         self.refresh_map(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {
             if let Some(run) = &self.ensemble {

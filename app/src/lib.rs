@@ -9,5 +9,6 @@ mod lab;
 pub mod link;
 mod live;
 mod live_ensemble;
+mod setup_panel;
 
 pub use lab::{LabApp, Startup, StatusSink};

@@ -254,7 +254,7 @@ impl PhysicsArgs {
                 Ground::Wheels => Medium::default(),
                 Ground::Granular => Medium::Granular,
                 Ground::Viscous => Medium::Viscous {
-                    reference_speed: 0.06,
+                    reference_speed: sim::medium::VISCOUS_REFERENCE_SPEED,
                 },
             },
             post_friction: self.post_friction,

@@ -23,6 +23,10 @@ mod wheel {
     pub const P: [f64; 5] = [-7.8e-9, 1.2e-6, -8.7e-5, 0.0030, 0.097];
 }
 
+/// The viscous medium's default reference speed, m/s: about the wheeled robot's mean speed, so
+/// that the viscous and wheeled robots meet comparable forces.
+pub const VISCOUS_REFERENCE_SPEED: f64 = 0.06;
+
 /// The ground the robot moves on.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]

@@ -1,0 +1,118 @@
+//! The set-up panel: posts, gait and ground, each control with its range, units and a tooltip
+//! that says what it does physically.
+
+use sim::{Medium, PhysicsConfig, PostLayout, arena::POST_RADIUS};
+
+/// The paper's gaps between post surfaces, cm.
+const PAPER_GAPS_CM: [f64; 3] = [5.7, 6.9, 9.0];
+
+/// Shows the controls for `physics`; returns whether anything changed.
+pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) -> bool {
+    let before = physics.clone();
+    ui.heading("Set-up");
+    // Values are written back only when a control changes them, so that a slider's display
+    // rounding never alters the set-up.
+    let mut posts_changed = false;
+
+    let (mut row, mut gap_cm, mut radius_cm) = match physics.posts {
+        PostLayout::Row { gap, radius, .. } => (true, gap * 100.0, radius * 100.0),
+        PostLayout::Single { radius } => (false, 6.9, radius * 100.0),
+        _ => (false, 6.9, POST_RADIUS * 100.0),
+    };
+    ui.horizontal(|ui| {
+        posts_changed |= ui
+            .selectable_value(&mut row, false, "Single post")
+            .on_hover_text("One rigid post: the basic active collision.")
+            .changed();
+        posts_changed |= ui
+            .selectable_value(&mut row, true, "Row of five")
+            .on_hover_text("Five evenly spaced posts across the path, like a diffraction grating.")
+            .changed();
+    });
+    if row {
+        posts_changed |= ui
+            .add(egui::Slider::new(&mut gap_cm, 2.0..=25.0).text("gap d (cm)"))
+            .on_hover_text(
+                "Gap between neighbouring post surfaces. Smaller gaps spread the robot over \
+                 wider angles, as theta_70 = (180/pi) D/d.",
+            )
+            .changed();
+        ui.horizontal(|ui| {
+            ui.label("paper's gaps:");
+            for g in PAPER_GAPS_CM {
+                if ui.button(format!("{g} cm")).clicked() {
+                    gap_cm = g;
+                    posts_changed = true;
+                }
+            }
+        });
+    }
+    posts_changed |= ui
+        .add(egui::Slider::new(&mut radius_cm, 0.5..=6.0).text("post radius (cm)"))
+        .on_hover_text("Radius of every post. The paper's posts are 2.25 cm.")
+        .changed();
+    if posts_changed && row {
+        physics.posts = PostLayout::Row {
+            count: 5,
+            gap: gap_cm / 100.0,
+            radius: radius_cm / 100.0,
+        };
+    } else if posts_changed {
+        physics.posts = PostLayout::Single {
+            radius: radius_cm / 100.0,
+        };
+    }
+    let mut degrees = physics.gait.amplitude.to_degrees();
+    if ui
+        .add(egui::Slider::new(&mut degrees, 5.0..=70.0).text(format!(
+            "zeta_max (deg) = {:.3} rad",
+            physics.gait.amplitude
+        )))
+        .on_hover_text(
+            "Largest bend of each joint. Bigger bends swing the head wider and sweep more of \
+             the arena per cycle. The paper's simulation uses 0.605 rad (34.7 degrees).",
+        )
+        .changed()
+    {
+        physics.gait.amplitude = degrees.to_radians();
+    }
+    ui.add(egui::Slider::new(&mut physics.gait.frequency, 0.05..=0.5).text("f (Hz)"))
+        .on_hover_text(
+            "Undulation frequency. The motion is dissipative, so the patterns do not change with f \
+         once time is measured in cycles: only how fast they appear.",
+        );
+
+    let mut kind = physics.medium.to_string();
+    egui::ComboBox::from_label("ground")
+        .selected_text(kind.clone())
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut kind, "wheels".into(), "wheels")
+                .on_hover_text(
+                    "Passive wheels on a hard floor: rolls easily, resists sliding sideways.",
+                );
+            ui.selectable_value(&mut kind, "granular".into(), "granular")
+                .on_hover_text("A rod in glass beads (resistive force theory).");
+            ui.selectable_value(&mut kind, "viscous".into(), "viscous")
+                .on_hover_text(
+                    "A slender body in a viscous fluid: sideways drag only twice the lengthwise.",
+                );
+        });
+    physics.medium = match kind.as_str() {
+        "granular" => Medium::Granular,
+        "viscous" => Medium::Viscous {
+            reference_speed: sim::medium::VISCOUS_REFERENCE_SPEED,
+        },
+        _ => match physics.medium {
+            m @ Medium::Wheels { .. } => m,
+            _ => Medium::default(),
+        },
+    };
+    if ui
+        .button("Paper's defaults")
+        .on_hover_text("Back to the paper's simulation set-up.")
+        .clicked()
+    {
+        *physics = PhysicsConfig::default();
+    }
+    *physics != before
+}
