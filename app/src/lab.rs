@@ -34,6 +34,23 @@ impl Default for State {
     }
 }
 
+/// The most physics steps a set-up's calibrating free run may take here: more would freeze
+/// the page (the calibration runs seven undulation periods on the UI thread).
+const MAX_SETUP_STEPS: f64 = 2.0e5;
+
+/// Whether `config` can run in the lab without freezing it, or why not.
+pub(crate) fn affordable(config: &sim::Config) -> Result<(), String> {
+    let physics = &config.physics;
+    let steps = 7.0 * physics.gait.period() / physics.integrator.dt;
+    if steps > MAX_SETUP_STEPS {
+        return Err(format!(
+            "f = {} Hz with dt = {} s needs {steps:.0} steps to calibrate; the lab allows {MAX_SETUP_STEPS:.0} (use the scatter CLI for such runs)",
+            physics.gait.frequency, physics.integrator.dt
+        ));
+    }
+    Ok(())
+}
+
 /// How the host asks the lab to start.
 #[derive(Default)]
 pub struct Startup {
@@ -71,7 +88,10 @@ impl LabApp {
             .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
             .unwrap_or_default();
         let mut message = None;
-        match startup.config {
+        match startup
+            .config
+            .map(|c| c.and_then(|c| affordable(&c).map(|()| c)))
+        {
             Some(Ok(config)) => state.config = config,
             Some(Err(why)) => {
                 message = Some(format!("The link's set-up was not used: {why}"));
@@ -79,7 +99,12 @@ impl LabApp {
             None => {}
         }
         // A remembered set-up from an older version may no longer validate.
-        if let Err(why) = state.config.validate() {
+        if let Err(why) = state
+            .config
+            .validate()
+            .map_err(|e| e.to_string())
+            .and_then(|()| affordable(&state.config))
+        {
             message = Some(format!("The saved set-up was reset: {why}"));
             state.config = State::default().config;
         }
@@ -251,7 +276,11 @@ impl LabApp {
 
     fn start_ensemble(&mut self, ctx: &egui::Context) {
         let config = &self.state.config;
-        if let Err(why) = config.validate() {
+        if let Err(why) = config
+            .validate()
+            .map_err(|e| e.to_string())
+            .and_then(|()| affordable(config))
+        {
             self.message = Some(format!("This set-up cannot run: {why}"));
             return;
         }

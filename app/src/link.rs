@@ -98,6 +98,21 @@ mod tests {
     }
 
     #[test]
+    fn a_set_up_too_slow_for_the_page_is_refused_with_a_message() {
+        let mut config = sim::Config::default();
+        config.physics.integrator.dt = 1e-5;
+        let startup = from_query(&to_query(&config, true));
+        assert!(
+            matches!(startup.config, Some(Ok(_))),
+            "the link itself is valid"
+        );
+        let Err(why) = crate::lab::affordable(&config) else {
+            panic!("a 1e-5 s step was allowed in the page");
+        };
+        assert!(why.contains("steps to calibrate"), "{why}");
+    }
+
+    #[test]
     fn a_bad_link_is_a_message_not_a_panic() {
         for query in [
             "config=%7B%22trials%22%3A0%7D",
