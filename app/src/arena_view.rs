@@ -164,7 +164,7 @@ pub fn show(ui: &mut egui::Ui, camera: &mut Camera, scene: &Scene) {
 pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> egui::ColorImage {
     let g = ensemble.grid;
     let p = ensemble.probability();
-    let top = ensemble.colour_scale();
+    let top = sim::ensemble::colour_scale_of(&p);
     let mut pixels = Vec::with_capacity(g.nx * g.nz);
     for j in (0..g.nz).rev() {
         for i in 0..g.nx {

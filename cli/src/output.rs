@@ -70,7 +70,7 @@ pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), St
     let bar = 12;
     let (w, h) = (g.nx * scale, g.nz * scale + bar);
     let p = ensemble.probability();
-    let top = ensemble.colour_scale();
+    let top = sim::ensemble::colour_scale_of(&p);
     let mut image = vec![0u8; w * h * 3];
     let posts = setup.physics.posts.posts();
     let b = setup.placement_box;

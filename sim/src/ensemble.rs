@@ -251,19 +251,21 @@ impl Ensemble {
     /// The probability at the top of a map's colour scale: the 99.5th percentile of the lit
     /// pixels, so that the few pixels hugging a post do not wash out the rest.
     pub fn colour_scale(&self) -> f64 {
-        let mut lit: Vec<f64> = self
-            .probability()
-            .into_iter()
-            .filter(|&v| v > 0.0)
-            .collect();
-        lit.sort_by(f64::total_cmp);
-        quantile(&lit, 0.995).max(1e-12)
+        colour_scale_of(&self.probability())
     }
 
     /// The statistics of SPEC §6, with bootstrap intervals from `seed`.
     pub fn statistics(&self, omega: f64, seed: u64) -> Statistics {
         Statistics::of(self, omega, seed)
     }
+}
+
+/// [`Ensemble::colour_scale`] of an already computed [`Ensemble::probability`], for callers
+/// that need both and should not compute the map twice.
+pub fn colour_scale_of(probability: &[f64]) -> f64 {
+    let mut lit: Vec<f64> = probability.iter().copied().filter(|&v| v > 0.0).collect();
+    lit.sort_by(f64::total_cmp);
+    quantile(&lit, 0.995).max(1e-12)
 }
 
 /// A value with its bootstrap 95 % confidence interval.

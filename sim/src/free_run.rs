@@ -186,7 +186,7 @@ fn upward_crossings(signal: &[(f64, f64)]) -> Vec<f64> {
 }
 
 /// A rough period from upward zero crossings of the head's lateral offset about a line.
-fn period(times: &[f64], head: &[DVec2], dir: DVec2) -> Result<(f64, Vec<f64>), MeasureError> {
+fn period(times: &[f64], head: &[DVec2], dir: DVec2) -> Result<f64, MeasureError> {
     let lateral: Vec<f64> = head.iter().map(|p| dir.perp_dot(*p)).collect();
     // A first estimate: remove a linear trend. `measure` refines it about the mean path.
     let (a, b) = fit_line(times, &lateral);
@@ -202,8 +202,7 @@ fn period(times: &[f64], head: &[DVec2], dir: DVec2) -> Result<(f64, Vec<f64>), 
             "the run has fewer than two lateral oscillations".into(),
         ));
     }
-    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
-    Ok((period, ups))
+    Ok((ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64)
 }
 
 /// The mean distance, and the largest, from `marker`'s samples to the head's path.
@@ -266,7 +265,7 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
     let (_, vx) = fit_line(&times, &xs);
     let (_, vz) = fit_line(&times, &zs);
     let dir = DVec2::new(vx, vz).normalize_or(DVec2::Y);
-    let (rough, _) = period(&times, &head, dir)?;
+    let rough = period(&times, &head, dir)?;
 
     // The one-period moving average of the head is its mean path; the lateral offset about it
     // is free of any drift or gentle curvature, and gives the period precisely.

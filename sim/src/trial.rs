@@ -306,6 +306,8 @@ struct Log {
     side_weight: f64,
     nose_in: Option<f64>,
     tail_out: Option<f64>,
+    /// Scratch for one step's touched segments, kept to avoid an allocation per step.
+    touched: Vec<bool>,
 }
 
 /// A trial in progress, advanced a few steps at a time so that a UI can draw between them.
@@ -370,7 +372,9 @@ impl TrialRun {
             self.record.path.push([head.x as f32, head.y as f32]);
         }
         let posts = sim.posts();
-        let mut touched = vec![false; log.segment_touch.len()];
+        let touched = &mut log.touched;
+        touched.clear();
+        touched.resize(log.segment_touch.len(), false);
         let mut on_head = None;
         let mut force = 0.0;
         for c in sim.contacts() {
@@ -385,8 +389,8 @@ impl TrialRun {
         log.head_touch.push(touched[0]);
         log.head_contact.push(on_head);
         log.head_force.push(force);
-        for (k, on) in touched.into_iter().enumerate() {
-            log.segment_touch[k].push(on);
+        for (track, &on) in log.segment_touch.iter_mut().zip(touched.iter()) {
+            track.push(on);
         }
         if log.nose_in.is_none() && sim.nose_tip().y >= setup.row_front {
             log.nose_in = Some(t);
@@ -430,6 +434,7 @@ impl TrialRun {
             side_weight,
             nose_in,
             tail_out,
+            touched: _,
         } = &self.log;
         let (side_weight, nose_in, tail_out) = (*side_weight, *nose_in, *tail_out);
         let dt = setup.physics.integrator.dt;
