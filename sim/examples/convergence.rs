@@ -4,7 +4,9 @@
 //! For each dt it runs a 40 s free run (advance per cycle, the head path's lateral amplitude,
 //! slip, joint tracking) and 40 s runs into the single post from three fixed starts (the final
 //! heading, and how long the head touched the post). The finest step is the reference. A
-//! second table varies the zero-speed regularisation of the ground law at the default step.
+//! second table trades the step against rapier's solver iterations (substeps and PGS sweeps),
+//! to look for a cheaper setting of the same accuracy; a third varies the zero-speed
+//! regularisation of the ground law at the default step.
 
 use sim::free_run::{self, GaitFigures};
 use sim::glam::DVec2;
@@ -18,6 +20,20 @@ const DURATION: f64 = 40.0;
 /// give clean head collisions; the third grazes the post for over a second near the split
 /// between turning left and right, and shows how sensitive such a trial is.
 const STARTS: [f64; 3] = [0.09, 0.11, 0.07];
+
+/// `(1/dt, substeps, PGS sweeps)` for the solver table: the default first, then settings with
+/// fewer steps or fewer substeps that might keep its accuracy at less cost.
+const SOLVER_SETTINGS: [(f64, usize, usize); 9] = [
+    (120.0, 4, 1),
+    (120.0, 2, 1),
+    (120.0, 2, 4),
+    (60.0, 8, 1),
+    (60.0, 4, 2),
+    (40.0, 8, 1),
+    (40.0, 4, 2),
+    (30.0, 8, 1),
+    (30.0, 4, 2),
+];
 
 struct Row {
     figures: GaitFigures,
@@ -112,6 +128,43 @@ fn main() {
             row.tracking.rms.to_degrees(),
             row.tracking.max.to_degrees(),
             collisions.join(" | "),
+            row.millis,
+        );
+    }
+
+    println!();
+    println!(
+        "| dt (s) | substeps | PGS sweeps | substep (s) | advance (cm) | vs 1/2000 | amplitude (cm) | tracking rms / max (deg) | x = +9 cm heading (deg) | x = +11 cm heading (deg) | ms per 40 s free run (median of 3) |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    for (inv, substeps, sweeps) in SOLVER_SETTINGS {
+        let mut config = PhysicsConfig::default();
+        config.integrator.dt = 1.0 / inv;
+        config.integrator.solver_iterations = substeps;
+        config.integrator.pgs_iterations = sweeps;
+        let mut runs = Vec::new();
+        for _ in 0..3 {
+            match measure(&config) {
+                Ok(row) => runs.push(row),
+                Err(err) => {
+                    eprintln!("dt = 1/{inv}, {substeps} x {sweeps}: {err}");
+                    std::process::exit(1);
+                }
+            }
+        }
+        runs.sort_by(|a, b| a.millis.total_cmp(&b.millis));
+        let row = &runs[1];
+        let f = &row.figures;
+        println!(
+            "| 1/{inv:.0} | {substeps} | {sweeps} | 1/{:.0} | {:.2} | {:+.2} % | {:.2} | {:.2} / {:.2} | {:+.2} | {:+.2} | {:.0} |",
+            inv * substeps as f64,
+            f.advance_per_cycle * 100.0,
+            (f.advance_per_cycle / reference - 1.0) * 100.0,
+            f.lateral_amplitude * 100.0,
+            row.tracking.rms.to_degrees(),
+            row.tracking.max.to_degrees(),
+            row.collisions[0].0.to_degrees(),
+            row.collisions[1].0.to_degrees(),
             row.millis,
         );
     }
