@@ -105,13 +105,13 @@ impl Learn {
         ui.horizontal(|ui| {
             ui.label(format!("Step {} of {}", self.step + 1, STEPS.len()));
             if ui
-                .add_enabled(self.step > 0, egui::Button::new("◀ Back"))
+                .add_enabled(self.step > 0, egui::Button::new("‹ Back"))
                 .clicked()
             {
                 self.step -= 1;
             }
             if ui
-                .add_enabled(self.step + 1 < STEPS.len(), egui::Button::new("Next ▶"))
+                .add_enabled(self.step + 1 < STEPS.len(), egui::Button::new("Next ›"))
                 .clicked()
             {
                 self.step += 1;

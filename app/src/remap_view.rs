@@ -124,9 +124,9 @@ impl RemapView {
         );
         ui.horizontal_wrapped(|ui| {
             for (k, name) in ["-2", "-1", "in front", "+1", "+2"].iter().enumerate() {
-                ui.colored_label(POSTS[k], format!("● post {name}"));
+                ui.colored_label(POSTS[k], format!("• post {name}"));
             }
-            ui.colored_label(Color32::from_gray(150), "● no head collision");
+            ui.colored_label(Color32::from_gray(150), "• no head collision");
         });
         ui.weak("Blue: the single post's start box. Starts advance upward, toward the posts.");
     }
