@@ -100,6 +100,25 @@ fn placed<'o>(
         .default_width(width)
 }
 
+/// The radius of a layout's posts (of its first post, if they differ), m.
+fn post_radius(posts: &sim::PostLayout) -> f64 {
+    match posts {
+        sim::PostLayout::Single { radius } | sim::PostLayout::Row { radius, .. } => *radius,
+        other => other
+            .posts()
+            .first()
+            .map_or(sim::arena::POST_RADIUS, |p| p.radius),
+    }
+}
+
+/// A button that saves its window as the PNG `name`; returns whether it was pressed.
+fn save_png_button(ui: &mut egui::Ui, enabled: bool, name: &str) -> bool {
+    ui.add_enabled(enabled, egui::Button::new("Save as PNG"))
+        .on_hover_text(format!("This window's plots as drawn, as {name}."))
+        .on_disabled_hover_text("Nothing to save yet.")
+        .clicked()
+}
+
 /// Says that trials moved back onto the page's own thread, and why.
 fn fallback_notice(why: &str) -> String {
     format!(
@@ -121,6 +140,10 @@ pub struct Startup {
     pub open_remap: bool,
     /// Open the results view.
     pub open_results: bool,
+    /// Open the sweep view.
+    pub open_sweep: bool,
+    /// With `run` and `open_sweep`: run the sweep at these gaps (m) instead of one ensemble.
+    pub sweep_gaps: Option<Vec<f64>>,
     /// Replay this trial of the ensemble once it has finished.
     pub replay: Option<u64>,
     /// Saves exported files (the page downloads them; the desktop writes them).
@@ -135,6 +158,22 @@ pub struct Startup {
     pub pool: Option<Box<dyn TrialPool>>,
     /// How many workers the link asked for (the host builds the pool).
     pub workers: Option<usize>,
+    /// Told the link of the current set-up and open views whenever it changes, so that the
+    /// host can show it (the page puts it in the address bar).
+    pub on_link: Option<LinkSink>,
+}
+
+/// Receives the query (without `?`) that reproduces the lab as it is.
+pub type LinkSink = Box<dyn FnMut(&str)>;
+
+/// A sweep in progress: the gaps to run and how far it has got.
+struct SweepRun {
+    /// Gaps between post surfaces, m, in the order run.
+    gaps: Vec<f64>,
+    /// The index of the gap being run.
+    at: usize,
+    /// Trials per gap.
+    trials: u64,
 }
 
 /// The active-collision lab.
@@ -166,6 +205,10 @@ pub struct LabApp {
     show_remap: bool,
     results: crate::results_view::ResultsView,
     show_results: bool,
+    sweep: crate::sweep_view::SweepView,
+    show_sweep: bool,
+    /// The sweep being run, if one is.
+    sweep_run: Option<SweepRun>,
     editor: crate::post_editor::PostEditor,
     /// A trial picked in the collision-state view, replayed over the arena and inspected.
     replay: Option<crate::inspector::Inspector>,
@@ -176,6 +219,12 @@ pub struct LabApp {
     page: Option<String>,
     /// The set-up of the current physics when no ensemble holds one (for the particle model).
     free_setup: Option<Result<sim::trial::Setup, String>>,
+    on_link: Option<LinkSink>,
+    snapshot: crate::snapshot::Snapshot,
+    /// The query last given to `on_link`.
+    linked: Option<String>,
+    /// Link keys the lab keeps as they came (the number of workers).
+    kept_keys: String,
 }
 
 impl LabApp {
@@ -186,11 +235,26 @@ impl LabApp {
         status: Option<StatusSink>,
         startup: Startup,
     ) -> Self {
-        cc.egui_ctx.set_fonts(fonts());
-        let mut state: State = cc
+        let saved = cc
             .storage
-            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
-            .unwrap_or_default();
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY));
+        Self::start(&cc.egui_ctx, saved, status, startup)
+    }
+
+    /// Creates the app on `ctx` with nothing remembered, as on a first visit: for hosts
+    /// without eframe's storage, such as tests that drive the whole lab.
+    pub fn headless(ctx: &egui::Context, status: Option<StatusSink>, startup: Startup) -> Self {
+        Self::start(ctx, None, status, startup)
+    }
+
+    fn start(
+        ctx: &egui::Context,
+        saved: Option<State>,
+        status: Option<StatusSink>,
+        startup: Startup,
+    ) -> Self {
+        ctx.set_fonts(fonts());
+        let mut state = saved.unwrap_or_default();
         let mut message = startup
             .warning
             .map(|w| format!("Part of the link was ignored: {w}"));
@@ -240,6 +304,9 @@ impl LabApp {
             show_remap: startup.open_remap,
             results: crate::results_view::ResultsView::default(),
             show_results: startup.open_results,
+            sweep: crate::sweep_view::SweepView::default(),
+            show_sweep: startup.open_sweep,
+            sweep_run: None,
             editor: crate::post_editor::PostEditor::default(),
             replay: None,
             pending_replay: startup.replay,
@@ -247,6 +314,12 @@ impl LabApp {
             save: startup.save,
             page: startup.page,
             free_setup: None,
+            on_link: startup.on_link,
+            snapshot: crate::snapshot::Snapshot::default(),
+            linked: None,
+            kept_keys: startup
+                .workers
+                .map_or(String::new(), |n| format!("&workers={n}")),
         };
         app.restart();
         if message.is_some() {
@@ -256,13 +329,20 @@ impl LabApp {
             match app.learn.go_to(step) {
                 Ok(action) => {
                     app.state.learn_open = true;
-                    app.apply(&cc.egui_ctx, action);
+                    app.apply(ctx, action);
                 }
                 Err(why) => app.message = Some(format!("Part of the link was ignored: {why}")),
             }
         }
-        if startup.run && !refused {
-            app.start_ensemble(&cc.egui_ctx);
+        if startup.run && !refused && startup.open_sweep {
+            let gaps = startup.sweep_gaps.unwrap_or_else(|| app.sweep.gaps());
+            let trials = app.state.config.trials;
+            app.start_sweep(ctx, gaps, trials);
+            if app.message.is_none() {
+                app.message = message;
+            }
+        } else if startup.run && !refused {
+            app.start_ensemble(ctx);
             // Starting clears messages; a warning about the link must stay visible.
             if app.message.is_none() {
                 app.message = message;
@@ -441,6 +521,10 @@ impl LabApp {
                 "The theta distribution by side hit, theta_70 with its interval, the classes, \
                  the turn against the contact time, and the contact times, as trials arrive.",
             );
+        ui.toggle_value(&mut self.show_sweep, "Sweep: theta_70 against the gap")
+            .on_hover_text(
+                "Run a row of five at several gaps in turn and watch theta_70 follow D/d.",
+            );
         ui.toggle_value(&mut self.show_remap, "Remapping: a row against one post")
             .on_hover_text(
                 "Which single-post collisions a row's neighbouring posts replace, and by what. \
@@ -510,6 +594,7 @@ impl LabApp {
         }
         self.map = None;
         self.replay = None;
+        self.sweep_run = None;
         self.ensemble.take().is_some()
     }
 
@@ -644,6 +729,122 @@ impl LabApp {
         self.paused = false;
     }
 
+    /// Starts a sweep over `gaps` (m) with `trials` per gap, from the current gait, ground and
+    /// post radius; it replaces the ensemble.
+    fn start_sweep(&mut self, ctx: &egui::Context, gaps: Vec<f64>, trials: u64) {
+        self.drop_ensemble();
+        let physics = &self.state.config.physics;
+        self.sweep.begin(format!(
+            "zeta_max = {:.3} rad, f = {} Hz, r = {:.2} cm, {trials} trials per gap, seed {}.",
+            physics.gait.amplitude,
+            physics.gait.frequency,
+            post_radius(&physics.posts) * 100.0,
+            self.state.config.seed
+        ));
+        self.sweep_run = Some(SweepRun {
+            gaps,
+            at: 0,
+            trials,
+        });
+        self.run_sweep_gap(ctx);
+    }
+
+    /// Starts the ensemble of the sweep's current gap, or ends the sweep past the last one.
+    fn run_sweep_gap(&mut self, ctx: &egui::Context) {
+        let Some(run) = &self.sweep_run else {
+            return;
+        };
+        let Some(&gap) = run.gaps.get(run.at) else {
+            self.sweep_run = None;
+            return;
+        };
+        let config = &mut self.state.config;
+        config.trials = run.trials;
+        config.physics.posts = sim::PostLayout::Row {
+            count: 5,
+            gap,
+            radius: post_radius(&config.physics.posts),
+        };
+        self.restart();
+        self.start_ensemble(ctx);
+        if self.ensemble.is_none() {
+            // start_ensemble said why.
+            self.sweep_run = None;
+        }
+    }
+
+    /// Once the sweep's current ensemble has finished: adds its point and goes on.
+    fn follow_sweep(&mut self, ctx: &egui::Context) {
+        let (Some(sweep), Some(run)) = (&mut self.sweep_run, &self.ensemble) else {
+            return;
+        };
+        if !run.finished() {
+            return;
+        }
+        let Some(&gap) = sweep.gaps.get(sweep.at) else {
+            self.sweep_run = None;
+            return;
+        };
+        sweep.at += 1;
+        let stats = run
+            .ensemble()
+            .statistics(run.setup().physics.gait.omega(), self.state.config.seed);
+        match stats.theta_70 {
+            Some(theta_70) => self.sweep.add(crate::sweep_view::GapPoint {
+                gap,
+                theta_70,
+                used: stats.used,
+            }),
+            None => {
+                self.notice = Some(format!(
+                    "The sweep skipped d = {:.1} cm: too few trials counted for theta_70.",
+                    gap * 100.0
+                ));
+            }
+        }
+        self.run_sweep_gap(ctx);
+    }
+
+    fn sweep_window(&mut self, ctx: &egui::Context) {
+        if !self.show_sweep {
+            return;
+        }
+        let running = self.sweep_run.as_ref().and_then(|s| {
+            let run = self.ensemble.as_ref()?;
+            let f = run.figures();
+            Some((*s.gaps.get(s.at)?, f.theta_70_deg, f.done, run.total()))
+        });
+        let mut open = true;
+        let mut save_png = false;
+        let shown = placed(
+            "Sweep",
+            ctx,
+            egui::Align2::CENTER_BOTTOM,
+            egui::vec2(60.0, -12.0),
+            420.0,
+            &mut open,
+        )
+        .show(ctx, |ui| {
+            save_png = save_png_button(ui, !self.sweep.points().is_empty(), "sweep.png");
+            self.sweep.ui(ui, running)
+        });
+        if save_png && let Some(window) = &shown {
+            self.snapshot
+                .request(ctx, "sweep.png", window.response.rect);
+        }
+        let action = shown.and_then(|r| r.inner).flatten();
+        self.show_sweep = open;
+        match action {
+            Some(crate::sweep_view::SweepAction::Start { gaps, trials }) => {
+                self.start_sweep(ctx, gaps, trials);
+            }
+            Some(crate::sweep_view::SweepAction::Stop) => {
+                self.drop_ensemble();
+            }
+            None => {}
+        }
+    }
+
     /// Keeps a finished single-post ensemble as the reference for remapping.
     fn keep_reference(&mut self) {
         let Some(run) = &self.ensemble else {
@@ -689,7 +890,8 @@ impl LabApp {
             return;
         }
         let mut open = true;
-        placed(
+        let mut save_png = false;
+        let shown = placed(
             "Results",
             ctx,
             egui::Align2::CENTER_TOP,
@@ -697,16 +899,27 @@ impl LabApp {
             420.0,
             &mut open,
         )
-        .show(ctx, |ui| match &self.ensemble {
-            Some(run) => {
-                self.results
-                    .ui(ui, run.setup(), run.ensemble(), run.finished());
-            }
-            None => {
-                ui.label("Run an ensemble: its distributions build up here as trials finish.");
+        .show(ctx, |ui| {
+            save_png = save_png_button(ui, self.ensemble.is_some(), "results.png");
+            match &self.ensemble {
+                Some(run) => self
+                    .results
+                    .ui(ui, run.setup(), run.ensemble(), run.finished()),
+                None => {
+                    ui.label("Run an ensemble: its distributions build up here as trials finish.");
+                    None
+                }
             }
         });
+        if save_png && let Some(window) = &shown {
+            self.snapshot
+                .request(ctx, "results.png", window.response.rect);
+        }
+        let picked = shown.and_then(|r| r.inner).flatten();
         self.show_results = open;
+        if let Some(index) = picked {
+            self.start_replay(index);
+        }
     }
 
     fn remap_window(&mut self, ctx: &egui::Context) {
@@ -832,6 +1045,15 @@ impl LabApp {
         if let Some(used) = self.results.used().filter(|_| self.show_results) {
             sink("results-used", &used.to_string());
         }
+        if self.show_sweep {
+            sink("sweep-points", &self.sweep.points().len().to_string());
+            let d = self
+                .sweep
+                .fit()
+                .map_or(String::new(), |f| format!("{:.3}", f.d * 100.0));
+            sink("sweep-d-cm", &d);
+            sink("sweep-running", &self.sweep_run.is_some().to_string());
+        }
         if let Some(replay) = &self.replay {
             sink("replay", &replay.index.to_string());
             let time = replay.run.sim().map_or(0.0, sim::Simulation::time);
@@ -846,8 +1068,75 @@ impl LabApp {
     }
 }
 
-impl eframe::App for LabApp {
-    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+impl LabApp {
+    /// The set-up of the next ensemble.
+    pub fn config(&self) -> &sim::Config {
+        &self.state.config
+    }
+
+    /// The link that reproduces the current set-up (query only, without `run`).
+    pub fn query(&self) -> String {
+        crate::link::to_query(&self.state.config, false)
+    }
+
+    /// The query that reproduces the set-up and the open views (it does not run on open).
+    pub fn address(&self) -> String {
+        let mut query = self.query();
+        for (open, view) in [
+            (self.show_states, "states"),
+            (self.show_remap, "remap"),
+            (self.show_results, "results"),
+            (self.show_sweep, "sweep"),
+        ] {
+            if open {
+                query.push_str("&view=");
+                query.push_str(view);
+            }
+        }
+        query.push_str(&self.kept_keys);
+        query
+    }
+
+    /// Saves a window's snapshot once the host has delivered it.
+    fn save_snapshot(&mut self, ctx: &egui::Context) {
+        if self.snapshot.waiting() {
+            ctx.request_repaint();
+        }
+        let Some((name, png)) = self.snapshot.take(ctx.pixels_per_point()) else {
+            return;
+        };
+        let saved = png.and_then(|bytes| match &mut self.save {
+            Some(save) => save(&name, &bytes, "image/png"),
+            None => Err("this host cannot save files".into()),
+        });
+        match saved {
+            Ok(said) => self.notice = Some(said),
+            Err(why) => self.message = Some(format!("{name} was not saved: {why}")),
+        }
+    }
+
+    /// Tells the host the lab's link when it has changed.
+    fn publish_link(&mut self) {
+        if self.on_link.is_none() {
+            return;
+        }
+        let query = self.address();
+        if self.linked.as_deref() != Some(query.as_str()) {
+            if let Some(sink) = &mut self.on_link {
+                sink(&query);
+            }
+            self.linked = Some(query);
+        }
+    }
+
+    /// One whole frame without eframe: steps what is running, then draws into `ui`.
+    pub fn frame(&mut self, ui: &mut egui::Ui) {
+        self.advance(ui.ctx());
+        self.draw(ui, None);
+    }
+
+    /// Steps the replay, the ensemble or the live run, as far as one frame allows.
+    fn advance(&mut self, ctx: &egui::Context) {
         if self.paused {
             return;
         }
@@ -871,6 +1160,7 @@ impl eframe::App for LabApp {
                 ctx.request_repaint();
             }
         }
+        self.follow_sweep(ctx);
         if let Some(run) = &mut self.ensemble {
             if !run.finished() {
                 match (&mut self.pool, run.job()) {
@@ -899,7 +1189,8 @@ impl eframe::App for LabApp {
         ctx.request_repaint();
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+    /// Draws the lab into `ui`; `cpu` is the app's own time in the last frame, s, if known.
+    fn draw(&mut self, ui: &mut egui::Ui, cpu: Option<f32>) {
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(280.0)
@@ -964,9 +1255,23 @@ impl eframe::App for LabApp {
         self.states_window(ui.ctx());
         self.remap_window(ui.ctx());
         self.results_window(ui.ctx());
+        self.sweep_window(ui.ctx());
         self.inspector_window(ui.ctx());
         self.learn_window(ui.ctx());
-        self.report_status(frame.info().cpu_usage);
+        self.save_snapshot(ui.ctx());
+        self.report_status(cpu);
+        self.publish_link();
+    }
+}
+
+impl eframe::App for LabApp {
+    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.advance(ctx);
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let cpu = frame.info().cpu_usage;
+        self.draw(ui, cpu);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

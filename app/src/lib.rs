@@ -17,6 +17,8 @@ mod remap_view;
 mod results_view;
 mod setup_panel;
 pub mod share;
+mod snapshot;
 mod states_view;
+mod sweep_view;
 
-pub use lab::{LabApp, Startup, StatusSink, fonts};
+pub use lab::{LabApp, LinkSink, Startup, StatusSink, fonts};

@@ -3,7 +3,8 @@
 //! and `view=states` opens the collision-state view (`view=remap` the remapping view); `learn=N` opens the Learn panel at step
 //! `N` and sets that step up; `workers=N` sizes the pool of background workers (0: none, trials
 //! run on the page's own thread); `replay=I` replays trial `I` of the ensemble over the arena,
-//! with the particle model's path, once it has run. Parsing never panics: a bad link gives a
+//! with the particle model's path, once it has run; `view=sweep` opens the sweep view, and with
+//! `run` runs the sweep (the config's trials per gap) at `gaps=4,9,20` (cm, the view's gaps). Parsing never panics: a bad link gives a
 //! message, and the lab starts with its remembered set-up instead.
 
 use crate::lab::Startup;
@@ -19,6 +20,28 @@ pub fn to_query(config: &sim::Config, run: bool) -> String {
         query.push_str("&run");
     }
     query
+}
+
+/// Reads the sweep's gaps from a link, `gaps=5.7,9` in cm: two or more of the sweep view's
+/// gaps, returned in m.
+fn parse_gaps(value: &str) -> Result<Vec<f64>, String> {
+    let known = crate::sweep_view::GAPS_CM;
+    let decoded = decode(value).unwrap_or_default();
+    let mut gaps = Vec::new();
+    for part in decoded.split(',') {
+        match part.trim().parse::<f64>() {
+            Ok(g) if known.iter().any(|k| (k - g).abs() < 1e-9) => gaps.push(g / 100.0),
+            _ => {
+                return Err(format!(
+                    "the link's gap {part:?} is not one of the sweep's gaps {known:?} (cm)"
+                ));
+            }
+        }
+    }
+    if gaps.len() < 2 {
+        return Err("the link's sweep needs two gaps or more".into());
+    }
+    Ok(gaps)
 }
 
 /// Reads a page query (with or without the leading `?`).
@@ -67,11 +90,16 @@ pub fn from_query(query: &str) -> Startup {
                 "states" => startup.open_states = true,
                 "remap" => startup.open_remap = true,
                 "results" => startup.open_results = true,
+                "sweep" => startup.open_sweep = true,
                 other => {
                     startup.warning = Some(format!(
-                        "the link's view {other:?} is unknown (known: \"states\", \"remap\", \"results\")"
+                        "the link's view {other:?} is unknown (known: \"states\", \"remap\", \"results\", \"sweep\")"
                     ));
                 }
+            },
+            "gaps" => match parse_gaps(value) {
+                Ok(gaps) => startup.sweep_gaps = Some(gaps),
+                Err(why) => startup.warning = Some(why),
             },
             _ => {}
         }
@@ -181,5 +209,19 @@ mod tests {
         assert!(from_query("workers=99").warning.is_some());
         assert_eq!(from_query("replay=7").replay, Some(7));
         assert!(from_query("learn=four").warning.is_some());
+    }
+
+    #[test]
+    fn a_sweep_link_names_known_gaps() {
+        let startup = from_query("?view=sweep&run&gaps=5.7,9%2C20");
+        assert!(startup.open_sweep && startup.run && startup.warning.is_none());
+        let gaps = startup.sweep_gaps.expect("gaps were read");
+        assert_eq!(gaps.len(), 3);
+        assert!((gaps[0] - 0.057).abs() < 1e-12 && (gaps[2] - 0.20).abs() < 1e-12);
+        for bad in ["gaps=5.7", "gaps=5.7,8", "gaps=", "gaps=x,y"] {
+            let startup = from_query(bad);
+            assert!(startup.sweep_gaps.is_none(), "{bad} was accepted");
+            assert!(startup.warning.is_some_and(|w| w.contains("gap")), "{bad}");
+        }
     }
 }

@@ -30,6 +30,9 @@ pub struct ResultsView {
     cached: Option<(usize, Instant, Statistics, Option<Histogram>)>,
     noise: bool,
     reference: Option<Reference>,
+    /// The theta bin last clicked and how many of its trials have been picked, so that each
+    /// click on a bin replays the next of its trials.
+    picked_bin: Option<(usize, usize)>,
 }
 
 /// A short description of a set-up, for the pinned reference's label.
@@ -48,16 +51,21 @@ fn describe(setup: &Setup) -> String {
     )
 }
 
-/// Axes and a plot area of `size`; returns the painter, the area and a data-to-screen map for
-/// the ranges `x` and `y`.
-fn axes(
+/// Axes and a plot area of `size`; returns the painter, the area, a data-to-screen map for
+/// the ranges `x` and `y`, and the response (the area can be clicked).
+pub(crate) fn axes(
     ui: &mut egui::Ui,
     size: Vec2,
     x: (f64, f64),
     y: (f64, f64),
     labels: (&str, &str),
-) -> (egui::Painter, Rect, impl Fn(f64, f64) -> Pos2 + use<>) {
-    let (response, painter) = ui.allocate_painter(size, Sense::hover());
+) -> (
+    egui::Painter,
+    Rect,
+    impl Fn(f64, f64) -> Pos2 + use<>,
+    egui::Response,
+) {
+    let (response, painter) = ui.allocate_painter(size, Sense::click());
     let plot = Rect::from_min_max(
         response.rect.min + Vec2::new(36.0, 4.0),
         response.rect.max - Vec2::new(6.0, 28.0),
@@ -112,7 +120,7 @@ fn axes(
         font,
         text,
     );
-    (painter, plot, to)
+    (painter, plot, to, response)
 }
 
 fn trim(v: f64) -> String {
@@ -137,8 +145,14 @@ impl ResultsView {
         self.cached.as_ref().map(|c| c.2.used)
     }
 
-    /// Shows the results of `ensemble`.
-    pub fn ui(&mut self, ui: &mut egui::Ui, setup: &Setup, ensemble: &Ensemble, done: bool) {
+    /// Shows the results of `ensemble`; returns the trial picked by a click on a theta bin.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        setup: &Setup,
+        ensemble: &Ensemble,
+        done: bool,
+    ) -> Option<u64> {
         let omega = setup.physics.gait.omega();
         let stale = self
             .cached
@@ -162,12 +176,12 @@ impl ResultsView {
             self.cached = Some((ensemble.len(), Instant::now(), stats, noisy));
         }
         let Some((_, _, stats, noisy)) = &self.cached else {
-            return;
+            return None;
         };
         let mut recompute = false;
         if stats.used == 0 {
             ui.label("No trials counted yet.");
-            return;
+            return None;
         }
         if let Some(t) = &stats.theta_70 {
             ui.label(format!(
@@ -241,7 +255,7 @@ impl ResultsView {
         let size = Vec2::new(width, 150.0);
         // theta, split by the side hit.
         let top = stats.theta_all.counts.iter().copied().fold(1.0, f64::max);
-        let (painter, _, to) = axes(
+        let (painter, plot, to, response) = axes(
             ui,
             size,
             (-60.0, 60.0),
@@ -270,6 +284,32 @@ impl ResultsView {
         if let Some(h) = noisy {
             painter.line(steps(h, &to, true, 1.0), Stroke::new(1.5, NOISE));
         }
+        let response = response
+            .on_hover_text("Click a bin to replay one of its trials; click again for the next.");
+        let mut picked = None;
+        if response.clicked()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            let theta =
+                (-60.0 + 120.0 * f64::from((pos.x - plot.left()) / plot.width())).to_radians();
+            let edges = &stats.theta_all.edges;
+            let bin = edges.windows(2).position(|e| (e[0]..e[1]).contains(&theta));
+            if let Some(bin) = bin {
+                let inside: Vec<u64> = ensemble
+                    .used()
+                    .filter(|t| (edges[bin]..edges[bin + 1]).contains(&t.theta))
+                    .map(|t| t.index)
+                    .collect();
+                let k = match self.picked_bin {
+                    Some((b, k)) if b == bin => k + 1,
+                    _ => 0,
+                };
+                self.picked_bin = Some((bin, k));
+                if !inside.is_empty() {
+                    picked = Some(inside[k % inside.len()]);
+                }
+            }
+        }
         if let Some(r) = &self.reference {
             // Scaled to this run's number of trials, so the shapes compare.
             let scale = stats.used as f64 / r.trials.max(1) as f64;
@@ -282,7 +322,7 @@ impl ResultsView {
             ));
         }
         ui.horizontal_wrapped(|ui| {
-            ui.colored_label(Color32::from_gray(150), "■ all");
+            ui.colored_label(Color32::from_gray(150), "grey bars: all");
             ui.colored_label(LEFT, "— head, left side");
             ui.colored_label(RIGHT, "— head, right side");
             ui.colored_label(BODY, "— body only");
@@ -301,7 +341,7 @@ impl ResultsView {
             .collect();
         let xmax = head.iter().map(|p| p.0).fold(1.0, f64::max);
         let ymax = head.iter().map(|p| p.1).fold(5.0, f64::max);
-        let (painter, _, to) = axes(
+        let (painter, _, to, _) = axes(
             ui,
             size,
             (0.0, xmax),
@@ -328,7 +368,7 @@ impl ResultsView {
         }
         // tau_max.
         let top = stats.tau_max.counts.iter().copied().fold(1.0, f64::max);
-        let (painter, _, to) = axes(
+        let (painter, _, to, _) = axes(
             ui,
             size,
             (0.0, 5.0),
@@ -349,5 +389,6 @@ impl ResultsView {
             self.cached = None;
             ui.ctx().request_repaint();
         }
+        picked
     }
 }

@@ -226,3 +226,46 @@ test('the post editor adds a post by click, deletes it by key, and undoes', asyn
     await browser.close();
   }
 });
+
+test('a link runs a sweep over two gaps and fits theta_70 = (180/pi) D/d', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 5 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&view=sweep&run&gaps=4,20`);
+  try {
+    await page.waitForFunction(
+      () => document.querySelector('#lab_canvas')?.getAttribute('data-sweep-points') === '2',
+      null,
+      { timeout: 300_000, polling: 500 },
+    );
+    const d = Number(await canvasData(page, 'sweep-d-cm'));
+    console.log(`sweep of two gaps: D = ${d} cm`);
+    assert.ok(d > 0 && d < 20, `a fitted D in cm (got ${d})`);
+    assert.equal(await canvasData(page, 'sweep-running'), 'false', 'the sweep has ended');
+    assert.equal(await canvasData(page, 'message'), '', 'no message');
+    await page.screenshot({ path: `${shots}/sweep.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the address bar follows the set-up, and reopening it gives the same set-up', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 30, seed: 11 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&view=results&workers=0`);
+  try {
+    await page.waitForFunction(() => location.search.includes('view=results'), null, { timeout: 20_000 });
+    const shown = new URL(page.url());
+    assert.ok(!shown.searchParams.has('run'), 'the address does not run on reload');
+    assert.equal(shown.searchParams.get('workers'), '0', 'the link\'s workers are kept');
+    const kept = JSON.parse(shown.searchParams.get('config'));
+    assert.equal(kept.trials, 30);
+    assert.equal(kept.seed, 11);
+    // Reload from the address bar: the same set-up, no message.
+    await page.reload();
+    await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+    assert.equal(await canvasData(page, 'message'), '');
+    assert.equal(new URL(page.url()).searchParams.get('config'), shown.searchParams.get('config'));
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});

@@ -55,6 +55,17 @@ fn download(name: &str, bytes: &[u8], mime: &str) -> Result<String, String> {
     Ok(format!("Downloaded {name}."))
 }
 
+/// Puts the lab's link in the address bar, without reloading or adding to the history.
+fn show_link(query: &str) {
+    if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
+        let _ = history.replace_state_with_url(
+            &wasm_bindgen::JsValue::NULL,
+            "",
+            Some(&format!("?{query}")),
+        );
+    }
+}
+
 /// Starts the app on the page's canvas.
 pub fn start() {
     // Log panics to the console and show them on the page.
@@ -84,6 +95,7 @@ pub fn start() {
                         .unwrap_or_default();
                     let mut startup = app::link::from_query(&query);
                     startup.save = Some(Box::new(download));
+                    startup.on_link = Some(Box::new(show_link));
                     startup.page = web_sys::window().and_then(|w| {
                         let l = w.location();
                         Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))

@@ -1,0 +1,239 @@
+//! The gap sweep (SPEC §7), built live: an ensemble at each chosen gap of a five-post row, one
+//! after another, with theta_70 and its bootstrap interval plotted against the gap `d` as each
+//! finishes, and the fit `theta_70 = (180/pi) D/d` with its 95 % prediction band. The gap being
+//! run shows as a hollow point at its running theta_70.
+
+use crate::results_view::axes;
+use egui::{Color32, Stroke};
+use sim::ensemble::Estimate;
+use sim::sweep::InverseGapFit;
+
+/// Gaps offered, cm: the paper's three and a spread around them.
+pub const GAPS_CM: [f64; 7] = [4.0, 5.7, 6.9, 9.0, 12.0, 16.0, 20.0];
+const POINT: Color32 = Color32::from_rgb(31, 119, 180);
+const FIT: Color32 = Color32::from_rgb(214, 39, 40);
+
+/// One finished gap.
+#[derive(Clone, Debug)]
+pub struct GapPoint {
+    /// The gap between post surfaces, m.
+    pub gap: f64,
+    /// theta_70, rad, with its bootstrap interval.
+    pub theta_70: Estimate,
+    /// Trials counted.
+    pub used: usize,
+}
+
+/// What the user asked of the sweep.
+pub enum SweepAction {
+    /// Run these gaps (m), this many trials each, from the current gait and post radius.
+    Start { gaps: Vec<f64>, trials: u64 },
+    /// Stop the sweep (the gaps done so far stay).
+    Stop,
+}
+
+/// The sweep's choices and the points so far.
+pub struct SweepView {
+    chosen: [bool; GAPS_CM.len()],
+    trials: u64,
+    points: Vec<GapPoint>,
+    /// What the points were run with, for their caption.
+    label: String,
+}
+
+impl Default for SweepView {
+    fn default() -> Self {
+        Self {
+            // The paper's three gaps and the two ends, for a first look at the 1/d law.
+            chosen: [true, true, true, true, false, false, true],
+            trials: 100,
+            points: Vec::new(),
+            label: String::new(),
+        }
+    }
+}
+
+impl SweepView {
+    /// Forgets the points: a new sweep begins, run with `label`.
+    pub fn begin(&mut self, label: String) {
+        self.points.clear();
+        self.label = label;
+    }
+
+    /// Adds a finished gap.
+    pub fn add(&mut self, point: GapPoint) {
+        self.points.push(point);
+        self.points.sort_by(|a, b| a.gap.total_cmp(&b.gap));
+    }
+
+    /// The gaps chosen, m.
+    pub fn gaps(&self) -> Vec<f64> {
+        self.chosen
+            .iter()
+            .zip(GAPS_CM)
+            .filter(|(on, _)| **on)
+            .map(|(_, g)| g / 100.0)
+            .collect()
+    }
+
+    /// The points so far, by gap.
+    pub fn points(&self) -> &[GapPoint] {
+        &self.points
+    }
+
+    /// The fit through the points so far (two or more).
+    pub fn fit(&self) -> Option<InverseGapFit> {
+        let points: Vec<(f64, f64)> = self
+            .points
+            .iter()
+            .map(|p| (p.gap, p.theta_70.value))
+            .collect();
+        InverseGapFit::of(&points)
+    }
+
+    /// The window's contents. `running` is the gap being run (m), its running theta_70 (deg)
+    /// and its trials done and asked, while a sweep runs.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        running: Option<(f64, f64, u64, u64)>,
+    ) -> Option<SweepAction> {
+        let mut action = None;
+        ui.label(
+            "theta_70 (the 70th percentile of |theta|) against the gap d between neighbouring \
+             posts of a row of five. The paper finds theta_70 = (180/pi) D/d: narrow gaps \
+             spread the robot over wider angles.",
+        );
+        ui.add_enabled_ui(running.is_none(), |ui| {
+            ui.horizontal_wrapped(|ui| {
+                ui.label("gaps (cm):");
+                for (on, g) in self.chosen.iter_mut().zip(GAPS_CM) {
+                    ui.checkbox(on, format!("{g}"))
+                        .on_hover_text(format!("Run an ensemble at d = {g} cm."));
+                }
+            });
+            ui.add(egui::Slider::new(&mut self.trials, 20..=500).text("trials per gap"))
+                .on_hover_text(
+                    "Trials in each gap's ensemble. theta_70's interval narrows as 1/sqrt(N).",
+                );
+        });
+        let gaps = self.gaps();
+        ui.horizontal(|ui| match running {
+            Some(_) => {
+                if ui.button("Stop sweep").clicked() {
+                    action = Some(SweepAction::Stop);
+                }
+            }
+            None => {
+                let button = ui
+                    .add_enabled(gaps.len() >= 2, egui::Button::new("Run sweep"))
+                    .on_hover_text(
+                        "Runs each gap's ensemble in turn with the current gait, ground and post \
+                         radius. It replaces the ensemble on the arena.",
+                    )
+                    .on_disabled_hover_text("Choose two gaps or more: the fit needs them.");
+                if button.clicked() {
+                    action = Some(SweepAction::Start {
+                        gaps: gaps.clone(),
+                        trials: self.trials,
+                    });
+                }
+            }
+        });
+        if let Some((gap, _, done, total)) = running {
+            let n = self.points.len() + 1;
+            ui.label(format!(
+                "Running d = {:.1} cm ({n} of the sweep's gaps): {done}/{total} trials.",
+                gap * 100.0
+            ));
+        }
+        self.plot(ui, running);
+        action
+    }
+
+    fn plot(&self, ui: &mut egui::Ui, running: Option<(f64, f64, u64, u64)>) {
+        let width = ui.available_width().clamp(240.0, 520.0);
+        let fit = self.fit();
+        let highest = self
+            .points
+            .iter()
+            .map(|p| p.theta_70.high.to_degrees())
+            .chain(running.map(|r| r.1))
+            .fold(10.0, f64::max);
+        let (painter, plot, to, _) = axes(
+            ui,
+            egui::vec2(width, 200.0),
+            (0.0, 22.0),
+            (0.0, (highest * 1.15).ceil()),
+            ("gap d (cm)", "theta_70 (degrees)"),
+        );
+        let painter = painter.with_clip_rect(plot);
+        if let Some(fit) = &fit {
+            let curve = |pick: fn((f64, f64, f64)) -> f64| -> Vec<egui::Pos2> {
+                (0..=80)
+                    .map(|k| 2.0 + 20.0 * f64::from(k) / 80.0)
+                    .map(|cm| to(cm, pick(fit.predict(cm / 100.0)).to_degrees()))
+                    .collect()
+            };
+            painter.line(curve(|p| p.0), Stroke::new(1.5, FIT));
+            for band in [curve(|p| p.1), curve(|p| p.2)] {
+                painter.extend(egui::Shape::dashed_line(
+                    &band,
+                    Stroke::new(1.0, FIT.gamma_multiply(0.7)),
+                    4.0,
+                    3.0,
+                ));
+            }
+        }
+        let text = ui.visuals().text_color();
+        for p in &self.points {
+            let x = p.gap * 100.0;
+            let t = &p.theta_70;
+            painter.line_segment(
+                [to(x, t.low.to_degrees()), to(x, t.high.to_degrees())],
+                Stroke::new(1.5, POINT),
+            );
+            painter.circle_filled(to(x, t.value.to_degrees()), 4.0, POINT);
+        }
+        if let Some((gap, theta, done, _)) = running
+            && done > 0
+        {
+            painter.circle_stroke(to(gap * 100.0, theta), 5.0, Stroke::new(1.5, text));
+        }
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(POINT, "• theta_70, 95 % bootstrap interval");
+            ui.colored_label(FIT, "— (180/pi) D/d, - - 95 % prediction band");
+            if running.is_some() {
+                ui.label("hollow circle: the gap being run, so far");
+            }
+        });
+        match (&fit, self.points.len()) {
+            (Some(fit), n) => {
+                ui.label(format!(
+                    "D = {:.2} cm [{:.2}, {:.2}] (95 %), from {n} gaps; residual {:.1}°. {}",
+                    fit.d * 100.0,
+                    fit.d_interval.0 * 100.0,
+                    fit.d_interval.1 * 100.0,
+                    fit.residual_sd.to_degrees(),
+                    self.label
+                ));
+            }
+            (None, 1) => {
+                ui.weak("One gap done: the fit appears with the second.");
+            }
+            (None, _) => {
+                ui.weak("No gaps done yet.");
+            }
+        }
+        for p in &self.points {
+            ui.weak(format!(
+                "d = {:.1} cm: theta_70 = {:.1}° [{:.1}, {:.1}], {} trials",
+                p.gap * 100.0,
+                p.theta_70.value.to_degrees(),
+                p.theta_70.low.to_degrees(),
+                p.theta_70.high.to_degrees(),
+                p.used
+            ));
+        }
+    }
+}

@@ -1,0 +1,182 @@
+//! The whole lab driven by label with egui_kittest, as a user would: change a parameter, press
+//! run, and results appear; the set-up survives a link; a bad link or a bad import is a
+//! message and the lab keeps working. Trials run on the UI thread here (no worker pool), a few
+//! milliseconds each frame, as in a browser without workers.
+
+use app::{LabApp, Startup};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+
+/// The most frames a test waits for an ensemble of ten trials (each frame steps 8 ms).
+const MAX_FRAMES: usize = 5_000;
+
+type Lab = Harness<'static, Option<LabApp>>;
+
+/// The lab on the harness's own context, as a host starts it.
+fn lab(startup: Startup) -> Lab {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1400.0, 1600.0))
+        // The harness draws a frame before the lab exists; the lab installs the same fonts.
+        .with_context_setup(|ctx| ctx.set_fonts(app::fonts()))
+        .build_ui_state(
+            |ui, lab: &mut Option<LabApp>| {
+                if let Some(lab) = lab {
+                    lab.frame(ui);
+                }
+            },
+            None,
+        );
+    let ctx = harness.ctx.clone();
+    *harness.state_mut() = Some(LabApp::headless(&ctx, None, startup));
+    // egui settles the layout (panel widths, window sizes) over the first frames; clicks go
+    // where widgets are drawn, so let it settle first.
+    harness.run_steps(4);
+    harness
+}
+
+/// A click lands on the next frame, and what it shows on the one after.
+fn click(harness: &mut Lab, label: &str) {
+    harness.get_by_label(label).click();
+    harness.run_steps(3);
+}
+
+fn app(harness: &Lab) -> &LabApp {
+    harness.state().as_ref().expect("the lab was started")
+}
+
+/// A lab whose next ensemble has `trials` trials, as if a link had said so.
+fn lab_with_trials(trials: u64) -> Lab {
+    let config = sim::Config {
+        trials,
+        ..sim::Config::default()
+    };
+    lab(Startup {
+        config: Some(Ok(config)),
+        ..Default::default()
+    })
+}
+
+/// Steps frames until a label containing `text` shows; returns the frames it took.
+fn step_until(harness: &mut Lab, text: &str) -> usize {
+    for frame in 0..MAX_FRAMES {
+        if harness.query_by_label_contains(text).is_some() {
+            return frame;
+        }
+        harness.step();
+    }
+    panic!("no label containing {text:?} after {MAX_FRAMES} frames");
+}
+
+#[test]
+fn change_a_parameter_press_run_and_results_appear() {
+    let mut harness = lab_with_trials(10);
+    harness.step();
+    click(&mut harness, "Row of five");
+    click(&mut harness, "6.9 cm");
+    match app(&harness).config().physics.posts {
+        sim::PostLayout::Row { count, gap, .. } => {
+            assert_eq!(count, 5);
+            assert!((gap - 0.069).abs() < 1e-9, "gap {gap}");
+        }
+        ref other => panic!("the set-up did not change to a row: {other:?}"),
+    }
+    assert!(harness.query_by_label_contains("theta_70 =").is_none());
+    click(&mut harness, "Run ensemble");
+    harness
+        .get_by_label("Results: distributions and fits")
+        .click();
+    let frames = step_until(&mut harness, "(95 % bootstrap interval), over");
+    assert!(frames > 0, "results cannot be there before any trial ran");
+    // The quick figures beside the controls and the full ones in the results window.
+    assert_eq!(
+        harness.query_all_by_label_contains("theta_70 =").count(),
+        2,
+        "theta_70 beside the controls and in the results window"
+    );
+    harness.get_by_label_contains("no contact");
+    assert!(
+        harness.query_by_label("Stop").is_none(),
+        "the run has finished"
+    );
+}
+
+#[test]
+fn a_set_up_survives_its_link() {
+    let mut harness = lab_with_trials(10);
+    harness.step();
+    click(&mut harness, "Row of five");
+    click(&mut harness, "9 cm");
+    click(&mut harness, "Results: distributions and fits");
+    let query = app(&harness).query();
+    // The address the page shows also names the open views.
+    let address = app(&harness).address();
+    assert!(
+        address.starts_with(&query) && address.contains("view=results"),
+        "{address}"
+    );
+    let mut reopened = lab(app::link::from_query(&address));
+    reopened.step();
+    assert_eq!(app(&reopened).config(), app(&harness).config());
+    reopened.get_by_label_contains("Run an ensemble: its distributions build up here");
+    assert!(
+        reopened.query_by_label_contains("was not used").is_none(),
+        "a good link gives no message"
+    );
+    // And the link is the same when made again from the reopened lab.
+    assert_eq!(app(&reopened).query(), query);
+}
+
+#[test]
+fn a_bad_link_is_a_message_and_the_lab_still_runs() {
+    let mut harness = lab(app::link::from_query("?config=%7B%22trials%22%3A0%7D&run"));
+    harness.step();
+    harness.get_by_label_contains("The link's set-up was not used: trials must be");
+    // The refused set-up did not run, and the remembered one is there instead.
+    let fresh = lab(Startup::default());
+    assert_eq!(app(&harness).config(), app(&fresh).config());
+    assert!(harness.query_by_label("Stop").is_none());
+    harness.get_by_label("Run ensemble");
+}
+
+#[test]
+fn a_bad_import_is_a_message_and_nothing_is_lost() {
+    let mut harness = lab_with_trials(10);
+    harness.step();
+    click(&mut harness, "Row of five");
+    let before = app(&harness).config().clone();
+    click(&mut harness, "Share and export");
+    harness
+        .get_by_role(egui::accesskit::Role::MultilineTextInput)
+        .focus();
+    harness.step();
+    harness
+        .get_by_role(egui::accesskit::Role::MultilineTextInput)
+        .type_text(r#"{"physics": {"gait": {"frequency": -1}}}"#);
+    harness.step();
+    click(&mut harness, "Load set-up");
+    harness.step();
+    harness.get_by_label_contains("Not loaded:");
+    assert_eq!(app(&harness).config(), &before, "the set-up is unchanged");
+}
+
+#[test]
+fn a_sweep_link_runs_two_gaps_and_fits_them() {
+    let config = sim::Config {
+        trials: 10,
+        ..sim::Config::default()
+    };
+    let query = format!(
+        "{}&view=sweep&run&gaps=4,20",
+        app::link::to_query(&config, false)
+    );
+    let mut harness = lab(app::link::from_query(&query));
+    step_until(&mut harness, "from 2 gaps");
+    harness.get_by_label_contains("d = 4.0 cm: theta_70 =");
+    harness.get_by_label_contains("d = 20.0 cm: theta_70 =");
+    // The sweep ran rows of five and has ended, leaving the last gap's set-up.
+    match app(&harness).config().physics.posts {
+        sim::PostLayout::Row { count: 5, gap, .. } => assert!((gap - 0.20).abs() < 1e-12),
+        ref other => panic!("{other:?}"),
+    }
+    harness.get_by_label("Run sweep");
+}
