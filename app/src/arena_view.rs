@@ -57,7 +57,7 @@ pub fn show(
     camera: &mut Camera,
     scene: &Scene,
     editor: Option<&mut PostEditor>,
-) -> Option<Vec<Post>> {
+) -> Shown {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
     let rect = response.rect;
     let view = *camera;
@@ -173,8 +173,24 @@ pub fn show(
         );
     }
 
+    // The head's trail, under the robot.
+    if scene.trail.len() > 1 {
+        let points: Vec<Pos2> = scene.trail.iter().map(|p| to(*p)).collect();
+        painter.add(Shape::line(
+            points,
+            Stroke::new(1.5, Color32::from_rgb(230, 120, 40)),
+        ));
+    }
+    let clicked = (!editing && response.clicked())
+        .then(|| response.interact_pointer_pos())
+        .flatten()
+        .map(to_world);
+    let shown = Shown {
+        edited: edit,
+        clicked,
+    };
     let Some(sim) = scene.sim else {
-        return edit;
+        return shown;
     };
     let body = if visuals.dark_mode {
         Color32::from_rgb(90, 160, 220)
@@ -207,16 +223,29 @@ pub fn show(
             );
         }
     }
-    if scene.trail.len() > 1 {
-        let points: Vec<Pos2> = scene.trail.iter().map(|p| to(*p)).collect();
-        painter.add(Shape::line(
-            points,
-            Stroke::new(1.5, Color32::from_rgb(230, 120, 40)),
-        ));
-    }
     // The head point, where trails and measurements are taken.
     painter.circle_filled(to(sim.head()), 3.0, Color32::from_rgb(230, 120, 40));
-    edit
+    shown
+}
+
+/// What the user did in the arena this frame.
+pub struct Shown {
+    /// The custom posts after an edit.
+    pub edited: Option<Vec<Post>>,
+    /// Where the arena was clicked (not editing), `(x, z)` in m.
+    pub clicked: Option<DVec2>,
+}
+
+/// The distance (m) from `p` to the polyline `path`.
+pub fn distance_to_path(p: DVec2, path: &[DVec2]) -> f64 {
+    path.windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-18)).clamp(0.0, 1.0);
+            p.distance(a + ab * t)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The probability map as an image for a texture, with the shared colour ramp, transparent
@@ -238,4 +267,20 @@ pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> egui::ColorImage {
         }
     }
     egui::ColorImage::new([g.nx, g.nz], pixels)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_to_a_path_is_to_its_nearest_piece() {
+        let path = [DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0)];
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(close(distance_to_path(DVec2::new(0.5, 0.2), &path), 0.2));
+        assert!(close(distance_to_path(DVec2::new(1.3, 0.5), &path), 0.3));
+        // Past the ends, the distance is to the end point.
+        assert!(close(distance_to_path(DVec2::new(-0.3, -0.4), &path), 0.5));
+        assert!(distance_to_path(DVec2::ZERO, &path[..1]).is_infinite());
+    }
 }

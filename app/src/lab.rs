@@ -1079,6 +1079,16 @@ impl LabApp {
         crate::link::to_query(&self.state.config, false)
     }
 
+    /// The sweep's finished gaps so far: the gap between post surfaces (m) and theta_70 (rad)
+    /// with its bootstrap interval.
+    pub fn sweep_points(&self) -> Vec<(f64, sim::ensemble::Estimate)> {
+        self.sweep
+            .points()
+            .iter()
+            .map(|p| (p.gap, p.theta_70))
+            .collect()
+    }
+
     /// The query that reproduces the set-up and the open views (it does not run on open).
     pub fn address(&self) -> String {
         let mut query = self.query();
@@ -1199,12 +1209,14 @@ impl LabApp {
             });
         self.refresh_map(ui.ctx());
         let mut edited = None;
+        let mut picked_trail = None;
         egui::CentralPanel::default().show(ui, |ui| {
             if let Some(run) = &self.ensemble {
                 // A replayed trial, or the trial being stepped here, or else the last one a
                 // worker finished.
                 let shown = self.replay.as_ref().map(|r| &r.run).or(run.current());
                 let path = shown.map_or(run.last_path(), |t| t.path());
+                let trail_index = shown.map_or(run.last_index(), |t| Some(t.index()));
                 let trail: Vec<DVec2> = path
                     .iter()
                     .map(|p| DVec2::new(p[0].into(), p[1].into()))
@@ -1224,7 +1236,15 @@ impl LabApp {
                     map: self.map.as_ref().map(|m| (m, run.ensemble().grid)),
                     placement_box: Some(run.setup().placement_box),
                 };
-                arena_view::show(ui, &mut self.state.camera, &scene, None);
+                let arena = arena_view::show(ui, &mut self.state.camera, &scene, None);
+                // A click on the trail (within 6 pixels) picks its trial.
+                let reach = 6.0 / f64::from(self.state.camera.scale);
+                if let (Some(p), Some(index)) = (arena.clicked, trail_index)
+                    && arena_view::distance_to_path(p, &trail) < reach
+                    && self.replay.as_ref().is_none_or(|r| r.index != index)
+                {
+                    picked_trail = Some(index);
+                }
             } else if let Some(run) = &self.live {
                 let model_path = self
                     .states
@@ -1244,12 +1264,15 @@ impl LabApp {
                     sim::PostLayout::Custom { .. }
                 );
                 let editor = custom.then_some(&mut self.editor);
-                edited = arena_view::show(ui, &mut self.state.camera, &scene, editor);
+                edited = arena_view::show(ui, &mut self.state.camera, &scene, editor).edited;
             }
         });
         if let Some(posts) = edited {
             self.state.config.physics.posts = sim::PostLayout::Custom { posts };
             self.restart();
+        }
+        if let Some(index) = picked_trail {
+            self.start_replay(index);
         }
         self.keep_reference();
         self.states_window(ui.ctx());

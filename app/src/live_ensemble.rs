@@ -46,8 +46,9 @@ pub struct LiveEnsemble {
     pub revision: u64,
     /// The pool job running this ensemble, if a pool runs it.
     job: Option<u64>,
-    /// The last trial a worker finished: its head path, for drawing.
+    /// The last trial a worker finished: its head path, for drawing, and its index.
     last_path: Vec<[f32; 2]>,
+    last_index: Option<u64>,
     /// Workers' wall time per trial, ms.
     worker_ms: Vec<f64>,
 }
@@ -75,6 +76,7 @@ impl LiveEnsemble {
             revision: 0,
             job: None,
             last_path: Vec::new(),
+            last_index: None,
             worker_ms: Vec::new(),
         })
     }
@@ -104,6 +106,7 @@ impl LiveEnsemble {
             if Some(f.job) != self.job || self.has(f.summary.index) {
                 continue;
             }
+            self.last_index = Some(f.summary.index);
             self.ensemble.add_parts(f.summary, &f.pixels);
             self.last_path = f.path;
             if f.millis > 0.0 {
@@ -124,6 +127,11 @@ impl LiveEnsemble {
     /// The head path of the last trial a worker finished.
     pub fn last_path(&self) -> &[[f32; 2]] {
         &self.last_path
+    }
+
+    /// The index of the last trial a worker finished.
+    pub fn last_index(&self) -> Option<u64> {
+        self.last_index
     }
 
     /// Whether trial `index` is in the ensemble already.

@@ -179,4 +179,19 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
         ref other => panic!("{other:?}"),
     }
     harness.get_by_label("Run sweep");
+    // Each point is the statistics of the same trials run directly with `sim`.
+    let points = app(&harness).sweep_points();
+    assert_eq!(points.len(), 2);
+    for (gap, theta_70) in points {
+        let mut physics = config.physics.clone();
+        physics.posts = sim::PostLayout::row_of_five(gap);
+        let setup = sim::trial::Setup::new(physics, config.time_cap).expect("a set-up");
+        let mut ensemble = sim::ensemble::Ensemble::new(sim::ensemble::MapGrid::default());
+        for k in 0..config.trials {
+            let start = setup.place(config.placement, config.seed, k, config.trials);
+            ensemble.add(&setup.run(k, start));
+        }
+        let direct = ensemble.statistics(setup.physics.gait.omega(), config.seed);
+        assert_eq!(Some(theta_70), direct.theta_70, "d = {gap}");
+    }
 }

@@ -330,6 +330,11 @@ pub struct TrialRun {
 }
 
 impl TrialRun {
+    /// The trial's index within its ensemble.
+    pub fn index(&self) -> u64 {
+        self.record.index
+    }
+
     /// Where the head started, `(x, z)` in m.
     pub fn start(&self) -> DVec2 {
         self.record.start
