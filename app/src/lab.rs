@@ -254,7 +254,16 @@ impl LabApp {
         startup: Startup,
     ) -> Self {
         ctx.set_fonts(fonts());
-        let mut state = saved.unwrap_or_default();
+        let mut state: State = saved.unwrap_or_default();
+        // A link to a view or a replay shows that, not the first visit's Learn panel over it.
+        if startup.open_states
+            || startup.open_remap
+            || startup.open_results
+            || startup.open_sweep
+            || startup.replay.is_some()
+        {
+            state.learn_open = false;
+        }
         let mut message = startup
             .warning
             .map(|w| format!("Part of the link was ignored: {w}"));
