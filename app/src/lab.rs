@@ -743,13 +743,17 @@ impl LabApp {
     fn start_sweep(&mut self, ctx: &egui::Context, gaps: Vec<f64>, trials: u64) {
         self.drop_ensemble();
         let physics = &self.state.config.physics;
-        self.sweep.begin(format!(
-            "zeta_max = {:.3} rad, f = {} Hz, r = {:.2} cm, {trials} trials per gap, seed {}.",
-            physics.gait.amplitude,
-            physics.gait.frequency,
-            post_radius(&physics.posts) * 100.0,
-            self.state.config.seed
-        ));
+        self.sweep.begin(
+            &gaps,
+            trials,
+            format!(
+                "zeta_max = {:.3} rad, f = {} Hz, r = {:.2} cm, {trials} trials per gap, seed {}.",
+                physics.gait.amplitude,
+                physics.gait.frequency,
+                post_radius(&physics.posts) * 100.0,
+                self.state.config.seed
+            ),
+        );
         self.sweep_run = Some(SweepRun {
             gaps,
             at: 0,

@@ -54,10 +54,15 @@ impl Default for SweepView {
 }
 
 impl SweepView {
-    /// Forgets the points: a new sweep begins, run with `label`.
-    pub fn begin(&mut self, label: String) {
+    /// Forgets the points: a new sweep of `gaps` (m) with `trials` per gap begins, run with
+    /// `label`. The view's choices show what runs (a link may have chosen them).
+    pub fn begin(&mut self, gaps: &[f64], trials: u64, label: String) {
         self.points.clear();
         self.label = label;
+        for (on, g) in self.chosen.iter_mut().zip(GAPS_CM) {
+            *on = gaps.iter().any(|d| (d * 100.0 - g).abs() < 1e-9);
+        }
+        self.trials = trials;
     }
 
     /// Adds a finished gap.
