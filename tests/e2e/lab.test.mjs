@@ -190,7 +190,7 @@ test('a link replays one trial of the ensemble with the particle model over it',
   }
 });
 
-test('a link opens the results view, which counts the finished trials', async () => {
+test('a link opens the results view, which counts the finished trials and saves as PNG', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
   const { browser, page, problems } = await openLab(`?config=${config}&run&view=results`);
   try {
@@ -200,6 +200,20 @@ test('a link opens the results view, which counts the finished trials', async ()
       { timeout: 180_000, polling: 250 },
     );
     await page.screenshot({ path: `${shots}/results.png` });
+    // "Save as PNG", the window's first button: the window as drawn, downloaded.
+    const download = page.waitForEvent('download', { timeout: 30_000 });
+    await page.mouse.click(540, 63);
+    const saved = await download;
+    assert.equal(saved.suggestedFilename(), 'results.png');
+    const path = `${shots}/results-saved.png`;
+    await saved.saveAs(path);
+    const { readFileSync } = await import('node:fs');
+    const bytes = readFileSync(path);
+    assert.deepEqual([...bytes.subarray(1, 4)], [0x50, 0x4e, 0x47], 'a PNG file');
+    // The IHDR's width and height: about the window's 420 points, and taller than wide.
+    const [w, h] = [bytes.readUInt32BE(16), bytes.readUInt32BE(20)];
+    console.log(`results.png: ${w} x ${h} pixels`);
+    assert.ok(w > 300 && w < 600 && h > w, `${w} x ${h}`);
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();
