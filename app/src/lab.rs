@@ -111,6 +111,9 @@ fn post_radius(posts: &sim::PostLayout) -> f64 {
     }
 }
 
+/// How long a changed link must hold before the address bar shows it.
+const LINK_SETTLE: web_time::Duration = web_time::Duration::from_millis(400);
+
 /// A button that saves its window as the PNG `name`; returns whether it was pressed.
 fn save_png_button(ui: &mut egui::Ui, enabled: bool, name: &str) -> bool {
     ui.add_enabled(enabled, egui::Button::new("Save as PNG"))
@@ -223,6 +226,8 @@ pub struct LabApp {
     snapshot: crate::snapshot::Snapshot,
     /// The query last given to `on_link`.
     linked: Option<String>,
+    /// A changed query waiting to settle, and since when.
+    link_pending: Option<(String, web_time::Instant)>,
     /// Link keys the lab keeps as they came (the number of workers).
     kept_keys: String,
 }
@@ -326,6 +331,7 @@ impl LabApp {
             on_link: startup.on_link,
             snapshot: crate::snapshot::Snapshot::default(),
             linked: None,
+            link_pending: None,
             kept_keys: startup
                 .workers
                 .map_or(String::new(), |n| format!("&workers={n}")),
@@ -1139,16 +1145,30 @@ impl LabApp {
     }
 
     /// Tells the host the lab's link when it has changed.
-    fn publish_link(&mut self) {
+    /// A link is passed on once it has held for [`LINK_SETTLE`], so that dragging a slider
+    /// does not rewrite the address every frame (browsers throttle that).
+    fn publish_link(&mut self, ctx: &egui::Context) {
         if self.on_link.is_none() {
             return;
         }
         let query = self.address();
-        if self.linked.as_deref() != Some(query.as_str()) {
-            if let Some(sink) = &mut self.on_link {
-                sink(&query);
+        if self.linked.as_deref() == Some(query.as_str()) {
+            self.link_pending = None;
+            return;
+        }
+        match &self.link_pending {
+            Some((pending, since)) if *pending == query && since.elapsed() >= LINK_SETTLE => {
+                if let Some(sink) = &mut self.on_link {
+                    sink(&query);
+                }
+                self.linked = Some(query);
+                self.link_pending = None;
             }
-            self.linked = Some(query);
+            Some((pending, _)) if *pending == query => ctx.request_repaint_after(LINK_SETTLE),
+            _ => {
+                self.link_pending = Some((query, web_time::Instant::now()));
+                ctx.request_repaint_after(LINK_SETTLE);
+            }
         }
     }
 
@@ -1296,7 +1316,7 @@ impl LabApp {
         self.learn_window(ui.ctx());
         self.save_snapshot(ui.ctx());
         self.report_status(cpu);
-        self.publish_link();
+        self.publish_link(ui.ctx());
     }
 }
 

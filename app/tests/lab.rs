@@ -195,3 +195,33 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
         assert_eq!(Some(theta_70), direct.theta_70, "d = {gap}");
     }
 }
+
+#[test]
+fn the_host_is_told_the_link_once_it_settles() {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+    let told: Rc<RefCell<Vec<String>>> = Rc::default();
+    let sink = Rc::clone(&told);
+    let mut harness = lab(Startup {
+        on_link: Some(Box::new(move |q: &str| {
+            sink.borrow_mut().push(q.to_owned())
+        })),
+        ..Default::default()
+    });
+    let settle = || std::thread::sleep(std::time::Duration::from_millis(500));
+    settle();
+    harness.run_steps(2);
+    assert_eq!(told.borrow().len(), 1, "the first address, once");
+    // Two quick changes, then a pause: the host hears only the end result.
+    click(&mut harness, "Row of five");
+    click(&mut harness, "9 cm");
+    settle();
+    harness.run_steps(2);
+    let told = told.borrow();
+    // (Without the settling there would be three: each click changes the link.)
+    assert_eq!(told.len(), 2, "{told:?}");
+    let last = told.last().expect("told");
+    assert_eq!(last, &app(&harness).address());
+    let reopened = app::link::from_query(last);
+    assert_eq!(reopened.config, Some(Ok(app(&harness).config().clone())));
+}
