@@ -190,6 +190,8 @@ pub struct LabApp {
     /// Says what the last set-up change did to the results.
     notice: Option<String>,
     paused: bool,
+    /// Take one physics step on the next frame (while paused).
+    step_once: bool,
     frames: u64,
     status: Option<StatusSink>,
     states: StatesView,
@@ -305,6 +307,7 @@ impl LabApp {
             message: None,
             notice: None,
             paused: false,
+            step_once: false,
             frames: 0,
             status,
             states: StatesView::default(),
@@ -398,6 +401,19 @@ impl LabApp {
             if ui.button(label).clicked() {
                 self.paused = !self.paused;
             }
+            let dt = self.state.config.physics.integrator.dt;
+            if ui
+                .add_enabled(self.paused, egui::Button::new("Step"))
+                .on_hover_text(format!(
+                    "One physics step ({:.1} ms of simulated time): the replayed trial, or \
+                     else the live run.",
+                    dt * 1e3
+                ))
+                .on_disabled_hover_text("Pause first, then step one physics step at a time.")
+                .clicked()
+            {
+                self.step_once = true;
+            }
             if ui.button("Restart").clicked() {
                 self.restart();
             }
@@ -409,7 +425,9 @@ impl LabApp {
         )
         .on_hover_text("Simulated seconds per real second.");
         if let Some(run) = &self.live {
-            ui.label(format!("t = {:.1} s", run.sim().time()));
+            // Paused, single steps show in the third decimal.
+            let digits = if self.paused { 3 } else { 1 };
+            ui.label(format!("t = {:.digits$} s", run.sim().time()));
             let tracking = run.sim().tracking();
             ui.label(format!(
                 "joint tracking error: {:.2}° rms",
@@ -1181,6 +1199,15 @@ impl LabApp {
     /// Steps the replay, the ensemble or the live run, as far as one frame allows.
     fn advance(&mut self, ctx: &egui::Context) {
         if self.paused {
+            if std::mem::take(&mut self.step_once) {
+                match (&mut self.replay, &mut self.live) {
+                    (Some(replay), _) => {
+                        replay.advance(1);
+                    }
+                    (None, Some(run)) if self.ensemble.is_none() => run.step(),
+                    _ => {}
+                }
+            }
             return;
         }
         if let Some(index) = self.pending_replay

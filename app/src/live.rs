@@ -57,6 +57,17 @@ impl LiveRun {
         self.sim.time() >= RUN_LENGTH || self.error.is_some()
     }
 
+    /// Advances the physics by one step of the integrator.
+    pub fn step(&mut self) {
+        if self.finished() {
+            return;
+        }
+        match self.sim.step() {
+            Ok(()) => self.trail.push(self.sim.head()),
+            Err(err) => self.error = Some(err.to_string()),
+        }
+    }
+
     /// Advances the physics by up to `seconds` of simulated time.
     pub fn advance(&mut self, seconds: f64) {
         if self.finished() {

@@ -225,3 +225,35 @@ fn the_host_is_told_the_link_once_it_settles() {
     let reopened = app::link::from_query(last);
     assert_eq!(reopened.config, Some(Ok(app(&harness).config().clone())));
 }
+
+/// The live run's time as the controls show it, s.
+fn shown_time(harness: &Lab) -> f64 {
+    let node = harness.get_by_label_contains("t = ");
+    let text = format!("{node:?}");
+    let at = text.find("t = ").expect("a time") + 4;
+    let number: String = text[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.')
+        .collect();
+    number.parse().expect("a number")
+}
+
+#[test]
+fn pause_then_step_advances_one_physics_step_at_a_time() {
+    let mut harness = lab(Startup::default());
+    click(&mut harness, "Pause");
+    let before = shown_time(&harness);
+    harness.run_steps(5);
+    assert_eq!(shown_time(&harness), before, "paused, time stands still");
+    for _ in 0..3 {
+        click(&mut harness, "Step");
+    }
+    let dt = app(&harness).config().physics.integrator.dt;
+    let stepped = shown_time(&harness) - before;
+    assert!(
+        (stepped - 3.0 * dt).abs() < 0.0011,
+        "three steps of {dt} s moved the time by {stepped} s"
+    );
+    click(&mut harness, "Play");
+    harness.get_by_label("Pause");
+}
