@@ -44,8 +44,9 @@ pub struct Scene<'a> {
     pub trail: &'a [DVec2],
     /// The particle model's path for the same start, drawn dashed (empty for none).
     pub model_path: &'a [DVec2],
-    /// The probability map's texture and grid.
-    pub map: Option<(&'a egui::TextureHandle, MapGrid)>,
+    /// The probability map's texture, its grid, and the fraction of trials at the top of its
+    /// colour scale.
+    pub map: Option<(&'a egui::TextureHandle, MapGrid, f64)>,
     /// The placement box.
     pub placement_box: Option<PlacementBox>,
 }
@@ -92,7 +93,7 @@ pub fn show(
     let cam = *camera;
     let to = |p: DVec2| cam.to_screen(rect, p);
 
-    if let Some((texture, grid)) = scene.map {
+    if let Some((texture, grid, _)) = scene.map {
         let size = DVec2::new(grid.nx as f64, grid.nz as f64) * grid.pixel;
         // Image row 0 is the largest z: the top of the screen.
         let corners = Rect::from_two_pos(to(grid.min), to(grid.min + size));
@@ -189,6 +190,9 @@ pub fn show(
         edited: edit,
         clicked,
     };
+    if let Some((_, _, top)) = scene.map {
+        colour_bar(&painter, rect, top, visuals);
+    }
     let Some(sim) = scene.sim else {
         return shown;
     };
@@ -228,6 +232,52 @@ pub fn show(
     shown
 }
 
+/// The map's colour bar in the arena's lower right corner: the fraction of trials whose head
+/// crossed a pixel, linear from 0 to `top` (and above: the scale saturates there).
+fn colour_bar(painter: &egui::Painter, rect: Rect, top: f64, visuals: &egui::Visuals) {
+    const STEPS: usize = 40;
+    let bar = Rect::from_min_size(
+        rect.right_bottom() - Vec2::new(150.0, 176.0),
+        Vec2::new(14.0, 140.0),
+    );
+    let back = Rect::from_min_max(
+        bar.left_top() - Vec2::new(8.0, 24.0),
+        bar.right_bottom() + Vec2::new(130.0, 8.0),
+    );
+    painter.rect_filled(back, 4.0, visuals.extreme_bg_color.gamma_multiply(0.85));
+    let height = bar.height() / STEPS as f32;
+    for k in 0..STEPS {
+        let v = (k as f64 + 0.5) / STEPS as f64;
+        let [r, g, b] = sim::palette::ramp(v);
+        let y = bar.bottom() - (k as f32 + 1.0) * height;
+        painter.rect_filled(
+            Rect::from_min_size(
+                egui::pos2(bar.left(), y),
+                Vec2::new(bar.width(), height + 0.5),
+            ),
+            0.0,
+            Color32::from_rgb(r, g, b),
+        );
+    }
+    let text = visuals.text_color();
+    let font = egui::FontId::proportional(12.0);
+    let label = |at: Pos2, s: String| {
+        painter.text(at, egui::Align2::LEFT_CENTER, s, font.clone(), text);
+    };
+    label(
+        bar.right_top() + Vec2::new(6.0, 0.0),
+        format!("{:.1} % or more", top * 100.0),
+    );
+    label(bar.right_bottom() + Vec2::new(6.0, -4.0), "0 %".into());
+    painter.text(
+        bar.left_top() - Vec2::new(0.0, 6.0),
+        egui::Align2::LEFT_BOTTOM,
+        "heads crossing a pixel",
+        font,
+        text,
+    );
+}
+
 /// What the user did in the arena this frame.
 pub struct Shown {
     /// The custom posts after an edit.
@@ -250,7 +300,8 @@ pub fn distance_to_path(p: DVec2, path: &[DVec2]) -> f64 {
 
 /// The probability map as an image for a texture, with the shared colour ramp, transparent
 /// where no trial passed.
-pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> egui::ColorImage {
+/// Also returns the fraction of trials at the top of the colour scale.
+pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> (egui::ColorImage, f64) {
     let g = ensemble.grid;
     let p = ensemble.probability();
     let top = sim::ensemble::colour_scale_of(&p);
@@ -266,7 +317,7 @@ pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> egui::ColorImage {
             });
         }
     }
-    egui::ColorImage::new([g.nx, g.nz], pixels)
+    (egui::ColorImage::new([g.nx, g.nz], pixels), top)
 }
 
 #[cfg(test)]

@@ -185,6 +185,8 @@ pub struct LabApp {
     live: Option<LiveRun>,
     ensemble: Option<LiveEnsemble>,
     map: Option<egui::TextureHandle>,
+    /// The fraction of trials at the top of the map's colour scale.
+    map_top: f64,
     map_revision: u64,
     message: Option<String>,
     /// Says what the last set-up change did to the results.
@@ -303,6 +305,7 @@ impl LabApp {
             live: None,
             ensemble: None,
             map: None,
+            map_top: 1.0,
             map_revision: 0,
             message: None,
             notice: None,
@@ -685,7 +688,8 @@ impl LabApp {
             return;
         }
         self.map_revision = run.revision;
-        let image = arena_view::map_image(run.ensemble());
+        let (image, top) = arena_view::map_image(run.ensemble());
+        self.map_top = top;
         match &mut self.map {
             Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
             None => {
@@ -1293,7 +1297,10 @@ impl LabApp {
                     sim: shown.and_then(|t| t.sim()),
                     trail: &trail,
                     model_path,
-                    map: self.map.as_ref().map(|m| (m, run.ensemble().grid)),
+                    map: self
+                        .map
+                        .as_ref()
+                        .map(|m| (m, run.ensemble().grid, self.map_top)),
                     placement_box: Some(run.setup().placement_box),
                 };
                 let arena = arena_view::show(ui, &mut self.state.camera, &scene, None);
