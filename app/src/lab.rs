@@ -230,6 +230,8 @@ pub struct LabApp {
     snapshot: crate::snapshot::Snapshot,
     /// The query last given to `on_link`.
     linked: Option<String>,
+    /// The set-up and open views the link was last made for, and that link.
+    link_source: Option<(sim::Config, [bool; 4], String)>,
     /// A changed query waiting to settle, and since when.
     link_pending: Option<(String, web_time::Instant)>,
     /// Link keys the lab keeps as they came (the number of workers).
@@ -338,6 +340,7 @@ impl LabApp {
             snapshot: crate::snapshot::Snapshot::default(),
             linked: None,
             link_pending: None,
+            link_source: None,
             kept_keys: startup
                 .workers
                 .map_or(String::new(), |n| format!("&workers={n}")),
@@ -1133,12 +1136,11 @@ impl LabApp {
     /// The query that reproduces the set-up and the open views (it does not run on open).
     pub fn address(&self) -> String {
         let mut query = self.query();
-        for (open, view) in [
-            (self.show_states, "states"),
-            (self.show_remap, "remap"),
-            (self.show_results, "results"),
-            (self.show_sweep, "sweep"),
-        ] {
+        for (open, view) in self
+            .open_views()
+            .into_iter()
+            .zip(["states", "remap", "results", "sweep"])
+        {
             if open {
                 query.push_str("&view=");
                 query.push_str(view);
@@ -1166,6 +1168,16 @@ impl LabApp {
         }
     }
 
+    /// Which of the state, remapping, results and sweep views are open.
+    fn open_views(&self) -> [bool; 4] {
+        [
+            self.show_states,
+            self.show_remap,
+            self.show_results,
+            self.show_sweep,
+        ]
+    }
+
     /// Tells the host the lab's link when it has changed.
     /// A link is passed on once it has held for [`LINK_SETTLE`], so that dragging a slider
     /// does not rewrite the address every frame (browsers throttle that).
@@ -1173,11 +1185,22 @@ impl LabApp {
         if self.on_link.is_none() {
             return;
         }
-        let query = self.address();
+        // The link is made again only when the set-up or the views change, not every frame.
+        let views = self.open_views();
+        let same = |(config, open, _): &(sim::Config, [bool; 4], String)| {
+            *config == self.state.config && *open == views
+        };
+        if !self.link_source.as_ref().is_some_and(same) {
+            self.link_source = Some((self.state.config.clone(), views, self.address()));
+        }
+        let Some((_, _, query)) = &self.link_source else {
+            return;
+        };
         if self.linked.as_deref() == Some(query.as_str()) {
             self.link_pending = None;
             return;
         }
+        let query = query.clone();
         match &self.link_pending {
             Some((pending, since)) if *pending == query && since.elapsed() >= LINK_SETTLE => {
                 if let Some(sink) = &mut self.on_link {

@@ -22,12 +22,22 @@ pub struct Share {
 /// The map as PNG bytes.
 fn map_png(setup: &Setup, ensemble: &Ensemble) -> Result<Vec<u8>, String> {
     let (w, h, rgb) = sim::export::map_rgb(ensemble, setup);
+    png_bytes(w, h, png::ColorType::Rgb, &rgb)
+}
+
+/// An 8-bit image of `width` x `height` pixels, rows top first, as PNG bytes.
+pub(crate) fn png_bytes(
+    width: usize,
+    height: usize,
+    color: png::ColorType,
+    pixels: &[u8],
+) -> Result<Vec<u8>, String> {
     let mut bytes = Vec::new();
-    let mut encoder = png::Encoder::new(&mut bytes, w as u32, h as u32);
-    encoder.set_color(png::ColorType::Rgb);
+    let mut encoder = png::Encoder::new(&mut bytes, width as u32, height as u32);
+    encoder.set_color(color);
     encoder.set_depth(png::BitDepth::Eight);
     let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-    writer.write_image_data(&rgb).map_err(|e| e.to_string())?;
+    writer.write_image_data(pixels).map_err(|e| e.to_string())?;
     writer.finish().map_err(|e| e.to_string())?;
     Ok(bytes)
 }

@@ -64,17 +64,8 @@ fn cut(image: &ColorImage, rect: Rect, pixels_per_point: f32) -> Result<Vec<u8>,
         return Err("the window is outside the screenshot".into());
     }
     let part = image.region(&rect, Some(pixels_per_point));
-    let [pw, ph] = part.size;
-    let mut bytes = Vec::new();
-    let mut encoder = png::Encoder::new(&mut bytes, pw as u32, ph as u32);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-    writer
-        .write_image_data(part.as_raw())
-        .map_err(|e| e.to_string())?;
-    writer.finish().map_err(|e| e.to_string())?;
-    Ok(bytes)
+    let [w, h] = part.size;
+    crate::share::png_bytes(w, h, png::ColorType::Rgba, part.as_raw())
 }
 
 #[cfg(test)]
