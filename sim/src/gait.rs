@@ -48,6 +48,12 @@ impl Gait {
         self.amplitude * libm::sin(self.phase(i, n, t))
     }
 
+    /// [`Self::angle`] and [`Self::rate`] together, from one `sincos`.
+    pub fn angle_and_rate(&self, i: usize, n: usize, t: f64) -> (f64, f64) {
+        let (sin, cos) = libm::sincos(self.phase(i, n, t));
+        (self.amplitude * sin, -self.amplitude * self.omega() * cos)
+    }
+
     /// The time derivative of [`Self::angle`], in rad/s: the servos' feed-forward velocity.
     pub fn rate(&self, i: usize, n: usize, t: f64) -> f64 {
         -self.amplitude * self.omega() * libm::cos(self.phase(i, n, t))

@@ -31,6 +31,7 @@ pub mod ensemble;
 pub mod export;
 pub mod free_run;
 pub mod gait;
+pub mod ideal;
 pub mod markers;
 pub mod measure;
 pub mod medium;

@@ -16,6 +16,7 @@
 
 use crate::arena::{Post, PostLayout};
 use crate::gait::Gait;
+use crate::ideal::IdealBody;
 use crate::medium::{GroundModel, Medium};
 use crate::robot::{Robot, Segment};
 use glam::{DVec2, Vec2};
@@ -27,6 +28,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Integrator {
+    /// Which solver steps the robot.
+    pub engine: Engine,
     /// Time step in s.
     pub dt: f64,
     /// rapier's solver iterations (substeps) per step.
@@ -48,6 +51,7 @@ pub struct Integrator {
 impl Default for Integrator {
     fn default() -> Self {
         Self {
+            engine: Engine::default(),
             dt: 1.0 / 120.0,
             solver_iterations: 4,
             pgs_iterations: 1,
@@ -58,6 +62,19 @@ impl Default for Integrator {
             regularization: 1e-4,
         }
     }
+}
+
+/// The solver that steps the robot. Both share the geometry, the ground law and the contact law.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Engine {
+    /// rapier2d: thirteen bodies, twelve stiff servo joints, the ground as velocity motors,
+    /// the posts as rapier contacts. The servos track the gait to a small error.
+    Rapier,
+    /// Ideal servos ([`crate::ideal`]): the shape follows the gait exactly, so the robot has
+    /// three degrees of freedom and each step is a 3 x 3 solve plus the contact rows.
+    #[default]
+    IdealServos,
 }
 
 /// Everything that fixes the physics of a run.
@@ -145,17 +162,27 @@ struct TrackingSums {
     max: f64,
 }
 
-/// The robot and the posts in a rapier2d world.
-pub struct Simulation {
-    config: PhysicsConfig,
+/// The robot in rapier2d.
+struct RapierRobot {
     world: PhysicsWorld,
-    ground: GroundModel,
-    shapes: Vec<Segment>,
     segments: Vec<RigidBodyHandle>,
     servos: Vec<ImpulseJointHandle>,
     wheels: Vec<ImpulseJointHandle>,
-    posts: Vec<Post>,
     post_colliders: Vec<ColliderHandle>,
+}
+
+enum Solver {
+    Rapier(Box<RapierRobot>),
+    Ideal(Box<IdealBody>),
+}
+
+/// The robot and the posts, stepped by the [`Engine`] the configuration names.
+pub struct Simulation {
+    config: PhysicsConfig,
+    solver: Solver,
+    ground: GroundModel,
+    shapes: Vec<Segment>,
+    posts: Vec<Post>,
     time: f64,
     steps: u64,
     contacts: Vec<Contact>,
@@ -314,6 +341,43 @@ impl Simulation {
         if !(start.head.is_finite() && start.heading.is_finite()) {
             return Err(SimError::Invalid("the start pose must be finite".into()));
         }
+        let shapes = config.robot.segments();
+        let placed = start_shape(&config.robot, &config.gait, &shapes, &start);
+        let posts = config.posts.posts();
+        let i = &config.integrator;
+        let ground = GroundModel::new(config.medium, i.regularization);
+        let solver = match i.engine {
+            Engine::Rapier => Solver::Rapier(Box::new(RapierRobot::new(
+                &config, &shapes, &placed, &posts,
+            ))),
+            Engine::IdealServos => Solver::Ideal(Box::new(IdealBody::new(
+                &config,
+                shapes.clone(),
+                placed[0].0,
+                placed[0].1,
+            ))),
+        };
+        Ok(Self {
+            ground,
+            config,
+            solver,
+            shapes,
+            posts,
+            time: 0.0,
+            steps: 0,
+            contacts: Vec::new(),
+            tracking: TrackingSums::default(),
+        })
+    }
+}
+
+impl RapierRobot {
+    fn new(
+        config: &PhysicsConfig,
+        shapes: &[Segment],
+        placed: &[(DVec2, f64)],
+        posts: &[Post],
+    ) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = Vec2::ZERO;
         let i = &config.integrator;
@@ -335,10 +399,8 @@ impl Simulation {
         params.static_contact_softness = softness;
 
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
-        let shapes = config.robot.segments();
-        let placed = start_shape(&config.robot, &config.gait, &shapes, &start);
         let mut segments = Vec::with_capacity(shapes.len());
-        for (k, (shape, (centre, angle))) in shapes.iter().zip(&placed).enumerate() {
+        for (k, (shape, (centre, angle))) in shapes.iter().zip(placed).enumerate() {
             let body = RigidBodyBuilder::dynamic()
                 .pose(Pose::new(vec2(*centre), *angle as Real))
                 .can_sleep(false)
@@ -421,7 +483,6 @@ impl Simulation {
             );
         }
 
-        let posts = config.posts.posts();
         let mut post_colliders = Vec::with_capacity(posts.len());
         for (k, post) in posts.iter().enumerate() {
             let body = world
@@ -440,54 +501,19 @@ impl Simulation {
             );
         }
 
-        Ok(Self {
-            ground: GroundModel::new(config.medium, i.regularization),
-            config,
+        Self {
             world,
-            shapes,
             segments,
             servos,
             wheels,
-            posts,
             post_colliders,
-            time: 0.0,
-            steps: 0,
-            contacts: Vec::new(),
-            tracking: TrackingSums::default(),
-        })
+        }
     }
 
-    /// The configuration this simulation was built from.
-    pub fn config(&self) -> &PhysicsConfig {
-        &self.config
-    }
-
-    /// Simulated time in s.
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
-    /// Number of steps taken.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-
-    /// The posts, in layout order.
-    pub fn posts(&self) -> &[Post] {
-        &self.posts
-    }
-
-    /// The segments' shapes, head first.
-    pub fn shapes(&self) -> &[Segment] {
-        &self.shapes
-    }
-
-    /// Advances one step of [`Integrator::dt`].
-    pub fn step(&mut self) -> Result<(), SimError> {
-        let dt = self.config.integrator.dt;
-        let t_next = self.time + dt;
-        let n = self.config.robot.joints;
-        let gait = self.config.gait;
+    /// Sets the servo targets and the ground motors for the step to `t_next`, and steps.
+    fn step(&mut self, config: &PhysicsConfig, ground: &GroundModel, t_next: f64) {
+        let n = config.robot.joints;
+        let gait = config.gait;
         for (k, &handle) in self.servos.iter().enumerate() {
             let Some(joint) = self.world.impulse_joints.get_mut(handle, false) else {
                 continue;
@@ -512,7 +538,7 @@ impl Simulation {
             };
             let pose = *body.position();
             let local = pose.rotation.inverse() * body.linvel();
-            let resistance = self.ground.resistance(local.as_dvec2());
+            let resistance = ground.resistance(local.as_dvec2());
             let Some(joint) = self.world.impulse_joints.get_mut(wheel, false) else {
                 continue;
             };
@@ -526,17 +552,10 @@ impl Simulation {
                     .set_motor_max_force(axis, resistance.max_force[i] as Real);
             }
         }
-
         self.world.step();
-        self.time = t_next;
-        self.steps += 1;
-        self.collect_contacts(dt);
-        self.record_tracking();
-        self.check_finite()
     }
 
-    fn collect_contacts(&mut self, dt: f64) {
-        self.contacts.clear();
+    fn collect_contacts(&self, dt: f64, contacts: &mut Vec<Contact>) {
         for (post, &collider) in self.post_colliders.iter().enumerate() {
             for pair in self.world.narrow_phase.contact_pairs_with(collider) {
                 let post_is_first = pair.collider1 == collider;
@@ -582,7 +601,7 @@ impl Simulation {
                 if on_segment == DVec2::ZERO {
                     continue;
                 }
-                self.contacts.push(Contact {
+                contacts.push(Contact {
                     segment: segment as usize,
                     post,
                     force: on_segment / dt,
@@ -590,10 +609,94 @@ impl Simulation {
                 });
             }
         }
+    }
+
+    fn body(&self, segment: usize) -> Option<&RigidBody> {
+        self.segments
+            .get(segment)
+            .and_then(|&h| self.world.bodies.get(h))
+    }
+}
+
+impl Simulation {
+    /// The configuration this simulation was built from.
+    pub fn config(&self) -> &PhysicsConfig {
+        &self.config
+    }
+
+    /// Simulated time in s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Number of steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The posts, in layout order.
+    pub fn posts(&self) -> &[Post] {
+        &self.posts
+    }
+
+    /// The segments' shapes, head first.
+    pub fn shapes(&self) -> &[Segment] {
+        &self.shapes
+    }
+
+    /// Advances one step of [`Integrator::dt`].
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let dt = self.config.integrator.dt;
+        let t_next = self.time + dt;
+        self.contacts.clear();
+        match &mut self.solver {
+            Solver::Rapier(robot) => {
+                robot.step(&self.config, &self.ground, t_next);
+                robot.collect_contacts(dt, &mut self.contacts);
+            }
+            Solver::Ideal(body) => {
+                body.step(dt);
+                // One entry per (segment, post), as rapier's pairs give.
+                for f in body.forces() {
+                    match self.contacts.last_mut() {
+                        Some(c) if c.segment == f.segment && c.post == f.post => {
+                            c.force += f.force;
+                            c.point += f.point * f.weight;
+                        }
+                        _ => self.contacts.push(Contact {
+                            segment: f.segment,
+                            post: f.post,
+                            force: f.force,
+                            point: f.point * f.weight,
+                        }),
+                    }
+                }
+                let weights = body.forces();
+                for c in &mut self.contacts {
+                    let w: f64 = weights
+                        .iter()
+                        .filter(|f| f.segment == c.segment && f.post == c.post)
+                        .map(|f| f.weight)
+                        .sum();
+                    if w > 0.0 {
+                        c.point /= w;
+                    }
+                }
+            }
+        }
+        self.time = t_next;
+        self.steps += 1;
         self.contacts.sort_by_key(|c| (c.segment, c.post));
+        self.record_tracking();
+        self.check_finite()
     }
 
     fn record_tracking(&mut self) {
+        if matches!(self.solver, Solver::Ideal(_)) {
+            // The shape is the gait's by construction: nothing to track.
+            self.tracking.count += self.config.robot.joints as u64;
+            return;
+        }
         let n = self.config.robot.joints;
         for k in 1..=n {
             let err = (self.joint_angle(k) - self.config.gait.angle(k, n, self.time)).abs();
@@ -604,11 +707,8 @@ impl Simulation {
     }
 
     fn check_finite(&self) -> Result<(), SimError> {
-        for &h in &self.segments {
-            let Some(body) = self.world.bodies.get(h) else {
-                continue;
-            };
-            if !(body.translation().is_finite() && body.linvel().is_finite()) {
+        for k in 0..self.shapes.len() {
+            if !(self.segment_pose(k).0.is_finite() && self.segment_velocity(k).is_finite()) {
                 return Err(SimError::NonFinite {
                     time: self.time,
                     what: "a segment's position or velocity",
@@ -618,29 +718,29 @@ impl Simulation {
         Ok(())
     }
 
-    fn body(&self, segment: usize) -> Option<&RigidBody> {
-        self.segments
-            .get(segment)
-            .and_then(|&h| self.world.bodies.get(h))
-    }
-
     /// Centre `(x, z)` in m and axis direction (unit vector toward the head) of `segment`.
     pub fn segment_pose(&self, segment: usize) -> (DVec2, DVec2) {
-        self.body(segment).map_or((DVec2::ZERO, DVec2::Y), |b| {
-            let rot = b.rotation();
-            (
-                b.translation().as_dvec2(),
-                DVec2::new(rot.re as f64, rot.im as f64),
-            )
-        })
+        match &self.solver {
+            Solver::Rapier(robot) => robot.body(segment).map_or((DVec2::ZERO, DVec2::Y), |b| {
+                let rot = b.rotation();
+                (
+                    b.translation().as_dvec2(),
+                    DVec2::new(rot.re as f64, rot.im as f64),
+                )
+            }),
+            Solver::Ideal(body) => body.pose(segment),
+        }
     }
 
     /// Velocity `(x, z)` of `segment`'s centre of mass, in m/s.
     pub fn segment_velocity(&self, segment: usize) -> DVec2 {
-        self.body(segment)
-            .map_or(DVec2::ZERO, |b| b.linvel().as_dvec2())
+        match &self.solver {
+            Solver::Rapier(robot) => robot
+                .body(segment)
+                .map_or(DVec2::ZERO, |b| b.linvel().as_dvec2()),
+            Solver::Ideal(body) => body.velocity(segment),
+        }
     }
-
     /// A point on `segment` at `offset` m along its axis from its centre, in world `(x, z)`.
     pub fn segment_point(&self, segment: usize, offset: f64) -> DVec2 {
         let (centre, axis) = self.segment_pose(segment);
@@ -678,11 +778,16 @@ impl Simulation {
     /// Sets every segment's velocity to `velocity` (m/s) and stops its rotation: starts the
     /// robot sliding, to see the ground law at work.
     pub fn push(&mut self, velocity: DVec2) {
-        for &h in &self.segments {
-            if let Some(body) = self.world.bodies.get_mut(h) {
-                body.set_linvel(vec2(velocity), true);
-                body.set_angvel(0.0, true);
+        match &mut self.solver {
+            Solver::Rapier(robot) => {
+                for &h in &robot.segments {
+                    if let Some(body) = robot.world.bodies.get_mut(h) {
+                        body.set_linvel(vec2(velocity), true);
+                        body.set_angvel(0.0, true);
+                    }
+                }
             }
+            Solver::Ideal(body) => body.push(velocity),
         }
     }
 
@@ -748,11 +853,12 @@ mod tests {
     /// A straight robot (zero amplitude) launched at `v0` along `local` (in the robot's frame:
     /// `x` along the body, `y` along the axles). Returns its mean deceleration over the first
     /// 0.1 s, from momentum, and the law's `sum F / M`.
-    fn slide(local: DVec2, v0: f64) -> (f64, f64) {
+    fn slide(engine: Engine, local: DVec2, v0: f64) -> (f64, f64) {
         let mut config = PhysicsConfig {
             posts: PostLayout::None,
             ..Default::default()
         };
+        config.integrator.engine = engine;
         config.gait.amplitude = 0.0;
         let start = StartPose {
             head: DVec2::ZERO,
@@ -783,22 +889,33 @@ mod tests {
 
     #[test]
     fn a_robot_rolling_along_its_axis_decelerates_as_the_wheel_law_says() {
-        let (measured, law) = slide(DVec2::X, 1.0);
-        assert!((measured / law - 1.0).abs() < 0.03, "{measured} vs {law}");
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let (measured, law) = slide(engine, DVec2::X, 1.0);
+            assert!(
+                (measured / law - 1.0).abs() < 0.03,
+                "{engine:?}: {measured} vs {law}"
+            );
+        }
     }
 
     #[test]
     fn a_robot_pushed_sideways_decelerates_as_the_wheel_law_says() {
-        let (measured, law) = slide(DVec2::Y, 3.0);
-        assert!((measured / law - 1.0).abs() < 0.03, "{measured} vs {law}");
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let (measured, law) = slide(engine, DVec2::Y, 3.0);
+            assert!(
+                (measured / law - 1.0).abs() < 0.03,
+                "{engine:?}: {measured} vs {law}"
+            );
+        }
     }
 
     /// Pushes a straight robot head first into the post and returns the head's contacts.
-    fn head_on_contacts(post_friction: f64, offset: f64) -> Vec<(Contact, DVec2)> {
+    fn head_on_contacts(engine: Engine, post_friction: f64, offset: f64) -> Vec<(Contact, DVec2)> {
         let mut config = PhysicsConfig {
             post_friction,
             ..Default::default()
         };
+        config.integrator.engine = engine;
         config.gait.amplitude = 0.0;
         let start = StartPose {
             head: DVec2::new(offset, -0.06),
@@ -820,45 +937,53 @@ mod tests {
 
     #[test]
     fn frictionless_post_pushes_along_the_normal() {
-        let contacts = head_on_contacts(0.0, 0.02);
-        // The first contact, while only the nose touches: later the head's side can touch too,
-        // and two normal forces at different points add up to a force at neither.
-        let Some((c, _)) = contacts.first() else {
-            panic!("the head never reached the post");
-        };
-        let normal = c.point.normalize();
-        let f = c.force.normalize();
-        assert!(
-            f.dot(normal) > 0.9999,
-            "force {:?} vs normal {normal:?}",
-            c.force
-        );
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let contacts = head_on_contacts(engine, 0.0, 0.02);
+            // The first contact, while only the nose touches: later the head's side can touch
+            // too, and two normal forces at different points add up to a force at neither.
+            let Some((c, _)) = contacts.first() else {
+                panic!("{engine:?}: the head never reached the post");
+            };
+            let normal = c.point.normalize();
+            let f = c.force.normalize();
+            assert!(
+                f.dot(normal) > 0.9999,
+                "{engine:?}: force {:?} vs normal {normal:?}",
+                c.force
+            );
+        }
     }
 
     #[test]
     fn post_friction_opposes_the_sliding_head() {
-        let contacts = head_on_contacts(0.5, 0.02);
-        assert!(!contacts.is_empty(), "the head reaches the post");
-        let (c, _) = contacts[contacts.len() / 2];
-        let normal = c.point.normalize();
-        let pressing = c.force.dot(normal);
-        let tangential = c.force - normal * pressing;
-        assert!(
-            tangential.length() > 0.05 * c.force.length(),
-            "{:?}",
-            c.force
-        );
-        assert!(
-            tangential.length() <= 0.5 * pressing * 1.001,
-            "Coulomb: {:?}",
-            c.force
-        );
-        // The head slides counter-clockwise round the post's right side; friction opposes it.
-        let along = DVec2::new(-normal.y, normal.x);
-        assert!(
-            tangential.dot(along) < 0.0,
-            "friction {tangential:?} along {along:?}"
-        );
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let contacts = head_on_contacts(engine, 0.5, 0.02);
+            assert!(
+                !contacts.is_empty(),
+                "{engine:?}: the head reaches the post"
+            );
+            let (c, _) = contacts[contacts.len() / 2];
+            let normal = c.point.normalize();
+            let pressing = c.force.dot(normal);
+            let tangential = c.force - normal * pressing;
+            assert!(
+                tangential.length() > 0.05 * c.force.length(),
+                "{engine:?}: {:?}",
+                c.force
+            );
+            assert!(
+                tangential.length() <= 0.5 * pressing * 1.001,
+                "{engine:?}: Coulomb: {:?}",
+                c.force
+            );
+            // The head slides counter-clockwise round the post's right side; friction opposes
+            // it.
+            let along = DVec2::new(-normal.y, normal.x);
+            assert!(
+                tangential.dot(along) < 0.0,
+                "{engine:?}: friction {tangential:?} along {along:?}"
+            );
+        }
     }
 
     #[test]

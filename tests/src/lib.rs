@@ -1,7 +1,7 @@
 //! Shared helpers for the cross-crate tests in `tests/tests/`, native and wasm32.
 
 use sim::glam::DVec2;
-use sim::simulation::StartPose;
+use sim::simulation::{Engine, StartPose};
 use sim::{PhysicsConfig, Simulation};
 
 /// A start that sends the head into the single default post within a few seconds.
@@ -15,7 +15,14 @@ pub fn collision_start() -> StartPose {
 /// Steps the default single-post scene `steps` times and folds every segment's position and
 /// axis, bit for bit, into an FNV-1a hash. Also returns how many steps had a post contact.
 pub fn fingerprint(steps: usize) -> (u64, usize) {
-    let Ok(mut sim) = Simulation::new(PhysicsConfig::default(), collision_start()) else {
+    fingerprint_with(Engine::default(), steps)
+}
+
+/// [`fingerprint`] with the robot stepped by `engine`.
+pub fn fingerprint_with(engine: Engine, steps: usize) -> (u64, usize) {
+    let mut config = PhysicsConfig::default();
+    config.integrator.engine = engine;
+    let Ok(mut sim) = Simulation::new(config, collision_start()) else {
         return (0, 0);
     };
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;

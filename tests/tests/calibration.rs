@@ -34,23 +34,23 @@ fn the_default_gait_matches_its_calibrated_figures() {
     let f = simulated();
     // The period is the commanded one, 1/f, to 0.5 %.
     assert!(within(f.period, 1.0 / 0.15, 0.005), "period {}", f.period);
-    // Advance per cycle 39.80 cm at the default step (converged: 39.88), to 1 %.
+    // Advance per cycle 39.76 cm at the default step (converged: 39.62), to 1 %.
     assert!(
-        within(f.advance_per_cycle, 0.3980, 0.01),
+        within(f.advance_per_cycle, 0.3976, 0.01),
         "advance {}",
         f.advance_per_cycle
     );
-    // Head path amplitude 18.58 cm peak to peak (converged: 19.12), to 2 %.
+    // Head path amplitude 19.20 cm peak to peak (converged: 19.20), to 2 %.
     assert!(
-        within(f.lateral_amplitude, 0.1858, 0.02),
+        within(f.lateral_amplitude, 0.1920, 0.02),
         "amplitude {}",
         f.lateral_amplitude
     );
     // Low slip (SPEC §1, finding 1): every marker stays within 5 cm of the head's path, and
-    // on average the tail is 2.2 cm from it, to 15 %.
+    // on average the tail is 2.1 cm from it, to 15 %.
     assert!(f.slip_tail_max < 0.05, "tail slip max {}", f.slip_tail_max);
     assert!(
-        within(f.slip_tail, 0.0218, 0.15),
+        within(f.slip_tail, 0.0206, 0.15),
         "tail slip {}",
         f.slip_tail
     );
@@ -61,7 +61,7 @@ fn the_default_gait_matches_its_calibrated_figures() {
 fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
     let f = simulated();
     // docs/physics.md explains each gap. Speed and advance agree to 6 %; the head swings
-    // 11 % less wide than the robot's (the paper's simulation amplitude is 0.605 rad, the
+    // 8 % less wide than the robot's (the paper's simulation amplitude is 0.605 rad, the
     // robot was commanded 40 degrees).
     assert!(within(f.speed, ROBOT_SPEED, 0.06), "speed {}", f.speed);
     assert!(
@@ -71,7 +71,7 @@ fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
     );
     assert!(within(f.period, ROBOT_PERIOD, 0.02), "period {}", f.period);
     assert!(
-        within(f.lateral_amplitude, ROBOT_AMPLITUDE, 0.13),
+        within(f.lateral_amplitude, ROBOT_AMPLITUDE, 0.10),
         "amplitude {}",
         f.lateral_amplitude
     );

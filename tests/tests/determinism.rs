@@ -1,11 +1,15 @@
 //! The same parameters give bit-identical trajectories: run against itself natively, and
 //! against a golden hash that the wasm32 suite (`tests/tests/wasm.rs`) checks too.
 
-use integration::fingerprint;
+use integration::{fingerprint, fingerprint_with};
+use sim::simulation::Engine;
 
 /// The fingerprint of 600 steps (5 s) of the default single-post scene. Native and wasm32
 /// must both produce it; if the physics changes on purpose, update it here and in `wasm.rs`.
-pub const GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
+pub const GOLDEN: u64 = 0x4006_3a7d_d20e_f80d;
+
+/// The same with the rapier engine.
+pub const RAPIER_GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
 
 #[test]
 fn a_run_repeats_bit_for_bit() {
@@ -21,9 +25,17 @@ fn native_matches_the_golden_fingerprint() {
     assert_eq!(hash, GOLDEN, "native fingerprint is {hash:#x}");
 }
 
+#[test]
+fn rapier_repeats_and_matches_its_golden_fingerprint() {
+    let (a, contacts) = fingerprint_with(Engine::Rapier, 600);
+    assert!(contacts > 0, "the scene should include a post contact");
+    assert_eq!(a, fingerprint_with(Engine::Rapier, 600).0);
+    assert_eq!(a, RAPIER_GOLDEN, "native rapier fingerprint is {a:#x}");
+}
+
 /// The records of four default trials (every measured angle, window and state). Native and
 /// wasm32 must both produce it (`wasm.rs`).
-pub const RECORDS_GOLDEN: u64 = 0xa681_743d_5921_95e9;
+pub const RECORDS_GOLDEN: u64 = 0x50f6_2e69_694f_7919;
 
 #[test]
 fn native_records_match_the_golden_fingerprint() {

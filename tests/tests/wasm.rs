@@ -6,13 +6,22 @@ use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 wasm_bindgen_test_configure!(run_in_browser);
 
 /// Must equal `determinism.rs`'s `GOLDEN`: wasm32 steps the physics bit for bit as natively.
-const GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
+const GOLDEN: u64 = 0x4006_3a7d_d20e_f80d;
+
+/// Must equal `determinism.rs`'s `RAPIER_GOLDEN`.
+const RAPIER_GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_fingerprint() {
     let (hash, contacts) = integration::fingerprint(600);
     assert!(contacts > 0, "the scene should include a post contact");
     assert_eq!(hash, GOLDEN, "wasm fingerprint is {hash:#x}");
+}
+
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_rapier_fingerprint() {
+    let (hash, _) = integration::fingerprint_with(sim::simulation::Engine::Rapier, 600);
+    assert_eq!(hash, RAPIER_GOLDEN, "wasm rapier fingerprint is {hash:#x}");
 }
 
 #[wasm_bindgen_test]
@@ -24,7 +33,7 @@ fn a_bad_config_is_an_error_in_the_browser_too() {
 }
 
 /// Must equal `determinism.rs`'s `RECORDS_GOLDEN`: the measured records match natively too.
-const RECORDS_GOLDEN: u64 = 0xa681_743d_5921_95e9;
+const RECORDS_GOLDEN: u64 = 0x50f6_2e69_694f_7919;
 
 #[wasm_bindgen_test]
 fn wasm_records_match_the_native_fingerprint() {

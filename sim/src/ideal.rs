@@ -1,0 +1,644 @@
+//! The snake with ideal servos: its shape follows the gait exactly, so the whole robot has
+//! three degrees of freedom (the head segment's position and heading) and the solve is 3 x 3.
+//!
+//! Every segment's velocity is linear in the head's velocity `qdot = (V, Omega)`:
+//! `v_i = V + Omega perp(c_i - c_0) + w_i`, `omega_i = Omega + phidot_i`, where `w_i` and
+//! `phidot_i` come from the gait's joint rates alone. Internal (servo) forces then drop out of
+//! the balance of linear momentum and of angular momentum, and each step solves
+//!
+//! `sum_i J_i^T M_i (v_i' - v_i) = dt sum_i J_i^T (F_ground,i(v_i') + F_post,i)`
+//!
+//! for the new velocity `qdot'`. The ground force is implicit, as in the rapier engine: per
+//! segment and per axis it is `-D v'` with the secant damping `D` of [`GroundModel::resistance`]
+//! at the segment's current velocity, capped at the law's largest value. Post contacts are
+//! velocity-level constraints with the same soft, heavily damped law as rapier's
+//! (natural frequency and damping ratio), solved by projected Gauss-Seidel on their few rows.
+//!
+//! The geometry is the rapier engine's: a box and discs per segment, posts as discs.
+
+use crate::arena::Post;
+use crate::gait::Gait;
+use crate::medium::GroundModel;
+use crate::robot::Segment;
+use crate::simulation::PhysicsConfig;
+use glam::{DMat2, DVec2, DVec3};
+
+/// `(cos a, sin a)`.
+fn dir(a: f64) -> DVec2 {
+    let (sin, cos) = libm::sincos(a);
+    DVec2::new(cos, sin)
+}
+
+/// `v` turned by the angle whose `(cos, sin)` is `turn`.
+fn rotate(turn: DVec2, v: DVec2) -> DVec2 {
+    DVec2::new(turn.x * v.x - turn.y * v.y, turn.y * v.x + turn.x * v.y)
+}
+
+/// The quarter turn counter-clockwise of `v`.
+fn perp(v: DVec2) -> DVec2 {
+    DVec2::new(-v.y, v.x)
+}
+
+/// One post contact found at the start of a step.
+#[derive(Clone, Copy, Debug)]
+struct Touch {
+    segment: usize,
+    post: usize,
+    /// The point on the post's surface, m.
+    point: DVec2,
+    /// Unit normal from the post toward the segment.
+    normal: DVec2,
+    /// Surface separation, m: negative when they overlap.
+    separation: f64,
+}
+
+/// The force from one post on one segment over the last step, before grouping.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TouchForce {
+    pub segment: usize,
+    pub post: usize,
+    pub force: DVec2,
+    pub point: DVec2,
+    pub weight: f64,
+}
+
+/// The contact law's settings.
+#[derive(Clone, Copy, Debug)]
+struct ContactLaw {
+    /// Natural frequency, Hz.
+    frequency: f64,
+    /// Damping ratio.
+    damping_ratio: f64,
+    /// Coulomb coefficient between robot and posts.
+    friction: f64,
+}
+
+/// Contacts are kept from this separation on (m), as speculative rows that let the body come
+/// up to the surface within the step but not through it.
+const MARGIN: f64 = 0.002;
+
+/// Gauss-Seidel sweeps over the contact rows.
+const CONTACT_SWEEPS: usize = 30;
+
+/// The robot as one shape-changing body.
+pub(crate) struct IdealBody {
+    shapes: Vec<Segment>,
+    joints: usize,
+    gait: Gait,
+    ground: GroundModel,
+    posts: Vec<Post>,
+    law: ContactLaw,
+    /// Head segment's centre and axis angle (from `+x`).
+    origin: DVec2,
+    angle: f64,
+    /// Head segment's velocity and spin.
+    velocity: DVec2,
+    spin: f64,
+    /// Per segment, at the current time: centre, axis direction, velocity, spin.
+    centres: Vec<DVec2>,
+    axes: Vec<DVec2>,
+    velocities: Vec<DVec2>,
+    spins: Vec<f64>,
+    time: f64,
+    forces: Vec<TouchForce>,
+    /// The robot's reach from the head segment's centre, m: posts farther than this plus
+    /// their radius are skipped.
+    reach: f64,
+}
+
+/// Centres, axes, velocities and spins of every segment for the head at `origin`, `angle`
+/// moving with `velocity`, `spin`, with the joints at the gait's angles and rates at `t`.
+struct Kinematics {
+    centres: Vec<DVec2>,
+    axes: Vec<DVec2>,
+    velocities: Vec<DVec2>,
+    spins: Vec<f64>,
+}
+
+impl IdealBody {
+    /// The body for `config` in the gait's shape at `t = 0`, head segment at `origin` with
+    /// axis `angle` (from `+x`), at rest.
+    pub fn new(config: &PhysicsConfig, shapes: Vec<Segment>, origin: DVec2, angle: f64) -> Self {
+        let i = &config.integrator;
+        let law = ContactLaw {
+            frequency: i.contact_frequency,
+            damping_ratio: i.contact_damping_ratio,
+            friction: config.post_friction,
+        };
+        let ground = GroundModel::new(config.medium, i.regularization);
+        let (joints, gait, posts) = (config.robot.joints, config.gait, config.posts.posts());
+        let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
+        let mut body = Self {
+            shapes,
+            joints,
+            gait,
+            ground,
+            posts,
+            law,
+            origin,
+            angle,
+            velocity: DVec2::ZERO,
+            spin: 0.0,
+            centres: Vec::new(),
+            axes: Vec::new(),
+            velocities: Vec::new(),
+            spins: Vec::new(),
+            time: 0.0,
+            forces: Vec::new(),
+            reach,
+        };
+        let k = body.kinematics(origin, angle, DVec2::ZERO, 0.0, 0.0);
+        body.centres = k.centres;
+        body.axes = k.axes;
+        // At rest: every segment still, whatever the joints' rates.
+        body.velocities = vec![DVec2::ZERO; body.shapes.len()];
+        body.spins = vec![0.0; body.shapes.len()];
+        body
+    }
+
+    fn kinematics(
+        &self,
+        origin: DVec2,
+        angle: f64,
+        velocity: DVec2,
+        spin: f64,
+        t: f64,
+    ) -> Kinematics {
+        let n = self.shapes.len();
+        let mut k = Kinematics {
+            centres: Vec::with_capacity(n),
+            axes: Vec::with_capacity(n),
+            velocities: Vec::with_capacity(n),
+            spins: Vec::with_capacity(n),
+        };
+        let (mut c, mut a, mut v, mut w) = (origin, angle, velocity, spin);
+        let mut d0 = dir(a);
+        k.centres.push(c);
+        k.axes.push(d0);
+        k.velocities.push(v);
+        k.spins.push(w);
+        for i in 1..n {
+            let back = self.shapes[i - 1].span / 2.0;
+            let front = self.shapes[i].span / 2.0;
+            let (joint, joint_v) = (c - d0 * back, v - perp(d0) * (w * back));
+            let (zeta, rate) = self.gait.angle_and_rate(i, self.joints, t);
+            a += zeta;
+            w += rate;
+            let d1 = dir(a);
+            c = joint - d1 * front;
+            v = joint_v - perp(d1) * (w * front);
+            k.centres.push(c);
+            k.axes.push(d1);
+            k.velocities.push(v);
+            k.spins.push(w);
+            d0 = d1;
+        }
+        k
+    }
+
+    /// The contacts between the body as placed by `k` and the posts.
+    fn touches(&self, k: &Kinematics) -> Vec<Touch> {
+        let mut out = Vec::new();
+        for (p, post) in self.posts.iter().enumerate() {
+            if post.centre.distance(k.centres[0]) > self.reach + post.radius + MARGIN {
+                continue;
+            }
+            for (s, shape) in self.shapes.iter().enumerate() {
+                let (centre, axis) = (k.centres[s], k.axes[s]);
+                let mut best: Option<Touch> = None;
+                let mut consider = |closest: DVec2, inside: Option<DVec2>, radius: f64| {
+                    let gap = closest - post.centre;
+                    let (normal, distance) = match inside {
+                        Some(n) => (n, -gap.length()),
+                        None => {
+                            let d = gap.length();
+                            if d < 1e-12 {
+                                return;
+                            }
+                            (gap / d, d)
+                        }
+                    };
+                    let separation = distance - radius - post.radius;
+                    if separation > MARGIN {
+                        return;
+                    }
+                    if best.is_none_or(|b| separation < b.separation) {
+                        best = Some(Touch {
+                            segment: s,
+                            post: p,
+                            point: post.centre + normal * post.radius,
+                            normal,
+                            separation,
+                        });
+                    }
+                };
+                for disc in &shape.discs {
+                    consider(centre + axis * disc.offset, None, disc.radius);
+                }
+                // The box: the closest point to the post's centre.
+                let middle = centre + axis * shape.box_offset;
+                let rel = post.centre - middle;
+                let local = DVec2::new(rel.dot(axis), rel.dot(perp(axis)));
+                let half = DVec2::new(shape.box_half_length, shape.half_width);
+                let clamped = local.clamp(-half, half);
+                if clamped == local {
+                    // The post's centre is inside the box: push out along the nearer side.
+                    let room = half - local.abs();
+                    let out = if room.x < room.y {
+                        axis * -local.x.signum()
+                    } else {
+                        perp(axis) * -local.y.signum()
+                    };
+                    let surface = post.centre - out * room.x.min(room.y);
+                    consider(surface, Some(out), 0.0);
+                } else {
+                    consider(
+                        middle + axis * clamped.x + perp(axis) * clamped.y,
+                        None,
+                        0.0,
+                    );
+                }
+                out.extend(best);
+            }
+        }
+        out
+    }
+
+    /// Advances by `dt`.
+    pub fn step(&mut self, dt: f64) {
+        let t1 = self.time + dt;
+        // The shape at the end of the step, with the head where it is now.
+        let k = self.kinematics(self.origin, self.angle, DVec2::ZERO, 0.0, t1);
+        let mut damping: Vec<(DVec2, DVec2)> = self
+            .axes
+            .iter()
+            .zip(&self.velocities)
+            .map(|(&axis, &v)| {
+                let r = self
+                    .ground
+                    .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
+                (r.damping, r.max_force)
+            })
+            .collect();
+        let touches = self.touches(&k);
+        let mut solution = self.solve(&k, &damping, &touches, dt);
+        // Where the law's cap binds, the damping becomes cap / |v| on that axis, and again.
+        for _ in 0..3 {
+            let mut changed = false;
+            for (s, (d, cap)) in damping.iter_mut().enumerate() {
+                let axis = k.axes[s];
+                let v = solution.velocity(&k, s);
+                let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
+                for (di, (vi, ci)) in [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))] {
+                    if *di * vi.abs() > ci * (1.0 + 1e-9) {
+                        *di = ci / vi.abs();
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+            solution = self.solve(&k, &damping, &touches, dt);
+        }
+        self.velocity = DVec2::new(solution.qdot.x, solution.qdot.y);
+        self.spin = solution.qdot.z;
+        // The shape at t1 moved rigidly by the head's step: turned about the head segment's
+        // centre by spin dt, and carried by velocity dt.
+        let turn_by = self.spin * dt;
+        let turn = dir(turn_by);
+        let old_origin = self.origin;
+        self.origin += self.velocity * dt;
+        self.angle += turn_by;
+        self.time = t1;
+        for s in 0..self.shapes.len() {
+            let offset = rotate(turn, k.centres[s] - old_origin);
+            self.centres[s] = self.origin + offset;
+            self.axes[s] = rotate(turn, k.axes[s]);
+            self.velocities[s] =
+                self.velocity + perp(offset) * self.spin + rotate(turn, k.velocities[s]);
+            self.spins[s] = k.spins[s] + self.spin;
+        }
+        self.forces = solution
+            .impulses
+            .iter()
+            .zip(&touches)
+            .filter(|(j, _)| j.x != 0.0 || j.y != 0.0)
+            .map(|(j, t)| TouchForce {
+                segment: t.segment,
+                post: t.post,
+                force: (t.normal * j.x + perp(t.normal) * j.y) / dt,
+                point: t.point,
+                weight: j.x.abs(),
+            })
+            .collect();
+    }
+
+    /// The new head velocity for the given ground damping and contacts.
+    fn solve(
+        &self,
+        k: &Kinematics,
+        damping: &[(DVec2, DVec2)],
+        touches: &[Touch],
+        dt: f64,
+    ) -> Solution {
+        // A qdot = b, A = sum J^T (M + dt C) J, b = sum J^T (M v_old - (M + dt C) w).
+        let mut a_vv = DMat2::ZERO;
+        let mut a_vw = DVec2::ZERO;
+        let mut a_ww = 0.0;
+        let mut b_v = DVec2::ZERO;
+        let mut b_w = 0.0;
+        for (s, shape) in self.shapes.iter().enumerate() {
+            let axis = k.axes[s];
+            let side = perp(axis);
+            let (d, _) = damping[s];
+            let m = shape.mass;
+            let kk = DMat2::from_diagonal(DVec2::splat(m))
+                + (outer(axis, axis) * d.x + outer(side, side) * d.y) * dt;
+            let g = perp(k.centres[s] - k.centres[0]);
+            let kg = kk * g;
+            a_vv += kk;
+            a_vw += kg;
+            a_ww += g.dot(kg) + shape.inertia;
+            let lin = self.velocities[s] * m - kk * k.velocities[s];
+            b_v += lin;
+            b_w += g.dot(lin) + shape.inertia * (self.spins[s] - k.spins[s]);
+        }
+        let a = Sym3::new(a_vv, a_vw, a_ww);
+        let b = DVec3::new(b_v.x, b_v.y, b_w);
+        let free = a.solve(b);
+        let mut impulses = vec![DVec2::ZERO; touches.len()];
+        if touches.is_empty() {
+            return Solution {
+                qdot: free,
+                impulses,
+            };
+        }
+        // Rows: normal (and, with friction, tangent) per touch. G q + e is the row's velocity.
+        struct Row {
+            g: DVec3,
+            e: f64,
+            bias: f64,
+            soft: f64,
+            touch: usize,
+            tangent: bool,
+        }
+        let omega = std::f64::consts::TAU * self.law.frequency;
+        let a1 = 2.0 * self.law.damping_ratio + dt * omega;
+        let a2 = dt * omega * a1;
+        let mut rows = Vec::new();
+        for (c, t) in touches.iter().enumerate() {
+            let s = t.segment;
+            let arm = t.point - k.centres[0];
+            let local_arm = t.point - k.centres[s];
+            let shape_velocity = k.velocities[s] + perp(local_arm) * k.spins[s];
+            let mut push = |dirn: DVec2, tangent: bool| {
+                let g = DVec3::new(dirn.x, dirn.y, perp(arm).dot(dirn));
+                let e = dirn.dot(shape_velocity);
+                let (bias, soft) = if tangent {
+                    (0.0, 0.0)
+                } else if t.separation > 0.0 {
+                    // Speculative: may close the gap, not more.
+                    (t.separation / dt, 0.0)
+                } else {
+                    (omega / a1 * t.separation, 1.0 / a2)
+                };
+                rows.push(Row {
+                    g,
+                    e,
+                    bias,
+                    soft,
+                    touch: c,
+                    tangent,
+                });
+            };
+            push(t.normal, false);
+            if self.law.friction > 0.0 {
+                push(perp(t.normal), true);
+            }
+        }
+        // Delassus operator W = G A^-1 G^T, and the free velocities.
+        let inv_g: Vec<DVec3> = rows.iter().map(|r| a.solve(r.g)).collect();
+        let m = rows.len();
+        let mut w = vec![0.0; m * m];
+        for i in 0..m {
+            for j in 0..m {
+                w[i * m + j] = rows[i].g.dot(inv_g[j]);
+            }
+        }
+        let free_v: Vec<f64> = rows.iter().map(|r| r.g.dot(free) + r.e).collect();
+        let mut lambda = vec![0.0; m];
+        for _ in 0..CONTACT_SWEEPS {
+            for i in 0..m {
+                let mut v = free_v[i] + rows[i].bias;
+                for j in 0..m {
+                    v += w[i * m + j] * lambda[j];
+                }
+                let diag = w[i * m + i] * (1.0 + rows[i].soft);
+                if diag <= 0.0 {
+                    continue;
+                }
+                let proposed = lambda[i] - (v + rows[i].soft * w[i * m + i] * lambda[i]) / diag;
+                lambda[i] = if rows[i].tangent {
+                    // The normal row is the one before.
+                    let limit = self.law.friction * lambda[i - 1];
+                    proposed.clamp(-limit, limit)
+                } else {
+                    proposed.max(0.0)
+                };
+            }
+        }
+        let mut qdot = free;
+        for (i, row) in rows.iter().enumerate() {
+            qdot += inv_g[i] * lambda[i];
+            let slot = &mut impulses[row.touch];
+            if row.tangent {
+                slot.y = lambda[i];
+            } else {
+                slot.x = lambda[i];
+            }
+        }
+        Solution { qdot, impulses }
+    }
+
+    /// Segment `s`'s centre and axis direction.
+    pub fn pose(&self, s: usize) -> (DVec2, DVec2) {
+        (self.centres[s], self.axes[s])
+    }
+
+    /// Segment `s`'s velocity.
+    pub fn velocity(&self, s: usize) -> DVec2 {
+        self.velocities[s]
+    }
+
+    /// Sets every segment moving at `velocity` without spin.
+    pub fn push(&mut self, velocity: DVec2) {
+        self.velocity = velocity;
+        self.spin = 0.0;
+        self.velocities.iter_mut().for_each(|v| *v = velocity);
+        self.spins.iter_mut().for_each(|w| *w = 0.0);
+    }
+
+    /// The post forces of the last step.
+    pub fn forces(&self) -> &[TouchForce] {
+        &self.forces
+    }
+}
+
+struct Solution {
+    qdot: DVec3,
+    /// Per touch: (normal, tangent) impulse.
+    impulses: Vec<DVec2>,
+}
+
+impl Solution {
+    fn velocity(&self, k: &Kinematics, s: usize) -> DVec2 {
+        DVec2::new(self.qdot.x, self.qdot.y)
+            + perp(k.centres[s] - k.centres[0]) * self.qdot.z
+            + k.velocities[s]
+    }
+}
+
+fn outer(a: DVec2, b: DVec2) -> DMat2 {
+    DMat2::from_cols(a * b.x, a * b.y)
+}
+
+/// A symmetric positive definite 3 x 3 matrix, factored for solves.
+struct Sym3 {
+    l: [f64; 6],
+}
+
+impl Sym3 {
+    /// `[[a_vv, a_vw], [a_vw^T, a_ww]]`.
+    fn new(a_vv: DMat2, a_vw: DVec2, a_ww: f64) -> Self {
+        // Cholesky: rows (0), (1, 2), (3, 4, 5) of the lower triangle.
+        let a00 = a_vv.x_axis.x;
+        let a10 = a_vv.x_axis.y;
+        let a11 = a_vv.y_axis.y;
+        let l00 = a00.sqrt();
+        let l10 = a10 / l00;
+        let l11 = (a11 - l10 * l10).sqrt();
+        let l20 = a_vw.x / l00;
+        let l21 = (a_vw.y - l20 * l10) / l11;
+        let l22 = (a_ww - l20 * l20 - l21 * l21).sqrt();
+        Self {
+            l: [l00, l10, l11, l20, l21, l22],
+        }
+    }
+
+    fn solve(&self, b: DVec3) -> DVec3 {
+        let [l00, l10, l11, l20, l21, l22] = self.l;
+        let y0 = b.x / l00;
+        let y1 = (b.y - l10 * y0) / l11;
+        let y2 = (b.z - l20 * y0 - l21 * y1) / l22;
+        let x2 = y2 / l22;
+        let x1 = (y1 - l21 * x2) / l11;
+        let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+        DVec3::new(x0, x1, x2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::arena::{Post, PostLayout};
+    use crate::free_run::{self, GaitFigures};
+    use crate::simulation::{Engine, PhysicsConfig, Simulation, StartPose};
+    use glam::DVec2;
+
+    fn free(engine: Engine, dt: f64) -> PhysicsConfig {
+        let mut config = PhysicsConfig {
+            posts: PostLayout::None,
+            ..Default::default()
+        };
+        config.integrator.engine = engine;
+        config.integrator.dt = dt;
+        config
+    }
+
+    fn figures(config: &PhysicsConfig) -> GaitFigures {
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let run = free_run::simulate(config, start, 37.0).expect("free run");
+        free_run::measure(&run.tracks, 7).expect("measurable")
+    }
+
+    #[test]
+    fn the_shape_is_the_gait_at_every_step() {
+        let config = free(Engine::IdealServos, 1.0 / 120.0);
+        let start = StartPose {
+            head: DVec2::new(0.1, -0.2),
+            heading: 0.3,
+        };
+        let mut sim = Simulation::new(config.clone(), start).expect("valid");
+        for _ in 0..300 {
+            sim.step().expect("finite");
+            for k in 1..=12 {
+                let want = config.gait.angle(k, 12, sim.time());
+                assert!((sim.joint_angle(k) - want).abs() < 1e-12, "joint {k}");
+                let front = sim.segment_point(k - 1, -sim.shapes()[k - 1].span / 2.0);
+                assert!((front - sim.joint_position(k)).length() < 1e-12);
+            }
+        }
+        assert_eq!(sim.tracking().max, 0.0);
+        assert!(sim.head().distance(start.head) > 0.05, "the robot moved");
+    }
+
+    /// Two independent solvers of the same physics agree: rapier's thirteen bodies with stiff
+    /// servos, and this 3-degree-of-freedom body.
+    #[test]
+    fn the_engines_agree_on_the_free_gait() {
+        let ideal = figures(&free(Engine::IdealServos, 1.0 / 120.0));
+        let rapier = figures(&free(Engine::Rapier, 1.0 / 120.0));
+        // docs/physics.md: 39.76 against 39.80 cm per cycle; 19.20 against 18.58 cm (rapier's
+        // servos lag, which narrows the path by 3 %).
+        let advance = ideal.advance_per_cycle / rapier.advance_per_cycle - 1.0;
+        assert!(advance.abs() < 0.01, "advance differs by {advance}");
+        let amplitude = ideal.lateral_amplitude / rapier.lateral_amplitude - 1.0;
+        assert!(
+            (0.0..0.06).contains(&amplitude),
+            "amplitude differs by {amplitude}"
+        );
+    }
+
+    /// The point of the implicit solve: a step 16 times the default still gives the converged
+    /// advance (docs/physics.md: within 0.5 % at 1/20 s).
+    #[test]
+    fn a_large_step_keeps_the_advance() {
+        let fine = figures(&free(Engine::IdealServos, 1.0 / 500.0));
+        let coarse = figures(&free(Engine::IdealServos, 1.0 / 20.0));
+        let advance = coarse.advance_per_cycle / fine.advance_per_cycle - 1.0;
+        assert!(advance.abs() < 0.01, "advance off by {advance}");
+        let amplitude = coarse.lateral_amplitude / fine.lateral_amplitude - 1.0;
+        assert!(amplitude.abs() < 0.02, "amplitude off by {amplitude}");
+    }
+
+    #[test]
+    fn a_post_overlapping_a_side_touches_it_along_the_side_normal() {
+        let config = free(Engine::IdealServos, 1.0 / 120.0);
+        let shapes = config.robot.segments();
+        let body = super::IdealBody::new(&config, shapes.clone(), DVec2::ZERO, 0.0);
+        let k = body.kinematics(DVec2::ZERO, 0.0, DVec2::ZERO, 0.0, 0.0);
+        // Head segment along +x at the origin: a post of radius 1 cm whose surface is 1 mm
+        // into the head's +y side, beside the box's middle.
+        let radius = 0.01;
+        let x = shapes[0].box_offset;
+        let post = Post {
+            centre: DVec2::new(x, shapes[0].half_width + radius - 0.001),
+            radius,
+        };
+        let body = super::IdealBody {
+            posts: vec![post],
+            ..body
+        };
+        let touches = body.touches(&k);
+        let head = touches
+            .iter()
+            .find(|t| t.segment == 0)
+            .expect("the head touches");
+        assert!((head.separation + 0.001).abs() < 1e-12, "{head:?}");
+        assert!((head.normal - DVec2::new(0.0, -1.0)).length() < 1e-12);
+        assert!((head.point - DVec2::new(x, shapes[0].half_width - 0.001)).length() < 1e-12);
+    }
+}
