@@ -434,11 +434,15 @@ impl LabApp {
             // Paused, single steps show in the third decimal.
             let digits = if self.paused { 3 } else { 1 };
             ui.label(format!("t = {:.digits$} s", run.sim().time()));
-            let tracking = run.sim().tracking();
-            ui.label(format!(
-                "joint tracking error: {:.2}° rms",
-                tracking.rms.to_degrees()
-            ));
+            if run.sim().config().integrator.engine == sim::simulation::Engine::Rapier {
+                let tracking = run.sim().tracking();
+                ui.label(format!(
+                    "joint tracking error: {:.2}° rms",
+                    tracking.rms.to_degrees()
+                ));
+            } else {
+                ui.label("joints: exactly the gait (ideal servos)");
+            }
         }
         if let Some(message) = &self.message {
             ui.colored_label(ui.visuals().error_fg_color, message);

@@ -2,6 +2,7 @@
 //! that says what it does physically.
 
 use crate::post_editor::PostEditor;
+use sim::simulation::Engine;
 use sim::{Medium, PhysicsConfig, PostLayout, arena::POST_RADIUS};
 
 /// The paper's gaps between post surfaces, cm.
@@ -162,6 +163,24 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             _ => Medium::default(),
         },
     };
+    let engine = &mut physics.integrator.engine;
+    egui::ComboBox::from_label("solver")
+        .selected_text(match engine {
+            Engine::IdealServos => "ideal servos",
+            Engine::Rapier => "rapier2d servos",
+        })
+        .show_ui(ui, |ui| {
+            ui.selectable_value(engine, Engine::IdealServos, "ideal servos")
+                .on_hover_text(
+                    "The joints follow the gait exactly: the robot moves as one shape-changing \
+                     body, solved with the ground and the posts in one step. Fast (the default).",
+                );
+            ui.selectable_value(engine, Engine::Rapier, "rapier2d servos")
+                .on_hover_text(
+                    "Thirteen bodies in rapier2d, each joint a stiff servo that tracks the gait \
+                     to a fraction of a degree. About seven times slower.",
+                );
+        });
     if ui
         .button("Paper's defaults")
         .on_hover_text("Back to the paper's simulation set-up.")

@@ -67,6 +67,17 @@ fn step_until(harness: &mut Lab, text: &str) -> usize {
     panic!("no label containing {text:?} after {MAX_FRAMES} frames");
 }
 
+/// Steps while a widget labelled `text` is there (the run's Stop button: until the run ends).
+fn step_while(harness: &mut Lab, text: &str) -> usize {
+    for frame in 0..MAX_FRAMES {
+        if harness.query_by_label(text).is_none() {
+            return frame;
+        }
+        harness.step();
+    }
+    panic!("{text:?} still there after {MAX_FRAMES} frames");
+}
+
 #[test]
 fn change_a_parameter_press_run_and_results_appear() {
     let mut harness = lab_with_trials(10);
@@ -85,8 +96,10 @@ fn change_a_parameter_press_run_and_results_appear() {
     harness
         .get_by_label("Results: distributions and fits")
         .click();
-    let frames = step_until(&mut harness, "(95 % bootstrap interval), over");
-    assert!(frames > 0, "results cannot be there before any trial ran");
+    let frames = step_while(&mut harness, "Stop");
+    assert!(frames > 0, "the run cannot finish before any frame");
+    harness.step();
+    harness.get_by_label_contains("(95 % bootstrap interval), over");
     // The quick figures beside the controls and the full ones in the results window.
     assert_eq!(
         harness.query_all_by_label_contains("theta_70 =").count(),

@@ -12,7 +12,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use rayon::prelude::*;
 use sim::ensemble::{Ensemble, MapGrid};
 use sim::glam::DVec2;
-use sim::simulation::StartPose;
+use sim::simulation::{Engine, StartPose};
 use sim::trial::{Placement, Setup};
 use sim::{Medium, PhysicsConfig, PostLayout};
 use std::io::IsTerminal as _;
@@ -203,6 +203,14 @@ enum Ground {
     Viscous,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum Solver {
+    /// Ideal servos: the shape follows the gait exactly (3 degrees of freedom; the default).
+    Ideal,
+    /// rapier2d: thirteen bodies and twelve stiff servo joints.
+    Rapier,
+}
+
 /// The physics every subcommand shares.
 #[derive(Args)]
 struct PhysicsArgs {
@@ -230,6 +238,9 @@ struct PhysicsArgs {
     /// Time step, s.
     #[arg(long)]
     dt: Option<f64>,
+    /// The solver that steps the robot.
+    #[arg(long, value_enum, default_value = "ideal")]
+    engine: Solver,
     /// Longest a trial may run, s.
     #[arg(long, default_value_t = 120.0)]
     time_cap: f64,
@@ -313,6 +324,10 @@ impl PhysicsArgs {
         if let Some(dt) = self.dt {
             config.integrator.dt = dt;
         }
+        config.integrator.engine = match self.engine {
+            Solver::Ideal => Engine::IdealServos,
+            Solver::Rapier => Engine::Rapier,
+        };
         if !(self.time_cap.is_finite() && self.time_cap > 0.0) {
             return Err(format!(
                 "--time-cap must be positive, got {}",
