@@ -1,12 +1,13 @@
 //! Prints the cost of one trial at the default settings: `cargo bench -p sim --bench trial`:
 //! 40 s of free and of single-post stepping, and whole trials (placement, run, measurement)
-//! of the default ensemble from seed 1, the same trials the browser benchmark runs.
+//! of the default ensemble from seed 1, the same trials the browser benchmark runs; for each
+//! engine in the same run, and their ratio.
 //!
 //! No criterion: it would double the build. Each figure is the median of repeated runs, with
 //! the minimum and maximum beside it, because this machine is shared and noisy.
 
 use sim::glam::DVec2;
-use sim::simulation::StartPose;
+use sim::simulation::{Engine, Integrator, StartPose};
 use sim::trial::{Placement, Setup};
 use sim::{PhysicsConfig, PostLayout, Simulation};
 use std::time::Instant;
@@ -39,53 +40,69 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(9);
-    let free = PhysicsConfig {
-        posts: PostLayout::None,
-        ..Default::default()
-    };
-    let single = PhysicsConfig::default();
-    let start = StartPose {
-        head: DVec2::new(-0.10, -0.12),
-        heading: 65f64.to_radians(),
-    };
-    println!(
-        "dt = 1/{:.0} s, {} solver iterations; {repeats} runs each, one core",
-        1.0 / single.integrator.dt,
-        single.integrator.solver_iterations
-    );
-    println!("| trial (40 s) | median ms | min ms | max ms | us per step |");
-    println!("| --- | --- | --- | --- | --- |");
-    for (name, config) in [("free run", &free), ("single post", &single)] {
-        let mut wall = Vec::new();
-        let mut steps = 0;
-        for _ in 0..repeats {
-            let (seconds, n) = run(config, start, 40.0);
-            wall.push(seconds * 1e3);
-            steps = n;
-        }
-        let (median, min, max) = summary(wall);
-        println!(
-            "| {name} | {median:.1} | {min:.1} | {max:.1} | {:.1} |",
-            median * 1e3 / steps as f64
-        );
-    }
     let trials: u64 = std::env::var("BENCH_TRIALS")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(40);
-    let Ok(setup) = Setup::new(PhysicsConfig::default(), 120.0) else {
-        println!("the default set-up failed");
-        return;
+    let start = StartPose {
+        head: DVec2::new(-0.10, -0.12),
+        heading: 65f64.to_radians(),
     };
-    let mut wall = Vec::new();
-    for i in 0..trials {
-        let start = setup.place(Placement::Random, 1, i, 1000);
-        let began = Instant::now();
-        let _ = setup.run(i, start);
-        wall.push(began.elapsed().as_secs_f64() * 1e3);
-    }
-    let (median, min, max) = summary(wall);
+    let dt = Integrator::default().dt;
     println!(
-        "| whole trials (seed 1, first {trials} of 1000) | {median:.1} | {min:.1} | {max:.1} | |"
+        "dt = 1/{:.0} s (rapier: {} substeps); {repeats} runs each, one core",
+        1.0 / dt,
+        Integrator::default().solver_iterations
+    );
+    println!("| engine | trial | median ms | min ms | max ms | us per step |");
+    println!("| --- | --- | --- | --- | --- | --- |");
+    let mut medians = Vec::new();
+    for engine in [Engine::IdealServos, Engine::Rapier] {
+        let mut single = PhysicsConfig::default();
+        single.integrator.engine = engine;
+        let free = PhysicsConfig {
+            posts: PostLayout::None,
+            ..single.clone()
+        };
+        let mut row = Vec::new();
+        for (name, config) in [("40 s free run", &free), ("40 s single post", &single)] {
+            let mut wall = Vec::new();
+            let mut steps = 0;
+            for _ in 0..repeats {
+                let (seconds, n) = run(config, start, 40.0);
+                wall.push(seconds * 1e3);
+                steps = n;
+            }
+            let (median, min, max) = summary(wall);
+            println!(
+                "| {engine:?} | {name} | {median:.1} | {min:.1} | {max:.1} | {:.2} |",
+                median * 1e3 / steps as f64
+            );
+            row.push(median);
+        }
+        let Ok(setup) = Setup::new(single, 120.0) else {
+            println!("the default set-up failed");
+            return;
+        };
+        let mut wall = Vec::new();
+        for i in 0..trials {
+            let start = setup.place(Placement::Random, 1, i, 1000);
+            let began = Instant::now();
+            let _ = setup.run(i, start);
+            wall.push(began.elapsed().as_secs_f64() * 1e3);
+        }
+        let (median, min, max) = summary(wall);
+        println!(
+            "| {engine:?} | whole trials (seed 1, first {trials} of 1000) | {median:.1} | {min:.1} | {max:.1} | |"
+        );
+        row.push(median);
+        medians.push(row);
+    }
+    println!();
+    println!(
+        "rapier / ideal servos, same run: free run {:.1}x, single post {:.1}x, whole trials {:.1}x",
+        medians[1][0] / medians[0][0],
+        medians[1][1] / medians[0][1],
+        medians[1][2] / medians[0][2]
     );
 }

@@ -1,16 +1,17 @@
 //! Prints the time-step convergence study of `docs/physics.md`:
 //! `cargo run --release -p sim --example convergence`.
 //!
-//! For each dt it runs a 40 s free run (advance per cycle, the head path's lateral amplitude,
+//! The first table is the default engine (ideal servos), the second rapier's. For each dt it
+//! runs a 40 s free run (advance per cycle, the head path's lateral amplitude,
 //! slip, joint tracking) and 40 s runs into the single post from three fixed starts (the final
 //! heading, and how long the head touched the post). The finest step is the reference. A
-//! second table trades the step against rapier's solver iterations (substeps and PGS sweeps),
-//! to look for a cheaper setting of the same accuracy; a third varies the zero-speed
+//! third table trades the step against rapier's solver iterations (substeps and PGS sweeps),
+//! to look for a cheaper setting of the same accuracy; a fourth varies the zero-speed
 //! regularisation of the ground law at the default step.
 
 use sim::free_run::{self, GaitFigures};
 use sim::glam::DVec2;
-use sim::simulation::{StartPose, Tracking};
+use sim::simulation::{Engine, StartPose, Tracking};
 use sim::{PhysicsConfig, Simulation};
 use std::time::Instant;
 
@@ -43,6 +44,13 @@ struct Row {
     millis: f64,
 }
 
+/// The default configuration with `engine`.
+fn with_engine(engine: Engine) -> PhysicsConfig {
+    let mut config = PhysicsConfig::default();
+    config.integrator.engine = engine;
+    config
+}
+
 fn measure(config: &PhysicsConfig) -> Result<Row, String> {
     let free_start = StartPose {
         head: DVec2::ZERO,
@@ -52,9 +60,9 @@ fn measure(config: &PhysicsConfig) -> Result<Row, String> {
     let free = free_run::simulate(config, free_start, DURATION).map_err(|e| e.to_string())?;
     let millis = began.elapsed().as_secs_f64() * 1e3;
     let figures = free_run::measure(&free.tracks, 7).map_err(|e| e.to_string())?;
-    // The start heading that sends a free run along +z, at the reference step.
-    let heading =
-        free_run::calibrate_heading(&PhysicsConfig::default()).map_err(|e| e.to_string())?;
+    // The start heading that sends a free run along +z, at this engine's default step.
+    let heading = free_run::calibrate_heading(&with_engine(config.integrator.engine))
+        .map_err(|e| e.to_string())?;
     let period = config.gait.period();
     let mut collisions = Vec::new();
     for x in STARTS {
@@ -84,16 +92,16 @@ fn measure(config: &PhysicsConfig) -> Result<Row, String> {
     })
 }
 
-fn main() {
-    let steps = [2000.0, 1000.0, 500.0, 240.0, 120.0, 60.0, 30.0];
+/// Prints the dt table for `engine`; returns the finest step's advance per cycle.
+fn dt_table(engine: Engine, steps: &[f64]) -> f64 {
     let mut rows = Vec::new();
-    for inv in steps {
-        let mut config = PhysicsConfig::default();
+    for &inv in steps {
+        let mut config = with_engine(engine);
         config.integrator.dt = 1.0 / inv;
         match measure(&config) {
             Ok(row) => rows.push((inv, row)),
             Err(err) => {
-                eprintln!("dt = 1/{inv}: {err}");
+                eprintln!("{engine:?}, dt = 1/{inv}: {err}");
                 std::process::exit(1);
             }
         }
@@ -103,8 +111,11 @@ fn main() {
         .iter()
         .map(|x| format!("x = {:+.0} cm: heading (deg), head contact (s)", x * 100.0))
         .collect();
+    println!("{engine:?}:");
+    println!();
     println!(
-        "| dt (s) | advance per cycle (cm) | vs 1/2000 | head amplitude p-p (cm) | slip mid / tail (cm) | joint tracking rms / max (deg) | {} | ms per 40 s free run |",
+        "| dt (s) | advance per cycle (cm) | vs 1/{:.0} | head amplitude p-p (cm) | slip mid / tail (cm) | joint tracking rms / max (deg) | {} | ms per 40 s free run |",
+        steps[0],
         starts.join(" | ")
     );
     println!(
@@ -131,14 +142,26 @@ fn main() {
             row.millis,
         );
     }
+    println!();
+    reference
+}
 
+fn main() {
+    dt_table(
+        Engine::IdealServos,
+        &[2000.0, 1000.0, 500.0, 240.0, 120.0, 60.0, 30.0, 20.0, 15.0],
+    );
+    let reference = dt_table(
+        Engine::Rapier,
+        &[2000.0, 1000.0, 500.0, 240.0, 120.0, 60.0, 30.0],
+    );
     println!();
     println!(
-        "| dt (s) | substeps | PGS sweeps | substep (s) | advance (cm) | vs 1/2000 | amplitude (cm) | tracking rms / max (deg) | x = +9 cm heading (deg) | x = +11 cm heading (deg) | ms per 40 s free run (median of 3) |"
+        "Rapier's solver settings:\n\n| dt (s) | substeps | PGS sweeps | substep (s) | advance (cm) | vs 1/2000 | amplitude (cm) | tracking rms / max (deg) | x = +9 cm heading (deg) | x = +11 cm heading (deg) | ms per 40 s free run (median of 3) |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (inv, substeps, sweeps) in SOLVER_SETTINGS {
-        let mut config = PhysicsConfig::default();
+        let mut config = with_engine(Engine::Rapier);
         config.integrator.dt = 1.0 / inv;
         config.integrator.solver_iterations = substeps;
         config.integrator.pgs_iterations = sweeps;
@@ -171,7 +194,7 @@ fn main() {
 
     println!();
     println!(
-        "| regularisation speed (m/s) | advance per cycle (cm) | head amplitude p-p (cm) | slip tail (cm) |"
+        "Regularisation, default engine:\n\n| regularisation speed (m/s) | advance per cycle (cm) | head amplitude p-p (cm) | slip tail (cm) |"
     );
     println!("| --- | --- | --- | --- |");
     for v_reg in [1e-5, 1e-4, 1e-3] {
