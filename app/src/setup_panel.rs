@@ -178,7 +178,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             ui.selectable_value(engine, Engine::Rapier, "rapier2d servos")
                 .on_hover_text(
                     "Thirteen bodies in rapier2d, each joint a stiff servo that tracks the gait \
-                     to a fraction of a degree. About seven times slower.",
+                     to a fraction of a degree. More than ten times slower.",
                 );
         });
     if ui
