@@ -8,7 +8,10 @@
 //!
 //! `sum_i J_i^T M_i (v_i' - v_i) = dt sum_i J_i^T (F_ground,i(v_i') + F_post,i)`
 //!
-//! for the new velocity `qdot'`. The ground force is implicit, as in the rapier engine: per
+//! for the new velocity `qdot'`, with the old momentum taken at the segments' old positions
+//! and the new one at the positions the step ends in (solved twice, the second time about the
+//! pose the first answer gives), so that no momentum appears from moving the body. The ground
+//! force is implicit, as in the rapier engine: per
 //! segment and per axis it is `-D v'` with the secant damping `D` of [`GroundModel::resistance`]
 //! at the segment's current velocity, capped at the law's largest value. Post contacts are
 //! velocity-level constraints with the same soft, heavily damped law as rapier's
@@ -76,6 +79,10 @@ struct ContactLaw {
 /// Contacts are kept from this separation on (m), as speculative rows that let the body come
 /// up to the surface within the step but not through it.
 const MARGIN: f64 = 0.002;
+
+/// Solves per step: the first about the pose the current velocity predicts, the second about
+/// the pose the first solve's velocity gives.
+const PASSES: usize = 2;
 
 /// Gauss-Seidel sweeps over the contact rows.
 const CONTACT_SWEEPS: usize = 30;
@@ -267,9 +274,11 @@ impl IdealBody {
     /// Advances by `dt`.
     pub fn step(&mut self, dt: f64) {
         let t1 = self.time + dt;
-        // The shape at the end of the step, with the head where it is now.
-        let k = self.kinematics(self.origin, self.angle, DVec2::ZERO, 0.0, t1);
-        let mut damping: Vec<(DVec2, DVec2)> = self
+        // The shape at the end of the step, with the head where its current velocity takes
+        // it: the momentum balance below must be taken about the configuration the step ends
+        // in (to first order), or moving the body afterwards would change its momentum with
+        // no force to do it.
+        let base: Vec<(DVec2, DVec2)> = self
             .axes
             .iter()
             .zip(&self.velocities)
@@ -280,39 +289,66 @@ impl IdealBody {
                 (r.damping, r.max_force)
             })
             .collect();
-        let touches = self.touches(&k);
-        let mut solution = self.solve(&k, &damping, &touches, dt);
-        // Where the law's cap binds, the damping becomes cap / |v| on that axis, and again.
-        for _ in 0..3 {
-            let mut changed = false;
-            for (s, (d, cap)) in damping.iter_mut().enumerate() {
-                let axis = k.axes[s];
-                let v = solution.velocity(&k, s);
-                let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
-                for (di, (vi, ci)) in [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))] {
-                    if *di * vi.abs() > ci * (1.0 + 1e-9) {
-                        *di = ci / vi.abs();
-                        changed = true;
+        // The head's velocity guessed for the step: first the current one, then the solved.
+        let (mut guess_v, mut guess_w) = (self.velocity, self.spin);
+        let mut pass = 0;
+        let (k, touches, solution) = loop {
+            let k = self.kinematics(
+                self.origin + guess_v * dt,
+                self.angle + guess_w * dt,
+                DVec2::ZERO,
+                0.0,
+                t1,
+            );
+            let touches = self.touches(&k);
+            let mut damping = base.clone();
+            let mut solution = self.solve(&k, &damping, &touches, dt);
+            // Where the law's cap binds, the damping becomes cap / |v| on that axis, and
+            // again.
+            for _ in 0..3 {
+                let mut changed = false;
+                for (s, (d, cap)) in damping.iter_mut().enumerate() {
+                    let axis = k.axes[s];
+                    let v = solution.velocity(&k, s);
+                    let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
+                    for (di, (vi, ci)) in
+                        [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))]
+                    {
+                        if *di * vi.abs() > ci * (1.0 + 1e-9) {
+                            *di = ci / vi.abs();
+                            changed = true;
+                        }
                     }
                 }
+                if !changed {
+                    break;
+                }
+                solution = self.solve(&k, &damping, &touches, dt);
             }
-            if !changed {
-                break;
+            pass += 1;
+            if pass == PASSES {
+                break (k, touches, solution);
             }
-            solution = self.solve(&k, &damping, &touches, dt);
-        }
+            guess_v = DVec2::new(solution.qdot.x, solution.qdot.y);
+            guess_w = solution.qdot.z;
+        };
+        // The pose the solve assumed.
+        let (old_velocity, old_spin) = (guess_v, guess_w);
         self.velocity = DVec2::new(solution.qdot.x, solution.qdot.y);
         self.spin = solution.qdot.z;
-        // The shape at t1 moved rigidly by the head's step: turned about the head segment's
-        // centre by spin dt, and carried by velocity dt.
-        let turn_by = self.spin * dt;
-        let turn = dir(turn_by);
-        let old_origin = self.origin;
+        // The solved shape moved rigidly from the predicted head pose to the one the new
+        // velocity gives: turned about the head segment's centre by (new - old spin) dt, and
+        // carried by (new - old velocity) dt. The correction is second order in dt.
+        let turn = dir((self.spin - old_spin) * dt);
+        let predicted = k.centres[0];
         self.origin += self.velocity * dt;
-        self.angle += turn_by;
+        self.angle += self.spin * dt;
+        debug_assert!(
+            (predicted + (self.velocity - old_velocity) * dt - self.origin).length() < 1e-9
+        );
         self.time = t1;
         for s in 0..self.shapes.len() {
-            let offset = rotate(turn, k.centres[s] - old_origin);
+            let offset = rotate(turn, k.centres[s] - predicted);
             self.centres[s] = self.origin + offset;
             self.axes[s] = rotate(turn, k.axes[s]);
             self.velocities[s] =
@@ -342,7 +378,7 @@ impl IdealBody {
         touches: &[Touch],
         dt: f64,
     ) -> Solution {
-        // A qdot = b, A = sum J^T (M + dt C) J, b = sum J^T (M v_old - (M + dt C) w).
+        // A qdot = b, A = sum J^T (M + dt C) J, b = sum J_old^T M v_old - sum J^T (M + dt C) w.
         let mut a_vv = DMat2::ZERO;
         let mut a_vw = DVec2::ZERO;
         let mut a_ww = 0.0;
@@ -360,9 +396,15 @@ impl IdealBody {
             a_vv += kk;
             a_vw += kg;
             a_ww += g.dot(kg) + shape.inertia;
-            let lin = self.velocities[s] * m - kk * k.velocities[s];
-            b_v += lin;
-            b_w += g.dot(lin) + shape.inertia * (self.spins[s] - k.spins[s]);
+            // The momentum before the step is taken where the segment was, and the unknown
+            // one where the step leaves it, so that the balance of angular momentum is exact
+            // for the positions the steps go through.
+            let before = self.velocities[s] * m;
+            let was = perp(self.centres[s] - k.centres[0]);
+            let shape_part = kk * k.velocities[s];
+            b_v += before - shape_part;
+            b_w +=
+                was.dot(before) - g.dot(shape_part) + shape.inertia * (self.spins[s] - k.spins[s]);
         }
         let a = Sym3::new(a_vv, a_vw, a_ww);
         let b = DVec3::new(b_v.x, b_v.y, b_w);
@@ -591,7 +633,7 @@ mod tests {
     fn the_engines_agree_on_the_free_gait() {
         let ideal = figures(&free(Engine::IdealServos, 1.0 / 120.0));
         let rapier = figures(&free(Engine::Rapier, 1.0 / 120.0));
-        // docs/physics.md: 39.76 against 39.80 cm per cycle; 19.20 against 18.58 cm (rapier's
+        // docs/physics.md: 39.61 against 39.80 cm per cycle; 19.22 against 18.58 cm (rapier's
         // servos lag, which narrows the path by 3 %).
         let advance = ideal.advance_per_cycle / rapier.advance_per_cycle - 1.0;
         assert!(advance.abs() < 0.01, "advance differs by {advance}");
@@ -603,7 +645,7 @@ mod tests {
     }
 
     /// The point of the implicit solve: a step 16 times the default still gives the converged
-    /// advance (docs/physics.md: within 0.5 % at 1/20 s).
+    /// advance (docs/physics.md: within 0.1 % at 1/20 s).
     #[test]
     fn a_large_step_keeps_the_advance() {
         let fine = figures(&free(Engine::IdealServos, 1.0 / 500.0));
@@ -612,6 +654,65 @@ mod tests {
         assert!(advance.abs() < 0.01, "advance off by {advance}");
         let amplitude = coarse.lateral_amplitude / fine.lateral_amplitude - 1.0;
         assert!(amplitude.abs() < 0.02, "amplitude off by {amplitude}");
+    }
+
+    /// Runs 10 s with the ground all but gone (viscous drag scaled to a reference speed of
+    /// 1e9 m/s: about 1e-10 N s/m) at step `dt`. Returns how far the centre of mass drifted,
+    /// the largest linear and angular momentum (about the centre of mass) on the way, and how
+    /// far the head swung.
+    fn drift_without_ground(dt: f64) -> (f64, f64, f64, f64) {
+        let mut config = free(Engine::IdealServos, dt);
+        config.medium = crate::medium::Medium::Viscous {
+            reference_speed: 1e9,
+        };
+        let shapes = config.robot.segments();
+        let mut body = super::IdealBody::new(&config, shapes.clone(), DVec2::ZERO, 0.3);
+        let mass: f64 = shapes.iter().map(|s| s.mass).sum();
+        let centre = |b: &super::IdealBody| -> DVec2 {
+            (0..shapes.len())
+                .map(|k| b.pose(k).0 * shapes[k].mass)
+                .sum::<DVec2>()
+                / mass
+        };
+        let start = centre(&body);
+        let (mut linear, mut angular, mut swing) = (0.0f64, 0.0f64, 0.0f64);
+        while body.time < 10.0 {
+            body.step(dt);
+            let c = centre(&body);
+            let p: DVec2 = (0..shapes.len())
+                .map(|k| body.velocity(k) * shapes[k].mass)
+                .sum();
+            let l: f64 = (0..shapes.len())
+                .map(|k| {
+                    let s = &shapes[k];
+                    (body.pose(k).0 - c).perp_dot(body.velocity(k)) * s.mass
+                        + s.inertia * body.spins[k]
+                })
+                .sum();
+            linear = linear.max(p.length());
+            angular = angular.max(l.abs());
+            swing = swing.max(body.pose(0).0.distance(start));
+        }
+        (centre(&body).distance(start), linear, angular, swing)
+    }
+
+    /// With no external force the undulating body keeps its momentum (zero) to the solver's
+    /// precision, and its centre of mass where it was up to the placement's error, which
+    /// shrinks with the step. A wrong Jacobian or a missing momentum term drifts for good:
+    /// solving about the pose the step starts from moved the centre by 1.2 m in 10 s.
+    #[test]
+    fn without_ground_momentum_stays_zero_and_the_centre_of_mass_stays_put() {
+        let (drift, linear, angular, swing) = drift_without_ground(1.0 / 120.0);
+        let (fine_drift, ..) = drift_without_ground(1.0 / 480.0);
+        assert!(swing > 0.02, "the head swings {swing} m");
+        // A segment's momentum scale: 0.07 kg x 3 cm/s = 2e-3 kg m/s (x 5 cm for angular).
+        assert!(linear < 1e-7, "linear momentum {linear}");
+        assert!(angular < 1e-8, "angular momentum {angular}");
+        assert!(drift < 2e-3, "the centre of mass drifted {drift} m");
+        assert!(
+            fine_drift < drift / 3.0,
+            "{fine_drift} at 1/480 s, {drift} at 1/120 s"
+        );
     }
 
     #[test]

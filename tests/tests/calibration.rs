@@ -34,15 +34,15 @@ fn the_default_gait_matches_its_calibrated_figures() {
     let f = simulated();
     // The period is the commanded one, 1/f, to 0.5 %.
     assert!(within(f.period, 1.0 / 0.15, 0.005), "period {}", f.period);
-    // Advance per cycle 39.76 cm at the default step (converged: 39.62), to 1 %.
+    // Advance per cycle 39.61 cm at the default step (converged: 39.61), to 1 %.
     assert!(
-        within(f.advance_per_cycle, 0.3976, 0.01),
+        within(f.advance_per_cycle, 0.3961, 0.01),
         "advance {}",
         f.advance_per_cycle
     );
-    // Head path amplitude 19.20 cm peak to peak (converged: 19.20), to 2 %.
+    // Head path amplitude 19.22 cm peak to peak (converged: 19.21), to 2 %.
     assert!(
-        within(f.lateral_amplitude, 0.1920, 0.02),
+        within(f.lateral_amplitude, 0.1922, 0.02),
         "amplitude {}",
         f.lateral_amplitude
     );
@@ -50,7 +50,7 @@ fn the_default_gait_matches_its_calibrated_figures() {
     // on average the tail is 2.1 cm from it, to 15 %.
     assert!(f.slip_tail_max < 0.05, "tail slip max {}", f.slip_tail_max);
     assert!(
-        within(f.slip_tail, 0.0206, 0.15),
+        within(f.slip_tail, 0.0213, 0.15),
         "tail slip {}",
         f.slip_tail
     );

@@ -6,7 +6,7 @@ use sim::simulation::Engine;
 
 /// The fingerprint of 600 steps (5 s) of the default single-post scene. Native and wasm32
 /// must both produce it; if the physics changes on purpose, update it here and in `wasm.rs`.
-pub const GOLDEN: u64 = 0x4006_3a7d_d20e_f80d;
+pub const GOLDEN: u64 = 0x7e7b_c3e0_d1c3_fa51;
 
 /// The same with the rapier engine.
 pub const RAPIER_GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
@@ -35,7 +35,7 @@ fn rapier_repeats_and_matches_its_golden_fingerprint() {
 
 /// The records of four default trials (every measured angle, window and state). Native and
 /// wasm32 must both produce it (`wasm.rs`).
-pub const RECORDS_GOLDEN: u64 = 0x50f6_2e69_694f_7919;
+pub const RECORDS_GOLDEN: u64 = 0x3c9e_821e_fb5b_d1e7;
 
 #[test]
 fn native_records_match_the_golden_fingerprint() {

@@ -6,7 +6,7 @@ use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 wasm_bindgen_test_configure!(run_in_browser);
 
 /// Must equal `determinism.rs`'s `GOLDEN`: wasm32 steps the physics bit for bit as natively.
-const GOLDEN: u64 = 0x4006_3a7d_d20e_f80d;
+const GOLDEN: u64 = 0x7e7b_c3e0_d1c3_fa51;
 
 /// Must equal `determinism.rs`'s `RAPIER_GOLDEN`.
 const RAPIER_GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
@@ -33,7 +33,7 @@ fn a_bad_config_is_an_error_in_the_browser_too() {
 }
 
 /// Must equal `determinism.rs`'s `RECORDS_GOLDEN`: the measured records match natively too.
-const RECORDS_GOLDEN: u64 = 0x50f6_2e69_694f_7919;
+const RECORDS_GOLDEN: u64 = 0x3c9e_821e_fb5b_d1e7;
 
 #[wasm_bindgen_test]
 fn wasm_records_match_the_native_fingerprint() {
