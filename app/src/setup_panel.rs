@@ -3,6 +3,11 @@
 
 use crate::post_editor::PostEditor;
 use sim::simulation::Engine;
+
+/// The joint amplitude (degrees) above which non-neighbouring joint discs of the default robot
+/// overlap during the gait: 0.75 cm apart at 58°, overlapping by 0.28 cm at 59°
+/// (`docs/physics.md`).
+const SELF_CONTACT_AMPLITUDE_DEG: f64 = 58.0;
 use sim::{Medium, PhysicsConfig, PostLayout, arena::POST_RADIUS};
 
 /// The paper's gaps between post surfaces, cm.
@@ -131,6 +136,18 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
         .changed()
     {
         physics.gait.amplitude = degrees.to_radians();
+    }
+    if physics.integrator.engine == Engine::IdealServos
+        && physics.gait.amplitude > SELF_CONTACT_AMPLITUDE_DEG.to_radians()
+    {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            format!(
+                "Above about {SELF_CONTACT_AMPLITUDE_DEG:.0}° the body curls into itself, and the \
+                 ideal-servo solver lets it pass through (it has no self-contact). Choose \
+                 rapier2d servos to see it collide with itself."
+            ),
+        );
     }
     ui.add(egui::Slider::new(&mut physics.gait.frequency, 0.05..=0.5).text("f (Hz)"))
         .on_hover_text(

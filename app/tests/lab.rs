@@ -151,6 +151,33 @@ fn a_bad_link_is_a_message_and_the_lab_still_runs() {
     harness.get_by_label("Run ensemble");
 }
 
+/// Past 58° of joint amplitude the ideal-servo body passes through itself: the set-up panel
+/// says so, and switching to the rapier solver (which has self-contact) removes the warning.
+#[test]
+fn a_large_amplitude_warns_that_the_ideal_body_passes_through_itself() {
+    let warning = "the body curls into itself";
+    let mut calm = lab(app::link::from_query(
+        "?config=%7B%22physics%22%3A%7B%22gait%22%3A%7B%22amplitude%22%3A0.9%7D%7D%7D",
+    ));
+    calm.step();
+    assert!(
+        calm.query_by_label_contains(warning).is_none(),
+        "52° is fine"
+    );
+    let mut curled = lab(app::link::from_query(
+        "?config=%7B%22physics%22%3A%7B%22gait%22%3A%7B%22amplitude%22%3A1.1%7D%7D%7D",
+    ));
+    curled.step();
+    curled.get_by_label_contains(warning);
+    click(&mut curled, "solver");
+    click(&mut curled, "rapier2d servos");
+    assert_eq!(
+        app(&curled).config().physics.integrator.engine,
+        sim::simulation::Engine::Rapier
+    );
+    assert!(curled.query_by_label_contains(warning).is_none());
+}
+
 #[test]
 fn a_bad_import_is_a_message_and_nothing_is_lost() {
     let mut harness = lab_with_trials(10);
