@@ -55,14 +55,15 @@ struct Touch {
     separation: f64,
 }
 
-/// The force from one post on one segment over the last step, before grouping.
+/// The force from one post on one segment over the last step (at most one per pair: the
+/// deepest of the segment's parts).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TouchForce {
     pub segment: usize,
     pub post: usize,
     pub force: DVec2,
+    /// The contact point on the post's surface.
     pub point: DVec2,
-    pub weight: f64,
 }
 
 /// The contact law's settings.
@@ -123,17 +124,23 @@ struct Kinematics {
 }
 
 impl IdealBody {
-    /// The body for `config` in the gait's shape at `t = 0`, head segment at `origin` with
-    /// axis `angle` (from `+x`), at rest.
-    pub fn new(config: &PhysicsConfig, shapes: Vec<Segment>, origin: DVec2, angle: f64) -> Self {
+    /// The body for `config` (its `shapes`, `posts` and `ground` already worked out) in the
+    /// gait's shape at `t = 0`, head segment at `origin` with axis `angle` (from `+x`), at rest.
+    pub fn new(
+        config: &PhysicsConfig,
+        shapes: Vec<Segment>,
+        posts: Vec<Post>,
+        ground: GroundModel,
+        origin: DVec2,
+        angle: f64,
+    ) -> Self {
         let i = &config.integrator;
         let law = ContactLaw {
             frequency: i.contact_frequency,
             damping_ratio: i.contact_damping_ratio,
             friction: config.post_friction,
         };
-        let ground = GroundModel::new(config.medium, i.regularization);
-        let (joints, gait, posts) = (config.robot.joints, config.gait, config.posts.posts());
+        let (joints, gait) = (config.robot.joints, config.gait);
         let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
         let mut body = Self {
             shapes,
@@ -365,7 +372,6 @@ impl IdealBody {
                 post: t.post,
                 force: (t.normal * j.x + perp(t.normal) * j.y) / dt,
                 point: t.point,
-                weight: j.x.abs(),
             })
             .collect();
     }
@@ -597,6 +603,20 @@ mod tests {
         config
     }
 
+    fn new_body(config: &PhysicsConfig, origin: DVec2, angle: f64) -> super::IdealBody {
+        let ground =
+            crate::medium::GroundModel::new(config.medium, config.integrator.regularization);
+        let posts = config.posts.posts();
+        super::IdealBody::new(
+            config,
+            config.robot.segments(),
+            posts,
+            ground,
+            origin,
+            angle,
+        )
+    }
+
     fn figures(config: &PhysicsConfig) -> GaitFigures {
         let start = StartPose {
             head: DVec2::ZERO,
@@ -666,7 +686,7 @@ mod tests {
             reference_speed: 1e9,
         };
         let shapes = config.robot.segments();
-        let mut body = super::IdealBody::new(&config, shapes.clone(), DVec2::ZERO, 0.3);
+        let mut body = new_body(&config, DVec2::ZERO, 0.3);
         let mass: f64 = shapes.iter().map(|s| s.mass).sum();
         let centre = |b: &super::IdealBody| -> DVec2 {
             (0..shapes.len())
@@ -719,7 +739,7 @@ mod tests {
     fn a_post_overlapping_a_side_touches_it_along_the_side_normal() {
         let config = free(Engine::IdealServos, 1.0 / 120.0);
         let shapes = config.robot.segments();
-        let body = super::IdealBody::new(&config, shapes.clone(), DVec2::ZERO, 0.0);
+        let body = new_body(&config, DVec2::ZERO, 0.0);
         let k = body.kinematics(DVec2::ZERO, 0.0, DVec2::ZERO, 0.0, 0.0);
         // Head segment along +x at the origin: a post of radius 1 cm whose surface is 1 mm
         // into the head's +y side, beside the box's middle.

@@ -353,6 +353,8 @@ impl Simulation {
             Engine::IdealServos => Solver::Ideal(Box::new(IdealBody::new(
                 &config,
                 shapes.clone(),
+                posts.clone(),
+                ground,
                 placed[0].0,
                 placed[0].1,
             ))),
@@ -656,32 +658,13 @@ impl Simulation {
             }
             Solver::Ideal(body) => {
                 body.step(dt);
-                // One entry per (segment, post), as rapier's pairs give.
-                for f in body.forces() {
-                    match self.contacts.last_mut() {
-                        Some(c) if c.segment == f.segment && c.post == f.post => {
-                            c.force += f.force;
-                            c.point += f.point * f.weight;
-                        }
-                        _ => self.contacts.push(Contact {
-                            segment: f.segment,
-                            post: f.post,
-                            force: f.force,
-                            point: f.point * f.weight,
-                        }),
-                    }
-                }
-                let weights = body.forces();
-                for c in &mut self.contacts {
-                    let w: f64 = weights
-                        .iter()
-                        .filter(|f| f.segment == c.segment && f.post == c.post)
-                        .map(|f| f.weight)
-                        .sum();
-                    if w > 0.0 {
-                        c.point /= w;
-                    }
-                }
+                // At most one touch per (segment, post) pair, as rapier's pairs give.
+                self.contacts.extend(body.forces().iter().map(|f| Contact {
+                    segment: f.segment,
+                    post: f.post,
+                    force: f.force,
+                    point: f.point,
+                }));
             }
         }
         self.time = t_next;
