@@ -23,7 +23,7 @@ use crate::arena::Post;
 use crate::gait::Gait;
 use crate::medium::GroundModel;
 use crate::robot::Segment;
-use crate::simulation::PhysicsConfig;
+use crate::simulation::{Contact, PhysicsConfig};
 use glam::{DMat2, DVec2, DVec3};
 
 /// `(cos a, sin a)`.
@@ -53,17 +53,6 @@ struct Touch {
     normal: DVec2,
     /// Surface separation, m: negative when they overlap.
     separation: f64,
-}
-
-/// The force from one post on one segment over the last step (at most one per pair: the
-/// deepest of the segment's parts).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct TouchForce {
-    pub segment: usize,
-    pub post: usize,
-    pub force: DVec2,
-    /// The contact point on the post's surface.
-    pub point: DVec2,
 }
 
 /// The contact law's settings.
@@ -96,26 +85,25 @@ pub(crate) struct IdealBody {
     ground: GroundModel,
     posts: Vec<Post>,
     law: ContactLaw,
-    /// Head segment's centre and axis angle (from `+x`).
-    origin: DVec2,
+    /// Head segment's axis angle (from `+x`), accumulated: its centre is `centres[0]`.
     angle: f64,
-    /// Head segment's velocity and spin.
-    velocity: DVec2,
-    spin: f64,
     /// Per segment, at the current time: centre, axis direction, velocity, spin.
     centres: Vec<DVec2>,
     axes: Vec<DVec2>,
     velocities: Vec<DVec2>,
     spins: Vec<f64>,
     time: f64,
-    forces: Vec<TouchForce>,
+    /// The post forces of the last step, at most one per (segment, post) pair: the deepest
+    /// of the segment's parts.
+    forces: Vec<Contact>,
     /// The robot's reach from the head segment's centre, m: posts farther than this plus
     /// their radius are skipped.
     reach: f64,
 }
 
-/// Centres, axes, velocities and spins of every segment for the head at `origin`, `angle`
-/// moving with `velocity`, `spin`, with the joints at the gait's angles and rates at `t`.
+/// Centres, axes, velocities and spins of every segment for the head segment at `origin`,
+/// `angle` and still, with the joints at the gait's angles and rates at `t`: the velocities
+/// are the shape's own, `w_i` and `phidot_i`.
 struct Kinematics {
     centres: Vec<DVec2>,
     axes: Vec<DVec2>,
@@ -149,10 +137,7 @@ impl IdealBody {
             ground,
             posts,
             law,
-            origin,
             angle,
-            velocity: DVec2::ZERO,
-            spin: 0.0,
             centres: Vec::new(),
             axes: Vec::new(),
             velocities: Vec::new(),
@@ -161,7 +146,7 @@ impl IdealBody {
             forces: Vec::new(),
             reach,
         };
-        let k = body.kinematics(origin, angle, DVec2::ZERO, 0.0, 0.0);
+        let k = body.kinematics(origin, angle, 0.0);
         body.centres = k.centres;
         body.axes = k.axes;
         // At rest: every segment still, whatever the joints' rates.
@@ -170,14 +155,7 @@ impl IdealBody {
         body
     }
 
-    fn kinematics(
-        &self,
-        origin: DVec2,
-        angle: f64,
-        velocity: DVec2,
-        spin: f64,
-        t: f64,
-    ) -> Kinematics {
+    fn kinematics(&self, origin: DVec2, angle: f64, t: f64) -> Kinematics {
         let n = self.shapes.len();
         let mut k = Kinematics {
             centres: Vec::with_capacity(n),
@@ -185,7 +163,7 @@ impl IdealBody {
             velocities: Vec::with_capacity(n),
             spins: Vec::with_capacity(n),
         };
-        let (mut c, mut a, mut v, mut w) = (origin, angle, velocity, spin);
+        let (mut c, mut a, mut v, mut w) = (origin, angle, DVec2::ZERO, 0.0);
         let mut d0 = dir(a);
         k.centres.push(c);
         k.axes.push(d0);
@@ -281,10 +259,7 @@ impl IdealBody {
     /// Advances by `dt`.
     pub fn step(&mut self, dt: f64) {
         let t1 = self.time + dt;
-        // The shape at the end of the step, with the head where its current velocity takes
-        // it: the momentum balance below must be taken about the configuration the step ends
-        // in (to first order), or moving the body afterwards would change its momentum with
-        // no force to do it.
+        // The ground's resistance at the current velocities.
         let base: Vec<(DVec2, DVec2)> = self
             .axes
             .iter()
@@ -296,15 +271,16 @@ impl IdealBody {
                 (r.damping, r.max_force)
             })
             .collect();
-        // The head's velocity guessed for the step: first the current one, then the solved.
-        let (mut guess_v, mut guess_w) = (self.velocity, self.spin);
+        // The shape at the end of the step, with the head where a guess of its velocity takes
+        // it: the momentum balance must be taken about the configuration the step ends in, or
+        // moving the body afterwards would change its momentum with no force to do it. The
+        // guess is first the current velocity, then the solved one.
+        let (mut guess_v, mut guess_w) = (self.velocities[0], self.spins[0]);
         let mut pass = 0;
         let (k, touches, solution) = loop {
             let k = self.kinematics(
-                self.origin + guess_v * dt,
+                self.centres[0] + guess_v * dt,
                 self.angle + guess_w * dt,
-                DVec2::ZERO,
-                0.0,
                 t1,
             );
             let touches = self.touches(&k);
@@ -341,33 +317,32 @@ impl IdealBody {
         };
         // The pose the solve assumed.
         let (old_velocity, old_spin) = (guess_v, guess_w);
-        self.velocity = DVec2::new(solution.qdot.x, solution.qdot.y);
-        self.spin = solution.qdot.z;
+        let (velocity, spin) = (
+            DVec2::new(solution.qdot.x, solution.qdot.y),
+            solution.qdot.z,
+        );
         // The solved shape moved rigidly from the predicted head pose to the one the new
         // velocity gives: turned about the head segment's centre by (new - old spin) dt, and
         // carried by (new - old velocity) dt. The correction is second order in dt.
-        let turn = dir((self.spin - old_spin) * dt);
+        let turn = dir((spin - old_spin) * dt);
         let predicted = k.centres[0];
-        self.origin += self.velocity * dt;
-        self.angle += self.spin * dt;
-        debug_assert!(
-            (predicted + (self.velocity - old_velocity) * dt - self.origin).length() < 1e-9
-        );
+        let origin = self.centres[0] + velocity * dt;
+        self.angle += spin * dt;
+        debug_assert!((predicted + (velocity - old_velocity) * dt - origin).length() < 1e-9);
         self.time = t1;
         for s in 0..self.shapes.len() {
             let offset = rotate(turn, k.centres[s] - predicted);
-            self.centres[s] = self.origin + offset;
+            self.centres[s] = origin + offset;
             self.axes[s] = rotate(turn, k.axes[s]);
-            self.velocities[s] =
-                self.velocity + perp(offset) * self.spin + rotate(turn, k.velocities[s]);
-            self.spins[s] = k.spins[s] + self.spin;
+            self.velocities[s] = velocity + perp(offset) * spin + rotate(turn, k.velocities[s]);
+            self.spins[s] = k.spins[s] + spin;
         }
         self.forces = solution
             .impulses
             .iter()
             .zip(&touches)
             .filter(|(j, _)| j.x != 0.0 || j.y != 0.0)
-            .map(|(j, t)| TouchForce {
+            .map(|(j, t)| Contact {
                 segment: t.segment,
                 post: t.post,
                 force: (t.normal * j.x + perp(t.normal) * j.y) / dt,
@@ -521,14 +496,12 @@ impl IdealBody {
 
     /// Sets every segment moving at `velocity` without spin.
     pub fn push(&mut self, velocity: DVec2) {
-        self.velocity = velocity;
-        self.spin = 0.0;
         self.velocities.iter_mut().for_each(|v| *v = velocity);
         self.spins.iter_mut().for_each(|w| *w = 0.0);
     }
 
     /// The post forces of the last step.
-    pub fn forces(&self) -> &[TouchForce] {
+    pub fn forces(&self) -> &[Contact] {
         &self.forces
     }
 }
@@ -740,7 +713,7 @@ mod tests {
         let config = free(Engine::IdealServos, 1.0 / 120.0);
         let shapes = config.robot.segments();
         let body = new_body(&config, DVec2::ZERO, 0.0);
-        let k = body.kinematics(DVec2::ZERO, 0.0, DVec2::ZERO, 0.0, 0.0);
+        let k = body.kinematics(DVec2::ZERO, 0.0, 0.0);
         // Head segment along +x at the origin: a post of radius 1 cm whose surface is 1 mm
         // into the head's +y side, beside the box's middle.
         let radius = 0.01;

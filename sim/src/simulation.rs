@@ -658,13 +658,7 @@ impl Simulation {
             }
             Solver::Ideal(body) => {
                 body.step(dt);
-                // At most one touch per (segment, post) pair, as rapier's pairs give.
-                self.contacts.extend(body.forces().iter().map(|f| Contact {
-                    segment: f.segment,
-                    post: f.post,
-                    force: f.force,
-                    point: f.point,
-                }));
+                self.contacts.extend_from_slice(body.forces());
             }
         }
         self.time = t_next;
