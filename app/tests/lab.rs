@@ -56,26 +56,15 @@ fn lab_with_trials(trials: u64) -> Lab {
     })
 }
 
-/// Steps frames until a label containing `text` shows; returns the frames it took.
-fn step_until(harness: &mut Lab, text: &str) -> usize {
+/// Steps frames until `done` holds; returns the frames it took. `what` names it for the panic.
+fn step_until(harness: &mut Lab, what: &str, done: impl Fn(&Lab) -> bool) -> usize {
     for frame in 0..MAX_FRAMES {
-        if harness.query_by_label_contains(text).is_some() {
+        if done(harness) {
             return frame;
         }
         harness.step();
     }
-    panic!("no label containing {text:?} after {MAX_FRAMES} frames");
-}
-
-/// Steps while a widget labelled `text` is there (the run's Stop button: until the run ends).
-fn step_while(harness: &mut Lab, text: &str) -> usize {
-    for frame in 0..MAX_FRAMES {
-        if harness.query_by_label(text).is_none() {
-            return frame;
-        }
-        harness.step();
-    }
-    panic!("{text:?} still there after {MAX_FRAMES} frames");
+    panic!("{what}: not after {MAX_FRAMES} frames");
 }
 
 #[test]
@@ -96,7 +85,10 @@ fn change_a_parameter_press_run_and_results_appear() {
     harness
         .get_by_label("Results: distributions and fits")
         .click();
-    let frames = step_while(&mut harness, "Stop");
+    // The run has ended when its Stop button is gone.
+    let frames = step_until(&mut harness, "the run ends", |h| {
+        h.query_by_label("Stop").is_none()
+    });
     assert!(frames > 0, "the run cannot finish before any frame");
     harness.step();
     harness.get_by_label_contains("(95 % bootstrap interval), over");
@@ -210,7 +202,9 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
         app::link::to_query(&config, false)
     );
     let mut harness = lab(app::link::from_query(&query));
-    step_until(&mut harness, "from 2 gaps");
+    step_until(&mut harness, "the sweep's fit", |h| {
+        h.query_by_label_contains("from 2 gaps").is_some()
+    });
     harness.get_by_label_contains("d = 4.0 cm: theta_70 =");
     harness.get_by_label_contains("d = 20.0 cm: theta_70 =");
     // The sweep ran rows of five and has ended, leaving the last gap's set-up.
