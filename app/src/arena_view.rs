@@ -3,9 +3,9 @@
 
 use crate::post_editor::PostEditor;
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
-use sim::ensemble::MapGrid;
+use sim::experiment::ensemble::MapGrid;
+use sim::experiment::trial::PlacementBox;
 use sim::glam::DVec2;
-use sim::trial::PlacementBox;
 use sim::{Post, Simulation};
 
 /// World-to-screen mapping: metres to points, `+z` up the screen.
@@ -248,7 +248,7 @@ fn colour_bar(painter: &egui::Painter, rect: Rect, top: f64, visuals: &egui::Vis
     let height = bar.height() / STEPS as f32;
     for k in 0..STEPS {
         let v = (k as f64 + 0.5) / STEPS as f64;
-        let [r, g, b] = sim::palette::ramp(v);
+        let [r, g, b] = sim::io::palette::ramp(v);
         let y = bar.bottom() - (k as f32 + 1.0) * height;
         painter.rect_filled(
             Rect::from_min_size(
@@ -301,16 +301,16 @@ pub fn distance_to_path(p: DVec2, path: &[DVec2]) -> f64 {
 /// The probability map as an image for a texture, with the shared colour ramp, transparent
 /// where no trial passed.
 /// Also returns the fraction of trials at the top of the colour scale.
-pub fn map_image(ensemble: &sim::ensemble::Ensemble) -> (egui::ColorImage, f64) {
+pub fn map_image(ensemble: &sim::experiment::ensemble::Ensemble) -> (egui::ColorImage, f64) {
     let g = ensemble.grid;
     let p = ensemble.probability();
-    let top = sim::ensemble::colour_scale_of(&p);
+    let top = sim::experiment::ensemble::colour_scale_of(&p);
     let mut pixels = Vec::with_capacity(g.nx * g.nz);
     for j in (0..g.nz).rev() {
         for i in 0..g.nx {
             let v = p[j * g.nx + i];
             pixels.push(if v > 0.0 {
-                let [r, gr, b] = sim::palette::ramp(v / top);
+                let [r, gr, b] = sim::io::palette::ramp(v / top);
                 Color32::from_rgb(r, gr, b)
             } else {
                 Color32::TRANSPARENT

@@ -3,7 +3,7 @@
 //! windows marked.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
-use sim::trial::TrialRun;
+use sim::experiment::trial::TrialRun;
 
 /// Width of a time bin in the force chart, s.
 const BIN: f64 = 0.2;
@@ -114,7 +114,7 @@ impl Inspector {
                 if f <= 0.0 {
                     continue;
                 }
-                let [r, g, bl] = sim::palette::ramp(0.15 + 0.85 * f64::from(f / top.max(1e-9)));
+                let [r, g, bl] = sim::io::palette::ramp(0.15 + 0.85 * f64::from(f / top.max(1e-9)));
                 let cell = Rect::from_min_max(
                     Pos2::new(x(b as f64 * BIN), plot.top() + k as f32 * row),
                     Pos2::new(

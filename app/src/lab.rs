@@ -5,8 +5,8 @@ use crate::live::LiveRun;
 use crate::live_ensemble::LiveEnsemble;
 use crate::pool::TrialPool;
 use crate::states_view::StatesView;
+use sim::experiment::trial::Placement;
 use sim::glam::DVec2;
-use sim::trial::Placement;
 
 /// Receives `(key, value)` status pairs after each frame, for hosts that report them (the web
 /// page sets them as `data-` attributes on the canvas; see the README's test hook).
@@ -104,10 +104,7 @@ fn placed<'o>(
 fn post_radius(posts: &sim::PostLayout) -> f64 {
     match posts {
         sim::PostLayout::Single { radius } | sim::PostLayout::Row { radius, .. } => *radius,
-        other => other
-            .posts()
-            .first()
-            .map_or(sim::arena::POST_RADIUS, |p| p.radius),
+        other => other.posts().first().map_or(sim::POST_RADIUS, |p| p.radius),
     }
 }
 
@@ -207,7 +204,11 @@ pub struct LabApp {
     ensemble_serial: u64,
     /// The last finished single-post ensemble, and which ensemble it was: the reference the
     /// remapping view compares a row with.
-    reference: Option<(sim::trial::Setup, sim::ensemble::Ensemble, u64)>,
+    reference: Option<(
+        sim::experiment::trial::Setup,
+        sim::experiment::ensemble::Ensemble,
+        u64,
+    )>,
     remap: crate::remap_view::RemapView,
     show_remap: bool,
     results: crate::results_view::ResultsView,
@@ -225,7 +226,7 @@ pub struct LabApp {
     save: Option<crate::share::SaveFile>,
     page: Option<String>,
     /// The set-up of the current physics when no ensemble holds one (for the particle model).
-    free_setup: Option<Result<sim::trial::Setup, String>>,
+    free_setup: Option<Result<sim::experiment::trial::Setup, String>>,
     on_link: Option<LinkSink>,
     snapshot: crate::snapshot::Snapshot,
     /// The query last given to `on_link`.
@@ -434,7 +435,7 @@ impl LabApp {
             // Paused, single steps show in the third decimal.
             let digits = if self.paused { 3 } else { 1 };
             ui.label(format!("t = {:.digits$} s", run.sim().time()));
-            if run.sim().config().integrator.engine == sim::simulation::Engine::Rapier {
+            if run.sim().config().integrator.engine == sim::physics::Engine::Rapier {
                 let tracking = run.sim().tracking();
                 ui.label(format!(
                     "joint tracking error: {:.2}° rms",
@@ -707,7 +708,7 @@ impl LabApp {
     }
 
     /// The set-up the particle model uses: the ensemble's, or one built for the live run.
-    fn model_setup(&mut self) -> Result<sim::trial::Setup, String> {
+    fn model_setup(&mut self) -> Result<sim::experiment::trial::Setup, String> {
         if let Some(run) = &self.ensemble {
             return Ok(run.setup().clone());
         }
@@ -715,7 +716,8 @@ impl LabApp {
         let time_cap = self.state.config.time_cap;
         self.free_setup
             .get_or_insert_with(|| {
-                sim::trial::Setup::new(physics.clone(), time_cap).map_err(|e| e.to_string())
+                sim::experiment::trial::Setup::new(physics.clone(), time_cap)
+                    .map_err(|e| e.to_string())
             })
             .clone()
     }
@@ -1129,7 +1131,7 @@ impl LabApp {
 
     /// The sweep's finished gaps so far: the gap between post surfaces (m) and theta_70 (rad)
     /// with its bootstrap interval.
-    pub fn sweep_points(&self) -> Vec<(f64, sim::ensemble::Estimate)> {
+    pub fn sweep_points(&self) -> Vec<(f64, sim::stats::Estimate)> {
         self.sweep
             .points()
             .iter()

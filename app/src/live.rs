@@ -1,7 +1,7 @@
 //! A live, unobstructed-or-not run of the snake that the arena view plays back in real time.
 
 use sim::glam::DVec2;
-use sim::simulation::{SimError, StartPose};
+use sim::physics::{SimError, StartPose};
 use sim::{PhysicsConfig, Simulation};
 
 /// How far behind the post the head starts, in m.
@@ -26,7 +26,7 @@ impl LiveRun {
         let start = StartPose {
             head: DVec2::new(-0.02, -START_DISTANCE),
             // The same heading a trial's set-up calibrates, so the particle model applies.
-            heading: sim::free_run::calibrate_heading(&config)?,
+            heading: sim::experiment::free_run::calibrate_heading(&config)?,
         };
         let sim = Simulation::new(config, start)?;
         let trail = vec![sim.head()];

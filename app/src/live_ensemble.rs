@@ -3,8 +3,9 @@
 //! added to the probability map and the statistics at once.
 
 use crate::pool::{Finished, Job, TrialPool};
-use sim::ensemble::{Ensemble, MapGrid, quantile};
-use sim::trial::{Interaction, Placement, Setup, TrialRun};
+use sim::experiment::trial::{Interaction, Placement, Setup, TrialRun};
+use sim::stats::quantile;
+use sim::{Ensemble, MapGrid};
 use sim::{PhysicsConfig, SimError};
 use web_time::{Duration, Instant};
 

@@ -6,8 +6,8 @@
 //! running now, so stale results from an earlier set-up never reach a new one.
 
 use serde::{Deserialize, Serialize};
-use sim::ensemble::{MapGrid, Summary};
-use sim::trial::{Placement, Setup};
+use sim::experiment::ensemble::{MapGrid, Summary};
+use sim::experiment::trial::{Placement, Setup};
 
 /// One trial for a worker: the job it belongs to, the set-up, and which trial of the ensemble.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -207,7 +207,7 @@ mod native {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
-    use sim::ensemble::Ensemble;
+    use sim::experiment::ensemble::Ensemble;
     use sim::{PhysicsConfig, PostLayout};
 
     fn setup(posts: PostLayout) -> Setup {

@@ -28,7 +28,7 @@ pub struct PostEditor {
 impl Default for PostEditor {
     fn default() -> Self {
         Self {
-            radius: sim::arena::POST_RADIUS,
+            radius: sim::POST_RADIUS,
             snap: true,
             selected: None,
             dragging: None,

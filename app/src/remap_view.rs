@@ -4,9 +4,9 @@
 //! that replaced it.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2};
-use sim::ensemble::Ensemble;
-use sim::remap::Report;
-use sim::trial::Setup;
+use sim::experiment::ensemble::Ensemble;
+use sim::experiment::trial::Setup;
+use sim::model::remap::Report;
 use sim::{PhysicsConfig, PostLayout};
 
 /// Post colours, counted from the post in front: -2, -1, 0, +1, +2.
@@ -40,7 +40,7 @@ impl RemapView {
         let pitch = gap + 2.0 * radius;
         let key = (single.1.len(), row.1.len());
         if self.cached.as_ref().is_none_or(|(k, _)| *k != key) {
-            let report = sim::remap::report(
+            let report = sim::model::remap::report(
                 &row.1.trials,
                 &single.1.trials,
                 &row.0.physics.posts.posts(),
@@ -63,7 +63,7 @@ impl RemapView {
         let head_trials = single
             .1
             .used()
-            .filter(|t| t.interaction == sim::trial::Interaction::Head)
+            .filter(|t| t.interaction == sim::experiment::trial::Interaction::Head)
             .count();
         ui.label(format!(
             "{} of {head_trials} single-post head collisions replaced; {} of those last longer.",

@@ -3,8 +3,8 @@
 //! fractions, |theta| against omega tau_max with its fit, and the tau_max distribution.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
-use sim::ensemble::{Ensemble, Histogram, Statistics};
-use sim::trial::{Interaction, Setup};
+use sim::experiment::trial::{Interaction, Setup};
+use sim::{Ensemble, Histogram, Statistics};
 use web_time::{Duration, Instant};
 
 /// The statistics' bootstrap is not free: recompute at most this often while trials arrive.
@@ -21,7 +21,7 @@ struct Reference {
     label: String,
     theta_all: Histogram,
     trials: usize,
-    theta_70: Option<sim::ensemble::Estimate>,
+    theta_70: Option<sim::stats::Estimate>,
 }
 
 /// The view, with statistics cached for the trials they were computed from.
@@ -162,9 +162,9 @@ impl ResultsView {
             let stats = ensemble.statistics(omega, 1);
             let noisy = self.noise.then(|| {
                 let used: Vec<f64> = ensemble.used().map(|t| t.theta).collect();
-                let mut stream = sim::ensemble::Stream::new(0x5eed);
+                let mut stream = sim::stats::Stream::new(0x5eed);
                 let deg = std::f64::consts::PI / 180.0;
-                sim::ensemble::noisy_theta_histogram(
+                sim::experiment::statistics::noisy_theta_histogram(
                     &used,
                     200,
                     &mut stream,

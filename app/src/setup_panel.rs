@@ -2,13 +2,13 @@
 //! that says what it does physically.
 
 use crate::post_editor::PostEditor;
-use sim::simulation::Engine;
+use sim::physics::Engine;
 
 /// The joint amplitude (degrees) above which non-neighbouring joint discs of the default robot
 /// overlap during the gait: 0.75 cm apart at 58°, overlapping by 0.28 cm at 59°
 /// (`docs/physics.md`).
 const SELF_CONTACT_AMPLITUDE_DEG: f64 = 58.0;
-use sim::{Medium, PhysicsConfig, PostLayout, arena::POST_RADIUS};
+use sim::{Medium, POST_RADIUS, PhysicsConfig, PostLayout};
 
 /// The paper's gaps between post surfaces, cm.
 const PAPER_GAPS_CM: [f64; 3] = [5.7, 6.9, 9.0];
@@ -173,7 +173,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     physics.medium = match kind.as_str() {
         "granular" => Medium::Granular,
         "viscous" => Medium::Viscous {
-            reference_speed: sim::medium::VISCOUS_REFERENCE_SPEED,
+            reference_speed: sim::world::ground::VISCOUS_REFERENCE_SPEED,
         },
         _ => match physics.medium {
             m @ Medium::Wheels { .. } => m,

@@ -1,9 +1,9 @@
 //! Share and export: the set-up as a link, the results as files (trials CSV, summary JSON, the
 //! map as PNG, the set-up as JSON), and a set-up imported from JSON with a clear message on
-//! error. The files are the ones `scatter` writes (`sim::export`).
+//! error. The files are the ones `scatter` writes (`sim::io::export`).
 
-use sim::ensemble::Ensemble;
-use sim::trial::Setup;
+use sim::experiment::ensemble::Ensemble;
+use sim::experiment::trial::Setup;
 
 /// Saves a file for the user: `(name, bytes, MIME type)`; says where it went, or why not. The
 /// web page downloads it; the desktop app writes it to the working directory.
@@ -21,7 +21,7 @@ pub struct Share {
 
 /// The map as PNG bytes.
 fn map_png(setup: &Setup, ensemble: &Ensemble) -> Result<Vec<u8>, String> {
-    let (w, h, rgb) = sim::export::map_rgb(ensemble, setup);
+    let (w, h, rgb) = sim::io::export::map_rgb(ensemble, setup);
     png_bytes(w, h, png::ColorType::Rgb, &rgb)
 }
 
@@ -90,7 +90,7 @@ impl Share {
                     .clicked()
                     && let Some((_, ensemble)) = results
                 {
-                    let csv = sim::export::trials_csv(ensemble);
+                    let csv = sim::io::export::trials_csv(ensemble);
                     file = Some(("trials.csv", Ok(csv.into_bytes()), "text/csv"));
                 }
                 if ui
@@ -101,7 +101,7 @@ impl Share {
                     .clicked()
                     && let Some((setup, ensemble)) = results
                 {
-                    let summary = sim::export::summary_json(setup, ensemble, config.seed, 1000);
+                    let summary = sim::io::export::summary_json(setup, ensemble, config.seed, 1000);
                     let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string());
                     file = Some((
                         "summary.json",

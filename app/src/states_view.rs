@@ -3,10 +3,10 @@
 //! simulated head collisions on the same axes and colour scale, added as trials finish.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2};
-use sim::ensemble::Ensemble;
+use sim::experiment::ensemble::Ensemble;
+use sim::experiment::trial::{Interaction, Setup};
 use sim::glam::DVec2;
-use sim::particle::{Cell, Drive, StateMap};
-use sim::trial::{Interaction, Setup};
+use sim::model::particle::{Cell, Drive, StateMap};
 use sim::{PhysicsConfig, Post};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -53,7 +53,7 @@ fn colour(cell: Cell, top: f64) -> Color32 {
         Cell::Forbidden => FORBIDDEN,
         Cell::Pinned => Color32::WHITE,
         Cell::Duration(w) => {
-            let [r, g, b] = sim::palette::ramp(w / top);
+            let [r, g, b] = sim::io::palette::ramp(w / top);
             Color32::from_rgb(r, g, b)
         }
     }
@@ -74,7 +74,7 @@ impl StatesView {
             .posts
             .posts()
             .first()
-            .map_or(sim::arena::POST_RADIUS, |p| p.radius);
+            .map_or(sim::POST_RADIUS, |p| p.radius);
         let model = Drive::new(setup)
             .map_err(|e| format!("The particle model could not be built: {e}"))
             .map(|drive| {
@@ -256,8 +256,8 @@ impl StatesView {
                 let (Some(eta), Some(phi)) = (t.eta, t.phi) else {
                     continue;
                 };
-                let (eta, phi) = sim::measure::reflect_state(eta, phi);
-                let [r, g, b] = sim::palette::ramp(omega * t.tau_max / model.top);
+                let (eta, phi) = sim::experiment::measure::reflect_state(eta, phi);
+                let [r, g, b] = sim::io::palette::ramp(omega * t.tau_max / model.top);
                 let at = to(eta, phi);
                 points.push((at, t.index));
                 let square = Rect::from_center_size(at, Vec2::splat(6.0));

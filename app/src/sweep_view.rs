@@ -5,8 +5,8 @@
 
 use crate::results_view::axes;
 use egui::{Color32, Stroke};
-use sim::ensemble::Estimate;
-use sim::sweep::InverseGapFit;
+use sim::experiment::sweep::InverseGapFit;
+use sim::stats::Estimate;
 
 /// Gaps offered, cm: the paper's three and a spread around them.
 pub const GAPS_CM: [f64; 7] = [4.0, 5.7, 6.9, 9.0, 12.0, 16.0, 20.0];

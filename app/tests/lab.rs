@@ -165,7 +165,7 @@ fn a_large_amplitude_warns_that_the_ideal_body_passes_through_itself() {
     click(&mut curled, "rapier2d servos");
     assert_eq!(
         app(&curled).config().physics.integrator.engine,
-        sim::simulation::Engine::Rapier
+        sim::physics::Engine::Rapier
     );
     assert!(curled.query_by_label_contains(warning).is_none());
 }
@@ -219,8 +219,9 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
     for (gap, theta_70) in points {
         let mut physics = config.physics.clone();
         physics.posts = sim::PostLayout::row_of_five(gap);
-        let setup = sim::trial::Setup::new(physics, config.time_cap).expect("a set-up");
-        let mut ensemble = sim::ensemble::Ensemble::new(sim::ensemble::MapGrid::default());
+        let setup = sim::experiment::trial::Setup::new(physics, config.time_cap).expect("a set-up");
+        let mut ensemble =
+            sim::experiment::ensemble::Ensemble::new(sim::experiment::ensemble::MapGrid::default());
         for k in 0..config.trials {
             let start = setup.place(config.placement, config.seed, k, config.trials);
             ensemble.add(&setup.run(k, start));

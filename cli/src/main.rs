@@ -10,10 +10,10 @@ mod sweep_cmd;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rayon::prelude::*;
-use sim::ensemble::{Ensemble, MapGrid};
+use sim::experiment::ensemble::{Ensemble, MapGrid};
+use sim::experiment::trial::{Placement, Setup};
 use sim::glam::DVec2;
-use sim::simulation::{Engine, StartPose};
-use sim::trial::{Placement, Setup};
+use sim::physics::{Engine, StartPose};
 use sim::{Medium, PhysicsConfig, PostLayout};
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
@@ -313,7 +313,7 @@ impl PhysicsArgs {
                 Ground::Wheels => Medium::default(),
                 Ground::Granular => Medium::Granular,
                 Ground::Viscous => Medium::Viscous {
-                    reference_speed: sim::medium::VISCOUS_REFERENCE_SPEED,
+                    reference_speed: sim::world::ground::VISCOUS_REFERENCE_SPEED,
                 },
             },
             post_friction: self.post_friction,
@@ -371,10 +371,10 @@ fn write_ensemble(
     noise_resamples: usize,
 ) -> Result<(), String> {
     let omega = setup.physics.gait.omega();
-    let summary = sim::export::summary_json(setup, ensemble, seed, noise_resamples);
-    let statistics: sim::ensemble::Statistics =
+    let summary = sim::io::export::summary_json(setup, ensemble, seed, noise_resamples);
+    let statistics: sim::Statistics =
         serde_json::from_value(summary["statistics"].clone()).map_err(|e| e.to_string())?;
-    let noisy: sim::ensemble::Histogram =
+    let noisy: sim::stats::Histogram =
         serde_json::from_value(summary["theta_all_with_placement_noise"].clone())
             .map_err(|e| e.to_string())?;
     let Some(dir) = &output.out else {
@@ -385,7 +385,7 @@ fn write_ensemble(
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
-    write("trials.csv", sim::export::trials_csv(ensemble))?;
+    write("trials.csv", sim::io::export::trials_csv(ensemble))?;
     write("map.csv", output::map_csv(ensemble))?;
     let shard =
         serde_json::json!({ "schema": "scatter.ensemble/1", "setup": setup, "ensemble": ensemble });
@@ -472,14 +472,16 @@ fn run(cli: Cli) -> Result<(), String> {
                 return Err(format!("--duration must be 14 to 600 s, got {duration}"));
             }
             let config = physics.config()?;
-            let heading = sim::free_run::calibrate_heading(&config).map_err(|e| e.to_string())?;
+            let heading =
+                sim::experiment::free_run::calibrate_heading(&config).map_err(|e| e.to_string())?;
             let start = StartPose {
                 head: DVec2::ZERO,
                 heading,
             };
-            let run =
-                sim::free_run::simulate(&config, start, duration).map_err(|e| e.to_string())?;
-            let figures = sim::free_run::measure(&run.tracks, 7).map_err(|e| e.to_string())?;
+            let run = sim::experiment::free_run::simulate(&config, start, duration)
+                .map_err(|e| e.to_string())?;
+            let figures =
+                sim::experiment::free_run::measure(&run.tracks, 7).map_err(|e| e.to_string())?;
             emit(
                 &output,
                 "free.json",
@@ -596,7 +598,7 @@ fn run(cli: Cli) -> Result<(), String> {
                         c.posts = PostLayout::Row {
                             count: 5,
                             gap: g,
-                            radius: sim::arena::POST_RADIUS,
+                            radius: sim::POST_RADIUS,
                         };
                         c.validate().map_err(|e| e.to_string())?;
                     }

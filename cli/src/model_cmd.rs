@@ -3,10 +3,11 @@
 //! against a single post's).
 
 use crate::plot::{Cell as PlotCell, Layer, Plot};
-use sim::ensemble::{Ensemble, Histogram, pearson};
-use sim::particle::{self, Cell, Drive, Pair, StateMap};
-use sim::remap;
-use sim::trial::Setup;
+use sim::experiment::trial::Setup;
+use sim::model::particle::{self, Cell, Drive, Pair, StateMap};
+use sim::model::remap;
+use sim::stats::pearson;
+use sim::{Ensemble, Histogram};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -39,7 +40,7 @@ fn map_cells(map: &StateMap, top: f64) -> Vec<PlotCell> {
             let rgb = match map.cells[row * map.eta_bins + column] {
                 Cell::Forbidden => FORBIDDEN,
                 Cell::Pinned => PINNED,
-                Cell::Duration(w) => sim::palette::ramp(w / top),
+                Cell::Duration(w) => sim::io::palette::ramp(w / top),
             };
             cells.push((e - de / 2.0, e + de / 2.0, p - dp / 2.0, p + dp / 2.0, rgb));
         }
@@ -92,7 +93,7 @@ fn states_plot(
             e + 2.5,
             p - 1.5,
             p + 1.5,
-            sim::palette::ramp(s[2] / top),
+            sim::io::palette::ramp(s[2] / top),
         ));
     }
     Plot {
@@ -119,7 +120,7 @@ pub fn model(
         .posts
         .posts()
         .first()
-        .map_or(sim::arena::POST_RADIUS, |p| p.radius);
+        .map_or(sim::POST_RADIUS, |p| p.radius);
     let began = std::time::Instant::now();
     let map = drive.state_map(post_radius, eta_bins, phi_bins);
     let seconds = began.elapsed().as_secs_f64();
@@ -206,7 +207,7 @@ fn rms(values: &[f64]) -> Option<f64> {
 fn median(values: &[f64]) -> Option<f64> {
     let mut v: Vec<f64> = values.to_vec();
     v.sort_by(f64::total_cmp);
-    (!v.is_empty()).then(|| sim::ensemble::quantile(&v, 0.5))
+    (!v.is_empty()).then(|| sim::stats::quantile(&v, 0.5))
 }
 
 /// Per reflected-phi bin of `width` degrees over [-90, 90]: the longest simulated and
@@ -215,7 +216,7 @@ fn per_phi(pairs: &[Pair], omega: f64, width: f64) -> Vec<serde_json::Value> {
     let bins = (180.0 / width).round() as usize;
     let mut rows = vec![(f64::NAN, f64::NAN, 0.0, 0usize); bins];
     for p in pairs {
-        let (_, phi) = sim::measure::reflect_state(p.simulated.eta, p.simulated.phi);
+        let (_, phi) = sim::experiment::measure::reflect_state(p.simulated.eta, p.simulated.phi);
         let b = (((phi.to_degrees() + 90.0) / width).floor() as usize).min(bins - 1);
         let sim_w = omega * p.simulated.tau().unwrap_or(0.0);
         let row = &mut rows[b];
@@ -309,9 +310,11 @@ pub fn compare(
         .collect();
     let sim_leave: Vec<f64> = pairs
         .iter()
-        .filter_map(|p| Some(sim::measure::wrap(p.simulated.alpha? - p.simulated.gamma?).abs()))
+        .filter_map(|p| {
+            Some(sim::experiment::measure::wrap(p.simulated.alpha? - p.simulated.gamma?).abs())
+        })
         .collect();
-    let post_radius = posts.first().map_or(sim::arena::POST_RADIUS, |p| p.radius);
+    let post_radius = posts.first().map_or(sim::POST_RADIUS, |p| p.radius);
     let map = drive.state_map(post_radius, 120, 60);
     let summary = serde_json::json!({
         "schema": "scatter.compare/1",
@@ -411,7 +414,7 @@ pub fn compare(
     for (k, &n) in counts.iter().enumerate() {
         if n > 0.0 {
             let (i, j) = ((k % bins) as f64, (k / bins) as f64);
-            let rgb = sim::palette::ramp(0.15 + 0.85 * n / most);
+            let rgb = sim::io::palette::ramp(0.15 + 0.85 * n / most);
             cells.push((i * size, (i + 1.0) * size, j * size, (j + 1.0) * size, rgb));
         }
     }
@@ -504,7 +507,7 @@ pub fn compare(
     let simulated: Vec<[f64; 3]> = pairs
         .iter()
         .filter_map(|p| {
-            let (e, f) = sim::measure::reflect_state(p.simulated.eta, p.simulated.phi);
+            let (e, f) = sim::experiment::measure::reflect_state(p.simulated.eta, p.simulated.phi);
             Some([e, f, omega * p.simulated.tau()?])
         })
         .collect();

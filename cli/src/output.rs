@@ -1,9 +1,9 @@
-//! Files the command line writes: the map CSV and PNG, and the theta plots (trials CSV and the summary come from `sim::export`).
+//! Files the command line writes: the map CSV and PNG, and the theta plots (trials CSV and the summary come from `sim::io::export`).
 
 use crate::plot::{ErrorPoint, Layer, Plot};
-use sim::ensemble::{Ensemble, Histogram, Statistics};
-use sim::trial::Interaction;
-use sim::trial::Setup;
+use sim::experiment::trial::Interaction;
+use sim::experiment::trial::Setup;
+use sim::{Ensemble, Histogram, Statistics};
 use std::path::Path;
 
 /// The probability map as CSV: one line per row of pixels, from the smallest `z`, after a
@@ -23,9 +23,9 @@ pub fn map_csv(ensemble: &Ensemble) -> String {
     out
 }
 
-/// The probability map as a PNG ([`sim::export::map_rgb`]).
+/// The probability map as a PNG ([`sim::io::export::map_rgb`]).
 pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<(), String> {
-    let (w, h, image) = sim::export::map_rgb(ensemble, setup);
+    let (w, h, image) = sim::io::export::map_rgb(ensemble, setup);
     let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
     encoder.set_color(png::ColorType::Rgb);

@@ -1,9 +1,10 @@
 //! `scatter sweep`: the §7 sweeps over gap, amplitude and frequency, with fits and plots.
 
 use crate::plot::{Layer, Plot};
-use sim::ensemble::Estimate;
-use sim::sweep::{IntervalFit, InverseGapFit, SweepPoint};
-use sim::trial::{Placement, Setup};
+use sim::experiment::sweep::{InverseGapFit, SweepPoint};
+use sim::experiment::trial::{Placement, Setup};
+use sim::stats::Estimate;
+use sim::stats::IntervalFit;
 use sim::{PhysicsConfig, PostLayout};
 use std::path::Path;
 
@@ -133,7 +134,7 @@ pub struct Plan<'a> {
 pub fn run(plan: &Plan, out: Option<&Path>) -> Result<(), String> {
     let radius = match plan.base.posts {
         PostLayout::Single { radius } | PostLayout::Row { radius, .. } => radius,
-        _ => sim::arena::POST_RADIUS,
+        _ => sim::POST_RADIUS,
     };
     let mut points = Vec::new();
     let mut number = 0u64;

@@ -2,9 +2,9 @@
 //! `cargo bench -p sim --bench particle`. The median of repeated runs, with the minimum and
 //! maximum, and one trial's cost beside it for scale.
 
-use sim::particle::Drive;
-use sim::trial::Setup;
-use sim::{PhysicsConfig, arena::POST_RADIUS};
+use sim::experiment::trial::Setup;
+use sim::model::particle::Drive;
+use sim::{POST_RADIUS, PhysicsConfig};
 use std::time::Instant;
 
 fn main() {

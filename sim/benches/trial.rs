@@ -6,9 +6,9 @@
 //! No criterion: it would double the build. Each figure is the median of repeated runs, with
 //! the minimum and maximum beside it, because this machine is shared and noisy.
 
+use sim::experiment::trial::{Placement, Setup};
 use sim::glam::DVec2;
-use sim::simulation::{Engine, Integrator, StartPose};
-use sim::trial::{Placement, Setup};
+use sim::physics::{Engine, Integrator, StartPose};
 use sim::{PhysicsConfig, PostLayout, Simulation};
 use std::time::Instant;
 

@@ -6,9 +6,9 @@
 //! variables `AMPLITUDE` (rad) and `PERP_SCALE` override those parameters.
 
 use sim::PhysicsConfig;
-use sim::free_run::{self, GaitFigures};
+use sim::experiment::free_run::{self, GaitFigures};
 use sim::glam::DVec2;
-use sim::simulation::StartPose;
+use sim::physics::StartPose;
 
 /// A table row: the quantity, how to read it from the figures, and its unit.
 type Row = (&'static str, fn(&GaitFigures) -> f64, &'static str);
@@ -30,7 +30,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let robot = match sim::markers::parse(&text)
+    let robot = match sim::io::markers::parse(&text)
         .map_err(|e| e.to_string())
         .and_then(|tracks| {
             // The real robot's markers: m0 at the head, m7 mid-body, m13 at the tail end.

@@ -9,9 +9,9 @@
 //! to look for a cheaper setting of the same accuracy; a fourth varies the zero-speed
 //! regularisation of the ground law at the default step.
 
-use sim::free_run::{self, GaitFigures};
+use sim::experiment::free_run::{self, GaitFigures};
 use sim::glam::DVec2;
-use sim::simulation::{Engine, StartPose, Tracking};
+use sim::physics::{Engine, StartPose, Tracking};
 use sim::{PhysicsConfig, Simulation};
 use std::time::Instant;
 

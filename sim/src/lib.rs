@@ -8,48 +8,41 @@
 //! robot's initial heading. In code a [`glam::DVec2`] holds `(x, z)`, and rapier's 2-D `y` axis
 //! is the paper's `z`.
 //!
-//! How the modules fit together:
-//! - [`robot`] and [`gait`] say what the snake is and how it moves its joints;
-//! - [`medium`] is the ground: wheels, granular drag or viscous drag, behind one interface;
-//! - [`arena`] places the posts;
-//! - [`simulation`] builds all of it in rapier2d and steps it, exposing poses, joint tracking
-//!   and contact forces per segment, per post, per step;
-//! - [`free_run`] measures an unobstructed gait (speed, period, amplitude, slip) from any
-//!   trajectory, simulated or tracked, and [`markers`] reads the real robot's tracked run;
-//! - [`trial`] places the robot in front of the posts, runs one collision and measures it with
-//!   [`measure`] (scattering angle, contact windows, collision state);
-//! - [`ensemble`] gathers trials into maps and statistics, and [`sweep`] fits them across
-//!   gaps, amplitudes and frequencies;
-//! - [`particle`] is the self-propelled particle model of a head-post collision (SPEC §8), and
-//!   [`remap`] relates a row's collision states to a single post's (SPEC §9);
-//! - [`export`] writes trials as CSV, the summary as JSON and the map as an image;
-//! - [`config`] is the one configuration the CLI, the app and imported JSON share.
+//! The modules are layers; each imports only the ones listed before it
+//! (`docs/architecture.md` draws the map):
+//! 1. [`stats`]: random numbers, quantiles and bootstrap intervals, fits, histograms;
+//! 2. [`body`]: what the snake is ([`body::robot`]) and how it moves its joints
+//!    ([`body::gait`]);
+//! 3. [`world`]: the ground media ([`world::ground`]) and the posts ([`world::posts`]);
+//! 4. [`physics`]: the configuration and its one check, the two engines behind one door, and
+//!    the [`Simulation`] that steps them;
+//! 5. [`experiment`]: measurements, the free run, one trial, the plan of an ensemble, the
+//!    ensemble and its statistics, sweeps;
+//! 6. [`model`]: the particle model (SPEC §8) and remapping (SPEC §9);
+//! 7. [`io`]: the configuration file, exports, and the tracked-marker reader.
 
-pub mod arena;
-pub mod config;
-pub mod ensemble;
-pub mod export;
-pub mod free_run;
-pub mod gait;
-pub mod ideal;
-pub mod markers;
-pub mod measure;
-pub mod medium;
-pub mod palette;
-pub mod particle;
-pub mod random;
-pub mod remap;
-pub mod robot;
-pub mod simulation;
-pub mod sweep;
-pub mod trial;
+pub mod stats;
 
-pub use arena::{Post, PostLayout};
-pub use config::Config;
-pub use gait::Gait;
-pub use medium::Medium;
-pub use robot::Robot;
-pub use simulation::{Integrator, PhysicsConfig, SimError, Simulation};
+pub mod body;
+
+pub mod world;
+
+pub mod physics;
+
+pub mod experiment;
+
+pub mod model;
+
+pub mod io;
+
+pub use body::{Gait, Robot};
+pub use experiment::{
+    Ensemble, MapGrid, Placement, Plan, Setup, Shard, Statistics, Summary, TrialRecord,
+};
+pub use io::{Config, ConfigError};
+pub use physics::{Contact, Engine, Integrator, PhysicsConfig, SimError, Simulation, StartPose};
+pub use stats::{Estimate, Histogram};
+pub use world::{Medium, POST_RADIUS, Post, PostLayout};
 
 /// Re-exported so that callers use the same vector types as this crate.
 pub use glam;

@@ -1,7 +1,7 @@
 //! Shared helpers for the cross-crate tests in `tests/tests/`, native and wasm32.
 
 use sim::glam::DVec2;
-use sim::simulation::{Engine, StartPose};
+use sim::physics::{Engine, StartPose};
 use sim::{PhysicsConfig, Simulation};
 
 /// A start that sends the head into the single default post within a few seconds.
@@ -48,16 +48,17 @@ pub fn fingerprint_with(engine: Engine, steps: usize) -> (u64, usize) {
     (hash, contact_steps)
 }
 
-/// The [`sim::ensemble::Ensemble::fingerprint`] of the first `trials` trials of the default
+/// The [`sim::experiment::ensemble::Ensemble::fingerprint`] of the first `trials` trials of the default
 /// single-post set-up from seed 3: every measured quantity (angles, windows, states), so that
 /// native and wasm32 are checked to give the same *records*, not only the same trajectories.
 pub fn ensemble_fingerprint(trials: u64) -> u64 {
-    let Ok(setup) = sim::trial::Setup::new(PhysicsConfig::default(), 120.0) else {
+    let Ok(setup) = sim::experiment::trial::Setup::new(PhysicsConfig::default(), 120.0) else {
         return 0;
     };
-    let mut ensemble = sim::ensemble::Ensemble::new(sim::ensemble::MapGrid::default());
+    let mut ensemble =
+        sim::experiment::ensemble::Ensemble::new(sim::experiment::ensemble::MapGrid::default());
     for i in 0..trials {
-        let start = setup.place(sim::trial::Placement::Random, 3, i, trials);
+        let start = setup.place(sim::experiment::trial::Placement::Random, 3, i, trials);
         ensemble.add(&setup.run(i, start));
     }
     ensemble.fingerprint()

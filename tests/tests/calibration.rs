@@ -6,9 +6,9 @@
 //! parameters, with the tolerances stated beside each.
 
 use sim::PhysicsConfig;
-use sim::free_run::{self, GaitFigures};
+use sim::experiment::free_run::{self, GaitFigures};
 use sim::glam::DVec2;
-use sim::simulation::StartPose;
+use sim::physics::StartPose;
 
 /// The real robot's free run, measured from the marker file.
 const ROBOT_SPEED: f64 = 0.0569; // m/s
@@ -86,7 +86,7 @@ fn the_real_run_reads_as_documented() {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| {
         panic!("{path}: {e}. The real robot's data lives in shared/, beside this checkout.")
     });
-    let tracks = sim::markers::parse(&text).expect("the marker file parses");
+    let tracks = sim::io::markers::parse(&text).expect("the marker file parses");
     assert_eq!(tracks.markers.len(), 14);
     let f = free_run::measure(&tracks, 7).expect("measurable");
     assert!(within(f.speed, ROBOT_SPEED, 0.005), "speed {}", f.speed);

@@ -2,7 +2,7 @@
 //! against a golden hash that the wasm32 suite (`tests/tests/wasm.rs`) checks too.
 
 use integration::{fingerprint, fingerprint_with};
-use sim::simulation::Engine;
+use sim::physics::Engine;
 
 /// The fingerprint of 600 steps (5 s) of the default single-post scene. Native and wasm32
 /// must both produce it; if the physics changes on purpose, update it here and in `wasm.rs`.

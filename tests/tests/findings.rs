@@ -3,9 +3,9 @@
 //! runs in about 10 s on two cores. Bigger runs belong in the docs (`docs/measurements.md`).
 
 use sim::PhysicsConfig;
-use sim::ensemble::{Ensemble, MapGrid, Statistics};
+use sim::experiment::trial::{Placement, Setup, TrialRecord};
 use sim::glam::DVec2;
-use sim::trial::{Placement, Setup, TrialRecord};
+use sim::{Ensemble, MapGrid, Statistics};
 use std::sync::OnceLock;
 
 const TRIALS: u64 = 120;
@@ -45,12 +45,12 @@ fn ensemble() -> &'static (Setup, Ensemble, Statistics) {
 fn finding_1_low_slip() {
     // Every body marker follows the head's path closely in a free run.
     let (setup, _, _) = ensemble();
-    let start = sim::simulation::StartPose {
+    let start = sim::physics::StartPose {
         head: DVec2::ZERO,
         heading: setup.heading,
     };
-    let run = sim::free_run::simulate(&setup.physics, start, 30.0).expect("free run");
-    let f = sim::free_run::measure(&run.tracks, 7).expect("measurable");
+    let run = sim::experiment::free_run::simulate(&setup.physics, start, 30.0).expect("free run");
+    let f = sim::experiment::free_run::measure(&run.tracks, 7).expect("measurable");
     assert!(f.slip_tail_max < 0.1 * f.advance_per_cycle, "{f:?}");
 }
 
@@ -128,11 +128,11 @@ fn finding_4_theta_peaks_at_zero_even_for_head_collisions() {
     let deg = std::f64::consts::PI / 180.0;
     let head: Vec<f64> = ensemble
         .used()
-        .filter(|t| t.interaction == sim::trial::Interaction::Head)
+        .filter(|t| t.interaction == sim::experiment::trial::Interaction::Head)
         .map(|t| t.theta)
         .collect();
     // Coarse 6-degree bins: the most populated one is the central bin.
-    let h = sim::ensemble::Histogram::of(head.iter().copied(), -33.0 * deg, 33.0 * deg, 11);
+    let h = sim::stats::Histogram::of(head.iter().copied(), -33.0 * deg, 33.0 * deg, 11);
     let (mode, _) = h
         .counts
         .iter()
@@ -174,12 +174,12 @@ fn finding_6_head_contact_time_predicts_the_turn() {
 }
 
 /// The particle model's pairs for the ensemble's head trials (SPEC §8).
-fn pairs() -> &'static Vec<sim::particle::Pair> {
-    static PAIRS: OnceLock<Vec<sim::particle::Pair>> = OnceLock::new();
+fn pairs() -> &'static Vec<sim::model::particle::Pair> {
+    static PAIRS: OnceLock<Vec<sim::model::particle::Pair>> = OnceLock::new();
     PAIRS.get_or_init(|| {
         let (setup, ensemble, _) = ensemble();
-        let drive = sim::particle::Drive::new(setup).expect("the default drive");
-        sim::particle::compare(&drive, &setup.physics.posts.posts(), &ensemble.trials)
+        let drive = sim::model::particle::Drive::new(setup).expect("the default drive");
+        sim::model::particle::compare(&drive, &setup.physics.posts.posts(), &ensemble.trials)
     })
 }
 
@@ -214,7 +214,7 @@ fn the_particle_model_holds_at_the_side_and_over_predicts_at_the_leading_edge() 
         else {
             continue;
         };
-        let (_, phi) = sim::measure::reflect_state(p.simulated.eta, p.simulated.phi);
+        let (_, phi) = sim::experiment::measure::reflect_state(p.simulated.eta, p.simulated.phi);
         let excess = omega * (model_tau - sim_tau);
         if phi < -60f64.to_radians() {
             edge.push(excess);
@@ -246,7 +246,9 @@ fn the_particle_model_holds_at_the_side_and_over_predicts_at_the_leading_edge() 
 fn the_head_leaves_along_the_post_tangent() {
     let mut off: Vec<f64> = pairs()
         .iter()
-        .filter_map(|p| Some(sim::measure::wrap(p.simulated.alpha? - p.simulated.gamma?).abs()))
+        .filter_map(|p| {
+            Some(sim::experiment::measure::wrap(p.simulated.alpha? - p.simulated.gamma?).abs())
+        })
         .collect();
     assert!(off.len() >= 30);
     off.sort_by(f64::total_cmp);
@@ -258,7 +260,7 @@ fn the_head_leaves_along_the_post_tangent() {
 fn remapping_a_simulated_single_post_onto_itself_is_the_identity() {
     let (setup, ensemble, _) = ensemble();
     let width = setup.placement_box.size.x;
-    let report = sim::remap::report(
+    let report = sim::model::remap::report(
         &ensemble.trials,
         &ensemble.trials,
         &setup.physics.posts.posts(),

@@ -1,8 +1,8 @@
 //! Trials end to end: placement, determinism, and collisions whose outcome is known.
 
 use sim::PhysicsConfig;
+use sim::experiment::trial::{Interaction, Placement, Setup};
 use sim::glam::DVec2;
-use sim::trial::{Interaction, Placement, Setup};
 use std::sync::OnceLock;
 
 /// The default single-post set-up, computed once for every test here.
@@ -23,7 +23,7 @@ fn the_box_is_one_cycle_deep_and_one_swing_wide() {
         let corner = s.placement_box.min + s.placement_box.size * DVec2::new(x, 1.0);
         let mut sim = sim::Simulation::new(
             s.physics.clone(),
-            sim::simulation::StartPose {
+            sim::physics::StartPose {
                 head: corner,
                 heading: s.heading,
             },

@@ -20,7 +20,7 @@ fn wasm_matches_the_native_fingerprint() {
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_rapier_fingerprint() {
-    let (hash, _) = integration::fingerprint_with(sim::simulation::Engine::Rapier, 600);
+    let (hash, _) = integration::fingerprint_with(sim::physics::Engine::Rapier, 600);
     assert_eq!(hash, RAPIER_GOLDEN, "wasm rapier fingerprint is {hash:#x}");
 }
 

@@ -19,11 +19,10 @@
 //!
 //! The geometry is the rapier engine's: a box and discs per segment, posts as discs.
 
-use crate::arena::Post;
-use crate::gait::Gait;
-use crate::medium::GroundModel;
-use crate::robot::Segment;
-use crate::simulation::{Contact, PhysicsConfig};
+use super::config::PhysicsConfig;
+use super::solver::{Contact, Solver};
+use crate::body::{Gait, Segment};
+use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
 
 /// `(cos a, sin a)`.
@@ -257,7 +256,7 @@ impl IdealBody {
     }
 
     /// Advances by `dt`.
-    pub fn step(&mut self, dt: f64) {
+    fn advance(&mut self, dt: f64) {
         let t1 = self.time + dt;
         // The ground's resistance at the current velocities.
         let base: Vec<(DVec2, DVec2)> = self
@@ -483,26 +482,36 @@ impl IdealBody {
         }
         Solution { qdot, impulses }
     }
+}
 
-    /// Segment `s`'s centre and axis direction.
-    pub fn pose(&self, s: usize) -> (DVec2, DVec2) {
+impl Solver for IdealBody {
+    fn step(
+        &mut self,
+        config: &PhysicsConfig,
+        _ground: &GroundModel,
+        _t_next: f64,
+        contacts: &mut Vec<Contact>,
+    ) {
+        self.advance(config.integrator.dt);
+        contacts.extend_from_slice(&self.forces);
+    }
+
+    fn pose(&self, s: usize) -> (DVec2, DVec2) {
         (self.centres[s], self.axes[s])
     }
 
-    /// Segment `s`'s velocity.
-    pub fn velocity(&self, s: usize) -> DVec2 {
+    fn velocity(&self, s: usize) -> DVec2 {
         self.velocities[s]
     }
 
-    /// Sets every segment moving at `velocity` without spin.
-    pub fn push(&mut self, velocity: DVec2) {
+    fn push(&mut self, velocity: DVec2) {
         self.velocities.iter_mut().for_each(|v| *v = velocity);
         self.spins.iter_mut().for_each(|w| *w = 0.0);
     }
 
-    /// The post forces of the last step.
-    pub fn forces(&self) -> &[Contact] {
-        &self.forces
+    fn tracks_joints(&self) -> bool {
+        // The shape is the gait's by construction.
+        false
     }
 }
 
@@ -561,9 +570,9 @@ impl Sym3 {
 
 #[cfg(test)]
 mod tests {
-    use crate::arena::{Post, PostLayout};
-    use crate::free_run::{self, GaitFigures};
-    use crate::simulation::{Engine, PhysicsConfig, Simulation, StartPose};
+    use super::Solver as _;
+    use crate::physics::{Engine, PhysicsConfig, Simulation, StartPose};
+    use crate::world::{Post, PostLayout};
     use glam::DVec2;
 
     fn free(engine: Engine, dt: f64) -> PhysicsConfig {
@@ -578,7 +587,7 @@ mod tests {
 
     fn new_body(config: &PhysicsConfig, origin: DVec2, angle: f64) -> super::IdealBody {
         let ground =
-            crate::medium::GroundModel::new(config.medium, config.integrator.regularization);
+            crate::world::GroundModel::new(config.medium, config.integrator.regularization);
         let posts = config.posts.posts();
         super::IdealBody::new(
             config,
@@ -588,15 +597,6 @@ mod tests {
             origin,
             angle,
         )
-    }
-
-    fn figures(config: &PhysicsConfig) -> GaitFigures {
-        let start = StartPose {
-            head: DVec2::ZERO,
-            heading: 0.0,
-        };
-        let run = free_run::simulate(config, start, 37.0).expect("free run");
-        free_run::measure(&run.tracks, 7).expect("measurable")
     }
 
     #[test]
@@ -620,42 +620,13 @@ mod tests {
         assert!(sim.head().distance(start.head) > 0.05, "the robot moved");
     }
 
-    /// Two independent solvers of the same physics agree: rapier's thirteen bodies with stiff
-    /// servos, and this 3-degree-of-freedom body.
-    #[test]
-    fn the_engines_agree_on_the_free_gait() {
-        let ideal = figures(&free(Engine::IdealServos, 1.0 / 120.0));
-        let rapier = figures(&free(Engine::Rapier, 1.0 / 120.0));
-        // docs/physics.md: 39.61 against 39.80 cm per cycle; 19.22 against 18.58 cm (rapier's
-        // servos lag, which narrows the path by 3 %).
-        let advance = ideal.advance_per_cycle / rapier.advance_per_cycle - 1.0;
-        assert!(advance.abs() < 0.01, "advance differs by {advance}");
-        let amplitude = ideal.lateral_amplitude / rapier.lateral_amplitude - 1.0;
-        assert!(
-            (0.0..0.06).contains(&amplitude),
-            "amplitude differs by {amplitude}"
-        );
-    }
-
-    /// The point of the implicit solve: a step 16 times the default still gives the converged
-    /// advance (docs/physics.md: within 0.1 % at 1/20 s).
-    #[test]
-    fn a_large_step_keeps_the_advance() {
-        let fine = figures(&free(Engine::IdealServos, 1.0 / 500.0));
-        let coarse = figures(&free(Engine::IdealServos, 1.0 / 20.0));
-        let advance = coarse.advance_per_cycle / fine.advance_per_cycle - 1.0;
-        assert!(advance.abs() < 0.01, "advance off by {advance}");
-        let amplitude = coarse.lateral_amplitude / fine.lateral_amplitude - 1.0;
-        assert!(amplitude.abs() < 0.02, "amplitude off by {amplitude}");
-    }
-
     /// Runs 10 s with the ground all but gone (viscous drag scaled to a reference speed of
     /// 1e9 m/s: about 1e-10 N s/m) at step `dt`. Returns how far the centre of mass drifted,
     /// the largest linear and angular momentum (about the centre of mass) on the way, and how
     /// far the head swung.
     fn drift_without_ground(dt: f64) -> (f64, f64, f64, f64) {
         let mut config = free(Engine::IdealServos, dt);
-        config.medium = crate::medium::Medium::Viscous {
+        config.medium = crate::world::Medium::Viscous {
             reference_speed: 1e9,
         };
         let shapes = config.robot.segments();
@@ -670,7 +641,7 @@ mod tests {
         let start = centre(&body);
         let (mut linear, mut angular, mut swing) = (0.0f64, 0.0f64, 0.0f64);
         while body.time < 10.0 {
-            body.step(dt);
+            body.advance(dt);
             let c = centre(&body);
             let p: DVec2 = (0..shapes.len())
                 .map(|k| body.velocity(k) * shapes[k].mass)

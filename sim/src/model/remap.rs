@@ -8,10 +8,11 @@
 //! single-post states that a neighbouring post replaces, and that the replacement lasts
 //! longer.
 
-use crate::arena::Post;
-use crate::ensemble::{LineFit, Summary, fit, pearson};
-use crate::measure;
-use crate::trial::Interaction;
+use crate::experiment::ensemble::Summary;
+use crate::experiment::measure;
+use crate::experiment::trial::Interaction;
+use crate::stats::{LineFit, fit, pearson};
+use crate::world::posts::Post;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -218,13 +219,13 @@ pub fn report(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::measure::Window;
+    use crate::experiment::measure::Window;
 
     fn trial(index: u64, start: DVec2, state: Option<(f64, f64, usize)>, tau: f64) -> Summary {
-        let mut s = Summary::of(&crate::trial::TrialRecord {
+        let mut s = Summary::of(&crate::experiment::trial::TrialRecord {
             index,
             start,
-            outcome: Err(crate::trial::Failure::TimedOut),
+            outcome: Err(crate::experiment::trial::Failure::TimedOut),
             path: Vec::new(),
             duration: 0.0,
         });

@@ -6,7 +6,7 @@
 //! simulated robot carries the same fourteen markers as the real one: the head point, the
 //! twelve joints and the tail tip.
 
-use crate::simulation::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
+use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -64,7 +64,7 @@ pub fn simulate(
     duration: f64,
 ) -> Result<FreeRun, SimError> {
     let mut config = config.clone();
-    config.posts = crate::PostLayout::None;
+    config.posts = crate::world::PostLayout::None;
     record(config, start, duration)
 }
 
@@ -142,7 +142,7 @@ pub fn calibrate_heading(config: &PhysicsConfig) -> Result<f64, SimError> {
 
 /// Least-squares line `y = a + b x`, as `(a, b)`; flat through the mean if `x` has no spread.
 fn fit_line(xs: &[f64], ys: &[f64]) -> (f64, f64) {
-    crate::measure::least_squares(xs, ys)
+    crate::stats::least_squares(xs, ys)
         .unwrap_or_else(|| (ys.iter().sum::<f64>() / ys.len().max(1) as f64, 0.0))
 }
 
@@ -354,7 +354,7 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
         advance_per_cycle: speed * period,
         lateral_amplitude: {
             amplitudes.sort_by(f64::total_cmp);
-            crate::ensemble::quantile(&amplitudes, 0.5)
+            crate::stats::quantile(&amplitudes, 0.5)
         },
         heading: {
             let travel = mean_path[mean_path.len() - 1] - mean_path[0];
@@ -440,5 +440,53 @@ mod tests {
             m.truncate(50);
         }
         assert!(measure(&tracks, 1).is_err());
+    }
+
+    fn free(engine: crate::physics::Engine, dt: f64) -> PhysicsConfig {
+        let mut config = PhysicsConfig {
+            posts: crate::world::PostLayout::None,
+            ..Default::default()
+        };
+        config.integrator.engine = engine;
+        config.integrator.dt = dt;
+        config
+    }
+
+    fn figures(config: &PhysicsConfig) -> GaitFigures {
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let run = simulate(config, start, 37.0).expect("free run");
+        measure(&run.tracks, 7).expect("measurable")
+    }
+
+    /// Two independent solvers of the same physics agree: rapier's thirteen bodies with stiff
+    /// servos, and this 3-degree-of-freedom body.
+    #[test]
+    fn the_engines_agree_on_the_free_gait() {
+        let ideal = figures(&free(crate::physics::Engine::IdealServos, 1.0 / 120.0));
+        let rapier = figures(&free(crate::physics::Engine::Rapier, 1.0 / 120.0));
+        // docs/physics.md: 39.61 against 39.80 cm per cycle; 19.22 against 18.58 cm (rapier's
+        // servos lag, which narrows the path by 3 %).
+        let advance = ideal.advance_per_cycle / rapier.advance_per_cycle - 1.0;
+        assert!(advance.abs() < 0.01, "advance differs by {advance}");
+        let amplitude = ideal.lateral_amplitude / rapier.lateral_amplitude - 1.0;
+        assert!(
+            (0.0..0.06).contains(&amplitude),
+            "amplitude differs by {amplitude}"
+        );
+    }
+
+    /// The point of the implicit solve: a step 16 times the default still gives the converged
+    /// advance (docs/physics.md: within 0.1 % at 1/20 s).
+    #[test]
+    fn a_large_step_keeps_the_advance() {
+        let fine = figures(&free(crate::physics::Engine::IdealServos, 1.0 / 500.0));
+        let coarse = figures(&free(crate::physics::Engine::IdealServos, 1.0 / 20.0));
+        let advance = coarse.advance_per_cycle / fine.advance_per_cycle - 1.0;
+        assert!(advance.abs() < 0.01, "advance off by {advance}");
+        let amplitude = coarse.lateral_amplitude / fine.lateral_amplitude - 1.0;
+        assert!(amplitude.abs() < 0.02, "amplitude off by {amplitude}");
     }
 }

@@ -15,12 +15,12 @@
 //! each straight piece of the path), `t_f` is the start of the first step whose drive points
 //! outward, so it is late by less than one step.
 
-use crate::arena::Post;
-use crate::ensemble::Summary;
-use crate::free_run;
-use crate::measure;
-use crate::simulation::{SimError, StartPose};
-use crate::trial::{Interaction, Setup};
+use crate::experiment::ensemble::Summary;
+use crate::experiment::free_run;
+use crate::experiment::measure;
+use crate::experiment::trial::{Interaction, Setup};
+use crate::physics::{SimError, StartPose};
+use crate::world::posts::Post;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};

@@ -5,7 +5,7 @@
 //! This module holds the statistics; running the ensembles is the caller's (the CLI runs them
 //! on every core).
 
-use crate::ensemble::{Estimate, LineFit};
+use crate::stats::{Estimate, t_975};
 use serde::{Deserialize, Serialize};
 
 /// One ensemble of a sweep.
@@ -26,20 +26,6 @@ pub struct SweepPoint {
     /// phi_85, the 85th percentile of the reflected impact location, rad.
     #[serde(default)]
     pub phi_85: Option<Estimate>,
-}
-
-/// The two-sided 97.5 % quantile of Student's t with `df` degrees of freedom.
-pub fn t_975(df: usize) -> f64 {
-    const TABLE: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
-        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
-        2.052, 2.048, 2.045, 2.042,
-    ];
-    match df {
-        0 => f64::INFINITY,
-        1..=30 => TABLE[df - 1],
-        _ => 1.96 + 2.4 / df as f64,
-    }
 }
 
 /// The fit `theta_70 = D / d` (theta in rad), through the origin in `1/d`.
@@ -89,42 +75,6 @@ impl InverseGapFit {
     }
 }
 
-/// A straight-line fit with 95 % confidence intervals on its coefficients.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct IntervalFit {
-    /// The fit.
-    pub fit: LineFit,
-    /// 95 % interval on the slope.
-    pub slope_interval: (f64, f64),
-    /// 95 % interval on the intercept.
-    pub intercept_interval: (f64, f64),
-}
-
-impl IntervalFit {
-    /// Fits `(x, y)` points. Needs three or more.
-    pub fn of(points: &[(f64, f64)]) -> Option<Self> {
-        let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
-        let fit = crate::ensemble::fit(&xs, &ys)?;
-        let n = xs.len();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let sxx: f64 = xs.iter().map(|x| (x - mean).powi(2)).sum();
-        let ss: f64 = xs
-            .iter()
-            .zip(&ys)
-            .map(|(x, y)| (y - fit.intercept - fit.slope * x).powi(2))
-            .sum();
-        let s = (ss / (n - 2).max(1) as f64).sqrt();
-        let t = t_975(n - 2);
-        let slope = t * s / sxx.sqrt();
-        let intercept = t * s * (1.0 / n as f64 + mean * mean / sxx).sqrt();
-        Some(Self {
-            slope_interval: (fit.slope - slope, fit.slope + slope),
-            intercept_interval: (fit.intercept - intercept, fit.intercept + intercept),
-            fit,
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -163,26 +113,5 @@ mod tests {
             assert!(lo <= *y && *y <= hi, "{g}: {y} outside [{lo}, {hi}]");
         }
         assert!((t_975(10) - 2.228).abs() < 1e-9);
-    }
-
-    #[test]
-    fn a_line_with_noise_has_intervals_around_the_truth() {
-        let points: Vec<(f64, f64)> = (0..20)
-            .map(|i| {
-                let x = i as f64;
-                (x, 1.0 + 0.5 * x + if i % 2 == 0 { 0.1 } else { -0.1 })
-            })
-            .collect();
-        let Some(f) = IntervalFit::of(&points) else {
-            panic!("enough points");
-        };
-        assert!(
-            f.slope_interval.0 < 0.5 && 0.5 < f.slope_interval.1,
-            "{f:?}"
-        );
-        assert!(
-            f.intercept_interval.0 < 1.0 && 1.0 < f.intercept_interval.1,
-            "{f:?}"
-        );
     }
 }

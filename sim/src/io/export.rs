@@ -2,8 +2,10 @@
 //! and the probability map as an RGB image (each caller encodes it as PNG). One place, so that
 //! a file from the app and one from `scatter` read the same.
 
-use crate::ensemble::{Ensemble, Stream, Summary, noisy_theta_histogram};
-use crate::trial::Setup;
+use crate::experiment::ensemble::{Ensemble, Summary};
+use crate::experiment::statistics::noisy_theta_histogram;
+use crate::experiment::trial::Setup;
+use crate::stats::Stream;
 use std::fmt::Write as _;
 
 /// One row per trial.
@@ -97,7 +99,7 @@ pub fn map_rgb(ensemble: &Ensemble, setup: &Setup) -> (usize, usize, Vec<u8>) {
     let bar = 12;
     let (w, h) = (g.nx * scale, g.nz * scale + bar);
     let p = ensemble.probability();
-    let top = crate::ensemble::colour_scale_of(&p);
+    let top = crate::experiment::ensemble::colour_scale_of(&p);
     let mut image = vec![0u8; w * h * 3];
     let posts = setup.physics.posts.posts();
     let b = setup.placement_box;
@@ -109,7 +111,7 @@ pub fn map_rgb(ensemble: &Ensemble, setup: &Setup) -> (usize, usize, Vec<u8>) {
                     (px as f64 + 0.5) / scale as f64,
                     (g.nz * scale - py) as f64 / scale as f64,
                 ) * g.pixel;
-            let mut rgb = crate::palette::ramp(p[j * g.nx + i] / top);
+            let mut rgb = crate::io::palette::ramp(p[j * g.nx + i] / top);
             if posts.iter().any(|q| q.centre.distance(world) <= q.radius) {
                 rgb = [150, 150, 150];
             }
@@ -125,7 +127,7 @@ pub fn map_rgb(ensemble: &Ensemble, setup: &Setup) -> (usize, usize, Vec<u8>) {
     }
     for py in g.nz * scale..h {
         for px in 0..w {
-            let rgb = crate::palette::ramp(px as f64 / (w - 1) as f64);
+            let rgb = crate::io::palette::ramp(px as f64 / (w - 1) as f64);
             image[(py * w + px) * 3..][..3].copy_from_slice(&rgb);
         }
     }

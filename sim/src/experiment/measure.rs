@@ -8,6 +8,7 @@
 //! scattering angle `theta` is a turn toward `+x`. Looking along `+z`, the robot's travel,
 //! `+x` is on the right: the **right** side of a post is its `+x` side.
 
+use crate::stats::least_squares;
 use glam::DVec2;
 
 /// One timed sample of a point's path.
@@ -54,24 +55,6 @@ pub fn windows(times: &[f64], touching: &[bool], dt: f64) -> Vec<Window> {
         out.push(Window { start, end });
     }
     out
-}
-
-/// The least-squares line `y = intercept + slope x` through paired values, as
-/// `(intercept, slope)`; `None` for fewer than two points or no spread in `x`. Every straight
-/// fit in this crate goes through here.
-pub fn least_squares(xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
-    let n = xs.len() as f64;
-    if xs.len() < 2 || ys.len() != xs.len() {
-        return None;
-    }
-    let mx = xs.iter().sum::<f64>() / n;
-    let my = ys.iter().sum::<f64>() / n;
-    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    (sxx > 0.0).then(|| {
-        let slope = sxy / sxx;
-        (my - slope * mx, slope)
-    })
 }
 
 fn slope(xs: &[f64], ys: &[f64]) -> Option<f64> {

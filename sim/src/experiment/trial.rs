@@ -6,11 +6,11 @@
 //! configuration. A trial is then fully determined by `(setup, index, head start)`, and the
 //! head start by `(placement, seed, index)`.
 
-use crate::arena::PostLayout;
-use crate::free_run;
-use crate::measure::{self, Window};
-use crate::random::{splitmix, unit};
-use crate::simulation::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
+use super::free_run;
+use super::measure::{self, Window};
+use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
+use crate::stats::random::{splitmix, unit};
+use crate::world::posts::PostLayout;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 

@@ -4,8 +4,8 @@
 //! [`Config::validate`] is the one place values are checked; [`Config::from_json`] parses and
 //! validates, and turns any problem into one clear message, never a panic.
 
-use crate::simulation::{PhysicsConfig, SimError};
-use crate::trial::Placement;
+use crate::experiment::trial::Placement;
+use crate::physics::{PhysicsConfig, SimError};
 use serde::{Deserialize, Serialize};
 
 /// The largest ensemble a configuration may ask for.
@@ -101,7 +101,7 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ensemble::Stream;
+    use crate::stats::Stream;
 
     #[test]
     fn the_default_round_trips_and_is_valid() {
@@ -190,7 +190,7 @@ mod tests {
             };
             accepted += 1;
             {
-                let start = crate::simulation::StartPose {
+                let start = crate::physics::StartPose {
                     head: glam::DVec2::ZERO,
                     heading: 0.0,
                 };

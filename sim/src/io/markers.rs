@@ -1,7 +1,7 @@
 //! Reads a tracked run of the real robot: `t_s,m0_x_m,m0_z_m,...` with empty cells where a
 //! marker was not seen (see SPEC §2, `data/free_run_markers.csv`).
 
-use crate::free_run::Tracks;
+use crate::experiment::free_run::Tracks;
 use glam::DVec2;
 
 /// Why a marker file could not be read.

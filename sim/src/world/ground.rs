@@ -6,7 +6,7 @@
 //! The simulation never applies these forces explicitly: that makes the stiff, Coulomb-like
 //! wheel law depend on the time step. Instead [`GroundModel::resistance`] turns the law into
 //! per-axis damping coefficients and force caps, which rapier enforces *implicitly* as joint
-//! motors between each segment and the ground (see [`crate::simulation`]). The damping is the
+//! motors between each segment and the ground (see [`crate::physics`]). The damping is the
 //! secant of the law at the segment's current velocity, `D = F(v) / |v|`, so the implicit
 //! force equals the law whenever the velocity at the end of the step equals the one at its
 //! start, and it is dissipative and stable at any step.

@@ -1,0 +1,25 @@
+//! Experiments on the physics, as the paper runs them:
+//!
+//! - [`measure`]: pure functions on recorded paths (scattering angle, contact windows, the
+//!   collision state);
+//! - [`free_run`]: the unobstructed gait's figures, simulated or tracked;
+//! - [`trial`]: one collision, placed in front of the posts, run and measured;
+//! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
+//! - [`ensemble`]: trials gathered into the probability map and kept summaries, mergeable;
+//! - [`statistics`]: an ensemble's quantiles, classes, histograms and fits (SPEC §6);
+//! - [`sweep`]: fits across gaps, amplitudes and frequencies (SPEC §7).
+//!
+//! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
+
+pub mod ensemble;
+pub mod free_run;
+pub mod measure;
+pub mod plan;
+pub mod statistics;
+pub mod sweep;
+pub mod trial;
+
+pub use ensemble::{Ensemble, MapGrid, MergeError, Summary};
+pub use plan::{Plan, Shard};
+pub use statistics::{ClassCount, Statistics};
+pub use trial::{Failure, Interaction, Measures, Placement, PlacementBox, Setup, TrialRecord};

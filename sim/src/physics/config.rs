@@ -1,0 +1,233 @@
+//! What fixes the physics of a run, and the one place its values are checked
+//! ([`PhysicsConfig::validate`]): the robot, the gait, the ground, the posts and the numerical
+//! settings, including which [`Engine`] steps the robot.
+
+use crate::body::{Gait, Robot};
+use crate::world::{Medium, PostLayout};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// Numerical settings. Defaults are the shipped ones; the convergence study in
+/// `docs/physics.md` shows what they cost in accuracy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Integrator {
+    /// Which solver steps the robot.
+    pub engine: Engine,
+    /// Time step in s.
+    pub dt: f64,
+    /// rapier's solver iterations (substeps) per step.
+    pub solver_iterations: usize,
+    /// Projected Gauss-Seidel sweeps inside each of rapier's substeps.
+    pub pgs_iterations: usize,
+    /// Natural frequency of the joint servos, in Hz.
+    pub servo_frequency: f64,
+    /// Damping ratio of the joint servos.
+    pub servo_damping_ratio: f64,
+    /// Natural frequency of the compliant post contact, in Hz.
+    pub contact_frequency: f64,
+    /// Damping ratio of the post contact; far above 1 so that nothing bounces.
+    pub contact_damping_ratio: f64,
+    /// Speed in m/s below which the Coulomb-like ground laws turn viscous.
+    pub regularization: f64,
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Self {
+            engine: Engine::default(),
+            dt: 1.0 / 120.0,
+            solver_iterations: 4,
+            pgs_iterations: 1,
+            servo_frequency: 2000.0,
+            servo_damping_ratio: 1.0,
+            contact_frequency: 30.0,
+            contact_damping_ratio: 10.0,
+            regularization: 1e-4,
+        }
+    }
+}
+
+/// The solver that steps the robot. Both share the geometry, the ground law and the contact law.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Engine {
+    /// rapier2d: thirteen bodies, twelve stiff servo joints, the ground as velocity motors,
+    /// the posts as rapier contacts. The servos track the gait to a small error.
+    Rapier,
+    /// Ideal servos (`physics::ideal`): the shape follows the gait exactly, so the robot has
+    /// three degrees of freedom and each step is a 3 x 3 solve plus the contact rows.
+    #[default]
+    IdealServos,
+}
+
+/// Everything that fixes the physics of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PhysicsConfig {
+    /// The robot's geometry and density.
+    pub robot: Robot,
+    /// The commanded gait.
+    pub gait: Gait,
+    /// The ground.
+    pub medium: Medium,
+    /// The posts.
+    pub posts: PostLayout,
+    /// Coulomb friction coefficient between the robot and the posts (0: frictionless).
+    pub post_friction: f64,
+    /// Numerical settings.
+    pub integrator: Integrator,
+}
+
+impl Default for PhysicsConfig {
+    fn default() -> Self {
+        Self {
+            robot: Robot::default(),
+            gait: Gait::default(),
+            medium: Medium::default(),
+            posts: PostLayout::default(),
+            post_friction: 0.0,
+            integrator: Integrator::default(),
+        }
+    }
+}
+
+/// Where the robot starts: the gait's shape at `t = 0`, at rest.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StartPose {
+    /// Position `(x, z)` of the head point (the nose disc's centre), in m.
+    pub head: DVec2,
+    /// Direction of the head segment's axis, in rad from `+z` toward `+x`.
+    pub heading: f64,
+}
+
+/// Why a simulation could not be built or stepped.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum SimError {
+    /// A parameter is outside the range the model supports.
+    #[error("{0}")]
+    Invalid(String),
+    /// The state stopped being finite (the physics blew up).
+    #[error("the physics blew up at t = {time:.3} s: {what}")]
+    NonFinite {
+        /// Simulated time in s.
+        time: f64,
+        /// What went non-finite.
+        what: &'static str,
+    },
+}
+
+impl PhysicsConfig {
+    /// Checks every value against the range the model supports, so that a bad value gets a
+    /// message naming it, never a panic. [`Simulation::new`] calls this.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |what: String| Err(SimError::Invalid(what));
+        let within = |name: &str, value: f64, lo: f64, hi: f64, unit: &str| {
+            if value.is_finite() && value >= lo && value <= hi {
+                Ok(())
+            } else {
+                Err(SimError::Invalid(format!(
+                    "{name} must be {lo} to {hi}{unit}, got {value}"
+                )))
+            }
+        };
+        let r = &self.robot;
+        let i = &self.integrator;
+        for (name, value) in [
+            ("robot.segment_length", r.segment_length),
+            ("robot.width", r.width),
+            ("robot.height", r.height),
+            ("robot.head_length", r.head_length),
+            ("robot.nose_radius", r.nose_radius),
+            ("robot.tail_length", r.tail_length),
+            ("robot.tail_radius", r.tail_radius),
+            ("robot.joint_radius", r.joint_radius),
+        ] {
+            within(name, value, 0.001, 1.0, " m")?;
+        }
+        within("robot.density", r.density, 1.0, 1e5, " kg/m^3")?;
+        if !(2..=64).contains(&r.joints) {
+            return bad(format!("robot.joints must be 2 to 64, got {}", r.joints));
+        }
+        if r.nose_radius * 2.0 > r.head_length || r.tail_radius * 2.0 > r.tail_length {
+            return bad("the nose and tail caps must fit inside the head and tail".into());
+        }
+        within("gait.amplitude", self.gait.amplitude, 0.0, 1.5, " rad")?;
+        within("gait.frequency", self.gait.frequency, 0.001, 10.0, " Hz")?;
+        within("integrator.dt", i.dt, 1e-5, 0.1, " s")?;
+        within(
+            "integrator.servo_frequency",
+            i.servo_frequency,
+            1.0,
+            1e5,
+            " Hz",
+        )?;
+        within(
+            "integrator.servo_damping_ratio",
+            i.servo_damping_ratio,
+            0.01,
+            100.0,
+            "",
+        )?;
+        within(
+            "integrator.contact_frequency",
+            i.contact_frequency,
+            1.0,
+            1e4,
+            " Hz",
+        )?;
+        within(
+            "integrator.contact_damping_ratio",
+            i.contact_damping_ratio,
+            0.01,
+            1000.0,
+            "",
+        )?;
+        within(
+            "integrator.regularization",
+            i.regularization,
+            1e-7,
+            0.1,
+            " m/s",
+        )?;
+        for (name, n) in [
+            ("integrator.solver_iterations", i.solver_iterations),
+            ("integrator.pgs_iterations", i.pgs_iterations),
+        ] {
+            if !(1..=64).contains(&n) {
+                return bad(format!("{name} must be 1 to 64, got {n}"));
+            }
+        }
+        within("post_friction", self.post_friction, 0.0, 2.0, "")?;
+        match self.medium {
+            Medium::Wheels { perp_scale } => {
+                within("medium.perp_scale", perp_scale, 0.01, 10.0, "")?
+            }
+            Medium::Viscous { reference_speed } => within(
+                "medium.reference_speed",
+                reference_speed,
+                1e-4,
+                10.0,
+                " m/s",
+            )?,
+            Medium::Granular => {}
+        }
+        if let PostLayout::Row { count, gap, .. } = self.posts {
+            if !(1..=1000).contains(&count) {
+                return bad(format!("posts.count must be 1 to 1000, got {count}"));
+            }
+            within("posts.gap", gap, 0.0, 10.0, " m")?;
+        }
+        if let PostLayout::Custom { posts } = &self.posts
+            && posts.len() > 1000
+        {
+            return bad(format!("at most 1000 posts, got {}", posts.len()));
+        }
+        for (k, post) in self.posts.posts().iter().enumerate() {
+            within(&format!("post {k}'s radius"), post.radius, 0.001, 1.0, " m")?;
+            within(&format!("post {k}'s x"), post.centre.x, -100.0, 100.0, " m")?;
+            within(&format!("post {k}'s z"), post.centre.y, -100.0, 100.0, " m")?;
+        }
+        Ok(())
+    }
+}

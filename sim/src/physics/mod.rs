@@ -1,0 +1,21 @@
+//! Physics: the configuration and its one check, the two engines, and the [`Simulation`]
+//! facade that steps whichever the configuration names.
+//!
+//! - [`config`]: [`PhysicsConfig`] (robot, gait, ground, posts, [`Integrator`]) and
+//!   [`PhysicsConfig::validate`];
+//! - [`simulation`]: [`Simulation`], poses, contacts and joint tracking, whatever the engine;
+//! - `solver`: the private trait every engine implements, and the [`Contact`] it reports;
+//! - `engine`: the one place that chooses the engine;
+//! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom;
+//! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints.
+
+pub mod config;
+mod engine;
+mod ideal;
+mod rapier;
+pub mod simulation;
+mod solver;
+
+pub use config::{Engine, Integrator, PhysicsConfig, SimError, StartPose};
+pub use simulation::{Simulation, Tracking};
+pub use solver::Contact;

@@ -1,0 +1,407 @@
+//! The one facade over both engines: build a [`Simulation`] from a [`PhysicsConfig`] and a
+//! [`StartPose`], step it, and read poses, joint tracking and contact forces per segment, per
+//! post, per step. Which engine steps it is chosen once, in [`super::engine`].
+//!
+//! After each step [`Simulation::contacts`] lists the force from every post on every segment.
+
+use super::config::{PhysicsConfig, SimError, StartPose};
+use super::engine;
+use super::solver::{Contact, Solver};
+use crate::body::{Gait, Robot, Segment};
+use crate::world::{GroundModel, Post};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// How closely the joints followed the commanded gait.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Tracking {
+    /// Root mean square of (measured - commanded) over joints and steps, in rad.
+    pub rms: f64,
+    /// Largest |measured - commanded|, in rad.
+    pub max: f64,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct TrackingSums {
+    sum_sq: f64,
+    count: u64,
+    max: f64,
+}
+
+/// The robot and the posts, stepped by the [`super::Engine`] the configuration names.
+pub struct Simulation {
+    config: PhysicsConfig,
+    solver: Box<dyn Solver>,
+    ground: GroundModel,
+    shapes: Vec<Segment>,
+    posts: Vec<Post>,
+    time: f64,
+    steps: u64,
+    contacts: Vec<Contact>,
+    tracking: TrackingSums,
+}
+
+/// Centres and axis angles (rapier convention, from `+x`) of the segments in the gait's shape
+/// at `t = 0`, for a head at `start`.
+fn start_shape(
+    robot: &Robot,
+    gait: &Gait,
+    shapes: &[Segment],
+    start: &StartPose,
+) -> Vec<(DVec2, f64)> {
+    // `+z` is rapier's `+y`; a heading measured from `+z` toward `+x` is clockwise.
+    let mut angle = std::f64::consts::FRAC_PI_2 - start.heading;
+    let dir = |a: f64| DVec2::new(libm::cos(a), libm::sin(a));
+    let head_point_offset = shapes[0].discs[0].offset;
+    let mut centre = start.head - dir(angle) * head_point_offset;
+    let mut out = vec![(centre, angle)];
+    for k in 1..shapes.len() {
+        let joint = centre - dir(angle) * (shapes[k - 1].span / 2.0);
+        angle += gait.angle(k, robot.joints, 0.0);
+        centre = joint - dir(angle) * (shapes[k].span / 2.0);
+        out.push((centre, angle));
+    }
+    out
+}
+
+impl Simulation {
+    /// Builds the world for `config` with the robot at `start`.
+    pub fn new(config: PhysicsConfig, start: StartPose) -> Result<Self, SimError> {
+        config.validate()?;
+        if !(start.head.is_finite() && start.heading.is_finite()) {
+            return Err(SimError::Invalid("the start pose must be finite".into()));
+        }
+        let shapes = config.robot.segments();
+        let placed = start_shape(&config.robot, &config.gait, &shapes, &start);
+        let posts = config.posts.posts();
+        let i = &config.integrator;
+        let ground = GroundModel::new(config.medium, i.regularization);
+        let solver = engine::build(&config, &shapes, &placed, &posts, ground);
+        Ok(Self {
+            ground,
+            config,
+            solver,
+            shapes,
+            posts,
+            time: 0.0,
+            steps: 0,
+            contacts: Vec::new(),
+            tracking: TrackingSums::default(),
+        })
+    }
+}
+
+impl Simulation {
+    /// The configuration this simulation was built from.
+    pub fn config(&self) -> &PhysicsConfig {
+        &self.config
+    }
+
+    /// Simulated time in s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Number of steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The posts, in layout order.
+    pub fn posts(&self) -> &[Post] {
+        &self.posts
+    }
+
+    /// The segments' shapes, head first.
+    pub fn shapes(&self) -> &[Segment] {
+        &self.shapes
+    }
+
+    /// Advances one step of [`Integrator::dt`].
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let dt = self.config.integrator.dt;
+        let t_next = self.time + dt;
+        self.contacts.clear();
+        self.solver
+            .step(&self.config, &self.ground, t_next, &mut self.contacts);
+        self.time = t_next;
+        self.steps += 1;
+        self.contacts.sort_by_key(|c| (c.segment, c.post));
+        self.record_tracking();
+        self.check_finite()
+    }
+
+    fn record_tracking(&mut self) {
+        if !self.solver.tracks_joints() {
+            // The shape is the gait's by construction: nothing to track.
+            self.tracking.count += self.config.robot.joints as u64;
+            return;
+        }
+        let n = self.config.robot.joints;
+        for k in 1..=n {
+            let err = (self.joint_angle(k) - self.config.gait.angle(k, n, self.time)).abs();
+            self.tracking.sum_sq += err * err;
+            self.tracking.count += 1;
+            self.tracking.max = self.tracking.max.max(err);
+        }
+    }
+
+    fn check_finite(&self) -> Result<(), SimError> {
+        for k in 0..self.shapes.len() {
+            if !(self.segment_pose(k).0.is_finite() && self.segment_velocity(k).is_finite()) {
+                return Err(SimError::NonFinite {
+                    time: self.time,
+                    what: "a segment's position or velocity",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Centre `(x, z)` in m and axis direction (unit vector toward the head) of `segment`.
+    pub fn segment_pose(&self, segment: usize) -> (DVec2, DVec2) {
+        self.solver.pose(segment)
+    }
+
+    /// Velocity `(x, z)` of `segment`'s centre of mass, in m/s.
+    pub fn segment_velocity(&self, segment: usize) -> DVec2 {
+        self.solver.velocity(segment)
+    }
+
+    /// A point on `segment` at `offset` m along its axis from its centre, in world `(x, z)`.
+    pub fn segment_point(&self, segment: usize, offset: f64) -> DVec2 {
+        let (centre, axis) = self.segment_pose(segment);
+        centre + axis * offset
+    }
+
+    /// The head point: the centre of the nose disc.
+    pub fn head(&self) -> DVec2 {
+        self.segment_point(0, self.shapes[0].discs[0].offset)
+    }
+
+    /// The nose tip.
+    pub fn nose_tip(&self) -> DVec2 {
+        self.segment_point(0, self.shapes[0].span / 2.0)
+    }
+
+    /// The tail tip.
+    pub fn tail_tip(&self) -> DVec2 {
+        let last = self.shapes.len() - 1;
+        self.segment_point(last, -self.shapes[last].span / 2.0)
+    }
+
+    /// The position of joint `k` (1-based; joint `k` joins segments `k - 1` and `k`).
+    pub fn joint_position(&self, k: usize) -> DVec2 {
+        self.segment_point(k, self.shapes[k].span / 2.0)
+    }
+
+    /// The measured relative angle of joint `k` (1-based), in rad, wrapped to [-pi, pi].
+    pub fn joint_angle(&self, k: usize) -> f64 {
+        let (_, front) = self.segment_pose(k - 1);
+        let (_, back) = self.segment_pose(k);
+        libm::atan2(front.perp_dot(back), front.dot(back))
+    }
+
+    /// Sets every segment's velocity to `velocity` (m/s) and stops its rotation: starts the
+    /// robot sliding, to see the ground law at work.
+    pub fn push(&mut self, velocity: DVec2) {
+        self.solver.push(velocity);
+    }
+
+    /// The forces from posts on segments during the last step.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// Joint-tracking error accumulated over every step so far.
+    pub fn tracking(&self) -> Tracking {
+        let t = self.tracking;
+        Tracking {
+            rms: if t.count == 0 {
+                0.0
+            } else {
+                (t.sum_sq / t.count as f64).sqrt()
+            },
+            max: t.max,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::Engine;
+    use crate::world::PostLayout;
+
+    fn start() -> StartPose {
+        StartPose {
+            head: DVec2::new(0.0, -0.5),
+            heading: 0.0,
+        }
+    }
+
+    #[test]
+    fn start_shape_has_the_commanded_joint_angles() {
+        let config = PhysicsConfig {
+            posts: PostLayout::None,
+            ..Default::default()
+        };
+        let sim = Simulation::new(config.clone(), start()).expect("valid config");
+        for k in 1..=12 {
+            let want = config.gait.angle(k, 12, 0.0);
+            assert!((sim.joint_angle(k) - want).abs() < 1e-5, "joint {k}");
+        }
+        assert!((sim.head() - start().head).length() < 1e-6);
+        // Joints coincide on both of their segments.
+        for k in 1..=12 {
+            let front = sim.segment_point(k - 1, -sim.shapes()[k - 1].span / 2.0);
+            assert!((front - sim.joint_position(k)).length() < 1e-6);
+        }
+    }
+
+    /// A straight robot (zero amplitude) launched at `v0` along `local` (in the robot's frame:
+    /// `x` along the body, `y` along the axles). Returns its mean deceleration over the first
+    /// 0.1 s, from momentum, and the law's `sum F / M`.
+    fn slide(engine: Engine, local: DVec2, v0: f64) -> (f64, f64) {
+        let mut config = PhysicsConfig {
+            posts: PostLayout::None,
+            ..Default::default()
+        };
+        config.integrator.engine = engine;
+        config.gait.amplitude = 0.0;
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let mut sim = Simulation::new(config.clone(), start).expect("valid config");
+        // Heading 0: the body points along +z, and its +y axis (the axle) is -x.
+        let direction = DVec2::new(-local.y, local.x);
+        sim.push(direction * v0);
+        let momentum = |sim: &Simulation| -> f64 {
+            let shapes = sim.shapes();
+            (0..shapes.len())
+                .map(|k| shapes[k].mass * sim.segment_velocity(k).dot(direction))
+                .sum()
+        };
+        let p0 = momentum(&sim);
+        while sim.time() < 0.1 - 1e-9 {
+            sim.step().expect("finite");
+        }
+        let measured = (p0 - momentum(&sim)) / sim.time() / config.robot.mass();
+        let ground = GroundModel::new(config.medium, config.integrator.regularization);
+        let per_segment = -ground.force(local * v0).dot(local);
+        (
+            measured,
+            per_segment * sim.shapes().len() as f64 / config.robot.mass(),
+        )
+    }
+
+    #[test]
+    fn a_robot_rolling_along_its_axis_decelerates_as_the_wheel_law_says() {
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let (measured, law) = slide(engine, DVec2::X, 1.0);
+            assert!(
+                (measured / law - 1.0).abs() < 0.03,
+                "{engine:?}: {measured} vs {law}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_robot_pushed_sideways_decelerates_as_the_wheel_law_says() {
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let (measured, law) = slide(engine, DVec2::Y, 3.0);
+            assert!(
+                (measured / law - 1.0).abs() < 0.03,
+                "{engine:?}: {measured} vs {law}"
+            );
+        }
+    }
+
+    /// Pushes a straight robot head first into the post and returns the head's contacts.
+    fn head_on_contacts(engine: Engine, post_friction: f64, offset: f64) -> Vec<(Contact, DVec2)> {
+        let mut config = PhysicsConfig {
+            post_friction,
+            ..Default::default()
+        };
+        config.integrator.engine = engine;
+        config.gait.amplitude = 0.0;
+        let start = StartPose {
+            head: DVec2::new(offset, -0.06),
+            heading: 0.0,
+        };
+        let mut sim = Simulation::new(config, start).expect("valid config");
+        let mut out = Vec::new();
+        for _ in 0..60 {
+            sim.push(DVec2::new(0.0, 0.1));
+            sim.step().expect("finite");
+            for c in sim.contacts() {
+                if c.segment == 0 {
+                    out.push((*c, sim.head()));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn frictionless_post_pushes_along_the_normal() {
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let contacts = head_on_contacts(engine, 0.0, 0.02);
+            // The first contact, while only the nose touches: later the head's side can touch
+            // too, and two normal forces at different points add up to a force at neither.
+            let Some((c, _)) = contacts.first() else {
+                panic!("{engine:?}: the head never reached the post");
+            };
+            let normal = c.point.normalize();
+            let f = c.force.normalize();
+            assert!(
+                f.dot(normal) > 0.9999,
+                "{engine:?}: force {:?} vs normal {normal:?}",
+                c.force
+            );
+        }
+    }
+
+    #[test]
+    fn post_friction_opposes_the_sliding_head() {
+        for engine in [Engine::IdealServos, Engine::Rapier] {
+            let contacts = head_on_contacts(engine, 0.5, 0.02);
+            assert!(
+                !contacts.is_empty(),
+                "{engine:?}: the head reaches the post"
+            );
+            let (c, _) = contacts[contacts.len() / 2];
+            let normal = c.point.normalize();
+            let pressing = c.force.dot(normal);
+            let tangential = c.force - normal * pressing;
+            assert!(
+                tangential.length() > 0.05 * c.force.length(),
+                "{engine:?}: {:?}",
+                c.force
+            );
+            assert!(
+                tangential.length() <= 0.5 * pressing * 1.001,
+                "{engine:?}: Coulomb: {:?}",
+                c.force
+            );
+            // The head slides counter-clockwise round the post's right side; friction opposes
+            // it.
+            let along = DVec2::new(-normal.y, normal.x);
+            assert!(
+                tangential.dot(along) < 0.0,
+                "{engine:?}: friction {tangential:?} along {along:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_values_are_rejected_with_a_message() {
+        let mut config = PhysicsConfig::default();
+        config.integrator.dt = f64::NAN;
+        let Err(err) = Simulation::new(config, start()) else {
+            panic!("a NaN time step was accepted");
+        };
+        assert!(err.to_string().contains("integrator.dt"), "{err}");
+    }
+}

@@ -1,0 +1,76 @@
+//! Quantiles, and bootstrap 95 % intervals on them.
+
+use super::random::Stream;
+use serde::{Deserialize, Serialize};
+
+/// A value with its bootstrap 95 % confidence interval.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// The estimate on the full sample.
+    pub value: f64,
+    /// 2.5th percentile of the bootstrap distribution.
+    pub low: f64,
+    /// 97.5th percentile of the bootstrap distribution.
+    pub high: f64,
+}
+
+/// Resamples drawn for every bootstrap interval.
+pub const BOOTSTRAP_RESAMPLES: usize = 1000;
+
+/// The `q`-th quantile (0 to 1) of sorted `values`, linearly interpolated.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let h = (sorted.len() - 1) as f64 * q.clamp(0.0, 1.0);
+    let (i, w) = (h.floor() as usize, h - h.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] * (1.0 - w) + sorted[i + 1] * w
+    } else {
+        sorted[i]
+    }
+}
+
+/// The `q` quantile of `values` with a bootstrap 95 % interval.
+pub fn bootstrap_quantile(values: &[f64], q: f64, stream: &mut Stream) -> Option<Estimate> {
+    if values.len() < 2 {
+        return None;
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let value = quantile(&sorted, q);
+    let mut estimates: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| {
+            let mut resample: Vec<f64> = (0..values.len())
+                .map(|_| values[(stream.uniform() * values.len() as f64) as usize % values.len()])
+                .collect();
+            resample.sort_by(f64::total_cmp);
+            quantile(&resample, q)
+        })
+        .collect();
+    estimates.sort_by(f64::total_cmp);
+    Some(Estimate {
+        value,
+        low: quantile(&estimates, 0.025),
+        high: quantile(&estimates, 0.975),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_on_a_known_sample() {
+        let values: Vec<f64> = (0..=100).map(f64::from).collect();
+        assert_eq!(quantile(&values, 0.7), 70.0);
+        let mut stream = Stream::new(1);
+        let Some(e) = bootstrap_quantile(&values, 0.7, &mut stream) else {
+            panic!("enough values");
+        };
+        assert!(
+            e.low < 70.0 && e.high > 70.0 && e.high - e.low < 20.0,
+            "{e:?}"
+        );
+    }
+}
