@@ -435,8 +435,7 @@ impl LabApp {
             // Paused, single steps show in the third decimal.
             let digits = if self.paused { 3 } else { 1 };
             ui.label(format!("t = {:.digits$} s", run.sim().time()));
-            if run.sim().config().integrator.engine == sim::physics::Engine::Rapier {
-                let tracking = run.sim().tracking();
+            if let Some(tracking) = run.sim().tracking() {
                 ui.label(format!(
                     "joint tracking error: {:.2}° rms",
                     tracking.rms.to_degrees()

@@ -137,7 +137,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     {
         physics.gait.amplitude = degrees.to_radians();
     }
-    if physics.integrator.engine == Engine::IdealServos
+    if physics.integrator.engine == Engine::Ideal
         && physics.gait.amplitude > SELF_CONTACT_AMPLITUDE_DEG.to_radians()
     {
         ui.colored_label(
@@ -183,11 +183,11 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     let engine = &mut physics.integrator.engine;
     egui::ComboBox::from_label("solver")
         .selected_text(match engine {
-            Engine::IdealServos => "ideal servos",
+            Engine::Ideal => "ideal servos",
             Engine::Rapier => "rapier2d servos",
         })
         .show_ui(ui, |ui| {
-            ui.selectable_value(engine, Engine::IdealServos, "ideal servos")
+            ui.selectable_value(engine, Engine::Ideal, "ideal servos")
                 .on_hover_text(
                     "The joints follow the gait exactly: the robot moves as one shape-changing \
                      body, solved with the ground and the posts in one step. Fast (the default).",

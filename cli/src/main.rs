@@ -325,7 +325,7 @@ impl PhysicsArgs {
             config.integrator.dt = dt;
         }
         config.integrator.engine = match self.engine {
-            Solver::Ideal => Engine::IdealServos,
+            Solver::Ideal => Engine::Ideal,
             Solver::Rapier => Engine::Rapier,
         };
         if !(self.time_cap.is_finite() && self.time_cap > 0.0) {

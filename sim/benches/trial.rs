@@ -57,7 +57,7 @@ fn main() {
     println!("| engine | trial | median ms | min ms | max ms | us per step |");
     println!("| --- | --- | --- | --- | --- | --- |");
     let mut medians = Vec::new();
-    for engine in [Engine::IdealServos, Engine::Rapier] {
+    for engine in [Engine::Ideal, Engine::Rapier] {
         let mut single = PhysicsConfig::default();
         single.integrator.engine = engine;
         let free = PhysicsConfig {

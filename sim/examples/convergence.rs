@@ -86,7 +86,7 @@ fn measure(config: &PhysicsConfig) -> Result<Row, String> {
     }
     Ok(Row {
         figures,
-        tracking: free.tracking,
+        tracking: free.tracking.unwrap_or_default(),
         collisions,
         millis,
     })
@@ -148,7 +148,7 @@ fn dt_table(engine: Engine, steps: &[f64]) -> f64 {
 
 fn main() {
     dt_table(
-        Engine::IdealServos,
+        Engine::Ideal,
         &[2000.0, 1000.0, 500.0, 240.0, 120.0, 60.0, 30.0, 20.0, 15.0],
     );
     let reference = dt_table(

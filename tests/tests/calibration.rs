@@ -128,7 +128,7 @@ fn every_medium_moves_the_robot_forward() {
             "{medium}: {f:?}"
         );
         assert!(
-            run.tracking.max < 0.1,
+            run.tracking.is_none_or(|t| t.max < 0.1),
             "{medium}: tracking {:?}",
             run.tracking
         );

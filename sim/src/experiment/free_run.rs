@@ -53,8 +53,8 @@ pub struct GaitFigures {
 pub struct FreeRun {
     /// Head, joints 1..N, tail tip, sampled every step.
     pub tracks: Tracks,
-    /// Joint-tracking error over the run.
-    pub tracking: Tracking,
+    /// Joint-tracking error over the run; `None` where the engine follows the gait exactly.
+    pub tracking: Option<Tracking>,
 }
 
 /// Simulates `duration` s of unobstructed motion from `start` and records the markers.
@@ -465,7 +465,7 @@ mod tests {
     /// servos, and this 3-degree-of-freedom body.
     #[test]
     fn the_engines_agree_on_the_free_gait() {
-        let ideal = figures(&free(crate::physics::Engine::IdealServos, 1.0 / 120.0));
+        let ideal = figures(&free(crate::physics::Engine::Ideal, 1.0 / 120.0));
         let rapier = figures(&free(crate::physics::Engine::Rapier, 1.0 / 120.0));
         // docs/physics.md: 39.61 against 39.80 cm per cycle; 19.22 against 18.58 cm (rapier's
         // servos lag, which narrows the path by 3 %).
@@ -482,8 +482,8 @@ mod tests {
     /// advance (docs/physics.md: within 0.1 % at 1/20 s).
     #[test]
     fn a_large_step_keeps_the_advance() {
-        let fine = figures(&free(crate::physics::Engine::IdealServos, 1.0 / 500.0));
-        let coarse = figures(&free(crate::physics::Engine::IdealServos, 1.0 / 20.0));
+        let fine = figures(&free(crate::physics::Engine::Ideal, 1.0 / 500.0));
+        let coarse = figures(&free(crate::physics::Engine::Ideal, 1.0 / 20.0));
         let advance = coarse.advance_per_cycle / fine.advance_per_cycle - 1.0;
         assert!(advance.abs() < 0.01, "advance off by {advance}");
         let amplitude = coarse.lateral_amplitude / fine.lateral_amplitude - 1.0;

@@ -126,8 +126,8 @@ pub struct Measures {
     /// with no force (at most 0.01 N) on the head: the tail snagged and the body whipped
     /// round. Left out of statistics.
     pub unphysical: bool,
-    /// Joint tracking over the trial.
-    pub tracking: Tracking,
+    /// Joint tracking over the trial; `None` where the engine follows the gait exactly.
+    pub tracking: Option<Tracking>,
 }
 
 /// One trial's record.

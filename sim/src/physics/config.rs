@@ -49,6 +49,10 @@ impl Default for Integrator {
 }
 
 /// The solver that steps the robot. Both share the geometry, the ground law and the contact law.
+///
+/// One spelling everywhere: `ideal` and `rapier` in JSON, links and on the command line
+/// ([`Engine::name`]). Configurations and links saved before the names were unified said
+/// `ideal_servos`, which still reads as [`Engine::Ideal`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Engine {
@@ -58,7 +62,27 @@ pub enum Engine {
     /// Ideal servos (`physics::ideal`): the shape follows the gait exactly, so the robot has
     /// three degrees of freedom and each step is a 3 x 3 solve plus the contact rows.
     #[default]
-    IdealServos,
+    #[serde(alias = "ideal_servos")]
+    Ideal,
+}
+
+impl Engine {
+    /// The engine's name: `ideal` or `rapier`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Ideal => "ideal",
+            Engine::Rapier => "rapier",
+        }
+    }
+
+    /// The engine called `name` (the old `ideal_servos` included), or why there is none.
+    pub fn from_name(name: &str) -> Result<Self, String> {
+        match name {
+            "ideal" | "ideal_servos" => Ok(Engine::Ideal),
+            "rapier" => Ok(Engine::Rapier),
+            other => Err(format!("the engine is ideal or rapier, got {other:?}")),
+        }
+    }
 }
 
 /// Everything that fixes the physics of a run.
@@ -229,5 +253,26 @@ impl PhysicsConfig {
             within(&format!("post {k}'s z"), post.centre.y, -100.0, 100.0, " m")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_engine_has_one_name_and_the_old_one_still_reads() {
+        for engine in [Engine::Ideal, Engine::Rapier] {
+            let json = serde_json::to_string(&engine).expect("serialises");
+            assert_eq!(json, format!("\"{}\"", engine.name()));
+            assert_eq!(Engine::from_name(engine.name()), Ok(engine));
+            assert_eq!(serde_json::from_str::<Engine>(&json).ok(), Some(engine));
+        }
+        assert_eq!(
+            serde_json::from_str::<Engine>("\"ideal_servos\"").ok(),
+            Some(Engine::Ideal)
+        );
+        assert_eq!(Engine::from_name("ideal_servos"), Ok(Engine::Ideal));
+        assert!(Engine::from_name("bullet").is_err());
     }
 }

@@ -21,7 +21,7 @@ pub(crate) fn build(
 ) -> Box<dyn Solver> {
     match config.integrator.engine {
         Engine::Rapier => Box::new(RapierRobot::new(config, shapes, placed, posts)),
-        Engine::IdealServos => Box::new(IdealBody::new(
+        Engine::Ideal => Box::new(IdealBody::new(
             config,
             shapes.to_vec(),
             posts.to_vec(),

@@ -601,7 +601,7 @@ mod tests {
 
     #[test]
     fn the_shape_is_the_gait_at_every_step() {
-        let config = free(Engine::IdealServos, 1.0 / 120.0);
+        let config = free(Engine::Ideal, 1.0 / 120.0);
         let start = StartPose {
             head: DVec2::new(0.1, -0.2),
             heading: 0.3,
@@ -616,7 +616,7 @@ mod tests {
                 assert!((front - sim.joint_position(k)).length() < 1e-12);
             }
         }
-        assert_eq!(sim.tracking().max, 0.0);
+        assert_eq!(sim.tracking(), None, "nothing to track");
         assert!(sim.head().distance(start.head) > 0.05, "the robot moved");
     }
 
@@ -625,7 +625,7 @@ mod tests {
     /// the largest linear and angular momentum (about the centre of mass) on the way, and how
     /// far the head swung.
     fn drift_without_ground(dt: f64) -> (f64, f64, f64, f64) {
-        let mut config = free(Engine::IdealServos, dt);
+        let mut config = free(Engine::Ideal, dt);
         config.medium = crate::world::Medium::Viscous {
             reference_speed: 1e9,
         };
@@ -681,7 +681,7 @@ mod tests {
 
     #[test]
     fn a_post_overlapping_a_side_touches_it_along_the_side_normal() {
-        let config = free(Engine::IdealServos, 1.0 / 120.0);
+        let config = free(Engine::Ideal, 1.0 / 120.0);
         let shapes = config.robot.segments();
         let body = new_body(&config, DVec2::ZERO, 0.0);
         let k = body.kinematics(DVec2::ZERO, 0.0, 0.0);

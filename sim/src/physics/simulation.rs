@@ -134,7 +134,6 @@ impl Simulation {
     fn record_tracking(&mut self) {
         if !self.solver.tracks_joints() {
             // The shape is the gait's by construction: nothing to track.
-            self.tracking.count += self.config.robot.joints as u64;
             return;
         }
         let n = self.config.robot.joints;
@@ -213,17 +212,21 @@ impl Simulation {
         &self.contacts
     }
 
-    /// Joint-tracking error accumulated over every step so far.
-    pub fn tracking(&self) -> Tracking {
+    /// Joint-tracking error accumulated over every step so far; `None` for an engine whose
+    /// joints follow the gait exactly by construction (the ideal servos).
+    pub fn tracking(&self) -> Option<Tracking> {
+        if !self.solver.tracks_joints() {
+            return None;
+        }
         let t = self.tracking;
-        Tracking {
+        Some(Tracking {
             rms: if t.count == 0 {
                 0.0
             } else {
                 (t.sum_sq / t.count as f64).sqrt()
             },
             max: t.max,
-        }
+        })
     }
 }
 
@@ -298,7 +301,7 @@ mod tests {
 
     #[test]
     fn a_robot_rolling_along_its_axis_decelerates_as_the_wheel_law_says() {
-        for engine in [Engine::IdealServos, Engine::Rapier] {
+        for engine in [Engine::Ideal, Engine::Rapier] {
             let (measured, law) = slide(engine, DVec2::X, 1.0);
             assert!(
                 (measured / law - 1.0).abs() < 0.03,
@@ -309,7 +312,7 @@ mod tests {
 
     #[test]
     fn a_robot_pushed_sideways_decelerates_as_the_wheel_law_says() {
-        for engine in [Engine::IdealServos, Engine::Rapier] {
+        for engine in [Engine::Ideal, Engine::Rapier] {
             let (measured, law) = slide(engine, DVec2::Y, 3.0);
             assert!(
                 (measured / law - 1.0).abs() < 0.03,
@@ -346,7 +349,7 @@ mod tests {
 
     #[test]
     fn frictionless_post_pushes_along_the_normal() {
-        for engine in [Engine::IdealServos, Engine::Rapier] {
+        for engine in [Engine::Ideal, Engine::Rapier] {
             let contacts = head_on_contacts(engine, 0.0, 0.02);
             // The first contact, while only the nose touches: later the head's side can touch
             // too, and two normal forces at different points add up to a force at neither.
@@ -365,7 +368,7 @@ mod tests {
 
     #[test]
     fn post_friction_opposes_the_sliding_head() {
-        for engine in [Engine::IdealServos, Engine::Rapier] {
+        for engine in [Engine::Ideal, Engine::Rapier] {
             let contacts = head_on_contacts(engine, 0.5, 0.02);
             assert!(
                 !contacts.is_empty(),

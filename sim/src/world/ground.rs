@@ -160,11 +160,6 @@ impl GroundModel {
         }
     }
 
-    /// The medium this model was built from.
-    pub fn medium(&self) -> Medium {
-        self.medium
-    }
-
     /// The law's force magnitudes `(F_par, F_perp)` for a velocity at angle `psi` degrees
     /// from the rolling direction, for the Coulomb-like media.
     fn magnitudes(&self, psi: f64) -> DVec2 {
