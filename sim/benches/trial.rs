@@ -6,10 +6,10 @@
 //! No criterion: it would double the build. Each figure is the median of repeated runs, with
 //! the minimum and maximum beside it, because this machine is shared and noisy.
 
-use sim::experiment::trial::{Placement, Setup};
 use sim::glam::DVec2;
 use sim::physics::{Engine, Integrator, StartPose};
 use sim::{PhysicsConfig, PostLayout, Simulation};
+use sim::{Placement, Plan, Setup};
 use std::time::Instant;
 
 /// Runs `duration` s of `config` from `start`; returns seconds of wall time and steps taken.
@@ -84,11 +84,11 @@ fn main() {
             println!("the default set-up failed");
             return;
         };
+        let plan = Plan::new(setup, Placement::Random, 1, 1000);
         let mut wall = Vec::new();
         for i in 0..trials {
-            let start = setup.place(Placement::Random, 1, i, 1000);
             let began = Instant::now();
-            let _ = setup.run(i, start);
+            let _ = plan.run(i);
             wall.push(began.elapsed().as_secs_f64() * 1e3);
         }
         let (median, min, max) = summary(wall);

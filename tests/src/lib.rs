@@ -48,18 +48,17 @@ pub fn fingerprint_with(engine: Engine, steps: usize) -> (u64, usize) {
     (hash, contact_steps)
 }
 
-/// The [`sim::experiment::ensemble::Ensemble::fingerprint`] of the first `trials` trials of the default
+/// The [`sim::Ensemble::fingerprint`] of the first `trials` trials of the default
 /// single-post set-up from seed 3: every measured quantity (angles, windows, states), so that
 /// native and wasm32 are checked to give the same *records*, not only the same trajectories.
 pub fn ensemble_fingerprint(trials: u64) -> u64 {
-    let Ok(setup) = sim::experiment::trial::Setup::new(PhysicsConfig::default(), 120.0) else {
+    let Ok(setup) = sim::Setup::new(PhysicsConfig::default(), 120.0) else {
         return 0;
     };
-    let mut ensemble =
-        sim::experiment::ensemble::Ensemble::new(sim::experiment::ensemble::MapGrid::default());
-    for i in 0..trials {
-        let start = setup.place(sim::experiment::trial::Placement::Random, 3, i, trials);
-        ensemble.add(&setup.run(i, start));
+    let plan = sim::Plan::new(setup, sim::Placement::Random, 3, trials);
+    let mut ensemble = sim::Ensemble::new(sim::MapGrid::default());
+    for i in plan.indices() {
+        ensemble.add(&plan.run(i));
     }
     ensemble.fingerprint()
 }

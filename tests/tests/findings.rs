@@ -3,9 +3,9 @@
 //! runs in about 10 s on two cores. Bigger runs belong in the docs (`docs/measurements.md`).
 
 use sim::PhysicsConfig;
-use sim::experiment::trial::{Placement, Setup, TrialRecord};
 use sim::glam::DVec2;
 use sim::{Ensemble, MapGrid, Statistics};
+use sim::{Placement, Plan, Setup, Shard, TrialRecord};
 use std::sync::OnceLock;
 
 const TRIALS: u64 = 120;
@@ -15,16 +15,14 @@ fn ensemble() -> &'static (Setup, Ensemble, Statistics) {
     ENSEMBLE.get_or_init(|| {
         let setup = Setup::new(PhysicsConfig::default(), 120.0).expect("default setup");
         let workers = std::thread::available_parallelism().map_or(2, |n| n.get()) as u64;
+        let plan = Plan::new(setup.clone(), Placement::Grid, 0, TRIALS);
         let records: Vec<TrialRecord> = std::thread::scope(|scope| {
             let handles: Vec<_> = (0..workers)
                 .map(|w| {
-                    let setup = &setup;
-                    scope.spawn(move || {
-                        (0..TRIALS)
-                            .filter(|i| i % workers == w)
-                            .map(|i| setup.run(i, setup.place(Placement::Grid, 0, i, TRIALS)))
-                            .collect::<Vec<_>>()
-                    })
+                    let shard = plan
+                        .clone()
+                        .sharded(Shard::new(w, workers).expect("w < workers"));
+                    scope.spawn(move || shard.indices().map(|i| shard.run(i)).collect::<Vec<_>>())
                 })
                 .collect();
             handles

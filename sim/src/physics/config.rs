@@ -143,7 +143,7 @@ pub enum SimError {
 
 impl PhysicsConfig {
     /// Checks every value against the range the model supports, so that a bad value gets a
-    /// message naming it, never a panic. [`Simulation::new`] calls this.
+    /// message naming it, never a panic. [`super::Simulation::new`] calls this.
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |what: String| Err(SimError::Invalid(what));
         let within = |name: &str, value: f64, lo: f64, hi: f64, unit: &str| {

@@ -1,6 +1,6 @@
 //! The one facade over both engines: build a [`Simulation`] from a [`PhysicsConfig`] and a
 //! [`StartPose`], step it, and read poses, joint tracking and contact forces per segment, per
-//! post, per step. Which engine steps it is chosen once, in [`super::engine`].
+//! post, per step. Which engine steps it is chosen once, in `engine.rs`.
 //!
 //! After each step [`Simulation::contacts`] lists the force from every post on every segment.
 
@@ -117,7 +117,7 @@ impl Simulation {
         &self.shapes
     }
 
-    /// Advances one step of [`Integrator::dt`].
+    /// Advances one step of [`super::Integrator::dt`].
     pub fn step(&mut self) -> Result<(), SimError> {
         let dt = self.config.integrator.dt;
         let t_next = self.time + dt;
