@@ -1,11 +1,14 @@
 //! `scatter sweep`: the §7 sweeps over gap, amplitude and frequency, with fits and plots.
 
+use crate::checks;
+use crate::output::{OutputArgs, emit, write};
+use crate::physics_args::{self, PhysicsArgs};
 use crate::plot::{Layer, Plot};
+use crate::trials;
+use anyhow::{Context as _, Result};
 use sim::experiment::sweep::{InverseGapFit, SweepPoint};
-use sim::experiment::trial::{Placement, Setup};
-use sim::stats::Estimate;
-use sim::stats::IntervalFit;
-use sim::{PhysicsConfig, PostLayout};
+use sim::stats::{Estimate, IntervalFit};
+use sim::{Config, Placement, Plan, PostLayout, Setup, Shard};
 use std::path::Path;
 
 /// Colours for successive amplitudes or frequencies.
@@ -64,31 +67,6 @@ fn against_gap(
     layers
 }
 
-/// Runs one ensemble of `trials` for `physics` and reduces it to a sweep point.
-fn point(
-    physics: PhysicsConfig,
-    gap: Option<f64>,
-    trials: u64,
-    seed: u64,
-    time_cap: f64,
-) -> Result<SweepPoint, String> {
-    let setup = Setup::new(physics, time_cap).map_err(|e| e.to_string())?;
-    let starts: Vec<_> = (0..trials)
-        .map(|k| (k, setup.place(Placement::Random, seed, k, trials)))
-        .collect();
-    let ensemble = crate::run_trials(&setup, &starts);
-    let stats = ensemble.statistics(setup.physics.gait.omega(), seed);
-    Ok(SweepPoint {
-        amplitude: setup.physics.gait.amplitude,
-        frequency: setup.physics.gait.frequency,
-        gap,
-        used: stats.used,
-        theta_70: stats.theta_70,
-        tau_max_70: stats.tau_max_70,
-        phi_85: stats.phi_85,
-    })
-}
-
 /// The sweep's results, as written to `sweep.json`.
 #[derive(serde::Serialize, serde::Deserialize)]
 pub struct Results {
@@ -110,47 +88,107 @@ pub struct Results {
     pub collapse: Option<IntervalFit>,
 }
 
-/// What to sweep.
-pub struct Plan<'a> {
-    /// The physics every point starts from.
-    pub base: PhysicsConfig,
-    /// Gaps, m.
-    pub gaps: &'a [f64],
-    /// Amplitudes, rad.
-    pub amplitudes: &'a [f64],
-    /// Frequencies, Hz.
-    pub frequencies: &'a [f64],
-    /// Trials per point.
-    pub trials: u64,
-    /// Seed.
-    pub seed: u64,
-    /// Time cap per trial, s.
-    pub time_cap: f64,
-    /// Run only the points whose number modulo `n` is `i`: `(i, n)`.
-    pub shard: (u64, u64),
+/// The options of `scatter sweep`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    physics: PhysicsArgs,
+    /// Gaps between post surfaces, cm.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "4,5,5.7,6.9,9,12,16,20",
+        allow_hyphen_values = true
+    )]
+    gaps: Vec<f64>,
+    /// Amplitudes zeta_max, rad (default: --amplitude).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    amplitudes: Vec<f64>,
+    /// Frequencies, Hz (default: --frequency).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    frequencies: Vec<f64>,
+    /// Trials per ensemble.
+    #[arg(long, default_value_t = 200)]
+    trials: u64,
+    /// Seed for placement and bootstrap.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only the sweep's points whose number modulo n is i (points are numbered over
+    /// frequencies, then amplitudes, then the single post and each gap), e.g. `--shard 0/4`.
+    #[arg(long, value_parser = Shard::parse)]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
-/// Runs the sweep's points (those of its shard) and writes the results.
-pub fn run(plan: &Plan, out: Option<&Path>) -> Result<(), String> {
-    let radius = match plan.base.posts {
+/// One point of a sweep: an ensemble at one amplitude, frequency and post set-up.
+struct Point {
+    /// The point's configuration (checked).
+    config: Config,
+    /// The row's gap, m, or `None` for the single post.
+    gap: Option<f64>,
+}
+
+impl Point {
+    /// What the point is, for messages and the progress bar.
+    fn label(&self) -> String {
+        let gait = &self.config.physics.gait;
+        let what = self
+            .gap
+            .map_or("single post".into(), |g| format!("gap {:.1} cm", g * 100.0));
+        format!(
+            "amplitude {} rad, f {} Hz, {what}",
+            gait.amplitude, gait.frequency
+        )
+    }
+
+    /// Runs the point's ensemble and reduces it to a sweep point.
+    fn run(&self) -> Result<SweepPoint> {
+        let c = &self.config;
+        let setup = Setup::new(c.physics.clone(), c.time_cap)?;
+        let plan = Plan::new(setup, c.placement, c.seed, c.trials);
+        let ensemble = trials::run(&plan, &self.label());
+        let stats = ensemble.statistics(plan.setup.physics.gait.omega(), plan.seed);
+        Ok(SweepPoint {
+            amplitude: plan.setup.physics.gait.amplitude,
+            frequency: plan.setup.physics.gait.frequency,
+            gap: self.gap,
+            used: stats.used,
+            theta_70: stats.theta_70,
+            tau_max_70: stats.tau_max_70,
+            phi_85: stats.phi_85,
+        })
+    }
+}
+
+/// Every point of the sweep, in their numbered order (frequencies, then amplitudes, then the
+/// single post and each gap), each checked as a configuration file is.
+fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
+    let or_base = |values: &[f64], base: f64| {
+        if values.is_empty() {
+            vec![base]
+        } else {
+            values.to_vec()
+        }
+    };
+    let amplitudes = or_base(&args.amplitudes, base.physics.gait.amplitude);
+    let frequencies = or_base(&args.frequencies, base.physics.gait.frequency);
+    let radius = match base.physics.posts {
         PostLayout::Single { radius } | PostLayout::Row { radius, .. } => radius,
         _ => sim::POST_RADIUS,
     };
     let mut points = Vec::new();
-    let mut number = 0u64;
-    let chatty = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    for &frequency in plan.frequencies {
-        for &amplitude in plan.amplitudes {
-            let gaps = std::iter::once(None).chain(plan.gaps.iter().map(|&g| Some(g)));
+    for &frequency in &frequencies {
+        for &amplitude in &amplitudes {
+            let gaps = std::iter::once(None).chain(args.gaps.iter().map(|&g| Some(g / 100.0)));
             for gap in gaps {
-                number += 1;
-                if (number - 1) % plan.shard.1 != plan.shard.0 {
-                    continue;
-                }
-                let mut physics = plan.base.clone();
-                physics.gait.amplitude = amplitude;
-                physics.gait.frequency = frequency;
-                physics.posts = match gap {
+                let mut config = base.clone();
+                config.physics.gait.amplitude = amplitude;
+                config.physics.gait.frequency = frequency;
+                config.physics.posts = match gap {
                     None => PostLayout::Single { radius },
                     Some(gap) => PostLayout::Row {
                         count: 5,
@@ -158,21 +196,41 @@ pub fn run(plan: &Plan, out: Option<&Path>) -> Result<(), String> {
                         radius,
                     },
                 };
-                if chatty {
-                    let what =
-                        gap.map_or("single post".into(), |g| format!("gap {:.1} cm", g * 100.0));
-                    eprintln!("amplitude {amplitude} rad, f {frequency} Hz: {what}");
-                }
-                points.push(point(physics, gap, plan.trials, plan.seed, plan.time_cap)?);
+                let point = Point { config, gap };
+                physics_args::check(&point.config)
+                    .with_context(|| format!("the sweep point at {}", point.label()))?;
+                points.push(point);
             }
         }
     }
+    Ok(points)
+}
+
+/// Runs `scatter sweep`: the sweep's points (those of its shard), then the fits and files.
+pub fn run(args: &Args) -> Result<()> {
+    let per_point = checks::sweep_trials(args.trials)?;
+    let base = args.physics.config(Config {
+        placement: Placement::Random,
+        trials: per_point,
+        seed: args.seed,
+        ..Config::default()
+    })?;
+    trials::limit_threads(args.threads)?;
+    // Check every point before running any.
+    let points = points(args, &base)?;
+    let shard = args.shard.unwrap_or_default();
+    let mut results = Vec::new();
+    for (number, point) in (0u64..).zip(&points) {
+        if shard.holds(number) {
+            results.push(point.run()?);
+        }
+    }
     finish(
-        points,
-        plan.trials,
-        plan.seed,
-        plan.base.robot.segment_length,
-        out,
+        results,
+        per_point,
+        base.seed,
+        base.physics.robot.segment_length,
+        args.output.dir(),
     )
 }
 
@@ -183,7 +241,7 @@ pub fn finish(
     seed: u64,
     segment_length: f64,
     out: Option<&Path>,
-) -> Result<(), String> {
+) -> Result<()> {
     // One order however the points were run or merged: frequency, amplitude, then the single
     // post before the gaps.
     points.sort_by(|a, b| {
@@ -238,17 +296,11 @@ pub fn finish(
         d_against_sweep: IntervalFit::of(&d_points),
         collapse: IntervalFit::of(&collapse_points),
     };
-    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
+    emit(out, "sweep.json", &results)?;
     let Some(dir) = out else {
-        println!("{json}");
         return Ok(());
     };
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let write = |name: &str, text: String| {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
-    };
-    write("sweep.json", json)?;
+    let write = |name: &str, text: String| write(dir, name, text);
     let mut csv = String::from(
         "amplitude_rad,frequency_hz,gap_cm,used,theta70_deg,theta70_low_deg,theta70_high_deg,tau_max70_s,phi85_deg\n",
     );

@@ -1,0 +1,112 @@
+//! `scatter merge`: the shards of an ensemble (their `ensemble.json`) into one ensemble,
+//! written like `scatter ensemble`; or the shards of a sweep (their `sweep.json`) into one
+//! sweep, written like `scatter sweep`.
+
+use crate::cmd::sweep::{self, Results};
+use crate::ensemble_io::{ensemble_from_value, read_json, write_ensemble};
+use crate::output::OutputArgs;
+use anyhow::{Context as _, Result, bail, ensure};
+use sim::{Ensemble, Setup};
+use std::path::{Path, PathBuf};
+
+/// The options of `scatter merge`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The shards' `ensemble.json` or `sweep.json` files.
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Seed for the bootstrap.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Resamples for the placement-noise model.
+    #[arg(long, default_value_t = 10_000)]
+    noise_resamples: usize,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// What has been merged so far.
+enum Merged {
+    /// Nothing yet.
+    Nothing,
+    /// Shards of an ensemble.
+    Ensemble(Setup, Ensemble),
+    /// Shards of a sweep.
+    Sweep(Results),
+}
+
+impl Merged {
+    /// Adds the shard read from a file, as `value`.
+    fn add(self, value: serde_json::Value) -> Result<Self> {
+        let is_sweep = value["schema"] == "scatter.sweep/1";
+        Ok(match (self, is_sweep) {
+            (Self::Nothing, true) => Self::Sweep(serde_json::from_value(value)?),
+            (Self::Sweep(all), true) => {
+                Self::Sweep(add_sweep(all, serde_json::from_value(value)?)?)
+            }
+            (Self::Nothing, false) => {
+                let (setup, ensemble) = ensemble_from_value(&value)?;
+                Self::Ensemble(setup, ensemble)
+            }
+            (Self::Ensemble(first, mut all), false) => {
+                let (setup, ensemble) = ensemble_from_value(&value)?;
+                ensure!(first == setup, "a shard of a different set-up");
+                all.merge(&ensemble)?;
+                Self::Ensemble(first, all)
+            }
+            (Self::Ensemble(..), true) | (Self::Sweep(_), false) => {
+                bail!("cannot merge sweeps with ensembles")
+            }
+        })
+    }
+}
+
+/// `all` with the points of `part`, another shard of the same sweep.
+fn add_sweep(mut all: Results, part: Results) -> Result<Results> {
+    ensure!(
+        (all.trials_per_point, all.seed, all.segment_length)
+            == (part.trials_per_point, part.seed, part.segment_length),
+        "a shard of another sweep"
+    );
+    for p in part.points {
+        let key = (p.amplitude, p.frequency, p.gap);
+        ensure!(
+            !all.points
+                .iter()
+                .any(|q| (q.amplitude, q.frequency, q.gap) == key),
+            "a point is in two shards"
+        );
+        all.points.push(p);
+    }
+    Ok(all)
+}
+
+/// Reads one shard and adds it to `merged`.
+fn add_file(merged: Merged, path: &Path) -> Result<Merged> {
+    let value = read_json(path)?;
+    merged
+        .add(value)
+        .with_context(|| format!("merging {}", path.display()))
+}
+
+/// Runs `scatter merge`.
+pub fn run(args: &Args) -> Result<()> {
+    let mut merged = Merged::Nothing;
+    for path in &args.inputs {
+        merged = add_file(merged, path)?;
+    }
+    let out = args.output.dir();
+    match merged {
+        Merged::Nothing => bail!("nothing to merge"),
+        Merged::Sweep(all) => sweep::finish(
+            all.points,
+            all.trials_per_point,
+            all.seed,
+            all.segment_length,
+            out,
+        ),
+        Merged::Ensemble(setup, ensemble) => {
+            write_ensemble(out, &setup, &ensemble, args.seed, args.noise_resamples)
+        }
+    }
+}

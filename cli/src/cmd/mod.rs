@@ -1,0 +1,11 @@
+//! The subcommands, one module each: its options (a `clap` [`Args`](clap::Args) struct named
+//! `Args`) and its `run`.
+
+pub mod compare;
+pub mod ensemble;
+pub mod free;
+pub mod merge;
+pub mod model;
+pub mod remap;
+pub mod sweep;
+pub mod trial;

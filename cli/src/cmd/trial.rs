@@ -1,0 +1,86 @@
+//! `scatter trial`: one trial, its measurements and the head's path.
+
+use crate::checks;
+use crate::output::{OutputArgs, emit};
+use crate::physics_args::PhysicsArgs;
+use anyhow::Result;
+use sim::glam::DVec2;
+use sim::{Config, Placement, Plan, Setup};
+
+/// The options of `scatter trial`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    physics: PhysicsArgs,
+    /// Seed for random placement.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Index of the trial within its ensemble.
+    #[arg(long, default_value_t = 0)]
+    index: u64,
+    /// Place on an even grid of `--trials` starts instead of at random.
+    #[arg(long)]
+    grid: bool,
+    /// Ensemble size, for grid placement.
+    #[arg(long, default_value_t = 100)]
+    trials: u64,
+    /// Explicit head start `X,Z` in cm, relative to the first post's centre.
+    #[arg(long, value_parser = parse_place, allow_hyphen_values = true)]
+    place: Option<DVec2>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// Reads `X,Z` in cm as `(x, z)` in m.
+fn parse_place(text: &str) -> Result<DVec2, String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    let [x, z] = parts.as_slice() else {
+        return Err("expected X,Z in cm, e.g. --place 3.5,-40".into());
+    };
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{s:?} is not a number"))
+    };
+    Ok(DVec2::new(number(x)?, number(z)?) / 100.0)
+}
+
+/// Runs `scatter trial`.
+pub fn run(args: &Args) -> Result<()> {
+    let placement = if args.grid {
+        Placement::Grid
+    } else {
+        Placement::Random
+    };
+    let config = args.physics.config(Config {
+        placement,
+        trials: args.trials,
+        seed: args.seed,
+        ..Config::default()
+    })?;
+    // An explicit start needs no place on the grid.
+    let on_grid = args.grid && args.place.is_none();
+    let index = checks::grid_index(args.index, args.trials, on_grid)?;
+    let posts = config.physics.posts.posts();
+    let setup = Setup::new(config.physics, config.time_cap)?;
+    let plan = Plan::new(setup, placement, config.seed, config.trials);
+    let record = match args.place {
+        Some(offset) => {
+            let start = posts.first().map_or(DVec2::ZERO, |p| p.centre) + offset;
+            plan.setup.run(index, start)
+        }
+        None => plan.run(index),
+    };
+    emit(
+        args.output.dir(),
+        "trial.json",
+        &serde_json::json!({
+            "schema": "scatter.trial/1",
+            "setup": plan.setup,
+            "seed": config.seed,
+            "record": record,
+        }),
+    )
+}

@@ -1,0 +1,179 @@
+//! The physics options every simulating subcommand shares, and the one check of them: the
+//! options become a [`sim::Config`] and [`sim::Config::validate`] judges it, so the command
+//! line accepts exactly what a configuration file does.
+
+use anyhow::{Context as _, Result};
+use clap::{Args, ValueEnum};
+use sim::{Config, Engine, Medium, PhysicsConfig, PostLayout};
+use std::path::PathBuf;
+
+/// A post set-up.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Posts {
+    /// No posts.
+    None,
+    /// One post.
+    Single,
+    /// A row of five.
+    Row,
+}
+
+/// A ground.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Ground {
+    /// Passive wheels on a hard floor (the measured law).
+    Wheels,
+    /// Resistive-force drag in glass beads.
+    Granular,
+    /// Viscous slender-body drag.
+    Viscous,
+}
+
+/// A solver.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Solver {
+    /// Ideal servos: the shape follows the gait exactly (3 degrees of freedom; the default).
+    Ideal,
+    /// rapier2d: thirteen bodies and twelve stiff servo joints.
+    Rapier,
+}
+
+/// The physics every subcommand shares.
+#[derive(Args)]
+pub struct PhysicsArgs {
+    /// Post set-up.
+    #[arg(long, value_enum, default_value = "single")]
+    pub posts: Posts,
+    /// Gap between neighbouring post surfaces in a row, cm.
+    #[arg(long, default_value_t = 6.9, allow_negative_numbers = true)]
+    pub gap: f64,
+    /// Post radius, cm.
+    #[arg(long, default_value_t = 2.25, allow_negative_numbers = true)]
+    pub radius: f64,
+    /// Joint amplitude zeta_max, rad.
+    #[arg(long, default_value_t = 0.605, allow_negative_numbers = true)]
+    pub amplitude: f64,
+    /// Undulation frequency, Hz.
+    #[arg(long, default_value_t = 0.15, allow_negative_numbers = true)]
+    pub frequency: f64,
+    /// The ground.
+    #[arg(long, value_enum, default_value = "wheels")]
+    pub medium: Ground,
+    /// Robot-post friction coefficient.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub post_friction: f64,
+    /// Time step, s.
+    #[arg(long, allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// The solver that steps the robot.
+    #[arg(long, value_enum, default_value = "ideal")]
+    pub engine: Solver,
+    /// Longest a trial may run, s.
+    #[arg(long, default_value_t = 120.0, allow_negative_numbers = true)]
+    pub time_cap: f64,
+    /// Read the physics from this JSON configuration (the format the app exports); the
+    /// options above are then ignored.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+}
+
+/// Which option sets the field a [`Config::validate`] message starts with, and its value as
+/// given.
+fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> {
+    let fields: [(&str, &str, String); 8] = [
+        (
+            "gait.amplitude",
+            "--amplitude",
+            format!("{}", args.amplitude),
+        ),
+        (
+            "gait.frequency",
+            "--frequency",
+            format!("{}", args.frequency),
+        ),
+        (
+            "integrator.dt",
+            "--dt",
+            args.dt.map_or(String::new(), |dt| dt.to_string()),
+        ),
+        (
+            "post_friction",
+            "--post-friction",
+            format!("{}", args.post_friction),
+        ),
+        ("posts.gap", "--gap", format!("{} cm", args.gap)),
+        ("post ", "--radius", format!("{} cm", args.radius)),
+        ("time_cap", "--time-cap", format!("{}", args.time_cap)),
+        ("trials", "--trials", format!("{}", run.trials)),
+    ];
+    fields
+        .into_iter()
+        .find(|(field, _, _)| message.starts_with(field))
+        .map(|(_, option, value)| format!("{option} {value}"))
+}
+
+impl PhysicsArgs {
+    /// The physics: read from `--config`, or built from the options (not yet checked).
+    pub fn physics(&self) -> Result<PhysicsConfig> {
+        if let Some(path) = &self.config {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            return Ok(Config::from_json(&text)
+                .with_context(|| format!("reading {}", path.display()))?
+                .physics);
+        }
+        let radius = self.radius / 100.0;
+        let mut config = PhysicsConfig {
+            posts: match self.posts {
+                Posts::None => PostLayout::None,
+                Posts::Single => PostLayout::Single { radius },
+                Posts::Row => PostLayout::Row {
+                    count: 5,
+                    gap: self.gap / 100.0,
+                    radius,
+                },
+            },
+            medium: match self.medium {
+                Ground::Wheels => Medium::default(),
+                Ground::Granular => Medium::Granular,
+                Ground::Viscous => Medium::Viscous {
+                    reference_speed: sim::world::ground::VISCOUS_REFERENCE_SPEED,
+                },
+            },
+            post_friction: self.post_friction,
+            ..Default::default()
+        };
+        config.gait.amplitude = self.amplitude;
+        config.gait.frequency = self.frequency;
+        if let Some(dt) = self.dt {
+            config.integrator.dt = dt;
+        }
+        config.integrator.engine = match self.engine {
+            Solver::Ideal => Engine::Ideal,
+            Solver::Rapier => Engine::Rapier,
+        };
+        Ok(config)
+    }
+
+    /// `run` (its placement, trials and seed) with the physics and time cap of these
+    /// options, checked as a configuration file is. A refusal names the option at fault.
+    /// (Physics read from `--config` was checked as the file was read, so then only
+    /// `--time-cap` and the trials can be at fault.)
+    pub fn config(&self, run: Config) -> Result<Config> {
+        let config = Config {
+            physics: self.physics()?,
+            time_cap: self.time_cap,
+            ..run
+        };
+        check(&config).map_err(|err| match option_of(self, &config, &err.to_string()) {
+            Some(option) => err.context(option),
+            None => err,
+        })?;
+        Ok(config)
+    }
+}
+
+/// [`Config::validate`], as an error for the command line.
+pub fn check(config: &Config) -> Result<()> {
+    Ok(config.validate()?)
+}
