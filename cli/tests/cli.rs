@@ -27,12 +27,93 @@ fn bad_input_exits_2_with_one_line() {
             "/nonexistent.json",
         ],
         &["compare", "--ensemble", "/nonexistent.json"],
+        &["free", "--config", "/nonexistent.json"],
+        &["free", "--duration", "3"],
+        &["free", "--time-cap", "0.5"],
+        &["free", "--dt", "-1"],
+        &["trial", "--radius", "0"],
+        &["trial", "--trials", "0"],
+        &["ensemble", "--trials", "0"],
+        &["ensemble", "--shard", "2/2"],
+        &["ensemble", "--threads", "0", "--trials", "2"],
+        &["sweep", "--trials", "1"],
+        &["sweep", "--gaps", "-1,5", "--trials", "3"],
+        &["sweep", "--amplitudes", "0.3,2", "--trials", "3"],
+        &["merge", "/nonexistent.json"],
     ] {
-        let out = scatter(args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
-        assert!(out.stdout.is_empty(), "{args:?}");
+        refusal(args);
+    }
+}
+
+/// Runs `args`, expecting the one-line refusal, and gives that line.
+fn refusal(args: &[&str]) -> String {
+    let out = scatter(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    assert!(out.stdout.is_empty(), "{args:?}");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+    stderr
+}
+
+#[test]
+fn negative_numbers_are_values() {
+    // Read as a gap, then refused by its range, not by the parser.
+    let line = refusal(&["trial", "--gap", "-1", "--posts", "row"]);
+    assert!(
+        line.contains("--gap") && line.contains("gap must be"),
+        "{line}"
+    );
+    assert!(!line.contains("unexpected argument"), "{line}");
+    let line = refusal(&["free", "--amplitude", "-0.5"]);
+    assert!(line.contains("gait.amplitude must be"), "{line}");
+    // A start to the left of and behind the post runs.
+    let out = scatter(&["trial", "--place", "-2,-40"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let start = &json["record"]["start"];
+    assert!(
+        (start[0].as_f64().unwrap_or(f64::NAN) + 0.02).abs() < 1e-12,
+        "{start}"
+    );
+    assert!(
+        (start[1].as_f64().unwrap_or(f64::NAN) + 0.40).abs() < 1e-12,
+        "{start}"
+    );
+}
+
+/// Whether `scatter` takes `args` past the check of its configuration. Each probe adds
+/// `--threads 0`, which is refused right after that check and before any trial runs.
+fn cli_accepts(args: &[&str]) -> bool {
+    let line = refusal(&[&["ensemble", "--threads", "0"], args].concat());
+    line.contains("--threads must be at least 1")
+}
+
+#[test]
+fn the_options_and_a_configuration_file_accept_the_same_values() {
+    for value in ["-1", "0", "0.5", "1", "120", "3600", "3600.5", "1e9"] {
+        let file = sim::Config::from_json(&format!("{{\"time_cap\": {value}}}")).is_ok();
+        assert_eq!(
+            cli_accepts(&["--time-cap", value]),
+            file,
+            "time_cap {value}"
+        );
+    }
+    for value in ["0", "1", "10000000", "10000001"] {
+        let file = sim::Config::from_json(&format!("{{\"trials\": {value}}}")).is_ok();
+        assert_eq!(cli_accepts(&["--trials", value]), file, "trials {value}");
+    }
+    for value in ["-0.1", "0", "0.605", "1.5", "1.6"] {
+        let json = format!("{{\"physics\": {{\"gait\": {{\"amplitude\": {value}}}}}}}");
+        let file = sim::Config::from_json(&json).is_ok();
+        assert_eq!(
+            cli_accepts(&["--amplitude", value]),
+            file,
+            "amplitude {value}"
+        );
     }
 }
 
@@ -63,6 +144,12 @@ fn run_shards(common: &[&str], dir: &std::path::Path) {
         let run = scatter(&refs);
         assert!(
             run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        // No progress bar when stderr is not a terminal.
+        assert!(
+            run.stderr.is_empty(),
             "{}",
             String::from_utf8_lossy(&run.stderr)
         );
