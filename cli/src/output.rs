@@ -25,8 +25,13 @@ pub fn emit(dir: Option<&Path>, name: &str, value: &impl serde::Serialize) -> Re
     let json = serde_json::to_string_pretty(value).context("writing JSON")?;
     match dir {
         None => {
-            println!("{json}");
-            Ok(())
+            use std::io::Write as _;
+            let mut stdout = std::io::stdout().lock();
+            match writeln!(stdout, "{json}").and_then(|()| stdout.flush()) {
+                // A reader that stopped early (`scatter ... | head`) is not an error.
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                other => other.context("writing to stdout"),
+            }
         }
         Some(dir) => write(dir, name, json),
     }
