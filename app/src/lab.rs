@@ -651,13 +651,7 @@ impl LabApp {
             self.message = Some(format!("This set-up cannot run: {why}"));
             return;
         }
-        match LiveEnsemble::new(
-            config.physics.clone(),
-            config.placement,
-            config.seed,
-            config.trials,
-            config.time_cap,
-        ) {
+        match LiveEnsemble::new(config) {
             Ok(mut run) => {
                 self.ensemble_serial += 1;
                 self.notice = None;

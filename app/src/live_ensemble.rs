@@ -3,10 +3,9 @@
 //! added to the probability map and the statistics at once.
 
 use crate::pool::{Finished, Job, TrialPool};
-use sim::experiment::trial::{Interaction, Placement, Setup, TrialRun};
+use sim::experiment::trial::{Interaction, TrialRun};
 use sim::stats::quantile;
-use sim::{Ensemble, MapGrid};
-use sim::{PhysicsConfig, SimError};
+use sim::{Ensemble, MapGrid, Plan, Setup, SimError};
 use web_time::{Duration, Instant};
 
 /// How long each frame may spend stepping trials.
@@ -34,10 +33,9 @@ pub struct LiveFigures {
 
 /// An ensemble being run.
 pub struct LiveEnsemble {
-    setup: Setup,
-    placement: Placement,
-    seed: u64,
-    total: u64,
+    /// The trials to run: the set-up, placement, seed and size the workers get too.
+    plan: Plan,
+    /// Trials from this index on may not have been started here yet.
     next: u64,
     current: Option<TrialRun>,
     ensemble: Ensemble,
@@ -55,20 +53,11 @@ pub struct LiveEnsemble {
 }
 
 impl LiveEnsemble {
-    /// Prepares `total` trials of `physics` (this runs the calibrating free run).
-    pub fn new(
-        physics: PhysicsConfig,
-        placement: Placement,
-        seed: u64,
-        total: u64,
-        time_cap: f64,
-    ) -> Result<Self, SimError> {
-        let setup = Setup::new(physics, time_cap)?;
+    /// Prepares the ensemble `config` describes (this runs the calibrating free run).
+    pub fn new(config: &sim::Config) -> Result<Self, SimError> {
+        let setup = Setup::new(config.physics.clone(), config.time_cap)?;
         Ok(Self {
-            setup,
-            placement,
-            seed,
-            total,
+            plan: Plan::new(setup, config.placement, config.seed, config.trials),
             next: 0,
             current: None,
             ensemble: Ensemble::new(MapGrid::default()),
@@ -86,10 +75,7 @@ impl LiveEnsemble {
     pub fn run_on(&mut self, pool: &mut dyn TrialPool, id: u64) {
         pool.start(Job {
             id,
-            setup: self.setup.clone(),
-            placement: self.placement,
-            seed: self.seed,
-            total: self.total,
+            plan: self.plan.clone(),
         });
         self.job = Some(id);
         self.started = Instant::now();
@@ -145,7 +131,7 @@ impl LiveEnsemble {
 
     /// The set-up (placement box, calibrated heading).
     pub fn setup(&self) -> &Setup {
-        &self.setup
+        &self.plan.setup
     }
 
     /// The ensemble so far.
@@ -165,12 +151,12 @@ impl LiveEnsemble {
 
     /// Trials asked for.
     pub fn total(&self) -> u64 {
-        self.total
+        self.plan.len()
     }
 
     /// Whether every trial has finished.
     pub fn finished(&self) -> bool {
-        self.figures.done >= self.total
+        self.figures.done >= self.total()
     }
 
     /// Steps trials for at most the frame budget.
@@ -180,18 +166,17 @@ impl LiveEnsemble {
             let run = match &mut self.current {
                 Some(run) => run,
                 None => {
-                    // Skip trials a pool finished before falling back.
-                    while self.next < self.total && self.has(self.next) {
-                        self.next += 1;
-                    }
-                    if self.next >= self.total {
+                    // The next trial of the plan not yet run (a pool may have finished some
+                    // before falling back).
+                    let (next, plan) = (self.next, &self.plan);
+                    let Some(index) =
+                        (next..plan.trials).find(|&k| plan.shard.holds(k) && !self.has(k))
+                    else {
                         break;
-                    }
-                    let start = self
-                        .setup
-                        .place(self.placement, self.seed, self.next, self.total);
-                    self.current = Some(self.setup.start(self.next, start));
-                    self.next += 1;
+                    };
+                    let start = self.plan.start(index);
+                    self.current = Some(self.plan.setup.start(index, start));
+                    self.next = index + 1;
                     continue;
                 }
             };

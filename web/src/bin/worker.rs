@@ -1,12 +1,14 @@
 //! The Web Worker of the lab's trial pool (see `web/src/pool.rs`): trunk builds it as a
 //! worker (`data-type="worker"` in `index.html`), and the page starts one per pool slot.
 //!
-//! It says `{"ready": true}` once its message handler is in place, then answers each task
-//! (an `app::pool::Task` as JSON) with `{"finished": <app::pool::Finished>}`, or with
-//! `{"error": "..."}` for a task it cannot read. Each worker is its own wasm instance of `sim`.
+//! The page and the worker talk in JSON text: the worker says `app::pool::FromWorker::Ready`
+//! once its message handler is in place, then answers each `app::pool::ToWorker::Run(task)`
+//! with `FromWorker::Finished`, or with `FromWorker::Error` for a message it cannot read. Each
+//! worker is its own wasm instance of `sim`.
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
+    use app::pool::{FromWorker, ToWorker};
     use wasm_bindgen::JsCast as _;
     use wasm_bindgen::prelude::{Closure, JsValue};
 
@@ -20,21 +22,18 @@ fn main() {
     let handler =
         Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
             let text = event.data().as_string().unwrap_or_default();
-            let answer = match serde_json::from_str::<app::pool::Task>(&text) {
-                Ok(task) => {
+            let answer = match ToWorker::from_json(&text) {
+                Ok(ToWorker::Run(task)) => {
                     let began = now();
-                    let finished = app::pool::run(&task, || now() - began);
-                    serde_json::json!({ "finished": finished })
+                    FromWorker::Finished(Box::new(app::pool::run(&task, || now() - began)))
                 }
-                Err(err) => {
-                    serde_json::json!({ "error": format!("a task the worker cannot read: {err}") })
-                }
+                Err(why) => FromWorker::Error(why),
             };
-            let _ = reply.post_message(&JsValue::from_str(&answer.to_string()));
+            let _ = reply.post_message(&JsValue::from_str(&answer.to_json()));
         });
     scope.set_onmessage(Some(handler.as_ref().unchecked_ref()));
     handler.forget();
-    let _ = scope.post_message(&JsValue::from_str(r#"{"ready":true}"#));
+    let _ = scope.post_message(&JsValue::from_str(&FromWorker::Ready.to_json()));
 }
 
 /// Only the browser runs workers.
