@@ -6,8 +6,12 @@
 //! with the particle model's path, once it has run; `view=sweep` opens the sweep view, and with
 //! `run` runs the sweep (the config's trials per gap) at `gaps=4,9,20` (cm, the view's gaps). Parsing never panics: a bad link gives a
 //! message, and the lab starts with its remembered set-up instead.
+//!
+//! The [`Follower`] keeps a host's copy of the link (the page's address bar) up to date as the
+//! set-up and the open views change.
 
-use crate::lab::Startup;
+use crate::startup::{LinkSink, Startup};
+use crate::view::{View, Views};
 
 /// The most background workers a link may ask for.
 pub const MAX_WORKERS: usize = 16;
@@ -19,6 +23,18 @@ pub fn to_query(config: &sim::Config, run: bool) -> String {
     if run {
         query.push_str("&run");
     }
+    query
+}
+
+/// The query that reproduces `config` and the open `views` (it does not run on open), with
+/// `kept` (link keys kept as they came, each with its leading `&`) at the end.
+pub fn to_address(config: &sim::Config, views: Views, kept: &str) -> String {
+    let mut query = to_query(config, false);
+    for view in views.iter() {
+        query.push_str("&view=");
+        query.push_str(view.key());
+    }
+    query.push_str(kept);
     query
 }
 
@@ -86,14 +102,12 @@ pub fn from_query(query: &str) -> Startup {
                         Some(format!("the link's replay trial {value:?} is not a number"));
                 }
             },
-            "view" => match value {
-                "states" => startup.open_states = true,
-                "remap" => startup.open_remap = true,
-                "results" => startup.open_results = true,
-                "sweep" => startup.open_sweep = true,
-                other => {
+            "view" => match View::from_key(value) {
+                Some(view) => startup.views.insert(view),
+                None => {
                     startup.warning = Some(format!(
-                        "the link's view {other:?} is unknown (known: \"states\", \"remap\", \"results\", \"sweep\")"
+                        "the link's view {value:?} is unknown (known: {})",
+                        View::known_keys()
                     ));
                 }
             },
@@ -105,6 +119,79 @@ pub fn from_query(query: &str) -> Startup {
         }
     }
     startup
+}
+
+/// How long a changed link must hold before the host is told it.
+const LINK_SETTLE: web_time::Duration = web_time::Duration::from_millis(400);
+
+/// Tells a host the lab's link as the set-up and the open views change. A link is passed on
+/// once it has held for [`LINK_SETTLE`], so that dragging a slider does not rewrite the
+/// address every frame (browsers throttle that).
+pub struct Follower {
+    /// The host's hook, if it has one.
+    sink: Option<LinkSink>,
+    /// Link keys the lab keeps as they came (the number of workers), each with its `&`.
+    kept: String,
+    /// The set-up and open views the link was last made for, and that link.
+    made: Option<(sim::Config, Views, String)>,
+    /// The query last given to the sink.
+    told: Option<String>,
+    /// A changed query waiting to settle, and since when.
+    pending: Option<(String, web_time::Instant)>,
+}
+
+impl Follower {
+    /// Follows the lab for `sink`; the link keeps `workers=N` if the host's link had it.
+    pub fn new(sink: Option<LinkSink>, workers: Option<usize>) -> Self {
+        Self {
+            sink,
+            kept: workers.map_or(String::new(), |n| format!("&workers={n}")),
+            made: None,
+            told: None,
+            pending: None,
+        }
+    }
+
+    /// The query that reproduces `config` and the open `views`, with the kept keys.
+    pub fn address(&self, config: &sim::Config, views: Views) -> String {
+        to_address(config, views, &self.kept)
+    }
+
+    /// Called once a frame with the lab as it is: tells the host its link once a change has
+    /// settled, and asks `ctx` for the frame that will tell it.
+    pub fn follow(&mut self, ctx: &egui::Context, config: &sim::Config, views: Views) {
+        if self.sink.is_none() {
+            return;
+        }
+        // The link is made again only when the set-up or the views change, not every frame.
+        let same =
+            |(made, open, _): &(sim::Config, Views, String)| made == config && *open == views;
+        if !self.made.as_ref().is_some_and(same) {
+            self.made = Some((config.clone(), views, self.address(config, views)));
+        }
+        let Some((_, _, query)) = &self.made else {
+            return;
+        };
+        if self.told.as_deref() == Some(query.as_str()) {
+            self.pending = None;
+            return;
+        }
+        let query = query.clone();
+        match &self.pending {
+            Some((pending, since)) if *pending == query && since.elapsed() >= LINK_SETTLE => {
+                if let Some(sink) = &mut self.sink {
+                    sink(&query);
+                }
+                self.told = Some(query);
+                self.pending = None;
+            }
+            Some((pending, _)) if *pending == query => ctx.request_repaint_after(LINK_SETTLE),
+            _ => {
+                self.pending = Some((query, web_time::Instant::now()));
+                ctx.request_repaint_after(LINK_SETTLE);
+            }
+        }
+    }
 }
 
 /// Percent-encodes everything but unreserved characters.
@@ -173,7 +260,7 @@ mod tests {
             matches!(startup.config, Some(Ok(_))),
             "the link itself is valid"
         );
-        let Err(why) = crate::lab::affordable(&config) else {
+        let Err(why) = crate::limits::affordable(&config) else {
             panic!("a 1e-5 s step was allowed in the page");
         };
         assert!(why.contains("steps to calibrate"), "{why}");
@@ -198,12 +285,13 @@ mod tests {
         assert!(startup.config.is_none() && !startup.run && startup.warning.is_none());
         // An unknown view is named in a warning; the rest of the link still counts.
         let startup = from_query("?run&view=plots");
-        assert!(startup.run && !startup.open_states);
-        assert!(startup.warning.is_some_and(|w| w.contains("plots")));
-        assert!(from_query("view=states").open_states);
+        assert!(startup.run && startup.views.is_empty());
+        assert!(startup.warning.is_some_and(|w| w.contains("plots")
+            && w.contains(r#"(known: "states", "remap", "results", "sweep")"#)));
+        assert!(from_query("view=states").views.contains(View::States));
         let both = from_query("view=states&view=remap");
-        assert!(both.open_states && both.open_remap);
-        assert!(from_query("view=results").open_results);
+        assert!(both.views.contains(View::States) && both.views.contains(View::Remap));
+        assert!(from_query("view=results").views.contains(View::Results));
         assert_eq!(from_query("learn=4").learn, Some(4));
         assert_eq!(from_query("workers=0").workers, Some(0));
         assert!(from_query("workers=99").warning.is_some());
@@ -212,9 +300,22 @@ mod tests {
     }
 
     #[test]
+    fn an_address_names_the_open_views_in_order_and_reads_back() {
+        let config = sim::Config::default();
+        let views: Views = [View::Sweep, View::States].into_iter().collect();
+        let address = to_address(&config, views, "&workers=2");
+        let query = to_query(&config, false);
+        assert_eq!(address, format!("{query}&view=states&view=sweep&workers=2"));
+        let startup = from_query(&address);
+        assert_eq!(startup.views, views);
+        assert_eq!(startup.workers, Some(2));
+        assert!(!startup.run && startup.warning.is_none());
+    }
+
+    #[test]
     fn a_sweep_link_names_known_gaps() {
         let startup = from_query("?view=sweep&run&gaps=5.7,9%2C20");
-        assert!(startup.open_sweep && startup.run && startup.warning.is_none());
+        assert!(startup.views.contains(View::Sweep) && startup.run && startup.warning.is_none());
         let gaps = startup.sweep_gaps.expect("gaps were read");
         assert_eq!(gaps.len(), 3);
         assert!((gaps[0] - 0.057).abs() < 1e-12 && (gaps[2] - 0.20).abs() < 1e-12);

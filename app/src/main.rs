@@ -15,7 +15,7 @@ fn main() -> eframe::Result {
         "active-collisions-lab",
         options,
         Box::new(|cc| {
-            let save: app::share::SaveFile = Box::new(|name: &str, bytes: &[u8], _mime: &str| {
+            let save: app::SaveFile = Box::new(|name: &str, bytes: &[u8], _mime: &str| {
                 std::fs::write(name, bytes)
                     .map(|()| format!("Saved {name} in the working directory."))
                     .map_err(|e| format!("{name}: {e}"))

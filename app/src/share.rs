@@ -2,12 +2,9 @@
 //! map as PNG, the set-up as JSON), and a set-up imported from JSON with a clear message on
 //! error. The files are the ones `scatter` writes (`sim::io::export`).
 
+use crate::startup::SaveFile;
 use sim::experiment::ensemble::Ensemble;
 use sim::experiment::trial::Setup;
-
-/// Saves a file for the user: `(name, bytes, MIME type)`; says where it went, or why not. The
-/// web page downloads it; the desktop app writes it to the working directory.
-pub type SaveFile = Box<dyn FnMut(&str, &[u8], &str) -> Result<String, String>>;
 
 /// A file asked for: its name, its contents (or why they could not be made), its MIME type.
 type Export = (&'static str, Result<Vec<u8>, String>, &'static str);
@@ -135,7 +132,7 @@ impl Share {
         if ui.button("Load set-up").clicked() {
             match sim::Config::from_json(&self.import)
                 .map_err(|e| e.to_string())
-                .and_then(|c| crate::lab::affordable(&c).map(|()| c))
+                .and_then(|c| crate::limits::affordable(&c).map(|()| c))
             {
                 Ok(config) => {
                     self.outcome = Some(Ok("Set-up loaded.".into()));

@@ -1,0 +1,63 @@
+//! What the panels and windows ask of the lab. They push [`Command`]s while they draw, and the
+//! lab applies them once per frame (`LabApp::apply`), so no window changes the lab from inside
+//! its UI code.
+
+use crate::learn::Action;
+use crate::view::View;
+use sim::{PhysicsConfig, Placement};
+
+/// One thing the user asked of the lab this frame.
+pub(super) enum Command {
+    /// Open a window.
+    Open(View),
+    /// Close a window.
+    Close(View),
+    /// Show or hide the Learn panel.
+    ShowLearn(bool),
+    /// Set up a Learn step: its physics, its ensemble, its view.
+    SetUpStep(Action),
+    /// New physics from the set-up panel or the post editor: the live run restarts, and the
+    /// ensemble's results (if any) are cleared with a notice.
+    SetPhysics(PhysicsConfig),
+    /// A whole set-up imported (already validated); the ensemble's results are cleared.
+    Import(sim::Config),
+    /// The next ensemble's size, seed and placement.
+    SetPlan {
+        /// Trials.
+        trials: u64,
+        /// Placement seed.
+        seed: u64,
+        /// How starts are placed.
+        placement: Placement,
+    },
+    /// The playback speed, simulated seconds per real second.
+    SetSpeed(f64),
+    /// Pause (`true`) or play.
+    Pause(bool),
+    /// Take one physics step on the next frame (while paused).
+    Step,
+    /// Restart the live run.
+    Restart,
+    /// Run the set-up's ensemble.
+    RunEnsemble,
+    /// Stop the ensemble (or the sweep) and clear its results.
+    StopEnsemble,
+    /// Replay trial `index` of the ensemble over the arena, and inspect it.
+    Replay(u64),
+    /// Stop the replay (and close the inspector).
+    StopReplay,
+    /// Run a sweep over `gaps` (m) with `trials` per gap.
+    StartSweep {
+        /// Gaps between post surfaces, m, in the order run.
+        gaps: Vec<f64>,
+        /// Trials per gap.
+        trials: u64,
+    },
+    /// Save `rect` (points) of the viewport, a window as drawn, as the PNG file `name`.
+    SavePng {
+        /// The file's name.
+        name: &'static str,
+        /// The window's rectangle.
+        rect: egui::Rect,
+    },
+}

@@ -1,0 +1,329 @@
+//! The controls down the left: the title and Learn toggle, playback, the set-up panel, the
+//! ensemble's size, seed and buttons with its progress, the window toggles, share and export,
+//! and the theme. They show the lab as it is and push [`Command`]s for what the user asked.
+
+use super::command::Command;
+use super::messages::Messages;
+use super::remembered::State;
+use super::runs::Runs;
+use crate::post_editor::PostEditor;
+use crate::share::Share;
+use crate::startup::SaveFile;
+use crate::view::{View, Views};
+use sim::Placement;
+
+/// The window toggles under the ensemble's buttons: the view, its label and its tooltip.
+const TOGGLES: [(View, &str, &str); 4] = [
+    (
+        View::States,
+        "Collision states and the particle model",
+        "Where and when heads meet the post, and how long a simple particle model \
+                 says they stay pinned, beside the simulated trials.",
+    ),
+    (
+        View::Results,
+        "Results: distributions and fits",
+        "The theta distribution by side hit, theta_70 with its interval, the classes, \
+                 the turn against the contact time, and the contact times, as trials arrive.",
+    ),
+    (
+        View::Sweep,
+        "Sweep: theta_70 against the gap",
+        "Run a row of five at several gaps in turn and watch theta_70 follow D/d.",
+    ),
+    (
+        View::Remap,
+        "Remapping: a row against one post",
+        "Which single-post collisions a row's neighbouring posts replace, and by what. \
+                 Run a single post first, then a row at the same gait.",
+    ),
+];
+
+/// The controls, over the lab as it is this frame.
+pub(super) struct Controls<'a> {
+    /// The remembered state: the set-up, the speed, whether Learn is open.
+    pub state: &'a State,
+    /// What runs.
+    pub runs: &'a Runs,
+    /// The message and the notice.
+    pub messages: &'a Messages,
+    /// The open views.
+    pub views: Views,
+    /// The lab's address without its query, for the share panel's link.
+    pub page: Option<&'a str>,
+    /// The post editor's own state (custom posts).
+    pub editor: &'a mut PostEditor,
+    /// The share panel's own state.
+    pub share: &'a mut Share,
+    /// Saves exported files, if the host can.
+    pub save: Option<&'a mut SaveFile>,
+}
+
+impl Controls<'_> {
+    /// Shows the controls in `ui`.
+    pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        let Self {
+            state,
+            runs,
+            messages,
+            views,
+            page,
+            editor,
+            share,
+            save,
+        } = self;
+        ui.horizontal(|ui| {
+            ui.heading("Active collisions");
+            let mut learn_open = state.learn_open;
+            if ui
+                .toggle_value(&mut learn_open, "Learn")
+                .on_hover_text(
+                    "Short guided steps: each sets up the scene and says what to look for.",
+                )
+                .changed()
+            {
+                commands.push(Command::ShowLearn(learn_open));
+            }
+        });
+        ui.label(
+            "A 13-segment snake robot undulates into a rigid post. Its drive keeps pushing \
+             into the post, so the contact lasts until the wave itself turns the head away.",
+        );
+        ui.separator();
+        playback(ui, state, runs, commands);
+        if let Some(message) = &messages.message {
+            ui.colored_label(ui.visuals().error_fg_color, message);
+        }
+        ui.separator();
+        let mut physics = state.config.physics.clone();
+        let changed = ui
+            .add_enabled_ui(!runs.running(), |ui| {
+                crate::setup_panel::ui(ui, &mut physics, editor)
+            })
+            .inner;
+        if changed {
+            commands.push(Command::SetPhysics(physics));
+        }
+        if let Some(notice) = &messages.notice {
+            ui.colored_label(ui.visuals().warn_fg_color, notice);
+        }
+        ui.separator();
+        ensemble_controls(ui, state, runs, views, commands);
+        ui.separator();
+        egui::CollapsingHeader::new("Share and export").show(ui, |ui| {
+            let results = runs.ensemble.as_ref().map(|r| (r.setup(), r.ensemble()));
+            if let Some(config) = share.ui(ui, &state.config, page, results, save) {
+                commands.push(Command::Import(config));
+            }
+        });
+        theme(ui);
+    }
+}
+
+/// Play or pause, step, restart, the speed, and the live run's time and joint tracking.
+fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Command>) {
+    ui.horizontal(|ui| {
+        let label = if runs.paused { "Play" } else { "Pause" };
+        if ui.button(label).clicked() {
+            commands.push(Command::Pause(!runs.paused));
+        }
+        let dt = state.config.physics.integrator.dt;
+        if ui
+            .add_enabled(runs.paused, egui::Button::new("Step"))
+            .on_hover_text(format!(
+                "One physics step ({:.1} ms of simulated time): the replayed trial, or \
+                 else the live run.",
+                dt * 1e3
+            ))
+            .on_disabled_hover_text("Pause first, then step one physics step at a time.")
+            .clicked()
+        {
+            commands.push(Command::Step);
+        }
+        if ui.button("Restart").clicked() {
+            commands.push(Command::Restart);
+        }
+    });
+    let mut speed = state.speed;
+    if ui
+        .add(
+            egui::Slider::new(&mut speed, 1.0..=20.0)
+                .text("× real time")
+                .logarithmic(true),
+        )
+        .on_hover_text("Simulated seconds per real second.")
+        .changed()
+    {
+        commands.push(Command::SetSpeed(speed));
+    }
+    if let Some(run) = &runs.live {
+        // Paused, single steps show in the third decimal.
+        let digits = if runs.paused { 3 } else { 1 };
+        ui.label(format!("t = {:.digits$} s", run.sim().time()));
+        if let Some(tracking) = run.sim().tracking() {
+            ui.label(format!(
+                "joint tracking error: {:.2}° rms",
+                tracking.rms.to_degrees()
+            ));
+        } else {
+            ui.label("joints: exactly the gait (ideal servos)");
+        }
+    }
+}
+
+/// The ensemble's size, seed and placement, its buttons, the window toggles, and its
+/// progress and quick figures.
+fn ensemble_controls(
+    ui: &mut egui::Ui,
+    state: &State,
+    runs: &Runs,
+    views: Views,
+    commands: &mut Vec<Command>,
+) {
+    ui.heading("Scattering ensemble");
+    ui.label(
+        "Run many trials from starts spread over the blue box, one undulation deep and one \
+         swing wide, and watch where the heads go.",
+    );
+    let running = runs.running();
+    ui.add_enabled_ui(!running, |ui| {
+        let config = &state.config;
+        let (mut trials, mut seed) = (config.trials, config.seed);
+        let mut grid = config.placement == Placement::Grid;
+        let mut placement = config.placement;
+        let mut changed = ui
+            .add(egui::Slider::new(&mut trials, 10..=1000).text("trials"))
+            .on_hover_text("How many collisions to run. More trials, smoother maps.")
+            .changed();
+        ui.horizontal(|ui| {
+            changed |= ui
+                .add(egui::DragValue::new(&mut seed).range(0..=u64::MAX))
+                .on_hover_text("The same seed places the robot at the same starts.")
+                .changed();
+            ui.label("seed");
+            if ui
+                .checkbox(&mut grid, "even grid")
+                .on_hover_text("Starts on an even grid over the box instead of at random.")
+                .changed()
+            {
+                placement = if grid {
+                    Placement::Grid
+                } else {
+                    Placement::Random
+                };
+                changed = true;
+            }
+        });
+        if changed {
+            commands.push(Command::SetPlan {
+                trials,
+                seed,
+                placement,
+            });
+        }
+    });
+    ui.horizontal(|ui| {
+        if running {
+            if ui.button("Stop").clicked() {
+                commands.push(Command::StopEnsemble);
+            }
+        } else if ui.button("Run ensemble").clicked() {
+            commands.push(Command::RunEnsemble);
+        }
+        if !running && runs.ensemble.is_some() && ui.button("Clear").clicked() {
+            commands.push(Command::StopEnsemble);
+        }
+    });
+    for (view, label, tip) in TOGGLES {
+        let mut open = views.contains(view);
+        if ui
+            .toggle_value(&mut open, label)
+            .on_hover_text(tip)
+            .changed()
+        {
+            commands.push(if open {
+                Command::Open(view)
+            } else {
+                Command::Close(view)
+            });
+        }
+    }
+    let Some(run) = &runs.ensemble else {
+        return;
+    };
+    let f = run.figures();
+    let total = run.total();
+    let eta = if f.rate > 0.0 {
+        (total - f.done) as f64 / f.rate
+    } else {
+        f64::NAN
+    };
+    ui.add(
+        egui::ProgressBar::new(f.done as f32 / total.max(1) as f32).text(format!(
+            "{}/{total} trials, {:.1}/s, ETA {eta:.0} s",
+            f.done, f.rate
+        )),
+    );
+    if runs.replay.is_some() && ui.button("Stop replay").clicked() {
+        commands.push(Command::StopReplay);
+    }
+    match runs.workers() {
+        Some(size) => {
+            let per = f
+                .worker_ms
+                .map_or(String::new(), |ms| format!(", {ms:.0} ms per trial"));
+            ui.weak(format!(
+                "Running in {size} background worker{}{per}.",
+                if size == 1 { "" } else { "s" }
+            ));
+        }
+        None => {
+            ui.weak("Running on the page's own thread, a few milliseconds each frame.");
+        }
+    }
+    if f.used > 0 {
+        ui.label(format!(
+            "theta_70 = {:.1}° (spread of |theta|)",
+            f.theta_70_deg
+        ));
+        ui.label(format!(
+            "no contact {:.0} %, head {:.0} %, body only {:.0} %",
+            f.fractions[0] * 100.0,
+            f.fractions[1] * 100.0,
+            f.fractions[2] * 100.0
+        ));
+    }
+    ui.weak(
+        "Map: the fraction of trials whose head crossed each 5 mm pixel, dark purple (few) \
+         to pale yellow (most). Behind the post, empty 'images' of it repeat every cycle.",
+    );
+}
+
+/// The theme's three choices (egui's own setting).
+fn theme(ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.label("Theme:");
+        let mut theme = ui.ctx().options(|o| o.theme_preference);
+        for (choice, name, tip) in [
+            (
+                egui::ThemePreference::System,
+                "System",
+                "Follow the system's setting.",
+            ),
+            (
+                egui::ThemePreference::Light,
+                "Light",
+                "Dark text on light: best on a projector.",
+            ),
+            (egui::ThemePreference::Dark, "Dark", "Light text on dark."),
+        ] {
+            if ui
+                .selectable_value(&mut theme, choice, name)
+                .on_hover_text(tip)
+                .changed()
+            {
+                ui.ctx().set_theme(theme);
+            }
+        }
+    });
+}

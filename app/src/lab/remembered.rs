@@ -1,0 +1,31 @@
+//! What the lab remembers between sessions (eframe's storage keeps it).
+
+use crate::arena_view::Camera;
+
+/// What the lab remembers between sessions.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub(super) struct State {
+    /// Where the arena looks, and how close.
+    pub camera: Camera,
+    /// Playback speed, simulated seconds per real second.
+    pub speed: f64,
+    /// The set-up of the next ensemble: physics, placement, trials, seed.
+    pub config: sim::Config,
+    /// Whether the Learn panel is open (it opens on the first visit).
+    pub learn_open: bool,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        Self {
+            camera: Camera::default(),
+            speed: 2.0,
+            config: sim::Config {
+                trials: 100,
+                ..Default::default()
+            },
+            learn_open: true,
+        }
+    }
+}

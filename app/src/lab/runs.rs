@@ -1,0 +1,402 @@
+//! What the lab runs, and how it drives it: the live snake, the ensemble (on the host's pool
+//! of workers, or on the UI thread), a sweep through gaps, and the replay of one trial.
+
+use super::messages::Messages;
+use super::remembered::State;
+use crate::inspector::Inspector;
+use crate::live::LiveRun;
+use crate::live_ensemble::LiveEnsemble;
+use crate::pool::TrialPool;
+use crate::sweep_view::{GapPoint, SweepView};
+use sim::{Ensemble, PhysicsConfig, Setup};
+
+/// A sweep in progress: the gaps to run and how far it has got.
+pub(super) struct SweepRun {
+    /// Gaps between post surfaces, m, in the order run.
+    gaps: Vec<f64>,
+    /// The index of the gap being run.
+    at: usize,
+    /// Trials per gap.
+    trials: u64,
+}
+
+/// The last finished single-post ensemble: the reference the remapping view compares a row
+/// with.
+pub(super) struct Reference {
+    /// Its set-up.
+    pub setup: Setup,
+    /// Its trials.
+    pub ensemble: Ensemble,
+    /// Which ensemble it was (see [`Runs::serial`]).
+    serial: u64,
+}
+
+/// Everything that runs, and whether it is paused.
+pub(super) struct Runs {
+    /// The live snake, shown while no ensemble is.
+    pub live: Option<LiveRun>,
+    /// The ensemble being run or last run.
+    pub ensemble: Option<LiveEnsemble>,
+    /// Workers for ensembles, if the host has them.
+    pub pool: Option<Box<dyn TrialPool>>,
+    /// The number of the next pool job.
+    next_job: u64,
+    /// Counts ensembles started, so that a finished one is taken as the reference once and
+    /// the map knows a new ensemble from an old one.
+    pub serial: u64,
+    /// The remapping view's reference.
+    pub reference: Option<Reference>,
+    /// The set-up of the current physics when no ensemble holds one (for the particle model).
+    free_setup: Option<Result<Setup, String>>,
+    /// The sweep being run, if one is.
+    pub sweep: Option<SweepRun>,
+    /// A trial picked in a view or the arena, replayed over the arena and inspected.
+    pub replay: Option<Inspector>,
+    /// A trial a link asked to replay, once the ensemble has it.
+    pub pending_replay: Option<u64>,
+    /// Whether playback is paused.
+    pub paused: bool,
+    /// Take one physics step on the next frame (while paused).
+    pub step_once: bool,
+}
+
+/// The radius of a layout's posts (of its first post, if they differ), m.
+fn post_radius(posts: &sim::PostLayout) -> f64 {
+    match posts {
+        sim::PostLayout::Single { radius } | sim::PostLayout::Row { radius, .. } => *radius,
+        other => other.posts().first().map_or(sim::POST_RADIUS, |p| p.radius),
+    }
+}
+
+/// Says that trials moved back onto the page's own thread, and why.
+fn fallback_notice(why: &str) -> String {
+    format!(
+        "Trials run on the page's own thread, more slowly: the background workers are \
+         unavailable ({why})."
+    )
+}
+
+impl Runs {
+    /// Nothing running yet; ensembles go to `pool` if there is one.
+    pub fn new(pool: Option<Box<dyn TrialPool>>, pending_replay: Option<u64>) -> Self {
+        Self {
+            live: None,
+            ensemble: None,
+            pool,
+            next_job: 1,
+            serial: 0,
+            reference: None,
+            free_setup: None,
+            sweep: None,
+            replay: None,
+            pending_replay,
+            paused: false,
+            step_once: false,
+        }
+    }
+
+    /// Whether an ensemble is running (its set-up is then locked).
+    pub fn running(&self) -> bool {
+        self.ensemble.as_ref().is_some_and(|e| !e.finished())
+    }
+
+    /// How many background workers run the ensemble, if a pool runs it.
+    pub fn workers(&self) -> Option<usize> {
+        match (
+            &self.pool,
+            self.ensemble.as_ref().and_then(LiveEnsemble::job),
+        ) {
+            (Some(pool), Some(_)) => Some(pool.size()),
+            _ => None,
+        }
+    }
+
+    /// The gap being swept (m), its running theta_70 (deg), and its trials done and asked.
+    pub fn sweep_progress(&self) -> Option<(f64, f64, u64, u64)> {
+        let sweep = self.sweep.as_ref()?;
+        let run = self.ensemble.as_ref()?;
+        let f = run.figures();
+        Some((
+            *sweep.gaps.get(sweep.at)?,
+            f.theta_70_deg,
+            f.done,
+            run.total(),
+        ))
+    }
+
+    /// Starts the live run of `physics` again.
+    pub fn restart(&mut self, physics: &PhysicsConfig, said: &mut Messages) {
+        self.free_setup = None;
+        match LiveRun::new(physics.clone()) {
+            Ok(run) => {
+                self.live = Some(run);
+                said.message = None;
+            }
+            Err(err) => {
+                self.live = None;
+                said.message = Some(format!("Could not start the simulation: {err}"));
+            }
+        }
+    }
+
+    /// Drops the ensemble and its results, the replay and the sweep, and stops the workers;
+    /// returns whether there was an ensemble.
+    pub fn drop_ensemble(&mut self) -> bool {
+        if let Some(pool) = &mut self.pool {
+            pool.cancel();
+        }
+        self.replay = None;
+        self.sweep = None;
+        self.ensemble.take().is_some()
+    }
+
+    /// Starts the ensemble of `state`'s set-up, on the pool if there is a working one, and
+    /// turns the camera to it.
+    pub fn start_ensemble(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
+        let config = &state.config;
+        if let Err(why) = config
+            .validate()
+            .map_err(|e| e.to_string())
+            .and_then(|()| crate::limits::affordable(config))
+        {
+            said.message = Some(format!("This set-up cannot run: {why}"));
+            return;
+        }
+        match LiveEnsemble::new(config) {
+            Ok(mut run) => {
+                self.serial += 1;
+                said.notice = None;
+                if let Some(pool) = &mut self.pool {
+                    match pool.failure() {
+                        None => {
+                            if let Some(old) = self.ensemble.as_ref().and_then(LiveEnsemble::job) {
+                                log::debug!("job {old} replaced");
+                            }
+                            pool.cancel();
+                            run.run_on(pool.as_mut(), self.next_job);
+                            self.next_job += 1;
+                        }
+                        Some(why) => said.notice = Some(fallback_notice(&why)),
+                    }
+                }
+                self.ensemble = Some(run);
+                said.message = None;
+                // Show the box and what follows it.
+                state.camera.centre = [0.0, 0.2];
+                state.camera.scale = state.camera.scale.min(450.0);
+            }
+            Err(err) => said.message = Some(format!("Could not start the ensemble: {err}")),
+        }
+        ctx.request_repaint();
+    }
+
+    /// Replays trial `index` of the ensemble over the arena, with the model's path.
+    pub fn start_replay(&mut self, index: u64) {
+        let Some(run) = &self.ensemble else {
+            return;
+        };
+        let Some(trial) = run.ensemble().trials.iter().find(|t| t.index == index) else {
+            return;
+        };
+        self.replay = Some(Inspector::new(index, run.setup().start(index, trial.start)));
+        self.paused = false;
+    }
+
+    /// The set-up the particle model uses: the ensemble's, or one built for the live run of
+    /// `config`.
+    pub fn model_setup(&mut self, config: &sim::Config) -> Result<Setup, String> {
+        if let Some(run) = &self.ensemble {
+            return Ok(run.setup().clone());
+        }
+        self.free_setup
+            .get_or_insert_with(|| {
+                Setup::new(config.physics.clone(), config.time_cap).map_err(|e| e.to_string())
+            })
+            .clone()
+    }
+
+    /// Keeps a finished single-post ensemble as the reference for remapping.
+    pub fn keep_reference(&mut self) {
+        let Some(run) = &self.ensemble else {
+            return;
+        };
+        let taken = self
+            .reference
+            .as_ref()
+            .is_some_and(|r| r.serial == self.serial);
+        if run.finished()
+            && !taken
+            && matches!(run.setup().physics.posts, sim::PostLayout::Single { .. })
+        {
+            self.reference = Some(Reference {
+                setup: run.setup().clone(),
+                ensemble: run.ensemble().clone(),
+                serial: self.serial,
+            });
+        }
+    }
+
+    /// Starts a sweep over `gaps` (m) with `trials` per gap, from the current gait, ground and
+    /// post radius; it replaces the ensemble, and `view` shows its points.
+    pub fn start_sweep(
+        &mut self,
+        ctx: &egui::Context,
+        gaps: Vec<f64>,
+        trials: u64,
+        state: &mut State,
+        view: &mut SweepView,
+        said: &mut Messages,
+    ) {
+        self.drop_ensemble();
+        let physics = &state.config.physics;
+        view.begin(
+            &gaps,
+            trials,
+            format!(
+                "zeta_max = {:.3} rad, f = {} Hz, r = {:.2} cm, {trials} trials per gap, seed {}.",
+                physics.gait.amplitude,
+                physics.gait.frequency,
+                post_radius(&physics.posts) * 100.0,
+                state.config.seed
+            ),
+        );
+        self.sweep = Some(SweepRun {
+            gaps,
+            at: 0,
+            trials,
+        });
+        self.run_sweep_gap(ctx, state, said);
+    }
+
+    /// Starts the ensemble of the sweep's current gap, or ends the sweep past the last one.
+    fn run_sweep_gap(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
+        let Some(run) = &self.sweep else {
+            return;
+        };
+        let Some(&gap) = run.gaps.get(run.at) else {
+            self.sweep = None;
+            return;
+        };
+        let config = &mut state.config;
+        config.trials = run.trials;
+        config.physics.posts = sim::PostLayout::Row {
+            count: 5,
+            gap,
+            radius: post_radius(&config.physics.posts),
+        };
+        self.restart(&state.config.physics, said);
+        self.start_ensemble(ctx, state, said);
+        if self.ensemble.is_none() {
+            // start_ensemble said why.
+            self.sweep = None;
+        }
+    }
+
+    /// Once the sweep's current ensemble has finished: adds its point and goes on.
+    fn follow_sweep(
+        &mut self,
+        ctx: &egui::Context,
+        state: &mut State,
+        view: &mut SweepView,
+        said: &mut Messages,
+    ) {
+        let (Some(sweep), Some(run)) = (&mut self.sweep, &self.ensemble) else {
+            return;
+        };
+        if !run.finished() {
+            return;
+        }
+        let Some(&gap) = sweep.gaps.get(sweep.at) else {
+            self.sweep = None;
+            return;
+        };
+        sweep.at += 1;
+        let stats = run
+            .ensemble()
+            .statistics(run.setup().physics.gait.omega(), state.config.seed);
+        match stats.theta_70 {
+            Some(theta_70) => view.add(GapPoint {
+                gap,
+                theta_70,
+                used: stats.used,
+            }),
+            None => {
+                said.notice = Some(format!(
+                    "The sweep skipped d = {:.1} cm: too few trials counted for theta_70.",
+                    gap * 100.0
+                ));
+            }
+        }
+        self.run_sweep_gap(ctx, state, said);
+    }
+
+    /// Steps the replay, the ensemble or the live run, as far as one frame allows, and goes
+    /// on with the sweep.
+    pub fn advance(
+        &mut self,
+        ctx: &egui::Context,
+        state: &mut State,
+        view: &mut SweepView,
+        said: &mut Messages,
+    ) {
+        if self.paused {
+            if std::mem::take(&mut self.step_once) {
+                match (&mut self.replay, &mut self.live) {
+                    (Some(replay), _) => {
+                        replay.advance(1);
+                    }
+                    (None, Some(run)) if self.ensemble.is_none() => run.step(),
+                    _ => {}
+                }
+            }
+            return;
+        }
+        if let Some(index) = self.pending_replay
+            && self
+                .ensemble
+                .as_ref()
+                .is_some_and(|r| r.ensemble().trials.iter().any(|t| t.index == index))
+        {
+            self.pending_replay = None;
+            self.start_replay(index);
+        }
+        if let Some(replay) = &mut self.replay {
+            let dt = f64::from(ctx.input(|i| i.stable_dt)).min(0.25);
+            let step = replay
+                .run
+                .sim()
+                .map_or(1.0 / 120.0, |s| s.config().integrator.dt);
+            let steps = (dt * state.speed / step).ceil() as usize;
+            if !replay.advance(steps.max(1)) {
+                ctx.request_repaint();
+            }
+        }
+        self.follow_sweep(ctx, state, view, said);
+        if let Some(run) = &mut self.ensemble {
+            if !run.finished() {
+                match (&mut self.pool, run.job()) {
+                    (Some(pool), Some(_)) => {
+                        run.take(pool.drain());
+                        if let Some(why) = pool.failure() {
+                            run.fall_back();
+                            said.notice = Some(fallback_notice(&why));
+                        }
+                    }
+                    _ => run.advance(),
+                }
+                ctx.request_repaint();
+            }
+            return;
+        }
+        let dt = ctx.input(|i| i.stable_dt) as f64;
+        if let Some(run) = &mut self.live {
+            run.advance(dt * state.speed);
+            if let Some(err) = run.error.take() {
+                said.message = Some(format!("The physics failed: {err}"));
+            } else if run.finished() {
+                self.restart(&state.config.physics, said);
+            }
+        }
+        ctx.request_repaint();
+    }
+}

@@ -1,0 +1,130 @@
+//! The arena in the middle: the ensemble's map, trail and replay, or else the live run, with
+//! the particle model's path; a click on a trail asks to replay its trial, and custom posts
+//! are edited here while no ensemble holds them.
+
+use super::command::Command;
+use super::runs::Runs;
+use crate::arena_view::{self, Camera, Scene};
+use crate::post_editor::PostEditor;
+use crate::states_view::StatesView;
+use sim::glam::DVec2;
+
+/// The probability map's texture, made again only when the ensemble has changed.
+#[derive(Default)]
+pub(super) struct Map {
+    texture: Option<egui::TextureHandle>,
+    /// The fraction of trials at the top of the map's colour scale.
+    top: f64,
+    /// The ensemble (its serial number) and its revision the texture shows.
+    shows: Option<(u64, u64)>,
+}
+
+impl Map {
+    /// Brings the texture up to date with the ensemble in `runs`, and drops it when there is
+    /// none.
+    pub fn refresh(&mut self, ctx: &egui::Context, runs: &Runs) {
+        let Some(run) = &runs.ensemble else {
+            *self = Self::default();
+            return;
+        };
+        let now = (runs.serial, run.revision);
+        if self.shows == Some(now) && self.texture.is_some() {
+            return;
+        }
+        self.shows = Some(now);
+        let (image, top) = arena_view::map_image(run.ensemble());
+        self.top = top;
+        match &mut self.texture {
+            Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
+            None => {
+                self.texture =
+                    Some(ctx.load_texture("probability map", image, egui::TextureOptions::NEAREST));
+            }
+        }
+    }
+}
+
+/// The arena, over the lab as it is this frame.
+pub(super) struct Arena<'a> {
+    /// What runs.
+    pub runs: &'a Runs,
+    /// The map of the ensemble.
+    pub map: &'a Map,
+    /// The next ensemble's set-up (the live run's physics).
+    pub config: &'a sim::Config,
+    /// Where the arena looks; dragging and scrolling move it.
+    pub camera: &'a mut Camera,
+    /// The particle model, for its path.
+    pub states: &'a mut StatesView,
+    /// The post editor (custom posts).
+    pub editor: &'a mut PostEditor,
+}
+
+impl Arena<'_> {
+    /// Draws the arena filling `ui`.
+    pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        let Self {
+            runs,
+            map,
+            config,
+            camera,
+            states,
+            editor,
+        } = self;
+        if let Some(run) = &runs.ensemble {
+            // A replayed trial, or the trial being stepped here, or else the last one a
+            // worker finished.
+            let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
+            let path = shown.map_or(run.last_path(), |t| t.path());
+            let trail_index = shown.map_or(run.last_index(), |t| Some(t.index()));
+            let trail: Vec<DVec2> = path
+                .iter()
+                .map(|p| DVec2::new(p[0].into(), p[1].into()))
+                .collect();
+            let posts = run.setup().physics.posts.posts();
+            let model_path = shown
+                .and_then(|t| states.predicted_path(&run.setup().physics, t.start(), &posts))
+                .unwrap_or_default();
+            let scene = Scene {
+                posts: &posts,
+                sim: shown.and_then(|t| t.sim()),
+                trail: &trail,
+                model_path,
+                map: map
+                    .texture
+                    .as_ref()
+                    .map(|m| (m, run.ensemble().grid, map.top)),
+                placement_box: Some(run.setup().placement_box),
+            };
+            let arena = arena_view::show(ui, camera, &scene, None);
+            // A click on the trail (within 6 pixels) picks its trial.
+            let reach = 6.0 / f64::from(camera.scale);
+            if let (Some(p), Some(index)) = (arena.clicked, trail_index)
+                && arena_view::distance_to_path(p, &trail) < reach
+                && runs.replay.as_ref().is_none_or(|r| r.index != index)
+            {
+                commands.push(Command::Replay(index));
+            }
+        } else if let Some(run) = &runs.live {
+            let model_path = states
+                .predicted_path(run.sim().config(), run.start(), run.sim().posts())
+                .unwrap_or_default();
+            let scene = Scene {
+                posts: run.sim().posts(),
+                sim: Some(run.sim()),
+                trail: run.trail(),
+                model_path,
+                map: None,
+                placement_box: None,
+            };
+            // Custom posts are edited in the arena while no ensemble holds them.
+            let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });
+            let editor = custom.then_some(editor);
+            if let Some(posts) = arena_view::show(ui, camera, &scene, editor).edited {
+                let mut physics = config.physics.clone();
+                physics.posts = sim::PostLayout::Custom { posts };
+                commands.push(Command::SetPhysics(physics));
+            }
+        }
+    }
+}

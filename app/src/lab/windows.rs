@@ -1,0 +1,317 @@
+//! The windows over the arena: the collision states, remapping, results, the sweep, the trial
+//! inspector and the Learn panel. Each shows what the runs hold and pushes [`Command`]s for
+//! what the user asked; only the windows' own view state changes here.
+
+use super::command::Command;
+use super::runs::{Reference, Runs};
+use crate::inspector::Inspector;
+use crate::learn::Learn;
+use crate::live_ensemble::LiveEnsemble;
+use crate::remap_view::RemapView;
+use crate::results_view::ResultsView;
+use crate::states_view::StatesView;
+use crate::sweep_view::{SweepAction, SweepView};
+use crate::view::{View, Views};
+use sim::Setup;
+
+/// The windows: which are open, and each one's own state.
+pub(super) struct Windows {
+    /// The open views (the link names them).
+    pub views: Views,
+    /// The collision-state view and its particle model.
+    pub states: StatesView,
+    remap: RemapView,
+    /// The results view.
+    pub results: ResultsView,
+    /// The sweep view and its points.
+    pub sweep: SweepView,
+    /// The Learn panel's step.
+    pub learn: Learn,
+}
+
+/// A window titled `title` that first opens with its `pivot` corner at the same corner of the
+/// content area, moved by `offset`, `width` wide.
+fn placed<'o>(
+    title: &str,
+    ctx: &egui::Context,
+    pivot: egui::Align2,
+    offset: egui::Vec2,
+    width: f32,
+    open: &'o mut bool,
+) -> egui::Window<'o> {
+    egui::Window::new(title)
+        .open(open)
+        .pivot(pivot)
+        .default_pos(pivot.pos_in_rect(&ctx.content_rect()) + offset)
+        .default_width(width)
+}
+
+/// A button that saves its window as the PNG `name`; returns whether it was pressed.
+fn save_png_button(ui: &mut egui::Ui, enabled: bool, name: &str) -> bool {
+    ui.add_enabled(enabled, egui::Button::new("Save as PNG"))
+        .on_hover_text(format!("This window's plots as drawn, as {name}."))
+        .on_disabled_hover_text("Nothing to save yet.")
+        .clicked()
+}
+
+impl Windows {
+    /// The windows, with `views` open.
+    pub fn new(views: Views) -> Self {
+        Self {
+            views,
+            states: StatesView::default(),
+            remap: RemapView::default(),
+            results: ResultsView::default(),
+            sweep: SweepView::default(),
+            learn: Learn::default(),
+        }
+    }
+
+    /// Shows every open window over what `runs` holds. `model_setup` is the particle model's
+    /// set-up (given while the state view is open); `learn_open` says whether the Learn panel
+    /// is.
+    pub fn show(
+        &mut self,
+        ctx: &egui::Context,
+        runs: &Runs,
+        model_setup: Option<Result<Setup, String>>,
+        learn_open: bool,
+        commands: &mut Vec<Command>,
+    ) {
+        let ensemble = runs.ensemble.as_ref();
+        if let Some(setup) = model_setup.filter(|_| self.views.contains(View::States)) {
+            self.states_window(ctx, &setup, ensemble, commands);
+        }
+        if self.views.contains(View::Remap) {
+            self.remap_window(ctx, runs.reference.as_ref(), ensemble, commands);
+        }
+        if self.views.contains(View::Results) {
+            self.results_window(ctx, ensemble, commands);
+        }
+        if self.views.contains(View::Sweep) {
+            self.sweep_window(ctx, runs.sweep_progress(), commands);
+        }
+        if let Some(replay) = &runs.replay {
+            inspector_window(ctx, replay, commands);
+        }
+        if learn_open {
+            self.learn_window(ctx, commands);
+        }
+    }
+
+    fn states_window(
+        &mut self,
+        ctx: &egui::Context,
+        setup: &Result<Setup, String>,
+        ensemble: Option<&LiveEnsemble>,
+        commands: &mut Vec<Command>,
+    ) {
+        let mut open = true;
+        // Over the arena's right-hand side, clear of the controls.
+        let picked = placed(
+            "Collision states",
+            ctx,
+            egui::Align2::RIGHT_TOP,
+            egui::vec2(-12.0, 12.0),
+            400.0,
+            &mut open,
+        )
+        .show(ctx, |ui| match setup {
+            Ok(setup) => self
+                .states
+                .ui(ui, setup, ensemble.map(LiveEnsemble::ensemble)),
+            Err(why) => {
+                ui.colored_label(ui.visuals().error_fg_color, why);
+                None
+            }
+        })
+        .and_then(|r| r.inner)
+        .flatten();
+        if !open {
+            commands.push(Command::Close(View::States));
+        }
+        if let Some(index) = picked {
+            commands.push(Command::Replay(index));
+        }
+    }
+
+    fn remap_window(
+        &mut self,
+        ctx: &egui::Context,
+        reference: Option<&Reference>,
+        ensemble: Option<&LiveEnsemble>,
+        commands: &mut Vec<Command>,
+    ) {
+        let mut open = true;
+        placed(
+            "Remapping",
+            ctx,
+            egui::Align2::RIGHT_BOTTOM,
+            egui::vec2(-12.0, -12.0),
+            420.0,
+            &mut open,
+        )
+        .show(ctx, |ui| {
+            let row =
+                ensemble.filter(|r| matches!(r.setup().physics.posts, sim::PostLayout::Row { .. }));
+            match (reference, row) {
+                (Some(single), Some(run))
+                    if crate::remap_view::same_gait(
+                        &single.setup.physics,
+                        &run.setup().physics,
+                    ) =>
+                {
+                    self.remap.ui(
+                        ui,
+                        (&single.setup, &single.ensemble),
+                        (run.setup(), run.ensemble()),
+                    );
+                }
+                (Some(_), Some(_)) => {
+                    ui.label(
+                        "The row's gait, ground or robot differs from the single post's: \
+                             run both with the same settings but the posts.",
+                    );
+                }
+                (None, _) => {
+                    ui.label(
+                        "First run an ensemble at a single post: when it finishes, the lab \
+                             keeps it as the reference. Then run a row of five at the same \
+                             gait, and this view shows which single-post collisions the row's \
+                             neighbouring posts replace.",
+                    );
+                }
+                (Some(_), None) => {
+                    ui.label(
+                        "The reference single-post ensemble is kept. Now run a row of five \
+                             (set-up: Row of five) at the same gait.",
+                    );
+                }
+            }
+        });
+        if !open {
+            commands.push(Command::Close(View::Remap));
+        }
+    }
+
+    fn results_window(
+        &mut self,
+        ctx: &egui::Context,
+        ensemble: Option<&LiveEnsemble>,
+        commands: &mut Vec<Command>,
+    ) {
+        let mut open = true;
+        let mut save_png = false;
+        let shown = placed(
+            "Results",
+            ctx,
+            egui::Align2::CENTER_TOP,
+            egui::vec2(60.0, 12.0),
+            420.0,
+            &mut open,
+        )
+        .show(ctx, |ui| {
+            save_png = save_png_button(ui, ensemble.is_some(), "results.png");
+            match ensemble {
+                Some(run) => self
+                    .results
+                    .ui(ui, run.setup(), run.ensemble(), run.finished()),
+                None => {
+                    ui.label("Run an ensemble: its distributions build up here as trials finish.");
+                    None
+                }
+            }
+        });
+        if save_png && let Some(window) = &shown {
+            commands.push(Command::SavePng {
+                name: "results.png",
+                rect: window.response.rect,
+            });
+        }
+        let picked = shown.and_then(|r| r.inner).flatten();
+        if !open {
+            commands.push(Command::Close(View::Results));
+        }
+        if let Some(index) = picked {
+            commands.push(Command::Replay(index));
+        }
+    }
+
+    fn sweep_window(
+        &mut self,
+        ctx: &egui::Context,
+        running: Option<(f64, f64, u64, u64)>,
+        commands: &mut Vec<Command>,
+    ) {
+        let mut open = true;
+        let mut save_png = false;
+        let shown = placed(
+            "Sweep",
+            ctx,
+            egui::Align2::CENTER_BOTTOM,
+            egui::vec2(60.0, -12.0),
+            420.0,
+            &mut open,
+        )
+        .show(ctx, |ui| {
+            save_png = save_png_button(ui, !self.sweep.points().is_empty(), "sweep.png");
+            self.sweep.ui(ui, running)
+        });
+        if save_png && let Some(window) = &shown {
+            commands.push(Command::SavePng {
+                name: "sweep.png",
+                rect: window.response.rect,
+            });
+        }
+        let action = shown.and_then(|r| r.inner).flatten();
+        if !open {
+            commands.push(Command::Close(View::Sweep));
+        }
+        match action {
+            Some(SweepAction::Start { gaps, trials }) => {
+                commands.push(Command::StartSweep { gaps, trials });
+            }
+            Some(SweepAction::Stop) => commands.push(Command::StopEnsemble),
+            None => {}
+        }
+    }
+
+    fn learn_window(&mut self, ctx: &egui::Context, commands: &mut Vec<Command>) {
+        let mut open = true;
+        // Over the arena's lower left, clear of the controls and the state view.
+        let action = placed(
+            "Learn",
+            ctx,
+            egui::Align2::LEFT_BOTTOM,
+            egui::vec2(356.0, -12.0),
+            340.0,
+            &mut open,
+        )
+        .show(ctx, |ui| self.learn.ui(ui))
+        .and_then(|r| r.inner)
+        .flatten();
+        if !open {
+            commands.push(Command::ShowLearn(false));
+        }
+        if let Some(action) = action {
+            commands.push(Command::SetUpStep(action));
+        }
+    }
+}
+
+/// The replayed trial's inspector; closing it stops the replay.
+fn inspector_window(ctx: &egui::Context, replay: &Inspector, commands: &mut Vec<Command>) {
+    let mut open = true;
+    placed(
+        "Trial inspector",
+        ctx,
+        egui::Align2::RIGHT_BOTTOM,
+        egui::vec2(-12.0, -12.0),
+        460.0,
+        &mut open,
+    )
+    .show(ctx, |ui| replay.ui(ui));
+    if !open {
+        commands.push(Command::StopReplay);
+    }
+}

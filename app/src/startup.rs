@@ -1,0 +1,46 @@
+//! How a host starts the lab: what it hands over ([`Startup`], often read from a link by
+//! [`crate::link::from_query`]) and the hooks through which the lab tells it things.
+
+use crate::pool::TrialPool;
+use crate::view::Views;
+
+/// Receives `(key, value)` status pairs after each frame, for hosts that report them (the web
+/// page sets them as `data-` attributes on the canvas; see the README's test hook).
+pub type StatusSink = Box<dyn FnMut(&str, &str)>;
+
+/// Receives the query (without `?`) that reproduces the lab as it is.
+pub type LinkSink = Box<dyn FnMut(&str)>;
+
+/// Saves a file for the user: `(name, bytes, MIME type)`; says where it went, or why not. The
+/// web page downloads it; the desktop app writes it to the working directory.
+pub type SaveFile = Box<dyn FnMut(&str, &[u8], &str) -> Result<String, String>>;
+
+/// How the host asks the lab to start.
+#[derive(Default)]
+pub struct Startup {
+    /// A set-up from the page's URL: parsed and validated, or the reason it was refused.
+    pub config: Option<Result<sim::Config, String>>,
+    /// Start the set-up's ensemble at once.
+    pub run: bool,
+    /// The views to open (the link's `view=` keys).
+    pub views: Views,
+    /// With `run` and the sweep view: run the sweep at these gaps (m) instead of one ensemble.
+    pub sweep_gaps: Option<Vec<f64>>,
+    /// Replay this trial of the ensemble once it has finished.
+    pub replay: Option<u64>,
+    /// Saves exported files (the page downloads them; the desktop writes them).
+    pub save: Option<SaveFile>,
+    /// The lab's address without its query, for links.
+    pub page: Option<String>,
+    /// Open the Learn panel at this step (1-based) and set it up.
+    pub learn: Option<usize>,
+    /// A part of the link that was not understood, to show (the rest still counts).
+    pub warning: Option<String>,
+    /// Workers to run ensembles on; without them, trials are stepped on the UI thread.
+    pub pool: Option<Box<dyn TrialPool>>,
+    /// How many workers the link asked for (the host builds the pool).
+    pub workers: Option<usize>,
+    /// Told the link of the current set-up and open views whenever it changes, so that the
+    /// host can show it (the page puts it in the address bar).
+    pub on_link: Option<LinkSink>,
+}
