@@ -73,7 +73,7 @@ fn main() {
         for (summary, pixels) in receive {
             ensemble.add_parts(summary, &pixels);
             done += 1;
-            if done % every == 0 || done == trials {
+            if done.is_multiple_of(every) || done == trials {
                 let now = resident();
                 let growth = match (first, now) {
                     (Some((n0, r0)), Some(r)) if done > n0 => {
