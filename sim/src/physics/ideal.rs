@@ -145,7 +145,7 @@ impl IdealBody {
             forces: Vec::new(),
             reach,
         };
-        let k = body.kinematics(origin, angle, 0.0);
+        let k = body.kinematics(origin, angle, &body.joint_motion(0.0));
         body.centres = k.centres;
         body.axes = k.axes;
         // At rest: every segment still, whatever the joints' rates.
@@ -154,7 +154,17 @@ impl IdealBody {
         body
     }
 
-    fn kinematics(&self, origin: DVec2, angle: f64, t: f64) -> Kinematics {
+    /// Every joint's commanded angle and rate at `t`, joint 1 first: what [`Self::kinematics`]
+    /// needs of the gait, worked out once per step (both passes of a step end at one time).
+    fn joint_motion(&self, t: f64) -> Vec<(f64, f64)> {
+        (1..self.shapes.len())
+            .map(|i| self.gait.angle_and_rate(i, self.joints, t))
+            .collect()
+    }
+
+    /// The shape for the head segment at `origin` with axis `angle`, and the joints' angles
+    /// and rates `motion` ([`Self::joint_motion`]).
+    fn kinematics(&self, origin: DVec2, angle: f64, motion: &[(f64, f64)]) -> Kinematics {
         let n = self.shapes.len();
         let mut k = Kinematics {
             centres: Vec::with_capacity(n),
@@ -172,7 +182,7 @@ impl IdealBody {
             let back = self.shapes[i - 1].span / 2.0;
             let front = self.shapes[i].span / 2.0;
             let (joint, joint_v) = (c - d0 * back, v - perp(d0) * (w * back));
-            let (zeta, rate) = self.gait.angle_and_rate(i, self.joints, t);
+            let (zeta, rate) = motion[i - 1];
             a += zeta;
             w += rate;
             let d1 = dir(a);
@@ -275,12 +285,13 @@ impl IdealBody {
         // moving the body afterwards would change its momentum with no force to do it. The
         // guess is first the current velocity, then the solved one.
         let (mut guess_v, mut guess_w) = (self.velocities[0], self.spins[0]);
+        let motion = self.joint_motion(t1);
         let mut pass = 0;
         let (k, touches, solution) = loop {
             let k = self.kinematics(
                 self.centres[0] + guess_v * dt,
                 self.angle + guess_w * dt,
-                t1,
+                &motion,
             );
             let touches = self.touches(&k);
             let mut damping = base.clone();
@@ -684,7 +695,7 @@ mod tests {
         let config = free(Engine::Ideal, 1.0 / 120.0);
         let shapes = config.robot.segments();
         let body = new_body(&config, DVec2::ZERO, 0.0);
-        let k = body.kinematics(DVec2::ZERO, 0.0, 0.0);
+        let k = body.kinematics(DVec2::ZERO, 0.0, &body.joint_motion(0.0));
         // Head segment along +x at the origin: a post of radius 1 cm whose surface is 1 mm
         // into the head's +y side, beside the box's middle.
         let radius = 0.01;
