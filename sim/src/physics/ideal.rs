@@ -98,11 +98,29 @@ pub(crate) struct IdealBody {
     /// The robot's reach from the head segment's centre, m: posts farther than this plus
     /// their radius are skipped.
     reach: f64,
+    /// Buffers a step fills and empties again, kept so that stepping allocates nothing.
+    scratch: Scratch,
+}
+
+/// The working buffers of one step.
+#[derive(Default)]
+struct Scratch {
+    /// Per segment: the ground's damping and force caps at the step's start.
+    base: Vec<(DVec2, DVec2)>,
+    /// The same, as the caps bind.
+    damping: Vec<(DVec2, DVec2)>,
+    /// The joints' angles and rates at the step's end.
+    motion: Vec<(f64, f64)>,
+    /// The shape at the step's end.
+    k: Kinematics,
+    /// The post contacts of that shape.
+    touches: Vec<Touch>,
 }
 
 /// Centres, axes, velocities and spins of every segment for the head segment at `origin`,
 /// `angle` and still, with the joints at the gait's angles and rates at `t`: the velocities
 /// are the shape's own, `w_i` and `phidot_i`.
+#[derive(Default)]
 struct Kinematics {
     centres: Vec<DVec2>,
     axes: Vec<DVec2>,
@@ -144,6 +162,7 @@ impl IdealBody {
             time: 0.0,
             forces: Vec::new(),
             reach,
+            scratch: Scratch::default(),
         };
         let k = body.kinematics(origin, angle, &body.joint_motion(0.0));
         body.centres = k.centres;
@@ -157,21 +176,38 @@ impl IdealBody {
     /// Every joint's commanded angle and rate at `t`, joint 1 first: what [`Self::kinematics`]
     /// needs of the gait, worked out once per step (both passes of a step end at one time).
     fn joint_motion(&self, t: f64) -> Vec<(f64, f64)> {
-        (1..self.shapes.len())
-            .map(|i| self.gait.angle_and_rate(i, self.joints, t))
-            .collect()
+        let mut motion = Vec::new();
+        self.joint_motion_into(t, &mut motion);
+        motion
+    }
+
+    /// [`Self::joint_motion`] into `motion`, which it clears first.
+    fn joint_motion_into(&self, t: f64, motion: &mut Vec<(f64, f64)>) {
+        motion.clear();
+        motion.extend((1..self.shapes.len()).map(|i| self.gait.angle_and_rate(i, self.joints, t)));
     }
 
     /// The shape for the head segment at `origin` with axis `angle`, and the joints' angles
     /// and rates `motion` ([`Self::joint_motion`]).
     fn kinematics(&self, origin: DVec2, angle: f64, motion: &[(f64, f64)]) -> Kinematics {
+        let mut k = Kinematics::default();
+        self.kinematics_into(origin, angle, motion, &mut k);
+        k
+    }
+
+    /// [`Self::kinematics`] into `k`'s buffers, which it clears first.
+    fn kinematics_into(
+        &self,
+        origin: DVec2,
+        angle: f64,
+        motion: &[(f64, f64)],
+        k: &mut Kinematics,
+    ) {
         let n = self.shapes.len();
-        let mut k = Kinematics {
-            centres: Vec::with_capacity(n),
-            axes: Vec::with_capacity(n),
-            velocities: Vec::with_capacity(n),
-            spins: Vec::with_capacity(n),
-        };
+        k.centres.clear();
+        k.axes.clear();
+        k.velocities.clear();
+        k.spins.clear();
         let (mut c, mut a, mut v, mut w) = (origin, angle, DVec2::ZERO, 0.0);
         let mut d0 = dir(a);
         k.centres.push(c);
@@ -194,12 +230,11 @@ impl IdealBody {
             k.spins.push(w);
             d0 = d1;
         }
-        k
     }
 
     /// The contacts between the body as placed by `k` and the posts.
-    fn touches(&self, k: &Kinematics) -> Vec<Touch> {
-        let mut out = Vec::new();
+    fn touches(&self, k: &Kinematics, out: &mut Vec<Touch>) {
+        out.clear();
         for (p, post) in self.posts.iter().enumerate() {
             if post.centre.distance(k.centres[0]) > self.reach + post.radius + MARGIN {
                 continue;
@@ -262,47 +297,53 @@ impl IdealBody {
                 out.extend(best);
             }
         }
-        out
     }
 
     /// Advances by `dt`.
     fn advance(&mut self, dt: f64) {
         let t1 = self.time + dt;
+        // The step's buffers, kept from step to step so that a step allocates nothing.
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let Scratch {
+            base,
+            damping,
+            motion,
+            k,
+            touches,
+        } = &mut scratch;
         // The ground's resistance at the current velocities.
-        let base: Vec<(DVec2, DVec2)> = self
-            .axes
-            .iter()
-            .zip(&self.velocities)
-            .map(|(&axis, &v)| {
-                let r = self
-                    .ground
-                    .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
-                (r.damping, r.max_force)
-            })
-            .collect();
+        base.clear();
+        base.extend(self.axes.iter().zip(&self.velocities).map(|(&axis, &v)| {
+            let r = self
+                .ground
+                .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
+            (r.damping, r.max_force)
+        }));
         // The shape at the end of the step, with the head where a guess of its velocity takes
         // it: the momentum balance must be taken about the configuration the step ends in, or
         // moving the body afterwards would change its momentum with no force to do it. The
         // guess is first the current velocity, then the solved one.
         let (mut guess_v, mut guess_w) = (self.velocities[0], self.spins[0]);
-        let motion = self.joint_motion(t1);
+        self.joint_motion_into(t1, motion);
         let mut pass = 0;
-        let (k, touches, solution) = loop {
-            let k = self.kinematics(
+        let solution = loop {
+            self.kinematics_into(
                 self.centres[0] + guess_v * dt,
                 self.angle + guess_w * dt,
-                &motion,
+                motion,
+                k,
             );
-            let touches = self.touches(&k);
-            let mut damping = base.clone();
-            let mut solution = self.solve(&k, &damping, &touches, dt);
+            self.touches(k, touches);
+            damping.clear();
+            damping.extend_from_slice(base);
+            let mut solution = self.solve(k, damping, touches, dt);
             // Where the law's cap binds, the damping becomes cap / |v| on that axis, and
             // again.
             for _ in 0..3 {
                 let mut changed = false;
                 for (s, (d, cap)) in damping.iter_mut().enumerate() {
                     let axis = k.axes[s];
-                    let v = solution.velocity(&k, s);
+                    let v = solution.velocity(k, s);
                     let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
                     for (di, (vi, ci)) in
                         [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))]
@@ -316,11 +357,11 @@ impl IdealBody {
                 if !changed {
                     break;
                 }
-                solution = self.solve(&k, &damping, &touches, dt);
+                solution = self.solve(k, damping, touches, dt);
             }
             pass += 1;
             if pass == PASSES {
-                break (k, touches, solution);
+                break solution;
             }
             guess_v = DVec2::new(solution.qdot.x, solution.qdot.y);
             guess_w = solution.qdot.z;
@@ -347,18 +388,21 @@ impl IdealBody {
             self.velocities[s] = velocity + perp(offset) * spin + rotate(turn, k.velocities[s]);
             self.spins[s] = k.spins[s] + spin;
         }
-        self.forces = solution
-            .impulses
-            .iter()
-            .zip(&touches)
-            .filter(|(j, _)| j.x != 0.0 || j.y != 0.0)
-            .map(|(j, t)| Contact {
-                segment: t.segment,
-                post: t.post,
-                force: (t.normal * j.x + perp(t.normal) * j.y) / dt,
-                point: t.point,
-            })
-            .collect();
+        self.forces.clear();
+        self.forces.extend(
+            solution
+                .impulses
+                .iter()
+                .zip(touches.iter())
+                .filter(|(j, _)| j.x != 0.0 || j.y != 0.0)
+                .map(|(j, t)| Contact {
+                    segment: t.segment,
+                    post: t.post,
+                    force: (t.normal * j.x + perp(t.normal) * j.y) / dt,
+                    point: t.point,
+                }),
+        );
+        self.scratch = scratch;
     }
 
     /// The new head velocity for the given ground damping and contacts.
@@ -708,7 +752,8 @@ mod tests {
             posts: vec![post],
             ..body
         };
-        let touches = body.touches(&k);
+        let mut touches = Vec::new();
+        body.touches(&k, &mut touches);
         let head = touches
             .iter()
             .find(|t| t.segment == 0)
