@@ -125,7 +125,7 @@ pub fn from_query(query: &str) -> Startup {
 const LINK_SETTLE: web_time::Duration = web_time::Duration::from_millis(400);
 
 /// Tells a host the lab's link as the set-up and the open views change. A link is passed on
-/// once it has held for [`LINK_SETTLE`], so that dragging a slider does not rewrite the
+/// once it has held for `LINK_SETTLE` (0.4 s), so that dragging a slider does not rewrite the
 /// address every frame (browsers throttle that).
 pub struct Follower {
     /// The host's hook, if it has one.
