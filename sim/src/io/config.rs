@@ -132,9 +132,10 @@ mod tests {
         );
     }
 
-    /// Property test: arbitrary values in every numeric field, and arbitrary mutations of
-    /// valid JSON, give a configuration or a message, never a panic; and whatever validates
-    /// can be simulated.
+    /// Property test, 10,000 generated set-up files: arbitrary values in every numeric field,
+    /// values of the wrong type and unknown fields anywhere, other engines and layouts, and
+    /// arbitrary mutations of valid JSON give a configuration or a message, never a panic; and
+    /// whatever validates can be simulated.
     #[test]
     fn arbitrary_input_never_panics() {
         let mut stream = Stream::new(0xf00d);
@@ -154,8 +155,37 @@ mod tests {
         collect_numbers(&base, String::new(), &mut numeric_paths);
         assert!(numeric_paths.len() > 20, "{numeric_paths:?}");
         let (mut accepted, mut refused) = (0, 0);
-        for round in 0..3000 {
+        let mut paths = Vec::new();
+        collect_paths(&base, String::new(), &mut paths);
+        let odd_values = [
+            serde_json::json!("text"),
+            serde_json::json!(null),
+            serde_json::json!(true),
+            serde_json::json!([1, 2, 3]),
+            serde_json::json!({"nested": {"deeper": 1}}),
+            serde_json::json!(-1),
+            serde_json::json!(u64::MAX),
+            serde_json::json!("rapier"),
+            serde_json::json!("ideal_servos"),
+            serde_json::json!({"Row": {"count": 5, "gap": 0.069, "radius": 0.0225}}),
+            serde_json::json!({"Custom": {"posts": [{"centre": [0.0, 0.0], "radius": 0.02}]}}),
+            serde_json::json!({"Row": {"count": 100000, "gap": -1, "radius": 0}}),
+        ];
+        for round in 0..10_000 {
             let mut value = base.clone();
+            // A quarter of the files also get a value of another type somewhere, or a field
+            // nobody knows.
+            if round % 4 == 0 {
+                let path = &paths[stream.next_u64() as usize % paths.len()];
+                let odd = odd_values[stream.next_u64() as usize % odd_values.len()].clone();
+                if stream.uniform() < 0.8 {
+                    if let Some(slot) = value.pointer_mut(path) {
+                        *slot = odd;
+                    }
+                } else if let Some(serde_json::Value::Object(map)) = value.pointer_mut(path) {
+                    map.insert("unknown_field".into(), odd);
+                }
+            }
             for _ in 0..1 + round % 3 {
                 let path = &numeric_paths[stream.next_u64() as usize % numeric_paths.len()];
                 let Some(current) = value.pointer(path).and_then(serde_json::Value::as_f64) else {
@@ -204,10 +234,29 @@ mod tests {
             }
         }
         // Both paths were exercised.
+        assert_eq!(accepted + refused, 10_000);
         assert!(
-            accepted > 100 && refused > 100,
+            accepted > 500 && refused > 500,
             "{accepted} accepted, {refused} refused"
         );
+    }
+
+    /// Every JSON pointer in `value`, objects and arrays included.
+    fn collect_paths(value: &serde_json::Value, path: String, out: &mut Vec<String>) {
+        match value {
+            serde_json::Value::Object(map) => {
+                for (k, v) in map {
+                    collect_paths(v, format!("{path}/{k}"), out);
+                }
+            }
+            serde_json::Value::Array(items) => {
+                for (i, v) in items.iter().enumerate() {
+                    collect_paths(v, format!("{path}/{i}"), out);
+                }
+            }
+            _ => {}
+        }
+        out.push(path);
     }
 
     fn collect_numbers(value: &serde_json::Value, path: String, out: &mut Vec<String>) {
