@@ -21,6 +21,7 @@
 
 use super::config::PhysicsConfig;
 use super::solver::{Contact, Solver};
+use super::sym3::{Sym3, outer};
 use crate::body::{Gait, Segment};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
@@ -581,45 +582,6 @@ impl Solution {
         DVec2::new(self.qdot.x, self.qdot.y)
             + perp(k.centres[s] - k.centres[0]) * self.qdot.z
             + k.velocities[s]
-    }
-}
-
-fn outer(a: DVec2, b: DVec2) -> DMat2 {
-    DMat2::from_cols(a * b.x, a * b.y)
-}
-
-/// A symmetric positive definite 3 x 3 matrix, factored for solves.
-struct Sym3 {
-    l: [f64; 6],
-}
-
-impl Sym3 {
-    /// `[[a_vv, a_vw], [a_vw^T, a_ww]]`.
-    fn new(a_vv: DMat2, a_vw: DVec2, a_ww: f64) -> Self {
-        // Cholesky: rows (0), (1, 2), (3, 4, 5) of the lower triangle.
-        let a00 = a_vv.x_axis.x;
-        let a10 = a_vv.x_axis.y;
-        let a11 = a_vv.y_axis.y;
-        let l00 = a00.sqrt();
-        let l10 = a10 / l00;
-        let l11 = (a11 - l10 * l10).sqrt();
-        let l20 = a_vw.x / l00;
-        let l21 = (a_vw.y - l20 * l10) / l11;
-        let l22 = (a_ww - l20 * l20 - l21 * l21).sqrt();
-        Self {
-            l: [l00, l10, l11, l20, l21, l22],
-        }
-    }
-
-    fn solve(&self, b: DVec3) -> DVec3 {
-        let [l00, l10, l11, l20, l21, l22] = self.l;
-        let y0 = b.x / l00;
-        let y1 = (b.y - l10 * y0) / l11;
-        let y2 = (b.z - l20 * y0 - l21 * y1) / l22;
-        let x2 = y2 / l22;
-        let x1 = (y1 - l21 * x2) / l11;
-        let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
-        DVec3::new(x0, x1, x2)
     }
 }
 

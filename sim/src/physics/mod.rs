@@ -7,6 +7,7 @@
 //! - `solver`: the private trait every engine implements, and the [`Contact`] it reports;
 //! - `engine`: the one place that chooses the engine;
 //! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom;
+//! - `sym3`: the ideal engine's 3 x 3 Cholesky solve;
 //! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints.
 
 pub mod config;
@@ -15,6 +16,7 @@ mod ideal;
 mod rapier;
 pub mod simulation;
 mod solver;
+mod sym3;
 
 pub use config::{Engine, Integrator, PhysicsConfig, SimError, StartPose};
 pub use simulation::{Simulation, Tracking};
