@@ -3,6 +3,10 @@
 //! Every subcommand writes JSON to stdout (or to `--out DIR`). A bad argument or configuration
 //! prints one line to stderr and exits with code 2.
 //!
+//! With `--out DIR`, `ensemble` and `sweep` also keep every finished trial in a journal there,
+//! from which `--resume` continues a killed run to the files an uninterrupted one writes (see
+//! [`journal`]).
+//!
 //! Each subcommand lives in its own module under [`cmd`], with its options; the pieces they
 //! share are the modules beside it. No module names this crate root's items.
 
@@ -10,6 +14,7 @@ mod checks;
 mod cmd;
 mod ensemble_figures;
 mod ensemble_io;
+mod journal;
 mod output;
 mod particle_figures;
 mod physics_args;

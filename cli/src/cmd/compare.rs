@@ -56,7 +56,7 @@ pub fn run(args: &Args) -> Result<()> {
             trials::limit_threads(args.threads)?;
             let setup = Setup::new(config.physics, config.time_cap)?;
             let plan = Plan::new(setup, config.placement, config.seed, config.trials);
-            let ensemble = trials::run(&plan, "");
+            let ensemble = trials::run(&plan, "", None)?;
             (plan.setup, ensemble)
         }
     };

@@ -1,11 +1,14 @@
-//! `scatter ensemble`: an ensemble of trials (or one shard of it) and its files.
+//! `scatter ensemble`: an ensemble of trials (or one shard of it) and its files; with `--out`,
+//! its trials kept in a journal as they finish, from which `--resume` continues (see
+//! [`crate::journal`]).
 
 use crate::ensemble_io::write_ensemble;
+use crate::journal::{self, Journal};
 use crate::output::OutputArgs;
 use crate::physics_args::PhysicsArgs;
 use crate::trials;
-use anyhow::Result;
-use sim::{Config, Placement, Plan, Setup, Shard};
+use anyhow::{Result, ensure};
+use sim::{Config, MapGrid, Placement, Plan, Setup, Shard};
 
 /// The options of `scatter ensemble`.
 #[derive(clap::Args)]
@@ -32,10 +35,19 @@ pub struct Args {
     noise_resamples: usize,
     #[command(flatten)]
     output: OutputArgs,
+    /// Continue the run whose journal is in `--out DIR`: skip the trials it holds, run the
+    /// rest, and write the files an uninterrupted run writes. Without a journal there, start
+    /// from the first trial.
+    #[arg(long)]
+    resume: bool,
 }
 
 /// Runs `scatter ensemble`.
 pub fn run(args: &Args) -> Result<()> {
+    ensure!(
+        !args.resume || args.output.dir().is_some(),
+        "--resume needs --out DIR, where the journal is"
+    );
     let placement = if args.grid {
         Placement::Grid
     } else {
@@ -51,12 +63,15 @@ pub fn run(args: &Args) -> Result<()> {
     let setup = Setup::new(config.physics, config.time_cap)?;
     let plan = Plan::new(setup, config.placement, config.seed, config.trials)
         .sharded(args.shard.unwrap_or_default());
-    let ensemble = trials::run(&plan, "");
-    write_ensemble(
-        args.output.dir(),
-        &plan.setup,
-        &ensemble,
-        plan.seed,
-        args.noise_resamples,
-    )
+    let out = args.output.dir();
+    let journal = match out {
+        Some(dir) => {
+            let journal = Journal::ensemble(dir, &plan, &MapGrid::default())?;
+            journal::check(dir, std::slice::from_ref(&journal), args.resume)?;
+            Some(journal)
+        }
+        None => None,
+    };
+    let ensemble = trials::run(&plan, "", journal.as_ref())?;
+    write_ensemble(out, &plan.setup, &ensemble, plan.seed, args.noise_resamples)
 }

@@ -1,14 +1,17 @@
-//! `scatter sweep`: the §7 sweeps over gap, amplitude and frequency, with fits and plots.
+//! `scatter sweep`: the §7 sweeps over gap, amplitude and frequency, with fits and plots; with
+//! `--out`, each point's trials kept in a journal as they finish, from which `--resume`
+//! continues (see [`crate::journal`]).
 
 use crate::checks;
+use crate::journal::{self, Journal};
 use crate::output::{OutputArgs, emit, write};
 use crate::physics_args::{self, PhysicsArgs};
 use crate::plot::{Layer, Plot};
 use crate::trials;
-use anyhow::{Context as _, Result};
+use anyhow::{Context as _, Result, ensure};
 use sim::experiment::sweep::{InverseGapFit, SweepPoint};
 use sim::stats::{Estimate, IntervalFit};
-use sim::{Config, Placement, Plan, PostLayout, Setup, Shard};
+use sim::{Config, MapGrid, Placement, Plan, PostLayout, Setup, Shard};
 use std::path::Path;
 
 /// Colours for successive amplitudes or frequencies.
@@ -122,6 +125,11 @@ pub struct Args {
     shard: Option<Shard>,
     #[command(flatten)]
     output: OutputArgs,
+    /// Continue the sweep whose journals are in `--out DIR`: skip the trials they hold, run
+    /// the rest, and write the files an uninterrupted sweep writes. Without journals there,
+    /// start from the first point.
+    #[arg(long)]
+    resume: bool,
 }
 
 /// One point of a sweep: an ensemble at one amplitude, frequency and post set-up.
@@ -145,12 +153,17 @@ impl Point {
         )
     }
 
-    /// Runs the point's ensemble and reduces it to a sweep point.
-    fn run(&self) -> Result<SweepPoint> {
+    /// The point's ensemble, its set-up calibrated.
+    fn plan(&self) -> Result<Plan> {
         let c = &self.config;
         let setup = Setup::new(c.physics.clone(), c.time_cap)?;
-        let plan = Plan::new(setup, c.placement, c.seed, c.trials);
-        let ensemble = trials::run(&plan, &self.label());
+        Ok(Plan::new(setup, c.placement, c.seed, c.trials))
+    }
+
+    /// Runs the point's ensemble `plan` (keeping its trials in `journal`, if any) and reduces
+    /// it to a sweep point.
+    fn run(&self, plan: &Plan, journal: Option<&Journal>) -> Result<SweepPoint> {
+        let ensemble = trials::run(plan, &self.label(), journal)?;
         let stats = ensemble.statistics(plan.setup.physics.gait.omega(), plan.seed);
         Ok(SweepPoint {
             amplitude: plan.setup.physics.gait.amplitude,
@@ -164,9 +177,8 @@ impl Point {
     }
 }
 
-/// Every point of the sweep, in their numbered order (frequencies, then amplitudes, then the
-/// single post and each gap), each checked as a configuration file is.
-fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
+/// The sweep's amplitudes and frequencies: those given, or the base configuration's.
+fn axes(args: &Args, base: &Config) -> (Vec<f64>, Vec<f64>) {
     let or_base = |values: &[f64], base: f64| {
         if values.is_empty() {
             vec![base]
@@ -174,8 +186,16 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
             values.to_vec()
         }
     };
-    let amplitudes = or_base(&args.amplitudes, base.physics.gait.amplitude);
-    let frequencies = or_base(&args.frequencies, base.physics.gait.frequency);
+    (
+        or_base(&args.amplitudes, base.physics.gait.amplitude),
+        or_base(&args.frequencies, base.physics.gait.frequency),
+    )
+}
+
+/// Every point of the sweep, in their numbered order (frequencies, then amplitudes, then the
+/// single post and each gap), each checked as a configuration file is.
+fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
+    let (amplitudes, frequencies) = axes(args, base);
     let radius = match base.physics.posts {
         PostLayout::Single { radius } | PostLayout::Row { radius, .. } => radius,
         _ => sim::POST_RADIUS,
@@ -208,6 +228,10 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
 
 /// Runs `scatter sweep`: the sweep's points (those of its shard), then the fits and files.
 pub fn run(args: &Args) -> Result<()> {
+    ensure!(
+        !args.resume || args.output.dir().is_some(),
+        "--resume needs --out DIR, where the journals are"
+    );
     let per_point = checks::sweep_trials(args.trials)?;
     let base = args.physics.config(Config {
         placement: Placement::Random,
@@ -219,11 +243,39 @@ pub fn run(args: &Args) -> Result<()> {
     // Check every point before running any.
     let points = points(args, &base)?;
     let shard = args.shard.unwrap_or_default();
-    let mut results = Vec::new();
-    for (number, point) in (0u64..).zip(&points) {
-        if shard.holds(number) {
-            results.push(point.run()?);
+    let mine: Vec<(u64, &Point)> = (0u64..)
+        .zip(&points)
+        .filter(|(number, _)| shard.holds(*number))
+        .collect();
+    let plans = mine
+        .iter()
+        .map(|(_, point)| point.plan())
+        .collect::<Result<Vec<Plan>>>()?;
+    // Every point's journal, checked before any point runs.
+    let journals = match args.output.dir() {
+        Some(dir) => {
+            let (amplitudes, frequencies) = axes(args, &base);
+            let sweep = serde_json::json!({
+                "frequencies": frequencies,
+                "amplitudes": amplitudes,
+                "gaps_cm": args.gaps,
+                "shard": shard,
+            });
+            let journals = mine
+                .iter()
+                .zip(&plans)
+                .map(|((number, _), plan)| {
+                    Journal::sweep_point(dir, *number, &sweep, plan, &MapGrid::default())
+                })
+                .collect::<Result<Vec<Journal>>>()?;
+            journal::check(dir, &journals, args.resume)?;
+            journals.into_iter().map(Some).collect()
         }
+        None => plans.iter().map(|_| None).collect::<Vec<_>>(),
+    };
+    let mut results = Vec::new();
+    for (((_, point), plan), journal) in mine.iter().zip(&plans).zip(&journals) {
+        results.push(point.run(plan, journal.as_ref())?);
     }
     finish(
         results,
