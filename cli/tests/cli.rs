@@ -159,6 +159,8 @@ fn run_shards(common: &[&str], dir: &std::path::Path) {
 #[test]
 fn shards_merge_into_the_whole_ensemble() {
     let dir = std::env::temp_dir().join(format!("scatter-merge-{}", std::process::id()));
+    // Left by an earlier run that failed: a run refuses a directory with a journal in it.
+    let _ = std::fs::remove_dir_all(&dir);
     let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let common = [
         "ensemble",
@@ -208,6 +210,8 @@ fn shards_merge_into_the_whole_ensemble() {
 #[test]
 fn sweep_shards_merge_into_the_whole_sweep() {
     let dir = std::env::temp_dir().join(format!("scatter-sweep-{}", std::process::id()));
+    // Left by an earlier run that failed: a run refuses a directory with a journal in it.
+    let _ = std::fs::remove_dir_all(&dir);
     let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let common = ["sweep", "--gaps", "6,9,12", "--trials", "3", "--seed", "2"];
     run_shards(&common, &dir);
@@ -240,6 +244,8 @@ fn sweep_shards_merge_into_the_whole_sweep() {
 #[test]
 fn the_particle_model_compare_and_remap_write_their_figures() {
     let dir = std::env::temp_dir().join(format!("scatter-model-{}", std::process::id()));
+    // Left by an earlier run that failed: a run refuses a directory with a journal in it.
+    let _ = std::fs::remove_dir_all(&dir);
     let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let ok = |args: &[&str]| {
         let run = scatter(args);
