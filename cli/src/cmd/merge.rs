@@ -64,8 +64,19 @@ impl Merged {
 /// `all` with the points of `part`, another shard of the same sweep.
 fn add_sweep(mut all: Results, part: Results) -> Result<Results> {
     ensure!(
-        (all.trials_per_point, all.seed, all.segment_length)
-            == (part.trials_per_point, part.seed, part.segment_length),
+        (
+            all.trials_per_point,
+            all.seed,
+            all.segment_length,
+            all.theta_population,
+            all.collapse_population
+        ) == (
+            part.trials_per_point,
+            part.seed,
+            part.segment_length,
+            part.theta_population,
+            part.collapse_population
+        ),
         "a shard of another sweep"
     );
     for p in part.points {
@@ -103,6 +114,10 @@ pub fn run(args: &Args) -> Result<()> {
             all.trials_per_point,
             all.seed,
             all.segment_length,
+            sweep::Populations {
+                theta: all.theta_population,
+                collapse: all.collapse_population,
+            },
             out,
         ),
         Merged::Ensemble(setup, ensemble) => {

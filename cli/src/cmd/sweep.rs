@@ -9,7 +9,7 @@ use crate::physics_args::{self, PhysicsArgs};
 use crate::plot::{Layer, Plot};
 use crate::trials;
 use anyhow::{Context as _, Result, ensure};
-use sim::experiment::sweep::{InverseGapFit, SweepPoint};
+use sim::experiment::sweep::{InverseGapFit, Population, SweepPoint};
 use sim::stats::{Estimate, IntervalFit};
 use sim::{Config, MapGrid, Placement, Plan, PostLayout, Setup, Shard};
 use std::path::Path;
@@ -89,6 +89,45 @@ pub struct Results {
     pub d_against_sweep: Option<IntervalFit>,
     /// theta_70 / zeta_max against omega tau_max,70 over every point with head contacts.
     pub collapse: Option<IntervalFit>,
+    /// The trials theta_70 against the gap, and its fits, are taken over.
+    #[serde(default)]
+    pub theta_population: Population,
+    /// The trials the collapse's theta_70 is taken over (its tau_max,70 is always over head
+    /// trials).
+    #[serde(default = "head")]
+    pub collapse_population: Population,
+}
+
+/// The collapse's population in a `sweep.json` that does not name one.
+fn head() -> Population {
+    Population::Head
+}
+
+/// Which trials a theta_70 counts, as an option.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum Trials {
+    /// Every counted trial.
+    All,
+    /// Only trials with a head-post collision.
+    Head,
+}
+
+impl From<Trials> for Population {
+    fn from(t: Trials) -> Self {
+        match t {
+            Trials::All => Population::All,
+            Trials::Head => Population::Head,
+        }
+    }
+}
+
+/// The populations a sweep's figures use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Populations {
+    /// For theta_70 against the gap and its fits.
+    pub theta: Population,
+    /// For the collapse's theta_70.
+    pub collapse: Population,
 }
 
 /// The options of `scatter sweep`.
@@ -130,6 +169,15 @@ pub struct Args {
     /// start from the first point.
     #[arg(long)]
     resume: bool,
+    /// Which trials theta_70 against the gap, and D, are taken over: all counted trials
+    /// (SPEC §6's theta_q) or only those with a head-post collision.
+    #[arg(long, value_enum, default_value = "all")]
+    theta_population: Trials,
+    /// Which trials the collapse's theta_70 is taken over. Head trials by default: the
+    /// paper's tau_max,70 counts only trials with a head-post collision, so both axes then
+    /// count the same trials.
+    #[arg(long, value_enum, default_value = "head")]
+    collapse_population: Trials,
 }
 
 /// One point of a sweep: an ensemble at one amplitude, frequency and post set-up.
@@ -171,6 +219,7 @@ impl Point {
             gap: self.gap,
             used: stats.used,
             theta_70: stats.theta_70,
+            theta_70_head: stats.theta_70_head,
             tau_max_70: stats.tau_max_70,
             phi_85: stats.phi_85,
         })
@@ -282,6 +331,10 @@ pub fn run(args: &Args) -> Result<()> {
         per_point,
         base.seed,
         base.physics.robot.segment_length,
+        Populations {
+            theta: args.theta_population.into(),
+            collapse: args.collapse_population.into(),
+        },
         args.output.dir(),
     )
 }
@@ -292,6 +345,7 @@ pub fn finish(
     trials: u64,
     seed: u64,
     segment_length: f64,
+    populations: Populations,
     out: Option<&Path>,
 ) -> Result<()> {
     // One order however the points were run or merged: frequency, amplitude, then the single
@@ -313,7 +367,7 @@ pub fn finish(
             let at: Vec<(f64, f64)> = points
                 .iter()
                 .filter(|p| p.amplitude == a && p.frequency == f)
-                .filter_map(|p| Some((p.gap?, p.theta_70?.value)))
+                .filter_map(|p| Some((p.gap?, p.theta_70_of(populations.theta)?.value)))
                 .collect();
             (a, f, InverseGapFit::of(&at))
         })
@@ -334,7 +388,7 @@ pub fn finish(
         .filter_map(|p| {
             let omega = std::f64::consts::TAU * p.frequency;
             let tau = p.tau_max_70?.value;
-            let theta = p.theta_70?.value;
+            let theta = p.theta_70_of(populations.collapse)?.value;
             (p.amplitude > 0.0).then(|| (omega * tau, theta / p.amplitude))
         })
         .collect();
@@ -347,6 +401,8 @@ pub fn finish(
         inverse_gap_fits: fits,
         d_against_sweep: IntervalFit::of(&d_points),
         collapse: IntervalFit::of(&collapse_points),
+        theta_population: populations.theta,
+        collapse_population: populations.collapse,
     };
     emit(out, "sweep.json", &results)?;
     let Some(dir) = out else {
@@ -354,7 +410,7 @@ pub fn finish(
     };
     let write = |name: &str, text: String| write(dir, name, text);
     let mut csv = String::from(
-        "amplitude_rad,frequency_hz,gap_cm,used,theta70_deg,theta70_low_deg,theta70_high_deg,tau_max70_s,phi85_deg\n",
+        "amplitude_rad,frequency_hz,gap_cm,used,theta70_deg,theta70_low_deg,theta70_high_deg,theta70_head_deg,theta70_head_low_deg,theta70_head_high_deg,tau_max70_s,phi85_deg\n",
     );
     for p in &results.points {
         let gap = p
@@ -364,10 +420,14 @@ pub fn finish(
             .theta_70
             .as_ref()
             .map_or((f64::NAN, f64::NAN, f64::NAN), degrees);
+        let (th, th_lo, th_hi) = p
+            .theta_70_head
+            .as_ref()
+            .map_or((f64::NAN, f64::NAN, f64::NAN), degrees);
         let tau = p.tau_max_70.map_or(f64::NAN, |e| e.value);
         let phi = p.phi_85.map_or(f64::NAN, |e| e.value.to_degrees());
         csv += &format!(
-            "{},{},{gap},{},{t:.3},{lo:.3},{hi:.3},{tau:.4},{phi:.2}\n",
+            "{},{},{gap},{},{t:.3},{lo:.3},{hi:.3},{th:.3},{th_lo:.3},{th_hi:.3},{tau:.4},{phi:.2}\n",
             p.amplitude, p.frequency, p.used
         );
     }
@@ -407,7 +467,7 @@ pub fn finish(
             (*amplitude, *frequency),
             colour,
             label,
-            |p| p.theta_70,
+            |p| p.theta_70_of(populations.theta),
         ));
     }
     write(
@@ -415,7 +475,13 @@ pub fn finish(
         Plot {
             title: "Spread behind a row of five posts".into(),
             x_label: "gap d between post surfaces (cm)".into(),
-            y_label: "theta_70 (degrees), 95 % CI; fit with 95 % prediction band".into(),
+            y_label: match populations.theta {
+                Population::All => "theta_70 (degrees), 95 % CI; fit with 95 % prediction band",
+                Population::Head => {
+                    "theta_70 over head trials (degrees), 95 % CI; fit with 95 % prediction band"
+                }
+            }
+            .into(),
             layers,
         }
         .svg(),
@@ -485,7 +551,11 @@ pub fn finish(
             Plot {
                 title: "Collapse over amplitude, frequency and gap".into(),
                 x_label: "omega tau_max,70 (rad)".into(),
-                y_label: "theta_70 / zeta_max".into(),
+                y_label: match populations.collapse {
+                    Population::All => "theta_70 (all trials) / zeta_max",
+                    Population::Head => "theta_70 (head trials) / zeta_max",
+                }
+                .into(),
                 layers: vec![
                     Layer::Line {
                         points: [x0, x1]

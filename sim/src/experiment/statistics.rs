@@ -44,6 +44,10 @@ pub struct Statistics {
     pub tau_max_70: Option<Estimate>,
     /// 85th percentile of the reflected phi over head trials.
     pub phi_85: Option<Estimate>,
+    /// 70th percentile of |theta| over head trials only (the population the paper's
+    /// tau_max,70 panel uses); [`Self::theta_70`] is over every counted trial.
+    #[serde(default)]
+    pub theta_70_head: Option<Estimate>,
     /// theta of every counted trial, 2-degree bins over ±60 degrees.
     pub theta_all: Histogram,
     /// theta of head trials that hit a post's left side.
@@ -150,6 +154,7 @@ impl Statistics {
             )
         };
         let tau: Vec<f64> = head.iter().map(|t| t.tau_max).collect();
+        let head_abs: Vec<f64> = head.iter().map(|t| t.theta.abs()).collect();
         let phis: Vec<f64> = head
             .iter()
             .filter_map(|t| t.phi)
@@ -177,6 +182,8 @@ impl Statistics {
             theta_85: bootstrap_quantile(&thetas, 0.85, &mut stream),
             tau_max_70: bootstrap_quantile(&tau, 0.70, &mut stream),
             phi_85: bootstrap_quantile(&phis, 0.85, &mut stream),
+            // Drawn last from the stream, so that the estimates above keep their values.
+            theta_70_head: bootstrap_quantile(&head_abs, 0.70, &mut stream),
             theta_all: theta_hist(&|_| true),
             theta_head_left: theta_hist(&|t| t.interaction == Interaction::Head && t.side < 0),
             theta_head_right: theta_hist(&|t| t.interaction == Interaction::Head && t.side > 0),
@@ -206,6 +213,53 @@ impl Statistics {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn summary(index: u64, theta: f64, interaction: Interaction) -> Summary {
+        Summary {
+            index,
+            start: glam::DVec2::ZERO,
+            failure: None,
+            theta,
+            interaction,
+            side: 0,
+            attractive: false,
+            tau_max: if interaction == Interaction::Head {
+                1.0
+            } else {
+                0.0
+            },
+            tau_second: 0.0,
+            head_contacts: usize::from(interaction == Interaction::Head),
+            tau_body: 0.0,
+            t_transit: 0.0,
+            phi: None,
+            eta: None,
+            unphysical: false,
+            contact: None,
+            post: None,
+            alpha: None,
+            gamma: None,
+        }
+    }
+
+    #[test]
+    fn theta_70_over_head_trials_leaves_the_others_out() {
+        let mut ensemble = Ensemble::new(crate::experiment::MapGrid::default());
+        // 100 trials with no contact and no turn, 101 head trials turned 0 to 100 mrad.
+        for i in 0..100 {
+            ensemble.add_parts(summary(i, 0.0, Interaction::None), &[]);
+        }
+        for k in 0..=100u64 {
+            let theta = k as f64 * 1e-3 * if k % 2 == 0 { 1.0 } else { -1.0 };
+            ensemble.add_parts(summary(100 + k, theta, Interaction::Head), &[]);
+        }
+        let stats = ensemble.statistics(1.0, 1);
+        let head = stats.theta_70_head.expect("enough head trials");
+        assert!((head.value - 0.070).abs() < 1e-12, "{head:?}");
+        let all = stats.theta_70.expect("enough trials");
+        // Over all 201 trials the 70th percentile falls among the head trials' lower turns.
+        assert!(all.value < head.value - 0.02, "{all:?} vs {head:?}");
+    }
 
     #[test]
     fn placement_noise_widens_a_sharp_distribution() {

@@ -23,9 +23,33 @@ pub struct SweepPoint {
     pub theta_70: Option<Estimate>,
     /// tau_max,70 over head trials, s.
     pub tau_max_70: Option<Estimate>,
+    /// theta_70 over head trials only, rad, with its bootstrap interval.
+    #[serde(default)]
+    pub theta_70_head: Option<Estimate>,
     /// phi_85, the 85th percentile of the reflected impact location, rad.
     #[serde(default)]
     pub phi_85: Option<Estimate>,
+}
+
+/// Which trials a sweep's theta_70 is taken over.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Population {
+    /// Every counted trial (SPEC §6's theta_q).
+    #[default]
+    All,
+    /// Only trials with a head-post collision, as the paper's tau_max,70 panel counts them.
+    Head,
+}
+
+impl SweepPoint {
+    /// theta_70 over `population`.
+    pub fn theta_70_of(&self, population: Population) -> Option<Estimate> {
+        match population {
+            Population::All => self.theta_70,
+            Population::Head => self.theta_70_head,
+        }
+    }
 }
 
 /// The fit `theta_70 = D / d` (theta in rad), through the origin in `1/d`.
