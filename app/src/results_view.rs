@@ -44,6 +44,19 @@ fn describe(setup: &Setup) -> String {
             format!("{count} posts, d = {:.1} cm", gap * 100.0)
         }
         sim::PostLayout::Custom { posts } => format!("{} custom posts", posts.len()),
+        sim::PostLayout::Rows(rows) => format!(
+            "{} rows of {}, d = {:.1} cm",
+            rows.rows,
+            rows.count,
+            rows.gap * 100.0
+        ),
+        sim::PostLayout::Lattice(lattice) => format!(
+            "{} x {} lattice, d = {:.1} cm",
+            lattice.rows,
+            lattice.columns,
+            lattice.gap * 100.0
+        ),
+        sim::PostLayout::Random(_) => "a random field".to_string(),
     };
     format!(
         "{posts}, zeta_max = {:.2} rad, f = {} Hz",

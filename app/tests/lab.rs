@@ -219,14 +219,13 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
     for (gap, theta_70) in points {
         let mut physics = config.physics.clone();
         physics.posts = sim::PostLayout::row_of_five(gap);
-        let setup = sim::experiment::trial::Setup::new(physics, config.time_cap).expect("a set-up");
-        let mut ensemble =
-            sim::experiment::ensemble::Ensemble::new(sim::experiment::ensemble::MapGrid::default());
-        for k in 0..config.trials {
-            let start = setup.place(config.placement, config.seed, k, config.trials);
-            ensemble.add(&setup.run(k, start));
+        let setup = sim::Setup::new(physics, config.time_cap).expect("a set-up");
+        let plan = sim::Plan::new(setup, config.placement, config.seed, config.trials);
+        let mut ensemble = sim::Ensemble::new(sim::MapGrid::default());
+        for k in plan.indices() {
+            ensemble.add(&plan.run(k));
         }
-        let direct = ensemble.statistics(setup.physics.gait.omega(), config.seed);
+        let direct = ensemble.statistics(plan.setup.physics.gait.omega(), config.seed);
         assert_eq!(Some(theta_70), direct.theta_70, "d = {gap}");
     }
 }

@@ -105,4 +105,71 @@ fn main() {
         medians[1][1] / medians[0][1],
         medians[1][2] / medians[0][2]
     );
+    field_against_one_post(repeats, start);
+}
+
+/// The cost of a step among 10,000 posts: 40 s inside a 100 x 100 square lattice (gaps of
+/// 15 cm, narrower than the robot's swing, so it keeps meeting posts), against 40 s at the same
+/// place in a 30 x 30 lattice of the same pitch (the same posts near the robot: what the cost
+/// may depend on), and against 40 s toward the single post. Ideal servos, median of `repeats`
+/// runs each, interleaved.
+fn field_against_one_post(repeats: usize, single_start: StartPose) {
+    let single = PhysicsConfig::default();
+    let lattice = |rows, columns| PhysicsConfig {
+        posts: PostLayout::Lattice(sim::world::Lattice {
+            symmetry: sim::world::LatticeKind::Square,
+            gap: 0.15,
+            radius: sim::POST_RADIUS,
+            angle: 0.0,
+            rows,
+            columns,
+        }),
+        ..single.clone()
+    };
+    // Between the two middle columns, five rows into the lattice.
+    let inside = StartPose {
+        head: DVec2::new(0.0, 5.0 * 0.195 + 0.1),
+        heading: 0.0,
+    };
+    let cases = [
+        ("1 (single post)", single.clone(), single_start),
+        (
+            "900 (a 30 x 30 lattice, 15 cm gaps)",
+            lattice(30, 30),
+            inside,
+        ),
+        (
+            "10,000 (a 100 x 100 lattice, 15 cm gaps)",
+            lattice(100, 100),
+            inside,
+        ),
+    ];
+    let mut costs = vec![Vec::new(); cases.len()];
+    for _ in 0..repeats {
+        for (k, (_, config, start)) in cases.iter().enumerate() {
+            let (s, n) = run(config, *start, 40.0);
+            costs[k].push(s * 1e6 / n.max(1) as f64);
+        }
+    }
+    println!();
+    println!("| posts | us per step (median) | steps in contact of 4800 |");
+    println!("| --- | --- | --- |");
+    let mut medians = Vec::new();
+    for ((name, config, start), cost) in cases.iter().zip(costs) {
+        let mut contacts = 0;
+        if let Ok(mut sim) = Simulation::new(config.clone(), *start) {
+            while sim.time() < 40.0 && sim.step().is_ok() {
+                contacts += usize::from(!sim.contacts().is_empty());
+            }
+        }
+        let (median, _, _) = summary(cost);
+        println!("| {name} | {median:.2} | {contacts} |");
+        medians.push(median);
+    }
+    println!(
+        "per step, same run: 10,000 posts / 900 posts (the same posts near the robot) {:.2}x; \
+         10,000 posts / the single post {:.2}x",
+        medians[2] / medians[1],
+        medians[2] / medians[0]
+    );
 }

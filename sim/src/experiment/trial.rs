@@ -10,7 +10,7 @@ use super::free_run;
 use super::measure::{self, Window};
 use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
 use crate::stats::random::{splitmix, unit};
-use crate::world::posts::PostLayout;
+use crate::world::PostLayout;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 

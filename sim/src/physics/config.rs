@@ -3,7 +3,8 @@
 //! settings, including which [`Engine`] steps the robot.
 
 use crate::body::{Gait, Robot};
-use crate::world::{Medium, PostLayout};
+use crate::world::fields::MAX_RANDOM_FRACTION;
+use crate::world::{Density, Medium, PostLayout};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -84,6 +85,9 @@ impl Engine {
         }
     }
 }
+
+/// The most posts a field may hold.
+pub const MAX_FIELD_POSTS: usize = 20_000;
 
 /// Everything that fixes the physics of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -246,6 +250,84 @@ impl PhysicsConfig {
             && posts.len() > 1000
         {
             return bad(format!("at most 1000 posts, got {}", posts.len()));
+        }
+        let count_in = |name: &str, n: usize, hi: usize| {
+            if (1..=hi).contains(&n) {
+                Ok(())
+            } else {
+                Err(SimError::Invalid(format!(
+                    "{name} must be 1 to {hi}, got {n}"
+                )))
+            }
+        };
+        let field_size = |n: usize| {
+            if n <= MAX_FIELD_POSTS {
+                Ok(())
+            } else {
+                Err(SimError::Invalid(format!(
+                    "a field may hold at most {MAX_FIELD_POSTS} posts, this one {n}"
+                )))
+            }
+        };
+        match &self.posts {
+            PostLayout::Rows(rows) => {
+                count_in("posts.rows", rows.rows, 1000)?;
+                count_in("posts.count", rows.count, 1000)?;
+                field_size(rows.rows * rows.count)?;
+                within("posts.gap", rows.gap, 0.0, 10.0, " m")?;
+                within("posts.radius", rows.radius, 0.001, 1.0, " m")?;
+                within("posts.stagger", rows.stagger, -10.0, 10.0, " m")?;
+                if rows.rows > 1 {
+                    within("posts.spacing", rows.spacing, 2.0 * rows.radius, 10.0, " m")?;
+                }
+            }
+            PostLayout::Lattice(lattice) => {
+                count_in("posts.rows", lattice.rows, 1000)?;
+                count_in("posts.columns", lattice.columns, 1000)?;
+                field_size(lattice.rows * lattice.columns)?;
+                within("posts.gap", lattice.gap, 0.0, 10.0, " m")?;
+                within("posts.radius", lattice.radius, 0.001, 1.0, " m")?;
+                within(
+                    "posts.angle",
+                    lattice.angle,
+                    -std::f64::consts::PI,
+                    std::f64::consts::PI,
+                    " rad",
+                )?;
+            }
+            PostLayout::Random(field) => {
+                within("posts.radius_min", field.radius_min, 0.001, 1.0, " m")?;
+                within(
+                    "posts.radius_max",
+                    field.radius_max,
+                    field.radius_min,
+                    1.0,
+                    " m",
+                )?;
+                within("posts.min_gap", field.min_gap, 0.0, 1.0, " m")?;
+                within("posts.width", field.width, 0.01, 50.0, " m")?;
+                within("posts.depth", field.depth, 0.01, 50.0, " m")?;
+                match field.density {
+                    Density::AreaFraction(phi) => within(
+                        "posts.density.area_fraction",
+                        phi,
+                        0.0,
+                        MAX_RANDOM_FRACTION,
+                        "",
+                    )?,
+                    Density::PerSquareMetre(n) => {
+                        within("posts.density.per_square_metre", n, 0.0, 1e6, " per m^2")?
+                    }
+                }
+                let phi = field.asked_fraction();
+                if phi > MAX_RANDOM_FRACTION {
+                    return bad(format!(
+                        "a random field can be at most {MAX_RANDOM_FRACTION} of its area, this one asks {phi:.3}"
+                    ));
+                }
+                field_size(field.target_count())?;
+            }
+            _ => {}
         }
         for (k, post) in self.posts.posts().iter().enumerate() {
             within(&format!("post {k}'s radius"), post.radius, 0.001, 1.0, " m")?;

@@ -20,40 +20,13 @@
 //! The geometry is the rapier engine's: a box and discs per segment, posts as discs.
 
 use super::config::PhysicsConfig;
+use super::contacts::{ContactSearch, Touch};
+use super::shape::{Kinematics, dir, perp, rotate};
 use super::solver::{Contact, Solver};
 use super::sym3::{Sym3, outer};
 use crate::body::{Gait, Segment};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
-
-/// `(cos a, sin a)`.
-fn dir(a: f64) -> DVec2 {
-    let (sin, cos) = libm::sincos(a);
-    DVec2::new(cos, sin)
-}
-
-/// `v` turned by the angle whose `(cos, sin)` is `turn`.
-fn rotate(turn: DVec2, v: DVec2) -> DVec2 {
-    DVec2::new(turn.x * v.x - turn.y * v.y, turn.y * v.x + turn.x * v.y)
-}
-
-/// The quarter turn counter-clockwise of `v`.
-fn perp(v: DVec2) -> DVec2 {
-    DVec2::new(-v.y, v.x)
-}
-
-/// One post contact found at the start of a step.
-#[derive(Clone, Copy, Debug)]
-struct Touch {
-    segment: usize,
-    post: usize,
-    /// The point on the post's surface, m.
-    point: DVec2,
-    /// Unit normal from the post toward the segment.
-    normal: DVec2,
-    /// Surface separation, m: negative when they overlap.
-    separation: f64,
-}
 
 /// The contact law's settings.
 #[derive(Clone, Copy, Debug)]
@@ -65,10 +38,6 @@ struct ContactLaw {
     /// Coulomb coefficient between robot and posts.
     friction: f64,
 }
-
-/// Contacts are kept from this separation on (m), as speculative rows that let the body come
-/// up to the surface within the step but not through it.
-const MARGIN: f64 = 0.002;
 
 /// Solves per step: the first about the pose the current velocity predicts, the second about
 /// the pose the first solve's velocity gives.
@@ -83,7 +52,6 @@ pub(crate) struct IdealBody {
     joints: usize,
     gait: Gait,
     ground: GroundModel,
-    posts: Vec<Post>,
     law: ContactLaw,
     /// Head segment's axis angle (from `+x`), accumulated: its centre is `centres[0]`.
     angle: f64,
@@ -96,11 +64,10 @@ pub(crate) struct IdealBody {
     /// The post forces of the last step, at most one per (segment, post) pair: the deepest
     /// of the segment's parts.
     forces: Vec<Contact>,
-    /// The robot's reach from the head segment's centre, m: posts farther than this plus
-    /// their radius are skipped.
-    reach: f64,
     /// Buffers a step fills and empties again, kept so that stepping allocates nothing.
     scratch: Scratch,
+    /// Finds the post contacts.
+    search: ContactSearch,
 }
 
 /// The working buffers of one step.
@@ -116,17 +83,8 @@ struct Scratch {
     k: Kinematics,
     /// The post contacts of that shape.
     touches: Vec<Touch>,
-}
-
-/// Centres, axes, velocities and spins of every segment for the head segment at `origin`,
-/// `angle` and still, with the joints at the gait's angles and rates at `t`: the velocities
-/// are the shape's own, `w_i` and `phidot_i`.
-#[derive(Default)]
-struct Kinematics {
-    centres: Vec<DVec2>,
-    axes: Vec<DVec2>,
-    velocities: Vec<DVec2>,
-    spins: Vec<f64>,
+    /// The (post, segment) pairs the grid says may touch.
+    pairs: Vec<(u32, u32)>,
 }
 
 impl IdealBody {
@@ -147,13 +105,13 @@ impl IdealBody {
             friction: config.post_friction,
         };
         let (joints, gait) = (config.robot.joints, config.gait);
-        let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
+        let search = ContactSearch::new(&shapes, posts);
         let mut body = Self {
             shapes,
             joints,
             gait,
             ground,
-            posts,
+            search,
             law,
             angle,
             centres: Vec::new(),
@@ -162,7 +120,6 @@ impl IdealBody {
             spins: Vec::new(),
             time: 0.0,
             forces: Vec::new(),
-            reach,
             scratch: Scratch::default(),
         };
         let k = body.kinematics(origin, angle, &body.joint_motion(0.0));
@@ -233,73 +190,6 @@ impl IdealBody {
         }
     }
 
-    /// The contacts between the body as placed by `k` and the posts.
-    fn touches(&self, k: &Kinematics, out: &mut Vec<Touch>) {
-        out.clear();
-        for (p, post) in self.posts.iter().enumerate() {
-            if post.centre.distance(k.centres[0]) > self.reach + post.radius + MARGIN {
-                continue;
-            }
-            for (s, shape) in self.shapes.iter().enumerate() {
-                let (centre, axis) = (k.centres[s], k.axes[s]);
-                let mut best: Option<Touch> = None;
-                let mut consider = |closest: DVec2, inside: Option<DVec2>, radius: f64| {
-                    let gap = closest - post.centre;
-                    let (normal, distance) = match inside {
-                        Some(n) => (n, -gap.length()),
-                        None => {
-                            let d = gap.length();
-                            if d < 1e-12 {
-                                return;
-                            }
-                            (gap / d, d)
-                        }
-                    };
-                    let separation = distance - radius - post.radius;
-                    if separation > MARGIN {
-                        return;
-                    }
-                    if best.is_none_or(|b| separation < b.separation) {
-                        best = Some(Touch {
-                            segment: s,
-                            post: p,
-                            point: post.centre + normal * post.radius,
-                            normal,
-                            separation,
-                        });
-                    }
-                };
-                for disc in &shape.discs {
-                    consider(centre + axis * disc.offset, None, disc.radius);
-                }
-                // The box: the closest point to the post's centre.
-                let middle = centre + axis * shape.box_offset;
-                let rel = post.centre - middle;
-                let local = DVec2::new(rel.dot(axis), rel.dot(perp(axis)));
-                let half = DVec2::new(shape.box_half_length, shape.half_width);
-                let clamped = local.clamp(-half, half);
-                if clamped == local {
-                    // The post's centre is inside the box: push out along the nearer side.
-                    let room = half - local.abs();
-                    let out = if room.x < room.y {
-                        axis * -local.x.signum()
-                    } else {
-                        perp(axis) * -local.y.signum()
-                    };
-                    let surface = post.centre - out * room.x.min(room.y);
-                    consider(surface, Some(out), 0.0);
-                } else {
-                    consider(
-                        middle + axis * clamped.x + perp(axis) * clamped.y,
-                        None,
-                        0.0,
-                    );
-                }
-                out.extend(best);
-            }
-        }
-    }
-
     /// Advances by `dt`.
     fn advance(&mut self, dt: f64) {
         let t1 = self.time + dt;
@@ -311,6 +201,7 @@ impl IdealBody {
             motion,
             k,
             touches,
+            pairs,
         } = &mut scratch;
         // The ground's resistance at the current velocities.
         base.clear();
@@ -334,7 +225,7 @@ impl IdealBody {
                 motion,
                 k,
             );
-            self.touches(k, touches);
+            self.search.touches(&self.shapes, k, touches, pairs);
             damping.clear();
             damping.extend_from_slice(base);
             let mut solution = self.solve(k, damping, touches, dt);
@@ -602,6 +493,49 @@ mod tests {
         config
     }
 
+    /// The grid finds exactly the contacts that looking at every post finds, in the same
+    /// order, over a dense random field and many poses.
+    #[test]
+    fn the_post_grid_finds_what_every_post_finds() {
+        let mut config = free(Engine::Ideal, 1.0 / 120.0);
+        config.posts = PostLayout::Random(crate::world::RandomField {
+            density: crate::world::Density::AreaFraction(0.3),
+            radius_min: 0.01,
+            radius_max: 0.03,
+            min_gap: 0.0,
+            width: 1.0,
+            depth: 1.2,
+            seed: 4,
+        });
+        let body = new_body(&config, DVec2::ZERO, 0.0);
+        assert!(
+            body.search.grid.is_some(),
+            "{} posts",
+            body.search.posts.len()
+        );
+        let mut linear = new_body(&config, DVec2::ZERO, 0.0);
+        linear.search.grid = None;
+        let (mut found, mut all) = (0, 0);
+        for i in 0..60 {
+            let t = i as f64 * 0.37;
+            let origin = DVec2::new(0.45 * libm::sin(t), 0.1 + 0.017 * i as f64);
+            let k = body.kinematics(origin, t, &body.joint_motion(t));
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            body.search
+                .touches(&body.shapes, &k, &mut a, &mut Vec::new());
+            linear
+                .search
+                .touches(&linear.shapes, &k, &mut b, &mut Vec::new());
+            assert_eq!(a, b, "pose {i}");
+            found += a.len();
+            all += 1;
+        }
+        assert!(
+            found > all,
+            "the poses touch posts: {found} contacts over {all} poses"
+        );
+    }
+
     fn new_body(config: &PhysicsConfig, origin: DVec2, angle: f64) -> super::IdealBody {
         let ground =
             crate::world::GroundModel::new(config.medium, config.integrator.regularization);
@@ -710,12 +644,9 @@ mod tests {
             centre: DVec2::new(x, shapes[0].half_width + radius - 0.001),
             radius,
         };
-        let body = super::IdealBody {
-            posts: vec![post],
-            ..body
-        };
+        let search = super::ContactSearch::new(&shapes, vec![post]);
         let mut touches = Vec::new();
-        body.touches(&k, &mut touches);
+        search.touches(&shapes, &k, &mut touches, &mut Vec::new());
         let head = touches
             .iter()
             .find(|t| t.segment == 0)

@@ -7,13 +7,16 @@
 //! - `solver`: the private trait every engine implements, and the [`Contact`] it reports;
 //! - `engine`: the one place that chooses the engine;
 //! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom;
-//! - `sym3`: the ideal engine's 3 x 3 Cholesky solve;
+//! - `sym3`: the ideal engine's 3 x 3 Cholesky solve; `shape`: its placed body's geometry;
+//!   `contacts`: its contact search (through a grid of the posts when there are many);
 //! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints.
 
 pub mod config;
+mod contacts;
 mod engine;
 mod ideal;
 mod rapier;
+mod shape;
 pub mod simulation;
 mod solver;
 mod sym3;

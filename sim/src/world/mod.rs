@@ -1,8 +1,16 @@
-//! The world the body moves in: the ground media ([`ground`]) and the posts ([`posts`]).
-//! Imports nothing else from this crate.
+//! The world the body moves in: the ground media ([`ground`]), the posts ([`posts`]), their
+//! layouts ([`layout`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
+//! a grid for finding the posts near a point ([`grid`]).
+//! Imports only [`crate::stats`] from this crate.
 
+pub mod fields;
+pub mod grid;
 pub mod ground;
+pub mod layout;
 pub mod posts;
 
+pub use fields::{Density, Lattice, LatticeKind, RandomField, Rows};
+pub use grid::PostGrid;
 pub use ground::{GroundModel, Medium, Resistance, VISCOUS_REFERENCE_SPEED};
-pub use posts::{POST_RADIUS, Post, PostLayout};
+pub use layout::PostLayout;
+pub use posts::{POST_RADIUS, Post};

@@ -1,0 +1,166 @@
+//! The ideal-servo engine's contact search: which parts of the placed body are within
+//! [`MARGIN`] of which posts, and where. With many posts it asks a
+//! [`crate::world::PostGrid`] for the posts near each segment, so that its cost follows the
+//! posts near the robot, not the posts in the field.
+
+use super::shape::{Kinematics, perp};
+use crate::body::Segment;
+use crate::world::{Post, PostGrid};
+use glam::DVec2;
+
+/// Contacts are kept from this separation on (m), as speculative rows that let the body come
+/// up to the surface within the step but not through it.
+pub(crate) const MARGIN: f64 = 0.002;
+
+/// Above this many posts, contacts are searched through a [`PostGrid`].
+const GRID_ABOVE: usize = 16;
+
+/// One post contact found at the start of a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Touch {
+    pub(crate) segment: usize,
+    pub(crate) post: usize,
+    /// The point on the post's surface, m.
+    pub(crate) point: DVec2,
+    /// Unit normal from the post toward the segment.
+    pub(crate) normal: DVec2,
+    /// Surface separation, m: negative when they overlap.
+    pub(crate) separation: f64,
+}
+
+/// The posts, and what finding their contacts with a body needs.
+pub(crate) struct ContactSearch {
+    /// The posts, in layout order.
+    pub(crate) posts: Vec<Post>,
+    /// The robot's reach from the head segment's centre, m: posts farther than this plus
+    /// their radius are skipped.
+    reach: f64,
+    /// With many posts, a grid to find those near each segment.
+    pub(crate) grid: Option<PostGrid>,
+    /// Per segment: the radius about its centre that holds all its parts, m.
+    bounds: Vec<f64>,
+}
+
+impl ContactSearch {
+    /// The search for a body of `shapes` among `posts`.
+    pub(crate) fn new(shapes: &[Segment], posts: Vec<Post>) -> Self {
+        let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
+        let bounds: Vec<f64> = shapes
+            .iter()
+            .map(|shape| {
+                let corner = DVec2::new(shape.box_half_length, shape.half_width).length();
+                shape
+                    .discs
+                    .iter()
+                    .map(|d| d.offset.abs() + d.radius)
+                    .fold(shape.box_offset.abs() + corner, f64::max)
+            })
+            .collect();
+        let grid = (posts.len() > GRID_ABOVE).then(|| {
+            let largest = bounds.iter().copied().fold(0.0, f64::max);
+            PostGrid::new(&posts, 2.0 * largest)
+        });
+        Self {
+            posts,
+            reach,
+            grid,
+            bounds,
+        }
+    }
+
+    /// The contacts between the body `shapes` placed by `k` and the posts, at most one per
+    /// (segment, post) pair, ordered by post and then segment.
+    pub(crate) fn touches(
+        &self,
+        shapes: &[Segment],
+        k: &Kinematics,
+        out: &mut Vec<Touch>,
+        pairs: &mut Vec<(u32, u32)>,
+    ) {
+        out.clear();
+        let Some(grid) = &self.grid else {
+            for (p, post) in self.posts.iter().enumerate() {
+                if post.centre.distance(k.centres[0]) > self.reach + post.radius + MARGIN {
+                    continue;
+                }
+                for s in 0..shapes.len() {
+                    out.extend(self.touch(shapes, k, s, p));
+                }
+            }
+            return;
+        };
+        // Many posts: only those near each segment, in the order the loop above visits them
+        // (post, then segment), so that the contact rows, and so the solve, are the same.
+        pairs.clear();
+        for (s, bound) in self.bounds.iter().enumerate() {
+            grid.near(k.centres[s], bound + grid.max_radius + MARGIN, |p| {
+                pairs.push((p as u32, s as u32));
+            });
+        }
+        pairs.sort_unstable();
+        for &(p, s) in pairs.iter() {
+            out.extend(self.touch(shapes, k, s as usize, p as usize));
+        }
+    }
+
+    /// The deepest contact between segment `s` of the body placed by `k` and post `p`, if they
+    /// are within [`MARGIN`] of each other.
+    fn touch(&self, shapes: &[Segment], k: &Kinematics, s: usize, p: usize) -> Option<Touch> {
+        let (post, shape) = (&self.posts[p], &shapes[s]);
+        let (centre, axis) = (k.centres[s], k.axes[s]);
+        let mut best: Option<Touch> = None;
+        let mut consider = |closest: DVec2, inside: Option<DVec2>, radius: f64| {
+            let gap = closest - post.centre;
+            let (normal, distance) = match inside {
+                Some(n) => (n, -gap.length()),
+                None => {
+                    let d = gap.length();
+                    if d < 1e-12 {
+                        return;
+                    }
+                    (gap / d, d)
+                }
+            };
+            let separation = distance - radius - post.radius;
+            if separation > MARGIN {
+                return;
+            }
+            if best.is_none_or(|b| separation < b.separation) {
+                best = Some(Touch {
+                    segment: s,
+                    post: p,
+                    point: post.centre + normal * post.radius,
+                    normal,
+                    separation,
+                });
+            }
+        };
+        for disc in &shape.discs {
+            consider(centre + axis * disc.offset, None, disc.radius);
+        }
+        // The box: the closest point to the post's centre.
+        let middle = centre + axis * shape.box_offset;
+        let rel = post.centre - middle;
+        let local = DVec2::new(rel.dot(axis), rel.dot(perp(axis)));
+        let half = DVec2::new(shape.box_half_length, shape.half_width);
+        let clamped = local.clamp(-half, half);
+        if clamped == local {
+            // The post's centre is inside the box: push out along the nearer side.
+            let room = half - local.abs();
+            let out = if room.x < room.y {
+                axis * -local.x.signum()
+            } else {
+                perp(axis) * -local.y.signum()
+            };
+            let surface = post.centre - out * room.x.min(room.y);
+            consider(surface, Some(out), 0.0);
+        } else {
+            consider(
+                middle + axis * clamped.x + perp(axis) * clamped.y,
+                None,
+                0.0,
+            );
+        }
+        best
+    }
+}

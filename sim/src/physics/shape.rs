@@ -1,0 +1,31 @@
+//! The ideal-servo engine's geometry of a placed body: each segment's centre, axis, velocity
+//! and spin ([`Kinematics`]), and the plane's small vector helpers.
+
+use glam::DVec2;
+
+/// `(cos a, sin a)`.
+pub(crate) fn dir(a: f64) -> DVec2 {
+    let (sin, cos) = libm::sincos(a);
+    DVec2::new(cos, sin)
+}
+
+/// `v` turned by the angle whose `(cos, sin)` is `turn`.
+pub(crate) fn rotate(turn: DVec2, v: DVec2) -> DVec2 {
+    DVec2::new(turn.x * v.x - turn.y * v.y, turn.y * v.x + turn.x * v.y)
+}
+
+/// The quarter turn counter-clockwise of `v`.
+pub(crate) fn perp(v: DVec2) -> DVec2 {
+    DVec2::new(-v.y, v.x)
+}
+
+/// Centres, axes, velocities and spins of every segment for the head segment at `origin`,
+/// `angle` and still, with the joints at the gait's angles and rates at `t`: the velocities
+/// are the shape's own, `w_i` and `phidot_i`.
+#[derive(Default)]
+pub(crate) struct Kinematics {
+    pub(crate) centres: Vec<DVec2>,
+    pub(crate) axes: Vec<DVec2>,
+    pub(crate) velocities: Vec<DVec2>,
+    pub(crate) spins: Vec<f64>,
+}

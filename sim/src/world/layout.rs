@@ -1,0 +1,108 @@
+//! Where the posts stand: none, one, a row, a custom list, or a field of them
+//! ([`super::fields`]).
+
+use super::fields::{Lattice, RandomField, Rows};
+use super::posts::{POST_RADIUS, Post};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// Where the posts stand. Rows run along `x`, perpendicular to the robot's initial heading.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PostLayout {
+    /// No posts: a free run.
+    None,
+    /// One post at the origin.
+    Single {
+        /// Radius in m.
+        radius: f64,
+    },
+    /// `count` evenly spaced posts centred on the origin.
+    Row {
+        /// Number of posts (the paper's row has five).
+        count: usize,
+        /// The gap `d` between neighbouring post *surfaces*, in m; centre to centre is
+        /// `d + 2 r`.
+        gap: f64,
+        /// Radius in m.
+        radius: f64,
+    },
+    /// Any posts, each with its own position and radius.
+    Custom {
+        /// The posts.
+        posts: Vec<Post>,
+    },
+    /// Several rows, one behind another, optionally staggered.
+    Rows(Rows),
+    /// A square or triangular lattice.
+    Lattice(Lattice),
+    /// A random field (random sequential adsorption).
+    Random(RandomField),
+}
+
+impl Default for PostLayout {
+    fn default() -> Self {
+        Self::Single {
+            radius: POST_RADIUS,
+        }
+    }
+}
+
+impl PostLayout {
+    /// The paper's five-post row with gap `gap` (m) and the standard radius.
+    pub fn row_of_five(gap: f64) -> Self {
+        Self::Row {
+            count: 5,
+            gap,
+            radius: POST_RADIUS,
+        }
+    }
+
+    /// The posts of this layout.
+    pub fn posts(&self) -> Vec<Post> {
+        match self {
+            Self::None => Vec::new(),
+            Self::Single { radius } => vec![Post {
+                centre: DVec2::ZERO,
+                radius: *radius,
+            }],
+            Self::Row { count, gap, radius } => {
+                let pitch = gap + 2.0 * radius;
+                let middle = (*count as f64 - 1.0) / 2.0;
+                (0..*count)
+                    .map(|i| Post {
+                        centre: DVec2::new((i as f64 - middle) * pitch, 0.0),
+                        radius: *radius,
+                    })
+                    .collect()
+            }
+            Self::Custom { posts } => posts.clone(),
+            Self::Rows(rows) => rows.posts(),
+            Self::Lattice(lattice) => lattice.posts(),
+            Self::Random(field) => field.posts(),
+        }
+    }
+
+    /// Whether this is a field of posts (several rows, a lattice or a random field), made by
+    /// a recipe rather than listed.
+    pub fn is_field(&self) -> bool {
+        matches!(self, Self::Rows(_) | Self::Lattice(_) | Self::Random(_))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn row_gap_is_between_surfaces() {
+        let posts = PostLayout::row_of_five(0.069).posts();
+        assert_eq!(posts.len(), 5);
+        let pitch = posts[1].centre.x - posts[0].centre.x;
+        assert!((pitch - (0.069 + 2.0 * POST_RADIUS)).abs() < 1e-12);
+        assert!(
+            posts[2].centre.length() < 1e-12,
+            "the middle post is at the origin"
+        );
+    }
+}
