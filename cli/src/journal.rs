@@ -253,6 +253,14 @@ impl Journal {
             .append(true)
             .open(&self.path)
             .with_context(|| format!("opening {}", self.path.display()))?;
+        // One run at a time: a second one on the same journal (a requeued shard overlapping
+        // the first, say) would append the same trials again.
+        if file.try_lock().is_err() {
+            bail!(
+                "another scatter run is writing {}: wait for it to end",
+                self.path.display()
+            );
+        }
         let writer = Writer {
             path: self.path.clone(),
             header: self.header_line()?,
@@ -467,15 +475,27 @@ impl Writer {
         drop(self.file);
         let mut sorted: Vec<&Record> = records.iter().collect();
         sorted.sort_by_key(|r| r.index);
-        let mut text = self.header;
-        text.push('\n');
-        for record in sorted {
-            if let Some(line) = record.line() {
-                text.push_str(&line);
-                text.push('\n');
+        // Streamed into the temporary file, not built in memory: a big run's journal is
+        // gigabytes.
+        let tmp = temporary(&self.path);
+        let file = File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
+        let mut out = BufWriter::with_capacity(1 << 20, file);
+        let mut write = || -> std::io::Result<()> {
+            out.write_all(self.header.as_bytes())?;
+            out.write_all(b"\n")?;
+            for record in &sorted {
+                if let Some(line) = record.line() {
+                    out.write_all(line.as_bytes())?;
+                    out.write_all(b"\n")?;
+                }
             }
-        }
-        replace(&self.path, text.as_bytes())
+            out.flush()?;
+            out.get_ref().sync_all()
+        };
+        write().with_context(|| format!("writing {}", tmp.display()))?;
+        drop(out);
+        std::fs::rename(&tmp, &self.path)
+            .with_context(|| format!("writing {}", self.path.display()))
     }
 }
 

@@ -93,14 +93,9 @@ pub struct Results {
     #[serde(default)]
     pub theta_population: Population,
     /// The trials the collapse's theta_70 is taken over (its tau_max,70 is always over head
-    /// trials).
-    #[serde(default = "head")]
+    /// trials). A `sweep.json` written before this was a choice used all trials.
+    #[serde(default)]
     pub collapse_population: Population,
-}
-
-/// The collapse's population in a `sweep.json` that does not name one.
-fn head() -> Population {
-    Population::Head
 }
 
 /// Which trials a theta_70 counts, as an option.

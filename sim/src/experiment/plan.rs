@@ -9,13 +9,30 @@ use super::trial::{Placement, Setup, TrialRecord};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-/// One shard of an ensemble: the trials whose index modulo `count` is `index`.
+/// One shard of an ensemble: the trials whose index modulo `count` is `index`. Make one with
+/// [`Shard::new`] or [`Shard::parse`]; JSON is read through the same check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "ShardFields")]
 pub struct Shard {
     /// Which shard, `0..count`.
     pub index: u64,
-    /// How many shards the ensemble is cut into.
+    /// How many shards the ensemble is cut into (at least 1).
     pub count: u64,
+}
+
+/// A shard as it is written, before [`Shard::new`] checks it.
+#[derive(Deserialize)]
+struct ShardFields {
+    index: u64,
+    count: u64,
+}
+
+impl TryFrom<ShardFields> for Shard {
+    type Error = String;
+
+    fn try_from(fields: ShardFields) -> Result<Self, String> {
+        Shard::new(fields.index, fields.count)
+    }
 }
 
 impl Default for Shard {
@@ -54,6 +71,12 @@ impl Shard {
     /// Whether trial (or sweep point) `index` is in this shard.
     pub fn holds(&self, index: u64) -> bool {
         index % self.count.max(1) == self.index
+    }
+
+    /// How many of `0..trials` this shard holds.
+    pub fn len(&self, trials: u64) -> u64 {
+        let count = self.count.max(1);
+        trials / count + u64::from(trials % count > self.index)
     }
 }
 
@@ -125,9 +148,7 @@ impl Plan {
 
     /// How many trials this plan runs.
     pub fn len(&self) -> u64 {
-        let Shard { index, count } = self.shard;
-        let count = count.max(1);
-        self.trials / count + u64::from(self.trials % count > index)
+        self.shard.len(self.trials)
     }
 
     /// Whether this plan runs no trial.
@@ -152,8 +173,11 @@ mod tests {
             for i in 0..3 {
                 let shard = Shard::new(i, 3).expect("a shard");
                 let indices: Vec<u64> = (0..trials).filter(|&k| shard.holds(k)).collect();
-                let len = trials / 3 + u64::from(trials % 3 > i);
-                assert_eq!(indices.len() as u64, len, "{trials} trials, shard {i}");
+                assert_eq!(
+                    indices.len() as u64,
+                    shard.len(trials),
+                    "{trials} trials, shard {i}"
+                );
                 seen.extend(indices);
             }
             seen.sort_unstable();
@@ -168,5 +192,16 @@ mod tests {
         for bad in ["4/4", "1", "a/2", "-1/2", "1/0", ""] {
             assert!(Shard::parse(bad).is_err(), "{bad:?}");
         }
+        // JSON goes through the same check.
+        let read = |text: &str| serde_json::from_str::<Shard>(text);
+        assert_eq!(
+            read(r#"{"index": 2, "count": 3}"#).ok(),
+            Shard::new(2, 3).ok()
+        );
+        assert!(read(r#"{"index": 3, "count": 3}"#).is_err());
+        assert!(read(r#"{"index": 0, "count": 0}"#).is_err());
+        let shard = Shard::new(1, 4).expect("a shard");
+        let json = serde_json::to_string(&shard).expect("serialises");
+        assert_eq!(read(&json).ok(), Some(shard));
     }
 }
