@@ -73,10 +73,7 @@ impl LiveEnsemble {
 
     /// Hands the ensemble to `pool` as job `id`; the UI thread then steps no physics for it.
     pub fn run_on(&mut self, pool: &mut dyn TrialPool, id: u64) {
-        pool.start(Job {
-            id,
-            plan: self.plan.clone(),
-        });
+        pool.start(Job::new(id, self.plan.clone()));
         self.job = Some(id);
         self.started = Instant::now();
     }

@@ -1,0 +1,175 @@
+//! The work of a pool: a [`Job`] (an ensemble's plan, but the trials already done), handed
+//! out by a [`Feed`] as [`Task`]s of one trial each, each run by [`run`] to a [`Finished`]
+//! trial; and the [`TrialPool`] interface the lab drives.
+
+use serde::{Deserialize, Serialize};
+use sim::Plan;
+use sim::experiment::ensemble::{MapGrid, Summary};
+use std::collections::{BTreeSet, VecDeque};
+
+/// One trial for a worker: the job it belongs to, the job's plan, and which trial of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Task {
+    /// The job (ensemble run) this task belongs to.
+    pub job: u64,
+    /// The plan of the job's ensemble.
+    pub plan: Plan,
+    /// The trial's index.
+    pub index: u64,
+}
+
+impl Task {
+    /// Whether the task can run, or why not: its plan's set-up, placement and size are ones
+    /// a config may have ([`sim::Config::validate`]), and its trial is one of its plan's.
+    pub fn check(&self) -> Result<(), String> {
+        let plan = &self.plan;
+        let config = sim::Config {
+            physics: plan.setup.physics.clone(),
+            placement: plan.placement,
+            trials: plan.trials,
+            seed: plan.seed,
+            time_cap: plan.setup.time_cap,
+            ..sim::Config::default()
+        };
+        config.validate().map_err(|e| e.to_string())?;
+        let sim::Shard { index, count } = plan.shard;
+        if index >= count {
+            return Err(format!("its shard {index}/{count} is not one"));
+        }
+        if self.index >= plan.trials || !plan.shard.holds(self.index) {
+            return Err(format!(
+                "trial {} is not one of its plan's {} (shard {index}/{count})",
+                self.index, plan.trials
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What a worker returns for one trial: everything the live ensemble needs, compactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Finished {
+    /// The job it belongs to.
+    pub job: u64,
+    /// The trial's summary.
+    pub summary: Summary,
+    /// The pixels of the default [`MapGrid`] its head crossed.
+    pub pixels: Vec<u32>,
+    /// The head path, thinned to every 8th stored point, for drawing, `(x, z)` in m.
+    pub path: Vec<[f32; 2]>,
+    /// Wall time the worker spent on the trial, ms (0 where no clock is available).
+    pub millis: f64,
+}
+
+/// Runs `task` to its end. Workers call this, and so can tests, natively.
+pub fn run(task: &Task, millis: impl FnOnce() -> f64) -> Finished {
+    let record = task.plan.run(task.index);
+    let pixels = MapGrid::default().pixels_crossed(&record.path);
+    Finished {
+        job: task.job,
+        summary: Summary::of(&record),
+        pixels,
+        path: record.path.iter().step_by(8).copied().collect(),
+        millis: millis(),
+    }
+}
+
+/// A job for a pool: the trials of one plan, but those already done.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    /// Its number; tasks and results carry it.
+    pub id: u64,
+    /// The ensemble to run (the trials of its shard).
+    pub plan: Plan,
+    /// Trials already finished (kept from an earlier visit): they are not handed out.
+    pub done: BTreeSet<u64>,
+}
+
+impl Job {
+    /// Job `id`: every trial of `plan`.
+    pub fn new(id: u64, plan: Plan) -> Self {
+        Self {
+            id,
+            plan,
+            done: BTreeSet::new(),
+        }
+    }
+
+    /// The task of trial `index`.
+    pub fn task(&self, index: u64) -> Task {
+        Task {
+            job: self.id,
+            plan: self.plan.clone(),
+            index,
+        }
+    }
+}
+
+/// A job being handed out, task by task in index order (trials given back first).
+#[derive(Clone, Debug)]
+pub struct Feed {
+    job: Job,
+    /// The indices of the trials not yet handed out.
+    left: VecDeque<u64>,
+}
+
+impl Feed {
+    /// Starts handing out `job`: its plan's trials, but those it says are done.
+    pub fn new(job: Job) -> Self {
+        let left = job
+            .plan
+            .indices()
+            .filter(|k| !job.done.contains(k))
+            .collect();
+        Self { job, left }
+    }
+
+    /// Puts trials handed out but never finished (their worker died) back at the front, in
+    /// the order given; indices of other jobs' trials are for the caller to leave out.
+    pub fn give_back(&mut self, indices: &[u64]) {
+        for &index in indices.iter().rev() {
+            if !self.left.contains(&index) {
+                self.left.push_front(index);
+            }
+        }
+    }
+
+    /// How many trials are left to hand out.
+    pub fn left(&self) -> usize {
+        self.left.len()
+    }
+
+    /// The job's number.
+    pub fn id(&self) -> u64 {
+        self.job.id
+    }
+
+    /// The next task to hand out, if any is left; it stays next until [`Feed::pop`].
+    pub fn peek(&self) -> Option<Task> {
+        self.left.front().map(|&index| self.job.task(index))
+    }
+
+    /// Marks the next task handed out.
+    pub fn pop(&mut self) {
+        self.left.pop_front();
+    }
+}
+
+/// Runs trials of one job at a time somewhere other than the UI thread.
+pub trait TrialPool {
+    /// How many workers run trials at once.
+    fn size(&self) -> usize;
+    /// Starts `job`, dropping whatever an earlier job still had queued or running.
+    fn start(&mut self, job: Job);
+    /// Stops the current job; its results are dropped.
+    fn cancel(&mut self);
+    /// The current job's trials finished since the last call, and keeps the workers fed.
+    fn drain(&mut self) -> Vec<Finished>;
+    /// Why the pool cannot run trials, if it cannot (the lab then falls back to the UI
+    /// thread, with a notice).
+    fn failure(&self) -> Option<String>;
+    /// How many workers it has replaced because they failed or stalled.
+    fn replaced(&self) -> u64 {
+        0
+    }
+}

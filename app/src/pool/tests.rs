@@ -1,0 +1,128 @@
+use super::*;
+use sim::experiment::ensemble::Ensemble;
+use sim::{MapGrid, PhysicsConfig, Placement, Plan, PostLayout, Setup, Shard};
+
+fn plan(posts: PostLayout, seed: u64, trials: u64) -> Plan {
+    let physics = PhysicsConfig {
+        posts,
+        ..Default::default()
+    };
+    let setup = Setup::new(physics, 120.0).expect("the set-up runs");
+    Plan::new(setup, Placement::Random, seed, trials)
+}
+
+#[test]
+fn a_restarted_pool_hands_back_only_the_new_jobs_trials() {
+    let old = Job::new(1, plan(PostLayout::Single { radius: 0.0225 }, 5, 6));
+    let new = Job::new(2, plan(PostLayout::row_of_five(0.069), 9, 4));
+    let mut pool = ThreadPool::new(2);
+    pool.start(old);
+    // Let the old job get going, then replace it mid-run.
+    std::thread::sleep(std::time::Duration::from_millis(150));
+    let early = pool.drain();
+    pool.start(new.clone());
+    let mut got = Vec::new();
+    let began = std::time::Instant::now();
+    while got.len() < 4 && began.elapsed().as_secs() < 120 {
+        got.extend(pool.drain());
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(early.iter().all(|f| f.job == 1));
+    assert_eq!(got.len(), 4, "the new job's trials arrive");
+    assert!(
+        got.iter().all(|f| f.job == 2),
+        "no stale result reaches the new job"
+    );
+    // And they are exactly what running the new job's plan here gives.
+    let mut pooled = Ensemble::new(MapGrid::default());
+    for f in got {
+        pooled.add_parts(f.summary, &f.pixels);
+    }
+    let mut here = Ensemble::new(MapGrid::default());
+    for input in new.plan.inputs() {
+        here.add(&new.plan.run(input.index));
+    }
+    assert_eq!(pooled.fingerprint(), here.fingerprint());
+    assert!(pool.drain().is_empty(), "nothing more once the job is done");
+}
+
+#[test]
+fn a_feed_hands_out_its_plans_trials_in_order_once() {
+    let whole = plan(PostLayout::Single { radius: 0.0225 }, 3, 7);
+    let shard = Shard::new(1, 3).expect("a shard");
+    for plan in [whole.clone(), whole.sharded(shard)] {
+        let mut feed = Feed::new(Job::new(4, plan.clone()));
+        let mut indices = Vec::new();
+        while let Some(task) = feed.peek() {
+            assert_eq!(
+                feed.peek().map(|t| t.index),
+                Some(task.index),
+                "peek takes none"
+            );
+            assert_eq!((task.job, &task.plan), (4, &plan));
+            indices.push(task.index);
+            feed.pop();
+        }
+        assert_eq!(indices, plan.indices().collect::<Vec<_>>());
+    }
+}
+
+#[test]
+fn worker_messages_round_trip_and_garbage_is_an_error() {
+    let job = Job::new(7, plan(PostLayout::Single { radius: 0.0225 }, 3, 20));
+    let task = job.task(2);
+    let message = ToWorker::Run(task.clone());
+    let text = message.to_json().expect("a task is written");
+    assert_eq!(ToWorker::from_json(&text), Ok(message));
+    let finished = run(&task, || 12.5);
+    assert_eq!(finished.job, 7);
+    for message in [
+        FromWorker::Ready,
+        FromWorker::Finished(Box::new(finished)),
+        FromWorker::Error("a task the worker cannot read".into()),
+    ] {
+        assert_eq!(FromWorker::from_json(&message.to_json()), Ok(message));
+    }
+    for garbage in [
+        "",
+        "{",
+        "null",
+        "42",
+        r#"{"finished": 3}"#,
+        r#"{"run": {}}"#,
+        "\"done\"",
+    ] {
+        let from = FromWorker::from_json(garbage);
+        assert!(
+            from.as_ref()
+                .is_err_and(|why| why.starts_with("a worker sent something unreadable")),
+            "{garbage:?} gave {from:?}"
+        );
+        let to = ToWorker::from_json(garbage);
+        assert!(
+            to.as_ref()
+                .is_err_and(|why| why.starts_with("a task the worker cannot read")),
+            "{garbage:?} gave {to:?}"
+        );
+    }
+}
+
+#[test]
+fn a_feed_leaves_out_trials_done_and_hands_back_lost_ones_first() {
+    let mut job = Job::new(5, plan(PostLayout::Single { radius: 0.0225 }, 3, 8));
+    job.done = [0, 2, 3].into_iter().collect();
+    let mut feed = Feed::new(job);
+    assert_eq!(feed.left(), 5);
+    let take = |feed: &mut Feed| {
+        let index = feed.peek().map(|t| t.index);
+        feed.pop();
+        index
+    };
+    assert_eq!(take(&mut feed), Some(1));
+    assert_eq!(take(&mut feed), Some(4));
+    // A worker holding 1 and 4 died: they go first, in the order they were given.
+    feed.give_back(&[1, 4]);
+    feed.give_back(&[4]);
+    let rest: Vec<_> = std::iter::from_fn(|| take(&mut feed)).collect();
+    assert_eq!(rest, vec![1, 4, 5, 6, 7]);
+}
