@@ -6,6 +6,7 @@
 
 mod arena_view;
 mod inspector;
+pub mod keep;
 mod lab;
 mod learn;
 mod limits;

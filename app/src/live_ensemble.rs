@@ -1,8 +1,11 @@
 //! An ensemble run live: by a pool of workers ([`crate::pool`]) when the host has one, or on
 //! the UI thread, a trial stepped for a few milliseconds each frame. Each finished trial is
-//! added to the probability map and the statistics at once.
+//! added to the probability map and the statistics at once, and handed on to be kept
+//! ([`LiveEnsemble::fresh`]); trials kept from an earlier visit can be added
+//! ([`LiveEnsemble::resume`]), and only the others are run.
 
 use crate::pool::{Finished, Job, TrialPool};
+use sim::experiment::ensemble::Summary;
 use sim::experiment::trial::{Interaction, TrialRun};
 use sim::stats::quantile;
 use sim::{Ensemble, MapGrid, Plan, Setup, SimError};
@@ -50,14 +53,24 @@ pub struct LiveEnsemble {
     last_index: Option<u64>,
     /// Workers' wall time per trial, ms.
     worker_ms: Vec<f64>,
+    /// Trials finished here since [`LiveEnsemble::fresh`] was last called: their summaries
+    /// and map pixels, to keep.
+    fresh: Vec<(Summary, Vec<u32>)>,
+    /// Trials added from an earlier visit (they do not count in the rate).
+    resumed: u64,
+    /// The keys of the config it was made from and of its plan (see [`crate::keep`]).
+    config_key: u64,
+    plan_key: u64,
 }
 
 impl LiveEnsemble {
     /// Prepares the ensemble `config` describes (this runs the calibrating free run).
     pub fn new(config: &sim::Config) -> Result<Self, SimError> {
         let setup = Setup::new(config.physics.clone(), config.time_cap)?;
+        let plan = Plan::new(setup, config.placement, config.seed, config.trials);
         Ok(Self {
-            plan: Plan::new(setup, config.placement, config.seed, config.trials),
+            plan_key: crate::keep::plan_key(&plan),
+            plan,
             next: 0,
             current: None,
             ensemble: Ensemble::new(MapGrid::default()),
@@ -68,14 +81,76 @@ impl LiveEnsemble {
             last_path: Vec::new(),
             last_index: None,
             worker_ms: Vec::new(),
+            fresh: Vec::new(),
+            resumed: 0,
+            config_key: crate::keep::config_key(config),
         })
     }
 
-    /// Hands the ensemble to `pool` as job `id`; the UI thread then steps no physics for it.
+    /// Hands the trials not yet in the ensemble to `pool` as job `id`; the UI thread then
+    /// steps no physics for it.
     pub fn run_on(&mut self, pool: &mut dyn TrialPool, id: u64) {
-        pool.start(Job::new(id, self.plan.clone()));
+        pool.start(Job {
+            id,
+            plan: self.plan.clone(),
+            done: self.ensemble.trials.iter().map(|t| t.index).collect(),
+        });
         self.job = Some(id);
         self.started = Instant::now();
+    }
+
+    /// The plan it runs.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The key of the config it was made from.
+    pub fn config_key(&self) -> u64 {
+        self.config_key
+    }
+
+    /// The key of its plan.
+    pub fn plan_key(&self) -> u64 {
+        self.plan_key
+    }
+
+    /// Adds trials kept from an earlier run of the same plan (those it has, and any not of
+    /// its plan, are left out); returns how many it added. A pool running it should be given
+    /// the job again ([`LiveEnsemble::run_on`]) so as not to run them twice.
+    pub fn resume(&mut self, kept: Vec<(Summary, Vec<u32>)>) -> u64 {
+        let mut added = 0;
+        for (summary, pixels) in kept {
+            let index = summary.index;
+            let ours = index < self.plan.trials && self.plan.shard.holds(index);
+            if !ours || self.has(index) {
+                continue;
+            }
+            if self
+                .current
+                .as_ref()
+                .is_some_and(|run| run.index() == index)
+            {
+                // The trial being stepped here is done already.
+                self.current = None;
+            }
+            self.ensemble.add_parts(summary, &pixels);
+            added += 1;
+        }
+        if added > 0 {
+            self.resumed += added;
+            self.refresh();
+        }
+        added
+    }
+
+    /// How many trials were added from an earlier visit rather than run.
+    pub fn resumed(&self) -> u64 {
+        self.resumed
+    }
+
+    /// The trials finished here since the last call, to keep: summaries and map pixels.
+    pub fn fresh(&mut self) -> Vec<(Summary, Vec<u32>)> {
+        std::mem::take(&mut self.fresh)
     }
 
     /// The pool job running this ensemble, if any.
@@ -91,7 +166,8 @@ impl LiveEnsemble {
                 continue;
             }
             self.last_index = Some(f.summary.index);
-            self.ensemble.add_parts(f.summary, &f.pixels);
+            self.ensemble.add_parts(f.summary.clone(), &f.pixels);
+            self.fresh.push((f.summary, f.pixels));
             self.last_path = f.path;
             if f.millis > 0.0 {
                 self.worker_ms.push(f.millis);
@@ -119,7 +195,7 @@ impl LiveEnsemble {
     }
 
     /// Whether trial `index` is in the ensemble already.
-    fn has(&self, index: u64) -> bool {
+    pub fn has(&self, index: u64) -> bool {
         self.ensemble
             .trials
             .binary_search_by_key(&index, |t| t.index)
@@ -180,7 +256,11 @@ impl LiveEnsemble {
             if run.advance(STEPS_PER_CHECK)
                 && let Some(run) = self.current.take()
             {
-                self.ensemble.add(&run.finish());
+                let record = run.finish();
+                let pixels = self.ensemble.grid.pixels_crossed(&record.path);
+                let summary = Summary::of(&record);
+                self.ensemble.add_parts(summary.clone(), &pixels);
+                self.fresh.push((summary, pixels));
                 self.refresh();
             }
         }
@@ -202,7 +282,8 @@ impl LiveEnsemble {
                 share(Interaction::Head),
                 share(Interaction::BodyOnly),
             ],
-            rate: done as f64 / self.started.elapsed().as_secs_f64().max(1e-6),
+            rate: done.saturating_sub(self.resumed) as f64
+                / self.started.elapsed().as_secs_f64().max(1e-6),
             worker_ms: (!self.worker_ms.is_empty()).then(|| {
                 let mut ms = self.worker_ms.clone();
                 ms.sort_by(f64::total_cmp);

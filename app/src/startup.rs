@@ -1,6 +1,7 @@
 //! How a host starts the lab: what it hands over ([`Startup`], often read from a link by
 //! [`crate::link::from_query`]) and the hooks through which the lab tells it things.
 
+use crate::keep::Shelf;
 use crate::pool::TrialPool;
 use crate::view::Views;
 
@@ -38,6 +39,9 @@ pub struct Startup {
     pub warning: Option<String>,
     /// Workers to run ensembles on; without them, trials are stepped on the UI thread.
     pub pool: Option<Box<dyn TrialPool>>,
+    /// Where finished trials are kept between visits (the page's `localStorage`), so a
+    /// reopened set-up can resume; without it, nothing is kept.
+    pub shelf: Option<Box<dyn Shelf>>,
     /// How many workers the link asked for (the host builds the pool).
     pub workers: Option<usize>,
     /// Told the link of the current set-up and open views whenever it changes, so that the

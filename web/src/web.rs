@@ -109,6 +109,11 @@ pub fn start() {
                             })
                             .max(1)
                     });
+                    // Finished trials are kept in localStorage, so a reload can resume.
+                    match crate::shelf::LocalShelf::open() {
+                        Ok(shelf) => startup.shelf = Some(Box::new(shelf)),
+                        Err(why) => log::warn!("finished trials are not kept: {why}"),
+                    }
                     if size > 0 {
                         match crate::pool::WorkerPool::new(size) {
                             Ok(pool) => startup.pool = Some(Box::new(pool)),

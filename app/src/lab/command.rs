@@ -42,6 +42,10 @@ pub(super) enum Command {
     RunEnsemble,
     /// Stop the ensemble (or the sweep) and clear its results.
     StopEnsemble,
+    /// Add the trials kept of the set-up from an earlier visit, and run only the others.
+    Resume,
+    /// Drop the trials kept of the set-up, and run its ensemble from the start.
+    StartOver,
     /// Replay trial `index` of the ensemble over the arena, and inspect it.
     Replay(u64),
     /// Stop the replay (and close the inspector).

@@ -9,12 +9,14 @@
 mod command;
 mod controls;
 mod messages;
+mod offer;
 mod remembered;
 mod runs;
 mod scene;
 mod status;
 mod windows;
 
+use crate::keep::Keeper;
 use crate::link::Follower;
 use crate::post_editor::PostEditor;
 use crate::share::Share;
@@ -146,7 +148,7 @@ impl LabApp {
         }
         let mut app = Self {
             state,
-            runs: Runs::new(startup.pool, startup.replay),
+            runs: Runs::new(startup.pool, startup.shelf.map(Keeper::new), startup.replay),
             windows: Windows::new(startup.views),
             messages: Messages::default(),
             map: Map::default(),
@@ -163,6 +165,7 @@ impl LabApp {
         if message.is_some() {
             app.messages.message.clone_from(&message);
         }
+        app.messages.notice = app.runs.kept_notice();
         if let Some(step) = startup.learn {
             match app.windows.learn.go_to(step) {
                 Ok(action) => {
@@ -253,6 +256,8 @@ impl LabApp {
                 Command::StopEnsemble => {
                     runs.drop_ensemble();
                 }
+                Command::Resume => runs.resume(ctx, state, said),
+                Command::StartOver => runs.start_over(ctx, state, said),
                 Command::Replay(index) => runs.start_replay(index),
                 Command::StopReplay => runs.replay = None,
                 Command::StartSweep { gaps, trials } => {
@@ -360,6 +365,10 @@ impl LabApp {
             .show(ui, &mut commands);
         });
         self.runs.keep_reference();
+        let offer = self
+            .runs
+            .offer(&self.state.config)
+            .map(|kept| offer::show(ui.ctx(), kept, self.runs.running(), &mut commands));
         let model_setup = self
             .windows
             .views
@@ -380,6 +389,7 @@ impl LabApp {
             &self.windows,
             &self.state.config,
             &self.messages,
+            offer.as_ref(),
         );
         self.link
             .follow(ui.ctx(), &self.state.config, self.windows.views);
@@ -398,5 +408,6 @@ impl eframe::App for LabApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.state);
+        self.runs.flush_kept();
     }
 }

@@ -1,9 +1,11 @@
 //! What the lab runs, and how it drives it: the live snake, the ensemble (on the host's pool
-//! of workers, or on the UI thread), a sweep through gaps, and the replay of one trial.
+//! of workers, or on the UI thread, its finished trials kept by the host if it can keep
+//! them), a sweep through gaps, and the replay of one trial.
 
 use super::messages::Messages;
 use super::remembered::State;
 use crate::inspector::Inspector;
+use crate::keep::{Keeper, Kept};
 use crate::live::LiveRun;
 use crate::live_ensemble::LiveEnsemble;
 use crate::pool::TrialPool;
@@ -39,6 +41,10 @@ pub(super) struct Runs {
     pub ensemble: Option<LiveEnsemble>,
     /// Workers for ensembles, if the host has them.
     pub pool: Option<Box<dyn TrialPool>>,
+    /// Keeps finished trials between visits, if the host can.
+    keeper: Option<Keeper>,
+    /// The set-up the offer of kept trials was last looked up for, and its key.
+    offered: Option<(sim::Config, u64)>,
     /// The number of the next pool job.
     next_job: u64,
     /// Counts ensembles started, so that a finished one is taken as the reference once and
@@ -77,12 +83,19 @@ fn fallback_notice(why: &str) -> String {
 }
 
 impl Runs {
-    /// Nothing running yet; ensembles go to `pool` if there is one.
-    pub fn new(pool: Option<Box<dyn TrialPool>>, pending_replay: Option<u64>) -> Self {
+    /// Nothing running yet; ensembles go to `pool` if there is one, and their trials are kept
+    /// by `keeper` if there is one.
+    pub fn new(
+        pool: Option<Box<dyn TrialPool>>,
+        keeper: Option<Keeper>,
+        pending_replay: Option<u64>,
+    ) -> Self {
         Self {
             live: None,
             ensemble: None,
             pool,
+            keeper,
+            offered: None,
             next_job: 1,
             serial: 0,
             reference: None,
@@ -139,9 +152,91 @@ impl Runs {
         }
     }
 
+    /// How many workers have been replaced (they failed or stalled), if a pool runs trials.
+    pub fn workers_replaced(&self) -> Option<u64> {
+        self.pool.as_ref().map(|p| p.replaced())
+    }
+
+    /// The trials kept from an earlier visit of `config`'s set-up that the lab can add: none
+    /// if the ensemble shown is of that set-up and has them all.
+    pub fn offer(&mut self, config: &sim::Config) -> Option<Kept> {
+        let key = match &self.offered {
+            Some((offered, key)) if offered == config => *key,
+            _ => {
+                let key = crate::keep::config_key(config);
+                self.offered = Some((config.clone(), key));
+                key
+            }
+        };
+        let keeper = self.keeper.as_ref()?;
+        let kept = keeper.offer(key)?;
+        if let Some(run) = self.ensemble.as_ref().filter(|r| r.config_key() == key) {
+            let lacks = keeper
+                .stored(run.plan_key())
+                .is_none_or(|stored| stored.iter().any(|&k| !run.has(k)));
+            if !lacks {
+                return None;
+            }
+        }
+        Some(kept)
+    }
+
+    /// What the keeper of trials has to tell the user, once.
+    pub fn kept_notice(&mut self) -> Option<String> {
+        self.keeper.as_mut().and_then(Keeper::said)
+    }
+
+    /// Writes the kept trials waiting to be written (before the page may close).
+    pub fn flush_kept(&mut self) {
+        if let Some(keeper) = &mut self.keeper {
+            keeper.flush();
+        }
+    }
+
+    /// Adds the kept trials of `state`'s set-up to its ensemble, starting it if it is not
+    /// running, and runs only the trials missing.
+    pub fn resume(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
+        let key = crate::keep::config_key(&state.config);
+        let running = self
+            .ensemble
+            .as_ref()
+            .is_some_and(|r| r.config_key() == key && !r.finished());
+        if !running {
+            self.start(ctx, state, said, true);
+            return;
+        }
+        let (Some(run), Some(keeper)) = (&mut self.ensemble, &mut self.keeper) else {
+            return;
+        };
+        let added = run.resume(keeper.read(run.plan()));
+        if let Some(why) = keeper.said() {
+            said.notice = Some(why);
+        }
+        // The pool is given the job again without the trials just added.
+        if added > 0
+            && run.job().is_some()
+            && let Some(pool) = &mut self.pool
+        {
+            pool.cancel();
+            run.run_on(pool.as_mut(), self.next_job);
+            self.next_job += 1;
+        }
+        ctx.request_repaint();
+    }
+
+    /// Drops the kept trials of `state`'s set-up and runs its ensemble from the start.
+    pub fn start_over(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
+        if let Some(keeper) = &mut self.keeper {
+            keeper.discard(crate::keep::config_key(&state.config));
+        }
+        self.drop_ensemble();
+        self.start(ctx, state, said, false);
+    }
+
     /// Drops the ensemble and its results, the replay and the sweep, and stops the workers;
-    /// returns whether there was an ensemble.
+    /// returns whether there was an ensemble. Its finished trials stay kept.
     pub fn drop_ensemble(&mut self) -> bool {
+        self.flush_kept();
         if let Some(pool) = &mut self.pool {
             pool.cancel();
         }
@@ -151,8 +246,13 @@ impl Runs {
     }
 
     /// Starts the ensemble of `state`'s set-up, on the pool if there is a working one, and
-    /// turns the camera to it.
+    /// turns the camera to it. Trials kept of it stay kept (and offered), but are not added.
     pub fn start_ensemble(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
+        self.start(ctx, state, said, false);
+    }
+
+    /// Starts the ensemble of `state`'s set-up, with the trials kept of it if `resume`.
+    fn start(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages, resume: bool) {
         let config = &state.config;
         if let Err(why) = config
             .validate()
@@ -166,6 +266,12 @@ impl Runs {
             Ok(mut run) => {
                 self.serial += 1;
                 said.notice = None;
+                if let Some(keeper) = &mut self.keeper {
+                    let kept = keeper.begin(run.plan(), run.config_key());
+                    if resume {
+                        run.resume(kept);
+                    }
+                }
                 if let Some(pool) = &mut self.pool {
                     match pool.failure() {
                         None => {
@@ -181,6 +287,9 @@ impl Runs {
                 }
                 self.ensemble = Some(run);
                 said.message = None;
+                if let Some(why) = self.keeper.as_mut().and_then(Keeper::said) {
+                    said.notice = Some(why);
+                }
                 // Show the box and what follows it.
                 state.camera.centre = [0.0, 0.2];
                 state.camera.scale = state.camera.scale.min(450.0);
@@ -383,6 +492,20 @@ impl Runs {
                         }
                     }
                     _ => run.advance(),
+                }
+                let fresh = run.fresh();
+                if let Some(keeper) = &mut self.keeper {
+                    for (summary, pixels) in fresh {
+                        keeper.keep(&summary, &pixels);
+                    }
+                    if run.finished() {
+                        keeper.flush();
+                    } else {
+                        keeper.tick();
+                    }
+                    if let Some(why) = keeper.said() {
+                        said.notice = Some(why);
+                    }
                 }
                 ctx.request_repaint();
             }

@@ -2,6 +2,7 @@
 //! them as `data-` attributes on the canvas; see the README's test hook).
 
 use super::messages::Messages;
+use super::offer::Offered;
 use super::runs::Runs;
 use super::windows::Windows;
 use crate::startup::StatusSink;
@@ -27,6 +28,7 @@ impl Status {
         windows: &Windows,
         config: &sim::Config,
         messages: &Messages,
+        offer: Option<&Offered>,
     ) {
         let Some(sink) = &mut self.sink else {
             return;
@@ -43,6 +45,7 @@ impl Status {
         sink("sim-time", &format!("{time:.2}"));
         if let Some(run) = &runs.ensemble {
             sink("trials", &run.figures().done.to_string());
+            sink("trials-resumed", &run.resumed().to_string());
             let lit = run.ensemble().counts.iter().filter(|&&c| c > 0).count();
             sink("map-lit", &lit.to_string());
             if run.finished() {
@@ -81,6 +84,23 @@ impl Status {
             let time = replay.run.sim().map_or(0.0, sim::Simulation::time);
             sink("replay-time", &format!("{time:.2}"));
         }
+        if let Some(replaced) = runs.workers_replaced() {
+            sink("workers-replaced", &replaced.to_string());
+        }
+        // The offer of kept trials: "kept/total", and where its buttons are (points, the
+        // page's CSS pixels), so a test can press them.
+        let at = |r: egui::Rect| format!("{:.0},{:.0}", r.center().x, r.center().y);
+        sink(
+            "kept",
+            &offer.map_or(String::new(), |o| {
+                format!("{}/{}", o.kept.kept, o.kept.total)
+            }),
+        );
+        sink("resume-at", &offer.map_or(String::new(), |o| at(o.resume)));
+        sink(
+            "start-over-at",
+            &offer.map_or(String::new(), |o| at(o.start_over)),
+        );
         sink("posts", &config.physics.posts.posts().len().to_string());
         sink("message", messages.message.as_deref().unwrap_or(""));
         sink("notice", messages.notice.as_deref().unwrap_or(""));
