@@ -4,7 +4,7 @@
 
 use anyhow::{Context as _, Result};
 use clap::{Args, ValueEnum};
-use sim::{Config, Engine, Medium, PhysicsConfig, PostLayout};
+use sim::{Config, Engine, Medium, PhysicsConfig, Placement, PostLayout};
 use std::path::PathBuf;
 
 /// A post set-up.
@@ -153,6 +153,21 @@ impl PhysicsArgs {
             Solver::Rapier => Engine::Rapier,
         };
         Ok(config)
+    }
+
+    /// A run of `trials` trials from `seed`, placed at random or (with `grid`) on an even
+    /// grid, with the physics and time cap of these options, checked as [`Self::config`].
+    pub fn run(&self, grid: bool, trials: u64, seed: u64) -> Result<Config> {
+        self.config(Config {
+            placement: if grid {
+                Placement::Grid
+            } else {
+                Placement::Random
+            },
+            trials,
+            seed,
+            ..Config::default()
+        })
     }
 
     /// `run` (its placement, trials and seed) with the physics and time cap of these

@@ -13,7 +13,7 @@ use crate::trials;
 use anyhow::Result;
 use sim::model::particle::{self, Drive, Pair};
 use sim::stats::pearson;
-use sim::{Config, Ensemble, Placement, Plan, Setup};
+use sim::{Ensemble, Plan, Setup};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -47,12 +47,7 @@ pub fn run(args: &Args) -> Result<()> {
     let (setup, ensemble) = match &args.ensemble {
         Some(path) => read_ensemble(path)?,
         None => {
-            let config = args.physics.config(Config {
-                placement: Placement::Random,
-                trials: args.trials,
-                seed: args.seed,
-                ..Config::default()
-            })?;
+            let config = args.physics.run(false, args.trials, args.seed)?;
             trials::limit_threads(args.threads)?;
             let setup = Setup::new(config.physics, config.time_cap)?;
             let plan = Plan::new(setup, config.placement, config.seed, config.trials);

@@ -8,7 +8,7 @@ use crate::output::OutputArgs;
 use crate::physics_args::PhysicsArgs;
 use crate::trials;
 use anyhow::{Result, ensure};
-use sim::{Config, MapGrid, Placement, Plan, Setup, Shard};
+use sim::{MapGrid, Plan, Setup, Shard};
 
 /// The options of `scatter ensemble`.
 #[derive(clap::Args)]
@@ -48,17 +48,7 @@ pub fn run(args: &Args) -> Result<()> {
         !args.resume || args.output.dir().is_some(),
         "--resume needs --out DIR, where the journal is"
     );
-    let placement = if args.grid {
-        Placement::Grid
-    } else {
-        Placement::Random
-    };
-    let config = args.physics.config(Config {
-        placement,
-        trials: args.trials,
-        seed: args.seed,
-        ..Config::default()
-    })?;
+    let config = args.physics.run(args.grid, args.trials, args.seed)?;
     trials::limit_threads(args.threads)?;
     let setup = Setup::new(config.physics, config.time_cap)?;
     let plan = Plan::new(setup, config.placement, config.seed, config.trials)

@@ -11,7 +11,7 @@ use crate::trials;
 use anyhow::{Context as _, Result, ensure};
 use sim::experiment::sweep::{InverseGapFit, Population, SweepPoint};
 use sim::stats::{Estimate, IntervalFit};
-use sim::{Config, MapGrid, Placement, Plan, PostLayout, Setup, Shard};
+use sim::{Config, MapGrid, Plan, PostLayout, Setup, Shard};
 use std::path::Path;
 
 /// Colours for successive amplitudes or frequencies.
@@ -277,12 +277,7 @@ pub fn run(args: &Args) -> Result<()> {
         "--resume needs --out DIR, where the journals are"
     );
     let per_point = checks::sweep_trials(args.trials)?;
-    let base = args.physics.config(Config {
-        placement: Placement::Random,
-        trials: per_point,
-        seed: args.seed,
-        ..Config::default()
-    })?;
+    let base = args.physics.run(false, per_point, args.seed)?;
     trials::limit_threads(args.threads)?;
     // Check every point before running any.
     let points = points(args, &base)?;

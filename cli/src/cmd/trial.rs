@@ -5,7 +5,7 @@ use crate::output::{OutputArgs, emit};
 use crate::physics_args::PhysicsArgs;
 use anyhow::Result;
 use sim::glam::DVec2;
-use sim::{Config, Placement, Plan, Setup};
+use sim::{Plan, Setup};
 
 /// The options of `scatter trial`.
 #[derive(clap::Args)]
@@ -49,23 +49,13 @@ fn parse_place(text: &str) -> Result<DVec2, String> {
 
 /// Runs `scatter trial`.
 pub fn run(args: &Args) -> Result<()> {
-    let placement = if args.grid {
-        Placement::Grid
-    } else {
-        Placement::Random
-    };
-    let config = args.physics.config(Config {
-        placement,
-        trials: args.trials,
-        seed: args.seed,
-        ..Config::default()
-    })?;
+    let config = args.physics.run(args.grid, args.trials, args.seed)?;
     // An explicit start needs no place on the grid.
     let on_grid = args.grid && args.place.is_none();
     let index = checks::grid_index(args.index, args.trials, on_grid)?;
     let posts = config.physics.posts.posts();
     let setup = Setup::new(config.physics, config.time_cap)?;
-    let plan = Plan::new(setup, placement, config.seed, config.trials);
+    let plan = Plan::new(setup, config.placement, config.seed, config.trials);
     let record = match args.place {
         Some(offset) => {
             let start = posts.first().map_or(DVec2::ZERO, |p| p.centre) + offset;
