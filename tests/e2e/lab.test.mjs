@@ -283,3 +283,122 @@ test('the address bar follows the set-up, and reopening it gives the same set-up
     await browser.close();
   }
 });
+
+// The browser keeps what it has done: finished trials are kept in localStorage, a reloaded
+// run offers them back, and a worker that dies mid-run is replaced. Each check ends on the
+// fingerprint of the whole ensemble, which must equal an uninterrupted run's: no trial lost,
+// none counted twice.
+// Enough trials (of some 25 ms each in a worker) that a reload or a lost worker comes mid-run.
+const KEPT_TRIALS = 400;
+const KEPT_CONFIG = encodeURIComponent(JSON.stringify({ trials: KEPT_TRIALS, seed: 3 }));
+
+const untilData = (page, key, test, timeout) =>
+  page.waitForFunction(
+    ([k, t]) => new Function('v', `return ${t}`)(document.querySelector('#lab_canvas')?.getAttribute(`data-${k}`)),
+    [key, test],
+    { timeout, polling: 250 },
+  );
+
+// The fingerprint of the trials run in one go: the command line's if scripts/e2e passes it
+// (KEPT_FINGERPRINT), or else a run in a fresh page (whose workers give the command line's
+// records: the test of 20 trials above checks that).
+let reference = process.env.KEPT_FINGERPRINT;
+async function uninterrupted() {
+  if (!reference) {
+    const { browser, page } = await openLab(`?config=${KEPT_CONFIG}&run`);
+    try {
+      await untilData(page, 'fingerprint', 'v && v.length === 16', 300_000);
+      reference = await canvasData(page, 'fingerprint');
+      console.log(`uninterrupted: ${KEPT_TRIALS} trials, ${await canvasData(page, 'worker-ms')} ms each, fingerprint ${reference}`);
+    } finally {
+      await browser.close();
+    }
+  }
+  return reference;
+}
+
+// Where the lab drew one of its offer's buttons (its status hook says), as page coordinates.
+async function buttonAt(page, key) {
+  const at = await canvasData(page, key);
+  assert.match(at ?? '', /^\d+,\d+$/, `the lab reports where ${key} is`);
+  return at.split(',').map(Number);
+}
+
+test('a run reloaded half-way offers its kept trials, and resuming ends on the uninterrupted fingerprint', async () => {
+  const want = await uninterrupted();
+  const { browser, page, problems } = await openLab(`?config=${KEPT_CONFIG}&run`);
+  try {
+    // Kept trials are written in batches of 16, or each second.
+    await untilData(page, 'trials', 'Number(v) >= 40', 180_000);
+    const before = Number(await canvasData(page, 'trials'));
+    assert.ok(before < KEPT_TRIALS, `the reload comes mid-run (${before} done)`);
+    await page.reload();
+    await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+    // The address bar lost `run` as the link settled: the lab waits, offering what it kept.
+    await untilData(page, 'kept', `/^\\d+\\/${KEPT_TRIALS}$/.test(v ?? '')`, 20_000);
+    const [kept] = (await canvasData(page, 'kept')).split('/').map(Number);
+    console.log(`reloaded after ${before} trials; ${kept} of ${KEPT_TRIALS} were kept`);
+    assert.ok(kept >= 16 && kept < KEPT_TRIALS, `${kept} kept, ${before} done before the reload`);
+    assert.equal(await canvasData(page, 'trials'), null, 'nothing runs before the user says');
+    await page.screenshot({ path: `${shots}/resume-offer.png` });
+    const [x, y] = await buttonAt(page, 'resume-at');
+    await page.mouse.click(x, y);
+    await untilData(page, 'trials-resumed', `Number(v) === ${kept}`, 20_000);
+    assert.ok(Number(await canvasData(page, 'trials')) >= kept, 'the kept trials are in at once');
+    assert.equal(await canvasData(page, 'kept'), '', 'the offer is taken');
+    await untilData(page, 'trials', `v === '${KEPT_TRIALS}'`, 180_000);
+    await untilData(page, 'fingerprint', 'v && v.length === 16', 10_000);
+    assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'the missing trials ran in workers');
+    assert.equal(await canvasData(page, 'fingerprint'), want,
+      'the resumed ensemble is the uninterrupted one');
+    await page.screenshot({ path: `${shots}/resumed.png` });
+    // Reopened once more, the whole run is kept: Start over drops it and runs it again.
+    await page.reload();
+    await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+    await untilData(page, 'kept', `v === '${KEPT_TRIALS}/${KEPT_TRIALS}'`, 20_000);
+    const [sx, sy] = await buttonAt(page, 'start-over-at');
+    await page.mouse.click(sx, sy);
+    await untilData(page, 'trials', 'v !== null', 20_000);
+    assert.equal(await canvasData(page, 'trials-resumed'), '0', 'started over from nothing');
+    assert.equal(await canvasData(page, 'kept'), '', 'nothing offered any more');
+    assert.equal(await canvasData(page, 'message'), '', 'no message');
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+// Stops one of the page's workers mid-run by `how` (run in the worker), then checks that it
+// is replaced and the ensemble still ends on the uninterrupted fingerprint.
+async function loseAWorker(how, expected) {
+  const want = await uninterrupted();
+  const { browser, page, problems } = await openLab(`?config=${KEPT_CONFIG}&run`);
+  try {
+    await untilData(page, 'trials', 'Number(v) >= 5', 180_000);
+    const workers = page.workers();
+    assert.ok(workers.length >= 1, 'the page has workers');
+    const lostAt = Date.now();
+    // The worker may be gone before it answers.
+    await workers[0].evaluate(how).catch(() => {});
+    await untilData(page, 'workers-replaced', 'Number(v) >= 1', 180_000);
+    const after = ((Date.now() - lostAt) / 1000).toFixed(1);
+    console.log(`worker replaced ${after} s after it was lost (${await canvasData(page, 'worker-ms')} ms a trial)`);
+    await untilData(page, 'trials', `v === '${KEPT_TRIALS}'`, 240_000);
+    await untilData(page, 'fingerprint', 'v && v.length === 16', 10_000);
+    assert.equal(await canvasData(page, 'fingerprint'), want, 'no trial lost, none counted twice');
+    assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'still in workers, not the page thread');
+    assert.equal(await canvasData(page, 'message'), '', 'no message');
+    const unexpected = problems.filter((p) => !expected || !p.includes(expected));
+    assert.deepEqual(unexpected, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+}
+
+test('a worker closed mid-run (no error event) is caught stalled, replaced, and its trials run again', async () => {
+  await loseAWorker(() => self.close());
+});
+
+test('a worker that crashes mid-run (an error event) is replaced, and its trials run again', async () => {
+  await loseAWorker(() => { setTimeout(() => { throw new Error('a crash for the test'); }, 0); }, 'a crash for the test');
+});
