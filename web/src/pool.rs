@@ -4,6 +4,11 @@
 //! trial. Results carry their job's number; those of any job but the current one are dropped.
 //! The page and its workers talk in [`ToWorker`] and [`FromWorker`] messages, as JSON text.
 //!
+//! Work reaches the workers independently of the frame loop: a worker's result is taken, and
+//! its next task posted, from the message handler itself, the moment the result arrives. The
+//! lab's frame only collects what has arrived ([`TrialPool::drain`]), so a slow frame (software
+//! rendering, a cheap laptop, a busy tab) no longer leaves the workers idle between frames.
+//!
 //! A [`Roster`] tracks which trials each worker holds. A worker that fails after it started
 //! (an `error` event: a crash, a panic) or that stalls (holds tasks and says nothing for the
 //! roster's stall limit: max(10 s, 20 × the median trial), e.g. closed or hung) is terminated
@@ -28,8 +33,90 @@ enum Heard {
     Failed(String),
 }
 
-/// Heard from the worker in slot `.0`, of generation `.1`.
-type Inbox = Rc<RefCell<Vec<(usize, u64, Heard)>>>;
+/// What the message handlers share with the pool: what they heard that the frame must handle
+/// (failures, errors), the results of the current job, and what they need to hand out the
+/// next task at once.
+#[derive(Default)]
+struct Shared {
+    /// Heard from the worker in slot `.0`, of generation `.1`, for the frame to handle.
+    heard: Vec<(usize, u64, Heard)>,
+    /// Results of the current job, not yet drained.
+    finished: Vec<Finished>,
+    /// Who holds which trials.
+    roster: Option<Roster>,
+    /// The job being handed out.
+    feed: Option<Feed>,
+    /// The workers, to post tasks to.
+    workers: Vec<web_sys::Worker>,
+    /// Why the pool cannot go on, if it cannot.
+    failure: Option<String>,
+}
+
+type Inbox = Rc<RefCell<Shared>>;
+
+impl Shared {
+    /// Gives worker `k` tasks up to the depth.
+    fn feed_one(&mut self, k: usize, now: f64) {
+        let (Some(feed), Some(roster), Some(worker)) =
+            (&mut self.feed, &mut self.roster, self.workers.get(k))
+        else {
+            return;
+        };
+        while roster.room(k) > 0
+            && let Some(task) = feed.peek()
+        {
+            let (job, index) = (task.job, task.index);
+            let text = match ToWorker::Run(task).to_json() {
+                Ok(text) => text,
+                Err(why) => {
+                    self.failure = Some(why);
+                    return;
+                }
+            };
+            if worker.post_message(&JsValue::from_str(&text)).is_err() {
+                self.failure = Some("a worker stopped taking tasks".into());
+                return;
+            }
+            feed.pop();
+            roster.sent(k, job, index, now);
+        }
+    }
+
+    /// Gives every worker tasks up to the depth.
+    fn feed_all(&mut self, now: f64) {
+        for k in 0..self.workers.len() {
+            self.feed_one(k, now);
+        }
+    }
+
+    /// What worker `k` (of `generation`) said or did. A result, or a worker's first word, is
+    /// handled here and then, the worker fed at once; failures wait for the frame, which
+    /// replaces workers (a worker's handler cannot replace its own worker).
+    fn hear(&mut self, k: usize, generation: u64, heard: Heard) {
+        let now = now();
+        let Some(roster) = &mut self.roster else {
+            return;
+        };
+        if generation != roster.generation(k) {
+            // From a worker since replaced.
+            return;
+        }
+        match heard {
+            Heard::Said(FromWorker::Ready) => {
+                roster.ready(k, now);
+                self.feed_one(k, now);
+            }
+            Heard::Said(FromWorker::Finished(f)) => {
+                roster.finished(k, f.job, f.summary.index, f.millis, now);
+                if Some(f.job) == self.feed.as_ref().map(Feed::id) {
+                    self.finished.push(*f);
+                }
+                self.feed_one(k, now);
+            }
+            other => self.heard.push((k, generation, other)),
+        }
+    }
+}
 
 /// One worker and its event handlers.
 struct Slot {
@@ -48,18 +135,26 @@ impl Slot {
                 Some(m) => parse(&m.data()),
                 None => FromWorker::Error("a worker sent an unexpected event".into()),
             };
-            to.borrow_mut().push((k, generation, Heard::Said(message)));
+            // Nothing else holds the state while an event runs (the page has one thread).
+            match to.try_borrow_mut() {
+                Ok(mut shared) => shared.hear(k, generation, Heard::Said(message)),
+                Err(_) => {
+                    log::error!("trial pool: a worker's message came while the pool was busy")
+                }
+            }
         });
         let to = Rc::clone(inbox);
         let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |e: web_sys::Event| {
             let what = e
                 .dyn_ref::<web_sys::ErrorEvent>()
                 .map_or("it could not load or crashed".to_string(), |e| e.message());
-            to.borrow_mut().push((
-                k,
-                generation,
-                Heard::Failed(format!("a worker failed: {what}")),
-            ));
+            if let Ok(mut shared) = to.try_borrow_mut() {
+                shared.heard.push((
+                    k,
+                    generation,
+                    Heard::Failed(format!("a worker failed: {what}")),
+                ));
+            }
         });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
@@ -80,11 +175,7 @@ impl Slot {
 /// A pool of Web Workers running trials.
 pub struct WorkerPool {
     slots: Vec<Slot>,
-    roster: Roster,
     inbox: Inbox,
-    /// The job being handed out.
-    feed: Option<Feed>,
-    failure: Option<String>,
 }
 
 /// Reads a worker's message; one that cannot be read is an error saying why.
@@ -105,60 +196,46 @@ impl WorkerPool {
         let slots = (0..size.max(1))
             .map(|k| Slot::start(k, 0, &inbox))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self {
-            roster: Roster::new(slots.len()),
-            slots,
-            inbox,
-            feed: None,
-            failure: None,
-        })
+        {
+            let mut shared = inbox.borrow_mut();
+            shared.roster = Some(Roster::new(slots.len()));
+            shared.workers = slots.iter().map(|s| s.worker.clone()).collect();
+        }
+        Ok(Self { slots, inbox })
     }
 
     /// Terminates worker `k`, starts another in its place, and hands its trials out again.
     fn replace(&mut self, k: usize, why: &str) {
-        let current = self.feed.as_ref().map(Feed::id);
-        let lost = self.roster.replace(k, current);
+        let mut shared = self.inbox.borrow_mut();
+        let current = shared.feed.as_ref().map(Feed::id);
+        let Some(roster) = &mut shared.roster else {
+            return;
+        };
+        let lost = roster.replace(k, current);
+        let generation = roster.generation(k);
         log::warn!(
             "trial pool: worker {k} {why}; it is replaced, and its trials {lost:?} run again"
         );
         if let Some(slot) = self.slots.get(k) {
             slot.stop();
         }
-        match Slot::start(k, self.roster.generation(k), &self.inbox) {
-            Ok(slot) => self.slots[k] = slot,
-            Err(why) => {
-                self.failure.get_or_insert(why);
-            }
-        }
-        if let Some(feed) = &mut self.feed {
-            feed.give_back(&lost);
-        }
-    }
-
-    /// Gives every ready worker tasks up to the depth.
-    fn feed(&mut self, now: f64) {
-        let Some(feed) = &mut self.feed else {
-            return;
-        };
-        for (k, slot) in self.slots.iter().enumerate() {
-            while self.roster.room(k) > 0
-                && let Some(task) = feed.peek()
-            {
-                let (job, index) = (task.job, task.index);
-                let text = match ToWorker::Run(task).to_json() {
-                    Ok(text) => text,
-                    Err(why) => {
-                        self.failure = Some(why);
-                        return;
-                    }
-                };
-                if slot.worker.post_message(&JsValue::from_str(&text)).is_err() {
-                    self.failure = Some("a worker stopped taking tasks".into());
-                    return;
+        // The new worker's handlers share the pool's state; none runs while it is borrowed.
+        drop(shared);
+        let started = Slot::start(k, generation, &self.inbox);
+        let mut shared = self.inbox.borrow_mut();
+        match started {
+            Ok(slot) => {
+                if let Some(w) = shared.workers.get_mut(k) {
+                    *w = slot.worker.clone();
                 }
-                feed.pop();
-                self.roster.sent(k, job, index, now);
+                self.slots[k] = slot;
             }
+            Err(why) => {
+                shared.failure.get_or_insert(why);
+            }
+        }
+        if let Some(feed) = &mut shared.feed {
+            feed.give_back(&lost);
         }
     }
 }
@@ -169,67 +246,92 @@ impl TrialPool for WorkerPool {
     }
 
     fn start(&mut self, job: Job) {
-        self.feed = Some(Feed::new(job));
-        self.feed(now());
+        let mut shared = self.inbox.borrow_mut();
+        shared.feed = Some(Feed::new(job));
+        shared.finished.clear();
+        shared.feed_all(now());
     }
 
     fn cancel(&mut self) {
-        self.feed = None;
+        let mut shared = self.inbox.borrow_mut();
+        shared.feed = None;
+        shared.finished.clear();
     }
 
     fn drain(&mut self) -> Vec<Finished> {
         let now = now();
-        let messages = std::mem::take(&mut *self.inbox.borrow_mut());
-        let current = self.feed.as_ref().map(Feed::id);
-        let mut out = Vec::new();
-        for (k, generation, heard) in messages {
-            if generation != self.roster.generation(k) {
+        let (heard, out) = {
+            let mut shared = self.inbox.borrow_mut();
+            let heard = std::mem::take(&mut shared.heard);
+            let out = std::mem::take(&mut shared.finished);
+            (heard, out)
+        };
+        for (k, generation, heard) in heard {
+            let (current_generation, ready) = {
+                let shared = self.inbox.borrow();
+                match &shared.roster {
+                    Some(r) => (r.generation(k), r.is_ready(k)),
+                    None => continue,
+                }
+            };
+            if generation != current_generation {
                 // From a worker since replaced.
                 continue;
             }
             match heard {
-                Heard::Said(FromWorker::Ready) => self.roster.ready(k, now),
-                Heard::Said(FromWorker::Finished(f)) => {
-                    self.roster
-                        .finished(k, f.job, f.summary.index, f.millis, now);
-                    if Some(f.job) == current {
-                        out.push(*f);
-                    }
-                }
                 Heard::Said(FromWorker::Error(why)) => {
-                    self.roster.heard(k, now);
+                    let mut shared = self.inbox.borrow_mut();
+                    if let Some(r) = &mut shared.roster {
+                        r.heard(k, now);
+                    }
                     log::error!("trial pool: {why}");
-                    self.failure.get_or_insert(why);
+                    shared.failure.get_or_insert(why);
                 }
-                Heard::Failed(why) if !self.roster.is_ready(k) => {
+                Heard::Said(_) => {}
+                Heard::Failed(why) if !ready => {
                     // It never started: workers cannot run here.
                     log::error!("trial pool: {why}");
-                    self.failure.get_or_insert(why);
+                    self.inbox.borrow_mut().failure.get_or_insert(why);
                 }
                 Heard::Failed(why) => self.replace(k, &why),
             }
         }
-        for k in self.roster.stalled(now) {
+        let (stalled, limit) = {
+            let shared = self.inbox.borrow();
+            match &shared.roster {
+                Some(r) => (r.stalled(now), r.stall_limit()),
+                None => (Vec::new(), 0.0),
+            }
+        };
+        for k in stalled {
             let why = format!(
                 "stalled (silent for over {:.0} s holding trials)",
-                self.roster.stall_limit() / 1e3
+                limit / 1e3
             );
             self.replace(k, &why);
         }
-        if self.roster.failing() {
-            self.failure
+        let mut shared = self.inbox.borrow_mut();
+        if shared.roster.as_ref().is_some_and(Roster::failing) {
+            shared
+                .failure
                 .get_or_insert_with(|| "the background workers keep failing".into());
         }
-        self.feed(now);
+        // Workers fed themselves as their results came; this catches any a replacement or a
+        // refused post left short.
+        shared.feed_all(now);
         out
     }
 
     fn failure(&self) -> Option<String> {
-        self.failure.clone()
+        self.inbox.borrow().failure.clone()
     }
 
     fn replaced(&self) -> u64 {
-        self.roster.replaced()
+        self.inbox
+            .borrow()
+            .roster
+            .as_ref()
+            .map_or(0, Roster::replaced)
     }
 }
 

@@ -13,9 +13,14 @@
 
 use std::collections::VecDeque;
 
-/// Tasks each worker holds at once: one running, one waiting, so it never idles while the
-/// page draws.
+/// Tasks each worker holds at once before any trial has been timed: one running, one waiting.
 pub const DEPTH: usize = 2;
+/// Once trials are timed, each worker holds enough tasks for this much work, ms: the page can
+/// hand out work only between its frames, and a frame in a software-rendered browser takes
+/// 100 to 250 ms, so a worker needs that much queued not to idle while the page draws.
+pub const QUEUED_MS: f64 = 400.0;
+/// The most tasks a worker holds at once (a new job waits behind at most these).
+pub const MAX_DEPTH: usize = 32;
 /// The shortest silence that counts as a stall, ms.
 pub const STALL_FLOOR_MS: f64 = 10_000.0;
 /// A stall is this many median trial times of silence (or the floor, if longer).
@@ -90,12 +95,21 @@ impl Roster {
         }
     }
 
+    /// How many tasks each worker holds at once: [`DEPTH`] until trials are timed, then enough
+    /// for [`QUEUED_MS`] of work, at most [`MAX_DEPTH`].
+    pub fn depth(&self) -> usize {
+        self.median_ms().filter(|m| *m > 0.0).map_or(DEPTH, |m| {
+            ((QUEUED_MS / m).ceil() as usize).clamp(DEPTH, MAX_DEPTH)
+        })
+    }
+
     /// How many more tasks worker `k` takes now (none until it is ready).
     pub fn room(&self, k: usize) -> usize {
+        let depth = self.depth();
         self.hands
             .get(k)
             .filter(|h| h.ready)
-            .map_or(0, |h| DEPTH.saturating_sub(h.held.len()))
+            .map_or(0, |h| depth.saturating_sub(h.held.len()))
     }
 
     /// Worker `k` was given trial `index` of `job` at `now` (ms).
@@ -215,6 +229,18 @@ mod tests {
         assert_eq!(roster.held(0), &[(1, 5)]);
         assert_eq!(roster.room(0), 1);
         assert_eq!(roster.room(7), 0, "no such worker");
+    }
+
+    #[test]
+    fn timed_trials_deepen_the_queue_to_the_queued_work() {
+        for (ms, depth) in [(25.0, 16), (1.0, MAX_DEPTH), (500.0, DEPTH), (150.0, 3)] {
+            let mut roster = Roster::new(1);
+            roster.ready(0, 0.0);
+            roster.sent(0, 1, 0, 0.0);
+            roster.finished(0, 1, 0, ms, ms);
+            assert_eq!(roster.depth(), depth, "{ms} ms a trial");
+            assert_eq!(roster.room(0), depth);
+        }
     }
 
     #[test]
