@@ -16,7 +16,7 @@ mod roster;
 
 pub use job::{Feed, Finished, Job, Task, TrialPool, run};
 pub use message::{FromWorker, ToWorker};
-pub use roster::{DEPTH, Roster};
+pub use roster::{DEPTH, MAX_DEPTH, QUEUED_MS, Roster};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
