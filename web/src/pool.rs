@@ -1,7 +1,8 @@
 //! The browser's trial pool: Web Workers, each its own wasm instance of `sim`
-//! (`src/bin/worker.rs`). The pool hands each worker at most [`DEPTH`](app::pool::DEPTH) tasks at a time, one
-//! trial each, so the workers stay busy while the page draws, and a new job starts within a
-//! trial. Results carry their job's number; those of any job but the current one are dropped.
+//! (`src/bin/worker.rs`). Each worker holds a few tasks at once, one trial each: two until
+//! trials are timed, then enough for about 400 ms of work (`Roster::depth`), so that it does
+//! not idle while the page draws. Results carry their job's number; those of any job but the
+//! current one are dropped, and a new job starts behind at most the old one's queued trials.
 //! The page and its workers talk in [`ToWorker`] and [`FromWorker`] messages, as JSON text.
 //!
 //! Work reaches the workers independently of the frame loop: a worker's result is taken, and
