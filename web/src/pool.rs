@@ -63,7 +63,10 @@ impl Shared {
         else {
             return;
         };
-        while roster.room(k) > 0
+        // The depth is a median over recent trial times: worked out once, not per task.
+        let depth = roster.depth();
+        while roster.is_ready(k)
+            && roster.held(k).len() < depth
             && let Some(task) = feed.peek()
         {
             let (job, index) = (task.job, task.index);
