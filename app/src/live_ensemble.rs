@@ -15,6 +15,9 @@ use web_time::{Duration, Instant};
 const FRAME_BUDGET: Duration = Duration::from_millis(8);
 /// Steps between checks of the budget.
 const STEPS_PER_CHECK: usize = 40;
+/// Trials whose summaries (208 bytes each) are reserved up front: an ensemble of up to this
+/// many never moves them, so its memory grows by nothing while it runs (at most 21 MB).
+const RESERVED: u64 = 100_000;
 
 /// Quick statistics for the live display; the full set with bootstrap intervals is in the
 /// CLI's summary.
@@ -68,19 +71,22 @@ impl LiveEnsemble {
     pub fn new(config: &sim::Config) -> Result<Self, SimError> {
         let setup = Setup::new(config.physics.clone(), config.time_cap)?;
         let plan = Plan::new(setup, config.placement, config.seed, config.trials);
+        let reserved = config.trials.min(RESERVED) as usize;
+        let mut ensemble = Ensemble::new(MapGrid::default());
+        ensemble.trials.reserve_exact(reserved);
         Ok(Self {
             plan_key: crate::keep::plan_key(&plan),
             plan,
             next: 0,
             current: None,
-            ensemble: Ensemble::new(MapGrid::default()),
+            ensemble,
             figures: LiveFigures::default(),
             started: Instant::now(),
             revision: 0,
             job: None,
             last_path: Vec::new(),
             last_index: None,
-            worker_ms: Vec::new(),
+            worker_ms: Vec::with_capacity(reserved),
             fresh: Vec::new(),
             resumed: 0,
             config_key: crate::keep::config_key(config),

@@ -33,6 +33,16 @@ fn set_status(key: &str, value: &str) {
     }
 }
 
+/// Publishes this wasm instance's memory as the global `labWasmMemory` (the soak benchmark
+/// reads its size; see the README's test hook). The page and each worker have their own.
+pub fn expose_memory() {
+    let _ = js_sys::Reflect::set(
+        &js_sys::global(),
+        &wasm_bindgen::JsValue::from_str("labWasmMemory"),
+        &wasm_bindgen::memory(),
+    );
+}
+
 /// Offers `bytes` to the user as the download `name`.
 fn download(name: &str, bytes: &[u8], mime: &str) -> Result<String, String> {
     let fail = |e: wasm_bindgen::JsValue| format!("the download failed: {e:?}");
@@ -76,6 +86,7 @@ pub fn start() {
         ));
     }));
     eframe::WebLogger::init(log::LevelFilter::Info).ok();
+    expose_memory();
 
     wasm_bindgen_futures::spawn_local(async {
         let Some(canvas) = document()

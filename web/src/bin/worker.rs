@@ -13,6 +13,12 @@ fn main() {
     use wasm_bindgen::prelude::{Closure, JsValue};
 
     console_error_panic_hook::set_once();
+    // The worker's wasm memory, for the soak benchmark (as the page's `labWasmMemory`).
+    let _ = js_sys::Reflect::set(
+        &js_sys::global(),
+        &JsValue::from_str("labWasmMemory"),
+        &wasm_bindgen::memory(),
+    );
     let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
     let reply = scope.clone();
     let now = {
