@@ -28,9 +28,10 @@ const STEPS: [Step; 5] = [
                pushes it forward on passive wheels. When its head meets a post, the drive keeps \
                pushing into the post. Nothing bounces, and momentum is not conserved: the \
                contact lasts until the robot's own wave turns the head away.",
-        look_for: "Watch the head (orange dot) reach the post: it stays on the post and slides \
-                   round it, then leaves when the wave swings it away. The robot carries on in \
-                   a new direction.",
+        look_for: "Watch the head (the orange segment) reach the post: it stays on the post \
+                   and slides round it while the post is ringed and a timer counts the contact, \
+                   then leaves when the wave swings it away. The robot carries on turned, about \
+                   26 degrees to its left.",
         posts: PostLayout::Single { radius: 0.0225 },
         trials: None,
         states: false,

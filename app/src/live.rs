@@ -1,11 +1,20 @@
-//! A live, unobstructed-or-not run of the snake that the arena view plays back in real time.
+//! The live run the arena plays back in real time: by default a clear head-post collision, so
+//! that a first visit sees one. It restarts once the robot has passed the posts.
 
 use sim::glam::DVec2;
 use sim::physics::{SimError, StartPose};
 use sim::{PhysicsConfig, Simulation};
 
-/// How far behind the post the head starts, in m.
-const START_DISTANCE: f64 = 0.45;
+/// Where the head starts, `(x, z)` in m: 41 cm short of the origin, where the posts are, and
+/// 1.5 cm to its right. With the paper's gait at one post this start gives a clear head
+/// collision: the head stays on the post for about 1.9 s (0.28 of a cycle) and leaves turned
+/// by about 26°; starts a few millimetres either way do much the same.
+const START: DVec2 = DVec2::new(0.015, -0.41);
+/// Once the head is this far (m) from the origin, and has gone for `PASSED_AFTER` cycles, the
+/// robot has passed the posts and the run starts again.
+const PASSED_DISTANCE: f64 = 0.6;
+/// See [`PASSED_DISTANCE`].
+const PASSED_AFTER: f64 = 2.0;
 /// The longest a live run goes before it restarts, in s.
 const RUN_LENGTH: f64 = 60.0;
 /// The largest simulated time advanced per frame, in s, so a slow frame never stalls the UI.
@@ -15,16 +24,20 @@ const MAX_FRAME_ADVANCE: f64 = 0.5;
 pub struct LiveRun {
     sim: Simulation,
     trail: Vec<DVec2>,
+    /// When the head's current contact with a post began, s, while it lasts.
+    head_contact_since: Option<f64>,
+    /// How long the head's last finished contact lasted, s.
+    last_contact: Option<f64>,
     /// Set when the physics failed; the run then stops and the message is shown.
     pub error: Option<String>,
 }
 
 impl LiveRun {
-    /// Builds a run of `config` with the head `START_DISTANCE` in front of the origin, turned
-    /// so that it travels toward the posts (along `+z`).
+    /// Builds a run of `config` with the head at [`START`], turned so that it travels toward
+    /// the posts (along `+z`).
     pub fn new(config: PhysicsConfig) -> Result<Self, SimError> {
         let start = StartPose {
-            head: DVec2::new(-0.02, -START_DISTANCE),
+            head: START,
             // The same heading a trial's set-up calibrates, so the particle model applies.
             heading: sim::experiment::free_run::calibrate_heading(&config)?,
         };
@@ -33,13 +46,25 @@ impl LiveRun {
         Ok(Self {
             sim,
             trail,
+            head_contact_since: None,
+            last_contact: None,
             error: None,
         })
     }
 
     /// Where the head started, `(x, z)` in m.
     pub fn start(&self) -> DVec2 {
-        DVec2::new(-0.02, -START_DISTANCE)
+        START
+    }
+
+    /// How long the head's last finished contact with a post lasted, s.
+    pub fn last_contact(&self) -> Option<f64> {
+        self.last_contact
+    }
+
+    /// How long the head has been touching a post, s, while it does.
+    pub fn head_contact(&self) -> Option<f64> {
+        self.head_contact_since.map(|t| self.sim.time() - t)
     }
 
     /// The simulation, for drawing.
@@ -52,9 +77,29 @@ impl LiveRun {
         &self.trail
     }
 
-    /// Whether the run has reached its length.
+    /// Whether the run has reached its length, or the robot has passed the posts.
     pub fn finished(&self) -> bool {
-        self.sim.time() >= RUN_LENGTH || self.error.is_some()
+        let passed = self.sim.time() > PASSED_AFTER * self.sim.config().gait.period()
+            && self.sim.head().length() > PASSED_DISTANCE;
+        passed || self.sim.time() >= RUN_LENGTH || self.error.is_some()
+    }
+
+    /// Notes the step just taken: the trail, and the head's contact.
+    fn record(&mut self) {
+        self.trail.push(self.sim.head());
+        let touching = self.sim.contacts().iter().any(|c| c.segment == 0);
+        let now = self.sim.time();
+        self.head_contact_since = match (touching, self.head_contact_since) {
+            // The contact covers the step that ended now, as a trial's windows do.
+            (true, None) => Some(now - self.sim.config().integrator.dt),
+            (true, since) => since,
+            (false, since) => {
+                if let Some(since) = since {
+                    self.last_contact = Some(now - self.sim.config().integrator.dt - since);
+                }
+                None
+            }
+        };
     }
 
     /// Advances the physics by one step of the integrator.
@@ -63,7 +108,7 @@ impl LiveRun {
             return;
         }
         match self.sim.step() {
-            Ok(()) => self.trail.push(self.sim.head()),
+            Ok(()) => self.record(),
             Err(err) => self.error = Some(err.to_string()),
         }
     }
@@ -79,7 +124,46 @@ impl LiveRun {
                 self.error = Some(err.to_string());
                 return;
             }
-            self.trail.push(self.sim.head());
+            self.record();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The first visit's live run: the head meets the post, stays on it for a good fraction of
+    /// a cycle, and the run starts again once the robot has passed.
+    #[test]
+    fn the_default_live_run_is_a_clear_head_collision() {
+        let config = PhysicsConfig::default();
+        let period = config.gait.period();
+        let mut run = LiveRun::new(config).expect("the default set-up runs");
+        let (mut longest, mut contacts, mut was) = (0.0f64, 0, false);
+        while !run.finished() {
+            run.step();
+            let now = run.head_contact();
+            if let Some(tau) = now {
+                longest = longest.max(tau);
+                contacts += usize::from(!was);
+            }
+            was = now.is_some();
+        }
+        assert_eq!(
+            run.last_contact(),
+            Some(longest),
+            "the finished contact's length"
+        );
+        eprintln!(
+            "head contacts {contacts}, the longest {longest:.2} s; passed at t = {:.1} s",
+            run.sim().time()
+        );
+        assert!(longest > 0.25 * period, "the head stays {longest} s");
+        assert!(
+            run.sim().time() < RUN_LENGTH,
+            "the run restarts once past the post"
+        );
+        assert!(run.error.is_none());
     }
 }

@@ -13,6 +13,34 @@ use sim::{Medium, POST_RADIUS, PhysicsConfig, PostLayout};
 /// The paper's gaps between post surfaces, cm.
 const PAPER_GAPS_CM: [f64; 3] = [5.7, 6.9, 9.0];
 
+/// A slider over `value` in `range`, shown with `decimals` decimals, with its label and
+/// tooltip; returns whether the user changed the value. Leaving its number box without typing
+/// (as tabbing through the controls does) writes back the value as shown, rounded: that is not
+/// a change, and the value is kept as it was.
+fn slider(
+    ui: &mut egui::Ui,
+    (value, range, decimals): (&mut f64, std::ops::RangeInclusive<f64>, usize),
+    text: impl Into<egui::WidgetText>,
+    tip: &str,
+) -> bool {
+    let old = *value;
+    let changed = ui
+        .add(
+            egui::Slider::new(value, range)
+                .text(text)
+                .fixed_decimals(decimals),
+        )
+        .on_hover_text(tip)
+        .changed();
+    let shown = 0.5 * 10f64.powi(-(decimals as i32));
+    if changed && (*value - old).abs() > shown * (1.0 + 1e-9) {
+        true
+    } else {
+        *value = old;
+        false
+    }
+}
+
 /// Shows the controls for `physics` (and the post editor's, for custom posts); returns
 /// whether anything changed.
 pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEditor) -> bool {
@@ -90,13 +118,13 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
         }
     }
     if !custom && row {
-        posts_changed |= ui
-            .add(egui::Slider::new(&mut gap_cm, 2.0..=25.0).text("gap d (cm)"))
-            .on_hover_text(
-                "Gap between neighbouring post surfaces. Smaller gaps spread the robot over \
-                 wider angles, as theta_70 = (180/pi) D/d.",
-            )
-            .changed();
+        posts_changed |= slider(
+            ui,
+            (&mut gap_cm, 2.0..=25.0, 2),
+            "gap d (cm)",
+            "Gap between neighbouring post surfaces. Smaller gaps spread the robot over wider \
+             angles, as theta_70 = (180/pi) D/d.",
+        );
         ui.horizontal(|ui| {
             ui.label("paper's gaps:");
             for g in PAPER_GAPS_CM {
@@ -108,10 +136,12 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
         });
     }
     posts_changed |= !custom
-        && ui
-            .add(egui::Slider::new(&mut radius_cm, 0.5..=6.0).text("post radius (cm)"))
-            .on_hover_text("Radius of every post. The paper's posts are 2.25 cm.")
-            .changed();
+        && slider(
+            ui,
+            (&mut radius_cm, 0.5..=6.0, 2),
+            "post radius (cm)",
+            "Radius of every post. The paper's posts are 2.25 cm.",
+        );
     if posts_changed && row {
         physics.posts = PostLayout::Row {
             count: 5,
@@ -124,17 +154,13 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
         };
     }
     let mut degrees = physics.gait.amplitude.to_degrees();
-    if ui
-        .add(egui::Slider::new(&mut degrees, 5.0..=70.0).text(format!(
-            "zeta_max (deg) = {:.3} rad",
-            physics.gait.amplitude
-        )))
-        .on_hover_text(
-            "Largest bend of each joint. Bigger bends swing the head wider and sweep more of \
-             the arena per cycle. The paper's simulation uses 0.605 rad (34.7 degrees).",
-        )
-        .changed()
-    {
+    if slider(
+        ui,
+        (&mut degrees, 5.0..=70.0, 3),
+        format!("zeta_max (deg) = {:.3} rad", physics.gait.amplitude),
+        "Largest bend of each joint. Bigger bends swing the head wider and sweep more of the \
+         arena per cycle. The paper's simulation uses 0.605 rad (34.7 degrees).",
+    ) {
         physics.gait.amplitude = degrees.to_radians();
     }
     if physics.integrator.engine == Engine::Ideal
@@ -149,11 +175,16 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             ),
         );
     }
-    ui.add(egui::Slider::new(&mut physics.gait.frequency, 0.05..=0.5).text("f (Hz)"))
-        .on_hover_text(
-            "Undulation frequency. The motion is dissipative, so the patterns do not change with f \
+    let mut frequency = physics.gait.frequency;
+    if slider(
+        ui,
+        (&mut frequency, 0.05..=0.5, 3),
+        "f (Hz)",
+        "Undulation frequency. The motion is dissipative, so the patterns do not change with f \
          once time is measured in cycles: only how fast they appear.",
-        );
+    ) {
+        physics.gait.frequency = frequency;
+    }
 
     let mut kind = physics.medium.to_string();
     egui::ComboBox::from_label("ground")

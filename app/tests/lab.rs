@@ -291,3 +291,41 @@ fn pause_then_step_advances_one_physics_step_at_a_time() {
     click(&mut harness, "Play");
     harness.get_by_label("Pause");
 }
+
+/// Tab through the controls from the first until `label` has the focus; returns the presses,
+/// or `None` if 80 did not reach it.
+fn tab_to(harness: &mut Lab, label: &str) -> Option<usize> {
+    for press in 1..=80 {
+        harness.key_press(egui::Key::Tab);
+        harness.run_steps(2);
+        if harness.get_by_label(label).is_focused() {
+            return Some(press);
+        }
+    }
+    None
+}
+
+/// Tab goes through the controls in order while the live run plays (a label that comes and
+/// goes, such as the slow-motion note during a contact, once took the focus away), and the
+/// set-up is unchanged after it. (In the browser, leaving a slider's number box once wrote
+/// back its rounded value; that path needs the page's text agent, so the end-to-end keyboard
+/// test checks it, through the link.)
+#[test]
+fn the_keyboard_reaches_run_ensemble_and_tabbing_changes_nothing() {
+    let mut harness = lab_with_trials(10);
+    let before = app(&harness).config().clone();
+    let presses = tab_to(&mut harness, "Run ensemble").expect("Tab reaches Run ensemble");
+    eprintln!("Run ensemble after {presses} presses of Tab");
+    // Passing through the number boxes wrote nothing back: the set-up is as it was.
+    assert_eq!(
+        app(&harness).config(),
+        &before,
+        "tabbing changed the set-up"
+    );
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(3);
+    assert!(
+        harness.query_by_label("Stop").is_some(),
+        "Enter on Run ensemble starts the ensemble"
+    );
+}

@@ -1,5 +1,14 @@
 //! The arena: posts drawn to scale, the probability map as a heat map, the placement box, the
-//! snake's segments, nose, tail and joints, and the head trail. Drag to pan, scroll to zoom.
+//! robot ([`robot`]), and the head trail, over a grid in cm with a scale bar ([`marks`]).
+//! Drag to pan, scroll or pinch to zoom, two fingers to pan on a touch screen; *Fit view*
+//! looks at everything there is.
+
+mod camera;
+mod marks;
+mod robot;
+
+use camera::SCALES;
+pub use camera::{Bounds, Camera};
 
 use crate::post_editor::PostEditor;
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
@@ -7,32 +16,6 @@ use sim::experiment::ensemble::MapGrid;
 use sim::experiment::trial::PlacementBox;
 use sim::glam::DVec2;
 use sim::{Post, Simulation};
-
-/// World-to-screen mapping: metres to points, `+z` up the screen.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct Camera {
-    /// World point `(x, z)` at the centre of the view, in m.
-    pub centre: [f64; 2],
-    /// Screen points per metre.
-    pub scale: f32,
-}
-
-impl Default for Camera {
-    fn default() -> Self {
-        Self {
-            centre: [0.0, 0.05],
-            scale: 600.0,
-        }
-    }
-}
-
-impl Camera {
-    fn to_screen(self, rect: Rect, p: DVec2) -> Pos2 {
-        let d = (p - DVec2::from(self.centre)).as_vec2() * self.scale;
-        rect.center() + Vec2::new(d.x, -d.y)
-    }
-}
 
 /// What the arena shows.
 pub struct Scene<'a> {
@@ -47,8 +30,64 @@ pub struct Scene<'a> {
     /// The probability map's texture, its grid, and the fraction of trials at the top of its
     /// colour scale.
     pub map: Option<(&'a egui::TextureHandle, MapGrid, f64)>,
+    /// Where the map is lit (some head crossed).
+    pub lit: Bounds,
     /// The placement box.
     pub placement_box: Option<PlacementBox>,
+    /// How long the head has been on a post, s, while it is (the live run's timer).
+    pub head_contact: Option<f64>,
+    /// Whether the camera follows what there is to see, until the user moves it.
+    pub follow: bool,
+}
+
+impl Scene<'_> {
+    /// Everything the view shows: the posts, the placement box, the lit map, the trail and
+    /// the robot.
+    fn bounds(&self) -> Bounds {
+        let mut b = self.lit;
+        for post in self.posts {
+            b.add(post.centre, post.radius);
+        }
+        if let Some(p) = self.placement_box {
+            b.add(p.min, 0.0);
+            b.add(p.min + p.size, 0.0);
+        }
+        for p in self.trail {
+            b.add(*p, 0.0);
+        }
+        if let Some(sim) = self.sim {
+            b.add(sim.nose_tip(), 0.02);
+            b.add(sim.tail_tip(), 0.02);
+            b.add(sim.head(), 0.02);
+        }
+        b
+    }
+}
+
+/// Pans and zooms `camera` by the pointer over `response`: a drag (unless the editor is
+/// `busy` with it), two fingers, the scroll wheel, a pinch. Returns whether it moved.
+fn steer(ui: &egui::Ui, response: &egui::Response, camera: &mut Camera, busy: bool) -> bool {
+    let mut moved = false;
+    let mut pan = |d: Vec2, camera: &mut Camera| {
+        camera.centre[0] -= f64::from(d.x / camera.scale);
+        camera.centre[1] += f64::from(d.y / camera.scale);
+        moved |= d != Vec2::ZERO;
+    };
+    let touch = ui.input(|i| i.multi_touch());
+    if let Some(touch) = touch {
+        pan(touch.translation_delta, camera);
+    } else if response.dragged() && !busy {
+        pan(response.drag_delta(), camera);
+    }
+    if response.hovered() || touch.is_some() {
+        let (zoom, scroll) = ui.input(|i| (i.zoom_delta(), i.smooth_scroll_delta.y));
+        let zoom = zoom * (scroll / 200.0).exp();
+        if zoom != 1.0 {
+            camera.scale = (camera.scale * zoom).clamp(SCALES.0, SCALES.1);
+            moved = true;
+        }
+    }
+    moved
 }
 
 /// Draws `scene` filling `ui`, and handles pan and zoom of `camera`. With an `editor`, the
@@ -77,16 +116,9 @@ pub fn show(
         }
         None => (None, false, scene.posts.to_vec(), None),
     };
-    if response.dragged() && !busy {
-        let d = response.drag_delta() / camera.scale;
-        camera.centre[0] -= d.x as f64;
-        camera.centre[1] += d.y as f64;
-    }
-    if response.hovered() {
-        let zoom = ui.input(|i| i.zoom_delta());
-        if zoom != 1.0 {
-            camera.scale = (camera.scale * zoom).clamp(50.0, 20_000.0);
-        }
+    let moved = steer(ui, &response, camera, busy);
+    if scene.follow && !moved {
+        camera.fit(rect, scene.bounds());
     }
     let visuals = ui.visuals();
     painter.rect_filled(rect, 0.0, visuals.extreme_bg_color);
@@ -104,26 +136,7 @@ pub fn show(
             Color32::WHITE,
         );
     }
-
-    // A 10 cm grid, so that sizes read at a glance.
-    let grid = Stroke::new(1.0, visuals.widgets.noninteractive.bg_stroke.color);
-    let half = rect.size() / cam.scale / 2.0;
-    let half = DVec2::new(half.x as f64, half.y as f64);
-    let (lo, hi) = (
-        DVec2::from(cam.centre) - half,
-        DVec2::from(cam.centre) + half,
-    );
-    let step = 0.1;
-    let mut x = (lo.x / step).floor() * step;
-    while x <= hi.x {
-        painter.line_segment([to(DVec2::new(x, lo.y)), to(DVec2::new(x, hi.y))], grid);
-        x += step;
-    }
-    let mut z = (lo.y / step).floor() * step;
-    while z <= hi.y {
-        painter.line_segment([to(DVec2::new(lo.x, z)), to(DVec2::new(hi.x, z))], grid);
-        z += step;
-    }
+    marks::grid(&painter, rect, cam, to, visuals);
 
     if let Some(b) = scene.placement_box {
         let r = Rect::from_two_pos(to(b.min), to(b.min + b.size));
@@ -177,105 +190,69 @@ pub fn show(
     // The head's trail, under the robot.
     if scene.trail.len() > 1 {
         let points: Vec<Pos2> = scene.trail.iter().map(|p| to(*p)).collect();
-        painter.add(Shape::line(
-            points,
-            Stroke::new(1.5, Color32::from_rgb(230, 120, 40)),
-        ));
+        painter.add(Shape::line(points, Stroke::new(1.5, robot::HEAD)));
     }
     let clicked = (!editing && response.clicked())
         .then(|| response.interact_pointer_pos())
         .flatten()
         .map(to_world);
-    let shown = Shown {
+    marks::scale_bar(&painter, rect, cam, visuals);
+    if let Some((_, _, top)) = scene.map {
+        marks::colour_bar(&painter, rect, top, visuals);
+    }
+    let head = scene
+        .sim
+        .map(|sim| draw_robot(&painter, sim, scene, &posts, (cam, to, rect), visuals));
+    // Over everything drawn; a click moves the camera on the next frame.
+    let fit = Rect::from_min_size(
+        rect.right_top() + Vec2::new(-84.0, 8.0),
+        Vec2::new(76.0, 24.0),
+    );
+    if ui
+        .put(fit, egui::Button::new("Fit view"))
+        .on_hover_text("Look at everything there is: the posts, the robot, the map.")
+        .clicked()
+    {
+        camera.fit(rect, scene.bounds());
+        ui.ctx().request_repaint();
+    }
+    Shown {
         edited: edit,
         clicked,
-    };
-    if let Some((_, _, top)) = scene.map {
-        colour_bar(&painter, rect, top, visuals);
+        moved,
+        head,
+        rect,
     }
-    let Some(sim) = scene.sim else {
-        return shown;
-    };
-    let body = if visuals.dark_mode {
-        Color32::from_rgb(90, 160, 220)
-    } else {
-        Color32::from_rgb(30, 90, 160)
-    };
-    let outline = Stroke::new(1.0, visuals.strong_text_color());
-    for (k, shape) in sim.shapes().iter().enumerate() {
-        let (centre, axis) = sim.segment_pose(k);
-        let along = axis * shape.box_half_length;
-        let across = axis.perp() * shape.half_width;
-        let mid = centre + axis * shape.box_offset;
-        let corners = [
-            mid + along + across,
-            mid - along + across,
-            mid - along - across,
-            mid + along - across,
-        ];
-        painter.add(Shape::convex_polygon(
-            corners.iter().map(|p| to(*p)).collect(),
-            body,
-            outline,
-        ));
-        for disc in &shape.discs {
-            painter.circle(
-                to(centre + axis * disc.offset),
-                disc.radius as f32 * cam.scale,
-                body,
-                outline,
-            );
-        }
-    }
-    // The head point, where trails and measurements are taken.
-    painter.circle_filled(to(sim.head()), 3.0, Color32::from_rgb(230, 120, 40));
-    shown
 }
 
-/// The map's colour bar in the arena's lower right corner: the fraction of trials whose head
-/// crossed a pixel, linear from 0 to `top` (and above: the scale saturates there).
-fn colour_bar(painter: &egui::Painter, rect: Rect, top: f64, visuals: &egui::Visuals) {
-    const STEPS: usize = 40;
-    let bar = Rect::from_min_size(
-        rect.right_bottom() - Vec2::new(150.0, 176.0),
-        Vec2::new(14.0, 140.0),
-    );
-    let back = Rect::from_min_max(
-        bar.left_top() - Vec2::new(8.0, 24.0),
-        bar.right_bottom() + Vec2::new(130.0, 8.0),
-    );
-    painter.rect_filled(back, 4.0, visuals.extreme_bg_color.gamma_multiply(0.85));
-    let height = bar.height() / STEPS as f32;
-    for k in 0..STEPS {
-        let v = (k as f64 + 0.5) / STEPS as f64;
-        let [r, g, b] = sim::io::palette::ramp(v);
-        let y = bar.bottom() - (k as f32 + 1.0) * height;
-        painter.rect_filled(
-            Rect::from_min_size(
-                egui::pos2(bar.left(), y),
-                Vec2::new(bar.width(), height + 0.5),
-            ),
-            0.0,
-            Color32::from_rgb(r, g, b),
+/// Draws the robot of `sim`, the posts it touches and the head's contact timer; returns where
+/// the head is on the screen.
+fn draw_robot(
+    painter: &egui::Painter,
+    sim: &Simulation,
+    scene: &Scene,
+    posts: &[Post],
+    (cam, to, area): (Camera, impl Fn(DVec2) -> Pos2 + Copy, Rect),
+    visuals: &egui::Visuals,
+) -> Pos2 {
+    let place = |k: usize| {
+        posts
+            .get(k)
+            .map(|p| (to(p.centre), p.radius as f32 * cam.scale))
+    };
+    robot::lit_posts(painter, sim, place, visuals);
+    robot::draw(painter, sim, to, cam.scale, visuals);
+    let head = to(sim.head());
+    if let Some(tau) = scene.head_contact {
+        robot::contact_timer(
+            painter,
+            (head, area),
+            tau,
+            sim.config().gait.omega(),
+            visuals,
         );
     }
-    let text = visuals.text_color();
-    let font = egui::FontId::proportional(12.0);
-    let label = |at: Pos2, s: String| {
-        painter.text(at, egui::Align2::LEFT_CENTER, s, font.clone(), text);
-    };
-    label(
-        bar.right_top() + Vec2::new(6.0, 0.0),
-        format!("{:.1} % or more", top * 100.0),
-    );
-    label(bar.right_bottom() + Vec2::new(6.0, -4.0), "0 %".into());
-    painter.text(
-        bar.left_top() - Vec2::new(0.0, 6.0),
-        egui::Align2::LEFT_BOTTOM,
-        "heads crossing a pixel",
-        font,
-        text,
-    );
+    head
 }
 
 /// What the user did in the arena this frame.
@@ -284,6 +261,12 @@ pub struct Shown {
     pub edited: Option<Vec<Post>>,
     /// Where the arena was clicked (not editing), `(x, z)` in m.
     pub clicked: Option<DVec2>,
+    /// Whether the user panned or zoomed.
+    pub moved: bool,
+    /// Where the robot's head was drawn, if there is a robot.
+    pub head: Option<Pos2>,
+    /// The arena's rectangle on the screen.
+    pub rect: Rect,
 }
 
 /// The distance (m) from `p` to the polyline `path`.
@@ -296,6 +279,21 @@ pub fn distance_to_path(p: DVec2, path: &[DVec2]) -> f64 {
             p.distance(a + ab * t)
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// Where `ensemble`'s map is lit: the box round every pixel some head crossed.
+pub fn lit_bounds(ensemble: &sim::experiment::ensemble::Ensemble) -> Bounds {
+    let g = ensemble.grid;
+    let mut bounds = Bounds::default();
+    let mut lit = |i: usize, j: usize| {
+        let corner = g.min + DVec2::new(i as f64, j as f64) * g.pixel;
+        bounds.add(corner, 0.0);
+        bounds.add(corner + DVec2::splat(g.pixel), 0.0);
+    };
+    for (k, _) in ensemble.counts.iter().enumerate().filter(|(_, c)| **c > 0) {
+        lit(k % g.nx, k / g.nx);
+    }
+    bounds
 }
 
 /// The probability map as an image for a texture, with the shared colour ramp, transparent

@@ -32,6 +32,8 @@ pub(super) enum Command {
     },
     /// The playback speed, simulated seconds per real second.
     SetSpeed(f64),
+    /// Large text and thick lines (for a projector), or not.
+    Projector(bool),
     /// Pause (`true`) or play.
     Pause(bool),
     /// Take one physics step on the next frame (while paused).

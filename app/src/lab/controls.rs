@@ -91,9 +91,12 @@ impl Controls<'_> {
         );
         ui.separator();
         playback(ui, state, runs, commands);
-        if let Some(message) = &messages.message {
-            ui.colored_label(ui.visuals().error_fg_color, message);
-        }
+        // Messages come and go in scopes of their own, which keeps the ids after them.
+        ui.scope(|ui| {
+            if let Some(message) = &messages.message {
+                ui.colored_label(ui.visuals().error_fg_color, message);
+            }
+        });
         ui.separator();
         let mut physics = state.config.physics.clone();
         let changed = ui
@@ -104,9 +107,11 @@ impl Controls<'_> {
         if changed {
             commands.push(Command::SetPhysics(physics));
         }
-        if let Some(notice) = &messages.notice {
-            ui.colored_label(ui.visuals().warn_fg_color, notice);
-        }
+        ui.scope(|ui| {
+            if let Some(notice) = &messages.notice {
+                ui.colored_label(ui.visuals().warn_fg_color, notice);
+            }
+        });
         ui.separator();
         ensemble_controls(ui, state, runs, views, commands);
         ui.separator();
@@ -117,6 +122,14 @@ impl Controls<'_> {
             }
         });
         theme(ui);
+        let mut projector = state.projector;
+        if ui
+            .checkbox(&mut projector, "Projector: large text, thick lines")
+            .on_hover_text("Everything half as large again, to read from the back of a room.")
+            .changed()
+        {
+            commands.push(Command::Projector(projector));
+        }
     }
 }
 
@@ -160,6 +173,13 @@ fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Co
         // Paused, single steps show in the third decimal.
         let digits = if runs.paused { 3 } else { 1 };
         ui.label(format!("t = {:.digits$} s", run.sim().time()));
+        // In a scope of its own, so that the widgets after it keep their ids (and the
+        // keyboard's focus) whether it shows or not.
+        ui.scope(|ui| {
+            if run.head_contact().is_some() && state.speed > super::runs::CONTACT_SPEED {
+                ui.weak("Slowed to real time while the head is on the post.");
+            }
+        });
         if let Some(tracking) = run.sim().tracking() {
             ui.label(format!(
                 "joint tracking error: {:.2}° rms",
@@ -223,13 +243,7 @@ fn ensemble_controls(
         }
     });
     ui.horizontal(|ui| {
-        if running {
-            if ui.button("Stop").clicked() {
-                commands.push(Command::StopEnsemble);
-            }
-        } else if ui.button("Run ensemble").clicked() {
-            commands.push(Command::RunEnsemble);
-        }
+        super::layout::run_button(ui, running, commands);
         if !running && runs.ensemble.is_some() && ui.button("Clear").clicked() {
             commands.push(Command::StopEnsemble);
         }

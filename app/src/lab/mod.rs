@@ -8,6 +8,7 @@
 
 mod command;
 mod controls;
+mod layout;
 mod messages;
 mod offer;
 mod remembered;
@@ -28,20 +29,24 @@ use controls::Controls;
 use messages::Messages;
 use remembered::State;
 use runs::Runs;
-use scene::{Arena, Map};
+use scene::{Arena, Follow, Map};
 use status::Status;
 use windows::Windows;
 
-/// egui's proportional font and its icons, for every family: the lab shows no code, so it
-/// leaves out egui's monospace font and the page is smaller by its 300 kB.
+/// The lab's font, egui's Ubuntu Light cut to the scripts the lab shows (`scripts/subset-font`
+/// makes it; the Ubuntu Font Licence, `app/assets/UFL.txt`, covers it). Glyphs outside it
+/// are drawn by the browser on the web, and as egui's replacement glyph on the desktop.
+const FONT: &[u8] = include_bytes!("../../assets/Ubuntu-Light-derivative-Lab.ttf");
+
+/// The lab's font and egui's icons, for every family: the lab shows no code, so it leaves out
+/// egui's monospace font, and cuts its proportional one to what it uses; the page is smaller
+/// by 300 kB and 145 kB gzipped for these.
 pub fn fonts() -> egui::FontDefinitions {
     use std::sync::Arc;
     let mut fonts = egui::FontDefinitions::empty();
     fonts.font_data.insert(
-        "Ubuntu-Light".into(),
-        Arc::new(egui::FontData::from_static(
-            epaint_default_fonts::UBUNTU_LIGHT,
-        )),
+        "Ubuntu-Light-derivative-Lab".into(),
+        Arc::new(egui::FontData::from_static(FONT)),
     );
     fonts.font_data.insert(
         "egui-icons".into(),
@@ -52,7 +57,10 @@ pub fn fonts() -> egui::FontDefinitions {
             }),
         ),
     );
-    let family = vec!["Ubuntu-Light".to_owned(), "egui-icons".to_owned()];
+    let family = vec![
+        "Ubuntu-Light-derivative-Lab".to_owned(),
+        "egui-icons".to_owned(),
+    ];
     for name in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
         fonts.families.insert(name, family.clone());
     }
@@ -85,6 +93,10 @@ pub struct LabApp {
     status: Status,
     /// Keeps the host's copy of the link up to date.
     link: Follower,
+    /// Whether the controls' sheet is open (narrow screens).
+    sheet_open: bool,
+    /// Whether the camera follows the ensemble's map.
+    follow: Follow,
 }
 
 impl LabApp {
@@ -159,6 +171,8 @@ impl LabApp {
             snapshot: Snapshot::default(),
             status: Status::new(status),
             link: Follower::new(startup.on_link, startup.workers),
+            sheet_open: false,
+            follow: Follow::default(),
         };
         app.runs
             .restart(&app.state.config.physics, &mut app.messages);
@@ -249,6 +263,7 @@ impl LabApp {
                     state.config.placement = placement;
                 }
                 Command::SetSpeed(speed) => state.speed = speed,
+                Command::Projector(on) => state.projector = on,
                 Command::Pause(paused) => runs.paused = paused,
                 Command::Step => runs.step_once = true,
                 Command::Restart => runs.restart(&state.config.physics, said),
@@ -334,10 +349,28 @@ impl LabApp {
     /// the last frame, s, if known.
     fn draw(&mut self, ui: &mut egui::Ui, cpu: Option<f32>) {
         let mut commands = Vec::new();
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(280.0)
-            .show(ui, |ui| {
+        let ctx = ui.ctx().clone();
+        let zoom = if self.state.projector {
+            remembered::PROJECTOR_ZOOM
+        } else {
+            1.0
+        };
+        if ctx.zoom_factor() != zoom {
+            ctx.set_zoom_factor(zoom);
+        }
+        let narrow = layout::is_narrow(&ctx);
+        let (width, height) = (ctx.content_rect().width(), ctx.content_rect().height());
+        if narrow {
+            layout::bar(
+                ui,
+                &mut self.sheet_open,
+                self.state.learn_open,
+                &self.runs,
+                &mut commands,
+            );
+        }
+        if !narrow || self.sheet_open {
+            layout::controls_panel(narrow, height).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     Controls {
                         state: &self.state,
@@ -352,18 +385,32 @@ impl LabApp {
                     .show(ui, &mut commands);
                 });
             });
-        self.map.refresh(ui.ctx(), &self.runs);
-        egui::CentralPanel::default().show(ui, |ui| {
-            Arena {
-                runs: &self.runs,
-                map: &self.map,
-                config: &self.state.config,
-                camera: &mut self.state.camera,
-                states: &mut self.windows.states,
-                editor: &mut self.editor,
-            }
-            .show(ui, &mut commands);
-        });
+        }
+        if self.state.learn_open && !(narrow && self.sheet_open) {
+            layout::learn_panel(width, height).show(ui, |ui| {
+                layout::learn_header(ui, &mut commands);
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    if let Some(action) = self.windows.learn.ui(ui) {
+                        commands.push(Command::SetUpStep(action));
+                    }
+                });
+            });
+        }
+        self.map.refresh(&ctx, &self.runs);
+        let seen = egui::CentralPanel::default()
+            .show(ui, |ui| {
+                Arena {
+                    runs: &self.runs,
+                    map: &self.map,
+                    config: &self.state.config,
+                    camera: &mut self.state.camera,
+                    states: &mut self.windows.states,
+                    editor: &mut self.editor,
+                    follow: &mut self.follow,
+                }
+                .show(ui, &mut commands)
+            })
+            .inner;
         self.runs.keep_reference();
         let offer = self
             .runs
@@ -374,22 +421,25 @@ impl LabApp {
             .views
             .contains(View::States)
             .then(|| self.runs.model_setup(&self.state.config));
-        self.windows.show(
-            ui.ctx(),
-            &self.runs,
-            model_setup,
-            self.state.learn_open,
-            &mut commands,
-        );
+        self.windows
+            .show(ui.ctx(), &self.runs, model_setup, &mut commands);
         self.apply(ui.ctx(), commands);
         self.save_snapshot(ui.ctx());
+        let layout = status::Layout {
+            narrow,
+            sheet_open: self.sheet_open,
+            controls: layout::controls_button_at(&ctx),
+            run: layout::run_button_at(&ctx),
+        };
         self.status.report(
+            &ctx,
             cpu,
             &self.runs,
             &self.windows,
             &self.state.config,
             &self.messages,
             offer.as_ref(),
+            (seen.as_ref(), layout, self.state.camera),
         );
         self.link
             .follow(ui.ctx(), &self.state.config, self.windows.views);

@@ -14,7 +14,12 @@ pub(super) struct State {
     pub config: sim::Config,
     /// Whether the Learn panel is open (it opens on the first visit).
     pub learn_open: bool,
+    /// Large text and thick lines, for a projector.
+    pub projector: bool,
 }
+
+/// How much larger everything is drawn in the projector setting.
+pub(super) const PROJECTOR_ZOOM: f32 = 1.5;
 
 impl Default for State {
     fn default() -> Self {
@@ -26,6 +31,7 @@ impl Default for State {
                 ..Default::default()
             },
             learn_open: true,
+            projector: false,
         }
     }
 }

@@ -12,6 +12,9 @@ use crate::pool::TrialPool;
 use crate::sweep_view::{GapPoint, SweepView};
 use sim::{Ensemble, PhysicsConfig, Setup};
 
+/// The fastest the live run plays while the head is on a post, simulated seconds per second.
+pub const CONTACT_SPEED: f64 = 1.0;
+
 /// A sweep in progress: the gaps to run and how far it has got.
 pub(super) struct SweepRun {
     /// Gaps between post surfaces, m, in the order run.
@@ -513,7 +516,12 @@ impl Runs {
         }
         let dt = ctx.input(|i| i.stable_dt) as f64;
         if let Some(run) = &mut self.live {
-            run.advance(dt * state.speed);
+            // The head's contact plays at real time at most, so that it can be seen.
+            let speed = match run.head_contact() {
+                Some(_) => state.speed.min(CONTACT_SPEED),
+                None => state.speed,
+            };
+            run.advance(dt * speed);
             if let Some(err) = run.error.take() {
                 said.message = Some(format!("The physics failed: {err}"));
             } else if run.finished() {

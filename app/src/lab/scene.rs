@@ -4,7 +4,7 @@
 
 use super::command::Command;
 use super::runs::Runs;
-use crate::arena_view::{self, Camera, Scene};
+use crate::arena_view::{self, Bounds, Camera, Scene};
 use crate::post_editor::PostEditor;
 use crate::states_view::StatesView;
 use sim::glam::DVec2;
@@ -15,6 +15,8 @@ pub(super) struct Map {
     texture: Option<egui::TextureHandle>,
     /// The fraction of trials at the top of the map's colour scale.
     top: f64,
+    /// Where the map is lit.
+    lit: Bounds,
     /// The ensemble (its serial number) and its revision the texture shows.
     shows: Option<(u64, u64)>,
 }
@@ -34,6 +36,7 @@ impl Map {
         self.shows = Some(now);
         let (image, top) = arena_view::map_image(run.ensemble());
         self.top = top;
+        self.lit = arena_view::lit_bounds(run.ensemble());
         match &mut self.texture {
             Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
             None => {
@@ -58,11 +61,30 @@ pub(super) struct Arena<'a> {
     pub states: &'a mut StatesView,
     /// The post editor (custom posts).
     pub editor: &'a mut PostEditor,
+    /// Whether the camera follows the ensemble's map.
+    pub follow: &'a mut Follow,
+}
+
+/// The camera follows each new ensemble's map as it grows, until the user pans or zooms.
+#[derive(Default)]
+pub(super) struct Follow {
+    /// The ensemble (its serial number) last followed.
+    serial: Option<u64>,
+    /// Whether the camera still follows it.
+    on: bool,
+}
+
+/// What the arena reports back to the lab.
+pub(super) struct Seen {
+    /// Where the robot's head is on the screen, if one is drawn.
+    pub head: Option<egui::Pos2>,
+    /// The arena's rectangle.
+    pub rect: egui::Rect,
 }
 
 impl Arena<'_> {
     /// Draws the arena filling `ui`.
-    pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+    pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) -> Option<Seen> {
         let Self {
             runs,
             map,
@@ -70,8 +92,15 @@ impl Arena<'_> {
             camera,
             states,
             editor,
+            follow,
         } = self;
         if let Some(run) = &runs.ensemble {
+            if follow.serial != Some(runs.serial) {
+                *follow = Follow {
+                    serial: Some(runs.serial),
+                    on: true,
+                };
+            }
             // A replayed trial, or the trial being stepped here, or else the last one a
             // worker finished.
             let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
@@ -94,9 +123,13 @@ impl Arena<'_> {
                     .texture
                     .as_ref()
                     .map(|m| (m, run.ensemble().grid, map.top)),
+                lit: map.lit,
                 placement_box: Some(run.setup().placement_box),
+                head_contact: None,
+                follow: follow.on,
             };
             let arena = arena_view::show(ui, camera, &scene, None);
+            follow.on &= !arena.moved;
             // A click on the trail (within 6 pixels) picks its trial.
             let reach = 6.0 / f64::from(camera.scale);
             if let (Some(p), Some(index)) = (arena.clicked, trail_index)
@@ -105,6 +138,10 @@ impl Arena<'_> {
             {
                 commands.push(Command::Replay(index));
             }
+            Some(Seen {
+                head: arena.head,
+                rect: arena.rect,
+            })
         } else if let Some(run) = &runs.live {
             let model_path = states
                 .predicted_path(run.sim().config(), run.start(), run.sim().posts())
@@ -115,16 +152,26 @@ impl Arena<'_> {
                 trail: run.trail(),
                 model_path,
                 map: None,
+                lit: Bounds::default(),
                 placement_box: None,
+                head_contact: run.head_contact(),
+                follow: false,
             };
             // Custom posts are edited in the arena while no ensemble holds them.
             let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });
             let editor = custom.then_some(editor);
-            if let Some(posts) = arena_view::show(ui, camera, &scene, editor).edited {
+            let arena = arena_view::show(ui, camera, &scene, editor);
+            if let Some(posts) = arena.edited {
                 let mut physics = config.physics.clone();
                 physics.posts = sim::PostLayout::Custom { posts };
                 commands.push(Command::SetPhysics(physics));
             }
+            Some(Seen {
+                head: arena.head,
+                rect: arena.rect,
+            })
+        } else {
+            None
         }
     }
 }

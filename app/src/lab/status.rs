@@ -1,10 +1,13 @@
 //! The status hook: after each frame the host is told `(key, value)` pairs (the page sets
 //! them as `data-` attributes on the canvas; see the README's test hook).
 
+use super::layout::RunButton;
 use super::messages::Messages;
 use super::offer::Offered;
 use super::runs::Runs;
+use super::scene::Seen;
 use super::windows::Windows;
+use crate::arena_view::Camera;
 use crate::startup::StatusSink;
 use crate::view::View;
 
@@ -14,21 +17,40 @@ pub(super) struct Status {
     frames: u64,
 }
 
+/// How the lab is laid out this frame (see `super::layout`), for the hook.
+pub(super) struct Layout {
+    /// The phone layout.
+    pub narrow: bool,
+    /// Whether the controls' sheet is open (phone layout).
+    pub sheet_open: bool,
+    /// Where the bar's *Controls* button is (phone layout).
+    pub controls: Option<egui::Rect>,
+    /// Where the run button is.
+    pub run: Option<RunButton>,
+}
+
 impl Status {
     /// Reports to `sink`.
     pub fn new(sink: Option<StatusSink>) -> Self {
         Self { sink, frames: 0 }
     }
 
-    /// Reports the hook's values; `cpu` is the app's own time in the last frame, s.
+    /// Reports the hook's values; `cpu` is the app's own time in the last frame, s. `seen` and
+    /// `run` say where the arena, the robot's head and the run button were drawn.
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "each is one part of the lab it reports"
+    )]
     pub fn report(
         &mut self,
+        ctx: &egui::Context,
         cpu: Option<f32>,
         runs: &Runs,
         windows: &Windows,
         config: &sim::Config,
         messages: &Messages,
         offer: Option<&Offered>,
+        (seen, layout, camera): (Option<&Seen>, Layout, Camera),
     ) {
         let Some(sink) = &mut self.sink else {
             return;
@@ -87,9 +109,51 @@ impl Status {
         if let Some(replaced) = runs.workers_replaced() {
             sink("workers-replaced", &replaced.to_string());
         }
-        // The offer of kept trials: "kept/total", and where its buttons are (points, the
-        // page's CSS pixels), so a test can press them.
-        let at = |r: egui::Rect| format!("{:.0},{:.0}", r.center().x, r.center().y);
+        // Where things are, in the page's CSS pixels, so a test can press or look for them.
+        let zoom = ctx.zoom_factor();
+        let point = |p: egui::Pos2| format!("{:.0},{:.0}", p.x * zoom, p.y * zoom);
+        let at = |r: egui::Rect| point(r.center());
+        // Seen: not under a window (panels lie in the background layer).
+        let clear = |p: egui::Pos2| {
+            ctx.layer_id_at(p)
+                .is_none_or(|l| l.order == egui::Order::Background)
+        };
+        let head = seen.and_then(|s| s.head.filter(|h| s.rect.contains(*h)));
+        sink("head-at", &head.map_or(String::new(), point));
+        sink("head-visible", &head.is_some_and(clear).to_string());
+        let run = layout.run;
+        sink("layout", if layout.narrow { "phone" } else { "wide" });
+        sink("sheet-open", &layout.sheet_open.to_string());
+        sink("controls-at", &layout.controls.map_or(String::new(), at));
+        sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
+        sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
+        let focus = ctx
+            .memory(|m| m.focused())
+            .and_then(|id| ctx.read_response(id));
+        sink("focus-at", &focus.map_or(String::new(), |r| at(r.rect)));
+        let contact = runs
+            .live
+            .as_ref()
+            .and_then(crate::live::LiveRun::head_contact);
+        sink(
+            "head-contact",
+            &contact.map_or(String::new(), |t| format!("{t:.2}")),
+        );
+        let last = runs
+            .live
+            .as_ref()
+            .and_then(crate::live::LiveRun::last_contact);
+        sink(
+            "last-contact",
+            &last.map_or(String::new(), |t| format!("{t:.2}")),
+        );
+        sink("camera-scale", &format!("{:.1}", camera.scale));
+        sink(
+            "run-visible",
+            &run.is_some_and(|r| r.shown && clear(r.rect.center()))
+                .to_string(),
+        );
+        // The offer of kept trials: "kept/total", and where its buttons are.
         sink(
             "kept",
             &offer.map_or(String::new(), |o| {

@@ -1,5 +1,5 @@
 //! The windows over the arena: the collision states, remapping, results, the sweep, the trial
-//! inspector and the Learn panel. Each shows what the runs hold and pushes [`Command`]s for
+//! inspector. Each shows what the runs hold and pushes [`Command`]s for
 //! what the user asked; only the windows' own view state changes here.
 
 use super::command::Command;
@@ -68,14 +68,13 @@ impl Windows {
     }
 
     /// Shows every open window over what `runs` holds. `model_setup` is the particle model's
-    /// set-up (given while the state view is open); `learn_open` says whether the Learn panel
-    /// is.
+    /// set-up (given while the state view is open). Learn is not a window: it docks beside
+    /// the arena (see `super::layout`).
     pub fn show(
         &mut self,
         ctx: &egui::Context,
         runs: &Runs,
         model_setup: Option<Result<Setup, String>>,
-        learn_open: bool,
         commands: &mut Vec<Command>,
     ) {
         let ensemble = runs.ensemble.as_ref();
@@ -93,9 +92,6 @@ impl Windows {
         }
         if let Some(replay) = &runs.replay {
             inspector_window(ctx, replay, commands);
-        }
-        if learn_open {
-            self.learn_window(ctx, commands);
         }
     }
 
@@ -273,28 +269,6 @@ impl Windows {
             }
             Some(SweepAction::Stop) => commands.push(Command::StopEnsemble),
             None => {}
-        }
-    }
-
-    fn learn_window(&mut self, ctx: &egui::Context, commands: &mut Vec<Command>) {
-        let mut open = true;
-        // Over the arena's lower left, clear of the controls and the state view.
-        let action = placed(
-            "Learn",
-            ctx,
-            egui::Align2::LEFT_BOTTOM,
-            egui::vec2(356.0, -12.0),
-            340.0,
-            &mut open,
-        )
-        .show(ctx, |ui| self.learn.ui(ui))
-        .and_then(|r| r.inner)
-        .flatten();
-        if !open {
-            commands.push(Command::ShowLearn(false));
-        }
-        if let Some(action) = action {
-            commands.push(Command::SetUpStep(action));
         }
     }
 }

@@ -1,0 +1,66 @@
+//! The arena's camera (where it looks, and how close) and the box it fits to.
+
+use egui::{Pos2, Rect, Vec2};
+use sim::glam::DVec2;
+
+/// The camera's closest and furthest zoom, screen points per m.
+pub const SCALES: (f32, f32) = (20.0, 20_000.0);
+
+/// World-to-screen mapping: metres to points, `+z` up the screen.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct Camera {
+    /// World point `(x, z)` at the centre of the view, in m.
+    pub centre: [f64; 2],
+    /// Screen points per metre.
+    pub scale: f32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            centre: [0.0, -0.1],
+            scale: 600.0,
+        }
+    }
+}
+
+impl Camera {
+    /// The screen point of the world point `p` in the arena `rect`.
+    pub fn to_screen(self, rect: Rect, p: DVec2) -> Pos2 {
+        let d = (p - DVec2::from(self.centre)).as_vec2() * self.scale;
+        rect.center() + Vec2::new(d.x, -d.y)
+    }
+
+    /// Looks at the box `bounds` so that it fills `rect` with a margin, as near as the zoom's
+    /// range allows.
+    pub fn fit(&mut self, rect: Rect, bounds: Bounds) {
+        let Some((lo, hi)) = bounds.corners() else {
+            return;
+        };
+        let size = (hi - lo).max(DVec2::splat(0.05));
+        self.centre = ((lo + hi) / 2.0).into();
+        let fill = (f64::from(rect.width()) / size.x).min(f64::from(rect.height()) / size.y);
+        self.scale = (0.9 * fill as f32).clamp(SCALES.0, SCALES.1);
+    }
+}
+
+/// The smallest box round some points, in m; empty until a point is added.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Bounds(Option<(DVec2, DVec2)>);
+
+impl Bounds {
+    /// Grows the box to hold the disc of `radius` round `p`.
+    pub fn add(&mut self, p: DVec2, radius: f64) {
+        let (lo, hi) = (p - DVec2::splat(radius), p + DVec2::splat(radius));
+        self.0 = Some(match self.0 {
+            Some((a, b)) => (a.min(lo), b.max(hi)),
+            None => (lo, hi),
+        });
+    }
+
+    /// The box's lowest and highest corners, if it holds anything.
+    pub fn corners(self) -> Option<(DVec2, DVec2)> {
+        self.0
+    }
+}

@@ -1,0 +1,165 @@
+//! The robot as the real one looks: each segment a rounded box over its joint disc, the head
+//! segment in its own colour; the posts it touches lit, and the head's contact timer.
+
+use egui::{Color32, Pos2, Shape, Stroke, Vec2};
+use sim::Simulation;
+use sim::glam::DVec2;
+
+/// The head segment's colour, and the trail's and the lit post's.
+pub const HEAD: Color32 = Color32::from_rgb(230, 120, 40);
+
+/// Points round a rounded rectangle centred on `mid`, its long axis along `axis`, with half
+/// sizes `along` and `across` and corners of `radius`, in world coordinates.
+fn rounded_box(mid: DVec2, axis: DVec2, along: f64, across: f64, radius: f64) -> Vec<DVec2> {
+    const ARC: usize = 4;
+    let radius = radius.min(along).min(across);
+    let side = axis.perp();
+    let mut points = Vec::with_capacity(4 * (ARC + 1));
+    // The corners in turn, counter-clockwise from (+along, +across).
+    for (k, (a, c)) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let centre = mid + axis * (a * (along - radius)) + side * (c * (across - radius));
+        for j in 0..=ARC {
+            let angle = (k as f64 + j as f64 / ARC as f64) * std::f64::consts::FRAC_PI_2;
+            points.push(centre + (axis * angle.cos() + side * angle.sin()) * radius);
+        }
+    }
+    points
+}
+
+/// Draws the robot of `sim`; `to` maps world points to the screen at `scale` points per m.
+pub fn draw(
+    painter: &egui::Painter,
+    sim: &Simulation,
+    to: impl Fn(DVec2) -> Pos2,
+    scale: f32,
+    visuals: &egui::Visuals,
+) {
+    let (body, joint) = if visuals.dark_mode {
+        (
+            Color32::from_rgb(90, 160, 220),
+            Color32::from_rgb(50, 95, 140),
+        )
+    } else {
+        (
+            Color32::from_rgb(40, 110, 185),
+            Color32::from_rgb(20, 60, 110),
+        )
+    };
+    let outline = Stroke::new(1.0, visuals.strong_text_color());
+    let shapes = sim.shapes();
+    // The joint discs first, so that the boxes lie over them as the brackets do on the robot.
+    for (k, shape) in shapes.iter().enumerate() {
+        let (centre, axis) = sim.segment_pose(k);
+        for disc in &shape.discs {
+            painter.circle(
+                to(centre + axis * disc.offset),
+                disc.radius as f32 * scale,
+                if k == 0 { HEAD } else { joint },
+                outline,
+            );
+        }
+    }
+    for (k, shape) in shapes.iter().enumerate() {
+        let (centre, axis) = sim.segment_pose(k);
+        let points = rounded_box(
+            centre + axis * shape.box_offset,
+            axis,
+            shape.box_half_length,
+            shape.half_width,
+            shape.half_width * 0.6,
+        );
+        painter.add(Shape::convex_polygon(
+            points.into_iter().map(&to).collect(),
+            if k == 0 { HEAD } else { body },
+            outline,
+        ));
+    }
+    // The head point, where trails and measurements are taken.
+    let head = to(sim.head());
+    painter.circle(head, 3.5, visuals.extreme_bg_color, outline);
+}
+
+/// Lights the posts `sim`'s robot touches: a ring round each, the head's in [`HEAD`] and
+/// thicker. `place` gives a post's centre and radius on the screen.
+pub fn lit_posts(
+    painter: &egui::Painter,
+    sim: &Simulation,
+    place: impl Fn(usize) -> Option<(Pos2, f32)>,
+    visuals: &egui::Visuals,
+) {
+    for contact in sim.contacts() {
+        let Some((centre, radius)) = place(contact.post) else {
+            continue;
+        };
+        let stroke = if contact.segment == 0 {
+            Stroke::new(4.0, HEAD)
+        } else {
+            Stroke::new(2.0, visuals.strong_text_color())
+        };
+        painter.circle_stroke(centre, radius + 2.0, stroke);
+    }
+}
+
+/// The head's contact timer beside the head, inside `area`: tau in s and omega tau in rad.
+pub fn contact_timer(
+    painter: &egui::Painter,
+    (head, area): (Pos2, egui::Rect),
+    tau: f64,
+    omega: f64,
+    visuals: &egui::Visuals,
+) {
+    let text = format!(
+        "head on the post: τ = {tau:.2} s, ωτ = {:.2} rad",
+        omega * tau
+    );
+    let galley = painter.layout_no_wrap(
+        text,
+        egui::FontId::proportional(14.0),
+        visuals.strong_text_color(),
+    );
+    // To the head's upper right, or its left where the right has no room.
+    let mut at = head + Vec2::new(18.0, -28.0);
+    if at.x + galley.size().x + 4.0 > area.right() {
+        at.x = head.x - 18.0 - galley.size().x;
+    }
+    let at = at.clamp(
+        area.min + Vec2::splat(4.0),
+        area.max - galley.size() - Vec2::splat(4.0),
+    );
+    let back = egui::Rect::from_min_size(at, galley.size()).expand(4.0);
+    painter.rect_filled(back, 3.0, visuals.extreme_bg_color.gamma_multiply(0.9));
+    painter.rect_stroke(back, 3.0, Stroke::new(1.5, HEAD), egui::StrokeKind::Outside);
+    painter.galley(at, galley, visuals.strong_text_color());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rounded_box_stays_inside_its_rectangle_and_reaches_its_sides() {
+        let axis = DVec2::new(0.6, 0.8);
+        let points = rounded_box(DVec2::new(1.0, 2.0), axis, 0.04, 0.02, 0.012);
+        let (mut most_along, mut most_across) = (0.0f64, 0.0f64);
+        for p in &points {
+            let d = *p - DVec2::new(1.0, 2.0);
+            let (a, c) = (d.dot(axis), d.dot(axis.perp()));
+            assert!(
+                a.abs() <= 0.04 + 1e-12 && c.abs() <= 0.02 + 1e-12,
+                "{a} {c}"
+            );
+            most_along = most_along.max(a.abs());
+            most_across = most_across.max(c.abs());
+        }
+        assert!((most_along - 0.04).abs() < 1e-12);
+        assert!((most_across - 0.02).abs() < 1e-12);
+        // The corners are cut: no point sits at a rectangle's corner.
+        assert!(points.iter().all(|p| {
+            let d = *p - DVec2::new(1.0, 2.0);
+            d.dot(axis).abs() < 0.04 - 1e-6 || d.dot(axis.perp()).abs() < 0.02 - 1e-6
+        }));
+    }
+}
