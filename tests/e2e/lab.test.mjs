@@ -4,33 +4,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
-
-const url = process.env.LAB_URL ?? 'http://127.0.0.1:8080/';
-const shots = process.env.SHOT_DIR ?? '.';
-
-const ARGS = [
-  '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
-];
-
-async function openLab(path = '') {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  const problems = [];
-  page.on('console', (msg) => { if (msg.type() === 'error') problems.push(`console: ${msg.text()}`); });
-  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  const started = Date.now();
-  await page.goto(url + path);
-  await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
-  const firstFrameMs = Date.now() - started;
-  return { browser, page, problems, firstFrameMs };
-}
-
-const canvasData = (page, key) =>
-  page.$eval('#lab_canvas', (c, k) => c.getAttribute(`data-${k}`), key);
+import { url, shots, ARGS, openLab, canvasData, untilData } from './harness.mjs';
 
 test('the lab starts, simulates and shows no error', async () => {
-  const { browser, page, problems, firstFrameMs } = await openLab();
+  const { browser, page, problems, warnings, firstFrameMs } = await openLab();
   try {
     console.log(`first frame after ${firstFrameMs} ms`);
     assert.equal(await page.$('#loading'), null, 'the loading message is removed');
@@ -47,6 +24,7 @@ test('the lab starts, simulates and shows no error', async () => {
     assert.equal(await page.isVisible('#error'), false, 'no error overlay');
     await page.screenshot({ path: `${shots}/lab.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
+    assert.deepEqual(warnings, [], 'no console warnings of ours');
   } finally {
     await browser.close();
   }
@@ -144,7 +122,7 @@ test('a link opens a Learn step and sets it up', async () => {
 
 test('without workers the lab falls back to its own thread, says so, and gives the same results', async () => {
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, serviceWorkers: 'block' });
   const problems = [];
   page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
   // The worker's script cannot load: as on a page whose workers are blocked.
@@ -291,13 +269,6 @@ test('the address bar follows the set-up, and reopening it gives the same set-up
 // Enough trials (of some 25 ms each in a worker) that a reload or a lost worker comes mid-run.
 const KEPT_TRIALS = 400;
 const KEPT_CONFIG = encodeURIComponent(JSON.stringify({ trials: KEPT_TRIALS, seed: 3 }));
-
-const untilData = (page, key, test, timeout) =>
-  page.waitForFunction(
-    ([k, t]) => new Function('v', `return ${t}`)(document.querySelector('#lab_canvas')?.getAttribute(`data-${k}`)),
-    [key, test],
-    { timeout, polling: 250 },
-  );
 
 // The fingerprint of the trials run in one go: the command line's if scripts/e2e passes it
 // (KEPT_FINGERPRINT), or else a run in a fresh page (whose workers give the command line's

@@ -1,0 +1,195 @@
+// End-to-end tests of the lab as a classroom meets it: four screen sizes in both themes, the
+// first live run's collision, the phone layout by touch, the keyboard path to *Run ensemble*,
+// and a reload with no network once the page has been visited.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { readFile } from 'node:fs/promises';
+import { extname, join, normalize } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { shots, ARGS, openLab, canvasData, untilData, pointOf } from './harness.mjs';
+
+const SIZES = [
+  { name: 'phone', width: 390, height: 844, touch: true },
+  { name: 'tablet', width: 768, height: 1024, touch: true },
+  { name: 'laptop', width: 1280, height: 800, touch: false },
+  { name: 'projector', width: 1920, height: 1080, touch: false },
+];
+
+const screen = ({ width, height, touch }, colorScheme) => ({
+  viewport: { width, height }, hasTouch: touch, isMobile: touch, colorScheme,
+});
+
+test('at four sizes and in both themes the robot and the run button are in view', async () => {
+  for (const size of SIZES) {
+    for (const theme of ['light', 'dark']) {
+      const { browser, page, problems } = await openLab('', screen(size, theme));
+      try {
+        await page.waitForTimeout(1500);
+        const shot = `${shots}/size-${size.name}-${theme}.png`;
+        await page.screenshot({ path: shot });
+        const layout = await canvasData(page, 'layout');
+        console.log(`${size.width} x ${size.height} ${theme}: ${layout} layout, head at ${await canvasData(page, 'head-at')}, run at ${await canvasData(page, 'run-at')}`);
+        assert.equal(layout, size.width < 700 ? 'phone' : 'wide', `${shot}: the layout fits the width`);
+        assert.equal(await canvasData(page, 'head-visible'), 'true', `${shot}: the robot is in view, under no window`);
+        assert.equal(await canvasData(page, 'run-visible'), 'true', `${shot}: the run button is in view`);
+        const run = pointOf(await canvasData(page, 'run-at'));
+        assert.ok(run.x > 0 && run.x < size.width && run.y > 0 && run.y < size.height, `${shot}: the run button is on the screen`);
+        assert.deepEqual(problems, []);
+      } finally {
+        await browser.close();
+      }
+    }
+  }
+});
+
+test('the first live run shows a head-post collision that lasts, with its timer', async () => {
+  const { browser, page, problems } = await openLab();
+  try {
+    await untilData(page, 'head-contact', 'v !== null && v !== ""', 60_000);
+    await page.screenshot({ path: `${shots}/first-collision.png` });
+    // The contact's length once it has ended, as the lab measured it.
+    await untilData(page, 'last-contact', 'v !== null && v !== ""', 60_000);
+    const longest = Number(await canvasData(page, 'last-contact'));
+    console.log(`the head stayed on the post for ${longest.toFixed(2)} s of simulated time`);
+    assert.ok(longest >= 1.0, `the head's contact lasts at least a second (${longest} s)`);
+    assert.deepEqual(problems, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('on a phone, touch opens the controls, pinches the arena and runs an ensemble', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+  const { browser, page, problems } = await openLab(`?config=${config}`, screen(SIZES[0], 'light'));
+  try {
+    assert.equal(await canvasData(page, 'layout'), 'phone');
+    assert.equal(await canvasData(page, 'sheet-open'), 'false', 'the controls start closed');
+    const controls = pointOf(await canvasData(page, 'controls-at'));
+    await page.touchscreen.tap(controls.x, controls.y);
+    await untilData(page, 'sheet-open', 'v === "true"', 10_000);
+    await page.waitForTimeout(500);
+    await page.screenshot({ path: `${shots}/phone-controls.png` });
+    await page.touchscreen.tap(controls.x, controls.y);
+    await untilData(page, 'sheet-open', 'v === "false"', 10_000);
+
+    // Two fingers spread apart over the arena: the camera zooms in.
+    const before = Number(await canvasData(page, 'camera-scale'));
+    const cdp = await page.context().newCDPSession(page);
+    const touches = (d) => [{ x: 195 - d, y: 400, id: 1 }, { x: 195 + d, y: 400, id: 2 }];
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: touches(40) });
+    for (let d = 45; d <= 120; d += 5) {
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: touches(d) });
+      await page.waitForTimeout(20);
+    }
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    await page.waitForTimeout(300);
+    const after = Number(await canvasData(page, 'camera-scale'));
+    console.log(`pinch: ${before} -> ${after} points per metre`);
+    assert.ok(after > 1.3 * before, `a pinch zooms in (${before} -> ${after})`);
+
+    const run = pointOf(await canvasData(page, 'run-at'));
+    await page.touchscreen.tap(run.x, run.y);
+    await untilData(page, 'trials', 'Number(v) >= 1', 120_000);
+    await page.waitForTimeout(1000);
+    await page.screenshot({ path: `${shots}/phone-ensemble.png` });
+    // eframe calls preventDefault in touch listeners that Chromium treats as passive; it
+    // logs that as an error of eframe's, not of the lab's.
+    const passive = /Unable to preventDefault inside passive event listener/;
+    assert.deepEqual(problems.filter((p) => !passive.test(p)), []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the keyboard alone reaches Run ensemble and runs it', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+  const { browser, page, problems } = await openLab(`?config=${config}`);
+  try {
+    await page.waitForTimeout(1000);
+    const link = page.url();
+    let presses = 0;
+    while ((await canvasData(page, 'run-focused')) !== 'true') {
+      assert.ok(presses < 80, 'Run ensemble is reached within 80 presses of Tab');
+      // One press per frame, and the status read after the frame that took it.
+      const frame = Number(await canvasData(page, 'frames'));
+      await page.keyboard.press('Tab');
+      presses += 1;
+      await untilData(page, 'frames', `Number(v) >= ${frame + 2}`, 10_000);
+    }
+    console.log(`Run ensemble has the focus after ${presses} presses of Tab`);
+    await page.screenshot({ path: `${shots}/keyboard-focus.png` });
+    // Passing through the sliders' number boxes changed nothing: the link is the same.
+    assert.equal(page.url(), link, 'tabbing left the set-up as it was');
+    await page.keyboard.press('Enter');
+    await untilData(page, 'trials', 'Number(v) >= 1', 120_000);
+    assert.deepEqual(problems, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+// The built page, served by this test so that it can take the server away.
+const DIST = fileURLToPath(new URL('../../target/dist/', import.meta.url));
+const TYPES = {
+  '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css',
+  '.json': 'application/json', '.svg': 'image/svg+xml',
+};
+
+function serveDist() {
+  const server = createServer(async (request, response) => {
+    const path = normalize(decodeURIComponent(new URL(request.url, 'http://x').pathname));
+    const file = join(DIST, path.endsWith('/') ? `${path}index.html` : path);
+    try {
+      const body = await readFile(file);
+      response.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
+      response.end(body);
+    } catch {
+      response.writeHead(404);
+      response.end();
+    }
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+test('after one visit the lab opens and runs an ensemble with no network', async () => {
+  const server = await serveDist();
+  const origin = `http://127.0.0.1:${server.address().port}/`;
+  const offline = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
+  try {
+    const tab = await offline.newPage({ viewport: { width: 1280, height: 800 } });
+    const errors = [];
+    tab.on('pageerror', (err) => errors.push(err.message));
+    await tab.goto(origin);
+    await tab.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+    // The service worker has installed, keeping the page and its files.
+    const kept = await tab.evaluate(async () => {
+      await navigator.serviceWorker.ready;
+      const cache = await caches.open('active-collisions-lab');
+      return (await cache.keys()).map((r) => new URL(r.url).pathname);
+    });
+    console.log(`kept for offline use: ${kept.join(' ')}`);
+    assert.ok(kept.some((p) => p.endsWith('_bg.wasm') && p.startsWith('/web')), 'the page wasm is kept');
+    assert.ok(kept.includes('/worker_bg.wasm'), "the worker's wasm is kept");
+
+    await new Promise((resolve) => server.close(resolve));
+    server.closeAllConnections();
+    const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+    await tab.goto(`${origin}?config=${config}&run`);
+    await tab.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+    await untilData(tab, 'trials', 'v === "20"', 180_000);
+    const workers = Number(await canvasData(tab, 'workers'));
+    console.log(`offline: 20 trials in ${workers} workers`);
+    assert.ok(workers >= 1, 'the workers started from the kept files');
+    if (process.env.NATIVE_FINGERPRINT) {
+      await untilData(tab, 'fingerprint', 'v && v.length === 16', 30_000);
+      assert.equal(await canvasData(tab, 'fingerprint'), process.env.NATIVE_FINGERPRINT);
+    }
+    await tab.screenshot({ path: `${shots}/offline.png` });
+    assert.deepEqual(errors, []);
+  } finally {
+    await offline.close();
+    server.close();
+  }
+});

@@ -1,0 +1,53 @@
+// What the end-to-end tests share: where the page is, where screenshots go, Chromium's
+// flags, and opening the lab and reading its status hook.
+import { chromium } from 'playwright-core';
+
+export const url = process.env.LAB_URL ?? 'http://127.0.0.1:8080/';
+export const shots = process.env.SHOT_DIR ?? '.';
+
+export const ARGS = [
+  '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
+];
+
+/// Opens the lab at `path` in a new browser (service workers blocked unless `options` say
+/// otherwise) and waits for its first frame. Collects console errors and page errors, and
+/// console warnings apart from the software renderer's own.
+export async function openLab(path = '', options = {}) {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
+  const page = await browser.newPage({
+    viewport: { width: 1280, height: 800 }, serviceWorkers: 'block', ...options,
+  });
+  const problems = [];
+  const warnings = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') problems.push(`console: ${msg.text()}`);
+    if (msg.type() === 'warning' && !/GL Driver Message|Service Worker registration blocked/.test(msg.text())) {
+      warnings.push(msg.text());
+    }
+  });
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  const started = Date.now();
+  await page.goto(url + path);
+  await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+  const firstFrameMs = Date.now() - started;
+  return { browser, page, problems, warnings, firstFrameMs };
+}
+
+/// The status hook's `data-<key>` on the canvas.
+export const canvasData = (page, key) =>
+  page.$eval('#lab_canvas', (c, k) => c.getAttribute(`data-${k}`), key);
+
+/// An `x,y` status value as a point.
+export const pointOf = (text) => {
+  const [x, y] = text.split(',').map(Number);
+  return { x, y };
+};
+
+/// Waits until the status value `key`, as `v`, passes the JavaScript expression `test`.
+export const untilData = (page, key, test, timeout) =>
+  page.waitForFunction(
+    ([k, t]) => new Function('v', `return ${t}`)(document.querySelector('#lab_canvas')?.getAttribute(`data-${k}`)),
+    [key, test],
+    { timeout, polling: 250 },
+  );
