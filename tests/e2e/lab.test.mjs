@@ -204,8 +204,8 @@ test('the post editor adds a post by click, deletes it by key, and undoes', asyn
   try {
     const posts = async () => Number(await canvasData(page, 'posts'));
     assert.equal(await posts(), 0, 'the link gave an empty custom layout');
-    // Close the Learn panel, then click the arena above the robot.
-    await page.mouse.click(1000, 200);
+    // Click the arena (between the controls and the docked Learn panel), above the robot.
+    await page.mouse.click(650, 150);
     await page.waitForFunction(() => document.querySelector('#lab_canvas')?.getAttribute('data-posts') === '1', null, { timeout: 20_000 });
     // The new post is selected; Delete removes it while the pointer is over the arena.
     await page.keyboard.press('Delete');
