@@ -5,6 +5,7 @@
 //! panels and painting.
 
 mod arena_view;
+mod colours;
 mod inspector;
 pub mod keep;
 mod lab;

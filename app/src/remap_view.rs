@@ -10,13 +10,11 @@ use sim::model::remap::Report;
 use sim::{PhysicsConfig, PostLayout};
 
 /// Post colours, counted from the post in front: -2, -1, 0, +1, +2.
-const POSTS: [Color32; 5] = [
-    Color32::from_rgb(31, 119, 180),
-    Color32::from_rgb(44, 160, 44),
-    Color32::from_rgb(214, 39, 40),
-    Color32::from_rgb(148, 103, 189),
-    Color32::from_rgb(255, 127, 14),
-];
+const POSTS: [Color32; 5] = {
+    use crate::colours::rgb;
+    let s = sim::io::palette::okabe_ito::SERIES;
+    [rgb(s[0]), rgb(s[1]), rgb(s[2]), rgb(s[3]), rgb(s[4])]
+};
 
 /// The view, with the report cached for the ensembles it was made from.
 #[derive(Default)]

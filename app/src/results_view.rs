@@ -2,17 +2,19 @@
 //! the paper's placement noise on request, theta_70 with its bootstrap interval, the class
 //! fractions, |theta| against omega tau_max with its fit, and the tau_max distribution.
 
+use crate::colours::rgb;
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 use sim::experiment::trial::{Interaction, Setup};
+use sim::io::palette::okabe_ito;
 use sim::{Ensemble, Histogram, Statistics};
 use web_time::{Duration, Instant};
 
 /// The statistics' bootstrap is not free: recompute at most this often while trials arrive.
 const REFRESH: Duration = Duration::from_millis(1500);
-const LEFT: Color32 = Color32::from_rgb(31, 119, 180);
-const RIGHT: Color32 = Color32::from_rgb(214, 39, 40);
-const BODY: Color32 = Color32::from_rgb(44, 160, 44);
-const NOISE: Color32 = Color32::from_rgb(255, 127, 14);
+const LEFT: Color32 = rgb(okabe_ito::BLUE);
+const RIGHT: Color32 = rgb(okabe_ito::VERMILLION);
+const BODY: Color32 = rgb(okabe_ito::GREEN);
+const NOISE: Color32 = rgb(okabe_ito::ORANGE);
 
 const REFERENCE: Color32 = Color32::from_rgb(128, 128, 128);
 

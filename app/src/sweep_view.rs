@@ -10,8 +10,8 @@ use sim::stats::Estimate;
 
 /// Gaps offered, cm: the paper's three and a spread around them.
 pub const GAPS_CM: [f64; 7] = [4.0, 5.7, 6.9, 9.0, 12.0, 16.0, 20.0];
-const POINT: Color32 = Color32::from_rgb(31, 119, 180);
-const FIT: Color32 = Color32::from_rgb(214, 39, 40);
+const POINT: Color32 = crate::colours::rgb(sim::io::palette::okabe_ito::BLUE);
+const FIT: Color32 = crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
 
 /// One finished gap.
 #[derive(Clone, Debug)]

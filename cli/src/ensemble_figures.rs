@@ -4,6 +4,7 @@
 use crate::plot::{ErrorPoint, Layer, Plot};
 use anyhow::{Context as _, Result};
 use sim::experiment::trial::{Interaction, Setup};
+use sim::io::palette::okabe_ito::SERIES_HEX;
 use sim::{Ensemble, Histogram, Statistics};
 use std::path::Path;
 
@@ -66,19 +67,19 @@ pub fn theta_plot(stats: &Statistics, noisy: &Histogram) -> String {
             },
             Layer::Line {
                 points: line(&stats.theta_head_left),
-                colour: "#1f77b4",
+                colour: SERIES_HEX[0],
                 dashed: false,
                 label: "head hit the post's left (-x) side".into(),
             },
             Layer::Line {
                 points: line(&stats.theta_head_right),
-                colour: "#d62728",
+                colour: SERIES_HEX[1],
                 dashed: false,
                 label: "head hit the post's right (+x) side".into(),
             },
             Layer::Line {
                 points: line(&stats.theta_body_only),
-                colour: "#2ca02c",
+                colour: SERIES_HEX[2],
                 dashed: false,
                 label: "body only".into(),
             },
@@ -102,7 +103,7 @@ pub fn omega_tau_plot(ensemble: &Ensemble, stats: &Statistics, omega: f64) -> St
         .collect();
     let mut layers = vec![Layer::Points {
         points: points.clone(),
-        colour: "#1f77b4",
+        colour: SERIES_HEX[0],
         label: "head trials".into(),
     }];
     if let Some(fit) = stats.theta_vs_omega_tau {
@@ -112,7 +113,7 @@ pub fn omega_tau_plot(ensemble: &Ensemble, stats: &Statistics, omega: f64) -> St
                 .iter()
                 .map(|&x| (x, (fit.intercept + fit.slope * x).to_degrees()))
                 .collect(),
-            colour: "#d62728",
+            colour: SERIES_HEX[1],
             dashed: false,
             label: format!(
                 "fit: {:.1} deg per rad, r = {:.2}",

@@ -5,9 +5,7 @@ use crate::plot::{Cell as PlotCell, Layer, Plot};
 use sim::model::particle::{Cell, StateMap};
 
 /// Colours for posts counted from the one in front: -2, -1, 0, +1, +2; then others.
-pub const POST_COLOURS: [&str; 6] = [
-    "#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#ff7f0e", "#8c564b",
-];
+pub const POST_COLOURS: [&str; 6] = sim::io::palette::okabe_ito::SERIES_HEX;
 /// The colour of forbidden states.
 const FORBIDDEN: [u8; 3] = [205, 205, 205];
 /// The colour of pinned states (and of the blank background).

@@ -15,9 +15,7 @@ use sim::{Config, MapGrid, Plan, PostLayout, Setup, Shard};
 use std::path::Path;
 
 /// Colours for successive amplitudes or frequencies.
-const COLOURS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
-];
+const COLOURS: [&str; 6] = sim::io::palette::okabe_ito::SERIES_HEX;
 
 fn degrees(e: &Estimate) -> (f64, f64, f64) {
     (
