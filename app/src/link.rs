@@ -80,6 +80,8 @@ pub fn from_query(query: &str) -> Startup {
                 );
             }
             "run" => startup.run = true,
+            "forces" => startup.forces = true,
+            "projector" => startup.projector = true,
             "learn" => match value.parse::<usize>() {
                 Ok(step) => startup.learn = Some(step),
                 Err(_) => {

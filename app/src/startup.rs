@@ -23,6 +23,10 @@ pub struct Startup {
     pub config: Option<Result<sim::Config, String>>,
     /// Start the set-up's ensemble at once.
     pub run: bool,
+    /// Show the forces overlay on the robot.
+    pub forces: bool,
+    /// Use the projector setting: large text and thick lines.
+    pub projector: bool,
     /// The views to open (the link's `view=` keys).
     pub views: Views,
     /// With `run` and the sweep view: run the sweep at these gaps (m) instead of one ensemble.

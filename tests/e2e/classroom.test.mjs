@@ -60,6 +60,17 @@ test('the first live run shows a head-post collision that lasts, with its timer'
   }
 });
 
+test('a link shows the forces on the robot while the head is on the post', async () => {
+  const { browser, page, problems } = await openLab('?forces');
+  try {
+    await untilData(page, 'head-contact', 'Number(v) >= 0.3', 60_000);
+    await page.screenshot({ path: `${shots}/forces.png` });
+    assert.deepEqual(problems, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('on a phone, touch opens the controls, pinches the arena and runs an ensemble', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
   const { browser, page, problems } = await openLab(`?config=${config}`, screen(SIZES[0], 'light'));

@@ -38,6 +38,8 @@ pub struct Scene<'a> {
     pub head_contact: Option<f64>,
     /// Whether the camera follows what there is to see, until the user moves it.
     pub follow: bool,
+    /// Whether to draw the forces overlay ([`robot::forces`]).
+    pub forces: bool,
 }
 
 impl Scene<'_> {
@@ -242,6 +244,26 @@ fn draw_robot(
     };
     robot::lit_posts(painter, sim, place, visuals);
     robot::draw(painter, sim, to, cam.scale, visuals);
+    if scene.forces {
+        robot::forces(painter, sim, to, visuals);
+        let legend = painter.layout(
+            format!(
+                "Arrows: each segment's velocity (sky blue: where it goes in {:.0} s), the \
+                 ground's force on it (vermillion: 1 N is {:.0} cm) and the force on the post \
+                 (black).",
+                robot::VELOCITY_ARROW_S,
+                robot::FORCE_ARROW_M_PER_N * 100.0
+            ),
+            egui::FontId::proportional(13.0),
+            visuals.strong_text_color(),
+            (area.width() - 110.0).max(120.0),
+        );
+        painter.galley(
+            area.left_top() + Vec2::new(8.0, 48.0),
+            legend,
+            visuals.strong_text_color(),
+        );
+    }
     let head = to(sim.head());
     if let Some(tau) = scene.head_contact {
         robot::contact_timer(

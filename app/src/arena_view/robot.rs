@@ -103,6 +103,64 @@ pub fn lit_posts(
     }
 }
 
+/// How long a velocity arrow is: the distance the segment covers in this time, s.
+pub const VELOCITY_ARROW_S: f64 = 1.0;
+/// How long a force arrow is, m of the arena per N.
+pub const FORCE_ARROW_M_PER_N: f64 = 0.2;
+
+/// An arrow from `from` by `by` (world), with a head `tip` points long.
+fn arrow(painter: &egui::Painter, (from, to_): (Pos2, Pos2), stroke: Stroke, tip: f32) {
+    let d = to_ - from;
+    if d.length() < 1.0 {
+        return;
+    }
+    painter.line_segment([from, to_], stroke);
+    let back = -d.normalized() * tip;
+    let side = egui::vec2(-back.y, back.x) * 0.5;
+    painter.line_segment([to_, to_ + back + side], stroke);
+    painter.line_segment([to_, to_ + back - side], stroke);
+}
+
+/// The forces overlay, as in the paper's figure of one undulation cycle: each segment's
+/// velocity (the distance it covers in [`VELOCITY_ARROW_S`]) and the ground's force on it,
+/// and each post contact's force on the post with its size in N ([`FORCE_ARROW_M_PER_N`]).
+pub fn forces(
+    painter: &egui::Painter,
+    sim: &Simulation,
+    to: impl Fn(DVec2) -> Pos2,
+    visuals: &egui::Visuals,
+) {
+    let velocity = Stroke::new(
+        2.0,
+        crate::colours::rgb(sim::io::palette::okabe_ito::SKY_BLUE),
+    );
+    let ground = Stroke::new(
+        2.0,
+        crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION),
+    );
+    for k in 0..sim.shapes().len() {
+        let (centre, _) = sim.segment_pose(k);
+        let v = sim.segment_velocity(k) * VELOCITY_ARROW_S;
+        arrow(painter, (to(centre), to(centre + v)), velocity, 7.0);
+        let f = sim.ground_force(k) * FORCE_ARROW_M_PER_N;
+        arrow(painter, (to(centre), to(centre + f)), ground, 7.0);
+    }
+    let ink = Stroke::new(3.0, visuals.strong_text_color());
+    for contact in sim.contacts() {
+        // The post's share: the opposite of the force on the segment.
+        let on_post = -contact.force;
+        let end = contact.point + on_post * FORCE_ARROW_M_PER_N;
+        arrow(painter, (to(contact.point), to(end)), ink, 9.0);
+        painter.text(
+            to(end) + Vec2::new(4.0, -4.0),
+            egui::Align2::LEFT_BOTTOM,
+            format!("{:.2} N", on_post.length()),
+            egui::FontId::proportional(13.0),
+            visuals.strong_text_color(),
+        );
+    }
+}
+
 /// The head's contact timer beside the head, inside `area`: tau in s and omega tau in rad.
 pub fn contact_timer(
     painter: &egui::Painter,

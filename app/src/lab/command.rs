@@ -34,6 +34,8 @@ pub(super) enum Command {
     SetSpeed(f64),
     /// Large text and thick lines (for a projector), or not.
     Projector(bool),
+    /// The forces overlay on the robot, or not.
+    ShowForces(bool),
     /// Pause (`true`) or play.
     Pause(bool),
     /// Take one physics step on the next frame (while paused).

@@ -157,6 +157,17 @@ fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Co
             commands.push(Command::Restart);
         }
     });
+    let mut forces = state.forces;
+    if ui
+        .checkbox(&mut forces, "Show forces")
+        .on_hover_text(
+            "Arrows on the robot: each segment's velocity and the ground's force on it, and \
+             the force on the post with its size. Pause to read them.",
+        )
+        .changed()
+    {
+        commands.push(Command::ShowForces(forces));
+    }
     let mut speed = state.speed;
     if ui
         .add(

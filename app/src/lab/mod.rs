@@ -127,6 +127,8 @@ impl LabApp {
     ) -> Self {
         ctx.set_fonts(fonts());
         let mut state: State = saved.unwrap_or_default();
+        state.forces |= startup.forces;
+        state.projector |= startup.projector;
         // A link to a view or a replay shows that, not the first visit's Learn panel over it.
         if !startup.views.is_empty() || startup.replay.is_some() {
             state.learn_open = false;
@@ -264,6 +266,7 @@ impl LabApp {
                 }
                 Command::SetSpeed(speed) => state.speed = speed,
                 Command::Projector(on) => state.projector = on,
+                Command::ShowForces(on) => state.forces = on,
                 Command::Pause(paused) => runs.paused = paused,
                 Command::Step => runs.step_once = true,
                 Command::Restart => runs.restart(&state.config.physics, said),
@@ -407,6 +410,7 @@ impl LabApp {
                     states: &mut self.windows.states,
                     editor: &mut self.editor,
                     follow: &mut self.follow,
+                    forces: &self.state.forces,
                 }
                 .show(ui, &mut commands)
             })

@@ -16,6 +16,8 @@ pub(super) struct State {
     pub learn_open: bool,
     /// Large text and thick lines, for a projector.
     pub projector: bool,
+    /// The forces overlay: velocities, ground forces and contact forces as arrows.
+    pub forces: bool,
 }
 
 /// How much larger everything is drawn in the projector setting.
@@ -32,6 +34,7 @@ impl Default for State {
             },
             learn_open: true,
             projector: false,
+            forces: false,
         }
     }
 }

@@ -63,6 +63,8 @@ pub(super) struct Arena<'a> {
     pub editor: &'a mut PostEditor,
     /// Whether the camera follows the ensemble's map.
     pub follow: &'a mut Follow,
+    /// Whether the forces overlay is on.
+    pub forces: &'a bool,
 }
 
 /// The camera follows each new ensemble's map as it grows, until the user pans or zooms.
@@ -93,6 +95,7 @@ impl Arena<'_> {
             states,
             editor,
             follow,
+            forces,
         } = self;
         if let Some(run) = &runs.ensemble {
             if follow.serial != Some(runs.serial) {
@@ -127,6 +130,7 @@ impl Arena<'_> {
                 placement_box: Some(run.setup().placement_box),
                 head_contact: None,
                 follow: follow.on,
+                forces: *forces,
             };
             let arena = arena_view::show(ui, camera, &scene, None);
             follow.on &= !arena.moved;
@@ -156,6 +160,7 @@ impl Arena<'_> {
                 placement_box: None,
                 head_contact: run.head_contact(),
                 follow: false,
+                forces: *forces,
             };
             // Custom posts are edited in the arena while no ensemble holds them.
             let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });

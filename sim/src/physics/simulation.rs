@@ -167,6 +167,19 @@ impl Simulation {
         self.solver.velocity(segment)
     }
 
+    /// The ground's force on `segment` at its centre's current velocity, `(x, z)` in N: the
+    /// medium's law ([`GroundModel::force`] in the segment's frame, `x` along its axis and `y`
+    /// along its axle). The engines apply the law implicitly, so this is the force of a step
+    /// over which the velocity holds steady; it is for drawing and checks.
+    pub fn ground_force(&self, segment: usize) -> DVec2 {
+        let (_, axis) = self.segment_pose(segment);
+        let v = self.segment_velocity(segment);
+        let f = self
+            .ground
+            .force(DVec2::new(v.dot(axis), v.dot(axis.perp())));
+        axis * f.x + axis.perp() * f.y
+    }
+
     /// A point on `segment` at `offset` m along its axis from its centre, in world `(x, z)`.
     pub fn segment_point(&self, segment: usize, offset: f64) -> DVec2 {
         let (centre, axis) = self.segment_pose(segment);
@@ -241,6 +254,35 @@ mod tests {
             head: DVec2::new(0.0, -0.5),
             heading: 0.0,
         }
+    }
+
+    #[test]
+    fn the_ground_force_opposes_each_moving_segment() {
+        let config = PhysicsConfig::default();
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let mut sim = Simulation::new(config, start).expect("valid");
+        while sim.time() < 3.0 {
+            sim.step().expect("finite");
+        }
+        let mut moving = 0;
+        for k in 0..sim.shapes().len() {
+            let (v, f) = (sim.segment_velocity(k), sim.ground_force(k));
+            if v.length() > 1e-3 {
+                moving += 1;
+                assert!(
+                    f.dot(v) < 0.0,
+                    "segment {k}: force {f} against velocity {v}"
+                );
+                assert!(
+                    f.length() < 1.0,
+                    "segment {k}: {f} N is more than the law allows"
+                );
+            }
+        }
+        assert!(moving > 10, "{moving} segments moving");
     }
 
     #[test]
