@@ -16,6 +16,7 @@ mod live;
 mod live_ensemble;
 pub mod pool;
 mod post_editor;
+mod predict;
 mod remap_view;
 mod results_view;
 mod setup_panel;

@@ -93,6 +93,7 @@ fn run_partly(shelf: &MemoryShelf, stop_at: u64) {
     let (mut harness, seen) = lab(shelf);
     assert_eq!(status(&seen, "kept"), "", "nothing kept yet");
     click(&mut harness, "Run ensemble");
+    click(&mut harness, "Run without guessing");
     step_until(&mut harness, "trials finish", || {
         status(&seen, "trials").parse::<u64>().unwrap_or(0) >= stop_at
     });
@@ -174,6 +175,7 @@ fn a_damaged_shelf_is_a_notice_and_the_lab_runs() {
     assert_eq!(status(&seen, "kept"), "");
     assert!(shelf.keys().is_empty(), "what did not read is gone");
     click(&mut harness, "Run ensemble");
+    click(&mut harness, "Run without guessing");
     step_until(&mut harness, "trials finish", || {
         status(&seen, "trials").parse::<u64>().unwrap_or(0) >= 1
     });

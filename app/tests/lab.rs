@@ -81,7 +81,14 @@ fn change_a_parameter_press_run_and_results_appear() {
         ref other => panic!("the set-up did not change to a row: {other:?}"),
     }
     assert!(harness.query_by_label_contains("theta_70 =").is_none());
+    // The run button asks for a prediction first; the guess is shown beside the result.
     click(&mut harness, "Run ensemble");
+    harness.get_by_label("Before you run: where will the heads go?");
+    assert!(
+        harness.query_by_label("Stop").is_none(),
+        "nothing runs before the guess"
+    );
+    click(&mut harness, "Mostly straight on, behind the post");
     harness
         .get_by_label("Results: distributions and fits")
         .click();
@@ -103,6 +110,8 @@ fn change_a_parameter_press_run_and_results_appear() {
         harness.query_by_label("Stop").is_none(),
         "the run has finished"
     );
+    harness.get_by_label_contains("You guessed: Mostly straight on, behind the post.");
+    harness.get_by_label_contains("The trials say:");
 }
 
 #[test]
@@ -321,6 +330,14 @@ fn the_keyboard_reaches_run_ensemble_and_tabbing_changes_nothing() {
         app(&harness).config(),
         &before,
         "tabbing changed the set-up"
+    );
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(3);
+    // The prediction prompt opens with its first choice focused: Enter picks it and runs.
+    assert!(
+        harness
+            .get_by_label("Mostly straight on, behind the post")
+            .is_focused()
     );
     harness.key_press(egui::Key::Enter);
     harness.run_steps(3);

@@ -102,6 +102,12 @@ test('on a phone, touch opens the controls, pinches the arena and runs an ensemb
 
     const run = pointOf(await canvasData(page, 'run-at'));
     await page.touchscreen.tap(run.x, run.y);
+    // The lab asks for a prediction first: a tap on a guess runs the ensemble.
+    await untilData(page, 'asking', 'v === "true"', 10_000);
+    await page.waitForTimeout(500);
+    await page.screenshot({ path: `${shots}/phone-predict.png` });
+    const guess = pointOf(await canvasData(page, 'first-guess-at'));
+    await page.touchscreen.tap(guess.x, guess.y);
     await untilData(page, 'trials', 'Number(v) >= 1', 120_000);
     await page.waitForTimeout(1000);
     await page.screenshot({ path: `${shots}/phone-ensemble.png` });
@@ -114,7 +120,7 @@ test('on a phone, touch opens the controls, pinches the arena and runs an ensemb
   }
 });
 
-test('the keyboard alone reaches Run ensemble and runs it', async () => {
+test('the keyboard alone reaches Run ensemble, makes a prediction and runs it', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
   const { browser, page, problems } = await openLab(`?config=${config}`);
   try {
@@ -134,7 +140,13 @@ test('the keyboard alone reaches Run ensemble and runs it', async () => {
     // Passing through the sliders' number boxes changed nothing: the link is the same.
     assert.equal(page.url(), link, 'tabbing left the set-up as it was');
     await page.keyboard.press('Enter');
-    await untilData(page, 'trials', 'Number(v) >= 1', 120_000);
+    // The prediction prompt opens with its first guess focused; Enter picks it and runs.
+    await untilData(page, 'asking', 'v === "true"', 10_000);
+    await page.keyboard.press('Enter');
+    await untilData(page, 'trials', 'v === "20"', 180_000);
+    await untilData(page, 'prediction', 'v && v.startsWith("You guessed")', 10_000);
+    console.log(`beside the guess: ${await canvasData(page, 'prediction')}`);
+    await page.screenshot({ path: `${shots}/prediction.png` });
     assert.deepEqual(problems, []);
   } finally {
     await browser.close();

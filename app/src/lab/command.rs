@@ -44,6 +44,12 @@ pub(super) enum Command {
     Restart,
     /// Run the set-up's ensemble.
     RunEnsemble,
+    /// The run button: ask for a prediction first if the lab asks, then run.
+    AskThenRun,
+    /// The prediction prompt's answer.
+    Predicted(crate::predict::Answer),
+    /// Ask for a prediction before each ensemble, or not.
+    AskFirst(bool),
     /// Stop the ensemble (or the sweep) and clear its results.
     StopEnsemble,
     /// Add the trials kept of the set-up from an earlier visit, and run only the others.

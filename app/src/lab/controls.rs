@@ -41,6 +41,8 @@ const TOGGLES: [(View, &str, &str); 4] = [
 
 /// The controls, over the lab as it is this frame.
 pub(super) struct Controls<'a> {
+    /// The guess beside what the finished ensemble's trials say, if one was asked for.
+    pub prediction: Option<&'a str>,
     /// The remembered state: the set-up, the speed, whether Learn is open.
     pub state: &'a State,
     /// What runs.
@@ -63,6 +65,7 @@ impl Controls<'_> {
     /// Shows the controls in `ui`.
     pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         let Self {
+            prediction,
             state,
             runs,
             messages,
@@ -113,7 +116,18 @@ impl Controls<'_> {
             }
         });
         ui.separator();
-        ensemble_controls(ui, state, runs, views, commands);
+        ensemble_controls(ui, (state, runs, prediction), views, commands);
+        let mut ask = state.ask_first;
+        if ui
+            .checkbox(&mut ask, "Ask me to predict first")
+            .on_hover_text(
+                "Before each ensemble, say where you think the heads will go; the result is \
+                 shown beside your guess.",
+            )
+            .changed()
+        {
+            commands.push(Command::AskFirst(ask));
+        }
         ui.separator();
         egui::CollapsingHeader::new("Share and export").show(ui, |ui| {
             let results = runs.ensemble.as_ref().map(|r| (r.setup(), r.ensemble()));
@@ -202,12 +216,11 @@ fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Co
     }
 }
 
-/// The ensemble's size, seed and placement, its buttons, the window toggles, and its
-/// progress and quick figures.
+/// The ensemble's size, seed and placement, its buttons, the window toggles, its progress,
+/// the guess beside the result, and its quick figures.
 fn ensemble_controls(
     ui: &mut egui::Ui,
-    state: &State,
-    runs: &Runs,
+    (state, runs, prediction): (&State, &Runs, Option<&str>),
     views: Views,
     commands: &mut Vec<Command>,
 ) {
@@ -289,6 +302,12 @@ fn ensemble_controls(
             f.done, f.rate
         )),
     );
+    // The guess beside what the trials say, once they are in.
+    ui.scope(|ui| {
+        if let Some(text) = prediction {
+            ui.label(egui::RichText::new(text).strong());
+        }
+    });
     if runs.replay.is_some() && ui.button("Stop replay").clicked() {
         commands.push(Command::StopReplay);
     }

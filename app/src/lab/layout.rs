@@ -104,7 +104,7 @@ pub fn run_button(ui: &mut egui::Ui, running: bool, commands: &mut Vec<Command>)
     let (label, command) = if running {
         ("Stop", Command::StopEnsemble)
     } else {
-        ("Run ensemble", Command::RunEnsemble)
+        ("Run ensemble", Command::AskThenRun)
     };
     let response = ui.button(label);
     let at = RunButton {

@@ -97,6 +97,10 @@ pub struct LabApp {
     sheet_open: bool,
     /// Whether the camera follows the ensemble's map.
     follow: Follow,
+    /// The prediction prompt: open, and whether this is its first frame.
+    asking: (bool, bool),
+    /// The guess made for an ensemble (its serial number), if one was asked for.
+    guess: Option<(u64, Option<crate::predict::Guess>)>,
 }
 
 impl LabApp {
@@ -175,6 +179,8 @@ impl LabApp {
             link: Follower::new(startup.on_link, startup.workers),
             sheet_open: false,
             follow: Follow::default(),
+            asking: (false, false),
+            guess: None,
         };
         app.runs
             .restart(&app.state.config.physics, &mut app.messages);
@@ -271,6 +277,26 @@ impl LabApp {
                 Command::Step => runs.step_once = true,
                 Command::Restart => runs.restart(&state.config.physics, said),
                 Command::RunEnsemble => runs.start_ensemble(ctx, state, said),
+                Command::AskThenRun if state.ask_first => self.asking = (true, true),
+                Command::AskThenRun => {
+                    self.guess = None;
+                    runs.start_ensemble(ctx, state, said);
+                }
+                Command::Predicted(answer) => {
+                    use crate::predict::Answer;
+                    self.asking = (false, false);
+                    let guess = match answer {
+                        Answer::Run(guess) => guess,
+                        Answer::RunAndStopAsking => {
+                            state.ask_first = false;
+                            None
+                        }
+                        Answer::Cancel => continue,
+                    };
+                    runs.start_ensemble(ctx, state, said);
+                    self.guess = runs.ensemble.as_ref().map(|_| (runs.serial, guess));
+                }
+                Command::AskFirst(on) => state.ask_first = on,
                 Command::StopEnsemble => {
                     runs.drop_ensemble();
                 }
@@ -286,6 +312,16 @@ impl LabApp {
         }
         // What they changed shows on the next frame.
         ctx.request_repaint();
+    }
+
+    /// The guess for the ensemble shown beside what its trials say, once it has finished.
+    fn prediction(&self) -> Option<String> {
+        let (serial, guess) = self.guess?;
+        let run = self.runs.ensemble.as_ref()?;
+        if serial != self.runs.serial || !run.finished() {
+            return None;
+        }
+        crate::predict::verdict_of(run.ensemble()).map(|v| crate::predict::compare(guess, v))
     }
 
     /// The set-up of the next ensemble.
@@ -372,10 +408,12 @@ impl LabApp {
                 &mut commands,
             );
         }
+        let prediction = self.prediction();
         if !narrow || self.sheet_open {
             layout::controls_panel(narrow, height).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     Controls {
+                        prediction: prediction.as_deref(),
                         state: &self.state,
                         runs: &self.runs,
                         messages: &self.messages,
@@ -427,6 +465,12 @@ impl LabApp {
             .then(|| self.runs.model_setup(&self.state.config));
         self.windows
             .show(ui.ctx(), &self.runs, model_setup, &mut commands);
+        if self.asking.0 {
+            if let Some(answer) = crate::predict::prompt(&ctx, self.asking.1) {
+                commands.push(Command::Predicted(answer));
+            }
+            self.asking.1 = false;
+        }
         self.apply(ui.ctx(), commands);
         self.save_snapshot(ui.ctx());
         let layout = status::Layout {
@@ -434,6 +478,8 @@ impl LabApp {
             sheet_open: self.sheet_open,
             controls: layout::controls_button_at(&ctx),
             run: layout::run_button_at(&ctx),
+            asking: (self.asking.0, crate::predict::first_choice_at(&ctx)),
+            prediction,
         };
         self.status.report(
             &ctx,

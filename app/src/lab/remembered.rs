@@ -18,6 +18,8 @@ pub(super) struct State {
     pub projector: bool,
     /// The forces overlay: velocities, ground forces and contact forces as arrows.
     pub forces: bool,
+    /// Ask for a prediction before each ensemble run from its button.
+    pub ask_first: bool,
 }
 
 /// How much larger everything is drawn in the projector setting.
@@ -35,6 +37,7 @@ impl Default for State {
             learn_open: true,
             projector: false,
             forces: false,
+            ask_first: true,
         }
     }
 }

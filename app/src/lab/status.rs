@@ -27,6 +27,10 @@ pub(super) struct Layout {
     pub controls: Option<egui::Rect>,
     /// Where the run button is.
     pub run: Option<RunButton>,
+    /// Whether the prediction prompt is open, and where its first choice is.
+    pub asking: (bool, Option<egui::Rect>),
+    /// The guess beside what the finished trials say.
+    pub prediction: Option<String>,
 }
 
 impl Status {
@@ -123,6 +127,9 @@ impl Status {
         sink("head-visible", &head.is_some_and(clear).to_string());
         let run = layout.run;
         sink("layout", if layout.narrow { "phone" } else { "wide" });
+        sink("asking", &layout.asking.0.to_string());
+        sink("first-guess-at", &layout.asking.1.map_or(String::new(), at));
+        sink("prediction", layout.prediction.as_deref().unwrap_or(""));
         sink("sheet-open", &layout.sheet_open.to_string());
         sink("controls-at", &layout.controls.map_or(String::new(), at));
         sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
