@@ -14,6 +14,7 @@ mod limits;
 pub mod link;
 mod live;
 mod live_ensemble;
+mod noted;
 pub mod pool;
 mod post_editor;
 mod predict;

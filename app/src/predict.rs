@@ -102,9 +102,7 @@ pub fn prompt(ctx: &egui::Context, opening: bool) -> Option<Answer> {
                 if opening {
                     button.request_focus();
                 }
-                let rect = button.rect;
-                ui.ctx()
-                    .data_mut(|d| d.insert_temp(egui::Id::unique(FIRST_CHOICE), rect));
+                crate::noted::note(ui.ctx(), FIRST_CHOICE, button.rect);
             }
             if button.clicked() {
                 answer = Some(Answer::Run(Some(guess)));
@@ -138,12 +136,7 @@ const FIRST_CHOICE: &str = "predict: first choice";
 
 /// Where the prompt's first choice was drawn this frame, if it was (for the status hook).
 pub fn first_choice_at(ctx: &egui::Context) -> Option<egui::Rect> {
-    let id = egui::Id::unique(FIRST_CHOICE);
-    ctx.data_mut(|d| {
-        let at = d.get_temp::<egui::Rect>(id);
-        d.remove::<egui::Rect>(id);
-        at
-    })
+    crate::noted::take(ctx, FIRST_CHOICE)
 }
 
 /// The guess beside what the finished trials say, in words.

@@ -64,8 +64,7 @@ pub fn bar(
             let controls = ui
                 .selectable_label(*sheet_open, "Controls")
                 .on_hover_text("The set-up, the ensemble, the views, share and the theme.");
-            ui.ctx()
-                .data_mut(|d| d.insert_temp(egui::Id::unique(CONTROLS_BUTTON), controls.rect));
+            crate::noted::note(ui.ctx(), CONTROLS_BUTTON, controls.rect);
             if controls.clicked() {
                 *sheet_open = !*sheet_open;
                 if *sheet_open && learn_open {
@@ -112,8 +111,7 @@ pub fn run_button(ui: &mut egui::Ui, running: bool, commands: &mut Vec<Command>)
         shown: ui.clip_rect().contains_rect(response.rect),
         focused: response.has_focus(),
     };
-    ui.ctx()
-        .data_mut(|d| d.insert_temp(egui::Id::unique(RUN_BUTTON), at));
+    crate::noted::note(ui.ctx(), RUN_BUTTON, at);
     if response.clicked() {
         commands.push(command);
     }
@@ -126,22 +124,12 @@ const CONTROLS_BUTTON: &str = "controls button";
 
 /// Where the bar's *Controls* button was drawn this frame, if it was.
 pub fn controls_button_at(ctx: &egui::Context) -> Option<egui::Rect> {
-    let id = egui::Id::unique(CONTROLS_BUTTON);
-    ctx.data_mut(|d| {
-        let at = d.get_temp::<egui::Rect>(id);
-        d.remove::<egui::Rect>(id);
-        at
-    })
+    crate::noted::take(ctx, CONTROLS_BUTTON)
 }
 
 /// Where the run button was drawn this frame, if it was.
 pub fn run_button_at(ctx: &egui::Context) -> Option<RunButton> {
-    let id = egui::Id::unique(RUN_BUTTON);
-    ctx.data_mut(|d| {
-        let at = d.get_temp::<RunButton>(id);
-        d.remove::<RunButton>(id);
-        at
-    })
+    crate::noted::take(ctx, RUN_BUTTON)
 }
 
 /// Learn's dock: its title and a close button over the panel's steps.

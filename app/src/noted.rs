@@ -1,0 +1,17 @@
+//! What widgets note about themselves in a frame (where they were drawn), kept in egui's
+//! temporary memory under a name until the status hook takes it.
+
+/// Notes `value` under `name` for this frame.
+pub fn note<T: Clone + Send + Sync + 'static>(ctx: &egui::Context, name: &str, value: T) {
+    ctx.data_mut(|d| d.insert_temp(egui::Id::unique(name), value));
+}
+
+/// Takes what was noted under `name`, if anything was, and forgets it.
+pub fn take<T: Clone + Send + Sync + 'static>(ctx: &egui::Context, name: &str) -> Option<T> {
+    let id = egui::Id::unique(name);
+    ctx.data_mut(|d| {
+        let noted = d.get_temp::<T>(id);
+        d.remove::<T>(id);
+        noted
+    })
+}
