@@ -303,33 +303,32 @@ pub fn distance_to_path(p: DVec2, path: &[DVec2]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Where `ensemble`'s map is lit: the box round every pixel some head crossed.
-pub fn lit_bounds(ensemble: &sim::experiment::ensemble::Ensemble) -> Bounds {
-    let g = ensemble.grid;
-    let mut bounds = Bounds::default();
-    let mut lit = |i: usize, j: usize| {
-        let corner = g.min + DVec2::new(i as f64, j as f64) * g.pixel;
-        bounds.add(corner, 0.0);
-        bounds.add(corner + DVec2::splat(g.pixel), 0.0);
-    };
-    for (k, _) in ensemble.counts.iter().enumerate().filter(|(_, c)| **c > 0) {
-        lit(k % g.nx, k / g.nx);
-    }
-    bounds
+/// The probability map as a texture's image.
+pub struct MapImage {
+    /// The map through the shared colour ramp, transparent where no trial passed.
+    pub image: egui::ColorImage,
+    /// The fraction of trials at the top of the colour scale.
+    pub top: f64,
+    /// Where the map is lit: the box round every pixel some head crossed.
+    pub lit: Bounds,
 }
 
-/// The probability map as an image for a texture, with the shared colour ramp, transparent
-/// where no trial passed.
-/// Also returns the fraction of trials at the top of the colour scale.
-pub fn map_image(ensemble: &sim::experiment::ensemble::Ensemble) -> (egui::ColorImage, f64) {
+/// `ensemble`'s probability map as an image, in one pass over its pixels.
+pub fn map_image(ensemble: &sim::experiment::ensemble::Ensemble) -> MapImage {
     let g = ensemble.grid;
     let p = ensemble.probability();
     let top = sim::experiment::ensemble::colour_scale_of(&p);
     let mut pixels = Vec::with_capacity(g.nx * g.nz);
+    // The lit pixels' lowest and highest columns and rows.
+    let mut lit: Option<([usize; 2], [usize; 2])> = None;
     for j in (0..g.nz).rev() {
         for i in 0..g.nx {
             let v = p[j * g.nx + i];
             pixels.push(if v > 0.0 {
+                lit = Some(match lit {
+                    Some((lo, hi)) => ([lo[0].min(i), lo[1].min(j)], [hi[0].max(i), hi[1].max(j)]),
+                    None => ([i, j], [i, j]),
+                });
                 let [r, gr, b] = sim::io::palette::ramp(v / top);
                 Color32::from_rgb(r, gr, b)
             } else {
@@ -337,7 +336,17 @@ pub fn map_image(ensemble: &sim::experiment::ensemble::Ensemble) -> (egui::Color
             });
         }
     }
-    (egui::ColorImage::new([g.nx, g.nz], pixels), top)
+    let mut bounds = Bounds::default();
+    if let Some((lo, hi)) = lit {
+        let corner = |[i, j]: [usize; 2]| g.min + DVec2::new(i as f64, j as f64) * g.pixel;
+        bounds.add(corner(lo), 0.0);
+        bounds.add(corner(hi) + DVec2::splat(g.pixel), 0.0);
+    }
+    MapImage {
+        image: egui::ColorImage::new([g.nx, g.nz], pixels),
+        top,
+        lit: bounds,
+    }
 }
 
 #[cfg(test)]

@@ -34,9 +34,9 @@ impl Map {
             return;
         }
         self.shows = Some(now);
-        let (image, top) = arena_view::map_image(run.ensemble());
+        let arena_view::MapImage { image, top, lit } = arena_view::map_image(run.ensemble());
         self.top = top;
-        self.lit = arena_view::lit_bounds(run.ensemble());
+        self.lit = lit;
         match &mut self.texture {
             Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
             None => {
