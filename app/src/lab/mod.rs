@@ -67,6 +67,16 @@ pub fn fonts() -> egui::FontDefinitions {
     fonts
 }
 
+/// A guess made before an ensemble, and once it has finished, what its trials say beside it.
+struct Guessed {
+    /// The ensemble's serial number.
+    serial: u64,
+    /// The guess, if one was made.
+    guess: Option<crate::predict::Guess>,
+    /// The guess beside the verdict, once the ensemble has finished.
+    said: Option<String>,
+}
+
 /// The active-collision lab.
 pub struct LabApp {
     /// What is remembered between sessions: the camera, the speed, the set-up, Learn.
@@ -99,8 +109,8 @@ pub struct LabApp {
     follow: Follow,
     /// The prediction prompt: open, and whether this is its first frame.
     asking: (bool, bool),
-    /// The guess made for an ensemble (its serial number), if one was asked for.
-    guess: Option<(u64, Option<crate::predict::Guess>)>,
+    /// The guess made for an ensemble, if one was asked for.
+    guess: Option<Guessed>,
 }
 
 impl LabApp {
@@ -294,7 +304,11 @@ impl LabApp {
                         Answer::Cancel => continue,
                     };
                     runs.start_ensemble(ctx, state, said);
-                    self.guess = runs.ensemble.as_ref().map(|_| (runs.serial, guess));
+                    self.guess = runs.ensemble.as_ref().map(|_| Guessed {
+                        serial: runs.serial,
+                        guess,
+                        said: None,
+                    });
                 }
                 Command::AskFirst(on) => state.ask_first = on,
                 Command::StopEnsemble => {
@@ -314,14 +328,19 @@ impl LabApp {
         ctx.request_repaint();
     }
 
-    /// The guess for the ensemble shown beside what its trials say, once it has finished.
-    fn prediction(&self) -> Option<String> {
-        let (serial, guess) = self.guess?;
+    /// The guess for the ensemble shown beside what its trials say, once it has finished
+    /// (worked out once, when it finishes).
+    fn prediction(&mut self) -> Option<String> {
+        let guessed = self.guess.as_mut()?;
         let run = self.runs.ensemble.as_ref()?;
-        if serial != self.runs.serial || !run.finished() {
+        if guessed.serial != self.runs.serial || !run.finished() {
             return None;
         }
-        crate::predict::verdict_of(run.ensemble()).map(|v| crate::predict::compare(guess, v))
+        if guessed.said.is_none() {
+            guessed.said = crate::predict::verdict_of(run.ensemble())
+                .map(|v| crate::predict::compare(guessed.guess, v));
+        }
+        guessed.said.clone()
     }
 
     /// The set-up of the next ensemble.
