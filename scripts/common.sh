@@ -68,3 +68,15 @@ ensure_node_packages() {
     (cd "$ROOT/tests/e2e" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
   fi
 }
+
+# Serves target/dist on a free loopback port and waits until it answers; sets $port and
+# $server (the server's pid, for the caller to kill).
+serve_dist() {
+  port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+  python3 -m http.server --bind 127.0.0.1 --directory "$ROOT/target/dist" "$port" >/dev/null 2>&1 &
+  server=$!
+  for _ in $(seq 50); do
+    python3 -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:$port/')" 2>/dev/null && return
+    sleep 0.1
+  done
+}

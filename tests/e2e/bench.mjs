@@ -3,14 +3,10 @@
 // time, trials/s, the workers' wall time per trial, and the page's frame times meanwhile.
 //   LAB_URL=http://127.0.0.1:PORT/ TRIALS=1000 WORKERS=1 node tests/e2e/bench.mjs
 import { chromium } from 'playwright-core';
+import { ARGS, url } from './harness.mjs';
 
-const url = process.env.LAB_URL ?? 'http://127.0.0.1:8080/';
 const trials = Number(process.env.TRIALS ?? 1000);
 const workers = process.env.WORKERS;
-const ARGS = [
-  '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--no-first-run',
-];
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
 try {

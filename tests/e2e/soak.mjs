@@ -4,14 +4,10 @@
 // localStorage, with the growth per trial since the first report.
 //   LAB_URL=http://127.0.0.1:PORT/ TRIALS=20000 EVERY=1000 node tests/e2e/soak.mjs
 import { chromium } from 'playwright-core';
+import { ARGS, url } from './harness.mjs';
 
-const url = process.env.LAB_URL ?? 'http://127.0.0.1:8080/';
 const trials = Number(process.env.TRIALS ?? 20000);
 const every = Number(process.env.EVERY ?? 1000);
-const ARGS = [
-  '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--no-first-run',
-];
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
 try {
