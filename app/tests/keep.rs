@@ -5,9 +5,8 @@
 //! Trials run on the UI thread here; the shelf is in memory, shared by the two labs as the
 //! browser's storage is shared by a page and its reload.
 
+use app::Startup;
 use app::keep::{MemoryShelf, Shelf as _};
-use app::{LabApp, Startup};
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -16,7 +15,9 @@ use std::rc::Rc;
 /// The most frames a test waits for an ensemble of eight trials (each frame steps 8 ms).
 const MAX_FRAMES: usize = 5_000;
 
-type Lab = Harness<'static, Option<LabApp>>;
+mod common;
+use common::Lab;
+
 /// The status hook's values, as the page's `data-` attributes.
 type Seen = Rc<RefCell<BTreeMap<String, String>>>;
 
@@ -32,18 +33,6 @@ fn config() -> sim::Config {
 fn lab(shelf: &MemoryShelf) -> (Lab, Seen) {
     let seen = Seen::default();
     let to = Rc::clone(&seen);
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1400.0, 1600.0))
-        .with_context_setup(|ctx| ctx.set_fonts(app::fonts()))
-        .build_ui_state(
-            |ui, lab: &mut Option<LabApp>| {
-                if let Some(lab) = lab {
-                    lab.frame(ui);
-                }
-            },
-            None,
-        );
-    let ctx = harness.ctx.clone();
     let startup = Startup {
         config: Some(Ok(config())),
         shelf: Some(Box::new(shelf.clone())),
@@ -52,9 +41,7 @@ fn lab(shelf: &MemoryShelf) -> (Lab, Seen) {
     let sink = Box::new(move |k: &str, v: &str| {
         to.borrow_mut().insert(k.into(), v.into());
     });
-    *harness.state_mut() = Some(LabApp::headless(&ctx, Some(sink), startup));
-    harness.run_steps(4);
-    (harness, seen)
+    (common::lab(startup, Some(sink)), seen)
 }
 
 fn status(seen: &Seen, key: &str) -> String {

@@ -4,34 +4,17 @@
 //! milliseconds each frame, as in a browser without workers.
 
 use app::{LabApp, Startup};
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
 /// The most frames a test waits for an ensemble of ten trials (each frame steps 8 ms).
 const MAX_FRAMES: usize = 5_000;
 
-type Lab = Harness<'static, Option<LabApp>>;
+mod common;
+use common::Lab;
 
 /// The lab on the harness's own context, as a host starts it.
 fn lab(startup: Startup) -> Lab {
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1400.0, 1600.0))
-        // The harness draws a frame before the lab exists; the lab installs the same fonts.
-        .with_context_setup(|ctx| ctx.set_fonts(app::fonts()))
-        .build_ui_state(
-            |ui, lab: &mut Option<LabApp>| {
-                if let Some(lab) = lab {
-                    lab.frame(ui);
-                }
-            },
-            None,
-        );
-    let ctx = harness.ctx.clone();
-    *harness.state_mut() = Some(LabApp::headless(&ctx, None, startup));
-    // egui settles the layout (panel widths, window sizes) over the first frames; clicks go
-    // where widgets are drawn, so let it settle first.
-    harness.run_steps(4);
-    harness
+    common::lab(startup, None)
 }
 
 /// A click lands on the next frame, and what it shows on the one after.
