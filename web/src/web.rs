@@ -35,7 +35,7 @@ fn set_status(key: &str, value: &str) {
 
 /// Publishes this wasm instance's memory as the global `labWasmMemory` (the soak benchmark
 /// reads its size; see the README's test hook). The page and each worker have their own.
-pub fn expose_memory() {
+fn expose_memory() {
     let _ = js_sys::Reflect::set(
         &js_sys::global(),
         &wasm_bindgen::JsValue::from_str("labWasmMemory"),

@@ -32,6 +32,13 @@ impl Camera {
         rect.center() + Vec2::new(d.x, -d.y)
     }
 
+    /// The world point under the screen point `p` in the arena `rect`: the inverse of
+    /// [`Camera::to_screen`].
+    pub fn to_world(self, rect: Rect, p: Pos2) -> DVec2 {
+        let d = (p - rect.center()) / self.scale;
+        DVec2::from(self.centre) + DVec2::new(f64::from(d.x), f64::from(-d.y))
+    }
+
     /// Looks at the box `bounds` so that it fills `rect` with a margin, as near as the zoom's
     /// range allows.
     pub fn fit(&mut self, rect: Rect, bounds: Bounds) {
@@ -62,5 +69,22 @@ impl Bounds {
     /// The box's lowest and highest corners, if it holds anything.
     pub fn corners(self) -> Option<(DVec2, DVec2)> {
         self.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn to_world_undoes_to_screen() {
+        let camera = Camera {
+            centre: [0.1, -0.3],
+            scale: 750.0,
+        };
+        let rect = Rect::from_min_size(Pos2::new(280.0, 20.0), Vec2::new(600.0, 700.0));
+        let p = DVec2::new(0.05, -0.12);
+        let back = camera.to_world(rect, camera.to_screen(rect, p));
+        assert!(back.distance(p) < 1e-6, "{back}");
     }
 }

@@ -103,13 +103,7 @@ pub fn show(
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
     let rect = response.rect;
     let view = *camera;
-    let to_world = move |p: Pos2| {
-        DVec2::from(view.centre)
-            + DVec2::new(
-                f64::from((p.x - rect.center().x) / view.scale),
-                f64::from(-(p.y - rect.center().y) / view.scale),
-            )
-    };
+    let to_world = move |p: Pos2| view.to_world(rect, p);
     let editing = editor.is_some();
     let (edit, busy, posts, selected) = match editor {
         Some(e) => {
