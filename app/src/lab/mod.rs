@@ -107,8 +107,8 @@ pub struct LabApp {
     sheet_open: bool,
     /// Whether the camera follows the ensemble's map.
     follow: Follow,
-    /// The prediction prompt: open, and whether this is its first frame.
-    asking: (bool, bool),
+    /// The prediction prompt, if it is open: `Some(true)` on the frame it opens.
+    asking: Option<bool>,
     /// The guess made for an ensemble, if one was asked for.
     guess: Option<Guessed>,
 }
@@ -189,7 +189,7 @@ impl LabApp {
             link: Follower::new(startup.on_link, startup.workers),
             sheet_open: false,
             follow: Follow::default(),
-            asking: (false, false),
+            asking: None,
             guess: None,
         };
         app.runs
@@ -287,14 +287,14 @@ impl LabApp {
                 Command::Step => runs.step_once = true,
                 Command::Restart => runs.restart(&state.config.physics, said),
                 Command::RunEnsemble => runs.start_ensemble(ctx, state, said),
-                Command::AskThenRun if state.ask_first => self.asking = (true, true),
+                Command::AskThenRun if state.ask_first => self.asking = Some(true),
                 Command::AskThenRun => {
                     self.guess = None;
                     runs.start_ensemble(ctx, state, said);
                 }
                 Command::Predicted(answer) => {
                     use crate::predict::Answer;
-                    self.asking = (false, false);
+                    self.asking = None;
                     let guess = match answer {
                         Answer::Run(guess) => guess,
                         Answer::RunAndStopAsking => {
@@ -484,11 +484,11 @@ impl LabApp {
             .then(|| self.runs.model_setup(&self.state.config));
         self.windows
             .show(ui.ctx(), &self.runs, model_setup, &mut commands);
-        if self.asking.0 {
-            if let Some(answer) = crate::predict::prompt(&ctx, self.asking.1) {
+        if let Some(opening) = self.asking {
+            if let Some(answer) = crate::predict::prompt(&ctx, opening) {
                 commands.push(Command::Predicted(answer));
             }
-            self.asking.1 = false;
+            self.asking = Some(false);
         }
         self.apply(ui.ctx(), commands);
         self.save_snapshot(ui.ctx());
@@ -497,7 +497,7 @@ impl LabApp {
             sheet_open: self.sheet_open,
             controls: layout::controls_button_at(&ctx),
             run: layout::run_button_at(&ctx),
-            asking: (self.asking.0, crate::predict::first_choice_at(&ctx)),
+            first_guess: crate::predict::first_choice_at(&ctx),
             prediction,
         };
         self.status.report(

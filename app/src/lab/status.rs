@@ -27,8 +27,8 @@ pub(super) struct Layout {
     pub controls: Option<egui::Rect>,
     /// Where the run button is.
     pub run: Option<RunButton>,
-    /// Whether the prediction prompt is open, and where its first choice is.
-    pub asking: (bool, Option<egui::Rect>),
+    /// Where the prediction prompt's first choice is, while the prompt is open.
+    pub first_guess: Option<egui::Rect>,
     /// The guess beside what the finished trials say.
     pub prediction: Option<String>,
 }
@@ -127,8 +127,11 @@ impl Status {
         sink("head-visible", &head.is_some_and(clear).to_string());
         let run = layout.run;
         sink("layout", if layout.narrow { "phone" } else { "wide" });
-        sink("asking", &layout.asking.0.to_string());
-        sink("first-guess-at", &layout.asking.1.map_or(String::new(), at));
+        sink("asking", &layout.first_guess.is_some().to_string());
+        sink(
+            "first-guess-at",
+            &layout.first_guess.map_or(String::new(), at),
+        );
         sink("prediction", layout.prediction.as_deref().unwrap_or(""));
         sink("sheet-open", &layout.sheet_open.to_string());
         sink("controls-at", &layout.controls.map_or(String::new(), at));
