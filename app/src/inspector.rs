@@ -2,11 +2,15 @@
 //! step by step, with the contact force on every segment over time and the head's contact
 //! windows marked.
 
-use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
+use crate::arena_view::{FORCE, HEAD};
+use crate::chart::{Chart, Export, Table};
+use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line};
 use sim::experiment::trial::TrialRun;
 
 /// Width of a time bin in the force chart, s.
 const BIN: f64 = 0.2;
+/// Height of a segment's row in the force chart, points: room for its number.
+const ROW_POINTS: f32 = 20.0;
 
 /// A trial being replayed, and the forces it has shown so far.
 pub struct Inspector {
@@ -69,8 +73,26 @@ impl Inspector {
         out
     }
 
-    /// The force chart: segments down (head at the top), time across, colour the force.
-    pub fn ui(&self, ui: &mut egui::Ui) {
+    /// The largest force on each segment in each [`BIN`] so far: `(segments, cells)`, the
+    /// cells bin by bin, N.
+    fn binned(&self) -> Option<(usize, Vec<f32>)> {
+        let segments = self.forces.first()?.1.len();
+        let end = self.forces.last().map_or(0.0, |f| f.0).max(BIN);
+        let bins = (end / BIN).ceil() as usize;
+        let mut cells = vec![0.0f32; bins * segments];
+        for (t, on) in &self.forces {
+            let b = ((t / BIN) as usize).min(bins - 1);
+            for (k, f) in on.iter().enumerate() {
+                let cell = &mut cells[b * segments + k];
+                *cell = cell.max(*f);
+            }
+        }
+        Some((segments, cells))
+    }
+
+    /// The force chart: segments down (head at the top), time across, the force as the
+    /// strength of the colour the forces overlay gives the force on a post.
+    pub fn ui(&self, ui: &mut egui::Ui, exports: &mut Vec<Export>) {
         let state = if self.run.done() {
             "replayed"
         } else {
@@ -80,95 +102,93 @@ impl Inspector {
             "Trial #{} {state} over the arena (dashed: the particle model's head path).",
             self.index
         ));
-        let Some(segments) = self.forces.first().map(|f| f.1.len()) else {
+        let Some((segments, cells)) = self.binned() else {
             ui.label("Starting…");
             return;
         };
-        let end = self.forces.last().map_or(0.0, |f| f.0).max(BIN);
-        let bins = (end / BIN).ceil() as usize;
-        let mut chart = vec![0.0f32; bins * segments];
-        for (t, on) in &self.forces {
-            let b = ((t / BIN) as usize).min(bins - 1);
-            for (k, f) in on.iter().enumerate() {
-                let cell = &mut chart[b * segments + k];
-                *cell = cell.max(*f);
-            }
-        }
-        let top = chart.iter().copied().fold(0.0f32, f32::max);
-        let width = ui.available_width().clamp(240.0, 560.0);
-        let (response, painter) = ui.allocate_painter(
-            Vec2::new(width, 14.0 * segments as f32 + 44.0),
-            Sense::hover(),
-        );
-        let plot = Rect::from_min_max(
-            response.rect.min + Vec2::new(54.0, 14.0),
-            response.rect.max - Vec2::new(6.0, 22.0),
-        );
-        let visuals = ui.visuals();
-        painter.rect_filled(plot, 0.0, visuals.extreme_bg_color);
-        let x = |t: f64| plot.left() + (t / end) as f32 * plot.width();
-        let row = plot.height() / segments as f32;
-        for b in 0..bins {
-            for k in 0..segments {
-                let f = chart[b * segments + k];
-                if f <= 0.0 {
-                    continue;
-                }
-                let [r, g, bl] = sim::io::palette::ramp(0.15 + 0.85 * f64::from(f / top.max(1e-9)));
-                let cell = Rect::from_min_max(
-                    Pos2::new(x(b as f64 * BIN), plot.top() + k as f32 * row),
-                    Pos2::new(
-                        x((b + 1) as f64 * BIN) + 0.5,
-                        plot.top() + (k + 1) as f32 * row,
-                    ),
-                );
-                painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, bl));
-            }
-        }
-        // The head's contact windows, marked above the chart.
-        let mark = Stroke::new(2.5, Color32::from_rgb(230, 120, 40));
+        let top = cells.iter().copied().fold(0.0f32, f32::max);
         let windows = self.head_windows();
-        for &(a, b) in &windows {
-            let y = plot.top() - 6.0;
-            painter.line_segment(
-                [Pos2::new(x(a), y), Pos2::new(x(b).max(x(a) + 2.0), y)],
-                mark,
+        // Segment k (0 the head) is the row from `segments - 1 - k` up.
+        let row = |k: usize| (segments - 1 - k) as f64;
+        let head_at = segments as f64 + 0.4;
+        Chart::new("contact_forces", "time (s)", "segment (1 = head)")
+            .height(ROW_POINTS * segments as f32 + 70.0)
+            .show(
+                ui,
+                exports,
+                || {
+                    let mut columns = vec!["time_low_s".to_string(), "time_high_s".to_string()];
+                    columns.extend((1..=segments).map(|k| format!("segment_{k}_N")));
+                    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+                    let mut table = Table::new(&names);
+                    for (b, forces) in cells.chunks(segments).enumerate() {
+                        let mut values = vec![b as f64 * BIN, (b + 1) as f64 * BIN];
+                        values.extend(forces.iter().map(|f| f64::from(*f)));
+                        table.row(&values);
+                    }
+                    table
+                },
+                |plot| {
+                    // A mark at each row's middle, read as its segment's number.
+                    let segment_axis = AxisHints::new_y()
+                        .label("segment (1 = head)")
+                        .label_spacing(10.0..=12.0)
+                        .formatter(move |mark, _| {
+                            format!("{}", segments as f64 - mark.value.floor())
+                        });
+                    plot.include_x(0.0)
+                        .include_y(0.0)
+                        .include_y(head_at + 0.6)
+                        .custom_y_axes(vec![segment_axis])
+                        .y_grid_spacer(move |_| {
+                            (0..segments)
+                                .map(|j| GridMark {
+                                    value: j as f64 + 0.5,
+                                    step_size: 1.0,
+                                })
+                                .collect()
+                        })
+                },
+                |plot| {
+                    let mut bars = Vec::new();
+                    for (b, forces) in cells.chunks(segments).enumerate() {
+                        for (k, f) in forces.iter().enumerate().filter(|(_, f)| **f > 0.0) {
+                            let strength = 0.2 + 0.8 * f / top.max(1e-9);
+                            bars.push(
+                                Bar::new((b as f64 + 0.5) * BIN, 1.0)
+                                    .base_offset(row(k))
+                                    .width(BIN)
+                                    .fill(FORCE.gamma_multiply(strength))
+                                    .stroke(egui::Stroke::NONE)
+                                    .name(format!(
+                                        "segment {}, {:.1} to {:.1} s: {f:.2} N",
+                                        k + 1,
+                                        b as f64 * BIN,
+                                        (b + 1) as f64 * BIN
+                                    )),
+                            );
+                        }
+                    }
+                    plot.bar_chart(
+                        BarChart::new("contact force on the segment", bars)
+                            .color(FORCE)
+                            .element_formatter(Box::new(|bar, _| bar.name.clone())),
+                    );
+                    for (n, &(a, b)) in windows.iter().enumerate() {
+                        // Each window its own item, one legend entry for them all.
+                        plot.line(
+                            Line::new("head in contact", vec![[a, head_at], [b, head_at]])
+                                .color(HEAD)
+                                .width(3.0)
+                                .id(("head window", n)),
+                        );
+                    }
+                },
             );
-        }
-        let text = visuals.text_color();
-        let font = egui::FontId::proportional(11.0);
-        painter.text(
-            Pos2::new(plot.left() - 4.0, plot.top() + row / 2.0),
-            egui::Align2::RIGHT_CENTER,
-            "head",
-            font.clone(),
-            text,
-        );
-        painter.text(
-            Pos2::new(plot.left() - 4.0, plot.bottom() - row / 2.0),
-            egui::Align2::RIGHT_CENTER,
-            "tail",
-            font.clone(),
-            text,
-        );
-        painter.text(
-            plot.left_bottom() + Vec2::new(0.0, 2.0),
-            egui::Align2::LEFT_TOP,
-            "0 s",
-            font.clone(),
-            text,
-        );
-        painter.text(
-            plot.right_bottom() + Vec2::new(0.0, 2.0),
-            egui::Align2::RIGHT_TOP,
-            format!("{end:.1} s"),
-            font,
-            text,
-        );
         let longest = windows.iter().map(|(a, b)| b - a).fold(0.0f64, f64::max);
         ui.weak(format!(
             "Contact force on each segment from the posts over time (largest in each {BIN} s, \
-             black to pale yellow up to {top:.2} N). Orange above: the head's {} contact \
+             up to {top:.2} N, stronger colour for more). Orange above: the head's {} contact \
              window{}, the longest {longest:.2} s.",
             windows.len(),
             if windows.len() == 1 { "" } else { "s" }

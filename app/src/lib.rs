@@ -5,6 +5,7 @@
 //! panels and painting.
 
 mod arena_view;
+mod chart;
 mod colours;
 mod inspector;
 pub mod keep;

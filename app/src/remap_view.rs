@@ -3,12 +3,16 @@
 //! post their head hit longest; each replaced single-post start is joined to the row start
 //! that replaced it.
 
-use egui::{Color32, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2};
+use crate::chart::{Chart, Export, Table};
+use egui::Color32;
+use egui_plot::{Line, MarkerShape, Points};
 use sim::experiment::ensemble::Ensemble;
 use sim::experiment::trial::Setup;
-use sim::model::remap::Report;
+use sim::model::remap::{Report, TiledStart};
 use sim::{PhysicsConfig, PostLayout};
 
+/// The single post's start box, as on the arena.
+const BOX: Color32 = Color32::from_rgb(80, 200, 255);
 /// Post colours, counted from the post in front: -2, -1, 0, +1, +2.
 const POSTS: [Color32; 5] = {
     use crate::colours::rgb;
@@ -30,7 +34,13 @@ pub fn same_gait(a: &PhysicsConfig, b: &PhysicsConfig) -> bool {
 
 impl RemapView {
     /// Shows the remapping of the row ensemble `row` onto the single-post `single`.
-    pub fn ui(&mut self, ui: &mut egui::Ui, single: (&Setup, &Ensemble), row: (&Setup, &Ensemble)) {
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        single: (&Setup, &Ensemble),
+        row: (&Setup, &Ensemble),
+        exports: &mut Vec<Export>,
+    ) {
         let PostLayout::Row { gap, radius, .. } = row.0.physics.posts else {
             ui.label("Run a row of posts to remap it onto the single post.");
             return;
@@ -77,55 +87,84 @@ impl RemapView {
         }
         let centre = single.0.placement_box.min + single.0.placement_box.size / 2.0;
         let half = single.0.placement_box.size / 2.0 + sim::glam::DVec2::new(pitch / 2.0, 0.0);
+        let inside = |p: sim::glam::DVec2| (p - centre).abs().cmple(half).all();
+        let cm = |p: sim::glam::DVec2| [p.x * 100.0, p.y * 100.0];
+        let tiled: Vec<_> = report.tiled.iter().filter(|t| inside(t.start)).collect();
+        let outline = ui.visuals().strong_text_color();
         let width = ui.available_width().clamp(240.0, 520.0);
         let aspect = (half.y / half.x) as f32;
-        let (response, painter) = ui.allocate_painter(
-            Vec2::new(width, width * aspect.clamp(0.5, 1.0)),
-            Sense::hover(),
-        );
-        let rect = response.rect;
-        painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
-        let to = |p: sim::glam::DVec2| {
-            let u = (p - (centre - half)) / (half * 2.0);
-            Pos2::new(
-                rect.left() + u.x as f32 * rect.width(),
-                rect.bottom() - u.y as f32 * rect.height(),
-            )
-        };
-        let inside = |p: sim::glam::DVec2| (p - centre).abs().cmple(half).all();
-        for t in report.tiled.iter().filter(|t| inside(t.start)) {
-            let colour = match t.post {
-                Some(k) if (-2..=2).contains(&k) => POSTS[(k + 2) as usize],
-                Some(_) => Color32::from_rgb(140, 86, 75),
-                None => Color32::from_gray(150),
-            };
-            painter.circle_filled(to(t.start), 2.5, colour);
-        }
-        let outline = Stroke::new(1.0, ui.visuals().strong_text_color());
-        for r in report.remapped.iter().filter(|r| r.replaced) {
-            painter.line_segment([to(r.start), to(r.nearest.start)], outline);
-            painter.rect(
-                Rect::from_center_size(to(r.start), Vec2::splat(6.0)),
-                0.0,
-                Color32::BLACK,
-                outline,
-                StrokeKind::Middle,
+        Chart::new("remapping", "x (cm)", "z (cm)")
+            .height(width * aspect.clamp(0.5, 1.0))
+            .show(
+                ui,
+                exports,
+                || {
+                    let mut table = Table::new(&[
+                        "trial",
+                        "x_cm",
+                        "z_cm",
+                        "shift_pitches",
+                        "post",
+                        "tau_max_s",
+                    ]);
+                    for t in &tiled {
+                        let [x, z] = cm(t.start);
+                        let post = t.post.map_or(f64::NAN, f64::from);
+                        table.row(&[t.index as f64, x, z, f64::from(t.shift), post, t.tau_max]);
+                    }
+                    table
+                },
+                |plot| plot.data_aspect(1.0),
+                |plot| {
+                    let b = single.0.placement_box;
+                    let [x0, z0] = cm(b.min);
+                    let [x1, z1] = cm(b.min + b.size);
+                    plot.line(
+                        Line::new(
+                            "the single post's start box",
+                            vec![[x0, z0], [x1, z0], [x1, z1], [x0, z1], [x0, z0]],
+                        )
+                        .color(BOX)
+                        .width(1.5),
+                    );
+                    let names = ["post -2", "post -1", "post in front", "post +1", "post +2"];
+                    for (k, name) in names.iter().enumerate() {
+                        let at: Vec<[f64; 2]> = tiled
+                            .iter()
+                            .filter(|t| t.post == Some(k as i32 - 2))
+                            .map(|t| cm(t.start))
+                            .collect();
+                        plot.points(Points::new(*name, at).color(POSTS[k]).radius(2.5));
+                    }
+                    let (beyond, none): (Vec<&TiledStart>, Vec<&TiledStart>) = tiled
+                        .iter()
+                        .filter(|t| t.post.is_none_or(|k| !(-2..=2).contains(&k)))
+                        .partition(|t| t.post.is_some());
+                    for (name, group, colour) in [
+                        ("posts further out", beyond, Color32::from_rgb(140, 86, 75)),
+                        ("no head collision", none, Color32::from_gray(150)),
+                    ] {
+                        let at: Vec<[f64; 2]> = group.iter().map(|t| cm(t.start)).collect();
+                        plot.points(Points::new(name, at).color(colour).radius(2.5));
+                    }
+                    let replaced: Vec<_> = report.remapped.iter().filter(|r| r.replaced).collect();
+                    for (n, r) in replaced.iter().enumerate() {
+                        plot.line(
+                            // Unnamed: the square's legend entry says what the line is.
+                            Line::new("", vec![cm(r.start), cm(r.nearest.start)])
+                                .color(outline)
+                                .id(("replaced by", n)),
+                        );
+                    }
+                    let at: Vec<[f64; 2]> = replaced.iter().map(|r| cm(r.start)).collect();
+                    plot.points(
+                        Points::new("replaced single-post start, joined to its replacement", at)
+                            .shape(MarkerShape::Square)
+                            .color(outline)
+                            .radius(3.5),
+                    );
+                },
             );
-        }
-        // The single post's box.
-        let b = single.0.placement_box;
-        painter.rect_stroke(
-            Rect::from_two_pos(to(b.min), to(b.min + b.size)),
-            0.0,
-            Stroke::new(1.5, Color32::from_rgb(80, 200, 255)),
-            StrokeKind::Middle,
-        );
-        ui.horizontal_wrapped(|ui| {
-            for (k, name) in ["-2", "-1", "in front", "+1", "+2"].iter().enumerate() {
-                ui.colored_label(POSTS[k], format!("• post {name}"));
-            }
-            ui.colored_label(Color32::from_gray(150), "• no head collision");
-        });
-        ui.weak("Blue: the single post's start box. Starts advance upward, toward the posts.");
+        ui.weak("Starts advance upward, toward the posts.");
     }
 }

@@ -2,8 +2,10 @@
 //! the paper's placement noise on request, theta_70 with its bootstrap interval, the class
 //! fractions, |theta| against omega tau_max with its fit, and the tau_max distribution.
 
+use crate::chart::{Chart, Export, Table};
 use crate::colours::rgb;
-use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
+use egui::Color32;
+use egui_plot::{Bar, BarChart, Line, LineStyle, PlotItem as _, PlotPoints, Points};
 use sim::experiment::trial::{Interaction, Setup};
 use sim::io::palette::okabe_ito;
 use sim::{Ensemble, Histogram, Statistics};
@@ -17,6 +19,8 @@ const BODY: Color32 = rgb(okabe_ito::GREEN);
 const NOISE: Color32 = rgb(okabe_ito::ORANGE);
 
 const REFERENCE: Color32 = Color32::from_rgb(128, 128, 128);
+const ALL: Color32 = Color32::from_gray(150);
+const FIT: Color32 = rgb(okabe_ito::PURPLE);
 
 /// A pinned run: what it was, its theta histogram and theta_70.
 struct Reference {
@@ -66,92 +70,43 @@ fn describe(setup: &Setup) -> String {
     )
 }
 
-/// Axes and a plot area of `size`; returns the painter, the area, a data-to-screen map for
-/// the ranges `x` and `y`, and the response (the area can be clicked).
-pub(crate) fn axes(
-    ui: &mut egui::Ui,
-    size: Vec2,
-    x: (f64, f64),
-    y: (f64, f64),
-    labels: (&str, &str),
-) -> (
-    egui::Painter,
-    Rect,
-    impl Fn(f64, f64) -> Pos2 + use<>,
-    egui::Response,
-) {
-    let (response, painter) = ui.allocate_painter(size, Sense::click());
-    let plot = Rect::from_min_max(
-        response.rect.min + Vec2::new(36.0, 4.0),
-        response.rect.max - Vec2::new(6.0, 28.0),
-    );
-    let visuals = ui.visuals();
-    painter.rect_filled(plot, 0.0, visuals.extreme_bg_color);
-    let text = visuals.text_color();
-    let font = egui::FontId::proportional(11.0);
-    let to = move |a: f64, b: f64| {
-        Pos2::new(
-            plot.left() + ((a - x.0) / (x.1 - x.0)) as f32 * plot.width(),
-            plot.bottom() - ((b - y.0) / (y.1 - y.0).max(1e-12)) as f32 * plot.height(),
-        )
-    };
-    for (value, align, at) in [
-        (x.0, egui::Align2::LEFT_TOP, plot.left_bottom()),
-        (x.1, egui::Align2::RIGHT_TOP, plot.right_bottom()),
-    ] {
-        painter.text(
-            at + Vec2::new(0.0, 2.0),
-            align,
-            trim(value),
-            font.clone(),
-            text,
-        );
-    }
-    painter.text(
-        plot.left_top() - Vec2::new(4.0, 0.0),
-        egui::Align2::RIGHT_TOP,
-        trim(y.1),
-        font.clone(),
-        text,
-    );
-    painter.text(
-        plot.left_bottom() - Vec2::new(4.0, 0.0),
-        egui::Align2::RIGHT_BOTTOM,
-        trim(y.0),
-        font.clone(),
-        text,
-    );
-    painter.text(
-        Pos2::new(plot.center().x, response.rect.bottom()),
-        egui::Align2::CENTER_BOTTOM,
-        labels.0,
-        font.clone(),
-        text,
-    );
-    painter.text(
-        plot.left_top() + Vec2::new(4.0, 2.0),
-        egui::Align2::LEFT_TOP,
-        labels.1,
-        font,
-        text,
-    );
-    (painter, plot, to, response)
+/// A histogram's bins as bars, `x` mapping the bin edges to the chart's axis.
+fn bars(h: &Histogram, x: impl Fn(f64) -> f64, colour: Color32) -> Vec<Bar> {
+    h.edges
+        .windows(2)
+        .zip(&h.counts)
+        .map(|(edge, count)| {
+            let (a, b) = (x(edge[0]), x(edge[1]));
+            Bar::new((a + b) / 2.0, *count).width(b - a).fill(colour)
+        })
+        .collect()
 }
 
-fn trim(v: f64) -> String {
-    let text = format!("{v:.1}");
-    text.trim_end_matches(".0").to_string()
-}
-
-/// A histogram as a step line, counts scaled by `scale`.
-fn steps(h: &Histogram, to: &impl Fn(f64, f64) -> Pos2, deg: bool, scale: f64) -> Vec<Pos2> {
-    let x = |e: f64| if deg { e.to_degrees() } else { e };
+/// A histogram as a step line in degrees, counts scaled by `scale`.
+fn steps(h: &Histogram, scale: f64) -> PlotPoints<'static> {
     let mut points = Vec::new();
     for (edge, count) in h.edges.windows(2).zip(&h.counts) {
-        points.push(to(x(edge[0]), count * scale));
-        points.push(to(x(edge[1]), count * scale));
+        points.push([edge[0].to_degrees(), count * scale]);
+        points.push([edge[1].to_degrees(), count * scale]);
     }
-    points
+    PlotPoints::from(points)
+}
+
+/// What a bar reads when hovered.
+type Reading = dyn Fn(&Bar, &BarChart) -> String;
+
+/// Reads a bar as its bin and its count, `unit` after the bin's edges.
+fn bin_reading(unit: &'static str, decimals: usize) -> Box<Reading> {
+    Box::new(move |bar, chart| {
+        let half = bar.bar_width / 2.0;
+        format!(
+            "{}\n{:.decimals$} to {:.decimals$} {unit}: {} trials",
+            chart.name(),
+            bar.argument - half,
+            bar.argument + half,
+            bar.value
+        )
+    })
 }
 
 impl ResultsView {
@@ -164,9 +119,9 @@ impl ResultsView {
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
-        setup: &Setup,
-        ensemble: &Ensemble,
+        (setup, ensemble): (&Setup, &Ensemble),
         done: bool,
+        exports: &mut Vec<Export>,
     ) -> Option<u64> {
         let omega = setup.physics.gait.omega();
         let stale = self
@@ -266,112 +221,51 @@ impl ResultsView {
             // Recomputed on the next frame.
             recompute = true;
         }
-        let width = ui.available_width().clamp(240.0, 520.0);
-        let size = Vec2::new(width, 150.0);
-        // theta, split by the side hit.
-        let top = stats.theta_all.counts.iter().copied().fold(1.0, f64::max);
-        let (painter, plot, to, response) = axes(
+        let picked = theta_chart(
             ui,
-            size,
-            (-60.0, 60.0),
-            (0.0, top),
-            ("theta (degrees)", "trials per 2° bin"),
+            ensemble,
+            (stats, noisy.as_ref()),
+            (self.reference.as_ref(), &mut self.picked_bin),
+            exports,
         );
-        for (edge, count) in stats
-            .theta_all
-            .edges
-            .windows(2)
-            .zip(&stats.theta_all.counts)
-        {
-            let r = Rect::from_two_pos(
-                to(edge[0].to_degrees(), 0.0),
-                to(edge[1].to_degrees(), *count),
-            );
-            painter.rect_filled(r, 0.0, Color32::from_gray(150).gamma_multiply(0.6));
-        }
-        for (h, colour) in [
-            (&stats.theta_head_left, LEFT),
-            (&stats.theta_head_right, RIGHT),
-            (&stats.theta_body_only, BODY),
-        ] {
-            painter.line(steps(h, &to, true, 1.0), Stroke::new(1.5, colour));
-        }
-        if let Some(h) = noisy {
-            painter.line(steps(h, &to, true, 1.0), Stroke::new(1.5, NOISE));
-        }
-        let response = response
-            .on_hover_text("Click a bin to replay one of its trials; click again for the next.");
-        let mut picked = None;
-        if response.clicked()
-            && let Some(pos) = response.interact_pointer_pos()
-        {
-            let theta =
-                (-60.0 + 120.0 * f64::from((pos.x - plot.left()) / plot.width())).to_radians();
-            let edges = &stats.theta_all.edges;
-            let bin = edges.windows(2).position(|e| (e[0]..e[1]).contains(&theta));
-            if let Some(bin) = bin {
-                let inside: Vec<u64> = ensemble
-                    .used()
-                    .filter(|t| (edges[bin]..edges[bin + 1]).contains(&t.theta))
-                    .map(|t| t.index)
-                    .collect();
-                let k = match self.picked_bin {
-                    Some((b, k)) if b == bin => k + 1,
-                    _ => 0,
-                };
-                self.picked_bin = Some((bin, k));
-                if !inside.is_empty() {
-                    picked = Some(inside[k % inside.len()]);
-                }
-            }
-        }
-        if let Some(r) = &self.reference {
-            // Scaled to this run's number of trials, so the shapes compare.
-            let scale = stats.used as f64 / r.trials.max(1) as f64;
-            let line = steps(&r.theta_all, &to, true, scale);
-            painter.extend(egui::Shape::dashed_line(
-                &line,
-                Stroke::new(1.5, REFERENCE),
-                5.0,
-                3.0,
-            ));
-        }
-        ui.horizontal_wrapped(|ui| {
-            ui.colored_label(Color32::from_gray(150), "grey bars: all");
-            ui.colored_label(LEFT, "— head, left side");
-            ui.colored_label(RIGHT, "— head, right side");
-            ui.colored_label(BODY, "— body only");
-            if self.noise {
-                ui.colored_label(NOISE, "— all, with placement noise");
-            }
-            if self.reference.is_some() {
-                ui.colored_label(REFERENCE, "- - reference (scaled to this run)");
-            }
-        });
         // |theta| against omega tau_max, with the fit.
-        let head: Vec<(f64, f64)> = ensemble
+        let head: Vec<(u64, f64, f64)> = ensemble
             .used()
             .filter(|t| t.interaction == Interaction::Head)
-            .map(|t| (omega * t.tau_max, t.theta.abs().to_degrees()))
+            .map(|t| (t.index, omega * t.tau_max, t.theta.abs().to_degrees()))
             .collect();
-        let xmax = head.iter().map(|p| p.0).fold(1.0, f64::max);
-        let ymax = head.iter().map(|p| p.1).fold(5.0, f64::max);
-        let (painter, _, to, _) = axes(
+        let fit = stats.theta_vs_omega_tau;
+        let xmax = head.iter().map(|p| p.1).fold(1.0, f64::max);
+        Chart::new(
+            "turn_vs_contact",
+            "omega tau_max (rad)",
+            "|theta| (degrees)",
+        )
+        .show(
             ui,
-            size,
-            (0.0, xmax),
-            (0.0, ymax),
-            ("omega tau_max (rad)", "|theta| (degrees), head trials"),
+            exports,
+            || {
+                let mut table = Table::new(&["trial", "omega_tau_max_rad", "abs_theta_deg"]);
+                for &(index, x, y) in &head {
+                    table.row(&[index as f64, x, y]);
+                }
+                table
+            },
+            |plot| plot.include_x(0.0).include_y(0.0),
+            |plot| {
+                let points: Vec<[f64; 2]> = head.iter().map(|p| [p.1, p.2]).collect();
+                plot.points(Points::new("head trials", points).color(RIGHT).radius(2.0));
+                if let Some(fit) = &fit {
+                    let line = |x: f64| (fit.intercept + fit.slope * x).to_degrees();
+                    plot.line(
+                        Line::new("fit", vec![[0.0, line(0.0)], [xmax, line(xmax)]])
+                            .color(FIT)
+                            .width(1.5),
+                    );
+                }
+            },
         );
-        for &(x, y) in &head {
-            painter.circle_filled(to(x, y), 2.0, RIGHT);
-        }
-        if let Some(fit) = &stats.theta_vs_omega_tau {
-            let line = |x: f64| (fit.intercept + fit.slope * x).to_degrees();
-            painter.line_segment(
-                [to(0.0, line(0.0)), to(xmax, line(xmax))],
-                Stroke::new(1.5, ui.visuals().strong_text_color()),
-            );
+        if let Some(fit) = &fit {
             ui.label(format!(
                 "Fit: |theta| = {:.1}° + {:.1}° per rad of omega tau (r = {:.2}, {} trials): the \
                  longer the head is held, the more the robot turns.",
@@ -382,18 +276,26 @@ impl ResultsView {
             ));
         }
         // tau_max.
-        let top = stats.tau_max.counts.iter().copied().fold(1.0, f64::max);
-        let (painter, _, to, _) = axes(
+        let tau = &stats.tau_max;
+        Chart::new("tau_max", "tau_max (s)", "head trials per 0.1 s bin").show(
             ui,
-            size,
-            (0.0, 5.0),
-            (0.0, top),
-            ("tau_max (s)", "head trials per 0.1 s bin"),
+            exports,
+            || {
+                let mut table = Table::new(&["tau_low_s", "tau_high_s", "head_trials"]);
+                for (edge, count) in tau.edges.windows(2).zip(&tau.counts) {
+                    table.row(&[edge[0], edge[1], *count]);
+                }
+                table
+            },
+            |plot| plot.include_x(0.0).include_y(0.0),
+            |plot| {
+                plot.bar_chart(
+                    BarChart::new("head trials", bars(tau, |t| t, RIGHT.gamma_multiply(0.7)))
+                        .color(RIGHT)
+                        .element_formatter(bin_reading("s", 1)),
+                );
+            },
         );
-        for (edge, count) in stats.tau_max.edges.windows(2).zip(&stats.tau_max.counts) {
-            let r = Rect::from_two_pos(to(edge[0], 0.0), to(edge[1], *count));
-            painter.rect_filled(r, 0.0, RIGHT.gamma_multiply(0.7));
-        }
         if let Some(t) = &stats.tau_max_70 {
             ui.label(format!(
                 "tau_max,70 = {:.2} s [{:.2}, {:.2}]",
@@ -406,4 +308,102 @@ impl ResultsView {
         }
         picked
     }
+}
+
+/// The theta histogram, split by the side hit, with the placement noise and the pinned
+/// reference when shown. Returns the trial picked by a click on a bin.
+fn theta_chart(
+    ui: &mut egui::Ui,
+    ensemble: &Ensemble,
+    (stats, noisy): (&Statistics, Option<&Histogram>),
+    (reference, picked_bin): (Option<&Reference>, &mut Option<(usize, usize)>),
+    exports: &mut Vec<Export>,
+) -> Option<u64> {
+    let reference = reference.map(|r| {
+        // Scaled to this run's number of trials, so the shapes compare.
+        (&r.theta_all, stats.used as f64 / r.trials.max(1) as f64)
+    });
+    let series = [
+        ("head_left", &stats.theta_head_left),
+        ("head_right", &stats.theta_head_right),
+        ("body_only", &stats.theta_body_only),
+    ];
+    let shown = Chart::new("theta", "theta (degrees)", "trials per 2° bin")
+        .hint("Click a bin to replay one of its trials; click again for the next.")
+        .show(
+            ui,
+            exports,
+            || {
+                let mut columns = vec!["theta_low_deg", "theta_high_deg", "all"];
+                columns.extend(series.iter().map(|s| s.0));
+                columns.extend(noisy.map(|_| "all_with_placement_noise"));
+                columns.extend(reference.map(|_| "reference_scaled"));
+                let mut table = Table::new(&columns);
+                let all = &stats.theta_all;
+                for (k, edge) in all.edges.windows(2).enumerate() {
+                    let mut row = vec![edge[0].to_degrees(), edge[1].to_degrees(), all.counts[k]];
+                    row.extend(series.iter().map(|s| s.1.counts[k]));
+                    row.extend(noisy.map(|h| h.counts[k]));
+                    row.extend(reference.map(|(h, scale)| h.counts[k] * scale));
+                    table.row(&row);
+                }
+                table
+            },
+            |plot| plot.include_x(-60.0).include_x(60.0).include_y(0.0),
+            |plot| {
+                plot.bar_chart(
+                    BarChart::new(
+                        "all",
+                        bars(&stats.theta_all, f64::to_degrees, ALL.gamma_multiply(0.6)),
+                    )
+                    .color(ALL)
+                    .element_formatter(bin_reading("°", 0)),
+                );
+                for ((name, h), colour) in [
+                    ("head, left side", &stats.theta_head_left),
+                    ("head, right side", &stats.theta_head_right),
+                    ("body only", &stats.theta_body_only),
+                ]
+                .into_iter()
+                .zip([LEFT, RIGHT, BODY])
+                {
+                    plot.line(Line::new(name, steps(h, 1.0)).color(colour).width(1.5));
+                }
+                if let Some(h) = noisy {
+                    plot.line(
+                        Line::new("all, with placement noise", steps(h, 1.0))
+                            .color(NOISE)
+                            .width(1.5),
+                    );
+                }
+                if let Some((h, scale)) = reference {
+                    plot.line(
+                        Line::new("reference (scaled to this run)", steps(h, scale))
+                            .color(REFERENCE)
+                            .width(1.5)
+                            .style(LineStyle::dashed_loose()),
+                    );
+                }
+                plot.response()
+                    .clicked()
+                    .then(|| plot.pointer_coordinate())
+                    .flatten()
+            },
+        );
+    let theta = shown.inner?.x.to_radians();
+    let edges = &stats.theta_all.edges;
+    let bin = edges
+        .windows(2)
+        .position(|e| (e[0]..e[1]).contains(&theta))?;
+    let inside: Vec<u64> = ensemble
+        .used()
+        .filter(|t| (edges[bin]..edges[bin + 1]).contains(&t.theta))
+        .map(|t| t.index)
+        .collect();
+    let k = match *picked_bin {
+        Some((b, k)) if b == bin => k + 1,
+        _ => 0,
+    };
+    *picked_bin = Some((bin, k));
+    (!inside.is_empty()).then(|| inside[k % inside.len()])
 }

@@ -2,13 +2,14 @@
 //! states `(eta, phi)` of one post, with the forbidden region in grey, and the ensemble's
 //! simulated head collisions on the same axes and colour scale, added as trials finish.
 
-use egui::{Color32, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2};
+use crate::chart::{Chart, Export, Table};
+use egui::Color32;
+use egui_plot::{HoverPosition, MarkerShape, PlotImage, PlotPoint, Points};
 use sim::experiment::ensemble::Ensemble;
 use sim::experiment::trial::{Interaction, Setup};
 use sim::glam::DVec2;
 use sim::model::particle::{Cell, Drive, StateMap};
 use sim::{PhysicsConfig, Post};
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The map's resolution here: enough to read, cheap enough to build in a frame or two.
 const ETA_BINS: usize = 180;
@@ -46,6 +47,20 @@ impl Default for StatesView {
             last_path: None,
         }
     }
+}
+
+/// A simulated head collision's state, in degrees, and its `omega tau_max`.
+struct HeadState {
+    index: u64,
+    eta: f64,
+    phi: f64,
+    omega_tau: f64,
+}
+
+/// The model's cell at `(eta, phi)` in degrees.
+fn model_at(map: &StateMap, eta: f64, phi: f64) -> Cell {
+    let (column, row) = map.cell_of(eta.to_radians(), phi.to_radians());
+    map.cells[row * map.eta_bins + column]
 }
 
 fn colour(cell: Cell, top: f64) -> Color32 {
@@ -150,8 +165,8 @@ impl StatesView {
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
-        setup: &Setup,
-        ensemble: Option<&Ensemble>,
+        (setup, ensemble): (&Setup, Option<&Ensemble>),
+        exports: &mut Vec<Export>,
     ) -> Option<u64> {
         self.ensure(ui.ctx(), setup);
         ui.label(
@@ -181,74 +196,11 @@ impl StatesView {
                 return None;
             }
         };
-        let width = ui.available_width().clamp(240.0, 560.0);
-        let margin = Vec2::new(44.0, 30.0);
-        let size = Vec2::new(width, width / 2.0 + margin.y);
-        let (response, painter) = ui.allocate_painter(size, Sense::click());
-        let plot = Rect::from_min_max(
-            response.rect.min + Vec2::new(margin.x, 4.0),
-            response.rect.max - Vec2::new(6.0, margin.y),
-        );
-        let to = |eta: f64, phi: f64| {
-            Pos2::new(
-                plot.left() + ((eta + PI) / TAU) as f32 * plot.width(),
-                plot.bottom() - ((phi + FRAC_PI_2) / PI) as f32 * plot.height(),
-            )
-        };
-        let visuals = ui.visuals();
-        if self.show_model {
-            painter.image(
-                model.texture.id(),
-                plot,
-                Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
-                Color32::WHITE,
-            );
-        } else {
-            painter.rect_filled(plot, 0.0, visuals.extreme_bg_color);
-        }
-        painter.rect_stroke(
-            plot,
-            0.0,
-            Stroke::new(1.0, visuals.strong_text_color()),
-            StrokeKind::Outside,
-        );
-        let text = visuals.text_color();
-        let font = egui::FontId::proportional(11.0);
-        for deg in [-180, -90, 0, 90, 180] {
-            let p = to(f64::from(deg).to_radians(), -FRAC_PI_2);
-            painter.text(
-                p + Vec2::new(0.0, 3.0),
-                egui::Align2::CENTER_TOP,
-                format!("{deg}°"),
-                font.clone(),
-                text,
-            );
-        }
-        for deg in [-90, -45, 0, 45, 90] {
-            let p = to(-PI, f64::from(deg).to_radians());
-            painter.text(
-                p - Vec2::new(4.0, 0.0),
-                egui::Align2::RIGHT_CENTER,
-                format!("{deg}°"),
-                font.clone(),
-                text,
-            );
-        }
-        painter.text(
-            Pos2::new(plot.center().x, response.rect.bottom()),
-            egui::Align2::CENTER_BOTTOM,
-            "wave phase eta",
-            font.clone(),
-            text,
-        );
-        let mut trials = 0;
-        let mut points: Vec<(Pos2, u64)> = Vec::new();
+        let mut heads: Vec<HeadState> = Vec::new();
         if self.show_trials
             && let Some(ensemble) = ensemble
         {
             let omega = setup.physics.gait.omega();
-            // A light outline keeps the points visible on the dark end of the map.
-            let outline = Stroke::new(1.0, Color32::WHITE);
             for t in ensemble
                 .used()
                 .filter(|t| t.interaction == Interaction::Head)
@@ -257,48 +209,118 @@ impl StatesView {
                     continue;
                 };
                 let (eta, phi) = sim::experiment::measure::reflect_state(eta, phi);
-                let [r, g, b] = sim::io::palette::ramp(omega * t.tau_max / model.top);
-                let at = to(eta, phi);
-                points.push((at, t.index));
-                let square = Rect::from_center_size(at, Vec2::splat(6.0));
-                painter.rect(
-                    square,
-                    0.0,
-                    Color32::from_rgb(r, g, b),
-                    outline,
-                    StrokeKind::Middle,
-                );
-                trials += 1;
+                heads.push(HeadState {
+                    index: t.index,
+                    eta: eta.to_degrees(),
+                    phi: phi.to_degrees(),
+                    omega_tau: omega * t.tau_max,
+                });
             }
         }
-        let clicked = response
-            .interact_pointer_pos()
-            .filter(|_| response.clicked())
-            .and_then(|at| {
-                points
-                    .iter()
-                    .map(|(p, i)| (p.distance(at), *i))
-                    .filter(|(d, _)| *d <= 8.0)
-                    .min_by(|a, b| a.0.total_cmp(&b.0))
-                    .map(|(_, i)| i)
-            });
-        if let Some(pointer) = response.hover_pos()
-            && plot.contains(pointer)
-        {
-            let eta = -PI + f64::from((pointer.x - plot.left()) / plot.width()) * TAU;
-            let phi = -FRAC_PI_2 + f64::from((plot.bottom() - pointer.y) / plot.height()) * PI;
-            let (column, row) = model.map.cell_of(eta, phi);
-            let what = match model.map.cells[row * model.map.eta_bins + column] {
-                Cell::Forbidden => "forbidden".to_string(),
-                Cell::Pinned => "still pinned when the drive ends".to_string(),
-                Cell::Duration(w) => format!("model omega tau = {w:.2} rad"),
-            };
-            response.on_hover_text(format!(
-                "eta = {:.0}°, phi = {:.0}°: {what}. Click a trial's square to replay it.",
-                eta.to_degrees(),
-                phi.to_degrees()
-            ));
-        }
+        let trials = heads.len();
+        let width = ui.available_width().clamp(240.0, 560.0);
+        let (map, top, texture) = (&model.map, model.top, model.texture.id());
+        let show_model = self.show_model;
+        let shown = Chart::new(
+            "collision_states",
+            "wave phase eta (degrees)",
+            "phi (degrees)",
+        )
+        .height(width / 2.0 + 40.0)
+        .hint("Click a trial's square to replay it.")
+        .show(
+            ui,
+            exports,
+            || {
+                let mut table = Table::new(&[
+                    "trial",
+                    "eta_deg",
+                    "phi_deg",
+                    "omega_tau_max_rad",
+                    "model_omega_tau_rad",
+                ]);
+                for h in &heads {
+                    let model = match model_at(map, h.eta, h.phi) {
+                        Cell::Duration(w) => w,
+                        Cell::Forbidden => f64::NAN,
+                        Cell::Pinned => f64::INFINITY,
+                    };
+                    table.row(&[h.index as f64, h.eta, h.phi, h.omega_tau, model]);
+                }
+                table
+            },
+            |plot| {
+                plot.include_x(-180.0)
+                    .include_x(180.0)
+                    .include_y(-90.0)
+                    .include_y(90.0)
+                    .show_grid(false)
+                    .label_formatter(move |at| {
+                        let (eta, phi) = match at {
+                            HoverPosition::NearDataPoint { position, .. }
+                            | HoverPosition::Elsewhere { position } => (position.x, position.y),
+                        };
+                        let what = match model_at(map, eta, phi) {
+                            Cell::Forbidden => "forbidden".to_string(),
+                            Cell::Pinned => "still pinned when the drive ends".to_string(),
+                            Cell::Duration(w) => format!("model omega tau = {w:.2} rad"),
+                        };
+                        Some(format!("eta = {eta:.0}°, phi = {phi:.0}°: {what}"))
+                    })
+            },
+            |plot| {
+                if show_model {
+                    plot.image(PlotImage::new(
+                        "particle model",
+                        texture,
+                        PlotPoint::new(0.0, 0.0),
+                        egui::vec2(360.0, 180.0),
+                    ));
+                }
+                // The trials in the map's colours, a few shades apart, each over a light
+                // square that keeps it visible on the dark end of the map.
+                const SHADES: usize = 12;
+                let all: Vec<[f64; 2]> = heads.iter().map(|h| [h.eta, h.phi]).collect();
+                plot.points(
+                    Points::new("simulated head collisions", all)
+                        .shape(MarkerShape::Square)
+                        .color(Color32::WHITE)
+                        .radius(6.0)
+                        .id("trials' outline"),
+                );
+                let mut by_shade = vec![Vec::new(); SHADES];
+                for h in &heads {
+                    let shade = ((h.omega_tau / top).clamp(0.0, 1.0) * (SHADES - 1) as f64).round()
+                        as usize;
+                    by_shade[shade].push([h.eta, h.phi]);
+                }
+                for (shade, at) in by_shade.into_iter().enumerate() {
+                    let [r, g, b] = sim::io::palette::ramp(shade as f64 / (SHADES - 1) as f64);
+                    plot.points(
+                        Points::new("simulated head collisions", at)
+                            .shape(MarkerShape::Square)
+                            .color(Color32::from_rgb(r, g, b))
+                            .radius(4.2)
+                            .id(("trials", shade)),
+                    );
+                }
+                let clicked = plot.response().clicked();
+                let pointer = plot.pointer_coordinate();
+                pointer.filter(|_| clicked).and_then(|at| {
+                    let at = plot.screen_from_plot(at);
+                    heads
+                        .iter()
+                        .map(|h| {
+                            let p = plot.screen_from_plot(PlotPoint::new(h.eta, h.phi));
+                            (p.distance(at), h.index)
+                        })
+                        .filter(|(d, _)| *d <= 8.0)
+                        .min_by(|a, b| a.0.total_cmp(&b.0))
+                        .map(|(_, i)| i)
+                })
+            },
+        );
+        let clicked = shown.inner;
         ui.horizontal(|ui| {
             ui.label("phi (vertical): impact location, left hits reflected onto the right.");
         });

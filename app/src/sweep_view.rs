@@ -3,8 +3,9 @@
 //! finishes, and the fit `theta_70 = (180/pi) D/d` with its 95 % prediction band. The gap being
 //! run shows as a hollow point at its running theta_70.
 
-use crate::results_view::axes;
-use egui::{Color32, Stroke};
+use crate::chart::{Chart, Export, Table};
+use egui::Color32;
+use egui_plot::{Line, LineStyle, Points};
 use sim::experiment::sweep::InverseGapFit;
 use sim::stats::Estimate;
 
@@ -102,6 +103,7 @@ impl SweepView {
         &mut self,
         ui: &mut egui::Ui,
         running: Option<(f64, f64, u64, u64)>,
+        exports: &mut Vec<Export>,
     ) -> Option<SweepAction> {
         let mut action = None;
         ui.label(
@@ -152,66 +154,107 @@ impl SweepView {
                 gap * 100.0
             ));
         }
-        self.plot(ui, running);
+        self.plot(ui, running, exports);
         action
     }
 
-    fn plot(&self, ui: &mut egui::Ui, running: Option<(f64, f64, u64, u64)>) {
-        let width = ui.available_width().clamp(240.0, 520.0);
+    fn plot(
+        &self,
+        ui: &mut egui::Ui,
+        running: Option<(f64, f64, u64, u64)>,
+        exports: &mut Vec<Export>,
+    ) {
         let fit = self.fit();
-        let highest = self
+        // Up to the highest interval (the band runs far higher at narrow gaps).
+        let top = self
             .points
             .iter()
             .map(|p| p.theta_70.high.to_degrees())
             .chain(running.map(|r| r.1))
-            .fold(10.0, f64::max);
-        let (painter, plot, to, _) = axes(
-            ui,
-            egui::vec2(width, 200.0),
-            (0.0, 22.0),
-            (0.0, (highest * 1.15).ceil()),
-            ("gap d (cm)", "theta_70 (degrees)"),
-        );
-        let painter = painter.with_clip_rect(plot);
-        if let Some(fit) = &fit {
-            let curve = |pick: fn((f64, f64, f64)) -> f64| -> Vec<egui::Pos2> {
-                (0..=80)
-                    .map(|k| 2.0 + 20.0 * f64::from(k) / 80.0)
-                    .map(|cm| to(cm, pick(fit.predict(cm / 100.0)).to_degrees()))
-                    .collect()
+            .fold(10.0, f64::max)
+            * 1.15;
+        let curve = |pick: fn((f64, f64, f64)) -> f64| -> Vec<[f64; 2]> {
+            let Some(fit) = &fit else {
+                return Vec::new();
             };
-            painter.line(curve(|p| p.0), Stroke::new(1.5, FIT));
-            for band in [curve(|p| p.1), curve(|p| p.2)] {
-                painter.extend(egui::Shape::dashed_line(
-                    &band,
-                    Stroke::new(1.0, FIT.gamma_multiply(0.7)),
-                    4.0,
-                    3.0,
-                ));
-            }
-        }
-        let text = ui.visuals().text_color();
-        for p in &self.points {
-            let x = p.gap * 100.0;
-            let t = &p.theta_70;
-            painter.line_segment(
-                [to(x, t.low.to_degrees()), to(x, t.high.to_degrees())],
-                Stroke::new(1.5, POINT),
+            (0..=80)
+                .map(|k| 2.0 + 20.0 * f64::from(k) / 80.0)
+                .map(|cm| [cm, pick(fit.predict(cm / 100.0)).to_degrees()])
+                // Kept to the chart, so that the chart's bounds follow the points.
+                .filter(|p| (0.0..=top).contains(&p[1]))
+                .collect()
+        };
+        let ink = ui.visuals().strong_text_color();
+        Chart::new("theta_70_vs_gap", "gap d (cm)", "theta_70 (degrees)")
+            .height(200.0)
+            .show(
+                ui,
+                exports,
+                || {
+                    let mut table =
+                        Table::new(&["gap_cm", "theta_70_deg", "low_deg", "high_deg", "trials"]);
+                    for p in &self.points {
+                        let t = &p.theta_70;
+                        table.row(&[
+                            p.gap * 100.0,
+                            t.value.to_degrees(),
+                            t.low.to_degrees(),
+                            t.high.to_degrees(),
+                            p.used as f64,
+                        ]);
+                    }
+                    table
+                },
+                |plot| {
+                    plot.include_x(0.0)
+                        .include_x(22.0)
+                        .include_y(0.0)
+                        .include_y(top)
+                },
+                |plot| {
+                    if fit.is_some() {
+                        plot.line(
+                            Line::new("(180/pi) D/d", curve(|p| p.0))
+                                .color(FIT)
+                                .width(1.5),
+                        );
+                        for band in [curve(|p| p.1), curve(|p| p.2)] {
+                            plot.line(
+                                Line::new("95 % prediction band", band)
+                                    .color(FIT.gamma_multiply(0.7))
+                                    .style(LineStyle::dashed_dense()),
+                            );
+                        }
+                    }
+                    for p in &self.points {
+                        let (x, t) = (p.gap * 100.0, &p.theta_70);
+                        plot.line(
+                            Line::new(
+                                "95 % bootstrap interval",
+                                vec![[x, t.low.to_degrees()], [x, t.high.to_degrees()]],
+                            )
+                            .color(POINT)
+                            .width(1.5),
+                        );
+                    }
+                    let done: Vec<[f64; 2]> = self
+                        .points
+                        .iter()
+                        .map(|p| [p.gap * 100.0, p.theta_70.value.to_degrees()])
+                        .collect();
+                    plot.points(Points::new("theta_70", done).color(POINT).radius(4.0));
+                    if let Some((gap, theta, done, _)) = running
+                        && done > 0
+                    {
+                        plot.points(
+                            Points::new("the gap being run, so far", vec![[gap * 100.0, theta]])
+                                .filled(false)
+                                .color(ink)
+                                .radius(5.0),
+                        );
+                    }
+                },
             );
-            painter.circle_filled(to(x, t.value.to_degrees()), 4.0, POINT);
-        }
-        if let Some((gap, theta, done, _)) = running
-            && done > 0
-        {
-            painter.circle_stroke(to(gap * 100.0, theta), 5.0, Stroke::new(1.5, text));
-        }
-        ui.horizontal_wrapped(|ui| {
-            ui.colored_label(POINT, "• theta_70, 95 % bootstrap interval");
-            ui.colored_label(FIT, "— (180/pi) D/d, - - 95 % prediction band");
-            if running.is_some() {
-                ui.label("hollow circle: the gap being run, so far");
-            }
-        });
         match (&fit, self.points.len()) {
             (Some(fit), n) => {
                 ui.label(format!(

@@ -9,6 +9,7 @@ mod robot;
 
 use camera::SCALES;
 pub use camera::{Bounds, Camera};
+pub use robot::{FORCE, HEAD};
 
 use crate::post_editor::PostEditor;
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
@@ -186,7 +187,7 @@ pub fn show(
     // The head's trail, under the robot.
     if scene.trail.len() > 1 {
         let points: Vec<Pos2> = scene.trail.iter().map(|p| to(*p)).collect();
-        painter.add(Shape::line(points, Stroke::new(1.5, robot::HEAD)));
+        painter.add(Shape::line(points, Stroke::new(1.5, HEAD)));
     }
     let clicked = (!editing && response.clicked())
         .then(|| response.interact_pointer_pos())

@@ -7,6 +7,8 @@ use sim::glam::DVec2;
 
 /// The head segment's colour, and the trail's and the lit post's.
 pub const HEAD: Color32 = Color32::from_rgb(230, 120, 40);
+/// The colour of a contact force on a post, here and in the trial inspector's force chart.
+pub const FORCE: Color32 = crate::colours::rgb(sim::io::palette::okabe_ito::PURPLE);
 
 /// Points round a rounded rectangle centred on `mid`, its long axis along `axis`, with half
 /// sizes `along` and `across` and corners of `radius`, in world coordinates.
@@ -145,7 +147,7 @@ pub fn forces(
         let f = sim.ground_force(k) * FORCE_ARROW_M_PER_N;
         arrow(painter, (to(centre), to(centre + f)), ground, 7.0);
     }
-    let ink = Stroke::new(3.0, visuals.strong_text_color());
+    let ink = Stroke::new(3.0, FORCE);
     for contact in sim.contacts() {
         // The post's share: the opposite of the force on the segment.
         let on_post = -contact.force;

@@ -67,11 +67,6 @@ pub(super) enum Command {
         /// Trials per gap.
         trials: u64,
     },
-    /// Save `rect` (points) of the viewport, a window as drawn, as the PNG file `name`.
-    SavePng {
-        /// The file's name.
-        name: &'static str,
-        /// The window's rectangle.
-        rect: egui::Rect,
-    },
+    /// Save a window or a chart as PNG, or a chart's numbers as CSV.
+    Export(crate::chart::Export),
 }

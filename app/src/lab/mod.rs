@@ -17,6 +17,7 @@ mod scene;
 mod status;
 mod windows;
 
+use crate::chart::Export;
 use crate::keep::Keeper;
 use crate::link::Follower;
 use crate::post_editor::PostEditor;
@@ -321,7 +322,12 @@ impl LabApp {
                 Command::StartSweep { gaps, trials } => {
                     runs.start_sweep(ctx, gaps, trials, state, &mut self.windows.sweep, said);
                 }
-                Command::SavePng { name, rect } => self.snapshot.request(ctx, name, rect),
+                Command::Export(Export::Png { name, rect }) => {
+                    self.snapshot.request(ctx, &name, rect);
+                }
+                Command::Export(Export::Csv { name, text }) => {
+                    save_file((&mut self.save, said), &name, text.as_bytes(), "text/csv");
+                }
             }
         }
         // What they changed shows on the next frame.
@@ -353,6 +359,11 @@ impl LabApp {
         crate::link::to_query(&self.state.config, false)
     }
 
+    /// How many trials the results view's statistics count, once it has shown them.
+    pub fn results_used(&self) -> Option<usize> {
+        self.windows.results.used()
+    }
+
     /// The sweep's finished gaps so far: the gap between post surfaces (m) and theta_70 (rad)
     /// with its bootstrap interval.
     pub fn sweep_points(&self) -> Vec<(f64, sim::stats::Estimate)> {
@@ -377,12 +388,13 @@ impl LabApp {
         let Some((name, png)) = self.snapshot.take(ctx.pixels_per_point()) else {
             return;
         };
-        let saved = png.and_then(|bytes| match &mut self.save {
-            Some(save) => save(&name, &bytes, "image/png"),
-            None => Err("this host cannot save files".into()),
-        });
-        match saved {
-            Ok(said) => self.messages.notice = Some(said),
+        match png {
+            Ok(bytes) => save_file(
+                (&mut self.save, &mut self.messages),
+                &name,
+                &bytes,
+                "image/png",
+            ),
             Err(why) => self.messages.message = Some(format!("{name} was not saved: {why}")),
         }
     }
@@ -528,5 +540,22 @@ impl eframe::App for LabApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.state);
         self.runs.flush_kept();
+    }
+}
+
+/// Saves the file `name` through the host's `save`, and says how it went in `said`.
+fn save_file(
+    (save, said): (&mut Option<SaveFile>, &mut Messages),
+    name: &str,
+    bytes: &[u8],
+    mime: &str,
+) {
+    let saved = match save {
+        Some(save) => save(name, bytes, mime),
+        None => Err("this host cannot save files".into()),
+    };
+    match saved {
+        Ok(notice) => said.notice = Some(notice),
+        Err(why) => said.message = Some(format!("{name} was not saved: {why}")),
     }
 }

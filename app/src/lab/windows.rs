@@ -4,6 +4,7 @@
 
 use super::command::Command;
 use super::runs::{Reference, Runs};
+use crate::chart::Export;
 use crate::inspector::Inspector;
 use crate::learn::Learn;
 use crate::live_ensemble::LiveEnsemble;
@@ -103,6 +104,7 @@ impl Windows {
         commands: &mut Vec<Command>,
     ) {
         let mut open = true;
+        let mut exports = Vec::new();
         // Over the arena's right-hand side, clear of the controls.
         let picked = placed(
             "Collision states",
@@ -113,9 +115,11 @@ impl Windows {
             &mut open,
         )
         .show(ctx, |ui| match setup {
-            Ok(setup) => self
-                .states
-                .ui(ui, setup, ensemble.map(LiveEnsemble::ensemble)),
+            Ok(setup) => self.states.ui(
+                ui,
+                (setup, ensemble.map(LiveEnsemble::ensemble)),
+                &mut exports,
+            ),
             Err(why) => {
                 ui.colored_label(ui.visuals().error_fg_color, why);
                 None
@@ -123,6 +127,7 @@ impl Windows {
         })
         .and_then(|r| r.inner)
         .flatten();
+        commands.extend(exports.into_iter().map(Command::Export));
         if !open {
             commands.push(Command::Close(View::States));
         }
@@ -139,6 +144,7 @@ impl Windows {
         commands: &mut Vec<Command>,
     ) {
         let mut open = true;
+        let mut exports = Vec::new();
         placed(
             "Remapping",
             ctx,
@@ -161,6 +167,7 @@ impl Windows {
                         ui,
                         (&single.setup, &single.ensemble),
                         (run.setup(), run.ensemble()),
+                        &mut exports,
                     );
                 }
                 (Some(_), Some(_)) => {
@@ -185,6 +192,7 @@ impl Windows {
                 }
             }
         });
+        commands.extend(exports.into_iter().map(Command::Export));
         if !open {
             commands.push(Command::Close(View::Remap));
         }
@@ -198,6 +206,7 @@ impl Windows {
     ) {
         let mut open = true;
         let mut save_png = false;
+        let mut exports = Vec::new();
         let shown = placed(
             "Results",
             ctx,
@@ -209,9 +218,12 @@ impl Windows {
         .show(ctx, |ui| {
             save_png = save_png_button(ui, ensemble.is_some(), "results.png");
             match ensemble {
-                Some(run) => self
-                    .results
-                    .ui(ui, run.setup(), run.ensemble(), run.finished()),
+                Some(run) => self.results.ui(
+                    ui,
+                    (run.setup(), run.ensemble()),
+                    run.finished(),
+                    &mut exports,
+                ),
                 None => {
                     ui.label("Run an ensemble: its distributions build up here as trials finish.");
                     None
@@ -219,11 +231,12 @@ impl Windows {
             }
         });
         if save_png && let Some(window) = &shown {
-            commands.push(Command::SavePng {
-                name: "results.png",
+            exports.push(Export::Png {
+                name: "results.png".into(),
                 rect: window.response.rect,
             });
         }
+        commands.extend(exports.into_iter().map(Command::Export));
         let picked = shown.and_then(|r| r.inner).flatten();
         if !open {
             commands.push(Command::Close(View::Results));
@@ -241,6 +254,7 @@ impl Windows {
     ) {
         let mut open = true;
         let mut save_png = false;
+        let mut exports = Vec::new();
         let shown = placed(
             "Sweep",
             ctx,
@@ -251,14 +265,15 @@ impl Windows {
         )
         .show(ctx, |ui| {
             save_png = save_png_button(ui, !self.sweep.points().is_empty(), "sweep.png");
-            self.sweep.ui(ui, running)
+            self.sweep.ui(ui, running, &mut exports)
         });
         if save_png && let Some(window) = &shown {
-            commands.push(Command::SavePng {
-                name: "sweep.png",
+            exports.push(Export::Png {
+                name: "sweep.png".into(),
                 rect: window.response.rect,
             });
         }
+        commands.extend(exports.into_iter().map(Command::Export));
         let action = shown.and_then(|r| r.inner).flatten();
         if !open {
             commands.push(Command::Close(View::Sweep));
@@ -276,6 +291,7 @@ impl Windows {
 /// The replayed trial's inspector; closing it stops the replay.
 fn inspector_window(ctx: &egui::Context, replay: &Inspector, commands: &mut Vec<Command>) {
     let mut open = true;
+    let mut exports = Vec::new();
     placed(
         "Trial inspector",
         ctx,
@@ -284,7 +300,8 @@ fn inspector_window(ctx: &egui::Context, replay: &Inspector, commands: &mut Vec<
         460.0,
         &mut open,
     )
-    .show(ctx, |ui| replay.ui(ui));
+    .show(ctx, |ui| replay.ui(ui, &mut exports));
+    commands.extend(exports.into_iter().map(Command::Export));
     if !open {
         commands.push(Command::StopReplay);
     }
