@@ -112,9 +112,11 @@ impl<'l> Chart<'l> {
         let (shown, rect) = (scoped.inner, scoped.response.rect.expand(4.0));
         ui.horizontal_wrapped(|ui| {
             let png = format!("{}.png", self.name);
+            let title = self.name.replace('_', " ");
             if ui
                 .small_button("PNG")
                 .on_hover_text(format!("This chart as drawn, as {png}."))
+                .accessible_name(format!("Save the {title} chart as PNG"))
                 .clicked()
             {
                 exports.push(Export::Png { name: png, rect });
@@ -123,6 +125,7 @@ impl<'l> Chart<'l> {
             if ui
                 .small_button("CSV")
                 .on_hover_text(format!("This chart's numbers, as {csv}."))
+                .accessible_name(format!("Save the {title} chart's numbers as CSV"))
                 .clicked()
             {
                 exports.push(Export::Csv {

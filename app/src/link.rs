@@ -82,6 +82,7 @@ pub fn from_query(query: &str) -> Startup {
             "run" => startup.run = true,
             "forces" => startup.forces = true,
             "projector" => startup.projector = true,
+            "speak" => startup.read_aloud = true,
             "learn" => match value.parse::<usize>() {
                 Ok(step) => startup.learn = Some(step),
                 Err(_) => {

@@ -24,21 +24,36 @@ fn slider(
     tip: &str,
 ) -> bool {
     let old = *value;
+    // The slider is given the value as shown: given more digits, it rounds them away itself
+    // and reports a change on every frame (which a screen reader would read out each time).
+    let mut shown = egui::emath::round_to_decimals(old, decimals);
     let changed = ui
         .add(
-            egui::Slider::new(value, range)
+            egui::Slider::new(&mut shown, range)
                 .text(text)
                 .fixed_decimals(decimals),
         )
         .on_hover_text(tip)
         .changed();
-    let shown = 0.5 * 10f64.powi(-(decimals as i32));
-    if changed && (*value - old).abs() > shown * (1.0 + 1e-9) {
+    let half_digit = 0.5 * 10f64.powi(-(decimals as i32));
+    if changed && (shown - old).abs() > half_digit * (1.0 + 1e-9) {
+        *value = shown;
         true
     } else {
-        *value = old;
         false
     }
+}
+
+/// Tells a screen reader a choice's name and what is chosen (egui's combo box says only that
+/// it is one).
+fn say_choice(response: &egui::Response, name: &str, chosen: &str) {
+    response.widget_info(|| {
+        egui::WidgetInfo::labeled(
+            egui::accesskit::Role::ComboBox,
+            true,
+            format!("{name}: {chosen}"),
+        )
+    });
 }
 
 /// Shows the controls for `physics` (and the post editor's, for custom posts); returns
@@ -187,7 +202,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     }
 
     let mut kind = physics.medium.to_string();
-    egui::ComboBox::from_label("ground")
+    let ground = egui::ComboBox::from_label("ground")
         .selected_text(kind.clone())
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut kind, "wheels".into(), "wheels")
@@ -201,6 +216,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
                     "A slender body in a viscous fluid: sideways drag only twice the lengthwise.",
                 );
         });
+    say_choice(&ground.response, "ground", &kind);
     physics.medium = match kind.as_str() {
         "granular" => Medium::Granular,
         "viscous" => Medium::Viscous {
@@ -212,11 +228,12 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
         },
     };
     let engine = &mut physics.integrator.engine;
-    egui::ComboBox::from_label("solver")
-        .selected_text(match engine {
-            Engine::Ideal => "ideal servos",
-            Engine::Rapier => "rapier2d servos",
-        })
+    let engine_name = |engine: &Engine| match engine {
+        Engine::Ideal => "ideal servos",
+        Engine::Rapier => "rapier2d servos",
+    };
+    let solver = egui::ComboBox::from_label("solver")
+        .selected_text(engine_name(engine))
         .show_ui(ui, |ui| {
             ui.selectable_value(engine, Engine::Ideal, "ideal servos")
                 .on_hover_text(
@@ -229,6 +246,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
                      to a fraction of a degree. More than ten times slower.",
                 );
         });
+    say_choice(&solver.response, "solver", engine_name(engine));
     if ui
         .button("Paper's defaults")
         .on_hover_text("Back to the paper's simulation set-up.")

@@ -27,6 +27,8 @@ pub struct Startup {
     pub forces: bool,
     /// Use the projector setting: large text and thick lines.
     pub projector: bool,
+    /// Read aloud the control that has the focus.
+    pub read_aloud: bool,
     /// The views to open (the link's `view=` keys).
     pub views: Views,
     /// With `run` and the sweep view: run the sweep at these gaps (m) instead of one ensemble.

@@ -37,11 +37,13 @@ fn every_results_chart_saves_its_numbers_as_csv() {
     harness.get_by_label_contains("(95 % bootstrap interval), over 10 trials");
     // The window settles its size over a few frames; clicks go where widgets are drawn.
     harness.run_steps(4);
-    let buttons = harness.query_all_by_label("CSV").count();
+    let buttons = harness
+        .query_all_by_label_contains("numbers as CSV")
+        .count();
     assert_eq!(buttons, 3, "theta, the turn against the contact, tau_max");
     for k in 0..buttons {
         harness
-            .query_all_by_label("CSV")
+            .query_all_by_label_contains("numbers as CSV")
             .nth(k)
             .expect("the chart's CSV button")
             .click();

@@ -153,6 +153,33 @@ test('the keyboard alone reaches Run ensemble, makes a prediction and runs it', 
   }
 });
 
+test('with Read aloud on, each control the Tab key reaches is spoken with its value and unit', async () => {
+  // The browser's speech, listened in on: what the lab asks it to say.
+  const init = () => {
+    window.spoken = [];
+    speechSynthesis.speak = (utterance) => window.spoken.push(utterance.text);
+  };
+  const { browser, page, problems } = await openLab('?speak', { init });
+  try {
+    await page.waitForTimeout(1000);
+    // With Read aloud on, egui lets Tab stop on labels too, so the set-up is further on.
+    for (let k = 0; k < 40; k += 1) {
+      const frame = Number(await canvasData(page, 'frames'));
+      await page.keyboard.press('Tab');
+      await untilData(page, 'frames', `Number(v) >= ${frame + 2}`, 10_000);
+    }
+    const spoken = await page.evaluate(() => window.spoken);
+    console.log(`spoken: ${spoken.join(' | ')}`);
+    assert.ok(spoken.length >= 10, `a control spoken at each press (${spoken.length})`);
+    assert.ok(spoken.some((s) => /post radius \(cm\).*2\.25/.test(s)), 'the post radius with its unit and value');
+    assert.ok(spoken.some((s) => /f \(Hz\).*0\.15/.test(s)), 'the frequency with its unit and value');
+    assert.ok(spoken.includes('ground: wheels: combo box'), 'the ground with what is chosen');
+    assert.deepEqual(problems, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 // The built page, served by this test so that it can take the server away.
 const DIST = fileURLToPath(new URL('../../target/dist/', import.meta.url));
 const TYPES = {

@@ -13,11 +13,13 @@ export const ARGS = [
 /// Opens the lab at `path` in a new browser (service workers blocked unless `options` say
 /// otherwise) and waits for its first frame. Collects console errors and page errors, and
 /// console warnings apart from the software renderer's own.
-export async function openLab(path = '', options = {}) {
+export async function openLab(path = '', { init, ...options } = {}) {
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
   const page = await browser.newPage({
     viewport: { width: 1280, height: 800 }, serviceWorkers: 'block', ...options,
   });
+  // A script to run in the page before its own (`options.init`), e.g. to listen in on an API.
+  if (init) await page.addInitScript(init);
   const problems = [];
   const warnings = [];
   page.on('console', (msg) => {

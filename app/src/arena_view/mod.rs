@@ -102,6 +102,10 @@ pub fn show(
     editor: Option<&mut PostEditor>,
 ) -> Shown {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+    let response = response.accessible_name(
+        "The arena: the robot, the posts and the ensemble's map, in cm. Drag to pan, pinch or \
+         scroll to zoom.",
+    );
     let rect = response.rect;
     let view = *camera;
     let to_world = move |p: Pos2| view.to_world(rect, p);

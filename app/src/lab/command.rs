@@ -34,6 +34,8 @@ pub(super) enum Command {
     SetSpeed(f64),
     /// Large text and thick lines (for a projector), or not.
     Projector(bool),
+    /// Read aloud the control that has the focus, or not.
+    ReadAloud(bool),
     /// The forces overlay on the robot, or not.
     ShowForces(bool),
     /// Pause (`true`) or play.

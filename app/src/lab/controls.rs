@@ -144,6 +144,18 @@ impl Controls<'_> {
         {
             commands.push(Command::Projector(projector));
         }
+        let mut read_aloud = state.read_aloud;
+        if ui
+            .checkbox(&mut read_aloud, "Read aloud what has the focus")
+            .on_hover_text(
+                "Speaks each control as Tab reaches it or its value changes: its name, its \
+                 value and its unit (the browser's speech; a screen reader cannot read the \
+                 canvas itself).",
+            )
+            .changed()
+        {
+            commands.push(Command::ReadAloud(read_aloud));
+        }
     }
 }
 
@@ -186,7 +198,7 @@ fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Co
     if ui
         .add(
             egui::Slider::new(&mut speed, 1.0..=20.0)
-                .text("× real time")
+                .text("playback speed (× real time)")
                 .logarithmic(true),
         )
         .on_hover_text("Simulated seconds per real second.")
@@ -240,11 +252,11 @@ fn ensemble_controls(
             .on_hover_text("How many collisions to run. More trials, smoother maps.")
             .changed();
         ui.horizontal(|ui| {
-            changed |= ui
+            let seed_box = ui
                 .add(egui::DragValue::new(&mut seed).range(0..=u64::MAX))
-                .on_hover_text("The same seed places the robot at the same starts.")
-                .changed();
-            ui.label("seed");
+                .on_hover_text("The same seed places the robot at the same starts.");
+            changed |= seed_box.changed();
+            seed_box.labelled_by(ui.label("seed").id);
             if ui
                 .checkbox(&mut grid, "even grid")
                 .on_hover_text("Starts on an even grid over the box instead of at random.")

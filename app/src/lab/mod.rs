@@ -144,6 +144,7 @@ impl LabApp {
         let mut state: State = saved.unwrap_or_default();
         state.forces |= startup.forces;
         state.projector |= startup.projector;
+        state.read_aloud |= startup.read_aloud;
         // A link to a view or a replay shows that, not the first visit's Learn panel over it.
         if !startup.views.is_empty() || startup.replay.is_some() {
             state.learn_open = false;
@@ -283,6 +284,7 @@ impl LabApp {
                 }
                 Command::SetSpeed(speed) => state.speed = speed,
                 Command::Projector(on) => state.projector = on,
+                Command::ReadAloud(on) => state.read_aloud = on,
                 Command::ShowForces(on) => state.forces = on,
                 Command::Pause(paused) => runs.paused = paused,
                 Command::Step => runs.step_once = true,
@@ -427,6 +429,10 @@ impl LabApp {
         };
         if ctx.zoom_factor() != zoom {
             ctx.set_zoom_factor(zoom);
+        }
+        if ctx.options(|o| o.screen_reader) != self.state.read_aloud {
+            let on = self.state.read_aloud;
+            ctx.options_mut(|o| o.screen_reader = on);
         }
         let narrow = layout::is_narrow(&ctx);
         let (width, height) = (ctx.content_rect().width(), ctx.content_rect().height());

@@ -20,6 +20,9 @@ pub(super) struct State {
     pub forces: bool,
     /// Ask for a prediction before each ensemble run from its button.
     pub ask_first: bool,
+    /// Read aloud the control that has the focus or changed (egui's screen reader; on the
+    /// web, through the browser's speech synthesis).
+    pub read_aloud: bool,
 }
 
 /// How much larger everything is drawn in the projector setting.
@@ -38,6 +41,7 @@ impl Default for State {
             projector: false,
             forces: false,
             ask_first: true,
+            read_aloud: false,
         }
     }
 }
