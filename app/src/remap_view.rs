@@ -65,7 +65,7 @@ impl RemapView {
             "A row is periodic, every d + 2r = {:.1} cm. Its starts are repeated by whole \
              pitches to cover the single post's box, and each is coloured by the post its head \
              hit longest. A single-post start whose nearest row start hit a neighbouring post \
-             was replaced: black squares, joined to their replacement.",
+             was replaced: squares, joined to their replacement.",
             pitch * 100.0
         ));
         let head_trials = single
