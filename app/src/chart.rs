@@ -3,7 +3,7 @@
 //! double-click resets. Every chart has axis labels with units and a legend, and a row under
 //! it that saves the chart as drawn (PNG) and its numbers (CSV).
 
-use egui_plot::{Corner, Legend, Plot, PlotResponse, PlotUi};
+use egui_plot::{Corner, Legend, Plot, PlotResponse, PlotUi, log_grid_spacer};
 
 /// A file a chart asked to save: the lab carries it out after the frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -105,6 +105,10 @@ impl<'l> Chart<'l> {
             )
             // Room above the tallest bar for its reading.
             .set_margin_fraction(egui::vec2(0.05, 0.12))
+            // Marks at 1, 5, 25... times a power of ten: more labels than powers of ten alone
+            // give on a chart this small.
+            .x_grid_spacer(log_grid_spacer(5))
+            .y_grid_spacer(log_grid_spacer(5))
             // The wheel scrolls the window; Ctrl+wheel and pinches zoom.
             .allow_scroll(false);
         // The scope's rectangle holds the axes and their labels too, for the PNG.
