@@ -506,7 +506,18 @@ fn any_task_is_read_or_refused_by_the_worker_never_a_panic() {
     let mut read = 0;
     for case in 0..CASES {
         let index = s.next_u64() % (job.plan.trials + 2);
-        let real = serde_json::to_string(&ToWorker::Run(job.task(index))).expect("written");
+        let message = if case % 2 == 0 {
+            ToWorker::Job {
+                job: job.id,
+                plan: Box::new(job.plan.clone()),
+            }
+        } else {
+            ToWorker::Run {
+                job: job.id,
+                indices: vec![index, index + 1],
+            }
+        };
+        let real = serde_json::to_string(&message).expect("written");
         let text = match case % 5 {
             4 => real,
             _ => message_text(&mut s, case, &real),
@@ -515,11 +526,18 @@ fn any_task_is_read_or_refused_by_the_worker_never_a_panic() {
             panic!("case {case}: {text:?} panicked");
         };
         match told {
-            Ok(ToWorker::Run(task)) => {
+            Ok(message) => {
                 read += 1;
-                assert!(task.check().is_ok(), "case {case}");
-                let again = ToWorker::Run(task.clone()).to_json().expect("written");
-                assert_eq!(ToWorker::from_json(&again), Ok(ToWorker::Run(task)));
+                match &message {
+                    ToWorker::Job { plan, .. } => {
+                        assert!(app::pool::check_plan(plan).is_ok(), "case {case}");
+                    }
+                    ToWorker::Run { indices, .. } => {
+                        assert!(!indices.is_empty() && indices.len() <= app::pool::MAX_BATCH);
+                    }
+                }
+                let again = message.to_json().expect("written");
+                assert_eq!(ToWorker::from_json(&again), Ok(message));
             }
             Err(why) => assert!(
                 why.starts_with("a task the worker cannot read:")

@@ -1,12 +1,16 @@
 // Browser throughput benchmark (not a test; prints figures): runs a default single-post
 // ensemble in the built page through the app's link and status hook, and reports the wall
-// time, trials/s, the workers' wall time per trial, and the page's frame times meanwhile.
-//   LAB_URL=http://127.0.0.1:PORT/ TRIALS=1000 WORKERS=1 node tests/e2e/bench.mjs
+// time, trials/s, the workers' wall time per trial, the page's frame times meanwhile, and the
+// efficiency: trials/s achieved over the ideal, workers / the workers' median trial time.
+// THROTTLE_MS=T slows the page's frames: a long task of T ms on the page's thread every T +
+// 20 ms, as a busy tab or a slow device would have, to show that the workers keep working.
+//   LAB_URL=http://127.0.0.1:PORT/ TRIALS=1000 WORKERS=1 THROTTLE_MS=250 node tests/e2e/bench.mjs
 import { chromium } from 'playwright-core';
 import { ARGS, url } from './harness.mjs';
 
 const trials = Number(process.env.TRIALS ?? 1000);
 const workers = process.env.WORKERS;
+const throttle = Number(process.env.THROTTLE_MS ?? 0);
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
 try {
@@ -24,6 +28,11 @@ try {
     const tick = (now) => { window.__frames.push(now - last); last = now; requestAnimationFrame(tick); };
     requestAnimationFrame(tick);
   });
+  if (throttle > 0) {
+    await page.evaluate((ms) => {
+      setInterval(() => { const t = performance.now(); while (performance.now() - t < ms) { /* busy */ } }, ms + 20);
+    }, throttle);
+  }
   const began = Date.now();
   const read = (k) => page.$eval('#lab_canvas', (c, key) => c.getAttribute(`data-${key}`), k);
   // The app's own CPU time per frame (eframe's measure, without the software renderer's).
@@ -38,13 +47,17 @@ try {
   cpu.sort((a, b) => a - b);
   const frames = (await page.evaluate(() => window.__frames)).slice(1).sort((a, b) => a - b);
   const q = (p) => frames[Math.min(frames.length - 1, Math.floor(p * frames.length))];
+  const size = Number(await read('workers'));
+  const workerMs = Number(await read('worker-ms'));
   console.log(JSON.stringify({
     trials,
-    workers: Number(await read('workers')),
+    workers: size,
+    throttle_ms: throttle,
     first_frame_ms: firstFrame,
     wall_s: Number(seconds.toFixed(1)),
     trials_per_s: Number((trials / seconds).toFixed(2)),
-    worker_ms_per_trial_median: Number(await read('worker-ms')),
+    worker_ms_per_trial_median: workerMs,
+    efficiency: Number((trials / seconds / (size / (workerMs / 1000))).toFixed(3)),
     app_cpu_ms_per_frame_median: cpu.length ? cpu[Math.floor(cpu.length / 2)] : null,
     app_cpu_ms_per_frame_p95: cpu.length ? cpu[Math.floor(0.95 * cpu.length)] : null,
     frame_ms_median: Number(q(0.5).toFixed(1)),

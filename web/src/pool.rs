@@ -1,9 +1,11 @@
 //! The browser's trial pool: Web Workers, each its own wasm instance of `sim`
-//! (`src/bin/worker.rs`). Each worker holds a few tasks at once, one trial each: two until
-//! trials are timed, then enough for about 400 ms of work (`Roster::depth`), so that it does
-//! not idle while the page draws. Results carry their job's number; those of any job but the
-//! current one are dropped, and a new job starts behind at most the old one's queued trials.
-//! The page and its workers talk in [`ToWorker`] and [`FromWorker`] messages, as JSON text.
+//! (`src/bin/worker.rs`). Each worker holds a few trials at once: two until trials are timed,
+//! then enough for about 1 s of work (`Roster::depth`), so that it does not idle while the
+//! page draws. A worker is sent a job's plan once ([`ToWorker::Job`]) and then its trials in
+//! batches of indices ([`ToWorker::Run`]), each batch all the room it has; each trial comes
+//! back on its own. Results carry their job's number; those of any job but the current one are
+//! dropped, and a new job starts behind at most the old one's queued trials. The page and its
+//! workers talk in [`ToWorker`] and [`FromWorker`] messages, as JSON text.
 //!
 //! Work reaches the workers independently of the frame loop: a worker's result is taken, and
 //! its next task posted, from the message handler itself, the moment the result arrives. The
@@ -49,6 +51,8 @@ struct Shared {
     feed: Option<Feed>,
     /// The workers, to post tasks to.
     workers: Vec<web_sys::Worker>,
+    /// The job whose plan each worker was sent, if any.
+    set_up: Vec<Option<u64>>,
     /// Why the pool cannot go on, if it cannot.
     failure: Option<String>,
 }
@@ -56,33 +60,41 @@ struct Shared {
 type Inbox = Rc<RefCell<Shared>>;
 
 impl Shared {
-    /// Gives worker `k` tasks up to the depth.
+    /// Gives worker `k` trials up to the depth, in one batch (after the job's plan, the first
+    /// time it is given the job's trials).
     fn feed_one(&mut self, k: usize, now: f64) {
         let (Some(feed), Some(roster), Some(worker)) =
             (&mut self.feed, &mut self.roster, self.workers.get(k))
         else {
             return;
         };
-        // The depth is a median over recent trial times: worked out once, not per task.
-        let depth = roster.depth();
-        while roster.is_ready(k)
-            && roster.held(k).len() < depth
-            && let Some(task) = feed.peek()
-        {
-            let (job, index) = (task.job, task.index);
-            let text = match ToWorker::Run(task).to_json() {
-                Ok(text) => text,
-                Err(why) => {
-                    self.failure = Some(why);
-                    return;
-                }
-            };
-            if worker.post_message(&JsValue::from_str(&text)).is_err() {
-                self.failure = Some("a worker stopped taking tasks".into());
+        let room = roster.room(k);
+        if room == 0 || feed.left() == 0 {
+            return;
+        }
+        let job = feed.id();
+        let post = |message: ToWorker| -> Result<(), String> {
+            let text = message.to_json()?;
+            worker
+                .post_message(&JsValue::from_str(&text))
+                .map_err(|_| "a worker stopped taking tasks".to_string())
+        };
+        if self.set_up.get(k).copied().flatten() != Some(job) {
+            let plan = Box::new(feed.plan().clone());
+            if let Err(why) = post(ToWorker::Job { job, plan }) {
+                self.failure = Some(why);
                 return;
             }
-            feed.pop();
+            if let Some(set_up) = self.set_up.get_mut(k) {
+                *set_up = Some(job);
+            }
+        }
+        let indices = feed.take(room);
+        for &index in &indices {
             roster.sent(k, job, index, now);
+        }
+        if let Err(why) = post(ToWorker::Run { job, indices }) {
+            self.failure = Some(why);
         }
     }
 
@@ -204,6 +216,7 @@ impl WorkerPool {
             let mut shared = inbox.borrow_mut();
             shared.roster = Some(Roster::new(slots.len()));
             shared.workers = slots.iter().map(|s| s.worker.clone()).collect();
+            shared.set_up = vec![None; slots.len()];
         }
         Ok(Self { slots, inbox })
     }
@@ -231,6 +244,10 @@ impl WorkerPool {
             Ok(slot) => {
                 if let Some(w) = shared.workers.get_mut(k) {
                     *w = slot.worker.clone();
+                }
+                // The new worker has no plan yet.
+                if let Some(set_up) = shared.set_up.get_mut(k) {
+                    *set_up = None;
                 }
                 self.slots[k] = slot;
             }

@@ -18,31 +18,46 @@ pub struct Task {
     pub index: u64,
 }
 
+/// Whether `plan` can run, or why not: its set-up, placement and size are ones a config may
+/// have ([`sim::Config::validate`]), and its shard is one.
+pub fn check_plan(plan: &Plan) -> Result<(), String> {
+    let config = sim::Config {
+        physics: plan.setup.physics.clone(),
+        placement: plan.placement,
+        trials: plan.trials,
+        seed: plan.seed,
+        time_cap: plan.setup.time_cap,
+        ..sim::Config::default()
+    };
+    config.validate().map_err(|e| e.to_string())?;
+    let sim::Shard { index, count } = plan.shard;
+    if index >= count {
+        return Err(format!("its shard {index}/{count} is not one"));
+    }
+    Ok(())
+}
+
+/// Whether trial `index` is one of `plan`'s, or why not.
+pub fn check_index(plan: &Plan, index: u64) -> Result<(), String> {
+    if index >= plan.trials || !plan.shard.holds(index) {
+        let sim::Shard {
+            index: shard,
+            count,
+        } = plan.shard;
+        return Err(format!(
+            "trial {index} is not one of its plan's {} (shard {shard}/{count})",
+            plan.trials
+        ));
+    }
+    Ok(())
+}
+
 impl Task {
-    /// Whether the task can run, or why not: its plan's set-up, placement and size are ones
-    /// a config may have ([`sim::Config::validate`]), and its trial is one of its plan's.
+    /// Whether the task can run, or why not: its plan can ([`check_plan`]), and its trial is
+    /// one of its plan's.
     pub fn check(&self) -> Result<(), String> {
-        let plan = &self.plan;
-        let config = sim::Config {
-            physics: plan.setup.physics.clone(),
-            placement: plan.placement,
-            trials: plan.trials,
-            seed: plan.seed,
-            time_cap: plan.setup.time_cap,
-            ..sim::Config::default()
-        };
-        config.validate().map_err(|e| e.to_string())?;
-        let sim::Shard { index, count } = plan.shard;
-        if index >= count {
-            return Err(format!("its shard {index}/{count} is not one"));
-        }
-        if self.index >= plan.trials || !plan.shard.holds(self.index) {
-            return Err(format!(
-                "trial {} is not one of its plan's {} (shard {index}/{count})",
-                self.index, plan.trials
-            ));
-        }
-        Ok(())
+        check_plan(&self.plan)?;
+        check_index(&self.plan, self.index)
     }
 }
 
@@ -61,12 +76,18 @@ pub struct Finished {
     pub millis: f64,
 }
 
-/// Runs `task` to its end. Workers call this, and so can tests, natively.
+/// Runs `task` to its end. Threads call this, and so can tests.
 pub fn run(task: &Task, millis: impl FnOnce() -> f64) -> Finished {
-    let record = task.plan.run(task.index);
+    run_trial((task.job, &task.plan), task.index, millis)
+}
+
+/// Runs trial `index` of job `job`'s `plan` to its end. Workers call this for each trial of
+/// a batch, with the plan they were sent once for the job.
+pub fn run_trial((job, plan): (u64, &Plan), index: u64, millis: impl FnOnce() -> f64) -> Finished {
+    let record = plan.run(index);
     let pixels = MapGrid::default().pixels_crossed(&record.path);
     Finished {
-        job: task.job,
+        job,
         summary: Summary::of(&record),
         pixels,
         path: record.path.iter().step_by(8).copied().collect(),
@@ -152,6 +173,17 @@ impl Feed {
     /// Marks the next task handed out.
     pub fn pop(&mut self) {
         self.left.pop_front();
+    }
+
+    /// Hands out up to `n` trials at once: their indices, in order.
+    pub fn take(&mut self, n: usize) -> Vec<u64> {
+        let n = n.min(self.left.len());
+        self.left.drain(..n).collect()
+    }
+
+    /// The job's plan, which every trial it hands out belongs to.
+    pub fn plan(&self) -> &Plan {
+        &self.job.plan
     }
 }
 

@@ -14,8 +14,8 @@ mod job;
 mod message;
 mod roster;
 
-pub use job::{Feed, Finished, Job, Task, TrialPool, run};
-pub use message::{FromWorker, ToWorker};
+pub use job::{Feed, Finished, Job, Task, TrialPool, check_index, check_plan, run, run_trial};
+pub use message::{FromWorker, MAX_BATCH, ToWorker, WorkerState};
 pub use roster::{DEPTH, MAX_DEPTH, QUEUED_MS, Roster};
 
 #[cfg(not(target_arch = "wasm32"))]

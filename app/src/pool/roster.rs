@@ -15,12 +15,15 @@ use std::collections::VecDeque;
 
 /// Tasks each worker holds at once before any trial has been timed: one running, one waiting.
 pub const DEPTH: usize = 2;
-/// Once trials are timed, each worker holds enough tasks for this much work, ms: the page can
-/// hand out work only between its frames, and a frame in a software-rendered browser takes
-/// 100 to 250 ms, so a worker needs that much queued not to idle while the page draws.
-pub const QUEUED_MS: f64 = 400.0;
-/// The most tasks a worker holds at once (a new job waits behind at most these).
-pub const MAX_DEPTH: usize = 32;
+/// Once trials are timed, each worker holds enough tasks for this much work, ms: the page
+/// hears a result, and hands out the next trials, only when its thread is free, and on a slow
+/// device a frame (100 to 250 ms in a software-rendered browser) and a long task of the page's
+/// can follow each other; with 400 ms queued, a page thread busy 250 ms in every 270 kept one
+/// worker at 0.79 of its speed (`THROTTLE_MS=250 node tests/e2e/bench.mjs`). A new job waits
+/// behind at most this much of the old one's work.
+pub const QUEUED_MS: f64 = 1000.0;
+/// The most tasks a worker holds at once.
+pub const MAX_DEPTH: usize = 64;
 /// The shortest silence that counts as a stall, ms.
 pub const STALL_FLOOR_MS: f64 = 10_000.0;
 /// A stall is this many median trial times of silence (or the floor, if longer).
@@ -233,7 +236,7 @@ mod tests {
 
     #[test]
     fn timed_trials_deepen_the_queue_to_the_queued_work() {
-        for (ms, depth) in [(25.0, 16), (1.0, MAX_DEPTH), (500.0, DEPTH), (150.0, 3)] {
+        for (ms, depth) in [(25.0, 40), (1.0, MAX_DEPTH), (1000.0, DEPTH), (150.0, 7)] {
             let mut roster = Roster::new(1);
             roster.ready(0, 0.0);
             roster.sent(0, 1, 0, 0.0);

@@ -71,9 +71,30 @@ fn a_feed_hands_out_its_plans_trials_in_order_once() {
 fn worker_messages_round_trip_and_garbage_is_an_error() {
     let job = Job::new(7, plan(PostLayout::Single { radius: 0.0225 }, 3, 20));
     let task = job.task(2);
-    let message = ToWorker::Run(task.clone());
-    let text = message.to_json().expect("a task is written");
-    assert_eq!(ToWorker::from_json(&text), Ok(message));
+    for message in [
+        ToWorker::Job {
+            job: 7,
+            plan: Box::new(job.plan.clone()),
+        },
+        ToWorker::Run {
+            job: 7,
+            indices: vec![2, 3, 5],
+        },
+    ] {
+        let text = message.to_json().expect("a task is written");
+        assert_eq!(ToWorker::from_json(&text), Ok(message));
+    }
+    for indices in [Vec::new(), vec![0; MAX_BATCH + 1]] {
+        let text = ToWorker::Run { job: 7, indices }
+            .to_json()
+            .expect("written");
+        let read = ToWorker::from_json(&text);
+        assert!(
+            read.as_ref()
+                .is_err_and(|why| why.starts_with("a task the worker cannot run: a batch of")),
+            "{read:?}"
+        );
+    }
     let finished = run(&task, || 12.5);
     assert_eq!(finished.job, 7);
     for message in [
@@ -125,4 +146,71 @@ fn a_feed_leaves_out_trials_done_and_hands_back_lost_ones_first() {
     feed.give_back(&[4]);
     let rest: Vec<_> = std::iter::from_fn(|| take(&mut feed)).collect();
     assert_eq!(rest, vec![1, 4, 5, 6, 7]);
+}
+
+#[test]
+fn a_worker_keeps_the_jobs_plan_and_answers_each_trial_of_a_batch() {
+    let job = Job::new(3, plan(PostLayout::Single { radius: 0.0225 }, 4, 5));
+    let mut worker = WorkerState::default();
+    let mut heard = Vec::new();
+    let text = |m: ToWorker| m.to_json().expect("written");
+    // Trials of a job it was not sent are refused, with the reason.
+    worker.handle(
+        &text(ToWorker::Run {
+            job: 3,
+            indices: vec![0],
+        }),
+        || 0.0,
+        |a| heard.push(a),
+    );
+    assert!(
+        matches!(&heard[..], [FromWorker::Error(why)] if why.contains("job 3 was not set up")),
+        "{heard:?}"
+    );
+    heard.clear();
+    worker.handle(
+        &text(ToWorker::Job {
+            job: 3,
+            plan: Box::new(job.plan.clone()),
+        }),
+        || 0.0,
+        |a| heard.push(a),
+    );
+    assert!(heard.is_empty(), "a plan is kept without a word");
+    // A batch: each trial answered, in order, as the same trial run here; one not of the plan
+    // is an error and the rest still run.
+    worker.handle(
+        &text(ToWorker::Run {
+            job: 3,
+            indices: vec![4, 9, 1],
+        }),
+        || 0.0,
+        |a| heard.push(a),
+    );
+    assert_eq!(heard.len(), 3);
+    for (answer, index) in [(&heard[0], 4), (&heard[2], 1)] {
+        let FromWorker::Finished(f) = answer else {
+            panic!("{answer:?}");
+        };
+        let mut here = run(&job.task(index), || 0.0);
+        here.millis = f.millis;
+        assert_eq!(**f, here, "trial {index}");
+    }
+    assert!(
+        matches!(&heard[1], FromWorker::Error(why) if why.contains("trial 9 is not one of")),
+        "{:?}",
+        heard[1]
+    );
+}
+
+#[test]
+fn a_feed_takes_a_batch_in_order() {
+    let mut feed = Feed::new(Job::new(
+        1,
+        plan(PostLayout::Single { radius: 0.0225 }, 3, 6),
+    ));
+    assert_eq!(feed.take(4), vec![0, 1, 2, 3]);
+    feed.give_back(&[2]);
+    assert_eq!(feed.take(10), vec![2, 4, 5]);
+    assert!(feed.take(3).is_empty());
 }

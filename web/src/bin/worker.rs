@@ -2,13 +2,14 @@
 //! worker (`data-type="worker"` in `index.html`), and the page starts one per pool slot.
 //!
 //! The page and the worker talk in JSON text: the worker says `app::pool::FromWorker::Ready`
-//! once its message handler is in place, then answers each `app::pool::ToWorker::Run(task)`
-//! with `FromWorker::Finished`, or with `FromWorker::Error` for a message it cannot read. Each
-//! worker is its own wasm instance of `sim`.
+//! once its message handler is in place; it keeps the plan of each `ToWorker::Job` it is sent,
+//! and answers each trial of a `ToWorker::Run` batch with `FromWorker::Finished` as it ends, or
+//! with `FromWorker::Error` for what it cannot do (`app::pool::WorkerState`). Each worker is
+//! its own wasm instance of `sim`.
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    use app::pool::{FromWorker, ToWorker};
+    use app::pool::{FromWorker, WorkerState};
     use wasm_bindgen::JsCast as _;
     use wasm_bindgen::prelude::{Closure, JsValue};
 
@@ -25,17 +26,13 @@ fn main() {
         let performance = scope.performance();
         move || performance.as_ref().map_or(0.0, web_sys::Performance::now)
     };
+    let mut state = WorkerState::default();
     let handler =
         Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
             let text = event.data().as_string().unwrap_or_default();
-            let answer = match ToWorker::from_json(&text) {
-                Ok(ToWorker::Run(task)) => {
-                    let began = now();
-                    FromWorker::Finished(Box::new(app::pool::run(&task, || now() - began)))
-                }
-                Err(why) => FromWorker::Error(why),
-            };
-            let _ = reply.post_message(&JsValue::from_str(&answer.to_json()));
+            state.handle(&text, &now, |answer| {
+                let _ = reply.post_message(&JsValue::from_str(&answer.to_json()));
+            });
         });
     scope.set_onmessage(Some(handler.as_ref().unchecked_ref()));
     handler.forget();
