@@ -53,6 +53,7 @@ try {
     trials,
     workers: size,
     throttle_ms: throttle,
+    fingerprint: await read('fingerprint'),
     first_frame_ms: firstFrame,
     wall_s: Number(seconds.toFixed(1)),
     trials_per_s: Number((trials / seconds).toFixed(2)),
