@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
-import { url, shots, ARGS, openLab, canvasData, untilData } from './harness.mjs';
+import { url, shots, ARGS, openLab, canvasData, untilData, pointOf } from './harness.mjs';
 
 test('the lab starts, simulates and shows no error', async () => {
   const { browser, page, problems, warnings, firstFrameMs } = await openLab();
@@ -180,7 +180,8 @@ test('a link opens the results view, which counts the finished trials and saves 
     await page.screenshot({ path: `${shots}/results.png` });
     // "Save as PNG", the window's first button: the window as drawn, downloaded.
     const download = page.waitForEvent('download', { timeout: 30_000 });
-    await page.mouse.click(540, 63);
+    const save = pointOf(await canvasData(page, 'save-results-at'));
+    await page.mouse.click(save.x, save.y);
     const saved = await download;
     assert.equal(saved.suggestedFilename(), 'results.png');
     const path = `${shots}/results-saved.png`;

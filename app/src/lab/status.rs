@@ -137,6 +137,10 @@ impl Status {
         sink("controls-at", &layout.controls.map_or(String::new(), at));
         sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
         sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
+        sink(
+            "save-results-at",
+            &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), at),
+        );
         let focus = ctx
             .memory(|m| m.focused())
             .and_then(|id| ctx.read_response(id));

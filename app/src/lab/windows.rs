@@ -47,12 +47,20 @@ fn placed<'o>(
         .default_width(width)
 }
 
-/// A button that saves its window as the PNG `name`; returns whether it was pressed.
+/// A button that saves its window as the PNG `name`; returns whether it was pressed. Where
+/// it was drawn is noted for the status hook ([`save_button_at`]).
 fn save_png_button(ui: &mut egui::Ui, enabled: bool, name: &str) -> bool {
-    ui.add_enabled(enabled, egui::Button::new("Save as PNG"))
+    let button = ui
+        .add_enabled(enabled, egui::Button::new("Save as PNG"))
         .on_hover_text(format!("This window's plots as drawn, as {name}."))
-        .on_disabled_hover_text("Nothing to save yet.")
-        .clicked()
+        .on_disabled_hover_text("Nothing to save yet.");
+    crate::noted::note(ui.ctx(), &format!("save {name}"), button.rect);
+    button.clicked()
+}
+
+/// Where the window's *Save as PNG* button for the file `name` was drawn this frame, if it was.
+pub(super) fn save_button_at(ctx: &egui::Context, name: &str) -> Option<egui::Rect> {
+    crate::noted::take(ctx, &format!("save {name}"))
 }
 
 impl Windows {
