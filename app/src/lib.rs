@@ -18,6 +18,7 @@ mod live_ensemble;
 mod noted;
 pub mod pool;
 mod post_editor;
+mod posts_cache;
 mod predict;
 mod remap_view;
 mod results_view;

@@ -113,7 +113,7 @@ impl Arena<'_> {
                 .iter()
                 .map(|p| DVec2::new(p[0].into(), p[1].into()))
                 .collect();
-            let posts = run.setup().physics.posts.posts();
+            let posts = crate::posts_cache::posts(&run.setup().physics.posts);
             let model_path = shown
                 .and_then(|t| states.predicted_path(&run.setup().physics, t.start(), &posts))
                 .unwrap_or_default();

@@ -179,7 +179,12 @@ impl Status {
             "start-over-at",
             &offer.map_or(String::new(), |o| at(o.start_over)),
         );
-        sink("posts", &config.physics.posts.posts().len().to_string());
+        sink(
+            "posts",
+            &crate::posts_cache::posts(&config.physics.posts)
+                .len()
+                .to_string(),
+        );
         sink("message", messages.message.as_deref().unwrap_or(""));
         sink("notice", messages.notice.as_deref().unwrap_or(""));
     }
