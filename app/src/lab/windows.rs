@@ -87,21 +87,29 @@ impl Windows {
         commands: &mut Vec<Command>,
     ) {
         let ensemble = runs.ensemble.as_ref();
+        // What the windows' charts asked to save, carried out as commands after them.
+        let mut exports = Vec::new();
         if let Some(setup) = model_setup.filter(|_| self.views.contains(View::States)) {
-            self.states_window(ctx, &setup, ensemble, commands);
+            self.states_window(ctx, &setup, ensemble, (&mut *commands, &mut exports));
         }
         if self.views.contains(View::Remap) {
-            self.remap_window(ctx, runs.reference.as_ref(), ensemble, commands);
+            self.remap_window(
+                ctx,
+                runs.reference.as_ref(),
+                ensemble,
+                (&mut *commands, &mut exports),
+            );
         }
         if self.views.contains(View::Results) {
-            self.results_window(ctx, ensemble, commands);
+            self.results_window(ctx, ensemble, (&mut *commands, &mut exports));
         }
         if self.views.contains(View::Sweep) {
-            self.sweep_window(ctx, runs.sweep_progress(), commands);
+            self.sweep_window(ctx, runs.sweep_progress(), (&mut *commands, &mut exports));
         }
         if let Some(replay) = &runs.replay {
-            inspector_window(ctx, replay, commands);
+            inspector_window(ctx, replay, (&mut *commands, &mut exports));
         }
+        commands.extend(exports.into_iter().map(Command::Export));
     }
 
     fn states_window(
@@ -109,10 +117,9 @@ impl Windows {
         ctx: &egui::Context,
         setup: &Result<Setup, String>,
         ensemble: Option<&LiveEnsemble>,
-        commands: &mut Vec<Command>,
+        (commands, exports): (&mut Vec<Command>, &mut Vec<Export>),
     ) {
         let mut open = true;
-        let mut exports = Vec::new();
         // Over the arena's right-hand side, clear of the controls.
         let picked = placed(
             "Collision states",
@@ -123,11 +130,9 @@ impl Windows {
             &mut open,
         )
         .show(ctx, |ui| match setup {
-            Ok(setup) => self.states.ui(
-                ui,
-                (setup, ensemble.map(LiveEnsemble::ensemble)),
-                &mut exports,
-            ),
+            Ok(setup) => self
+                .states
+                .ui(ui, (setup, ensemble.map(LiveEnsemble::ensemble)), exports),
             Err(why) => {
                 ui.colored_label(ui.visuals().error_fg_color, why);
                 None
@@ -135,7 +140,6 @@ impl Windows {
         })
         .and_then(|r| r.inner)
         .flatten();
-        commands.extend(exports.into_iter().map(Command::Export));
         if !open {
             commands.push(Command::Close(View::States));
         }
@@ -149,10 +153,9 @@ impl Windows {
         ctx: &egui::Context,
         reference: Option<&Reference>,
         ensemble: Option<&LiveEnsemble>,
-        commands: &mut Vec<Command>,
+        (commands, exports): (&mut Vec<Command>, &mut Vec<Export>),
     ) {
         let mut open = true;
-        let mut exports = Vec::new();
         placed(
             "Remapping",
             ctx,
@@ -175,7 +178,7 @@ impl Windows {
                         ui,
                         (&single.setup, &single.ensemble),
                         (run.setup(), run.ensemble()),
-                        &mut exports,
+                        exports,
                     );
                 }
                 (Some(_), Some(_)) => {
@@ -200,7 +203,6 @@ impl Windows {
                 }
             }
         });
-        commands.extend(exports.into_iter().map(Command::Export));
         if !open {
             commands.push(Command::Close(View::Remap));
         }
@@ -210,11 +212,10 @@ impl Windows {
         &mut self,
         ctx: &egui::Context,
         ensemble: Option<&LiveEnsemble>,
-        commands: &mut Vec<Command>,
+        (commands, exports): (&mut Vec<Command>, &mut Vec<Export>),
     ) {
         let mut open = true;
         let mut save_png = false;
-        let mut exports = Vec::new();
         let shown = placed(
             "Results",
             ctx,
@@ -226,12 +227,10 @@ impl Windows {
         .show(ctx, |ui| {
             save_png = save_png_button(ui, ensemble.is_some(), "results.png");
             match ensemble {
-                Some(run) => self.results.ui(
-                    ui,
-                    (run.setup(), run.ensemble()),
-                    run.finished(),
-                    &mut exports,
-                ),
+                Some(run) => {
+                    self.results
+                        .ui(ui, (run.setup(), run.ensemble()), run.finished(), exports)
+                }
                 None => {
                     ui.label("Run an ensemble: its distributions build up here as trials finish.");
                     None
@@ -244,7 +243,6 @@ impl Windows {
                 rect: window.response.rect,
             });
         }
-        commands.extend(exports.into_iter().map(Command::Export));
         let picked = shown.and_then(|r| r.inner).flatten();
         if !open {
             commands.push(Command::Close(View::Results));
@@ -258,11 +256,10 @@ impl Windows {
         &mut self,
         ctx: &egui::Context,
         running: Option<(f64, f64, u64, u64)>,
-        commands: &mut Vec<Command>,
+        (commands, exports): (&mut Vec<Command>, &mut Vec<Export>),
     ) {
         let mut open = true;
         let mut save_png = false;
-        let mut exports = Vec::new();
         let shown = placed(
             "Sweep",
             ctx,
@@ -273,7 +270,7 @@ impl Windows {
         )
         .show(ctx, |ui| {
             save_png = save_png_button(ui, !self.sweep.points().is_empty(), "sweep.png");
-            self.sweep.ui(ui, running, &mut exports)
+            self.sweep.ui(ui, running, exports)
         });
         if save_png && let Some(window) = &shown {
             exports.push(Export::Png {
@@ -281,7 +278,6 @@ impl Windows {
                 rect: window.response.rect,
             });
         }
-        commands.extend(exports.into_iter().map(Command::Export));
         let action = shown.and_then(|r| r.inner).flatten();
         if !open {
             commands.push(Command::Close(View::Sweep));
@@ -297,9 +293,12 @@ impl Windows {
 }
 
 /// The replayed trial's inspector; closing it stops the replay.
-fn inspector_window(ctx: &egui::Context, replay: &Inspector, commands: &mut Vec<Command>) {
+fn inspector_window(
+    ctx: &egui::Context,
+    replay: &Inspector,
+    (commands, exports): (&mut Vec<Command>, &mut Vec<Export>),
+) {
     let mut open = true;
-    let mut exports = Vec::new();
     placed(
         "Trial inspector",
         ctx,
@@ -308,8 +307,7 @@ fn inspector_window(ctx: &egui::Context, replay: &Inspector, commands: &mut Vec<
         460.0,
         &mut open,
     )
-    .show(ctx, |ui| replay.ui(ui, &mut exports));
-    commands.extend(exports.into_iter().map(Command::Export));
+    .show(ctx, |ui| replay.ui(ui, exports));
     if !open {
         commands.push(Command::StopReplay);
     }
