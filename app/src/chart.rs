@@ -24,6 +24,9 @@ pub enum Export {
     },
 }
 
+/// What a bar of a bar chart reads when hovered.
+pub type BarReading = dyn Fn(&egui_plot::Bar, &egui_plot::BarChart) -> String;
+
 /// A chart's numbers: a header and rows of the same length.
 pub struct Table {
     text: String,

@@ -3,7 +3,7 @@
 //! windows marked.
 
 use crate::arena_view::{FORCE, HEAD};
-use crate::chart::{Chart, Export, Table};
+use crate::chart::{BarReading, Chart, Export, Table};
 use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line};
 use sim::experiment::trial::TrialRun;
 
@@ -11,6 +11,24 @@ use sim::experiment::trial::TrialRun;
 const BIN: f64 = 0.2;
 /// Height of a segment's row in the force chart, points: room for its number.
 const ROW_POINTS: f32 = 20.0;
+
+/// What a hovered cell of the force chart reads: its segment, its time bin and its force,
+/// looked up in `cells` (bin by bin, `segments` to a bin) from where the bar stands.
+fn reading(cells: Vec<f32>, segments: usize) -> Box<BarReading> {
+    Box::new(move |bar, _| {
+        let b = (bar.argument / BIN).floor() as usize;
+        let k = segments
+            .saturating_sub(1)
+            .saturating_sub(bar.base_offset.unwrap_or(0.0).round() as usize);
+        let f = cells.get(b * segments + k).copied().unwrap_or(0.0);
+        format!(
+            "segment {}, {:.1} to {:.1} s: {f:.2} N",
+            k + 1,
+            b as f64 * BIN,
+            (b + 1) as f64 * BIN
+        )
+    })
+}
 
 /// A trial being replayed, and the forces it has shown so far.
 pub struct Inspector {
@@ -159,20 +177,14 @@ impl Inspector {
                                     .base_offset(row(k))
                                     .width(BIN)
                                     .fill(FORCE.gamma_multiply(strength))
-                                    .stroke(egui::Stroke::NONE)
-                                    .name(format!(
-                                        "segment {}, {:.1} to {:.1} s: {f:.2} N",
-                                        k + 1,
-                                        b as f64 * BIN,
-                                        (b + 1) as f64 * BIN
-                                    )),
+                                    .stroke(egui::Stroke::NONE),
                             );
                         }
                     }
                     plot.bar_chart(
                         BarChart::new("contact force on the segment", bars)
                             .color(FORCE)
-                            .element_formatter(Box::new(|bar, _| bar.name.clone())),
+                            .element_formatter(reading(cells.clone(), segments)),
                     );
                     for (n, &(a, b)) in windows.iter().enumerate() {
                         // Each window its own item, one legend entry for them all.
