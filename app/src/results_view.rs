@@ -2,7 +2,7 @@
 //! the paper's placement noise on request, theta_70 with its bootstrap interval, the class
 //! fractions, |theta| against omega tau_max with its fit, and the tau_max distribution.
 
-use crate::chart::{Chart, Export, Table};
+use crate::chart::{BarReading, Chart, Export, Table};
 use crate::colours::rgb;
 use egui::Color32;
 use egui_plot::{Bar, BarChart, Line, LineStyle, PlotItem as _, PlotPoints, Points};
@@ -92,11 +92,8 @@ fn steps(h: &Histogram, scale: f64) -> PlotPoints<'static> {
     PlotPoints::from(points)
 }
 
-/// What a bar reads when hovered.
-type Reading = dyn Fn(&Bar, &BarChart) -> String;
-
 /// Reads a bar as its bin and its count, `unit` after the bin's edges.
-fn bin_reading(unit: &'static str, decimals: usize) -> Box<Reading> {
+fn bin_reading(unit: &'static str, decimals: usize) -> Box<BarReading> {
     Box::new(move |bar, chart| {
         let half = bar.bar_width / 2.0;
         format!(
@@ -323,10 +320,16 @@ fn theta_chart(
         // Scaled to this run's number of trials, so the shapes compare.
         (&r.theta_all, stats.used as f64 / r.trials.max(1) as f64)
     });
+    // Each split: its CSV column, its legend entry, its histogram and its colour.
     let series = [
-        ("head_left", &stats.theta_head_left),
-        ("head_right", &stats.theta_head_right),
-        ("body_only", &stats.theta_body_only),
+        ("head_left", "head, left side", &stats.theta_head_left, LEFT),
+        (
+            "head_right",
+            "head, right side",
+            &stats.theta_head_right,
+            RIGHT,
+        ),
+        ("body_only", "body only", &stats.theta_body_only, BODY),
     ];
     let shown = Chart::new("theta", "theta (degrees)", "trials per 2° bin")
         .hint("Click a bin to replay one of its trials; click again for the next.")
@@ -342,7 +345,7 @@ fn theta_chart(
                 let all = &stats.theta_all;
                 for (k, edge) in all.edges.windows(2).enumerate() {
                     let mut row = vec![edge[0].to_degrees(), edge[1].to_degrees(), all.counts[k]];
-                    row.extend(series.iter().map(|s| s.1.counts[k]));
+                    row.extend(series.iter().map(|s| s.2.counts[k]));
                     row.extend(noisy.map(|h| h.counts[k]));
                     row.extend(reference.map(|(h, scale)| h.counts[k] * scale));
                     table.row(&row);
@@ -359,14 +362,7 @@ fn theta_chart(
                     .color(ALL)
                     .element_formatter(bin_reading("°", 0)),
                 );
-                for ((name, h), colour) in [
-                    ("head, left side", &stats.theta_head_left),
-                    ("head, right side", &stats.theta_head_right),
-                    ("body only", &stats.theta_body_only),
-                ]
-                .into_iter()
-                .zip([LEFT, RIGHT, BODY])
-                {
+                for (_, name, h, colour) in series {
                     plot.line(Line::new(name, steps(h, 1.0)).color(colour).width(1.5));
                 }
                 if let Some(h) = noisy {
