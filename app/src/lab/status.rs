@@ -10,11 +10,15 @@ use super::windows::Windows;
 use crate::arena_view::Camera;
 use crate::startup::StatusSink;
 use crate::view::View;
+use std::collections::HashMap;
 
-/// The host's status hook, if it has one, and the frames drawn.
+/// The host's status hook, if it has one, the frames drawn, and what the hook was last told.
 pub(super) struct Status {
     sink: Option<StatusSink>,
     frames: u64,
+    /// Each key's value as last told: a key is told again only when its value changes (the
+    /// page sets each as an attribute of the canvas).
+    told: HashMap<String, String>,
 }
 
 /// How the lab is laid out this frame (see `super::layout`), for the hook.
@@ -36,7 +40,11 @@ pub(super) struct Layout {
 impl Status {
     /// Reports to `sink`.
     pub fn new(sink: Option<StatusSink>) -> Self {
-        Self { sink, frames: 0 }
+        Self {
+            sink,
+            frames: 0,
+            told: HashMap::new(),
+        }
     }
 
     /// Reports the hook's values; `cpu` is the app's own time in the last frame, s. `seen` and
@@ -56,8 +64,14 @@ impl Status {
         offer: Option<&Offered>,
         (seen, layout, camera): (Option<&Seen>, Layout, Camera),
     ) {
-        let Some(sink) = &mut self.sink else {
+        let (Some(host), told) = (&mut self.sink, &mut self.told) else {
             return;
+        };
+        let mut sink = |key: &str, value: &str| {
+            if told.get(key).map(String::as_str) != Some(value) {
+                told.insert(key.to_owned(), value.to_owned());
+                host(key, value);
+            }
         };
         if let Some(cpu) = cpu {
             sink("cpu-ms", &format!("{:.2}", cpu * 1e3));
@@ -145,21 +159,15 @@ impl Status {
             .memory(|m| m.focused())
             .and_then(|id| ctx.read_response(id));
         sink("focus-at", &focus.map_or(String::new(), |r| at(r.rect)));
-        let contact = runs
-            .live
-            .as_ref()
-            .and_then(crate::live::LiveRun::head_contact);
+        let live = runs.live.as_ref();
+        let seconds = |t: Option<f64>| t.map_or(String::new(), |t| format!("{t:.2}"));
         sink(
             "head-contact",
-            &contact.map_or(String::new(), |t| format!("{t:.2}")),
+            &seconds(live.and_then(crate::live::LiveRun::head_contact)),
         );
-        let last = runs
-            .live
-            .as_ref()
-            .and_then(crate::live::LiveRun::last_contact);
         sink(
             "last-contact",
-            &last.map_or(String::new(), |t| format!("{t:.2}")),
+            &seconds(live.and_then(crate::live::LiveRun::last_contact)),
         );
         sink("camera-scale", &format!("{:.1}", camera.scale));
         sink(
