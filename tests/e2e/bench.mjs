@@ -17,10 +17,8 @@ try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const config = encodeURIComponent(JSON.stringify({ trials, seed: 1 }));
   const pool = workers === undefined ? '' : `&workers=${workers}`;
-  const loaded = Date.now();
   await page.goto(`${url}?config=${config}&run${pool}`);
   await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
-  const firstFrame = Date.now() - loaded;
   // Frame intervals from the page's own animation frames, while the ensemble runs.
   await page.evaluate(() => {
     window.__frames = [];
@@ -54,7 +52,6 @@ try {
     workers: size,
     throttle_ms: throttle,
     fingerprint: await read('fingerprint'),
-    first_frame_ms: firstFrame,
     wall_s: Number(seconds.toFixed(1)),
     trials_per_s: Number((trials / seconds).toFixed(2)),
     worker_ms_per_trial_median: workerMs,
