@@ -71,9 +71,10 @@ ensure_node_packages() {
 
 # Serves target/dist on a free loopback port and waits until it answers; sets $port and
 # $server (the server's pid, for the caller to kill).
+# Serves target/dist (or the folder given) on a free port: sets $port and $server.
 serve_dist() {
   port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
-  python3 -m http.server --bind 127.0.0.1 --directory "$ROOT/target/dist" "$port" >/dev/null 2>&1 &
+  python3 -m http.server --bind 127.0.0.1 --directory "${1:-$ROOT/target/dist}" "$port" >/dev/null 2>&1 &
   server=$!
   for _ in $(seq 50); do
     python3 -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:$port/')" 2>/dev/null && return

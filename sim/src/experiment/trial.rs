@@ -11,6 +11,7 @@ use super::measure::{self, Window};
 use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
+use crate::world::vector::{distance, length};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -179,7 +180,7 @@ impl Setup {
         let lag = ((0.1 / physics.integrator.dt).ceil() as usize).max(1);
         let max_head_speed = (lag..times.len())
             .filter(|&i| times[i - lag] >= period)
-            .map(|i| head[i].distance(head[i - lag]) / (times[i] - times[i - lag]))
+            .map(|i| distance(head[i], head[i - lag]) / (times[i] - times[i - lag]))
             .fold(0.0, f64::max);
 
         let posts = physics.posts.posts();
@@ -381,7 +382,7 @@ impl TrialRun {
         let t = sim.time();
         self.record.duration = t;
         let head = sim.head();
-        if head.distance(DVec2::new(0.0, setup.row_back)) > ARENA_RADIUS {
+        if distance(head, DVec2::new(0.0, setup.row_back)) > ARENA_RADIUS {
             return Err(Some(Failure::Escaped));
         }
         log.times.push(t);
@@ -398,9 +399,9 @@ impl TrialRun {
         for c in sim.contacts() {
             touched[c.segment] = true;
             let post = posts[c.post].centre;
-            log.side_weight += c.force.length() * (c.point.x - post.x).signum();
+            log.side_weight += length(c.force) * (c.point.x - post.x).signum();
             if c.segment == 0 {
-                force += c.force.length();
+                force += length(c.force);
                 on_head = Some((c.point, c.post));
             }
         }
@@ -543,7 +544,7 @@ impl TrialRun {
         let lag = ((0.1 / dt).ceil() as usize).max(1);
         let unphysical = (lag..times.len()).any(|i| {
             head_path[i].y > setup.row_back
-                && head_path[i].distance(head_path[i - lag]) / (lag as f64 * dt)
+                && distance(head_path[i], head_path[i - lag]) / (lag as f64 * dt)
                     >= 2.0 * setup.max_head_speed
                 && head_force[i - lag..=i].iter().all(|&f| f <= 0.01)
         });

@@ -5,6 +5,7 @@
 
 use super::shape::{Kinematics, perp};
 use crate::body::Segment;
+use crate::world::vector::{distance, length};
 use crate::world::{Post, PostGrid};
 use glam::DVec2;
 
@@ -48,7 +49,7 @@ impl ContactSearch {
         let bounds: Vec<f64> = shapes
             .iter()
             .map(|shape| {
-                let corner = DVec2::new(shape.box_half_length, shape.half_width).length();
+                let corner = length(DVec2::new(shape.box_half_length, shape.half_width));
                 shape
                     .discs
                     .iter()
@@ -80,7 +81,7 @@ impl ContactSearch {
         out.clear();
         let Some(grid) = &self.grid else {
             for (p, post) in self.posts.iter().enumerate() {
-                if post.centre.distance(k.centres[0]) > self.reach + post.radius + MARGIN {
+                if distance(post.centre, k.centres[0]) > self.reach + post.radius + MARGIN {
                     continue;
                 }
                 for s in 0..shapes.len() {
@@ -112,9 +113,9 @@ impl ContactSearch {
         let mut consider = |closest: DVec2, inside: Option<DVec2>, radius: f64| {
             let gap = closest - post.centre;
             let (normal, distance) = match inside {
-                Some(n) => (n, -gap.length()),
+                Some(n) => (n, -length(gap)),
                 None => {
-                    let d = gap.length();
+                    let d = length(gap);
                     if d < 1e-12 {
                         return;
                     }

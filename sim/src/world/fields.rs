@@ -12,6 +12,7 @@
 //! proposals are mostly refused, so fields are limited to [`MAX_RANDOM_FRACTION`].
 
 use super::posts::Post;
+use super::vector::distance;
 use crate::stats::Stream;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -233,7 +234,7 @@ impl RandomField {
                     grid.get(&(i, j)).is_none_or(|near| {
                         near.iter().all(|&k| {
                             let other = &posts[k];
-                            centre.distance(other.centre) - radius - other.radius >= self.min_gap
+                            distance(centre, other.centre) - radius - other.radius >= self.min_gap
                         })
                     })
                 })

@@ -1,6 +1,7 @@
 //! The world the body moves in: the ground media ([`ground`]), the posts ([`posts`]), their
 //! layouts ([`layout`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
-//! a grid for finding the posts near a point ([`grid`]).
+//! a grid for finding the posts near a point ([`grid`]), and vector lengths with the machine's
+//! square root ([`vector`]).
 //! Imports only [`crate::stats`] from this crate.
 
 pub mod fields;
@@ -8,6 +9,7 @@ pub mod grid;
 pub mod ground;
 pub mod layout;
 pub mod posts;
+pub mod vector;
 
 pub use fields::{Density, Lattice, LatticeKind, RandomField, Rows};
 pub use grid::PostGrid;
