@@ -7,11 +7,15 @@
 //! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
 //! - [`ensemble`]: trials gathered into the probability map and kept summaries, mergeable;
 //! - [`statistics`]: an ensemble's quantiles, classes, histograms and fits (SPEC §6);
-//! - [`sweep`]: fits across gaps, amplitudes and frequencies (SPEC §7).
+//! - [`sweep`]: fits across gaps, amplitudes and frequencies (SPEC §7);
+//! - [`field`]: long runs through a field of posts, their end classes and records;
+//! - [`field_stats`]: field ensembles, the heading's spread, and the dilute-limit prediction.
 //!
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
 pub mod ensemble;
+pub mod field;
+pub mod field_stats;
 pub mod free_run;
 pub mod measure;
 pub mod plan;
@@ -20,6 +24,8 @@ pub mod sweep;
 pub mod trial;
 
 pub use ensemble::{Ensemble, MapGrid, MergeError, Summary};
+pub use field::{FieldOutcome, FieldRecord, FieldSetup};
+pub use field_stats::{FieldEnsemble, FieldStatistics, SinglePostScattering};
 pub use plan::{Plan, Shard};
 pub use statistics::{ClassCount, Statistics};
 pub use trial::{Failure, Interaction, Measures, Placement, PlacementBox, Setup, TrialRecord};

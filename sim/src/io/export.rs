@@ -94,15 +94,35 @@ pub fn summary_json(
 /// map's colour-scale top (right). Returns `(width, height, rgb bytes)`; the CLI and the app
 /// encode it as PNG.
 pub fn map_rgb(ensemble: &Ensemble, setup: &Setup) -> (usize, usize, Vec<u8>) {
-    let g = ensemble.grid;
-    let scale = 2;
+    let posts = setup.physics.posts.posts();
+    map_rgb_of(
+        ensemble.grid,
+        &ensemble.probability(),
+        &posts,
+        setup.placement_box,
+    )
+}
+
+/// [`map_rgb`] of any map: the probability per pixel of `g`, the posts and the start box.
+pub fn map_rgb_of(
+    g: crate::experiment::MapGrid,
+    p: &[f64],
+    posts: &[crate::world::Post],
+    b: crate::experiment::PlacementBox,
+) -> (usize, usize, Vec<u8>) {
+    let scale = if g.nx * g.nz > 200_000 { 1 } else { 2 };
     let bar = 12;
     let (w, h) = (g.nx * scale, g.nz * scale + bar);
-    let p = ensemble.probability();
-    let top = crate::experiment::ensemble::colour_scale_of(&p);
+    let top = crate::experiment::ensemble::colour_scale_of(p);
     let mut image = vec![0u8; w * h * 3];
-    let posts = setup.physics.posts.posts();
-    let b = setup.placement_box;
+    let near = crate::world::PostGrid::new(posts, 0.05);
+    let on_post = |world: glam::DVec2| {
+        let mut hit = false;
+        near.near(world, near.max_radius, |k| {
+            hit |= posts[k].centre.distance(world) <= posts[k].radius;
+        });
+        hit
+    };
     for py in 0..g.nz * scale {
         for px in 0..w {
             let (i, j) = (px / scale, g.nz - 1 - py / scale);
@@ -112,7 +132,7 @@ pub fn map_rgb(ensemble: &Ensemble, setup: &Setup) -> (usize, usize, Vec<u8>) {
                     (g.nz * scale - py) as f64 / scale as f64,
                 ) * g.pixel;
             let mut rgb = crate::io::palette::ramp(p[j * g.nx + i] / top);
-            if posts.iter().any(|q| q.centre.distance(world) <= q.radius) {
+            if on_post(world) {
                 rgb = [150, 150, 150];
             }
             let edge = g.pixel / scale as f64;

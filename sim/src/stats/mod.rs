@@ -9,5 +9,5 @@ pub mod random;
 
 pub use fit::{IntervalFit, LineFit, Moments, fit, least_squares, pearson, t_975};
 pub use histogram::Histogram;
-pub use quantile::{BOOTSTRAP_RESAMPLES, Estimate, bootstrap_quantile, quantile};
+pub use quantile::{BOOTSTRAP_RESAMPLES, Estimate, bootstrap, bootstrap_quantile, quantile};
 pub use random::Stream;

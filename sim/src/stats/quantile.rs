@@ -56,6 +56,39 @@ pub fn bootstrap_quantile(values: &[f64], q: f64, stream: &mut Stream) -> Option
     })
 }
 
+/// Any statistic of `items` with a bootstrap 95 % interval: `statistic` is computed on the
+/// full sample and on [`BOOTSTRAP_RESAMPLES`] resamples drawn with replacement (indices into
+/// `items`); resamples where it is undefined (`None` or not finite) are left out.
+pub fn bootstrap<T>(
+    items: &[T],
+    stream: &mut Stream,
+    statistic: impl Fn(&mut dyn Iterator<Item = &T>) -> Option<f64>,
+) -> Option<Estimate> {
+    if items.len() < 2 {
+        return None;
+    }
+    let value = statistic(&mut items.iter()).filter(|v| v.is_finite())?;
+    let n = items.len();
+    let mut picks = vec![0usize; n];
+    let mut estimates: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .filter_map(|_| {
+            for pick in picks.iter_mut() {
+                *pick = (stream.uniform() * n as f64) as usize % n;
+            }
+            statistic(&mut picks.iter().map(|&i| &items[i])).filter(|v| v.is_finite())
+        })
+        .collect();
+    if estimates.is_empty() {
+        return None;
+    }
+    estimates.sort_by(f64::total_cmp);
+    Some(Estimate {
+        value,
+        low: quantile(&estimates, 0.025),
+        high: quantile(&estimates, 0.975),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,5 +105,21 @@ mod tests {
             e.low < 70.0 && e.high > 70.0 && e.high - e.low < 20.0,
             "{e:?}"
         );
+    }
+
+    #[test]
+    fn the_bootstrap_of_a_mean_brackets_it() {
+        let values: Vec<f64> = (0..200).map(|i| f64::from(i % 10)).collect();
+        let mean = |it: &mut dyn Iterator<Item = &f64>| {
+            let (sum, n) = it.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+            Some(sum / n as f64)
+        };
+        let Some(e) = bootstrap(&values, &mut Stream::new(3), mean) else {
+            panic!("enough values");
+        };
+        // The mean is 4.5 and its standard error 2.87 / sqrt(200) = 0.20.
+        assert_eq!(e.value, 4.5);
+        assert!(e.low < 4.5 && e.high > 4.5, "{e:?}");
+        assert!((e.high - e.low - 4.0 * 0.203).abs() < 0.15, "{e:?}");
     }
 }

@@ -102,6 +102,36 @@ pub struct RandomField {
 }
 
 impl Lattice {
+    /// The lattice of posts of `radius` (m) that covers `area_fraction` of its area, with
+    /// enough rows and columns to fill `width` by `depth` (m), at `angle` (rad).
+    pub fn with_fraction(
+        symmetry: LatticeKind,
+        area_fraction: f64,
+        radius: f64,
+        angle: f64,
+        width: f64,
+        depth: f64,
+    ) -> Self {
+        // Area per post: a^2 (square) or a^2 sqrt(3)/2 (triangular).
+        let cell = std::f64::consts::PI * radius * radius / area_fraction.max(1e-12);
+        let (pitch, row) = match symmetry {
+            LatticeKind::Square => (cell.sqrt(), 1.0),
+            LatticeKind::Triangular => {
+                let a = (2.0 * cell / 3f64.sqrt()).sqrt();
+                (a, 3f64.sqrt() / 2.0)
+            }
+        };
+        let count = |extent: f64, step: f64| ((extent / step).floor() as usize + 1).clamp(1, 1000);
+        Self {
+            symmetry,
+            gap: (pitch - 2.0 * radius).max(0.0),
+            radius,
+            angle,
+            rows: count(depth, pitch * row),
+            columns: count(width, pitch),
+        }
+    }
+
     /// Centre-to-centre distance of nearest neighbours, m.
     pub fn pitch(&self) -> f64 {
         self.gap + 2.0 * self.radius
