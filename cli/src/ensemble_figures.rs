@@ -27,7 +27,11 @@ pub fn map_csv(ensemble: &Ensemble) -> String {
 
 /// The probability map as a PNG ([`sim::io::export::map_rgb`]).
 pub fn map_png(ensemble: &Ensemble, setup: &Setup, path: &Path) -> Result<()> {
-    let (w, h, image) = sim::io::export::map_rgb(ensemble, setup);
+    rgb_png(sim::io::export::map_rgb(ensemble, setup), path)
+}
+
+/// Writes an RGB image `(width, height, bytes)` as PNG.
+pub fn rgb_png((w, h, image): (usize, usize, Vec<u8>), path: &Path) -> Result<()> {
     let writing = || format!("writing {}", path.display());
     let file = std::fs::File::create(path).with_context(writing)?;
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);

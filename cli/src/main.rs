@@ -42,6 +42,10 @@ enum Command {
     /// An ensemble of trials: summary JSON, a CSV of trials, and the probability map as PNG
     /// and CSV.
     Ensemble(cmd::ensemble::Args),
+    /// Long runs through fields of posts (square, triangular or random) at several area
+    /// fractions: the heading's spread per metre against the dilute-limit prediction from a
+    /// single post, the collision rate, the fraction trapped and the speed through the field.
+    Field(cmd::field::Args),
     /// The §7 sweeps: theta_70 against the gap for each amplitude and frequency, with the
     /// fit theta_70 = (180/pi) D/d and its 95 % prediction band, D against 2 l sin(zeta_max),
     /// and the collapse of theta_70/zeta_max against omega tau_max,70.
@@ -65,6 +69,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Free(args) => cmd::free::run(&args),
         Command::Trial(args) => cmd::trial::run(&args),
         Command::Ensemble(args) => cmd::ensemble::run(&args),
+        Command::Field(args) => cmd::field::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
         Command::Model(args) => cmd::model::run(&args),
         Command::Compare(args) => cmd::compare::run(&args),

@@ -3,6 +3,7 @@
 
 pub mod compare;
 pub mod ensemble;
+pub mod field;
 pub mod free;
 pub mod merge;
 pub mod model;

@@ -1,0 +1,371 @@
+//! `scatter field`: long runs through fields of posts at several densities, against the
+//! dilute-limit prediction from a single-post ensemble of the same gait (see
+//! `sim::experiment::field_stats`).
+//!
+//! Writes `field.json` (schema `scatter.field/1`), `field.csv` (a row per density), the plots
+//! `spread_vs_density.svg`, `trapped_vs_density.svg`, `speed_vs_density.svg` and
+//! `spread_vs_distance.svg`, and each density's map as `map_<area fraction>.png`.
+
+use crate::ensemble_figures::rgb_png;
+use crate::output::{OutputArgs, emit, write};
+use crate::physics_args::{PhysicsArgs, check};
+use crate::plot::{ErrorPoint, Layer, Plot};
+use crate::{progress, trials};
+use anyhow::{Result, ensure};
+use rayon::prelude::*;
+use sim::experiment::{FieldEnsemble, FieldSetup, FieldStatistics, SinglePostScattering};
+use sim::world::{Density, Lattice, LatticeKind, RandomField};
+use sim::{Config, Ensemble, Estimate, Placement, Plan, PostLayout, Setup};
+use std::fmt::Write as _;
+
+const COLOURS: [&str; 6] = sim::io::palette::okabe_ito::SERIES_HEX;
+
+/// A kind of field.
+#[derive(Clone, Copy, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// A square lattice, its rows across the heading.
+    Square,
+    /// A triangular (hexagonal) lattice.
+    Triangular,
+    /// A random field (random sequential adsorption).
+    Random,
+}
+
+/// The options of `scatter field`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    physics: PhysicsArgs,
+    /// The field's kind.
+    #[arg(long, value_enum, default_value = "random")]
+    layout: Kind,
+    /// Area fractions to run, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.005,0.01,0.02,0.04,0.08,0.15"
+    )]
+    fractions: Vec<f64>,
+    /// The field's width across the heading, m (wide, so that few robots leave by a side).
+    #[arg(long, default_value_t = 8.0)]
+    width: f64,
+    /// The field's depth along the heading, m.
+    #[arg(long, default_value_t = 3.0)]
+    depth: f64,
+    /// A lattice's angle to the robot's initial heading, degrees.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    angle: f64,
+    /// A random field's smallest gap between post surfaces, cm.
+    #[arg(long, default_value_t = 0.0)]
+    min_gap: f64,
+    /// Undulations without net progress that count as trapped.
+    #[arg(long, default_value_t = 3)]
+    trap_cycles: usize,
+    /// Trials per density.
+    #[arg(long, default_value_t = 100)]
+    trials: u64,
+    /// Trials of the single-post ensemble behind the prediction.
+    #[arg(long, default_value_t = 400)]
+    single_trials: u64,
+    /// Seed of the placements, the random fields and the bootstrap.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// One density's results.
+#[derive(serde::Serialize)]
+struct Point {
+    area_fraction: f64,
+    density_per_m2: f64,
+    posts: usize,
+    layout: PostLayout,
+    prediction: Estimate,
+    statistics: FieldStatistics,
+}
+
+/// The whole output.
+#[derive(serde::Serialize)]
+struct Output {
+    schema: &'static str,
+    kind: Kind,
+    width_m: f64,
+    depth_m: f64,
+    trials_per_density: u64,
+    seed: u64,
+    single_post: SinglePostScattering,
+    points: Vec<Point>,
+}
+
+/// Runs `scatter field`.
+pub fn run(args: &Args) -> Result<()> {
+    ensure!(
+        !args.fractions.is_empty(),
+        "--fractions needs at least one value"
+    );
+    ensure!(
+        args.trials >= 2,
+        "--trials must be at least 2, got {}",
+        args.trials
+    );
+    ensure!(
+        args.single_trials >= 2,
+        "--single-trials must be at least 2, got {}",
+        args.single_trials
+    );
+    trials::limit_threads(args.threads)?;
+    let base = args.physics.config(Config::default())?;
+    let radius = args.physics.radius / 100.0;
+    let single = single_post(args, &base, radius)?;
+    let mut points = Vec::new();
+    let mut maps = Vec::new();
+    for (k, &fraction) in args.fractions.iter().enumerate() {
+        let layout = layout(args, fraction, radius, k as u64);
+        let mut config = base.clone();
+        config.physics.posts = layout.clone();
+        check(&config).map_err(|e| e.context(format!("--fractions {fraction}")))?;
+        let setup = FieldSetup::new(config.physics, config.time_cap, args.trap_cycles)?;
+        let grid = setup.map_grid();
+        let bar = progress::trials(args.trials, &format!("area fraction {fraction}"));
+        let records: Vec<_> = (0..args.trials)
+            .into_par_iter()
+            .map(|i| {
+                let record = setup.run(i, setup.place(args.seed, i));
+                bar.inc(1);
+                record
+            })
+            .collect();
+        bar.finish_and_clear();
+        let mut ensemble = FieldEnsemble::new(grid);
+        for record in records {
+            ensemble.add(record);
+        }
+        // The spread is fitted from where the heads enter the field.
+        let entry = (setup.min.y - setup.start_box.min.y - setup.start_box.size.y / 2.0).max(0.0);
+        let statistics = ensemble.statistics(args.seed, entry);
+        maps.push((fraction, ensemble, setup.start_box, layout.posts()));
+        points.push(Point {
+            area_fraction: setup.area_fraction,
+            density_per_m2: setup.density,
+            posts: layout.posts().len(),
+            prediction: single.spread_rate(setup.density),
+            layout,
+            statistics,
+        });
+    }
+    let output = Output {
+        schema: "scatter.field/1",
+        kind: args.layout,
+        width_m: args.width,
+        depth_m: args.depth,
+        trials_per_density: args.trials,
+        seed: args.seed,
+        single_post: single,
+        points,
+    };
+    let out = args.output.dir();
+    emit(out, "field.json", &output)?;
+    if let Some(dir) = out {
+        write(dir, "field.csv", csv(&output.points))?;
+        for (name, svg) in plots(&output.points) {
+            write(dir, name, svg)?;
+        }
+        for (fraction, ensemble, start_box, posts) in &maps {
+            let image = sim::io::export::map_rgb_of(
+                ensemble.grid,
+                &ensemble.probability(),
+                posts,
+                *start_box,
+            );
+            rgb_png(image, &dir.join(format!("map_{fraction}.png")))?;
+        }
+    }
+    Ok(())
+}
+
+/// The single-post ensemble behind the prediction: heads over twice the free lateral
+/// amplitude, which holds every start that touches the post.
+fn single_post(args: &Args, base: &Config, radius: f64) -> Result<SinglePostScattering> {
+    let mut physics = base.physics.clone();
+    physics.posts = PostLayout::Single { radius };
+    let mut setup = Setup::new(physics, base.time_cap)?;
+    let b = &mut setup.placement_box;
+    let width = 2.0 * setup.lateral_amplitude;
+    b.min.x -= (width - b.size.x) / 2.0;
+    b.size.x = width;
+    let plan = Plan::new(setup, Placement::Random, args.seed, args.single_trials);
+    let ensemble: Ensemble = trials::run(&plan, "single post", None)?;
+    SinglePostScattering::of(&ensemble, width, args.seed)
+        .ok_or_else(|| anyhow::anyhow!("the single-post ensemble measured no trials"))
+}
+
+/// The field at `fraction`.
+fn layout(args: &Args, fraction: f64, radius: f64, k: u64) -> PostLayout {
+    let lattice = |symmetry| {
+        PostLayout::Lattice(Lattice::with_fraction(
+            symmetry,
+            fraction,
+            radius,
+            args.angle.to_radians(),
+            args.width,
+            args.depth,
+        ))
+    };
+    match args.layout {
+        Kind::Square => lattice(LatticeKind::Square),
+        Kind::Triangular => lattice(LatticeKind::Triangular),
+        Kind::Random => PostLayout::Random(RandomField {
+            density: Density::AreaFraction(fraction),
+            radius_min: radius,
+            radius_max: radius,
+            min_gap: args.min_gap / 100.0,
+            width: args.width,
+            depth: args.depth,
+            seed: args.seed.wrapping_add(k),
+        }),
+    }
+}
+
+fn cells(e: &Option<Estimate>) -> String {
+    match e {
+        Some(e) => format!("{},{},{}", e.value, e.low, e.high),
+        None => ",,".into(),
+    }
+}
+
+fn csv(points: &[Point]) -> String {
+    let mut out = String::from(
+        "area_fraction,density_per_m2,posts,trials,crossed,trapped,escaped_sideways,timed_out,blew_up,\
+         spread_rate,spread_rate_low,spread_rate_high,prediction,prediction_low,prediction_high,\
+         collision_rate_per_m,collision_rate_low,collision_rate_high,trapped_fraction,trapped_low,trapped_high,\
+         speed_ratio,speed_ratio_low,speed_ratio_high,mean_free_path_m,mean_free_path_low,mean_free_path_high\n",
+    );
+    for p in points {
+        let s = &p.statistics;
+        let o = s.outcomes;
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            p.area_fraction,
+            p.density_per_m2,
+            p.posts,
+            s.trials,
+            o.crossed,
+            o.trapped,
+            o.escaped_sideways,
+            o.timed_out,
+            o.blew_up,
+            cells(&s.spread_rate),
+            cells(&Some(p.prediction)),
+            cells(&s.collision_rate),
+            s.trapped.value,
+            s.trapped.low,
+            s.trapped.high,
+            cells(&s.speed_ratio),
+            cells(&s.mean_free_path),
+        );
+    }
+    out
+}
+
+/// Points with error bars from estimates, against `x`.
+fn error_points(
+    points: &[Point],
+    f: impl Fn(&Point) -> Option<Estimate>,
+) -> Vec<ErrorPoint> {
+    points
+        .iter()
+        .filter_map(|p| f(p).map(|e| (p.area_fraction, e.value, Some((e.low, e.high)))))
+        .collect()
+}
+
+fn plots(points: &[Point]) -> Vec<(&'static str, String)> {
+    let spread = Plot {
+        title: "Heading spread per metre against density".into(),
+        x_label: "area fraction of posts".into(),
+        y_label: "d<theta^2>/ds (rad^2/m), 95 % CI".into(),
+        layers: vec![
+            Layer::Band {
+                points: points
+                    .iter()
+                    .map(|p| (p.area_fraction, p.prediction.low, p.prediction.high))
+                    .collect(),
+                colour: COLOURS[1],
+                label: "dilute prediction n w <theta^2>, 95 % CI".into(),
+            },
+            Layer::Line {
+                points: points
+                    .iter()
+                    .map(|p| (p.area_fraction, p.prediction.value))
+                    .collect(),
+                colour: COLOURS[1],
+                dashed: true,
+                label: "dilute prediction".into(),
+            },
+            Layer::Points {
+                points: error_points(points, |p| p.statistics.spread_rate),
+                colour: COLOURS[0],
+                label: "simulated".into(),
+            },
+        ],
+    };
+    let trapped = Plot {
+        title: "Trapped against density".into(),
+        x_label: "area fraction of posts".into(),
+        y_label: "fraction of trials trapped, 95 % CI".into(),
+        layers: vec![Layer::Points {
+            points: points
+                .iter()
+                .map(|p| {
+                    let t = p.statistics.trapped;
+                    (p.area_fraction, t.value, Some((t.low, t.high)))
+                })
+                .collect(),
+            colour: COLOURS[2],
+            label: "trapped".into(),
+        }],
+    };
+    let speed = Plot {
+        title: "Speed through the field against density".into(),
+        x_label: "area fraction of posts".into(),
+        y_label: "speed through the field / free speed, 95 % CI".into(),
+        layers: vec![Layer::Points {
+            points: error_points(points, |p| p.statistics.speed_ratio),
+            colour: COLOURS[3],
+            label: "trials that crossed".into(),
+        }],
+    };
+    let curves = Plot {
+        title: "Mean squared heading against distance travelled (while half the trials run)".into(),
+        x_label: "distance travelled s (m)".into(),
+        y_label: "<theta^2> (rad^2)".into(),
+        layers: points
+            .iter()
+            .enumerate()
+            .map(|(k, p)| Layer::Line {
+                points: p
+                    .statistics
+                    .spread
+                    .iter()
+                    // Where at least half the trials still are: past that, a few wanderers.
+                    .filter(|(_, v, n)| 2 * n >= p.statistics.trials && v.is_finite())
+                    .map(|&(s, v, _)| (s, v))
+                    .collect(),
+                colour: COLOURS[k % COLOURS.len()],
+                dashed: false,
+                label: format!("area fraction {:.3}", p.area_fraction),
+            })
+            .collect(),
+    };
+    vec![
+        ("spread_vs_density.svg", spread.svg()),
+        ("trapped_vs_density.svg", trapped.svg()),
+        ("speed_vs_density.svg", speed.svg()),
+        ("spread_vs_distance.svg", curves.svg()),
+    ]
+}
