@@ -1,5 +1,6 @@
 //! The Learn panel: short guided steps. Each sets up the scene and says what to look for.
 
+use sim::world::{Density, RandomField};
 use sim::{PhysicsConfig, PostLayout};
 
 /// What a step asks the lab to do when the user sets it up.
@@ -21,7 +22,7 @@ struct Step {
     states: bool,
 }
 
-const STEPS: [Step; 5] = [
+const STEPS: [Step; 6] = [
     Step {
         title: "What is an active collision?",
         text: "The snake robot drives itself: a wave of joint bends runs from head to tail and \
@@ -89,6 +90,30 @@ const STEPS: [Step; 5] = [
             radius: 0.0225,
         },
         trials: Some(60),
+        states: false,
+    },
+    Step {
+        title: "Many posts: a random walk, and traps",
+        text: "Rough terrain is many posts, met one after another. Far apart, each collision \
+               turns the robot by an independent angle from the one-post distribution, so its \
+               heading random-walks: the mean squared heading grows in a straight line with \
+               the distance travelled. The lab first runs a few trials at one post, to predict \
+               that line from single collisions alone, then sends robots through the field.",
+        look_for: "In the Field window the simulated points climb roughly along the dashed \
+                   prediction. Make the field denser in the set-up: collisions come so close \
+                   together that they are no longer independent, the points leave the line, \
+                   and more and more robots are trapped or slowed. In an aligned square \
+                   lattice, the rows steer the robot instead.",
+        posts: PostLayout::Random(RandomField {
+            density: Density::AreaFraction(0.03),
+            radius_min: 0.0225,
+            radius_max: 0.0225,
+            min_gap: 0.0,
+            width: crate::field_setup::WIDTH,
+            depth: 1.5,
+            seed: 1,
+        }),
+        trials: Some(20),
         states: false,
     },
 ];

@@ -7,6 +7,8 @@
 mod arena_view;
 mod chart;
 mod colours;
+mod field_setup;
+mod field_view;
 mod inspector;
 pub mod keep;
 mod lab;
@@ -15,6 +17,7 @@ mod limits;
 pub mod link;
 mod live;
 mod live_ensemble;
+mod live_field;
 mod noted;
 pub mod pool;
 mod post_editor;

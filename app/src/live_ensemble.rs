@@ -35,6 +35,9 @@ pub struct LiveFigures {
     pub rate: f64,
     /// Median wall time of one trial in a worker, ms (none on the UI thread).
     pub worker_ms: Option<f64>,
+    /// The workers' wall time over every trial they finished, s: busy time, for the
+    /// benchmark's efficiency.
+    pub worker_busy_s: f64,
 }
 
 /// An ensemble being run.
@@ -290,6 +293,7 @@ impl LiveEnsemble {
             ],
             rate: done.saturating_sub(self.resumed) as f64
                 / self.started.elapsed().as_secs_f64().max(1e-6),
+            worker_busy_s: self.worker_ms.iter().sum::<f64>() / 1e3,
             worker_ms: (!self.worker_ms.is_empty()).then(|| {
                 let mut ms = self.worker_ms.clone();
                 ms.sort_by(f64::total_cmp);

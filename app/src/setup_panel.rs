@@ -68,24 +68,41 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     let (mut row, mut gap_cm, mut radius_cm) = match physics.posts {
         PostLayout::Row { gap, radius, .. } => (true, gap * 100.0, radius * 100.0),
         PostLayout::Single { radius } => (false, 6.9, radius * 100.0),
-        _ => (false, 6.9, POST_RADIUS * 100.0),
+        ref other => (
+            false,
+            6.9,
+            other.posts().first().map_or(POST_RADIUS, |p| p.radius) * 100.0,
+        ),
     };
+    let mut field = physics.posts.is_field();
     let mut custom = matches!(physics.posts, PostLayout::Custom { .. });
     let was_custom = custom;
     ui.horizontal(|ui| {
         if ui
-            .selectable_label(!custom && !row, "Single post")
+            .selectable_label(!custom && !row && !field, "Single post")
             .on_hover_text("One rigid post: the basic active collision.")
             .clicked()
         {
-            (row, custom, posts_changed) = (false, false, true);
+            (row, custom, field, posts_changed) = (false, false, false, true);
         }
         if ui
             .selectable_label(!custom && row, "Row of five")
             .on_hover_text("Five evenly spaced posts across the path, like a diffraction grating.")
             .clicked()
         {
-            (row, custom, posts_changed) = (true, false, true);
+            (row, custom, field, posts_changed) = (true, false, false, true);
+        }
+        if ui
+            .selectable_label(field, "Field")
+            .on_hover_text(
+                "Many posts, a lattice or at random: crossing rough terrain, one collision \
+                 after another.",
+            )
+            .clicked()
+            && !field
+        {
+            physics.posts = crate::field_setup::default_field(radius_cm / 100.0);
+            (row, custom, field) = (false, false, true);
         }
         if ui
             .selectable_label(custom, "Custom")
@@ -93,7 +110,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             .clicked()
             && !custom
         {
-            custom = true;
+            (custom, field) = (true, false);
         }
     });
     if custom {
@@ -132,6 +149,9 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             physics.posts = PostLayout::Custom { posts };
         }
     }
+    if field && let Some(layout) = crate::field_setup::ui(ui, &physics.posts, radius_cm / 100.0) {
+        physics.posts = layout;
+    }
     if !custom && row {
         posts_changed |= slider(
             ui,
@@ -157,7 +177,11 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             "post radius (cm)",
             "Radius of every post. The paper's posts are 2.25 cm.",
         );
-    if posts_changed && row {
+    if posts_changed && field {
+        if let Some(layout) = crate::field_setup::with_radius(&physics.posts, radius_cm / 100.0) {
+            physics.posts = layout;
+        }
+    } else if posts_changed && row {
         physics.posts = PostLayout::Row {
             count: 5,
             gap: gap_cm / 100.0,

@@ -1,7 +1,8 @@
 // Browser throughput benchmark (not a test; prints figures): runs a default single-post
 // ensemble in the built page through the app's link and status hook, and reports the wall
 // time, trials/s, the workers' wall time per trial, the page's frame times meanwhile, and the
-// efficiency: trials/s achieved over the ideal, workers / the workers' median trial time.
+// efficiency: trials/s achieved over the ideal, workers / the workers' mean trial time, which
+// is the share of the workers' time spent running trials.
 // THROTTLE_MS=T slows the page's frames: a long task of T ms on the page's thread every T +
 // 20 ms, as a busy tab or a slow device would have, to show that the workers keep working.
 //   LAB_URL=http://127.0.0.1:PORT/ TRIALS=1000 WORKERS=1 THROTTLE_MS=250 node tests/e2e/bench.mjs
@@ -31,8 +32,10 @@ try {
       setInterval(() => { const t = performance.now(); while (performance.now() - t < ms) { /* busy */ } }, ms + 20);
     }, throttle);
   }
-  const began = Date.now();
   const read = (k) => page.$eval('#lab_canvas', (c, key) => c.getAttribute(`data-${key}`), k);
+  const began = Date.now();
+  // The workers' busy time and the trials finished before the clock started.
+  const [busy0, done0] = [Number(await read('worker-busy-s') ?? 0) || 0, Number(await read('trials') ?? 0) || 0];
   // The app's own CPU time per frame (eframe's measure, without the software renderer's).
   const cpu = [];
   while (Number(await read('trials')) < trials) {
@@ -47,15 +50,19 @@ try {
   const q = (p) => frames[Math.min(frames.length - 1, Math.floor(p * frames.length))];
   const size = Number(await read('workers'));
   const workerMs = Number(await read('worker-ms'));
+  const busy = Number(await read('worker-busy-s')) - busy0;
   console.log(JSON.stringify({
     trials,
     workers: size,
     throttle_ms: throttle,
     fingerprint: await read('fingerprint'),
     wall_s: Number(seconds.toFixed(1)),
-    trials_per_s: Number((trials / seconds).toFixed(2)),
+    trials_per_s: Number(((trials - done0) / seconds).toFixed(2)),
     worker_ms_per_trial_median: workerMs,
-    efficiency: Number((trials / seconds / (size / (workerMs / 1000))).toFixed(3)),
+    worker_ms_per_trial_mean: Number((1000 * busy / (trials - done0)).toFixed(1)),
+    trials_before_clock: done0,
+    // The share of the workers' time spent running trials: trials/s over workers / mean cost.
+    efficiency: Number((busy / (size * seconds)).toFixed(3)),
     app_cpu_ms_per_frame_median: cpu.length ? cpu[Math.floor(cpu.length / 2)] : null,
     app_cpu_ms_per_frame_p95: cpu.length ? cpu[Math.floor(0.95 * cpu.length)] : null,
     frame_ms_median: Number(q(0.5).toFixed(1)),

@@ -314,9 +314,12 @@ pub struct MapImage {
 
 /// `ensemble`'s probability map as an image, in one pass over its pixels.
 pub fn map_image(ensemble: &sim::experiment::ensemble::Ensemble) -> MapImage {
-    let g = ensemble.grid;
-    let p = ensemble.probability();
-    let top = sim::experiment::ensemble::colour_scale_of(&p);
+    map_image_of(ensemble.grid, &ensemble.probability())
+}
+
+/// The probability map `p` over `g` as an image, in one pass over its pixels.
+pub fn map_image_of(g: MapGrid, p: &[f64]) -> MapImage {
+    let top = sim::experiment::ensemble::colour_scale_of(p);
     let mut pixels = Vec::with_capacity(g.nx * g.nz);
     // The lit pixels' lowest and highest columns and rows.
     let mut lit: Option<([usize; 2], [usize; 2])> = None;

@@ -280,7 +280,10 @@ fn ensemble_controls(
     });
     ui.horizontal(|ui| {
         super::layout::run_button(ui, running, commands);
-        if !running && runs.ensemble.is_some() && ui.button("Clear").clicked() {
+        if !running
+            && (runs.ensemble.is_some() || runs.field.is_some())
+            && ui.button("Clear").clicked()
+        {
             commands.push(Command::StopEnsemble);
         }
     });
@@ -297,6 +300,10 @@ fn ensemble_controls(
                 Command::Close(view)
             });
         }
+    }
+    if let Some(field) = &runs.field {
+        crate::field_view::progress(ui, field);
+        return;
     }
     let Some(run) = &runs.ensemble else {
         return;

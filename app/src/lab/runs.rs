@@ -8,6 +8,7 @@ use crate::inspector::Inspector;
 use crate::keep::{Keeper, Kept};
 use crate::live::LiveRun;
 use crate::live_ensemble::LiveEnsemble;
+use crate::live_field::LiveField;
 use crate::pool::TrialPool;
 use crate::sweep_view::{GapPoint, SweepView};
 use sim::{Ensemble, PhysicsConfig, Setup};
@@ -42,6 +43,8 @@ pub(super) struct Runs {
     pub live: Option<LiveRun>,
     /// The ensemble being run or last run.
     pub ensemble: Option<LiveEnsemble>,
+    /// The field run being run or last run (instead of an ensemble, for fields of posts).
+    pub field: Option<LiveField>,
     /// Workers for ensembles, if the host has them.
     pub pool: Option<Box<dyn TrialPool>>,
     /// Keeps finished trials between visits, if the host can.
@@ -96,6 +99,7 @@ impl Runs {
         Self {
             live: None,
             ensemble: None,
+            field: None,
             pool,
             keeper,
             offered: None,
@@ -114,6 +118,7 @@ impl Runs {
     /// Whether an ensemble is running (its set-up is then locked).
     pub fn running(&self) -> bool {
         self.ensemble.as_ref().is_some_and(|e| !e.finished())
+            || self.field.as_ref().is_some_and(|f| !f.finished())
     }
 
     /// How many background workers run the ensemble, if a pool runs it.
@@ -245,7 +250,8 @@ impl Runs {
         }
         self.replay = None;
         self.sweep = None;
-        self.ensemble.take().is_some()
+        let field = self.field.take().is_some();
+        self.ensemble.take().is_some() || field
     }
 
     /// Starts the ensemble of `state`'s set-up, on the pool if there is a working one, and
@@ -265,6 +271,12 @@ impl Runs {
             said.message = Some(format!("This set-up cannot run: {why}"));
             return;
         }
+        if config.physics.posts.is_field() {
+            self.start_field(state, said);
+            ctx.request_repaint();
+            return;
+        }
+        self.field = None;
         match LiveEnsemble::new(config) {
             Ok(mut run) => {
                 self.serial += 1;
@@ -300,6 +312,24 @@ impl Runs {
             Err(err) => said.message = Some(format!("Could not start the ensemble: {err}")),
         }
         ctx.request_repaint();
+    }
+
+    /// Starts the field run of `state`'s set-up, in place of any ensemble.
+    fn start_field(&mut self, state: &mut State, said: &mut Messages) {
+        match LiveField::new(&state.config) {
+            Ok(run) => {
+                self.drop_ensemble();
+                self.serial += 1;
+                self.field = Some(run);
+                said.message = None;
+                said.notice = Some(
+                    "Field trials run on the page's own thread, a few milliseconds each frame."
+                        .into(),
+                );
+                state.camera.scale = state.camera.scale.min(300.0);
+            }
+            Err(err) => said.message = Some(format!("Could not start the field run: {err}")),
+        }
     }
 
     /// Replays trial `index` of the ensemble over the arena, with the model's path.
@@ -484,6 +514,13 @@ impl Runs {
             }
         }
         self.follow_sweep(ctx, state, view, said);
+        if let Some(run) = &mut self.field {
+            if !run.finished() {
+                run.advance();
+                ctx.request_repaint();
+            }
+            return;
+        }
         if let Some(run) = &mut self.ensemble {
             if !run.finished() {
                 match (&mut self.pool, run.job()) {

@@ -25,16 +25,27 @@ impl Map {
     /// Brings the texture up to date with the ensemble in `runs`, and drops it when there is
     /// none.
     pub fn refresh(&mut self, ctx: &egui::Context, runs: &Runs) {
-        let Some(run) = &runs.ensemble else {
-            *self = Self::default();
-            return;
+        let revision = match (&runs.ensemble, &runs.field) {
+            (_, Some(field)) => field.revision,
+            (Some(run), None) => run.revision,
+            (None, None) => {
+                *self = Self::default();
+                return;
+            }
         };
-        let now = (runs.serial, run.revision);
+        let now = (runs.serial, revision);
         if self.shows == Some(now) && self.texture.is_some() {
             return;
         }
         self.shows = Some(now);
-        let arena_view::MapImage { image, top, lit } = arena_view::map_image(run.ensemble());
+        let arena_view::MapImage { image, top, lit } = match (&runs.field, &runs.ensemble) {
+            (Some(field), _) => {
+                let e = field.ensemble();
+                arena_view::map_image_of(e.grid, &e.probability())
+            }
+            (None, Some(run)) => arena_view::map_image(run.ensemble()),
+            (None, None) => return,
+        };
         self.top = top;
         self.lit = lit;
         match &mut self.texture {
@@ -97,6 +108,53 @@ impl Arena<'_> {
             follow,
             forces,
         } = self;
+        if let Some(field) = &runs.field {
+            let posts = crate::posts_cache::posts(&field.setup().setup.physics.posts);
+            let (sim, path) = field
+                .current()
+                .map_or((None, &[][..]), |(s, p)| (Some(s), p));
+            let trail: Vec<DVec2> = path
+                .iter()
+                .map(|p| DVec2::new(p[0].into(), p[1].into()))
+                .collect();
+            // The camera follows the robot, keeping its zoom, until the user pans or zooms.
+            if follow.serial != Some(runs.serial) {
+                *follow = Follow {
+                    serial: Some(runs.serial),
+                    on: true,
+                };
+            }
+            if let (true, Some(sim)) = (follow.on, sim) {
+                camera.centre = [sim.head().x, sim.head().y];
+            }
+            let reference = field.in_reference();
+            let single = [sim::Post {
+                centre: DVec2::ZERO,
+                radius: posts.first().map_or(sim::POST_RADIUS, |p| p.radius),
+            }];
+            let scene = Scene {
+                posts: if reference { &single } else { &posts },
+                sim,
+                trail: &trail,
+                model_path: &[],
+                map: map
+                    .texture
+                    .as_ref()
+                    .filter(|_| !reference)
+                    .map(|m| (m, field.ensemble().grid, map.top)),
+                lit: map.lit,
+                placement_box: (!reference).then_some(field.setup().start_box),
+                head_contact: None,
+                follow: false,
+                forces: *forces,
+            };
+            let arena = arena_view::show(ui, camera, &scene, None);
+            follow.on &= !arena.moved;
+            return Some(Seen {
+                head: arena.head,
+                rect: arena.rect,
+            });
+        }
         if let Some(run) = &runs.ensemble {
             if follow.serial != Some(runs.serial) {
                 *follow = Follow {

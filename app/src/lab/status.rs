@@ -97,7 +97,32 @@ impl Status {
             sink("workers", &runs.workers().unwrap_or(0).to_string());
             if let Some(ms) = run.figures().worker_ms {
                 sink("worker-ms", &format!("{ms:.1}"));
+                sink(
+                    "worker-busy-s",
+                    &format!("{:.3}", run.figures().worker_busy_s),
+                );
             }
+        }
+        if let Some(field) = &runs.field {
+            let f = field.figures();
+            sink("field-reference", &f.reference_done.to_string());
+            sink("trials", &f.done.to_string());
+            let [crossed, trapped, sideways, other] = f.outcomes;
+            sink(
+                "field-outcomes",
+                &format!("{crossed},{trapped},{sideways},{other}"),
+            );
+            let lit = field.ensemble().counts.iter().filter(|&&c| c > 0).count();
+            sink("map-lit", &lit.to_string());
+            sink(
+                "field-spread-rate",
+                &f.spread_rate.map_or(String::new(), |r| format!("{r:.5}")),
+            );
+            sink(
+                "field-prediction",
+                &f.prediction
+                    .map_or(String::new(), |p| format!("{:.5}", p.value)),
+            );
         }
         if let Some(allowed) = windows.states.allowed_fraction() {
             sink("model-allowed", &format!("{allowed:.4}"));

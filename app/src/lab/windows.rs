@@ -109,6 +109,9 @@ impl Windows {
         if let Some(replay) = &runs.replay {
             inspector_window(ctx, replay, (&mut *commands, &mut exports));
         }
+        if let Some(field) = &runs.field {
+            crate::field_view::window(ctx, field, &mut exports);
+        }
         commands.extend(exports.into_iter().map(Command::Export));
     }
 

@@ -1,0 +1,142 @@
+//! The field run's window: the heading's spread against distance travelled as it builds,
+//! beside the dilute-limit prediction from single-post scattering, and the trials' outcomes.
+
+use crate::chart::{Chart, Export, Table};
+use crate::live_field::{LiveField, REFERENCE_TRIALS};
+use egui_plot::{Line, LineStyle, Points};
+use sim::io::palette::okabe_ito;
+
+/// The simulated spread's colour.
+const SIMULATED: egui::Color32 = {
+    let [r, g, b] = okabe_ito::BLUE;
+    egui::Color32::from_rgb(r, g, b)
+};
+/// The prediction's colour.
+const PREDICTED: egui::Color32 = {
+    let [r, g, b] = okabe_ito::VERMILLION;
+    egui::Color32::from_rgb(r, g, b)
+};
+
+/// Shows the field window over the lab; charts' exports go to `exports`.
+pub fn window(ctx: &egui::Context, field: &LiveField, exports: &mut Vec<Export>) {
+    egui::Window::new("Field")
+        .pivot(egui::Align2::RIGHT_TOP)
+        .default_pos(
+            egui::Align2::RIGHT_TOP.pos_in_rect(&ctx.content_rect()) + egui::vec2(-12.0, 12.0),
+        )
+        .default_width(380.0)
+        .show(ctx, |ui| ui_of(ui, field, exports));
+}
+
+/// The field run's progress bar and where its trials run, under the run button.
+pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
+    let f = field.figures();
+    let total = field.total();
+    if f.reference_done < REFERENCE_TRIALS {
+        ui.add(
+            egui::ProgressBar::new(f.reference_done as f32 / REFERENCE_TRIALS as f32).text(
+                format!(
+                    "single post first: {}/{REFERENCE_TRIALS} trials",
+                    f.reference_done
+                ),
+            ),
+        );
+    } else {
+        let eta = if f.rate > 0.0 {
+            (total - f.done) as f64 / f.rate
+        } else {
+            f64::NAN
+        };
+        ui.add(
+            egui::ProgressBar::new(f.done as f32 / total.max(1) as f32).text(format!(
+                "{}/{total} field trials, {:.2}/s, ETA {eta:.0} s",
+                f.done, f.rate
+            )),
+        );
+    }
+    ui.weak("Running on the page's own thread, a few milliseconds each frame.");
+    ui.weak(
+        "Map: the fraction of trials whose head crossed each pixel of the field, dark purple \
+         (few) to pale yellow (most).",
+    );
+}
+
+fn ui_of(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
+    let f = field.figures();
+    let setup = field.setup();
+    ui.label(format!(
+        "{:.1} posts per m², area fraction {:.3}: {} trials of {}.",
+        setup.density,
+        setup.area_fraction,
+        f.done,
+        field.total()
+    ));
+    if f.reference_done < REFERENCE_TRIALS {
+        ui.label(format!(
+            "First, {REFERENCE_TRIALS} trials at one post of the same gait, for the prediction: \
+             {} done.",
+            f.reference_done
+        ));
+    }
+    let prediction = field.prediction_line();
+    Chart::new(
+        "heading_spread",
+        "distance travelled s (m)",
+        "<theta^2> (rad^2)",
+    )
+    .height(180.0)
+    .hint("Mean squared heading against distance; its slope is the spread per metre.")
+    .show(
+        ui,
+        exports,
+        || {
+            let mut table = Table::new(&["s_m", "mean_theta_squared_rad2", "predicted_rad2"]);
+            for (k, p) in f.spread.iter().enumerate() {
+                let predicted = prediction.get(k).map_or(f64::NAN, |q| q[1]);
+                table.row(&[p[0], p[1], predicted]);
+            }
+            table
+        },
+        |plot| plot.include_x(0.0).include_y(0.0),
+        |plot| {
+            if !prediction.is_empty() {
+                plot.line(
+                    Line::new("dilute prediction n w <theta^2>", prediction.clone())
+                        .color(PREDICTED)
+                        .style(LineStyle::dashed_dense())
+                        .width(1.5),
+                );
+            }
+            plot.points(
+                Points::new("simulated", f.spread.clone())
+                    .color(SIMULATED)
+                    .radius(2.5),
+            );
+        },
+    );
+    match (f.spread_rate, f.prediction) {
+        (Some(rate), Some(p)) => {
+            ui.label(format!(
+                "Spread per metre: {rate:.4} rad²/m simulated, {:.4} [{:.4}, {:.4}] predicted.",
+                p.value, p.low, p.high
+            ));
+        }
+        (Some(rate), None) => {
+            ui.label(format!("Spread per metre: {rate:.4} rad²/m simulated."));
+        }
+        _ => {}
+    }
+    let [crossed, trapped, sideways, other] = f.outcomes;
+    ui.label(format!(
+        "crossed {crossed}, trapped {trapped}, out the side {sideways}, timed out {other}"
+    ));
+    if let Some(rate) = f.collision_rate {
+        ui.label(format!("{rate:.2} head collisions per metre in the field"));
+    }
+    ui.weak(
+        "Far apart, each post turns the robot independently, so the heading random-walks: its \
+         variance grows by n w <theta^2> per metre, with n posts per m², w a post's reach and \
+         <theta^2> its mean squared turn, both from the single post. Dense fields correlate \
+         the collisions and trap the robot.",
+    );
+}
