@@ -69,9 +69,8 @@ ensure_node_packages() {
   fi
 }
 
-# Serves target/dist on a free loopback port and waits until it answers; sets $port and
-# $server (the server's pid, for the caller to kill).
-# Serves target/dist (or the folder given) on a free port: sets $port and $server.
+# Serves target/dist (or the folder given) on a free loopback port and waits until it
+# answers; sets $port and $server (the server's pid, for the caller to kill).
 serve_dist() {
   port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
   python3 -m http.server --bind 127.0.0.1 --directory "${1:-$ROOT/target/dist}" "$port" >/dev/null 2>&1 &
