@@ -1,7 +1,8 @@
 //! Prints the cost of one trial at the default settings: `cargo bench -p sim --bench trial`:
 //! 40 s of free and of single-post stepping, and whole trials (placement, run, measurement)
 //! of the default ensemble from seed 1, the same trials the browser benchmark runs; for each
-//! engine in the same run, and their ratio.
+//! engine in the same run, and their ratio. Then the cost of a step among 10,000 posts against
+//! one, and of a field trial against a single-post trial per simulated second.
 //!
 //! No criterion: it would double the build. Each figure is the median of repeated runs, with
 //! the minimum and maximum beside it, because this machine is shared and noisy.
@@ -115,10 +116,10 @@ fn main() {
 /// runs each, interleaved.
 fn field_against_one_post(repeats: usize, single_start: StartPose) {
     let single = PhysicsConfig::default();
-    let lattice = |rows, columns| PhysicsConfig {
+    let lattice = |rows, columns, gap| PhysicsConfig {
         posts: PostLayout::Lattice(sim::world::Lattice {
             symmetry: sim::world::LatticeKind::Square,
-            gap: 0.15,
+            gap,
             radius: sim::POST_RADIUS,
             angle: 0.0,
             rows,
@@ -131,17 +132,27 @@ fn field_against_one_post(repeats: usize, single_start: StartPose) {
         head: DVec2::new(0.0, 5.0 * 0.195 + 0.1),
         heading: 0.0,
     };
+    // Between the two middle columns of a lattice with 60 cm gaps: no post within reach.
+    let sparse = StartPose {
+        head: DVec2::new(0.0, 5.0 * 0.645 + 0.1),
+        heading: 0.0,
+    };
     let cases = [
         ("1 (single post)", single.clone(), single_start),
         (
             "900 (a 30 x 30 lattice, 15 cm gaps)",
-            lattice(30, 30),
+            lattice(30, 30, 0.15),
             inside,
         ),
         (
             "10,000 (a 100 x 100 lattice, 15 cm gaps)",
-            lattice(100, 100),
+            lattice(100, 100, 0.15),
             inside,
+        ),
+        (
+            "10,000 (a 100 x 100 lattice, 60 cm gaps: none within reach)",
+            lattice(100, 100, 0.6),
+            sparse,
         ),
     ];
     let mut costs = vec![Vec::new(); cases.len()];
@@ -168,8 +179,61 @@ fn field_against_one_post(repeats: usize, single_start: StartPose) {
     }
     println!(
         "per step, same run: 10,000 posts / 900 posts (the same posts near the robot) {:.2}x; \
-         10,000 posts / the single post {:.2}x",
+         10,000 posts / the single post {:.2}x; 10,000 posts out of reach / the single post \
+         {:.2}x",
         medians[2] / medians[1],
-        medians[2] / medians[0]
+        medians[2] / medians[0],
+        medians[3] / medians[0]
+    );
+    field_trial_against_single_post_trial(repeats);
+}
+
+/// Whole field trials in a 40 cm x 3 m random field covering 3 % (start, run, records)
+/// against whole single-post trials, per simulated second: the median of `repeats` runs of
+/// eight trials each, interleaved.
+fn field_trial_against_single_post_trial(repeats: usize) {
+    let field = sim::experiment::FieldSetup::new(
+        PhysicsConfig {
+            posts: PostLayout::Random(sim::world::RandomField {
+                density: sim::world::Density::AreaFraction(0.03),
+                radius_min: sim::POST_RADIUS,
+                radius_max: sim::POST_RADIUS,
+                min_gap: 0.0,
+                width: 0.4,
+                depth: 3.0,
+                seed: 1,
+            }),
+            ..PhysicsConfig::default()
+        },
+        200.0,
+        3,
+    )
+    .expect("the field's set-up");
+    let single = Setup::new(PhysicsConfig::default(), 120.0).expect("the default set-up");
+    let plan = Plan::new(single, Placement::Random, 1, 1000);
+    let (mut field_cost, mut single_cost) = (Vec::new(), Vec::new());
+    let (mut field_sim, mut single_sim) = (0.0, 0.0);
+    for _ in 0..repeats {
+        let began = Instant::now();
+        let simulated: f64 = (0..8)
+            .map(|i| field.run(i, field.place(1, i)).duration)
+            .sum();
+        field_cost.push(began.elapsed().as_secs_f64() * 1e3 / simulated);
+        field_sim = simulated / 8.0;
+        let began = Instant::now();
+        let simulated: f64 = (0..8).map(|i| plan.run(i).duration).sum();
+        single_cost.push(began.elapsed().as_secs_f64() * 1e3 / simulated);
+        single_sim = simulated / 8.0;
+    }
+    let (f, _, _) = summary(field_cost);
+    let (one, _, _) = summary(single_cost);
+    println!();
+    println!("| trial | simulated s (mean of 8) | ms of wall time per simulated s (median) |");
+    println!("| --- | --- | --- |");
+    println!("| 40 cm x 3 m random field, 3 % covered | {field_sim:.1} | {f:.3} |");
+    println!("| single post (default ensemble, seed 1) | {single_sim:.1} | {one:.3} |");
+    println!(
+        "field trial / single-post trial, per simulated second, same run: {:.2}x",
+        f / one
     );
 }
