@@ -68,7 +68,7 @@ impl Shared {
         else {
             return;
         };
-        let room = roster.room(k);
+        let room = roster.room_of(k, feed.left());
         if room == 0 || feed.left() == 0 {
             return;
         }

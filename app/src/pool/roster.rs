@@ -115,6 +115,16 @@ impl Roster {
             .map_or(0, |h| depth.saturating_sub(h.held.len()))
     }
 
+    /// How many of the `left` trials still to hand out worker `k` takes now: its
+    /// [`Self::room`], but no more than brings it to an even share of the work still to do
+    /// (those trials and every worker's held ones), so that near the end no worker sits on a
+    /// long queue while the others run out.
+    pub fn room_of(&self, k: usize, left: usize) -> usize {
+        let held: usize = self.hands.iter().map(|h| h.held.len()).sum();
+        let share = (left + held).div_ceil(self.hands.len().max(1));
+        self.room(k).min(share.saturating_sub(self.held(k).len()))
+    }
+
     /// Worker `k` was given trial `index` of `job` at `now` (ms).
     pub fn sent(&mut self, k: usize, job: u64, index: u64, now: f64) {
         if let Some(hand) = self.hands.get_mut(k) {
@@ -232,6 +242,30 @@ mod tests {
         assert_eq!(roster.held(0), &[(1, 5)]);
         assert_eq!(roster.room(0), 1);
         assert_eq!(roster.room(7), 0, "no such worker");
+    }
+
+    #[test]
+    fn near_the_end_a_worker_takes_no_more_than_an_even_share() {
+        let mut roster = Roster::new(2);
+        for k in 0..2 {
+            roster.ready(k, 0.0);
+        }
+        // Timed at 25 ms a trial: each takes up to 40 while the feed is long.
+        roster.sent(0, 1, 0, 0.0);
+        roster.finished(0, 1, 0, 25.0, 25.0);
+        assert_eq!(roster.room_of(0, 1000), 40);
+        // Worker 0 holds 30; 20 are left: 50 to do, 25 each.
+        for i in 1..=30 {
+            roster.sent(0, 1, i, 30.0);
+        }
+        assert_eq!(roster.room_of(1, 20), 25, "worker 1 takes its share");
+        assert_eq!(
+            roster.room_of(0, 20),
+            0,
+            "worker 0 holds more than its share"
+        );
+        assert_eq!(roster.room_of(1, 1), 16, "31 to do: 16 each, rounded up");
+        assert_eq!(roster.room_of(1, 0), 15);
     }
 
     #[test]
