@@ -1,22 +1,50 @@
 //! The set-up panel's *Field* choice: a square or triangular lattice or a random field of
-//! posts, by the area fraction they cover and the field's depth.
+//! posts, by the area fraction they cover and the field's depth; or several rows of posts, by
+//! the gap within a row, the spacing between rows and their stagger.
 
 use sim::PostLayout;
-use sim::world::{Density, Lattice, LatticeKind, RandomField};
+use sim::world::{Density, Lattice, LatticeKind, RandomField, Rows};
 
 /// The field's width across the heading, m: wide enough that few robots leave by a side.
 pub const WIDTH: f64 = 1.5;
 /// The largest area fraction the slider offers.
 const MOST: f64 = 0.3;
 
+/// Which field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    Lattice(LatticeKind),
+    Random,
+    Rows,
+}
+
+/// Several rows' own settings, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RowSettings {
+    gap: f64,
+    spacing: f64,
+    staggered: bool,
+}
+
+impl Default for RowSettings {
+    fn default() -> Self {
+        Self {
+            gap: 0.069,
+            spacing: 0.3,
+            staggered: true,
+        }
+    }
+}
+
 /// What the field controls show: the kind, its area fraction and depth.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Field {
-    kind: Option<LatticeKind>,
+    kind: Kind,
     fraction: f64,
     depth: f64,
     radius: f64,
     seed: u64,
+    rows: RowSettings,
 }
 
 impl Field {
@@ -34,19 +62,33 @@ impl Field {
                     LatticeKind::Triangular => a * 3f64.sqrt() / 2.0,
                 };
                 Some(Self {
-                    kind: Some(l.symmetry),
+                    kind: Kind::Lattice(l.symmetry),
                     fraction: std::f64::consts::PI * l.radius * l.radius / cell,
                     depth: (l.rows.max(1) - 1) as f64 * row,
                     radius: l.radius,
                     seed: 1,
+                    rows: RowSettings::default(),
                 })
             }
             PostLayout::Random(f) => Some(Self {
-                kind: None,
+                kind: Kind::Random,
                 fraction: f.asked_fraction(),
                 depth: f.depth,
                 radius: f.radius_min,
                 seed: f.seed,
+                rows: RowSettings::default(),
+            }),
+            PostLayout::Rows(r) => Some(Self {
+                kind: Kind::Rows,
+                fraction: 0.03,
+                depth: (r.rows.max(1) - 1) as f64 * r.spacing,
+                radius: r.radius,
+                seed: 1,
+                rows: RowSettings {
+                    gap: r.gap,
+                    spacing: r.spacing,
+                    staggered: r.stagger != 0.0,
+                },
             }),
             _ => None,
         }
@@ -55,7 +97,23 @@ impl Field {
     /// The layout.
     fn layout(self) -> PostLayout {
         match self.kind {
-            Some(symmetry) => PostLayout::Lattice(Lattice::with_fraction(
+            Kind::Rows => {
+                let pitch = self.rows.gap + 2.0 * self.radius;
+                let spacing = self.rows.spacing.max(2.0 * self.radius);
+                PostLayout::Rows(Rows {
+                    rows: ((self.depth / spacing).floor() as usize + 1).clamp(1, 1000),
+                    count: ((WIDTH / pitch).floor() as usize + 1).clamp(1, 1000),
+                    gap: self.rows.gap,
+                    radius: self.radius,
+                    spacing,
+                    stagger: if self.rows.staggered {
+                        pitch / 2.0
+                    } else {
+                        0.0
+                    },
+                })
+            }
+            Kind::Lattice(symmetry) => PostLayout::Lattice(Lattice::with_fraction(
                 symmetry,
                 self.fraction,
                 self.radius,
@@ -63,7 +121,7 @@ impl Field {
                 WIDTH,
                 self.depth,
             )),
-            None => PostLayout::Random(RandomField {
+            Kind::Random => PostLayout::Random(RandomField {
                 density: Density::AreaFraction(self.fraction.min(MOST)),
                 radius_min: self.radius,
                 radius_max: self.radius,
@@ -78,14 +136,21 @@ impl Field {
 
 /// The default field: random, 3 % of the area, 1.5 m deep, posts of `radius` (m).
 pub fn default_field(radius: f64) -> PostLayout {
-    Field {
-        kind: None,
-        fraction: 0.03,
-        depth: 1.5,
-        radius,
-        seed: 1,
+    Field::new(radius).layout()
+}
+
+impl Field {
+    /// The default field with posts of `radius` (m).
+    fn new(radius: f64) -> Self {
+        Self {
+            kind: Kind::Random,
+            fraction: 0.03,
+            depth: 1.5,
+            radius,
+            seed: 1,
+            rows: RowSettings::default(),
+        }
     }
-    .layout()
 }
 
 /// The field `posts` with posts of `radius` (m) instead, if it is a field.
@@ -99,31 +164,31 @@ pub fn with_radius(posts: &PostLayout, radius: f64) -> Option<PostLayout> {
 /// Shows the field's controls for `posts` (a field) with posts of `radius` (m); returns the
 /// new layout if a control changed it.
 pub fn ui(ui: &mut egui::Ui, posts: &PostLayout, radius: f64) -> Option<PostLayout> {
-    let mut field = Field::of(posts).unwrap_or(Field {
-        kind: None,
-        fraction: 0.03,
-        depth: 1.5,
-        radius,
-        seed: 1,
-    });
+    let mut field = Field::of(posts).unwrap_or_else(|| Field::new(radius));
     let before = field;
     field.radius = radius;
     ui.horizontal(|ui| {
         for (kind, label, tip) in [
             (
-                Some(LatticeKind::Square),
+                Kind::Lattice(LatticeKind::Square),
                 "Square",
                 "A square lattice, its rows across the robot's path.",
             ),
             (
-                Some(LatticeKind::Triangular),
+                Kind::Lattice(LatticeKind::Triangular),
                 "Triangular",
                 "A triangular (hexagonal) lattice: each post has six nearest neighbours.",
             ),
             (
-                None,
+                Kind::Random,
                 "Random",
                 "Posts dropped at random, none overlapping (random sequential adsorption).",
+            ),
+            (
+                Kind::Rows,
+                "Rows",
+                "Rows of posts across the path, one behind another, like several of the \
+                 paper's rows.",
             ),
         ] {
             if ui
@@ -135,16 +200,10 @@ pub fn ui(ui: &mut egui::Ui, posts: &PostLayout, radius: f64) -> Option<PostLayo
             }
         }
     });
-    let mut percent = field.fraction * 100.0;
-    if ui
-        .add(egui::Slider::new(&mut percent, 0.5..=MOST * 100.0).text("area covered (%)"))
-        .on_hover_text(
-            "The share of the floor the posts cover. Sparse fields turn the robot now and then; \
-             dense ones make the heading a random walk, and trap it.",
-        )
-        .changed()
-    {
-        field.fraction = (percent / 100.0).clamp(0.005, MOST);
+    if field.kind == Kind::Rows {
+        rows_ui(ui, &mut field.rows);
+    } else {
+        fraction_ui(ui, &mut field.fraction);
     }
     if ui
         .add(egui::Slider::new(&mut field.depth, 0.5..=3.0).text("field depth (m)"))
@@ -153,7 +212,7 @@ pub fn ui(ui: &mut egui::Ui, posts: &PostLayout, radius: f64) -> Option<PostLayo
     {
         field.depth = field.depth.clamp(0.5, 3.0);
     }
-    if field.kind.is_none() {
+    if field.kind == Kind::Random {
         let mut seed = field.seed;
         ui.horizontal(|ui| {
             let seed_box = ui
@@ -164,4 +223,44 @@ pub fn ui(ui: &mut egui::Ui, posts: &PostLayout, radius: f64) -> Option<PostLayo
         field.seed = seed;
     }
     (field != before).then(|| field.layout())
+}
+
+/// The area fraction's slider.
+fn fraction_ui(ui: &mut egui::Ui, fraction: &mut f64) {
+    let mut percent = *fraction * 100.0;
+    if ui
+        .add(egui::Slider::new(&mut percent, 0.5..=MOST * 100.0).text("area covered (%)"))
+        .on_hover_text(
+            "The share of the floor the posts cover. Sparse fields turn the robot now and then; \
+             dense ones make the heading a random walk, and trap it.",
+        )
+        .changed()
+    {
+        *fraction = (percent / 100.0).clamp(0.005, MOST);
+    }
+}
+
+/// Several rows' sliders: the gap within a row, the spacing between rows, the stagger.
+fn rows_ui(ui: &mut egui::Ui, rows: &mut RowSettings) {
+    let mut gap_cm = rows.gap * 100.0;
+    if ui
+        .add(egui::Slider::new(&mut gap_cm, 2.0..=25.0).text("gap d within a row (cm)"))
+        .on_hover_text("The gap between neighbouring post surfaces in each row.")
+        .changed()
+    {
+        rows.gap = gap_cm.clamp(2.0, 25.0) / 100.0;
+    }
+    let mut spacing_cm = rows.spacing * 100.0;
+    if ui
+        .add(egui::Slider::new(&mut spacing_cm, 10.0..=100.0).text("row spacing (cm)"))
+        .on_hover_text(
+            "From one row to the next, along the path. Near one advance per undulation \
+             (about 40 cm), each row meets the robot at the same point of its wave.",
+        )
+        .changed()
+    {
+        rows.spacing = spacing_cm.clamp(10.0, 100.0) / 100.0;
+    }
+    ui.checkbox(&mut rows.staggered, "staggered")
+        .on_hover_text("Every second row shifted by half the pitch.");
 }
