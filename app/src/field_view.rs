@@ -97,7 +97,15 @@ fn ui_of(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
             }
             table
         },
-        |plot| plot.include_x(0.0).include_y(0.0),
+        |plot| {
+            // As many decimals as the marks' spacing needs, so that no two read alike.
+            plot.include_x(0.0)
+                .include_y(0.0)
+                .y_axis_formatter(|mark, _| {
+                    let decimals = (-mark.step_size.log10()).ceil().max(0.0) as usize;
+                    format!("{:.*}", decimals, mark.value)
+                })
+        },
         |plot| {
             if !prediction.is_empty() {
                 plot.line(
