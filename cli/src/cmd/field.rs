@@ -4,7 +4,9 @@
 //!
 //! Writes `field.json` (schema `scatter.field/1`), `field.csv` (a row per density), the plots
 //! `spread_vs_density.svg`, `trapped_vs_density.svg`, `speed_vs_density.svg` and
-//! `spread_vs_distance.svg`, and each density's map as `map_<area fraction>.png`.
+//! `spread_vs_distance.svg`, and each density's map as `map_<area fraction>.png`. With
+//! `--config FILE` whose posts are a field (a lattice, rows or a random field), it runs that
+//! field alone, with the file's physics; otherwise the file's physics with the generated fields.
 
 use crate::ensemble_figures::rgb_png;
 use crate::output::{OutputArgs, emit, write};
@@ -120,15 +122,31 @@ pub fn run(args: &Args) -> Result<()> {
     );
     trials::limit_threads(args.threads)?;
     let base = args.physics.config(Config::default())?;
-    let radius = args.physics.radius / 100.0;
+    // A configuration file whose posts are a field runs that field alone.
+    let given = (args.physics.config.is_some() && base.physics.posts.is_field())
+        .then(|| base.physics.posts.clone());
+    let radius = match &given {
+        Some(posts) => posts.posts().first().map_or(sim::POST_RADIUS, |p| p.radius),
+        None => args.physics.radius / 100.0,
+    };
     let single = single_post(args, &base, radius)?;
     let mut points = Vec::new();
     let mut maps = Vec::new();
-    for (k, &fraction) in args.fractions.iter().enumerate() {
-        let layout = layout(args, fraction, radius, k as u64);
+    let fractions = if given.is_some() {
+        vec![f64::NAN]
+    } else {
+        args.fractions.clone()
+    };
+    for (k, &fraction) in fractions.iter().enumerate() {
+        let layout = given
+            .clone()
+            .unwrap_or_else(|| layout(args, fraction, radius, k as u64));
         let mut config = base.clone();
         config.physics.posts = layout.clone();
-        check(&config).map_err(|e| e.context(format!("--fractions {fraction}")))?;
+        check(&config).map_err(|e| match given {
+            Some(_) => e,
+            None => e.context(format!("--fractions {fraction}")),
+        })?;
         let setup = FieldSetup::new(config.physics, config.time_cap, args.trap_cycles)?;
         let grid = setup.map_grid();
         let bar = progress::trials(args.trials, &format!("area fraction {fraction}"));
@@ -148,7 +166,12 @@ pub fn run(args: &Args) -> Result<()> {
         // The spread is fitted from where the heads enter the field.
         let entry = (setup.min.y - setup.start_box.min.y - setup.start_box.size.y / 2.0).max(0.0);
         let statistics = ensemble.statistics(args.seed, entry);
-        maps.push((fraction, ensemble, setup.start_box, layout.posts()));
+        maps.push((
+            setup.area_fraction,
+            ensemble,
+            setup.start_box,
+            layout.posts(),
+        ));
         points.push(Point {
             area_fraction: setup.area_fraction,
             density_per_m2: setup.density,
@@ -182,7 +205,7 @@ pub fn run(args: &Args) -> Result<()> {
                 posts,
                 *start_box,
             );
-            rgb_png(image, &dir.join(format!("map_{fraction}.png")))?;
+            rgb_png(image, &dir.join(format!("map_{fraction:.3}.png")))?;
         }
     }
     Ok(())
@@ -274,10 +297,7 @@ fn csv(points: &[Point]) -> String {
 }
 
 /// Points with error bars from estimates, against `x`.
-fn error_points(
-    points: &[Point],
-    f: impl Fn(&Point) -> Option<Estimate>,
-) -> Vec<ErrorPoint> {
+fn error_points(points: &[Point], f: impl Fn(&Point) -> Option<Estimate>) -> Vec<ErrorPoint> {
     points
         .iter()
         .filter_map(|p| f(p).map(|e| (p.area_fraction, e.value, Some((e.low, e.high)))))
