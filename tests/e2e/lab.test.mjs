@@ -57,6 +57,32 @@ test('a link loads a set-up, runs 20 trials and builds a map', async () => {
   }
 });
 
+test('a link to a random field runs the single-post reference, then the field, with its map and spread', async () => {
+  const posts = {
+    kind: 'random', density: { area_fraction: 0.03 }, radius_min: 0.0225, radius_max: 0.0225,
+    min_gap: 0, width: 1.5, depth: 1.0, seed: 1,
+  };
+  const config = encodeURIComponent(JSON.stringify({ trials: 8, seed: 1, physics: { posts } }));
+  const { browser, page, problems } = await openLab(`?config=${config}&run`);
+  try {
+    await untilData(page, 'trials', 'v === "8"', 300_000);
+    assert.equal(await canvasData(page, 'field-reference'), '40', 'the single-post reference ran first');
+    const outcomes = (await canvasData(page, 'field-outcomes')).split(',').map(Number);
+    assert.equal(outcomes.reduce((a, b) => a + b, 0), 8, `every trial has an outcome: ${outcomes}`);
+    const predicted = Number(await canvasData(page, 'field-prediction'));
+    const simulated = Number(await canvasData(page, 'field-spread-rate'));
+    console.log(`field: outcomes ${outcomes}, spread ${simulated} rad^2/m, predicted ${predicted}`);
+    assert.ok(predicted > 0, 'the dilute prediction is there');
+    assert.ok(Number.isFinite(simulated), 'the spread is fitted');
+    assert.ok(Number(await canvasData(page, 'map-lit')) > 1000, 'the field map is not empty');
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    await page.screenshot({ path: `${shots}/field.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
 test('a bad link gives a clear message and the lab keeps working', async () => {
   const { browser, page, problems } = await openLab('?config=%7B%22trials%22%3A0%7D&run');
   try {
