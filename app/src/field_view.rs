@@ -22,7 +22,8 @@ pub fn window(ctx: &egui::Context, field: &LiveField, exports: &mut Vec<Export>)
     egui::Window::new("Field")
         .pivot(egui::Align2::RIGHT_TOP)
         .default_pos(
-            egui::Align2::RIGHT_TOP.pos_in_rect(&ctx.content_rect()) + egui::vec2(-12.0, 12.0),
+            egui::Align2::RIGHT_TOP.pos_in_rect(&crate::noted::window_area(ctx))
+                + egui::vec2(-12.0, 12.0),
         )
         .default_width(380.0)
         .show(ctx, |ui| ui_of(ui, field, exports));

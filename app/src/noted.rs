@@ -15,3 +15,13 @@ pub fn take<T: Clone + Send + Sync + 'static>(ctx: &egui::Context, name: &str) -
         noted
     })
 }
+
+/// The name the arena's rectangle is noted under, each frame, before the windows are shown.
+pub const ARENA: &str = "arena";
+
+/// Where the windows open: over the arena, clear of the side panels (the controls, Learn),
+/// or the whole content area before the arena was first drawn.
+pub fn window_area(ctx: &egui::Context) -> egui::Rect {
+    ctx.data(|d| d.get_temp::<egui::Rect>(egui::Id::unique(ARENA)))
+        .unwrap_or_else(|| ctx.content_rect())
+}

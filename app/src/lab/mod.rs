@@ -475,21 +475,21 @@ impl LabApp {
             });
         }
         self.map.refresh(&ctx, &self.runs);
-        let seen = egui::CentralPanel::default()
-            .show(ui, |ui| {
-                Arena {
-                    runs: &self.runs,
-                    map: &self.map,
-                    config: &self.state.config,
-                    camera: &mut self.state.camera,
-                    states: &mut self.windows.states,
-                    editor: &mut self.editor,
-                    follow: &mut self.follow,
-                    forces: &self.state.forces,
-                }
-                .show(ui, &mut commands)
-            })
-            .inner;
+        let arena = egui::CentralPanel::default().show(ui, |ui| {
+            Arena {
+                runs: &self.runs,
+                map: &self.map,
+                config: &self.state.config,
+                camera: &mut self.state.camera,
+                states: &mut self.windows.states,
+                editor: &mut self.editor,
+                follow: &mut self.follow,
+                forces: &self.state.forces,
+            }
+            .show(ui, &mut commands)
+        });
+        crate::noted::note(&ctx, crate::noted::ARENA, arena.response.rect);
+        let seen = arena.inner;
         self.runs.keep_reference();
         let offer = self
             .runs

@@ -31,7 +31,7 @@ pub(super) struct Windows {
 }
 
 /// A window titled `title` that first opens with its `pivot` corner at the same corner of the
-/// content area, moved by `offset`, `width` wide.
+/// arena, moved by `offset`, `width` wide.
 fn placed<'o>(
     title: &str,
     ctx: &egui::Context,
@@ -43,7 +43,7 @@ fn placed<'o>(
     egui::Window::new(title)
         .open(open)
         .pivot(pivot)
-        .default_pos(pivot.pos_in_rect(&ctx.content_rect()) + offset)
+        .default_pos(pivot.pos_in_rect(&crate::noted::window_area(ctx)) + offset)
         .default_width(width)
 }
 
