@@ -43,17 +43,7 @@ pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
             ),
         );
     } else {
-        let eta = if f.rate > 0.0 {
-            (total - f.done) as f64 / f.rate
-        } else {
-            f64::NAN
-        };
-        ui.add(
-            egui::ProgressBar::new(f.done as f32 / total.max(1) as f32).text(format!(
-                "{}/{total} field trials, {:.2}/s, ETA {eta:.0} s",
-                f.done, f.rate
-            )),
-        );
+        crate::lab::trials_bar(ui, (f.done, total), f.rate, ("field trials", 2));
     }
     ui.weak("Running on the page's own thread, a few milliseconds each frame.");
     ui.weak(

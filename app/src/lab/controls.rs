@@ -309,18 +309,7 @@ fn ensemble_controls(
         return;
     };
     let f = run.figures();
-    let total = run.total();
-    let eta = if f.rate > 0.0 {
-        (total - f.done) as f64 / f.rate
-    } else {
-        f64::NAN
-    };
-    ui.add(
-        egui::ProgressBar::new(f.done as f32 / total.max(1) as f32).text(format!(
-            "{}/{total} trials, {:.1}/s, ETA {eta:.0} s",
-            f.done, f.rate
-        )),
-    );
+    trials_bar(ui, (f.done, run.total()), f.rate, ("trials", 1));
     // The guess beside what the trials say, once they are in.
     ui.scope(|ui| {
         if let Some(text) = prediction {
@@ -389,4 +378,24 @@ fn theme(ui: &mut egui::Ui) {
             }
         }
     });
+}
+
+/// A progress bar for `done` of `total` trials (called `what`) at `rate` a second, shown with
+/// `decimals`, and the time left at that rate.
+pub(crate) fn trials_bar(
+    ui: &mut egui::Ui,
+    (done, total): (u64, u64),
+    rate: f64,
+    (what, decimals): (&str, usize),
+) {
+    let eta = if rate > 0.0 {
+        (total.saturating_sub(done)) as f64 / rate
+    } else {
+        f64::NAN
+    };
+    ui.add(
+        egui::ProgressBar::new(done as f32 / total.max(1) as f32).text(format!(
+            "{done}/{total} {what}, {rate:.decimals$}/s, ETA {eta:.0} s"
+        )),
+    );
 }
