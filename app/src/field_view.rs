@@ -43,7 +43,7 @@ pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
             ),
         );
     } else {
-        crate::lab::trials_bar(ui, (f.done, total), f.rate, ("field trials", 2));
+        crate::progress::trials_bar(ui, (f.done, total), f.rate, ("field trials", 2));
     }
     ui.weak("Running on the page's own thread, a few milliseconds each frame.");
     ui.weak(

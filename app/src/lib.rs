@@ -23,6 +23,7 @@ pub mod pool;
 mod post_editor;
 mod posts_cache;
 mod predict;
+mod progress;
 mod remap_view;
 mod results_view;
 mod setup_panel;

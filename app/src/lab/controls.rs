@@ -309,7 +309,7 @@ fn ensemble_controls(
         return;
     };
     let f = run.figures();
-    trials_bar(ui, (f.done, run.total()), f.rate, ("trials", 1));
+    crate::progress::trials_bar(ui, (f.done, run.total()), f.rate, ("trials", 1));
     // The guess beside what the trials say, once they are in.
     ui.scope(|ui| {
         if let Some(text) = prediction {
@@ -378,24 +378,4 @@ fn theme(ui: &mut egui::Ui) {
             }
         }
     });
-}
-
-/// A progress bar for `done` of `total` trials (called `what`) at `rate` a second, shown with
-/// `decimals`, and the time left at that rate.
-pub(crate) fn trials_bar(
-    ui: &mut egui::Ui,
-    (done, total): (u64, u64),
-    rate: f64,
-    (what, decimals): (&str, usize),
-) {
-    let eta = if rate > 0.0 {
-        (total.saturating_sub(done)) as f64 / rate
-    } else {
-        f64::NAN
-    };
-    ui.add(
-        egui::ProgressBar::new(done as f32 / total.max(1) as f32).text(format!(
-            "{done}/{total} {what}, {rate:.decimals$}/s, ETA {eta:.0} s"
-        )),
-    );
 }

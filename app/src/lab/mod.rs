@@ -27,7 +27,6 @@ use crate::startup::{SaveFile, Startup, StatusSink};
 use crate::view::View;
 use command::Command;
 use controls::Controls;
-pub(crate) use controls::trials_bar;
 use messages::Messages;
 use remembered::State;
 use runs::Runs;
