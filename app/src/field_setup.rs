@@ -45,6 +45,10 @@ struct Field {
     radius: f64,
     seed: u64,
     rows: RowSettings,
+    /// A lattice's angle to the robot's initial heading, rad.
+    angle: f64,
+    /// A random field's smallest gap between post surfaces, m.
+    min_gap: f64,
 }
 
 impl Field {
@@ -68,6 +72,8 @@ impl Field {
                     radius: l.radius,
                     seed: 1,
                     rows: RowSettings::default(),
+                    angle: l.angle,
+                    min_gap: 0.0,
                 })
             }
             PostLayout::Random(f) => Some(Self {
@@ -77,6 +83,8 @@ impl Field {
                 radius: f.radius_min,
                 seed: f.seed,
                 rows: RowSettings::default(),
+                angle: 0.0,
+                min_gap: f.min_gap,
             }),
             PostLayout::Rows(r) => Some(Self {
                 kind: Kind::Rows,
@@ -89,6 +97,8 @@ impl Field {
                     spacing: r.spacing,
                     staggered: r.stagger != 0.0,
                 },
+                angle: 0.0,
+                min_gap: 0.0,
             }),
             _ => None,
         }
@@ -117,7 +127,7 @@ impl Field {
                 symmetry,
                 self.fraction,
                 self.radius,
-                0.0,
+                self.angle,
                 WIDTH,
                 self.depth,
             )),
@@ -125,7 +135,7 @@ impl Field {
                 density: Density::AreaFraction(self.fraction.min(MOST)),
                 radius_min: self.radius,
                 radius_max: self.radius,
-                min_gap: 0.0,
+                min_gap: self.min_gap,
                 width: WIDTH,
                 depth: self.depth,
                 seed: self.seed,
@@ -149,6 +159,8 @@ impl Field {
             radius,
             seed: 1,
             rows: RowSettings::default(),
+            angle: 0.0,
+            min_gap: 0.0,
         }
     }
 }
@@ -212,7 +224,36 @@ pub fn ui(ui: &mut egui::Ui, posts: &PostLayout, radius: f64) -> Option<PostLayo
     {
         field.depth = field.depth.clamp(0.5, 3.0);
     }
+    if let Kind::Lattice(symmetry) = field.kind {
+        // Beyond a quarter turn (square) or a sixth (triangular) the lattice repeats itself.
+        let most = match symmetry {
+            LatticeKind::Square => 45.0,
+            LatticeKind::Triangular => 30.0,
+        };
+        let mut degrees = field.angle.to_degrees();
+        if ui
+            .add(egui::Slider::new(&mut degrees, 0.0..=most).text("lattice angle (deg)"))
+            .on_hover_text(
+                "The lattice turned against the robot's starting heading. At 0 its rows run \
+                 straight across the path, and the robot can lock onto a column.",
+            )
+            .changed()
+        {
+            field.angle = degrees.clamp(0.0, most).to_radians();
+        }
+    }
     if field.kind == Kind::Random {
+        let mut gap_cm = field.min_gap * 100.0;
+        if ui
+            .add(egui::Slider::new(&mut gap_cm, 0.0..=10.0).text("smallest gap (cm)"))
+            .on_hover_text(
+                "No two post surfaces closer than this. A large gap makes the field more \
+                 regular, and caps how dense it can be.",
+            )
+            .changed()
+        {
+            field.min_gap = gap_cm.clamp(0.0, 10.0) / 100.0;
+        }
         let mut seed = field.seed;
         ui.horizontal(|ui| {
             let seed_box = ui

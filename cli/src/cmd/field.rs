@@ -61,6 +61,10 @@ pub struct Args {
     /// A random field's smallest gap between post surfaces, cm.
     #[arg(long, default_value_t = 0.0)]
     min_gap: f64,
+    /// A random field's largest post radius, cm: radii uniform from --radius to this (default:
+    /// all posts of --radius). The single-post ensemble uses the range's middle radius.
+    #[arg(long)]
+    radius_max: Option<f64>,
     /// Undulations without net progress that count as trapped.
     #[arg(long, default_value_t = 3)]
     trap_cycles: usize,
@@ -129,7 +133,24 @@ pub fn run(args: &Args) -> Result<()> {
         Some(posts) => posts.posts().first().map_or(sim::POST_RADIUS, |p| p.radius),
         None => args.physics.radius / 100.0,
     };
-    let single = single_post(args, &base, radius)?;
+    let radius_max = match (&given, args.radius_max) {
+        (Some(PostLayout::Random(f)), _) => f.radius_max,
+        (Some(_), _) => radius,
+        (None, Some(cm)) => cm / 100.0,
+        (None, None) => radius,
+    };
+    let radius = match &given {
+        Some(PostLayout::Random(f)) => f.radius_min,
+        _ => radius,
+    };
+    ensure!(
+        radius_max >= radius,
+        "--radius-max ({} cm) must be at least the radius ({} cm)",
+        radius_max * 100.0,
+        radius * 100.0
+    );
+    // With a range of radii, the single post has the range's middle radius.
+    let single = single_post(args, &base, (radius + radius_max) / 2.0)?;
     let mut points = Vec::new();
     let mut maps = Vec::new();
     let fractions = if given.is_some() {
@@ -140,7 +161,7 @@ pub fn run(args: &Args) -> Result<()> {
     for (k, &fraction) in fractions.iter().enumerate() {
         let layout = given
             .clone()
-            .unwrap_or_else(|| layout(args, fraction, radius, k as u64));
+            .unwrap_or_else(|| layout(args, fraction, (radius, radius_max), k as u64));
         let mut config = base.clone();
         config.physics.posts = layout.clone();
         check(&config).map_err(|e| match given {
@@ -227,8 +248,9 @@ fn single_post(args: &Args, base: &Config, radius: f64) -> Result<SinglePostScat
         .ok_or_else(|| anyhow::anyhow!("the single-post ensemble measured no trials"))
 }
 
-/// The field at `fraction`.
-fn layout(args: &Args, fraction: f64, radius: f64, k: u64) -> PostLayout {
+/// The field at `fraction`, its posts' radii from `radius` to `radius_max` (m; a lattice's
+/// are all `radius`).
+fn layout(args: &Args, fraction: f64, (radius, radius_max): (f64, f64), k: u64) -> PostLayout {
     let lattice = |symmetry| {
         PostLayout::Lattice(Lattice::with_fraction(
             symmetry,
@@ -245,7 +267,7 @@ fn layout(args: &Args, fraction: f64, radius: f64, k: u64) -> PostLayout {
         Kind::Random => PostLayout::Random(RandomField {
             density: Density::AreaFraction(fraction),
             radius_min: radius,
-            radius_max: radius,
+            radius_max,
             min_gap: args.min_gap / 100.0,
             width: args.width,
             depth: args.depth,
