@@ -305,3 +305,50 @@ fn rows_ui(ui: &mut egui::Ui, rows: &mut RowSettings) {
     ui.checkbox(&mut rows.staggered, "staggered")
         .on_hover_text("Every second row shifted by half the pitch.");
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The controls read back from a layout what made it, for every kind.
+    #[test]
+    fn a_fields_settings_survive_its_layout() {
+        let radius = 0.0225;
+        let kinds = [
+            Kind::Lattice(LatticeKind::Square),
+            Kind::Lattice(LatticeKind::Triangular),
+            Kind::Random,
+            Kind::Rows,
+        ];
+        for kind in kinds {
+            let mut field = Field::new(radius);
+            field.kind = kind;
+            field.fraction = 0.05;
+            match kind {
+                Kind::Lattice(_) => field.angle = 0.3,
+                Kind::Random => field.min_gap = 0.04,
+                Kind::Rows => {
+                    field.rows = RowSettings {
+                        gap: 0.09,
+                        spacing: 0.4,
+                        staggered: false,
+                    }
+                }
+            }
+            let back = Field::of(&field.layout()).expect("a field");
+            assert_eq!(back.kind, kind);
+            assert_eq!(back.angle, field.angle, "{kind:?}");
+            assert_eq!(back.min_gap, field.min_gap, "{kind:?}");
+            assert_eq!(back.radius, radius);
+            if kind == Kind::Rows {
+                assert_eq!(back.rows, field.rows);
+            } else {
+                assert!(
+                    (back.fraction - 0.05).abs() < 0.005,
+                    "{kind:?}: fraction {}",
+                    back.fraction
+                );
+            }
+        }
+    }
+}
