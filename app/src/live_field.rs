@@ -46,6 +46,8 @@ pub struct FieldFigures {
     pub collision_rate: Option<f64>,
     /// Finished field trials per second of wall time.
     pub rate: f64,
+    /// The map's pixels some head crossed.
+    pub lit: usize,
 }
 
 /// A field run.
@@ -206,8 +208,7 @@ impl LiveField {
         }
         // The live figures skip the bootstrap; `scatter field` gives the intervals.
         let (spread, rate) = if self.ensemble.trials.len() >= 2 {
-            let s = self.ensemble.statistics(self.seed, self.entry());
-            (s.spread, s.spread_rate.map(|e| e.value))
+            self.ensemble.spread(self.entry())
         } else {
             (Vec::new(), None)
         };
@@ -229,6 +230,7 @@ impl LiveField {
             spread_rate: rate,
             prediction: self.scattering.map(|s| s.spread_rate(self.setup.density)),
             collision_rate: (metres > 0.0).then(|| hits as f64 / metres),
+            lit: self.ensemble.counts.iter().filter(|&&c| c > 0).count(),
             rate: self.figures.done as f64 / self.started.elapsed().as_secs_f64().max(1e-6),
             ..self.figures.clone()
         };

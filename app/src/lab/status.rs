@@ -112,8 +112,7 @@ impl Status {
                 "field-outcomes",
                 &format!("{crossed},{trapped},{sideways},{other}"),
             );
-            let lit = field.ensemble().counts.iter().filter(|&&c| c > 0).count();
-            sink("map-lit", &lit.to_string());
+            sink("map-lit", &f.lit.to_string());
             sink(
                 "field-spread-rate",
                 &f.spread_rate.map_or(String::new(), |r| format!("{r:.5}")),

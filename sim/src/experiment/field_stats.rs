@@ -137,6 +137,27 @@ impl FieldEnsemble {
         self.counts.iter().map(|&c| f64::from(c) / n).collect()
     }
 
+    /// The trials that did not blow up.
+    fn good(&self) -> impl Iterator<Item = &FieldRecord> {
+        self.trials
+            .iter()
+            .filter(|t| !matches!(t.outcome, FieldOutcome::BlewUp(_)))
+    }
+
+    /// The mean squared heading against distance (as [`FieldStatistics::spread`]) and its
+    /// fitted slope, rad^2/m, without the bootstrap: the live figure, cheap enough to redo as
+    /// each trial ends. The slope is [`FieldStatistics::spread_rate`]'s value.
+    pub fn spread(&self, field_start: f64) -> (Vec<(f64, f64, usize)>, Option<f64>) {
+        let good: Vec<&FieldRecord> = self.good().collect();
+        let fit = SpreadFit::of(&good, field_start);
+        let rate = if fit.squares.len() >= 2 {
+            fit.slope(&mut fit.squares.iter()).filter(|v| v.is_finite())
+        } else {
+            None
+        };
+        (fit.curve, rate)
+    }
+
     /// The statistics, with bootstrap intervals from `seed`; `field_start` is the distance
     /// travelled (m) from which the spread's slope is fitted.
     pub fn statistics(&self, seed: u64, field_start: f64) -> FieldStatistics {
@@ -151,30 +172,9 @@ impl FieldEnsemble {
                 FieldOutcome::BlewUp(_) => outcomes.blew_up += 1,
             }
         }
-        let good: Vec<&FieldRecord> = self
-            .trials
-            .iter()
-            .filter(|t| !matches!(t.outcome, FieldOutcome::BlewUp(_)))
-            .collect();
-        let squares: Vec<Vec<f64>> = good.iter().map(|t| squared_headings(t)).collect();
-        let reach = squares.iter().map(Vec::len).max().unwrap_or(0);
-        let spread = msd(&mut squares.iter(), reach);
-        let fitted: Vec<usize> = (0..reach)
-            .filter(|&j| {
-                let s = (j + 1) as f64 * SPREAD_STEP;
-                s >= field_start && 10 * spread[j].2 >= 9 * squares.len()
-            })
-            .collect();
-        let slope = |it: &mut dyn Iterator<Item = &Vec<f64>>| {
-            let curve = msd(it, reach);
-            let (xs, ys): (Vec<f64>, Vec<f64>) = fitted
-                .iter()
-                .filter(|&&j| curve[j].2 > 0)
-                .map(|&j| (curve[j].0, curve[j].1))
-                .unzip();
-            (xs.len() >= 3).then(|| least_squares(&xs, &ys).map(|(_, b)| b))?
-        };
-        let spread_rate = bootstrap(&squares, &mut stream, slope);
+        let good: Vec<&FieldRecord> = self.good().collect();
+        let fit = SpreadFit::of(&good, field_start);
+        let spread_rate = bootstrap(&fit.squares, &mut stream, |it| fit.slope(it));
         let collision_rate = bootstrap(&good, &mut stream, |it| {
             let (hits, metres) = it.fold((0.0, 0.0), |(h, m), t| {
                 (h + t.collisions.len() as f64, m + t.field_distance)
@@ -192,7 +192,7 @@ impl FieldEnsemble {
             trials: self.trials.len(),
             outcomes,
             spread_rate,
-            spread,
+            spread: fit.curve,
             collision_rate,
             mean_contact: bootstrap(&contacts, &mut stream, mean),
             mean_free_path: bootstrap(&free_paths, &mut stream, mean),
@@ -202,6 +202,48 @@ impl FieldEnsemble {
                 mean(&mut it.map(|h| h * h).collect::<Vec<_>>().iter()).map(f64::sqrt)
             }),
         }
+    }
+}
+
+/// The spread's fit: each trial's `theta(s_j)^2`, the mean over trials, and which distances
+/// the slope is fitted over (from `field_start` on, where at least 90 % of the trials reached).
+struct SpreadFit {
+    squares: Vec<Vec<f64>>,
+    curve: Vec<(f64, f64, usize)>,
+    reach: usize,
+    fitted: Vec<usize>,
+}
+
+impl SpreadFit {
+    fn of(good: &[&FieldRecord], field_start: f64) -> Self {
+        let squares: Vec<Vec<f64>> = good.iter().map(|t| squared_headings(t)).collect();
+        let reach = squares.iter().map(Vec::len).max().unwrap_or(0);
+        let curve = msd(&mut squares.iter(), reach);
+        let fitted: Vec<usize> = (0..reach)
+            .filter(|&j| {
+                let s = (j + 1) as f64 * SPREAD_STEP;
+                s >= field_start && 10 * curve[j].2 >= 9 * squares.len()
+            })
+            .collect();
+        Self {
+            squares,
+            curve,
+            reach,
+            fitted,
+        }
+    }
+
+    /// The slope of the mean squared heading of the trials `it` yields, over the fitted
+    /// distances (at least three).
+    fn slope(&self, it: &mut dyn Iterator<Item = &Vec<f64>>) -> Option<f64> {
+        let curve = msd(it, self.reach);
+        let (xs, ys): (Vec<f64>, Vec<f64>) = self
+            .fitted
+            .iter()
+            .filter(|&&j| curve[j].2 > 0)
+            .map(|&j| (curve[j].0, curve[j].1))
+            .unzip();
+        (xs.len() >= 3).then(|| least_squares(&xs, &ys).map(|(_, b)| b))?
     }
 }
 
@@ -349,6 +391,19 @@ mod tests {
         assert_eq!(s.outcomes.crossed, 20);
         assert_eq!(s.trapped.value, 0.0);
         assert!((s.exit_rms.expect("exits").value - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_live_spread_is_the_statistics_without_the_bootstrap() {
+        let mut ensemble = FieldEnsemble::new(MapGrid::default());
+        for i in 0..12 {
+            ensemble.add(record(i, if i % 3 == 0 { 1.0 } else { -0.5 }, 0.7, 2));
+        }
+        let s = ensemble.statistics(1, 0.2);
+        let (curve, rate) = ensemble.spread(0.2);
+        assert_eq!(curve, s.spread);
+        assert_eq!(rate, s.spread_rate.map(|e| e.value));
+        assert!(rate.is_some());
     }
 
     #[test]
