@@ -87,6 +87,25 @@ pub(super) struct Follow {
     on: bool,
 }
 
+impl Follow {
+    /// Follows the run `serial` from its start, unless it is the one already followed.
+    fn start(&mut self, serial: u64) {
+        if self.serial != Some(serial) {
+            *self = Self {
+                serial: Some(serial),
+                on: true,
+            };
+        }
+    }
+}
+
+/// A head path, as stored (`f32`, m), in the arena's points.
+fn trail_of(path: &[[f32; 2]]) -> Vec<DVec2> {
+    path.iter()
+        .map(|p| DVec2::new(p[0].into(), p[1].into()))
+        .collect()
+}
+
 /// What the arena reports back to the lab.
 pub(super) struct Seen {
     /// Where the robot's head is on the screen, if one is drawn.
@@ -113,17 +132,9 @@ impl Arena<'_> {
             let (sim, path) = field
                 .current()
                 .map_or((None, &[][..]), |(s, p)| (Some(s), p));
-            let trail: Vec<DVec2> = path
-                .iter()
-                .map(|p| DVec2::new(p[0].into(), p[1].into()))
-                .collect();
+            let trail = trail_of(path);
             // The camera follows the robot, keeping its zoom, until the user pans or zooms.
-            if follow.serial != Some(runs.serial) {
-                *follow = Follow {
-                    serial: Some(runs.serial),
-                    on: true,
-                };
-            }
+            follow.start(runs.serial);
             if let (true, Some(sim)) = (follow.on, sim) {
                 camera.centre = [sim.head().x, sim.head().y];
             }
@@ -156,21 +167,13 @@ impl Arena<'_> {
             });
         }
         if let Some(run) = &runs.ensemble {
-            if follow.serial != Some(runs.serial) {
-                *follow = Follow {
-                    serial: Some(runs.serial),
-                    on: true,
-                };
-            }
+            follow.start(runs.serial);
             // A replayed trial, or the trial being stepped here, or else the last one a
             // worker finished.
             let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
             let path = shown.map_or(run.last_path(), |t| t.path());
             let trail_index = shown.map_or(run.last_index(), |t| Some(t.index()));
-            let trail: Vec<DVec2> = path
-                .iter()
-                .map(|p| DVec2::new(p[0].into(), p[1].into()))
-                .collect();
+            let trail = trail_of(path);
             let posts = crate::posts_cache::posts(&run.setup().physics.posts);
             let model_path = shown
                 .and_then(|t| states.predicted_path(&run.setup().physics, t.start(), &posts))
