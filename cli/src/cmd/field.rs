@@ -361,13 +361,7 @@ fn plots(points: &[Point]) -> Vec<(&'static str, String)> {
         x_label: "area fraction of posts".into(),
         y_label: "fraction of trials trapped, 95 % CI".into(),
         layers: vec![Layer::Points {
-            points: points
-                .iter()
-                .map(|p| {
-                    let t = p.statistics.trapped;
-                    (p.area_fraction, t.value, Some((t.low, t.high)))
-                })
-                .collect(),
+            points: error_points(points, |p| Some(p.statistics.trapped)),
             colour: COLOURS[2],
             label: "trapped".into(),
         }],

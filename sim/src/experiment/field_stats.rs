@@ -51,39 +51,6 @@ pub struct Outcomes {
     pub blew_up: usize,
 }
 
-/// A fraction with its 95 % (Wilson score) interval.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Fraction {
-    /// `k / n`.
-    pub value: f64,
-    /// Lower end of the interval.
-    pub low: f64,
-    /// Upper end of the interval.
-    pub high: f64,
-}
-
-impl Fraction {
-    /// `k` of `n`, with the Wilson score interval at 95 %.
-    pub fn of(k: usize, n: usize) -> Self {
-        if n == 0 {
-            return Self {
-                value: f64::NAN,
-                low: 0.0,
-                high: 1.0,
-            };
-        }
-        let (k, n, z) = (k as f64, n as f64, 1.96);
-        let p = k / n;
-        let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
-        let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / (1.0 + z * z / n);
-        Self {
-            value: p,
-            low: (centre - half).max(0.0),
-            high: (centre + half).min(1.0),
-        }
-    }
-}
-
 /// The statistics of a field ensemble.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FieldStatistics {
@@ -101,8 +68,8 @@ pub struct FieldStatistics {
     pub mean_contact: Option<Estimate>,
     /// Mean free path between head collisions, m.
     pub mean_free_path: Option<Estimate>,
-    /// Fraction trapped.
-    pub trapped: Fraction,
+    /// Fraction trapped, with its Wilson interval.
+    pub trapped: Estimate,
     /// Speed through the field over the free speed, mean over the trials that crossed.
     pub speed_ratio: Option<Estimate>,
     /// Root mean square exit heading of the trials that crossed, rad.
@@ -196,7 +163,7 @@ impl FieldEnsemble {
             collision_rate,
             mean_contact: bootstrap(&contacts, &mut stream, mean),
             mean_free_path: bootstrap(&free_paths, &mut stream, mean),
-            trapped: Fraction::of(outcomes.trapped, self.trials.len()),
+            trapped: Estimate::wilson(outcomes.trapped, self.trials.len()),
             speed_ratio: bootstrap(&speeds, &mut stream, mean),
             exit_rms: bootstrap(&exits, &mut stream, |it| {
                 mean(&mut it.map(|h| h * h).collect::<Vec<_>>().iter()).map(f64::sqrt)
@@ -292,8 +259,8 @@ fn msd(trials: &mut dyn Iterator<Item = &Vec<f64>>, reach: usize) -> Vec<(f64, f
 pub struct SinglePostScattering {
     /// Width over which heads were placed, m.
     pub width: f64,
-    /// Fraction of the trials where the robot touched the post.
-    pub interacting: Fraction,
+    /// Fraction of the trials where the robot touched the post, with its Wilson interval.
+    pub interacting: Estimate,
     /// `w <theta^2>`: the interaction width times the mean squared turn, m rad^2.
     pub width_times_mean_square: Estimate,
 }
@@ -316,7 +283,7 @@ impl SinglePostScattering {
         })?;
         Some(Self {
             width,
-            interacting: Fraction::of(touching, used.len()),
+            interacting: Estimate::wilson(touching, used.len()),
             width_times_mean_square,
         })
     }
@@ -408,10 +375,10 @@ mod tests {
 
     #[test]
     fn wilson_intervals_hold_the_fraction() {
-        let none = Fraction::of(0, 50);
+        let none = Estimate::wilson(0, 50);
         assert_eq!((none.value, none.low), (0.0, 0.0));
         assert!(none.high > 0.05 && none.high < 0.1, "{none:?}");
-        let half = Fraction::of(50, 100);
+        let half = Estimate::wilson(50, 100);
         assert!((half.low - 0.404).abs() < 0.002 && (half.high - 0.596).abs() < 0.002);
     }
 }

@@ -3,15 +3,39 @@
 use super::random::Stream;
 use serde::{Deserialize, Serialize};
 
-/// A value with its bootstrap 95 % confidence interval.
+/// A value with its 95 % confidence interval: from the bootstrap ([`bootstrap`],
+/// [`bootstrap_quantile`]), or for a fraction the Wilson score interval ([`Estimate::wilson`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// The estimate on the full sample.
     pub value: f64,
-    /// 2.5th percentile of the bootstrap distribution.
+    /// Lower end of the interval (the bootstrap distribution's 2.5th percentile).
     pub low: f64,
-    /// 97.5th percentile of the bootstrap distribution.
+    /// Upper end of the interval (the bootstrap distribution's 97.5th percentile).
     pub high: f64,
+}
+
+impl Estimate {
+    /// The fraction `k` of `n`, with the Wilson score interval at 95 % (`NaN` in 0 to 1 when
+    /// `n` is 0).
+    pub fn wilson(k: usize, n: usize) -> Self {
+        if n == 0 {
+            return Self {
+                value: f64::NAN,
+                low: 0.0,
+                high: 1.0,
+            };
+        }
+        let (k, n, z) = (k as f64, n as f64, 1.96);
+        let p = k / n;
+        let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+        let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / (1.0 + z * z / n);
+        Self {
+            value: p,
+            low: (centre - half).max(0.0),
+            high: (centre + half).min(1.0),
+        }
+    }
 }
 
 /// Resamples drawn for every bootstrap interval.
