@@ -55,27 +55,16 @@ impl Field {
     /// The field `posts` is, if it is one these controls make.
     fn of(posts: &PostLayout) -> Option<Self> {
         match posts {
-            PostLayout::Lattice(l) => {
-                let a = l.pitch();
-                let cell = match l.symmetry {
-                    LatticeKind::Square => a * a,
-                    LatticeKind::Triangular => a * a * 3f64.sqrt() / 2.0,
-                };
-                let row = match l.symmetry {
-                    LatticeKind::Square => a,
-                    LatticeKind::Triangular => a * 3f64.sqrt() / 2.0,
-                };
-                Some(Self {
-                    kind: Kind::Lattice(l.symmetry),
-                    fraction: std::f64::consts::PI * l.radius * l.radius / cell,
-                    depth: (l.rows.max(1) - 1) as f64 * row,
-                    radius: l.radius,
-                    seed: 1,
-                    rows: RowSettings::default(),
-                    angle: l.angle,
-                    min_gap: 0.0,
-                })
-            }
+            PostLayout::Lattice(l) => Some(Self {
+                kind: Kind::Lattice(l.symmetry),
+                fraction: l.area_fraction(),
+                depth: (l.rows.max(1) - 1) as f64 * l.row_spacing(),
+                radius: l.radius,
+                seed: 1,
+                rows: RowSettings::default(),
+                angle: l.angle,
+                min_gap: 0.0,
+            }),
             PostLayout::Random(f) => Some(Self {
                 kind: Kind::Random,
                 fraction: f.asked_fraction(),

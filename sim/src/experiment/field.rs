@@ -23,7 +23,7 @@ use super::trial::{PATH_STRIDE, PlacementBox, Setup};
 use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
-use crate::world::fields::{LatticeKind, RandomField};
+use crate::world::fields::RandomField;
 use crate::world::vector::{distance, length};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -468,15 +468,7 @@ fn density_of(
         .map(|p| std::f64::consts::PI * p.radius * p.radius)
         .sum();
     match layout {
-        PostLayout::Lattice(l) => {
-            let a = l.pitch();
-            let cell = match l.symmetry {
-                LatticeKind::Square => a * a,
-                LatticeKind::Triangular => a * a * 3f64.sqrt() / 2.0,
-            };
-            let disc = std::f64::consts::PI * l.radius * l.radius;
-            (1.0 / cell, disc / cell)
-        }
+        PostLayout::Lattice(l) => (1.0 / l.cell_area(), l.area_fraction()),
         PostLayout::Random(RandomField { width, depth, .. }) => {
             let region = width * depth;
             (posts.len() as f64 / region, area / region)

@@ -137,13 +137,37 @@ impl Lattice {
         self.gap + 2.0 * self.radius
     }
 
+    /// Distance between successive rows' centre lines, m: the pitch (square) or
+    /// `pitch sqrt(3)/2` (triangular).
+    pub fn row_spacing(&self) -> f64 {
+        match self.symmetry {
+            LatticeKind::Square => self.pitch(),
+            LatticeKind::Triangular => self.pitch() * 3f64.sqrt() / 2.0,
+        }
+    }
+
+    /// The floor each post has to itself, m^2: pitch x row spacing.
+    pub fn cell_area(&self) -> f64 {
+        let a = self.pitch();
+        match self.symmetry {
+            LatticeKind::Square => a * a,
+            LatticeKind::Triangular => a * a * 3f64.sqrt() / 2.0,
+        }
+    }
+
+    /// The share of the floor the posts cover.
+    pub fn area_fraction(&self) -> f64 {
+        std::f64::consts::PI * self.radius * self.radius / self.cell_area()
+    }
+
     /// The lattice's posts.
     pub fn posts(&self) -> Vec<Post> {
         let a = self.pitch();
-        let (dx, dz, shift) = match self.symmetry {
-            LatticeKind::Square => (a, a, 0.0),
-            LatticeKind::Triangular => (a, a * 3f64.sqrt() / 2.0, a / 2.0),
+        let shift = match self.symmetry {
+            LatticeKind::Square => 0.0,
+            LatticeKind::Triangular => a / 2.0,
         };
+        let (dx, dz) = (a, self.row_spacing());
         let raw: Vec<DVec2> = (0..self.rows)
             .flat_map(|j| {
                 (0..self.columns).map(move |i| {
