@@ -129,19 +129,16 @@ pub fn run(args: &Args) -> Result<()> {
     // A configuration file whose posts are a field runs that field alone.
     let given = (args.physics.config.is_some() && base.physics.posts.is_field())
         .then(|| base.physics.posts.clone());
-    let radius = match &given {
-        Some(posts) => posts.posts().first().map_or(sim::POST_RADIUS, |p| p.radius),
-        None => args.physics.radius / 100.0,
-    };
-    let radius_max = match (&given, args.radius_max) {
-        (Some(PostLayout::Random(f)), _) => f.radius_max,
-        (Some(_), _) => radius,
-        (None, Some(cm)) => cm / 100.0,
-        (None, None) => radius,
-    };
-    let radius = match &given {
-        Some(PostLayout::Random(f)) => f.radius_min,
-        _ => radius,
+    let (radius, radius_max) = match &given {
+        Some(PostLayout::Random(f)) => (f.radius_min, f.radius_max),
+        Some(posts) => {
+            let r = posts.posts().first().map_or(sim::POST_RADIUS, |p| p.radius);
+            (r, r)
+        }
+        None => {
+            let r = args.physics.radius / 100.0;
+            (r, args.radius_max.map_or(r, |cm| cm / 100.0))
+        }
     };
     ensure!(
         radius_max >= radius,
