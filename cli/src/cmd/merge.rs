@@ -30,7 +30,7 @@ enum Merged {
     /// Nothing yet.
     Nothing,
     /// Shards of an ensemble.
-    Ensemble(Setup, Ensemble),
+    Ensemble(Box<Setup>, Ensemble),
     /// Shards of a sweep.
     Sweep(Results),
 }
@@ -46,11 +46,11 @@ impl Merged {
             }
             (Self::Nothing, false) => {
                 let (setup, ensemble) = ensemble_from_value(&value)?;
-                Self::Ensemble(setup, ensemble)
+                Self::Ensemble(Box::new(setup), ensemble)
             }
             (Self::Ensemble(first, mut all), false) => {
                 let (setup, ensemble) = ensemble_from_value(&value)?;
-                ensure!(first == setup, "a shard of a different set-up");
+                ensure!(*first == setup, "a shard of a different set-up");
                 all.merge(&ensemble)?;
                 Self::Ensemble(first, all)
             }

@@ -3,9 +3,12 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
-/// The commanded gait: `zeta_i(t) = zeta_max * sin(2 pi i / N - 2 pi f t)`, `i = 1` at the head.
+/// The commanded gait: `zeta_i(t) = zeta_max * sin(2 pi i / N - 2 pi f t + phase)`, `i = 1` at
+/// the head.
 ///
-/// The bends start at the head and run down to the tail, which drives the robot forward.
+/// The bends start at the head and run down to the tail, which drives the robot forward. The
+/// phase is 0 except for a run started to match a tracked robot's shape (a mirror image of the
+/// shape at phase 0 is the shape at phase pi: the same wave, half a period on).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Gait {
@@ -13,6 +16,13 @@ pub struct Gait {
     pub amplitude: f64,
     /// `f`, the undulation frequency in Hz. Default 0.15 Hz.
     pub frequency: f64,
+    /// The wave's phase at `t = 0`, rad. Default 0, and then not written out.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub phase: f64,
+}
+
+fn is_zero(phase: &f64) -> bool {
+    *phase == 0.0
 }
 
 impl Default for Gait {
@@ -20,6 +30,7 @@ impl Default for Gait {
         Self {
             amplitude: 0.605,
             frequency: 0.15,
+            phase: 0.0,
         }
     }
 }
@@ -37,7 +48,13 @@ impl Gait {
 
     /// The wave phase of joint `i` (1-based, of `n` joints) at time `t`.
     fn phase(&self, i: usize, n: usize, t: f64) -> f64 {
-        TAU * i as f64 / n as f64 - self.omega() * t
+        let phase = TAU * i as f64 / n as f64 - self.omega() * t;
+        // Not `+ 0.0` at the default: that would turn a -0.0 into +0.0 and change bits.
+        if self.phase == 0.0 {
+            phase
+        } else {
+            phase + self.phase
+        }
     }
 
     /// The commanded relative angle of joint `i` (1-based, of `n` joints) at time `t`, in rad.

@@ -3,13 +3,17 @@
 //! - [`measure`]: pure functions on recorded paths (scattering angle, contact windows, the
 //!   collision state);
 //! - [`free_run`]: the unobstructed gait's figures, simulated or tracked;
+//! - [`recording`]: a collision's samples and their measurement, the same for a simulated
+//!   trial and a tracked run;
 //! - [`trial`]: one collision, placed in front of the posts, run and measured;
 //! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
 //! - [`ensemble`]: trials gathered into the probability map and kept summaries, mergeable;
 //! - [`statistics`]: an ensemble's quantiles, classes, histograms and fits (SPEC §6);
 //! - [`sweep`]: fits across gaps, amplitudes and frequencies (SPEC §7);
 //! - [`field`]: long runs through a field of posts, their end classes and records;
-//! - [`field_stats`]: field ensembles, the heading's spread, and the dilute-limit prediction.
+//! - [`field_stats`]: field ensembles, the heading's spread, and the dilute-limit prediction;
+//! - [`tracked`]: a tracked run of the real robot, measured as a trial is;
+//! - [`matched`]: a simulation started as a tracked run started, and its sensitivity.
 //!
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
@@ -17,10 +21,13 @@ pub mod ensemble;
 pub mod field;
 pub mod field_stats;
 pub mod free_run;
+pub mod matched;
 pub mod measure;
 pub mod plan;
+pub mod recording;
 pub mod statistics;
 pub mod sweep;
+pub mod tracked;
 pub mod trial;
 
 pub use ensemble::{Ensemble, MapGrid, MergeError, Summary};

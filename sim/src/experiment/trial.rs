@@ -7,8 +7,9 @@
 //! head start by `(placement, seed, index)`.
 
 use super::free_run;
-use super::measure::{self, Window};
-use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose, Tracking};
+pub use super::recording::{Failure, Interaction, Measures};
+use super::recording::{Frame, Recording};
+use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
 use crate::world::vector::{distance, length};
@@ -60,75 +61,6 @@ pub struct Setup {
     pub row_back: f64,
     /// Longest a trial may run, s.
     pub time_cap: f64,
-}
-
-/// Why a trial has no measurements.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Failure {
-    /// The physics went non-finite.
-    BlewUp(String),
-    /// The robot left the arena.
-    Escaped,
-    /// The time cap came before the tail had passed the row and three undulations.
-    TimedOut,
-    /// Too few turning points after the row to fit the final heading.
-    NoHeading,
-}
-
-/// Which parts of the robot touched a post (SPEC §5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Interaction {
-    /// No segment touched a post.
-    None,
-    /// The head touched a post.
-    Head,
-    /// Some segment touched, never the head.
-    BodyOnly,
-}
-
-/// What one trial measured.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Measures {
-    /// Scattering angle `theta`, rad: final heading minus the free heading; positive toward `+x`.
-    pub theta: f64,
-    /// Which parts touched.
-    pub interaction: Interaction,
-    /// Side of the post that was touched: `+1` its `+x` (right) side, `-1` its left, 0 none.
-    pub side: i8,
-    /// Whether the robot turned toward the side of the post it touched.
-    pub attractive: bool,
-    /// The head's contact windows, in time order.
-    pub head_windows: Vec<Window>,
-    /// `tau_max`: the longest head contact, s (0 without one).
-    pub tau_max: f64,
-    /// The second-longest head contact, s (0 without one).
-    pub tau_second: f64,
-    /// `tau_body`: the sum of every segment's contact windows, s.
-    pub tau_body: f64,
-    /// From the nose tip crossing the row's leading edge to the tail tip crossing its trailing
-    /// edge, s.
-    pub t_transit: f64,
-    /// Impact location `phi` at the start of the longest head contact, rad.
-    pub phi: Option<f64>,
-    /// Wave phase `eta` at the start of the longest head contact, rad.
-    pub eta: Option<f64>,
-    /// Index of the post of the longest head contact.
-    pub post: Option<usize>,
-    /// How the head left at the end of its longest contact: the direction of its velocity
-    /// (`alpha`) and of the post's tangent at the contact point (`gamma`), rad from `+z`
-    /// toward `+x` ([`measure::leave_angles`]).
-    #[serde(default)]
-    pub alpha: Option<f64>,
-    /// See [`Self::alpha`].
-    #[serde(default)]
-    pub gamma: Option<f64>,
-    /// After the head passed the row, its speed (over 0.1 s) reached twice the free maximum
-    /// with no force (at most 0.01 N) on the head: the tail snagged and the body whipped
-    /// round. Left out of statistics.
-    pub unphysical: bool,
-    /// Joint tracking over the trial; `None` where the engine follows the gait exactly.
-    pub tracking: Option<Tracking>,
 }
 
 /// One trial's record.
@@ -295,8 +227,11 @@ impl Setup {
             failure,
             sim,
             log: Log {
-                segment_touch: vec![Vec::new(); segments],
-                ..Log::default()
+                recording: Recording {
+                    segment_touch: vec![Vec::new(); segments],
+                    ..Recording::default()
+                },
+                touched: Vec::new(),
             },
         }
     }
@@ -305,16 +240,7 @@ impl Setup {
 /// What a trial in progress has recorded, step by step.
 #[derive(Default)]
 struct Log {
-    times: Vec<f64>,
-    head_path: Vec<DVec2>,
-    head_touch: Vec<bool>,
-    segment_touch: Vec<Vec<bool>>,
-    /// Per step: the head's contact (point, post), if any.
-    head_contact: Vec<Option<(DVec2, usize)>>,
-    head_force: Vec<f64>,
-    side_weight: f64,
-    nose_in: Option<f64>,
-    tail_out: Option<f64>,
+    recording: Recording,
     /// Scratch for one step's touched segments, kept to avoid an allocation per step.
     touched: Vec<bool>,
 }
@@ -376,7 +302,10 @@ impl TrialRun {
             return Err(Some(Failure::BlewUp("no simulation".into())));
         };
         let setup = &self.setup;
-        let log = &mut self.log;
+        let Log {
+            recording: log,
+            touched,
+        } = &mut self.log;
         sim.step()
             .map_err(|e| Some(Failure::BlewUp(e.to_string())))?;
         let t = sim.time();
@@ -391,7 +320,6 @@ impl TrialRun {
             self.record.path.push([head.x as f32, head.y as f32]);
         }
         let posts = sim.posts();
-        let touched = &mut log.touched;
         touched.clear();
         touched.resize(log.segment_touch.len(), false);
         let mut on_head = None;
@@ -443,129 +371,16 @@ impl TrialRun {
             return Err(Failure::BlewUp("no simulation".into()));
         };
         let setup = &self.setup;
-        let Log {
-            times,
-            head_path,
-            head_touch,
-            segment_touch,
-            head_contact,
-            head_force,
-            side_weight,
-            nose_in,
-            tail_out,
-            touched: _,
-        } = &self.log;
-        let (side_weight, nose_in, tail_out) = (*side_weight, *nose_in, *tail_out);
-        let dt = setup.physics.integrator.dt;
-        let period = setup.physics.gait.period();
-        let posts = sim.posts();
-        let start = self.record.start;
-        let (Some(t_in), Some(t_out)) = (nose_in, tail_out) else {
-            return Err(Failure::TimedOut);
+        let frame = Frame {
+            free_heading: setup.free_heading,
+            dt: setup.physics.integrator.dt,
+            period: setup.physics.gait.period(),
+            omega: setup.physics.gait.omega(),
+            posts: sim.posts(),
+            mean_x: self.record.start.x + setup.mean_offset,
+            row_back: setup.row_back,
+            max_head_speed: setup.max_head_speed,
         };
-
-        // The final heading, from the head's turning points after the tail has passed.
-        let after: Vec<measure::Sample> = times
-            .iter()
-            .zip(head_path)
-            .filter(|(t, _)| **t >= t_out)
-            .map(|(t, p)| (*t, *p))
-            .collect();
-        let tracks = free_run::Tracks {
-            times: after.iter().map(|(t, _)| *t).collect(),
-            markers: vec![after.iter().map(|(_, p)| *p).collect()],
-        };
-        let rough = free_run::heading_between(&tracks, period, t_out, t_out + 3.0 * period)
-            .map(|h| DVec2::new(libm::sin(h), libm::cos(h)))
-            .ok_or(Failure::NoHeading)?;
-        let heading = measure::heading_from_extrema(&after, rough).ok_or(Failure::NoHeading)?;
-        let theta = measure::wrap(heading - setup.free_heading);
-
-        let head_windows = measure::windows(times, head_touch, dt);
-        let tau_body: f64 = segment_touch
-            .iter()
-            .flat_map(|touch| measure::windows(times, touch, dt))
-            .map(|w| w.duration())
-            .sum::<f64>()
-            + 0.0; // An empty sum is -0.0.
-        let any_touch = segment_touch.iter().any(|t| t.iter().any(|&on| on));
-        let interaction = if !head_windows.is_empty() {
-            Interaction::Head
-        } else if any_touch {
-            Interaction::BodyOnly
-        } else {
-            Interaction::None
-        };
-        let mut durations: Vec<f64> = head_windows.iter().map(Window::duration).collect();
-        durations.sort_by(|a, b| b.total_cmp(a));
-        let tau_max = durations.first().copied().unwrap_or(0.0);
-        let tau_second = durations.get(1).copied().unwrap_or(0.0);
-
-        // The collision state at the start of the longest head contact.
-        let longest = head_windows
-            .iter()
-            .max_by(|a, b| a.duration().total_cmp(&b.duration()));
-        let (mut phi, mut eta, mut post, mut side) = (None, None, None, 0i8);
-        let (mut alpha, mut gamma) = (None, None);
-        if let Some(w) = longest {
-            // The last touching sample, and the head's velocity across it.
-            let j = times
-                .partition_point(|&t| t < w.end - 1e-9)
-                .min(times.len() - 1);
-            if let Some(&Some((point, p))) = head_contact.get(j) {
-                let (a, b) = (j.saturating_sub(1), (j + 1).min(times.len() - 1));
-                let velocity = (head_path[b] - head_path[a]) / (times[b] - times[a]).max(dt);
-                let normal = (point - posts[p].centre).normalize_or_zero();
-                let (va, vg) = measure::leave_angles(velocity, normal);
-                (alpha, gamma) = (Some(va), Some(vg));
-            }
-            let i = times.partition_point(|&t| t < w.start + dt - 1e-9);
-            if let Some(&Some((point, p))) = head_contact.get(i) {
-                let centre = posts[p].centre;
-                phi = Some(measure::impact_location(point, centre));
-                post = Some(p);
-                side = if point.x >= centre.x { 1 } else { -1 };
-                // Lateral offset from the free mean path, and lateral velocity, just before.
-                let before = i.saturating_sub(1);
-                let x = head_path[before].x - (start.x + setup.mean_offset);
-                let xdot = if before >= 1 {
-                    (head_path[before].x - head_path[before - 1].x) / dt
-                } else {
-                    0.0
-                };
-                eta = Some(measure::wave_phase(x, xdot, setup.physics.gait.omega()));
-            }
-        } else if any_touch {
-            side = if side_weight >= 0.0 { 1 } else { -1 };
-        }
-        let attractive = side != 0 && theta * f64::from(side) < 0.0;
-
-        // Speeds over 0.1 s, so that a single step's jitter is not read as a whip.
-        let lag = ((0.1 / dt).ceil() as usize).max(1);
-        let unphysical = (lag..times.len()).any(|i| {
-            head_path[i].y > setup.row_back
-                && distance(head_path[i], head_path[i - lag]) / (lag as f64 * dt)
-                    >= 2.0 * setup.max_head_speed
-                && head_force[i - lag..=i].iter().all(|&f| f <= 0.01)
-        });
-
-        Ok(Measures {
-            theta,
-            interaction,
-            side,
-            attractive,
-            head_windows,
-            tau_max,
-            tau_second,
-            tau_body,
-            t_transit: t_out - t_in,
-            phi,
-            eta,
-            post,
-            alpha,
-            gamma,
-            unphysical,
-            tracking: sim.tracking(),
-        })
+        self.log.recording.measure(&frame, sim.tracking())
     }
 }

@@ -182,6 +182,7 @@ impl PhysicsConfig {
         }
         within("gait.amplitude", self.gait.amplitude, 0.0, 1.5, " rad")?;
         within("gait.frequency", self.gait.frequency, 0.001, 10.0, " Hz")?;
+        within("gait.phase", self.gait.phase, -10.0, 10.0, " rad")?;
         within("integrator.dt", i.dt, 1e-5, 0.1, " s")?;
         within(
             "integrator.servo_frequency",

@@ -1,0 +1,256 @@
+//! What a collision left behind, and its measurement (SPEC §5): a [`Recording`] is the
+//! sampled head path, which segments touched a post when, and when the nose entered and the
+//! tail left the row. A simulated trial records one step by step (`trial.rs`); a tracked run
+//! of the real robot is turned into one from its markers (`tracked.rs`). Both are measured by
+//! the one [`Recording::measure`], so the robot and the simulation are read the same way.
+
+use super::free_run;
+use super::measure::{self, Window};
+use crate::physics::Tracking;
+use crate::world::Post;
+use crate::world::vector::distance;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// Why a trial has no measurements.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Failure {
+    /// The physics went non-finite.
+    BlewUp(String),
+    /// The robot left the arena.
+    Escaped,
+    /// The time cap came before the tail had passed the row and three undulations.
+    TimedOut,
+    /// Too few turning points after the row to fit the final heading.
+    NoHeading,
+}
+
+/// Which parts of the robot touched a post (SPEC §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interaction {
+    /// No segment touched a post.
+    None,
+    /// The head touched a post.
+    Head,
+    /// Some segment touched, never the head.
+    BodyOnly,
+}
+
+/// What one trial measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Measures {
+    /// Scattering angle `theta`, rad: final heading minus the free heading; positive toward `+x`.
+    pub theta: f64,
+    /// Which parts touched.
+    pub interaction: Interaction,
+    /// Side of the post that was touched: `+1` its `+x` (right) side, `-1` its left, 0 none.
+    pub side: i8,
+    /// Whether the robot turned toward the side of the post it touched.
+    pub attractive: bool,
+    /// The head's contact windows, in time order.
+    pub head_windows: Vec<Window>,
+    /// `tau_max`: the longest head contact, s (0 without one).
+    pub tau_max: f64,
+    /// The second-longest head contact, s (0 without one).
+    pub tau_second: f64,
+    /// `tau_body`: the sum of every segment's contact windows, s.
+    pub tau_body: f64,
+    /// From the nose tip crossing the row's leading edge to the tail tip crossing its trailing
+    /// edge, s.
+    pub t_transit: f64,
+    /// Impact location `phi` at the start of the longest head contact, rad.
+    pub phi: Option<f64>,
+    /// Wave phase `eta` at the start of the longest head contact, rad.
+    pub eta: Option<f64>,
+    /// Index of the post of the longest head contact.
+    pub post: Option<usize>,
+    /// How the head left at the end of its longest contact: the direction of its velocity
+    /// (`alpha`) and of the post's tangent at the contact point (`gamma`), rad from `+z`
+    /// toward `+x` ([`measure::leave_angles`]).
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    /// See [`Self::alpha`].
+    #[serde(default)]
+    pub gamma: Option<f64>,
+    /// After the head passed the row, its speed (over 0.1 s) reached twice the free maximum
+    /// with no force (at most 0.01 N) on the head: the tail snagged and the body whipped
+    /// round. Left out of statistics.
+    pub unphysical: bool,
+    /// Joint tracking over the trial; `None` where the engine follows the gait exactly.
+    pub tracking: Option<Tracking>,
+}
+
+/// A collision's samples: everything [`Recording::measure`] reads.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Recording {
+    /// Sample times, s, evenly spaced by [`Frame::dt`].
+    pub times: Vec<f64>,
+    /// The head point `(x, z)` at each sample, m.
+    pub head_path: Vec<DVec2>,
+    /// Whether the head touched a post at each sample.
+    pub head_touch: Vec<bool>,
+    /// `segment_touch[k][i]`: whether segment `k` (0 the head) touched a post at sample `i`.
+    pub segment_touch: Vec<Vec<bool>>,
+    /// Per sample: the head's contact point on a post and the post's index, if any.
+    pub head_contact: Vec<Option<(DVec2, usize)>>,
+    /// The force on the head at each sample, N (0 where unknown).
+    pub head_force: Vec<f64>,
+    /// Sum of contact force times the side of the post touched (`+` its `+x` side), for the
+    /// side of a body-only touch.
+    pub side_weight: f64,
+    /// When the nose tip crossed the row's leading edge, s.
+    pub nose_in: Option<f64>,
+    /// When the tail tip crossed the row's trailing edge, s.
+    pub tail_out: Option<f64>,
+}
+
+/// What a recording is measured against: the free gait and the row.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame<'a> {
+    /// The free run's direction of travel, rad: `theta` is the final heading minus this.
+    pub free_heading: f64,
+    /// The sampling interval, s.
+    pub dt: f64,
+    /// The undulation period, s.
+    pub period: f64,
+    /// The undulation's angular frequency, rad/s.
+    pub omega: f64,
+    /// The posts that [`Recording::head_contact`] indexes.
+    pub posts: &'a [Post],
+    /// The free head path's mean lateral position `x`, m, for the wave phase `eta`.
+    pub mean_x: f64,
+    /// `z` of the row's trailing edge, m.
+    pub row_back: f64,
+    /// The free head's largest speed over 0.1 s, m/s (infinite: no whip test).
+    pub max_head_speed: f64,
+}
+
+impl Recording {
+    /// Measures the collision: the scattering angle from the head's turning points after the
+    /// tail has left the row, the head's contact windows and `tau_max`, `tau_body`,
+    /// `t_transit`, the collision state at the longest head contact, and the whip test.
+    /// `tracking` is passed through to the result.
+    pub fn measure(&self, frame: &Frame, tracking: Option<Tracking>) -> Result<Measures, Failure> {
+        let Recording {
+            times,
+            head_path,
+            head_touch,
+            segment_touch,
+            head_contact,
+            head_force,
+            side_weight,
+            nose_in,
+            tail_out,
+        } = self;
+        let (side_weight, nose_in, tail_out) = (*side_weight, *nose_in, *tail_out);
+        let (dt, period, posts) = (frame.dt, frame.period, frame.posts);
+        let (Some(t_in), Some(t_out)) = (nose_in, tail_out) else {
+            return Err(Failure::TimedOut);
+        };
+
+        // The final heading, from the head's turning points after the tail has passed.
+        let after: Vec<measure::Sample> = times
+            .iter()
+            .zip(head_path)
+            .filter(|(t, _)| **t >= t_out)
+            .map(|(t, p)| (*t, *p))
+            .collect();
+        let tracks = free_run::Tracks {
+            times: after.iter().map(|(t, _)| *t).collect(),
+            markers: vec![after.iter().map(|(_, p)| *p).collect()],
+        };
+        let rough = free_run::heading_between(&tracks, period, t_out, t_out + 3.0 * period)
+            .map(|h| DVec2::new(libm::sin(h), libm::cos(h)))
+            .ok_or(Failure::NoHeading)?;
+        let heading = measure::heading_from_extrema(&after, rough).ok_or(Failure::NoHeading)?;
+        let theta = measure::wrap(heading - frame.free_heading);
+
+        let head_windows = measure::windows(times, head_touch, dt);
+        let tau_body: f64 = segment_touch
+            .iter()
+            .flat_map(|touch| measure::windows(times, touch, dt))
+            .map(|w| w.duration())
+            .sum::<f64>()
+            + 0.0; // An empty sum is -0.0.
+        let any_touch = segment_touch.iter().any(|t| t.iter().any(|&on| on));
+        let interaction = if !head_windows.is_empty() {
+            Interaction::Head
+        } else if any_touch {
+            Interaction::BodyOnly
+        } else {
+            Interaction::None
+        };
+        let mut durations: Vec<f64> = head_windows.iter().map(Window::duration).collect();
+        durations.sort_by(|a, b| b.total_cmp(a));
+        let tau_max = durations.first().copied().unwrap_or(0.0);
+        let tau_second = durations.get(1).copied().unwrap_or(0.0);
+
+        // The collision state at the start of the longest head contact.
+        let longest = head_windows
+            .iter()
+            .max_by(|a, b| a.duration().total_cmp(&b.duration()));
+        let (mut phi, mut eta, mut post, mut side) = (None, None, None, 0i8);
+        let (mut alpha, mut gamma) = (None, None);
+        if let Some(w) = longest {
+            // The last touching sample, and the head's velocity across it.
+            let j = times
+                .partition_point(|&t| t < w.end - 1e-9)
+                .min(times.len() - 1);
+            if let Some(&Some((point, p))) = head_contact.get(j) {
+                let (a, b) = (j.saturating_sub(1), (j + 1).min(times.len() - 1));
+                let velocity = (head_path[b] - head_path[a]) / (times[b] - times[a]).max(dt);
+                let normal = (point - posts[p].centre).normalize_or_zero();
+                let (va, vg) = measure::leave_angles(velocity, normal);
+                (alpha, gamma) = (Some(va), Some(vg));
+            }
+            let i = times.partition_point(|&t| t < w.start + dt - 1e-9);
+            if let Some(&Some((point, p))) = head_contact.get(i) {
+                let centre = posts[p].centre;
+                phi = Some(measure::impact_location(point, centre));
+                post = Some(p);
+                side = if point.x >= centre.x { 1 } else { -1 };
+                // Lateral offset from the free mean path, and lateral velocity, just before.
+                let before = i.saturating_sub(1);
+                let x = head_path[before].x - frame.mean_x;
+                let xdot = if before >= 1 {
+                    (head_path[before].x - head_path[before - 1].x) / dt
+                } else {
+                    0.0
+                };
+                eta = Some(measure::wave_phase(x, xdot, frame.omega));
+            }
+        } else if any_touch {
+            side = if side_weight >= 0.0 { 1 } else { -1 };
+        }
+        let attractive = side != 0 && theta * f64::from(side) < 0.0;
+
+        // Speeds over 0.1 s, so that a single step's jitter is not read as a whip.
+        let lag = ((0.1 / dt).ceil() as usize).max(1);
+        let unphysical = (lag..times.len()).any(|i| {
+            head_path[i].y > frame.row_back
+                && distance(head_path[i], head_path[i - lag]) / (lag as f64 * dt)
+                    >= 2.0 * frame.max_head_speed
+                && head_force[i - lag..=i].iter().all(|&f| f <= 0.01)
+        });
+
+        Ok(Measures {
+            theta,
+            interaction,
+            side,
+            attractive,
+            head_windows,
+            tau_max,
+            tau_second,
+            tau_body,
+            t_transit: t_out - t_in,
+            phi,
+            eta,
+            post,
+            alpha,
+            gamma,
+            unphysical,
+            tracking,
+        })
+    }
+}
