@@ -59,6 +59,10 @@ enum Command {
     /// Remapping (SPEC §9): a row's head collisions against a single post's, from the
     /// `ensemble.json` of each (same gait).
     Remap(cmd::remap::Args),
+    /// A tracked run of the real robot beside its start-matched simulation: the measures of
+    /// both, the start fit, the sensitivity to the start, and plots of the head paths, the
+    /// heading and the post force.
+    Track(cmd::track::Args),
     /// Merges shards: the `ensemble.json` files of an ensemble's shards into one ensemble,
     /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep.
     Merge(cmd::merge::Args),
@@ -74,6 +78,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Model(args) => cmd::model::run(&args),
         Command::Compare(args) => cmd::compare::run(&args),
         Command::Remap(args) => cmd::remap::run(&args),
+        Command::Track(args) => cmd::track::run(&args),
         Command::Merge(args) => cmd::merge::run(&args),
     }
 }

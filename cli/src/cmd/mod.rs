@@ -9,4 +9,5 @@ pub mod merge;
 pub mod model;
 pub mod remap;
 pub mod sweep;
+pub mod track;
 pub mod trial;
