@@ -18,6 +18,7 @@ pub mod link;
 mod live;
 mod live_ensemble;
 mod live_field;
+pub mod live_track;
 mod noted;
 pub mod pool;
 mod post_editor;
@@ -32,6 +33,7 @@ mod snapshot;
 mod startup;
 mod states_view;
 mod sweep_view;
+mod track_view;
 mod view;
 
 pub use lab::{LabApp, fonts};

@@ -114,6 +114,15 @@ pub fn from_query(query: &str) -> Startup {
                     ));
                 }
             },
+            "track" if value == "peg" => {
+                startup.track = true;
+                startup.views.insert(View::Track);
+            }
+            "track" => {
+                startup.warning = Some(format!(
+                    "the link's tracked run {value:?} is unknown (known: \"peg\")"
+                ));
+            }
             "gaps" => match parse_gaps(value) {
                 Ok(gaps) => startup.sweep_gaps = Some(gaps),
                 Err(why) => startup.warning = Some(why),
@@ -290,7 +299,12 @@ mod tests {
         let startup = from_query("?run&view=plots");
         assert!(startup.run && startup.views.is_empty());
         assert!(startup.warning.is_some_and(|w| w.contains("plots")
-            && w.contains(r#"(known: "states", "remap", "results", "sweep")"#)));
+            && w.contains(r#"(known: "states", "remap", "results", "sweep", "track")"#)));
+        // The bundled peg trial opens its view; another name is a warning.
+        let peg = from_query("track=peg");
+        assert!(peg.track && peg.views.contains(View::Track) && peg.warning.is_none());
+        let other = from_query("track=mine");
+        assert!(!other.track && other.warning.is_some_and(|w| w.contains("mine")));
         assert!(from_query("view=states").views.contains(View::States));
         let both = from_query("view=states&view=remap");
         assert!(both.views.contains(View::States) && both.views.contains(View::Remap));

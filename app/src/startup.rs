@@ -50,6 +50,18 @@ pub struct Startup {
     pub shelf: Option<Box<dyn Shelf>>,
     /// How many workers the link asked for (the host builds the pool).
     pub workers: Option<usize>,
+    /// Where the host puts files it read for the lab (a file picker's, the bundled peg
+    /// trial's).
+    pub files: Option<crate::live_track::Inbox>,
+    /// Opens the host's file picker; what it reads goes to [`Self::files`].
+    pub pick_files: Option<Box<dyn FnMut()>>,
+    /// Loads the bundled peg trial into [`Self::files`], if the host has it.
+    pub bundled_track: Option<Box<dyn FnMut()>>,
+    /// Reads a file dropped on the page into [`Self::files`] (the browser reads files
+    /// asynchronously; the desktop reads them itself).
+    pub read_dropped: Option<Box<dyn FnMut(egui::DroppedFileHandle)>>,
+    /// Load the bundled peg trial at once (the link's `track=peg`).
+    pub track: bool,
     /// Told the link of the current set-up and open views whenever it changes, so that the
     /// host can show it (the page puts it in the address bar).
     pub on_link: Option<LinkSink>,

@@ -11,11 +11,19 @@ pub enum View {
     Results,
     /// The sweep of theta_70 against the gap (`view=sweep`).
     Sweep,
+    /// A tracked run beside its start-matched simulation (`view=track`).
+    Track,
 }
 
 impl View {
     /// Every view, in the order a link names them.
-    pub const ALL: [Self; 4] = [Self::States, Self::Remap, Self::Results, Self::Sweep];
+    pub const ALL: [Self; 5] = [
+        Self::States,
+        Self::Remap,
+        Self::Results,
+        Self::Sweep,
+        Self::Track,
+    ];
 
     /// The view's key in a link.
     pub fn key(self) -> &'static str {
@@ -24,6 +32,7 @@ impl View {
             Self::Remap => "remap",
             Self::Results => "results",
             Self::Sweep => "sweep",
+            Self::Track => "track",
         }
     }
 
@@ -97,7 +106,7 @@ mod tests {
         assert_eq!(View::from_key("plots"), None);
         assert_eq!(
             View::known_keys(),
-            r#""states", "remap", "results", "sweep""#
+            r#""states", "remap", "results", "sweep", "track""#
         );
         let mut views: Views = [View::Sweep, View::States].into_iter().collect();
         assert_eq!(

@@ -7,6 +7,8 @@
 //! can resume its ensemble.
 
 #[cfg(target_arch = "wasm32")]
+mod files;
+#[cfg(target_arch = "wasm32")]
 mod pool;
 #[cfg(target_arch = "wasm32")]
 mod shelf;

@@ -107,6 +107,15 @@ pub fn start() {
                     let mut startup = app::link::from_query(&query);
                     startup.save = Some(Box::new(download));
                     startup.on_link = Some(Box::new(show_link));
+                    let inbox = app::live_track::Inbox::default();
+                    let (picked, bundled, dropped) = (inbox.clone(), inbox.clone(), inbox.clone());
+                    startup.read_dropped = Some(Box::new(move |file| {
+                        crate::files::read_dropped(&dropped, file)
+                    }));
+                    startup.pick_files = Some(Box::new(move || crate::files::pick(&picked)));
+                    startup.bundled_track =
+                        Some(Box::new(move || crate::files::fetch_bundled(&bundled)));
+                    startup.files = Some(inbox);
                     startup.page = web_sys::window().and_then(|w| {
                         let l = w.location();
                         Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))

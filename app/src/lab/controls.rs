@@ -13,7 +13,7 @@ use crate::view::{View, Views};
 use sim::Placement;
 
 /// The window toggles under the ensemble's buttons: the view, its label and its tooltip.
-const TOGGLES: [(View, &str, &str); 4] = [
+const TOGGLES: [(View, &str, &str); 5] = [
     (
         View::States,
         "Collision states and the particle model",
@@ -36,6 +36,12 @@ const TOGGLES: [(View, &str, &str); 4] = [
         "Remapping: a row against one post",
         "Which single-post collisions a row's neighbouring posts replace, and by what. \
                  Run a single post first, then a row at the same gait.",
+    ),
+    (
+        View::Track,
+        "Tracked run: the robot beside the simulation",
+        "Bring a real robot's tracked collision (markers, force record) and compare it \
+                 with a simulation started the same way.",
     ),
 ];
 

@@ -15,6 +15,7 @@ mod remembered;
 mod runs;
 mod scene;
 mod status;
+mod tracks;
 mod windows;
 
 use crate::chart::Export;
@@ -88,6 +89,8 @@ pub struct LabApp {
     windows: Windows,
     /// The message and the notice beside the controls.
     messages: Messages,
+    /// The tracked run and its window.
+    tracks: tracks::Tracks,
     /// The probability map's texture.
     map: Map,
     /// The post editor (the set-up panel's and the arena's).
@@ -181,6 +184,12 @@ impl LabApp {
             runs: Runs::new(startup.pool, startup.shelf.map(Keeper::new), startup.replay),
             windows: Windows::new(startup.views),
             messages: Messages::default(),
+            tracks: tracks::Tracks::new(
+                startup.files,
+                startup.pick_files,
+                startup.bundled_track,
+                (startup.read_dropped, startup.track),
+            ),
             map: Map::default(),
             editor: PostEditor::default(),
             share: Share::default(),
@@ -415,6 +424,8 @@ impl LabApp {
             &mut self.windows.sweep,
             &mut self.messages,
         );
+        self.tracks
+            .advance(ctx, &self.state.config.physics, &mut self.windows.views);
     }
 
     /// Draws the lab into `ui`, then applies what was asked; `cpu` is the app's own time in
@@ -502,6 +513,11 @@ impl LabApp {
             .then(|| self.runs.model_setup(&self.state.config));
         self.windows
             .show(ui.ctx(), &self.runs, model_setup, &mut commands);
+        let mut exports = Vec::new();
+        let views = self.windows.views;
+        self.tracks
+            .window(&ctx, views, (&mut commands, &mut exports));
+        commands.extend(exports.into_iter().map(Command::Export));
         if let Some(opening) = self.asking {
             if let Some(answer) = crate::predict::prompt(&ctx, opening) {
                 commands.push(Command::Predicted(answer));

@@ -32,7 +32,7 @@ pub(super) struct Windows {
 
 /// A window titled `title` that first opens with its `pivot` corner at the same corner of the
 /// arena, moved by `offset`, `width` wide.
-fn placed<'o>(
+pub(super) fn placed<'o>(
     title: &str,
     ctx: &egui::Context,
     pivot: egui::Align2,

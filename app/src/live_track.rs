@@ -1,0 +1,312 @@
+//! A tracked run in the lab: the files the user brought (a marker file, the post's force
+//! record, a post list), read with `sim::io::markers`, and the study beside it
+//! (`sim::experiment::matched::Study`): the robot's measures and the start-matched
+//! simulation at once, then the sensitivity runs, one a frame.
+//!
+//! A bad file changes nothing but the message, which names the file, the line and the column.
+
+use sim::PhysicsConfig;
+use sim::experiment::free_run::Tracks;
+use sim::experiment::matched::{self, MatchedRun, Offset, Sensitivity, StartMatch};
+use sim::experiment::tracked::{ForceRecord, TrackedMeasures, TrackedRun};
+use sim::glam::DVec2;
+use sim::io::markers;
+use sim::world::Post;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// A file the host read for the lab: its name and its text, or why it could not be read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Incoming {
+    /// The file's name.
+    pub name: String,
+    /// Its text, or why there is none.
+    pub text: Result<String, String>,
+}
+
+/// Where the host puts files it read (a file picker's, a fetched bundled run); the lab takes
+/// them each frame.
+pub type Inbox = Rc<RefCell<Vec<Incoming>>>;
+
+/// The peg trial's post, from `data/README.md`: centre `(0.008605, 0.497101)` m, diameter
+/// 4.445 cm.
+pub const PEG_POST: Post = Post {
+    centre: DVec2::new(0.008605, 0.497101),
+    radius: 0.022225,
+};
+
+/// The study, as far as it has got.
+#[derive(Debug)]
+pub struct Computed {
+    /// The robot's measures.
+    pub robot: TrackedMeasures,
+    /// How the simulation was started.
+    pub start: StartMatch,
+    /// The start-matched simulation.
+    pub matched: MatchedRun,
+    /// The sensitivity runs done so far.
+    pub offsets: Vec<MatchedRun>,
+}
+
+/// The tracked run's files and study.
+pub struct LiveTrack {
+    markers: Option<(String, Tracks)>,
+    force: Option<(String, ForceRecord)>,
+    /// The posts, and where they came from.
+    pub posts: (Vec<Post>, String),
+    /// The last file's outcome: what was read, or why not.
+    pub message: Option<Result<String, String>>,
+    study: Option<Result<Computed, String>>,
+    /// The physics the study ran with (posts and gait timing aside), to see when it changes.
+    basis: Option<PhysicsConfig>,
+    dirty: bool,
+}
+
+impl Default for LiveTrack {
+    fn default() -> Self {
+        Self {
+            markers: None,
+            force: None,
+            posts: (
+                vec![PEG_POST],
+                "the peg trial's post (data/README.md)".into(),
+            ),
+            message: None,
+            study: None,
+            basis: None,
+            dirty: false,
+        }
+    }
+}
+
+/// What kind of file a header says it is.
+enum Kind {
+    Markers,
+    Force,
+    Posts,
+}
+
+fn kind_of(text: &str) -> Option<Kind> {
+    let header = text
+        .lines()
+        .find(|l| !l.trim().is_empty())?
+        .replace(' ', "");
+    if header.starts_with("t_s,m0_x_m") {
+        Some(Kind::Markers)
+    } else if header.starts_with("t_s,fx_N") {
+        Some(Kind::Force)
+    } else if header.starts_with("x_m,z_m") {
+        Some(Kind::Posts)
+    } else {
+        None
+    }
+}
+
+/// `physics` with what a start-matched run replaces set aside.
+fn basis_of(physics: &PhysicsConfig) -> PhysicsConfig {
+    let mut basis = physics.clone();
+    basis.posts = sim::PostLayout::None;
+    basis.gait.frequency = 0.15;
+    basis.gait.phase = 0.0;
+    basis
+}
+
+impl LiveTrack {
+    /// Reads a file the user brought. The file's header says what it is.
+    pub fn receive(&mut self, file: Incoming) {
+        let name = file.name;
+        let text = match file.text {
+            Ok(text) => text,
+            Err(why) => {
+                self.message = Some(Err(format!("{name}: {why}")));
+                return;
+            }
+        };
+        let outcome = match kind_of(&text) {
+            Some(Kind::Markers) => markers::parse(&text).map(|tracks| {
+                let said = format!(
+                    "{name}: {} frames of {} markers, {:.1} s.",
+                    tracks.times.len(),
+                    tracks.markers.len(),
+                    tracks.times.last().unwrap_or(&0.0) - tracks.times.first().unwrap_or(&0.0)
+                );
+                self.markers = Some((name.clone(), tracks));
+                said
+            }),
+            Some(Kind::Force) => markers::parse_force(&text).map(|force| {
+                let said = format!("{name}: a force record of {} samples.", force.times.len());
+                self.force = Some((name.clone(), force));
+                said
+            }),
+            Some(Kind::Posts) => markers::parse_posts(&text).map(|posts| {
+                let said = format!("{name}: {} posts.", posts.len());
+                self.posts = (posts, name.clone());
+                said
+            }),
+            None => {
+                self.message = Some(Err(format!(
+                    "{name}: line 1 is not the header of a marker file (t_s,m0_x_m,...), a \
+                     force record (t_s,fx_N,fz_N) or a post list (x_m,z_m,r_m)."
+                )));
+                return;
+            }
+        };
+        match outcome {
+            Ok(said) => {
+                self.message = Some(Ok(said));
+                self.dirty = true;
+            }
+            Err(e) => self.message = Some(Err(format!("{name}: {e}"))),
+        }
+    }
+
+    /// Sets the first post (the others stay).
+    pub fn set_post(&mut self, post: Post) {
+        if self.posts.0.first() != Some(&post) {
+            match self.posts.0.first_mut() {
+                Some(first) => *first = post,
+                None => self.posts.0.push(post),
+            }
+            self.posts.1 = "set here".into();
+            self.dirty = true;
+        }
+    }
+
+    /// The files read, by name: markers and force.
+    pub fn files(&self) -> (Option<&str>, Option<&str>) {
+        (
+            self.markers.as_ref().map(|(n, _)| n.as_str()),
+            self.force.as_ref().map(|(n, _)| n.as_str()),
+        )
+    }
+
+    /// Drops the force record, so that contacts come from the markers.
+    pub fn drop_force(&mut self) {
+        if self.force.take().is_some() {
+            self.dirty = true;
+        }
+    }
+
+    /// The tracked run as read.
+    pub fn run(&self) -> Option<TrackedRun> {
+        let (_, tracks) = self.markers.as_ref()?;
+        Some(TrackedRun {
+            tracks: tracks.clone(),
+            posts: self.posts.0.clone(),
+            force: self.force.as_ref().map(|(_, f)| f.clone()),
+            heading: None,
+        })
+    }
+
+    /// The study so far, or why there is none.
+    pub fn study(&self) -> Option<Result<&Computed, &str>> {
+        self.study
+            .as_ref()
+            .map(|s| s.as_ref().map_err(String::as_str))
+    }
+
+    /// The sensitivity over the runs done, and how many there are to do.
+    pub fn sensitivity(&self) -> Option<(Sensitivity, usize)> {
+        let Some(Ok(c)) = &self.study else {
+            return None;
+        };
+        Some((Sensitivity::of(&c.offsets), matched::offsets().len()))
+    }
+
+    /// Does this frame's share of the study with the lab's `physics`: everything but the
+    /// sensitivity at once when the files or the physics changed, then one sensitivity run.
+    pub fn step(&mut self, physics: &PhysicsConfig) {
+        let basis = basis_of(physics);
+        if self.basis.as_ref() != Some(&basis) && self.markers.is_some() {
+            self.dirty = true;
+        }
+        if self.dirty {
+            self.dirty = false;
+            self.basis = Some(basis);
+            self.study = self.run().map(|run| start_study(physics, &run));
+            return;
+        }
+        let Some(Ok(c)) = &mut self.study else {
+            return;
+        };
+        let all = matched::offsets();
+        let Some(&offset) = all.get(c.offsets.len()) else {
+            return;
+        };
+        let Some(run) = self.markers.as_ref().map(|(_, t)| TrackedRun {
+            tracks: t.clone(),
+            posts: self.posts.0.clone(),
+            force: self.force.as_ref().map(|(_, f)| f.clone()),
+            heading: None,
+        }) else {
+            return;
+        };
+        match matched::run_matched(physics, &run, &c.start, c.robot.gait.period, offset) {
+            Ok(r) => c.offsets.push(r),
+            Err(e) => self.study = Some(Err(format!("a sensitivity run: {e}"))),
+        }
+    }
+
+    /// Whether work is left for later frames.
+    pub fn busy(&self) -> bool {
+        self.dirty
+            || matches!(&self.study, Some(Ok(c)) if c.offsets.len() < matched::offsets().len())
+    }
+}
+
+fn start_study(physics: &PhysicsConfig, run: &TrackedRun) -> Result<Computed, String> {
+    let (robot, start) = matched::Study::measure(physics, run).map_err(|e| e.to_string())?;
+    let matched = matched::run_matched(physics, run, &start, robot.gait.period, Offset::default())
+        .map_err(|e| format!("the simulation: {e}"))?;
+    Ok(Computed {
+        robot,
+        start,
+        matched,
+        offsets: Vec::new(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(name: &str, text: &str) -> Incoming {
+        Incoming {
+            name: name.into(),
+            text: Ok(text.into()),
+        }
+    }
+
+    #[test]
+    fn a_bad_file_changes_nothing_but_the_message() {
+        let mut track = LiveTrack::default();
+        track.receive(file("a.csv", "t_s,m0_x_m,m0_z_m\n0,0,0\n0.1,0,0.01\n"));
+        assert!(matches!(track.message, Some(Ok(_))));
+        let before = track.run();
+        for (name, text) in [
+            ("b.csv", "t_s,m0_x_m,m0_z_m\n0,0,0\n0.1,x,0\n"),
+            ("c.csv", "hello\n"),
+            ("d.csv", ""),
+            ("e.csv", "t_s,fx_N,fz_N\n0,1\n"),
+        ] {
+            track.receive(file(name, text));
+            let said = track.message.clone().expect("a message");
+            assert!(
+                said.as_ref().is_err_and(|e| e.starts_with(name)),
+                "{said:?}"
+            );
+            assert_eq!(track.run(), before, "{name} changed the run");
+        }
+        let said = track.message.clone().expect("said");
+        assert_eq!(said, Err("e.csv: line 2: 2 cells, expected 3".to_string()));
+    }
+
+    #[test]
+    fn a_run_too_short_to_measure_says_why() {
+        let mut track = LiveTrack::default();
+        track.receive(file("a.csv", "t_s,m0_x_m,m0_z_m\n0,0,0\n0.1,0,0.01\n"));
+        track.step(&PhysicsConfig::default());
+        let why = track.study().expect("studied").expect_err("too short");
+        assert!(why.contains("markers"), "{why}");
+    }
+}

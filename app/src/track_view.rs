@@ -1,0 +1,422 @@
+//! The tracked run's window (`view=track`): the robot's markers replayed beside the
+//! start-matched simulated snake over the post, the head paths, heading and post force against
+//! time for both, the table of measures, the start fit and the sensitivity to the start.
+
+use crate::chart::{Chart, Export, Table};
+use crate::live_track::{Computed, LiveTrack};
+use egui::{Color32, Pos2, Stroke};
+use egui_plot::{Line, LineStyle};
+use sim::experiment::tracked::{ContactSource, TrackedMeasures, TrackedRun};
+use sim::glam::DVec2;
+use sim::io::palette::okabe_ito;
+
+/// The robot's colour.
+const ROBOT: Color32 = {
+    let [r, g, b] = okabe_ito::BLUE;
+    Color32::from_rgb(r, g, b)
+};
+/// The simulation's colour.
+const SIMULATED: Color32 = {
+    let [r, g, b] = okabe_ito::VERMILLION;
+    Color32::from_rgb(r, g, b)
+};
+
+/// What the window asks of the host.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ask {
+    /// Open the file picker.
+    Pick,
+    /// Load the bundled peg trial.
+    Bundled,
+}
+
+/// The window's own state: the replay's clock.
+#[derive(Default)]
+pub struct TrackView {
+    /// The replay's time, s on the tracked clock.
+    time: Option<f64>,
+    /// Whether the replay plays.
+    playing: bool,
+}
+
+/// What the host can do for the window.
+#[derive(Clone, Copy)]
+pub struct Host {
+    /// It can open a file picker.
+    pub pick: bool,
+    /// It can load the bundled peg trial.
+    pub bundled: bool,
+}
+
+impl TrackView {
+    /// The window's contents. Returns what the user asked of the host.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        track: &mut LiveTrack,
+        host: Host,
+        exports: &mut Vec<Export>,
+    ) -> Option<Ask> {
+        let mut ask = None;
+        ui.label(
+            "A tracked run of a real robot beside a simulation started the way it started. \
+             Drop its files on the page: the markers (t_s, m0_x_m, m0_z_m, … head first), the \
+             post's force record (t_s, fx_N, fz_N) and, for other posts, a post list (x_m, \
+             z_m, r_m).",
+        );
+        ui.horizontal_wrapped(|ui| {
+            if host.pick && ui.button("Open files…").clicked() {
+                ask = Some(Ask::Pick);
+            }
+            if host.bundled
+                && ui
+                    .button("The peg trial")
+                    .on_hover_text("The real robot's one tracked post collision, 2016.")
+                    .clicked()
+            {
+                ask = Some(Ask::Bundled);
+            }
+        });
+        files_ui(ui, track);
+        match &track.message {
+            Some(Ok(said)) => {
+                ui.weak(said);
+            }
+            Some(Err(why)) => {
+                ui.colored_label(ui.visuals().error_fg_color, why);
+            }
+            None => {}
+        }
+        let run = track.run();
+        match (track.study(), run) {
+            (Some(Ok(c)), Some(run)) => {
+                self.study_ui(ui, c, &run, exports);
+                sensitivity_ui(ui, track);
+            }
+            (Some(Err(why)), _) => {
+                ui.colored_label(ui.visuals().error_fg_color, why);
+            }
+            _ => {}
+        }
+        ask
+    }
+
+    fn study_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        c: &Computed,
+        run: &TrackedRun,
+        exports: &mut Vec<Export>,
+    ) {
+        let sim = c.matched.measures.as_ref().ok();
+        let s = &c.start;
+        ui.label(format!(
+            "The simulation starts at t = {:.2} s, when the robot starts to move, from its \
+             head and body axis ({:.1}°). The robot's S fits the gait at phase {:.0}° with \
+             joints of {:.1}° (rms {:.1}° off){}; the simulation keeps its {:.1}°.",
+            s.time,
+            s.axis.to_degrees(),
+            s.phase.to_degrees(),
+            s.amplitude.to_degrees(),
+            s.residual.to_degrees(),
+            if s.mirrored {
+                ": the mirror image of the gait's start shape, so the gait starts half a \
+                 period on"
+            } else {
+                ""
+            },
+            c.matched.config.gait.amplitude.to_degrees(),
+        ));
+        if let Err(why) = &c.matched.measures {
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("The simulated run cannot be measured: {why}"),
+            );
+        }
+        table_ui(ui, &c.robot, sim);
+        self.replay_ui(ui, run, &c.matched.run);
+        heading_chart(ui, &c.robot, sim, exports);
+        if let (Some(measured), Some(simulated)) = (&run.force, &c.matched.run.force) {
+            force_chart(ui, measured, simulated, exports);
+        }
+    }
+
+    fn replay_ui(&mut self, ui: &mut egui::Ui, run: &TrackedRun, sim: &TrackedRun) {
+        let times = &sim.tracks.times;
+        let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+            return;
+        };
+        let mut t = self.time.unwrap_or(first).clamp(first, last);
+        ui.horizontal(|ui| {
+            let label = if self.playing { "Pause" } else { "Play" };
+            if ui.button(label).clicked() {
+                self.playing = !self.playing;
+            }
+            ui.add(
+                egui::Slider::new(&mut t, first..=last)
+                    .text("t (s)")
+                    .fixed_decimals(2),
+            );
+        });
+        if self.playing {
+            let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;
+            t += 4.0 * dt;
+            if t >= last {
+                t = last;
+                self.playing = false;
+            }
+            ui.ctx().request_repaint();
+        }
+        self.time = Some(t);
+        let width = ui.available_width().min(420.0);
+        let (response, painter) =
+            ui.allocate_painter(egui::vec2(width, width * 0.55), egui::Sense::hover());
+        let rect = response.rect;
+        painter.rect_filled(rect, 4.0, ui.visuals().extreme_bg_color);
+        // The view: z across, x up, one scale, over both head paths and the posts.
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for p in run.tracks.markers[0]
+            .iter()
+            .chain(&sim.tracks.markers[0])
+            .filter(|p| p.is_finite())
+        {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        for post in &run.posts {
+            lo = lo.min(post.centre - post.radius);
+            hi = hi.max(post.centre + post.radius);
+        }
+        let (lo, hi) = (lo - 0.1, hi + 0.1);
+        let scale = (rect.width() as f64 / (hi.y - lo.y)).min(rect.height() as f64 / (hi.x - lo.x));
+        let to_screen = |p: DVec2| {
+            Pos2::new(
+                rect.left() + ((p.y - lo.y) * scale) as f32,
+                rect.center().y - ((p.x - (lo.x + hi.x) / 2.0) * scale) as f32,
+            )
+        };
+        for post in &run.posts {
+            painter.circle_filled(
+                to_screen(post.centre),
+                (post.radius * scale) as f32,
+                ui.visuals().strong_text_color(),
+            );
+        }
+        for (tracked, colour) in [(run, ROBOT), (sim, SIMULATED)] {
+            let path: Vec<Pos2> = tracked.tracks.markers[0]
+                .iter()
+                .zip(&tracked.tracks.times)
+                .filter(|(p, s)| p.is_finite() && **s >= first)
+                .step_by(6)
+                .map(|(p, _)| to_screen(*p))
+                .collect();
+            painter.add(egui::Shape::line(
+                path,
+                Stroke::new(1.0, colour.gamma_multiply(0.6)),
+            ));
+            let i = tracked
+                .tracks
+                .times
+                .partition_point(|&s| s < t)
+                .min(tracked.tracks.times.len() - 1);
+            let body: Vec<Pos2> = tracked
+                .tracks
+                .markers
+                .iter()
+                .map(|m| m[i])
+                .filter(|p| p.is_finite())
+                .map(to_screen)
+                .collect();
+            painter.add(egui::Shape::line(body.clone(), Stroke::new(3.0, colour)));
+            for p in body {
+                painter.circle_filled(p, 2.5, colour);
+            }
+        }
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(ROBOT, "● robot's markers");
+            ui.colored_label(SIMULATED, "● simulated snake");
+            ui.weak("Travel is to the right; faint lines are the head paths.");
+        });
+    }
+}
+
+fn files_ui(ui: &mut egui::Ui, track: &mut LiveTrack) {
+    let (markers, force) = track.files();
+    let (markers, force) = (markers.map(str::to_owned), force.map(str::to_owned));
+    ui.label(format!(
+        "Markers: {}. Force record: {}.",
+        markers.as_deref().unwrap_or("none yet"),
+        force
+            .as_deref()
+            .unwrap_or("none (contacts from the markers)")
+    ));
+    if force.is_some() && ui.small_button("Use the markers only").clicked() {
+        track.drop_force();
+    }
+    let Some(mut post) = track.posts.0.first().copied() else {
+        return;
+    };
+    ui.horizontal_wrapped(|ui| {
+        ui.label("First post (cm):");
+        let cm = |ui: &mut egui::Ui, v: &mut f64, name: &str, range| {
+            let mut c = *v * 100.0;
+            ui.add(
+                egui::DragValue::new(&mut c)
+                    .range(range)
+                    .speed(0.05)
+                    .fixed_decimals(2)
+                    .prefix(name),
+            );
+            *v = c / 100.0;
+        };
+        cm(ui, &mut post.centre.x, "x ", -500.0..=500.0);
+        cm(ui, &mut post.centre.y, "z ", -500.0..=500.0);
+        cm(ui, &mut post.radius, "r ", 0.2..=20.0);
+    });
+    ui.weak(format!(
+        "{} post(s), from {}.",
+        track.posts.0.len(),
+        track.posts.1
+    ));
+    track.set_post(post);
+}
+
+fn table_ui(ui: &mut egui::Ui, robot: &TrackedMeasures, sim: Option<&TrackedMeasures>) {
+    let reading = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.2}"));
+    egui::Grid::new("track_table")
+        .striped(true)
+        .num_columns(4)
+        .show(ui, |ui| {
+            ui.strong("measure");
+            ui.colored_label(ROBOT, "robot");
+            ui.colored_label(SIMULATED, "simulation");
+            ui.strong("unit");
+            ui.end_row();
+            let simulated = sim.map(TrackedMeasures::readings);
+            for (k, (name, unit, value)) in robot.readings().into_iter().enumerate() {
+                ui.label(name);
+                ui.label(reading(value));
+                ui.label(reading(simulated.and_then(|s| s[k].2)));
+                ui.label(if unit == "deg" { "°" } else { unit });
+                ui.end_row();
+            }
+        });
+    let source = |m: &TrackedMeasures| match m.contact_source {
+        ContactSource::Force => format!(
+            "the post's force above {:.2} N, and the nearest segment",
+            m.force_threshold.unwrap_or(0.0)
+        ),
+        ContactSource::Proximity => "marker proximity alone".to_string(),
+    };
+    ui.weak(format!(
+        "Contacts from {}. theta is the heading after the tail passed the post (line fits \
+         through the head's turning points) less the heading before, from the markers' \
+         centroid between the start of motion and the first contact.",
+        source(robot)
+    ));
+}
+
+fn heading_chart(
+    ui: &mut egui::Ui,
+    robot: &TrackedMeasures,
+    sim: Option<&TrackedMeasures>,
+    exports: &mut Vec<Export>,
+) {
+    let degrees = |m: &TrackedMeasures| -> Vec<[f64; 2]> {
+        m.heading
+            .iter()
+            .map(|&(t, h)| [t, h.to_degrees()])
+            .collect()
+    };
+    let (robot_line, sim_line) = (degrees(robot), sim.map(degrees));
+    Chart::new("track_heading", "t (s)", "heading (°)")
+        .height(150.0)
+        .hint("The head's displacement over one period, centred on each time.")
+        .show(
+            ui,
+            exports,
+            || {
+                let mut table = Table::new(&["t_s", "robot_heading_deg", "sim_heading_deg"]);
+                for (k, p) in robot_line.iter().enumerate() {
+                    let s = sim_line
+                        .as_ref()
+                        .and_then(|l| l.get(k))
+                        .map_or(f64::NAN, |q| q[1]);
+                    table.row(&[p[0], p[1], s]);
+                }
+                table
+            },
+            |plot| plot,
+            |plot| {
+                plot.line(Line::new("robot", robot_line.clone()).color(ROBOT));
+                if let Some(line) = sim_line.clone() {
+                    plot.line(
+                        Line::new("simulation", line)
+                            .color(SIMULATED)
+                            .style(LineStyle::dashed_dense()),
+                    );
+                }
+            },
+        );
+}
+
+fn force_chart(
+    ui: &mut egui::Ui,
+    measured: &sim::experiment::tracked::ForceRecord,
+    simulated: &sim::experiment::tracked::ForceRecord,
+    exports: &mut Vec<Export>,
+) {
+    let series = |f: &sim::experiment::tracked::ForceRecord| -> Vec<[f64; 2]> {
+        f.times
+            .iter()
+            .zip(&f.force)
+            .step_by(2)
+            .map(|(&t, v)| [t, v.length()])
+            .collect()
+    };
+    let (m, s) = (series(measured), series(simulated));
+    Chart::new("track_force", "t (s)", "force on the post |F| (N)")
+        .height(150.0)
+        .show(
+            ui,
+            exports,
+            || {
+                let mut table = Table::new(&["t_s", "measured_N"]);
+                for p in &m {
+                    table.row(p);
+                }
+                table
+            },
+            |plot| plot.include_y(0.0),
+            |plot| {
+                plot.line(Line::new("measured", m.clone()).color(ROBOT));
+                plot.line(Line::new("simulated", s.clone()).color(SIMULATED));
+            },
+        );
+}
+
+fn sensitivity_ui(ui: &mut egui::Ui, track: &LiveTrack) {
+    let Some((s, total)) = track.sensitivity() else {
+        return;
+    };
+    let done = s.runs.len();
+    ui.label(format!(
+        "Sensitivity: the start turned by −4° to 4° and moved by −1 to 1 cm sideways, {done} \
+         of {total} runs."
+    ));
+    if let (Some(theta), Some(tau)) = (s.theta, s.tau_max) {
+        ui.label(format!(
+            "theta {:.1}° to {:.1}° (median {:.1}°); tau_max {:.2} to {:.2} s (median {:.2} s).",
+            theta.min.to_degrees(),
+            theta.max.to_degrees(),
+            theta.median.to_degrees(),
+            tau.min,
+            tau.max,
+            tau.median
+        ));
+    }
+    if done < total {
+        ui.add(egui::ProgressBar::new(done as f32 / total as f32));
+    }
+}
