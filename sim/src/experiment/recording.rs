@@ -81,6 +81,23 @@ pub struct Measures {
     pub tracking: Option<Tracking>,
 }
 
+/// The row's leading and trailing edges, `z` in m: the smallest post `z - r` and the largest
+/// `z + r`; `(0, 0)` without posts.
+pub fn row_extent(posts: &[Post]) -> (f64, f64) {
+    if posts.is_empty() {
+        return (0.0, 0.0);
+    }
+    let front = posts
+        .iter()
+        .map(|p| p.centre.y - p.radius)
+        .fold(f64::INFINITY, f64::min);
+    let back = posts
+        .iter()
+        .map(|p| p.centre.y + p.radius)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (front, back)
+}
+
 /// A collision's samples: everything [`Recording::measure`] reads.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Recording {

@@ -9,7 +9,7 @@
 //! *when* anything touches, and proximity only which segment.
 
 use super::free_run::{self, GaitFigures, MeasureError, Tracks};
-use super::recording::{Frame, Measures, Recording};
+use super::recording::{Frame, Measures, Recording, row_extent};
 use crate::body::Robot;
 use crate::world::Post;
 use glam::DVec2;
@@ -218,14 +218,7 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
             radius: p.radius,
         })
         .collect();
-    let row_front = posts
-        .iter()
-        .map(|p| p.centre.y - p.radius)
-        .fold(f64::INFINITY, f64::min);
-    let row_back = posts
-        .iter()
-        .map(|p| p.centre.y + p.radius)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let (row_front, row_back) = row_extent(&posts);
 
     let mut recording = Recording {
         times: times.clone(),

@@ -8,7 +8,7 @@
 
 use super::free_run;
 pub use super::recording::{Failure, Interaction, Measures};
-use super::recording::{Frame, Recording};
+use super::recording::{Frame, Recording, row_extent};
 use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
@@ -116,19 +116,7 @@ impl Setup {
             .fold(0.0, f64::max);
 
         let posts = physics.posts.posts();
-        let row_front = posts
-            .iter()
-            .map(|p| p.centre.y - p.radius)
-            .fold(f64::INFINITY, f64::min);
-        let row_back = posts
-            .iter()
-            .map(|p| p.centre.y + p.radius)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let (row_front, row_back) = if posts.is_empty() {
-            (0.0, 0.0)
-        } else {
-            (row_front, row_back)
-        };
+        let (row_front, row_back) = row_extent(&posts);
         let row_centre = if posts.is_empty() {
             0.0
         } else {
