@@ -225,6 +225,24 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
         physics.gait.frequency = frequency;
     }
 
+    let mut mu = physics.post_friction;
+    if slider(
+        ui,
+        (&mut mu, 0.0..=0.6, 2),
+        "post friction μ",
+        "Coulomb friction between the robot and the posts. 0, frictionless, is the paper's \
+         model and the default; plastic on polycarbonate is perhaps 0.2 to 0.4. Friction \
+         lengthens head contacts and widens the scattering: docs/physics.md has the study.",
+    ) {
+        physics.post_friction = mu;
+    }
+    if physics.post_friction > 0.0
+        && ui
+            .small_button("Frictionless posts (the default)")
+            .clicked()
+    {
+        physics.post_friction = 0.0;
+    }
     let mut kind = physics.medium.to_string();
     let ground = egui::ComboBox::from_label("ground")
         .selected_text(kind.clone())
