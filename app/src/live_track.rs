@@ -247,6 +247,33 @@ impl LiveTrack {
         }
     }
 
+    /// Tells the status hook what the study holds: `track-theta` and `track-tau-max` (the
+    /// robot's, degrees and s), `track-sim-theta`, `track-sensitivity` (runs done) and
+    /// `track-message` (the last file's outcome, `error: ...` if it was refused), or
+    /// `track-error` if the run could not be studied.
+    pub fn report(&self, sink: &mut impl FnMut(&str, &str)) {
+        match &self.message {
+            Some(Ok(said)) => sink("track-message", said),
+            Some(Err(why)) => sink("track-message", &format!("error: {why}")),
+            None => {}
+        }
+        let c = match &self.study {
+            Some(Ok(c)) => c,
+            Some(Err(why)) => return sink("track-error", why),
+            None => return,
+        };
+        let m = &c.robot.measures;
+        sink("track-theta", &format!("{:.2}", m.theta.to_degrees()));
+        sink("track-tau-max", &format!("{:.3}", m.tau_max));
+        if let Ok(s) = &c.matched.measures {
+            sink(
+                "track-sim-theta",
+                &format!("{:.2}", s.measures.theta.to_degrees()),
+            );
+        }
+        sink("track-sensitivity", &c.offsets.len().to_string());
+    }
+
     /// Whether work is left for later frames.
     pub fn busy(&self) -> bool {
         self.dirty

@@ -400,3 +400,25 @@ test('a worker closed mid-run (no error event) is caught stalled, replaced, and 
 test('a worker that crashes mid-run (an error event) is replaced, and its trials run again', async () => {
   await loseAWorker(() => { setTimeout(() => { throw new Error('a crash for the test'); }, 0); }, 'a crash for the test');
 });
+
+test('a link to the bundled peg trial measures it beside its start-matched simulation', async () => {
+  const { browser, page, problems } = await openLab('?track=peg');
+  try {
+    // The study runs on the page's thread: the robot and the simulation at once, then the 15
+    // sensitivity runs, one a frame.
+    await untilData(page, 'track-sensitivity', 'v === "15"', 240_000);
+    const theta = Number(await canvasData(page, 'track-theta'));
+    const tau = Number(await canvasData(page, 'track-tau-max'));
+    const simTheta = Number(await canvasData(page, 'track-sim-theta'));
+    console.log(`peg trial: robot theta ${theta} deg, tau_max ${tau} s; simulation theta ${simTheta} deg`);
+    // docs/measurements.md, "A tracked collision: the peg trial".
+    assert.ok(Math.abs(theta - 23.0) < 1, `the robot's theta: ${theta}`);
+    assert.ok(Math.abs(tau - 1.37) < 0.05, `the robot's tau_max: ${tau}`);
+    assert.ok(simTheta > 0, `the simulation turns the same way: ${simTheta}`);
+    assert.equal(await canvasData(page, 'track-error'), null, 'the run was studied');
+    await page.screenshot({ path: `${shots}/track.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});

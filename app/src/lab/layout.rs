@@ -148,3 +148,20 @@ pub fn learn_header(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
     });
     ui.separator();
 }
+
+/// A window titled `title` that first opens with its `pivot` corner at the same corner of the
+/// arena, moved by `offset`, `width` wide.
+pub(super) fn placed<'o>(
+    title: &str,
+    ctx: &egui::Context,
+    pivot: egui::Align2,
+    offset: egui::Vec2,
+    width: f32,
+    open: &'o mut bool,
+) -> egui::Window<'o> {
+    egui::Window::new(title)
+        .open(open)
+        .pivot(pivot)
+        .default_pos(pivot.pos_in_rect(&crate::noted::window_area(ctx)) + offset)
+        .default_width(width)
+}

@@ -89,8 +89,6 @@ pub struct LabApp {
     windows: Windows,
     /// The message and the notice beside the controls.
     messages: Messages,
-    /// The tracked run and its window.
-    tracks: tracks::Tracks,
     /// The probability map's texture.
     map: Map,
     /// The post editor (the set-up panel's and the arena's).
@@ -182,14 +180,16 @@ impl LabApp {
         let mut app = Self {
             state,
             runs: Runs::new(startup.pool, startup.shelf.map(Keeper::new), startup.replay),
-            windows: Windows::new(startup.views),
-            messages: Messages::default(),
-            tracks: tracks::Tracks::new(
-                startup.files,
-                startup.pick_files,
-                startup.bundled_track,
-                (startup.read_dropped, startup.track),
+            windows: Windows::new(
+                startup.views,
+                tracks::Tracks::new(
+                    startup.files,
+                    startup.pick_files,
+                    startup.bundled_track,
+                    (startup.read_dropped, startup.track),
+                ),
             ),
+            messages: Messages::default(),
             map: Map::default(),
             editor: PostEditor::default(),
             share: Share::default(),
@@ -424,8 +424,10 @@ impl LabApp {
             &mut self.windows.sweep,
             &mut self.messages,
         );
-        self.tracks
-            .advance(ctx, &self.state.config.physics, &mut self.windows.views);
+        let windows = &mut self.windows;
+        windows
+            .tracks
+            .advance(ctx, &self.state.config.physics, &mut windows.views);
     }
 
     /// Draws the lab into `ui`, then applies what was asked; `cpu` is the app's own time in
@@ -515,7 +517,8 @@ impl LabApp {
             .show(ui.ctx(), &self.runs, model_setup, &mut commands);
         let mut exports = Vec::new();
         let views = self.windows.views;
-        self.tracks
+        self.windows
+            .tracks
             .window(&ctx, views, (&mut commands, &mut exports));
         commands.extend(exports.into_iter().map(Command::Export));
         if let Some(opening) = self.asking {

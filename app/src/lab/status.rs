@@ -123,6 +123,7 @@ impl Status {
                     .map_or(String::new(), |p| format!("{:.5}", p.value)),
             );
         }
+        windows.tracks.live.report(&mut sink);
         if let Some(allowed) = windows.states.allowed_fraction() {
             sink("model-allowed", &format!("{allowed:.4}"));
         }

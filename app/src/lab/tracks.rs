@@ -113,7 +113,7 @@ impl Tracks {
             bundled: self.bundled.is_some(),
         };
         let mut open = true;
-        let asked = super::windows::placed(
+        let asked = super::layout::placed(
             "Tracked run",
             ctx,
             egui::Align2::RIGHT_TOP,
@@ -121,6 +121,7 @@ impl Tracks {
             440.0,
             &mut open,
         )
+        .default_height(crate::noted::window_area(ctx).height() - 24.0)
         .vscroll(true)
         .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
         .and_then(|r| r.inner)

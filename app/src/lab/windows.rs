@@ -3,6 +3,7 @@
 //! what the user asked; only the windows' own view state changes here.
 
 use super::command::Command;
+use super::layout::placed;
 use super::runs::{Reference, Runs};
 use crate::chart::Export;
 use crate::inspector::Inspector;
@@ -28,23 +29,8 @@ pub(super) struct Windows {
     pub sweep: SweepView,
     /// The Learn panel's step.
     pub learn: Learn,
-}
-
-/// A window titled `title` that first opens with its `pivot` corner at the same corner of the
-/// arena, moved by `offset`, `width` wide.
-pub(super) fn placed<'o>(
-    title: &str,
-    ctx: &egui::Context,
-    pivot: egui::Align2,
-    offset: egui::Vec2,
-    width: f32,
-    open: &'o mut bool,
-) -> egui::Window<'o> {
-    egui::Window::new(title)
-        .open(open)
-        .pivot(pivot)
-        .default_pos(pivot.pos_in_rect(&crate::noted::window_area(ctx)) + offset)
-        .default_width(width)
+    /// The tracked run and its window.
+    pub tracks: super::tracks::Tracks,
 }
 
 /// A button that saves its window as the PNG `name`; returns whether it was pressed. Where
@@ -64,8 +50,8 @@ pub(super) fn save_button_at(ctx: &egui::Context, name: &str) -> Option<egui::Re
 }
 
 impl Windows {
-    /// The windows, with `views` open.
-    pub fn new(views: Views) -> Self {
+    /// The windows, with `views` open, and the tracked run's.
+    pub fn new(views: Views, tracks: super::tracks::Tracks) -> Self {
         Self {
             views,
             states: StatesView::default(),
@@ -73,6 +59,7 @@ impl Windows {
             results: ResultsView::default(),
             sweep: SweepView::default(),
             learn: Learn::default(),
+            tracks,
         }
     }
 
