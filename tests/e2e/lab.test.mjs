@@ -412,7 +412,7 @@ test('a link to the bundled peg trial measures it beside its start-matched simul
     const simTheta = Number(await canvasData(page, 'track-sim-theta'));
     console.log(`peg trial: robot theta ${theta} deg, tau_max ${tau} s; simulation theta ${simTheta} deg`);
     // docs/measurements.md, "A tracked collision: the peg trial".
-    assert.ok(Math.abs(theta - 23.0) < 1, `the robot's theta: ${theta}`);
+    assert.ok(Math.abs(theta - 18.75) < 1, `the robot's theta: ${theta}`);
     assert.ok(Math.abs(tau - 1.37) < 0.05, `the robot's tau_max: ${tau}`);
     assert.ok(simTheta > 0, `the simulation turns the same way: ${simTheta}`);
     assert.equal(await canvasData(page, 'track-error'), null, 'the run was studied');

@@ -38,8 +38,28 @@ fn a_simulated_trial_tracked_gives_back_its_measures() {
             heading: setup.heading,
         };
         let mut run = matched::record(&setup.physics, &posts, pose, 0.0, duration).expect("run");
-        run.heading = Some(setup.free_heading);
+        // Turned 8 degrees clockwise about the post, as if the robot had set off that way.
+        let turn = 8f64.to_radians();
+        let pivot = posts[0].centre;
+        let (s, c) = turn.sin_cos();
+        for marker in &mut run.tracks.markers {
+            for p in marker.iter_mut() {
+                let d = *p - pivot;
+                *p = pivot + sim::glam::DVec2::new(c * d.x + s * d.y, -s * d.x + c * d.y);
+            }
+        }
+        if let Some(force) = &mut run.force {
+            for f in &mut force.force {
+                *f = sim::glam::DVec2::new(c * f.x + s * f.y, -s * f.x + c * f.y);
+            }
+        }
+        run.heading = Some(setup.free_heading + turn);
         let got = tracked::measure(&run, &setup.physics.robot).expect("measurable");
+        assert!(
+            (got.final_heading - (setup.free_heading + turn + exact.theta)).abs() < 0.2f64.to_radians(),
+            "the final heading in the lab's frame: {}",
+            got.final_heading
+        );
         assert_eq!(got.contact_source, ContactSource::Force);
         let m = &got.measures;
         let dt = setup.physics.integrator.dt;
@@ -174,7 +194,7 @@ fn the_peg_trial_reads_as_documented() {
         m.head_windows
     );
     assert!(
-        (m.theta.to_degrees() - 23.0).abs() < 1.0,
+        (m.theta.to_degrees() - 18.75).abs() < 1.0,
         "theta {}",
         m.theta
     );

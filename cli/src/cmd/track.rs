@@ -172,6 +172,8 @@ fn paths_plot(study: &Study, tracked: &TrackedRun) -> Plot {
             .iter()
             .zip(&run.tracks.times)
             .filter(|(p, t)| p.is_finite() && **t >= study.start.time)
+            // 20 samples a second are plenty for the figure.
+            .step_by(6)
             .map(|(p, _)| (p.y, p.x))
             .collect()
     };

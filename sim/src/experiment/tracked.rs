@@ -208,7 +208,8 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         .or_else(|| centroid_heading(&tracks, i_on, first_touch))
         .unwrap_or(gait.heading);
     let pivot = first_post.centre;
-    let turn = |p: DVec2| rotate(p - pivot, -initial_heading) + pivot;
+    // Turning by +initial_heading (counter-clockwise in (x, z)) takes that heading to +z.
+    let turn = |p: DVec2| rotate(p - pivot, initial_heading) + pivot;
     let head_path: Vec<DVec2> = tracks.markers[0].iter().map(|&p| turn(p)).collect();
     let posts: Vec<Post> = run
         .posts
