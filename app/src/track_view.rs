@@ -173,29 +173,22 @@ impl TrackView {
             ui.allocate_painter(egui::vec2(width, width * 0.55), egui::Sense::hover());
         let rect = response.rect;
         painter.rect_filled(rect, 4.0, ui.visuals().extreme_bg_color);
-        // The view: z across, x up, one scale, over both head paths and the posts.
-        let mut lo = DVec2::splat(f64::INFINITY);
-        let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for p in run.tracks.markers[0]
-            .iter()
-            .chain(&sim.tracks.markers[0])
-            .filter(|p| p.is_finite())
-        {
-            lo = lo.min(*p);
-            hi = hi.max(*p);
-        }
-        for post in &run.posts {
-            lo = lo.min(post.centre - post.radius);
-            hi = hi.max(post.centre + post.radius);
-        }
-        let (lo, hi) = (lo - 0.1, hi + 0.1);
-        let scale = (rect.width() as f64 / (hi.y - lo.y)).min(rect.height() as f64 / (hi.x - lo.x));
+        // The view: z across, x up, one scale, 1.2 m of floor around both heads at `t`.
+        let head_at = |tracked: &TrackedRun| {
+            let times = &tracked.tracks.times;
+            let i = times.partition_point(|&s| s < t).min(times.len() - 1);
+            tracked.tracks.markers[0][i]
+        };
+        let (a, b) = (head_at(run), head_at(sim));
+        let centre = if a.is_finite() { (a + b) / 2.0 } else { b };
+        let scale = (rect.width() as f64 / 1.2).min(rect.height() as f64 / 0.66);
         let to_screen = |p: DVec2| {
             Pos2::new(
-                rect.left() + ((p.y - lo.y) * scale) as f32,
-                rect.center().y - ((p.x - (lo.x + hi.x) / 2.0) * scale) as f32,
+                rect.center().x + ((p.y - centre.y) * scale) as f32,
+                rect.center().y - ((p.x - centre.x) * scale) as f32,
             )
         };
+        let painter = painter.with_clip_rect(rect);
         for post in &run.posts {
             painter.circle_filled(
                 to_screen(post.centre),
@@ -233,10 +226,21 @@ impl TrackView {
                 painter.circle_filled(p, 2.5, colour);
             }
         }
+        // A 10 cm scale bar.
+        let bar = rect.left_bottom() + egui::vec2(10.0, -10.0);
+        let ink = Stroke::new(2.0, ui.visuals().text_color());
+        painter.line_segment([bar, bar + egui::vec2((0.1 * scale) as f32, 0.0)], ink);
+        painter.text(
+            bar + egui::vec2(0.0, -4.0),
+            egui::Align2::LEFT_BOTTOM,
+            "10 cm",
+            egui::FontId::proportional(11.0),
+            ui.visuals().text_color(),
+        );
         ui.horizontal_wrapped(|ui| {
             ui.colored_label(ROBOT, "● robot's markers");
             ui.colored_label(SIMULATED, "● simulated snake");
-            ui.weak("Travel is to the right; faint lines are the head paths.");
+            ui.weak("Travel is to the right; faint lines are the head paths. The view follows the heads.");
         });
     }
 }
@@ -382,9 +386,10 @@ fn force_chart(
             ui,
             exports,
             || {
-                let mut table = Table::new(&["t_s", "measured_N"]);
+                let mut table = Table::new(&["t_s", "measured_N", "simulated_N"]);
                 for p in &m {
-                    table.row(p);
+                    let at = sim::experiment::tracked::force_at(simulated, p[0]);
+                    table.row(&[p[0], p[1], at.map_or(f64::NAN, |f| f.length())]);
                 }
                 table
             },
