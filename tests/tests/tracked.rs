@@ -56,7 +56,8 @@ fn a_simulated_trial_tracked_gives_back_its_measures() {
         run.heading = Some(setup.free_heading + turn);
         let got = tracked::measure(&run, &setup.physics.robot).expect("measurable");
         assert!(
-            (got.final_heading - (setup.free_heading + turn + exact.theta)).abs() < 0.2f64.to_radians(),
+            (got.final_heading - (setup.free_heading + turn + exact.theta)).abs()
+                < 0.2f64.to_radians(),
             "the final heading in the lab's frame: {}",
             got.final_heading
         );
