@@ -21,6 +21,9 @@ const SIMULATED: Color32 = {
     Color32::from_rgb(r, g, b)
 };
 
+/// Where the window's *Open files…* button was drawn, noted for the status hook.
+pub const OPEN_FILES: &str = "track open files";
+
 /// What the window asks of the host.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ask {
@@ -65,8 +68,12 @@ impl TrackView {
              z_m, r_m).",
         );
         ui.horizontal_wrapped(|ui| {
-            if host.pick && ui.button("Open files…").clicked() {
-                ask = Some(Ask::Pick);
+            if host.pick {
+                let open = ui.button("Open files…");
+                crate::noted::note(ui.ctx(), OPEN_FILES, open.rect);
+                if open.clicked() {
+                    ask = Some(Ask::Pick);
+                }
             }
             if host.bundled
                 && ui

@@ -4,6 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
+import { readFileSync } from 'node:fs';
 import { url, shots, ARGS, openLab, canvasData, untilData, pointOf } from './harness.mjs';
 
 test('the lab starts, simulates and shows no error', async () => {
@@ -417,6 +418,41 @@ test('a link to the bundled peg trial measures it beside its start-matched simul
     assert.ok(simTheta > 0, `the simulation turns the same way: ${simTheta}`);
     assert.equal(await canvasData(page, 'track-error'), null, 'the run was studied');
     await page.screenshot({ path: `${shots}/track.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('tracked-run files: a dropped bad file is refused by line, and picked files are measured', async () => {
+  const { browser, page, problems } = await openLab('?view=track');
+  try {
+    // A marker file cut off mid-row, dropped on the page: refused, naming the file and line.
+    const good = readFileSync(new URL('../../../shared/data/peg_trial_markers.csv', import.meta.url), 'utf8');
+    const truncated = good.slice(0, 2000);
+    await page.evaluate((text) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], 'truncated.csv', { type: 'text/csv' }));
+      const canvas = document.querySelector('#lab_canvas');
+      for (const type of ['dragenter', 'dragover', 'drop']) {
+        canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true, clientX: 700, clientY: 500 }));
+      }
+    }, truncated);
+    await untilData(page, 'track-message', 'v && v.startsWith("error")', 30_000);
+    assert.equal(await canvasData(page, 'track-message'), 'error: truncated.csv: line 8: 12 cells, expected 29');
+    assert.equal(await canvasData(page, 'track-theta'), null, 'nothing was measured from the bad file');
+    // The window's Open files... button (drawn where the status hook says), then the files.
+    const button = pointOf(await canvasData(page, 'track-open-files'));
+    await page.mouse.move(button.x, button.y);
+    await page.waitForTimeout(300);
+    const [chooser] = await Promise.all([
+      page.waitForEvent('filechooser', { timeout: 30_000 }),
+      (async () => { await page.mouse.down(); await page.waitForTimeout(100); await page.mouse.up(); })(),
+    ]);
+    const data = new URL('../../../shared/data/', import.meta.url).pathname;
+    await chooser.setFiles([`${data}peg_trial_markers.csv`, `${data}peg_trial_post_force.csv`]);
+    await untilData(page, 'track-theta', 'v !== null', 120_000);
+    assert.ok(Math.abs(Number(await canvasData(page, 'track-theta')) - 18.75) < 1);
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

@@ -177,6 +177,11 @@ impl Status {
         sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
         sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
         sink(
+            "track-open-files",
+            &crate::noted::take::<egui::Rect>(ctx, crate::track_view::OPEN_FILES)
+                .map_or(String::new(), at),
+        );
+        sink(
             "save-results-at",
             &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), at),
         );
