@@ -442,13 +442,15 @@ test('tracked-run files: a dropped bad file is refused by line, and picked files
     assert.equal(await canvasData(page, 'track-message'), 'error: truncated.csv: line 8: 12 cells, expected 29');
     assert.equal(await canvasData(page, 'track-theta'), null, 'nothing was measured from the bad file');
     // The window's Open files... button (drawn where the status hook says), then the files.
+    // Listen first: Playwright takes over the chooser only once its listener is in place.
+    const choosing = page.waitForEvent('filechooser', { timeout: 30_000 });
     const button = pointOf(await canvasData(page, 'track-open-files'));
     await page.mouse.move(button.x, button.y);
     await page.waitForTimeout(300);
-    const [chooser] = await Promise.all([
-      page.waitForEvent('filechooser', { timeout: 30_000 }),
-      (async () => { await page.mouse.down(); await page.waitForTimeout(100); await page.mouse.up(); })(),
-    ]);
+    await page.mouse.down();
+    await page.waitForTimeout(100);
+    await page.mouse.up();
+    const chooser = await choosing;
     const data = new URL('../../../shared/data/', import.meta.url).pathname;
     await chooser.setFiles([`${data}peg_trial_markers.csv`, `${data}peg_trial_post_force.csv`]);
     await untilData(page, 'track-theta', 'v !== null', 120_000);

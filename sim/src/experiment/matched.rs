@@ -38,6 +38,9 @@ pub struct StartMatch {
     pub residual: f64,
 }
 
+/// The longest a start-matched simulation runs, s from its start (a trial's default time cap).
+pub const MAX_SIMULATED: f64 = 120.0;
+
 /// A change to the start, for the sensitivity study.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Offset {
@@ -233,7 +236,8 @@ pub fn record(
     })
 }
 
-/// The start-matched simulation of `tracked` (measured as `robot`) with `offset`, measured.
+/// The start-matched simulation of `tracked` with `offset`, measured: from the start of motion
+/// to the end of the tracked run, at most [`MAX_SIMULATED`] s.
 pub fn run_matched(
     config: &PhysicsConfig,
     tracked: &TrackedRun,
@@ -242,7 +246,10 @@ pub fn run_matched(
     offset: Offset,
 ) -> Result<MatchedRun, SimError> {
     let config = matched_config(config, tracked, period, start.phase);
-    let end = tracked.tracks.times.last().copied().unwrap_or(start.time);
+    // As long as the tracked run, but no longer than a trial may run: a file of hours must
+    // not hold the lab's thread for minutes.
+    let last = tracked.tracks.times.last().copied().unwrap_or(start.time);
+    let end = last.min(start.time + MAX_SIMULATED);
     let run = simulate(&config, &tracked.posts, start, offset, end)?;
     let measures = tracked::measure(&run, &config.robot);
     Ok(MatchedRun {
