@@ -175,7 +175,7 @@ impl TrackView {
             ui.ctx().request_repaint();
         }
         self.time = Some(t);
-        let width = ui.available_width().min(420.0);
+        let width = ui.available_width().clamp(160.0, 420.0);
         let (response, painter) =
             ui.allocate_painter(egui::vec2(width, width * 0.55), egui::Sense::hover());
         let rect = response.rect;

@@ -185,10 +185,11 @@ pub fn contact_timer(
     if at.x + galley.size().x + 4.0 > area.right() {
         at.x = head.x - 18.0 - galley.size().x;
     }
-    let at = at.clamp(
-        area.min + Vec2::splat(4.0),
-        area.max - galley.size() - Vec2::splat(4.0),
-    );
+    // Inside the arena; where the arena is narrower than the label (a phone held upright), at
+    // its left edge. `clamp` would panic with its bounds crossed.
+    let lo = area.min + Vec2::splat(4.0);
+    let hi = (area.max - galley.size() - Vec2::splat(4.0)).max(lo);
+    let at = at.clamp(lo, hi);
     let back = egui::Rect::from_min_size(at, galley.size()).expand(4.0);
     painter.rect_filled(back, 3.0, visuals.extreme_bg_color.gamma_multiply(0.9));
     painter.rect_stroke(back, 3.0, Stroke::new(1.5, HEAD), egui::StrokeKind::Outside);

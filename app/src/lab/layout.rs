@@ -150,7 +150,7 @@ pub fn learn_header(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
 }
 
 /// A window titled `title` that first opens with its `pivot` corner at the same corner of the
-/// arena, moved by `offset`, `width` wide.
+/// arena, moved by `offset`, `width` wide (or as wide as the arena allows).
 pub(super) fn placed<'o>(
     title: &str,
     ctx: &egui::Context,
@@ -159,9 +159,11 @@ pub(super) fn placed<'o>(
     width: f32,
     open: &'o mut bool,
 ) -> egui::Window<'o> {
+    let area = crate::noted::window_area(ctx);
     egui::Window::new(title)
         .open(open)
         .pivot(pivot)
-        .default_pos(pivot.pos_in_rect(&crate::noted::window_area(ctx)) + offset)
-        .default_width(width)
+        .default_pos(pivot.pos_in_rect(&area) + offset)
+        // No wider than the arena less its margins, so that a phone shows all of it.
+        .default_width(width.min(area.width() - 2.0 * offset.x.abs()).max(200.0))
 }

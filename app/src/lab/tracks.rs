@@ -121,7 +121,9 @@ impl Tracks {
             440.0,
             &mut open,
         )
-        .default_height(crate::noted::window_area(ctx).height() - 24.0)
+        // Tall over a wide arena; never so short that its scroll bar has no room (egui's
+        // scroll bar panics when its handle does not fit).
+        .default_height((crate::noted::window_area(ctx).height() - 24.0).max(320.0))
         .vscroll(true)
         .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
         .and_then(|r| r.inner)
