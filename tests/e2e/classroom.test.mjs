@@ -243,3 +243,18 @@ test('after one visit the lab opens and runs an ensemble with no network', async
     server.close();
   }
 });
+
+test('on a phone at two pixels per point, the head on the post shows its label without a panic', async () => {
+  const { browser, page, problems } = await openLab('', {
+    viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true, deviceScaleFactor: 2,
+  });
+  try {
+    // The first live run's head reaches the post within seconds; its label is then drawn in
+    // an arena narrower than itself.
+    await untilData(page, 'head-contact', 'v !== null && v !== ""', 60_000);
+    await page.waitForTimeout(1500);
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
