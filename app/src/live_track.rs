@@ -38,6 +38,8 @@ pub const PEG_POST: Post = Post {
 /// The study, as far as it has got.
 #[derive(Debug)]
 pub struct Computed {
+    /// The tracked run as it was studied (its files and posts then).
+    pub run: TrackedRun,
     /// The robot's measures.
     pub robot: TrackedMeasures,
     /// How the simulation was started.
@@ -57,7 +59,7 @@ pub struct LiveTrack {
     /// The last file's outcome: what was read, or why not.
     pub message: Option<Result<String, String>>,
     study: Option<Result<Computed, String>>,
-    /// The physics the study ran with (posts and gait timing aside), to see when it changes.
+    /// The physics the study ran with, to see when what it uses changes.
     basis: Option<PhysicsConfig>,
     dirty: bool,
 }
@@ -102,13 +104,15 @@ fn kind_of(text: &str) -> Option<Kind> {
     }
 }
 
-/// `physics` with what a start-matched run replaces set aside.
-fn basis_of(physics: &PhysicsConfig) -> PhysicsConfig {
-    let mut basis = physics.clone();
-    basis.posts = sim::PostLayout::None;
-    basis.gait.frequency = 0.15;
-    basis.gait.phase = 0.0;
-    basis
+/// Whether a start-matched run of `a` and of `b` is the same: all but what it replaces (the
+/// posts, the gait's frequency and phase). Compared in place, not cloned, as it runs each frame
+/// and a field's posts can be many.
+fn same_basis(a: &PhysicsConfig, b: &PhysicsConfig) -> bool {
+    a.robot == b.robot
+        && a.gait.amplitude == b.gait.amplitude
+        && a.medium == b.medium
+        && a.post_friction == b.post_friction
+        && a.integrator == b.integrator
 }
 
 impl LiveTrack {
@@ -187,7 +191,7 @@ impl LiveTrack {
         }
     }
 
-    /// The tracked run as read.
+    /// The tracked run as read now (a copy; the study keeps its own in [`Computed::run`]).
     pub fn run(&self) -> Option<TrackedRun> {
         let (_, tracks) = self.markers.as_ref()?;
         Some(TrackedRun {
@@ -216,14 +220,13 @@ impl LiveTrack {
     /// Does this frame's share of the study with the lab's `physics`: everything but the
     /// sensitivity at once when the files or the physics changed, then one sensitivity run.
     pub fn step(&mut self, physics: &PhysicsConfig) {
-        let basis = basis_of(physics);
-        if self.basis.as_ref() != Some(&basis) && self.markers.is_some() {
+        if !self.basis.as_ref().is_some_and(|b| same_basis(b, physics)) && self.markers.is_some() {
             self.dirty = true;
         }
         if self.dirty {
             self.dirty = false;
-            self.basis = Some(basis);
-            self.study = self.run().map(|run| start_study(physics, &run));
+            self.basis = Some(physics.clone());
+            self.study = self.run().map(|run| start_study(physics, run));
             return;
         }
         let Some(Ok(c)) = &mut self.study else {
@@ -233,15 +236,7 @@ impl LiveTrack {
         let Some(&offset) = all.get(c.offsets.len()) else {
             return;
         };
-        let Some(run) = self.markers.as_ref().map(|(_, t)| TrackedRun {
-            tracks: t.clone(),
-            posts: self.posts.0.clone(),
-            force: self.force.as_ref().map(|(_, f)| f.clone()),
-            heading: None,
-        }) else {
-            return;
-        };
-        match matched::run_matched(physics, &run, &c.start, c.robot.gait.period, offset) {
+        match matched::run_matched(physics, &c.run, &c.start, c.robot.gait.period, offset) {
             Ok(r) => c.offsets.push(r),
             Err(e) => self.study = Some(Err(format!("a sensitivity run: {e}"))),
         }
@@ -281,11 +276,12 @@ impl LiveTrack {
     }
 }
 
-fn start_study(physics: &PhysicsConfig, run: &TrackedRun) -> Result<Computed, String> {
-    let (robot, start) = matched::Study::measure(physics, run).map_err(|e| e.to_string())?;
-    let matched = matched::run_matched(physics, run, &start, robot.gait.period, Offset::default())
+fn start_study(physics: &PhysicsConfig, run: TrackedRun) -> Result<Computed, String> {
+    let (robot, start) = matched::Study::measure(physics, &run).map_err(|e| e.to_string())?;
+    let matched = matched::run_matched(physics, &run, &start, robot.gait.period, Offset::default())
         .map_err(|e| format!("the simulation: {e}"))?;
     Ok(Computed {
+        run,
         robot,
         start,
         matched,

@@ -94,27 +94,21 @@ impl TrackView {
             }
             None => {}
         }
-        let run = track.run();
-        match (track.study(), run) {
-            (Some(Ok(c)), Some(run)) => {
-                self.study_ui(ui, c, &run, exports);
+        match track.study() {
+            Some(Ok(c)) => {
+                self.study_ui(ui, c, exports);
                 sensitivity_ui(ui, track);
             }
-            (Some(Err(why)), _) => {
+            Some(Err(why)) => {
                 ui.colored_label(ui.visuals().error_fg_color, why);
             }
-            _ => {}
+            None => {}
         }
         ask
     }
 
-    fn study_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        c: &Computed,
-        run: &TrackedRun,
-        exports: &mut Vec<Export>,
-    ) {
+    fn study_ui(&mut self, ui: &mut egui::Ui, c: &Computed, exports: &mut Vec<Export>) {
+        let run = &c.run;
         let sim = c.matched.measures.as_ref().ok();
         let s = &c.start;
         ui.label(format!(
