@@ -272,6 +272,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     let engine = &mut physics.integrator.engine;
     let engine_name = |engine: &Engine| match engine {
         Engine::Ideal => "ideal servos",
+        Engine::Compliant => "compliant servos",
         Engine::Rapier => "rapier2d servos",
     };
     let solver = egui::ComboBox::from_label("solver")
@@ -281,6 +282,12 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
                 .on_hover_text(
                     "The joints follow the gait exactly: the robot moves as one shape-changing \
                      body, solved with the ground and the posts in one step. Fast (the default).",
+                );
+            ui.selectable_value(engine, Engine::Compliant, "compliant servos")
+                .on_hover_text(
+                    "The joints are sprung toward the gait, with the stiffness and torque limit \
+                     of the servos section: the body gives way where it is pushed. About twice \
+                     the ideal servos' cost.",
                 );
             ui.selectable_value(engine, Engine::Rapier, "rapier2d servos")
                 .on_hover_text(

@@ -34,6 +34,9 @@ pub enum Ground {
 pub enum Solver {
     /// Ideal servos: the shape follows the gait exactly (3 degrees of freedom; the default).
     Ideal,
+    /// Compliant servos: the joint angles free, each sprung toward the gait (--stiffness,
+    /// --servo-damping, --torque-limit).
+    Compliant,
     /// rapier2d: thirteen bodies and twelve stiff servo joints.
     Rapier,
 }
@@ -68,6 +71,18 @@ pub struct PhysicsArgs {
     /// The solver that steps the robot.
     #[arg(long, value_enum, default_value = "ideal")]
     pub engine: Solver,
+    /// The compliant engine's servo stiffness, N m/rad.
+    #[arg(long, default_value_t = sim::Servos::PAPER.stiffness, allow_negative_numbers = true)]
+    pub stiffness: f64,
+    /// The compliant engine's servo damping, N m s/rad.
+    #[arg(long, default_value_t = sim::Servos::PAPER.damping, allow_negative_numbers = true)]
+    pub servo_damping: f64,
+    /// The compliant engine's servo torque limit, N m (default: none).
+    #[arg(long, allow_negative_numbers = true)]
+    pub torque_limit: Option<f64>,
+    /// Let segments that are not neighbours pass through each other (compliant engine).
+    #[arg(long)]
+    pub no_self_contact: bool,
     /// Longest a trial may run, s.
     #[arg(long, default_value_t = 120.0, allow_negative_numbers = true)]
     pub time_cap: f64,
@@ -80,7 +95,7 @@ pub struct PhysicsArgs {
 /// Which option sets the field a [`Config::validate`] message starts with, and its value as
 /// given.
 fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> {
-    let fields: [(&str, &str, String); 8] = [
+    let fields: [(&str, &str, String); 11] = [
         (
             "gait.amplitude",
             "--amplitude",
@@ -102,6 +117,21 @@ fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> 
             format!("{}", args.post_friction),
         ),
         ("posts.gap", "--gap", format!("{} cm", args.gap)),
+        (
+            "servos.stiffness",
+            "--stiffness",
+            format!("{}", args.stiffness),
+        ),
+        (
+            "servos.damping",
+            "--servo-damping",
+            format!("{}", args.servo_damping),
+        ),
+        (
+            "servos.torque_limit",
+            "--torque-limit",
+            args.torque_limit.map_or(String::new(), |l| l.to_string()),
+        ),
         ("post ", "--radius", format!("{} cm", args.radius)),
         ("time_cap", "--time-cap", format!("{}", args.time_cap)),
         ("trials", "--trials", format!("{}", run.trials)),
@@ -150,7 +180,14 @@ impl PhysicsArgs {
         }
         config.integrator.engine = match self.engine {
             Solver::Ideal => Engine::Ideal,
+            Solver::Compliant => Engine::Compliant,
             Solver::Rapier => Engine::Rapier,
+        };
+        config.servos = sim::Servos {
+            stiffness: self.stiffness,
+            damping: self.servo_damping,
+            torque_limit: self.torque_limit,
+            self_contact: !self.no_self_contact,
         };
         Ok(config)
     }

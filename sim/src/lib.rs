@@ -40,7 +40,9 @@ pub use experiment::{
     Ensemble, MapGrid, Placement, Plan, Setup, Shard, Statistics, Summary, TrialRecord,
 };
 pub use io::{Config, ConfigError};
-pub use physics::{Contact, Engine, Integrator, PhysicsConfig, SimError, Simulation, StartPose};
+pub use physics::{
+    Contact, Engine, Integrator, PhysicsConfig, Servos, SimError, Simulation, StartPose,
+};
 pub use stats::{Estimate, Histogram};
 pub use world::{Medium, POST_RADIUS, Post, PostLayout};
 

@@ -22,6 +22,23 @@ pub fn fingerprint(steps: usize) -> (u64, usize) {
 pub fn fingerprint_with(engine: Engine, steps: usize) -> (u64, usize) {
     let mut config = PhysicsConfig::default();
     config.integrator.engine = engine;
+    fingerprint_of(config, steps)
+}
+
+/// The default physics with the compliant engine's servos soft and torque-limited (0.5 N m/rad,
+/// at most 0.07 N m): every path of that engine (springs, held torques, self-contact).
+pub fn compliant_physics() -> PhysicsConfig {
+    let mut config = PhysicsConfig::default();
+    config.integrator.engine = Engine::Compliant;
+    config.servos = sim::Servos {
+        torque_limit: Some(0.07),
+        ..sim::Servos::SOFT
+    };
+    config
+}
+
+/// [`fingerprint`] of `config`'s scene; each step also folds in the servos' torques.
+pub fn fingerprint_of(config: PhysicsConfig, steps: usize) -> (u64, usize) {
     let Ok(mut sim) = Simulation::new(config, collision_start()) else {
         return (0, 0);
     };
@@ -44,6 +61,9 @@ pub fn fingerprint_with(engine: Engine, steps: usize) -> (u64, usize) {
                 fold(x);
             }
         }
+        for &tau in sim.servo_torques() {
+            fold(tau);
+        }
     }
     (hash, contact_steps)
 }
@@ -52,7 +72,12 @@ pub fn fingerprint_with(engine: Engine, steps: usize) -> (u64, usize) {
 /// single-post set-up from seed 3: every measured quantity (angles, windows, states), so that
 /// native and wasm32 are checked to give the same *records*, not only the same trajectories.
 pub fn ensemble_fingerprint(trials: u64) -> u64 {
-    let Ok(setup) = sim::Setup::new(PhysicsConfig::default(), 120.0) else {
+    ensemble_fingerprint_of(PhysicsConfig::default(), trials)
+}
+
+/// [`ensemble_fingerprint`] with `physics`.
+pub fn ensemble_fingerprint_of(physics: PhysicsConfig, trials: u64) -> u64 {
+    let Ok(setup) = sim::Setup::new(physics, 120.0) else {
         return 0;
     };
     let plan = sim::Plan::new(setup, sim::Placement::Random, 3, trials);

@@ -43,3 +43,23 @@ fn wasm_records_match_the_native_fingerprint() {
         "wasm records fingerprint is {hash:#x}"
     );
 }
+
+/// Must equal `compliance.rs`'s `COMPLIANT_GOLDEN` and `COMPLIANT_RECORDS_GOLDEN`: the
+/// compliant engine, its servo torques and its measured records are the same bits in wasm32.
+const COMPLIANT_GOLDEN: u64 = 0xacad_61a3_acf3_c80c;
+const COMPLIANT_RECORDS_GOLDEN: u64 = 0xa932_e612_b811_e259;
+
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_compliant_goldens() {
+    let (hash, contacts) = integration::fingerprint_of(integration::compliant_physics(), 1200);
+    assert!(contacts > 0);
+    assert_eq!(
+        hash, COMPLIANT_GOLDEN,
+        "wasm compliant fingerprint is {hash:#x}"
+    );
+    let records = integration::ensemble_fingerprint_of(integration::compliant_physics(), 4);
+    assert_eq!(
+        records, COMPLIANT_RECORDS_GOLDEN,
+        "wasm compliant records fingerprint is {records:#x}"
+    );
+}

@@ -65,13 +65,22 @@ pub enum Engine {
     #[default]
     #[serde(alias = "ideal_servos")]
     Ideal,
+    /// Compliant servos (`physics::compliant`): the ideal engine's reduced coordinates with the
+    /// joint angles as degrees of freedom too, each pulled toward the gait by the spring,
+    /// damper and torque limit of [`Servos`], implicitly; segments that are not neighbours
+    /// touch each other.
+    Compliant,
 }
 
 impl Engine {
-    /// The engine's name: `ideal` or `rapier`.
+    /// Every engine, the default first.
+    pub const ALL: [Engine; 3] = [Engine::Ideal, Engine::Compliant, Engine::Rapier];
+
+    /// The engine's name: `ideal`, `compliant` or `rapier`.
     pub fn name(self) -> &'static str {
         match self {
             Engine::Ideal => "ideal",
+            Engine::Compliant => "compliant",
             Engine::Rapier => "rapier",
         }
     }
@@ -80,9 +89,64 @@ impl Engine {
     pub fn from_name(name: &str) -> Result<Self, String> {
         match name {
             "ideal" | "ideal_servos" => Ok(Engine::Ideal),
+            "compliant" => Ok(Engine::Compliant),
             "rapier" => Ok(Engine::Rapier),
-            other => Err(format!("the engine is ideal or rapier, got {other:?}")),
+            other => Err(format!(
+                "the engine is ideal, compliant or rapier, got {other:?}"
+            )),
         }
+    }
+}
+
+/// The joint servos of the compliant engine ([`Engine::Compliant`]). Each joint's torque pulls
+/// its angle toward the gait's, `tau = k (zeta* - zeta) + c (zetadot* - zetadot)`, capped at
+/// the torque limit. The other engines ignore these.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Servos {
+    /// The spring `k`, in N m/rad: the torque per radian of tracking error.
+    pub stiffness: f64,
+    /// The damper `c`, in N m s/rad: the torque per rad/s of rate error.
+    pub damping: f64,
+    /// The largest torque a servo gives, in N m; `None`: no limit.
+    pub torque_limit: Option<f64>,
+    /// Whether segments that are not neighbours touch each other.
+    pub self_contact: bool,
+}
+
+impl Default for Servos {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+impl Servos {
+    /// Stiff servos: at the default gait they track to well under a degree, and the compliant
+    /// engine gives the ideal engine's runs (`docs/compliance.md`).
+    pub const PAPER: Servos = Servos {
+        stiffness: 50.0,
+        damping: 0.05,
+        torque_limit: None,
+        self_contact: true,
+    };
+
+    /// Soft springs: a tenth of a newton-metre per radian. Unloaded they lag the gait by a few
+    /// degrees; a post bends them.
+    pub const SOFT: Servos = Servos {
+        stiffness: 0.5,
+        ..Self::PAPER
+    };
+
+    /// Weak motors: stiff, but no more than 0.05 N m, about a quarter of what the free gait
+    /// asks of the busiest joint, so the wave is cut short.
+    pub const WEAK: Servos = Servos {
+        torque_limit: Some(0.05),
+        ..Self::PAPER
+    };
+
+    /// Whether these are the defaults (then a configuration does not write them).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
     }
 }
 
@@ -103,6 +167,9 @@ pub struct PhysicsConfig {
     pub posts: PostLayout,
     /// Coulomb friction coefficient between the robot and the posts (0: frictionless).
     pub post_friction: f64,
+    /// The compliant engine's servos; written only when they are not the defaults.
+    #[serde(skip_serializing_if = "Servos::is_default")]
+    pub servos: Servos,
     /// Numerical settings.
     pub integrator: Integrator,
 }
@@ -115,6 +182,7 @@ impl Default for PhysicsConfig {
             medium: Medium::default(),
             posts: PostLayout::default(),
             post_friction: 0.0,
+            servos: Servos::default(),
             integrator: Integrator::default(),
         }
     }
@@ -228,6 +296,12 @@ impl PhysicsConfig {
             }
         }
         within("post_friction", self.post_friction, 0.0, 2.0, "")?;
+        let servos = &self.servos;
+        within("servos.stiffness", servos.stiffness, 0.001, 1e6, " N m/rad")?;
+        within("servos.damping", servos.damping, 0.0, 100.0, " N m s/rad")?;
+        if let Some(limit) = servos.torque_limit {
+            within("servos.torque_limit", limit, 0.0, 100.0, " N m")?;
+        }
         match self.medium {
             Medium::Wheels { perp_scale } => {
                 within("medium.perp_scale", perp_scale, 0.01, 10.0, "")?
@@ -345,7 +419,7 @@ mod tests {
 
     #[test]
     fn each_engine_has_one_name_and_the_old_one_still_reads() {
-        for engine in [Engine::Ideal, Engine::Rapier] {
+        for engine in Engine::ALL {
             let json = serde_json::to_string(&engine).expect("serialises");
             assert_eq!(json, format!("\"{}\"", engine.name()));
             assert_eq!(Engine::from_name(engine.name()), Ok(engine));

@@ -2,6 +2,7 @@
 //! a [`Solver`]; everything else, the [`super::Simulation`] facade included, sees only the
 //! trait (`solver.rs`).
 
+use super::compliant::CompliantBody;
 use super::config::{Engine, PhysicsConfig};
 use super::ideal::IdealBody;
 use super::rapier::RapierRobot;
@@ -22,6 +23,14 @@ pub(crate) fn build(
     match config.integrator.engine {
         Engine::Rapier => Box::new(RapierRobot::new(config, shapes, placed, posts)),
         Engine::Ideal => Box::new(IdealBody::new(
+            config,
+            shapes.to_vec(),
+            posts.to_vec(),
+            ground,
+            placed[0].0,
+            placed[0].1,
+        )),
+        Engine::Compliant => Box::new(CompliantBody::new(
             config,
             shapes.to_vec(),
             posts.to_vec(),

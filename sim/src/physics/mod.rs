@@ -9,10 +9,16 @@
 //! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom;
 //! - `sym3`: the ideal engine's 3 x 3 Cholesky solve; `shape`: its placed body's geometry;
 //!   `contacts`: its contact search (through a grid of the posts when there are many);
+//! - `compliant`: compliant servos: the ideal engine's coordinates with the joint angles free,
+//!   each sprung toward the gait ([`Servos`]); `chain`: its placed chain, point rows and
+//!   self-contacts; `dense`: its Cholesky solve and contact rows;
 //! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints.
 
+mod chain;
+mod compliant;
 pub mod config;
 mod contacts;
+mod dense;
 mod engine;
 mod ideal;
 mod rapier;
@@ -21,6 +27,6 @@ pub mod simulation;
 mod solver;
 mod sym3;
 
-pub use config::{Engine, Integrator, PhysicsConfig, SimError, StartPose};
+pub use config::{Engine, Integrator, PhysicsConfig, Servos, SimError, StartPose};
 pub use simulation::{Simulation, Tracking};
 pub use solver::Contact;

@@ -220,6 +220,12 @@ impl Simulation {
         self.solver.push(velocity);
     }
 
+    /// Each servo's torque over the last step, joint 1 first, in N m (positive turns the
+    /// segment behind the joint counter-clockwise); empty for the ideal and rapier engines.
+    pub fn servo_torques(&self) -> &[f64] {
+        self.solver.servo_torques()
+    }
+
     /// The forces from posts on segments during the last step.
     pub fn contacts(&self) -> &[Contact] {
         &self.contacts

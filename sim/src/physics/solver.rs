@@ -41,4 +41,10 @@ pub(crate) trait Solver {
 
     /// Whether the joints can depart from the gait, so that their tracking is worth measuring.
     fn tracks_joints(&self) -> bool;
+
+    /// Each servo's torque over the last step, joint 1 first, in N m; empty for an engine
+    /// that does not know them.
+    fn servo_torques(&self) -> &[f64] {
+        &[]
+    }
 }
