@@ -12,6 +12,7 @@
 
 mod checks;
 mod cmd;
+mod compliance_figures;
 mod ensemble_figures;
 mod ensemble_io;
 mod journal;
@@ -20,6 +21,7 @@ mod particle_figures;
 mod physics_args;
 mod plot;
 mod progress;
+mod sweep_figures;
 mod trials;
 
 use clap::{Parser, Subcommand};

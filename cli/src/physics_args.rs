@@ -229,3 +229,69 @@ impl PhysicsArgs {
 pub fn check(config: &Config) -> Result<()> {
     Ok(config.validate()?)
 }
+
+/// A sweep over the compliant engine's servos: every stiffness with every torque limit. Empty
+/// (neither option): no servo axis, the base engine.
+#[derive(Args)]
+pub struct ServoAxis {
+    /// Servo stiffnesses, N m/rad: each point runs on the compliant engine at each (default:
+    /// --stiffness, if --torque-limits is given; otherwise the base engine, no servo axis).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub stiffnesses: Vec<f64>,
+    /// Servo torque limits, N m, or `none`: each point runs on the compliant engine at each
+    /// (default: --torque-limit, if --stiffnesses is given).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = parse_limit)]
+    pub torque_limits: Vec<Limit>,
+}
+
+/// A torque limit as given: N m, or none.
+#[derive(Clone, Copy, Debug)]
+pub struct Limit(pub Option<f64>);
+
+fn parse_limit(text: &str) -> Result<Limit, String> {
+    if text.eq_ignore_ascii_case("none") {
+        return Ok(Limit(None));
+    }
+    text.parse::<f64>()
+        .map(|l| Limit(Some(l)))
+        .map_err(|_| format!("a torque limit is a number of N m or none, got {text:?}"))
+}
+
+/// What a point's servos are, for labels: `k 0.5 N m/rad, limit 0.05 N m`.
+pub fn servo_label(servos: &sim::Servos) -> String {
+    let limit = servos
+        .torque_limit
+        .map_or("no limit".into(), |l| format!("limit {l} N m"));
+    format!("k {} N m/rad, {limit}", servos.stiffness)
+}
+
+impl ServoAxis {
+    /// The settings: `[None]` without the axis; otherwise every stiffness with every limit, the
+    /// rest of `base`.
+    pub fn settings(&self, base: &sim::Servos) -> Vec<Option<sim::Servos>> {
+        if self.stiffnesses.is_empty() && self.torque_limits.is_empty() {
+            return vec![None];
+        }
+        let stiffnesses = if self.stiffnesses.is_empty() {
+            vec![base.stiffness]
+        } else {
+            self.stiffnesses.clone()
+        };
+        let limits: Vec<Option<f64>> = if self.torque_limits.is_empty() {
+            vec![base.torque_limit]
+        } else {
+            self.torque_limits.iter().map(|l| l.0).collect()
+        };
+        let mut axis = Vec::new();
+        for &stiffness in &stiffnesses {
+            for &torque_limit in &limits {
+                axis.push(Some(sim::Servos {
+                    stiffness,
+                    torque_limit,
+                    ..*base
+                }));
+            }
+        }
+        axis
+    }
+}

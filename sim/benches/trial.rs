@@ -1,7 +1,8 @@
 //! Prints the cost of one trial at the default settings: `cargo bench -p sim --bench trial`:
 //! 40 s of free and of single-post stepping, and whole trials (placement, run, measurement)
 //! of the default ensemble from seed 1, the same trials the browser benchmark runs; for each
-//! engine in the same run, and their ratio. Then the cost of a step among 10,000 posts against
+//! engine in the same run (the compliant one with the soft springs preset), and their ratios
+//! to the ideal servos. Then the cost of a step among 10,000 posts against
 //! one, and of a field trial against a single-post trial per simulated second.
 //!
 //! No criterion: it would double the build. Each figure is the median of repeated runs, with
@@ -58,9 +59,13 @@ fn main() {
     println!("| engine | trial | median ms | min ms | max ms | us per step |");
     println!("| --- | --- | --- | --- | --- | --- |");
     let mut medians = Vec::new();
-    for engine in [Engine::Ideal, Engine::Rapier] {
+    // The compliant engine at moderate compliance: the soft springs preset (0.5 N m/rad).
+    for engine in [Engine::Ideal, Engine::Compliant, Engine::Rapier] {
         let mut single = PhysicsConfig::default();
         single.integrator.engine = engine;
+        if engine == Engine::Compliant {
+            single.servos = sim::Servos::SOFT;
+        }
         let free = PhysicsConfig {
             posts: PostLayout::None,
             ..single.clone()
@@ -100,12 +105,14 @@ fn main() {
         medians.push(row);
     }
     println!();
-    println!(
-        "rapier / ideal servos, same run: free run {:.1}x, single post {:.1}x, whole trials {:.1}x",
-        medians[1][0] / medians[0][0],
-        medians[1][1] / medians[0][1],
-        medians[1][2] / medians[0][2]
-    );
+    for (name, k) in [("compliant (soft springs)", 1), ("rapier", 2)] {
+        println!(
+            "{name} / ideal servos, same run: free run {:.1}x, single post {:.1}x, whole trials {:.1}x",
+            medians[k][0] / medians[0][0],
+            medians[k][1] / medians[0][1],
+            medians[k][2] / medians[0][2]
+        );
+    }
     field_against_one_post(repeats, start);
 }
 

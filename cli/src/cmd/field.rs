@@ -10,15 +10,16 @@
 
 use crate::ensemble_figures::rgb_png;
 use crate::output::{OutputArgs, emit, write};
-use crate::physics_args::{PhysicsArgs, check};
+use crate::physics_args::{PhysicsArgs, ServoAxis, check};
 use crate::plot::{ErrorPoint, Layer, Plot};
 use crate::{progress, trials};
 use anyhow::{Result, ensure};
 use rayon::prelude::*;
 use sim::experiment::{FieldEnsemble, FieldSetup, FieldStatistics, SinglePostScattering};
 use sim::world::{Density, Lattice, LatticeKind, RandomField};
-use sim::{Config, Ensemble, Estimate, Placement, Plan, PostLayout, Setup};
+use sim::{Config, Ensemble, Estimate, Placement, Plan, PostLayout, Servos, Setup};
 use std::fmt::Write as _;
+use std::path::Path;
 
 const COLOURS: [&str; 6] = sim::io::palette::okabe_ito::SERIES_HEX;
 
@@ -81,6 +82,8 @@ pub struct Args {
     #[arg(long)]
     threads: Option<usize>,
     #[command(flatten)]
+    servo_axis: ServoAxis,
+    #[command(flatten)]
     output: OutputArgs,
 }
 
@@ -95,10 +98,13 @@ struct Point {
     statistics: FieldStatistics,
 }
 
-/// The whole output.
+/// The whole output of one servo setting.
 #[derive(serde::Serialize)]
 struct Output {
     schema: &'static str,
+    /// The compliant engine's servos, on a sweep over them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    servos: Option<Servos>,
     kind: Kind,
     width_m: f64,
     depth_m: f64,
@@ -126,6 +132,45 @@ pub fn run(args: &Args) -> Result<()> {
     );
     trials::limit_threads(args.threads)?;
     let base = args.physics.config(Config::default())?;
+    let settings = args.servo_axis.settings(&base.physics.servos);
+    if settings == [None] {
+        run_at(args, base, None, args.output.dir())?;
+        return Ok(());
+    }
+    // A sweep over the servos: each setting's field files in its own folder, and the
+    // comparison across settings beside them.
+    let mut outputs = Vec::new();
+    for servos in settings.into_iter().flatten() {
+        let mut config = base.clone();
+        config.physics.integrator.engine = sim::Engine::Compliant;
+        config.physics.servos = servos;
+        check(&config)?;
+        let dir = args.output.dir().map(|d| d.join(setting_folder(&servos)));
+        outputs.push(run_at(args, config, Some(servos), dir.as_deref())?);
+    }
+    let comparison = serde_json::json!({
+        "schema": "scatter.field-compliance/1",
+        "settings": outputs,
+    });
+    emit(args.output.dir(), "field_compliance.json", &comparison)?;
+    if let Some(dir) = args.output.dir() {
+        write(dir, "field_compliance.csv", compliance_csv(&outputs))?;
+        for (name, svg) in compliance_plots(&outputs) {
+            write(dir, name, svg)?;
+        }
+    }
+    Ok(())
+}
+
+/// The folder a servo setting's field files go in: `k0.5_limitnone`.
+fn setting_folder(servos: &Servos) -> String {
+    let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
+    format!("k{}_limit{limit}", servos.stiffness)
+}
+
+/// One servo setting's runs: the single post and every density, written into `out` (or the
+/// JSON to stdout).
+fn run_at(args: &Args, base: Config, servos: Option<Servos>, out: Option<&Path>) -> Result<Output> {
     // A configuration file whose posts are a field runs that field alone.
     let given = (args.physics.config.is_some() && base.physics.posts.is_field())
         .then(|| base.physics.posts.clone());
@@ -201,6 +246,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let output = Output {
         schema: "scatter.field/1",
+        servos,
         kind: args.layout,
         width_m: args.width,
         depth_m: args.depth,
@@ -209,8 +255,11 @@ pub fn run(args: &Args) -> Result<()> {
         single_post: single,
         points,
     };
-    let out = args.output.dir();
-    emit(out, "field.json", &output)?;
+    if servos.is_some() && out.is_none() {
+        // On a servo sweep without --out, stdout holds the comparison alone.
+    } else {
+        emit(out, "field.json", &output)?;
+    }
     if let Some(dir) = out {
         write(dir, "field.csv", csv(&output.points))?;
         for (name, svg) in plots(&output.points) {
@@ -226,7 +275,7 @@ pub fn run(args: &Args) -> Result<()> {
             rgb_png(image, &dir.join(format!("map_{fraction:.3}.png")))?;
         }
     }
-    Ok(())
+    Ok(output)
 }
 
 /// The single-post ensemble behind the prediction: heads over twice the free lateral
@@ -271,6 +320,130 @@ fn layout(args: &Args, fraction: f64, (radius, radius_max): (f64, f64), k: u64) 
             seed: args.seed.wrapping_add(k),
         }),
     }
+}
+
+/// Every servo setting and density: crossed, trapped, speed and heading spread, with intervals.
+fn compliance_csv(outputs: &[Output]) -> String {
+    let mut out = String::from(
+        "stiffness_nm_per_rad,damping_nms_per_rad,torque_limit_nm,area_fraction,trials,crossed,\
+         crossed_fraction,crossed_low,crossed_high,trapped_fraction,trapped_low,trapped_high,\
+         speed_ratio,speed_ratio_low,speed_ratio_high,spread_rate,spread_rate_low,spread_rate_high\n",
+    );
+    for o in outputs {
+        let Some(servos) = o.servos else { continue };
+        let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
+        for p in &o.points {
+            let s = &p.statistics;
+            let crossed = crossed_fraction(s);
+            let _ = writeln!(
+                out,
+                "{},{},{limit},{},{},{},{},{},{},{}",
+                servos.stiffness,
+                servos.damping,
+                p.area_fraction,
+                s.trials,
+                s.outcomes.crossed,
+                cells(&Some(crossed)),
+                cells(&Some(s.trapped)),
+                cells(&s.speed_ratio),
+                cells(&s.spread_rate),
+            );
+        }
+    }
+    out
+}
+
+/// The fraction of trials that crossed the field, with its Wilson interval.
+fn crossed_fraction(s: &FieldStatistics) -> Estimate {
+    Estimate::wilson(s.outcomes.crossed, s.trials)
+}
+
+/// Crossed, trapped, speed and heading spread against the stiffness (log scale) or, with one
+/// stiffness, the torque limit: one series per density.
+fn compliance_plots(outputs: &[Output]) -> Vec<(&'static str, String)> {
+    let mut stiffnesses: Vec<f64> = outputs
+        .iter()
+        .filter_map(|o| Some(o.servos?.stiffness))
+        .collect();
+    stiffnesses.sort_by(f64::total_cmp);
+    stiffnesses.dedup();
+    let by_stiffness = stiffnesses.len() > 1;
+    let x_of = |s: &Servos| {
+        if by_stiffness {
+            Some(s.stiffness.log10())
+        } else {
+            s.torque_limit
+        }
+    };
+    let x_label = if by_stiffness {
+        "servo stiffness k, log10 (N m/rad)"
+    } else {
+        "servo torque limit (N m)"
+    };
+    let fractions: Vec<f64> = outputs
+        .first()
+        .map(|o| o.points.iter().map(|p| p.area_fraction).collect())
+        .unwrap_or_default();
+    let plot = |title: &str, y_label: &str, f: &dyn Fn(&FieldStatistics) -> Option<Estimate>| {
+        let layers = fractions
+            .iter()
+            .enumerate()
+            .map(|(k, &fraction)| Layer::Points {
+                points: outputs
+                    .iter()
+                    .filter_map(|o| {
+                        let x = x_of(&o.servos?)?;
+                        let p = o.points.iter().find(|p| p.area_fraction == fraction)?;
+                        let e = f(&p.statistics)?;
+                        Some((x, e.value, Some((e.low, e.high))))
+                    })
+                    .collect(),
+                colour: COLOURS[k % COLOURS.len()],
+                label: format!("area fraction {fraction:.3}"),
+            })
+            .collect();
+        Plot {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            layers,
+        }
+        .svg()
+    };
+    vec![
+        (
+            "crossed_vs_compliance.svg",
+            plot(
+                "Trials that cross the field, by servo compliance",
+                "fraction crossed, 95 % CI",
+                &|s| Some(crossed_fraction(s)),
+            ),
+        ),
+        (
+            "trapped_vs_compliance.svg",
+            plot(
+                "Trials trapped in the field, by servo compliance",
+                "fraction trapped, 95 % CI",
+                &|s| Some(s.trapped),
+            ),
+        ),
+        (
+            "speed_vs_compliance.svg",
+            plot(
+                "Speed through the field, by servo compliance",
+                "speed through the field / free speed, 95 % CI",
+                &|s| s.speed_ratio,
+            ),
+        ),
+        (
+            "spread_vs_compliance.svg",
+            plot(
+                "Heading spread per metre, by servo compliance",
+                "d<theta^2>/ds (rad^2/m), 95 % CI",
+                &|s| s.spread_rate,
+            ),
+        ),
+    ]
 }
 
 fn cells(e: &Option<Estimate>) -> String {

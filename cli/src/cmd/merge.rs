@@ -80,11 +80,11 @@ fn add_sweep(mut all: Results, part: Results) -> Result<Results> {
         "a shard of another sweep"
     );
     for p in part.points {
-        let key = (p.amplitude, p.frequency, p.gap);
+        let key = (p.amplitude, p.frequency, p.gap, p.servos);
         ensure!(
             !all.points
                 .iter()
-                .any(|q| (q.amplitude, q.frequency, q.gap) == key),
+                .any(|q| (q.amplitude, q.frequency, q.gap, q.servos) == key),
             "a point is in two shards"
         );
         all.points.push(p);

@@ -4,69 +4,15 @@
 
 use crate::checks;
 use crate::journal::{self, Journal};
-use crate::output::{OutputArgs, emit, write};
-use crate::physics_args::{self, PhysicsArgs};
-use crate::plot::{Layer, Plot};
+use crate::output::{OutputArgs, emit};
+use crate::physics_args::{self, PhysicsArgs, ServoAxis, servo_label};
+use crate::sweep_figures::Group;
 use crate::trials;
 use anyhow::{Context as _, Result, ensure};
 use sim::experiment::sweep::{InverseGapFit, Population, SweepPoint};
-use sim::stats::{Estimate, IntervalFit};
-use sim::{Config, MapGrid, Plan, PostLayout, Setup, Shard};
+use sim::stats::IntervalFit;
+use sim::{Config, Engine, MapGrid, Plan, PostLayout, Servos, Setup, Shard};
 use std::path::Path;
-
-/// Colours for successive amplitudes or frequencies.
-const COLOURS: [&str; 6] = sim::io::palette::okabe_ito::SERIES_HEX;
-
-fn degrees(e: &Estimate) -> (f64, f64, f64) {
-    (
-        e.value.to_degrees(),
-        e.low.to_degrees(),
-        e.high.to_degrees(),
-    )
-}
-
-/// One (amplitude, frequency)'s estimate against the gap, in degrees with its interval, and
-/// the single post's value as a dashed reference line across the gaps.
-fn against_gap(
-    points: &[SweepPoint],
-    gaps: &[f64],
-    (amplitude, frequency): (f64, f64),
-    colour: &'static str,
-    label: String,
-    estimate: impl Fn(&SweepPoint) -> Option<Estimate>,
-) -> Vec<Layer> {
-    let mine = |p: &&SweepPoint| p.amplitude == amplitude && p.frequency == frequency;
-    let mut layers = Vec::new();
-    if let Some(e) = points
-        .iter()
-        .filter(mine)
-        .find(|p| p.gap.is_none())
-        .and_then(&estimate)
-    {
-        layers.push(Layer::Line {
-            points: gaps
-                .iter()
-                .map(|g| (g * 100.0, e.value.to_degrees()))
-                .collect(),
-            colour,
-            dashed: true,
-            label: "single post".into(),
-        });
-    }
-    layers.push(Layer::Points {
-        points: points
-            .iter()
-            .filter(mine)
-            .filter_map(|p| {
-                let (t, lo, hi) = degrees(&estimate(p)?);
-                Some((p.gap? * 100.0, t, Some((lo, hi))))
-            })
-            .collect(),
-        colour,
-        label,
-    });
-    layers
-}
 
 /// The sweep's results, as written to `sweep.json`.
 #[derive(serde::Serialize, serde::Deserialize)]
@@ -81,8 +27,11 @@ pub struct Results {
     pub seed: u64,
     /// One per ensemble.
     pub points: Vec<SweepPoint>,
-    /// One fit of theta_70 = (180/pi) D/d per (amplitude, frequency).
+    /// One fit of theta_70 = (180/pi) D/d per (amplitude, frequency), on the base engine.
     pub inverse_gap_fits: Vec<(f64, f64, Option<InverseGapFit>)>,
+    /// The same per (servos, amplitude, frequency), for a sweep over the servos.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub servo_fits: Vec<(Servos, f64, f64, Option<InverseGapFit>)>,
     /// D against 2 l sin(zeta_max), over amplitudes (at the first frequency).
     pub d_against_sweep: Option<IntervalFit>,
     /// theta_70 / zeta_max against omega tau_max,70 over every point with head contacts.
@@ -142,6 +91,8 @@ pub struct Args {
     /// Frequencies, Hz (default: --frequency).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     frequencies: Vec<f64>,
+    #[command(flatten)]
+    servo_axis: ServoAxis,
     /// Trials per ensemble.
     #[arg(long, default_value_t = 200)]
     trials: u64,
@@ -173,12 +124,14 @@ pub struct Args {
     collapse_population: Trials,
 }
 
-/// One point of a sweep: an ensemble at one amplitude, frequency and post set-up.
+/// One point of a sweep: an ensemble at one amplitude, frequency, post set-up and servos.
 struct Point {
     /// The point's configuration (checked).
     config: Config,
     /// The row's gap, m, or `None` for the single post.
     gap: Option<f64>,
+    /// The compliant engine's servos, on a sweep over them.
+    servos: Option<Servos>,
 }
 
 impl Point {
@@ -188,8 +141,11 @@ impl Point {
         let what = self
             .gap
             .map_or("single post".into(), |g| format!("gap {:.1} cm", g * 100.0));
+        let servos = self
+            .servos
+            .map_or(String::new(), |s| format!(", {}", servo_label(&s)));
         format!(
-            "amplitude {} rad, f {} Hz, {what}",
+            "amplitude {} rad, f {} Hz, {what}{servos}",
             gait.amplitude, gait.frequency
         )
     }
@@ -203,8 +159,25 @@ impl Point {
 
     /// Runs the point's ensemble `plan` (keeping its trials in `journal`, if any) and reduces
     /// it to a sweep point.
-    fn run(&self, plan: &Plan, journal: Option<&Journal>) -> Result<SweepPoint> {
+    fn run(
+        &self,
+        plan: &Plan,
+        journal: Option<&Journal>,
+        out: Option<&Path>,
+    ) -> Result<SweepPoint> {
         let ensemble = trials::run(plan, &self.label(), journal)?;
+        // On a sweep over the servos, each single post's map.
+        if let (Some(dir), Some(servos), None) = (out, self.servos, self.gap) {
+            let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
+            let name = format!(
+                "map_a{}_f{}_k{}_limit{limit}.png",
+                plan.setup.physics.gait.amplitude,
+                plan.setup.physics.gait.frequency,
+                servos.stiffness
+            );
+            std::fs::create_dir_all(dir.join("maps"))?;
+            crate::ensemble_figures::map_png(&ensemble, &plan.setup, &dir.join("maps").join(name))?;
+        }
         let stats = ensemble.statistics(plan.setup.physics.gait.omega(), plan.seed);
         Ok(SweepPoint {
             amplitude: plan.setup.physics.gait.amplitude,
@@ -215,6 +188,11 @@ impl Point {
             theta_70_head: stats.theta_70_head,
             tau_max_70: stats.tau_max_70,
             phi_85: stats.phi_85,
+            servos: self.servos,
+            classes: (stats.used > 0).then(|| {
+                let used = stats.used as f64;
+                [stats.none, stats.head, stats.body_only].map(|c| c.trials as f64 / used)
+            }),
         })
     }
 }
@@ -234,8 +212,8 @@ fn axes(args: &Args, base: &Config) -> (Vec<f64>, Vec<f64>) {
     )
 }
 
-/// Every point of the sweep, in their numbered order (frequencies, then amplitudes, then the
-/// single post and each gap), each checked as a configuration file is.
+/// Every point of the sweep, in their numbered order (servo settings, then frequencies, then
+/// amplitudes, then the single post and each gap), each checked as a configuration file is.
 fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
     let (amplitudes, frequencies) = axes(args, base);
     let radius = match base.physics.posts {
@@ -243,25 +221,35 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
         _ => sim::POST_RADIUS,
     };
     let mut points = Vec::new();
-    for &frequency in &frequencies {
-        for &amplitude in &amplitudes {
-            let gaps = std::iter::once(None).chain(args.gaps.iter().map(|&g| Some(g / 100.0)));
-            for gap in gaps {
-                let mut config = base.clone();
-                config.physics.gait.amplitude = amplitude;
-                config.physics.gait.frequency = frequency;
-                config.physics.posts = match gap {
-                    None => PostLayout::Single { radius },
-                    Some(gap) => PostLayout::Row {
-                        count: 5,
+    for servos in args.servo_axis.settings(&base.physics.servos) {
+        for &frequency in &frequencies {
+            for &amplitude in &amplitudes {
+                let gaps = std::iter::once(None).chain(args.gaps.iter().map(|&g| Some(g / 100.0)));
+                for gap in gaps {
+                    let mut config = base.clone();
+                    config.physics.gait.amplitude = amplitude;
+                    config.physics.gait.frequency = frequency;
+                    config.physics.posts = match gap {
+                        None => PostLayout::Single { radius },
+                        Some(gap) => PostLayout::Row {
+                            count: 5,
+                            gap,
+                            radius,
+                        },
+                    };
+                    if let Some(servos) = servos {
+                        config.physics.integrator.engine = Engine::Compliant;
+                        config.physics.servos = servos;
+                    }
+                    let point = Point {
+                        config,
                         gap,
-                        radius,
-                    },
-                };
-                let point = Point { config, gap };
-                physics_args::check(&point.config)
-                    .with_context(|| format!("the sweep point at {}", point.label()))?;
-                points.push(point);
+                        servos,
+                    };
+                    physics_args::check(&point.config)
+                        .with_context(|| format!("the sweep point at {}", point.label()))?;
+                    points.push(point);
+                }
             }
         }
     }
@@ -292,12 +280,16 @@ pub fn run(args: &Args) -> Result<()> {
     let journals = match args.output.dir() {
         Some(dir) => {
             let (amplitudes, frequencies) = axes(args, &base);
-            let sweep = serde_json::json!({
+            let mut sweep = serde_json::json!({
                 "frequencies": frequencies,
                 "amplitudes": amplitudes,
                 "gaps_cm": args.gaps,
                 "shard": shard,
             });
+            let servos = args.servo_axis.settings(&base.physics.servos);
+            if servos != [None] {
+                sweep["servos"] = serde_json::to_value(servos)?;
+            }
             let journals = mine
                 .iter()
                 .zip(&plans)
@@ -312,7 +304,7 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let mut results = Vec::new();
     for (((_, point), plan), journal) in mine.iter().zip(&plans).zip(&journals) {
-        results.push(point.run(plan, journal.as_ref())?);
+        results.push(point.run(plan, journal.as_ref(), args.output.dir())?);
     }
     finish(
         results,
@@ -336,43 +328,62 @@ pub fn finish(
     populations: Populations,
     out: Option<&Path>,
 ) -> Result<()> {
-    // One order however the points were run or merged: frequency, amplitude, then the single
-    // post before the gaps.
+    // One order however the points were run or merged: the servos (the base engine first),
+    // frequency, amplitude, then the single post before the gaps.
+    let servo_key = |s: &Option<Servos>| {
+        s.map_or((-1.0, -1.0), |s| {
+            (s.stiffness, s.torque_limit.unwrap_or(f64::MAX))
+        })
+    };
     points.sort_by(|a, b| {
-        (a.frequency, a.amplitude, a.gap.unwrap_or(-1.0))
-            .partial_cmp(&(b.frequency, b.amplitude, b.gap.unwrap_or(-1.0)))
+        (
+            servo_key(&a.servos),
+            a.frequency,
+            a.amplitude,
+            a.gap.unwrap_or(-1.0),
+        )
+            .partial_cmp(&(
+                servo_key(&b.servos),
+                b.frequency,
+                b.amplitude,
+                b.gap.unwrap_or(-1.0),
+            ))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let mut combos: Vec<(f64, f64)> = Vec::new();
+    let mut groups: Vec<Group> = Vec::new();
     for p in &points {
-        if !combos.contains(&(p.amplitude, p.frequency)) {
-            combos.push((p.amplitude, p.frequency));
-        }
-    }
-    let fits: Vec<(f64, f64, Option<InverseGapFit>)> = combos
-        .iter()
-        .map(|&(a, f)| {
+        let key = (p.amplitude, p.frequency, p.servos);
+        if !groups
+            .iter()
+            .any(|g| (g.amplitude, g.frequency, g.servos) == key)
+        {
             let at: Vec<(f64, f64)> = points
                 .iter()
-                .filter(|p| p.amplitude == a && p.frequency == f)
-                .filter_map(|p| Some((p.gap?, p.theta_70_of(populations.theta)?.value)))
+                .filter(|q| (q.amplitude, q.frequency, q.servos) == key)
+                .filter_map(|q| Some((q.gap?, q.theta_70_of(populations.theta)?.value)))
                 .collect();
-            (a, f, InverseGapFit::of(&at))
-        })
-        .collect();
+            groups.push(Group {
+                amplitude: p.amplitude,
+                frequency: p.frequency,
+                servos: p.servos,
+                fit: InverseGapFit::of(&at),
+            });
+        }
+    }
     let mut gaps: Vec<f64> = points.iter().filter_map(|p| p.gap).collect();
     gaps.sort_by(f64::total_cmp);
     gaps.dedup();
-    let gaps = gaps.as_slice();
-    let first_frequency = combos.first().map_or(0.0, |c| c.1);
+    let first_frequency = groups.first().map_or(0.0, |g| g.frequency);
     let l = segment_length;
-    let d_points: Vec<(f64, f64)> = fits
+    // D against the sweep and the collapse are the base engine's, as the paper's.
+    let d_points: Vec<(f64, f64)> = groups
         .iter()
-        .filter(|(_, f, _)| *f == first_frequency)
-        .filter_map(|(a, _, fit)| Some((2.0 * l * a.sin(), fit.as_ref()?.d)))
+        .filter(|g| g.frequency == first_frequency && g.servos.is_none())
+        .filter_map(|g| Some((2.0 * l * g.amplitude.sin(), g.fit.as_ref()?.d)))
         .collect();
     let collapse_points: Vec<(f64, f64)> = points
         .iter()
+        .filter(|p| p.servos.is_none())
         .filter_map(|p| {
             let omega = std::f64::consts::TAU * p.frequency;
             let tau = p.tau_max_70?.value;
@@ -386,7 +397,15 @@ pub fn finish(
         segment_length,
         seed,
         points,
-        inverse_gap_fits: fits,
+        inverse_gap_fits: groups
+            .iter()
+            .filter(|g| g.servos.is_none())
+            .map(|g| (g.amplitude, g.frequency, g.fit.clone()))
+            .collect(),
+        servo_fits: groups
+            .iter()
+            .filter_map(|g| Some((g.servos?, g.amplitude, g.frequency, g.fit.clone())))
+            .collect(),
         d_against_sweep: IntervalFit::of(&d_points),
         collapse: IntervalFit::of(&collapse_points),
         theta_population: populations.theta,
@@ -396,176 +415,13 @@ pub fn finish(
     let Some(dir) = out else {
         return Ok(());
     };
-    let write = |name: &str, text: String| write(dir, name, text);
-    let mut csv = String::from(
-        "amplitude_rad,frequency_hz,gap_cm,used,theta70_deg,theta70_low_deg,theta70_high_deg,theta70_head_deg,theta70_head_low_deg,theta70_head_high_deg,tau_max70_s,phi85_deg\n",
-    );
-    for p in &results.points {
-        let gap = p
-            .gap
-            .map_or("single".to_string(), |g| format!("{:.2}", g * 100.0));
-        let (t, lo, hi) = p
-            .theta_70
-            .as_ref()
-            .map_or((f64::NAN, f64::NAN, f64::NAN), degrees);
-        let (th, th_lo, th_hi) = p
-            .theta_70_head
-            .as_ref()
-            .map_or((f64::NAN, f64::NAN, f64::NAN), degrees);
-        let tau = p.tau_max_70.map_or(f64::NAN, |e| e.value);
-        let phi = p.phi_85.map_or(f64::NAN, |e| e.value.to_degrees());
-        csv += &format!(
-            "{},{},{gap},{},{t:.3},{lo:.3},{hi:.3},{th:.3},{th_lo:.3},{th_hi:.3},{tau:.4},{phi:.2}\n",
-            p.amplitude, p.frequency, p.used
-        );
-    }
-    write("sweep.csv", csv)?;
-
-    // theta_70 against d, with each fit, its band, and the single-post reference.
-    let mut layers = Vec::new();
-    for (k, (amplitude, frequency, fit)) in results.inverse_gap_fits.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
-        let label = format!("zeta_max {amplitude} rad, f {frequency} Hz");
-        if let Some(fit) = fit {
-            let (g0, g1) = gaps
-                .iter()
-                .fold((f64::MAX, f64::MIN), |(a, b), &g| (a.min(g), b.max(g)));
-            let curve: Vec<(f64, f64, f64, f64)> = (0..=60)
-                .map(|i| {
-                    let g = g0 + (g1 - g0) * i as f64 / 60.0;
-                    let (y, lo, hi) = fit.predict(g);
-                    (g * 100.0, y.to_degrees(), lo.to_degrees(), hi.to_degrees())
-                })
-                .collect();
-            layers.push(Layer::Band {
-                points: curve.iter().map(|&(g, _, lo, hi)| (g, lo, hi)).collect(),
-                colour,
-                label: String::new(),
-            });
-            layers.push(Layer::Line {
-                points: curve.iter().map(|&(g, y, _, _)| (g, y)).collect(),
-                colour,
-                dashed: false,
-                label: format!("fit D = {:.2} cm", fit.d * 100.0),
-            });
-        }
-        layers.extend(against_gap(
-            &results.points,
-            gaps,
-            (*amplitude, *frequency),
-            colour,
-            label,
-            |p| p.theta_70_of(populations.theta),
-        ));
-    }
-    write(
-        "theta70_vs_gap.svg",
-        Plot {
-            title: "Spread behind a row of five posts".into(),
-            x_label: "gap d between post surfaces (cm)".into(),
-            y_label: match populations.theta {
-                Population::All => "theta_70 (degrees), 95 % CI; fit with 95 % prediction band",
-                Population::Head => {
-                    "theta_70 over head trials (degrees), 95 % CI; fit with 95 % prediction band"
-                }
-            }
-            .into(),
-            layers,
-        }
-        .svg(),
-    )?;
-    // phi_85 against d (SPEC §9): how far round the posts the longest contacts start.
-    let mut layers = Vec::new();
-    for (k, (amplitude, frequency, _)) in results.inverse_gap_fits.iter().enumerate() {
-        layers.extend(against_gap(
-            &results.points,
-            gaps,
-            (*amplitude, *frequency),
-            COLOURS[k % COLOURS.len()],
-            format!("zeta_max {amplitude} rad, f {frequency} Hz"),
-            |p| p.phi_85,
-        ));
-    }
-    write(
-        "phi85_vs_gap.svg",
-        Plot {
-            title: "Impact location of the longest head contacts behind a row".into(),
-            x_label: "gap d between post surfaces (cm)".into(),
-            y_label: "phi_85 (degrees, reflected; -90 = leading point), 95 % CI".into(),
-            layers,
-        }
-        .svg(),
-    )?;
-    if let Some(fit) = &results.d_against_sweep {
-        let xs: Vec<f64> = d_points.iter().map(|p| p.0).collect();
-        let (x0, x1) = xs
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-        write(
-            "d_vs_sweep.svg",
-            Plot {
-                title: "Fitted D against the lateral sweep of a segment".into(),
-                x_label: "2 l sin(zeta_max) (cm)".into(),
-                y_label: "D (cm)".into(),
-                layers: vec![
-                    Layer::Line {
-                        points: [x0, x1]
-                            .iter()
-                            .map(|&x| (x * 100.0, (fit.fit.intercept + fit.fit.slope * x) * 100.0))
-                            .collect(),
-                        colour: COLOURS[1],
-                        dashed: false,
-                        label: format!("slope {:.2} (r = {:.2})", fit.fit.slope, fit.fit.r),
-                    },
-                    Layer::Points {
-                        points: d_points
-                            .iter()
-                            .map(|&(x, d)| (x * 100.0, d * 100.0, None))
-                            .collect(),
-                        colour: COLOURS[0],
-                        label: "one fit per amplitude".into(),
-                    },
-                ],
-            }
-            .svg(),
-        )?;
-    }
-    if let Some(fit) = &results.collapse {
-        let (x0, x1) = collapse_points
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(a, b), &(x, _)| (a.min(x), b.max(x)));
-        write(
-            "collapse.svg",
-            Plot {
-                title: "Collapse over amplitude, frequency and gap".into(),
-                x_label: "omega tau_max,70 (rad)".into(),
-                y_label: match populations.collapse {
-                    Population::All => "theta_70 (all trials) / zeta_max",
-                    Population::Head => "theta_70 (head trials) / zeta_max",
-                }
-                .into(),
-                layers: vec![
-                    Layer::Line {
-                        points: [x0, x1]
-                            .iter()
-                            .map(|&x| (x, fit.fit.intercept + fit.fit.slope * x))
-                            .collect(),
-                        colour: COLOURS[1],
-                        dashed: false,
-                        label: format!(
-                            "slope {:.3} [{:.3}, {:.3}]",
-                            fit.fit.slope, fit.slope_interval.0, fit.slope_interval.1
-                        ),
-                    },
-                    Layer::Points {
-                        points: collapse_points.iter().map(|&(x, y)| (x, y, None)).collect(),
-                        colour: COLOURS[0],
-                        label: "one ensemble".into(),
-                    },
-                ],
-            }
-            .svg(),
-        )?;
-    }
-    Ok(())
+    crate::sweep_figures::write_all(
+        dir,
+        &results,
+        &groups,
+        &gaps,
+        &d_points,
+        &collapse_points,
+        populations,
+    )
 }

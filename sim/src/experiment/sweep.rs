@@ -5,6 +5,7 @@
 //! This module holds the statistics; running the ensembles is the caller's (the CLI runs them
 //! on every core).
 
+use crate::physics::Servos;
 use crate::stats::{Estimate, t_975};
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +30,13 @@ pub struct SweepPoint {
     /// phi_85, the 85th percentile of the reflected impact location, rad.
     #[serde(default)]
     pub phi_85: Option<Estimate>,
+    /// The compliant engine's servos, for a sweep over them; `None`: the base set-up's engine.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servos: Option<Servos>,
+    /// The fractions of the counted trials with no contact, a head contact and body contact
+    /// only, in that order (absent from sweeps written before they were kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub classes: Option<[f64; 3]>,
 }
 
 /// Which trials a sweep's theta_70 is taken over.
