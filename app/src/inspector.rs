@@ -4,6 +4,7 @@
 
 use crate::arena_view::{FORCE, HEAD};
 use crate::chart::{BarReading, Chart, Export, Table};
+use crate::servo_charts::ServoRecord;
 use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line};
 use sim::experiment::trial::TrialRun;
 
@@ -38,6 +39,8 @@ pub struct Inspector {
     pub run: TrialRun,
     /// Per step: its time and the force on each segment (summed over posts), N.
     forces: Vec<(f64, Vec<f32>)>,
+    /// Per step: the servos' torques and the joints' tracking errors.
+    servos: ServoRecord,
 }
 
 impl Inspector {
@@ -47,6 +50,7 @@ impl Inspector {
             index,
             run,
             forces: Vec::new(),
+            servos: ServoRecord::default(),
         }
     }
 
@@ -64,6 +68,7 @@ impl Inspector {
                     }
                 }
                 self.forces.push((sim.time(), on));
+                self.servos.push(sim);
             }
         }
         self.run.done()
@@ -205,5 +210,6 @@ impl Inspector {
             windows.len(),
             if windows.len() == 1 { "" } else { "s" }
         ));
+        self.servos.ui(ui, exports);
     }
 }

@@ -1,7 +1,8 @@
 //! The Learn panel: short guided steps. Each sets up the scene and says what to look for.
 
+use sim::physics::Engine;
 use sim::world::{Density, RandomField};
-use sim::{PhysicsConfig, PostLayout};
+use sim::{PhysicsConfig, PostLayout, Servos};
 
 /// What a step asks the lab to do when the user sets it up.
 pub struct Action {
@@ -20,9 +21,11 @@ struct Step {
     posts: PostLayout,
     trials: Option<u64>,
     states: bool,
+    /// Compliant servos for the step; `None`: the paper's ideal servos.
+    servos: Option<Servos>,
 }
 
-const STEPS: [Step; 6] = [
+const STEPS: [Step; 7] = [
     Step {
         title: "What is an active collision?",
         text: "The snake robot drives itself: a wave of joint bends runs from head to tail and \
@@ -36,6 +39,7 @@ const STEPS: [Step; 6] = [
         posts: PostLayout::Single { radius: 0.0225 },
         trials: None,
         states: false,
+        servos: None,
     },
     Step {
         title: "Why the peak sits behind the post",
@@ -48,6 +52,7 @@ const STEPS: [Step; 6] = [
         posts: PostLayout::Single { radius: 0.0225 },
         trials: Some(60),
         states: false,
+        servos: None,
     },
     Step {
         title: "Contact duration sets the turn",
@@ -60,6 +65,7 @@ const STEPS: [Step; 6] = [
         posts: PostLayout::Single { radius: 0.0225 },
         trials: Some(60),
         states: true,
+        servos: None,
     },
     Step {
         title: "A particle explains the durations",
@@ -74,6 +80,7 @@ const STEPS: [Step; 6] = [
         posts: PostLayout::Single { radius: 0.0225 },
         trials: Some(60),
         states: true,
+        servos: None,
     },
     Step {
         title: "A row gives diffraction-like peaks",
@@ -91,6 +98,7 @@ const STEPS: [Step; 6] = [
         },
         trials: Some(60),
         states: false,
+        servos: None,
     },
     Step {
         title: "Many posts: a random walk, and traps",
@@ -115,6 +123,24 @@ const STEPS: [Step; 6] = [
         }),
         trials: Some(20),
         states: false,
+        servos: None,
+    },
+    Step {
+        title: "Bodies that yield",
+        text: "Until now the servos were ideal: the body's shape is the gait, whatever pushes on \
+               it. Real motors are springs with a torque limit. Here every joint is a soft \
+               spring of 0.5 N m per radian: the gait is only what each servo aims for, and a \
+               push bends the joint away from it, more the harder the push.",
+        look_for: "A dot on each joint reddens as the joint departs from the gait (full red at \
+                   15 degrees). Running free, the soft joints lag the wave by a few degrees. \
+                   When the head meets the post, the body gives way: its joints depart about \
+                   twice as far while the post holds the head. In the set-up's servos section try weak \
+                   motors, or drag the stiffness down, and replay a trial from the \
+                   collision-state view to see each servo's torque and error.",
+        posts: PostLayout::Single { radius: 0.0225 },
+        trials: None,
+        states: false,
+        servos: Some(Servos::SOFT),
     },
 ];
 
@@ -156,7 +182,7 @@ impl Learn {
         let clicked = ui
             .button(what)
             .on_hover_text(
-                "Loads the step's posts with the paper's gait and ground. Results so far are \
+                "Loads the step's posts (and servos) with the paper's gait and ground. Results so far are \
                  cleared.",
             )
             .clicked();
@@ -176,11 +202,16 @@ impl Learn {
 }
 
 fn action(step: &Step) -> Action {
+    let mut physics = PhysicsConfig {
+        posts: step.posts.clone(),
+        ..PhysicsConfig::default()
+    };
+    if let Some(servos) = step.servos {
+        physics.integrator.engine = Engine::Compliant;
+        physics.servos = servos;
+    }
     Action {
-        physics: PhysicsConfig {
-            posts: step.posts.clone(),
-            ..PhysicsConfig::default()
-        },
+        physics,
         trials: step.trials,
         states: step.states,
     }

@@ -27,6 +27,8 @@ mod predict;
 mod progress;
 mod remap_view;
 mod results_view;
+mod servo_charts;
+mod servos_panel;
 mod setup_panel;
 pub mod share;
 mod snapshot;

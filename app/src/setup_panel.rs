@@ -296,6 +296,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
                 );
         });
     say_choice(&solver.response, "solver", engine_name(engine));
+    crate::servos_panel::ui(ui, physics);
     if ui
         .button("Paper's defaults")
         .on_hover_text("Back to the paper's simulation set-up.")

@@ -460,3 +460,34 @@ test('tracked-run files: a dropped bad file is refused by line, and picked files
     await browser.close();
   }
 });
+
+test('the Learn step on compliance sets up soft servos, and the joints yield on the post', async () => {
+  const { browser, page, problems } = await openLab('?learn=7');
+  try {
+    await page.waitForFunction(
+      () => document.querySelector('#lab_canvas')?.getAttribute('data-engine') === 'compliant',
+      null,
+      { timeout: 60_000, polling: 250 },
+    );
+    // Running free (after the start's transient, before the post) the soft joints lag the
+    // gait by a few degrees; with the head on the post (from about 7 s), about twice as far.
+    const free = [];
+    const pressed = [];
+    const deadline = Date.now() + 90_000;
+    while (Date.now() < deadline && pressed.length < 12) {
+      const error = Number(await canvasData(page, 'joint-error-deg'));
+      const time = Number(await canvasData(page, 'sim-time'));
+      if (time > 2 && time < 5) free.push(error);
+      if (time > 7.5 && time < 12) pressed.push(error);
+      await page.waitForTimeout(250);
+    }
+    assert.ok(free.length > 0 && pressed.length > 0, `free ${free}, pressed ${pressed}`);
+    const most = (xs) => Math.max(...xs);
+    assert.ok(most(free) > 1, `free, the joints lag by ${most(free)} degrees`);
+    assert.ok(most(pressed) > 1.5 * most(free), `free ${most(free)}, on the post ${most(pressed)}`);
+    await page.screenshot({ path: `${shots}/learn_compliance.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});

@@ -9,7 +9,7 @@ mod robot;
 
 use camera::SCALES;
 pub use camera::{Bounds, Camera};
-pub use robot::{FORCE, HEAD};
+pub use robot::{FORCE, FULL_RED_DEG, HEAD, tracking_errors};
 
 use crate::post_editor::PostEditor;
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};

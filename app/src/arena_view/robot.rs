@@ -52,14 +52,22 @@ pub fn draw(
     };
     let outline = Stroke::new(1.0, visuals.strong_text_color());
     let shapes = sim.shapes();
+    let errors = tracking_errors(sim);
     // The joint discs first, so that the boxes lie over them as the brackets do on the robot.
     for (k, shape) in shapes.iter().enumerate() {
         let (centre, axis) = sim.segment_pose(k);
-        for disc in &shape.discs {
+        for (d, disc) in shape.discs.iter().enumerate() {
+            // A segment's first disc (but the head's nose) is its front joint's: reddened as
+            // that joint departs from the gait.
+            let colour = match (k, &errors) {
+                (0, _) => HEAD,
+                (k, Some(errors)) if d == 0 => error_colour(joint, errors[k - 1]),
+                _ => joint,
+            };
             painter.circle(
                 to(centre + axis * disc.offset),
                 disc.radius as f32 * scale,
-                if k == 0 { HEAD } else { joint },
+                colour,
                 outline,
             );
         }
@@ -79,9 +87,53 @@ pub fn draw(
             outline,
         ));
     }
+    // Over the boxes, a dot at each joint in the colour of its departure from the gait.
+    if let Some(errors) = &errors {
+        for (k, error) in errors.iter().enumerate() {
+            let radius = shapes[k + 1].discs[0].radius as f32 * scale * 0.5;
+            painter.circle(
+                to(sim.joint_position(k + 1)),
+                radius.max(2.5),
+                error_colour(joint, *error),
+                outline,
+            );
+        }
+    }
     // The head point, where trails and measurements are taken.
     let head = to(sim.head());
     painter.circle(head, 3.5, visuals.extreme_bg_color, outline);
+}
+
+/// The tracking error at which a joint is drawn full red, degrees.
+pub const FULL_RED_DEG: f64 = 15.0;
+
+/// Each joint's departure from the gait now, |measured - commanded| in degrees, joint 1 first;
+/// `None` on an engine whose shape is the gait by construction.
+pub fn tracking_errors(sim: &Simulation) -> Option<Vec<f64>> {
+    sim.tracking()?;
+    let n = sim.config().robot.joints;
+    let gait = sim.config().gait;
+    Some(
+        (1..=n)
+            .map(|k| {
+                let d = sim.joint_angle(k) - gait.angle(k, n, sim.time());
+                // Wrapped: the measured angle is in [-pi, pi].
+                d.sin().atan2(d.cos()).abs().to_degrees()
+            })
+            .collect(),
+    )
+}
+
+/// `base` reddened toward vermillion as `error` (degrees) goes to [`FULL_RED_DEG`].
+fn error_colour(base: Color32, error: f64) -> Color32 {
+    let red = crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
+    let t = (error / FULL_RED_DEG).clamp(0.0, 1.0) as f32;
+    let mix = |a: u8, b: u8| (f32::from(a) + (f32::from(b) - f32::from(a)) * t).round() as u8;
+    Color32::from_rgb(
+        mix(base.r(), red.r()),
+        mix(base.g(), red.g()),
+        mix(base.b(), red.b()),
+    )
 }
 
 /// Lights the posts `sim`'s robot touches: a ring round each, the head's in [`HEAD`] and
@@ -199,6 +251,37 @@ pub fn contact_timer(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_joint_reddens_with_its_error_and_stops_at_full_red() {
+        let base = Color32::from_rgb(20, 60, 110);
+        let red = crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
+        assert_eq!(error_colour(base, 0.0), base);
+        assert_eq!(error_colour(base, FULL_RED_DEG), red);
+        assert_eq!(error_colour(base, 3.0 * FULL_RED_DEG), red);
+        let half = error_colour(base, FULL_RED_DEG / 2.0);
+        assert!(half.r() > base.r() && half.r() < red.r(), "{half:?}");
+    }
+
+    #[test]
+    fn only_a_compliant_robot_has_tracking_errors() {
+        let mut physics = sim::PhysicsConfig::default();
+        let start = sim::StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let ideal = Simulation::new(physics.clone(), start).expect("valid");
+        assert_eq!(tracking_errors(&ideal), None);
+        physics.integrator.engine = sim::Engine::Compliant;
+        physics.servos = sim::Servos::WEAK;
+        let mut weak = Simulation::new(physics, start).expect("valid");
+        while weak.time() < 3.0 {
+            weak.step().expect("finite");
+        }
+        let errors = tracking_errors(&weak).expect("tracked");
+        assert_eq!(errors.len(), 12);
+        assert!(errors.iter().any(|e| *e > 1.0), "{errors:?}");
+    }
 
     #[test]
     fn a_rounded_box_stays_inside_its_rectangle_and_reaches_its_sides() {

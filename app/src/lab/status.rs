@@ -83,6 +83,18 @@ impl Status {
         }
         let time = runs.live.as_ref().map_or(0.0, |r| r.sim().time());
         sink("sim-time", &format!("{time:.2}"));
+        // The live robot's largest joint departure from the gait, degrees; empty on an engine
+        // whose shape is the gait.
+        let error = runs
+            .live
+            .as_ref()
+            .and_then(|r| crate::arena_view::tracking_errors(r.sim()))
+            .map(|e| e.into_iter().fold(0.0f64, f64::max));
+        sink(
+            "joint-error-deg",
+            &error.map_or(String::new(), |e| format!("{e:.2}")),
+        );
+        sink("engine", config.physics.integrator.engine.name());
         if let Some(run) = &runs.ensemble {
             sink("trials", &run.figures().done.to_string());
             sink("trials-resumed", &run.resumed().to_string());

@@ -1,0 +1,155 @@
+//! The set-up panel's servos section: presets (the paper's stiff servos, soft springs, weak
+//! motors) and, on the compliant engine, the servos' stiffness, torque limit and damping, each
+//! with its units and what it means.
+
+use sim::physics::Engine;
+use sim::{PhysicsConfig, Servos};
+
+/// The stiffness slider's range, N m/rad (logarithmic).
+const STIFFNESS: std::ops::RangeInclusive<f64> = 0.05..=1000.0;
+/// The torque limit slider's range, N m.
+const LIMIT: std::ops::RangeInclusive<f64> = 0.0..=0.5;
+/// The damping slider's range, N m s/rad.
+const DAMPING: std::ops::RangeInclusive<f64> = 0.0..=0.5;
+
+/// A preset: its button, its tooltip, the engine and servos it sets.
+struct Preset {
+    name: &'static str,
+    tip: &'static str,
+    engine: Engine,
+    servos: Servos,
+}
+
+const PRESETS: [Preset; 3] = [
+    Preset {
+        name: "Paper's stiff servos",
+        tip: "Ideal servos: the joints follow the gait exactly, as the paper's robot and \
+              simulation do (the default).",
+        engine: Engine::Ideal,
+        servos: Servos::PAPER,
+    },
+    Preset {
+        name: "Soft springs",
+        tip: "Compliant servos of 0.5 N m/rad: the free gait lags a few degrees, and a post \
+              bends the body where it presses.",
+        engine: Engine::Compliant,
+        servos: Servos::SOFT,
+    },
+    Preset {
+        name: "Weak motors",
+        tip: "Stiff springs, but no servo gives more than 0.05 N m, a quarter of what the free \
+              gait asks of the busiest joint: the wave is cut short and the robot slows.",
+        engine: Engine::Compliant,
+        servos: Servos::WEAK,
+    },
+];
+
+/// Whether `physics` is what `preset` sets.
+fn is(physics: &PhysicsConfig, preset: &Preset) -> bool {
+    physics.integrator.engine == preset.engine
+        && (preset.engine != Engine::Compliant || physics.servos == preset.servos)
+}
+
+/// Shows the servos section for `physics`; the caller compares the physics before and after.
+pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
+    ui.label(egui::RichText::new("Servos").strong())
+        .on_hover_text(
+            "Each joint's motor pulls it toward the gait's angle. Stiff servos hold the shape \
+             whatever pushes on it; compliant ones give way where the body is pushed.",
+        );
+    ui.horizontal_wrapped(|ui| {
+        for preset in &PRESETS {
+            if ui
+                .selectable_label(is(physics, preset), preset.name)
+                .on_hover_text(preset.tip)
+                .clicked()
+            {
+                physics.integrator.engine = preset.engine;
+                physics.servos = preset.servos;
+            }
+        }
+    });
+    if physics.integrator.engine != Engine::Compliant {
+        ui.weak(
+            "The shape is the gait exactly. Pick soft springs, weak motors or the compliant \
+             solver to let the joints yield; a dot on each joint of the live snake then \
+             reddens as the joint departs from the gait.",
+        );
+        return;
+    }
+    let servos = &mut physics.servos;
+    let mut stiffness = servos.stiffness.clamp(*STIFFNESS.start(), *STIFFNESS.end());
+    if ui
+        .add(
+            egui::Slider::new(&mut stiffness, STIFFNESS)
+                .logarithmic(true)
+                .text("stiffness k (N m/rad)"),
+        )
+        .on_hover_text(
+            "The torque a servo gives back per radian its joint is pushed off the gait. At \
+             50 N m/rad the free gait tracks to a twentieth of a degree; below about \
+             0.5 N m/rad the ground alone bends the wave.",
+        )
+        .changed()
+    {
+        servos.stiffness = stiffness;
+    }
+    let mut limited = servos.torque_limit.is_some();
+    let mut limit = servos.torque_limit.unwrap_or(0.2);
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut limited, "torque limit")
+            .on_hover_text("Cap each servo's torque, as a real motor's stall torque does.");
+        ui.add_enabled(
+            limited,
+            egui::Slider::new(&mut limit, LIMIT)
+                .text("N m")
+                .fixed_decimals(3),
+        )
+        .on_hover_text(
+            "The most torque a servo gives. The free gait asks up to about 0.2 N m of the \
+             busiest joint; at 0 the body is limp and does not move.",
+        );
+    });
+    servos.torque_limit = limited.then_some(limit);
+    ui.add(
+        egui::Slider::new(&mut servos.damping, DAMPING)
+            .text("damping (N m s/rad)")
+            .fixed_decimals(3),
+    )
+    .on_hover_text("The torque per rad/s of rate error: it settles the springs' swings.");
+    ui.checkbox(&mut servos.self_contact, "segments touch each other")
+        .on_hover_text(
+            "Segments that are not neighbours push each other apart, so a body bent out of \
+             shape does not pass through itself.",
+        );
+    ui.weak(format!(
+        "The dot on each joint of the live snake reddens as the joint departs from the gait \
+         (full red at {:.0}°).",
+        crate::arena_view::FULL_RED_DEG
+    ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_preset_is_valid_and_recognised_as_itself_alone() {
+        for (k, preset) in PRESETS.iter().enumerate() {
+            let mut physics = PhysicsConfig::default();
+            physics.integrator.engine = preset.engine;
+            physics.servos = preset.servos;
+            physics.validate().expect("valid");
+            for (j, other) in PRESETS.iter().enumerate() {
+                assert_eq!(
+                    is(&physics, other),
+                    j == k,
+                    "{} as {}",
+                    preset.name,
+                    other.name
+                );
+            }
+        }
+        assert!(is(&PhysicsConfig::default(), &PRESETS[0]));
+    }
+}
