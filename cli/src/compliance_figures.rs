@@ -5,7 +5,7 @@
 
 use crate::output::write;
 use crate::plot::{ErrorPoint, Layer, Plot};
-use crate::sweep_figures::{COLOURS, degrees};
+use crate::sweep_results::{COLOURS, degrees};
 use anyhow::Result;
 use sim::experiment::sweep::SweepPoint;
 use std::path::Path;

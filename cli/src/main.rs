@@ -22,6 +22,7 @@ mod physics_args;
 mod plot;
 mod progress;
 mod sweep_figures;
+mod sweep_results;
 mod trials;
 
 use clap::{Parser, Subcommand};

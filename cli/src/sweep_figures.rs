@@ -2,56 +2,13 @@
 //! against the gap with the fits, D against the sweep, the collapse, and for a sweep over the
 //! servos `compliance.csv` and the compliance figures.
 
-use crate::cmd::sweep::{Populations, Results};
 use crate::output::write;
-use crate::physics_args::servo_label;
 use crate::plot::{Layer, Plot};
+use crate::sweep_results::{COLOURS, Group, Populations, Results, degrees};
 use anyhow::Result;
-use sim::Servos;
-use sim::experiment::sweep::{InverseGapFit, Population, SweepPoint};
+use sim::experiment::sweep::{Population, SweepPoint};
 use sim::stats::Estimate;
 use std::path::Path;
-
-/// The points of one amplitude, frequency and servo setting, and their fit against the gap.
-pub struct Group {
-    /// `zeta_max`, rad.
-    pub amplitude: f64,
-    /// `f`, Hz.
-    pub frequency: f64,
-    /// The compliant engine's servos, on a sweep over them.
-    pub servos: Option<Servos>,
-    /// theta_70 = (180/pi) D/d over the group's gaps.
-    pub fit: Option<InverseGapFit>,
-}
-
-impl Group {
-    /// Whether `p` is one of the group's points.
-    pub fn holds(&self, p: &SweepPoint) -> bool {
-        (p.amplitude, p.frequency, p.servos) == (self.amplitude, self.frequency, self.servos)
-    }
-
-    /// The group, for a legend.
-    fn label(&self) -> String {
-        let servos = self
-            .servos
-            .map_or(String::new(), |s| format!(", {}", servo_label(&s)));
-        format!(
-            "zeta_max {} rad, f {} Hz{servos}",
-            self.amplitude, self.frequency
-        )
-    }
-}
-
-/// Colours for successive amplitudes or frequencies.
-pub const COLOURS: [&str; 6] = sim::io::palette::okabe_ito::SERIES_HEX;
-
-pub fn degrees(e: &Estimate) -> (f64, f64, f64) {
-    (
-        e.value.to_degrees(),
-        e.low.to_degrees(),
-        e.high.to_degrees(),
-    )
-}
 
 /// One group's estimate against the gap, in degrees with its interval, and the single post's
 /// value as a dashed reference line across the gaps.

@@ -6,44 +6,14 @@ use crate::checks;
 use crate::journal::{self, Journal};
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::{self, PhysicsArgs, ServoAxis, servo_label};
-use crate::sweep_figures::Group;
+use crate::sweep_results::Group;
+pub use crate::sweep_results::{Populations, Results};
 use crate::trials;
 use anyhow::{Context as _, Result, ensure};
 use sim::experiment::sweep::{InverseGapFit, Population, SweepPoint};
 use sim::stats::IntervalFit;
 use sim::{Config, Engine, MapGrid, Plan, PostLayout, Servos, Setup, Shard};
 use std::path::Path;
-
-/// The sweep's results, as written to `sweep.json`.
-#[derive(serde::Serialize, serde::Deserialize)]
-pub struct Results {
-    /// `scatter.sweep/1`.
-    pub schema: String,
-    /// Trials per point.
-    pub trials_per_point: u64,
-    /// The robot's segment length `l`, m.
-    pub segment_length: f64,
-    /// Seed.
-    pub seed: u64,
-    /// One per ensemble.
-    pub points: Vec<SweepPoint>,
-    /// One fit of theta_70 = (180/pi) D/d per (amplitude, frequency), on the base engine.
-    pub inverse_gap_fits: Vec<(f64, f64, Option<InverseGapFit>)>,
-    /// The same per (servos, amplitude, frequency), for a sweep over the servos.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub servo_fits: Vec<(Servos, f64, f64, Option<InverseGapFit>)>,
-    /// D against 2 l sin(zeta_max), over amplitudes (at the first frequency).
-    pub d_against_sweep: Option<IntervalFit>,
-    /// theta_70 / zeta_max against omega tau_max,70 over every point with head contacts.
-    pub collapse: Option<IntervalFit>,
-    /// The trials theta_70 against the gap, and its fits, are taken over.
-    #[serde(default)]
-    pub theta_population: Population,
-    /// The trials the collapse's theta_70 is taken over (its tau_max,70 is always over head
-    /// trials). A `sweep.json` written before this was a choice used all trials.
-    #[serde(default)]
-    pub collapse_population: Population,
-}
 
 /// Which trials a theta_70 counts, as an option.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -61,15 +31,6 @@ impl From<Trials> for Population {
             Trials::Head => Population::Head,
         }
     }
-}
-
-/// The populations a sweep's figures use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Populations {
-    /// For theta_70 against the gap and its fits.
-    pub theta: Population,
-    /// For the collapse's theta_70.
-    pub collapse: Population,
 }
 
 /// The options of `scatter sweep`.
