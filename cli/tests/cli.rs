@@ -40,9 +40,24 @@ fn bad_input_exits_2_with_one_line() {
         &["sweep", "--gaps", "-1,5", "--trials", "3"],
         &["sweep", "--amplitudes", "0.3,2", "--trials", "3"],
         &["merge", "/nonexistent.json"],
+        &["free", "--engine", "compliant", "--stiffness", "0"],
+        &["free", "--engine", "compliant", "--torque-limit", "-1"],
+        &["sweep", "--torque-limits", "strong", "--trials", "3"],
+        &["sweep", "--stiffnesses", "50,-2", "--trials", "3"],
+        &["field", "--stiffnesses", "1e9", "--trials", "2"],
     ] {
         refusal(args);
     }
+}
+
+/// A bad servo value is refused naming the option and the value given.
+#[test]
+fn a_bad_servo_value_names_its_option() {
+    let line = refusal(&["free", "--engine", "compliant", "--stiffness", "0"]);
+    assert!(line.contains("--stiffness 0"), "{line}");
+    assert!(line.contains("servos.stiffness"), "{line}");
+    let line = refusal(&["sweep", "--torque-limits", "strong", "--trials", "3"]);
+    assert!(line.contains("none"), "{line}");
 }
 
 /// Runs `args`, expecting the one-line refusal, and gives that line.
