@@ -12,13 +12,19 @@ const LIMIT: std::ops::RangeInclusive<f64> = 0.0..=0.5;
 /// The damping slider's range, N m s/rad.
 const DAMPING: std::ops::RangeInclusive<f64> = 0.0..=0.5;
 
-/// A preset: its button, its tooltip, the engine and servos it sets.
+/// A preset: its button, its tooltip, the engine, servos and time step it sets.
 struct Preset {
     name: &'static str,
     tip: &'static str,
     engine: Engine,
     servos: Servos,
+    /// The step, s: a torque limit that binds needs half the default one to converge
+    /// (`docs/compliance.md`).
+    dt: f64,
 }
+
+/// The default step, s.
+const DT: f64 = 1.0 / 120.0;
 
 const PRESETS: [Preset; 3] = [
     Preset {
@@ -27,6 +33,7 @@ const PRESETS: [Preset; 3] = [
               simulation do (the default).",
         engine: Engine::Ideal,
         servos: Servos::PAPER,
+        dt: DT,
     },
     Preset {
         name: "Soft springs",
@@ -34,19 +41,23 @@ const PRESETS: [Preset; 3] = [
               bends the body where it presses.",
         engine: Engine::Compliant,
         servos: Servos::SOFT,
+        dt: DT,
     },
     Preset {
         name: "Weak motors",
         tip: "Stiff springs, but no servo gives more than 0.05 N m, a quarter of what the free \
-              gait asks of the busiest joint: the wave is cut short and the robot slows.",
+              gait asks of the busiest joint: the wave is cut short and the robot slows. Steps \
+              of 1/240 s, which a binding torque limit needs to converge (twice the cost).",
         engine: Engine::Compliant,
         servos: Servos::WEAK,
+        dt: DT / 2.0,
     },
 ];
 
 /// Whether `physics` is what `preset` sets.
 fn is(physics: &PhysicsConfig, preset: &Preset) -> bool {
     physics.integrator.engine == preset.engine
+        && physics.integrator.dt == preset.dt
         && (preset.engine != Engine::Compliant || physics.servos == preset.servos)
 }
 
@@ -66,6 +77,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
             {
                 physics.integrator.engine = preset.engine;
                 physics.servos = preset.servos;
+                physics.integrator.dt = preset.dt;
             }
         }
     });
@@ -117,6 +129,13 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
             .fixed_decimals(3),
     )
     .on_hover_text("The torque per rad/s of rate error: it settles the springs' swings.");
+    if servos.torque_limit.is_some() && physics.integrator.dt > DT / 2.0 {
+        ui.weak(
+            "A torque limit that binds needs steps of 1/240 s to converge; at 1/120 s the \
+             weak motors run 5 % fast (docs/compliance.md). The weak motors preset sets it.",
+        );
+    }
+    let servos = &mut physics.servos;
     ui.checkbox(&mut servos.self_contact, "segments touch each other")
         .on_hover_text(
             "Segments that are not neighbours push each other apart, so a body bent out of \
@@ -139,6 +158,7 @@ mod tests {
             let mut physics = PhysicsConfig::default();
             physics.integrator.engine = preset.engine;
             physics.servos = preset.servos;
+            physics.integrator.dt = preset.dt;
             physics.validate().expect("valid");
             for (j, other) in PRESETS.iter().enumerate() {
                 assert_eq!(
@@ -151,5 +171,6 @@ mod tests {
             }
         }
         assert!(is(&PhysicsConfig::default(), &PRESETS[0]));
+        assert_eq!(PRESETS[0].dt, sim::Integrator::default().dt);
     }
 }
