@@ -128,7 +128,10 @@ fn the_compliant_presets_track_the_gait_less_closely() {
     };
     assert_eq!(Servos::default(), Servos::PAPER);
     let paper = rms(Servos::PAPER);
-    assert!(paper < 0.1f64.to_radians(), "the paper's servos: {paper} rad");
+    assert!(
+        paper < 0.1f64.to_radians(),
+        "the paper's servos: {paper} rad"
+    );
     for (name, servos) in [("soft", Servos::SOFT), ("weak", Servos::WEAK)] {
         let got = rms(servos);
         assert!(got > 10.0 * paper, "{name}: {got} rad against {paper}");
