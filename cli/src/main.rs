@@ -21,6 +21,7 @@ mod particle_figures;
 mod physics_args;
 mod plot;
 mod progress;
+mod servo_figures;
 mod sweep_figures;
 mod sweep_results;
 mod trials;

@@ -336,3 +336,43 @@ fn the_particle_model_compare_and_remap_write_their_figures() {
     assert!(String::from_utf8_lossy(&swapped.stderr).contains("single post"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `scatter trial --out` writes each servo's torque and each joint's error on the compliant
+/// engine (a column per joint each, and the two plots), and nothing of the kind for ideal
+/// servos, whose shape is the gait.
+#[test]
+fn a_compliant_trial_writes_its_servos() {
+    let dir = std::env::temp_dir().join(format!("scatter-servos-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for (engine, expect) in [("compliant", true), ("ideal", false)] {
+        let out = dir.join(engine);
+        let run = scatter(&[
+            "trial",
+            "--place",
+            "8,-30",
+            "--engine",
+            engine,
+            "--stiffness",
+            "0.5",
+            "--time-cap",
+            "20",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let csv = std::fs::read_to_string(out.join("servos.csv"));
+        assert_eq!(csv.is_ok(), expect, "{engine}");
+        if let Ok(csv) = csv {
+            let header = csv.lines().next().unwrap_or_default();
+            assert_eq!(header.split(',').count(), 1 + 12 + 12, "{header}");
+            assert!(csv.lines().count() > 100, "a row a step");
+            assert!(out.join("servo_torques.svg").exists());
+            assert!(out.join("tracking_errors.svg").exists());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

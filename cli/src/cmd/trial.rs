@@ -1,8 +1,11 @@
-//! `scatter trial`: one trial, its measurements and the head's path.
+//! `scatter trial`: one trial, its measurements and the head's path; with `--out` on an engine
+//! whose joints can depart from the gait, each servo's torque and each joint's tracking error
+//! over the trial too (`servos.csv`, `servo_torques.svg`, `tracking_errors.svg`).
 
 use crate::checks;
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::PhysicsArgs;
+use crate::servo_figures::ServoTrace;
 use anyhow::Result;
 use sim::glam::DVec2;
 use sim::{Plan, Setup};
@@ -56,13 +59,23 @@ pub fn run(args: &Args) -> Result<()> {
     let posts = config.physics.posts.posts();
     let setup = Setup::new(config.physics, config.time_cap)?;
     let plan = Plan::new(setup, config.placement, config.seed, config.trials);
-    let record = match args.place {
-        Some(offset) => {
-            let start = posts.first().map_or(DVec2::ZERO, |p| p.centre) + offset;
-            plan.setup.run(index, start)
-        }
-        None => plan.run(index),
+    let start = match args.place {
+        Some(offset) => posts.first().map_or(DVec2::ZERO, |p| p.centre) + offset,
+        None => plan.start(index),
     };
+    // Step by step, keeping the servos' torques and errors (the record is the same bits as
+    // `Setup::run`'s: `finish` steps the same way).
+    let mut run = plan.setup.start(index, start);
+    let mut servos = ServoTrace::default();
+    while !run.advance(1) {
+        if let Some(sim) = run.sim() {
+            servos.push(sim);
+        }
+    }
+    let record = run.finish();
+    if let Some(dir) = args.output.dir() {
+        servos.write(dir)?;
+    }
     emit(
         args.output.dir(),
         "trial.json",
