@@ -101,7 +101,7 @@ impl ServoRecord {
         self.chart(
             ui,
             exports,
-            ("servo_torques", "servo torque (N m)", "Nm"),
+            ("servo_torques", "servo torque (mN m)", "mNm"),
             |s| &s.1,
         );
         ui.weak(

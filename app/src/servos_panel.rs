@@ -54,6 +54,36 @@ const PRESETS: [Preset; 3] = [
     },
 ];
 
+/// A slider over `value` in `range` with `decimals` decimals, shown at the value clamped to
+/// the range and rounded as shown; `value` is written only when the user moves the slider by
+/// at least a shown digit. Returns whether it was.
+fn kept_slider(
+    ui: &mut egui::Ui,
+    enabled: bool,
+    (value, range, decimals): (&mut f64, std::ops::RangeInclusive<f64>, usize),
+    text: &str,
+    tip: &str,
+) -> bool {
+    let shown = egui::emath::round_to_decimals(value.clamp(*range.start(), *range.end()), decimals);
+    let mut moved_to = shown;
+    let changed = ui
+        .add_enabled(
+            enabled,
+            egui::Slider::new(&mut moved_to, range)
+                .text(text)
+                .fixed_decimals(decimals),
+        )
+        .on_hover_text(tip)
+        .changed();
+    let half_digit = 0.5 * 10f64.powi(-(decimals as i32));
+    if changed && (moved_to - shown).abs() > half_digit * (1.0 + 1e-9) {
+        *value = moved_to;
+        true
+    } else {
+        false
+    }
+}
+
 /// Whether `physics` is what `preset` sets.
 fn is(physics: &PhysicsConfig, preset: &Preset) -> bool {
     physics.integrator.engine == preset.engine
@@ -106,29 +136,36 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     {
         servos.stiffness = stiffness;
     }
+    // The sliders work on copies, written back only when the user moves them: a value from
+    // a link outside a slider's range, or with more digits than it shows (still valid), is
+    // kept as it came, not clamped or rounded by being shown.
     let mut limited = servos.torque_limit.is_some();
     let mut limit = servos.torque_limit.unwrap_or(0.2);
+    let (mut toggled, mut moved) = (false, false);
     ui.horizontal(|ui| {
-        ui.checkbox(&mut limited, "torque limit")
-            .on_hover_text("Cap each servo's torque, as a real motor's stall torque does.");
-        ui.add_enabled(
+        toggled = ui
+            .checkbox(&mut limited, "torque limit")
+            .on_hover_text("Cap each servo's torque, as a real motor's stall torque does.")
+            .changed();
+        moved = kept_slider(
+            ui,
             limited,
-            egui::Slider::new(&mut limit, LIMIT)
-                .text("N m")
-                .fixed_decimals(3),
-        )
-        .on_hover_text(
+            (&mut limit, LIMIT, 3),
+            "N m",
             "The most torque a servo gives. The free gait asks up to about 0.2 N m of the \
              busiest joint; at 0 the body is limp and does not move.",
         );
     });
-    servos.torque_limit = limited.then_some(limit);
-    ui.add(
-        egui::Slider::new(&mut servos.damping, DAMPING)
-            .text("damping (N m s/rad)")
-            .fixed_decimals(3),
-    )
-    .on_hover_text("The torque per rad/s of rate error: it settles the springs' swings.");
+    if toggled || moved {
+        servos.torque_limit = limited.then_some(limit);
+    }
+    kept_slider(
+        ui,
+        true,
+        (&mut servos.damping, DAMPING, 3),
+        "damping (N m s/rad)",
+        "The torque per rad/s of rate error: it settles the springs' swings.",
+    );
     if servos.torque_limit.is_some() && physics.integrator.dt > DT / 2.0 {
         ui.weak(
             "A torque limit that binds needs steps of 1/240 s to converge; at 1/120 s the \
@@ -151,6 +188,33 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A set-up from a link with servo values outside the sliders' ranges (but valid) is shown
+    /// without being changed.
+    #[test]
+    fn showing_the_section_changes_nothing() {
+        // Outside the ranges, and inside them with more digits than the sliders show.
+        for (damping, limit, stiffness) in
+            [(2.0, 5.0, 5000.0), (0.012_345_6, 0.012_345_6, 3.141_59)]
+        {
+            let mut physics = PhysicsConfig::default();
+            physics.integrator.engine = Engine::Compliant;
+            physics.servos.damping = damping;
+            physics.servos.torque_limit = Some(limit);
+            physics.servos.stiffness = stiffness;
+            physics.validate().expect("valid");
+            let before = physics.clone();
+            let ctx = egui::Context::default();
+            for _ in 0..3 {
+                let mut output = ctx.run_ui(egui::RawInput::default(), |frame| {
+                    super::ui(frame, &mut physics);
+                });
+                // No renderer here to take the textures.
+                output.textures_delta.clear();
+            }
+            assert_eq!(physics, before);
+        }
+    }
 
     #[test]
     fn each_preset_is_valid_and_recognised_as_itself_alone() {

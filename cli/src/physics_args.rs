@@ -285,11 +285,15 @@ impl ServoAxis {
         let mut axis = Vec::new();
         for &stiffness in &stiffnesses {
             for &torque_limit in &limits {
-                axis.push(Some(sim::Servos {
+                let setting = Some(sim::Servos {
                     stiffness,
                     torque_limit,
                     ..*base
-                }));
+                });
+                // A setting given twice runs once: its files and points would collide.
+                if !axis.contains(&setting) {
+                    axis.push(setting);
+                }
             }
         }
         axis

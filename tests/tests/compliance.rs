@@ -8,10 +8,10 @@ use sim::{PhysicsConfig, Placement, Plan, PostLayout, Servos, Setup, Simulation}
 
 /// The fingerprint of 1200 steps (10 s) of the compliant scene ([`compliant_physics`]), torques
 /// included. If the physics changes on purpose, update it here and in `wasm.rs`.
-pub const COMPLIANT_GOLDEN: u64 = 0xacad_61a3_acf3_c80c;
+pub const COMPLIANT_GOLDEN: u64 = 0x363f_b0d0_1e31_bda8;
 
 /// The records of four trials of the compliant scene.
-pub const COMPLIANT_RECORDS_GOLDEN: u64 = 0xa932_e612_b811_e259;
+pub const COMPLIANT_RECORDS_GOLDEN: u64 = 0x3519_1449_9b31_9d9e;
 
 fn stiff(engine: Engine) -> PhysicsConfig {
     let mut config = PhysicsConfig::default();
@@ -91,6 +91,36 @@ fn with_no_torque_the_body_is_limp_and_does_not_advance() {
     let (limp, driven) = (advance(Some(0.0)), advance(None));
     assert!(limp < 1e-3, "with no torque the head moved {limp} m");
     assert!(driven > 0.5, "with the servos it moved {driven} m");
+}
+
+/// No servo gives more than its limit at any step: weak motors (0.05 N m) and a tighter limit
+/// on soft springs, at the post, 20 s each.
+#[test]
+fn no_servo_passes_its_limit_at_any_step() {
+    for (stiffness, limit) in [(50.0, 0.05), (0.5, 0.03)] {
+        let mut config = PhysicsConfig::default();
+        config.integrator.engine = Engine::Compliant;
+        config.servos.stiffness = stiffness;
+        config.servos.torque_limit = Some(limit);
+        let mut sim = Simulation::new(config, collision_start()).expect("valid");
+        let mut at_limit = 0;
+        while sim.time() < 20.0 {
+            sim.step().expect("finite");
+            for (j, tau) in sim.servo_torques().iter().enumerate() {
+                assert!(
+                    tau.abs() <= limit * (1.0 + 1e-9),
+                    "k {stiffness}: joint {} gives {tau} N m at {} s",
+                    j + 1,
+                    sim.time()
+                );
+                at_limit += usize::from(tau.abs() > limit * 0.999);
+            }
+        }
+        assert!(
+            at_limit > 100,
+            "k {stiffness}: the limit binds ({at_limit} servo steps)"
+        );
+    }
 }
 
 #[test]

@@ -46,8 +46,8 @@ fn wasm_records_match_the_native_fingerprint() {
 
 /// Must equal `compliance.rs`'s `COMPLIANT_GOLDEN` and `COMPLIANT_RECORDS_GOLDEN`: the
 /// compliant engine, its servo torques and its measured records are the same bits in wasm32.
-const COMPLIANT_GOLDEN: u64 = 0xacad_61a3_acf3_c80c;
-const COMPLIANT_RECORDS_GOLDEN: u64 = 0xa932_e612_b811_e259;
+const COMPLIANT_GOLDEN: u64 = 0x363f_b0d0_1e31_bda8;
+const COMPLIANT_RECORDS_GOLDEN: u64 = 0x3519_1449_9b31_9d9e;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_compliant_goldens() {

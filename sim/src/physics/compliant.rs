@@ -28,8 +28,9 @@ use crate::body::{Gait, Segment};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
 
-/// Solves per step: the first about the pose the current velocity predicts, the second about
-/// the pose the first solve's velocity gives.
+/// Solves per step, about the pose the current velocity predicts. (The ideal engine solves a
+/// second time, about the pose the first answer gives; here `keep_momentum` corrects for the
+/// difference instead, at half the cost: `docs/compliance.md`.)
 const PASSES: usize = 1;
 
 /// Gauss-Seidel sweeps over the contact rows.
@@ -38,8 +39,11 @@ const CONTACT_SWEEPS: usize = 30;
 /// The share of an overlap between segments taken out per step.
 const SELF_RECOVERY: f64 = 0.2;
 
-/// Most re-solves per pass as ground caps and torque limits bind.
-const LIMIT_ROUNDS: usize = 6;
+/// The re-solves per step in which a servo held at its limit may be let go again.
+const RELEASE_ROUNDS: usize = 4;
+
+/// The most re-solves per step as the ground's caps bind, without a torque limit.
+const GROUND_ROUNDS: usize = 6;
 
 /// The robot as a chain of rigid segments with sprung joints.
 pub(crate) struct CompliantBody {
@@ -178,19 +182,26 @@ impl CompliantBody {
             // step they seldom change.
             sc.held.resize(self.joints, None);
             let mut ok = self.solve(&mut sc, dt);
-            for round in 0..LIMIT_ROUNDS {
-                // Holds may be let go in the first rounds; after that only added, so that
-                // no servo ends the step past its limit.
-                let release = round + 2 < LIMIT_ROUNDS;
-                if !ok || !self.bind_limits(&mut sc, dt, release) {
+            // Holds may be let go in the first rounds; after that only taken, or turned round
+            // where the spring has reversed past the limit, until nothing changes: no servo
+            // then ends the step past its limit. The rounds are bounded all the same; without
+            // a limit only the ground's caps bind, for at most `GROUND_ROUNDS`.
+            let most = match self.servos.torque_limit {
+                Some(_) => RELEASE_ROUNDS + 2 * self.joints + 2,
+                None => GROUND_ROUNDS,
+            };
+            for round in 0..most {
+                if !ok || !self.bind_limits(&mut sc, dt, round < RELEASE_ROUNDS) {
                     break;
                 }
                 ok = self.solve(&mut sc, dt);
             }
             if !ok {
                 // Not positive definite: only a non-finite state does this. Let the facade
-                // see it.
+                // see it, with no impulses left over from an earlier solve.
                 sc.u.fill(f64::NAN);
+                sc.rs.lambda.clear();
+                sc.rs.lambda.resize(sc.used, 0.0);
             }
             if pass + 1 < PASSES {
                 sc.guess.clone_from(&sc.u);
@@ -346,8 +357,9 @@ impl CompliantBody {
     }
 
     /// Lowers the ground's damping where its cap binds and holds servos at their torque limit
-    /// where they pass it, and with `release` lets go of those the spring no longer pushes
-    /// past it. True if anything changed, so the step must be solved again.
+    /// where they pass it (turning round those held one way that the spring pushes past it the
+    /// other), and with `release` lets go of those the spring no longer pushes past it. True
+    /// if anything changed, so the step must be solved again.
     fn bind_limits(&self, sc: &mut Scratch, dt: f64, release: bool) -> bool {
         let mut changed = false;
         sc.end.set_velocities(&sc.u);
@@ -375,6 +387,11 @@ impl CompliantBody {
                     // way: the joint overshot, so the limit does not bind after all.
                     Some(held) if release && spring * held < limit * limit * (1.0 - 1e-9) => {
                         sc.held[j] = None;
+                        changed = true;
+                    }
+                    // Held one way while the spring asks for more than the limit the other.
+                    Some(held) if spring * held < -limit * limit * (1.0 + 1e-9) => {
+                        sc.held[j] = Some(-held);
                         changed = true;
                     }
                     _ => {}
@@ -408,7 +425,7 @@ impl CompliantBody {
             };
             let t = sc.touches[c];
             let along = if tangent { perp(t.normal) } else { t.normal };
-            let force = along * lambda[i] / dt;
+            let force = along * lambda.get(i).copied().unwrap_or(0.0) / dt;
             if tangent {
                 if let Some(last) = self.forces.last_mut() {
                     last.force += force;

@@ -130,7 +130,7 @@ impl Servos {
         self_contact: true,
     };
 
-    /// Soft springs: a tenth of a newton-metre per radian. Unloaded they lag the gait by a few
+    /// Soft springs: half a newton-metre per radian. Unloaded they lag the gait by a few
     /// degrees; a post bends them.
     pub const SOFT: Servos = Servos {
         stiffness: 0.5,

@@ -86,6 +86,9 @@ pub(crate) struct Row {
     pub(crate) friction: Option<(usize, f64)>,
 }
 
+/// Rows whose own inverse mass is at most this (per kg) are left out of [`solve_rows`].
+const MIN_INVERSE_MASS: f64 = 1e-6;
+
 /// The working buffers of [`solve_rows`].
 #[derive(Default)]
 pub(crate) struct RowScratch {
@@ -137,7 +140,10 @@ pub(crate) fn solve_rows(
                 v += w[i * m + j] * lambda[j];
             }
             let diag = w[i * m + i] * (1.0 + rows[i].soft);
-            if diag <= 0.0 {
+            // A row that barely moves the system (an inverse mass under 1e-6 per kg, as for
+            // two segments' capsules that overlap along the chain) would take an impulse
+            // without bound: left out.
+            if diag <= MIN_INVERSE_MASS {
                 continue;
             }
             let proposed = lambda[i] - (v + rows[i].soft * w[i * m + i] * lambda[i]) / diag;
