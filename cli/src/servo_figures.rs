@@ -15,10 +15,13 @@ const JOINT_COLOURS: [&str; 12] = [
     "#b5de2b", "#fde725", "#e69f00", "#d55e00",
 ];
 
-/// Every step's time, servo torques (N m) and tracking errors (degrees), joint 1 first.
+/// One step's time, servo torques (N m) and tracking errors (degrees), joint 1 first.
+type Step = (f64, Vec<f64>, Vec<f64>);
+
+/// Every step of a trial.
 #[derive(Default)]
 pub struct ServoTrace {
-    steps: Vec<(f64, Vec<f64>, Vec<f64>)>,
+    steps: Vec<Step>,
 }
 
 impl ServoTrace {
@@ -63,7 +66,7 @@ impl ServoTrace {
             csv.push('\n');
         }
         write(dir, "servos.csv", csv)?;
-        let lines = |value: &dyn Fn(&(f64, Vec<f64>, Vec<f64>)) -> &[f64], count: usize| {
+        let lines = |value: &dyn Fn(&Step) -> &[f64], count: usize| {
             (0..count)
                 .map(|k| Layer::Line {
                     points: self
