@@ -194,8 +194,7 @@ mod tests {
     #[test]
     fn showing_the_section_changes_nothing() {
         // Outside the ranges, and inside them with more digits than the sliders show.
-        for (damping, limit, stiffness) in
-            [(2.0, 5.0, 5000.0), (0.012_345_6, 0.012_345_6, 3.141_59)]
+        for (damping, limit, stiffness) in [(2.0, 5.0, 5000.0), (0.012_345_6, 0.012_345_6, 2.718_3)]
         {
             let mut physics = PhysicsConfig::default();
             physics.integrator.engine = Engine::Compliant;
@@ -207,7 +206,7 @@ mod tests {
             let ctx = egui::Context::default();
             for _ in 0..3 {
                 let mut output = ctx.run_ui(egui::RawInput::default(), |frame| {
-                    super::ui(frame, &mut physics);
+                    ui(frame, &mut physics);
                 });
                 // No renderer here to take the textures.
                 output.textures_delta.clear();
