@@ -194,7 +194,7 @@ mod tests {
     #[test]
     fn showing_the_section_changes_nothing() {
         // Outside the ranges, and inside them with more digits than the sliders show.
-        for (damping, limit, stiffness) in [(2.0, 5.0, 5000.0), (0.012_345_6, 0.012_345_6, 2.718_3)]
+        for (damping, limit, stiffness) in [(2.0, 5.0, 5000.0), (0.012_345_6, 0.012_345_6, 3.333_3)]
         {
             let mut physics = PhysicsConfig::default();
             physics.integrator.engine = Engine::Compliant;
