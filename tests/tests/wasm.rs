@@ -46,8 +46,8 @@ fn wasm_records_match_the_native_fingerprint() {
 
 /// Must equal `compliance.rs`'s `COMPLIANT_GOLDEN` and `COMPLIANT_RECORDS_GOLDEN`: the
 /// compliant engine, its servo torques and its measured records are the same bits in wasm32.
-const COMPLIANT_GOLDEN: u64 = 0x363f_b0d0_1e31_bda8;
-const COMPLIANT_RECORDS_GOLDEN: u64 = 0x3519_1449_9b31_9d9e;
+const COMPLIANT_GOLDEN: u64 = 0x900d_0f0b_7f8a_2902;
+const COMPLIANT_RECORDS_GOLDEN: u64 = 0x2aaa_1bf1_df12_e1ae;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_compliant_goldens() {

@@ -182,12 +182,13 @@ impl CompliantBody {
             // step they seldom change.
             sc.held.resize(self.joints, None);
             let mut ok = self.solve(&mut sc, dt);
-            // Holds may be let go in the first rounds; after that only taken, or turned round
-            // where the spring has reversed past the limit, until nothing changes: no servo
-            // then ends the step past its limit. The rounds are bounded all the same; without
-            // a limit only the ground's caps bind, for at most `GROUND_ROUNDS`.
+            // Holds may be let go in the first rounds; after that only taken, until nothing
+            // changes: the held set only grows, so this ends within a round per joint, and no
+            // servo then ends the step past its limit. (Turning a hold round where its spring
+            // has reversed made steps of 1/120 s chatter between the two limits.) Without a
+            // limit only the ground's caps bind, for at most `GROUND_ROUNDS`.
             let most = match self.servos.torque_limit {
-                Some(_) => RELEASE_ROUNDS + 2 * self.joints + 2,
+                Some(_) => RELEASE_ROUNDS + self.joints + GROUND_ROUNDS,
                 None => GROUND_ROUNDS,
             };
             for round in 0..most {
@@ -357,9 +358,8 @@ impl CompliantBody {
     }
 
     /// Lowers the ground's damping where its cap binds and holds servos at their torque limit
-    /// where they pass it (turning round those held one way that the spring pushes past it the
-    /// other), and with `release` lets go of those the spring no longer pushes past it. True
-    /// if anything changed, so the step must be solved again.
+    /// where they pass it, and with `release` lets go of those the spring no longer pushes past
+    /// it. True if anything changed, so the step must be solved again.
     fn bind_limits(&self, sc: &mut Scratch, dt: f64, release: bool) -> bool {
         let mut changed = false;
         sc.end.set_velocities(&sc.u);
@@ -387,11 +387,6 @@ impl CompliantBody {
                     // way: the joint overshot, so the limit does not bind after all.
                     Some(held) if release && spring * held < limit * limit * (1.0 - 1e-9) => {
                         sc.held[j] = None;
-                        changed = true;
-                    }
-                    // Held one way while the spring asks for more than the limit the other.
-                    Some(held) if spring * held < -limit * limit * (1.0 + 1e-9) => {
-                        sc.held[j] = Some(-held);
                         changed = true;
                     }
                     _ => {}
