@@ -18,17 +18,10 @@ pub struct ServoRecord {
 impl ServoRecord {
     /// Keeps `sim`'s torques and errors after a step; nothing for an ideal-servo robot.
     pub fn push(&mut self, sim: &Simulation) {
-        if sim.tracking().is_none() {
+        let Some(errors) = sim.joint_errors() else {
             return;
-        }
-        let n = sim.config().robot.joints;
-        let gait = sim.config().gait;
-        let errors = (1..=n)
-            .map(|k| {
-                let d = sim.joint_angle(k) - gait.angle(k, n, sim.time());
-                d.sin().atan2(d.cos()).to_degrees() as f32
-            })
-            .collect();
+        };
+        let errors = errors.iter().map(|e| e.to_degrees() as f32).collect();
         // In mN m: the servos of the default robot give tens of them.
         let torques = sim
             .servo_torques()

@@ -27,17 +27,10 @@ pub struct ServoTrace {
 impl ServoTrace {
     /// Keeps `sim`'s torques and errors after a step; nothing when the shape is the gait.
     pub fn push(&mut self, sim: &Simulation) {
-        if sim.tracking().is_none() {
+        let Some(errors) = sim.joint_errors() else {
             return;
-        }
-        let n = sim.config().robot.joints;
-        let gait = sim.config().gait;
-        let errors = (1..=n)
-            .map(|k| {
-                let d = sim.joint_angle(k) - gait.angle(k, n, sim.time());
-                d.sin().atan2(d.cos()).to_degrees()
-            })
-            .collect();
+        };
+        let errors = errors.iter().map(|e| e.to_degrees()).collect();
         self.steps
             .push((sim.time(), sim.servo_torques().to_vec(), errors));
     }

@@ -110,16 +110,10 @@ pub const FULL_RED_DEG: f64 = 15.0;
 /// Each joint's departure from the gait now, |measured - commanded| in degrees, joint 1 first;
 /// `None` on an engine whose shape is the gait by construction.
 pub fn tracking_errors(sim: &Simulation) -> Option<Vec<f64>> {
-    sim.tracking()?;
-    let n = sim.config().robot.joints;
-    let gait = sim.config().gait;
     Some(
-        (1..=n)
-            .map(|k| {
-                let d = sim.joint_angle(k) - gait.angle(k, n, sim.time());
-                // Wrapped: the measured angle is in [-pi, pi].
-                d.sin().atan2(d.cos()).abs().to_degrees()
-            })
+        sim.joint_errors()?
+            .into_iter()
+            .map(|e| e.abs().to_degrees())
             .collect(),
     )
 }

@@ -220,6 +220,24 @@ impl Simulation {
         self.solver.push(velocity);
     }
 
+    /// Each joint's departure from the gait now, measured minus commanded angle in rad,
+    /// wrapped to [-pi, pi], joint 1 first; `None` for an engine whose joints follow the gait
+    /// exactly by construction (the ideal servos).
+    pub fn joint_errors(&self) -> Option<Vec<f64>> {
+        if !self.solver.tracks_joints() {
+            return None;
+        }
+        let n = self.config.robot.joints;
+        Some(
+            (1..=n)
+                .map(|k| {
+                    let d = self.joint_angle(k) - self.config.gait.angle(k, n, self.time);
+                    libm::atan2(libm::sin(d), libm::cos(d))
+                })
+                .collect(),
+        )
+    }
+
     /// Each servo's torque over the last step, joint 1 first, in N m (positive turns the
     /// segment behind the joint counter-clockwise); empty for the ideal and rapier engines.
     pub fn servo_torques(&self) -> &[f64] {
