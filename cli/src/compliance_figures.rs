@@ -4,19 +4,51 @@
 //! `compliance_theta70.svg`, `compliance_tau70.svg` and `compliance_classes.svg`.
 
 use crate::output::write;
+use crate::physics_args::{limit_label, limit_text};
 use crate::plot::{ErrorPoint, Layer, Plot};
 use crate::sweep_results::{COLOURS, degrees};
 use anyhow::Result;
+use sim::Servos;
 use sim::experiment::sweep::SweepPoint;
 use std::path::Path;
 
-/// The x axis the compliance figures use.
+/// The x axis of a comparison across servo settings, here and in `scatter field`'s.
 #[derive(Clone, Copy, PartialEq)]
-enum Across {
+pub enum Across {
     /// log10 of the stiffness; one series per torque limit and post set-up.
     Stiffness,
     /// The torque limit; one series per post set-up (unlimited points are left out).
     Limit,
+}
+
+impl Across {
+    /// Across the stiffness if `settings` have more than one, else across the torque limit.
+    pub fn of(settings: impl Iterator<Item = Servos>) -> Self {
+        let mut stiffnesses: Vec<f64> = settings.map(|s| s.stiffness).collect();
+        stiffnesses.sort_by(f64::total_cmp);
+        stiffnesses.dedup();
+        if stiffnesses.len() > 1 {
+            Across::Stiffness
+        } else {
+            Across::Limit
+        }
+    }
+
+    /// Where `servos` sit on the axis, if they have a place there.
+    pub fn x(self, servos: &Servos) -> Option<f64> {
+        match self {
+            Across::Stiffness => Some(servos.stiffness.log10()),
+            Across::Limit => servos.torque_limit,
+        }
+    }
+
+    /// The axis's label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Across::Stiffness => "servo stiffness k, log10 (N m/rad)",
+            Across::Limit => "servo torque limit (N m)",
+        }
+    }
 }
 
 fn post_label(gap: Option<f64>) -> String {
@@ -27,11 +59,7 @@ fn post_label(gap: Option<f64>) -> String {
 
 /// One point's value on the x axis, if it has one.
 fn x_of(across: Across, p: &SweepPoint) -> Option<f64> {
-    let servos = p.servos?;
-    match across {
-        Across::Stiffness => Some(servos.stiffness.log10()),
-        Across::Limit => servos.torque_limit,
-    }
+    across.x(&p.servos?)
 }
 
 /// Points with servos, grouped into series: (label, points in x order).
@@ -39,11 +67,8 @@ fn series(points: &[SweepPoint], across: Across) -> Vec<(String, Vec<&SweepPoint
     let mut out: Vec<(String, Vec<&SweepPoint>)> = Vec::new();
     for p in points.iter().filter(|p| x_of(across, p).is_some()) {
         let Some(servos) = p.servos else { continue };
-        let limit = servos
-            .torque_limit
-            .map_or("no limit".into(), |l| format!("limit {l} N m"));
         let label = match across {
-            Across::Stiffness => format!("{}, {limit}", post_label(p.gap)),
+            Across::Stiffness => format!("{}, {}", post_label(p.gap), limit_label(&servos)),
             Across::Limit => format!("{}, k {} N m/rad", post_label(p.gap), servos.stiffness),
         };
         // The gait only when the sweep has more than one.
@@ -107,10 +132,7 @@ fn figure(
         .collect();
     Plot {
         title: title.into(),
-        x_label: match across {
-            Across::Stiffness => "servo stiffness k, log10 (N m/rad)".into(),
-            Across::Limit => "servo torque limit (N m)".into(),
-        },
+        x_label: across.label().into(),
         y_label: y_label.into(),
         layers,
     }
@@ -132,7 +154,7 @@ pub fn write_all(dir: &Path, points: &[SweepPoint]) -> Result<()> {
             .map_or(f64::NAN, |e| e.value.to_degrees());
         let (tau, tau_lo, tau_hi) = p.tau_max_70.map_or(nan3, |e| (e.value, e.low, e.high));
         let [none, head, body] = p.classes.unwrap_or([f64::NAN; 3]);
-        let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
+        let limit = limit_text(&servos);
         let gap = p
             .gap
             .map_or("single".to_string(), |g| format!("{:.2}", g * 100.0));
@@ -142,17 +164,7 @@ pub fn write_all(dir: &Path, points: &[SweepPoint]) -> Result<()> {
         );
     }
     write(dir, "compliance.csv", csv)?;
-    let mut stiffnesses: Vec<f64> = points
-        .iter()
-        .filter_map(|p| Some(p.servos?.stiffness))
-        .collect();
-    stiffnesses.sort_by(f64::total_cmp);
-    stiffnesses.dedup();
-    let across = if stiffnesses.len() > 1 {
-        Across::Stiffness
-    } else {
-        Across::Limit
-    };
+    let across = Across::of(points.iter().filter_map(|p| p.servos));
     write(
         dir,
         "compliance_theta70.svg",

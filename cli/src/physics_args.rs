@@ -257,12 +257,26 @@ fn parse_limit(text: &str) -> Result<Limit, String> {
         .map_err(|_| format!("a torque limit is a number of N m or none, got {text:?}"))
 }
 
+/// A servo setting's torque limit as its files and CSV columns write it: N m, or `none`.
+pub fn limit_text(servos: &sim::Servos) -> String {
+    servos.torque_limit.map_or("none".into(), |l| l.to_string())
+}
+
+/// A servo setting in a file or folder name: `k0.5_limitnone`.
+pub fn setting_name(servos: &sim::Servos) -> String {
+    format!("k{}_limit{}", servos.stiffness, limit_text(servos))
+}
+
+/// A servo setting's torque limit for a label: `limit 0.05 N m` or `no limit`.
+pub fn limit_label(servos: &sim::Servos) -> String {
+    servos
+        .torque_limit
+        .map_or("no limit".into(), |l| format!("limit {l} N m"))
+}
+
 /// What a point's servos are, for labels: `k 0.5 N m/rad, limit 0.05 N m`.
 pub fn servo_label(servos: &sim::Servos) -> String {
-    let limit = servos
-        .torque_limit
-        .map_or("no limit".into(), |l| format!("limit {l} N m"));
-    format!("k {} N m/rad, {limit}", servos.stiffness)
+    format!("k {} N m/rad, {}", servos.stiffness, limit_label(servos))
 }
 
 impl ServoAxis {

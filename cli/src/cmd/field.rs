@@ -8,9 +8,10 @@
 //! `--config FILE` whose posts are a field (a lattice, rows or a random field), it runs that
 //! field alone, with the file's physics; otherwise the file's physics with the generated fields.
 
+use crate::compliance_figures::Across;
 use crate::ensemble_figures::rgb_png;
 use crate::output::{OutputArgs, emit, write};
-use crate::physics_args::{PhysicsArgs, ServoAxis, check};
+use crate::physics_args::{PhysicsArgs, ServoAxis, check, limit_text, setting_name};
 use crate::plot::{ErrorPoint, Layer, Plot};
 use crate::{progress, trials};
 use anyhow::{Result, ensure};
@@ -145,7 +146,7 @@ pub fn run(args: &Args) -> Result<()> {
         config.physics.integrator.engine = sim::Engine::Compliant;
         config.physics.servos = servos;
         check(&config)?;
-        let dir = args.output.dir().map(|d| d.join(setting_folder(&servos)));
+        let dir = args.output.dir().map(|d| d.join(setting_name(&servos)));
         outputs.push(run_at(args, config, Some(servos), dir.as_deref())?);
     }
     let comparison = serde_json::json!({
@@ -160,12 +161,6 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// The folder a servo setting's field files go in: `k0.5_limitnone`.
-fn setting_folder(servos: &Servos) -> String {
-    let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
-    format!("k{}_limit{limit}", servos.stiffness)
 }
 
 /// One servo setting's runs: the single post and every density, written into `out` (or the
@@ -331,7 +326,7 @@ fn compliance_csv(outputs: &[Output]) -> String {
     );
     for o in outputs {
         let Some(servos) = o.servos else { continue };
-        let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
+        let limit = limit_text(&servos);
         for p in &o.points {
             let s = &p.statistics;
             let crossed = crossed_fraction(s);
@@ -361,25 +356,7 @@ fn crossed_fraction(s: &FieldStatistics) -> Estimate {
 /// Crossed, trapped, speed and heading spread against the stiffness (log scale) or, with one
 /// stiffness, the torque limit: one series per density.
 fn compliance_plots(outputs: &[Output]) -> Vec<(&'static str, String)> {
-    let mut stiffnesses: Vec<f64> = outputs
-        .iter()
-        .filter_map(|o| Some(o.servos?.stiffness))
-        .collect();
-    stiffnesses.sort_by(f64::total_cmp);
-    stiffnesses.dedup();
-    let by_stiffness = stiffnesses.len() > 1;
-    let x_of = |s: &Servos| {
-        if by_stiffness {
-            Some(s.stiffness.log10())
-        } else {
-            s.torque_limit
-        }
-    };
-    let x_label = if by_stiffness {
-        "servo stiffness k, log10 (N m/rad)"
-    } else {
-        "servo torque limit (N m)"
-    };
+    let across = Across::of(outputs.iter().filter_map(|o| o.servos));
     let fractions: Vec<f64> = outputs
         .first()
         .map(|o| o.points.iter().map(|p| p.area_fraction).collect())
@@ -392,7 +369,7 @@ fn compliance_plots(outputs: &[Output]) -> Vec<(&'static str, String)> {
                 points: outputs
                     .iter()
                     .filter_map(|o| {
-                        let x = x_of(&o.servos?)?;
+                        let x = across.x(&o.servos?)?;
                         let p = o.points.iter().find(|p| p.area_fraction == fraction)?;
                         let e = f(&p.statistics)?;
                         Some((x, e.value, Some((e.low, e.high))))
@@ -404,7 +381,7 @@ fn compliance_plots(outputs: &[Output]) -> Vec<(&'static str, String)> {
             .collect();
         Plot {
             title: title.into(),
-            x_label: x_label.into(),
+            x_label: across.label().into(),
             y_label: y_label.into(),
             layers,
         }

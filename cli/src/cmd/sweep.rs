@@ -129,12 +129,11 @@ impl Point {
         let ensemble = trials::run(plan, &self.label(), journal)?;
         // On a sweep over the servos, each single post's map.
         if let (Some(dir), Some(servos), None) = (out, self.servos, self.gap) {
-            let limit = servos.torque_limit.map_or("none".into(), |l| l.to_string());
             let name = format!(
-                "map_a{}_f{}_k{}_limit{limit}.png",
+                "map_a{}_f{}_{}.png",
                 plan.setup.physics.gait.amplitude,
                 plan.setup.physics.gait.frequency,
-                servos.stiffness
+                physics_args::setting_name(&servos)
             );
             std::fs::create_dir_all(dir.join("maps"))?;
             crate::ensemble_figures::map_png(&ensemble, &plan.setup, &dir.join("maps").join(name))?;
@@ -313,23 +312,22 @@ pub fn finish(
     });
     let mut groups: Vec<Group> = Vec::new();
     for p in &points {
-        let key = (p.amplitude, p.frequency, p.servos);
-        if !groups
-            .iter()
-            .any(|g| (g.amplitude, g.frequency, g.servos) == key)
-        {
-            let at: Vec<(f64, f64)> = points
-                .iter()
-                .filter(|q| (q.amplitude, q.frequency, q.servos) == key)
-                .filter_map(|q| Some((q.gap?, q.theta_70_of(populations.theta)?.value)))
-                .collect();
-            groups.push(Group {
-                amplitude: p.amplitude,
-                frequency: p.frequency,
-                servos: p.servos,
-                fit: InverseGapFit::of(&at),
-            });
+        if groups.iter().any(|g| g.holds(p)) {
+            continue;
         }
+        let mut group = Group {
+            amplitude: p.amplitude,
+            frequency: p.frequency,
+            servos: p.servos,
+            fit: None,
+        };
+        let at: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|q| group.holds(q))
+            .filter_map(|q| Some((q.gap?, q.theta_70_of(populations.theta)?.value)))
+            .collect();
+        group.fit = InverseGapFit::of(&at);
+        groups.push(group);
     }
     let mut gaps: Vec<f64> = points.iter().filter_map(|p| p.gap).collect();
     gaps.sort_by(f64::total_cmp);

@@ -28,11 +28,6 @@ use crate::body::{Gait, Segment};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
 
-/// Solves per step, about the pose the current velocity predicts. (The ideal engine solves a
-/// second time, about the pose the first answer gives; here `keep_momentum` corrects for the
-/// difference instead, at half the cost: `docs/compliance.md`.)
-const PASSES: usize = 1;
-
 /// Gauss-Seidel sweeps over the contact rows.
 const CONTACT_SWEEPS: usize = 30;
 
@@ -96,7 +91,6 @@ struct Scratch {
     held: Vec<Option<f64>>,
     /// The chain where the step ends.
     end: Placed,
-    guess: Vec<f64>,
     /// The joints' angles where the step ends.
     angles: Vec<f64>,
     touches: Vec<Touch>,
@@ -173,49 +167,46 @@ impl CompliantBody {
         sc.targets.clear();
         sc.targets
             .extend((1..=self.joints).map(|j| self.gait.angle_and_rate(j, self.joints, t1)));
-        sc.guess.clone_from(&self.u);
-        for pass in 0..PASSES {
-            self.place_end(&mut sc, dt);
-            self.build_rows(&mut sc, dt);
-            sc.damping.clone_from(&sc.base);
-            // The servos held at their limit start as the last step left them: from step to
-            // step they seldom change.
-            sc.held.resize(self.joints, None);
-            let mut ok = self.solve(&mut sc, dt);
-            // Holds may be let go in the first rounds; after that only taken, until nothing
-            // changes: the held set only grows, so this ends within a round per joint, and no
-            // servo then ends the step past its limit. (Turning a hold round where its spring
-            // has reversed made steps of 1/120 s chatter between the two limits.) Without a
-            // limit only the ground's caps bind, for at most `GROUND_ROUNDS`.
-            let most = match self.servos.torque_limit {
-                Some(_) => RELEASE_ROUNDS + self.joints + GROUND_ROUNDS,
-                None => GROUND_ROUNDS,
-            };
-            for round in 0..most {
-                if !ok || !self.bind_limits(&mut sc, dt, round < RELEASE_ROUNDS) {
-                    break;
-                }
-                ok = self.solve(&mut sc, dt);
+        self.place_end(&mut sc, dt);
+        self.build_rows(&mut sc, dt);
+        sc.damping.clone_from(&sc.base);
+        // The servos held at their limit start as the last step left them: from step to
+        // step they seldom change.
+        sc.held.resize(self.joints, None);
+        let mut ok = self.solve(&mut sc, dt);
+        // Holds may be let go in the first rounds; after that only taken, until nothing
+        // changes: the held set only grows, so this ends within a round per joint, and no
+        // servo then ends the step past its limit. (Turning a hold round where its spring
+        // has reversed made steps of 1/120 s chatter between the two limits.) Without a
+        // limit only the ground's caps bind, for at most `GROUND_ROUNDS`.
+        let most = match self.servos.torque_limit {
+            Some(_) => RELEASE_ROUNDS + self.joints + GROUND_ROUNDS,
+            None => GROUND_ROUNDS,
+        };
+        for round in 0..most {
+            if !ok || !self.bind_limits(&mut sc, dt, round < RELEASE_ROUNDS) {
+                break;
             }
-            if !ok {
-                // Not positive definite: only a non-finite state does this. Let the facade
-                // see it, with no impulses left over from an earlier solve.
-                sc.u.fill(f64::NAN);
-                sc.rs.lambda.clear();
-                sc.rs.lambda.resize(sc.used, 0.0);
-            }
-            if pass + 1 < PASSES {
-                sc.guess.clone_from(&sc.u);
-            }
+            ok = self.solve(&mut sc, dt);
+        }
+        if !ok {
+            // Not positive definite: only a non-finite state does this. Let the facade
+            // see it, with no impulses left over from an earlier solve.
+            sc.u.fill(f64::NAN);
+            sc.rs.lambda.clear();
+            sc.rs.lambda.resize(sc.used, 0.0);
         }
         self.finish(&mut sc, dt);
         self.time = t1;
         self.scratch = sc;
     }
 
-    /// Places the chain where `sc.guess` takes it in `dt`.
+    /// Places the chain where the current velocity takes it in `dt`: the step is solved once,
+    /// about that pose. (The ideal engine solves a second time, about the pose the first
+    /// answer gives; here `keep_momentum` corrects for the difference instead, at half the
+    /// cost: `docs/compliance.md`.)
     fn place_end(&self, sc: &mut Scratch, dt: f64) {
-        let g = &sc.guess;
+        let g = &self.u;
         sc.angles.clear();
         sc.angles
             .extend(self.zeta.iter().zip(&g[3..]).map(|(z, r)| z + r * dt));
