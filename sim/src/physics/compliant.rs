@@ -21,15 +21,13 @@ use super::chain::{Placed, SelfTouch, Sums, self_touches};
 use super::config::{PhysicsConfig, Servos};
 use super::contacts::{ContactSearch, Touch};
 use super::dense::{Dense, Row, RowScratch, solve_rows};
+use super::pgs::RowLaw;
 use super::shape::{Kinematics, perp};
 use super::solver::{Contact, Solver};
 use super::sym3::Sym3;
 use crate::body::{Gait, Segment};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
-
-/// Gauss-Seidel sweeps over the contact rows.
-const CONTACT_SWEEPS: usize = 30;
 
 /// The share of an overlap between segments taken out per step.
 const SELF_RECOVERY: f64 = 0.2;
@@ -249,7 +247,7 @@ impl CompliantBody {
             let r = &mut rows[*used];
             r.g.clear();
             r.g.resize(n, 0.0);
-            r.friction = None;
+            r.law = RowLaw::default();
             *used += 1;
             *used - 1
         };
@@ -258,14 +256,21 @@ impl CompliantBody {
             let (bias, soft) = law(t.separation);
             let row = &mut sc.rows[i];
             sc.end.point_row(t.segment, t.point, t.normal, &mut row.g);
-            (row.bias, row.soft) = (bias, soft);
+            row.law = RowLaw {
+                bias,
+                soft,
+                friction: None,
+            };
             sc.row_of.push(RowOf::Post(c));
             if friction > 0.0 {
                 let j = next(&mut sc.rows, &mut sc.used);
                 let row = &mut sc.rows[j];
                 sc.end
                     .point_row(t.segment, t.point, perp(t.normal), &mut row.g);
-                (row.bias, row.soft, row.friction) = (0.0, 0.0, Some((i, friction)));
+                row.law = RowLaw {
+                    friction: Some((i, friction)),
+                    ..RowLaw::default()
+                };
                 sc.row_of.push(RowOf::Friction(c));
             }
         }
@@ -282,7 +287,11 @@ impl CompliantBody {
             sc.end.point_row(t.front, t.point, t.normal, &mut row.g);
             sc.end
                 .add_point_row(t.back, t.point, t.normal, -1.0, &mut row.g);
-            (row.bias, row.soft) = (bias, soft);
+            row.law = RowLaw {
+                bias,
+                soft,
+                friction: None,
+            };
             sc.row_of.push(RowOf::Body);
         }
     }
@@ -325,13 +334,7 @@ impl CompliantBody {
             return false;
         }
         sc.a.solve(&mut sc.u);
-        solve_rows(
-            &sc.a,
-            &sc.rows[..sc.used],
-            &mut sc.u,
-            CONTACT_SWEEPS,
-            &mut sc.rs,
-        );
+        solve_rows(&sc.a, &sc.rows[..sc.used], &mut sc.u, &mut sc.rs);
         sc.u.iter().all(|x| x.is_finite())
     }
 

@@ -217,18 +217,15 @@ impl PhysicsConfig {
     /// Checks every value against the range the model supports, so that a bad value gets a
     /// message naming it, never a panic. [`super::Simulation::new`] calls this.
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |what: String| Err(SimError::Invalid(what));
-        let within = |name: &str, value: f64, lo: f64, hi: f64, unit: &str| {
-            if value.is_finite() && value >= lo && value <= hi {
-                Ok(())
-            } else {
-                Err(SimError::Invalid(format!(
-                    "{name} must be {lo} to {hi}{unit}, got {value}"
-                )))
-            }
-        };
+        self.validate_robot()?;
+        self.validate_gait_and_integrator()?;
+        self.validate_contacts_and_ground()?;
+        self.validate_posts()
+    }
+
+    /// The robot's sizes, density and joints.
+    fn validate_robot(&self) -> Result<(), SimError> {
         let r = &self.robot;
-        let i = &self.integrator;
         for (name, value) in [
             ("robot.segment_length", r.segment_length),
             ("robot.width", r.width),
@@ -248,9 +245,15 @@ impl PhysicsConfig {
         if r.nose_radius * 2.0 > r.head_length || r.tail_radius * 2.0 > r.tail_length {
             return bad("the nose and tail caps must fit inside the head and tail".into());
         }
+        Ok(())
+    }
+
+    /// The gait, and the integrator's step, servos, contacts and iterations.
+    fn validate_gait_and_integrator(&self) -> Result<(), SimError> {
         within("gait.amplitude", self.gait.amplitude, 0.0, 1.5, " rad")?;
         within("gait.frequency", self.gait.frequency, 0.001, 10.0, " Hz")?;
         within("gait.phase", self.gait.phase, -10.0, 10.0, " rad")?;
+        let i = &self.integrator;
         within("integrator.dt", i.dt, 1e-5, 0.1, " s")?;
         within(
             "integrator.servo_frequency",
@@ -295,6 +298,11 @@ impl PhysicsConfig {
                 return bad(format!("{name} must be 1 to 64, got {n}"));
             }
         }
+        Ok(())
+    }
+
+    /// The post friction, the compliant servos and the ground medium.
+    fn validate_contacts_and_ground(&self) -> Result<(), SimError> {
         within("post_friction", self.post_friction, 0.0, 2.0, "")?;
         let servos = &self.servos;
         within("servos.stiffness", servos.stiffness, 0.001, 1e6, " N m/rad")?;
@@ -315,6 +323,11 @@ impl PhysicsConfig {
             )?,
             Medium::Granular => {}
         }
+        Ok(())
+    }
+
+    /// The post layout: a row's count and gap, a field's size and density, each post.
+    fn validate_posts(&self) -> Result<(), SimError> {
         if let PostLayout::Row { count, gap, .. } = self.posts {
             if !(1..=1000).contains(&count) {
                 return bad(format!("posts.count must be 1 to 1000, got {count}"));
@@ -326,24 +339,6 @@ impl PhysicsConfig {
         {
             return bad(format!("at most 1000 posts, got {}", posts.len()));
         }
-        let count_in = |name: &str, n: usize, hi: usize| {
-            if (1..=hi).contains(&n) {
-                Ok(())
-            } else {
-                Err(SimError::Invalid(format!(
-                    "{name} must be 1 to {hi}, got {n}"
-                )))
-            }
-        };
-        let field_size = |n: usize| {
-            if n <= MAX_FIELD_POSTS {
-                Ok(())
-            } else {
-                Err(SimError::Invalid(format!(
-                    "a field may hold at most {MAX_FIELD_POSTS} posts, this one {n}"
-                )))
-            }
-        };
         match &self.posts {
             PostLayout::Rows(rows) => {
                 count_in("posts.rows", rows.rows, 1000)?;
@@ -410,6 +405,43 @@ impl PhysicsConfig {
             within(&format!("post {k}'s z"), post.centre.y, -100.0, 100.0, " m")?;
         }
         Ok(())
+    }
+}
+
+fn bad(what: String) -> Result<(), SimError> {
+    Err(SimError::Invalid(what))
+}
+
+/// `value` (in `unit`) within `lo..=hi`, or the error that names it.
+fn within(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), SimError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(SimError::Invalid(format!(
+            "{name} must be {lo} to {hi}{unit}, got {value}"
+        )))
+    }
+}
+
+/// A count `n` within `1..=hi`.
+fn count_in(name: &str, n: usize, hi: usize) -> Result<(), SimError> {
+    if (1..=hi).contains(&n) {
+        Ok(())
+    } else {
+        Err(SimError::Invalid(format!(
+            "{name} must be 1 to {hi}, got {n}"
+        )))
+    }
+}
+
+/// A field of `n` posts, at most [`MAX_FIELD_POSTS`].
+fn field_size(n: usize) -> Result<(), SimError> {
+    if n <= MAX_FIELD_POSTS {
+        Ok(())
+    } else {
+        Err(SimError::Invalid(format!(
+            "a field may hold at most {MAX_FIELD_POSTS} posts, this one {n}"
+        )))
     }
 }
 

@@ -1,7 +1,9 @@
 //! The compliant engine's dense algebra: a symmetric positive definite matrix of a few tens of
 //! rows, factored in place (Cholesky) and solved against many right-hand sides, and the
-//! projected Gauss-Seidel solve of contact rows against it. Nothing here allocates once its
-//! buffers have grown to size.
+//! contact rows' Delassus operator against it, for the shared contact solve ([`project`]).
+//! Nothing here allocates once its buffers have grown to size.
+
+use super::pgs::{RowLaw, project};
 
 /// A symmetric positive definite `n x n` matrix, row-major, and after [`Self::factor`] its
 /// lower Cholesky factor in the same storage.
@@ -77,17 +79,9 @@ impl Dense {
 pub(crate) struct Row {
     /// `g`, as long as the generalised velocity.
     pub(crate) g: Vec<f64>,
-    /// Velocity bias: the row solves `g . u + bias + soft * w_ii * lambda = 0` (or more).
-    pub(crate) bias: f64,
-    /// Softness, relative to the row's own inverse mass.
-    pub(crate) soft: f64,
-    /// For a friction row: the index of its normal row and the Coulomb coefficient; its
-    /// impulse then stays within the coefficient times the normal one, of either sign.
-    pub(crate) friction: Option<(usize, f64)>,
+    /// What the row asks of its impulse.
+    pub(crate) law: RowLaw,
 }
-
-/// Rows whose own inverse mass is at most this (per kg) are left out of [`solve_rows`].
-const MIN_INVERSE_MASS: f64 = 1e-6;
 
 /// The working buffers of [`solve_rows`].
 #[derive(Default)]
@@ -98,17 +92,10 @@ pub(crate) struct RowScratch {
     pub(crate) lambda: Vec<f64>,
 }
 
-/// Projected Gauss-Seidel on the `rows` (each normal impulse at least zero, each friction
-/// impulse within its cone) against the factored
-/// `a`, starting from the free velocity `u`: adds the rows' impulses' effect to `u`, and leaves
-/// each row's impulse in `scratch.lambda`.
-pub(crate) fn solve_rows(
-    a: &Dense,
-    rows: &[Row],
-    u: &mut [f64],
-    sweeps: usize,
-    scratch: &mut RowScratch,
-) {
+/// The contact solve ([`project`]) on the `rows` against the factored `a`, starting from the
+/// free velocity `u`: adds the rows' impulses' effect to `u`, and leaves each row's impulse in
+/// `scratch.lambda`.
+pub(crate) fn solve_rows(a: &Dense, rows: &[Row], u: &mut [f64], scratch: &mut RowScratch) {
     let (m, n) = (rows.len(), u.len());
     let RowScratch {
         inv_g,
@@ -131,31 +118,7 @@ pub(crate) fn solve_rows(
     }
     free_v.clear();
     free_v.extend(rows.iter().map(|r| dot(&r.g, u)));
-    lambda.clear();
-    lambda.resize(m, 0.0);
-    for _ in 0..sweeps {
-        for i in 0..m {
-            let mut v = free_v[i] + rows[i].bias;
-            for j in 0..m {
-                v += w[i * m + j] * lambda[j];
-            }
-            let diag = w[i * m + i] * (1.0 + rows[i].soft);
-            // A row that barely moves the system (an inverse mass under 1e-6 per kg, as for
-            // two segments' capsules that overlap along the chain) would take an impulse
-            // without bound: left out.
-            if diag <= MIN_INVERSE_MASS {
-                continue;
-            }
-            let proposed = lambda[i] - (v + rows[i].soft * w[i * m + i] * lambda[i]) / diag;
-            lambda[i] = match rows[i].friction {
-                Some((normal, mu)) => {
-                    let limit = mu * lambda[normal];
-                    proposed.clamp(-limit, limit)
-                }
-                None => proposed.max(0.0),
-            };
-        }
-    }
+    project(w, free_v, |i| rows[i].law, lambda);
     for (j, &l) in lambda.iter().enumerate() {
         for (ui, gi) in u.iter_mut().zip(&inv_g[j * n..(j + 1) * n]) {
             *ui += gi * l;
@@ -219,17 +182,15 @@ mod tests {
         assert!(a.factor());
         let floor = Row {
             g: vec![0.0, 1.0],
-            bias: 0.0,
-            soft: 0.0,
-            friction: None,
+            law: RowLaw::default(),
         };
         let mut scratch = RowScratch::default();
         let mut u = vec![1.0, -1.0];
-        solve_rows(&a, std::slice::from_ref(&floor), &mut u, 10, &mut scratch);
+        solve_rows(&a, std::slice::from_ref(&floor), &mut u, &mut scratch);
         assert!((u[0] - 1.0).abs() < 1e-12 && u[1].abs() < 1e-12, "{u:?}");
         assert!((scratch.lambda[0] - 1.0).abs() < 1e-12);
         let mut away = vec![1.0, 0.5];
-        solve_rows(&a, &[floor], &mut away, 10, &mut scratch);
+        solve_rows(&a, &[floor], &mut away, &mut scratch);
         assert_eq!(away, vec![1.0, 0.5]);
         assert_eq!(scratch.lambda[0], 0.0);
     }

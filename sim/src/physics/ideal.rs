@@ -21,6 +21,7 @@
 
 use super::config::PhysicsConfig;
 use super::contacts::{ContactSearch, Touch};
+use super::pgs::{RowLaw, project};
 use super::shape::{Kinematics, dir, perp, rotate};
 use super::solver::{Contact, Solver};
 use super::sym3::{Sym3, outer};
@@ -42,9 +43,6 @@ struct ContactLaw {
 /// Solves per step: the first about the pose the current velocity predicts, the second about
 /// the pose the first solve's velocity gives.
 const PASSES: usize = 2;
-
-/// Gauss-Seidel sweeps over the contact rows.
-const CONTACT_SWEEPS: usize = 30;
 
 /// The robot as one shape-changing body.
 pub(crate) struct IdealBody {
@@ -305,6 +303,49 @@ impl IdealBody {
         touches: &[Touch],
         dt: f64,
     ) -> Solution {
+        let (a, b) = self.momentum_system(k, damping, dt);
+        let free = a.solve(b);
+        let mut impulses = vec![DVec2::ZERO; touches.len()];
+        if touches.is_empty() {
+            return Solution {
+                qdot: free,
+                impulses,
+            };
+        }
+        let rows = self.contact_rows(k, touches, dt);
+        // Delassus operator W = G A^-1 G^T, and the free velocities.
+        let inv_g: Vec<DVec3> = rows.iter().map(|r| a.solve(r.g)).collect();
+        let m = rows.len();
+        let mut w = vec![0.0; m * m];
+        for i in 0..m {
+            for j in 0..m {
+                w[i * m + j] = rows[i].g.dot(inv_g[j]);
+            }
+        }
+        let free_v: Vec<f64> = rows.iter().map(|r| r.g.dot(free) + r.e).collect();
+        let mut lambda = Vec::new();
+        project(&w, &free_v, |i| rows[i].law, &mut lambda);
+        let mut qdot = free;
+        for (i, row) in rows.iter().enumerate() {
+            qdot += inv_g[i] * lambda[i];
+            let slot = &mut impulses[row.touch];
+            if row.tangent {
+                slot.y = lambda[i];
+            } else {
+                slot.x = lambda[i];
+            }
+        }
+        Solution { qdot, impulses }
+    }
+
+    /// The head's momentum balance over the step, `A qdot = b`, without contacts: the ground's
+    /// damping taken implicitly, the momentum before the step where the segments were.
+    fn momentum_system(
+        &self,
+        k: &Kinematics,
+        damping: &[(DVec2, DVec2)],
+        dt: f64,
+    ) -> (Sym3, DVec3) {
         // A qdot = b, A = sum J^T (M + dt C) J, b = sum J_old^T M v_old - sum J^T (M + dt C) w.
         let mut a_vv = DMat2::ZERO;
         let mut a_vw = DVec2::ZERO;
@@ -335,23 +376,11 @@ impl IdealBody {
         }
         let a = Sym3::new(a_vv, a_vw, a_ww);
         let b = DVec3::new(b_v.x, b_v.y, b_w);
-        let free = a.solve(b);
-        let mut impulses = vec![DVec2::ZERO; touches.len()];
-        if touches.is_empty() {
-            return Solution {
-                qdot: free,
-                impulses,
-            };
-        }
-        // Rows: normal (and, with friction, tangent) per touch. G q + e is the row's velocity.
-        struct Row {
-            g: DVec3,
-            e: f64,
-            bias: f64,
-            soft: f64,
-            touch: usize,
-            tangent: bool,
-        }
+        (a, b)
+    }
+
+    /// The contact rows: a normal (and, with friction, a tangent) row per touch.
+    fn contact_rows(&self, k: &Kinematics, touches: &[Touch], dt: f64) -> Vec<Row> {
         let omega = std::f64::consts::TAU * self.law.frequency;
         let a1 = 2.0 * self.law.damping_ratio + dt * omega;
         let a2 = dt * omega * a1;
@@ -361,74 +390,47 @@ impl IdealBody {
             let arm = t.point - k.centres[0];
             let local_arm = t.point - k.centres[s];
             let shape_velocity = k.velocities[s] + perp(local_arm) * k.spins[s];
-            let mut push = |dirn: DVec2, tangent: bool| {
-                let g = DVec3::new(dirn.x, dirn.y, perp(arm).dot(dirn));
-                let e = dirn.dot(shape_velocity);
-                let (bias, soft) = if tangent {
-                    (0.0, 0.0)
-                } else if t.separation > 0.0 {
-                    // Speculative: may close the gap, not more.
-                    (t.separation / dt, 0.0)
-                } else {
-                    (omega / a1 * t.separation, 1.0 / a2)
-                };
+            let normal_row = rows.len();
+            let mut push = |dirn: DVec2, law: RowLaw, tangent: bool| {
                 rows.push(Row {
-                    g,
-                    e,
-                    bias,
-                    soft,
+                    g: DVec3::new(dirn.x, dirn.y, perp(arm).dot(dirn)),
+                    e: dirn.dot(shape_velocity),
+                    law,
                     touch: c,
                     tangent,
                 });
             };
-            push(t.normal, false);
-            if self.law.friction > 0.0 {
-                push(perp(t.normal), true);
-            }
-        }
-        // Delassus operator W = G A^-1 G^T, and the free velocities.
-        let inv_g: Vec<DVec3> = rows.iter().map(|r| a.solve(r.g)).collect();
-        let m = rows.len();
-        let mut w = vec![0.0; m * m];
-        for i in 0..m {
-            for j in 0..m {
-                w[i * m + j] = rows[i].g.dot(inv_g[j]);
-            }
-        }
-        let free_v: Vec<f64> = rows.iter().map(|r| r.g.dot(free) + r.e).collect();
-        let mut lambda = vec![0.0; m];
-        for _ in 0..CONTACT_SWEEPS {
-            for i in 0..m {
-                let mut v = free_v[i] + rows[i].bias;
-                for j in 0..m {
-                    v += w[i * m + j] * lambda[j];
-                }
-                let diag = w[i * m + i] * (1.0 + rows[i].soft);
-                if diag <= 0.0 {
-                    continue;
-                }
-                let proposed = lambda[i] - (v + rows[i].soft * w[i * m + i] * lambda[i]) / diag;
-                lambda[i] = if rows[i].tangent {
-                    // The normal row is the one before.
-                    let limit = self.law.friction * lambda[i - 1];
-                    proposed.clamp(-limit, limit)
-                } else {
-                    proposed.max(0.0)
-                };
-            }
-        }
-        let mut qdot = free;
-        for (i, row) in rows.iter().enumerate() {
-            qdot += inv_g[i] * lambda[i];
-            let slot = &mut impulses[row.touch];
-            if row.tangent {
-                slot.y = lambda[i];
+            let (bias, soft) = if t.separation > 0.0 {
+                // Speculative: may close the gap, not more.
+                (t.separation / dt, 0.0)
             } else {
-                slot.x = lambda[i];
+                (omega / a1 * t.separation, 1.0 / a2)
+            };
+            let normal = RowLaw {
+                bias,
+                soft,
+                friction: None,
+            };
+            push(t.normal, normal, false);
+            if self.law.friction > 0.0 {
+                let tangent = RowLaw {
+                    friction: Some((normal_row, self.law.friction)),
+                    ..RowLaw::default()
+                };
+                push(perp(t.normal), tangent, true);
             }
         }
-        Solution { qdot, impulses }
+        rows
     }
+}
+
+/// A contact row of the ideal engine: `g . qdot + e` is the row's velocity.
+struct Row {
+    g: DVec3,
+    e: f64,
+    law: RowLaw,
+    touch: usize,
+    tangent: bool,
 }
 
 impl Solver for IdealBody {

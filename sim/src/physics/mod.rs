@@ -1,4 +1,4 @@
-//! Physics: the configuration and its one check, the two engines, and the [`Simulation`]
+//! Physics: the configuration and its one check, the three engines, and the [`Simulation`]
 //! facade that steps whichever the configuration names.
 //!
 //! - [`config`]: [`PhysicsConfig`] (robot, gait, ground, posts, [`Integrator`]) and
@@ -12,6 +12,7 @@
 //! - `compliant`: compliant servos: the ideal engine's coordinates with the joint angles free,
 //!   each sprung toward the gait ([`Servos`]); `chain`: its placed chain, point rows and
 //!   self-contacts; `dense`: its Cholesky solve and contact rows;
+//! - `pgs`: the contact solve the ideal and compliant engines share (projected Gauss-Seidel);
 //! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints.
 
 mod chain;
@@ -21,6 +22,7 @@ mod contacts;
 mod dense;
 mod engine;
 mod ideal;
+mod pgs;
 mod rapier;
 mod shape;
 pub mod simulation;
