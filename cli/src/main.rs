@@ -12,18 +12,12 @@
 
 mod checks;
 mod cmd;
-mod compliance_figures;
-mod ensemble_figures;
-mod ensemble_io;
+mod figures;
 mod journal;
 mod output;
-mod particle_figures;
 mod physics_args;
-mod plot;
 mod progress;
-mod servo_figures;
-mod sweep_figures;
-mod sweep_results;
+mod results;
 mod trials;
 
 use clap::{Parser, Subcommand};
@@ -50,18 +44,20 @@ enum Command {
     /// fractions: the heading's spread per metre against the dilute-limit prediction from a
     /// single post, the collision rate, the fraction trapped and the speed through the field.
     Field(cmd::field::Args),
-    /// The §7 sweeps: theta_70 against the gap for each amplitude and frequency, with the
+    /// Sweeps of the row: theta_70 against the gap for each amplitude and frequency, with the
     /// fit theta_70 = (180/pi) D/d and its 95 % prediction band, D against 2 l sin(zeta_max),
     /// and the collapse of theta_70/zeta_max against omega tau_max,70.
     Sweep(cmd::sweep::Args),
-    /// The particle model (SPEC §8): its map of omega tau over the collision states (eta,
-    /// phi) of one post, with the forbidden region, as JSON, CSV and SVG.
+    /// The particle model of the head-post collision: its map of omega tau over the
+    /// collision states (eta, phi) of one post, with the forbidden region, as JSON, CSV and
+    /// SVG.
     Model(cmd::model::Args),
     /// The particle model against the simulation, head trial by head trial: t0, t_f, omega
     /// tau, the longest contact per phi, and alpha against gamma as the head leaves.
     Compare(cmd::compare::Args),
-    /// Remapping (SPEC §9): a row's head collisions against a single post's, from the
-    /// `ensemble.json` of each (same gait).
+    /// Remapping: which single-post collisions a row's neighbouring posts replace, from a
+    /// row's head collisions against a single post's (the `ensemble.json` of each, same
+    /// gait).
     Remap(cmd::remap::Args),
     /// A tracked run of the real robot beside its start-matched simulation: the measures of
     /// both, the start fit, the sensitivity to the start, and plots of the head paths, the

@@ -2,10 +2,10 @@
 //! its trials kept in a journal as they finish, from which `--resume` continues (see
 //! [`crate::journal`]).
 
-use crate::ensemble_io::write_ensemble;
 use crate::journal::{self, Journal};
 use crate::output::OutputArgs;
 use crate::physics_args::PhysicsArgs;
+use crate::results::ensemble::write_ensemble;
 use crate::trials;
 use anyhow::{Result, ensure};
 use sim::{MapGrid, Plan, Setup, Shard};

@@ -3,8 +3,8 @@
 //! sweep, written like `scatter sweep`.
 
 use crate::cmd::sweep::{self, Results};
-use crate::ensemble_io::{ensemble_from_value, read_json, write_ensemble};
 use crate::output::OutputArgs;
+use crate::results::ensemble::{ensemble_from_value, read_json, write_ensemble};
 use anyhow::{Context as _, Result, bail, ensure};
 use sim::{Ensemble, Setup};
 use std::path::{Path, PathBuf};

@@ -1,15 +1,14 @@
 //! `scatter model`: the particle model's map of `omega tau` over the collision states of one
-//! post (SPEC §8), with the forbidden region, as JSON, CSV and SVG.
+//! post (docs/particle-model.md), with the forbidden region, as JSON, CSV and SVG.
 
 use crate::checks;
-use crate::output::{OutputArgs, emit, write};
-use crate::particle_figures::{POST_COLOURS, map_top, states_plot};
+use crate::figures;
+use crate::figures::particle::map_top;
+use crate::output::{OutputArgs, emit};
 use crate::physics_args::PhysicsArgs;
-use crate::plot::{Layer, Plot};
 use anyhow::Result;
 use sim::model::particle::{Cell, Drive};
 use sim::{Config, Setup};
-use std::fmt::Write as _;
 
 /// The summary's file name.
 const NAME: &str = "model.json";
@@ -70,52 +69,7 @@ pub fn run(args: &Args) -> Result<()> {
         return emit(None, NAME, &summary);
     };
     emit(Some(dir), NAME, &summary)?;
-    let mut csv = String::from("eta_deg,phi_deg,state,omega_tau_rad\n");
-    for row in 0..map.phi_bins {
-        for column in 0..map.eta_bins {
-            let (state, w) = match map.cells[row * map.eta_bins + column] {
-                Cell::Forbidden => ("forbidden", String::new()),
-                Cell::Pinned => ("pinned", String::new()),
-                Cell::Duration(w) => ("allowed", format!("{w:.4}")),
-            };
-            let _ = writeln!(
-                csv,
-                "{:.3},{:.3},{state},{w}",
-                map.eta(column).to_degrees(),
-                map.phi(row).to_degrees()
-            );
-        }
-    }
-    write(dir, "model_map.csv", &csv)?;
     // A coarser copy for the figure keeps the SVG small.
     let coarse = drive.state_map(post_radius, 120, 60);
-    write(
-        dir,
-        "model_map.svg",
-        states_plot(
-            "Particle model: omega tau over collision states (grey: forbidden)",
-            &coarse,
-            map_top(&coarse),
-            &[],
-            true,
-        ),
-    )?;
-    write(
-        dir,
-        "model_max_per_phi.svg",
-        Plot {
-            title: "Longest predicted contact at each impact location".into(),
-            x_label: "impact location phi (degrees, reflected; -90 = leading point)".into(),
-            y_label: "max over eta of omega tau (rad)".into(),
-            layers: vec![Layer::Line {
-                points: (0..map.phi_bins)
-                    .filter_map(|r| Some((map.phi(r).to_degrees(), longest[r]?)))
-                    .collect(),
-                colour: POST_COLOURS[0],
-                dashed: false,
-                label: "particle model".into(),
-            }],
-        }
-        .svg(),
-    )
+    figures::model::write_all(dir, &map, &coarse)
 }

@@ -1,4 +1,4 @@
-//! `scatter sweep`: the §7 sweeps over gap, amplitude and frequency, with fits and plots; with
+//! `scatter sweep`: sweeps of a row over gap, amplitude and frequency, with fits and plots; with
 //! `--out`, each point's trials kept in a journal as they finish, from which `--resume`
 //! continues (see [`crate::journal`]).
 
@@ -6,8 +6,8 @@ use crate::checks;
 use crate::journal::{self, Journal};
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::{self, PhysicsArgs, ServoAxis, servo_label};
-use crate::sweep_results::Group;
-pub use crate::sweep_results::{Populations, Results};
+use crate::results::sweep::Group;
+pub use crate::results::sweep::{Populations, Results};
 use crate::trials;
 use anyhow::{Context as _, Result, ensure};
 use sim::experiment::sweep::{InverseGapFit, Population, SweepPoint};
@@ -75,7 +75,7 @@ pub struct Args {
     #[arg(long)]
     resume: bool,
     /// Which trials theta_70 against the gap, and D, are taken over: all counted trials
-    /// (SPEC §6's theta_q) or only those with a head-post collision.
+    /// (the paper's theta_q) or only those with a head-post collision.
     #[arg(long, value_enum, default_value = "all")]
     theta_population: Trials,
     /// Which trials the collapse's theta_70 is taken over. Head trials by default: the
@@ -136,7 +136,11 @@ impl Point {
                 physics_args::setting_name(&servos)
             );
             std::fs::create_dir_all(dir.join("maps"))?;
-            crate::ensemble_figures::map_png(&ensemble, &plan.setup, &dir.join("maps").join(name))?;
+            crate::figures::ensemble::map_png(
+                &ensemble,
+                &plan.setup,
+                &dir.join("maps").join(name),
+            )?;
         }
         let stats = ensemble.statistics(plan.setup.physics.gait.omega(), plan.seed);
         Ok(SweepPoint {
@@ -288,68 +292,14 @@ pub fn finish(
     populations: Populations,
     out: Option<&Path>,
 ) -> Result<()> {
-    // One order however the points were run or merged: the servos (the base engine first),
-    // frequency, amplitude, then the single post before the gaps.
-    let servo_key = |s: &Option<Servos>| {
-        s.map_or((-1.0, -1.0), |s| {
-            (s.stiffness, s.torque_limit.unwrap_or(f64::MAX))
-        })
-    };
-    points.sort_by(|a, b| {
-        (
-            servo_key(&a.servos),
-            a.frequency,
-            a.amplitude,
-            a.gap.unwrap_or(-1.0),
-        )
-            .partial_cmp(&(
-                servo_key(&b.servos),
-                b.frequency,
-                b.amplitude,
-                b.gap.unwrap_or(-1.0),
-            ))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    let mut groups: Vec<Group> = Vec::new();
-    for p in &points {
-        if groups.iter().any(|g| g.holds(p)) {
-            continue;
-        }
-        let mut group = Group {
-            amplitude: p.amplitude,
-            frequency: p.frequency,
-            servos: p.servos,
-            fit: None,
-        };
-        let at: Vec<(f64, f64)> = points
-            .iter()
-            .filter(|q| group.holds(q))
-            .filter_map(|q| Some((q.gap?, q.theta_70_of(populations.theta)?.value)))
-            .collect();
-        group.fit = InverseGapFit::of(&at);
-        groups.push(group);
-    }
+    sort_points(&mut points);
+    let groups = groups(&points, populations.theta);
     let mut gaps: Vec<f64> = points.iter().filter_map(|p| p.gap).collect();
     gaps.sort_by(f64::total_cmp);
     gaps.dedup();
-    let first_frequency = groups.first().map_or(0.0, |g| g.frequency);
-    let l = segment_length;
     // D against the sweep and the collapse are the base engine's, as the paper's.
-    let d_points: Vec<(f64, f64)> = groups
-        .iter()
-        .filter(|g| g.frequency == first_frequency && g.servos.is_none())
-        .filter_map(|g| Some((2.0 * l * g.amplitude.sin(), g.fit.as_ref()?.d)))
-        .collect();
-    let collapse_points: Vec<(f64, f64)> = points
-        .iter()
-        .filter(|p| p.servos.is_none())
-        .filter_map(|p| {
-            let omega = std::f64::consts::TAU * p.frequency;
-            let tau = p.tau_max_70?.value;
-            let theta = p.theta_70_of(populations.collapse)?.value;
-            (p.amplitude > 0.0).then(|| (omega * tau, theta / p.amplitude))
-        })
-        .collect();
+    let d_points = d_points(&groups, segment_length);
+    let collapse_points = collapse_points(&points, populations.collapse);
     let results = Results {
         schema: "scatter.sweep/1".into(),
         trials_per_point: trials,
@@ -374,7 +324,7 @@ pub fn finish(
     let Some(dir) = out else {
         return Ok(());
     };
-    crate::sweep_figures::write_all(
+    crate::figures::sweep::write_all(
         dir,
         &results,
         &groups,
@@ -383,4 +333,81 @@ pub fn finish(
         &collapse_points,
         populations,
     )
+}
+
+/// One order however the points were run or merged: the servos (the base engine first),
+/// frequency, amplitude, then the single post before the gaps.
+fn sort_points(points: &mut [SweepPoint]) {
+    let servo_key = |s: &Option<Servos>| {
+        s.map_or((-1.0, -1.0), |s| {
+            (s.stiffness, s.torque_limit.unwrap_or(f64::MAX))
+        })
+    };
+    points.sort_by(|a, b| {
+        (
+            servo_key(&a.servos),
+            a.frequency,
+            a.amplitude,
+            a.gap.unwrap_or(-1.0),
+        )
+            .partial_cmp(&(
+                servo_key(&b.servos),
+                b.frequency,
+                b.amplitude,
+                b.gap.unwrap_or(-1.0),
+            ))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+}
+
+/// The points' groups (one gait and servo setting each), each with its fit of theta_70
+/// (over `population`) against the gap.
+fn groups(points: &[SweepPoint], population: Population) -> Vec<Group> {
+    let mut groups: Vec<Group> = Vec::new();
+    for p in points {
+        if groups.iter().any(|g| g.holds(p)) {
+            continue;
+        }
+        let mut group = Group {
+            amplitude: p.amplitude,
+            frequency: p.frequency,
+            servos: p.servos,
+            fit: None,
+        };
+        let at: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|q| group.holds(q))
+            .filter_map(|q| Some((q.gap?, q.theta_70_of(population)?.value)))
+            .collect();
+        group.fit = InverseGapFit::of(&at);
+        groups.push(group);
+    }
+    groups
+}
+
+/// Each base-engine group's fitted D against its lateral sweep `2 l sin(zeta_max)`, at the
+/// first frequency.
+fn d_points(groups: &[Group], segment_length: f64) -> Vec<(f64, f64)> {
+    let first_frequency = groups.first().map_or(0.0, |g| g.frequency);
+    let l = segment_length;
+    groups
+        .iter()
+        .filter(|g| g.frequency == first_frequency && g.servos.is_none())
+        .filter_map(|g| Some((2.0 * l * g.amplitude.sin(), g.fit.as_ref()?.d)))
+        .collect()
+}
+
+/// Each base-engine point's `(omega tau_max,70, theta_70 / zeta_max)`, theta_70 over
+/// `population`.
+fn collapse_points(points: &[SweepPoint], population: Population) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .filter(|p| p.servos.is_none())
+        .filter_map(|p| {
+            let omega = std::f64::consts::TAU * p.frequency;
+            let tau = p.tau_max_70?.value;
+            let theta = p.theta_70_of(population)?.value;
+            (p.amplitude > 0.0).then(|| (omega * tau, theta / p.amplitude))
+        })
+        .collect()
 }

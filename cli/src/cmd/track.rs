@@ -5,11 +5,11 @@
 //! `track.json` (`scatter.track/1`), `track.md` (the table), and the plots `track_paths.svg`,
 //! `track_heading.svg` and `track_force.svg`.
 
-use crate::output::{OutputArgs, emit, write};
-use crate::plot::{Layer, Plot};
+use crate::figures;
+use crate::output::{OutputArgs, emit};
 use anyhow::{Context as _, Result, bail};
 use sim::experiment::matched::Study;
-use sim::experiment::tracked::{TrackedMeasures, TrackedRun};
+use sim::experiment::tracked::TrackedRun;
 use sim::glam::DVec2;
 use sim::io::markers;
 use sim::world::Post;
@@ -116,7 +116,6 @@ pub fn run(args: &Args) -> Result<()> {
         heading: args.initial_heading.map(f64::to_radians),
     };
     let study = Study::run(&config.physics, &tracked, !args.no_sensitivity)?;
-    let sim = study.matched.measures.as_ref().ok();
     let json = serde_json::json!({
         "schema": "scatter.track/1",
         "file": args.file.display().to_string(),
@@ -131,149 +130,5 @@ pub fn run(args: &Args) -> Result<()> {
         return emit(None, "track.json", &json);
     };
     emit(Some(dir), "track.json", &json)?;
-    write(dir, "track.md", table(&study.robot, sim))?;
-    write(dir, "track_paths.svg", paths_plot(&study, &tracked).svg())?;
-    write(
-        dir,
-        "track_heading.svg",
-        heading_plot(&study.robot, sim).svg(),
-    )?;
-    if let Some(force) = &tracked.force {
-        let simulated = study.matched.run.force.as_ref();
-        write(dir, "track_force.svg", force_plot(force, simulated).svg())?;
-    }
-    Ok(())
-}
-
-/// The measures of the robot and the simulation, as a Markdown table.
-pub fn table(robot: &TrackedMeasures, sim: Option<&TrackedMeasures>) -> String {
-    let reading = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.2}"));
-    let simulated = sim.map(TrackedMeasures::readings);
-    let mut out =
-        String::from("| measure | robot | simulation | unit |\n| --- | --- | --- | --- |\n");
-    for (k, (name, unit, value)) in robot.readings().into_iter().enumerate() {
-        let sim = simulated.map_or("–".to_string(), |s| reading(s[k].2));
-        out.push_str(&format!(
-            "| {name} | {} | {sim} | {unit} |\n",
-            reading(value)
-        ));
-    }
-    out.push_str(&format!(
-        "\nContacts from: robot {:?}, simulation {:?}.\n",
-        robot.contact_source,
-        sim.map(|s| s.contact_source)
-    ));
-    out
-}
-
-fn paths_plot(study: &Study, tracked: &TrackedRun) -> Plot {
-    let head = |run: &TrackedRun| -> Vec<(f64, f64)> {
-        run.tracks.markers[0]
-            .iter()
-            .zip(&run.tracks.times)
-            .filter(|(p, t)| p.is_finite() && **t >= study.start.time)
-            // 20 samples a second are plenty for the figure.
-            .step_by(6)
-            .map(|(p, _)| (p.y, p.x))
-            .collect()
-    };
-    let mut layers = vec![
-        Layer::Line {
-            points: head(tracked),
-            colour: "#1f77b4",
-            dashed: false,
-            label: "robot's head".into(),
-        },
-        Layer::Line {
-            points: head(&study.matched.run),
-            colour: "#d62728",
-            dashed: true,
-            label: "simulated head".into(),
-        },
-    ];
-    for post in &tracked.posts {
-        layers.push(Layer::Line {
-            points: (0..=48)
-                .map(|k| {
-                    let a = std::f64::consts::TAU * k as f64 / 48.0;
-                    (
-                        post.centre.y + post.radius * a.sin(),
-                        post.centre.x + post.radius * a.cos(),
-                    )
-                })
-                .collect(),
-            colour: "#333333",
-            dashed: false,
-            label: String::new(),
-        });
-    }
-    Plot {
-        title: "Head paths from the start of motion".into(),
-        x_label: "z along the floor (m)".into(),
-        y_label: "x lateral (m)".into(),
-        layers,
-    }
-}
-
-fn heading_plot(robot: &TrackedMeasures, sim: Option<&TrackedMeasures>) -> Plot {
-    let series = |m: &TrackedMeasures| {
-        m.heading
-            .iter()
-            .map(|&(t, h)| (t, h.to_degrees()))
-            .collect()
-    };
-    let mut layers = vec![Layer::Line {
-        points: series(robot),
-        colour: "#1f77b4",
-        dashed: false,
-        label: "robot".into(),
-    }];
-    if let Some(sim) = sim {
-        layers.push(Layer::Line {
-            points: series(sim),
-            colour: "#d62728",
-            dashed: true,
-            label: "simulation".into(),
-        });
-    }
-    Plot {
-        title: "Heading of travel (over one period)".into(),
-        x_label: "t (s, 0 at the force record's first contact)".into(),
-        y_label: "heading (deg from +z toward +x)".into(),
-        layers,
-    }
-}
-
-fn force_plot(
-    measured: &sim::experiment::tracked::ForceRecord,
-    simulated: Option<&sim::experiment::tracked::ForceRecord>,
-) -> Plot {
-    let series = |f: &sim::experiment::tracked::ForceRecord, every: usize| {
-        f.times
-            .iter()
-            .zip(&f.force)
-            .step_by(every)
-            .map(|(&t, v)| (t, v.length()))
-            .collect()
-    };
-    let mut layers = vec![Layer::Line {
-        points: series(measured, 2),
-        colour: "#1f77b4",
-        dashed: false,
-        label: "measured".into(),
-    }];
-    if let Some(sim) = simulated {
-        layers.push(Layer::Line {
-            points: series(sim, 2),
-            colour: "#d62728",
-            dashed: false,
-            label: "simulated".into(),
-        });
-    }
-    Plot {
-        title: "Force on the post".into(),
-        x_label: "t (s)".into(),
-        y_label: "|F| (N)".into(),
-        layers,
-    }
+    figures::track::write_all(dir, &study, &tracked)
 }

@@ -3,9 +3,9 @@
 //! over the trial too (`servos.csv`, `servo_torques.svg`, `tracking_errors.svg`).
 
 use crate::checks;
+use crate::figures::servo::ServoTrace;
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::PhysicsArgs;
-use crate::servo_figures::ServoTrace;
 use anyhow::Result;
 use sim::glam::DVec2;
 use sim::{Plan, Setup};

@@ -2,8 +2,8 @@
 //! torque and each joint's tracking error against time, as `servos.csv` and the plots
 //! `servo_torques.svg` and `tracking_errors.svg` (one line a joint).
 
+use crate::figures::plot::{Layer, Plot};
 use crate::output::write;
-use crate::plot::{Layer, Plot};
 use anyhow::Result;
 use sim::Simulation;
 use std::fmt::Write as _;

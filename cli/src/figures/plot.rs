@@ -150,8 +150,7 @@ impl Plot {
     /// The plot as an SVG document.
     pub fn svg(&self) -> String {
         let (x0, x1, y0, y1) = self.bounds();
-        let sx = |x: f64| LEFT + (x - x0) / (x1 - x0) * (W - LEFT - RIGHT);
-        let sy = |y: f64| H - BOTTOM - (y - y0) / (y1 - y0) * (H - TOP - BOTTOM);
+        let f = Frame { x0, x1, y0, y1 };
         let mut s = format!(
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
         );
@@ -161,14 +160,28 @@ impl Plot {
             W / 2.0,
             escape(&self.title)
         );
-        // Axes, ticks and grid.
-        let (xs, ys) = (tick_step(x1 - x0), tick_step(y1 - y0));
-        let mut t = (x0 / xs).ceil() * xs;
-        while t <= x1 {
+        self.axes(&mut s, &f);
+        // Cells first, under everything else.
+        self.cells(&mut s, &f);
+        let legend: Vec<(&str, &str, &str)> = self
+            .layers
+            .iter()
+            .filter_map(|layer| draw(&mut s, &f, layer))
+            .collect();
+        write_legend(&mut s, &legend);
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The ticks, grid, frame and axis labels.
+    fn axes(&self, s: &mut String, f: &Frame) {
+        let (xs, ys) = (tick_step(f.x1 - f.x0), tick_step(f.y1 - f.y0));
+        let mut t = (f.x0 / xs).ceil() * xs;
+        while t <= f.x1 {
             let _ = writeln!(
                 s,
                 "<line x1=\"{0:.1}\" y1=\"{1}\" x2=\"{0:.1}\" y2=\"{2}\" stroke=\"#e4e4e4\"/><text x=\"{0:.1}\" y=\"{3}\" text-anchor=\"middle\">{4}</text>",
-                sx(t),
+                f.sx(t),
                 TOP,
                 H - BOTTOM,
                 H - BOTTOM + 16.0,
@@ -176,16 +189,16 @@ impl Plot {
             );
             t += xs;
         }
-        let mut t = (y0 / ys).ceil() * ys;
-        while t <= y1 {
+        let mut t = (f.y0 / ys).ceil() * ys;
+        while t <= f.y1 {
             let _ = writeln!(
                 s,
                 "<line x1=\"{0}\" y1=\"{1:.1}\" x2=\"{2}\" y2=\"{1:.1}\" stroke=\"#e4e4e4\"/><text x=\"{3}\" y=\"{4:.1}\" text-anchor=\"end\">{5}</text>",
                 LEFT,
-                sy(t),
+                f.sy(t),
                 W - RIGHT,
                 LEFT - 6.0,
-                sy(t) + 4.0,
+                f.sy(t) + 4.0,
                 trim(t)
             );
             t += ys;
@@ -209,152 +222,181 @@ impl Plot {
             (TOP + H - BOTTOM) / 2.0,
             escape(&self.y_label)
         );
-        let mut legend = Vec::new();
+    }
+
+    /// The colour cells of every [`Layer::Cells`].
+    fn cells(&self, s: &mut String, f: &Frame) {
         for layer in &self.layers {
             if let Layer::Cells { cells } = layer {
                 for &(a, b, c, d, [r, g, bl]) in cells {
                     let _ = writeln!(
                         s,
                         "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"#{r:02x}{g:02x}{bl:02x}\" shape-rendering=\"crispEdges\"/>",
-                        sx(a),
-                        sy(d),
-                        (sx(b) - sx(a)).abs() + 0.3,
-                        (sy(c) - sy(d)).abs() + 0.3
+                        f.sx(a),
+                        f.sy(d),
+                        (f.sx(b) - f.sx(a)).abs() + 0.3,
+                        (f.sy(c) - f.sy(d)).abs() + 0.3
                     );
                 }
             }
         }
-        for layer in &self.layers {
-            match layer {
-                Layer::Cells { .. } => {}
-                Layer::Band {
-                    points,
-                    colour,
-                    label,
-                } => {
-                    let upper: Vec<String> = points
-                        .iter()
-                        .map(|&(x, _, hi)| format!("{:.1},{:.1}", sx(x), sy(hi)))
-                        .collect();
-                    let lower: Vec<String> = points
-                        .iter()
-                        .rev()
-                        .map(|&(x, lo, _)| format!("{:.1},{:.1}", sx(x), sy(lo)))
-                        .collect();
-                    let _ = writeln!(
-                        s,
-                        "<polygon points=\"{} {}\" fill=\"{colour}\" fill-opacity=\"0.2\" stroke=\"none\"/>",
-                        upper.join(" "),
-                        lower.join(" ")
-                    );
-                    legend.push((label, *colour, "band"));
-                }
-                Layer::Bars {
-                    bars,
-                    colour,
-                    label,
-                } => {
-                    for &(l, r, h) in bars {
-                        let _ = writeln!(
-                            s,
-                            "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{colour}\" fill-opacity=\"0.55\"/>",
-                            sx(l),
-                            sy(h.max(0.0)),
-                            (sx(r) - sx(l)).max(0.5),
-                            (sy(0.0) - sy(h.max(0.0))).max(0.0)
-                        );
-                    }
-                    legend.push((label, *colour, "band"));
-                }
-                Layer::Line {
-                    points,
-                    colour,
-                    dashed,
-                    label,
-                } => {
-                    let path: Vec<String> = points
-                        .iter()
-                        .map(|&(x, y)| format!("{:.1},{:.1}", sx(x), sy(y)))
-                        .collect();
-                    let dash = if *dashed {
-                        " stroke-dasharray=\"6 4\""
-                    } else {
-                        ""
-                    };
-                    let _ = writeln!(
-                        s,
-                        "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash}/>",
-                        path.join(" ")
-                    );
-                    legend.push((label, *colour, "line"));
-                }
-                Layer::Points {
-                    points,
-                    colour,
-                    label,
-                } => {
-                    for &(x, y, e) in points {
-                        if let Some((lo, hi)) = e {
-                            let _ = writeln!(
-                                s,
-                                "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"{colour}\"/>",
-                                sx(x),
-                                sy(lo),
-                                sy(hi)
-                            );
-                        }
-                        let _ = writeln!(
-                            s,
-                            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"{colour}\"/>",
-                            sx(x),
-                            sy(y)
-                        );
-                    }
-                    legend.push((label, *colour, "point"));
-                }
-            }
-        }
-        let shown = legend.iter().filter(|l| !l.0.is_empty()).count();
-        if shown > 0 {
+    }
+}
+
+/// The plot's data ranges, and where a value lands on the canvas.
+struct Frame {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+impl Frame {
+    fn sx(&self, x: f64) -> f64 {
+        LEFT + (x - self.x0) / (self.x1 - self.x0) * (W - LEFT - RIGHT)
+    }
+
+    fn sy(&self, y: f64) -> f64 {
+        H - BOTTOM - (y - self.y0) / (self.y1 - self.y0) * (H - TOP - BOTTOM)
+    }
+}
+
+/// Draws one layer other than cells; returns its legend entry (label, colour, kind).
+fn draw<'a>(
+    s: &mut String,
+    f: &Frame,
+    layer: &'a Layer,
+) -> Option<(&'a str, &'a str, &'static str)> {
+    match layer {
+        Layer::Cells { .. } => None,
+        Layer::Band {
+            points,
+            colour,
+            label,
+        } => {
+            let upper: Vec<String> = points
+                .iter()
+                .map(|&(x, _, hi)| format!("{:.1},{:.1}", f.sx(x), f.sy(hi)))
+                .collect();
+            let lower: Vec<String> = points
+                .iter()
+                .rev()
+                .map(|&(x, lo, _)| format!("{:.1},{:.1}", f.sx(x), f.sy(lo)))
+                .collect();
             let _ = writeln!(
                 s,
-                "<rect x=\"{}\" y=\"{}\" width=\"222\" height=\"{}\" fill=\"white\" fill-opacity=\"0.85\"/>",
-                W - RIGHT - 236.0,
-                TOP + 2.0,
-                16.0 * legend.len() as f64 + 6.0
+                "<polygon points=\"{} {}\" fill=\"{colour}\" fill-opacity=\"0.2\" stroke=\"none\"/>",
+                upper.join(" "),
+                lower.join(" ")
             );
+            Some((label.as_str(), *colour, "band"))
         }
-        for (k, (label, colour, kind)) in legend.iter().enumerate() {
-            if label.is_empty() {
-                continue;
+        Layer::Bars {
+            bars,
+            colour,
+            label,
+        } => {
+            for &(l, r, h) in bars {
+                let _ = writeln!(
+                    s,
+                    "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{colour}\" fill-opacity=\"0.55\"/>",
+                    f.sx(l),
+                    f.sy(h.max(0.0)),
+                    (f.sx(r) - f.sx(l)).max(0.5),
+                    (f.sy(0.0) - f.sy(h.max(0.0))).max(0.0)
+                );
             }
-            let y = TOP + 16.0 + 16.0 * k as f64;
-            let x = W - RIGHT - 230.0;
-            let mark = match *kind {
-                "line" => format!(
-                    "<line x1=\"{x}\" y1=\"{0}\" x2=\"{1}\" y2=\"{0}\" stroke=\"{colour}\" stroke-width=\"2\"/>",
-                    y - 4.0,
-                    x + 18.0
-                ),
-                "point" => format!(
-                    "<circle cx=\"{}\" cy=\"{}\" r=\"3.5\" fill=\"{colour}\"/>",
-                    x + 9.0,
-                    y - 4.0
-                ),
-                _ => format!(
-                    "<rect x=\"{x}\" y=\"{}\" width=\"18\" height=\"8\" fill=\"{colour}\" fill-opacity=\"0.4\"/>",
-                    y - 8.0
-                ),
+            Some((label.as_str(), *colour, "band"))
+        }
+        Layer::Line {
+            points,
+            colour,
+            dashed,
+            label,
+        } => {
+            let path: Vec<String> = points
+                .iter()
+                .map(|&(x, y)| format!("{:.1},{:.1}", f.sx(x), f.sy(y)))
+                .collect();
+            let dash = if *dashed {
+                " stroke-dasharray=\"6 4\""
+            } else {
+                ""
             };
             let _ = writeln!(
                 s,
-                "{mark}<text x=\"{}\" y=\"{y}\">{}</text>",
-                x + 24.0,
-                escape(label)
+                "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash}/>",
+                path.join(" ")
             );
+            Some((label.as_str(), *colour, "line"))
         }
-        s.push_str("</svg>\n");
-        s
+        Layer::Points {
+            points,
+            colour,
+            label,
+        } => {
+            for &(x, y, e) in points {
+                if let Some((lo, hi)) = e {
+                    let _ = writeln!(
+                        s,
+                        "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"{colour}\"/>",
+                        f.sx(x),
+                        f.sy(lo),
+                        f.sy(hi)
+                    );
+                }
+                let _ = writeln!(
+                    s,
+                    "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"{colour}\"/>",
+                    f.sx(x),
+                    f.sy(y)
+                );
+            }
+            Some((label.as_str(), *colour, "point"))
+        }
+    }
+}
+
+/// The legend, top right, of every entry with a label.
+fn write_legend(s: &mut String, legend: &[(&str, &str, &str)]) {
+    let shown = legend.iter().filter(|l| !l.0.is_empty()).count();
+    if shown > 0 {
+        let _ = writeln!(
+            s,
+            "<rect x=\"{}\" y=\"{}\" width=\"222\" height=\"{}\" fill=\"white\" fill-opacity=\"0.85\"/>",
+            W - RIGHT - 236.0,
+            TOP + 2.0,
+            16.0 * legend.len() as f64 + 6.0
+        );
+    }
+    for (k, (label, colour, kind)) in legend.iter().enumerate() {
+        if label.is_empty() {
+            continue;
+        }
+        let y = TOP + 16.0 + 16.0 * k as f64;
+        let x = W - RIGHT - 230.0;
+        let mark = match *kind {
+            "line" => format!(
+                "<line x1=\"{x}\" y1=\"{0}\" x2=\"{1}\" y2=\"{0}\" stroke=\"{colour}\" stroke-width=\"2\"/>",
+                y - 4.0,
+                x + 18.0
+            ),
+            "point" => format!(
+                "<circle cx=\"{}\" cy=\"{}\" r=\"3.5\" fill=\"{colour}\"/>",
+                x + 9.0,
+                y - 4.0
+            ),
+            _ => format!(
+                "<rect x=\"{x}\" y=\"{}\" width=\"18\" height=\"8\" fill=\"{colour}\" fill-opacity=\"0.4\"/>",
+                y - 8.0
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "{mark}<text x=\"{}\" y=\"{y}\">{}</text>",
+            x + 24.0,
+            escape(label)
+        );
     }
 }
 

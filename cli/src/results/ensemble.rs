@@ -1,7 +1,7 @@
 //! An ensemble's files: everything `scatter ensemble` and `scatter merge` write, and the
 //! `scatter.ensemble/1` file (`ensemble.json`) that `compare`, `remap` and `merge` read back.
 
-use crate::ensemble_figures;
+use crate::figures;
 use crate::output::{emit, write};
 use anyhow::{Context as _, Result, ensure};
 use sim::{Ensemble, Setup};
@@ -30,7 +30,7 @@ pub fn write_ensemble(
         return Ok(());
     };
     write(dir, "trials.csv", sim::io::export::trials_csv(ensemble))?;
-    write(dir, "map.csv", ensemble_figures::map_csv(ensemble))?;
+    write(dir, "map.csv", figures::ensemble::map_csv(ensemble))?;
     let file = serde_json::json!({ "schema": SCHEMA, "setup": setup, "ensemble": ensemble });
     write(
         dir,
@@ -40,14 +40,14 @@ pub fn write_ensemble(
     write(
         dir,
         "theta.svg",
-        ensemble_figures::theta_plot(&statistics, &noisy),
+        figures::ensemble::theta_plot(&statistics, &noisy),
     )?;
     write(
         dir,
         "theta_vs_omega_tau.svg",
-        ensemble_figures::omega_tau_plot(ensemble, &statistics, omega),
+        figures::ensemble::omega_tau_plot(ensemble, &statistics, omega),
     )?;
-    ensemble_figures::map_png(ensemble, setup, &dir.join("map.png"))
+    figures::ensemble::map_png(ensemble, setup, &dir.join("map.png"))
 }
 
 /// Reads a `scatter.ensemble/1` file.

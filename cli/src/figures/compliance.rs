@@ -3,10 +3,10 @@
 //! each against the stiffness (log scale) or, with one stiffness, against the torque limit:
 //! `compliance_theta70.svg`, `compliance_tau70.svg` and `compliance_classes.svg`.
 
+use crate::figures::plot::{ErrorPoint, Layer, Plot};
 use crate::output::write;
 use crate::physics_args::{limit_label, limit_text};
-use crate::plot::{ErrorPoint, Layer, Plot};
-use crate::sweep_results::{COLOURS, degrees};
+use crate::results::sweep::{COLOURS, degrees};
 use anyhow::Result;
 use sim::Servos;
 use sim::experiment::sweep::SweepPoint;
@@ -95,7 +95,7 @@ fn series(points: &[SweepPoint], across: Across) -> Vec<(String, Vec<&SweepPoint
     out
 }
 
-/// One figure: `value` of every series against the x axis.
+/// One figure: `value` of every series against the x axis, each series's points joined.
 fn figure(
     points: &[SweepPoint],
     across: Across,
@@ -103,31 +103,47 @@ fn figure(
     y_label: &str,
     value: impl Fn(&SweepPoint) -> Option<(f64, Option<(f64, f64)>)>,
 ) -> String {
-    let layers = series(points, across)
+    let series = series(points, across)
         .into_iter()
-        .enumerate()
-        .flat_map(|(k, (label, members))| {
-            let colour = COLOURS[k % COLOURS.len()];
-            let marks: Vec<ErrorPoint> = members
+        .map(|(label, members)| {
+            let marks = members
                 .iter()
                 .filter_map(|p| {
                     let (y, bar) = value(p)?;
                     Some((x_of(across, p)?, y, bar))
                 })
                 .collect();
-            [
-                Layer::Line {
-                    points: marks.iter().map(|&(x, y, _)| (x, y)).collect(),
-                    colour,
-                    dashed: false,
-                    label: String::new(),
-                },
-                Layer::Points {
-                    points: marks,
-                    colour,
-                    label,
-                },
-            ]
+            (label, marks)
+        })
+        .collect();
+    across_figure(across, title, y_label, series, true)
+}
+
+/// A figure against the servo axis, `scatter sweep`'s and `scatter field`'s alike: a series of
+/// points with error bars for each label, in the series colours, joined by lines if `joined`.
+pub fn across_figure(
+    across: Across,
+    title: &str,
+    y_label: &str,
+    series: Vec<(String, Vec<ErrorPoint>)>,
+    joined: bool,
+) -> String {
+    let layers = series
+        .into_iter()
+        .enumerate()
+        .flat_map(|(k, (label, marks))| {
+            let colour = COLOURS[k % COLOURS.len()];
+            let line = joined.then(|| Layer::Line {
+                points: marks.iter().map(|&(x, y, _)| (x, y)).collect(),
+                colour,
+                dashed: false,
+                label: String::new(),
+            });
+            line.into_iter().chain([Layer::Points {
+                points: marks,
+                colour,
+                label,
+            }])
         })
         .collect();
     Plot {

@@ -1,7 +1,7 @@
 //! What the particle model's subcommands (`model`, `compare`, `remap`) share: their colours,
 //! the state-map figure, plots against the identity line, and small summaries.
 
-use crate::plot::{Cell as PlotCell, Layer, Plot};
+use crate::figures::plot::{Cell as PlotCell, Layer, Plot};
 use sim::model::particle::{Cell, StateMap};
 
 /// Colours for posts counted from the one in front: -2, -1, 0, +1, +2; then others.

@@ -1,7 +1,7 @@
 //! The files of an ensemble the command line draws itself: the map CSV and PNG, and the theta
 //! plots (the trials CSV and the summary come from `sim::io::export`).
 
-use crate::plot::{ErrorPoint, Layer, Plot};
+use crate::figures::plot::{ErrorPoint, Layer, Plot};
 use anyhow::{Context as _, Result};
 use sim::experiment::trial::{Interaction, Setup};
 use sim::io::palette::okabe_ito::SERIES_HEX;
