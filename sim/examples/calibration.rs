@@ -2,7 +2,7 @@
 //! the simulation at the default parameters.
 //!
 //! `cargo run --release -p sim --example calibration [path/to/free_run_markers.csv]`
-//! (default: `../shared/data/free_run_markers.csv`, beside this checkout). The environment
+//! (default: `data/robot/free_run_markers.csv`). The environment
 //! variables `AMPLITUDE` (rad) and `PERP_SCALE` override those parameters.
 
 use sim::PhysicsConfig;
@@ -19,7 +19,7 @@ fn main() {
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../shared/data/free_run_markers.csv"
+            "/../data/robot/free_run_markers.csv"
         )
         .into()
     });

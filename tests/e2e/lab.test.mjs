@@ -428,7 +428,7 @@ test('tracked-run files: a dropped bad file is refused by line, and picked files
   const { browser, page, problems } = await openLab('?view=track');
   try {
     // A marker file cut off mid-row, dropped on the page: refused, naming the file and line.
-    const good = readFileSync(new URL('../../../shared/data/peg_trial_markers.csv', import.meta.url), 'utf8');
+    const good = readFileSync(new URL('../../data/robot/peg_trial_markers.csv', import.meta.url), 'utf8');
     const truncated = good.slice(0, 2000);
     await page.evaluate((text) => {
       const dt = new DataTransfer();
@@ -451,7 +451,7 @@ test('tracked-run files: a dropped bad file is refused by line, and picked files
     await page.waitForTimeout(100);
     await page.mouse.up();
     const chooser = await choosing;
-    const data = new URL('../../../shared/data/', import.meta.url).pathname;
+    const data = new URL('../../data/robot/', import.meta.url).pathname;
     await chooser.setFiles([`${data}peg_trial_markers.csv`, `${data}peg_trial_post_force.csv`]);
     await untilData(page, 'track-theta', 'v !== null', 120_000);
     assert.ok(Math.abs(Number(await canvasData(page, 'track-theta')) - 18.75) < 1);

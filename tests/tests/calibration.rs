@@ -1,9 +1,10 @@
-//! The simulated robot against the real one (SPEC §2, `docs/physics.md`).
+//! The simulated robot against the real one (`docs/physics.md`, "Calibration against the real
+//! robot").
 //!
-//! The real robot's figures were measured from `../shared/data/free_run_markers.csv` with the
-//! same code (`cargo run --release -p sim --example calibration`); the SPEC allows them to be
-//! written here as facts. The simulation's figures are regression-tested at the default
-//! parameters, with the tolerances stated beside each.
+//! The real robot's figures were measured from `data/robot/free_run_markers.csv` with the
+//! same code (`cargo run --release -p sim --example calibration`) and are written here as
+//! facts. The simulation's figures are regression-tested at the default parameters, with the
+//! tolerances stated beside each.
 
 use sim::PhysicsConfig;
 use sim::experiment::free_run::{self, GaitFigures};
@@ -46,7 +47,7 @@ fn the_default_gait_matches_its_calibrated_figures() {
         "amplitude {}",
         f.lateral_amplitude
     );
-    // Low slip (SPEC §1, finding 1): every marker stays within 5 cm of the head's path, and
+    // Low slip (the paper's finding 1): every marker stays within 5 cm of the head's path, and
     // on average the tail is 2.1 cm from it, to 15 %.
     assert!(f.slip_tail_max < 0.05, "tail slip max {}", f.slip_tail_max);
     assert!(
@@ -81,11 +82,10 @@ fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
 fn the_real_run_reads_as_documented() {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/data/free_run_markers.csv"
+        "/../data/robot/free_run_markers.csv"
     );
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| {
-        panic!("{path}: {e}. The real robot's data lives in shared/, beside this checkout.")
-    });
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{path}: {e}. The real robot's data is in data/robot/."));
     let tracks = sim::io::markers::parse(&text).expect("the marker file parses");
     assert_eq!(tracks.markers.len(), 14);
     let f = free_run::measure(&tracks, 7).expect("measurable");

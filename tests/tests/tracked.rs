@@ -1,6 +1,6 @@
 //! Tracked runs (`sim::experiment::tracked`, `matched`): a tracked run made from a simulated
 //! trial's own markers and post force gives back that trial's measures, and the real peg
-//! trial in `../shared/data/` imports and measures as `docs/measurements.md` says.
+//! trial in `data/robot/` imports and measures as `docs/measurements.md` says.
 
 use sim::experiment::matched::{self, Study};
 use sim::experiment::tracked::{self, ContactSource, TrackedRun};
@@ -149,12 +149,10 @@ fn a_start_matched_simulation_of_a_simulated_run_finds_its_start() {
 }
 
 fn peg_trial() -> TrackedRun {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/robot/");
     let read = |name: &str| {
         std::fs::read_to_string(format!("{dir}{name}")).unwrap_or_else(|e| {
-            panic!(
-                "{dir}{name}: {e}. The real robot's data lives in shared/, beside this checkout."
-            )
+            panic!("{dir}{name}: {e}. The real robot's data is in data/robot/.")
         })
     };
     TrackedRun {
