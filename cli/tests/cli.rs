@@ -376,3 +376,40 @@ fn a_compliant_trial_writes_its_servos() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `scatter track` on the real robot's peg trial writes its table in words: where the
+/// contacts came from is said plainly, not in Rust's debug format.
+#[test]
+fn a_tracked_run_says_where_its_contacts_came_from() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/robot/");
+    let out = std::env::temp_dir().join(format!("scatter-track-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let run = scatter(&[
+        "track",
+        &format!("{data}peg_trial_markers.csv"),
+        "--posts",
+        "0.008605,0.497101,0.022225",
+        "--force",
+        &format!("{data}peg_trial_post_force.csv"),
+        "--no-sensitivity",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let table = std::fs::read_to_string(out.join("track.md")).expect("track.md");
+    assert!(
+        table.contains(
+            "Contacts from: robot, the post's force record; simulation, the post's force record."
+        ),
+        "{table}"
+    );
+    assert!(!table.contains("Some("), "{table}");
+    for plot in ["track_paths.svg", "track_heading.svg", "track_force.svg"] {
+        assert!(out.join(plot).exists(), "{plot}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

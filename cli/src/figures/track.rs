@@ -39,10 +39,10 @@ fn table(robot: &TrackedMeasures, sim: Option<&TrackedMeasures>) -> String {
             reading(value)
         ));
     }
+    let simulated = sim.map_or("not simulated", |s| s.contact_source.describe());
     out.push_str(&format!(
-        "\nContacts from: robot {:?}, simulation {:?}.\n",
-        robot.contact_source,
-        sim.map(|s| s.contact_source)
+        "\nContacts from: robot, {}; simulation, {simulated}.\n",
+        robot.contact_source.describe()
     ));
     out
 }

@@ -49,6 +49,16 @@ pub enum ContactSource {
     Proximity,
 }
 
+impl ContactSource {
+    /// What the contacts were found from, in words.
+    pub fn describe(self) -> &'static str {
+        match self {
+            ContactSource::Force => "the post's force record",
+            ContactSource::Proximity => "marker proximity",
+        }
+    }
+}
+
 /// A segment whose markers' line is within this of a post's surface (m), beyond the body's
 /// half width, touches it when there is no force record.
 pub const PROXIMITY: f64 = 0.004;
