@@ -14,11 +14,12 @@
 //! 2. [`body`]: what the snake is ([`body::robot`]) and how it moves its joints
 //!    ([`body::gait`]);
 //! 3. [`world`]: the ground media ([`world::ground`]) and the posts ([`world::posts`]);
-//! 4. [`physics`]: the configuration and its one check, the two engines behind one door, and
+//! 4. [`physics`]: the configuration and its one check, the three engines behind one door, and
 //!    the [`Simulation`] that steps them;
 //! 5. [`experiment`]: measurements, the free run, one trial, the plan of an ensemble, the
 //!    ensemble and its statistics, sweeps;
-//! 6. [`model`]: the particle model (SPEC §8) and remapping (SPEC §9);
+//! 6. [`model`]: the particle model of a head-post collision and remapping
+//!    (`docs/particle-model.md`);
 //! 7. [`io`]: the configuration file, exports, and the tracked-marker reader.
 
 pub mod stats;

@@ -93,9 +93,7 @@ pub fn run(args: &Args) -> Result<()> {
         None => Config::default(),
     };
     if let Some(name) = &args.engine {
-        config.physics.integrator.engine = Engine::from_name(name)
-            .map_err(anyhow::Error::msg)
-            .context("--engine")?;
+        config.physics.integrator.engine = Engine::from_name(name).context("--engine")?;
     }
     if let Some(mu) = args.post_friction {
         config.physics.post_friction = mu;

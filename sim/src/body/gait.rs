@@ -1,4 +1,4 @@
-//! The serpenoid travelling wave that the twelve joint servos follow (SPEC §2).
+//! The serpenoid travelling wave that the twelve joint servos follow (`docs/physics.md`).
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;

@@ -1,4 +1,4 @@
-//! The robophysical snake's geometry and mass (SPEC §2).
+//! The robophysical snake's geometry and mass, the paper's simulated robot (`docs/physics.md`).
 //!
 //! Thirteen rigid segments joined by twelve joints. Each segment is described in its own
 //! frame: the origin at the middle of its span (which is also its centre of mass) and `+x`

@@ -1,5 +1,5 @@
-//! Ensembles of trials (SPEC §6): the probability map, distributions, quantiles with bootstrap
-//! confidence intervals, class fractions, correlations and fits.
+//! Ensembles of trials (`docs/measurements.md`): the probability map, distributions, quantiles
+//! with bootstrap confidence intervals, class fractions, correlations and fits.
 //!
 //! An [`Ensemble`] is incremental and mergeable. Adding a trial touches only what it changes:
 //! the map costs O(pixels the head crossed), and the trial's compact [`Summary`] is kept.

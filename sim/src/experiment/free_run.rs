@@ -124,7 +124,8 @@ pub fn heading_between(tracks: &Tracks, period: f64, t0: f64, t1: f64) -> Option
     Some(libm::atan2(travel.x, travel.y))
 }
 
-/// The start heading that makes an unobstructed run travel along `+z` on average (SPEC §4).
+/// The start heading that makes an unobstructed run travel along `+z` on average: the
+/// calibrated heading every trial starts from.
 ///
 /// The physics is the same under rotation, so a run from heading 0 that travels at angle
 /// `alpha` says the start heading is `-alpha`. The travel direction is measured over periods 2

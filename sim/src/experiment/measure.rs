@@ -1,5 +1,6 @@
-//! Per-trial measurements (SPEC §5) on recorded trajectories: the scattering angle from line
-//! fits through the head path's turning points, contact windows, and the collision state.
+//! Per-trial measurements (`docs/measurements.md`) on recorded trajectories: the scattering
+//! angle from line fits through the head path's turning points, contact windows, and the
+//! collision state.
 //!
 //! Everything here is a pure function of recorded data, so each is tested on trajectories built
 //! with a known answer.
@@ -124,8 +125,8 @@ fn line_direction(points: &[DVec2], dir: DVec2) -> Option<DVec2> {
 }
 
 /// The heading (rad from `+z` toward `+x`) of `path`, from straight lines fitted through its
-/// left and right turning points (SPEC §5), averaged. `rough` is any direction within a few
-/// tens of degrees of the travel, to tell lateral from longitudinal.
+/// left and right turning points, as the paper measures it, averaged. `rough` is any direction
+/// within a few tens of degrees of the travel, to tell lateral from longitudinal.
 ///
 /// Needs at least two turning points on one side; `None` otherwise.
 pub fn heading_from_extrema(path: &[Sample], rough: DVec2) -> Option<f64> {
@@ -159,7 +160,7 @@ pub fn impact_location(contact: DVec2, post: DVec2) -> f64 {
     libm::atan2(d.y, d.x)
 }
 
-/// Reflects a left-side `phi` onto the right about `-pi/2`, for distributions (SPEC §5).
+/// Reflects a left-side `phi` onto the right about `-pi/2`, for distributions, as the paper does.
 /// The right side is `phi` in `[-pi/2, pi/2]`.
 pub fn reflect_phi(phi: f64) -> f64 {
     let phi = wrap(phi);
@@ -184,11 +185,12 @@ pub fn reflect_state(eta: f64, phi: f64) -> (f64, f64) {
     }
 }
 
-/// The angles that say how a head leaves a post (SPEC §8): `alpha`, the direction of the head's
-/// velocity, and `gamma`, the direction of the post's tangent at the contact point, both as
-/// headings (rad from `+z` toward `+x`). `normal` points out of the post at the contact. Of the
-/// two tangent directions, `gamma` is the one the velocity runs along (`t . v >= 0`), so a head
-/// sliding off along the surface has `alpha = gamma`.
+/// The angles that say how a head leaves a post, which the particle model's comparison plots
+/// (`docs/particle-model.md`): `alpha`, the direction of the head's velocity, and `gamma`, the
+/// direction of the post's tangent at the contact point, both as headings (rad from `+z`
+/// toward `+x`). `normal` points out of the post at the contact. Of the two tangent
+/// directions, `gamma` is the one the velocity runs along (`t . v >= 0`), so a head sliding
+/// off along the surface has `alpha = gamma`.
 pub fn leave_angles(velocity: DVec2, normal: DVec2) -> (f64, f64) {
     let mut tangent = normal.perp();
     if tangent.dot(velocity) < 0.0 {

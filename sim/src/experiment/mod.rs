@@ -8,8 +8,9 @@
 //! - [`trial`]: one collision, placed in front of the posts, run and measured;
 //! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
 //! - [`ensemble`]: trials gathered into the probability map and kept summaries, mergeable;
-//! - [`statistics`]: an ensemble's quantiles, classes, histograms and fits (SPEC §6);
-//! - [`sweep`]: fits across gaps, amplitudes and frequencies (SPEC §7);
+//! - [`statistics`]: an ensemble's quantiles, classes, histograms and fits
+//!   (`docs/measurements.md`);
+//! - [`sweep`]: fits across gaps, amplitudes and frequencies (`docs/measurements.md`);
 //! - [`field`]: long runs through a field of posts, their end classes and records;
 //! - [`field_stats`]: field ensembles, the heading's spread, and the dilute-limit prediction;
 //! - [`tracked`]: a tracked run of the real robot, measured as a trial is;
@@ -33,6 +34,6 @@ pub mod trial;
 pub use ensemble::{Ensemble, MapGrid, MergeError, Summary};
 pub use field::{FieldOutcome, FieldRecord, FieldSetup};
 pub use field_stats::{FieldEnsemble, FieldStatistics, SinglePostScattering};
-pub use plan::{Plan, Shard};
+pub use plan::{Plan, Shard, ShardError};
 pub use statistics::{ClassCount, Statistics};
 pub use trial::{Failure, Interaction, Measures, Placement, PlacementBox, Setup, TrialRecord};

@@ -20,6 +20,22 @@ pub struct Shard {
     pub count: u64,
 }
 
+/// Why a shard cannot be had.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// `index` is not below `count`.
+    #[error("a shard is i/n with 0 <= i < n, e.g. 0/4, got {index}/{count}")]
+    OutOfRange {
+        /// The shard's index.
+        index: u64,
+        /// The number of shards.
+        count: u64,
+    },
+    /// The text is not `i/n` with `0 <= i < n`.
+    #[error("expected i/n with 0 <= i < n, e.g. 0/4, got {0:?}")]
+    Unreadable(String),
+}
+
 /// A shard as it is written, before [`Shard::new`] checks it.
 #[derive(Deserialize)]
 struct ShardFields {
@@ -28,9 +44,9 @@ struct ShardFields {
 }
 
 impl TryFrom<ShardFields> for Shard {
-    type Error = String;
+    type Error = ShardError;
 
-    fn try_from(fields: ShardFields) -> Result<Self, String> {
+    fn try_from(fields: ShardFields) -> Result<Self, ShardError> {
         Shard::new(fields.index, fields.count)
     }
 }
@@ -47,19 +63,17 @@ impl Shard {
     pub const WHOLE: Self = Self { index: 0, count: 1 };
 
     /// Shard `index` of `count`, or why there is none.
-    pub fn new(index: u64, count: u64) -> Result<Self, String> {
+    pub fn new(index: u64, count: u64) -> Result<Self, ShardError> {
         if index < count {
             Ok(Self { index, count })
         } else {
-            Err(format!(
-                "a shard is i/n with 0 <= i < n, e.g. 0/4, got {index}/{count}"
-            ))
+            Err(ShardError::OutOfRange { index, count })
         }
     }
 
     /// Reads `i/n`, e.g. `0/4`.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let bad = || format!("expected i/n with 0 <= i < n, e.g. 0/4, got {text:?}");
+    pub fn parse(text: &str) -> Result<Self, ShardError> {
+        let bad = || ShardError::Unreadable(text.to_string());
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (i, n) = (
             i.trim().parse::<u64>().map_err(|_| bad())?,

@@ -1,8 +1,9 @@
-//! What a collision left behind, and its measurement (SPEC §5): a [`Recording`] is the
-//! sampled head path, which segments touched a post when, and when the nose entered and the
-//! tail left the row. A simulated trial records one step by step (`trial.rs`); a tracked run
-//! of the real robot is turned into one from its markers (`tracked.rs`). Both are measured by
-//! the one [`Recording::measure`], so the robot and the simulation are read the same way.
+//! What a collision left behind, and its measurement (`docs/measurements.md`): a
+//! [`Recording`] is the sampled head path, which segments touched a post when, and when the
+//! nose entered and the tail left the row. A simulated trial records one step by step
+//! (`trial.rs`); a tracked run of the real robot is turned into one from its markers
+//! (`tracked.rs`). Both are measured by the one [`Recording::measure`], so the robot and the
+//! simulation are read the same way.
 
 use super::free_run;
 use super::measure::{self, Window};
@@ -25,7 +26,7 @@ pub enum Failure {
     NoHeading,
 }
 
-/// Which parts of the robot touched a post (SPEC §5).
+/// Which parts of the robot touched a post: the trial's interaction class.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Interaction {

@@ -1,6 +1,6 @@
-//! The ensemble's statistics (SPEC §6), computed on demand from the kept [`Summary`]s:
-//! class fractions, quantiles with bootstrap intervals, histograms, correlations and fits, and
-//! the paper's placement-noise model.
+//! The ensemble's statistics (`docs/measurements.md`), computed on demand from the kept
+//! [`Summary`]s: class fractions, quantiles with bootstrap intervals, histograms, correlations
+//! and fits, and the paper's placement-noise model.
 
 use super::ensemble::{Ensemble, Summary};
 use super::measure;
@@ -17,7 +17,7 @@ pub struct ClassCount {
     pub attractive: usize,
 }
 
-/// The ensemble's statistics (SPEC §6). Angles in rad, times in s.
+/// The ensemble's statistics (`docs/measurements.md`). Angles in rad, times in s.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Statistics {
     /// Trials added.
@@ -82,7 +82,7 @@ pub struct Statistics {
 /// standard deviation 2.4 degrees.
 pub const PLACEMENT_NOISE_DEG: (f64, f64) = (0.4, 2.4);
 
-/// The theta histogram with placement noise (SPEC §4): each angle jittered by the placement
+/// The theta histogram with the paper's placement noise: each angle jittered by the placement
 /// error, the whole set resampled `resamples` times (10,000 in the paper), counts averaged.
 pub fn noisy_theta_histogram(
     thetas: &[f64],
@@ -115,7 +115,7 @@ pub fn noisy_theta_histogram(
 }
 
 impl Ensemble {
-    /// The statistics of SPEC §6, with bootstrap intervals from `seed`.
+    /// The ensemble's [`Statistics`], with bootstrap intervals from `seed`.
     pub fn statistics(&self, omega: f64, seed: u64) -> Statistics {
         Statistics::of(self, omega, seed)
     }

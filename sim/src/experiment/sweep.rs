@@ -1,6 +1,6 @@
-//! Sweeps (SPEC §7): theta_70 against the gap `d` with the fit `theta_70 = (180/pi) D/d` and its
-//! 95 % prediction band, `D` against `2 l sin(zeta_max)`, and the collapse of
-//! `theta_70 / zeta_max` against `omega tau_max,70`.
+//! Sweeps (`docs/measurements.md`, "Sweeps"): theta_70 against the gap `d` with the fit
+//! `theta_70 = (180/pi) D/d` and its 95 % prediction band, `D` against `2 l sin(zeta_max)`, and
+//! the collapse of `theta_70 / zeta_max` against `omega tau_max,70`.
 //!
 //! This module holds the statistics; running the ensembles is the caller's (the CLI runs them
 //! on every core).
@@ -43,7 +43,7 @@ pub struct SweepPoint {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Population {
-    /// Every counted trial (SPEC §6's theta_q).
+    /// Every counted trial, as the paper's theta_q (a percentile of |theta|) counts them.
     #[default]
     All,
     /// Only trials with a head-post collision, as the paper's tau_max,70 panel counts them.

@@ -1,5 +1,5 @@
-//! One trial (SPEC §4–5): place the head in the box in front of the posts, run until the tail
-//! has passed the row and three more undulations, and measure the collision.
+//! One trial (`docs/measurements.md`): place the head in the box in front of the posts, run
+//! until the tail has passed the row and three more undulations, and measure the collision.
 //!
 //! A [`Setup`] holds what a configuration's free run says (the calibrated start heading, the
 //! placement box, the free head speed); it is computed once and shared by every trial of the

@@ -55,7 +55,7 @@ pub fn trials_csv(ensemble: &Ensemble) -> String {
     out
 }
 
-/// The summary JSON (`"schema": "scatter.summary/1"`, documented in the README) of an
+/// The summary JSON (`"schema": "scatter.summary/1"`, documented in docs/cli.md) of an
 /// ensemble: the set-up, the seed, the statistics with bootstrap intervals, the theta histogram
 /// with the paper's placement noise over `noise_resamples` resamples, the map's colour-scale top
 /// and the fingerprint.

@@ -1,4 +1,4 @@
-//! Reads a tracked run of the real robot (SPEC §2, the format of `data/README.md`): the marker
+//! Reads a tracked run of the real robot (the format of `data/robot/README.md`): the marker
 //! file `t_s,m0_x_m,m0_z_m,...` with empty cells where a marker was not seen, the post-force
 //! record `t_s,fx_N,fz_N`, and a list of posts `x_m,z_m,r_m`.
 //!

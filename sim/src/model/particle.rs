@@ -1,4 +1,4 @@
-//! The self-propelled particle model of a head-post collision (SPEC §8).
+//! The self-propelled particle model of a head-post collision (`docs/particle-model.md`).
 //!
 //! The head is a disc as wide as the body, driven at the velocity of its own unobstructed
 //! path. Touching a post, it slides frictionlessly along the surface with the drive's

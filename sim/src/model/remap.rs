@@ -1,4 +1,4 @@
-//! Why rows broaden the scattering distribution: remapping (SPEC §9).
+//! Why rows broaden the scattering distribution: remapping (`docs/particle-model.md`).
 //!
 //! A head collision in a row is still a single-post collision: for each row state `(eta,
 //! phi)` the nearest single-post state lasts as long ([`match_states`]). What a row changes
@@ -179,7 +179,7 @@ pub fn remap(single: &[Summary], tiled: &[TiledStart]) -> Vec<Remapped> {
         .collect()
 }
 
-/// Remaps a row's ensemble onto a single post's (both at the same gait), SPEC §9. `posts`
+/// Remaps a row's ensemble onto a single post's (both at the same gait). `posts`
 /// and `pitch` are the row's; the tiling uses as many shifts as cover `single_width`, the
 /// single-post box's width.
 pub fn report(

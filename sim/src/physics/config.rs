@@ -86,17 +86,20 @@ impl Engine {
     }
 
     /// The engine called `name` (the old `ideal_servos` included), or why there is none.
-    pub fn from_name(name: &str) -> Result<Self, String> {
+    pub fn from_name(name: &str) -> Result<Self, UnknownEngine> {
         match name {
             "ideal" | "ideal_servos" => Ok(Engine::Ideal),
             "compliant" => Ok(Engine::Compliant),
             "rapier" => Ok(Engine::Rapier),
-            other => Err(format!(
-                "the engine is ideal, compliant or rapier, got {other:?}"
-            )),
+            other => Err(UnknownEngine(other.to_string())),
         }
     }
 }
+
+/// A name that is no engine's, from [`Engine::from_name`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the engine is ideal, compliant or rapier, got {0:?}")]
+pub struct UnknownEngine(pub String);
 
 /// The joint servos of the compliant engine ([`Engine::Compliant`]). Each joint's torque pulls
 /// its angle toward the gait's, `tau = k (zeta* - zeta) + c (zetadot* - zetadot)`, capped at

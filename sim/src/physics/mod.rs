@@ -29,6 +29,6 @@ pub mod simulation;
 mod solver;
 mod sym3;
 
-pub use config::{Engine, Integrator, PhysicsConfig, Servos, SimError, StartPose};
+pub use config::{Engine, Integrator, PhysicsConfig, Servos, SimError, StartPose, UnknownEngine};
 pub use simulation::{Simulation, Tracking};
 pub use solver::Contact;

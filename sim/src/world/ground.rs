@@ -1,4 +1,4 @@
-//! The ground: three dissipative media behind one interface (SPEC §2).
+//! The ground: the paper's three dissipative media behind one interface (`docs/physics.md`).
 //!
 //! Each medium gives, for a segment moving with velocity `v` in its own frame (`x` along the
 //! rolling direction, `y` along the axle), a force opposing each component of the motion.
@@ -31,7 +31,7 @@ pub const VISCOUS_REFERENCE_SPEED: f64 = 0.06;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Medium {
-    /// Passive wheels on a hard floor: the measured law of SPEC §2.
+    /// Passive wheels on a hard floor: the friction law the paper measured on a wheeled segment.
     Wheels {
         /// Scale on `F_perp`. The paper used 1.2 to match its experiment; so does this default.
         perp_scale: f64,

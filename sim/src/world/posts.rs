@@ -1,4 +1,5 @@
-//! A post the robot collides with (SPEC §3): a rigid, immovable vertical cylinder.
+//! A post the robot collides with: a rigid, immovable vertical cylinder, as in the paper's
+//! arena (`docs/physics.md`, "Posts and contact").
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
