@@ -24,11 +24,19 @@ ensure_wasm_target() {
   fi
 }
 
+# `cargo install` builds a tool in its own release profile; trunk's asks for fat LTO and one
+# codegen unit, which on two cores takes most of the install's time and buys a dev tool nothing.
+# These settings (a config's, so they override the package's manifest) keep opt-level 3.
+quick_install() {
+  CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo install "$@"
+}
+
 ensure_trunk() {
   if [ "$(trunk --version 2>/dev/null || true)" != "trunk $TRUNK_VERSION" ]; then
-    say "installing trunk $TRUNK_VERSION (about 9 minutes)"
-    # trunk 0.22 needs a newer rustc than this toolchain.
-    cargo install --locked trunk --version "$TRUNK_VERSION"
+    say "installing trunk $TRUNK_VERSION (about 4 minutes)"
+    # trunk 0.22 needs a newer rustc than this toolchain. Without the default `update_check`
+    # feature: trunk never downloads (Trunk.toml says offline), nor asks for a newer version.
+    quick_install --locked trunk --version "$TRUNK_VERSION" --no-default-features --features rustls
   fi
 }
 
@@ -42,24 +50,58 @@ ensure_wasm_bindgen() {
   if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $want" ]; then
     say "installing wasm-bindgen-cli $want (about 4 minutes)"
     # Not --locked: one of its locked dependencies is missing from the registry.
-    cargo install wasm-bindgen-cli --version "$want"
+    quick_install wasm-bindgen-cli --version "$want"
+  fi
+}
+
+# Debian's packages the checks need, each named by a command it brings: chromium and
+# chromedriver (the browser tests), slurmctld and munged (the cluster test), node and npm (the
+# e2e driver). One apt-get for all that are missing.
+DEBIAN_PACKAGES=(chromium:chromium chromium-driver:chromedriver slurm-wlm:slurmctld
+  munge:munged nodejs:node npm:npm)
+
+missing_debian_packages() {
+  local entry
+  for entry in "${DEBIAN_PACKAGES[@]}"; do
+    command -v "${entry#*:}" >/dev/null || printf '%s\n' "${entry%%:*}"
+  done
+}
+
+ensure_debian_packages() {
+  local missing
+  missing="$(missing_debian_packages | tr '\n' ' ')"
+  if [ -n "${missing// /}" ]; then
+    say "installing Debian's $missing"
+    as_root apt-get update -qq
+    # shellcheck disable=SC2086
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
+  fi
+}
+
+# ensure_debian_packages in the background, its output in $1: apt waits on the network and the
+# disk while cargo builds on the cores. wait_debian_packages waits for it and fails as it did.
+start_debian_packages() {
+  debian_log="$1"
+  ensure_debian_packages >"$debian_log" 2>&1 &
+  debian_pid=$!
+}
+
+wait_debian_packages() {
+  if [ -n "${debian_pid:-}" ]; then
+    if ! wait "$debian_pid"; then
+      cat "$debian_log" >&2
+      echo "installing Debian's packages failed" >&2
+      return 1
+    fi
+    debian_pid=""
   fi
 }
 
 ensure_chromium() {
-  if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
-    say "installing Debian's chromium and chromium-driver"
-    as_root apt-get update -qq
-    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver
-  fi
+  ensure_debian_packages
 }
 
 ensure_node_packages() {
-  if ! command -v npm >/dev/null; then
-    say "installing Debian's nodejs and npm"
-    as_root apt-get update -qq
-    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm
-  fi
   local want have
   want="$(node -p "require('$ROOT/tests/e2e/package.json').dependencies['playwright-core']")"
   have="$(node -p "try { require('$ROOT/tests/e2e/node_modules/playwright-core/package.json').version } catch (e) { '' }")"
