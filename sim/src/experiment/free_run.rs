@@ -276,70 +276,20 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
             "the run is shorter than a period".into(),
         ));
     }
-    let samples = 64;
-    let mean_at = |t: f64, window: f64| {
-        (0..samples)
-            .map(|k| {
-                let u = (k as f64 + 0.5) / samples as f64 - 0.5;
-                at(&times, &head, t + window * u)
-            })
-            .sum::<DVec2>()
-            / samples as f64
+    let path = HeadPath {
+        times: &times,
+        head: &head,
+        span: (first, last),
+        dir,
     };
-    // Two passes: the mean path from the rough period gives the precise period, and that
-    // gives the mean path used for everything else.
-    let mut period = rough;
-    let mut inside = Vec::new();
-    let mut ups = Vec::new();
-    for _ in 0..2 {
-        let window = period;
-        inside = times
-            .iter()
-            .zip(&head)
-            .filter(|(t, _)| (first..=last).contains(*t))
-            .map(|(&t, &p)| {
-                let ahead = mean_at(t + window / 32.0, window);
-                let behind = mean_at(t - window / 32.0, window);
-                let tangent = (ahead - behind).normalize_or(dir);
-                (t, tangent.perp_dot(p - mean_at(t, window)))
-            })
-            .collect();
-        ups = upward_crossings(&inside);
-        if ups.len() < 2 {
-            return Err(MeasureError::TooShort(
-                "fewer than two whole oscillations about the mean path".into(),
-            ));
-        }
-        period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
-    }
+    let (period, inside, ups) = path.oscillation(rough)?;
     let steps = ((last - first) / (period / 32.0)).ceil() as usize;
     let mean_path: Vec<DVec2> = (0..=steps)
-        .map(|k| mean_at(first + (last - first) * k as f64 / steps as f64, period))
+        .map(|k| path.mean_at(first + (last - first) * k as f64 / steps as f64, period))
         .collect();
     let length: f64 = mean_path.windows(2).map(|w| w[0].distance(w[1])).sum();
     let speed = length / (last - first);
-
-    // Peak-to-peak lateral excursion about the mean path, per whole cycle.
-    let mut amplitudes = Vec::new();
-    for w in ups.windows(2) {
-        let (t0, t1) = (w[0], w[1]);
-        if t0 < first || t1 > last {
-            continue;
-        }
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for &(_, l) in inside.iter().filter(|(t, _)| (t0..=t1).contains(t)) {
-            lo = lo.min(l);
-            hi = hi.max(l);
-        }
-        if hi > lo {
-            amplitudes.push(hi - lo);
-        }
-    }
-    if amplitudes.is_empty() {
-        return Err(MeasureError::TooShort(
-            "no whole cycle lies inside the averaged path".into(),
-        ));
-    }
+    let mut amplitudes = swings(&ups, &inside, (first, last))?;
 
     let tail = tracks.markers.len() - 1;
     let (slip_mid, _) = slip(&tracks.times, &tracks.markers[0], &tracks.markers[mid], dir);
@@ -365,6 +315,92 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
         slip_tail,
         slip_tail_max,
     })
+}
+
+/// The head's finite samples, the span `(first, last)` (s) over which a whole period's mean
+/// is defined, and the rough direction of travel.
+struct HeadPath<'a> {
+    times: &'a [f64],
+    head: &'a [DVec2],
+    span: (f64, f64),
+    dir: DVec2,
+}
+
+impl HeadPath<'_> {
+    /// The head's mean position over `window` (s) about `t`.
+    fn mean_at(&self, t: f64, window: f64) -> DVec2 {
+        let samples = 64;
+        (0..samples)
+            .map(|k| {
+                let u = (k as f64 + 0.5) / samples as f64 - 0.5;
+                at(self.times, self.head, t + window * u)
+            })
+            .sum::<DVec2>()
+            / samples as f64
+    }
+
+    /// The period, the lateral offset about the mean path at each sample inside the span, and
+    /// the offset's upward crossings. Two passes: the mean path from the `rough` period gives
+    /// the precise period, and that gives the mean path used for everything else.
+    fn oscillation(&self, rough: f64) -> Result<(f64, Vec<(f64, f64)>, Vec<f64>), MeasureError> {
+        let (first, last) = self.span;
+        let mut period = rough;
+        let mut inside = Vec::new();
+        let mut ups = Vec::new();
+        for _ in 0..2 {
+            let window = period;
+            inside = self
+                .times
+                .iter()
+                .zip(self.head)
+                .filter(|(t, _)| (first..=last).contains(*t))
+                .map(|(&t, &p)| {
+                    let ahead = self.mean_at(t + window / 32.0, window);
+                    let behind = self.mean_at(t - window / 32.0, window);
+                    let tangent = (ahead - behind).normalize_or(self.dir);
+                    (t, tangent.perp_dot(p - self.mean_at(t, window)))
+                })
+                .collect();
+            ups = upward_crossings(&inside);
+            if ups.len() < 2 {
+                return Err(MeasureError::TooShort(
+                    "fewer than two whole oscillations about the mean path".into(),
+                ));
+            }
+            period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+        }
+        Ok((period, inside, ups))
+    }
+}
+
+/// The peak-to-peak lateral excursion about the mean path of each whole cycle (between
+/// upward crossings `ups`) inside `(first, last)`.
+fn swings(
+    ups: &[f64],
+    inside: &[(f64, f64)],
+    (first, last): (f64, f64),
+) -> Result<Vec<f64>, MeasureError> {
+    let mut amplitudes = Vec::new();
+    for w in ups.windows(2) {
+        let (t0, t1) = (w[0], w[1]);
+        if t0 < first || t1 > last {
+            continue;
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &(_, l) in inside.iter().filter(|(t, _)| (t0..=t1).contains(t)) {
+            lo = lo.min(l);
+            hi = hi.max(l);
+        }
+        if hi > lo {
+            amplitudes.push(hi - lo);
+        }
+    }
+    if amplitudes.is_empty() {
+        return Err(MeasureError::TooShort(
+            "no whole cycle lies inside the averaged path".into(),
+        ));
+    }
+    Ok(amplitudes)
 }
 
 #[cfg(test)]

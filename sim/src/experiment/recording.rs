@@ -150,41 +150,13 @@ impl Recording {
     /// `t_transit`, the collision state at the longest head contact, and the whip test.
     /// `tracking` is passed through to the result.
     pub fn measure(&self, frame: &Frame, tracking: Option<Tracking>) -> Result<Measures, Failure> {
-        let Recording {
-            times,
-            head_path,
-            head_touch,
-            segment_touch,
-            head_contact,
-            head_force,
-            side_weight,
-            nose_in,
-            tail_out,
-        } = self;
-        let (side_weight, nose_in, tail_out) = (*side_weight, *nose_in, *tail_out);
-        let (dt, period, posts) = (frame.dt, frame.period, frame.posts);
-        let (Some(t_in), Some(t_out)) = (nose_in, tail_out) else {
+        let (Some(t_in), Some(t_out)) = (self.nose_in, self.tail_out) else {
             return Err(Failure::TimedOut);
         };
-
-        // The final heading, from the head's turning points after the tail has passed.
-        let after: Vec<measure::Sample> = times
-            .iter()
-            .zip(head_path)
-            .filter(|(t, _)| **t >= t_out)
-            .map(|(t, p)| (*t, *p))
-            .collect();
-        let tracks = free_run::Tracks {
-            times: after.iter().map(|(t, _)| *t).collect(),
-            markers: vec![after.iter().map(|(_, p)| *p).collect()],
-        };
-        let rough = free_run::heading_between(&tracks, period, t_out, t_out + 3.0 * period)
-            .map(|h| DVec2::new(libm::sin(h), libm::cos(h)))
-            .ok_or(Failure::NoHeading)?;
-        let heading = measure::heading_from_extrema(&after, rough).ok_or(Failure::NoHeading)?;
-        let theta = measure::wrap(heading - frame.free_heading);
-
-        let head_windows = measure::windows(times, head_touch, dt);
+        let theta = measure::wrap(self.final_heading(frame, t_out)? - frame.free_heading);
+        let dt = frame.dt;
+        let (times, segment_touch) = (&self.times, &self.segment_touch);
+        let head_windows = measure::windows(times, &self.head_touch, dt);
         let tau_body: f64 = segment_touch
             .iter()
             .flat_map(|touch| measure::windows(times, touch, dt))
@@ -204,7 +176,55 @@ impl Recording {
         let tau_max = durations.first().copied().unwrap_or(0.0);
         let tau_second = durations.get(1).copied().unwrap_or(0.0);
 
-        // The collision state at the start of the longest head contact.
+        let state = self.collision_state(frame, &head_windows, any_touch);
+        let attractive = state.side != 0 && theta * f64::from(state.side) < 0.0;
+        Ok(Measures {
+            theta,
+            interaction,
+            side: state.side,
+            attractive,
+            head_windows,
+            tau_max,
+            tau_second,
+            tau_body,
+            t_transit: t_out - t_in,
+            phi: state.phi,
+            eta: state.eta,
+            post: state.post,
+            alpha: state.alpha,
+            gamma: state.gamma,
+            unphysical: self.whipped(frame),
+            tracking,
+        })
+    }
+
+    /// The final heading (rad), from the head's turning points after the tail has passed at
+    /// `t_out`.
+    fn final_heading(&self, frame: &Frame, t_out: f64) -> Result<f64, Failure> {
+        let (times, head_path, period) = (&self.times, &self.head_path, frame.period);
+        let after: Vec<measure::Sample> = times
+            .iter()
+            .zip(head_path)
+            .filter(|(t, _)| **t >= t_out)
+            .map(|(t, p)| (*t, *p))
+            .collect();
+        let tracks = free_run::Tracks {
+            times: after.iter().map(|(t, _)| *t).collect(),
+            markers: vec![after.iter().map(|(_, p)| *p).collect()],
+        };
+        let rough = free_run::heading_between(&tracks, period, t_out, t_out + 3.0 * period)
+            .map(|h| DVec2::new(libm::sin(h), libm::cos(h)))
+            .ok_or(Failure::NoHeading)?;
+        let heading = measure::heading_from_extrema(&after, rough).ok_or(Failure::NoHeading)?;
+
+        Ok(heading)
+    }
+
+    /// The collision state at the start of the longest head contact, and how the head left
+    /// at its end; with no head contact, the side the body touched on.
+    fn collision_state(&self, frame: &Frame, head_windows: &[Window], any_touch: bool) -> State {
+        let (times, head_path, head_contact) = (&self.times, &self.head_path, &self.head_contact);
+        let (dt, posts) = (frame.dt, frame.posts);
         let longest = head_windows
             .iter()
             .max_by(|a, b| a.duration().total_cmp(&b.duration()));
@@ -239,36 +259,40 @@ impl Recording {
                 eta = Some(measure::wave_phase(x, xdot, frame.omega));
             }
         } else if any_touch {
-            side = if side_weight >= 0.0 { 1 } else { -1 };
+            side = if self.side_weight >= 0.0 { 1 } else { -1 };
         }
-        let attractive = side != 0 && theta * f64::from(side) < 0.0;
+        State {
+            phi,
+            eta,
+            post,
+            side,
+            alpha,
+            gamma,
+        }
+    }
 
+    /// Whether the head ever moved at twice its top speed past the row with no force on it:
+    /// a whip, which no robot does.
+    fn whipped(&self, frame: &Frame) -> bool {
+        let (times, head_path, head_force, dt) =
+            (&self.times, &self.head_path, &self.head_force, frame.dt);
         // Speeds over 0.1 s, so that a single step's jitter is not read as a whip.
         let lag = ((0.1 / dt).ceil() as usize).max(1);
-        let unphysical = (lag..times.len()).any(|i| {
+        (lag..times.len()).any(|i| {
             head_path[i].y > frame.row_back
                 && distance(head_path[i], head_path[i - lag]) / (lag as f64 * dt)
                     >= 2.0 * frame.max_head_speed
                 && head_force[i - lag..=i].iter().all(|&f| f <= 0.01)
-        });
-
-        Ok(Measures {
-            theta,
-            interaction,
-            side,
-            attractive,
-            head_windows,
-            tau_max,
-            tau_second,
-            tau_body,
-            t_transit: t_out - t_in,
-            phi,
-            eta,
-            post,
-            alpha,
-            gamma,
-            unphysical,
-            tracking,
         })
     }
+}
+
+/// Where and how the longest head contact began and ended.
+struct State {
+    phi: Option<f64>,
+    eta: Option<f64>,
+    post: Option<usize>,
+    side: i8,
+    alpha: Option<f64>,
+    gamma: Option<f64>,
 }

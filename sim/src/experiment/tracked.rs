@@ -142,6 +142,76 @@ pub enum TrackError {
 
 /// Measures `run` for a robot of `robot`'s shape.
 pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, TrackError> {
+    let first_post = fits(run, robot)?;
+    let tracks = filled(&run.tracks)?;
+    let times = &tracks.times;
+    let onset = onset(&tracks);
+    let from_onset = since(&tracks, onset);
+    let gait = free_run::measure(&from_onset, robot.joints / 2 + 1)?;
+    let dt = median_step(times);
+    let touches = touches(run, robot, &tracks);
+
+    // The initial heading, and the run turned into its frame about the first post.
+    let first_touch = (0..times.len())
+        .find(|&i| touches.segment_touch.iter().any(|s| s[i]))
+        .unwrap_or(times.len() - 1);
+    let i_on = times.partition_point(|&t| t < onset);
+    let initial_heading = run
+        .heading
+        .or_else(|| centroid_heading(&tracks, i_on, first_touch))
+        .unwrap_or(gait.heading);
+    let pivot = first_post.centre;
+    // Turning by +initial_heading (counter-clockwise in (x, z)) takes that heading to +z.
+    let turn = |p: DVec2| rotate(p - pivot, initial_heading) + pivot;
+    let posts: Vec<Post> = run
+        .posts
+        .iter()
+        .map(|p| Post {
+            centre: turn(p.centre),
+            radius: p.radius,
+        })
+        .collect();
+    let (row_front, row_back) = row_extent(&posts);
+    let recording = record(
+        run,
+        robot,
+        &tracks,
+        &touches,
+        &turn,
+        &posts,
+        (row_front, row_back),
+    );
+    let settled: Vec<f64> = (i_on..first_touch)
+        .map(|i| recording.head_path[i].x)
+        .collect();
+    let frame = Frame {
+        free_heading: 0.0,
+        dt,
+        period: gait.period,
+        omega: std::f64::consts::TAU / gait.period,
+        posts: &posts,
+        mean_x: settled.iter().sum::<f64>() / settled.len().max(1) as f64,
+        row_back,
+        max_head_speed: f64::INFINITY,
+    };
+    let measures = recording
+        .measure(&frame, None)
+        .map_err(TrackError::Collision)?;
+    Ok(TrackedMeasures {
+        onset,
+        gait,
+        initial_heading,
+        final_heading: initial_heading + measures.theta,
+        contact_source: touches.source,
+        force_threshold: touches.threshold,
+        heading: heading_series(&tracks, gait.period, onset),
+        measures,
+    })
+}
+
+/// The run's first post, once the run fits the robot: a marker for the head, each joint and
+/// the tail, a post, and enough frames.
+fn fits<'a>(run: &'a TrackedRun, robot: &Robot) -> Result<&'a Post, TrackError> {
     let markers = robot.joints + 2;
     if run.tracks.markers.len() != markers {
         return Err(TrackError::Unfit(format!(
@@ -158,13 +228,24 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
     if run.tracks.times.len() < 20 {
         return Err(TrackError::Unfit("fewer than 20 frames".into()));
     }
-    let tracks = filled(&run.tracks)?;
+    Ok(first_post)
+}
+
+/// Which segment touches a post at each frame, and how that was told.
+struct Touches {
+    source: ContactSource,
+    /// The force above which the post is pressed (N), with a force record.
+    threshold: Option<f64>,
+    /// Whether the post is pressed at each frame, with a force record.
+    pressed: Option<Vec<bool>>,
+    /// Per segment (0 the head), whether it touches at each frame.
+    segment_touch: Vec<Vec<bool>>,
+}
+
+/// When anything touches, by the force or by proximity, and which segment.
+fn touches(run: &TrackedRun, robot: &Robot, tracks: &Tracks) -> Touches {
     let times = &tracks.times;
-    let onset = onset(&tracks);
-    let from_onset = since(&tracks, onset);
-    let gait = free_run::measure(&from_onset, robot.joints / 2 + 1)?;
-    let dt = median_step(times);
-    // When anything touches, by the force or by proximity.
+    let markers = robot.joints + 2;
     let gaps: Vec<Vec<f64>> = (0..markers - 1)
         .map(|k| {
             (0..times.len())
@@ -207,34 +288,33 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
                 .collect()
         })
         .collect();
+    Touches {
+        source,
+        threshold,
+        pressed,
+        segment_touch,
+    }
+}
 
-    // The initial heading, and the run turned into its frame about the first post.
-    let first_touch = (0..times.len())
-        .find(|&i| segment_touch.iter().any(|s| s[i]))
-        .unwrap_or(times.len() - 1);
-    let i_on = times.partition_point(|&t| t < onset);
-    let initial_heading = run
-        .heading
-        .or_else(|| centroid_heading(&tracks, i_on, first_touch))
-        .unwrap_or(gait.heading);
-    let pivot = first_post.centre;
-    // Turning by +initial_heading (counter-clockwise in (x, z)) takes that heading to +z.
-    let turn = |p: DVec2| rotate(p - pivot, initial_heading) + pivot;
+/// The run as the trials' measurement reads it, in the frame `turn` takes it to: the head's
+/// path, each segment's touches, the head's contact points and force, nose in and tail out.
+fn record(
+    run: &TrackedRun,
+    robot: &Robot,
+    tracks: &Tracks,
+    touches: &Touches,
+    turn: &dyn Fn(DVec2) -> DVec2,
+    posts: &[Post],
+    (row_front, row_back): (f64, f64),
+) -> Recording {
+    let times = &tracks.times;
+    let markers = robot.joints + 2;
     let head_path: Vec<DVec2> = tracks.markers[0].iter().map(|&p| turn(p)).collect();
-    let posts: Vec<Post> = run
-        .posts
-        .iter()
-        .map(|p| Post {
-            centre: turn(p.centre),
-            radius: p.radius,
-        })
-        .collect();
-    let (row_front, row_back) = row_extent(&posts);
-
+    let pressed = &touches.pressed;
     let mut recording = Recording {
         times: times.clone(),
-        head_touch: segment_touch[0].clone(),
-        segment_touch,
+        head_touch: touches.segment_touch[0].clone(),
+        segment_touch: touches.segment_touch.clone(),
         ..Recording::default()
     };
     for (i, &t) in times.iter().enumerate() {
@@ -248,7 +328,7 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         if recording.tail_out.is_none() && tail.y >= row_back {
             recording.tail_out = Some(t);
         }
-        let (_, point, post) = surface_gap(head, neck, &posts);
+        let (_, point, post) = surface_gap(head, neck, posts);
         let force = pressed.as_ref().map_or(0.0, |_| {
             run.force
                 .as_ref()
@@ -265,38 +345,13 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         for (k, touch) in recording.segment_touch.iter().enumerate() {
             if touch[i] {
                 let (a, b) = (turn(tracks.markers[k][i]), turn(tracks.markers[k + 1][i]));
-                let (_, point, post) = surface_gap(a, b, &posts);
+                let (_, point, post) = surface_gap(a, b, posts);
                 recording.side_weight += (point.x - posts[post].centre.x).signum();
             }
         }
     }
     recording.head_path = head_path;
-    let settled: Vec<f64> = (i_on..first_touch)
-        .map(|i| recording.head_path[i].x)
-        .collect();
-    let frame = Frame {
-        free_heading: 0.0,
-        dt,
-        period: gait.period,
-        omega: std::f64::consts::TAU / gait.period,
-        posts: &posts,
-        mean_x: settled.iter().sum::<f64>() / settled.len().max(1) as f64,
-        row_back,
-        max_head_speed: f64::INFINITY,
-    };
-    let measures = recording
-        .measure(&frame, None)
-        .map_err(TrackError::Collision)?;
-    Ok(TrackedMeasures {
-        onset,
-        gait,
-        initial_heading,
-        final_heading: initial_heading + measures.theta,
-        contact_source: source,
-        force_threshold: threshold,
-        heading: heading_series(&tracks, gait.period, onset),
-        measures,
-    })
+    recording
 }
 
 /// The gap (m) between segment `k` (0 the head) at frame `i` and the nearest post, for the

@@ -13,7 +13,7 @@
 //!   frictionless unless [`PhysicsConfig::post_friction`] says otherwise.
 //!
 
-use super::config::PhysicsConfig;
+use super::config::{Integrator, PhysicsConfig};
 use super::solver::{Contact, Solver};
 use crate::body::Segment;
 use crate::world::{GroundModel, Post};
@@ -46,127 +46,12 @@ impl RapierRobot {
     ) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = Vec2::ZERO;
-        let i = &config.integrator;
-        let params = &mut world.integration_parameters;
-        params.dt = i.dt as Real;
-        params.num_solver_iterations = i.solver_iterations;
-        params.num_internal_pgs_iterations = i.pgs_iterations;
-        // rapier's tolerances (allowed penetration and joint error, prediction distance) scale
-        // with this: the robot's parts are centimetres, not metres.
-        params.length_unit = 0.05;
-        // Recycled contacts keep stale contact points between full updates; the impact
-        // location phi is a measured quantity, so every step gets fresh ones.
-        params.contact_recycling = false;
-        let softness = SpringCoefficients {
-            natural_frequency: i.contact_frequency as Real,
-            damping_ratio: i.contact_damping_ratio as Real,
-        };
-        params.contact_softness = softness;
-        params.static_contact_softness = softness;
-
+        set_parameters(&mut world, &config.integrator);
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
-        let mut segments = Vec::with_capacity(shapes.len());
-        for (k, (shape, (centre, angle))) in shapes.iter().zip(placed).enumerate() {
-            let body = RigidBodyBuilder::dynamic()
-                .pose(Pose::new(vec2(*centre), *angle as Real))
-                .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(
-                    Vec2::ZERO,
-                    shape.mass as Real,
-                    shape.inertia as Real,
-                ));
-            let handle = world.bodies.insert(body);
-            let part = |builder: ColliderBuilder| {
-                builder
-                    .density(0.0)
-                    .friction(1.0)
-                    .restitution(0.0)
-                    .user_data(k as u128)
-            };
-            world.colliders.insert_with_parent(
-                part(
-                    ColliderBuilder::cuboid(
-                        shape.box_half_length as Real,
-                        shape.half_width as Real,
-                    )
-                    .translation(Vec2::new(shape.box_offset as Real, 0.0)),
-                ),
-                handle,
-                &mut world.bodies,
-            );
-            for disc in &shape.discs {
-                world.colliders.insert_with_parent(
-                    part(
-                        ColliderBuilder::ball(disc.radius as Real)
-                            .translation(Vec2::new(disc.offset as Real, 0.0)),
-                    ),
-                    handle,
-                    &mut world.bodies,
-                );
-            }
-            segments.push(handle);
-        }
-
-        let omega_n = std::f64::consts::TAU * i.servo_frequency;
-        let mut servos = Vec::with_capacity(config.robot.joints);
-        for k in 1..shapes.len() {
-            // The joint's coordinate is measured from the start shape: frame 1 is turned by
-            // the start angle, so the joint starts at rest at zero.
-            let zeta0 = config.gait.angle(k, config.robot.joints, 0.0);
-            let mut joint: GenericJoint = RevoluteJointBuilder::new()
-                .local_anchor2(Vec2::new((shapes[k].span / 2.0) as Real, 0.0))
-                .contacts_enabled(false)
-                .motor_model(MotorModel::AccelerationBased)
-                .motor(
-                    0.0,
-                    config.gait.rate(k, config.robot.joints, 0.0) as Real,
-                    (omega_n * omega_n) as Real,
-                    (2.0 * i.servo_damping_ratio * omega_n) as Real,
-                )
-                .build()
-                .into();
-            joint.set_local_frame1(Pose::new(
-                Vec2::new(-(shapes[k - 1].span / 2.0) as Real, 0.0),
-                zeta0 as Real,
-            ));
-            servos.push(
-                world
-                    .impulse_joints
-                    .insert(segments[k - 1], segments[k], joint, true),
-            );
-        }
-
-        let mut wheels = Vec::with_capacity(shapes.len());
-        for &segment in &segments {
-            let joint = GenericJointBuilder::new(JointAxesMask::empty())
-                .contacts_enabled(false)
-                .motor_model(JointAxis::LinX, MotorModel::ForceBased)
-                .motor_model(JointAxis::LinY, MotorModel::ForceBased);
-            wheels.push(
-                world
-                    .impulse_joints
-                    .insert(ground_body, segment, joint, true),
-            );
-        }
-
-        let mut post_colliders = Vec::with_capacity(posts.len());
-        for (k, post) in posts.iter().enumerate() {
-            let body = world
-                .bodies
-                .insert(RigidBodyBuilder::fixed().translation(vec2(post.centre)));
-            post_colliders.push(
-                world.colliders.insert_with_parent(
-                    ColliderBuilder::ball(post.radius as Real)
-                        .friction(config.post_friction as Real)
-                        .friction_combine_rule(CoefficientCombineRule::Min)
-                        .restitution(0.0)
-                        .user_data(POST_TAG | k as u128),
-                    body,
-                    &mut world.bodies,
-                ),
-            );
-        }
-
+        let segments = insert_segments(&mut world, shapes, placed);
+        let servos = insert_servos(&mut world, config, shapes, &segments);
+        let wheels = insert_wheels(&mut world, ground_body, &segments);
+        let post_colliders = insert_posts(&mut world, config, posts);
         Self {
             world,
             segments,
@@ -323,4 +208,157 @@ impl Solver for RapierRobot {
     fn tracks_joints(&self) -> bool {
         true
     }
+}
+
+/// The integrator's step, iterations, tolerances and contact softness.
+fn set_parameters(world: &mut PhysicsWorld, i: &Integrator) {
+    let params = &mut world.integration_parameters;
+    params.dt = i.dt as Real;
+    params.num_solver_iterations = i.solver_iterations;
+    params.num_internal_pgs_iterations = i.pgs_iterations;
+    // rapier's tolerances (allowed penetration and joint error, prediction distance) scale
+    // with this: the robot's parts are centimetres, not metres.
+    params.length_unit = 0.05;
+    // Recycled contacts keep stale contact points between full updates; the impact
+    // location phi is a measured quantity, so every step gets fresh ones.
+    params.contact_recycling = false;
+    let softness = SpringCoefficients {
+        natural_frequency: i.contact_frequency as Real,
+        damping_ratio: i.contact_damping_ratio as Real,
+    };
+    params.contact_softness = softness;
+    params.static_contact_softness = softness;
+}
+
+/// Each segment as a dynamic body at its place, with its box and discs as colliders.
+fn insert_segments(
+    world: &mut PhysicsWorld,
+    shapes: &[Segment],
+    placed: &[(DVec2, f64)],
+) -> Vec<RigidBodyHandle> {
+    let mut segments = Vec::with_capacity(shapes.len());
+    for (k, (shape, (centre, angle))) in shapes.iter().zip(placed).enumerate() {
+        let body = RigidBodyBuilder::dynamic()
+            .pose(Pose::new(vec2(*centre), *angle as Real))
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                Vec2::ZERO,
+                shape.mass as Real,
+                shape.inertia as Real,
+            ));
+        let handle = world.bodies.insert(body);
+        let part = |builder: ColliderBuilder| {
+            builder
+                .density(0.0)
+                .friction(1.0)
+                .restitution(0.0)
+                .user_data(k as u128)
+        };
+        world.colliders.insert_with_parent(
+            part(
+                ColliderBuilder::cuboid(shape.box_half_length as Real, shape.half_width as Real)
+                    .translation(Vec2::new(shape.box_offset as Real, 0.0)),
+            ),
+            handle,
+            &mut world.bodies,
+        );
+        for disc in &shape.discs {
+            world.colliders.insert_with_parent(
+                part(
+                    ColliderBuilder::ball(disc.radius as Real)
+                        .translation(Vec2::new(disc.offset as Real, 0.0)),
+                ),
+                handle,
+                &mut world.bodies,
+            );
+        }
+        segments.push(handle);
+    }
+    segments
+}
+
+/// The twelve servos: a revolute joint between neighbours, its motor driven toward the gait.
+fn insert_servos(
+    world: &mut PhysicsWorld,
+    config: &PhysicsConfig,
+    shapes: &[Segment],
+    segments: &[RigidBodyHandle],
+) -> Vec<ImpulseJointHandle> {
+    let i = &config.integrator;
+    let omega_n = std::f64::consts::TAU * i.servo_frequency;
+    let mut servos = Vec::with_capacity(config.robot.joints);
+    for k in 1..shapes.len() {
+        // The joint's coordinate is measured from the start shape: frame 1 is turned by
+        // the start angle, so the joint starts at rest at zero.
+        let zeta0 = config.gait.angle(k, config.robot.joints, 0.0);
+        let mut joint: GenericJoint = RevoluteJointBuilder::new()
+            .local_anchor2(Vec2::new((shapes[k].span / 2.0) as Real, 0.0))
+            .contacts_enabled(false)
+            .motor_model(MotorModel::AccelerationBased)
+            .motor(
+                0.0,
+                config.gait.rate(k, config.robot.joints, 0.0) as Real,
+                (omega_n * omega_n) as Real,
+                (2.0 * i.servo_damping_ratio * omega_n) as Real,
+            )
+            .build()
+            .into();
+        joint.set_local_frame1(Pose::new(
+            Vec2::new(-(shapes[k - 1].span / 2.0) as Real, 0.0),
+            zeta0 as Real,
+        ));
+        servos.push(
+            world
+                .impulse_joints
+                .insert(segments[k - 1], segments[k], joint, true),
+        );
+    }
+    servos
+}
+
+/// A wheel per segment: a free joint to the ground whose linear motors carry the ground law.
+fn insert_wheels(
+    world: &mut PhysicsWorld,
+    ground_body: RigidBodyHandle,
+    segments: &[RigidBodyHandle],
+) -> Vec<ImpulseJointHandle> {
+    let mut wheels = Vec::with_capacity(segments.len());
+    for &segment in segments {
+        let joint = GenericJointBuilder::new(JointAxesMask::empty())
+            .contacts_enabled(false)
+            .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+            .motor_model(JointAxis::LinY, MotorModel::ForceBased);
+        wheels.push(
+            world
+                .impulse_joints
+                .insert(ground_body, segment, joint, true),
+        );
+    }
+    wheels
+}
+
+/// Each post as a fixed body with a ball collider.
+fn insert_posts(
+    world: &mut PhysicsWorld,
+    config: &PhysicsConfig,
+    posts: &[Post],
+) -> Vec<ColliderHandle> {
+    let mut post_colliders = Vec::with_capacity(posts.len());
+    for (k, post) in posts.iter().enumerate() {
+        let body = world
+            .bodies
+            .insert(RigidBodyBuilder::fixed().translation(vec2(post.centre)));
+        post_colliders.push(
+            world.colliders.insert_with_parent(
+                ColliderBuilder::ball(post.radius as Real)
+                    .friction(config.post_friction as Real)
+                    .friction_combine_rule(CoefficientCombineRule::Min)
+                    .restitution(0.0)
+                    .user_data(POST_TAG | k as u128),
+                body,
+                &mut world.bodies,
+            ),
+        );
+    }
+    post_colliders
 }
