@@ -10,12 +10,15 @@ use sim::model::particle::{Contact, Pair, StateMap};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// A head trial the model predicts a contact for, with that contact.
+pub type Both<'a> = (&'a Pair, Contact);
+
 /// The particle model against an ensemble's head trials, with what the figures need.
 pub struct Comparison<'a> {
     /// Every head trial, simulated and (where the model has one) predicted.
     pub pairs: &'a [Pair],
     /// The head trials the model predicts a contact for, with that contact.
-    pub both: &'a [(&'a Pair, Contact)],
+    pub both: &'a [Both<'a>],
     /// `(simulated, predicted)` omega tau of the contacts both finish.
     pub finished: &'a [(f64, f64)],
     /// The model's map of omega tau over the collision states.
@@ -29,7 +32,7 @@ pub struct Comparison<'a> {
 /// Writes every file of the comparison into `dir`.
 pub fn write_all(dir: &Path, c: &Comparison) -> Result<()> {
     write(dir, "compare.csv", csv(c.pairs, c.omega))?;
-    let pairs = |get: &dyn Fn(&(&Pair, Contact)) -> Option<(f64, f64)>| -> Vec<(f64, f64)> {
+    let pairs = |get: &dyn Fn(&Both) -> Option<(f64, f64)>| -> Vec<(f64, f64)> {
         c.both.iter().filter_map(get).collect()
     };
     write(
