@@ -282,7 +282,11 @@ pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError>
         span: (first, last),
         dir,
     };
-    let (period, inside, ups) = path.oscillation(rough)?;
+    let Oscillation {
+        period,
+        inside,
+        ups,
+    } = path.oscillation(rough)?;
     let steps = ((last - first) / (period / 32.0)).ceil() as usize;
     let mean_path: Vec<DVec2> = (0..=steps)
         .map(|k| path.mean_at(first + (last - first) * k as f64 / steps as f64, period))
@@ -342,7 +346,7 @@ impl HeadPath<'_> {
     /// The period, the lateral offset about the mean path at each sample inside the span, and
     /// the offset's upward crossings. Two passes: the mean path from the `rough` period gives
     /// the precise period, and that gives the mean path used for everything else.
-    fn oscillation(&self, rough: f64) -> Result<(f64, Vec<(f64, f64)>, Vec<f64>), MeasureError> {
+    fn oscillation(&self, rough: f64) -> Result<Oscillation, MeasureError> {
         let (first, last) = self.span;
         let mut period = rough;
         let mut inside = Vec::new();
@@ -369,8 +373,22 @@ impl HeadPath<'_> {
             }
             period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
         }
-        Ok((period, inside, ups))
+        Ok(Oscillation {
+            period,
+            inside,
+            ups,
+        })
     }
+}
+
+/// The head's lateral oscillation about its mean path.
+struct Oscillation {
+    /// The period (s).
+    period: f64,
+    /// `(t, lateral offset)` at each sample inside the span (s, m).
+    inside: Vec<(f64, f64)>,
+    /// The offset's upward crossings (s).
+    ups: Vec<f64>,
 }
 
 /// The peak-to-peak lateral excursion about the mean path of each whole cycle (between
