@@ -117,7 +117,7 @@ const STEPS: [Step; 7] = [
             radius_min: 0.0225,
             radius_max: 0.0225,
             min_gap: 0.0,
-            width: crate::field_setup::WIDTH,
+            width: crate::setup::field::WIDTH,
             depth: 1.5,
             seed: 1,
         }),

@@ -16,8 +16,11 @@ fn every_results_chart_saves_its_numbers_as_csv() {
         trials: 10,
         ..sim::Config::default()
     };
-    let query = format!("{}&view=results&run", app::link::to_query(&config, false));
-    let mut startup = app::link::from_query(&query);
+    let query = format!(
+        "{}&view=results&run",
+        app::host::link::to_query(&config, false)
+    );
+    let mut startup = app::host::link::from_query(&query);
     let saved: Saved = Rc::default();
     let files = Rc::clone(&saved);
     startup.save = Some(Box::new(move |name: &str, bytes: &[u8], mime: &str| {

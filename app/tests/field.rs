@@ -25,8 +25,8 @@ fn a_field_link_runs_the_reference_then_the_field_and_saves_the_spread() {
         depth: 0.6,
         seed: 2,
     });
-    let query = format!("{}&run", app::link::to_query(&config, false));
-    let mut startup = app::link::from_query(&query);
+    let query = format!("{}&run", app::host::link::to_query(&config, false));
+    let mut startup = app::host::link::from_query(&query);
     let saved: Rc<RefCell<Vec<(String, String)>>> = Rc::default();
     let files = Rc::clone(&saved);
     startup.save = Some(Box::new(move |name: &str, bytes: &[u8], _mime: &str| {

@@ -111,7 +111,7 @@ fn a_set_up_survives_its_link() {
         address.starts_with(&query) && address.contains("view=results"),
         "{address}"
     );
-    let mut reopened = lab(app::link::from_query(&address));
+    let mut reopened = lab(app::host::link::from_query(&address));
     reopened.step();
     assert_eq!(app(&reopened).config(), app(&harness).config());
     reopened.get_by_label_contains("Run an ensemble: its distributions build up here");
@@ -125,7 +125,9 @@ fn a_set_up_survives_its_link() {
 
 #[test]
 fn a_bad_link_is_a_message_and_the_lab_still_runs() {
-    let mut harness = lab(app::link::from_query("?config=%7B%22trials%22%3A0%7D&run"));
+    let mut harness = lab(app::host::link::from_query(
+        "?config=%7B%22trials%22%3A0%7D&run",
+    ));
     harness.step();
     harness.get_by_label_contains("The link's set-up was not used: trials must be");
     // The refused set-up did not run, and the remembered one is there instead.
@@ -140,7 +142,7 @@ fn a_bad_link_is_a_message_and_the_lab_still_runs() {
 #[test]
 fn a_large_amplitude_warns_that_the_ideal_body_passes_through_itself() {
     let warning = "the body curls into itself";
-    let mut calm = lab(app::link::from_query(
+    let mut calm = lab(app::host::link::from_query(
         "?config=%7B%22physics%22%3A%7B%22gait%22%3A%7B%22amplitude%22%3A0.9%7D%7D%7D",
     ));
     calm.step();
@@ -148,7 +150,7 @@ fn a_large_amplitude_warns_that_the_ideal_body_passes_through_itself() {
         calm.query_by_label_contains(warning).is_none(),
         "52° is fine"
     );
-    let mut curled = lab(app::link::from_query(
+    let mut curled = lab(app::host::link::from_query(
         "?config=%7B%22physics%22%3A%7B%22gait%22%3A%7B%22amplitude%22%3A1.1%7D%7D%7D",
     ));
     curled.step();
@@ -191,9 +193,9 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
     };
     let query = format!(
         "{}&view=sweep&run&gaps=4,20",
-        app::link::to_query(&config, false)
+        app::host::link::to_query(&config, false)
     );
-    let mut harness = lab(app::link::from_query(&query));
+    let mut harness = lab(app::host::link::from_query(&query));
     step_until(&mut harness, "the sweep's fit", |h| {
         h.query_by_label_contains("from 2 gaps").is_some()
     });
@@ -248,7 +250,7 @@ fn the_host_is_told_the_link_once_it_settles() {
     assert_eq!(told.len(), 2, "{told:?}");
     let last = told.last().expect("told");
     assert_eq!(last, &app(&harness).address());
-    let reopened = app::link::from_query(last);
+    let reopened = app::host::link::from_query(last);
     assert_eq!(reopened.config, Some(Ok(app(&harness).config().clone())));
 }
 

@@ -1,7 +1,7 @@
 //! The share-and-export panel driven by label with egui_kittest, as a user would: a good
 //! import is loaded and validated, a bad one is a message, not a panic, and loads nothing.
 
-use app::share::Share;
+use app::host::share::Share;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 

@@ -1,11 +1,11 @@
 //! Property tests of what the lab reads from outside: whole links through
-//! [`app::link::from_query`], and worker messages through [`FromWorker::from_json`] (the page
+//! [`app::host::link::from_query`], and worker messages through [`FromWorker::from_json`] (the page
 //! reading its workers) and [`ToWorker::from_json`] (a worker reading the page). Each runs
 //! 10,000 generated cases from a seeded stream ([`sim::stats::Stream`]): random keys and
 //! values, mutated real links and messages, garbage, and percent-encoding edge cases. Every
 //! one must give a valid set-up or message, or an error that says why; none may panic.
 
-use app::link::{MAX_WORKERS, from_query, to_query};
+use app::host::link::{MAX_WORKERS, from_query, to_query};
 use app::pool::{Finished, FromWorker, Job, ToWorker};
 use serde_json::Value;
 use sim::stats::Stream;

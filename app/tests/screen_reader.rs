@@ -8,7 +8,7 @@ mod common;
 
 /// Each control's role and name, for the lab as first opened with `views` open.
 fn controls(query: &str) -> Vec<(Role, String, Option<f64>)> {
-    let harness = common::lab(app::link::from_query(query), None);
+    let harness = common::lab(app::host::link::from_query(query), None);
     let roles = [
         Role::Slider,
         Role::SpinButton,

@@ -2,13 +2,13 @@
 //! trial. Both read in the background and put what they read, or why not, in the lab's
 //! [`Inbox`], which the lab takes each frame.
 
-use app::live_track::{Inbox, Incoming};
+use app::live::track::{Inbox, Incoming};
 use wasm_bindgen::JsCast as _;
 use wasm_bindgen::closure::Closure;
 use wasm_bindgen_futures::JsFuture;
 
 /// The bundled peg trial's files, copied into the page's `data/` by the build (`Trunk.toml`)
-/// from `../shared/data/` when that is beside the checkout.
+/// from `data/robot/`.
 const BUNDLED: [&str; 2] = ["peg_trial_markers.csv", "peg_trial_post_force.csv"];
 
 fn said(value: wasm_bindgen::JsValue) -> String {

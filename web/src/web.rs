@@ -34,7 +34,7 @@ fn set_status(key: &str, value: &str) {
 }
 
 /// Publishes this wasm instance's memory as the global `labWasmMemory` (the soak benchmark
-/// reads its size; see the README's test hook). The page and each worker have their own.
+/// reads its size; see docs/links-and-hooks.md). The page and each worker have their own.
 fn expose_memory() {
     let _ = js_sys::Reflect::set(
         &js_sys::global(),
@@ -104,10 +104,10 @@ pub fn start() {
                     let query = web_sys::window()
                         .and_then(|w| w.location().search().ok())
                         .unwrap_or_default();
-                    let mut startup = app::link::from_query(&query);
+                    let mut startup = app::host::link::from_query(&query);
                     startup.save = Some(Box::new(download));
                     startup.on_link = Some(Box::new(show_link));
-                    let inbox = app::live_track::Inbox::default();
+                    let inbox = app::live::track::Inbox::default();
                     let (picked, bundled, dropped) = (inbox.clone(), inbox.clone(), inbox.clone());
                     startup.read_dropped = Some(Box::new(move |file| {
                         crate::files::read_dropped(&dropped, file)

@@ -435,8 +435,12 @@ impl Keeper {
             }
             let value = good.join("\n");
             if bad {
-                // Smaller than it was, so the shelf takes it.
-                let _ = self.shelf.set(&name, &value);
+                // Smaller than it was, so the shelf takes it; if it does not, the user hears.
+                if let Err(why) = self.shelf.set(&name, &value) {
+                    self.said.push(format!(
+                        "could not rewrite a kept run without its bad lines: {why}"
+                    ));
+                }
             }
             size += name.len() + value.len();
         }

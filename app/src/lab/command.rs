@@ -3,7 +3,7 @@
 //! its UI code.
 
 use crate::learn::Action;
-use crate::view::View;
+use crate::views::View;
 use sim::{PhysicsConfig, Placement};
 
 /// One thing the user asked of the lab this frame.
@@ -49,7 +49,7 @@ pub(super) enum Command {
     /// The run button: ask for a prediction first if the lab asks, then run.
     AskThenRun,
     /// The prediction prompt's answer.
-    Predicted(crate::predict::Answer),
+    Predicted(crate::views::predict::Answer),
     /// Ask for a prediction before each ensemble, or not.
     AskFirst(bool),
     /// Stop the ensemble (or the sweep) and clear its results.
@@ -70,5 +70,5 @@ pub(super) enum Command {
         trials: u64,
     },
     /// Save a window or a chart as PNG, or a chart's numbers as CSV.
-    Export(crate::chart::Export),
+    Export(crate::widgets::chart::Export),
 }

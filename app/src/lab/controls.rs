@@ -6,10 +6,11 @@ use super::command::Command;
 use super::messages::Messages;
 use super::remembered::State;
 use super::runs::Runs;
-use crate::post_editor::PostEditor;
-use crate::share::Share;
-use crate::startup::SaveFile;
-use crate::view::{View, Views};
+use crate::host::share::Share;
+use crate::host::startup::SaveFile;
+use crate::live::ensemble::{LiveEnsemble, LiveFigures};
+use crate::setup::post_editor::PostEditor;
+use crate::views::{View, Views};
 use sim::Placement;
 
 /// The window toggles under the ensemble's buttons: the view, its label and its tooltip.
@@ -110,7 +111,7 @@ impl Controls<'_> {
         let mut physics = state.config.physics.clone();
         let changed = ui
             .add_enabled_ui(!runs.running(), |ui| {
-                crate::setup_panel::ui(ui, &mut physics, editor)
+                crate::setup::panel::ui(ui, &mut physics, editor)
             })
             .inner;
         if changed {
@@ -248,42 +249,58 @@ fn ensemble_controls(
          swing wide, and watch where the heads go.",
     );
     let running = runs.running();
-    ui.add_enabled_ui(!running, |ui| {
-        let config = &state.config;
-        let (mut trials, mut seed) = (config.trials, config.seed);
-        let mut grid = config.placement == Placement::Grid;
-        let mut placement = config.placement;
-        let mut changed = ui
-            .add(egui::Slider::new(&mut trials, 10..=1000).text("trials"))
-            .on_hover_text("How many collisions to run. More trials, smoother maps.")
-            .changed();
-        ui.horizontal(|ui| {
-            let seed_box = ui
-                .add(egui::DragValue::new(&mut seed).range(0..=u64::MAX))
-                .on_hover_text("The same seed places the robot at the same starts.");
-            changed |= seed_box.changed();
-            seed_box.labelled_by(ui.label("seed").id);
-            if ui
-                .checkbox(&mut grid, "even grid")
-                .on_hover_text("Starts on an even grid over the box instead of at random.")
-                .changed()
-            {
-                placement = if grid {
-                    Placement::Grid
-                } else {
-                    Placement::Random
-                };
-                changed = true;
-            }
-        });
-        if changed {
-            commands.push(Command::SetPlan {
-                trials,
-                seed,
-                placement,
-            });
+    ui.add_enabled_ui(!running, |ui| plan_controls(ui, &state.config, commands));
+    run_buttons(ui, runs, running, commands);
+    view_toggles(ui, views, commands);
+    if let Some(field) = &runs.field {
+        crate::views::field::progress(ui, field);
+        return;
+    }
+    let Some(run) = &runs.ensemble else {
+        return;
+    };
+    ensemble_progress(ui, (run, runs), prediction, commands);
+}
+
+/// The ensemble's plan: its number of trials, its seed and whether its starts are on a grid.
+fn plan_controls(ui: &mut egui::Ui, config: &sim::Config, commands: &mut Vec<Command>) {
+    let (mut trials, mut seed) = (config.trials, config.seed);
+    let mut grid = config.placement == Placement::Grid;
+    let mut placement = config.placement;
+    let mut changed = ui
+        .add(egui::Slider::new(&mut trials, 10..=1000).text("trials"))
+        .on_hover_text("How many collisions to run. More trials, smoother maps.")
+        .changed();
+    ui.horizontal(|ui| {
+        let seed_box = ui
+            .add(egui::DragValue::new(&mut seed).range(0..=u64::MAX))
+            .on_hover_text("The same seed places the robot at the same starts.");
+        changed |= seed_box.changed();
+        seed_box.labelled_by(ui.label("seed").id);
+        if ui
+            .checkbox(&mut grid, "even grid")
+            .on_hover_text("Starts on an even grid over the box instead of at random.")
+            .changed()
+        {
+            placement = if grid {
+                Placement::Grid
+            } else {
+                Placement::Random
+            };
+            changed = true;
         }
     });
+    if changed {
+        commands.push(Command::SetPlan {
+            trials,
+            seed,
+            placement,
+        });
+    }
+}
+
+/// The run button, and *Clear* once a run has stopped.
+fn run_buttons(ui: &mut egui::Ui, runs: &Runs, running: bool, commands: &mut Vec<Command>) {
     ui.horizontal(|ui| {
         super::layout::run_button(ui, running, commands);
         if !running
@@ -293,6 +310,10 @@ fn ensemble_controls(
             commands.push(Command::StopEnsemble);
         }
     });
+}
+
+/// The toggles that open and close the views' windows.
+fn view_toggles(ui: &mut egui::Ui, views: Views, commands: &mut Vec<Command>) {
     for (view, label, tip) in TOGGLES {
         let mut open = views.contains(view);
         if ui
@@ -307,15 +328,18 @@ fn ensemble_controls(
             });
         }
     }
-    if let Some(field) = &runs.field {
-        crate::field_view::progress(ui, field);
-        return;
-    }
-    let Some(run) = &runs.ensemble else {
-        return;
-    };
+}
+
+/// The ensemble's progress, the guess beside its result, *Stop replay*, where it runs, its
+/// quick figures and what the map shows.
+fn ensemble_progress(
+    ui: &mut egui::Ui,
+    (run, runs): (&LiveEnsemble, &Runs),
+    prediction: Option<&str>,
+    commands: &mut Vec<Command>,
+) {
     let f = run.figures();
-    crate::progress::trials_bar(ui, (f.done, run.total()), f.rate, ("trials", 1));
+    crate::widgets::progress::trials_bar(ui, (f.done, run.total()), f.rate, ("trials", 1));
     // The guess beside what the trials say, once they are in.
     ui.scope(|ui| {
         if let Some(text) = prediction {
@@ -325,20 +349,7 @@ fn ensemble_controls(
     if runs.replay.is_some() && ui.button("Stop replay").clicked() {
         commands.push(Command::StopReplay);
     }
-    match runs.workers() {
-        Some(size) => {
-            let per = f
-                .worker_ms
-                .map_or(String::new(), |ms| format!(", {ms:.0} ms per trial"));
-            ui.weak(format!(
-                "Running in {size} background worker{}{per}.",
-                if size == 1 { "" } else { "s" }
-            ));
-        }
-        None => {
-            ui.weak("Running on the page's own thread, a few milliseconds each frame.");
-        }
-    }
+    where_it_runs(ui, runs.workers(), &f);
     if f.used > 0 {
         ui.label(format!(
             "theta_70 = {:.1}° (spread of |theta|)",
@@ -355,6 +366,24 @@ fn ensemble_controls(
         "Map: the fraction of trials whose head crossed each 5 mm pixel, dark purple (few) \
          to pale yellow (most). Behind the post, empty 'images' of it repeat every cycle.",
     );
+}
+
+/// Says where the trials run: in how many background workers, or on the page's own thread.
+fn where_it_runs(ui: &mut egui::Ui, workers: Option<usize>, f: &LiveFigures) {
+    match workers {
+        Some(size) => {
+            let per = f
+                .worker_ms
+                .map_or(String::new(), |ms| format!(", {ms:.0} ms per trial"));
+            ui.weak(format!(
+                "Running in {size} background worker{}{per}.",
+                if size == 1 { "" } else { "s" }
+            ));
+        }
+        None => {
+            ui.weak("Running on the page's own thread, a few milliseconds each frame.");
+        }
+    }
 }
 
 /// The theme's three choices (egui's own setting).

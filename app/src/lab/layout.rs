@@ -64,7 +64,7 @@ pub fn bar(
             let controls = ui
                 .selectable_label(*sheet_open, "Controls")
                 .on_hover_text("The set-up, the ensemble, the views, share and the theme.");
-            crate::noted::note(ui.ctx(), CONTROLS_BUTTON, controls.rect);
+            crate::widgets::noted::note(ui.ctx(), CONTROLS_BUTTON, controls.rect);
             if controls.clicked() {
                 *sheet_open = !*sheet_open;
                 if *sheet_open && learn_open {
@@ -111,7 +111,7 @@ pub fn run_button(ui: &mut egui::Ui, running: bool, commands: &mut Vec<Command>)
         shown: ui.clip_rect().contains_rect(response.rect),
         focused: response.has_focus(),
     };
-    crate::noted::note(ui.ctx(), RUN_BUTTON, at);
+    crate::widgets::noted::note(ui.ctx(), RUN_BUTTON, at);
     if response.clicked() {
         commands.push(command);
     }
@@ -124,12 +124,12 @@ const CONTROLS_BUTTON: &str = "controls button";
 
 /// Where the bar's *Controls* button was drawn this frame, if it was.
 pub fn controls_button_at(ctx: &egui::Context) -> Option<egui::Rect> {
-    crate::noted::take(ctx, CONTROLS_BUTTON)
+    crate::widgets::noted::take(ctx, CONTROLS_BUTTON)
 }
 
 /// Where the run button was drawn this frame, if it was.
 pub fn run_button_at(ctx: &egui::Context) -> Option<RunButton> {
-    crate::noted::take(ctx, RUN_BUTTON)
+    crate::widgets::noted::take(ctx, RUN_BUTTON)
 }
 
 /// Learn's dock: its title and a close button over the panel's steps.
@@ -159,7 +159,7 @@ pub(super) fn placed<'o>(
     width: f32,
     open: &'o mut bool,
 ) -> egui::Window<'o> {
-    let area = crate::noted::window_area(ctx);
+    let area = crate::widgets::noted::window_area(ctx);
     egui::Window::new(title)
         .open(open)
         .pivot(pivot)

@@ -1,6 +1,6 @@
 //! What the lab remembers between sessions (eframe's storage keeps it).
 
-use crate::arena_view::Camera;
+use crate::arena::Camera;
 
 /// What the lab remembers between sessions.
 #[derive(serde::Serialize, serde::Deserialize)]

@@ -1,29 +1,29 @@
 //! What the lab runs, and how it drives it: the live snake, the ensemble (on the host's pool
 //! of workers, or on the UI thread, its finished trials kept by the host if it can keep
-//! them), a sweep through gaps, and the replay of one trial.
+//! them), a sweep through gaps (driven from `super::sweep_run`), and the replay of one trial.
 
 use super::messages::Messages;
 use super::remembered::State;
-use crate::inspector::Inspector;
 use crate::keep::{Keeper, Kept};
 use crate::live::LiveRun;
-use crate::live_ensemble::LiveEnsemble;
-use crate::live_field::LiveField;
+use crate::live::ensemble::LiveEnsemble;
+use crate::live::field::LiveField;
 use crate::pool::TrialPool;
-use crate::sweep_view::{GapPoint, SweepView};
+use crate::views::inspector::Inspector;
+use crate::views::sweep::SweepView;
 use sim::{Ensemble, PhysicsConfig, Setup};
 
 /// The fastest the live run plays while the head is on a post, simulated seconds per second.
 pub const CONTACT_SPEED: f64 = 1.0;
 
-/// A sweep in progress: the gaps to run and how far it has got.
+/// A sweep in progress: the gaps to run and how far it has got (`super::sweep_run` drives it).
 pub(super) struct SweepRun {
     /// Gaps between post surfaces, m, in the order run.
-    gaps: Vec<f64>,
+    pub gaps: Vec<f64>,
     /// The index of the gap being run.
-    at: usize,
+    pub at: usize,
     /// Trials per gap.
-    trials: u64,
+    pub trials: u64,
 }
 
 /// The last finished single-post ensemble: the reference the remapping view compares a row
@@ -70,14 +70,6 @@ pub(super) struct Runs {
     pub paused: bool,
     /// Take one physics step on the next frame (while paused).
     pub step_once: bool,
-}
-
-/// The radius of a layout's posts (of its first post, if they differ), m.
-fn post_radius(posts: &sim::PostLayout) -> f64 {
-    match posts {
-        sim::PostLayout::Single { radius } | sim::PostLayout::Row { radius, .. } => *radius,
-        other => other.posts().first().map_or(sim::POST_RADIUS, |p| p.radius),
-    }
 }
 
 /// Says that trials moved back onto the page's own thread, and why.
@@ -130,19 +122,6 @@ impl Runs {
             (Some(pool), Some(_)) => Some(pool.size()),
             _ => None,
         }
-    }
-
-    /// The gap being swept (m), its running theta_70 (deg), and its trials done and asked.
-    pub fn sweep_progress(&self) -> Option<(f64, f64, u64, u64)> {
-        let sweep = self.sweep.as_ref()?;
-        let run = self.ensemble.as_ref()?;
-        let f = run.figures();
-        Some((
-            *sweep.gaps.get(sweep.at)?,
-            f.theta_70_deg,
-            f.done,
-            run.total(),
-        ))
     }
 
     /// Starts the live run of `physics` again.
@@ -266,7 +245,7 @@ impl Runs {
         if let Err(why) = config
             .validate()
             .map_err(|e| e.to_string())
-            .and_then(|()| crate::limits::affordable(config))
+            .and_then(|()| crate::setup::limits::affordable(config))
         {
             said.message = Some(format!("This set-up cannot run: {why}"));
             return;
@@ -378,100 +357,6 @@ impl Runs {
         }
     }
 
-    /// Starts a sweep over `gaps` (m) with `trials` per gap, from the current gait, ground and
-    /// post radius; it replaces the ensemble, and `view` shows its points.
-    pub fn start_sweep(
-        &mut self,
-        ctx: &egui::Context,
-        gaps: Vec<f64>,
-        trials: u64,
-        state: &mut State,
-        view: &mut SweepView,
-        said: &mut Messages,
-    ) {
-        self.drop_ensemble();
-        let physics = &state.config.physics;
-        view.begin(
-            &gaps,
-            trials,
-            format!(
-                "zeta_max = {:.3} rad, f = {} Hz, r = {:.2} cm, {trials} trials per gap, seed {}.",
-                physics.gait.amplitude,
-                physics.gait.frequency,
-                post_radius(&physics.posts) * 100.0,
-                state.config.seed
-            ),
-        );
-        self.sweep = Some(SweepRun {
-            gaps,
-            at: 0,
-            trials,
-        });
-        self.run_sweep_gap(ctx, state, said);
-    }
-
-    /// Starts the ensemble of the sweep's current gap, or ends the sweep past the last one.
-    fn run_sweep_gap(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
-        let Some(run) = &self.sweep else {
-            return;
-        };
-        let Some(&gap) = run.gaps.get(run.at) else {
-            self.sweep = None;
-            return;
-        };
-        let config = &mut state.config;
-        config.trials = run.trials;
-        config.physics.posts = sim::PostLayout::Row {
-            count: 5,
-            gap,
-            radius: post_radius(&config.physics.posts),
-        };
-        self.restart(&state.config.physics, said);
-        self.start_ensemble(ctx, state, said);
-        if self.ensemble.is_none() {
-            // start_ensemble said why.
-            self.sweep = None;
-        }
-    }
-
-    /// Once the sweep's current ensemble has finished: adds its point and goes on.
-    fn follow_sweep(
-        &mut self,
-        ctx: &egui::Context,
-        state: &mut State,
-        view: &mut SweepView,
-        said: &mut Messages,
-    ) {
-        let (Some(sweep), Some(run)) = (&mut self.sweep, &self.ensemble) else {
-            return;
-        };
-        if !run.finished() {
-            return;
-        }
-        let Some(&gap) = sweep.gaps.get(sweep.at) else {
-            self.sweep = None;
-            return;
-        };
-        sweep.at += 1;
-        let stats = run
-            .ensemble()
-            .statistics(run.setup().physics.gait.omega(), state.config.seed);
-        match stats.theta_70 {
-            Some(theta_70) => view.add(GapPoint {
-                gap,
-                theta_70,
-                used: stats.used,
-            }),
-            None => {
-                said.notice = Some(format!(
-                    "The sweep skipped d = {:.1} cm: too few trials counted for theta_70.",
-                    gap * 100.0
-                ));
-            }
-        }
-        self.run_sweep_gap(ctx, state, said);
-    }
-
     /// Steps the replay, the ensemble or the live run, as far as one frame allows, and goes
     /// on with the sweep.
     pub fn advance(
@@ -482,17 +367,36 @@ impl Runs {
         said: &mut Messages,
     ) {
         if self.paused {
-            if std::mem::take(&mut self.step_once) {
-                match (&mut self.replay, &mut self.live) {
-                    (Some(replay), _) => {
-                        replay.advance(1);
-                    }
-                    (None, Some(run)) if self.ensemble.is_none() => run.step(),
-                    _ => {}
-                }
-            }
+            self.step_paused();
             return;
         }
+        self.take_pending_replay();
+        self.advance_replay(ctx, state.speed);
+        self.follow_sweep(ctx, state, view, said);
+        if self.field.is_some() {
+            self.advance_field(ctx);
+        } else if self.ensemble.is_some() {
+            self.advance_ensemble(ctx, said);
+        } else {
+            self.advance_live(ctx, state, said);
+        }
+    }
+
+    /// While paused: takes the one step asked for, of the replay or else the live run.
+    fn step_paused(&mut self) {
+        if std::mem::take(&mut self.step_once) {
+            match (&mut self.replay, &mut self.live) {
+                (Some(replay), _) => {
+                    replay.advance(1);
+                }
+                (None, Some(run)) if self.ensemble.is_none() => run.step(),
+                _ => {}
+            }
+        }
+    }
+
+    /// Starts the replay a link asked for, once the ensemble has its trial.
+    fn take_pending_replay(&mut self) {
         if let Some(index) = self.pending_replay
             && self
                 .ensemble
@@ -502,55 +406,72 @@ impl Runs {
             self.pending_replay = None;
             self.start_replay(index);
         }
+    }
+
+    /// Steps the replay by this frame's time at `speed`.
+    fn advance_replay(&mut self, ctx: &egui::Context, speed: f64) {
         if let Some(replay) = &mut self.replay {
             let dt = f64::from(ctx.input(|i| i.stable_dt)).min(0.25);
             let step = replay
                 .run
                 .sim()
                 .map_or(1.0 / 120.0, |s| s.config().integrator.dt);
-            let steps = (dt * state.speed / step).ceil() as usize;
+            let steps = (dt * speed / step).ceil() as usize;
             if !replay.advance(steps.max(1)) {
                 ctx.request_repaint();
             }
         }
-        self.follow_sweep(ctx, state, view, said);
-        if let Some(run) = &mut self.field {
-            if !run.finished() {
-                run.advance();
-                ctx.request_repaint();
-            }
+    }
+
+    /// Steps the field run until it has finished.
+    fn advance_field(&mut self, ctx: &egui::Context) {
+        if let Some(run) = &mut self.field
+            && !run.finished()
+        {
+            run.advance();
+            ctx.request_repaint();
+        }
+    }
+
+    /// Takes the workers' finished trials (or steps trials here) and hands the new ones to
+    /// the keeper, until the ensemble has finished.
+    fn advance_ensemble(&mut self, ctx: &egui::Context, said: &mut Messages) {
+        let Some(run) = &mut self.ensemble else {
+            return;
+        };
+        if run.finished() {
             return;
         }
-        if let Some(run) = &mut self.ensemble {
-            if !run.finished() {
-                match (&mut self.pool, run.job()) {
-                    (Some(pool), Some(_)) => {
-                        run.take(pool.drain());
-                        if let Some(why) = pool.failure() {
-                            run.fall_back();
-                            said.notice = Some(fallback_notice(&why));
-                        }
-                    }
-                    _ => run.advance(),
+        match (&mut self.pool, run.job()) {
+            (Some(pool), Some(_)) => {
+                run.take(pool.drain());
+                if let Some(why) = pool.failure() {
+                    run.fall_back();
+                    said.notice = Some(fallback_notice(&why));
                 }
-                let fresh = run.fresh();
-                if let Some(keeper) = &mut self.keeper {
-                    for (summary, pixels) in fresh {
-                        keeper.keep(&summary, &pixels);
-                    }
-                    if run.finished() {
-                        keeper.flush();
-                    } else {
-                        keeper.tick();
-                    }
-                    if let Some(why) = keeper.said() {
-                        said.notice = Some(why);
-                    }
-                }
-                ctx.request_repaint();
             }
-            return;
+            _ => run.advance(),
         }
+        let fresh = run.fresh();
+        if let Some(keeper) = &mut self.keeper {
+            for (summary, pixels) in fresh {
+                keeper.keep(&summary, &pixels);
+            }
+            if run.finished() {
+                keeper.flush();
+            } else {
+                keeper.tick();
+            }
+            if let Some(why) = keeper.said() {
+                said.notice = Some(why);
+            }
+        }
+        ctx.request_repaint();
+    }
+
+    /// Plays the live run by this frame's time, slowed while the head is on a post, and
+    /// starts it again once it has finished.
+    fn advance_live(&mut self, ctx: &egui::Context, state: &State, said: &mut Messages) {
         let dt = ctx.input(|i| i.stable_dt) as f64;
         if let Some(run) = &mut self.live {
             // The head's contact plays at real time at most, so that it can be seen.

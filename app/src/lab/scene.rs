@@ -4,9 +4,12 @@
 
 use super::command::Command;
 use super::runs::Runs;
-use crate::arena_view::{self, Bounds, Camera, Scene};
-use crate::post_editor::PostEditor;
-use crate::states_view::StatesView;
+use crate::arena::{self, Bounds, Camera, Scene};
+use crate::live::LiveRun;
+use crate::live::ensemble::LiveEnsemble;
+use crate::live::field::LiveField;
+use crate::setup::post_editor::PostEditor;
+use crate::views::states::StatesView;
 use sim::glam::DVec2;
 
 /// The probability map's texture, made again only when the ensemble has changed.
@@ -38,12 +41,12 @@ impl Map {
             return;
         }
         self.shows = Some(now);
-        let arena_view::MapImage { image, top, lit } = match (&runs.field, &runs.ensemble) {
+        let arena::MapImage { image, top, lit } = match (&runs.field, &runs.ensemble) {
             (Some(field), _) => {
                 let e = field.ensemble();
-                arena_view::map_image_of(e.grid, &e.probability())
+                arena::map_image_of(e.grid, &e.probability())
             }
-            (None, Some(run)) => arena_view::map_image(run.ensemble()),
+            (None, Some(run)) => arena::map_image(run.ensemble()),
             (None, None) => return,
         };
         self.top = top;
@@ -114,130 +117,162 @@ pub(super) struct Seen {
     pub rect: egui::Rect,
 }
 
+impl Seen {
+    /// What the arena drew, as the lab is told it.
+    fn of(arena: &arena::Shown) -> Self {
+        Self {
+            head: arena.head,
+            rect: arena.rect,
+        }
+    }
+}
+
 impl Arena<'_> {
     /// Draws the arena filling `ui`.
     pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) -> Option<Seen> {
+        let runs = self.runs;
+        if let Some(field) = &runs.field {
+            return Some(self.field(ui, field));
+        }
+        if let Some(run) = &runs.ensemble {
+            return Some(self.ensemble(ui, run, commands));
+        }
+        runs.live.as_ref().map(|run| self.live(ui, run, commands))
+    }
+
+    /// Draws the field run: its robot, which the camera follows, over the field and its map
+    /// (or over the single post of its reference trials).
+    fn field(self, ui: &mut egui::Ui, field: &LiveField) -> Seen {
         let Self {
             runs,
             map,
+            camera,
+            follow,
+            forces,
+            ..
+        } = self;
+        let posts = crate::setup::posts_cache::posts(&field.setup().setup.physics.posts);
+        let (sim, path) = field
+            .current()
+            .map_or((None, &[][..]), |(s, p)| (Some(s), p));
+        let trail = trail_of(path);
+        // The camera follows the robot, keeping its zoom, until the user pans or zooms.
+        follow.start(runs.serial);
+        if let (true, Some(sim)) = (follow.on, sim) {
+            camera.centre = [sim.head().x, sim.head().y];
+        }
+        let reference = field.in_reference();
+        let single = [sim::Post {
+            centre: DVec2::ZERO,
+            radius: posts.first().map_or(sim::POST_RADIUS, |p| p.radius),
+        }];
+        let scene = Scene {
+            posts: if reference { &single } else { &posts },
+            sim,
+            trail: &trail,
+            model_path: &[],
+            map: map
+                .texture
+                .as_ref()
+                .filter(|_| !reference)
+                .map(|m| (m, field.ensemble().grid, map.top)),
+            lit: map.lit,
+            placement_box: (!reference).then_some(field.setup().start_box),
+            head_contact: None,
+            follow: false,
+            forces: *forces,
+        };
+        let arena = arena::show(ui, camera, &scene, None);
+        follow.on &= !arena.moved;
+        Seen::of(&arena)
+    }
+
+    /// Draws the ensemble: its map, and the trial replayed or being run with its trail and
+    /// the model's path; a click on the trail asks to replay its trial.
+    fn ensemble(self, ui: &mut egui::Ui, run: &LiveEnsemble, commands: &mut Vec<Command>) -> Seen {
+        let Self {
+            runs,
+            map,
+            camera,
+            states,
+            follow,
+            forces,
+            ..
+        } = self;
+        follow.start(runs.serial);
+        // A replayed trial, or the trial being stepped here, or else the last one a
+        // worker finished.
+        let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
+        let path = shown.map_or(run.last_path(), |t| t.path());
+        let trail_index = shown.map_or(run.last_index(), |t| Some(t.index()));
+        let trail = trail_of(path);
+        let posts = crate::setup::posts_cache::posts(&run.setup().physics.posts);
+        let model_path = shown
+            .and_then(|t| states.predicted_path(&run.setup().physics, t.start(), &posts))
+            .unwrap_or_default();
+        let scene = Scene {
+            posts: &posts,
+            sim: shown.and_then(|t| t.sim()),
+            trail: &trail,
+            model_path,
+            map: map
+                .texture
+                .as_ref()
+                .map(|m| (m, run.ensemble().grid, map.top)),
+            lit: map.lit,
+            placement_box: Some(run.setup().placement_box),
+            head_contact: None,
+            follow: follow.on,
+            forces: *forces,
+        };
+        let arena = arena::show(ui, camera, &scene, None);
+        follow.on &= !arena.moved;
+        // A click on the trail (within 6 pixels) picks its trial.
+        let reach = 6.0 / f64::from(camera.scale);
+        if let (Some(p), Some(index)) = (arena.clicked, trail_index)
+            && arena::distance_to_path(p, &trail) < reach
+            && runs.replay.as_ref().is_none_or(|r| r.index != index)
+        {
+            commands.push(Command::Replay(index));
+        }
+        Seen::of(&arena)
+    }
+
+    /// Draws the live run with the model's path; custom posts are edited here.
+    fn live(self, ui: &mut egui::Ui, run: &LiveRun, commands: &mut Vec<Command>) -> Seen {
+        let Self {
             config,
             camera,
             states,
             editor,
-            follow,
             forces,
+            ..
         } = self;
-        if let Some(field) = &runs.field {
-            let posts = crate::posts_cache::posts(&field.setup().setup.physics.posts);
-            let (sim, path) = field
-                .current()
-                .map_or((None, &[][..]), |(s, p)| (Some(s), p));
-            let trail = trail_of(path);
-            // The camera follows the robot, keeping its zoom, until the user pans or zooms.
-            follow.start(runs.serial);
-            if let (true, Some(sim)) = (follow.on, sim) {
-                camera.centre = [sim.head().x, sim.head().y];
-            }
-            let reference = field.in_reference();
-            let single = [sim::Post {
-                centre: DVec2::ZERO,
-                radius: posts.first().map_or(sim::POST_RADIUS, |p| p.radius),
-            }];
-            let scene = Scene {
-                posts: if reference { &single } else { &posts },
-                sim,
-                trail: &trail,
-                model_path: &[],
-                map: map
-                    .texture
-                    .as_ref()
-                    .filter(|_| !reference)
-                    .map(|m| (m, field.ensemble().grid, map.top)),
-                lit: map.lit,
-                placement_box: (!reference).then_some(field.setup().start_box),
-                head_contact: None,
-                follow: false,
-                forces: *forces,
-            };
-            let arena = arena_view::show(ui, camera, &scene, None);
-            follow.on &= !arena.moved;
-            return Some(Seen {
-                head: arena.head,
-                rect: arena.rect,
-            });
+        let model_path = states
+            .predicted_path(run.sim().config(), run.start(), run.sim().posts())
+            .unwrap_or_default();
+        let scene = Scene {
+            posts: run.sim().posts(),
+            sim: Some(run.sim()),
+            trail: run.trail(),
+            model_path,
+            map: None,
+            lit: Bounds::default(),
+            placement_box: None,
+            head_contact: run.head_contact(),
+            follow: false,
+            forces: *forces,
+        };
+        // Custom posts are edited in the arena while no ensemble holds them.
+        let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });
+        let editor = custom.then_some(editor);
+        let arena = arena::show(ui, camera, &scene, editor);
+        let seen = Seen::of(&arena);
+        if let Some(posts) = arena.edited {
+            let mut physics = config.physics.clone();
+            physics.posts = sim::PostLayout::Custom { posts };
+            commands.push(Command::SetPhysics(physics));
         }
-        if let Some(run) = &runs.ensemble {
-            follow.start(runs.serial);
-            // A replayed trial, or the trial being stepped here, or else the last one a
-            // worker finished.
-            let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
-            let path = shown.map_or(run.last_path(), |t| t.path());
-            let trail_index = shown.map_or(run.last_index(), |t| Some(t.index()));
-            let trail = trail_of(path);
-            let posts = crate::posts_cache::posts(&run.setup().physics.posts);
-            let model_path = shown
-                .and_then(|t| states.predicted_path(&run.setup().physics, t.start(), &posts))
-                .unwrap_or_default();
-            let scene = Scene {
-                posts: &posts,
-                sim: shown.and_then(|t| t.sim()),
-                trail: &trail,
-                model_path,
-                map: map
-                    .texture
-                    .as_ref()
-                    .map(|m| (m, run.ensemble().grid, map.top)),
-                lit: map.lit,
-                placement_box: Some(run.setup().placement_box),
-                head_contact: None,
-                follow: follow.on,
-                forces: *forces,
-            };
-            let arena = arena_view::show(ui, camera, &scene, None);
-            follow.on &= !arena.moved;
-            // A click on the trail (within 6 pixels) picks its trial.
-            let reach = 6.0 / f64::from(camera.scale);
-            if let (Some(p), Some(index)) = (arena.clicked, trail_index)
-                && arena_view::distance_to_path(p, &trail) < reach
-                && runs.replay.as_ref().is_none_or(|r| r.index != index)
-            {
-                commands.push(Command::Replay(index));
-            }
-            Some(Seen {
-                head: arena.head,
-                rect: arena.rect,
-            })
-        } else if let Some(run) = &runs.live {
-            let model_path = states
-                .predicted_path(run.sim().config(), run.start(), run.sim().posts())
-                .unwrap_or_default();
-            let scene = Scene {
-                posts: run.sim().posts(),
-                sim: Some(run.sim()),
-                trail: run.trail(),
-                model_path,
-                map: None,
-                lit: Bounds::default(),
-                placement_box: None,
-                head_contact: run.head_contact(),
-                follow: false,
-                forces: *forces,
-            };
-            // Custom posts are edited in the arena while no ensemble holds them.
-            let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });
-            let editor = custom.then_some(editor);
-            let arena = arena_view::show(ui, camera, &scene, editor);
-            if let Some(posts) = arena.edited {
-                let mut physics = config.physics.clone();
-                physics.posts = sim::PostLayout::Custom { posts };
-                commands.push(Command::SetPhysics(physics));
-            }
-            Some(Seen {
-                head: arena.head,
-                rect: arena.rect,
-            })
-        } else {
-            None
-        }
+        seen
     }
 }

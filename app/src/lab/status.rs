@@ -1,5 +1,5 @@
 //! The status hook: after each frame the host is told `(key, value)` pairs (the page sets
-//! them as `data-` attributes on the canvas; see the README's test hook).
+//! them as `data-` attributes on the canvas; see docs/links-and-hooks.md).
 
 use super::layout::RunButton;
 use super::messages::Messages;
@@ -7,9 +7,9 @@ use super::offer::Offered;
 use super::runs::Runs;
 use super::scene::Seen;
 use super::windows::Windows;
-use crate::arena_view::Camera;
-use crate::startup::StatusSink;
-use crate::view::View;
+use crate::arena::Camera;
+use crate::host::startup::StatusSink;
+use crate::views::View;
 use std::collections::HashMap;
 
 /// The host's status hook, if it has one, the frames drawn, and what the hook was last told.
@@ -73,169 +73,267 @@ impl Status {
                 host(key, value);
             }
         };
-        if let Some(cpu) = cpu {
-            sink("cpu-ms", &format!("{:.2}", cpu * 1e3));
-        }
         self.frames += 1;
-        sink("frames", &self.frames.to_string());
-        if self.frames == 1 {
-            sink("ready", "true");
-        }
-        let time = runs.live.as_ref().map_or(0.0, |r| r.sim().time());
-        sink("sim-time", &format!("{time:.2}"));
-        // The live robot's largest joint departure from the gait, degrees; empty on an engine
-        // whose shape is the gait.
-        let error = runs
-            .live
-            .as_ref()
-            .and_then(|r| crate::arena_view::tracking_errors(r.sim()))
-            .map(|e| e.into_iter().fold(0.0f64, f64::max));
-        sink(
-            "joint-error-deg",
-            &error.map_or(String::new(), |e| format!("{e:.2}")),
-        );
-        sink("engine", config.physics.integrator.engine.name());
-        if let Some(run) = &runs.ensemble {
-            sink("trials", &run.figures().done.to_string());
-            sink("trials-resumed", &run.resumed().to_string());
-            let lit = run.ensemble().counts.iter().filter(|&&c| c > 0).count();
-            sink("map-lit", &lit.to_string());
-            if run.finished() {
-                sink(
-                    "fingerprint",
-                    &format!("{:016x}", run.ensemble().fingerprint()),
-                );
-            }
-            sink("workers", &runs.workers().unwrap_or(0).to_string());
-            if let Some(ms) = run.figures().worker_ms {
-                sink("worker-ms", &format!("{ms:.1}"));
-                sink(
-                    "worker-busy-s",
-                    &format!("{:.3}", run.figures().worker_busy_s),
-                );
-            }
-        }
-        if let Some(field) = &runs.field {
-            let f = field.figures();
-            sink("field-reference", &f.reference_done.to_string());
-            sink("trials", &f.done.to_string());
-            let [crossed, trapped, sideways, other] = f.outcomes;
-            sink(
-                "field-outcomes",
-                &format!("{crossed},{trapped},{sideways},{other}"),
-            );
-            sink("map-lit", &f.lit.to_string());
-            sink(
-                "field-spread-rate",
-                &f.spread_rate.map_or(String::new(), |r| format!("{r:.5}")),
-            );
-            sink(
-                "field-prediction",
-                &f.prediction
-                    .map_or(String::new(), |p| format!("{:.5}", p.value)),
-            );
-        }
-        windows.tracks.live.report(&mut sink);
-        if let Some(allowed) = windows.states.allowed_fraction() {
-            sink("model-allowed", &format!("{allowed:.4}"));
-        }
-        let views = windows.views;
-        if let Some(used) = windows
-            .results
-            .used()
-            .filter(|_| views.contains(View::Results))
-        {
-            sink("results-used", &used.to_string());
-        }
-        if views.contains(View::Sweep) {
-            sink("sweep-points", &windows.sweep.points().len().to_string());
-            let d = windows
-                .sweep
-                .fit()
-                .map_or(String::new(), |f| format!("{:.3}", f.d * 100.0));
-            sink("sweep-d-cm", &d);
-            sink("sweep-running", &runs.sweep.is_some().to_string());
-        }
-        if let Some(replay) = &runs.replay {
-            sink("replay", &replay.index.to_string());
-            let time = replay.run.sim().map_or(0.0, sim::Simulation::time);
-            sink("replay-time", &format!("{time:.2}"));
-        }
-        if let Some(replaced) = runs.workers_replaced() {
-            sink("workers-replaced", &replaced.to_string());
-        }
-        // Where things are, in the page's CSS pixels, so a test can press or look for them.
-        let zoom = ctx.zoom_factor();
-        let point = |p: egui::Pos2| format!("{:.0},{:.0}", p.x * zoom, p.y * zoom);
-        let at = |r: egui::Rect| point(r.center());
-        // Seen: not under a window (panels lie in the background layer).
-        let clear = |p: egui::Pos2| {
-            ctx.layer_id_at(p)
-                .is_none_or(|l| l.order == egui::Order::Background)
-        };
-        let head = seen.and_then(|s| s.head.filter(|h| s.rect.contains(*h)));
-        sink("head-at", &head.map_or(String::new(), point));
-        sink("head-visible", &head.is_some_and(clear).to_string());
-        let run = layout.run;
-        sink("layout", if layout.narrow { "phone" } else { "wide" });
-        sink("asking", &layout.first_guess.is_some().to_string());
-        sink(
-            "first-guess-at",
-            &layout.first_guess.map_or(String::new(), at),
-        );
-        sink("prediction", layout.prediction.as_deref().unwrap_or(""));
-        sink("sheet-open", &layout.sheet_open.to_string());
-        sink("controls-at", &layout.controls.map_or(String::new(), at));
-        sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
-        sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
-        sink(
-            "track-open-files",
-            &crate::noted::take::<egui::Rect>(ctx, crate::track_view::OPEN_FILES)
-                .map_or(String::new(), at),
-        );
-        sink(
-            "save-results-at",
-            &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), at),
-        );
-        let focus = ctx
-            .memory(|m| m.focused())
-            .and_then(|id| ctx.read_response(id));
-        sink("focus-at", &focus.map_or(String::new(), |r| at(r.rect)));
-        let live = runs.live.as_ref();
-        let seconds = |t: Option<f64>| t.map_or(String::new(), |t| format!("{t:.2}"));
-        sink(
-            "head-contact",
-            &seconds(live.and_then(crate::live::LiveRun::head_contact)),
-        );
-        sink(
-            "last-contact",
-            &seconds(live.and_then(crate::live::LiveRun::last_contact)),
-        );
-        sink("camera-scale", &format!("{:.1}", camera.scale));
+        report_frame(&mut sink, cpu, self.frames);
+        report_live(&mut sink, runs, config);
+        report_ensemble(&mut sink, runs);
+        report_field(&mut sink, runs);
+        report_windows(&mut sink, windows, runs);
+        report_replay(&mut sink, runs);
+        let places = Places::new(ctx);
+        report_layout(&mut sink, &places, seen, &layout);
+        report_contacts(&mut sink, runs, camera);
         sink(
             "run-visible",
-            &run.is_some_and(|r| r.shown && clear(r.rect.center()))
+            &layout
+                .run
+                .is_some_and(|r| r.shown && places.clear(r.rect.center()))
                 .to_string(),
         );
-        // The offer of kept trials: "kept/total", and where its buttons are.
-        sink(
-            "kept",
-            &offer.map_or(String::new(), |o| {
-                format!("{}/{}", o.kept.kept, o.kept.total)
-            }),
-        );
-        sink("resume-at", &offer.map_or(String::new(), |o| at(o.resume)));
-        sink(
-            "start-over-at",
-            &offer.map_or(String::new(), |o| at(o.start_over)),
-        );
-        sink(
-            "posts",
-            &crate::posts_cache::posts(&config.physics.posts)
-                .len()
-                .to_string(),
-        );
-        sink("message", messages.message.as_deref().unwrap_or(""));
-        sink("notice", messages.notice.as_deref().unwrap_or(""));
+        report_offer(&mut sink, &places, offer);
+        report_posts_and_messages(&mut sink, config, messages);
     }
+}
+
+/// Tells the app's own time in the last frame, the frames drawn, and, on the first, that the
+/// lab is ready.
+fn report_frame(sink: &mut impl FnMut(&str, &str), cpu: Option<f32>, frames: u64) {
+    if let Some(cpu) = cpu {
+        sink("cpu-ms", &format!("{:.2}", cpu * 1e3));
+    }
+    sink("frames", &frames.to_string());
+    if frames == 1 {
+        sink("ready", "true");
+    }
+}
+
+/// Tells the live run's time and joint error, and the engine.
+fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Config) {
+    let time = runs.live.as_ref().map_or(0.0, |r| r.sim().time());
+    sink("sim-time", &format!("{time:.2}"));
+    // The live robot's largest joint departure from the gait, degrees; empty on an engine
+    // whose shape is the gait.
+    let error = runs
+        .live
+        .as_ref()
+        .and_then(|r| crate::arena::tracking_errors(r.sim()))
+        .map(|e| e.into_iter().fold(0.0f64, f64::max));
+    sink(
+        "joint-error-deg",
+        &error.map_or(String::new(), |e| format!("{e:.2}")),
+    );
+    sink("engine", config.physics.integrator.engine.name());
+}
+
+/// Tells the ensemble's progress and its workers' figures, while there is one.
+fn report_ensemble(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
+    if let Some(run) = &runs.ensemble {
+        sink("trials", &run.figures().done.to_string());
+        sink("trials-resumed", &run.resumed().to_string());
+        let lit = run.ensemble().counts.iter().filter(|&&c| c > 0).count();
+        sink("map-lit", &lit.to_string());
+        if run.finished() {
+            sink(
+                "fingerprint",
+                &format!("{:016x}", run.ensemble().fingerprint()),
+            );
+        }
+        sink("workers", &runs.workers().unwrap_or(0).to_string());
+        if let Some(ms) = run.figures().worker_ms {
+            sink("worker-ms", &format!("{ms:.1}"));
+            sink(
+                "worker-busy-s",
+                &format!("{:.3}", run.figures().worker_busy_s),
+            );
+        }
+    }
+}
+
+/// Tells the field run's progress, outcomes, spread rate and prediction, while there is one.
+fn report_field(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
+    if let Some(field) = &runs.field {
+        let f = field.figures();
+        sink("field-reference", &f.reference_done.to_string());
+        sink("trials", &f.done.to_string());
+        let [crossed, trapped, sideways, other] = f.outcomes;
+        sink(
+            "field-outcomes",
+            &format!("{crossed},{trapped},{sideways},{other}"),
+        );
+        sink("map-lit", &f.lit.to_string());
+        sink(
+            "field-spread-rate",
+            &f.spread_rate.map_or(String::new(), |r| format!("{r:.5}")),
+        );
+        sink(
+            "field-prediction",
+            &f.prediction
+                .map_or(String::new(), |p| format!("{:.5}", p.value)),
+        );
+    }
+}
+
+/// Tells what the open windows show: the live track, the model's allowed fraction, the
+/// results' trials and the sweep.
+fn report_windows(sink: &mut impl FnMut(&str, &str), windows: &Windows, runs: &Runs) {
+    windows.tracks.live.report(sink);
+    if let Some(allowed) = windows.states.allowed_fraction() {
+        sink("model-allowed", &format!("{allowed:.4}"));
+    }
+    let views = windows.views;
+    if let Some(used) = windows
+        .results
+        .used()
+        .filter(|_| views.contains(View::Results))
+    {
+        sink("results-used", &used.to_string());
+    }
+    if views.contains(View::Sweep) {
+        sink("sweep-points", &windows.sweep.points().len().to_string());
+        let d = windows
+            .sweep
+            .fit()
+            .map_or(String::new(), |f| format!("{:.3}", f.d * 100.0));
+        sink("sweep-d-cm", &d);
+        sink("sweep-running", &runs.sweep.is_some().to_string());
+    }
+}
+
+/// Tells the trial being replayed and its time, and how many workers have been replaced.
+fn report_replay(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
+    if let Some(replay) = &runs.replay {
+        sink("replay", &replay.index.to_string());
+        let time = replay.run.sim().map_or(0.0, sim::Simulation::time);
+        sink("replay-time", &format!("{time:.2}"));
+    }
+    if let Some(replaced) = runs.workers_replaced() {
+        sink("workers-replaced", &replaced.to_string());
+    }
+}
+
+/// Where things are, in the page's CSS pixels, so a test can press or look for them.
+struct Places<'a> {
+    /// The lab's context.
+    ctx: &'a egui::Context,
+    /// CSS pixels per egui point.
+    zoom: f32,
+}
+
+impl<'a> Places<'a> {
+    /// Places in `ctx`.
+    fn new(ctx: &'a egui::Context) -> Self {
+        Self {
+            ctx,
+            zoom: ctx.zoom_factor(),
+        }
+    }
+
+    /// A point, as `x,y`.
+    fn point(&self, p: egui::Pos2) -> String {
+        format!("{:.0},{:.0}", p.x * self.zoom, p.y * self.zoom)
+    }
+
+    /// A rectangle's centre, as `x,y`.
+    fn at(&self, r: egui::Rect) -> String {
+        self.point(r.center())
+    }
+
+    /// Seen: not under a window (panels lie in the background layer).
+    fn clear(&self, p: egui::Pos2) -> bool {
+        self.ctx
+            .layer_id_at(p)
+            .is_none_or(|l| l.order == egui::Order::Background)
+    }
+}
+
+/// Tells where the head, the prompt, the sheet's and run buttons, the track's files, the
+/// results' save button and the focus are, and the layout's state.
+fn report_layout(
+    sink: &mut impl FnMut(&str, &str),
+    places: &Places<'_>,
+    seen: Option<&Seen>,
+    layout: &Layout,
+) {
+    let ctx = places.ctx;
+    let at = |r: egui::Rect| places.at(r);
+    let head = seen.and_then(|s| s.head.filter(|h| s.rect.contains(*h)));
+    sink("head-at", &head.map_or(String::new(), |p| places.point(p)));
+    sink(
+        "head-visible",
+        &head.is_some_and(|p| places.clear(p)).to_string(),
+    );
+    let run = layout.run;
+    sink("layout", if layout.narrow { "phone" } else { "wide" });
+    sink("asking", &layout.first_guess.is_some().to_string());
+    sink(
+        "first-guess-at",
+        &layout.first_guess.map_or(String::new(), at),
+    );
+    sink("prediction", layout.prediction.as_deref().unwrap_or(""));
+    sink("sheet-open", &layout.sheet_open.to_string());
+    sink("controls-at", &layout.controls.map_or(String::new(), at));
+    sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
+    sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
+    sink(
+        "track-open-files",
+        &crate::widgets::noted::take::<egui::Rect>(ctx, crate::views::track::OPEN_FILES)
+            .map_or(String::new(), at),
+    );
+    sink(
+        "save-results-at",
+        &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), at),
+    );
+    let focus = ctx
+        .memory(|m| m.focused())
+        .and_then(|id| ctx.read_response(id));
+    sink("focus-at", &focus.map_or(String::new(), |r| at(r.rect)));
+}
+
+/// Tells when the live run's head and last contacts were, and the camera's scale.
+fn report_contacts(sink: &mut impl FnMut(&str, &str), runs: &Runs, camera: Camera) {
+    let live = runs.live.as_ref();
+    let seconds = |t: Option<f64>| t.map_or(String::new(), |t| format!("{t:.2}"));
+    sink(
+        "head-contact",
+        &seconds(live.and_then(crate::live::LiveRun::head_contact)),
+    );
+    sink(
+        "last-contact",
+        &seconds(live.and_then(crate::live::LiveRun::last_contact)),
+    );
+    sink("camera-scale", &format!("{:.1}", camera.scale));
+}
+
+/// Tells the offer of kept trials: "kept/total", and where its buttons are.
+fn report_offer(sink: &mut impl FnMut(&str, &str), places: &Places<'_>, offer: Option<&Offered>) {
+    sink(
+        "kept",
+        &offer.map_or(String::new(), |o| {
+            format!("{}/{}", o.kept.kept, o.kept.total)
+        }),
+    );
+    sink(
+        "resume-at",
+        &offer.map_or(String::new(), |o| places.at(o.resume)),
+    );
+    sink(
+        "start-over-at",
+        &offer.map_or(String::new(), |o| places.at(o.start_over)),
+    );
+}
+
+/// Tells how many posts the set-up has, and the message and notice shown.
+fn report_posts_and_messages(
+    sink: &mut impl FnMut(&str, &str),
+    config: &sim::Config,
+    messages: &Messages,
+) {
+    sink(
+        "posts",
+        &crate::setup::posts_cache::posts(&config.physics.posts)
+            .len()
+            .to_string(),
+    );
+    sink("message", messages.message.as_deref().unwrap_or(""));
+    sink("notice", messages.notice.as_deref().unwrap_or(""));
 }

@@ -1,11 +1,11 @@
 //! The lab's tracked run: the files dropped on the page or read by the host, the study that
-//! runs a share each frame, and its window (`crate::track_view`).
+//! runs a share each frame, and its window (`crate::views::track`).
 
 use super::command::Command;
-use crate::chart::Export;
-use crate::live_track::{Inbox, Incoming, LiveTrack};
-use crate::track_view::{Ask, Host, TrackView};
-use crate::view::{View, Views};
+use crate::live::track::{Inbox, Incoming, LiveTrack};
+use crate::views::track::{Ask, Host, TrackView};
+use crate::views::{View, Views};
+use crate::widgets::chart::Export;
 
 /// The tracked run, its window, and the host's ways to bring files.
 pub(super) struct Tracks {
@@ -123,7 +123,7 @@ impl Tracks {
         )
         // Tall over a wide arena; never so short that its scroll bar has no room (egui's
         // scroll bar panics when its handle does not fit).
-        .default_height((crate::noted::window_area(ctx).height() - 24.0).max(320.0))
+        .default_height((crate::widgets::noted::window_area(ctx).height() - 24.0).max(320.0))
         .vscroll(true)
         .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
         .and_then(|r| r.inner)

@@ -5,15 +5,15 @@
 use super::command::Command;
 use super::layout::placed;
 use super::runs::{Reference, Runs};
-use crate::chart::Export;
-use crate::inspector::Inspector;
 use crate::learn::Learn;
-use crate::live_ensemble::LiveEnsemble;
-use crate::remap_view::RemapView;
-use crate::results_view::ResultsView;
-use crate::states_view::StatesView;
-use crate::sweep_view::{SweepAction, SweepView};
-use crate::view::{View, Views};
+use crate::live::ensemble::LiveEnsemble;
+use crate::views::inspector::Inspector;
+use crate::views::remap::RemapView;
+use crate::views::results::ResultsView;
+use crate::views::states::StatesView;
+use crate::views::sweep::{SweepAction, SweepView};
+use crate::views::{View, Views};
+use crate::widgets::chart::Export;
 use sim::Setup;
 
 /// The windows: which are open, and each one's own state.
@@ -40,13 +40,13 @@ fn save_png_button(ui: &mut egui::Ui, enabled: bool, name: &str) -> bool {
         .add_enabled(enabled, egui::Button::new("Save as PNG"))
         .on_hover_text(format!("This window's plots as drawn, as {name}."))
         .on_disabled_hover_text("Nothing to save yet.");
-    crate::noted::note(ui.ctx(), &format!("save {name}"), button.rect);
+    crate::widgets::noted::note(ui.ctx(), &format!("save {name}"), button.rect);
     button.clicked()
 }
 
 /// Where the window's *Save as PNG* button for the file `name` was drawn this frame, if it was.
 pub(super) fn save_button_at(ctx: &egui::Context, name: &str) -> Option<egui::Rect> {
-    crate::noted::take(ctx, &format!("save {name}"))
+    crate::widgets::noted::take(ctx, &format!("save {name}"))
 }
 
 impl Windows {
@@ -97,7 +97,7 @@ impl Windows {
             inspector_window(ctx, replay, (&mut *commands, &mut exports));
         }
         if let Some(field) = &runs.field {
-            crate::field_view::window(ctx, field, &mut exports);
+            crate::views::field::window(ctx, field, &mut exports);
         }
         commands.extend(exports.into_iter().map(Command::Export));
     }
@@ -159,7 +159,7 @@ impl Windows {
                 ensemble.filter(|r| matches!(r.setup().physics.posts, sim::PostLayout::Row { .. }));
             match (reference, row) {
                 (Some(single), Some(run))
-                    if crate::remap_view::same_gait(
+                    if crate::views::remap::same_gait(
                         &single.setup.physics,
                         &run.setup().physics,
                     ) =>

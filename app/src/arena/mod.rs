@@ -11,7 +11,7 @@ use camera::SCALES;
 pub use camera::{Bounds, Camera};
 pub use robot::{FORCE, FULL_RED_DEG, HEAD, tracking_errors};
 
-use crate::post_editor::PostEditor;
+use crate::setup::post_editor::PostEditor;
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 use sim::experiment::ensemble::MapGrid;
 use sim::experiment::trial::PlacementBox;
@@ -110,13 +110,7 @@ pub fn show(
     let view = *camera;
     let to_world = move |p: Pos2| view.to_world(rect, p);
     let editing = editor.is_some();
-    let (edit, busy, posts, selected) = match editor {
-        Some(e) => {
-            let (edit, busy) = e.interact(&response, scene.posts, to_world);
-            (edit, busy, e.shown(scene.posts), e.selected)
-        }
-        None => (None, false, scene.posts.to_vec(), None),
-    };
+    let (edit, busy, posts, selected) = edit_posts(editor, &response, scene.posts, to_world);
     let moved = steer(ui, &response, camera, busy);
     if scene.follow && !moved {
         camera.fit(rect, scene.bounds());
@@ -126,6 +120,56 @@ pub fn show(
     let cam = *camera;
     let to = |p: DVec2| cam.to_screen(rect, p);
 
+    draw_map(&painter, scene, to);
+    marks::grid(&painter, rect, cam, to, visuals);
+    draw_placement_box(&painter, scene, to);
+    draw_posts(&painter, (&posts, selected), (cam, to), visuals);
+    if editing {
+        editing_note(&painter, rect, visuals);
+    }
+    draw_model_path(&painter, scene.model_path, to, rect);
+    draw_trail(&painter, scene.trail, to);
+    let clicked = (!editing && response.clicked())
+        .then(|| response.interact_pointer_pos())
+        .flatten()
+        .map(to_world);
+    marks::scale_bar(&painter, rect, cam, visuals);
+    if let Some((_, _, top)) = scene.map {
+        marks::colour_bar(&painter, rect, top, visuals);
+    }
+    let head = scene
+        .sim
+        .map(|sim| draw_robot(&painter, sim, scene, &posts, (cam, to, rect), visuals));
+    fit_button(ui, camera, scene, rect);
+    Shown {
+        edited: edit,
+        clicked,
+        moved,
+        head,
+        rect,
+    }
+}
+
+/// Lets `editor`, if there is one, handle the pointer over the arena: returns the edit
+/// committed, whether the editor is busy with the pointer, the posts to draw and the one
+/// selected.
+fn edit_posts(
+    editor: Option<&mut PostEditor>,
+    response: &egui::Response,
+    posts: &[Post],
+    to_world: impl Fn(Pos2) -> DVec2,
+) -> (Option<Vec<Post>>, bool, Vec<Post>, Option<usize>) {
+    match editor {
+        Some(e) => {
+            let (edit, busy) = e.interact(response, posts, to_world);
+            (edit, busy, e.shown(posts), e.selected)
+        }
+        None => (None, false, posts.to_vec(), None),
+    }
+}
+
+/// Draws the probability map, if there is one.
+fn draw_map(painter: &egui::Painter, scene: &Scene, to: impl Fn(DVec2) -> Pos2) {
     if let Some((texture, grid, _)) = scene.map {
         let size = DVec2::new(grid.nx as f64, grid.nz as f64) * grid.pixel;
         // Image row 0 is the largest z: the top of the screen.
@@ -137,8 +181,10 @@ pub fn show(
             Color32::WHITE,
         );
     }
-    marks::grid(&painter, rect, cam, to, visuals);
+}
 
+/// Draws the placement box's outline, if there is one.
+fn draw_placement_box(painter: &egui::Painter, scene: &Scene, to: impl Fn(DVec2) -> Pos2) {
     if let Some(b) = scene.placement_box {
         let r = Rect::from_two_pos(to(b.min), to(b.min + b.size));
         painter.rect_stroke(
@@ -148,7 +194,15 @@ pub fn show(
             egui::StrokeKind::Middle,
         );
     }
+}
 
+/// Draws `posts` to scale, ringing the `selected` one.
+fn draw_posts(
+    painter: &egui::Painter,
+    (posts, selected): (&[Post], Option<usize>),
+    (cam, to): (Camera, impl Fn(DVec2) -> Pos2),
+    visuals: &egui::Visuals,
+) {
     let post_colour = visuals.widgets.inactive.fg_stroke.color;
     for (k, post) in posts.iter().enumerate() {
         painter.circle_filled(to(post.centre), post.radius as f32 * cam.scale, post_colour);
@@ -160,18 +214,28 @@ pub fn show(
             );
         }
     }
-    if editing {
-        painter.text(
-            rect.left_top() + Vec2::new(8.0, 28.0),
-            egui::Align2::LEFT_TOP,
-            "Editing posts: click to add, drag to move, right-click or Delete to remove.",
-            egui::FontId::proportional(13.0),
-            visuals.strong_text_color(),
-        );
-    }
+}
 
-    if scene.model_path.len() > 1 {
-        let points: Vec<Pos2> = scene.model_path.iter().map(|p| to(*p)).collect();
+/// Says, at the arena's top left, how to edit the posts.
+fn editing_note(painter: &egui::Painter, rect: Rect, visuals: &egui::Visuals) {
+    painter.text(
+        rect.left_top() + Vec2::new(8.0, 28.0),
+        egui::Align2::LEFT_TOP,
+        "Editing posts: click to add, drag to move, right-click or Delete to remove.",
+        egui::FontId::proportional(13.0),
+        visuals.strong_text_color(),
+    );
+}
+
+/// Draws the particle model's path dashed, with a note of what it is, when there is one.
+fn draw_model_path(
+    painter: &egui::Painter,
+    path: &[DVec2],
+    to: impl Fn(DVec2) -> Pos2,
+    rect: Rect,
+) {
+    if path.len() > 1 {
+        let points: Vec<Pos2> = path.iter().map(|p| to(*p)).collect();
         let colour = Color32::from_rgb(60, 190, 120);
         painter.extend(Shape::dashed_line(
             &points,
@@ -187,23 +251,19 @@ pub fn show(
             colour,
         );
     }
+}
 
+/// Draws the head's trail.
+fn draw_trail(painter: &egui::Painter, trail: &[DVec2], to: impl Fn(DVec2) -> Pos2) {
     // The head's trail, under the robot.
-    if scene.trail.len() > 1 {
-        let points: Vec<Pos2> = scene.trail.iter().map(|p| to(*p)).collect();
+    if trail.len() > 1 {
+        let points: Vec<Pos2> = trail.iter().map(|p| to(*p)).collect();
         painter.add(Shape::line(points, Stroke::new(1.5, HEAD)));
     }
-    let clicked = (!editing && response.clicked())
-        .then(|| response.interact_pointer_pos())
-        .flatten()
-        .map(to_world);
-    marks::scale_bar(&painter, rect, cam, visuals);
-    if let Some((_, _, top)) = scene.map {
-        marks::colour_bar(&painter, rect, top, visuals);
-    }
-    let head = scene
-        .sim
-        .map(|sim| draw_robot(&painter, sim, scene, &posts, (cam, to, rect), visuals));
+}
+
+/// Shows the *Fit view* button at the arena's top right; a click fits `camera` to `scene`.
+fn fit_button(ui: &mut egui::Ui, camera: &mut Camera, scene: &Scene, rect: Rect) {
     // Over everything drawn; a click moves the camera on the next frame.
     let fit = Rect::from_min_size(
         rect.right_top() + Vec2::new(-84.0, 8.0),
@@ -216,13 +276,6 @@ pub fn show(
     {
         camera.fit(rect, scene.bounds());
         ui.ctx().request_repaint();
-    }
-    Shown {
-        edited: edit,
-        clicked,
-        moved,
-        head,
-        rect,
     }
 }
 

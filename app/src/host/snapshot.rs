@@ -65,7 +65,7 @@ fn cut(image: &ColorImage, rect: Rect, pixels_per_point: f32) -> Result<Vec<u8>,
     }
     let part = image.region(&rect, Some(pixels_per_point));
     let [w, h] = part.size;
-    crate::share::png_bytes(w, h, png::ColorType::Rgba, part.as_raw())
+    crate::host::share::png_bytes(w, h, png::ColorType::Rgba, part.as_raw())
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! The set-up panel: posts, gait and ground, each control with its range, units and a tooltip
 //! that says what it does physically.
 
-use crate::post_editor::PostEditor;
+use crate::setup::post_editor::PostEditor;
 use sim::physics::Engine;
 
 /// The joint amplitude (degrees) above which non-neighbouring joint discs of the default robot
@@ -63,135 +63,217 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     ui.heading("Set-up");
     // Values are written back only when a control changes them, so that a slider's display
     // rounding never alters the set-up.
-    let mut posts_changed = false;
+    posts_ui(ui, physics, editor);
+    gait_ui(ui, physics);
+    friction_ui(ui, physics);
+    ground_ui(ui, physics);
+    solver_ui(ui, physics);
+    crate::setup::servos::ui(ui, physics);
+    defaults_button(ui, physics);
+    *physics != before
+}
 
-    let (mut row, mut gap_cm, mut radius_cm) = match physics.posts {
-        PostLayout::Row { gap, radius, .. } => (true, gap * 100.0, radius * 100.0),
-        PostLayout::Single { radius } => (false, 6.9, radius * 100.0),
-        ref other => (
-            false,
-            6.9,
-            other.posts().first().map_or(POST_RADIUS, |p| p.radius) * 100.0,
-        ),
-    };
-    let mut field = physics.posts.is_field();
-    let mut custom = matches!(physics.posts, PostLayout::Custom { .. });
-    let was_custom = custom;
+/// The posts controls' state, as read from a layout: which kind is chosen, and the row's gap
+/// and the posts' radius, cm.
+struct PostChoice {
+    /// A row of five is chosen.
+    row: bool,
+    /// A field is chosen.
+    field: bool,
+    /// Custom posts are chosen.
+    custom: bool,
+    /// The gap between the row's post surfaces, cm.
+    gap_cm: f64,
+    /// The posts' radius, cm.
+    radius_cm: f64,
+}
+
+impl PostChoice {
+    /// The choice that `posts` shows.
+    fn of(posts: &PostLayout) -> Self {
+        let (row, gap_cm, radius_cm) = match *posts {
+            PostLayout::Row { gap, radius, .. } => (true, gap * 100.0, radius * 100.0),
+            PostLayout::Single { radius } => (false, 6.9, radius * 100.0),
+            ref other => (
+                false,
+                6.9,
+                other.posts().first().map_or(POST_RADIUS, |p| p.radius) * 100.0,
+            ),
+        };
+        Self {
+            row,
+            field: posts.is_field(),
+            custom: matches!(posts, PostLayout::Custom { .. }),
+            gap_cm,
+            radius_cm,
+        }
+    }
+
+    /// Writes the chosen gap and radius back into `posts`, as a field, a row or a single post.
+    fn apply(&self, posts: &mut PostLayout) {
+        if self.field {
+            if let Some(layout) = crate::setup::field::with_radius(posts, self.radius_cm / 100.0) {
+                *posts = layout;
+            }
+        } else if self.row {
+            *posts = PostLayout::Row {
+                count: 5,
+                gap: self.gap_cm / 100.0,
+                radius: self.radius_cm / 100.0,
+            };
+        } else {
+            *posts = PostLayout::Single {
+                radius: self.radius_cm / 100.0,
+            };
+        }
+    }
+}
+
+/// Shows the posts' controls: the kind of layout, then its own controls and the radius.
+fn posts_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEditor) {
+    let mut choice = PostChoice::of(&physics.posts);
+    let was_custom = choice.custom;
+    let mut posts_changed = layout_buttons(ui, &mut physics.posts, &mut choice);
+    if choice.custom {
+        custom_posts_ui(ui, &mut physics.posts, editor, was_custom);
+    }
+    if choice.field
+        && let Some(layout) = crate::setup::field::ui(ui, &physics.posts, choice.radius_cm / 100.0)
+    {
+        physics.posts = layout;
+    }
+    if !choice.custom && choice.row {
+        posts_changed |= row_gap_ui(ui, &mut choice.gap_cm);
+    }
+    posts_changed |= !choice.custom
+        && slider(
+            ui,
+            (&mut choice.radius_cm, 0.5..=6.0, 2),
+            "post radius (cm)",
+            "Radius of every post. The paper's posts are 2.25 cm.",
+        );
+    if posts_changed {
+        choice.apply(&mut physics.posts);
+    }
+}
+
+/// Shows the buttons that choose the kind of layout; returns whether a single post or a row
+/// was chosen (a field is set in `posts` at once).
+fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostChoice) -> bool {
+    let mut posts_changed = false;
+    let PostChoice {
+        row,
+        field,
+        custom,
+        radius_cm,
+        ..
+    } = choice;
     ui.horizontal(|ui| {
         if ui
-            .selectable_label(!custom && !row && !field, "Single post")
+            .selectable_label(!*custom && !*row && !*field, "Single post")
             .on_hover_text("One rigid post: the basic active collision.")
             .clicked()
         {
-            (row, custom, field, posts_changed) = (false, false, false, true);
+            (*row, *custom, *field, posts_changed) = (false, false, false, true);
         }
         if ui
-            .selectable_label(!custom && row, "Row of five")
+            .selectable_label(!*custom && *row, "Row of five")
             .on_hover_text("Five evenly spaced posts across the path, like a diffraction grating.")
             .clicked()
         {
-            (row, custom, field, posts_changed) = (true, false, false, true);
+            (*row, *custom, *field, posts_changed) = (true, false, false, true);
         }
         if ui
-            .selectable_label(field, "Field")
+            .selectable_label(*field, "Field")
             .on_hover_text(
                 "Many posts, a lattice or at random: crossing rough terrain, one collision \
                  after another.",
             )
             .clicked()
-            && !field
+            && !*field
         {
-            physics.posts = crate::field_setup::default_field(radius_cm / 100.0);
-            (row, custom, field) = (false, false, true);
+            *posts = crate::setup::field::default_field(*radius_cm / 100.0);
+            (*row, *custom, *field) = (false, false, true);
         }
         if ui
-            .selectable_label(custom, "Custom")
+            .selectable_label(*custom, "Custom")
             .on_hover_text("Place posts yourself: click the arena to add, drag to move.")
             .clicked()
-            && !custom
+            && !*custom
         {
-            (custom, field) = (true, false);
+            (*custom, *field) = (true, false);
         }
     });
-    if custom {
-        if !was_custom {
-            // Start from the posts shown now.
-            physics.posts = PostLayout::Custom {
-                posts: physics.posts.posts(),
-            };
-        }
-        let mut new_cm = editor.radius * 100.0;
+    posts_changed
+}
+
+/// Shows the custom posts' controls (new posts' radius, snapping, the selected post's radius,
+/// undo) and writes their edits into `posts`.
+fn custom_posts_ui(
+    ui: &mut egui::Ui,
+    posts: &mut PostLayout,
+    editor: &mut PostEditor,
+    was_custom: bool,
+) {
+    if !was_custom {
+        // Start from the posts shown now.
+        *posts = PostLayout::Custom {
+            posts: posts.posts(),
+        };
+    }
+    let mut new_cm = editor.radius * 100.0;
+    if ui
+        .add(egui::Slider::new(&mut new_cm, 0.5..=6.0).text("new posts' radius (cm)"))
+        .on_hover_text("The radius of the posts you add by clicking the arena.")
+        .changed()
+    {
+        editor.radius = new_cm / 100.0;
+    }
+    ui.checkbox(&mut editor.snap, "snap to the row")
+        .on_hover_text("Added and moved posts land on the row line z = 0, on a 0.5 cm grid.");
+    let shown = posts.posts();
+    let mut edited = editor.radius_ui(ui, &shown);
+    ui.horizontal(|ui| {
         if ui
-            .add(egui::Slider::new(&mut new_cm, 0.5..=6.0).text("new posts' radius (cm)"))
-            .on_hover_text("The radius of the posts you add by clicking the arena.")
-            .changed()
+            .add_enabled(editor.can_undo(), egui::Button::new("Undo"))
+            .on_hover_text("Back to the posts before the last edit (also Ctrl+Z).")
+            .clicked()
+            || (editor.can_undo()
+                && ui.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z)))
         {
-            editor.radius = new_cm / 100.0;
+            edited = editor.undo();
         }
-        ui.checkbox(&mut editor.snap, "snap to the row")
-            .on_hover_text("Added and moved posts land on the row line z = 0, on a 0.5 cm grid.");
-        let posts = physics.posts.posts();
-        let mut edited = editor.radius_ui(ui, &posts);
-        ui.horizontal(|ui| {
-            if ui
-                .add_enabled(editor.can_undo(), egui::Button::new("Undo"))
-                .on_hover_text("Back to the posts before the last edit (also Ctrl+Z).")
-                .clicked()
-                || (editor.can_undo()
-                    && ui.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z)))
-            {
-                edited = editor.undo();
+        let n = shown.len();
+        ui.weak(format!("{n} post{}", if n == 1 { "" } else { "s" }));
+    });
+    if let Some(edited) = edited {
+        *posts = PostLayout::Custom { posts: edited };
+    }
+}
+
+/// Shows the row's gap slider and the paper's gaps; returns whether the gap changed.
+fn row_gap_ui(ui: &mut egui::Ui, gap_cm: &mut f64) -> bool {
+    let mut changed = slider(
+        ui,
+        (gap_cm, 2.0..=25.0, 2),
+        "gap d (cm)",
+        "Gap between neighbouring post surfaces. Smaller gaps spread the robot over wider \
+         angles, as theta_70 = (180/pi) D/d.",
+    );
+    ui.horizontal(|ui| {
+        ui.label("paper's gaps:");
+        for g in PAPER_GAPS_CM {
+            if ui.button(format!("{g} cm")).clicked() {
+                *gap_cm = g;
+                changed = true;
             }
-            let n = posts.len();
-            ui.weak(format!("{n} post{}", if n == 1 { "" } else { "s" }));
-        });
-        if let Some(posts) = edited {
-            physics.posts = PostLayout::Custom { posts };
         }
-    }
-    if field && let Some(layout) = crate::field_setup::ui(ui, &physics.posts, radius_cm / 100.0) {
-        physics.posts = layout;
-    }
-    if !custom && row {
-        posts_changed |= slider(
-            ui,
-            (&mut gap_cm, 2.0..=25.0, 2),
-            "gap d (cm)",
-            "Gap between neighbouring post surfaces. Smaller gaps spread the robot over wider \
-             angles, as theta_70 = (180/pi) D/d.",
-        );
-        ui.horizontal(|ui| {
-            ui.label("paper's gaps:");
-            for g in PAPER_GAPS_CM {
-                if ui.button(format!("{g} cm")).clicked() {
-                    gap_cm = g;
-                    posts_changed = true;
-                }
-            }
-        });
-    }
-    posts_changed |= !custom
-        && slider(
-            ui,
-            (&mut radius_cm, 0.5..=6.0, 2),
-            "post radius (cm)",
-            "Radius of every post. The paper's posts are 2.25 cm.",
-        );
-    if posts_changed && field {
-        if let Some(layout) = crate::field_setup::with_radius(&physics.posts, radius_cm / 100.0) {
-            physics.posts = layout;
-        }
-    } else if posts_changed && row {
-        physics.posts = PostLayout::Row {
-            count: 5,
-            gap: gap_cm / 100.0,
-            radius: radius_cm / 100.0,
-        };
-    } else if posts_changed {
-        physics.posts = PostLayout::Single {
-            radius: radius_cm / 100.0,
-        };
-    }
+    });
+    changed
+}
+
+/// Shows the gait's sliders (amplitude and frequency), with the self-contact warning.
+fn gait_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let mut degrees = physics.gait.amplitude.to_degrees();
     if slider(
         ui,
@@ -202,6 +284,22 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     ) {
         physics.gait.amplitude = degrees.to_radians();
     }
+    self_contact_warning(ui, physics);
+    let mut frequency = physics.gait.frequency;
+    if slider(
+        ui,
+        (&mut frequency, 0.05..=0.5, 3),
+        "f (Hz)",
+        "Undulation frequency. The motion is dissipative, so the patterns do not change with f \
+         once time is measured in cycles: only how fast they appear.",
+    ) {
+        physics.gait.frequency = frequency;
+    }
+}
+
+/// Warns, when the ideal-servo solver is chosen, that a large amplitude lets the body pass
+/// through itself.
+fn self_contact_warning(ui: &mut egui::Ui, physics: &PhysicsConfig) {
     if physics.integrator.engine == Engine::Ideal
         && physics.gait.amplitude > SELF_CONTACT_AMPLITUDE_DEG.to_radians()
     {
@@ -214,17 +312,10 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             ),
         );
     }
-    let mut frequency = physics.gait.frequency;
-    if slider(
-        ui,
-        (&mut frequency, 0.05..=0.5, 3),
-        "f (Hz)",
-        "Undulation frequency. The motion is dissipative, so the patterns do not change with f \
-         once time is measured in cycles: only how fast they appear.",
-    ) {
-        physics.gait.frequency = frequency;
-    }
+}
 
+/// Shows the post friction's slider and the button back to frictionless posts.
+fn friction_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let mut mu = physics.post_friction;
     if slider(
         ui,
@@ -243,6 +334,10 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     {
         physics.post_friction = 0.0;
     }
+}
+
+/// Shows the choice of ground and writes it into `physics`.
+fn ground_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let mut kind = physics.medium.to_string();
     let ground = egui::ComboBox::from_label("ground")
         .selected_text(kind.clone())
@@ -269,6 +364,10 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
             _ => Medium::default(),
         },
     };
+}
+
+/// Shows the choice of solver (how the servos are modelled).
+fn solver_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let engine = &mut physics.integrator.engine;
     let engine_name = |engine: &Engine| match engine {
         Engine::Ideal => "ideal servos",
@@ -296,7 +395,10 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
                 );
         });
     say_choice(&solver.response, "solver", engine_name(engine));
-    crate::servos_panel::ui(ui, physics);
+}
+
+/// Shows the button back to the paper's set-up.
+fn defaults_button(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     if ui
         .button("Paper's defaults")
         .on_hover_text("Back to the paper's simulation set-up.")
@@ -304,5 +406,4 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     {
         *physics = PhysicsConfig::default();
     }
-    *physics != before
 }

@@ -1,9 +1,9 @@
-//! The results as they build up (SPEC §6): the theta distribution split by the side hit, with
+//! The results as they build up (docs/measurements.md): the theta distribution split by the side hit, with
 //! the paper's placement noise on request, theta_70 with its bootstrap interval, the class
 //! fractions, |theta| against omega tau_max with its fit, and the tau_max distribution.
 
-use crate::chart::{BarReading, Chart, Export, Table};
-use crate::colours::rgb;
+use crate::widgets::chart::{BarReading, Chart, Export, Table};
+use crate::widgets::colours::rgb;
 use egui::Color32;
 use egui_plot::{Bar, BarChart, Line, LineStyle, PlotItem as _, PlotPoints, Points};
 use sim::experiment::trial::{Interaction, Setup};
@@ -121,6 +121,37 @@ impl ResultsView {
         exports: &mut Vec<Export>,
     ) -> Option<u64> {
         let omega = setup.physics.gait.omega();
+        self.refresh(ensemble, omega, done);
+        let Some((_, _, stats, noisy)) = &self.cached else {
+            return None;
+        };
+        if stats.used == 0 {
+            ui.label("No trials counted yet.");
+            return None;
+        }
+        summary_labels(ui, stats);
+        pin_buttons(ui, &mut self.reference, setup, stats);
+        reference_label(ui, self.reference.as_ref());
+        let recompute = noise_checkbox(ui, &mut self.noise);
+        let picked = theta_chart(
+            ui,
+            ensemble,
+            (stats, noisy.as_ref()),
+            (self.reference.as_ref(), &mut self.picked_bin),
+            exports,
+        );
+        turn_chart(ui, ensemble, omega, stats, exports);
+        tau_chart(ui, stats, exports);
+        if recompute {
+            self.cached = None;
+            ui.ctx().request_repaint();
+        }
+        picked
+    }
+
+    /// Recomputes the cached statistics (and the noisy histogram, when asked for) if trials
+    /// have arrived since, at most every `REFRESH` until the run is `done`.
+    fn refresh(&mut self, ensemble: &Ensemble, omega: f64, done: bool) {
         let stale = self
             .cached
             .as_ref()
@@ -142,168 +173,187 @@ impl ResultsView {
             });
             self.cached = Some((ensemble.len(), Instant::now(), stats, noisy));
         }
-        let Some((_, _, stats, noisy)) = &self.cached else {
-            return None;
-        };
-        let mut recompute = false;
-        if stats.used == 0 {
-            ui.label("No trials counted yet.");
-            return None;
+    }
+}
+
+/// Shows theta_70 with its interval, and the class fractions.
+fn summary_labels(ui: &mut egui::Ui, stats: &Statistics) {
+    if let Some(t) = &stats.theta_70 {
+        ui.label(format!(
+            "theta_70 = {:.1}° [{:.1}, {:.1}] (95 % bootstrap interval), over {} trials",
+            t.value.to_degrees(),
+            t.low.to_degrees(),
+            t.high.to_degrees(),
+            stats.used
+        ));
+    }
+    let share = |n: usize| 100.0 * n as f64 / stats.used.max(1) as f64;
+    ui.label(format!(
+        "No contact {:.0} %; head {:.0} % ({} of {} turned toward the side hit: attractive); \
+         body only {:.0} % ({} of {} attractive).",
+        share(stats.none.trials),
+        share(stats.head.trials),
+        stats.head.attractive,
+        stats.head.trials,
+        share(stats.body_only.trials),
+        stats.body_only.attractive,
+        stats.body_only.trials
+    ));
+}
+
+/// Shows the buttons that pin this run as the reference and unpin it.
+fn pin_buttons(
+    ui: &mut egui::Ui,
+    reference: &mut Option<Reference>,
+    setup: &Setup,
+    stats: &Statistics,
+) {
+    ui.horizontal(|ui| {
+        if ui
+            .button("Pin as reference")
+            .on_hover_text(
+                "Keep this run's theta distribution and theta_70 to compare later runs with.",
+            )
+            .clicked()
+        {
+            *reference = Some(Reference {
+                label: describe(setup),
+                theta_all: stats.theta_all.clone(),
+                trials: stats.used,
+                theta_70: stats.theta_70,
+            });
         }
-        if let Some(t) = &stats.theta_70 {
-            ui.label(format!(
-                "theta_70 = {:.1}° [{:.1}, {:.1}] (95 % bootstrap interval), over {} trials",
+        if reference.is_some() && ui.button("Unpin").clicked() {
+            *reference = None;
+        }
+    });
+}
+
+/// Shows what the pinned reference was and its theta_70, when one is pinned.
+fn reference_label(ui: &mut egui::Ui, reference: Option<&Reference>) {
+    if let Some(r) = reference {
+        let t70 = r.theta_70.map_or("n/a".to_string(), |t| {
+            format!(
+                "{:.1}° [{:.1}, {:.1}]",
                 t.value.to_degrees(),
                 t.low.to_degrees(),
-                t.high.to_degrees(),
-                stats.used
-            ));
-        }
-        let share = |n: usize| 100.0 * n as f64 / stats.used.max(1) as f64;
-        ui.label(format!(
-            "No contact {:.0} %; head {:.0} % ({} of {} turned toward the side hit: attractive); \
-             body only {:.0} % ({} of {} attractive).",
-            share(stats.none.trials),
-            share(stats.head.trials),
-            stats.head.attractive,
-            stats.head.trials,
-            share(stats.body_only.trials),
-            stats.body_only.attractive,
-            stats.body_only.trials
-        ));
-        ui.horizontal(|ui| {
-            if ui
-                .button("Pin as reference")
-                .on_hover_text(
-                    "Keep this run's theta distribution and theta_70 to compare later runs with.",
-                )
-                .clicked()
-            {
-                self.reference = Some(Reference {
-                    label: describe(setup),
-                    theta_all: stats.theta_all.clone(),
-                    trials: stats.used,
-                    theta_70: stats.theta_70,
-                });
-            }
-            if self.reference.is_some() && ui.button("Unpin").clicked() {
-                self.reference = None;
-            }
-        });
-        if let Some(r) = &self.reference {
-            let t70 = r.theta_70.map_or("n/a".to_string(), |t| {
-                format!(
-                    "{:.1}° [{:.1}, {:.1}]",
-                    t.value.to_degrees(),
-                    t.low.to_degrees(),
-                    t.high.to_degrees()
-                )
-            });
-            ui.colored_label(
-                REFERENCE,
-                format!(
-                    "Reference ({}, {} trials): theta_70 = {t70}",
-                    r.label, r.trials
-                ),
-            );
-        }
-        if ui
-            .checkbox(&mut self.noise, "with the paper's placement noise")
-            .on_hover_text(
-                "Each angle jittered by the hand-placed robot's heading error (mean 0.4°, sd \
-                 2.4°), averaged over 200 resamples, to compare with experiments.",
+                t.high.to_degrees()
             )
-            .changed()
-        {
-            // Recomputed on the next frame.
-            recompute = true;
-        }
-        let picked = theta_chart(
-            ui,
-            ensemble,
-            (stats, noisy.as_ref()),
-            (self.reference.as_ref(), &mut self.picked_bin),
-            exports,
+        });
+        ui.colored_label(
+            REFERENCE,
+            format!(
+                "Reference ({}, {} trials): theta_70 = {t70}",
+                r.label, r.trials
+            ),
         );
-        // |theta| against omega tau_max, with the fit.
-        let head: Vec<(u64, f64, f64)> = ensemble
-            .used()
-            .filter(|t| t.interaction == Interaction::Head)
-            .map(|t| (t.index, omega * t.tau_max, t.theta.abs().to_degrees()))
-            .collect();
-        let fit = stats.theta_vs_omega_tau;
-        let xmax = head.iter().map(|p| p.1).fold(1.0, f64::max);
-        Chart::new(
-            "turn_vs_contact",
-            "omega tau_max (rad)",
-            "|theta| (degrees)",
+    }
+}
+
+/// Shows the placement noise's checkbox; returns whether it changed, so that the statistics
+/// are recomputed.
+fn noise_checkbox(ui: &mut egui::Ui, noise: &mut bool) -> bool {
+    let mut recompute = false;
+    if ui
+        .checkbox(noise, "with the paper's placement noise")
+        .on_hover_text(
+            "Each angle jittered by the hand-placed robot's heading error (mean 0.4°, sd \
+             2.4°), averaged over 200 resamples, to compare with experiments.",
         )
-        .show(
-            ui,
-            exports,
-            || {
-                let mut table = Table::new(&["trial", "omega_tau_max_rad", "abs_theta_deg"]);
-                for &(index, x, y) in &head {
-                    table.row(&[index as f64, x, y]);
-                }
-                table
-            },
-            |plot| plot.include_x(0.0).include_y(0.0),
-            |plot| {
-                let points: Vec<[f64; 2]> = head.iter().map(|p| [p.1, p.2]).collect();
-                plot.points(Points::new("head trials", points).color(RIGHT).radius(2.0));
-                if let Some(fit) = &fit {
-                    let line = |x: f64| (fit.intercept + fit.slope * x).to_degrees();
-                    plot.line(
-                        Line::new("fit", vec![[0.0, line(0.0)], [xmax, line(xmax)]])
-                            .color(FIT)
-                            .width(1.5),
-                    );
-                }
-            },
-        );
-        if let Some(fit) = &fit {
-            ui.label(format!(
-                "Fit: |theta| = {:.1}° + {:.1}° per rad of omega tau (r = {:.2}, {} trials): the \
-                 longer the head is held, the more the robot turns.",
-                fit.intercept.to_degrees(),
-                fit.slope.to_degrees(),
-                fit.r,
-                fit.n
-            ));
-        }
-        // tau_max.
-        let tau = &stats.tau_max;
-        Chart::new("tau_max", "tau_max (s)", "head trials per 0.1 s bin").show(
-            ui,
-            exports,
-            || {
-                let mut table = Table::new(&["tau_low_s", "tau_high_s", "head_trials"]);
-                for (edge, count) in tau.edges.windows(2).zip(&tau.counts) {
-                    table.row(&[edge[0], edge[1], *count]);
-                }
-                table
-            },
-            |plot| plot.include_x(0.0).include_y(0.0),
-            |plot| {
-                plot.bar_chart(
-                    BarChart::new("head trials", bars(tau, |t| t, RIGHT.gamma_multiply(0.7)))
-                        .color(RIGHT)
-                        .element_formatter(bin_reading("s", 1)),
+        .changed()
+    {
+        // Recomputed on the next frame.
+        recompute = true;
+    }
+    recompute
+}
+
+/// The chart of |theta| against omega tau_max over the head trials, with the fit and its
+/// description.
+fn turn_chart(
+    ui: &mut egui::Ui,
+    ensemble: &Ensemble,
+    omega: f64,
+    stats: &Statistics,
+    exports: &mut Vec<Export>,
+) {
+    // |theta| against omega tau_max, with the fit.
+    let head: Vec<(u64, f64, f64)> = ensemble
+        .used()
+        .filter(|t| t.interaction == Interaction::Head)
+        .map(|t| (t.index, omega * t.tau_max, t.theta.abs().to_degrees()))
+        .collect();
+    let fit = stats.theta_vs_omega_tau;
+    let xmax = head.iter().map(|p| p.1).fold(1.0, f64::max);
+    Chart::new(
+        "turn_vs_contact",
+        "omega tau_max (rad)",
+        "|theta| (degrees)",
+    )
+    .show(
+        ui,
+        exports,
+        || {
+            let mut table = Table::new(&["trial", "omega_tau_max_rad", "abs_theta_deg"]);
+            for &(index, x, y) in &head {
+                table.row(&[index as f64, x, y]);
+            }
+            table
+        },
+        |plot| plot.include_x(0.0).include_y(0.0),
+        |plot| {
+            let points: Vec<[f64; 2]> = head.iter().map(|p| [p.1, p.2]).collect();
+            plot.points(Points::new("head trials", points).color(RIGHT).radius(2.0));
+            if let Some(fit) = &fit {
+                let line = |x: f64| (fit.intercept + fit.slope * x).to_degrees();
+                plot.line(
+                    Line::new("fit", vec![[0.0, line(0.0)], [xmax, line(xmax)]])
+                        .color(FIT)
+                        .width(1.5),
                 );
-            },
-        );
-        if let Some(t) = &stats.tau_max_70 {
-            ui.label(format!(
-                "tau_max,70 = {:.2} s [{:.2}, {:.2}]",
-                t.value, t.low, t.high
-            ));
-        }
-        if recompute {
-            self.cached = None;
-            ui.ctx().request_repaint();
-        }
-        picked
+            }
+        },
+    );
+    if let Some(fit) = &fit {
+        ui.label(format!(
+            "Fit: |theta| = {:.1}° + {:.1}° per rad of omega tau (r = {:.2}, {} trials): the \
+             longer the head is held, the more the robot turns.",
+            fit.intercept.to_degrees(),
+            fit.slope.to_degrees(),
+            fit.r,
+            fit.n
+        ));
+    }
+}
+
+/// The tau_max histogram over the head trials, with tau_max,70.
+fn tau_chart(ui: &mut egui::Ui, stats: &Statistics, exports: &mut Vec<Export>) {
+    // tau_max.
+    let tau = &stats.tau_max;
+    Chart::new("tau_max", "tau_max (s)", "head trials per 0.1 s bin").show(
+        ui,
+        exports,
+        || {
+            let mut table = Table::new(&["tau_low_s", "tau_high_s", "head_trials"]);
+            for (edge, count) in tau.edges.windows(2).zip(&tau.counts) {
+                table.row(&[edge[0], edge[1], *count]);
+            }
+            table
+        },
+        |plot| plot.include_x(0.0).include_y(0.0),
+        |plot| {
+            plot.bar_chart(
+                BarChart::new("head trials", bars(tau, |t| t, RIGHT.gamma_multiply(0.7)))
+                    .color(RIGHT)
+                    .element_formatter(bin_reading("s", 1)),
+            );
+        },
+    );
+    if let Some(t) = &stats.tau_max_70 {
+        ui.label(format!(
+            "tau_max,70 = {:.2} s [{:.2}, {:.2}]",
+            t.value, t.low, t.high
+        ));
     }
 }
 
@@ -386,7 +436,17 @@ fn theta_chart(
                     .flatten()
             },
         );
-    let theta = shown.inner?.x.to_radians();
+    pick_in_bin(ensemble, stats, shown.inner?.x.to_radians(), picked_bin)
+}
+
+/// The trial to replay for a click at `theta` (radians): the next of the trials in the theta
+/// bin clicked, counting on from the last pick when the same bin is clicked again.
+fn pick_in_bin(
+    ensemble: &Ensemble,
+    stats: &Statistics,
+    theta: f64,
+    picked_bin: &mut Option<(usize, usize)>,
+) -> Option<u64> {
     let edges = &stats.theta_all.edges;
     let bin = edges
         .windows(2)

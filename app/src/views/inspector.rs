@@ -2,9 +2,9 @@
 //! step by step, with the contact force on every segment over time and the head's contact
 //! windows marked.
 
-use crate::arena_view::{FORCE, HEAD};
-use crate::chart::{BarReading, Chart, Export, Table};
-use crate::servo_charts::ServoRecord;
+use crate::arena::{FORCE, HEAD};
+use crate::views::servo_charts::ServoRecord;
+use crate::widgets::chart::{BarReading, Chart, Export, Table};
 use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line};
 use sim::experiment::trial::TrialRun;
 

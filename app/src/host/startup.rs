@@ -1,12 +1,12 @@
 //! How a host starts the lab: what it hands over ([`Startup`], often read from a link by
-//! [`crate::link::from_query`]) and the hooks through which the lab tells it things.
+//! [`crate::host::link::from_query`]) and the hooks through which the lab tells it things.
 
 use crate::keep::Shelf;
 use crate::pool::TrialPool;
-use crate::view::Views;
+use crate::views::Views;
 
 /// Receives `(key, value)` status pairs after each frame, for hosts that report them (the web
-/// page sets them as `data-` attributes on the canvas; see the README's test hook).
+/// page sets them as `data-` attributes on the canvas; see docs/links-and-hooks.md).
 pub type StatusSink = Box<dyn FnMut(&str, &str)>;
 
 /// Receives the query (without `?`) that reproduces the lab as it is.
@@ -52,7 +52,7 @@ pub struct Startup {
     pub workers: Option<usize>,
     /// Where the host puts files it read for the lab (a file picker's, the bundled peg
     /// trial's).
-    pub files: Option<crate::live_track::Inbox>,
+    pub files: Option<crate::live::track::Inbox>,
     /// Opens the host's file picker; what it reads goes to [`Self::files`].
     pub pick_files: Option<Box<dyn FnMut()>>,
     /// Loads the bundled peg trial into [`Self::files`], if the host has it.

@@ -2,7 +2,7 @@
 //! map as PNG, the set-up as JSON), and a set-up imported from JSON with a clear message on
 //! error. The files are the ones `scatter` writes (`sim::io::export`).
 
-use crate::startup::SaveFile;
+use crate::host::startup::SaveFile;
 use sim::experiment::ensemble::Ensemble;
 use sim::experiment::trial::Setup;
 
@@ -50,9 +50,27 @@ impl Share {
         results: Option<(&Setup, &Ensemble)>,
         save: Option<&mut SaveFile>,
     ) -> Option<sim::Config> {
-        let query = crate::link::to_query(config, true);
-        let link = format!("{}?{query}", page.unwrap_or(""));
         // The file asked for this frame: name, contents, MIME type.
+        let set_up_file = self.link_buttons(ui, config, page);
+        let results_file = results_buttons(ui, config, results);
+        if let Some(file) = results_file.or(set_up_file) {
+            self.save_file(file, save);
+        }
+        let loaded = self.import_ui(ui);
+        self.outcome_label(ui);
+        loaded
+    }
+
+    /// Shows *Copy link* (which copies it at once) and *Set-up JSON*; returns the set-up's
+    /// file when it is asked for.
+    fn link_buttons(
+        &mut self,
+        ui: &mut egui::Ui,
+        config: &sim::Config,
+        page: Option<&str>,
+    ) -> Option<Export> {
+        let query = crate::host::link::to_query(config, true);
+        let link = format!("{}?{query}", page.unwrap_or(""));
         let mut file: Option<Export> = None;
         ui.horizontal(|ui| {
             if ui
@@ -79,49 +97,19 @@ impl Share {
                 ));
             }
         });
-        ui.add_enabled_ui(results.is_some(), |ui| {
-            ui.horizontal(|ui| {
-                if ui
-                    .button("Trials CSV")
-                    .on_hover_text("One row per trial, as `scatter ensemble` writes.")
-                    .clicked()
-                    && let Some((_, ensemble)) = results
-                {
-                    let csv = sim::io::export::trials_csv(ensemble);
-                    file = Some(("trials.csv", Ok(csv.into_bytes()), "text/csv"));
-                }
-                if ui
-                    .button("Summary JSON")
-                    .on_hover_text(
-                        "Statistics with bootstrap intervals, as `scatter ensemble` writes.",
-                    )
-                    .clicked()
-                    && let Some((setup, ensemble)) = results
-                {
-                    let summary = sim::io::export::summary_json(setup, ensemble, config.seed, 1000);
-                    let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string());
-                    file = Some((
-                        "summary.json",
-                        json.map(String::into_bytes),
-                        "application/json",
-                    ));
-                }
-                if ui
-                    .button("Map PNG")
-                    .on_hover_text("The probability map with the posts, the box and a colour bar.")
-                    .clicked()
-                    && let Some((setup, ensemble)) = results
-                {
-                    file = Some(("map.png", map_png(setup, ensemble), "image/png"));
-                }
-            });
-        });
-        if let Some((name, bytes, mime)) = file {
-            self.outcome = Some(bytes.and_then(|bytes| match save {
-                Some(save) => save(name, &bytes, mime),
-                None => Err("this host cannot save files".into()),
-            }));
-        }
+        file
+    }
+
+    /// Saves `file` through the host's `save`, and keeps how it went to show.
+    fn save_file(&mut self, (name, bytes, mime): Export, save: Option<&mut SaveFile>) {
+        self.outcome = Some(bytes.and_then(|bytes| match save {
+            Some(save) => save(name, &bytes, mime),
+            None => Err("this host cannot save files".into()),
+        }));
+    }
+
+    /// Shows the import's text box and *Load set-up*; returns the set-up loaded, validated.
+    fn import_ui(&mut self, ui: &mut egui::Ui) -> Option<sim::Config> {
         ui.label("Import a set-up: paste its JSON (from Set-up JSON or a scatter config).");
         ui.add(
             egui::TextEdit::multiline(&mut self.import)
@@ -132,7 +120,7 @@ impl Share {
         if ui.button("Load set-up").clicked() {
             match sim::Config::from_json(&self.import)
                 .map_err(|e| e.to_string())
-                .and_then(|c| crate::limits::affordable(&c).map(|()| c))
+                .and_then(|c| crate::setup::limits::affordable(&c).map(|()| c))
             {
                 Ok(config) => {
                     self.outcome = Some(Ok("Set-up loaded.".into()));
@@ -141,6 +129,11 @@ impl Share {
                 Err(why) => self.outcome = Some(Err(format!("Not loaded: {why}"))),
             }
         }
+        loaded
+    }
+
+    /// Shows how the last copy, save or import went.
+    fn outcome_label(&self, ui: &mut egui::Ui) {
         match &self.outcome {
             Some(Ok(text)) => {
                 ui.weak(text);
@@ -150,6 +143,50 @@ impl Share {
             }
             None => {}
         }
-        loaded
     }
+}
+
+/// Shows the results' buttons (enabled once there are results); returns the file asked for.
+fn results_buttons(
+    ui: &mut egui::Ui,
+    config: &sim::Config,
+    results: Option<(&Setup, &Ensemble)>,
+) -> Option<Export> {
+    let mut file: Option<Export> = None;
+    ui.add_enabled_ui(results.is_some(), |ui| {
+        ui.horizontal(|ui| {
+            if ui
+                .button("Trials CSV")
+                .on_hover_text("One row per trial, as `scatter ensemble` writes.")
+                .clicked()
+                && let Some((_, ensemble)) = results
+            {
+                let csv = sim::io::export::trials_csv(ensemble);
+                file = Some(("trials.csv", Ok(csv.into_bytes()), "text/csv"));
+            }
+            if ui
+                .button("Summary JSON")
+                .on_hover_text("Statistics with bootstrap intervals, as `scatter ensemble` writes.")
+                .clicked()
+                && let Some((setup, ensemble)) = results
+            {
+                let summary = sim::io::export::summary_json(setup, ensemble, config.seed, 1000);
+                let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string());
+                file = Some((
+                    "summary.json",
+                    json.map(String::into_bytes),
+                    "application/json",
+                ));
+            }
+            if ui
+                .button("Map PNG")
+                .on_hover_text("The probability map with the posts, the box and a colour bar.")
+                .clicked()
+                && let Some((setup, ensemble)) = results
+            {
+                file = Some(("map.png", map_png(setup, ensemble), "image/png"));
+            }
+        });
+    });
+    file
 }

@@ -8,7 +8,7 @@ use sim::glam::DVec2;
 /// The head segment's colour, and the trail's and the lit post's.
 pub const HEAD: Color32 = Color32::from_rgb(230, 120, 40);
 /// The colour of a contact force on a post, here and in the trial inspector's force chart.
-pub const FORCE: Color32 = crate::colours::rgb(sim::io::palette::okabe_ito::PURPLE);
+pub const FORCE: Color32 = crate::widgets::colours::rgb(sim::io::palette::okabe_ito::PURPLE);
 
 /// Points round a rounded rectangle centred on `mid`, its long axis along `axis`, with half
 /// sizes `along` and `across` and corners of `radius`, in world coordinates.
@@ -120,7 +120,7 @@ pub fn tracking_errors(sim: &Simulation) -> Option<Vec<f64>> {
 
 /// `base` reddened toward vermillion as `error` (degrees) goes to [`FULL_RED_DEG`].
 fn error_colour(base: Color32, error: f64) -> Color32 {
-    let red = crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
+    let red = crate::widgets::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
     let t = (error / FULL_RED_DEG).clamp(0.0, 1.0) as f32;
     let mix = |a: u8, b: u8| (f32::from(a) + (f32::from(b) - f32::from(a)) * t).round() as u8;
     Color32::from_rgb(
@@ -180,11 +180,11 @@ pub fn forces(
 ) {
     let velocity = Stroke::new(
         2.0,
-        crate::colours::rgb(sim::io::palette::okabe_ito::SKY_BLUE),
+        crate::widgets::colours::rgb(sim::io::palette::okabe_ito::SKY_BLUE),
     );
     let ground = Stroke::new(
         2.0,
-        crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION),
+        crate::widgets::colours::rgb(sim::io::palette::okabe_ito::VERMILLION),
     );
     for k in 0..sim.shapes().len() {
         let (centre, _) = sim.segment_pose(k);
@@ -249,7 +249,7 @@ mod tests {
     #[test]
     fn a_joint_reddens_with_its_error_and_stops_at_full_red() {
         let base = Color32::from_rgb(20, 60, 110);
-        let red = crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
+        let red = crate::widgets::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
         assert_eq!(error_colour(base, 0.0), base);
         assert_eq!(error_colour(base, FULL_RED_DEG), red);
         assert_eq!(error_colour(base, 3.0 * FULL_RED_DEG), red);

@@ -10,8 +10,8 @@
 //! The [`Follower`] keeps a host's copy of the link (the page's address bar) up to date as the
 //! set-up and the open views change.
 
-use crate::startup::{LinkSink, Startup};
-use crate::view::{View, Views};
+use crate::host::startup::{LinkSink, Startup};
+use crate::views::{View, Views};
 
 /// The most background workers a link may ask for.
 pub const MAX_WORKERS: usize = 16;
@@ -41,7 +41,7 @@ pub fn to_address(config: &sim::Config, views: Views, kept: &str) -> String {
 /// Reads the sweep's gaps from a link, `gaps=5.7,9` in cm: two or more of the sweep view's
 /// gaps, returned in m.
 fn parse_gaps(value: &str) -> Result<Vec<f64>, String> {
-    let known = crate::sweep_view::GAPS_CM;
+    let known = crate::views::sweep::GAPS_CM;
     let decoded = decode(value).unwrap_or_default();
     let mut gaps = Vec::new();
     for part in decoded.split(',') {
@@ -272,7 +272,7 @@ mod tests {
             matches!(startup.config, Some(Ok(_))),
             "the link itself is valid"
         );
-        let Err(why) = crate::limits::affordable(&config) else {
+        let Err(why) = crate::setup::limits::affordable(&config) else {
             panic!("a 1e-5 s step was allowed in the page");
         };
         assert!(why.contains("steps to calibrate"), "{why}");

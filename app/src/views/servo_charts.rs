@@ -2,7 +2,7 @@
 //! (compliant or rapier servos): each joint's torque against time, and each joint's tracking
 //! error (measured minus commanded angle) against time, one line a joint.
 
-use crate::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Table};
 use egui_plot::Line;
 use sim::Simulation;
 

@@ -102,7 +102,7 @@ pub fn prompt(ctx: &egui::Context, opening: bool) -> Option<Answer> {
                 if opening {
                     button.request_focus();
                 }
-                crate::noted::note(ui.ctx(), FIRST_CHOICE, button.rect);
+                crate::widgets::noted::note(ui.ctx(), FIRST_CHOICE, button.rect);
             }
             if button.clicked() {
                 answer = Some(Answer::Run(Some(guess)));
@@ -136,7 +136,7 @@ const FIRST_CHOICE: &str = "predict: first choice";
 
 /// Where the prompt's first choice was drawn this frame, if it was (for the status hook).
 pub fn first_choice_at(ctx: &egui::Context) -> Option<egui::Rect> {
-    crate::noted::take(ctx, FIRST_CHOICE)
+    crate::widgets::noted::take(ctx, FIRST_CHOICE)
 }
 
 /// The guess beside what the finished trials say, in words.

@@ -1,18 +1,18 @@
-//! The gap sweep (SPEC §7), built live: an ensemble at each chosen gap of a five-post row, one
+//! The gap sweep (docs/measurements.md), built live: an ensemble at each chosen gap of a five-post row, one
 //! after another, with theta_70 and its bootstrap interval plotted against the gap `d` as each
 //! finishes, and the fit `theta_70 = (180/pi) D/d` with its 95 % prediction band. The gap being
 //! run shows as a hollow point at its running theta_70.
 
-use crate::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Table};
 use egui::Color32;
-use egui_plot::{Line, LineStyle, Points};
+use egui_plot::{Line, LineStyle, PlotUi, Points};
 use sim::experiment::sweep::InverseGapFit;
 use sim::stats::Estimate;
 
 /// Gaps offered, cm: the paper's three and a spread around them.
 pub const GAPS_CM: [f64; 7] = [4.0, 5.7, 6.9, 9.0, 12.0, 16.0, 20.0];
-const POINT: Color32 = crate::colours::rgb(sim::io::palette::okabe_ito::BLUE);
-const FIT: Color32 = crate::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
+const POINT: Color32 = crate::widgets::colours::rgb(sim::io::palette::okabe_ito::BLUE);
+const FIT: Color32 = crate::widgets::colours::rgb(sim::io::palette::okabe_ito::VERMILLION);
 
 /// One finished gap.
 #[derive(Clone, Debug)]
@@ -158,6 +158,7 @@ impl SweepView {
         action
     }
 
+    /// The chart of theta_70 against the gap, with the fit, and the captions under it.
     fn plot(
         &self,
         ui: &mut egui::Ui,
@@ -173,38 +174,13 @@ impl SweepView {
             .chain(running.map(|r| r.1))
             .fold(10.0, f64::max)
             * 1.15;
-        let curve = |pick: fn((f64, f64, f64)) -> f64| -> Vec<[f64; 2]> {
-            let Some(fit) = &fit else {
-                return Vec::new();
-            };
-            (0..=80)
-                .map(|k| 2.0 + 20.0 * f64::from(k) / 80.0)
-                .map(|cm| [cm, pick(fit.predict(cm / 100.0)).to_degrees()])
-                // Kept to the chart, so that the chart's bounds follow the points.
-                .filter(|p| (0.0..=top).contains(&p[1]))
-                .collect()
-        };
         let ink = ui.visuals().strong_text_color();
         Chart::new("theta_70_vs_gap", "gap d (cm)", "theta_70 (degrees)")
             .height(200.0)
             .show(
                 ui,
                 exports,
-                || {
-                    let mut table =
-                        Table::new(&["gap_cm", "theta_70_deg", "low_deg", "high_deg", "trials"]);
-                    for p in &self.points {
-                        let t = &p.theta_70;
-                        table.row(&[
-                            p.gap * 100.0,
-                            t.value.to_degrees(),
-                            t.low.to_degrees(),
-                            t.high.to_degrees(),
-                            p.used as f64,
-                        ]);
-                    }
-                    table
-                },
+                || self.table(),
                 |plot| {
                     plot.include_x(0.0)
                         .include_x(22.0)
@@ -212,50 +188,56 @@ impl SweepView {
                         .include_y(top)
                 },
                 |plot| {
-                    if fit.is_some() {
-                        plot.line(
-                            Line::new("(180/pi) D/d", curve(|p| p.0))
-                                .color(FIT)
-                                .width(1.5),
-                        );
-                        for band in [curve(|p| p.1), curve(|p| p.2)] {
-                            plot.line(
-                                Line::new("95 % prediction band", band)
-                                    .color(FIT.gamma_multiply(0.7))
-                                    .style(LineStyle::dashed_dense()),
-                            );
-                        }
+                    if let Some(fit) = &fit {
+                        draw_fit(plot, fit, top);
                     }
-                    for p in &self.points {
-                        let (x, t) = (p.gap * 100.0, &p.theta_70);
-                        plot.line(
-                            Line::new(
-                                "95 % bootstrap interval",
-                                vec![[x, t.low.to_degrees()], [x, t.high.to_degrees()]],
-                            )
-                            .color(POINT)
-                            .width(1.5),
-                        );
-                    }
-                    let done: Vec<[f64; 2]> = self
-                        .points
-                        .iter()
-                        .map(|p| [p.gap * 100.0, p.theta_70.value.to_degrees()])
-                        .collect();
-                    plot.points(Points::new("theta_70", done).color(POINT).radius(4.0));
-                    if let Some((gap, theta, done, _)) = running
-                        && done > 0
-                    {
-                        plot.points(
-                            Points::new("the gap being run, so far", vec![[gap * 100.0, theta]])
-                                .filled(false)
-                                .color(ink)
-                                .radius(5.0),
-                        );
-                    }
+                    self.draw_points(plot);
+                    draw_running(plot, running, ink);
                 },
             );
-        match (&fit, self.points.len()) {
+        self.captions(ui, fit.as_ref());
+    }
+
+    /// The points, for the CSV.
+    fn table(&self) -> Table {
+        let mut table = Table::new(&["gap_cm", "theta_70_deg", "low_deg", "high_deg", "trials"]);
+        for p in &self.points {
+            let t = &p.theta_70;
+            table.row(&[
+                p.gap * 100.0,
+                t.value.to_degrees(),
+                t.low.to_degrees(),
+                t.high.to_degrees(),
+                p.used as f64,
+            ]);
+        }
+        table
+    }
+
+    /// Draws the finished gaps' theta_70, each with its bootstrap interval.
+    fn draw_points(&self, plot: &mut PlotUi<'_>) {
+        for p in &self.points {
+            let (x, t) = (p.gap * 100.0, &p.theta_70);
+            plot.line(
+                Line::new(
+                    "95 % bootstrap interval",
+                    vec![[x, t.low.to_degrees()], [x, t.high.to_degrees()]],
+                )
+                .color(POINT)
+                .width(1.5),
+            );
+        }
+        let done: Vec<[f64; 2]> = self
+            .points
+            .iter()
+            .map(|p| [p.gap * 100.0, p.theta_70.value.to_degrees()])
+            .collect();
+        plot.points(Points::new("theta_70", done).color(POINT).radius(4.0));
+    }
+
+    /// Says what the fit gives (or why there is none yet), then each gap's theta_70.
+    fn captions(&self, ui: &mut egui::Ui, fit: Option<&InverseGapFit>) {
+        match (fit, self.points.len()) {
             (Some(fit), n) => {
                 ui.label(format!(
                     "D = {:.2} cm [{:.2}, {:.2}] (95 %), from {n} gaps; residual {:.1}°. {}",
@@ -283,5 +265,46 @@ impl SweepView {
                 p.used
             ));
         }
+    }
+}
+
+/// One of the fit's curves over the chart's gaps, degrees, `pick` choosing the prediction or
+/// an edge of its band; kept below `top`.
+fn fit_curve(fit: &InverseGapFit, top: f64, pick: fn((f64, f64, f64)) -> f64) -> Vec<[f64; 2]> {
+    (0..=80)
+        .map(|k| 2.0 + 20.0 * f64::from(k) / 80.0)
+        .map(|cm| [cm, pick(fit.predict(cm / 100.0)).to_degrees()])
+        // Kept to the chart, so that the chart's bounds follow the points.
+        .filter(|p| (0.0..=top).contains(&p[1]))
+        .collect()
+}
+
+/// Draws the fit and its 95 % prediction band.
+fn draw_fit(plot: &mut PlotUi<'_>, fit: &InverseGapFit, top: f64) {
+    plot.line(
+        Line::new("(180/pi) D/d", fit_curve(fit, top, |p| p.0))
+            .color(FIT)
+            .width(1.5),
+    );
+    for band in [fit_curve(fit, top, |p| p.1), fit_curve(fit, top, |p| p.2)] {
+        plot.line(
+            Line::new("95 % prediction band", band)
+                .color(FIT.gamma_multiply(0.7))
+                .style(LineStyle::dashed_dense()),
+        );
+    }
+}
+
+/// Draws the gap being run as a hollow point at its running theta_70, once it has trials.
+fn draw_running(plot: &mut PlotUi<'_>, running: Option<(f64, f64, u64, u64)>, ink: Color32) {
+    if let Some((gap, theta, done, _)) = running
+        && done > 0
+    {
+        plot.points(
+            Points::new("the gap being run, so far", vec![[gap * 100.0, theta]])
+                .filled(false)
+                .color(ink)
+                .radius(5.0),
+        );
     }
 }

@@ -181,7 +181,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     ui.weak(format!(
         "The dot on each joint of the live snake reddens as the joint departs from the gait \
          (full red at {:.0}°).",
-        crate::arena_view::FULL_RED_DEG
+        crate::arena::FULL_RED_DEG
     ));
 }
 

@@ -2,8 +2,8 @@
 //! start-matched simulated snake over the post, the head paths, heading and post force against
 //! time for both, the table of measures, the start fit and the sensitivity to the start.
 
-use crate::chart::{Chart, Export, Table};
-use crate::live_track::{Computed, LiveTrack};
+use crate::live::track::{Computed, LiveTrack};
+use crate::widgets::chart::{Chart, Export, Table};
 use egui::{Color32, Pos2, Stroke};
 use egui_plot::{Line, LineStyle};
 use sim::experiment::tracked::{ContactSource, TrackedMeasures, TrackedRun};
@@ -70,7 +70,7 @@ impl TrackView {
         ui.horizontal_wrapped(|ui| {
             if host.pick {
                 let open = ui.button("Open files…");
-                crate::noted::note(ui.ctx(), OPEN_FILES, open.rect);
+                crate::widgets::noted::note(ui.ctx(), OPEN_FILES, open.rect);
                 if open.clicked() {
                     ask = Some(Ask::Pick);
                 }
@@ -142,11 +142,24 @@ impl TrackView {
         }
     }
 
+    /// The replay: its clock, the robot and the simulated snake drawn at its time, and the key.
     fn replay_ui(&mut self, ui: &mut egui::Ui, run: &TrackedRun, sim: &TrackedRun) {
         let times = &sim.tracks.times;
         let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
             return;
         };
+        let t = self.clock_ui(ui, (first, last));
+        draw_replay(ui, (run, sim), t, first);
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(ROBOT, "● robot's markers");
+            ui.colored_label(SIMULATED, "● simulated snake");
+            ui.weak("Travel is to the right; faint lines are the head paths. The view follows the heads.");
+        });
+    }
+
+    /// Play or pause and the time's slider over `first..=last`; moves the time on while it
+    /// plays, and returns it.
+    fn clock_ui(&mut self, ui: &mut egui::Ui, (first, last): (f64, f64)) -> f64 {
         let mut t = self.time.unwrap_or(first).clamp(first, last);
         ui.horizontal(|ui| {
             let label = if self.playing { "Pause" } else { "Play" };
@@ -169,81 +182,115 @@ impl TrackView {
             ui.ctx().request_repaint();
         }
         self.time = Some(t);
-        let width = ui.available_width().clamp(160.0, 420.0);
-        let (response, painter) =
-            ui.allocate_painter(egui::vec2(width, width * 0.55), egui::Sense::hover());
-        let rect = response.rect;
-        painter.rect_filled(rect, 4.0, ui.visuals().extreme_bg_color);
-        // The view: z across, x up, one scale, 1.2 m of floor around both heads at `t`.
-        let head_at = |tracked: &TrackedRun| {
-            let times = &tracked.tracks.times;
-            let i = times.partition_point(|&s| s < t).min(times.len() - 1);
-            tracked.tracks.markers[0][i]
-        };
-        let (a, b) = (head_at(run), head_at(sim));
-        let centre = if a.is_finite() { (a + b) / 2.0 } else { b };
-        let scale = (rect.width() as f64 / 1.2).min(rect.height() as f64 / 0.66);
-        let to_screen = |p: DVec2| {
-            Pos2::new(
-                rect.center().x + ((p.y - centre.y) * scale) as f32,
-                rect.center().y - ((p.x - centre.x) * scale) as f32,
-            )
-        };
-        let painter = painter.with_clip_rect(rect);
-        for post in &run.posts {
-            painter.circle_filled(
-                to_screen(post.centre),
-                (post.radius * scale) as f32,
-                ui.visuals().strong_text_color(),
-            );
-        }
-        for (tracked, colour) in [(run, ROBOT), (sim, SIMULATED)] {
-            let path: Vec<Pos2> = tracked.tracks.markers[0]
-                .iter()
-                .zip(&tracked.tracks.times)
-                .filter(|(p, s)| p.is_finite() && **s >= first)
-                .step_by(6)
-                .map(|(p, _)| to_screen(*p))
-                .collect();
-            painter.add(egui::Shape::line(
-                path,
-                Stroke::new(1.0, colour.gamma_multiply(0.6)),
-            ));
-            let i = tracked
-                .tracks
-                .times
-                .partition_point(|&s| s < t)
-                .min(tracked.tracks.times.len() - 1);
-            let body: Vec<Pos2> = tracked
-                .tracks
-                .markers
-                .iter()
-                .map(|m| m[i])
-                .filter(|p| p.is_finite())
-                .map(to_screen)
-                .collect();
-            painter.add(egui::Shape::line(body.clone(), Stroke::new(3.0, colour)));
-            for p in body {
-                painter.circle_filled(p, 2.5, colour);
-            }
-        }
-        // A 10 cm scale bar.
-        let bar = rect.left_bottom() + egui::vec2(10.0, -10.0);
-        let ink = Stroke::new(2.0, ui.visuals().text_color());
-        painter.line_segment([bar, bar + egui::vec2((0.1 * scale) as f32, 0.0)], ink);
-        painter.text(
-            bar + egui::vec2(0.0, -4.0),
-            egui::Align2::LEFT_BOTTOM,
-            "10 cm",
-            egui::FontId::proportional(11.0),
-            ui.visuals().text_color(),
-        );
-        ui.horizontal_wrapped(|ui| {
-            ui.colored_label(ROBOT, "● robot's markers");
-            ui.colored_label(SIMULATED, "● simulated snake");
-            ui.weak("Travel is to the right; faint lines are the head paths. The view follows the heads.");
-        });
+        t
     }
+}
+
+/// Where the replay looks: its rectangle on the screen, the floor's point at its centre (m)
+/// and its scale (pixels per m).
+#[derive(Clone, Copy)]
+struct ReplayView {
+    /// The replay's rectangle.
+    rect: egui::Rect,
+    /// The floor's point at the rectangle's centre, m.
+    centre: DVec2,
+    /// Pixels per m.
+    scale: f64,
+}
+
+impl ReplayView {
+    /// A floor point on the screen: z across, x up.
+    fn to_screen(self, p: DVec2) -> Pos2 {
+        Pos2::new(
+            self.rect.center().x + ((p.y - self.centre.y) * self.scale) as f32,
+            self.rect.center().y - ((p.x - self.centre.x) * self.scale) as f32,
+        )
+    }
+}
+
+/// The index of the last of `times` before `t` (or the last of them).
+fn index_at(times: &[f64], t: f64) -> usize {
+    times.partition_point(|&s| s < t).min(times.len() - 1)
+}
+
+/// Draws the posts, and the robot and the simulated snake at time `t` with their head paths
+/// from `first`, over a 10 cm scale bar.
+fn draw_replay(ui: &mut egui::Ui, (run, sim): (&TrackedRun, &TrackedRun), t: f64, first: f64) {
+    let width = ui.available_width().clamp(160.0, 420.0);
+    let (response, painter) =
+        ui.allocate_painter(egui::vec2(width, width * 0.55), egui::Sense::hover());
+    let rect = response.rect;
+    painter.rect_filled(rect, 4.0, ui.visuals().extreme_bg_color);
+    // The view: z across, x up, one scale, 1.2 m of floor around both heads at `t`.
+    let head_at =
+        |tracked: &TrackedRun| tracked.tracks.markers[0][index_at(&tracked.tracks.times, t)];
+    let (a, b) = (head_at(run), head_at(sim));
+    let view = ReplayView {
+        rect,
+        centre: if a.is_finite() { (a + b) / 2.0 } else { b },
+        scale: (rect.width() as f64 / 1.2).min(rect.height() as f64 / 0.66),
+    };
+    let painter = painter.with_clip_rect(rect);
+    for post in &run.posts {
+        painter.circle_filled(
+            view.to_screen(post.centre),
+            (post.radius * view.scale) as f32,
+            ui.visuals().strong_text_color(),
+        );
+    }
+    for (tracked, colour) in [(run, ROBOT), (sim, SIMULATED)] {
+        draw_tracked(&painter, tracked, colour, (t, first), view);
+    }
+    scale_bar(&painter, view, ui.visuals());
+}
+
+/// Draws `tracked`'s head path from `first` faintly, and its body at `t`.
+fn draw_tracked(
+    painter: &egui::Painter,
+    tracked: &TrackedRun,
+    colour: Color32,
+    (t, first): (f64, f64),
+    view: ReplayView,
+) {
+    let path: Vec<Pos2> = tracked.tracks.markers[0]
+        .iter()
+        .zip(&tracked.tracks.times)
+        .filter(|(p, s)| p.is_finite() && **s >= first)
+        .step_by(6)
+        .map(|(p, _)| view.to_screen(*p))
+        .collect();
+    painter.add(egui::Shape::line(
+        path,
+        Stroke::new(1.0, colour.gamma_multiply(0.6)),
+    ));
+    let i = index_at(&tracked.tracks.times, t);
+    let body: Vec<Pos2> = tracked
+        .tracks
+        .markers
+        .iter()
+        .map(|m| m[i])
+        .filter(|p| p.is_finite())
+        .map(|p| view.to_screen(p))
+        .collect();
+    painter.add(egui::Shape::line(body.clone(), Stroke::new(3.0, colour)));
+    for p in body {
+        painter.circle_filled(p, 2.5, colour);
+    }
+}
+
+/// Draws a 10 cm scale bar at the replay's bottom left.
+fn scale_bar(painter: &egui::Painter, view: ReplayView, visuals: &egui::Visuals) {
+    // A 10 cm scale bar.
+    let bar = view.rect.left_bottom() + egui::vec2(10.0, -10.0);
+    let ink = Stroke::new(2.0, visuals.text_color());
+    painter.line_segment([bar, bar + egui::vec2((0.1 * view.scale) as f32, 0.0)], ink);
+    painter.text(
+        bar + egui::vec2(0.0, -4.0),
+        egui::Align2::LEFT_BOTTOM,
+        "10 cm",
+        egui::FontId::proportional(11.0),
+        visuals.text_color(),
+    );
 }
 
 fn files_ui(ui: &mut egui::Ui, track: &mut LiveTrack) {

@@ -28,7 +28,7 @@ pub struct Incoming {
 /// them each frame.
 pub type Inbox = Rc<RefCell<Vec<Incoming>>>;
 
-/// The peg trial's post, from `data/README.md`: centre `(0.008605, 0.497101)` m, diameter
+/// The peg trial's post, from `data/robot/README.md`: centre `(0.008605, 0.497101)` m, diameter
 /// 4.445 cm.
 pub const PEG_POST: Post = Post {
     centre: DVec2::new(0.008605, 0.497101),
@@ -71,7 +71,7 @@ impl Default for LiveTrack {
             force: None,
             posts: (
                 vec![PEG_POST],
-                "the peg trial's post (data/README.md)".into(),
+                "the peg trial's post (data/robot/README.md)".into(),
             ),
             message: None,
             study: None,

@@ -1,8 +1,8 @@
 //! The field run's window: the heading's spread against distance travelled as it builds,
 //! beside the dilute-limit prediction from single-post scattering, and the trials' outcomes.
 
-use crate::chart::{Chart, Export, Table};
-use crate::live_field::{LiveField, REFERENCE_TRIALS};
+use crate::live::field::{LiveField, REFERENCE_TRIALS};
+use crate::widgets::chart::{Chart, Export, Table};
 use egui_plot::{Line, LineStyle, Points};
 use sim::io::palette::okabe_ito;
 
@@ -22,7 +22,7 @@ pub fn window(ctx: &egui::Context, field: &LiveField, exports: &mut Vec<Export>)
     egui::Window::new("Field")
         .pivot(egui::Align2::RIGHT_TOP)
         .default_pos(
-            egui::Align2::RIGHT_TOP.pos_in_rect(&crate::noted::window_area(ctx))
+            egui::Align2::RIGHT_TOP.pos_in_rect(&crate::widgets::noted::window_area(ctx))
                 + egui::vec2(-12.0, 12.0),
         )
         .default_width(380.0)
@@ -43,7 +43,7 @@ pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
             ),
         );
     } else {
-        crate::progress::trials_bar(ui, (f.done, total), f.rate, ("field trials", 2));
+        crate::widgets::progress::trials_bar(ui, (f.done, total), f.rate, ("field trials", 2));
     }
     ui.weak("Running on the page's own thread, a few milliseconds each frame.");
     ui.weak(

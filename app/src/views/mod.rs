@@ -1,4 +1,16 @@
 //! The lab's windows that a link opens with `view=<key>`, and the set of those open.
+//!
+//! Each window that shows results has its module here.
+
+pub mod field;
+pub mod inspector;
+pub mod predict;
+pub mod remap;
+pub mod results;
+pub mod servo_charts;
+pub mod states;
+pub mod sweep;
+pub mod track;
 
 /// A window of the lab that a link opens with `view=<key>`; each variant is named for its key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

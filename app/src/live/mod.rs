@@ -1,5 +1,12 @@
 //! The live run the arena plays back in real time: by default a clear head-post collision, so
 //! that a first visit sees one. It restarts once the robot has passed the posts.
+//!
+//! The runs of many trials live beside it: an ensemble ([`ensemble`]), a field of posts
+//! ([`field`]) and a tracked robot run beside its simulation ([`track`]).
+
+pub(crate) mod ensemble;
+pub(crate) mod field;
+pub mod track;
 
 use sim::glam::DVec2;
 use sim::physics::{SimError, StartPose};
