@@ -1,6 +1,9 @@
-//! SPEC §1, findings 1 to 6, shown on a modest ensemble: the default single post, 120 trials
-//! on an even grid over the placement box (no seed needed; the grid fixes every start). It
-//! runs in about 10 s on two cores. Bigger runs belong in the docs (`docs/measurements.md`).
+//! The paper's findings 1 to 6 (low slip; no bounce back; the post's empty images one advance
+//! apart; theta peaking at zero; repulsive head and attractive body contacts; the turn linear
+//! in the head's contact time), shown on a modest ensemble: the default single post, 120
+//! trials on an even grid over the placement box (no seed needed; the grid fixes every
+//! start). It runs in about 10 s on two cores. Bigger runs belong in the docs
+//! (`docs/measurements.md`, which lists the findings).
 
 use sim::PhysicsConfig;
 use sim::glam::DVec2;
@@ -171,7 +174,7 @@ fn finding_6_head_contact_time_predicts_the_turn() {
     assert!(fit.slope > 0.0 && fit.r > 0.7, "{fit:?}");
 }
 
-/// The particle model's pairs for the ensemble's head trials (SPEC §8).
+/// The particle model's pairs for the ensemble's head trials (`docs/particle-model.md`).
 fn pairs() -> &'static Vec<sim::model::particle::Pair> {
     static PAIRS: OnceLock<Vec<sim::model::particle::Pair>> = OnceLock::new();
     PAIRS.get_or_init(|| {

@@ -99,7 +99,7 @@ fn a_head_on_collision_is_a_repulsive_head_interaction() {
     );
     assert!(!m.attractive);
     assert!(m.tau_max > 0.5 && m.tau_body >= m.tau_max, "{m:?}");
-    // The robot passes, and never bounces back (SPEC §1, finding 2).
+    // The robot passes, and never bounces back (the paper's finding 2).
     assert!(m.t_transit > 0.0);
     let phi = m.phi.expect("a head contact has an impact location");
     assert!(
