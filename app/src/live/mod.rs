@@ -1,8 +1,8 @@
 //! The live run the arena plays back in real time: by default a clear head-post collision, so
 //! that a first visit sees one. It restarts once the robot has passed the posts.
 //!
-//! The runs of many trials live beside it: an ensemble ([`ensemble`]), a field of posts
-//! ([`field`]) and a tracked robot run beside its simulation ([`track`]).
+//! The runs of many trials live beside it: an ensemble (`ensemble.rs`), a field of posts
+//! (`field.rs`) and a tracked robot run beside its simulation ([`track`]).
 
 pub(crate) mod ensemble;
 pub(crate) mod field;
@@ -40,7 +40,7 @@ pub struct LiveRun {
 }
 
 impl LiveRun {
-    /// Builds a run of `config` with the head at [`START`], turned so that it travels toward
+    /// Builds a run of `config` with the head at `START`, turned so that it travels toward
     /// the posts (along `+z`).
     pub fn new(config: PhysicsConfig) -> Result<Self, SimError> {
         let start = StartPose {
