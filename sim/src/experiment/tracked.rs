@@ -172,11 +172,12 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         })
         .collect();
     let (row_front, row_back) = row_extent(&posts);
+    let (source, threshold) = (touches.source, touches.threshold);
     let recording = record(
         run,
         robot,
         &tracks,
-        &touches,
+        touches,
         &turn,
         &posts,
         (row_front, row_back),
@@ -202,8 +203,8 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         gait,
         initial_heading,
         final_heading: initial_heading + measures.theta,
-        contact_source: touches.source,
-        force_threshold: touches.threshold,
+        contact_source: source,
+        force_threshold: threshold,
         heading: heading_series(&tracks, gait.period, onset),
         measures,
     })
@@ -302,7 +303,7 @@ fn record(
     run: &TrackedRun,
     robot: &Robot,
     tracks: &Tracks,
-    touches: &Touches,
+    touches: Touches,
     turn: &dyn Fn(DVec2) -> DVec2,
     posts: &[Post],
     (row_front, row_back): (f64, f64),
@@ -310,11 +311,15 @@ fn record(
     let times = &tracks.times;
     let markers = robot.joints + 2;
     let head_path: Vec<DVec2> = tracks.markers[0].iter().map(|&p| turn(p)).collect();
-    let pressed = &touches.pressed;
+    let Touches {
+        pressed,
+        segment_touch,
+        ..
+    } = touches;
     let mut recording = Recording {
         times: times.clone(),
-        head_touch: touches.segment_touch[0].clone(),
-        segment_touch: touches.segment_touch.clone(),
+        head_touch: segment_touch[0].clone(),
+        segment_touch,
         ..Recording::default()
     };
     for (i, &t) in times.iter().enumerate() {
