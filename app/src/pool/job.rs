@@ -204,4 +204,8 @@ pub trait TrialPool {
     fn replaced(&self) -> u64 {
         0
     }
+    /// What the lab should tell the user about a trial (it panicked and was run again), once.
+    fn notice(&mut self) -> Option<String> {
+        None
+    }
 }

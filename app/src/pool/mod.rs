@@ -21,7 +21,7 @@ pub use roster::{DEPTH, MAX_DEPTH, QUEUED_MS, Roster};
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
 #[cfg(not(target_arch = "wasm32"))]
-pub use native::ThreadPool;
+pub use native::{Runner, ThreadPool};
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests;

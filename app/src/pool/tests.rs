@@ -214,3 +214,57 @@ fn a_feed_takes_a_batch_in_order() {
     assert_eq!(feed.take(10), vec![2, 4, 5]);
     assert!(feed.take(3).is_empty());
 }
+
+/// A trial whose thread panics is reported with its index and seed and run again; one that
+/// panics every time is handed back as failed; the ensemble ends either way, and the other
+/// trials are exactly what running the plan here gives.
+#[test]
+fn a_panicking_trial_is_reported_retried_and_the_ensemble_ends() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let job = Job::new(3, plan(PostLayout::Single { radius: 0.0225 }, 11, 6));
+    let once = Arc::new(AtomicBool::new(false));
+    let runner: Runner = {
+        let once = Arc::clone(&once);
+        Arc::new(move |task: &Task| {
+            // Trial 1 panics the first time only; trial 4 every time.
+            assert!(
+                task.index != 1 || once.swap(true, Ordering::SeqCst),
+                "made to panic once"
+            );
+            assert!(task.index != 4, "made to panic always");
+            run(task, || 0.0)
+        })
+    };
+    let mut pool = ThreadPool::with_runner(2, runner);
+    pool.start(job.clone());
+    let (mut got, mut notices) = (Vec::new(), Vec::new());
+    let began = std::time::Instant::now();
+    while got.len() < 6 && began.elapsed().as_secs() < 120 {
+        got.extend(pool.drain());
+        notices.extend(pool.notice());
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert_eq!(got.len(), 6, "every trial comes back, the failed one too");
+    let failed: Vec<_> = got.iter().filter(|f| f.summary.failure.is_some()).collect();
+    assert_eq!(failed.len(), 1, "only the trial that always panics fails");
+    assert_eq!(failed[0].summary.index, 4);
+    assert!(matches!(
+        &failed[0].summary.failure,
+        Some(sim::experiment::trial::Failure::Panicked(why)) if why == "made to panic always"
+    ));
+    let said = notices.join(" | ");
+    assert!(
+        said.contains("Trial 1 (seed 11)") && said.contains("run again"),
+        "{said}"
+    );
+    assert!(
+        said.contains("Trial 4 (seed 11)") && said.contains("twice"),
+        "{said}"
+    );
+    for f in got.iter().filter(|f| f.summary.failure.is_none()) {
+        let here = sim::experiment::ensemble::Summary::of(&job.plan.run(f.summary.index));
+        assert_eq!(f.summary, here, "trial {} as run here", f.summary.index);
+    }
+    assert!(pool.drain().is_empty(), "nothing more once the job is done");
+}

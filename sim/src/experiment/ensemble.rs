@@ -128,11 +128,19 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// The summary of `record`.
-    pub fn of(record: &TrialRecord) -> Self {
-        let mut s = Self {
-            index: record.index,
-            start: record.start,
+    /// Trial `index`, from `start`, that has no measurements because of `failure`.
+    pub fn failed(index: u64, start: DVec2, failure: Failure) -> Self {
+        Self {
+            failure: Some(failure),
+            ..Self::blank(index, start)
+        }
+    }
+
+    /// Trial `index`, from `start`, with nothing measured yet.
+    fn blank(index: u64, start: DVec2) -> Self {
+        Self {
+            index,
+            start,
             failure: None,
             theta: 0.0,
             interaction: Interaction::None,
@@ -150,7 +158,12 @@ impl Summary {
             post: None,
             alpha: None,
             gamma: None,
-        };
+        }
+    }
+
+    /// The summary of `record`.
+    pub fn of(record: &TrialRecord) -> Self {
+        let mut s = Self::blank(record.index, record.start);
         match &record.outcome {
             Err(f) => s.failure = Some(f.clone()),
             Ok(m) => {

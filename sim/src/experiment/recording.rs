@@ -24,6 +24,8 @@ pub enum Failure {
     TimedOut,
     /// Too few turning points after the row to fit the final heading.
     NoHeading,
+    /// The trial's code stopped on an internal error (a panic), with its message.
+    Panicked(String),
 }
 
 /// Which parts of the robot touched a post: the trial's interaction class.
