@@ -25,7 +25,10 @@ struct Step {
     servos: Option<Servos>,
 }
 
-const STEPS: [Step; 7] = [
+/// How many steps Learn has.
+pub const STEP_COUNT: usize = 7;
+
+const STEPS: [Step; STEP_COUNT] = [
     Step {
         title: "What is an active collision?",
         text: "The snake robot drives itself: a wave of joint bends runs from head to tail and \

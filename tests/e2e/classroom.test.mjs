@@ -258,3 +258,42 @@ test('on a phone at two pixels per point, the head on the post shows its label w
     await browser.close();
   }
 });
+
+test('the live robot plays on after an ensemble; Pause, Step and Restart act; a cleared run is not offered back', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&run`);
+  const time = async () => Number(await canvasData(page, 'sim-time'));
+  const press = async (key) => {
+    const at = pointOf(await canvasData(page, key));
+    await page.mouse.click(at.x, at.y);
+    await page.waitForTimeout(400);
+  };
+  try {
+    await untilData(page, 'trials', 'v === "20"', 180_000);
+    const t0 = await time();
+    await page.waitForTimeout(1500);
+    const t1 = await time();
+    console.log(`after the ensemble the live run went from t = ${t0} s to ${t1} s`);
+    assert.ok(t1 > t0, `the live robot plays on after the ensemble (${t0} -> ${t1} s)`);
+    await page.screenshot({ path: `${shots}/live-after-ensemble.png` });
+    await press('pause-at');
+    const paused = await time();
+    await page.waitForTimeout(800);
+    assert.equal(await time(), paused, 'Pause stops the live run');
+    await press('step-at');
+    assert.ok(await time() > paused, `Step takes one step (${paused} -> ${await time()} s)`);
+    await press('restart-at');
+    assert.equal(await time(), 0, 'Restart starts the live run again');
+    await press('pause-at');
+    await page.waitForTimeout(800);
+    assert.ok(await time() > 0, 'Play plays it');
+    assert.equal(await canvasData(page, 'kept'), '', 'a finished run is not offered back');
+    await press('clear-at');
+    await page.waitForTimeout(800);
+    assert.equal(await canvasData(page, 'kept'), '', 'nor is a cleared one');
+    assert.equal(await canvasData(page, 'clear-at'), '', 'the run is cleared');
+    assert.deepEqual(problems, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -100,6 +100,29 @@ test('a bad link gives a clear message and the lab keeps working', async () => {
   }
 });
 
+test('every refused part of a link is named, in words, and numbers are shown rounded', async () => {
+  const radius = encodeURIComponent(JSON.stringify({ physics: { posts: { kind: 'single', radius: 1e308 } } }));
+  for (const [query, said] of [
+    ['?workers=99999&learn=-3&view=nope&replay=abc&lang=en', [
+      'workers must be a whole number from 0 to 16; the link has "99999"',
+      'the Learn step must be a whole number from 1 to 7; the link has "-3"',
+      'the view "nope" is unknown', 'the replayed trial must be a whole number', 'the key "lang" is unknown',
+    ]],
+    [`?config=${encodeURIComponent('{"trials": -5}')}`, ['trials must be a whole number, 0 or more; got integer -5']],
+    [`?config=${radius}`, ['radius must be 0.001 to 1 m, got 1.000e308']],
+  ]) {
+    const { browser, page, problems } = await openLab(query);
+    try {
+      const message = await canvasData(page, 'message');
+      console.log(`${query}: ${message}`);
+      for (const part of said) assert.ok(message.includes(part), `${part} is in: ${message}`);
+      assert.deepEqual(problems, [], 'no console errors or page errors');
+    } finally {
+      await browser.close();
+    }
+  }
+});
+
 test('a link opens the collision-state view with the particle model beside the trials', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
   const { browser, page, problems } = await openLab(`?config=${config}&run&view=states`);
@@ -361,6 +384,46 @@ test('a run reloaded half-way offers its kept trials, and resuming ends on the u
     assert.equal(await canvasData(page, 'trials-resumed'), '0', 'started over from nothing');
     assert.equal(await canvasData(page, 'kept'), '', 'nothing offered any more');
     assert.equal(await canvasData(page, 'message'), '', 'no message');
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+// The trials the page has written to its store, counted from localStorage: one line each,
+// in batches under `snake-scatter/kept/v1/<plan>/<n>`.
+const STORED_TRIALS = () => Object.keys(localStorage)
+  .filter((k) => /^snake-scatter\/kept\/v1\/[0-9a-f]{16}\/\d+$/.test(k))
+  .reduce((n, k) => n + localStorage.getItem(k).split('\n').filter(Boolean).length, 0);
+
+test('a tab sent to the background, then closed, mid-run, loses no finished trial', async () => {
+  const { browser, page, problems } = await openLab(`?config=${KEPT_CONFIG}&run`);
+  try {
+    await untilData(page, 'trials', 'Number(v) >= 30', 180_000);
+    // Hidden: everything finished is written at once, before another frame.
+    const hidden = await page.evaluate((count) => {
+      const done = Number(document.querySelector('#lab_canvas').getAttribute('data-trials'));
+      Object.defineProperty(document, 'visibilityState', { value: 'hidden', configurable: true });
+      document.dispatchEvent(new Event('visibilitychange'));
+      const stored = new Function(`return (${count})()`)();
+      delete document.visibilityState;
+      return { done, stored };
+    }, STORED_TRIALS.toString());
+    console.log(`hidden after ${hidden.done} trials: ${hidden.stored} stored at once`);
+    assert.ok(hidden.stored >= hidden.done, `hidden, ${hidden.stored} of ${hidden.done} finished trials are stored`);
+    // Closed (navigated away): the same, and a reopened tab offers every one of them.
+    await untilData(page, 'trials', `Number(v) >= ${hidden.done + 10}`, 180_000);
+    const done = Number(await canvasData(page, 'trials'));
+    assert.ok(done < KEPT_TRIALS, `the tab closes mid-run (${done} done)`);
+    // The address the lab keeps up to date (its set-up, without `run`).
+    const address = page.url();
+    await page.goto('about:blank');
+    await page.goto(address);
+    await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+    await untilData(page, 'kept', `/^\\d+\\/${KEPT_TRIALS}$/.test(v ?? '')`, 20_000);
+    const [kept] = (await canvasData(page, 'kept')).split('/').map(Number);
+    console.log(`closed after ${done} trials; reopened, ${kept} are kept`);
+    assert.ok(kept >= done, `${kept} kept of ${done} finished before the tab closed`);
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

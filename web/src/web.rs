@@ -107,6 +107,7 @@ pub fn start() {
                     let mut startup = app::host::link::from_query(&query);
                     startup.save = Some(Box::new(download));
                     startup.on_link = Some(Box::new(show_link));
+                    startup.on_hide = Some(Box::new(crate::hide::on_hide));
                     let inbox = app::live::track::Inbox::default();
                     let (picked, bundled, dropped) = (inbox.clone(), inbox.clone(), inbox.clone());
                     startup.read_dropped = Some(Box::new(move |file| {
@@ -139,7 +140,7 @@ pub fn start() {
                             Ok(pool) => startup.pool = Some(Box::new(pool)),
                             Err(why) => {
                                 log::warn!("{why}");
-                                startup.warning = Some(why);
+                                startup.warn(why);
                             }
                         }
                     }

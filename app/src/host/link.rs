@@ -60,7 +60,12 @@ fn parse_gaps(value: &str) -> Result<Vec<f64>, String> {
     Ok(gaps)
 }
 
-/// Reads a page query (with or without the leading `?`).
+/// The keys a link may have.
+const KNOWN_KEYS: &str = "config, run, forces, projector, speak, learn, workers, replay, view, \
+                          track, gaps";
+
+/// Reads a page query (with or without the leading `?`). Every part not understood is named in
+/// `warning`; the rest still counts.
 pub fn from_query(query: &str) -> Startup {
     let mut startup = Startup::default();
     for pair in query
@@ -69,68 +74,77 @@ pub fn from_query(query: &str) -> Startup {
         .filter(|p| !p.is_empty())
     {
         let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
-        match key {
-            "config" => {
-                startup.config = Some(
-                    decode(value)
-                        .ok_or_else(|| {
-                            "the config in the link is not valid percent-encoding".into()
-                        })
-                        .and_then(|json| sim::Config::from_json(&json).map_err(|e| e.to_string())),
-                );
-            }
-            "run" => startup.run = true,
-            "forces" => startup.forces = true,
-            "projector" => startup.projector = true,
-            "speak" => startup.read_aloud = true,
-            "learn" => match value.parse::<usize>() {
-                Ok(step) => startup.learn = Some(step),
-                Err(_) => {
-                    startup.warning =
-                        Some(format!("the link's Learn step {value:?} is not a number"));
-                }
-            },
-            "workers" => match value.parse::<usize>() {
-                Ok(n) if n <= MAX_WORKERS => startup.workers = Some(n),
-                _ => {
-                    startup.warning = Some(format!(
-                        "the link's workers {value:?} is not a number from 0 to {MAX_WORKERS}"
-                    ));
-                }
-            },
-            "replay" => match value.parse::<u64>() {
-                Ok(index) => startup.replay = Some(index),
-                Err(_) => {
-                    startup.warning =
-                        Some(format!("the link's replay trial {value:?} is not a number"));
-                }
-            },
-            "view" => match View::from_key(value) {
-                Some(view) => startup.views.insert(view),
-                None => {
-                    startup.warning = Some(format!(
-                        "the link's view {value:?} is unknown (known: {})",
-                        View::known_keys()
-                    ));
-                }
-            },
-            "track" if value == "peg" => {
-                startup.track = true;
-                startup.views.insert(View::Track);
-            }
-            "track" => {
-                startup.warning = Some(format!(
-                    "the link's tracked run {value:?} is unknown (known: \"peg\")"
-                ));
-            }
-            "gaps" => match parse_gaps(value) {
-                Ok(gaps) => startup.sweep_gaps = Some(gaps),
-                Err(why) => startup.warning = Some(why),
-            },
-            _ => {}
+        if let Err(why) = read_pair(&mut startup, key, value) {
+            startup.warn(why);
         }
     }
     startup
+}
+
+/// A whole number `value` from `low` to `high`, or what is wrong with it, for `what`.
+fn whole_number(what: &str, value: &str, (low, high): (u64, u64)) -> Result<u64, String> {
+    value
+        .parse::<u64>()
+        .ok()
+        .filter(|n| (low..=high).contains(n))
+        .ok_or_else(|| {
+            format!("{what} must be a whole number from {low} to {high}; the link has {value:?}")
+        })
+}
+
+/// Reads one `key=value` of a link into `startup`.
+fn read_pair(startup: &mut Startup, key: &str, value: &str) -> Result<(), String> {
+    match key {
+        "config" => {
+            startup.config = Some(
+                decode(value)
+                    .ok_or_else(|| "the config in the link is not valid percent-encoding".into())
+                    .and_then(|json| sim::Config::from_json(&json).map_err(|e| e.to_string())),
+            );
+        }
+        "run" => startup.run = true,
+        "forces" => startup.forces = true,
+        "projector" => startup.projector = true,
+        "speak" => startup.read_aloud = true,
+        "learn" => {
+            let steps = crate::learn::STEP_COUNT as u64;
+            let step = whole_number("the Learn step", value, (1, steps))?;
+            startup.learn = Some(step as usize);
+        }
+        "workers" => {
+            let n = whole_number("workers", value, (0, MAX_WORKERS as u64))?;
+            startup.workers = Some(n as usize);
+        }
+        "replay" => {
+            let index = whole_number(
+                "the replayed trial",
+                value,
+                (0, sim::io::config::MAX_TRIALS - 1),
+            )?;
+            startup.replay = Some(index);
+        }
+        "view" => match View::from_key(value) {
+            Some(view) => startup.views.insert(view),
+            None => {
+                return Err(format!(
+                    "the view {value:?} is unknown (known: {})",
+                    View::known_keys()
+                ));
+            }
+        },
+        "track" if value == "peg" => {
+            startup.track = true;
+            startup.views.insert(View::Track);
+        }
+        "track" => {
+            return Err(format!(
+                "the tracked run {value:?} is unknown (known: \"peg\")"
+            ));
+        }
+        "gaps" => startup.sweep_gaps = Some(parse_gaps(value)?),
+        _ => return Err(format!("the key {key:?} is unknown (known: {KNOWN_KEYS})")),
+    }
+    Ok(())
 }
 
 /// How long a changed link must hold before the host is told it.
@@ -292,9 +306,27 @@ mod tests {
             };
             assert!(!message.is_empty());
         }
-        // Unknown keys and an empty query are ignored.
+        // An empty query says nothing; an unknown key is named.
+        assert!(from_query("?&&").warning.is_none());
         let startup = from_query("?lang=en&&");
-        assert!(startup.config.is_none() && !startup.run && startup.warning.is_none());
+        assert!(startup.config.is_none() && !startup.run);
+        assert!(
+            startup
+                .warning
+                .is_some_and(|w| w.contains("\"lang\" is unknown"))
+        );
+        // Every refused part is named, in the user's terms.
+        let all = from_query("workers=99999&learn=-3&view=nope&replay=abc")
+            .warning
+            .unwrap_or_default();
+        for part in [
+            "workers must be a whole number from 0 to 16; the link has \"99999\"",
+            "the Learn step must be a whole number from 1 to 7; the link has \"-3\"",
+            "the view \"nope\" is unknown",
+            "the replayed trial must be a whole number",
+        ] {
+            assert!(all.contains(part), "{part:?} is not in {all:?}");
+        }
         // An unknown view is named in a warning; the rest of the link still counts.
         let startup = from_query("?run&view=plots");
         assert!(startup.run && startup.views.is_empty());

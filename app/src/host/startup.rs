@@ -16,6 +16,10 @@ pub type LinkSink = Box<dyn FnMut(&str)>;
 /// web page downloads it; the desktop app writes it to the working directory.
 pub type SaveFile = Box<dyn FnMut(&str, &[u8], &str) -> Result<String, String>>;
 
+/// Given the lab's flush of its kept trials, the host calls it whenever the page is hidden or
+/// closed (a browser may close a tab without another frame).
+pub type OnHide = Box<dyn FnOnce(Box<dyn FnMut()>)>;
+
 /// How the host asks the lab to start.
 #[derive(Default)]
 pub struct Startup {
@@ -65,4 +69,16 @@ pub struct Startup {
     /// Told the link of the current set-up and open views whenever it changes, so that the
     /// host can show it (the page puts it in the address bar).
     pub on_link: Option<LinkSink>,
+    /// Registers the lab's flush of its kept trials with the host's page-hide events.
+    pub on_hide: Option<OnHide>,
+}
+
+impl Startup {
+    /// Adds `why` to the parts of the link (or of the start) that were not understood.
+    pub fn warn(&mut self, why: String) {
+        self.warning = Some(match self.warning.take() {
+            Some(earlier) => format!("{earlier}; {why}"),
+            None => why,
+        });
+    }
 }

@@ -71,6 +71,7 @@ impl LabApp {
             Command::StopEnsemble => {
                 runs.drop_ensemble();
             }
+            Command::Clear => runs.clear(),
             Command::Resume => runs.resume(ctx, state, said),
             Command::StartOver => runs.start_over(ctx, state, said),
             Command::Replay(index) => runs.start_replay(index),

@@ -54,6 +54,9 @@ pub(super) enum Command {
     AskFirst(bool),
     /// Stop the ensemble (or the sweep) and clear its results.
     StopEnsemble,
+    /// Clear the stopped or finished run's results; its kept trials are not offered again
+    /// this visit.
+    Clear,
     /// Add the trials kept of the set-up from an earlier visit, and run only the others.
     Resume,
     /// Drop the trials kept of the set-up, and run its ensemble from the start.

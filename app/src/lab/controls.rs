@@ -166,16 +166,27 @@ impl Controls<'_> {
     }
 }
 
+/// Where *Pause* (or *Play*), *Restart*, *Step* and *Clear* were drawn, noted for the status hook.
+pub(super) const PLAYBACK_BUTTONS: [(&str, &str); 4] = [
+    ("pause-at", "pause button"),
+    ("restart-at", "restart button"),
+    ("step-at", "step button"),
+    ("clear-at", "clear button"),
+];
+
 /// Play or pause, step, restart, the speed, and the live run's time and joint tracking.
 fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Command>) {
     ui.horizontal(|ui| {
         let label = if runs.paused { "Play" } else { "Pause" };
-        if ui.button(label).clicked() {
+        let pause = ui.button(label);
+        crate::widgets::noted::note(ui.ctx(), PLAYBACK_BUTTONS[0].1, pause.rect);
+        if pause.clicked() {
             commands.push(Command::Pause(!runs.paused));
         }
         let dt = state.config.physics.integrator.dt;
-        if ui
-            .add_enabled(runs.paused, egui::Button::new("Step"))
+        let step = ui.add_enabled(runs.paused, egui::Button::new("Step"));
+        crate::widgets::noted::note(ui.ctx(), PLAYBACK_BUTTONS[2].1, step.rect);
+        if step
             .on_hover_text(format!(
                 "One physics step ({:.1} ms of simulated time): the replayed trial, or \
                  else the live run.",
@@ -186,7 +197,9 @@ fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Co
         {
             commands.push(Command::Step);
         }
-        if ui.button("Restart").clicked() {
+        let restart = ui.button("Restart");
+        crate::widgets::noted::note(ui.ctx(), PLAYBACK_BUTTONS[1].1, restart.rect);
+        if restart.clicked() {
             commands.push(Command::Restart);
         }
     });
@@ -217,13 +230,19 @@ fn playback(ui: &mut egui::Ui, state: &State, runs: &Runs, commands: &mut Vec<Co
         // Paused, single steps show in the third decimal.
         let digits = if runs.paused { 3 } else { 1 };
         ui.label(format!("t = {:.digits$} s", run.sim().time()));
-        // In a scope of its own, so that the widgets after it keep their ids (and the
-        // keyboard's focus) whether it shows or not.
-        ui.scope(|ui| {
-            if run.head_contact().is_some() && state.speed > super::runs::CONTACT_SPEED {
-                ui.weak("Slowed to real time while the head is on the post.");
-            }
-        });
+        // Always one line, so that nothing below it moves while the user aims at it.
+        let slowed = run.head_contact().is_some() && state.speed > super::runs::CONTACT_SPEED;
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(if slowed {
+                    "Slowed to real time: head on a post."
+                } else {
+                    "Plays at real time while the head is on a post."
+                })
+                .weak(),
+            )
+            .truncate(),
+        );
         if let Some(tracking) = run.sim().tracking() {
             ui.label(format!(
                 "joint tracking error: {:.2}° rms",
@@ -303,11 +322,12 @@ fn plan_controls(ui: &mut egui::Ui, config: &sim::Config, commands: &mut Vec<Com
 fn run_buttons(ui: &mut egui::Ui, runs: &Runs, running: bool, commands: &mut Vec<Command>) {
     ui.horizontal(|ui| {
         super::layout::run_button(ui, running, commands);
-        if !running
-            && (runs.ensemble.is_some() || runs.field.is_some())
-            && ui.button("Clear").clicked()
-        {
-            commands.push(Command::StopEnsemble);
+        if !running && (runs.ensemble.is_some() || runs.field.is_some()) {
+            let clear = ui.button("Clear");
+            crate::widgets::noted::note(ui.ctx(), PLAYBACK_BUTTONS[3].1, clear.rect);
+            if clear.clicked() {
+                commands.push(Command::Clear);
+            }
         }
     });
 }

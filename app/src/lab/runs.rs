@@ -12,6 +12,8 @@ use crate::pool::TrialPool;
 use crate::views::inspector::Inspector;
 use crate::views::sweep::SweepView;
 use sim::{Ensemble, PhysicsConfig, Setup};
+use std::cell::{RefCell, RefMut};
+use std::rc::Rc;
 
 /// The fastest the live run plays while the head is on a post, simulated seconds per second.
 pub const CONTACT_SPEED: f64 = 1.0;
@@ -39,7 +41,8 @@ pub(super) struct Reference {
 
 /// Everything that runs, and whether it is paused.
 pub(super) struct Runs {
-    /// The live snake, shown while no ensemble is.
+    /// The live snake: it plays on beside ensembles, sweeps and field runs, and is drawn
+    /// whenever no other trial is.
     pub live: Option<LiveRun>,
     /// The ensemble being run or last run.
     pub ensemble: Option<LiveEnsemble>,
@@ -47,10 +50,14 @@ pub(super) struct Runs {
     pub field: Option<LiveField>,
     /// Workers for ensembles, if the host has them.
     pub pool: Option<Box<dyn TrialPool>>,
-    /// Keeps finished trials between visits, if the host can.
-    keeper: Option<Keeper>,
+    /// Keeps finished trials between visits, if the host can; shared with the host's flush
+    /// when the page is hidden ([`Runs::flush_on_hide`]).
+    keeper: Option<Rc<RefCell<Keeper>>>,
     /// The set-up the offer of kept trials was last looked up for, and its key.
     offered: Option<(sim::Config, u64)>,
+    /// The set-up (its key) whose run the user cleared: its kept trials are not offered
+    /// back until another run starts.
+    cleared: Option<u64>,
     /// The number of the next pool job.
     next_job: u64,
     /// Counts ensembles started, so that a finished one is taken as the reference once and
@@ -93,8 +100,9 @@ impl Runs {
             ensemble: None,
             field: None,
             pool,
-            keeper,
+            keeper: keeper.map(|k| Rc::new(RefCell::new(k))),
             offered: None,
+            cleared: None,
             next_job: 1,
             serial: 0,
             reference: None,
@@ -105,6 +113,26 @@ impl Runs {
             paused: false,
             step_once: false,
         }
+    }
+
+    /// The keeper of finished trials, if the host keeps them.
+    fn keeper(&self) -> Option<RefMut<'_, Keeper>> {
+        self.keeper.as_ref().map(|k| k.borrow_mut())
+    }
+
+    /// A flush of the kept trials waiting to be written, for the host to call when the page
+    /// is hidden or closed; none if nothing is kept.
+    pub fn flush_on_hide(&self) -> Option<Box<dyn FnMut()>> {
+        let keeper = Rc::downgrade(self.keeper.as_ref()?);
+        Some(Box::new(move || {
+            // Never while the lab itself holds the keeper (the page's events come between
+            // frames, so it does not).
+            if let Some(keeper) = keeper.upgrade()
+                && let Ok(mut keeper) = keeper.try_borrow_mut()
+            {
+                keeper.flush();
+            }
+        }))
     }
 
     /// Whether an ensemble is running (its set-up is then locked).
@@ -155,7 +183,10 @@ impl Runs {
                 key
             }
         };
-        let keeper = self.keeper.as_ref()?;
+        if self.cleared == Some(key) {
+            return None;
+        }
+        let keeper = self.keeper()?;
         let kept = keeper.offer(key)?;
         if let Some(run) = self.ensemble.as_ref().filter(|r| r.config_key() == key) {
             let lacks = keeper
@@ -170,12 +201,12 @@ impl Runs {
 
     /// What the keeper of trials has to tell the user, once.
     pub fn kept_notice(&mut self) -> Option<String> {
-        self.keeper.as_mut().and_then(Keeper::said)
+        self.keeper().and_then(|mut k| k.said())
     }
 
     /// Writes the kept trials waiting to be written (before the page may close).
     pub fn flush_kept(&mut self) {
-        if let Some(keeper) = &mut self.keeper {
+        if let Some(mut keeper) = self.keeper() {
             keeper.flush();
         }
     }
@@ -192,9 +223,10 @@ impl Runs {
             self.start(ctx, state, said, true);
             return;
         }
-        let (Some(run), Some(keeper)) = (&mut self.ensemble, &mut self.keeper) else {
+        let (Some(run), Some(keeper)) = (&mut self.ensemble, &self.keeper) else {
             return;
         };
+        let mut keeper = keeper.borrow_mut();
         let added = run.resume(keeper.read(run.plan()));
         if let Some(why) = keeper.said() {
             said.notice = Some(why);
@@ -213,7 +245,7 @@ impl Runs {
 
     /// Drops the kept trials of `state`'s set-up and runs its ensemble from the start.
     pub fn start_over(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
-        if let Some(keeper) = &mut self.keeper {
+        if let Some(mut keeper) = self.keeper() {
             keeper.discard(crate::keep::config_key(&state.config));
         }
         self.drop_ensemble();
@@ -233,6 +265,17 @@ impl Runs {
         self.ensemble.take().is_some() || field
     }
 
+    /// Clears the stopped or finished run, and does not offer its kept trials back (they stay
+    /// kept, for another visit).
+    pub fn clear(&mut self) {
+        self.cleared = self
+            .ensemble
+            .as_ref()
+            .map(LiveEnsemble::config_key)
+            .or(self.cleared);
+        self.drop_ensemble();
+    }
+
     /// Starts the ensemble of `state`'s set-up, on the pool if there is a working one, and
     /// turns the camera to it. Trials kept of it stay kept (and offered), but are not added.
     pub fn start_ensemble(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
@@ -250,6 +293,7 @@ impl Runs {
             said.message = Some(format!("This set-up cannot run: {why}"));
             return;
         }
+        self.cleared = None;
         if config.physics.posts.is_field() {
             self.start_field(state, said);
             ctx.request_repaint();
@@ -260,7 +304,7 @@ impl Runs {
             Ok(mut run) => {
                 self.serial += 1;
                 said.notice = None;
-                if let Some(keeper) = &mut self.keeper {
+                if let Some(mut keeper) = self.keeper() {
                     let kept = keeper.begin(run.plan(), run.config_key());
                     if resume {
                         run.resume(kept);
@@ -281,7 +325,7 @@ impl Runs {
                 }
                 self.ensemble = Some(run);
                 said.message = None;
-                if let Some(why) = self.keeper.as_mut().and_then(Keeper::said) {
+                if let Some(why) = self.keeper().and_then(|mut k| k.said()) {
                     said.notice = Some(why);
                 }
                 // Show the box and what follows it.
@@ -377,9 +421,9 @@ impl Runs {
             self.advance_field(ctx);
         } else if self.ensemble.is_some() {
             self.advance_ensemble(ctx, said);
-        } else {
-            self.advance_live(ctx, state, said);
         }
+        // The live robot plays on beside whatever else runs.
+        self.advance_live(ctx, state, said);
     }
 
     /// While paused: takes the one step asked for, of the replay or else the live run.
@@ -389,8 +433,8 @@ impl Runs {
                 (Some(replay), _) => {
                     replay.advance(1);
                 }
-                (None, Some(run)) if self.ensemble.is_none() => run.step(),
-                _ => {}
+                (None, Some(run)) => run.step(),
+                (None, None) => {}
             }
         }
     }
@@ -445,6 +489,9 @@ impl Runs {
         match (&mut self.pool, run.job()) {
             (Some(pool), Some(_)) => {
                 run.take(pool.drain());
+                if let Some(notice) = pool.notice() {
+                    said.notice = Some(notice);
+                }
                 if let Some(why) = pool.failure() {
                     run.fall_back();
                     said.notice = Some(fallback_notice(&why));
@@ -453,7 +500,8 @@ impl Runs {
             _ => run.advance(),
         }
         let fresh = run.fresh();
-        if let Some(keeper) = &mut self.keeper {
+        if let Some(keeper) = &self.keeper {
+            let mut keeper = keeper.borrow_mut();
             for (summary, pixels) in fresh {
                 keeper.keep(&summary, &pixels);
             }

@@ -1,5 +1,5 @@
-//! The arena in the middle: the ensemble's map, trail and replay, or else the live run, with
-//! the particle model's path; a click on a trail asks to replay its trial, and custom posts
+//! The arena in the middle: the ensemble's map, trail and replay, and the live robot whenever
+//! no other trial is drawn, with the particle model's path; a click on a trail asks to replay its trial, and custom posts
 //! are edited here while no ensemble holds them.
 
 use super::command::Command;
@@ -152,13 +152,17 @@ impl Arena<'_> {
             ..
         } = self;
         let posts = crate::setup::posts_cache::posts(&field.setup().setup.physics.posts);
-        let (sim, path) = field
-            .current()
-            .map_or((None, &[][..]), |(s, p)| (Some(s), p));
-        let trail = trail_of(path);
+        // The field's trial being run, or else (once they are done) the live robot.
+        let current = field.current();
+        let live = runs.live.as_ref().filter(|_| current.is_none());
+        let (sim, trail) = match (current, live) {
+            (Some((s, p)), _) => (Some(s), trail_of(p)),
+            (None, Some(l)) => (Some(l.sim()), l.trail().to_vec()),
+            (None, None) => (None, Vec::new()),
+        };
         // The camera follows the robot, keeping its zoom, until the user pans or zooms.
         follow.start(runs.serial);
-        if let (true, Some(sim)) = (follow.on, sim) {
+        if let (true, Some((sim, _))) = (follow.on, current) {
             camera.centre = [sim.head().x, sim.head().y];
         }
         let reference = field.in_reference();
@@ -178,7 +182,7 @@ impl Arena<'_> {
                 .map(|m| (m, field.ensemble().grid, map.top)),
             lit: map.lit,
             placement_box: (!reference).then_some(field.setup().start_box),
-            head_contact: None,
+            head_contact: live.and_then(LiveRun::head_contact),
             follow: false,
             forces: *forces,
         };
@@ -188,7 +192,8 @@ impl Arena<'_> {
     }
 
     /// Draws the ensemble: its map, and the trial replayed or being run with its trail and
-    /// the model's path; a click on the trail asks to replay its trial.
+    /// the model's path, or else the live robot; a click on a trial's trail asks to replay
+    /// it.
     fn ensemble(self, ui: &mut egui::Ui, run: &LiveEnsemble, commands: &mut Vec<Command>) -> Seen {
         let Self {
             runs,
@@ -200,20 +205,24 @@ impl Arena<'_> {
             ..
         } = self;
         follow.start(runs.serial);
-        // A replayed trial, or the trial being stepped here, or else the last one a
-        // worker finished.
+        // A replayed trial, or the trial being stepped here, or else the live robot.
         let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
-        let path = shown.map_or(run.last_path(), |t| t.path());
-        let trail_index = shown.map_or(run.last_index(), |t| Some(t.index()));
-        let trail = trail_of(path);
+        let live = runs.live.as_ref().filter(|_| shown.is_none());
+        let trial_path = shown.map(|t| trail_of(t.path()));
         let posts = crate::setup::posts_cache::posts(&run.setup().physics.posts);
-        let model_path = shown
-            .and_then(|t| states.predicted_path(&run.setup().physics, t.start(), &posts))
-            .unwrap_or_default();
+        let model_path = match (shown, live) {
+            (Some(t), _) => states.predicted_path(&run.setup().physics, t.start(), &posts),
+            (None, Some(l)) => states.predicted_path(l.sim().config(), l.start(), l.sim().posts()),
+            (None, None) => None,
+        }
+        .unwrap_or_default();
         let scene = Scene {
             posts: &posts,
-            sim: shown.and_then(|t| t.sim()),
-            trail: &trail,
+            sim: shown.and_then(|t| t.sim()).or(live.map(LiveRun::sim)),
+            trail: trial_path
+                .as_deref()
+                .or(live.map(LiveRun::trail))
+                .unwrap_or_default(),
             model_path,
             map: map
                 .texture
@@ -221,19 +230,22 @@ impl Arena<'_> {
                 .map(|m| (m, run.ensemble().grid, map.top)),
             lit: map.lit,
             placement_box: Some(run.setup().placement_box),
-            head_contact: None,
+            head_contact: live.and_then(LiveRun::head_contact),
             follow: follow.on,
             forces: *forces,
         };
         let arena = arena::show(ui, camera, &scene, None);
         follow.on &= !arena.moved;
-        // A click on the trail (within 6 pixels) picks its trial.
+        // A click on a trial's trail (within 6 pixels) picks it.
         let reach = 6.0 / f64::from(camera.scale);
-        if let (Some(p), Some(index)) = (arena.clicked, trail_index)
-            && arena::distance_to_path(p, &trail) < reach
-            && runs.replay.as_ref().is_none_or(|r| r.index != index)
+        if let (Some(p), Some(trial), Some(path)) = (arena.clicked, shown, &trial_path)
+            && arena::distance_to_path(p, path) < reach
+            && runs
+                .replay
+                .as_ref()
+                .is_none_or(|r| r.index != trial.index())
         {
-            commands.push(Command::Replay(index));
+            commands.push(Command::Replay(trial.index()));
         }
         Seen::of(&arena)
     }

@@ -56,6 +56,9 @@ impl LabApp {
             asking: None,
             guess: None,
         };
+        if let (Some(register), Some(flush)) = (startup.on_hide, app.runs.flush_on_hide()) {
+            register(flush);
+        }
         app.open(message.as_deref());
         if let Some(step) = startup.learn {
             app.open_learn(ctx, step);

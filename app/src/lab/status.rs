@@ -274,6 +274,10 @@ fn report_layout(
     sink("controls-at", &layout.controls.map_or(String::new(), at));
     sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
     sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
+    for (key, name) in super::controls::PLAYBACK_BUTTONS {
+        let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
+        sink(key, &rect.map_or(String::new(), at));
+    }
     sink(
         "track-open-files",
         &crate::widgets::noted::take::<egui::Rect>(ctx, crate::views::track::OPEN_FILES)

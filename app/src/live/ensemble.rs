@@ -54,9 +54,6 @@ pub struct LiveEnsemble {
     pub revision: u64,
     /// The pool job running this ensemble, if a pool runs it.
     job: Option<u64>,
-    /// The last trial a worker finished: its head path, for drawing, and its index.
-    last_path: Vec<[f32; 2]>,
-    last_index: Option<u64>,
     /// Workers' wall time per trial, ms.
     worker_ms: Vec<f64>,
     /// Trials finished here since [`LiveEnsemble::fresh`] was last called: their summaries
@@ -87,8 +84,6 @@ impl LiveEnsemble {
             started: Instant::now(),
             revision: 0,
             job: None,
-            last_path: Vec::new(),
-            last_index: None,
             worker_ms: Vec::with_capacity(reserved),
             fresh: Vec::new(),
             resumed: 0,
@@ -174,10 +169,8 @@ impl LiveEnsemble {
             if Some(f.job) != self.job || self.has(f.summary.index) {
                 continue;
             }
-            self.last_index = Some(f.summary.index);
             self.ensemble.add_parts(f.summary.clone(), &f.pixels);
             self.fresh.push((f.summary, f.pixels));
-            self.last_path = f.path;
             if f.millis > 0.0 {
                 self.worker_ms.push(f.millis);
             }
@@ -191,16 +184,6 @@ impl LiveEnsemble {
     /// Carries on without the pool, on the UI thread, from the trials not yet done.
     pub fn fall_back(&mut self) {
         self.job = None;
-    }
-
-    /// The head path of the last trial a worker finished.
-    pub fn last_path(&self) -> &[[f32; 2]] {
-        &self.last_path
-    }
-
-    /// The index of the last trial a worker finished.
-    pub fn last_index(&self) -> Option<u64> {
-        self.last_index
     }
 
     /// Whether trial `index` is in the ensemble already.

@@ -78,7 +78,7 @@ impl Config {
         if !(self.time_cap.is_finite() && (1.0..=3600.0).contains(&self.time_cap)) {
             return Err(ConfigError::Invalid(format!(
                 "time_cap must be 1 to 3600 s, got {}",
-                self.time_cap
+                crate::physics::config::rounded(self.time_cap)
             )));
         }
         Ok(())
@@ -86,8 +86,9 @@ impl Config {
 
     /// Parses JSON text and validates it.
     pub fn from_json(text: &str) -> Result<Self, ConfigError> {
-        let config: Self =
-            serde_json::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        let json = &mut serde_json::Deserializer::from_str(text);
+        let config: Self = serde_path_to_error::deserialize(json)
+            .map_err(|e| ConfigError::Parse(in_words(&e.path().to_string(), e.inner())))?;
         config.validate()?;
         Ok(config)
     }
@@ -96,6 +97,36 @@ impl Config {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
+}
+
+/// A parse error at `path` in the user's terms: which value, what it must be, and what it is
+/// (`trials must be a whole number, 0 or more; got -5`). Errors of the JSON's syntax keep
+/// their line and column.
+fn in_words(path: &str, error: &serde_json::Error) -> String {
+    let text = error.to_string();
+    if !error.is_data() {
+        return text;
+    }
+    let what = text.split(" at line ").next().unwrap_or(&text);
+    let Some((got, expected)) = what.split_once(", expected ") else {
+        return text;
+    };
+    let got = got
+        .trim_start_matches("invalid value: ")
+        .trim_start_matches("invalid type: ")
+        .replace(['`'], "");
+    let expected = match expected {
+        "u8" | "u16" | "u32" | "u64" | "usize" => "a whole number, 0 or more",
+        "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number",
+        "f32" | "f64" => "a number",
+        other => other,
+    };
+    let name = if path == "." {
+        "the configuration"
+    } else {
+        path
+    };
+    format!("{name} must be {expected}; got {got}")
 }
 
 #[cfg(test)]
@@ -130,6 +161,42 @@ mod tests {
             Config::from_json(r#"{"trails": 5}"#).is_err(),
             "unknown fields are refused"
         );
+    }
+
+    #[test]
+    fn huge_values_are_shown_rounded() {
+        let text = r#"{"physics": {"posts": {"kind": "single", "radius": 1e308}}}"#;
+        let Err(err) = Config::from_json(text) else {
+            panic!("accepted");
+        };
+        assert!(err.to_string().ends_with("got 1.000e308"), "{err}");
+        assert_eq!(crate::physics::config::rounded(0.0225), "0.0225");
+        assert_eq!(crate::physics::config::rounded(-1.0), "-1");
+        assert_eq!(crate::physics::config::rounded(f64::NAN), "NaN");
+    }
+
+    /// A value of the wrong kind is named, with what it must be, in words.
+    #[test]
+    fn a_value_of_the_wrong_kind_is_said_in_words() {
+        for (text, said) in [
+            (
+                r#"{"trials": -5}"#,
+                "trials must be a whole number, 0 or more; got integer -5",
+            ),
+            (
+                r#"{"trials": 2.5}"#,
+                "trials must be a whole number, 0 or more; got floating point 2.5",
+            ),
+            (
+                r#"{"physics": {"gait": {"amplitude": "big"}}}"#,
+                "physics.gait.amplitude must be a number; got string \"big\"",
+            ),
+        ] {
+            let Err(err) = Config::from_json(text) else {
+                panic!("{text} was accepted");
+            };
+            assert!(err.to_string().contains(said), "{text}: {err}");
+        }
     }
 
     /// Property test, 10,000 generated set-up files: arbitrary values in every numeric field,

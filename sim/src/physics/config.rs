@@ -421,9 +421,24 @@ fn within(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), Si
         Ok(())
     } else {
         Err(SimError::Invalid(format!(
-            "{name} must be {lo} to {hi}{unit}, got {value}"
+            "{name} must be {lo} to {hi}{unit}, got {}",
+            rounded(value)
         )))
     }
+}
+
+/// `value` as a message shows it: at most six decimals, and very large or very small values
+/// in scientific notation (`1.000e308`, not 309 digits).
+pub fn rounded(value: f64) -> String {
+    let size = value.abs();
+    if value.is_finite() && value != 0.0 && !(1e-3..1e6).contains(&size) {
+        return format!("{value:.3e}");
+    }
+    let fixed = format!("{value:.6}");
+    if !value.is_finite() || !fixed.contains('.') {
+        return fixed;
+    }
+    fixed.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 /// A count `n` within `1..=hi`.
