@@ -88,6 +88,11 @@ test('on a phone, touch opens the controls, pinches the arena and runs an ensemb
     // Two fingers spread apart over the arena: the camera zooms in.
     const before = Number(await canvasData(page, 'camera-scale'));
     const cdp = await page.context().newCDPSession(page);
+    const interventions = [];
+    cdp.on('Log.entryAdded', ({ entry }) => {
+      if (/passive event listener/.test(entry.text)) interventions.push(entry.text);
+    });
+    await cdp.send('Log.enable');
     const touches = (d) => [{ x: 195 - d, y: 400, id: 1 }, { x: 195 + d, y: 400, id: 2 }];
     await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: touches(40) });
     for (let d = 45; d <= 120; d += 5) {
@@ -111,10 +116,10 @@ test('on a phone, touch opens the controls, pinches the arena and runs an ensemb
     await untilData(page, 'trials', 'Number(v) >= 1', 120_000);
     await page.waitForTimeout(1000);
     await page.screenshot({ path: `${shots}/phone-ensemble.png` });
-    // eframe calls preventDefault in touch listeners that Chromium treats as passive; it
-    // logs that as an error of eframe's, not of the lab's.
-    const passive = /Unable to preventDefault inside passive event listener/;
-    assert.deepEqual(problems.filter((p) => !passive.test(p)), []);
+    // Chromium reports a preventDefault in a passive listener as an intervention, in its log
+    // rather than the console.
+    assert.deepEqual(interventions, [], 'no preventDefault in a passive listener');
+    assert.deepEqual(problems, []);
   } finally {
     await browser.close();
   }
@@ -244,18 +249,34 @@ test('after one visit the lab opens and runs an ensemble with no network', async
   }
 });
 
-test('on a phone at two pixels per point, the head on the post shows its label without a panic', async () => {
-  const { browser, page, problems } = await openLab('', {
-    viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true, deviceScaleFactor: 2,
-  });
-  try {
-    // The first live run's head reaches the post within seconds; its label is then drawn in
-    // an arena narrower than itself.
-    await untilData(page, 'head-contact', 'v !== null && v !== ""', 60_000);
-    await page.waitForTimeout(1500);
-    assert.deepEqual(problems, [], 'no console errors or page errors');
-  } finally {
-    await browser.close();
+test('on a phone at two and three pixels per point the canvas is crisp, and the head on the post shows its label without a panic', async () => {
+  for (const scale of [2, 3]) {
+    const { browser, page, problems } = await openLab('', {
+      screen: { width: 390, height: 844, scale }, hasTouch: true,
+    });
+    try {
+      // The canvas's backing store is its CSS size times the scale: egui draws every pixel.
+      const canvas = await page.$eval('#lab_canvas', (c) => ({
+        css: [c.clientWidth, c.clientHeight], store: [c.width, c.height], dpr: window.devicePixelRatio,
+      }));
+      console.log(`scale ${scale}: devicePixelRatio ${canvas.dpr}, canvas ${canvas.css.join(' x ')} CSS px, backing store ${canvas.store.join(' x ')}`);
+      assert.equal(canvas.dpr, scale, 'the screen has the scale asked for');
+      assert.equal(canvas.css[0], 390, 'the canvas fills the phone');
+      for (const k of [0, 1]) {
+        assert.ok(Math.abs(canvas.store[k] - canvas.css[k] * scale) <= scale,
+          `backing store ${canvas.store[k]} = ${canvas.css[k]} x ${scale}`);
+      }
+      assert.equal(await canvasData(page, 'layout'), 'phone');
+      // The first live run's head reaches the post within seconds; its label is then drawn in
+      // an arena narrower than itself.
+      await untilData(page, 'head-contact', 'v !== null && v !== ""', 60_000);
+      await page.waitForTimeout(1500);
+      assert.equal(await canvasData(page, 'head-visible'), 'true', 'the robot is in view');
+      await page.screenshot({ path: `${shots}/phone-scale-${scale}.png` });
+      assert.deepEqual(problems, [], 'no console errors or page errors');
+    } finally {
+      await browser.close();
+    }
   }
 });
 
@@ -295,5 +316,29 @@ test('the live robot plays on after an ensemble; Pause, Step and Restart act; a 
     assert.deepEqual(problems, []);
   } finally {
     await browser.close();
+  }
+});
+
+test('on a 1366 x 768 laptop and a phone the Results and Tracked run windows fit the screen', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+  for (const [name, viewport] of [['laptop', { width: 1366, height: 768 }], ['phone', { width: 390, height: 844 }]]) {
+    for (const [what, query, ready] of [
+      ['results', `?config=${config}&run&view=results`, ['results-used', 'v === "20"']],
+      // The tracked run's window is at its tallest once its 15 sensitivity runs are in.
+      ['track', '?track=peg', ['track-sensitivity', 'v === "15"']],
+    ]) {
+      const { browser, page, problems } = await openLab(query, { viewport });
+      try {
+        await untilData(page, ready[0], ready[1], 240_000);
+        await page.waitForTimeout(500);
+        const bottom = Number(await canvasData(page, 'windows-bottom'));
+        console.log(`${name} ${what}: the lowest window ends at ${bottom} of ${viewport.height} px`);
+        await page.screenshot({ path: `${shots}/fits-${name}-${what}.png` });
+        assert.ok(bottom > 0 && bottom <= viewport.height, `${what} ends at ${bottom} px, inside ${viewport.height}`);
+        assert.deepEqual(problems, []);
+      } finally {
+        await browser.close();
+      }
+    }
   }
 });

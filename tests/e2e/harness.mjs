@@ -13,11 +13,23 @@ export const ARGS = [
 /// Opens the lab at `path` in a new browser (service workers blocked unless `options` say
 /// otherwise) and waits for its first frame. Collects console errors and page errors, and
 /// console warnings apart from the software renderer's own.
-export async function openLab(path = '', { init, ...options } = {}) {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
+///
+/// `screen: { width, height, scale }` gives a high-DPI screen as a real one is: Chromium's own
+/// `--force-device-scale-factor`, and only the CSS size emulated (a device scale factor of 0
+/// keeps the real one). Playwright's `deviceScaleFactor` emulation leaves the canvas's backing
+/// store at its CSS size, a picture no phone shows.
+export async function openLab(path = '', { init, screen, ...options } = {}) {
+  const args = screen ? [...ARGS, `--force-device-scale-factor=${screen.scale}`] : ARGS;
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
   const page = await browser.newPage({
-    viewport: { width: 1280, height: 800 }, serviceWorkers: 'block', ...options,
+    viewport: screen ? null : { width: 1280, height: 800 }, serviceWorkers: 'block', ...options,
   });
+  if (screen) {
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Emulation.setDeviceMetricsOverride', {
+      width: screen.width, height: screen.height, deviceScaleFactor: 0, mobile: false,
+    });
+  }
   // A script to run in the page before its own (`options.init`), e.g. to listen in on an API.
   if (init) await page.addInitScript(init);
   const problems = [];

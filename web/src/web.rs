@@ -76,6 +76,20 @@ fn show_link(query: &str) {
     }
 }
 
+/// eframe's options for the page. eframe listens for `touchmove` on the document, where
+/// Chromium makes listeners passive: a `preventDefault` there does nothing but log "Unable to
+/// preventDefault inside passive event listener" on every move of a pinch. So it is not
+/// called for a pointer move. The `touchstart` on the canvas still prevents it, and that is
+/// what stops the browser scrolling or zooming the page under a touch.
+fn web_options() -> eframe::WebOptions {
+    eframe::WebOptions {
+        should_prevent_default: Box::new(|event| {
+            !matches!(event, eframe::egui::Event::PointerMoved(_))
+        }),
+        ..eframe::WebOptions::default()
+    }
+}
+
 /// Starts the app on the page's canvas.
 pub fn start() {
     // Log panics to the console and show them on the page.
@@ -99,7 +113,7 @@ pub fn start() {
         let result = eframe::WebRunner::new()
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                web_options(),
                 Box::new(|cc| {
                     let query = web_sys::window()
                         .and_then(|w| w.location().search().ok())

@@ -167,3 +167,14 @@ pub(super) fn placed<'o>(
         // No wider than the arena less its margins, so that a phone shows all of it.
         .default_width(width.min(area.width() - 2.0 * offset.x.abs()).max(200.0))
 }
+
+/// `window`, whose content is taller than most screens, as tall as the arena less its margins
+/// and no taller: the rest scrolls. Never so short that its scroll bar has no room (egui's
+/// scroll bar panics when its handle does not fit).
+pub(super) fn fitted<'o>(window: egui::Window<'o>, ctx: &egui::Context) -> egui::Window<'o> {
+    let tallest = (crate::widgets::noted::window_area(ctx).height() - 24.0).max(320.0);
+    window
+        .default_height(tallest)
+        .max_height(tallest)
+        .vscroll(true)
+}

@@ -274,6 +274,22 @@ fn report_layout(
     sink("controls-at", &layout.controls.map_or(String::new(), at));
     sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
     sink("run-focused", &run.is_some_and(|r| r.focused).to_string());
+    // The lowest edge of any window, so a test can tell that every window fits the screen.
+    let bottom = ctx.memory(|m| {
+        m.areas()
+            .visible_layer_ids()
+            .into_iter()
+            .filter(|l| l.order == egui::Order::Middle)
+            .filter_map(|l| m.area_rect(l.id))
+            .map(|r| r.bottom())
+            .fold(None, |lowest: Option<f32>, b| {
+                Some(lowest.map_or(b, |l| l.max(b)))
+            })
+    });
+    sink(
+        "windows-bottom",
+        &bottom.map_or(String::new(), |b| format!("{:.0}", b * places.zoom)),
+    );
     for (key, name) in super::controls::PLAYBACK_BUTTONS {
         let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
         sink(key, &rect.map_or(String::new(), at));

@@ -113,21 +113,18 @@ impl Tracks {
             bundled: self.bundled.is_some(),
         };
         let mut open = true;
-        let asked = super::layout::placed(
+        let window = super::layout::placed(
             "Tracked run",
             ctx,
             egui::Align2::RIGHT_TOP,
             egui::vec2(-12.0, 12.0),
             440.0,
             &mut open,
-        )
-        // Tall over a wide arena; never so short that its scroll bar has no room (egui's
-        // scroll bar panics when its handle does not fit).
-        .default_height((crate::widgets::noted::window_area(ctx).height() - 24.0).max(320.0))
-        .vscroll(true)
-        .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
-        .and_then(|r| r.inner)
-        .flatten();
+        );
+        let asked = super::layout::fitted(window, ctx)
+            .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
+            .and_then(|r| r.inner)
+            .flatten();
         match asked {
             Some(Ask::Pick) => {
                 if let Some(pick) = self.pick.as_mut() {

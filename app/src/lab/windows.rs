@@ -206,15 +206,15 @@ impl Windows {
     ) {
         let mut open = true;
         let mut save_png = false;
-        let shown = placed(
+        let window = placed(
             "Results",
             ctx,
             egui::Align2::CENTER_TOP,
             egui::vec2(60.0, 12.0),
             420.0,
             &mut open,
-        )
-        .show(ctx, |ui| {
+        );
+        let shown = super::layout::fitted(window, ctx).show(ctx, |ui| {
             save_png = save_png_button(ui, ensemble.is_some(), "results.png");
             match ensemble {
                 Some(run) => {
