@@ -221,6 +221,21 @@ fn a_sweep_link_runs_two_gaps_and_fits_them() {
         }
         let direct = ensemble.statistics(plan.setup.physics.gait.omega(), config.seed);
         assert_eq!(Some(theta_70), direct.theta_70, "d = {gap}");
+        // The gap's line says how many trials count, and why the others do not.
+        let counted = if direct.used == 10 {
+            "10 trials".to_owned()
+        } else {
+            format!("{} of 10 trials ({})", direct.used, ensemble.not_counted())
+        };
+        let said = format!(
+            "d = {:.1} cm: theta_70 = {:.1}° [{:.1}, {:.1}], {counted}",
+            gap * 100.0,
+            theta_70.value.to_degrees(),
+            theta_70.low.to_degrees(),
+            theta_70.high.to_degrees(),
+        );
+        eprintln!("{said}");
+        harness.get_by_label(&said);
     }
 }
 

@@ -111,6 +111,8 @@ impl Runs {
                 gap,
                 theta_70,
                 used: stats.used,
+                run: run.ensemble().trials.len(),
+                not_counted: run.ensemble().not_counted(),
             }),
             None => {
                 said.notice = Some(format!(

@@ -23,6 +23,10 @@ pub struct GapPoint {
     pub theta_70: Estimate,
     /// Trials counted.
     pub used: usize,
+    /// Trials run.
+    pub run: usize,
+    /// Why the others do not count, in words ("4 timed out"); empty if all count.
+    pub not_counted: String,
 }
 
 /// What the user asked of the sweep.
@@ -200,7 +204,14 @@ impl SweepView {
 
     /// The points, for the CSV.
     fn table(&self) -> Table {
-        let mut table = Table::new(&["gap_cm", "theta_70_deg", "low_deg", "high_deg", "trials"]);
+        let mut table = Table::new(&[
+            "gap_cm",
+            "theta_70_deg",
+            "low_deg",
+            "high_deg",
+            "trials",
+            "trials_run",
+        ]);
         for p in &self.points {
             let t = &p.theta_70;
             table.row(&[
@@ -209,6 +220,7 @@ impl SweepView {
                 t.low.to_degrees(),
                 t.high.to_degrees(),
                 p.used as f64,
+                p.run as f64,
             ]);
         }
         table
@@ -257,14 +269,24 @@ impl SweepView {
         }
         for p in &self.points {
             ui.weak(format!(
-                "d = {:.1} cm: theta_70 = {:.1}° [{:.1}, {:.1}], {} trials",
+                "d = {:.1} cm: theta_70 = {:.1}° [{:.1}, {:.1}], {}",
                 p.gap * 100.0,
                 p.theta_70.value.to_degrees(),
                 p.theta_70.low.to_degrees(),
                 p.theta_70.high.to_degrees(),
-                p.used
+                counted(p)
             ));
         }
+    }
+}
+
+/// How many of a gap's trials count, and why the others do not: "16 of 20 trials (4 timed
+/// out)".
+fn counted(p: &GapPoint) -> String {
+    if p.used == p.run {
+        format!("{} trials", p.used)
+    } else {
+        format!("{} of {} trials ({})", p.used, p.run, p.not_counted)
     }
 }
 

@@ -304,6 +304,24 @@ impl Ensemble {
         Ok(())
     }
 
+    /// Why the trials that do not count in statistics do not, in words, by how many: "4 timed
+    /// out, 1 unphysical"; empty if every trial counts.
+    pub fn not_counted(&self) -> String {
+        let mut tally: Vec<(&str, usize)> = Vec::new();
+        for trial in self.trials.iter().filter(|t| !t.counts()) {
+            let why = trial
+                .failure
+                .as_ref()
+                .map_or("unphysical", Failure::in_words);
+            match tally.iter_mut().find(|(w, _)| *w == why) {
+                Some((_, n)) => *n += 1,
+                None => tally.push((why, 1)),
+            }
+        }
+        let parts: Vec<String> = tally.iter().map(|(why, n)| format!("{n} {why}")).collect();
+        parts.join(", ")
+    }
+
     /// Trials that count in statistics.
     pub fn used(&self) -> impl Iterator<Item = &Summary> {
         self.trials.iter().filter(|t| t.counts())
@@ -335,6 +353,22 @@ pub fn colour_scale_of(probability: &[f64]) -> f64 {
 mod tests {
     use super::*;
     use crate::experiment::trial::Measures;
+
+    /// The trials left out of the statistics are told by why, in words.
+    #[test]
+    fn trials_not_counted_say_why() {
+        let mut e = Ensemble::new(MapGrid::default());
+        assert_eq!(e.not_counted(), "");
+        e.add(&record(0, 0.1, Vec::new()));
+        for index in [1, 3] {
+            e.add_parts(Summary::failed(index, DVec2::ZERO, Failure::TimedOut), &[]);
+        }
+        let mut odd = Summary::of(&record(2, 0.2, Vec::new()));
+        odd.unphysical = true;
+        e.add_parts(odd, &[]);
+        assert_eq!(e.not_counted(), "2 timed out, 1 unphysical");
+        assert_eq!(e.used().count(), 1);
+    }
 
     fn record(index: u64, theta: f64, path: Vec<[f32; 2]>) -> TrialRecord {
         TrialRecord {

@@ -28,6 +28,19 @@ pub enum Failure {
     Panicked(String),
 }
 
+impl Failure {
+    /// What happened, in a few words ("timed out").
+    pub fn in_words(&self) -> &'static str {
+        match self {
+            Self::BlewUp(_) => "blew up",
+            Self::Escaped => "left the arena",
+            Self::TimedOut => "timed out",
+            Self::NoHeading => "had no final heading",
+            Self::Panicked(_) => "stopped on an internal error",
+        }
+    }
+}
+
 /// Which parts of the robot touched a post: the trial's interaction class.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
