@@ -295,14 +295,16 @@ test('the live robot plays on after an ensemble; Pause, Step and Restart act; a 
     await page.waitForTimeout(1500);
     const t1 = await time();
     console.log(`after the ensemble the live run went from t = ${t0} s to ${t1} s`);
-    assert.ok(t1 > t0, `the live robot plays on after the ensemble (${t0} -> ${t1} s)`);
+    // (It starts again by itself once past the post, so its time may also have fallen.)
+    assert.notEqual(t1, t0, `the live robot plays on after the ensemble (${t0} -> ${t1} s)`);
     await page.screenshot({ path: `${shots}/live-after-ensemble.png` });
     await press('pause-at');
     const paused = await time();
     await page.waitForTimeout(800);
     assert.equal(await time(), paused, 'Pause stops the live run');
-    await press('step-at');
-    assert.ok(await time() > paused, `Step takes one step (${paused} -> ${await time()} s)`);
+    // Three steps of 1/120 s: the time shown to 0.01 s moves by at least 0.02 s.
+    for (let k = 0; k < 3; k++) await press('step-at');
+    assert.ok(await time() > paused, `Step takes a step (${paused} -> ${await time()} s)`);
     await press('restart-at');
     assert.equal(await time(), 0, 'Restart starts the live run again');
     await press('pause-at');

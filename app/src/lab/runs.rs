@@ -502,8 +502,16 @@ impl Runs {
         let fresh = run.fresh();
         if let Some(keeper) = &self.keeper {
             let mut keeper = keeper.borrow_mut();
-            for (summary, pixels) in fresh {
-                keeper.keep(&summary, &pixels);
+            // A trial that stopped on an internal error is not kept: another visit runs it
+            // again.
+            let panicked = |s: &sim::experiment::ensemble::Summary| {
+                matches!(
+                    s.failure,
+                    Some(sim::experiment::trial::Failure::Panicked(_))
+                )
+            };
+            for (summary, pixels) in fresh.iter().filter(|(s, _)| !panicked(s)) {
+                keeper.keep(summary, pixels);
             }
             if run.finished() {
                 keeper.flush();

@@ -1,6 +1,7 @@
 //! The arena in the middle: the ensemble's map, trail and replay, and the live robot whenever
-//! no other trial is drawn, with the particle model's path; a click on a trail asks to replay its trial, and custom posts
-//! are edited here while no ensemble holds them.
+//! no other trial is drawn, with the particle model's path. A click on a replayed or
+//! page-stepped trial's trail asks to replay it, and custom posts are edited here while no
+//! ensemble holds them.
 
 use super::command::Command;
 use super::runs::Runs;
@@ -154,10 +155,10 @@ impl Arena<'_> {
         let posts = crate::setup::posts_cache::posts(&field.setup().setup.physics.posts);
         // The field's trial being run, or else (once they are done) the live robot.
         let current = field.current();
-        let live = runs.live.as_ref().filter(|_| current.is_none());
+        let live = runs.live.as_ref().filter(|_| field.finished());
         let (sim, trail) = match (current, live) {
-            (Some((s, p)), _) => (Some(s), trail_of(p)),
-            (None, Some(l)) => (Some(l.sim()), l.trail().to_vec()),
+            (_, Some(l)) => (Some(l.sim()), l.trail().to_vec()),
+            (Some((s, p)), None) => (Some(s), trail_of(p)),
             (None, None) => (None, Vec::new()),
         };
         // The camera follows the robot, keeping its zoom, until the user pans or zooms.
@@ -205,9 +206,12 @@ impl Arena<'_> {
             ..
         } = self;
         follow.start(runs.serial);
-        // A replayed trial, or the trial being stepped here, or else the live robot.
+        // A replayed trial, or the trial being stepped here, or else the live robot: while
+        // the workers run the trials, or once they are done (never between two trials
+        // stepped here).
         let shown = runs.replay.as_ref().map(|r| &r.run).or(run.current());
-        let live = runs.live.as_ref().filter(|_| shown.is_none());
+        let live_shown = shown.is_none() && (run.job().is_some() || run.finished());
+        let live = runs.live.as_ref().filter(|_| live_shown);
         let trial_path = shown.map(|t| trail_of(t.path()));
         let posts = crate::setup::posts_cache::posts(&run.setup().physics.posts);
         let model_path = match (shown, live) {

@@ -86,9 +86,11 @@ impl Config {
 
     /// Parses JSON text and validates it.
     pub fn from_json(text: &str) -> Result<Self, ConfigError> {
-        let json = &mut serde_json::Deserializer::from_str(text);
-        let config: Self = serde_path_to_error::deserialize(json)
+        let mut json = serde_json::Deserializer::from_str(text);
+        let config: Self = serde_path_to_error::deserialize(&mut json)
             .map_err(|e| ConfigError::Parse(in_words(&e.path().to_string(), e.inner())))?;
+        // Nothing but white space may follow the configuration.
+        json.end().map_err(|e| ConfigError::Parse(e.to_string()))?;
         config.validate()?;
         Ok(config)
     }
@@ -161,6 +163,13 @@ mod tests {
             Config::from_json(r#"{"trails": 5}"#).is_err(),
             "unknown fields are refused"
         );
+        for text in [r#"{"trials": 5}}"#, r#"{"trials": 5} junk"#, "{} {}"] {
+            assert!(Config::from_json(text).is_err(), "{text}: text after it");
+        }
+        assert!(
+            Config::from_json("{\"trials\": 5}\n  ").is_ok(),
+            "white space after it"
+        );
     }
 
     #[test]
@@ -173,6 +182,12 @@ mod tests {
         assert_eq!(crate::physics::config::rounded(0.0225), "0.0225");
         assert_eq!(crate::physics::config::rounded(-1.0), "-1");
         assert_eq!(crate::physics::config::rounded(f64::NAN), "NaN");
+        // A value just past a limit is never rounded onto it.
+        let text = r#"{"physics": {"posts": {"kind": "single", "radius": 1.0000001}}}"#;
+        let Err(err) = Config::from_json(text) else {
+            panic!("accepted");
+        };
+        assert!(err.to_string().ends_with("got 1.0000001"), "{err}");
     }
 
     /// A value of the wrong kind is named, with what it must be, in words.

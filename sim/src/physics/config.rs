@@ -420,9 +420,12 @@ fn within(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), Si
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
+        // Rounded, unless rounding would put it inside the range.
+        let shown = Some(rounded(value))
+            .filter(|r| !r.parse::<f64>().is_ok_and(|r| (lo..=hi).contains(&r)))
+            .unwrap_or_else(|| value.to_string());
         Err(SimError::Invalid(format!(
-            "{name} must be {lo} to {hi}{unit}, got {}",
-            rounded(value)
+            "{name} must be {lo} to {hi}{unit}, got {shown}"
         )))
     }
 }
