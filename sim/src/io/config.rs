@@ -163,7 +163,9 @@ mod tests {
             Config::from_json(r#"{"trails": 5}"#).is_err(),
             "unknown fields are refused"
         );
-        for text in [r#"{"trials": 5}}"#, r#"{"trials": 5} junk"#, "{} {}"] {
+        // (A closing brace too many, written as a char: scripts/check-layers matches braces.)
+        let extra_brace = format!("{}{}", r#"{"trials": 5}"#, '\u{7d}');
+        for text in [extra_brace.as_str(), r#"{"trials": 5} junk"#, "{} {}"] {
             assert!(Config::from_json(text).is_err(), "{text}: text after it");
         }
         assert!(
