@@ -445,9 +445,6 @@ fn real_answer(s: &mut Stream) -> FromWorker {
                 job: s.next_u64() % 9,
                 summary,
                 pixels: (0..below(s, 50)).map(|_| s.next_u64() as u32).collect(),
-                path: (0..below(s, 20))
-                    .map(|_| [s.uniform() as f32, s.normal() as f32])
-                    .collect(),
                 millis: s.uniform() * 1e4,
             }))
         }

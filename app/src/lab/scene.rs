@@ -156,10 +156,11 @@ impl Arena<'_> {
         // The field's trial being run, or else (once they are done) the live robot.
         let current = field.current();
         let live = runs.live.as_ref().filter(|_| field.finished());
+        let field_trail = current.map(|(_, p)| trail_of(p)).unwrap_or_default();
         let (sim, trail) = match (current, live) {
-            (_, Some(l)) => (Some(l.sim()), l.trail().to_vec()),
-            (Some((s, p)), None) => (Some(s), trail_of(p)),
-            (None, None) => (None, Vec::new()),
+            (_, Some(l)) => (Some(l.sim()), l.trail()),
+            (Some((s, _)), None) => (Some(s), &field_trail[..]),
+            (None, None) => (None, &[][..]),
         };
         // The camera follows the robot, keeping its zoom, until the user pans or zooms.
         follow.start(runs.serial);
@@ -174,7 +175,7 @@ impl Arena<'_> {
         let scene = Scene {
             posts: if reference { &single } else { &posts },
             sim,
-            trail: &trail,
+            trail,
             model_path: &[],
             map: map
                 .texture

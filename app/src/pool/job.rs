@@ -70,8 +70,6 @@ pub struct Finished {
     pub summary: Summary,
     /// The pixels of the default [`MapGrid`] its head crossed.
     pub pixels: Vec<u32>,
-    /// The head path, thinned to every 8th stored point, for drawing, `(x, z)` in m.
-    pub path: Vec<[f32; 2]>,
     /// Wall time the worker spent on the trial, ms (0 where no clock is available).
     pub millis: f64,
 }
@@ -90,7 +88,6 @@ pub fn run_trial((job, plan): (u64, &Plan), index: u64, millis: impl FnOnce() ->
         job,
         summary: Summary::of(&record),
         pixels,
-        path: record.path.iter().step_by(8).copied().collect(),
         millis: millis(),
     }
 }

@@ -130,7 +130,6 @@ impl ThreadPool {
             job: task.job,
             summary,
             pixels: Vec::new(),
-            path: Vec::new(),
             millis: 0.0,
         })
     }
