@@ -39,16 +39,20 @@ impl Camera {
         DVec2::from(self.centre) + DVec2::new(f64::from(d.x), f64::from(-d.y))
     }
 
-    /// Looks at the box `bounds` so that it fills `rect` with a margin, as near as the zoom's
-    /// range allows.
-    pub fn fit(&mut self, rect: Rect, bounds: Bounds) {
+    /// Looks at the box `bounds` so that it fills `rect` less a strip `right` points wide at
+    /// its right (where a key is drawn), with a margin, as near as the zoom's range allows.
+    pub fn fit_beside(&mut self, rect: Rect, bounds: Bounds, right: f32) {
         let Some((lo, hi)) = bounds.corners() else {
             return;
         };
+        let right = right.clamp(0.0, rect.width() / 2.0);
         let size = (hi - lo).max(DVec2::splat(0.05));
-        self.centre = ((lo + hi) / 2.0).into();
-        let fill = (f64::from(rect.width()) / size.x).min(f64::from(rect.height()) / size.y);
+        let width = f64::from(rect.width() - right);
+        let fill = (width / size.x).min(f64::from(rect.height()) / size.y);
         self.scale = (0.9 * fill as f32).clamp(SCALES.0, SCALES.1);
+        // The box's centre goes to the middle of what the strip leaves.
+        let shift = DVec2::new(f64::from(right / 2.0 / self.scale), 0.0);
+        self.centre = ((lo + hi) / 2.0 + shift).into();
     }
 }
 
@@ -75,6 +79,23 @@ impl Bounds {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_fit_beside_a_strip_keeps_the_box_out_of_it() {
+        let rect = Rect::from_min_size(Pos2::ZERO, Vec2::new(800.0, 600.0));
+        let mut bounds = Bounds::default();
+        bounds.add(DVec2::new(-0.5, -0.2), 0.0);
+        bounds.add(DVec2::new(0.5, 0.2), 0.0);
+        let mut camera = Camera::default();
+        camera.fit_beside(rect, bounds, 200.0);
+        let right = camera.to_screen(rect, DVec2::new(0.5, 0.0)).x;
+        let left = camera.to_screen(rect, DVec2::new(-0.5, 0.0)).x;
+        assert!(right <= 600.0 && left >= 0.0, "{left}..{right}");
+        assert!(
+            (left + right - 600.0).abs() < 1.0,
+            "centred on what is left: {left}..{right}"
+        );
+    }
 
     #[test]
     fn to_world_undoes_to_screen() {

@@ -103,12 +103,15 @@ pub fn scale_bar(painter: &egui::Painter, rect: Rect, camera: Camera, visuals: &
     );
 }
 
+/// How far the map's colour bar reaches in from the arena's right edge, points.
+pub const COLOUR_BAR_WIDTH: f32 = 166.0;
+
 /// The map's colour bar in the arena's lower right corner: the fraction of trials whose head
 /// crossed a pixel, linear from 0 to `top` (and above: the scale saturates there).
 pub fn colour_bar(painter: &egui::Painter, rect: Rect, top: f64, visuals: &egui::Visuals) {
     const STEPS: usize = 40;
     let bar = Rect::from_min_size(
-        rect.right_bottom() - Vec2::new(150.0, 176.0),
+        rect.right_bottom() - Vec2::new(COLOUR_BAR_WIDTH - 16.0, 176.0),
         Vec2::new(14.0, 140.0),
     );
     let back = Rect::from_min_max(

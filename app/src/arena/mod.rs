@@ -46,6 +46,16 @@ pub struct Scene<'a> {
 impl Scene<'_> {
     /// Everything the view shows: the posts, the placement box, the lit map, the trail and
     /// the robot.
+    /// The width of the strip at the arena's right that the map's colour bar takes, points
+    /// (none without a map): a fitted view keeps what it shows out of it.
+    fn key_strip(&self) -> f32 {
+        if self.map.is_some() {
+            marks::COLOUR_BAR_WIDTH
+        } else {
+            0.0
+        }
+    }
+
     fn bounds(&self) -> Bounds {
         let mut b = self.lit;
         for post in self.posts {
@@ -113,7 +123,7 @@ pub fn show(
     let (edit, busy, posts, selected) = edit_posts(editor, &response, scene.posts, to_world);
     let moved = steer(ui, &response, camera, busy);
     if scene.follow && !moved {
-        camera.fit(rect, scene.bounds());
+        camera.fit_beside(rect, scene.bounds(), scene.key_strip());
     }
     let visuals = ui.visuals();
     painter.rect_filled(rect, 0.0, visuals.extreme_bg_color);
@@ -274,7 +284,7 @@ fn fit_button(ui: &mut egui::Ui, camera: &mut Camera, scene: &Scene, rect: Rect)
         .on_hover_text("Look at everything there is: the posts, the robot, the map.")
         .clicked()
     {
-        camera.fit(rect, scene.bounds());
+        camera.fit_beside(rect, scene.bounds(), scene.key_strip());
         ui.ctx().request_repaint();
     }
 }

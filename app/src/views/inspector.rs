@@ -4,7 +4,7 @@
 
 use crate::arena::{FORCE, HEAD};
 use crate::views::servo_charts::ServoRecord;
-use crate::widgets::chart::{BarReading, Chart, Export, Table};
+use crate::widgets::chart::{BarReading, Chart, Export, Key, Table};
 use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line};
 use sim::experiment::trial::TrialRun;
 
@@ -136,6 +136,10 @@ impl Inspector {
         let head_at = segments as f64 + 0.4;
         Chart::new("contact_forces", "time (s)", "segment (1 = head)")
             .height(ROW_POINTS * segments as f32 + 70.0)
+            .keys(vec![
+                Key::solid("contact force on the segment (bar length)", FORCE),
+                Key::solid("head in contact", HEAD),
+            ])
             .show(
                 ui,
                 exports,

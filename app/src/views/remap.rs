@@ -3,7 +3,7 @@
 //! post their head hit longest; each replaced single-post start is joined to the row start
 //! that replaced it.
 
-use crate::widgets::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui::Color32;
 use egui_plot::{Line, MarkerShape, PlotUi, Points};
 use sim::experiment::ensemble::Ensemble;
@@ -122,8 +122,16 @@ fn remap_chart(
     let outline = ui.visuals().strong_text_color();
     let width = ui.available_width().clamp(240.0, 520.0);
     let aspect = (half.y / half.x) as f32;
+    let mut keys = vec![Key::solid("the single post's start box", BOX)];
+    keys.extend(POST_NAMES.iter().zip(POSTS).map(|(n, c)| Key::solid(*n, c)));
+    keys.extend(OTHERS.iter().map(|(n, c)| Key::solid(*n, *c)));
+    keys.push(Key::solid(
+        "replaced single-post start (square), joined to its replacement",
+        outline,
+    ));
     Chart::new("remapping", "x (cm)", "z (cm)")
         .height(width * aspect.clamp(0.5, 1.0))
+        .keys(keys)
         .show(
             ui,
             exports,
@@ -165,15 +173,23 @@ fn start_box(plot: &mut PlotUi<'_>, single: &Setup) {
             "the single post's start box",
             vec![[x0, z0], [x1, z0], [x1, z1], [x0, z1], [x0, z0]],
         )
+        .allow_hover(false)
         .color(BOX)
         .width(1.5),
     );
 }
 
+/// The posts of the row a start's head can hit longest, each drawn in its colour of `POSTS`.
+const POST_NAMES: [&str; 5] = ["post -2", "post -1", "post in front", "post +1", "post +2"];
+/// The other starts: their head hit a post further out, or none.
+const OTHERS: [(&str, Color32); 2] = [
+    ("posts further out", Color32::from_rgb(140, 86, 75)),
+    ("no head collision", Color32::from_gray(150)),
+];
+
 /// Draws the tiled row starts, coloured by the post their head hit longest.
 fn tiled_points(plot: &mut PlotUi<'_>, tiled: &[&TiledStart]) {
-    let names = ["post -2", "post -1", "post in front", "post +1", "post +2"];
-    for (k, name) in names.iter().enumerate() {
+    for (k, name) in POST_NAMES.iter().enumerate() {
         let at: Vec<[f64; 2]> = tiled
             .iter()
             .filter(|t| t.post == Some(k as i32 - 2))
@@ -185,10 +201,7 @@ fn tiled_points(plot: &mut PlotUi<'_>, tiled: &[&TiledStart]) {
         .iter()
         .filter(|t| t.post.is_none_or(|k| !(-2..=2).contains(&k)))
         .partition(|t| t.post.is_some());
-    for (name, group, colour) in [
-        ("posts further out", beyond, Color32::from_rgb(140, 86, 75)),
-        ("no head collision", none, Color32::from_gray(150)),
-    ] {
+    for ((name, colour), group) in OTHERS.into_iter().zip([beyond, none]) {
         let at: Vec<[f64; 2]> = group.iter().map(|t| cm(t.start)).collect();
         plot.points(Points::new(name, at).color(colour).radius(2.5));
     }
@@ -200,8 +213,9 @@ fn replaced_points(plot: &mut PlotUi<'_>, report: &Report, outline: Color32) {
     let replaced: Vec<_> = report.remapped.iter().filter(|r| r.replaced).collect();
     for (n, r) in replaced.iter().enumerate() {
         plot.line(
-            // Unnamed: the square's legend entry says what the line is.
+            // Unnamed: the key's entry for the squares says what the line is.
             Line::new("", vec![cm(r.start), cm(r.nearest.start)])
+                .allow_hover(false)
                 .color(outline)
                 .id(("replaced by", n)),
         );

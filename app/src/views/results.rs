@@ -2,10 +2,10 @@
 //! the paper's placement noise on request, theta_70 with its bootstrap interval, the class
 //! fractions, |theta| against omega tau_max with its fit, and the tau_max distribution.
 
-use crate::widgets::chart::{BarReading, Chart, Export, Table};
+use crate::widgets::chart::{BarReading, Chart, Export, Key, Table};
 use crate::widgets::colours::rgb;
 use egui::Color32;
-use egui_plot::{Bar, BarChart, Line, LineStyle, PlotItem as _, PlotPoints, Points};
+use egui_plot::{Bar, BarChart, HoverPosition, Line, LineStyle, PlotItem as _, PlotPoints, Points};
 use sim::experiment::trial::{Interaction, Setup};
 use sim::io::palette::okabe_ito;
 use sim::{Ensemble, Histogram, Statistics};
@@ -285,11 +285,15 @@ fn turn_chart(
         .collect();
     let fit = stats.theta_vs_omega_tau;
     let xmax = head.iter().map(|p| p.1).fold(1.0, f64::max);
+    let mut keys = vec![Key::solid("head trials", RIGHT)];
+    keys.extend(fit.map(|_| Key::solid("fit", FIT)));
+    let trials: Vec<u64> = head.iter().map(|p| p.0).collect();
     Chart::new(
         "turn_vs_contact",
         "omega tau_max (rad)",
         "|theta| (degrees)",
     )
+    .keys(keys)
     .show(
         ui,
         exports,
@@ -300,7 +304,11 @@ fn turn_chart(
             }
             table
         },
-        |plot| plot.include_x(0.0).include_y(0.0),
+        |plot| {
+            plot.include_x(0.0)
+                .include_y(0.0)
+                .label_formatter(move |at| turn_reading(&trials, at))
+        },
         |plot| {
             let points: Vec<[f64; 2]> = head.iter().map(|p| [p.1, p.2]).collect();
             plot.points(Points::new("head trials", points).color(RIGHT).radius(2.0));
@@ -308,6 +316,8 @@ fn turn_chart(
                 let line = |x: f64| (fit.intercept + fit.slope * x).to_degrees();
                 plot.line(
                     Line::new("fit", vec![[0.0, line(0.0)], [xmax, line(xmax)]])
+                        // Its two ends are no reading: the fit is written under the chart.
+                        .allow_hover(false)
                         .color(FIT)
                         .width(1.5),
                 );
@@ -324,6 +334,26 @@ fn turn_chart(
             fit.n
         ));
     }
+}
+
+/// What the hovered point of the turn chart says: a head trial's number, contact and turn,
+/// or a point of the fit.
+fn turn_reading(trials: &[u64], at: &HoverPosition<'_>) -> Option<String> {
+    let HoverPosition::NearDataPoint {
+        plot_name,
+        position,
+        index,
+    } = at
+    else {
+        return None;
+    };
+    let trial = trials.get(*index).filter(|_| *plot_name == "head trials");
+    Some(format!(
+        "{}\nomega tau_max = {:.2} rad\n|theta| = {:.1}°",
+        trial.map_or_else(|| (*plot_name).to_owned(), |t| format!("trial {t}")),
+        position.x,
+        position.y
+    ))
 }
 
 /// The tau_max histogram over the head trials, with tau_max,70.
@@ -381,7 +411,12 @@ fn theta_chart(
         ),
         ("body_only", "body only", &stats.theta_body_only, BODY),
     ];
+    let mut keys = vec![Key::solid("all (bars)", ALL)];
+    keys.extend(series.iter().map(|s| Key::solid(s.1, s.3)));
+    keys.extend(noisy.map(|_| Key::solid("all, with placement noise", NOISE)));
+    keys.extend(reference.map(|_| Key::dashed("reference (scaled to this run)", REFERENCE)));
     let shown = Chart::new("theta", "theta (degrees)", "trials per 2° bin")
+        .keys(keys)
         .hint("Click a bin to replay one of its trials; click again for the next.")
         .show(
             ui,

@@ -2,7 +2,7 @@
 //! (compliant or rapier servos): each joint's torque against time, and each joint's tracking
 //! error (measured minus commanded angle) against time, one line a joint.
 
-use crate::widgets::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui_plot::Line;
 use sim::Simulation;
 
@@ -48,38 +48,44 @@ impl ServoRecord {
         if joints == 0 {
             return;
         }
-        Chart::new(name, "time (s)", y).height(280.0).show(
-            ui,
-            exports,
-            || {
-                let mut columns = vec!["time_s".to_string()];
-                columns.extend((1..=joints).map(|k| format!("joint_{k}_{unit}")));
-                let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-                let mut table = Table::new(&names);
-                for step in &self.steps {
-                    let mut row = vec![step.0];
-                    row.extend(value(step).iter().map(|&v| f64::from(v)));
-                    table.row(&row);
-                }
-                table
-            },
-            |plot| plot.include_y(0.0),
-            |plot| {
-                for k in 0..joints {
-                    let points: Vec<[f64; 2]> = self
-                        .steps
-                        .iter()
-                        .step_by(DRAW_EVERY)
-                        .map(|s| [s.0, f64::from(value(s)[k])])
-                        .collect();
-                    plot.line(
-                        Line::new(format!("joint {}", k + 1), points)
-                            .color(Self::colour(k, joints))
-                            .width(1.5),
-                    );
-                }
-            },
-        );
+        let keys = (0..joints)
+            .map(|k| Key::solid(format!("joint {}", k + 1), Self::colour(k, joints)))
+            .collect();
+        Chart::new(name, "time (s)", y)
+            .height(280.0)
+            .keys(keys)
+            .show(
+                ui,
+                exports,
+                || {
+                    let mut columns = vec!["time_s".to_string()];
+                    columns.extend((1..=joints).map(|k| format!("joint_{k}_{unit}")));
+                    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+                    let mut table = Table::new(&names);
+                    for step in &self.steps {
+                        let mut row = vec![step.0];
+                        row.extend(value(step).iter().map(|&v| f64::from(v)));
+                        table.row(&row);
+                    }
+                    table
+                },
+                |plot| plot.include_y(0.0),
+                |plot| {
+                    for k in 0..joints {
+                        let points: Vec<[f64; 2]> = self
+                            .steps
+                            .iter()
+                            .step_by(DRAW_EVERY)
+                            .map(|s| [s.0, f64::from(value(s)[k])])
+                            .collect();
+                        plot.line(
+                            Line::new(format!("joint {}", k + 1), points)
+                                .color(Self::colour(k, joints))
+                                .width(1.5),
+                        );
+                    }
+                },
+            );
     }
 
     /// The torque and tracking-error charts, or a line saying why there are none.

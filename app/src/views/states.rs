@@ -2,7 +2,7 @@
 //! states `(eta, phi)` of one post, with the forbidden region in grey, and the ensemble's
 //! simulated head collisions on the same axes and colour scale, added as trials finish.
 
-use crate::widgets::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui::Color32;
 use egui_plot::{HoverPosition, MarkerShape, PlotImage, PlotPoint, Points};
 use sim::experiment::ensemble::Ensemble;
@@ -50,11 +50,14 @@ impl Default for StatesView {
 }
 
 /// A simulated head collision's state, in degrees, and its `omega tau_max`.
+#[derive(Clone, Copy)]
 struct HeadState {
     index: u64,
     eta: f64,
     phi: f64,
     omega_tau: f64,
+    /// The trial's turn |theta|, degrees.
+    turn: f64,
 }
 
 /// The model's cell at `(eta, phi)` in degrees.
@@ -190,6 +193,7 @@ impl StatesView {
         };
         let clicked = states_chart(ui, model, (&heads, self.show_model), exports);
         key(ui, model, heads.len());
+        turn_fit(ui, &heads);
         clicked
     }
 
@@ -237,6 +241,7 @@ fn head_states(setup: &Setup, ensemble: &Ensemble) -> Vec<HeadState> {
             eta: eta.to_degrees(),
             phi: phi.to_degrees(),
             omega_tau: omega * t.tau_max,
+            turn: t.theta.abs().to_degrees(),
         });
     }
     heads
@@ -252,12 +257,22 @@ fn states_chart(
 ) -> Option<u64> {
     let width = ui.available_width().clamp(240.0, 560.0);
     let (map, top, texture) = (&model.map, model.top, model.texture.id());
+    let trials = heads.to_vec();
     let shown = Chart::new(
         "collision_states",
         "wave phase eta (degrees)",
         "phi (degrees)",
     )
     .height(width / 2.0 + 40.0)
+    .keys(if heads.is_empty() {
+        Vec::new()
+    } else {
+        let [r, g, b] = sim::io::palette::ramp(0.6);
+        vec![Key::solid(
+            "simulated head collisions: squares in the map's colours, by their omega tau_max",
+            Color32::from_rgb(r, g, b),
+        )]
+    })
     .hint("Click a trial's square to replay it.")
     .show(
         ui,
@@ -269,7 +284,7 @@ fn states_chart(
                 .include_y(-90.0)
                 .include_y(90.0)
                 .show_grid(false)
-                .label_formatter(move |at| hover_reading(map, at))
+                .label_formatter(move |at| hover_reading(map, &trials, at))
         },
         |plot| {
             if show_model {
@@ -307,19 +322,30 @@ fn states_table(map: &StateMap, heads: &[HeadState]) -> Table {
     table
 }
 
-/// What the model says of the state under the pointer.
-fn hover_reading(map: &StateMap, at: &HoverPosition<'_>) -> Option<String> {
+/// What the model says of the state under the pointer, after the simulated trial there if
+/// the pointer is on one of `heads`.
+fn hover_reading(map: &StateMap, heads: &[HeadState], at: &HoverPosition<'_>) -> Option<String> {
     let (eta, phi) = match at {
         HoverPosition::NearDataPoint { position, .. } | HoverPosition::Elsewhere { position } => {
             (position.x, position.y)
         }
     };
+    let trial = match at {
+        HoverPosition::NearDataPoint { .. } => heads.iter().find(|h| h.eta == eta && h.phi == phi),
+        HoverPosition::Elsewhere { .. } => None,
+    }
+    .map_or(String::new(), |h| {
+        format!(
+            "trial {}: simulated omega tau_max = {:.2} rad\n",
+            h.index, h.omega_tau
+        )
+    });
     let what = match model_at(map, eta, phi) {
         Cell::Forbidden => "forbidden".to_string(),
         Cell::Pinned => "still pinned when the drive ends".to_string(),
         Cell::Duration(w) => format!("model omega tau = {w:.2} rad"),
     };
-    Some(format!("eta = {eta:.0}°, phi = {phi:.0}°: {what}"))
+    Some(format!("{trial}eta = {eta:.0}°, phi = {phi:.0}°: {what}"))
 }
 
 /// Draws the trials, coloured by their `omega tau` on the map's scale up to `top`.
@@ -370,8 +396,31 @@ fn clicked_trial(plot: &egui_plot::PlotUi<'_>, heads: &[HeadState]) -> Option<u6
     })
 }
 
-/// Says what the axes and colours mean, and how many trials are shown.
+/// Says how the trials' turn grows with their contact: the straight line fitted to |theta|
+/// against omega tau_max.
+fn turn_fit(ui: &mut egui::Ui, heads: &[HeadState]) {
+    let xs: Vec<f64> = heads.iter().map(|h| h.omega_tau).collect();
+    let ys: Vec<f64> = heads.iter().map(|h| h.turn).collect();
+    if let Some(fit) = sim::stats::fit(&xs, &ys) {
+        ui.label(format!(
+            "The longer the contact, the larger the turn: |theta| = {:.1}° + {:.1}° per rad of \
+             omega tau_max (r = {:.2}, {} head collisions; the Results window plots it).",
+            fit.intercept, fit.slope, fit.r, fit.n
+        ));
+    }
+}
+
+/// Says what the axes and colours mean, with the colour bar, and how many trials are shown.
 fn key(ui: &mut egui::Ui, model: &Model, trials: usize) {
+    crate::widgets::colours::colour_bar(
+        ui,
+        "model omega tau",
+        (model.top, "rad"),
+        &[
+            ("cannot happen", FORBIDDEN),
+            ("still pinned", Color32::WHITE),
+        ],
+    );
     ui.horizontal(|ui| {
         ui.label("phi (vertical): impact location, left hits reflected onto the right.");
     });

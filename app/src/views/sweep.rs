@@ -3,9 +3,9 @@
 //! finishes, and the fit `theta_70 = (180/pi) D/d` with its 95 % prediction band. The gap being
 //! run shows as a hollow point at its running theta_70.
 
-use crate::widgets::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui::Color32;
-use egui_plot::{Line, LineStyle, PlotUi, Points};
+use egui_plot::{HoverPosition, Line, LineStyle, PlotUi, Points};
 use sim::experiment::sweep::InverseGapFit;
 use sim::stats::Estimate;
 
@@ -179,8 +179,21 @@ impl SweepView {
             .fold(10.0, f64::max)
             * 1.15;
         let ink = ui.visuals().strong_text_color();
+        let mut keys = vec![Key::solid(
+            "theta_70 of a gap, with its 95 % interval",
+            POINT,
+        )];
+        if fit.is_some() {
+            keys.push(Key::solid("fit (180/pi) D/d", FIT));
+            keys.push(Key::dashed("95 % prediction band", FIT.gamma_multiply(0.7)));
+        }
+        if running.is_some() {
+            keys.push(Key::solid("the gap being run, so far (hollow)", ink));
+        }
+        let points = self.points.clone();
         Chart::new("theta_70_vs_gap", "gap d (cm)", "theta_70 (degrees)")
             .height(200.0)
+            .keys(keys)
             .show(
                 ui,
                 exports,
@@ -190,6 +203,7 @@ impl SweepView {
                         .include_x(22.0)
                         .include_y(0.0)
                         .include_y(top)
+                        .label_formatter(move |at| gap_reading(&points, at))
                 },
                 |plot| {
                     if let Some(fit) = &fit {
@@ -235,6 +249,8 @@ impl SweepView {
                     "95 % bootstrap interval",
                     vec![[x, t.low.to_degrees()], [x, t.high.to_degrees()]],
                 )
+                // The point reads its interval.
+                .allow_hover(false)
                 .color(POINT)
                 .width(1.5),
             );
@@ -301,16 +317,48 @@ fn fit_curve(fit: &InverseGapFit, top: f64, pick: fn((f64, f64, f64)) -> f64) ->
         .collect()
 }
 
+/// What the hovered point says: a finished gap's theta_70 with its interval and trials, or
+/// any other point's series and value.
+fn gap_reading(points: &[GapPoint], at: &HoverPosition<'_>) -> Option<String> {
+    let HoverPosition::NearDataPoint {
+        plot_name,
+        position,
+        index,
+    } = at
+    else {
+        return None;
+    };
+    match points.get(*index).filter(|_| *plot_name == "theta_70") {
+        Some(p) => {
+            let t = &p.theta_70;
+            Some(format!(
+                "gap d = {:.2} cm\ntheta_70 = {:.1}° [{:.1}, {:.1}] (95 %)\n{}",
+                p.gap * 100.0,
+                t.value.to_degrees(),
+                t.low.to_degrees(),
+                t.high.to_degrees(),
+                counted(p)
+            ))
+        }
+        None => Some(format!(
+            "{plot_name}\ngap d = {:.2} cm, {:.1}°",
+            position.x, position.y
+        )),
+    }
+}
+
 /// Draws the fit and its 95 % prediction band.
 fn draw_fit(plot: &mut PlotUi<'_>, fit: &InverseGapFit, top: f64) {
     plot.line(
         Line::new("(180/pi) D/d", fit_curve(fit, top, |p| p.0))
+            .allow_hover(false)
             .color(FIT)
             .width(1.5),
     );
     for band in [fit_curve(fit, top, |p| p.1), fit_curve(fit, top, |p| p.2)] {
         plot.line(
             Line::new("95 % prediction band", band)
+                .allow_hover(false)
                 .color(FIT.gamma_multiply(0.7))
                 .style(LineStyle::dashed_dense()),
         );

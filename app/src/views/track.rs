@@ -3,7 +3,7 @@
 //! time for both, the table of measures, the start fit and the sensitivity to the start.
 
 use crate::live::track::{Computed, LiveTrack};
-use crate::widgets::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui::{Color32, Pos2, Stroke};
 use egui_plot::{Line, LineStyle};
 use sim::experiment::tracked::{ContactSource, TrackedMeasures, TrackedRun};
@@ -382,8 +382,15 @@ fn heading_chart(
             .collect()
     };
     let (robot_line, sim_line) = (degrees(robot), sim.map(degrees));
+    let mut keys = vec![Key::solid("robot", ROBOT)];
+    keys.extend(
+        sim_line
+            .as_ref()
+            .map(|_| Key::dashed("simulation", SIMULATED)),
+    );
     Chart::new("track_heading", "t (s)", "heading (°)")
         .height(150.0)
+        .keys(keys)
         .hint("The head's displacement over one period, centred on each time.")
         .show(
             ui,
@@ -430,6 +437,10 @@ fn force_chart(
     let (m, s) = (series(measured), series(simulated));
     Chart::new("track_force", "t (s)", "force on the post |F| (N)")
         .height(150.0)
+        .keys(vec![
+            Key::solid("measured", ROBOT),
+            Key::solid("simulated", SIMULATED),
+        ])
         .show(
             ui,
             exports,
