@@ -1,5 +1,7 @@
-//! The Learn panel: short guided steps. Each sets up the scene and says what to look for.
+//! The Learn panel: short guided steps. Turning to a step sets up its scene (unless the user
+//! keeps their own), and its text says what to look for there.
 
+use crate::views::{View, Views};
 use sim::physics::Engine;
 use sim::world::{Density, RandomField};
 use sim::{PhysicsConfig, PostLayout, Servos};
@@ -10,8 +12,8 @@ pub struct Action {
     pub physics: PhysicsConfig,
     /// Run an ensemble of this many trials (none: just the live snake).
     pub trials: Option<u64>,
-    /// Open the collision-state view.
-    pub states: bool,
+    /// The windows to show; every other window is closed, so that none covers the step.
+    pub views: Views,
 }
 
 struct Step {
@@ -20,7 +22,8 @@ struct Step {
     look_for: &'static str,
     posts: PostLayout,
     trials: Option<u64>,
-    states: bool,
+    /// The windows the step shows.
+    views: &'static [View],
     /// Compliant servos for the step; `None`: the paper's ideal servos.
     servos: Option<Servos>,
 }
@@ -41,20 +44,21 @@ const STEPS: [Step; STEP_COUNT] = [
                    26 degrees to its left.",
         posts: PostLayout::Single { radius: 0.0225 },
         trials: None,
-        states: false,
+        views: &[],
         servos: None,
     },
     Step {
         title: "Why the peak sits behind the post",
-        text: "Run many collisions from starts spread over the blue box, one undulation deep and \
-               one swing wide. The map shows the fraction of trials whose head crossed each \
-               5 mm pixel.",
+        text: "The lab runs 400 collisions from starts spread over the blue box, one \
+               undulation deep and one swing wide. The map shows the fraction of trials whose \
+               head crossed each 5 mm pixel.",
         look_for: "Most heads end up straight behind the post, not deflected to the sides: the \
                    scattering angle peaks at zero even for head collisions. Behind the post, \
-                   empty 'images' of it repeat once per undulation.",
+                   dark 'images' of it, where few heads pass, repeat up the map once per \
+                   undulation, the nearest the clearest.",
         posts: PostLayout::Single { radius: 0.0225 },
-        trials: Some(60),
-        states: false,
+        trials: Some(400),
+        views: &[],
         servos: None,
     },
     Step {
@@ -62,12 +66,14 @@ const STEPS: [Step; STEP_COUNT] = [
         text: "Each head collision is a state: where on the post the head arrived (phi) and \
                when in its wave (eta). The collision-state view colours each simulated trial by \
                omega tau, how long the head stayed in contact, in radians of the wave's cycle.",
-        look_for: "Bright points are long contacts. The longer the head is pinned, the further \
-                   the wave turns the whole body before it lets go: the turn grows in a straight \
-                   line with omega tau (the CLI's theta_vs_omega_tau.svg shows the fit).",
+        look_for: "Bright squares are long contacts (the colour bar under the map gives omega \
+                   tau in radians). The longer the head is pinned, the further the wave turns \
+                   the whole body before it lets go: the turn |theta| grows in a straight line \
+                   with omega tau, and the line fitted to the trials is written under the \
+                   map.",
         posts: PostLayout::Single { radius: 0.0225 },
-        trials: Some(60),
-        states: true,
+        trials: Some(200),
+        views: &[View::States],
         servos: None,
     },
     Step {
@@ -82,7 +88,7 @@ const STEPS: [Step; STEP_COUNT] = [
                    off. The dashed path in the arena is the model's head.",
         posts: PostLayout::Single { radius: 0.0225 },
         trials: Some(60),
-        states: true,
+        views: &[View::States],
         servos: None,
     },
     Step {
@@ -99,8 +105,8 @@ const STEPS: [Step; STEP_COUNT] = [
             gap: 0.069,
             radius: 0.0225,
         },
-        trials: Some(60),
-        states: false,
+        trials: Some(400),
+        views: &[],
         servos: None,
     },
     Step {
@@ -110,10 +116,14 @@ const STEPS: [Step; STEP_COUNT] = [
                heading random-walks: the mean squared heading grows in a straight line with \
                the distance travelled. The lab first runs a few trials at one post, to predict \
                that line from single collisions alone, then sends robots through the field.",
-        look_for: "In the Field window the simulated points climb roughly along the dashed \
-                   prediction. Make the field denser in the set-up: collisions come so close \
-                   together that they are no longer independent, the points leave the line, \
-                   and more and more robots are trapped or slowed. In an aligned square \
+        look_for: "In the Field window the simulated points climb about the dashed \
+                   prediction. With 20 robots one wide turn moves them a lot, but the spread \
+                   per metre fitted to them lies inside the prediction's interval (both are \
+                   written under the chart). Deeper in, robots turned far aside have left the \
+                   field by its sides, so those still in it are the straighter ones and the \
+                   points fall back. Make the field denser in the set-up: collisions come so \
+                   close together that they are no longer independent, the points leave the \
+                   line, and more and more robots are trapped or slowed. In an aligned square \
                    lattice, the rows steer the robot instead.",
         posts: PostLayout::Random(RandomField {
             density: Density::AreaFraction(0.03),
@@ -125,7 +135,7 @@ const STEPS: [Step; STEP_COUNT] = [
             seed: 1,
         }),
         trials: Some(20),
-        states: false,
+        views: &[],
         servos: None,
     },
     Step {
@@ -142,36 +152,33 @@ const STEPS: [Step; STEP_COUNT] = [
                    collision-state view to see each servo's torque and error.",
         posts: PostLayout::Single { radius: 0.0225 },
         trials: None,
-        states: false,
+        views: &[],
         servos: Some(Servos::SOFT),
     },
 ];
 
-/// The Learn panel's state: which step is shown.
+/// The Learn panel's state: which step is shown, and whether turning the page keeps the
+/// user's own set-up.
 #[derive(Default)]
 pub struct Learn {
     step: usize,
+    keep: bool,
 }
 
+/// Where the panel's buttons were drawn this frame, for the status hook.
+pub const BUTTONS: [&str; 3] = ["learn back", "learn next", "learn keep"];
+
 impl Learn {
-    /// Shows the current step; returns what to set up if the user asked.
+    /// The step shown, 1-based.
+    pub fn step(&self) -> usize {
+        self.step + 1
+    }
+
+    /// Shows the current step; returns what to set up when the user turns to a step (unless
+    /// they keep their own set-up) or asks for this one.
     pub fn ui(&mut self, ui: &mut egui::Ui) -> Option<Action> {
+        let turned = self.page_buttons(ui);
         let step = &STEPS[self.step.min(STEPS.len() - 1)];
-        ui.horizontal(|ui| {
-            ui.label(format!("Step {} of {}", self.step + 1, STEPS.len()));
-            if ui
-                .add_enabled(self.step > 0, egui::Button::new("‹ Back"))
-                .clicked()
-            {
-                self.step -= 1;
-            }
-            if ui
-                .add_enabled(self.step + 1 < STEPS.len(), egui::Button::new("Next ›"))
-                .clicked()
-            {
-                self.step += 1;
-            }
-        });
         ui.heading(step.title);
         ui.label(step.text);
         ui.add_space(4.0);
@@ -179,17 +186,44 @@ impl Learn {
         ui.label(step.look_for);
         ui.add_space(4.0);
         let what = match step.trials {
-            Some(n) => format!("Set up this step (runs {n} trials)"),
-            None => "Set up this step".to_string(),
+            Some(n) => format!("Set up this step again (runs {n} trials)"),
+            None => "Set up this step again".to_string(),
         };
-        let clicked = ui
+        let asked = ui
             .button(what)
             .on_hover_text(
-                "Loads the step's posts (and servos) with the paper's gait and ground. Results so far are \
-                 cleared.",
+                "Loads the step's posts (and servos) with the paper's gait and ground, shows its \
+                 windows and fits the view. Results so far are cleared.",
             )
             .clicked();
-        clicked.then(|| action(step))
+        (asked || (turned && !self.keep)).then(|| action(step))
+    }
+
+    /// The step's number, *Back*, *Next* and the choice to keep one's own set-up; returns
+    /// whether the page was turned.
+    fn page_buttons(&mut self, ui: &mut egui::Ui) -> bool {
+        let mut turned = false;
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("Step {} of {}", self.step + 1, STEPS.len()));
+            let back = ui.add_enabled(self.step > 0, egui::Button::new("‹ Back"));
+            let next = ui.add_enabled(self.step + 1 < STEPS.len(), egui::Button::new("Next ›"));
+            if back.clicked() {
+                self.step -= 1;
+                turned = true;
+            }
+            if next.clicked() {
+                self.step += 1;
+                turned = true;
+            }
+            let keep = ui.checkbox(&mut self.keep, "keep my set-up").on_hover_text(
+                "Turn the pages without changing the arena. Unticked, each step sets \
+                     itself up as you turn to it.",
+            );
+            for (name, response) in BUTTONS.iter().zip([&back, &next, &keep]) {
+                crate::widgets::noted::note(ui.ctx(), name, response.rect);
+            }
+        });
+        turned
     }
 
     /// Goes to step `number` (1-based) and returns its set-up, or says why there is no such
@@ -216,6 +250,6 @@ fn action(step: &Step) -> Action {
     Action {
         physics,
         trials: step.trials,
-        states: step.states,
+        views: step.views.iter().copied().collect(),
     }
 }

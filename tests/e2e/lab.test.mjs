@@ -150,26 +150,6 @@ test('a link opens the collision-state view with the particle model beside the t
   }
 });
 
-test('a link opens a Learn step and sets it up', async () => {
-  const { browser, page, problems } = await openLab('?learn=4');
-  try {
-    // Step 4 runs an ensemble and opens the collision-state view with the particle model.
-    await page.waitForFunction(
-      () => {
-        const c = document.querySelector('#lab_canvas');
-        return Number(c?.getAttribute('data-trials')) >= 2 && c?.getAttribute('data-model-allowed');
-      },
-      null,
-      { timeout: 120_000, polling: 250 },
-    );
-    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
-    await page.screenshot({ path: `${shots}/learn.png` });
-    assert.deepEqual(problems, [], 'no console errors or page errors');
-  } finally {
-    await browser.close();
-  }
-});
-
 test('without workers the lab falls back to its own thread, says so, and gives the same results', async () => {
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, serviceWorkers: 'block' });

@@ -313,7 +313,8 @@ impl LabApp {
             .views
             .contains(View::States)
             .then(|| self.runs.model_setup(&self.state.config));
-        self.windows.show(ctx, &self.runs, model_setup, commands);
+        self.windows
+            .show(ctx, (&self.runs, &self.state.config), model_setup, commands);
         let mut exports = Vec::new();
         let views = self.windows.views;
         self.windows

@@ -4,7 +4,6 @@
 use super::app::{Guessed, LabApp, save_file};
 use super::command::Command;
 use crate::learn::Action;
-use crate::views::View;
 use crate::views::predict::Answer;
 use crate::widgets::chart::Export;
 
@@ -83,20 +82,21 @@ impl LabApp {
         }
     }
 
-    /// Sets up a Learn step: its physics, then its ensemble and its view if it has them.
+    /// Sets up a Learn step: its physics, its ensemble if it has one, and its windows in
+    /// place of any others (and of a replay), with the camera fitted to what it shows.
     fn set_up_step(&mut self, ctx: &egui::Context, action: Action) {
         let (state, runs, said) = (&mut self.state, &mut self.runs, &mut self.messages);
         state.config.physics = action.physics;
         runs.drop_ensemble();
+        runs.replay = None;
         said.notice = None;
         runs.restart(&state.config.physics, said);
         if let Some(trials) = action.trials {
             state.config.trials = trials;
             runs.start_ensemble(ctx, state, said);
         }
-        if action.states {
-            self.windows.views.insert(View::States);
-        }
+        self.windows.views = action.views;
+        self.follow.fit_next();
     }
 
     /// Closes the prediction prompt and, unless it was cancelled, runs the ensemble with the

@@ -350,6 +350,10 @@ fn view_toggles(ui: &mut egui::Ui, views: Views, commands: &mut Vec<Command>) {
     }
 }
 
+/// The name the guess beside the result is noted under, where it was drawn (for the status
+/// hook).
+pub(super) const PREDICTION: &str = "prediction";
+
 /// The ensemble's progress, the guess beside its result, *Stop replay*, where it runs, its
 /// quick figures and what the map shows.
 fn ensemble_progress(
@@ -360,10 +364,18 @@ fn ensemble_progress(
 ) {
     let f = run.figures();
     crate::widgets::progress::trials_bar(ui, (f.done, run.total()), f.rate, ("trials", 1));
-    // The guess beside what the trials say, once they are in.
+    // The guess beside what the trials say, once they are in, scrolled into view when it
+    // first shows.
     ui.scope(|ui| {
         if let Some(text) = prediction {
-            ui.label(egui::RichText::new(text).strong());
+            let said = ui.label(egui::RichText::new(text).strong());
+            let id = egui::Id::unique("prediction scrolled to");
+            let first = ui.data(|d| d.get_temp::<String>(id)).as_deref() != Some(text);
+            if first {
+                said.scroll_to_me(Some(egui::Align::Center));
+                ui.data_mut(|d| d.insert_temp(id, text.to_owned()));
+            }
+            crate::widgets::noted::note(ui.ctx(), PREDICTION, said.rect);
         }
     });
     if runs.replay.is_some() && ui.button("Stop replay").clicked() {

@@ -150,13 +150,13 @@ pub fn learn_header(ui: &mut egui::Ui, commands: &mut Vec<Command>) {
 }
 
 /// A window titled `title` that first opens with its `pivot` corner at the same corner of the
-/// arena, moved by `offset`, `width` wide (or as wide as the arena allows).
+/// arena, moved by `offset`, `size` large (the size its content usually needs), or as large
+/// as the arena allows: what does not fit scrolls.
 pub(super) fn placed<'o>(
     title: &str,
     ctx: &egui::Context,
-    pivot: egui::Align2,
-    offset: egui::Vec2,
-    width: f32,
+    (pivot, offset): (egui::Align2, egui::Vec2),
+    size: egui::Vec2,
     open: &'o mut bool,
 ) -> egui::Window<'o> {
     let area = crate::widgets::noted::window_area(ctx);
@@ -164,17 +164,20 @@ pub(super) fn placed<'o>(
         .open(open)
         .pivot(pivot)
         .default_pos(pivot.pos_in_rect(&area) + offset)
-        // No wider than the arena less its margins, so that a phone shows all of it.
-        .default_width(width.min(area.width() - 2.0 * offset.x.abs()).max(200.0))
+        // No wider or taller than the arena less its margins, so that a phone shows all of
+        // it; what does not fit scrolls.
+        .default_width(size.x.min(area.width() - 2.0 * offset.x.abs()).max(200.0))
+        .default_height(size.y.min(tallest(ctx)))
+        .max_height(tallest(ctx))
+        .vscroll(true)
 }
 
-/// `window`, whose content is taller than most screens, as tall as the arena less its margins
-/// and no taller: the rest scrolls. Never so short that its scroll bar has no room (egui's
-/// scroll bar panics when its handle does not fit).
-pub(super) fn fitted<'o>(window: egui::Window<'o>, ctx: &egui::Context) -> egui::Window<'o> {
-    let tallest = (crate::widgets::noted::window_area(ctx).height() - 24.0).max(320.0);
-    window
-        .default_height(tallest)
-        .max_height(tallest)
-        .vscroll(true)
+/// The height to give [`placed`] for a window whose content is taller than most screens: it
+/// opens as tall as it may be.
+pub(super) const TALL: f32 = f32::MAX;
+
+/// The tallest a window may be: the arena less its margins, but never so short that its scroll
+/// bar has no room (egui's scroll bar panics when its handle does not fit).
+fn tallest(ctx: &egui::Context) -> f32 {
+    (crate::widgets::noted::window_area(ctx).height() - 24.0).max(320.0)
 }

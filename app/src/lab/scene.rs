@@ -89,6 +89,8 @@ pub(super) struct Follow {
     serial: Option<u64>,
     /// Whether the camera still follows it.
     on: bool,
+    /// Whether to fit the camera to the live run once, on its next frame.
+    fit: bool,
 }
 
 impl Follow {
@@ -98,8 +100,19 @@ impl Follow {
             *self = Self {
                 serial: Some(serial),
                 on: true,
+                fit: false,
             };
         }
+    }
+
+    /// Fits the camera to the next frame's live run, or follows the next ensemble from its
+    /// start (a Learn step's set-up asks for this).
+    pub fn fit_next(&mut self) {
+        *self = Self {
+            serial: None,
+            on: false,
+            fit: true,
+        };
     }
 }
 
@@ -116,14 +129,18 @@ pub(super) struct Seen {
     pub head: Option<egui::Pos2>,
     /// The arena's rectangle.
     pub rect: egui::Rect,
+    /// How many points of the particle model's path were drawn.
+    pub model_path: usize,
 }
 
 impl Seen {
-    /// What the arena drew, as the lab is told it.
-    fn of(arena: &arena::Shown) -> Self {
+    /// What the arena drew, as the lab is told it, with `model_path` points of the model's
+    /// path.
+    fn of(arena: &arena::Shown, model_path: usize) -> Self {
         Self {
             head: arena.head,
             rect: arena.rect,
+            model_path,
         }
     }
 }
@@ -190,7 +207,7 @@ impl Arena<'_> {
         };
         let arena = arena::show(ui, camera, &scene, None);
         follow.on &= !arena.moved;
-        Seen::of(&arena)
+        Seen::of(&arena, 0)
     }
 
     /// Draws the ensemble: its map, and the trial replayed or being run with its trail and
@@ -252,7 +269,7 @@ impl Arena<'_> {
         {
             commands.push(Command::Replay(trial.index()));
         }
-        Seen::of(&arena)
+        Seen::of(&arena, scene.model_path.len())
     }
 
     /// Draws the live run with the model's path; custom posts are edited here.
@@ -262,12 +279,21 @@ impl Arena<'_> {
             camera,
             states,
             editor,
+            follow,
             forces,
             ..
         } = self;
         let model_path = states
             .predicted_path(run.sim().config(), run.start(), run.sim().posts())
             .unwrap_or_default();
+        // Asked to fit: the whole of the run's way, not only where the robot is now.
+        if std::mem::take(&mut follow.fit) {
+            let mut reach = Bounds::default();
+            for corner in run.reach() {
+                reach.add(corner, 0.0);
+            }
+            camera.fit_beside(ui.available_rect_before_wrap(), reach, 0.0);
+        }
         let scene = Scene {
             posts: run.sim().posts(),
             sim: Some(run.sim()),
@@ -284,7 +310,7 @@ impl Arena<'_> {
         let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });
         let editor = custom.then_some(editor);
         let arena = arena::show(ui, camera, &scene, editor);
-        let seen = Seen::of(&arena);
+        let seen = Seen::of(&arena, scene.model_path.len());
         if let Some(posts) = arena.edited {
             let mut physics = config.physics.clone();
             physics.posts = sim::PostLayout::Custom { posts };

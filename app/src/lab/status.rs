@@ -19,6 +19,8 @@ pub(super) struct Status {
     /// Each key's value as last told: a key is told again only when its value changes (the
     /// page sets each as an attribute of the canvas).
     told: HashMap<String, String>,
+    /// The finished ensemble's figures (its serial number with them), worked out once.
+    finished: Option<(u64, Vec<(&'static str, String)>)>,
 }
 
 /// How the lab is laid out this frame (see `super::layout`), for the hook.
@@ -44,6 +46,7 @@ impl Status {
             sink,
             frames: 0,
             told: HashMap::new(),
+            finished: None,
         }
     }
 
@@ -64,7 +67,8 @@ impl Status {
         offer: Option<&Offered>,
         (seen, layout, camera): (Option<&Seen>, Layout, Camera),
     ) {
-        let (Some(host), told) = (&mut self.sink, &mut self.told) else {
+        let (Some(host), told, finished) = (&mut self.sink, &mut self.told, &mut self.finished)
+        else {
             return;
         };
         let mut sink = |key: &str, value: &str| {
@@ -77,6 +81,7 @@ impl Status {
         report_frame(&mut sink, cpu, self.frames);
         report_live(&mut sink, runs, config);
         report_ensemble(&mut sink, runs);
+        report_finished(&mut sink, runs, finished);
         report_field(&mut sink, runs);
         report_windows(&mut sink, windows, runs);
         report_replay(&mut sink, runs);
@@ -149,6 +154,58 @@ fn report_ensemble(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
     }
 }
 
+/// Tells what a finished ensemble's trials say, worked out once per ensemble: the spread
+/// `theta_70` and the most common scattering angle (2-degree bins), and the fit of the head
+/// trials' turn to their contact duration.
+fn report_finished(
+    sink: &mut impl FnMut(&str, &str),
+    runs: &Runs,
+    finished: &mut Option<(u64, Vec<(&'static str, String)>)>,
+) {
+    let Some(run) = runs.ensemble.as_ref().filter(|r| r.finished()) else {
+        return;
+    };
+    if finished
+        .as_ref()
+        .is_none_or(|(serial, _)| *serial != runs.serial)
+    {
+        let omega = run.setup().physics.gait.omega();
+        *finished = Some((runs.serial, finished_figures(run.ensemble(), omega)));
+    }
+    for (key, value) in finished.iter().flat_map(|(_, figures)| figures) {
+        sink(key, value);
+    }
+}
+
+/// The figures [`report_finished`] tells, as `(key, value)`.
+fn finished_figures(ensemble: &sim::Ensemble, omega: f64) -> Vec<(&'static str, String)> {
+    let stats = ensemble.statistics(omega, 1);
+    let degrees = |v: f64| format!("{:.2}", v.to_degrees());
+    let h = &stats.theta_all;
+    let peak = h
+        .counts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(i, _)| (h.edges[i] + h.edges[i + 1]) / 2.0);
+    let fit = stats.theta_vs_omega_tau;
+    vec![
+        (
+            "theta-70-deg",
+            stats.theta_70.map_or(String::new(), |e| degrees(e.value)),
+        ),
+        ("theta-peak-deg", peak.map_or(String::new(), degrees)),
+        (
+            "turn-slope-deg",
+            fit.map_or(String::new(), |f| degrees(f.slope)),
+        ),
+        (
+            "turn-r",
+            fit.map_or(String::new(), |f| format!("{:.3}", f.r)),
+        ),
+    ]
+}
+
 /// Tells the field run's progress, outcomes, spread rate and prediction, while there is one.
 fn report_field(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
     if let Some(field) = &runs.field {
@@ -170,6 +227,11 @@ fn report_field(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
             &f.prediction
                 .map_or(String::new(), |p| format!("{:.5}", p.value)),
         );
+        sink(
+            "field-prediction-interval",
+            &f.prediction
+                .map_or(String::new(), |p| format!("{:.5},{:.5}", p.low, p.high)),
+        );
     }
 }
 
@@ -177,6 +239,9 @@ fn report_field(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
 /// results' trials and the sweep.
 fn report_windows(sink: &mut impl FnMut(&str, &str), windows: &Windows, runs: &Runs) {
     windows.tracks.live.report(sink);
+    sink("learn-step", &windows.learn.step().to_string());
+    let open: Vec<&str> = windows.views.iter().map(View::key).collect();
+    sink("views-open", &open.join(","));
     if let Some(allowed) = windows.states.allowed_fraction() {
         sink("model-allowed", &format!("{allowed:.4}"));
     }
@@ -270,6 +335,14 @@ fn report_layout(
         &layout.first_guess.map_or(String::new(), at),
     );
     sink("prediction", layout.prediction.as_deref().unwrap_or(""));
+    // Whether the whole of the guess's answer is on the screen.
+    let said = crate::widgets::noted::take::<egui::Rect>(ctx, super::controls::PREDICTION);
+    sink(
+        "prediction-visible",
+        &said
+            .is_some_and(|r| ctx.content_rect().contains_rect(r) && places.clear(r.center()))
+            .to_string(),
+    );
     sink("sheet-open", &layout.sheet_open.to_string());
     sink("controls-at", &layout.controls.map_or(String::new(), at));
     sink("run-at", &run.map_or(String::new(), |r| at(r.rect)));
@@ -294,6 +367,18 @@ fn report_layout(
         let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
         sink(key, &rect.map_or(String::new(), at));
     }
+    for (name, key) in
+        crate::learn::BUTTONS
+            .iter()
+            .zip(["learn-back-at", "learn-next-at", "learn-keep-at"])
+    {
+        let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
+        sink(key, &rect.map_or(String::new(), at));
+    }
+    sink(
+        "model-path-points",
+        &seen.map_or(String::new(), |s| s.model_path.to_string()),
+    );
     sink(
         "track-open-files",
         &crate::widgets::noted::take::<egui::Rect>(ctx, crate::views::track::OPEN_FILES)

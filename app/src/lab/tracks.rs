@@ -113,18 +113,16 @@ impl Tracks {
             bundled: self.bundled.is_some(),
         };
         let mut open = true;
-        let window = super::layout::placed(
+        let asked = super::layout::placed(
             "Tracked run",
             ctx,
-            egui::Align2::RIGHT_TOP,
-            egui::vec2(-12.0, 12.0),
-            440.0,
+            (egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 12.0)),
+            egui::vec2(440.0, super::layout::TALL),
             &mut open,
-        );
-        let asked = super::layout::fitted(window, ctx)
-            .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
-            .and_then(|r| r.inner)
-            .flatten();
+        )
+        .show(ctx, |ui| self.view.ui(ui, &mut self.live, host, exports))
+        .and_then(|r| r.inner)
+        .flatten();
         match asked {
             Some(Ask::Pick) => {
                 if let Some(pick) = self.pick.as_mut() {

@@ -3,7 +3,7 @@
 //! what the user asked; only the windows' own view state changes here.
 
 use super::command::Command;
-use super::layout::placed;
+use super::layout::{TALL, placed};
 use super::runs::{Reference, Runs};
 use crate::learn::Learn;
 use crate::live::ensemble::LiveEnsemble;
@@ -63,13 +63,13 @@ impl Windows {
         }
     }
 
-    /// Shows every open window over what `runs` holds. `model_setup` is the particle model's
-    /// set-up (given while the state view is open). Learn is not a window: it docks beside
+    /// Shows every open window over what `runs` holds (`config` is the next run's set-up).
+    /// `model_setup` is the particle model's set-up (given while the state view is open). Learn is not a window: it docks beside
     /// the arena (see `super::layout`).
     pub fn show(
         &mut self,
         ctx: &egui::Context,
-        runs: &Runs,
+        (runs, config): (&Runs, &sim::Config),
         model_setup: Option<Result<Setup, String>>,
         commands: &mut Vec<Command>,
     ) {
@@ -97,7 +97,7 @@ impl Windows {
             inspector_window(ctx, replay, (&mut *commands, &mut exports));
         }
         if let Some(field) = &runs.field {
-            crate::views::field::window(ctx, field, &mut exports);
+            crate::views::field::window(ctx, (field, config.trials), &mut exports);
         }
         commands.extend(exports.into_iter().map(Command::Export));
     }
@@ -114,9 +114,8 @@ impl Windows {
         let picked = placed(
             "Collision states",
             ctx,
-            egui::Align2::RIGHT_TOP,
-            egui::vec2(-12.0, 12.0),
-            400.0,
+            (egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 12.0)),
+            egui::vec2(400.0, 620.0),
             &mut open,
         )
         .show(ctx, |ui| match setup {
@@ -149,9 +148,8 @@ impl Windows {
         placed(
             "Remapping",
             ctx,
-            egui::Align2::RIGHT_BOTTOM,
-            egui::vec2(-12.0, -12.0),
-            420.0,
+            (egui::Align2::RIGHT_BOTTOM, egui::vec2(-12.0, -12.0)),
+            egui::vec2(420.0, 600.0),
             &mut open,
         )
         .show(ctx, |ui| {
@@ -209,12 +207,11 @@ impl Windows {
         let window = placed(
             "Results",
             ctx,
-            egui::Align2::CENTER_TOP,
-            egui::vec2(60.0, 12.0),
-            420.0,
+            (egui::Align2::CENTER_TOP, egui::vec2(60.0, 12.0)),
+            egui::vec2(420.0, TALL),
             &mut open,
         );
-        let shown = super::layout::fitted(window, ctx).show(ctx, |ui| {
+        let shown = window.show(ctx, |ui| {
             save_png = save_png_button(ui, ensemble.is_some(), "results.png");
             match ensemble {
                 Some(run) => {
@@ -253,9 +250,8 @@ impl Windows {
         let shown = placed(
             "Sweep",
             ctx,
-            egui::Align2::CENTER_BOTTOM,
-            egui::vec2(60.0, -12.0),
-            420.0,
+            (egui::Align2::CENTER_BOTTOM, egui::vec2(60.0, -12.0)),
+            egui::vec2(420.0, 560.0),
             &mut open,
         )
         .show(ctx, |ui| {
@@ -292,9 +288,8 @@ fn inspector_window(
     placed(
         "Trial inspector",
         ctx,
-        egui::Align2::RIGHT_BOTTOM,
-        egui::vec2(-12.0, -12.0),
-        460.0,
+        (egui::Align2::RIGHT_BOTTOM, egui::vec2(-12.0, -12.0)),
+        egui::vec2(460.0, 640.0),
         &mut open,
     )
     .show(ctx, |ui| replay.ui(ui, exports));

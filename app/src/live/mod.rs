@@ -64,6 +64,17 @@ impl LiveRun {
         START
     }
 
+    /// Two corners of the box the run covers, `(x, z)` in m: from a body length behind its
+    /// start to where it restarts past the posts, and as far to either side.
+    pub fn reach(&self) -> [DVec2; 2] {
+        let length = (self.sim.nose_tip() - self.sim.tail_tip()).length();
+        let side = PASSED_DISTANCE / 2.0;
+        [
+            DVec2::new(START.x - side, START.y - length),
+            DVec2::new(START.x + side, PASSED_DISTANCE),
+        ]
+    }
+
     /// How long the head's last finished contact with a post lasted, s.
     pub fn last_contact(&self) -> Option<f64> {
         self.last_contact
@@ -167,6 +178,14 @@ mod tests {
             run.sim().time()
         );
         assert!(longest > 0.25 * period, "the head stays {longest} s");
+        // The head's drift over its last full cycle, against +z: the robot leaves turned to
+        // its left (toward -x) by about 26 degrees, as Learn's first step says.
+        let steps = (period / run.sim().config().integrator.dt).round() as usize;
+        let trail = run.trail();
+        let drift = trail[trail.len() - 1] - trail[trail.len() - 1 - steps];
+        let turn = (-drift.x).atan2(drift.y).to_degrees();
+        eprintln!("the robot leaves turned {turn:.1} degrees to its left");
+        assert!((18.0..34.0).contains(&turn), "turned {turn} degrees");
         assert!(
             run.sim().time() < RUN_LENGTH,
             "the run restarts once past the post"

@@ -2,7 +2,7 @@
 //! beside the dilute-limit prediction from single-post scattering, and the trials' outcomes.
 
 use crate::live::field::{LiveField, REFERENCE_TRIALS};
-use crate::widgets::chart::{Chart, Export, Table};
+use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui_plot::{Line, LineStyle, Points};
 use sim::io::palette::okabe_ito;
 
@@ -17,16 +17,20 @@ const PREDICTED: egui::Color32 = {
     egui::Color32::from_rgb(r, g, b)
 };
 
-/// Shows the field window over the lab; charts' exports go to `exports`.
-pub fn window(ctx: &egui::Context, field: &LiveField, exports: &mut Vec<Export>) {
+/// Shows the field window over the lab, `next` being the trials the set-up now asks for;
+/// charts' exports go to `exports`.
+pub fn window(ctx: &egui::Context, (field, next): (&LiveField, u64), exports: &mut Vec<Export>) {
+    let area = crate::widgets::noted::window_area(ctx);
     egui::Window::new("Field")
         .pivot(egui::Align2::RIGHT_TOP)
-        .default_pos(
-            egui::Align2::RIGHT_TOP.pos_in_rect(&crate::widgets::noted::window_area(ctx))
-                + egui::vec2(-12.0, 12.0),
-        )
-        .default_width(380.0)
-        .show(ctx, |ui| ui_of(ui, field, exports));
+        .default_pos(egui::Align2::RIGHT_TOP.pos_in_rect(&area) + egui::vec2(-12.0, 12.0))
+        .default_width(380.0f32.min(area.width() - 24.0).max(200.0))
+        // No taller than the arena less its margins (what does not fit scrolls), but never so
+        // short that the scroll bar has no room.
+        .default_height(520.0f32.min(area.height() - 24.0).max(320.0))
+        .max_height((area.height() - 24.0).max(320.0))
+        .vscroll(true)
+        .show(ctx, |ui| ui_of(ui, (field, next), exports));
 }
 
 /// The field run's progress bar and where its trials run, under the run button.
@@ -52,15 +56,20 @@ pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
     );
 }
 
-fn ui_of(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
+fn ui_of(ui: &mut egui::Ui, (field, next): (&LiveField, u64), exports: &mut Vec<Export>) {
     let f = field.figures();
     let setup = field.setup();
     ui.label(format!(
-        "{:.1} posts per m², area fraction {:.3}: {} trials of {}.",
+        "{:.1} posts per m², area fraction {:.3}: {} trials of {}.{}",
         setup.density,
         setup.area_fraction,
         f.done,
-        field.total()
+        field.total(),
+        if next == field.total() {
+            String::new()
+        } else {
+            format!(" The set-up's {next} trials are for the next run.")
+        }
     ));
     if f.reference_done < REFERENCE_TRIALS {
         ui.label(format!(
@@ -76,7 +85,14 @@ fn ui_of(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
         "<theta^2> (rad^2)",
     )
     .height(180.0)
-    .hint("Mean squared heading against distance; its slope is the spread per metre.")
+    .keys(vec![
+        Key::solid("simulated", SIMULATED),
+        Key::dashed("dilute prediction n w <theta^2>", PREDICTED),
+    ])
+    .hint(
+        "Mean squared heading against distance; its slope is the spread per metre. Points \
+         stop where fewer than half the trials are still in the field.",
+    )
     .show(
         ui,
         exports,
@@ -90,8 +106,11 @@ fn ui_of(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
         },
         |plot| {
             // As many decimals as the marks' spacing needs, so that no two read alike.
+            // Axes that make sense before the first point is in.
             plot.include_x(0.0)
+                .include_x(1.0)
                 .include_y(0.0)
+                .include_y(0.05)
                 .y_axis_formatter(|mark, _| {
                     let decimals = (-mark.step_size.log10()).ceil().max(0.0) as usize;
                     format!("{:.*}", decimals, mark.value)
@@ -127,7 +146,9 @@ fn ui_of(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
     }
     let [crossed, trapped, sideways, other] = f.outcomes;
     ui.label(format!(
-        "crossed {crossed}, trapped {trapped}, out the side {sideways}, timed out {other}"
+        "crossed {crossed}, trapped {trapped}, out the side {sideways}, timed out or failed \
+         {other}: {} in all",
+        crossed + trapped + sideways + other
     ));
     if let Some(rate) = f.collision_rate {
         ui.label(format!("{rate:.2} head collisions per metre in the field"));

@@ -1,0 +1,136 @@
+// Learn, step by step: each step's claim, checked from the status hook on a 1366 x 768
+// laptop, and every step turned to with *Next* on a phone at three pixels per point.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openLab, canvasData, pointOf, untilData, shots } from './harness.mjs';
+
+const LAPTOP = { viewport: { width: 1366, height: 768 } };
+const number = async (page, key) => Number(await canvasData(page, key));
+const press = async (page, key) => {
+  const at = await canvasData(page, key);
+  assert.ok(at, `${key} is drawn`);
+  const { x, y } = pointOf(at);
+  await page.mouse.click(x, y);
+};
+
+/// Opens the lab at Learn step `n` on the laptop, runs `check`, and saves the screenshot.
+async function onStep(n, check, path = `?learn=${n}`) {
+  const { browser, page, problems } = await openLab(path, LAPTOP);
+  try {
+    await check(page);
+    assert.equal(await canvasData(page, 'message'), '', 'no message');
+    await page.screenshot({ path: `${shots}/learn-step-${n}-laptop.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+}
+
+test('Learn step 1: the head stays on the post, timed, and the robot carries on', async () => {
+  await onStep(1, async (page) => {
+    // The live run's head contact lasts about 1.9 s (a native test checks the 26° turn).
+    await untilData(page, 'last-contact', 'v !== "" && Number(v) > 1.2', 90_000);
+    assert.equal(await canvasData(page, 'views-open'), '', 'no window over the arena');
+    assert.equal(await canvasData(page, 'head-visible'), 'true', 'the robot is in view');
+  });
+});
+
+test('Learn step 2: 400 trials, and the scattering angle peaks straight behind the post', async () => {
+  await onStep(2, async (page) => {
+    await untilData(page, 'trials', 'v === "400"', 240_000);
+    await untilData(page, 'theta-peak-deg', 'v !== ""', 10_000);
+    const peak = await number(page, 'theta-peak-deg');
+    const spread = await number(page, 'theta-70-deg');
+    console.log(`step 2: peak at ${peak}°, theta_70 ${spread}°`);
+    assert.ok(Math.abs(peak) <= 3, `the angle peaks at ${peak}°, not at zero`);
+    assert.ok(spread < 10, `most heads go straight on: theta_70 ${spread}°`);
+  });
+});
+
+test('Learn step 3: the collision states are shown, and the turn grows in a line with the contact', async () => {
+  await onStep(3, async (page) => {
+    await untilData(page, 'trials', 'v === "200"', 240_000);
+    await untilData(page, 'turn-r', 'v !== ""', 10_000);
+    assert.equal(await canvasData(page, 'views-open'), 'states');
+    const slope = await number(page, 'turn-slope-deg');
+    const r = await number(page, 'turn-r');
+    console.log(`step 3: |theta| grows by ${slope}° per rad of omega tau, r = ${r}`);
+    assert.ok(slope > 5 && r > 0.6, `slope ${slope}° per rad, r ${r}`);
+    const bottom = await number(page, 'windows-bottom');
+    assert.ok(bottom <= 768, `the window ends at ${bottom} of 768 px`);
+  });
+});
+
+test('Learn step 4: the particle model is beside the trials, and its dashed path is drawn', async () => {
+  await onStep(4, async (page) => {
+    await untilData(page, 'trials', 'v === "60"', 180_000);
+    await untilData(page, 'model-path-points', 'Number(v) > 100', 30_000);
+    assert.ok(await number(page, 'model-allowed') > 0, 'the model allows some states');
+    assert.equal(await canvasData(page, 'views-open'), 'states');
+  });
+});
+
+test('Learn step 5: Next from one post to the row; the row spreads the heads wider', async () => {
+  await onStep(5, async (page) => {
+    await untilData(page, 'trials', 'v === "400"', 240_000);
+    await untilData(page, 'theta-70-deg', 'v !== ""', 10_000);
+    const single = await number(page, 'theta-70-deg');
+    // Next three times: each sets its step up in place of the one before.
+    for (const next of [3, 4, 5]) {
+      await press(page, 'learn-next-at');
+      await untilData(page, 'learn-step', `v === "${next}"`, 10_000);
+    }
+    assert.equal(await canvasData(page, 'views-open'), '', 'the state view is closed for the row');
+    assert.equal(await canvasData(page, 'posts'), '5', 'a row of five posts');
+    await untilData(page, 'trials', 'v === "400"', 240_000);
+    await untilData(page, 'theta-70-deg', 'v !== ""', 10_000);
+    const row = await number(page, 'theta-70-deg');
+    console.log(`step 5: theta_70 ${single}° behind one post, ${row}° behind the row`);
+    assert.ok(row > 1.5 * single, `the row spreads wider: ${row}° against ${single}°`);
+  }, '?learn=2');
+});
+
+test('Learn step 6: the field spreads the heading at the rate single collisions predict', async () => {
+  await onStep(6, async (page) => {
+    await untilData(page, 'field-reference', 'v === "40"', 120_000);
+    await untilData(page, 'trials', 'v === "20"', 300_000);
+    const rate = await number(page, 'field-spread-rate');
+    const [low, high] = (await canvasData(page, 'field-prediction-interval')).split(',').map(Number);
+    console.log(`step 6: ${rate} rad²/m simulated, predicted [${low}, ${high}]`);
+    assert.ok(rate >= low && rate <= high, `${rate} outside [${low}, ${high}]`);
+    const bottom = await number(page, 'windows-bottom');
+    assert.ok(bottom <= 768, `the Field window ends at ${bottom} of 768 px`);
+  });
+});
+
+test('Learn step 7: Next from the field closes it and fits the view on the soft-servo robot', async () => {
+  await onStep(7, async (page) => {
+    await untilData(page, 'field-reference', 'Number(v) > 0', 60_000);
+    await press(page, 'learn-next-at');
+    await untilData(page, 'learn-step', 'v === "7"', 10_000);
+    await untilData(page, 'engine', 'v === "compliant"', 10_000);
+    assert.equal(await canvasData(page, 'windows-bottom'), '', 'no window is left open');
+    await untilData(page, 'head-visible', 'v === "true"', 10_000);
+    await untilData(page, 'last-contact', 'v !== ""', 90_000);
+    assert.equal(await canvasData(page, 'head-visible'), 'true', 'past the post the robot is still in view');
+  }, '?learn=6');
+});
+
+test('on a phone at three pixels per point, Next turns through every Learn step', async () => {
+  const { browser, page, problems } = await openLab('?learn=1', {
+    screen: { width: 390, height: 844, scale: 3 },
+  });
+  try {
+    for (let n = 1; n <= 7; n++) {
+      await untilData(page, 'learn-step', `v === "${n}"`, 10_000);
+      // Long enough for the robot to reach the post and an ensemble to build up.
+      await page.waitForTimeout(8000);
+      await page.screenshot({ path: `${shots}/learn-step-${n}-phone.png` });
+      assert.equal(await canvasData(page, 'message'), '', `step ${n}: no message`);
+      if (n < 7) await press(page, 'learn-next-at');
+    }
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
