@@ -125,9 +125,12 @@ test('on a phone, touch opens the controls, pinches the arena and runs an ensemb
   }
 });
 
-test('the keyboard alone reaches Run ensemble, makes a prediction and runs it', async () => {
+test('the keyboard alone reaches Run ensemble, makes a prediction and runs it; the answer is in view', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
-  const { browser, page, problems } = await openLab(`?config=${config}`);
+  // A 1366 x 768 laptop, where the answer once landed below the fold of the controls.
+  const { browser, page, problems } = await openLab(`?config=${config}`, {
+    viewport: { width: 1366, height: 768 },
+  });
   try {
     await page.waitForTimeout(1000);
     const link = page.url();
@@ -151,6 +154,7 @@ test('the keyboard alone reaches Run ensemble, makes a prediction and runs it', 
     await untilData(page, 'trials', 'v === "20"', 180_000);
     await untilData(page, 'prediction', 'v && v.startsWith("You guessed")', 10_000);
     console.log(`beside the guess: ${await canvasData(page, 'prediction')}`);
+    await untilData(page, 'prediction-visible', 'v === "true"', 5_000);
     await page.screenshot({ path: `${shots}/prediction.png` });
     assert.deepEqual(problems, []);
   } finally {
