@@ -165,8 +165,13 @@ pub struct Learn {
     keep: bool,
 }
 
-/// Where the panel's buttons were drawn this frame, for the status hook.
-pub const BUTTONS: [&str; 3] = ["learn back", "learn next", "learn keep"];
+/// The status hook's key for each of the panel's buttons, and the name where it was drawn
+/// this frame is noted under.
+pub const BUTTONS: [(&str, &str); 3] = [
+    ("learn-back-at", "learn back"),
+    ("learn-next-at", "learn next"),
+    ("learn-keep-at", "learn keep"),
+];
 
 impl Learn {
     /// The step shown, 1-based.
@@ -219,7 +224,7 @@ impl Learn {
                 "Turn the pages without changing the arena. Unticked, each step sets \
                      itself up as you turn to it.",
             );
-            for (name, response) in BUTTONS.iter().zip([&back, &next, &keep]) {
+            for ((_, name), response) in BUTTONS.iter().zip([&back, &next, &keep]) {
                 crate::widgets::noted::note(ui.ctx(), name, response.rect);
             }
         });

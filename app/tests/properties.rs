@@ -6,7 +6,7 @@
 //! one must give a valid set-up or message, or an error that says why; none may panic.
 
 use app::host::link::{MAX_WORKERS, from_query, to_query};
-use app::pool::{Finished, FromWorker, Job, ToWorker};
+use app::pool::{Finished, FromWorker, Job, ToWorker, Trial, Work};
 use serde_json::Value;
 use sim::stats::Stream;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -443,8 +443,11 @@ fn real_answer(s: &mut Stream) -> FromWorker {
             summary.phi = (s.next_u64().is_multiple_of(2)).then(|| s.uniform());
             FromWorker::Finished(Box::new(Finished {
                 job: s.next_u64() % 9,
-                summary,
-                pixels: (0..below(s, 50)).map(|_| s.next_u64() as u32).collect(),
+                index,
+                trial: Trial::Ensemble {
+                    summary,
+                    pixels: (0..below(s, 50)).map(|_| s.next_u64() as u32).collect(),
+                },
                 millis: s.uniform() * 1e4,
             }))
         }
@@ -499,14 +502,17 @@ fn any_worker_answer_is_read_or_refused_never_a_panic() {
 #[test]
 fn any_task_is_read_or_refused_by_the_worker_never_a_panic() {
     let job = job();
+    let Work::Ensemble(plan) = &job.work else {
+        panic!("the test's job is an ensemble's");
+    };
     let mut s = Stream::new(5);
     let mut read = 0;
     for case in 0..CASES {
-        let index = s.next_u64() % (job.plan.trials + 2);
+        let index = s.next_u64() % (plan.trials + 2);
         let message = if case % 2 == 0 {
             ToWorker::Job {
                 job: job.id,
-                plan: Box::new(job.plan.clone()),
+                work: Box::new(job.work.clone()),
             }
         } else {
             ToWorker::Run {
@@ -526,8 +532,8 @@ fn any_task_is_read_or_refused_by_the_worker_never_a_panic() {
             Ok(message) => {
                 read += 1;
                 match &message {
-                    ToWorker::Job { plan, .. } => {
-                        assert!(app::pool::check_plan(plan).is_ok(), "case {case}");
+                    ToWorker::Job { work, .. } => {
+                        assert!(work.check().is_ok(), "case {case}");
                     }
                     ToWorker::Run { indices, .. } => {
                         assert!(!indices.is_empty() && indices.len() <= app::pool::MAX_BATCH);

@@ -68,6 +68,7 @@ test('a link to a random field runs the single-post reference, then the field, w
   try {
     await untilData(page, 'trials', 'v === "8"', 300_000);
     assert.equal(await canvasData(page, 'field-reference'), '40', 'the single-post reference ran first');
+    assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'in the background workers');
     const outcomes = (await canvasData(page, 'field-outcomes')).split(',').map(Number);
     assert.equal(outcomes.reduce((a, b) => a + b, 0), 8, `every trial has an outcome: ${outcomes}`);
     const predicted = Number(await canvasData(page, 'field-prediction'));

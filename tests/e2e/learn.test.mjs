@@ -57,7 +57,7 @@ test('Learn step 3: the collision states are shown, and the turn grows in a line
     console.log(`step 3: |theta| grows by ${slope}° per rad of omega tau, r = ${r}`);
     assert.ok(slope > 5 && r > 0.6, `slope ${slope}° per rad, r ${r}`);
     const bottom = await number(page, 'windows-bottom');
-    assert.ok(bottom <= 768, `the window ends at ${bottom} of 768 px`);
+    assert.ok(bottom > 0 && bottom <= 768, `the window ends at ${bottom} of 768 px`);
   });
 });
 
@@ -94,25 +94,31 @@ test('Learn step 6: the field spreads the heading at the rate single collisions 
   await onStep(6, async (page) => {
     await untilData(page, 'field-reference', 'v === "40"', 120_000);
     await untilData(page, 'trials', 'v === "20"', 300_000);
+    assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'the field ran in the background workers');
+    await untilData(page, 'field-spread-rate', 'v !== ""', 10_000);
     const rate = await number(page, 'field-spread-rate');
     const [low, high] = (await canvasData(page, 'field-prediction-interval')).split(',').map(Number);
     console.log(`step 6: ${rate} rad²/m simulated, predicted [${low}, ${high}]`);
     assert.ok(rate >= low && rate <= high, `${rate} outside [${low}, ${high}]`);
     const bottom = await number(page, 'windows-bottom');
-    assert.ok(bottom <= 768, `the Field window ends at ${bottom} of 768 px`);
+    assert.ok(bottom > 0 && bottom <= 768, `the Field window ends at ${bottom} of 768 px`);
   });
 });
 
 test('Learn step 7: Next from the field closes it and fits the view on the soft-servo robot', async () => {
   await onStep(7, async (page) => {
-    await untilData(page, 'field-reference', 'Number(v) > 0', 60_000);
+    // Once the field's own trials run, the camera is on the field, far from one post.
+    await untilData(page, 'field-reference', 'v === "40"', 180_000);
     await press(page, 'learn-next-at');
     await untilData(page, 'learn-step', 'v === "7"', 10_000);
     await untilData(page, 'engine', 'v === "compliant"', 10_000);
-    assert.equal(await canvasData(page, 'windows-bottom'), '', 'no window is left open');
-    await untilData(page, 'head-visible', 'v === "true"', 10_000);
-    await untilData(page, 'last-contact', 'v !== ""', 90_000);
-    assert.equal(await canvasData(page, 'head-visible'), 'true', 'past the post the robot is still in view');
+    // (The key tells the last frame's windows: it empties a frame after the click.)
+    await untilData(page, 'windows-bottom', 'v === ""', 5_000);
+    // Before the post, on it, and past it, the robot stays in view.
+    for (const time of [1, 7, 11]) {
+      await untilData(page, 'sim-time', `Number(v) > ${time}`, 60_000);
+      assert.equal(await canvasData(page, 'head-visible'), 'true', `the robot is in view at ${time} s`);
+    }
   }, '?learn=6');
 });
 

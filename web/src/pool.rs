@@ -80,8 +80,8 @@ impl Shared {
                 .map_err(|_| "a worker stopped taking tasks".to_string())
         };
         if self.set_up.get(k).copied().flatten() != Some(job) {
-            let plan = Box::new(feed.plan().clone());
-            if let Err(why) = post(ToWorker::Job { job, plan }) {
+            let work = Box::new(feed.work().clone());
+            if let Err(why) = post(ToWorker::Job { job, work }) {
                 self.failure = Some(why);
                 return;
             }
@@ -123,7 +123,7 @@ impl Shared {
                 self.feed_one(k, now);
             }
             Heard::Said(FromWorker::Finished(f)) => {
-                roster.finished(k, f.job, f.summary.index, f.millis, now);
+                roster.finished(k, f.job, f.index, f.millis, now);
                 if Some(f.job) == self.feed.as_ref().map(Feed::id) {
                     self.finished.push(*f);
                 }

@@ -41,11 +41,13 @@ impl Camera {
 
     /// Looks at the box `bounds` so that it fills `rect` less a strip `right` points wide at
     /// its right (where a key is drawn), with a margin, as near as the zoom's range allows.
+    /// The strip is at most half the arena's width, so on a narrow arena the box may reach
+    /// under the key.
     pub fn fit_beside(&mut self, rect: Rect, bounds: Bounds, right: f32) {
         let Some((lo, hi)) = bounds.corners() else {
             return;
         };
-        let right = right.clamp(0.0, rect.width() / 2.0);
+        let right = right.clamp(0.0, (rect.width() / 2.0).max(0.0));
         let size = (hi - lo).max(DVec2::splat(0.05));
         let width = f64::from(rect.width() - right);
         let fill = (width / size.x).min(f64::from(rect.height()) / size.y);

@@ -44,8 +44,6 @@ pub struct Scene<'a> {
 }
 
 impl Scene<'_> {
-    /// Everything the view shows: the posts, the placement box, the lit map, the trail and
-    /// the robot.
     /// The width of the strip at the arena's right that the map's colour bar takes, points
     /// (none without a map): a fitted view keeps what it shows out of it.
     fn key_strip(&self) -> f32 {
@@ -56,6 +54,8 @@ impl Scene<'_> {
         }
     }
 
+    /// Everything the view shows: the posts, the placement box, the lit map, the trail and
+    /// the robot.
     fn bounds(&self) -> Bounds {
         let mut b = self.lit;
         for post in self.posts {

@@ -272,7 +272,7 @@ fn ensemble_controls(
     run_buttons(ui, runs, running, commands);
     view_toggles(ui, views, commands);
     if let Some(field) = &runs.field {
-        crate::views::field::progress(ui, field);
+        crate::views::field::progress(ui, field, runs.workers());
         return;
     }
     let Some(run) = &runs.ensemble else {

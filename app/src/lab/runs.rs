@@ -141,12 +141,13 @@ impl Runs {
             || self.field.as_ref().is_some_and(|f| !f.finished())
     }
 
-    /// How many background workers run the ensemble, if a pool runs it.
+    /// How many background workers run the ensemble or the field run, if a pool runs it.
     pub fn workers(&self) -> Option<usize> {
-        match (
-            &self.pool,
-            self.ensemble.as_ref().and_then(LiveEnsemble::job),
-        ) {
+        let job = match &self.field {
+            Some(field) => field.job(),
+            None => self.ensemble.as_ref().and_then(LiveEnsemble::job),
+        };
+        match (&self.pool, job) {
             (Some(pool), Some(_)) => Some(pool.size()),
             _ => None,
         }
@@ -337,18 +338,28 @@ impl Runs {
         ctx.request_repaint();
     }
 
-    /// Starts the field run of `state`'s set-up, in place of any ensemble.
+    /// Starts the field run of `state`'s set-up, in place of any ensemble, on the pool if
+    /// there is a working one.
     fn start_field(&mut self, state: &mut State, said: &mut Messages) {
         match LiveField::new(&state.config) {
-            Ok(run) => {
+            Ok(mut run) => {
                 self.drop_ensemble();
                 self.serial += 1;
-                self.field = Some(run);
                 said.message = None;
-                said.notice = Some(
-                    "Field trials run on the page's own thread, a few milliseconds each frame."
-                        .into(),
-                );
+                said.notice = match self.pool.as_mut().map(|p| (p.failure(), p)) {
+                    Some((None, pool)) => {
+                        run.run_on(pool.as_mut(), self.next_job);
+                        self.next_job += 1;
+                        None
+                    }
+                    Some((Some(why), _)) => Some(fallback_notice(&why)),
+                    None => Some(
+                        "Field trials run on the page's own thread, a few milliseconds each \
+                         frame."
+                            .into(),
+                    ),
+                };
+                self.field = Some(run);
                 state.camera.scale = state.camera.scale.min(300.0);
             }
             Err(err) => said.message = Some(format!("Could not start the field run: {err}")),
@@ -418,7 +429,7 @@ impl Runs {
         self.advance_replay(ctx, state.speed);
         self.follow_sweep(ctx, state, view, said);
         if self.field.is_some() {
-            self.advance_field(ctx);
+            self.advance_field(ctx, said);
         } else if self.ensemble.is_some() {
             self.advance_ensemble(ctx, said);
         }
@@ -467,14 +478,29 @@ impl Runs {
         }
     }
 
-    /// Steps the field run until it has finished.
-    fn advance_field(&mut self, ctx: &egui::Context) {
-        if let Some(run) = &mut self.field
-            && !run.finished()
-        {
-            run.advance();
-            ctx.request_repaint();
+    /// Takes the workers' finished field trials (giving the field's own trials a job once the
+    /// reference is done), or steps trials here, until the field run has finished.
+    fn advance_field(&mut self, ctx: &egui::Context, said: &mut Messages) {
+        let Some(run) = self.field.as_mut().filter(|r| !r.finished()) else {
+            return;
+        };
+        match (&mut self.pool, run.job()) {
+            (Some(pool), Some(_)) => {
+                if run.take(pool.drain()) {
+                    run.run_on(pool.as_mut(), self.next_job);
+                    self.next_job += 1;
+                }
+                if let Some(notice) = pool.notice() {
+                    said.notice = Some(notice);
+                }
+                if let Some(why) = pool.failure() {
+                    run.fall_back();
+                    said.notice = Some(fallback_notice(&why));
+                }
+            }
+            _ => run.advance(),
         }
+        ctx.request_repaint();
     }
 
     /// Takes the workers' finished trials (or steps trials here) and hands the new ones to

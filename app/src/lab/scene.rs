@@ -149,13 +149,17 @@ impl Arena<'_> {
     /// Draws the arena filling `ui`.
     pub fn show(self, ui: &mut egui::Ui, commands: &mut Vec<Command>) -> Option<Seen> {
         let runs = self.runs;
+        // A fit asked for is for this frame's live run, or for nothing.
+        let fit = std::mem::take(&mut self.follow.fit);
         if let Some(field) = &runs.field {
             return Some(self.field(ui, field));
         }
         if let Some(run) = &runs.ensemble {
             return Some(self.ensemble(ui, run, commands));
         }
-        runs.live.as_ref().map(|run| self.live(ui, run, commands))
+        runs.live
+            .as_ref()
+            .map(|run| self.live(ui, (run, fit), commands))
     }
 
     /// Draws the field run: its robot, which the camera follows, over the field and its map
@@ -170,9 +174,13 @@ impl Arena<'_> {
             ..
         } = self;
         let posts = crate::setup::posts_cache::posts(&field.setup().setup.physics.posts);
-        // The field's trial being run, or else (once they are done) the live robot.
+        // The field's trial being run here, or else (while workers run them, or once they are
+        // done) the live robot.
         let current = field.current();
-        let live = runs.live.as_ref().filter(|_| field.finished());
+        let live = runs
+            .live
+            .as_ref()
+            .filter(|_| field.finished() || field.job().is_some());
         let field_trail = current.map(|(_, p)| trail_of(p)).unwrap_or_default();
         let (sim, trail) = match (current, live) {
             (_, Some(l)) => (Some(l.sim()), l.trail()),
@@ -181,7 +189,7 @@ impl Arena<'_> {
         };
         // The camera follows the robot, keeping its zoom, until the user pans or zooms.
         follow.start(runs.serial);
-        if let (true, Some((sim, _))) = (follow.on, current) {
+        if let (true, Some(sim)) = (follow.on, sim) {
             camera.centre = [sim.head().x, sim.head().y];
         }
         let reference = field.in_reference();
@@ -273,13 +281,17 @@ impl Arena<'_> {
     }
 
     /// Draws the live run with the model's path; custom posts are edited here.
-    fn live(self, ui: &mut egui::Ui, run: &LiveRun, commands: &mut Vec<Command>) -> Seen {
+    fn live(
+        self,
+        ui: &mut egui::Ui,
+        (run, fit): (&LiveRun, bool),
+        commands: &mut Vec<Command>,
+    ) -> Seen {
         let Self {
             config,
             camera,
             states,
             editor,
-            follow,
             forces,
             ..
         } = self;
@@ -287,7 +299,7 @@ impl Arena<'_> {
             .predicted_path(run.sim().config(), run.start(), run.sim().posts())
             .unwrap_or_default();
         // Asked to fit: the whole of the run's way, not only where the robot is now.
-        if std::mem::take(&mut follow.fit) {
+        if fit {
             let mut reach = Bounds::default();
             for corner in run.reach() {
                 reach.add(corner, 0.0);

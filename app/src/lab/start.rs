@@ -62,6 +62,10 @@ impl LabApp {
         app.open(message.as_deref());
         if let Some(step) = startup.learn {
             app.open_learn(ctx, step);
+            // The windows the link names as well as the step's own.
+            for view in startup.views.iter() {
+                app.windows.views.insert(view);
+            }
         }
         if startup.run && !refused {
             app.run_at_start(ctx, (startup.views, startup.sweep_gaps), message);

@@ -163,6 +163,9 @@ fn report_finished(
     finished: &mut Option<(u64, Vec<(&'static str, String)>)>,
 ) {
     let Some(run) = runs.ensemble.as_ref().filter(|r| r.finished()) else {
+        for key in FINISHED_KEYS {
+            sink(key, "");
+        }
         return;
     };
     if finished
@@ -177,7 +180,11 @@ fn report_finished(
     }
 }
 
-/// The figures [`report_finished`] tells, as `(key, value)`.
+/// The keys [`report_finished`] tells (empty while no ensemble has finished).
+const FINISHED_KEYS: [&str; 4] = ["theta-70-deg", "theta-peak-deg", "turn-slope-deg", "turn-r"];
+
+/// The figures [`report_finished`] tells, as `(key, value)`, in the order of
+/// [`FINISHED_KEYS`].
 fn finished_figures(ensemble: &sim::Ensemble, omega: f64) -> Vec<(&'static str, String)> {
     let stats = ensemble.statistics(omega, 1);
     let degrees = |v: f64| format!("{:.2}", v.to_degrees());
@@ -210,6 +217,7 @@ fn finished_figures(ensemble: &sim::Ensemble, omega: f64) -> Vec<(&'static str, 
 fn report_field(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
     if let Some(field) = &runs.field {
         let f = field.figures();
+        sink("workers", &runs.workers().unwrap_or(0).to_string());
         sink("field-reference", &f.reference_done.to_string());
         sink("trials", &f.done.to_string());
         let [crossed, trapped, sideways, other] = f.outcomes;
@@ -363,35 +371,33 @@ fn report_layout(
         "windows-bottom",
         &bottom.map_or(String::new(), |b| format!("{:.0}", b * places.zoom)),
     );
-    for (key, name) in super::controls::PLAYBACK_BUTTONS {
-        let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
-        sink(key, &rect.map_or(String::new(), at));
-    }
-    for (name, key) in
-        crate::learn::BUTTONS
-            .iter()
-            .zip(["learn-back-at", "learn-next-at", "learn-keep-at"])
-    {
-        let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
-        sink(key, &rect.map_or(String::new(), at));
-    }
+    report_buttons(sink, places);
     sink(
         "model-path-points",
         &seen.map_or(String::new(), |s| s.model_path.to_string()),
-    );
-    sink(
-        "track-open-files",
-        &crate::widgets::noted::take::<egui::Rect>(ctx, crate::views::track::OPEN_FILES)
-            .map_or(String::new(), at),
-    );
-    sink(
-        "save-results-at",
-        &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), at),
     );
     let focus = ctx
         .memory(|m| m.focused())
         .and_then(|id| ctx.read_response(id));
     sink("focus-at", &focus.map_or(String::new(), |r| at(r.rect)));
+}
+
+/// Tells where the playback buttons, Learn's buttons, the track's *Open files…* and the
+/// results' *Save as PNG* were drawn this frame (empty where they were not).
+fn report_buttons(sink: &mut impl FnMut(&str, &str), places: &Places<'_>) {
+    let ctx = places.ctx;
+    let noted = super::controls::PLAYBACK_BUTTONS
+        .into_iter()
+        .chain(crate::learn::BUTTONS)
+        .chain([("track-open-files", crate::views::track::OPEN_FILES)]);
+    for (key, name) in noted {
+        let rect = crate::widgets::noted::take::<egui::Rect>(ctx, name);
+        sink(key, &rect.map_or(String::new(), |r| places.at(r)));
+    }
+    sink(
+        "save-results-at",
+        &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), |r| places.at(r)),
+    );
 }
 
 /// Tells when the live run's head and last contacts were, and the camera's scale.

@@ -4,7 +4,7 @@
 //! ([`LiveEnsemble::fresh`]); trials kept from an earlier visit can be added
 //! ([`LiveEnsemble::resume`]), and only the others are run.
 
-use crate::pool::{Finished, Job, TrialPool};
+use crate::pool::{Finished, Job, Trial, TrialPool, Work};
 use sim::experiment::ensemble::Summary;
 use sim::experiment::trial::{Interaction, TrialRun};
 use sim::stats::quantile;
@@ -96,7 +96,7 @@ impl LiveEnsemble {
     pub fn run_on(&mut self, pool: &mut dyn TrialPool, id: u64) {
         pool.start(Job {
             id,
-            plan: self.plan.clone(),
+            work: Work::Ensemble(self.plan.clone()),
             done: self.ensemble.trials.iter().map(|t| t.index).collect(),
         });
         self.job = Some(id);
@@ -166,11 +166,14 @@ impl LiveEnsemble {
     pub fn take(&mut self, finished: Vec<Finished>) {
         let mut added = false;
         for f in finished {
-            if Some(f.job) != self.job || self.has(f.summary.index) {
+            let Trial::Ensemble { summary, pixels } = f.trial else {
+                continue;
+            };
+            if Some(f.job) != self.job || self.has(f.index) {
                 continue;
             }
-            self.ensemble.add_parts(f.summary.clone(), &f.pixels);
-            self.fresh.push((f.summary, f.pixels));
+            self.ensemble.add_parts(summary.clone(), &pixels);
+            self.fresh.push((summary, pixels));
             if f.millis > 0.0 {
                 self.worker_ms.push(f.millis);
             }

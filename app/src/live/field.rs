@@ -1,8 +1,9 @@
-//! A field of posts run live (issue 14): first a small single-post ensemble of the same gait,
-//! for the dilute-limit prediction, then the field's trials, each stepped for a few
-//! milliseconds a frame on the UI thread. Each finished trial is added to the field's map and
-//! its heading spread at once.
+//! A field of posts run live: first a small single-post ensemble of the same gait, for the
+//! dilute-limit prediction, then the field's trials. Both run on the host's pool of workers
+//! when there is one (each as its own job), and else a few milliseconds a frame on the UI
+//! thread. Each finished trial is added to the field's map and its heading spread at once.
 
+use crate::pool::{FieldWork, Finished, Job, Trial, TrialPool, Work};
 use sim::experiment::field::FieldRun;
 use sim::experiment::trial::TrialRun;
 use sim::experiment::{FieldEnsemble, FieldOutcome, FieldSetup, SinglePostScattering};
@@ -64,6 +65,8 @@ pub struct LiveField {
     ensemble: FieldEnsemble,
     figures: FieldFigures,
     started: Instant,
+    /// The pool job running the reference or the field's trials, if a pool runs them.
+    job: Option<u64>,
     /// Bumped whenever the map changes, so the view knows to refresh its texture.
     pub revision: u64,
 }
@@ -98,8 +101,105 @@ impl LiveField {
             ensemble: FieldEnsemble::new(grid),
             figures: FieldFigures::default(),
             started: Instant::now(),
+            job: None,
             revision: 0,
         })
+    }
+
+    /// Hands what is left of the stage under way (the reference's trials, then the field's)
+    /// to `pool` as job `id`; the UI thread then steps no physics for it.
+    pub fn run_on(&mut self, pool: &mut dyn TrialPool, id: u64) {
+        let job = if self.in_reference_stage() {
+            Job {
+                id,
+                work: Work::Ensemble(self.reference.clone()),
+                done: self
+                    .reference_ensemble
+                    .trials
+                    .iter()
+                    .map(|t| t.index)
+                    .collect(),
+            }
+        } else {
+            Job {
+                id,
+                work: Work::Field(FieldWork {
+                    setup: self.setup.clone(),
+                    seed: self.seed,
+                    trials: self.trials,
+                }),
+                done: self.ensemble.trials.iter().map(|t| t.index).collect(),
+            }
+        };
+        pool.start(job);
+        self.stage = None;
+        self.job = Some(id);
+    }
+
+    /// The pool job running it, if any.
+    pub fn job(&self) -> Option<u64> {
+        self.job
+    }
+
+    /// Carries on without the pool, on the UI thread, from the trials not yet done.
+    pub fn fall_back(&mut self) {
+        self.job = None;
+    }
+
+    /// Adds what the pool finished (results of any other job are ignored); returns whether
+    /// the reference has just finished, so that the field's trials need a job of their own.
+    pub fn take(&mut self, finished: Vec<Finished>) -> bool {
+        let (was_reference, job) = (self.in_reference_stage(), self.job);
+        for f in finished.into_iter().filter(|f| Some(f.job) == job) {
+            let fresh = if was_reference {
+                self.reference_ensemble
+                    .trials
+                    .iter()
+                    .all(|t| t.index != f.index)
+            } else {
+                !self.has(f.index)
+            };
+            match f.trial {
+                Trial::Ensemble { summary, pixels } if was_reference && fresh => {
+                    self.reference_ensemble.add_parts(summary, &pixels);
+                    self.reference_finished();
+                }
+                Trial::Field(record) if !was_reference && fresh => self.field_finished(*record),
+                _ => {}
+            }
+        }
+        was_reference && !self.in_reference_stage()
+    }
+
+    /// Whether the reference's trials are still being run.
+    fn in_reference_stage(&self) -> bool {
+        self.figures.reference_done < REFERENCE_TRIALS
+    }
+
+    /// Whether field trial `index` has finished.
+    fn has(&self, index: u64) -> bool {
+        self.ensemble
+            .trials
+            .binary_search_by_key(&index, |t| t.index)
+            .is_ok()
+    }
+
+    /// Counts a finished reference trial; once all are in, works out the prediction.
+    fn reference_finished(&mut self) {
+        self.figures.reference_done += 1;
+        if self.figures.reference_done == REFERENCE_TRIALS {
+            self.scattering =
+                SinglePostScattering::of(&self.reference_ensemble, self.reference_width, self.seed);
+            self.started = Instant::now();
+        }
+        self.refresh();
+    }
+
+    /// Adds a finished field trial.
+    fn field_finished(&mut self, record: sim::experiment::FieldRecord) {
+        self.ensemble.add(record);
+        self.figures.done += 1;
+        self.refresh();
     }
 
     /// The field's set-up.
@@ -157,37 +257,33 @@ impl LiveField {
                         && let Some(Stage::Reference(run)) = self.stage.take()
                     {
                         self.reference_ensemble.add(&run.finish());
-                        self.figures.reference_done += 1;
-                        if self.figures.reference_done == REFERENCE_TRIALS {
-                            self.scattering = SinglePostScattering::of(
-                                &self.reference_ensemble,
-                                self.reference_width,
-                                self.seed,
-                            );
-                            self.started = Instant::now();
-                        }
-                        self.refresh();
+                        self.reference_finished();
                     }
                 }
                 Some(Stage::Field(run)) => {
                     if run.advance(STEPS_PER_CHECK)
                         && let Some(Stage::Field(run)) = self.stage.take()
                     {
-                        self.ensemble.add(run.finish());
-                        self.figures.done += 1;
-                        self.refresh();
+                        self.field_finished(run.finish());
                     }
                 }
             }
         }
     }
 
-    /// The next trial: the reference's until it is done, then the field's.
+    /// The next trial not yet done (workers may have run some): the reference's until it is
+    /// done, then the field's.
     fn next_stage(&mut self) -> Stage {
-        let k = self.figures.reference_done;
-        if k < REFERENCE_TRIALS {
+        if self.in_reference_stage() {
+            let done = &self.reference_ensemble.trials;
+            let k = (0..REFERENCE_TRIALS)
+                .find(|k| done.iter().all(|t| t.index != *k))
+                .unwrap_or(0);
             let start = self.reference.start(k);
             return Stage::Reference(Box::new(self.reference.setup.start(k, start)));
+        }
+        while self.has(self.next) {
+            self.next += 1;
         }
         let index = self.next;
         self.next += 1;

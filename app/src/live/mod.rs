@@ -65,7 +65,7 @@ impl LiveRun {
     }
 
     /// Two corners of the box the run covers, `(x, z)` in m: from a body length behind its
-    /// start to where it restarts past the posts, and as far to either side.
+    /// start to where it restarts past the posts, and half that distance to either side.
     pub fn reach(&self) -> [DVec2; 2] {
         let length = (self.sim.nose_tip() - self.sim.tail_tip()).length();
         let side = PASSED_DISTANCE / 2.0;

@@ -1,19 +1,19 @@
-//! The work of a pool: a [`Job`] (an ensemble's plan, but the trials already done), handed
-//! out by a [`Feed`] as [`Task`]s of one trial each, each run by [`run`] to a [`Finished`]
-//! trial; and the [`TrialPool`] interface the lab drives.
+//! The work of a pool: a [`Job`] (an ensemble's plan or a field's trials, but the trials
+//! already done), handed out by a [`Feed`] as [`Task`]s of one trial each, each run by
+//! [`run`] to a [`Finished`] trial; and the [`TrialPool`] interface the lab drives.
 
+use super::work::{Trial, Work};
 use serde::{Deserialize, Serialize};
 use sim::Plan;
-use sim::experiment::ensemble::{MapGrid, Summary};
 use std::collections::{BTreeSet, VecDeque};
 
-/// One trial for a worker: the job it belongs to, the job's plan, and which trial of it.
+/// One trial for a worker: the job it belongs to, the job's work, and which trial of it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Task {
-    /// The job (ensemble run) this task belongs to.
+    /// The job (ensemble or field run) this task belongs to.
     pub job: u64,
-    /// The plan of the job's ensemble.
-    pub plan: Plan,
+    /// What the job runs.
+    pub work: Work,
     /// The trial's index.
     pub index: u64,
 }
@@ -53,52 +53,50 @@ pub fn check_index(plan: &Plan, index: u64) -> Result<(), String> {
 }
 
 impl Task {
-    /// Whether the task can run, or why not: its plan can ([`check_plan`]), and its trial is
-    /// one of its plan's.
+    /// Whether the task can run, or why not: its work can ([`Work::check`]), and its trial
+    /// is one of the work's.
     pub fn check(&self) -> Result<(), String> {
-        check_plan(&self.plan)?;
-        check_index(&self.plan, self.index)
+        self.work.check()?;
+        self.work.check_index(self.index)
     }
 }
 
-/// What a worker returns for one trial: everything the live ensemble needs, compactly.
+/// What a worker returns for one trial: everything the live run needs, compactly.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Finished {
     /// The job it belongs to.
     pub job: u64,
-    /// The trial's summary.
-    pub summary: Summary,
-    /// The pixels of the default [`MapGrid`] its head crossed.
-    pub pixels: Vec<u32>,
+    /// The trial's index.
+    pub index: u64,
+    /// What the trial gave.
+    pub trial: Trial,
     /// Wall time the worker spent on the trial, ms (0 where no clock is available).
     pub millis: f64,
 }
 
 /// Runs `task` to its end. Threads call this, and so can tests.
 pub fn run(task: &Task, millis: impl FnOnce() -> f64) -> Finished {
-    run_trial((task.job, &task.plan), task.index, millis)
+    run_trial((task.job, &task.work), task.index, millis)
 }
 
-/// Runs trial `index` of job `job`'s `plan` to its end. Workers call this for each trial of
-/// a batch, with the plan they were sent once for the job.
-pub fn run_trial((job, plan): (u64, &Plan), index: u64, millis: impl FnOnce() -> f64) -> Finished {
-    let record = plan.run(index);
-    let pixels = MapGrid::default().pixels_crossed(&record.path);
+/// Runs trial `index` of job `job`'s `work` to its end. Workers call this for each trial of
+/// a batch, with the work they were sent once for the job.
+pub fn run_trial((job, work): (u64, &Work), index: u64, millis: impl FnOnce() -> f64) -> Finished {
     Finished {
         job,
-        summary: Summary::of(&record),
-        pixels,
+        index,
+        trial: work.run(index),
         millis: millis(),
     }
 }
 
-/// A job for a pool: the trials of one plan, but those already done.
+/// A job for a pool: the trials of one ensemble or field, but those already done.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Job {
     /// Its number; tasks and results carry it.
     pub id: u64,
-    /// The ensemble to run (the trials of its shard).
-    pub plan: Plan,
+    /// What to run (an ensemble's trials of its shard, or a field's).
+    pub work: Work,
     /// Trials already finished (kept from an earlier visit): they are not handed out.
     pub done: BTreeSet<u64>,
 }
@@ -106,9 +104,14 @@ pub struct Job {
 impl Job {
     /// Job `id`: every trial of `plan`.
     pub fn new(id: u64, plan: Plan) -> Self {
+        Self::of(id, Work::Ensemble(plan))
+    }
+
+    /// Job `id`: every trial of `work`.
+    pub fn of(id: u64, work: Work) -> Self {
         Self {
             id,
-            plan,
+            work,
             done: BTreeSet::new(),
         }
     }
@@ -117,7 +120,7 @@ impl Job {
     pub fn task(&self, index: u64) -> Task {
         Task {
             job: self.id,
-            plan: self.plan.clone(),
+            work: self.work.clone(),
             index,
         }
     }
@@ -135,7 +138,7 @@ impl Feed {
     /// Starts handing out `job`: its plan's trials, but those it says are done.
     pub fn new(job: Job) -> Self {
         let left = job
-            .plan
+            .work
             .indices()
             .filter(|k| !job.done.contains(k))
             .collect();
@@ -178,9 +181,9 @@ impl Feed {
         self.left.drain(..n).collect()
     }
 
-    /// The job's plan, which every trial it hands out belongs to.
-    pub fn plan(&self) -> &Plan {
-        &self.job.plan
+    /// The job's work, which every trial it hands out belongs to.
+    pub fn work(&self) -> &Work {
+        &self.job.work
     }
 }
 

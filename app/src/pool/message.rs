@@ -2,13 +2,13 @@
 //! [`FromWorker`], and what a worker does with them ([`WorkerState`]). Reading one never
 //! panics: text that is not a message is an error that says why.
 //!
-//! A job's plan (its set-up, a few kB of JSON) goes to each worker once, in
+//! A job's work (an ensemble's plan or a field's set-up, a few kB of JSON) goes to each worker once, in
 //! [`ToWorker::Job`]; its trials then go in batches of indices, [`ToWorker::Run`], and each
 //! trial is answered on its own as it ends, so the page counts it at once.
 
-use super::job::{Finished, check_index, check_plan, run_trial};
+use super::job::{Finished, run_trial};
+use super::work::Work;
 use serde::{Deserialize, Serialize};
-use sim::Plan;
 
 /// The most trials one [`ToWorker::Run`] may ask for (a worker holds at most
 /// [`super::MAX_DEPTH`] at once; this only bounds what a worker reads).
@@ -18,14 +18,14 @@ pub const MAX_BATCH: usize = 1024;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ToWorker {
-    /// Job `job`'s plan: the trials of `Run` messages for the job come from it.
+    /// Job `job`'s work: the trials of `Run` messages for the job come from it.
     Job {
         /// The job's number.
         job: u64,
-        /// Its plan.
-        plan: Box<Plan>,
+        /// What it runs.
+        work: Box<Work>,
     },
-    /// Run these trials of job `job` (its plan sent before), answering each with
+    /// Run these trials of job `job` (its work sent before), answering each with
     /// [`FromWorker::Finished`] as it ends.
     Run {
         /// The job's number.
@@ -53,14 +53,15 @@ impl ToWorker {
         serde_json::to_string(self).map_err(|e| format!("a task could not be written: {e}"))
     }
 
-    /// Reads a message the page posted, or says why it cannot: text that is not a message, a
-    /// plan that cannot run ([`check_plan`]), or a batch that is empty or too large.
+    /// Reads a message the page posted, or says why it cannot: text that is not a message,
+    /// work that cannot run ([`Work::check`]), or a batch that is empty or too large.
     pub fn from_json(text: &str) -> Result<Self, String> {
         let message: Self = serde_json::from_str(text)
             .map_err(|e| format!("a task the worker cannot read: {e}"))?;
         match &message {
-            Self::Job { plan, .. } => {
-                check_plan(plan).map_err(|why| format!("a task the worker cannot run: {why}"))?;
+            Self::Job { work, .. } => {
+                work.check()
+                    .map_err(|why| format!("a task the worker cannot run: {why}"))?;
             }
             Self::Run { indices, .. } if indices.is_empty() || indices.len() > MAX_BATCH => {
                 return Err(format!(
@@ -74,16 +75,16 @@ impl ToWorker {
     }
 }
 
-/// What a worker knows between messages: the plan of the job it was last sent.
+/// What a worker knows between messages: the work of the job it was last sent.
 #[derive(Default)]
 pub struct WorkerState {
-    job: Option<(u64, Plan)>,
+    job: Option<(u64, Work)>,
 }
 
 impl WorkerState {
     /// Handles one message from the page, `text`, telling `answer` each reply as soon as it
     /// is ready: a finished trial at a time, or an error that says why (a message it cannot
-    /// read, a trial of a job it was not sent or not of its plan). `clock` reads ms.
+    /// read, a trial of a job it was not sent or not of its work). `clock` reads ms.
     pub fn handle(
         &mut self,
         text: &str,
@@ -91,16 +92,16 @@ impl WorkerState {
         mut answer: impl FnMut(FromWorker),
     ) {
         match ToWorker::from_json(text) {
-            Ok(ToWorker::Job { job, plan }) => self.job = Some((job, *plan)),
+            Ok(ToWorker::Job { job, work }) => self.job = Some((job, *work)),
             Ok(ToWorker::Run { job, indices }) => {
-                let Some((set_up, plan)) = self.job.as_ref().filter(|(j, _)| *j == job) else {
+                let Some((set_up, work)) = self.job.as_ref().filter(|(j, _)| *j == job) else {
                     answer(FromWorker::Error(format!(
                         "a task the worker cannot run: job {job} was not set up"
                     )));
                     return;
                 };
                 for index in indices {
-                    if let Err(why) = check_index(plan, index) {
+                    if let Err(why) = work.check_index(index) {
                         answer(FromWorker::Error(format!(
                             "a task the worker cannot run: {why}"
                         )));
@@ -108,7 +109,7 @@ impl WorkerState {
                     }
                     let began = clock();
                     answer(FromWorker::Finished(Box::new(run_trial(
-                        (*set_up, plan),
+                        (*set_up, work),
                         index,
                         || clock() - began,
                     ))));

@@ -5,7 +5,7 @@
 //! and its trials run again). The browser's pool of Web Workers lives in the `web` crate;
 //! [`ThreadPool`] is the desktop's.
 //!
-//! A job carries the ensemble's [`Plan`](sim::Plan), so a trial is the same wherever it runs: in a thread,
+//! A job carries the ensemble's [`Plan`](sim::Plan) or the field's [`FieldWork`], so a trial is the same wherever it runs: in a thread,
 //! in a Web Worker, on the UI thread, or in the command line. Every task carries its job's
 //! number, and a pool hands back only results of the job it is running now, so stale results
 //! from an earlier set-up never reach a new one.
@@ -13,10 +13,12 @@
 mod job;
 mod message;
 mod roster;
+mod work;
 
 pub use job::{Feed, Finished, Job, Task, TrialPool, check_index, check_plan, run, run_trial};
 pub use message::{FromWorker, MAX_BATCH, ToWorker, WorkerState};
 pub use roster::{DEPTH, MAX_DEPTH, QUEUED_MS, Roster};
+pub use work::{FieldWork, Trial, Work};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;

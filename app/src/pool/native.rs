@@ -3,7 +3,6 @@
 //! again it is handed back as a failed trial, so the ensemble never waits for it.
 
 use super::job::{Feed, Finished, Job, Task, TrialPool};
-use sim::experiment::ensemble::Summary;
 use sim::experiment::trial::Failure;
 use std::collections::BTreeSet;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -107,7 +106,7 @@ impl ThreadPool {
     /// A panicked trial of the current job: run again the first time, and after that handed
     /// back as failed. Says which trial it was either way.
     fn panicked(&mut self, task: Task, why: &str) -> Option<Finished> {
-        let (index, seed) = (task.index, task.plan.seed);
+        let (index, seed) = (task.index, task.work.seed());
         if self.retried.insert(index) {
             log::warn!("trial {index} (seed {seed}) panicked: {why}; running it again");
             self.tell(format!(
@@ -125,11 +124,10 @@ impl ThreadPool {
              counted as failed."
         ));
         let failure = Failure::Panicked(why.to_owned());
-        let summary = Summary::failed(index, task.plan.start(index), failure);
         Some(Finished {
             job: task.job,
-            summary,
-            pixels: Vec::new(),
+            index,
+            trial: task.work.failed(index, failure),
             millis: 0.0,
         })
     }

@@ -1,6 +1,22 @@
 use super::*;
-use sim::experiment::ensemble::Ensemble;
+use sim::experiment::ensemble::{Ensemble, Summary};
 use sim::{MapGrid, PhysicsConfig, Placement, Plan, PostLayout, Setup, Shard};
+
+/// An ensemble trial's summary and pixels (a test's jobs are ensembles).
+fn parts(f: Finished) -> (Summary, Vec<u32>) {
+    match f.trial {
+        Trial::Ensemble { summary, pixels } => (summary, pixels),
+        Trial::Field(record) => panic!("an ensemble's job gave field trial {}", record.index),
+    }
+}
+
+/// An ensemble job's plan.
+fn plan_of(job: &Job) -> &Plan {
+    match &job.work {
+        Work::Ensemble(plan) => plan,
+        Work::Field(_) => panic!("job {} is a field's", job.id),
+    }
+}
 
 fn plan(posts: PostLayout, seed: u64, trials: u64) -> Plan {
     let physics = PhysicsConfig {
@@ -36,11 +52,12 @@ fn a_restarted_pool_hands_back_only_the_new_jobs_trials() {
     // And they are exactly what running the new job's plan here gives.
     let mut pooled = Ensemble::new(MapGrid::default());
     for f in got {
-        pooled.add_parts(f.summary, &f.pixels);
+        let (summary, pixels) = parts(f);
+        pooled.add_parts(summary, &pixels);
     }
     let mut here = Ensemble::new(MapGrid::default());
-    for input in new.plan.inputs() {
-        here.add(&new.plan.run(input.index));
+    for input in plan_of(&new).inputs() {
+        here.add(&plan_of(&new).run(input.index));
     }
     assert_eq!(pooled.fingerprint(), here.fingerprint());
     assert!(pool.drain().is_empty(), "nothing more once the job is done");
@@ -59,7 +76,7 @@ fn a_feed_hands_out_its_plans_trials_in_order_once() {
                 Some(task.index),
                 "peek takes none"
             );
-            assert_eq!((task.job, &task.plan), (4, &plan));
+            assert_eq!((task.job, &task.work), (4, &Work::Ensemble(plan.clone())));
             indices.push(task.index);
             feed.pop();
         }
@@ -74,7 +91,7 @@ fn worker_messages_round_trip_and_garbage_is_an_error() {
     for message in [
         ToWorker::Job {
             job: 7,
-            plan: Box::new(job.plan.clone()),
+            work: Box::new(job.work.clone()),
         },
         ToWorker::Run {
             job: 7,
@@ -171,7 +188,7 @@ fn a_worker_keeps_the_jobs_plan_and_answers_each_trial_of_a_batch() {
     worker.handle(
         &text(ToWorker::Job {
             job: 3,
-            plan: Box::new(job.plan.clone()),
+            work: Box::new(job.work.clone()),
         }),
         || 0.0,
         |a| heard.push(a),
@@ -246,11 +263,12 @@ fn a_panicking_trial_is_reported_retried_and_the_ensemble_ends() {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
     assert_eq!(got.len(), 6, "every trial comes back, the failed one too");
-    let failed: Vec<_> = got.iter().filter(|f| f.summary.failure.is_some()).collect();
+    let summaries: Vec<Summary> = got.into_iter().map(|f| parts(f).0).collect();
+    let failed: Vec<_> = summaries.iter().filter(|s| s.failure.is_some()).collect();
     assert_eq!(failed.len(), 1, "only the trial that always panics fails");
-    assert_eq!(failed[0].summary.index, 4);
+    assert_eq!(failed[0].index, 4);
     assert!(matches!(
-        &failed[0].summary.failure,
+        &failed[0].failure,
         Some(sim::experiment::trial::Failure::Panicked(why)) if why == "made to panic always"
     ));
     let said = notices.join(" | ");
@@ -262,9 +280,79 @@ fn a_panicking_trial_is_reported_retried_and_the_ensemble_ends() {
         said.contains("Trial 4 (seed 11)") && said.contains("twice"),
         "{said}"
     );
-    for f in got.iter().filter(|f| f.summary.failure.is_none()) {
-        let here = sim::experiment::ensemble::Summary::of(&job.plan.run(f.summary.index));
-        assert_eq!(f.summary, here, "trial {} as run here", f.summary.index);
+    for s in summaries.iter().filter(|s| s.failure.is_none()) {
+        let here = Summary::of(&plan_of(&job).run(s.index));
+        assert_eq!(*s, here, "trial {} as run here", s.index);
     }
     assert!(pool.drain().is_empty(), "nothing more once the job is done");
+}
+
+/// A field of a few posts half a metre deep, three trials of it.
+fn field_work() -> FieldWork {
+    use sim::world::{Density, RandomField};
+    let physics = PhysicsConfig {
+        posts: PostLayout::Random(RandomField {
+            density: Density::AreaFraction(0.03),
+            radius_min: 0.0225,
+            radius_max: 0.0225,
+            min_gap: 0.0,
+            width: 0.8,
+            depth: 0.5,
+            seed: 4,
+        }),
+        ..Default::default()
+    };
+    let setup = sim::experiment::FieldSetup::new(physics, 60.0, 3).expect("the field runs");
+    FieldWork {
+        setup,
+        seed: 2,
+        trials: 3,
+    }
+}
+
+#[test]
+fn a_field_runs_in_the_pool_and_in_a_worker_as_it_runs_here() {
+    let work = field_work();
+    let here: Vec<_> = (0..3).map(|k| work.run(k)).collect();
+    let mut pool = ThreadPool::new(2);
+    pool.start(Job::of(5, Work::Field(work.clone())));
+    let mut got = Vec::new();
+    let began = std::time::Instant::now();
+    while got.len() < 3 && began.elapsed().as_secs() < 120 {
+        got.extend(pool.drain());
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    got.sort_by_key(|f| f.index);
+    let records: Vec<_> = got
+        .into_iter()
+        .map(|f| match f.trial {
+            Trial::Field(record) => *record,
+            Trial::Ensemble { .. } => panic!("a field's job gave an ensemble's trial"),
+        })
+        .collect();
+    assert_eq!(
+        records, here,
+        "the pool's field trials are the ones run here"
+    );
+    // A Web Worker's handling of the same job, trial 1.
+    let mut worker = WorkerState::default();
+    let mut heard = Vec::new();
+    let text = |m: ToWorker| m.to_json().expect("written");
+    let job = ToWorker::Job {
+        job: 5,
+        work: Box::new(Work::Field(work)),
+    };
+    worker.handle(&text(job), || 0.0, |a| heard.push(a));
+    let run = ToWorker::Run {
+        job: 5,
+        indices: vec![1, 3],
+    };
+    worker.handle(&text(run), || 0.0, |a| heard.push(a));
+    match &heard[..] {
+        [FromWorker::Finished(f), FromWorker::Error(why)] => {
+            assert_eq!(f.trial, Trial::Field(Box::new(here[1].clone())));
+            assert!(why.contains("trial 3 is not one of its field's 3"), "{why}");
+        }
+        other => panic!("{other:?}"),
+    }
 }

@@ -1,7 +1,7 @@
 //! The field run's window: the heading's spread against distance travelled as it builds,
 //! beside the dilute-limit prediction from single-post scattering, and the trials' outcomes.
 
-use crate::live::field::{LiveField, REFERENCE_TRIALS};
+use crate::live::field::{FieldFigures, LiveField, REFERENCE_TRIALS};
 use crate::widgets::chart::{Chart, Export, Key, Table};
 use egui_plot::{Line, LineStyle, Points};
 use sim::io::palette::okabe_ito;
@@ -33,8 +33,9 @@ pub fn window(ctx: &egui::Context, (field, next): (&LiveField, u64), exports: &m
         .show(ctx, |ui| ui_of(ui, (field, next), exports));
 }
 
-/// The field run's progress bar and where its trials run, under the run button.
-pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
+/// The field run's progress bar and where its trials run (in `workers` background workers,
+/// or on the page's thread), under the run button.
+pub fn progress(ui: &mut egui::Ui, field: &LiveField, workers: Option<usize>) {
     let f = field.figures();
     let total = field.total();
     if f.reference_done < REFERENCE_TRIALS {
@@ -49,7 +50,11 @@ pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
     } else {
         crate::widgets::progress::trials_bar(ui, (f.done, total), f.rate, ("field trials", 2));
     }
-    ui.weak("Running on the page's own thread, a few milliseconds each frame.");
+    ui.weak(match workers {
+        Some(1) => "Running in 1 background worker.".to_owned(),
+        Some(n) => format!("Running in {n} background workers."),
+        None => "Running on the page's own thread, a few milliseconds each frame.".to_owned(),
+    });
     ui.weak(
         "Map: the fraction of trials whose head crossed each pixel of the field, dark purple \
          (few) to pale yellow (most).",
@@ -57,8 +62,15 @@ pub fn progress(ui: &mut egui::Ui, field: &LiveField) {
 }
 
 fn ui_of(ui: &mut egui::Ui, (field, next): (&LiveField, u64), exports: &mut Vec<Export>) {
-    let f = field.figures();
-    let setup = field.setup();
+    header(ui, field, next);
+    spread_chart(ui, field, exports);
+    figures(ui, field.figures());
+}
+
+/// The field's density and how many of its trials are done (and whether the set-up's count
+/// is for the next run), and the reference's progress while it runs.
+fn header(ui: &mut egui::Ui, field: &LiveField, next: u64) {
+    let (f, setup) = (field.figures(), field.setup());
     ui.label(format!(
         "{:.1} posts per m², area fraction {:.3}: {} trials of {}.{}",
         setup.density,
@@ -78,6 +90,11 @@ fn ui_of(ui: &mut egui::Ui, (field, next): (&LiveField, u64), exports: &mut Vec<
             f.reference_done
         ));
     }
+}
+
+/// The chart of the mean squared heading against distance, beside the prediction's line.
+fn spread_chart(ui: &mut egui::Ui, field: &LiveField, exports: &mut Vec<Export>) {
+    let f = field.figures();
     let prediction = field.prediction_line();
     Chart::new(
         "heading_spread",
@@ -105,8 +122,8 @@ fn ui_of(ui: &mut egui::Ui, (field, next): (&LiveField, u64), exports: &mut Vec<
             table
         },
         |plot| {
-            // As many decimals as the marks' spacing needs, so that no two read alike.
-            // Axes that make sense before the first point is in.
+            // Axes that make sense before the first point is in; as many decimals as the
+            // marks' spacing needs, so that no two read alike.
             plot.include_x(0.0)
                 .include_x(1.0)
                 .include_y(0.0)
@@ -132,6 +149,11 @@ fn ui_of(ui: &mut egui::Ui, (field, next): (&LiveField, u64), exports: &mut Vec<
             );
         },
     );
+}
+
+/// The spread per metre beside the prediction, the outcomes, the collisions per metre and
+/// what the prediction assumes.
+fn figures(ui: &mut egui::Ui, f: &FieldFigures) {
     match (f.spread_rate, f.prediction) {
         (Some(rate), Some(p)) => {
             ui.label(format!(

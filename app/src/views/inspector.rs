@@ -137,7 +137,10 @@ impl Inspector {
         Chart::new("contact_forces", "time (s)", "segment (1 = head)")
             .height(ROW_POINTS * segments as f32 + 70.0)
             .keys(vec![
-                Key::solid("contact force on the segment (bar length)", FORCE),
+                Key::solid(
+                    "contact force on the segment (the stronger the colour, the more force)",
+                    FORCE,
+                ),
                 Key::solid("head in contact", HEAD),
             ])
             .show(
@@ -196,7 +199,7 @@ impl Inspector {
                             .element_formatter(reading(cells.clone(), segments)),
                     );
                     for (n, &(a, b)) in windows.iter().enumerate() {
-                        // Each window its own item, one legend entry for them all.
+                        // Each window its own item, one entry of the key for them all.
                         plot.line(
                             Line::new("head in contact", vec![[a, head_at], [b, head_at]])
                                 .color(HEAD)

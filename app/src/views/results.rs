@@ -411,12 +411,8 @@ fn theta_chart(
         ),
         ("body_only", "body only", &stats.theta_body_only, BODY),
     ];
-    let mut keys = vec![Key::solid("all (bars)", ALL)];
-    keys.extend(series.iter().map(|s| Key::solid(s.1, s.3)));
-    keys.extend(noisy.map(|_| Key::solid("all, with placement noise", NOISE)));
-    keys.extend(reference.map(|_| Key::dashed("reference (scaled to this run)", REFERENCE)));
     let shown = Chart::new("theta", "theta (degrees)", "trials per 2° bin")
-        .keys(keys)
+        .keys(theta_keys(&series, noisy.is_some(), reference.is_some()))
         .hint("Click a bin to replay one of its trials; click again for the next.")
         .show(
             ui,
@@ -472,6 +468,19 @@ fn theta_chart(
             },
         );
     pick_in_bin(ensemble, stats, shown.inner?.x.to_radians(), picked_bin)
+}
+
+/// The theta chart's key: the bars, each split, and the noise and reference if drawn.
+fn theta_keys(
+    series: &[(&str, &str, &Histogram, Color32)],
+    noisy: bool,
+    reference: bool,
+) -> Vec<Key> {
+    let mut keys = vec![Key::solid("all (bars)", ALL)];
+    keys.extend(series.iter().map(|s| Key::solid(s.1, s.3)));
+    keys.extend(noisy.then(|| Key::solid("all, with placement noise", NOISE)));
+    keys.extend(reference.then(|| Key::dashed("reference (scaled to this run)", REFERENCE)));
+    keys
 }
 
 /// The trial to replay for a click at `theta` (radians): the next of the trials in the theta

@@ -373,6 +373,8 @@ fn trial_points(plot: &mut egui_plot::PlotUi<'_>, heads: &[HeadState], top: f64)
                 .shape(MarkerShape::Square)
                 .color(Color32::from_rgb(r, g, b))
                 .radius(4.2)
+                // The outline under every square is read: its nearest point is the trial's.
+                .allow_hover(false)
                 .id(("trials", shade)),
         );
     }

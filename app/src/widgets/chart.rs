@@ -123,7 +123,7 @@ fn point_reading(x: &str, y: &str, at: &HoverPosition<'_>) -> Option<String> {
     }
 }
 
-/// `value` to three significant figures (at most six decimals).
+/// `value` to at least three significant figures (at most six decimals).
 pub fn readable(value: f64) -> String {
     if !value.is_finite() || value == 0.0 {
         return format!("{value}");

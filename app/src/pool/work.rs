@@ -1,0 +1,150 @@
+//! What a job's trials are ([`Work`]): an ensemble's [`Plan`], or a field of posts
+//! ([`FieldWork`]); and what one trial of either gives back ([`Trial`]).
+
+use serde::{Deserialize, Serialize};
+use sim::Plan;
+use sim::experiment::ensemble::{MapGrid, Summary};
+use sim::experiment::trial::Failure;
+use sim::experiment::{FieldOutcome, FieldRecord, FieldSetup};
+
+/// The trials of a field of posts: its calibrated set-up, the seed that places the heads, and
+/// how many there are (indices `0..trials`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FieldWork {
+    /// The field's calibration, extents and start box.
+    pub setup: FieldSetup,
+    /// The placement seed.
+    pub seed: u64,
+    /// How many trials.
+    pub trials: u64,
+}
+
+impl FieldWork {
+    /// Whether it can run, or why not: its physics, size and seed are ones a config may have
+    /// ([`sim::Config::validate`]), and it counts at least one undulation as trapped.
+    pub fn check(&self) -> Result<(), String> {
+        if self.setup.trap_cycles < 1 {
+            return Err("its field counts no undulations as trapped".into());
+        }
+        let s = &self.setup.setup;
+        let config = sim::Config {
+            physics: s.physics.clone(),
+            trials: self.trials,
+            seed: self.seed,
+            time_cap: s.time_cap,
+            ..sim::Config::default()
+        };
+        config.validate().map_err(|e| e.to_string())
+    }
+
+    /// Runs trial `index` to its end.
+    pub fn run(&self, index: u64) -> FieldRecord {
+        self.setup.run(index, self.setup.place(self.seed, index))
+    }
+}
+
+/// What a job runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Work {
+    /// An ensemble at one post, a row or custom posts: its plan.
+    Ensemble(Plan),
+    /// A field of posts.
+    Field(FieldWork),
+}
+
+/// What one trial gave back.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one is made, sent and taken apart per trial; on wasm32 the summary outweighs the \
+              boxed record"
+)]
+pub enum Trial {
+    /// An ensemble's trial: its summary, and the pixels of the default [`MapGrid`] its head
+    /// crossed.
+    Ensemble {
+        /// The trial's summary.
+        summary: Summary,
+        /// The map's pixels its head crossed.
+        pixels: Vec<u32>,
+    },
+    /// A field trial's record, with its head path (for the field's own map).
+    Field(Box<FieldRecord>),
+}
+
+impl Work {
+    /// The indices of the trials it runs, in order.
+    pub fn indices(&self) -> Box<dyn Iterator<Item = u64> + '_> {
+        match self {
+            Self::Ensemble(plan) => Box::new(plan.indices()),
+            Self::Field(field) => Box::new(0..field.trials),
+        }
+    }
+
+    /// The placement seed.
+    pub fn seed(&self) -> u64 {
+        match self {
+            Self::Ensemble(plan) => plan.seed,
+            Self::Field(field) => field.seed,
+        }
+    }
+
+    /// Whether it can run, or why not: an ensemble's plan is one a config may have
+    /// ([`super::check_plan`]), and so is a field's ([`FieldWork::check`]).
+    pub fn check(&self) -> Result<(), String> {
+        match self {
+            Self::Ensemble(plan) => super::check_plan(plan),
+            Self::Field(field) => field.check(),
+        }
+    }
+
+    /// Whether trial `index` is one of its trials, or why not.
+    pub fn check_index(&self, index: u64) -> Result<(), String> {
+        match self {
+            Self::Ensemble(plan) => super::check_index(plan, index),
+            Self::Field(field) if index < field.trials => Ok(()),
+            Self::Field(field) => Err(format!(
+                "trial {index} is not one of its field's {}",
+                field.trials
+            )),
+        }
+    }
+
+    /// Runs trial `index` to its end.
+    pub fn run(&self, index: u64) -> Trial {
+        match self {
+            Self::Ensemble(plan) => {
+                let record = plan.run(index);
+                Trial::Ensemble {
+                    pixels: MapGrid::default().pixels_crossed(&record.path),
+                    summary: Summary::of(&record),
+                }
+            }
+            Self::Field(field) => Trial::Field(Box::new(field.run(index))),
+        }
+    }
+
+    /// Trial `index` as failed, `failure` saying why (it stopped on an internal error).
+    pub fn failed(&self, index: u64, failure: Failure) -> Trial {
+        match self {
+            Self::Ensemble(plan) => Trial::Ensemble {
+                summary: Summary::failed(index, plan.start(index), failure),
+                pixels: Vec::new(),
+            },
+            Self::Field(field) => {
+                let start = field.setup.place(field.seed, index);
+                let mut record = field.setup.start(index, start).record().clone();
+                let why = match &failure {
+                    Failure::Panicked(why) | Failure::BlewUp(why) => {
+                        format!("{} ({why})", failure.in_words())
+                    }
+                    _ => failure.in_words().to_owned(),
+                };
+                record.outcome = FieldOutcome::BlewUp(why);
+                Trial::Field(Box::new(record))
+            }
+        }
+    }
+}
