@@ -325,13 +325,16 @@ test('the live robot plays on after an ensemble; Pause, Step and Restart act; a 
   }
 });
 
-test('on a 1366 x 768 laptop and a phone the Results and Tracked run windows fit the screen', async () => {
+test('on a 1366 x 768 laptop and a phone every window fits the screen', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
   for (const [name, viewport] of [['laptop', { width: 1366, height: 768 }], ['phone', { width: 390, height: 844 }]]) {
     for (const [what, query, ready] of [
       ['results', `?config=${config}&run&view=results`, ['results-used', 'v === "20"']],
       // The tracked run's window is at its tallest once its 15 sensitivity runs are in.
       ['track', '?track=peg', ['track-sensitivity', 'v === "15"']],
+      ['states', `?config=${config}&run&view=states`, ['trials', 'v === "20"']],
+      ['inspector', `?config=${config}&run&replay=0`, ['replay', 'v === "0"']],
+      ['sweep', `?config=${config}&run&view=sweep&gaps=6,9`, ['sweep-points', 'v === "2"']],
     ]) {
       const { browser, page, problems } = await openLab(query, { viewport });
       try {

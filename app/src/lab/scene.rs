@@ -189,8 +189,12 @@ impl Arena<'_> {
         };
         // The camera follows the robot, keeping its zoom, until the user pans or zooms.
         follow.start(runs.serial);
+        // The head is kept in the middle of what the Field window, over the arena's right,
+        // leaves.
         if let (true, Some(sim)) = (follow.on, sim) {
-            camera.centre = [sim.head().x, sim.head().y];
+            let beside = crate::views::field::WINDOW_WIDTH.min(ui.available_width() / 2.0);
+            let shift = f64::from(beside / 2.0 / camera.scale);
+            camera.centre = [sim.head().x + shift, sim.head().y];
         }
         let reference = field.in_reference();
         let single = [sim::Post {

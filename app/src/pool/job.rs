@@ -18,40 +18,6 @@ pub struct Task {
     pub index: u64,
 }
 
-/// Whether `plan` can run, or why not: its set-up, placement and size are ones a config may
-/// have ([`sim::Config::validate`]), and its shard is one.
-pub fn check_plan(plan: &Plan) -> Result<(), String> {
-    let config = sim::Config {
-        physics: plan.setup.physics.clone(),
-        placement: plan.placement,
-        trials: plan.trials,
-        seed: plan.seed,
-        time_cap: plan.setup.time_cap,
-        ..sim::Config::default()
-    };
-    config.validate().map_err(|e| e.to_string())?;
-    let sim::Shard { index, count } = plan.shard;
-    if index >= count {
-        return Err(format!("its shard {index}/{count} is not one"));
-    }
-    Ok(())
-}
-
-/// Whether trial `index` is one of `plan`'s, or why not.
-pub fn check_index(plan: &Plan, index: u64) -> Result<(), String> {
-    if index >= plan.trials || !plan.shard.holds(index) {
-        let sim::Shard {
-            index: shard,
-            count,
-        } = plan.shard;
-        return Err(format!(
-            "trial {index} is not one of its plan's {} (shard {shard}/{count})",
-            plan.trials
-        ));
-    }
-    Ok(())
-}
-
 impl Task {
     /// Whether the task can run, or why not: its work can ([`Work::check`]), and its trial
     /// is one of the work's.

@@ -15,10 +15,10 @@ mod message;
 mod roster;
 mod work;
 
-pub use job::{Feed, Finished, Job, Task, TrialPool, check_index, check_plan, run, run_trial};
+pub use job::{Feed, Finished, Job, Task, TrialPool, run, run_trial};
 pub use message::{FromWorker, MAX_BATCH, ToWorker, WorkerState};
 pub use roster::{DEPTH, MAX_DEPTH, QUEUED_MS, Roster};
-pub use work::{FieldWork, Trial, Work};
+pub use work::{FieldWork, Trial, Work, check_index, check_plan};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;

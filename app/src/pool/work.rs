@@ -1,5 +1,6 @@
 //! What a job's trials are ([`Work`]): an ensemble's [`Plan`], or a field of posts
-//! ([`FieldWork`]); and what one trial of either gives back ([`Trial`]).
+//! ([`FieldWork`]); whether they can run ([`check_plan`], [`Work::check`]); and what one trial
+//! of either gives back ([`Trial`]).
 
 use serde::{Deserialize, Serialize};
 use sim::Plan;
@@ -92,10 +93,10 @@ impl Work {
     }
 
     /// Whether it can run, or why not: an ensemble's plan is one a config may have
-    /// ([`super::check_plan`]), and so is a field's ([`FieldWork::check`]).
+    /// ([`check_plan`]), and so is a field's ([`FieldWork::check`]).
     pub fn check(&self) -> Result<(), String> {
         match self {
-            Self::Ensemble(plan) => super::check_plan(plan),
+            Self::Ensemble(plan) => check_plan(plan),
             Self::Field(field) => field.check(),
         }
     }
@@ -103,7 +104,7 @@ impl Work {
     /// Whether trial `index` is one of its trials, or why not.
     pub fn check_index(&self, index: u64) -> Result<(), String> {
         match self {
-            Self::Ensemble(plan) => super::check_index(plan, index),
+            Self::Ensemble(plan) => check_index(plan, index),
             Self::Field(field) if index < field.trials => Ok(()),
             Self::Field(field) => Err(format!(
                 "trial {index} is not one of its field's {}",
@@ -147,4 +148,38 @@ impl Work {
             }
         }
     }
+}
+
+/// Whether `plan` can run, or why not: its set-up, placement and size are ones a config may
+/// have ([`sim::Config::validate`]), and its shard is one.
+pub fn check_plan(plan: &Plan) -> Result<(), String> {
+    let config = sim::Config {
+        physics: plan.setup.physics.clone(),
+        placement: plan.placement,
+        trials: plan.trials,
+        seed: plan.seed,
+        time_cap: plan.setup.time_cap,
+        ..sim::Config::default()
+    };
+    config.validate().map_err(|e| e.to_string())?;
+    let sim::Shard { index, count } = plan.shard;
+    if index >= count {
+        return Err(format!("its shard {index}/{count} is not one"));
+    }
+    Ok(())
+}
+
+/// Whether trial `index` is one of `plan`'s, or why not.
+pub fn check_index(plan: &Plan, index: u64) -> Result<(), String> {
+    if index >= plan.trials || !plan.shard.holds(index) {
+        let sim::Shard {
+            index: shard,
+            count,
+        } = plan.shard;
+        return Err(format!(
+            "trial {index} is not one of its plan's {} (shard {shard}/{count})",
+            plan.trials
+        ));
+    }
+    Ok(())
 }

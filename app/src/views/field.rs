@@ -17,6 +17,9 @@ const PREDICTED: egui::Color32 = {
     egui::Color32::from_rgb(r, g, b)
 };
 
+/// How wide the field window opens (with its margin), points.
+pub const WINDOW_WIDTH: f32 = 392.0;
+
 /// Shows the field window over the lab, `next` being the trials the set-up now asks for;
 /// charts' exports go to `exports`.
 pub fn window(ctx: &egui::Context, (field, next): (&LiveField, u64), exports: &mut Vec<Export>) {
@@ -24,7 +27,7 @@ pub fn window(ctx: &egui::Context, (field, next): (&LiveField, u64), exports: &m
     egui::Window::new("Field")
         .pivot(egui::Align2::RIGHT_TOP)
         .default_pos(egui::Align2::RIGHT_TOP.pos_in_rect(&area) + egui::vec2(-12.0, 12.0))
-        .default_width(380.0f32.min(area.width() - 24.0).max(200.0))
+        .default_width((WINDOW_WIDTH - 12.0).min(area.width() - 24.0).max(200.0))
         // No taller than the arena less its margins (what does not fit scrolls), but never so
         // short that the scroll bar has no room.
         .default_height(520.0f32.min(area.height() - 24.0).max(320.0))
