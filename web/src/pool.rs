@@ -1,7 +1,7 @@
 //! The browser's trial pool: Web Workers, each its own wasm instance of `sim`
 //! (`src/bin/worker.rs`). Each worker holds a few trials at once: two until trials are timed,
 //! then enough for about 1 s of work (`Roster::depth`), so that it does not idle while the
-//! page draws. A worker is sent a job's plan once ([`ToWorker::Job`]) and then its trials in
+//! page draws. A worker is sent a job's work once ([`ToWorker::Job`]) and then its trials in
 //! batches of indices ([`ToWorker::Run`]), each batch all the room it has; each trial comes
 //! back on its own. Results carry their job's number; those of any job but the current one are
 //! dropped, and a new job starts behind at most the old one's queued trials. The page and its
@@ -19,7 +19,7 @@
 //! it ever said it was ready means workers cannot run here: the pool then reports a failure
 //! and the lab runs trials on the page's own thread.
 
-use app::pool::{Feed, Finished, FromWorker, Job, Roster, ToWorker, TrialPool};
+use app::pool::{Feed, Finished, FromWorker, Job, Roster, ToWorker, TrialPool, Work};
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast as _;
@@ -60,7 +60,7 @@ struct Shared {
 type Inbox = Rc<RefCell<Shared>>;
 
 impl Shared {
-    /// Gives worker `k` trials up to the depth, in one batch (after the job's plan, the first
+    /// Gives worker `k` trials up to the depth, in one batch (after the job's work, the first
     /// time it is given the job's trials).
     fn feed_one(&mut self, k: usize, now: f64) {
         let (Some(feed), Some(roster), Some(worker)) =
@@ -268,6 +268,14 @@ impl TrialPool for WorkerPool {
 
     fn start(&mut self, job: Job) {
         let mut shared = self.inbox.borrow_mut();
+        // Trials of another kind take another time: a field's are far longer than a post's.
+        let kind = |w: &Work| std::mem::discriminant(w);
+        let was = shared.feed.as_ref().map(|f| kind(f.work()));
+        if was.is_some_and(|was| was != kind(&job.work))
+            && let Some(roster) = &mut shared.roster
+        {
+            roster.forget_times();
+        }
         shared.feed = Some(Feed::new(job));
         shared.finished.clear();
         shared.feed_all(now());

@@ -48,7 +48,7 @@ pub(super) struct Runs {
     pub ensemble: Option<LiveEnsemble>,
     /// The field run being run or last run (instead of an ensemble, for fields of posts).
     pub field: Option<LiveField>,
-    /// Workers for ensembles, if the host has them.
+    /// Workers for ensembles and field runs, if the host has them.
     pub pool: Option<Box<dyn TrialPool>>,
     /// Keeps finished trials between visits, if the host can; shared with the host's flush
     /// when the page is hidden ([`Runs::flush_on_hide`]).
@@ -300,7 +300,11 @@ impl Runs {
             ctx.request_repaint();
             return;
         }
-        self.field = None;
+        if self.field.take().is_some()
+            && let Some(pool) = &mut self.pool
+        {
+            pool.cancel();
+        }
         match LiveEnsemble::new(config) {
             Ok(mut run) => {
                 self.serial += 1;
@@ -494,6 +498,8 @@ impl Runs {
                     said.notice = Some(notice);
                 }
                 if let Some(why) = pool.failure() {
+                    // What the pool still holds is run here instead.
+                    pool.cancel();
                     run.fall_back();
                     said.notice = Some(fallback_notice(&why));
                 }
@@ -519,6 +525,8 @@ impl Runs {
                     said.notice = Some(notice);
                 }
                 if let Some(why) = pool.failure() {
+                    // What the pool still holds is run here instead.
+                    pool.cancel();
                     run.fall_back();
                     said.notice = Some(fallback_notice(&why));
                 }

@@ -150,6 +150,7 @@ impl LiveField {
     /// the reference has just finished, so that the field's trials need a job of their own.
     pub fn take(&mut self, finished: Vec<Finished>) -> bool {
         let (was_reference, job) = (self.in_reference_stage(), self.job);
+        let mut added = false;
         for f in finished.into_iter().filter(|f| Some(f.job) == job) {
             let fresh = if was_reference {
                 self.reference_ensemble
@@ -162,11 +163,19 @@ impl LiveField {
             match f.trial {
                 Trial::Ensemble { summary, pixels } if was_reference && fresh => {
                     self.reference_ensemble.add_parts(summary, &pixels);
-                    self.reference_finished();
+                    self.count_reference();
                 }
-                Trial::Field(record) if !was_reference && fresh => self.field_finished(*record),
-                _ => {}
+                Trial::Field(record) if !was_reference && fresh => {
+                    self.ensemble.add(*record);
+                    self.figures.done += 1;
+                }
+                _ => continue,
             }
+            added = true;
+        }
+        // The figures once per batch, not per trial.
+        if added {
+            self.refresh();
         }
         was_reference && !self.in_reference_stage()
     }
@@ -185,14 +194,13 @@ impl LiveField {
     }
 
     /// Counts a finished reference trial; once all are in, works out the prediction.
-    fn reference_finished(&mut self) {
+    fn count_reference(&mut self) {
         self.figures.reference_done += 1;
         if self.figures.reference_done == REFERENCE_TRIALS {
             self.scattering =
                 SinglePostScattering::of(&self.reference_ensemble, self.reference_width, self.seed);
             self.started = Instant::now();
         }
-        self.refresh();
     }
 
     /// Adds a finished field trial.
@@ -257,7 +265,8 @@ impl LiveField {
                         && let Some(Stage::Reference(run)) = self.stage.take()
                     {
                         self.reference_ensemble.add(&run.finish());
-                        self.reference_finished();
+                        self.count_reference();
+                        self.refresh();
                     }
                 }
                 Some(Stage::Field(run)) => {

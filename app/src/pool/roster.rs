@@ -166,6 +166,12 @@ impl Roster {
         self.hands.get(k).map_or(&[], |h| h.held.as_slice())
     }
 
+    /// Forgets the trial times: the next job's trials are of another kind (a field's after a
+    /// single post's), so the depth and the stall limit start afresh from their defaults.
+    pub fn forget_times(&mut self) {
+        self.times.clear();
+    }
+
     /// The median of the pool's recent trial times, ms, if it has timed any.
     pub fn median_ms(&self) -> Option<f64> {
         let mut times: Vec<f64> = self.times.iter().copied().collect();
@@ -294,6 +300,13 @@ mod tests {
             roster.stall_limit(),
             STALL_FLOOR_MS,
             "20 x 200 ms is under the floor"
+        );
+        // Another kind of trial: the times start afresh, and so does the limit.
+        let mut other = roster.clone();
+        other.forget_times();
+        assert_eq!(
+            (other.median_ms(), other.stall_limit()),
+            (None, STALL_UNTIMED_MS)
         );
         for k in 3..10 {
             roster.sent(0, 1, k, 0.0);

@@ -135,16 +135,25 @@ impl Work {
                 pixels: Vec::new(),
             },
             Self::Field(field) => {
-                let start = field.setup.place(field.seed, index);
-                let mut record = field.setup.start(index, start).record().clone();
                 let why = match &failure {
                     Failure::Panicked(why) | Failure::BlewUp(why) => {
                         format!("{} ({why})", failure.in_words())
                     }
                     _ => failure.in_words().to_owned(),
                 };
-                record.outcome = FieldOutcome::BlewUp(why);
-                Trial::Field(Box::new(record))
+                // Built here, not by starting the trial again: that may be what failed.
+                Trial::Field(Box::new(FieldRecord {
+                    index,
+                    start: field.setup.place(field.seed, index),
+                    outcome: FieldOutcome::BlewUp(why),
+                    cycles: Vec::new(),
+                    collisions: Vec::new(),
+                    field_distance: 0.0,
+                    exit_heading: None,
+                    speed_ratio: None,
+                    path: Vec::new(),
+                    duration: 0.0,
+                }))
             }
         }
     }

@@ -2,7 +2,7 @@
 //! worker (`data-type="worker"` in `index.html`), and the page starts one per pool slot.
 //!
 //! The page and the worker talk in JSON text: the worker says `app::pool::FromWorker::Ready`
-//! once its message handler is in place; it keeps the plan of each `ToWorker::Job` it is sent,
+//! once its message handler is in place; it keeps the work of each `ToWorker::Job` it is sent,
 //! and answers each trial of a `ToWorker::Run` batch with `FromWorker::Finished` as it ends, or
 //! with `FromWorker::Error` for what it cannot do (`app::pool::WorkerState`). Each worker is
 //! its own wasm instance of `sim`.
