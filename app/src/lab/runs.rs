@@ -87,6 +87,20 @@ fn fallback_notice(why: &str) -> String {
     )
 }
 
+/// Passes on what `pool` has to tell the user; if it has failed, cancels what it still holds
+/// and says so, and returns true: the caller then runs the rest on the page's thread.
+fn heed(pool: &mut dyn TrialPool, said: &mut Messages) -> bool {
+    if let Some(notice) = pool.notice() {
+        said.notice = Some(notice);
+    }
+    let Some(why) = pool.failure() else {
+        return false;
+    };
+    pool.cancel();
+    said.notice = Some(fallback_notice(&why));
+    true
+}
+
 impl Runs {
     /// Nothing running yet; ensembles go to `pool` if there is one, and their trials are kept
     /// by `keeper` if there is one.
@@ -494,14 +508,8 @@ impl Runs {
                     run.run_on(pool.as_mut(), self.next_job);
                     self.next_job += 1;
                 }
-                if let Some(notice) = pool.notice() {
-                    said.notice = Some(notice);
-                }
-                if let Some(why) = pool.failure() {
-                    // What the pool still holds is run here instead.
-                    pool.cancel();
+                if heed(pool.as_mut(), said) {
                     run.fall_back();
-                    said.notice = Some(fallback_notice(&why));
                 }
             }
             _ => run.advance(),
@@ -521,14 +529,8 @@ impl Runs {
         match (&mut self.pool, run.job()) {
             (Some(pool), Some(_)) => {
                 run.take(pool.drain());
-                if let Some(notice) = pool.notice() {
-                    said.notice = Some(notice);
-                }
-                if let Some(why) = pool.failure() {
-                    // What the pool still holds is run here instead.
-                    pool.cancel();
+                if heed(pool.as_mut(), said) {
                     run.fall_back();
-                    said.notice = Some(fallback_notice(&why));
                 }
             }
             _ => run.advance(),

@@ -142,18 +142,12 @@ impl Work {
                     _ => failure.in_words().to_owned(),
                 };
                 // Built here, not by starting the trial again: that may be what failed.
-                Trial::Field(Box::new(FieldRecord {
+                let start = field.setup.place(field.seed, index);
+                Trial::Field(Box::new(FieldRecord::empty(
                     index,
-                    start: field.setup.place(field.seed, index),
-                    outcome: FieldOutcome::BlewUp(why),
-                    cycles: Vec::new(),
-                    collisions: Vec::new(),
-                    field_distance: 0.0,
-                    exit_heading: None,
-                    speed_ratio: None,
-                    path: Vec::new(),
-                    duration: 0.0,
-                }))
+                    start,
+                    FieldOutcome::BlewUp(why),
+                )))
             }
         }
     }

@@ -287,7 +287,6 @@ fn turn_chart(
     let xmax = head.iter().map(|p| p.1).fold(1.0, f64::max);
     let mut keys = vec![Key::solid("head trials", RIGHT)];
     keys.extend(fit.map(|_| Key::solid("fit", FIT)));
-    let trials: Vec<u64> = head.iter().map(|p| p.0).collect();
     Chart::new(
         "turn_vs_contact",
         "omega tau_max (rad)",
@@ -307,7 +306,7 @@ fn turn_chart(
         |plot| {
             plot.include_x(0.0)
                 .include_y(0.0)
-                .label_formatter(move |at| turn_reading(&trials, at))
+                .label_formatter(|at| turn_reading(&head, at))
         },
         |plot| {
             let points: Vec<[f64; 2]> = head.iter().map(|p| [p.1, p.2]).collect();
@@ -338,19 +337,15 @@ fn turn_chart(
 
 /// What the hovered point of the turn chart says: a head trial's number, contact and turn,
 /// or a point of the fit.
-fn turn_reading(trials: &[u64], at: &HoverPosition<'_>) -> Option<String> {
-    let HoverPosition::NearDataPoint {
-        plot_name,
-        position,
-        index,
-    } = at
-    else {
-        return None;
-    };
-    let trial = trials.get(*index).filter(|_| *plot_name == "head trials");
+fn turn_reading(head: &[(u64, f64, f64)], at: &HoverPosition<'_>) -> Option<String> {
+    let (plot_name, position, index) = crate::widgets::chart::nearest(at)?;
+    let trial = head
+        .get(index)
+        .filter(|_| plot_name == "head trials")
+        .map(|p| p.0);
     Some(format!(
         "{}\nomega tau_max = {:.2} rad\n|theta| = {:.1}°",
-        trial.map_or_else(|| (*plot_name).to_owned(), |t| format!("trial {t}")),
+        trial.map_or_else(|| plot_name.to_owned(), |t| format!("trial {t}")),
         position.x,
         position.y
     ))

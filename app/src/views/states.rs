@@ -257,7 +257,6 @@ fn states_chart(
 ) -> Option<u64> {
     let width = ui.available_width().clamp(240.0, 560.0);
     let (map, top, texture) = (&model.map, model.top, model.texture.id());
-    let trials = heads.to_vec();
     let shown = Chart::new(
         "collision_states",
         "wave phase eta (degrees)",
@@ -284,7 +283,7 @@ fn states_chart(
                 .include_y(-90.0)
                 .include_y(90.0)
                 .show_grid(false)
-                .label_formatter(move |at| hover_reading(map, &trials, at))
+                .label_formatter(move |at| hover_reading(map, heads, at))
         },
         |plot| {
             if show_model {

@@ -190,7 +190,7 @@ impl SweepView {
         if running.is_some() {
             keys.push(Key::solid("the gap being run, so far (hollow)", ink));
         }
-        let points = self.points.clone();
+        let points = &self.points;
         Chart::new("theta_70_vs_gap", "gap d (cm)", "theta_70 (degrees)")
             .height(200.0)
             .keys(keys)
@@ -203,7 +203,7 @@ impl SweepView {
                         .include_x(22.0)
                         .include_y(0.0)
                         .include_y(top)
-                        .label_formatter(move |at| gap_reading(&points, at))
+                        .label_formatter(move |at| gap_reading(points, at))
                 },
                 |plot| {
                     if let Some(fit) = &fit {
@@ -320,15 +320,8 @@ fn fit_curve(fit: &InverseGapFit, top: f64, pick: fn((f64, f64, f64)) -> f64) ->
 /// What the hovered point says: a finished gap's theta_70 with its interval and trials, or
 /// any other point's series and value.
 fn gap_reading(points: &[GapPoint], at: &HoverPosition<'_>) -> Option<String> {
-    let HoverPosition::NearDataPoint {
-        plot_name,
-        position,
-        index,
-    } = at
-    else {
-        return None;
-    };
-    match points.get(*index).filter(|_| *plot_name == "theta_70") {
+    let (plot_name, position, index) = crate::widgets::chart::nearest(at)?;
+    match points.get(index).filter(|_| plot_name == "theta_70") {
         Some(p) => {
             let t = &p.theta_70;
             Some(format!(

@@ -109,16 +109,23 @@ pub fn key_row(ui: &mut egui::Ui, keys: &[Key]) {
 /// The reading of the point nearest the pointer: its series, then each axis's value (the
 /// axes' labels give the units). Away from every point, nothing.
 fn point_reading(x: &str, y: &str, at: &HoverPosition<'_>) -> Option<String> {
-    match at {
+    let (series, position, _) = nearest(at)?;
+    Some(format!(
+        "{series}\n{x} = {}\n{y} = {}",
+        readable(position.x),
+        readable(position.y)
+    ))
+}
+
+/// The point a hover is near: its series' name, where it is, and its index in the series.
+/// Away from every point, none.
+pub fn nearest<'a>(at: &HoverPosition<'a>) -> Option<(&'a str, egui_plot::PlotPoint, usize)> {
+    match *at {
         HoverPosition::NearDataPoint {
             plot_name,
             position,
-            ..
-        } => Some(format!(
-            "{plot_name}\n{x} = {}\n{y} = {}",
-            readable(position.x),
-            readable(position.y)
-        )),
+            index,
+        } => Some((plot_name, position, index)),
         HoverPosition::Elsewhere { .. } => None,
     }
 }

@@ -126,6 +126,22 @@ pub struct FieldRecord {
 }
 
 impl FieldRecord {
+    /// Trial `index` from `start` before it has recorded anything, with `outcome`.
+    pub fn empty(index: u64, start: DVec2, outcome: FieldOutcome) -> Self {
+        Self {
+            index,
+            start,
+            outcome,
+            cycles: Vec::new(),
+            collisions: Vec::new(),
+            field_distance: 0.0,
+            exit_heading: None,
+            speed_ratio: None,
+            path: Vec::new(),
+            duration: 0.0,
+        }
+    }
+
     /// The distances between the end of one collision and the start of the next, m.
     pub fn free_paths(&self) -> Vec<f64> {
         let s_at = |t: f64| distance_at(&self.cycles, t);
@@ -264,18 +280,7 @@ impl FieldSetup {
 
     /// Starts trial `index` from `start`; step it with [`FieldRun::advance`].
     pub fn start(&self, index: u64, start: DVec2) -> FieldRun {
-        let record = FieldRecord {
-            index,
-            start,
-            outcome: FieldOutcome::TimedOut,
-            cycles: Vec::new(),
-            collisions: Vec::new(),
-            field_distance: 0.0,
-            exit_heading: None,
-            speed_ratio: None,
-            path: Vec::new(),
-            duration: 0.0,
-        };
+        let record = FieldRecord::empty(index, start, FieldOutcome::TimedOut);
         let pose = StartPose {
             head: start,
             heading: self.setup.heading,
