@@ -5,7 +5,7 @@
 use crate::arena::{FORCE, HEAD};
 use crate::views::servo_charts::ServoRecord;
 use crate::widgets::chart::{BarReading, Chart, Export, Key, Table};
-use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line};
+use egui_plot::{AxisHints, Bar, BarChart, GridMark, Line, Plot};
 use sim::experiment::trial::TrialRun;
 
 /// Width of a time bin in the force chart, s.
@@ -131,8 +131,6 @@ impl Inspector {
         };
         let top = cells.iter().copied().fold(0.0f32, f32::max);
         let windows = self.head_windows();
-        // Segment k (0 the head) is the row from `segments - 1 - k` up.
-        let row = |k: usize| (segments - 1 - k) as f64;
         let head_at = segments as f64 + 0.4;
         Chart::new("contact_forces", "time (s)", "segment (1 = head)")
             .height(ROW_POINTS * segments as f32 + 70.0)
@@ -146,58 +144,10 @@ impl Inspector {
             .show(
                 ui,
                 exports,
-                || {
-                    let mut columns = vec!["time_low_s".to_string(), "time_high_s".to_string()];
-                    columns.extend((1..=segments).map(|k| format!("segment_{k}_N")));
-                    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-                    let mut table = Table::new(&names);
-                    for (b, forces) in cells.chunks(segments).enumerate() {
-                        let mut values = vec![b as f64 * BIN, (b + 1) as f64 * BIN];
-                        values.extend(forces.iter().map(|f| f64::from(*f)));
-                        table.row(&values);
-                    }
-                    table
-                },
+                || force_table(&cells, segments),
+                |plot| segment_rows(plot, segments, head_at),
                 |plot| {
-                    // A mark at each row's middle, read as its segment's number.
-                    let segment_axis = AxisHints::new_y()
-                        .label("segment (1 = head)")
-                        .label_spacing(10.0..=12.0)
-                        .formatter(move |mark, _| {
-                            format!("{}", segments as f64 - mark.value.floor())
-                        });
-                    plot.include_x(0.0)
-                        .include_y(0.0)
-                        .include_y(head_at + 0.6)
-                        .custom_y_axes(vec![segment_axis])
-                        .y_grid_spacer(move |_| {
-                            (0..segments)
-                                .map(|j| GridMark {
-                                    value: j as f64 + 0.5,
-                                    step_size: 1.0,
-                                })
-                                .collect()
-                        })
-                },
-                |plot| {
-                    let mut bars = Vec::new();
-                    for (b, forces) in cells.chunks(segments).enumerate() {
-                        for (k, f) in forces.iter().enumerate().filter(|(_, f)| **f > 0.0) {
-                            let strength = 0.2 + 0.8 * f / top.max(1e-9);
-                            bars.push(
-                                Bar::new((b as f64 + 0.5) * BIN, 1.0)
-                                    .base_offset(row(k))
-                                    .width(BIN)
-                                    .fill(FORCE.gamma_multiply(strength))
-                                    .stroke(egui::Stroke::NONE),
-                            );
-                        }
-                    }
-                    plot.bar_chart(
-                        BarChart::new("contact force on the segment", bars)
-                            .color(FORCE)
-                            .element_formatter(reading(cells.clone(), segments)),
-                    );
+                    plot.bar_chart(force_bars(&cells, segments, top));
                     for (n, &(a, b)) in windows.iter().enumerate() {
                         // Each window its own item, one entry of the key for them all.
                         plot.line(
@@ -219,4 +169,60 @@ impl Inspector {
         ));
         self.servos.ui(ui, exports);
     }
+}
+
+/// The force chart's export: each time bin's bounds and the force on every segment.
+fn force_table(cells: &[f32], segments: usize) -> Table {
+    let mut columns = vec!["time_low_s".to_string(), "time_high_s".to_string()];
+    columns.extend((1..=segments).map(|k| format!("segment_{k}_N")));
+    let names: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let mut table = Table::new(&names);
+    for (b, forces) in cells.chunks(segments).enumerate() {
+        let mut values = vec![b as f64 * BIN, (b + 1) as f64 * BIN];
+        values.extend(forces.iter().map(|f| f64::from(*f)));
+        table.row(&values);
+    }
+    table
+}
+
+/// The force chart's vertical axis: a row per segment, each marked at its middle with its
+/// number (1 the head, at the top), and room above for the head's contact windows.
+fn segment_rows(plot: Plot<'_>, segments: usize, head_at: f64) -> Plot<'_> {
+    let segment_axis = AxisHints::new_y()
+        .label("segment (1 = head)")
+        .label_spacing(10.0..=12.0)
+        .formatter(move |mark, _| format!("{}", segments as f64 - mark.value.floor()));
+    plot.include_x(0.0)
+        .include_y(0.0)
+        .include_y(head_at + 0.6)
+        .custom_y_axes(vec![segment_axis])
+        .y_grid_spacer(move |_| {
+            (0..segments)
+                .map(|j| GridMark {
+                    value: j as f64 + 0.5,
+                    step_size: 1.0,
+                })
+                .collect()
+        })
+}
+
+/// A cell for every time bin and segment with a force, its colour as strong as the force is
+/// against the largest, `top`. Segment k (0 the head) is the row from `segments - 1 - k` up.
+fn force_bars(cells: &[f32], segments: usize, top: f32) -> BarChart {
+    let mut bars = Vec::new();
+    for (b, forces) in cells.chunks(segments).enumerate() {
+        for (k, f) in forces.iter().enumerate().filter(|(_, f)| **f > 0.0) {
+            let strength = 0.2 + 0.8 * f / top.max(1e-9);
+            bars.push(
+                Bar::new((b as f64 + 0.5) * BIN, 1.0)
+                    .base_offset((segments - 1 - k) as f64)
+                    .width(BIN)
+                    .fill(FORCE.gamma_multiply(strength))
+                    .stroke(egui::Stroke::NONE),
+            );
+        }
+    }
+    BarChart::new("contact force on the segment", bars)
+        .color(FORCE)
+        .element_formatter(reading(cells.to_vec(), segments))
 }

@@ -230,21 +230,7 @@ impl IdealBody {
             // Where the law's cap binds, the damping becomes cap / |v| on that axis, and
             // again.
             for _ in 0..3 {
-                let mut changed = false;
-                for (s, (d, cap)) in damping.iter_mut().enumerate() {
-                    let axis = k.axes[s];
-                    let v = solution.velocity(k, s);
-                    let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
-                    for (di, (vi, ci)) in
-                        [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))]
-                    {
-                        if *di * vi.abs() > ci * (1.0 + 1e-9) {
-                            *di = ci / vi.abs();
-                            changed = true;
-                        }
-                    }
-                }
-                if !changed {
+                if !cap_damping(k, damping, &solution) {
                     break;
                 }
                 solution = self.solve(k, damping, touches, dt);
@@ -257,7 +243,17 @@ impl IdealBody {
             guess_w = solution.qdot.z;
         };
         // The pose the solve assumed.
-        let (old_velocity, old_spin) = (guess_v, guess_w);
+        self.move_to(k, &solution, (guess_v, guess_w), dt);
+        self.time = t1;
+        self.record_forces(&solution, touches, dt);
+        self.scratch = scratch;
+    }
+
+    /// Moves every segment to the end of the step: the solved shape `k`, moved rigidly from
+    /// the head pose the solve assumed (`assumed`, its velocity and spin) to the one the
+    /// solved velocity gives.
+    fn move_to(&mut self, k: &Kinematics, solution: &Solution, assumed: (DVec2, f64), dt: f64) {
+        let (old_velocity, old_spin) = assumed;
         let (velocity, spin) = (
             DVec2::new(solution.qdot.x, solution.qdot.y),
             solution.qdot.z,
@@ -270,7 +266,6 @@ impl IdealBody {
         let origin = self.centres[0] + velocity * dt;
         self.angle += spin * dt;
         debug_assert!((predicted + (velocity - old_velocity) * dt - origin).length() < 1e-9);
-        self.time = t1;
         for s in 0..self.shapes.len() {
             let offset = rotate(turn, k.centres[s] - predicted);
             self.centres[s] = origin + offset;
@@ -278,6 +273,10 @@ impl IdealBody {
             self.velocities[s] = velocity + perp(offset) * spin + rotate(turn, k.velocities[s]);
             self.spins[s] = k.spins[s] + spin;
         }
+    }
+
+    /// Keeps the step's contact forces: each touch's impulse over the step, as a force.
+    fn record_forces(&mut self, solution: &Solution, touches: &[Touch], dt: f64) {
         self.forces.clear();
         self.forces.extend(
             solution
@@ -292,7 +291,6 @@ impl IdealBody {
                     point: t.point,
                 }),
         );
-        self.scratch = scratch;
     }
 
     /// The new head velocity for the given ground damping and contacts.
@@ -476,6 +474,24 @@ impl Solution {
             + perp(k.centres[s] - k.centres[0]) * self.qdot.z
             + k.velocities[s]
     }
+}
+
+/// Where the ground's cap on its force binds at `solution`'s velocities, lowers the damping on
+/// that axis to cap / |v|. Returns whether any damping changed.
+fn cap_damping(k: &Kinematics, damping: &mut [(DVec2, DVec2)], solution: &Solution) -> bool {
+    let mut changed = false;
+    for (s, (d, cap)) in damping.iter_mut().enumerate() {
+        let axis = k.axes[s];
+        let v = solution.velocity(k, s);
+        let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
+        for (di, (vi, ci)) in [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))] {
+            if *di * vi.abs() > ci * (1.0 + 1e-9) {
+                *di = ci / vi.abs();
+                changed = true;
+            }
+        }
+    }
+    changed
 }
 
 #[cfg(test)]
