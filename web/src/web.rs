@@ -90,6 +90,73 @@ fn web_options() -> eframe::WebOptions {
     }
 }
 
+/// Gives `canvas` its WebGL 2 context without multisampling, before eframe asks for one (a
+/// canvas keeps the attributes of its first context). egui smooths its own edges, so the
+/// browser's default 4x multisampling only multiplies the pixels to fill: on a software
+/// renderer or a weak GPU it halved the frame rate. Where WebGL 2 is missing nothing is made,
+/// and eframe reports it.
+fn without_multisampling(canvas: &web_sys::HtmlCanvasElement) {
+    let attributes = js_sys::Object::new();
+    let set = js_sys::Reflect::set(
+        &attributes,
+        &wasm_bindgen::JsValue::from_str("antialias"),
+        &wasm_bindgen::JsValue::FALSE,
+    );
+    if set.is_ok()
+        && let Err(why) = canvas.get_context_with_context_options("webgl2", &attributes)
+    {
+        log::warn!("WebGL 2 without multisampling: {why:?}");
+    }
+}
+
+/// What the page gives the lab: its link, its file and download hooks, its shelf for
+/// finished trials and its pool of workers.
+fn startup() -> app::Startup {
+    let query = web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .unwrap_or_default();
+    let mut startup = app::host::link::from_query(&query);
+    startup.save = Some(Box::new(download));
+    startup.on_link = Some(Box::new(show_link));
+    startup.on_hide = Some(Box::new(crate::hide::on_hide));
+    let inbox = app::live::track::Inbox::default();
+    let (picked, bundled, dropped) = (inbox.clone(), inbox.clone(), inbox.clone());
+    startup.read_dropped = Some(Box::new(move |file| {
+        crate::files::read_dropped(&dropped, file)
+    }));
+    startup.pick_files = Some(Box::new(move || crate::files::pick(&picked)));
+    startup.bundled_track = Some(Box::new(move || crate::files::fetch_bundled(&bundled)));
+    startup.files = Some(inbox);
+    startup.page = web_sys::window().and_then(|w| {
+        let l = w.location();
+        Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))
+    });
+    // Finished trials are kept in localStorage, so a reload can resume.
+    match crate::shelf::LocalShelf::open() {
+        Ok(shelf) => startup.shelf = Some(Box::new(shelf)),
+        Err(why) => log::warn!("finished trials are not kept: {why}"),
+    }
+    // One worker per hardware thread but the page's own, unless the link says otherwise;
+    // none if workers cannot start (trials then run here).
+    let size = startup.workers.unwrap_or_else(|| {
+        web_sys::window()
+            .map_or(1, |w| {
+                (w.navigator().hardware_concurrency() as usize).saturating_sub(1)
+            })
+            .max(1)
+    });
+    if size > 0 {
+        match crate::pool::WorkerPool::new(size) {
+            Ok(pool) => startup.pool = Some(Box::new(pool)),
+            Err(why) => {
+                log::warn!("{why}");
+                startup.warn(why);
+            }
+        }
+    }
+    startup
+}
+
 /// Starts the app on the page's canvas.
 pub fn start() {
     // Log panics to the console and show them on the page.
@@ -110,58 +177,16 @@ pub fn start() {
             show_error("The page has no canvas to draw on.");
             return;
         };
+        without_multisampling(&canvas);
         let result = eframe::WebRunner::new()
             .start(
                 canvas,
                 web_options(),
                 Box::new(|cc| {
-                    let query = web_sys::window()
-                        .and_then(|w| w.location().search().ok())
-                        .unwrap_or_default();
-                    let mut startup = app::host::link::from_query(&query);
-                    startup.save = Some(Box::new(download));
-                    startup.on_link = Some(Box::new(show_link));
-                    startup.on_hide = Some(Box::new(crate::hide::on_hide));
-                    let inbox = app::live::track::Inbox::default();
-                    let (picked, bundled, dropped) = (inbox.clone(), inbox.clone(), inbox.clone());
-                    startup.read_dropped = Some(Box::new(move |file| {
-                        crate::files::read_dropped(&dropped, file)
-                    }));
-                    startup.pick_files = Some(Box::new(move || crate::files::pick(&picked)));
-                    startup.bundled_track =
-                        Some(Box::new(move || crate::files::fetch_bundled(&bundled)));
-                    startup.files = Some(inbox);
-                    startup.page = web_sys::window().and_then(|w| {
-                        let l = w.location();
-                        Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))
-                    });
-                    // One worker per hardware thread but the page's own, unless the link
-                    // says otherwise; none if workers cannot start (trials then run here).
-                    let size = startup.workers.unwrap_or_else(|| {
-                        web_sys::window()
-                            .map_or(1, |w| {
-                                (w.navigator().hardware_concurrency() as usize).saturating_sub(1)
-                            })
-                            .max(1)
-                    });
-                    // Finished trials are kept in localStorage, so a reload can resume.
-                    match crate::shelf::LocalShelf::open() {
-                        Ok(shelf) => startup.shelf = Some(Box::new(shelf)),
-                        Err(why) => log::warn!("finished trials are not kept: {why}"),
-                    }
-                    if size > 0 {
-                        match crate::pool::WorkerPool::new(size) {
-                            Ok(pool) => startup.pool = Some(Box::new(pool)),
-                            Err(why) => {
-                                log::warn!("{why}");
-                                startup.warn(why);
-                            }
-                        }
-                    }
                     Ok(Box::new(app::LabApp::new(
                         cc,
                         Some(Box::new(set_status)),
-                        startup,
+                        startup(),
                     )))
                 }),
             )
