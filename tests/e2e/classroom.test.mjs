@@ -23,23 +23,30 @@ const screen = ({ width, height, touch }, colorScheme) => ({
 
 test('at four sizes and in both themes the robot and the run button are in view', async () => {
   for (const size of SIZES) {
-    for (const theme of ['light', 'dark']) {
-      const { browser, page, problems } = await openLab('', screen(size, theme));
-      try {
+    // One browser per size: the light theme's load, then the dark one's as a reload.
+    const { browser, page, problems } = await openLab('', screen(size, 'light'));
+    try {
+      for (const theme of ['light', 'dark']) {
+        if (theme === 'dark') {
+          await page.emulateMedia({ colorScheme: theme });
+          await page.reload();
+          await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
+        }
         await page.waitForTimeout(1500);
         const shot = `${shots}/size-${size.name}-${theme}.png`;
         await page.screenshot({ path: shot });
         const layout = await canvasData(page, 'layout');
         console.log(`${size.width} x ${size.height} ${theme}: ${layout} layout, head at ${await canvasData(page, 'head-at')}, run at ${await canvasData(page, 'run-at')}`);
+        assert.equal(await canvasData(page, 'theme'), theme, `${shot}: the lab follows the system's theme`);
         assert.equal(layout, size.width < 700 ? 'phone' : 'wide', `${shot}: the layout fits the width`);
         assert.equal(await canvasData(page, 'head-visible'), 'true', `${shot}: the robot is in view, under no window`);
         assert.equal(await canvasData(page, 'run-visible'), 'true', `${shot}: the run button is in view`);
         const run = pointOf(await canvasData(page, 'run-at'));
         assert.ok(run.x > 0 && run.x < size.width && run.y > 0 && run.y < size.height, `${shot}: the run button is on the screen`);
-        assert.deepEqual(problems, []);
-      } finally {
-        await browser.close();
       }
+      assert.deepEqual(problems, []);
+    } finally {
+      await browser.close();
     }
   }
 });
@@ -273,9 +280,11 @@ test('on a phone at two and three pixels per point the canvas is crisp, and the 
       assert.equal(await canvasData(page, 'layout'), 'phone');
       // The first live run's head reaches the post within seconds; its label is then drawn in
       // an arena narrower than itself.
-      await untilData(page, 'head-contact', 'v !== null && v !== ""', 60_000);
-      await page.waitForTimeout(1500);
-      assert.equal(await canvasData(page, 'head-visible'), 'true', 'the robot is in view');
+      // (It fails by timing out: the head never seen on the post, in view, for 0.3 s.)
+      await page.waitForFunction(() => {
+        const status = document.querySelector('#lab_canvas')?.dataset ?? {};
+        return Number(status.headContact || 0) > 0.3 && status.headVisible === 'true';
+      }, null, { timeout: 60_000, polling: 100 });
       await page.screenshot({ path: `${shots}/phone-scale-${scale}.png` });
       assert.deepEqual(problems, [], 'no console errors or page errors');
     } finally {

@@ -130,7 +130,7 @@ test('on a phone at three pixels per point, Next turns through every Learn step'
     for (let n = 1; n <= 7; n++) {
       await untilData(page, 'learn-step', `v === "${n}"`, 10_000);
       // Long enough for the robot to reach the post and an ensemble to build up.
-      await page.waitForTimeout(8000);
+      await page.waitForTimeout(5000);
       await page.screenshot({ path: `${shots}/learn-step-${n}-phone.png` });
       assert.equal(await canvasData(page, 'message'), '', `step ${n}: no message`);
       if (n < 7) await press(page, 'learn-next-at');

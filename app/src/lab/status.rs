@@ -337,6 +337,14 @@ fn report_layout(
     );
     let run = layout.run;
     sink("layout", if layout.narrow { "phone" } else { "wide" });
+    sink(
+        "theme",
+        if ctx.theme() == egui::Theme::Dark {
+            "dark"
+        } else {
+            "light"
+        },
+    );
     sink("asking", &layout.first_guess.is_some().to_string());
     sink(
         "first-guess-at",
