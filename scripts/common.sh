@@ -111,6 +111,21 @@ ensure_node_packages() {
   fi
 }
 
+# Copies the `scatter` the checks run to $1: $SCATTER_BIN if it is set (scripts/test passes
+# the one `cargo test` has just built, so that no check builds it again with the features of
+# scatter alone), else one built here in $SCATTER_PROFILE (release unless it says dev). A copy,
+# so that another build into the same target directory cannot swap it mid-run.
+copy_scatter() {
+  local from="${SCATTER_BIN:-}"
+  if [ -z "$from" ]; then
+    local profile="${SCATTER_PROFILE:-release}" dir
+    cargo build -q --profile "$profile" -p scatter --locked
+    [ "$profile" = dev ] && dir=debug || dir="$profile"
+    from="${CARGO_TARGET_DIR:-$ROOT/target}/$dir/scatter"
+  fi
+  install -m 755 "$from" "$1"
+}
+
 # Serves target/dist (or the folder given) on a free loopback port and waits until it
 # answers; sets $port and $server (the server's pid, for the caller to kill).
 serve_dist() {
