@@ -1,4 +1,5 @@
-# Shared by scripts/serve and scripts/test: install what is missing, skip what is there.
+# Shared by the scripts (serve, test, e2e, bench, cli-outputs, slurm/test): install what is
+# missing, skip what is there; build or find scatter; serve the built page.
 # Every install is idempotent: a second run on the same machine installs nothing.
 set -euo pipefail
 

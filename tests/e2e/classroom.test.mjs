@@ -8,7 +8,7 @@ import { readFile } from 'node:fs/promises';
 import { extname, join, normalize } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { shots, ARGS, openLab, canvasData, untilData, pointOf } from './harness.mjs';
+import { shots, ARGS, openLab, openPage, canvasData, untilData, pointOf } from './harness.mjs';
 
 const SIZES = [
   { name: 'phone', width: 390, height: 844, touch: true },
@@ -23,33 +23,37 @@ const screen = ({ width, height, touch }, colorScheme) => ({
 
 test('at four sizes and in both themes the robot and the run button are in view', async () => {
   for (const size of SIZES) {
-    // One browser per size: the light theme's load, then the dark one's as a reload.
-    const { browser, page, problems } = await openLab('', screen(size, 'light'));
+    // One browser per size, and a first visit in each theme (a page with storage of its own).
+    const first = await openLab('', screen(size, 'light'));
     try {
       for (const theme of ['light', 'dark']) {
-        if (theme === 'dark') {
-          await page.emulateMedia({ colorScheme: theme });
-          await page.reload();
-          await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
-        }
-        await page.waitForTimeout(1500);
-        const shot = `${shots}/size-${size.name}-${theme}.png`;
-        await page.screenshot({ path: shot });
-        const layout = await canvasData(page, 'layout');
-        console.log(`${size.width} x ${size.height} ${theme}: ${layout} layout, head at ${await canvasData(page, 'head-at')}, run at ${await canvasData(page, 'run-at')}`);
-        assert.equal(await canvasData(page, 'theme'), theme, `${shot}: the lab follows the system's theme`);
-        assert.equal(layout, size.width < 700 ? 'phone' : 'wide', `${shot}: the layout fits the width`);
-        assert.equal(await canvasData(page, 'head-visible'), 'true', `${shot}: the robot is in view, under no window`);
-        assert.equal(await canvasData(page, 'run-visible'), 'true', `${shot}: the run button is in view`);
-        const run = pointOf(await canvasData(page, 'run-at'));
-        assert.ok(run.x > 0 && run.x < size.width && run.y > 0 && run.y < size.height, `${shot}: the run button is on the screen`);
+        const visit = theme === 'light' ? first : await openPage(first.browser, '', screen(size, theme));
+        // A moment for the layout to settle; later the head can be on the post, under its label.
+        await visit.page.waitForTimeout(500);
+        await inView(visit.page, size, theme);
+        assert.deepEqual(visit.problems, []);
+        // Closed, so that the next visit has the machine to itself.
+        await visit.page.context().close();
       }
-      assert.deepEqual(problems, []);
     } finally {
-      await browser.close();
+      await first.browser.close();
     }
   }
 });
+
+/// The checks of a first load at `size` in `theme`: the layout, the robot and the run button.
+async function inView(page, size, theme) {
+  const shot = `${shots}/size-${size.name}-${theme}.png`;
+  await page.screenshot({ path: shot });
+  const layout = await canvasData(page, 'layout');
+  console.log(`${size.width} x ${size.height} ${theme}, t = ${await canvasData(page, 'sim-time')} s: ${layout} layout, head at ${await canvasData(page, 'head-at')}, run at ${await canvasData(page, 'run-at')}`);
+  assert.equal(await canvasData(page, 'theme'), theme, `${shot}: the lab follows the system's theme`);
+  assert.equal(layout, size.width < 700 ? 'phone' : 'wide', `${shot}: the layout fits the width`);
+  assert.equal(await canvasData(page, 'head-visible'), 'true', `${shot}: the robot is in view, under no window`);
+  assert.equal(await canvasData(page, 'run-visible'), 'true', `${shot}: the run button is in view`);
+  const run = pointOf(await canvasData(page, 'run-at'));
+  assert.ok(run.x > 0 && run.x < size.width && run.y > 0 && run.y < size.height, `${shot}: the run button is on the screen`);
+}
 
 test('the first live run shows a head-post collision that lasts, with its timer', async () => {
   const { browser, page, problems } = await openLab();

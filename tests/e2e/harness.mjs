@@ -18,9 +18,15 @@ export const ARGS = [
 /// `--force-device-scale-factor`, and only the CSS size emulated (a device scale factor of 0
 /// keeps the real one). Playwright's `deviceScaleFactor` emulation leaves the canvas's backing
 /// store at its CSS size, a picture no phone shows.
-export async function openLab(path = '', { init, screen, ...options } = {}) {
-  const args = screen ? [...ARGS, `--force-device-scale-factor=${screen.scale}`] : ARGS;
+export async function openLab(path = '', options = {}) {
+  const args = options.screen ? [...ARGS, `--force-device-scale-factor=${options.screen.scale}`] : ARGS;
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
+  return { browser, ...(await openPage(browser, path, options)) };
+}
+
+/// As [`openLab`], in a browser already open: a new page in a context of its own (its own
+/// storage, as on a first visit). `screen` needs the browser's scale to be the one asked for.
+export async function openPage(browser, path = '', { init, screen, ...options } = {}) {
   const page = await browser.newPage({
     viewport: screen ? null : { width: 1280, height: 800 }, serviceWorkers: 'block', ...options,
   });
@@ -45,7 +51,7 @@ export async function openLab(path = '', { init, screen, ...options } = {}) {
   await page.goto(url + path);
   await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
   const firstFrameMs = Date.now() - started;
-  return { browser, page, problems, warnings, firstFrameMs };
+  return { page, problems, warnings, firstFrameMs };
 }
 
 /// The status hook's `data-<key>` on the canvas.

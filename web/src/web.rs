@@ -90,11 +90,11 @@ fn web_options() -> eframe::WebOptions {
     }
 }
 
-/// Gives `canvas` its WebGL 2 context without multisampling, before eframe asks for one (a
+/// Gives `canvas` its WebGL context without multisampling, before eframe asks for one (a
 /// canvas keeps the attributes of its first context). egui smooths its own edges, so the
 /// browser's default 4x multisampling only multiplies the pixels to fill: on a software
-/// renderer or a weak GPU it halved the frame rate. Where WebGL 2 is missing nothing is made,
-/// and eframe reports it.
+/// renderer or a weak GPU it halved the frame rate. WebGL 2 first, as eframe does; where it is
+/// missing, WebGL 1, eframe's fallback; where both are, nothing is made and eframe says so.
 fn without_multisampling(canvas: &web_sys::HtmlCanvasElement) {
     let attributes = js_sys::Object::new();
     let set = js_sys::Reflect::set(
@@ -102,10 +102,15 @@ fn without_multisampling(canvas: &web_sys::HtmlCanvasElement) {
         &wasm_bindgen::JsValue::from_str("antialias"),
         &wasm_bindgen::JsValue::FALSE,
     );
-    if set.is_ok()
-        && let Err(why) = canvas.get_context_with_context_options("webgl2", &attributes)
-    {
-        log::warn!("WebGL 2 without multisampling: {why:?}");
+    if set.is_err() {
+        return;
+    }
+    for kind in ["webgl2", "webgl"] {
+        match canvas.get_context_with_context_options(kind, &attributes) {
+            Ok(Some(_)) => return,
+            Ok(None) => {}
+            Err(why) => log::warn!("{kind} without multisampling: {why:?}"),
+        }
     }
 }
 
