@@ -34,7 +34,7 @@ quick_install() {
 
 ensure_trunk() {
   if [ "$(trunk --version 2>/dev/null || true)" != "trunk $TRUNK_VERSION" ]; then
-    say "installing trunk $TRUNK_VERSION (about 4 minutes)"
+    say "installing trunk $TRUNK_VERSION (about 10 minutes on 2 cores)"
     # trunk 0.22 needs a newer rustc than this toolchain. Without the default `update_check`
     # feature: trunk never downloads (Trunk.toml says offline), nor asks for a newer version.
     quick_install --locked trunk --version "$TRUNK_VERSION" --no-default-features --features rustls
@@ -49,7 +49,7 @@ ensure_wasm_bindgen() {
     exit 1
   fi
   if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $want" ]; then
-    say "installing wasm-bindgen-cli $want (about 4 minutes)"
+    say "installing wasm-bindgen-cli $want (about 5 minutes on 2 cores)"
     # Not --locked: one of its locked dependencies is missing from the registry.
     quick_install wasm-bindgen-cli --version "$want"
   fi
