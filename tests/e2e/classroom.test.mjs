@@ -28,7 +28,7 @@ test('at four sizes and in both themes the robot and the run button are in view'
     try {
       for (const theme of ['light', 'dark']) {
         const visit = theme === 'light' ? first : await openPage(first.browser, '', screen(size, theme));
-        // A moment for the layout to settle; later the head can be on the post, under its label.
+        // A moment for the layout to settle.
         await visit.page.waitForTimeout(500);
         await inView(visit.page, size, theme);
         assert.deepEqual(visit.problems, []);

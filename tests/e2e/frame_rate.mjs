@@ -3,8 +3,7 @@
 // browser's default 4x multisampling forced back on, ROUNDS (3) loads of each, taken in turn
 // so that both see the same machine. Frames are counted over 5 s from the status hook.
 //   LAB_URL=http://127.0.0.1:PORT/ node tests/e2e/frame_rate.mjs
-import { chromium } from 'playwright-core';
-import { ARGS, url } from './harness.mjs';
+import { openLab } from './harness.mjs';
 
 const rounds = Number(process.env.ROUNDS ?? 3);
 
@@ -17,12 +16,8 @@ const multisampled = () => {
 };
 
 async function framesPerSecond(init) {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ARGS });
+  const { browser, page } = await openLab('', { init });
   try {
-    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    if (init) await page.addInitScript(init);
-    await page.goto(url);
-    await page.waitForSelector('#lab_canvas[data-ready="true"]', { timeout: 60_000 });
     await page.waitForTimeout(2000);
     const frames = () => page.$eval('#lab_canvas', (c) => Number(c.dataset.frames));
     const before = await frames();
