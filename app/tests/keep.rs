@@ -1,9 +1,10 @@
 //! The lab keeps finished trials on its host's shelf and offers them back, driven through the
 //! UI with egui_kittest: a run stopped half-way (a reloaded page) is offered on the next
 //! start; Resume adds the kept trials and runs only the others, to the same fingerprint as an
-//! uninterrupted run; Start over drops them; a damaged shelf is a notice, never a panic.
-//! Trials run on the UI thread here; the shelf is in memory, shared by the two labs as the
-//! browser's storage is shared by a page and its reload.
+//! uninterrupted run; Start over drops them; a damaged shelf is a notice, never a panic; a
+//! second tab of a running set-up runs none of it, watches it, and takes it over. Trials run
+//! on the UI thread here; the shelf is in memory, shared by the labs as the browser's storage
+//! is shared by a page and its reload, or by two tabs.
 
 use app::Startup;
 use app::keep::{MemoryShelf, Shelf as _};
@@ -22,8 +23,12 @@ use common::Lab;
 type Seen = Rc<RefCell<BTreeMap<String, String>>>;
 
 fn config() -> sim::Config {
+    config_of(8)
+}
+
+fn config_of(trials: u64) -> sim::Config {
     sim::Config {
-        trials: 8,
+        trials,
         seed: 3,
         ..sim::Config::default()
     }
@@ -31,10 +36,16 @@ fn config() -> sim::Config {
 
 /// A lab of `config()` keeping its trials on `shelf`, reporting its status to the result.
 fn lab(shelf: &MemoryShelf) -> (Lab, Seen) {
+    lab_of(shelf, config())
+}
+
+/// A lab of `config` keeping its trials on `shelf` (a tab of the browser whose storage it
+/// is), reporting its status to the result.
+fn lab_of(shelf: &MemoryShelf, config: sim::Config) -> (Lab, Seen) {
     let seen = Seen::default();
     let to = Rc::clone(&seen);
     let startup = Startup {
-        config: Some(Ok(config())),
+        config: Some(Ok(config)),
         shelf: Some(Box::new(shelf.clone())),
         ..Default::default()
     };
@@ -65,7 +76,10 @@ fn click(harness: &mut Lab, label: &str) {
 
 /// The fingerprint of the whole ensemble run here, natively, without the lab.
 fn uninterrupted() -> String {
-    let config = config();
+    uninterrupted_of(config())
+}
+
+fn uninterrupted_of(config: sim::Config) -> String {
     let setup = sim::Setup::new(config.physics.clone(), config.time_cap).expect("it calibrates");
     let plan = sim::Plan::new(setup, config.placement, config.seed, config.trials);
     let mut ensemble = sim::Ensemble::new(sim::MapGrid::default());
@@ -166,4 +180,92 @@ fn a_damaged_shelf_is_a_notice_and_the_lab_runs() {
     step_until(&mut harness, "trials finish", || {
         status(&seen, "trials").parse::<u64>().unwrap_or(0) >= 1
     });
+}
+
+/// Steps two labs (two tabs of one browser) frame by frame until `done`, for at most a minute.
+fn step_both(a: &mut Lab, b: &mut Lab, what: &str, done: impl Fn() -> bool) {
+    let began = web_time::Instant::now();
+    while !done() {
+        assert!(
+            began.elapsed().as_secs() < 60,
+            "{what}: not within a minute"
+        );
+        a.step();
+        b.step();
+    }
+}
+
+fn count(seen: &Seen, key: &str) -> u64 {
+    status(seen, key).parse().unwrap_or(0)
+}
+
+#[test]
+fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
+    let config = config_of(80);
+    let shelf = MemoryShelf::default();
+    let (mut first, one) = lab_of(&shelf, config.clone());
+    click(&mut first, "Run ensemble");
+    click(&mut first, "Run without guessing");
+    step_until(&mut first, "a trial finishes", || {
+        count(&one, "trials") >= 1
+    });
+    // The second tab is asked to run it too: it runs nothing, and asks.
+    let (mut second, two) = lab_of(&shelf, config.clone());
+    click(&mut second, "Run ensemble");
+    click(&mut second, "Run without guessing");
+    assert_eq!(status(&two, "elsewhere"), "asked");
+    second.get_by_label_contains("Another tab of this browser is running this set-up");
+    assert_eq!(
+        status(&two, "kept"),
+        "",
+        "no offer of the other tab's trials"
+    );
+    click(&mut second, "Watch");
+    assert_eq!(status(&two, "elsewhere"), "watching");
+    step_both(
+        &mut first,
+        &mut second,
+        "the watching tab shows trials",
+        || count(&two, "trials") >= 2,
+    );
+    assert_eq!(
+        count(&two, "trials-resumed"),
+        count(&two, "trials"),
+        "every trial it shows came from the first tab"
+    );
+    assert!(
+        count(&one, "trials") < 60,
+        "the first tab is well short of the end"
+    );
+    // Taken over: the first tab hears so when it next renews its lease, and watches. (It
+    // draws no frame meanwhile, so it cannot finish first.)
+    click(&mut second, "Take over");
+    assert_eq!(status(&two, "elsewhere"), "");
+    std::thread::sleep(std::time::Duration::from_millis(
+        app::keep::lease::RENEW_EVERY_MS + 50,
+    ));
+    step_until(&mut first, "the first tab watches", || {
+        status(&one, "elsewhere") == "watching"
+    });
+    assert!(status(&one, "notice").contains("took this run over"));
+    let ran_first = count(&one, "trials") - count(&one, "trials-resumed");
+    step_both(&mut first, &mut second, "both tabs finish", || {
+        !status(&one, "fingerprint").is_empty() && !status(&two, "fingerprint").is_empty()
+    });
+    let want = uninterrupted_of(config);
+    assert_eq!(status(&two, "fingerprint"), want);
+    assert_eq!(
+        status(&one, "fingerprint"),
+        want,
+        "the watching tab ends on it too"
+    );
+    assert_eq!(
+        count(&one, "trials") - count(&one, "trials-resumed"),
+        ran_first,
+        "the first tab ran nothing more once taken over"
+    );
+    for seen in [&one, &two] {
+        assert_eq!(status(seen, "elsewhere"), "");
+        assert_eq!(status(seen, "kept"), "", "no offer over a whole ensemble");
+    }
 }

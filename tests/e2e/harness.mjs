@@ -27,9 +27,11 @@ export async function openLab(path = '', options = {}) {
 /// As [`openLab`], in a browser already open: a new page in a context of its own (its own
 /// storage, as on a first visit). `screen` needs the browser's scale to be the one asked for.
 export async function openPage(browser, path = '', { init, screen, ...options } = {}) {
-  const page = await browser.newPage({
+  // A context of its own (not `browser.newPage`'s), so that a second tab can open in it.
+  const context = await browser.newContext({
     viewport: screen ? null : { width: 1280, height: 800 }, serviceWorkers: 'block', ...options,
   });
+  const page = await context.newPage();
   if (screen) {
     const cdp = await page.context().newCDPSession(page);
     await cdp.send('Emulation.setDeviceMetricsOverride', {
@@ -38,6 +40,16 @@ export async function openPage(browser, path = '', { init, screen, ...options } 
   }
   // A script to run in the page before its own (`options.init`), e.g. to listen in on an API.
   if (init) await page.addInitScript(init);
+  return visit(page, path);
+}
+
+/// A second tab of the lab at `path`, in the browser context (the storage) of `page`.
+export async function openTab(page, path = '') {
+  return visit(await page.context().newPage(), path);
+}
+
+/// Opens the lab at `path` in `page`, collecting its problems, and waits for its first frame.
+async function visit(page, path) {
   const problems = [];
   const warnings = [];
   page.on('console', (msg) => {

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 import { readFileSync } from 'node:fs';
-import { url, shots, ARGS, openLab, canvasData, untilData, pointOf } from './harness.mjs';
+import { url, shots, ARGS, openLab, openTab, canvasData, untilData, pointOf } from './harness.mjs';
 
 test('the lab starts, simulates and shows no error', async () => {
   const { browser, page, problems, warnings, firstFrameMs } = await openLab();
@@ -406,6 +406,59 @@ test('a tab sent to the background, then closed, mid-run, loses no finished tria
     console.log(`closed after ${done} trials; reopened, ${kept} are kept`);
     assert.ok(kept >= done, `${kept} kept of ${done} finished before the tab closed`);
     assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+// The trials a tab ran itself: those it shows, less those it took from the store.
+const ranHere = async (page) =>
+  Number(await canvasData(page, 'trials')) - Number(await canvasData(page, 'trials-resumed'));
+
+test('a second tab of a running set-up says so, watches, takes over, and the run ends once, on the fingerprint', async () => {
+  const want = await uninterrupted();
+  // One worker each, so that the first tab is still running when the second takes over.
+  const link = `?config=${KEPT_CONFIG}&workers=1&run`;
+  const { browser, page: first, problems } = await openLab(link);
+  try {
+    await untilData(first, 'trials', 'Number(v) >= 20', 180_000);
+    const { page: second, problems: secondProblems } = await openTab(first, link);
+    await untilData(second, 'elsewhere', "v === 'asked'", 20_000);
+    assert.equal(await canvasData(second, 'kept'), '', 'no offer of the other tab\'s trials');
+    await second.screenshot({ path: `${shots}/second-tab.png` });
+    let [x, y] = await buttonAt(second, 'watch-at');
+    await second.mouse.click(x, y);
+    await untilData(second, 'elsewhere', "v === 'watching'", 10_000);
+    // Watching, it shows the first tab's trials as that tab keeps them, and runs none.
+    await untilData(second, 'trials', 'Number(v) >= 60', 180_000);
+    const shown = Number(await canvasData(second, 'trials'));
+    assert.equal(await ranHere(second), 0, 'every trial shown came from the first tab');
+    assert.equal(await canvasData(second, 'workers'), '0', 'no workers of its own run them');
+    const before = Number(await canvasData(first, 'trials'));
+    assert.ok(before < KEPT_TRIALS - 50, `the first tab is still running (${before} done)`);
+    // Taken over, the first tab stops, says so and watches; the second runs the rest.
+    [x, y] = await buttonAt(second, 'take-over-at');
+    await second.mouse.click(x, y);
+    await untilData(first, 'elsewhere', "v === 'watching'", 15_000);
+    assert.match(await canvasData(first, 'notice'), /took this run over/);
+    assert.equal(await canvasData(first, 'workers'), '0', 'its workers stopped');
+    const ranFirst = await ranHere(first);
+    await first.screenshot({ path: `${shots}/taken-over.png` });
+    await untilData(second, 'trials', `v === '${KEPT_TRIALS}'`, 240_000);
+    await untilData(second, 'fingerprint', 'v && v.length === 16', 10_000);
+    console.log(`second tab: ${shown} trials watched, ${await ranHere(second)} run itself; ` +
+      `the first ran ${ranFirst}`);
+    assert.ok(Number(await canvasData(second, 'workers')) >= 1, 'the rest ran in its workers');
+    assert.equal(await canvasData(second, 'fingerprint'), want, 'no trial lost, none counted twice');
+    // The first tab, watching, ends on the same ensemble, having run nothing more.
+    await untilData(first, 'fingerprint', 'v && v.length === 16', 30_000);
+    assert.equal(await canvasData(first, 'fingerprint'), want);
+    assert.equal(await ranHere(first), ranFirst, 'the first tab ran nothing once taken over');
+    for (const page of [first, second]) {
+      assert.equal(await canvasData(page, 'elsewhere'), '', 'nothing left to watch');
+      assert.equal(await canvasData(page, 'kept'), '', 'no offer over a whole ensemble');
+    }
+    assert.deepEqual([...problems, ...secondProblems], [], 'no console errors or page errors');
   } finally {
     await browser.close();
   }

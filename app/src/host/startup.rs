@@ -16,9 +16,9 @@ pub type LinkSink = Box<dyn FnMut(&str)>;
 /// web page downloads it; the desktop app writes it to the working directory.
 pub type SaveFile = Box<dyn FnMut(&str, &[u8], &str) -> Result<String, String>>;
 
-/// Given the lab's flush of its kept trials, the host calls it whenever the page is hidden or
-/// closed (a browser may close a tab without another frame).
-pub type OnHide = Box<dyn FnOnce(Box<dyn FnMut()>)>;
+/// Given the lab's flush of its kept trials, the host calls it whenever the page is hidden
+/// (with `false`) or closed (with `true`): a browser may close a tab without another frame.
+pub type OnHide = Box<dyn FnOnce(Box<dyn FnMut(bool)>)>;
 
 /// How the host asks the lab to start.
 #[derive(Default)]

@@ -87,7 +87,7 @@ fn decode_pixels(code: &str) -> Result<Vec<u32>, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::summary;
+    use super::super::keeper::tests::summary;
     use super::*;
     use sim::stats::Stream;
 

@@ -10,7 +10,7 @@ use super::runs::Runs;
 use super::scene::{Arena, Follow, Map};
 use super::status::Status;
 use super::windows::Windows;
-use super::{layout, offer, remembered, scene, status};
+use super::{elsewhere, layout, offer, remembered, scene, status};
 use crate::host::link::Follower;
 use crate::host::share::Share;
 use crate::host::snapshot::Snapshot;
@@ -196,10 +196,17 @@ impl LabApp {
         self.map.refresh(&ctx, &self.runs);
         let seen = self.arena(ui, &mut commands);
         self.runs.keep_reference();
-        let offer = self
-            .runs
-            .offer(&self.state.config)
-            .map(|kept| offer::show(ui.ctx(), kept, self.runs.running(), &mut commands));
+        let offers = status::Offers {
+            kept: self
+                .runs
+                .offer(&self.state.config)
+                .map(|kept| offer::show(ui.ctx(), kept, self.runs.running(), &mut commands)),
+            elsewhere: self
+                .runs
+                .elsewhere
+                .as_ref()
+                .map(|w| elsewhere::show(ui.ctx(), w.state(), &mut commands)),
+        };
         self.show_windows(&ctx, &mut commands);
         self.prompt(&ctx, &mut commands);
         self.apply(ui.ctx(), commands);
@@ -219,7 +226,7 @@ impl LabApp {
             &self.windows,
             &self.state.config,
             &self.messages,
-            offer.as_ref(),
+            &offers,
             (seen.as_ref(), layout, self.state.camera),
         );
         self.link

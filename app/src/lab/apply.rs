@@ -73,6 +73,8 @@ impl LabApp {
             Command::Clear => runs.clear(),
             Command::Resume => runs.resume(ctx, state, said),
             Command::StartOver => runs.start_over(ctx, state, said),
+            Command::Watch => runs.watch(),
+            Command::TakeOver => runs.take_over(ctx, said),
             Command::Replay(index) => runs.start_replay(index),
             Command::StopReplay => runs.replay = None,
             Command::StartSweep { gaps, trials } => {

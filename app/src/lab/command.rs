@@ -61,6 +61,10 @@ pub(super) enum Command {
     Resume,
     /// Drop the trials kept of the set-up, and run its ensemble from the start.
     StartOver,
+    /// Show another tab's run of the set-up here as it goes, running none of it.
+    Watch,
+    /// Run the rest of another tab's run of the set-up here; that tab stops.
+    TakeOver,
     /// Replay trial `index` of the ensemble over the arena, and inspect it.
     Replay(u64),
     /// Stop the replay (and close the inspector).

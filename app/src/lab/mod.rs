@@ -10,6 +10,7 @@ mod app;
 mod apply;
 mod command;
 mod controls;
+mod elsewhere;
 mod fonts;
 mod layout;
 mod messages;
@@ -21,6 +22,7 @@ mod start;
 mod status;
 mod sweep_run;
 mod tracks;
+mod watch_run;
 mod windows;
 
 pub use app::LabApp;

@@ -2,9 +2,10 @@
 //! of workers, or on the UI thread, its finished trials kept by the host if it can keep
 //! them), a sweep through gaps (driven from `super::sweep_run`), and the replay of one trial.
 
+use super::elsewhere::Watch;
 use super::messages::Messages;
 use super::remembered::State;
-use crate::keep::{Keeper, Kept};
+use crate::keep::Keeper;
 use crate::live::LiveRun;
 use crate::live::ensemble::LiveEnsemble;
 use crate::live::field::LiveField;
@@ -52,14 +53,17 @@ pub(super) struct Runs {
     pub pool: Option<Box<dyn TrialPool>>,
     /// Keeps finished trials between visits, if the host can; shared with the host's flush
     /// when the page is hidden ([`Runs::flush_on_hide`]).
-    keeper: Option<Rc<RefCell<Keeper>>>,
+    pub(super) keeper: Option<Rc<RefCell<Keeper>>>,
+    /// Another tab's run of the ensemble's set-up, if another tab runs it
+    /// (`super::elsewhere`): the ensemble is then shown, not run, here.
+    pub elsewhere: Option<Watch>,
     /// The set-up the offer of kept trials was last looked up for, and its key.
-    offered: Option<(sim::Config, u64)>,
+    pub(super) offered: Option<(sim::Config, u64)>,
     /// The set-up (its key) whose run the user cleared: its kept trials are not offered
     /// back until another run starts.
-    cleared: Option<u64>,
+    pub(super) cleared: Option<u64>,
     /// The number of the next pool job.
-    next_job: u64,
+    pub(super) next_job: u64,
     /// Counts ensembles started, so that a finished one is taken as the reference once and
     /// the map knows a new ensemble from an old one.
     pub serial: u64,
@@ -80,7 +84,7 @@ pub(super) struct Runs {
 }
 
 /// Says that trials moved back onto the page's own thread, and why.
-fn fallback_notice(why: &str) -> String {
+pub(super) fn fallback_notice(why: &str) -> String {
     format!(
         "Trials run on the page's own thread, more slowly: the background workers are \
          unavailable ({why})."
@@ -115,6 +119,7 @@ impl Runs {
             field: None,
             pool,
             keeper: keeper.map(|k| Rc::new(RefCell::new(k))),
+            elsewhere: None,
             offered: None,
             cleared: None,
             next_job: 1,
@@ -130,21 +135,26 @@ impl Runs {
     }
 
     /// The keeper of finished trials, if the host keeps them.
-    fn keeper(&self) -> Option<RefMut<'_, Keeper>> {
+    pub(super) fn keeper(&self) -> Option<RefMut<'_, Keeper>> {
         self.keeper.as_ref().map(|k| k.borrow_mut())
     }
 
     /// A flush of the kept trials waiting to be written, for the host to call when the page
-    /// is hidden or closed; none if nothing is kept.
-    pub fn flush_on_hide(&self) -> Option<Box<dyn FnMut()>> {
+    /// is hidden (`false`) or closed (`true`: the run's lease is let go as well, so that a
+    /// reload or another tab does not wait for it to lapse); none if nothing is kept.
+    pub fn flush_on_hide(&self) -> Option<Box<dyn FnMut(bool)>> {
         let keeper = Rc::downgrade(self.keeper.as_ref()?);
-        Some(Box::new(move || {
+        Some(Box::new(move |closing| {
             // Never while the lab itself holds the keeper (the page's events come between
             // frames, so it does not).
             if let Some(keeper) = keeper.upgrade()
                 && let Ok(mut keeper) = keeper.try_borrow_mut()
             {
-                keeper.flush();
+                if closing {
+                    keeper.release();
+                } else {
+                    keeper.flush();
+                }
             }
         }))
     }
@@ -187,33 +197,6 @@ impl Runs {
         self.pool.as_ref().map(|p| p.replaced())
     }
 
-    /// The trials kept from an earlier visit of `config`'s set-up that the lab can add: none
-    /// if the ensemble shown is of that set-up and has them all.
-    pub fn offer(&mut self, config: &sim::Config) -> Option<Kept> {
-        let key = match &self.offered {
-            Some((offered, key)) if offered == config => *key,
-            _ => {
-                let key = crate::keep::config_key(config);
-                self.offered = Some((config.clone(), key));
-                key
-            }
-        };
-        if self.cleared == Some(key) {
-            return None;
-        }
-        let keeper = self.keeper()?;
-        let kept = keeper.offer(key)?;
-        if let Some(run) = self.ensemble.as_ref().filter(|r| r.config_key() == key) {
-            let lacks = keeper
-                .stored(run.plan_key())
-                .is_none_or(|stored| stored.iter().any(|&k| !run.has(k)));
-            if !lacks {
-                return None;
-            }
-        }
-        Some(kept)
-    }
-
     /// What the keeper of trials has to tell the user, once.
     pub fn kept_notice(&mut self) -> Option<String> {
         self.keeper().and_then(|mut k| k.said())
@@ -226,51 +209,13 @@ impl Runs {
         }
     }
 
-    /// Adds the kept trials of `state`'s set-up to its ensemble, starting it if it is not
-    /// running, and runs only the trials missing.
-    pub fn resume(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
-        let key = crate::keep::config_key(&state.config);
-        let running = self
-            .ensemble
-            .as_ref()
-            .is_some_and(|r| r.config_key() == key && !r.finished());
-        if !running {
-            self.start(ctx, state, said, true);
-            return;
-        }
-        let (Some(run), Some(keeper)) = (&mut self.ensemble, &self.keeper) else {
-            return;
-        };
-        let mut keeper = keeper.borrow_mut();
-        let added = run.resume(keeper.read(run.plan()));
-        if let Some(why) = keeper.said() {
-            said.notice = Some(why);
-        }
-        // The pool is given the job again without the trials just added.
-        if added > 0
-            && run.job().is_some()
-            && let Some(pool) = &mut self.pool
-        {
-            pool.cancel();
-            run.run_on(pool.as_mut(), self.next_job);
-            self.next_job += 1;
-        }
-        ctx.request_repaint();
-    }
-
-    /// Drops the kept trials of `state`'s set-up and runs its ensemble from the start.
-    pub fn start_over(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages) {
-        if let Some(mut keeper) = self.keeper() {
-            keeper.discard(crate::keep::config_key(&state.config));
-        }
-        self.drop_ensemble();
-        self.start(ctx, state, said, false);
-    }
-
     /// Drops the ensemble and its results, the replay and the sweep, and stops the workers;
     /// returns whether there was an ensemble. Its finished trials stay kept.
     pub fn drop_ensemble(&mut self) -> bool {
-        self.flush_kept();
+        if let Some(mut keeper) = self.keeper() {
+            keeper.release();
+        }
+        self.elsewhere = None;
         if let Some(pool) = &mut self.pool {
             pool.cancel();
         }
@@ -298,7 +243,13 @@ impl Runs {
     }
 
     /// Starts the ensemble of `state`'s set-up, with the trials kept of it if `resume`.
-    fn start(&mut self, ctx: &egui::Context, state: &mut State, said: &mut Messages, resume: bool) {
+    pub(super) fn start(
+        &mut self,
+        ctx: &egui::Context,
+        state: &mut State,
+        said: &mut Messages,
+        resume: bool,
+    ) {
         let config = &state.config;
         if let Err(why) = config
             .validate()
@@ -309,6 +260,7 @@ impl Runs {
             return;
         }
         self.cleared = None;
+        self.elsewhere = None;
         if config.physics.posts.is_field() {
             self.start_field(state, said);
             ctx.request_repaint();
@@ -323,6 +275,14 @@ impl Runs {
             Ok(mut run) => {
                 self.serial += 1;
                 said.notice = None;
+                said.message = None;
+                state.camera.centre = [0.0, 0.2];
+                state.camera.scale = state.camera.scale.min(450.0);
+                if self.held_elsewhere(run.plan_key()) {
+                    self.ensemble = Some(run);
+                    ctx.request_repaint();
+                    return;
+                }
                 if let Some(mut keeper) = self.keeper() {
                     let kept = keeper.begin(run.plan(), run.config_key());
                     if resume {
@@ -343,13 +303,9 @@ impl Runs {
                     }
                 }
                 self.ensemble = Some(run);
-                said.message = None;
                 if let Some(why) = self.keeper().and_then(|mut k| k.said()) {
                     said.notice = Some(why);
                 }
-                // Show the box and what follows it.
-                state.camera.centre = [0.0, 0.2];
-                state.camera.scale = state.camera.scale.min(450.0);
             }
             Err(err) => said.message = Some(format!("Could not start the ensemble: {err}")),
         }
@@ -441,6 +397,7 @@ impl Runs {
     ) {
         if self.paused {
             self.step_paused();
+            self.hold_while_paused();
             return;
         }
         self.take_pending_replay();
@@ -453,6 +410,16 @@ impl Runs {
         }
         // The live robot plays on beside whatever else runs.
         self.advance_live(ctx, state, said);
+    }
+
+    /// While paused, an ensemble still running here keeps its lease, so that no other tab
+    /// takes it for stopped; if another tab took it over, this tab watches.
+    fn hold_while_paused(&mut self) {
+        let running_here =
+            self.elsewhere.is_none() && self.ensemble.as_ref().is_some_and(|r| !r.finished());
+        if running_here && self.keeper().is_some_and(|mut k| k.tick()) {
+            self.taken_over();
+        }
     }
 
     /// While paused: takes the one step asked for, of the replay or else the live run.
@@ -520,10 +487,18 @@ impl Runs {
     /// Takes the workers' finished trials (or steps trials here) and hands the new ones to
     /// the keeper, until the ensemble has finished.
     fn advance_ensemble(&mut self, ctx: &egui::Context, said: &mut Messages) {
+        if self.elsewhere.is_some() {
+            self.advance_watch(ctx);
+            return;
+        }
         let Some(run) = &mut self.ensemble else {
             return;
         };
         if run.finished() {
+            // Finished by trials added rather than run (a resume): let go of it too.
+            if let Some(keeper) = &self.keeper {
+                keeper.borrow_mut().release();
+            }
             return;
         }
         match (&mut self.pool, run.job()) {
@@ -536,6 +511,7 @@ impl Runs {
             _ => run.advance(),
         }
         let fresh = run.fresh();
+        let mut taken_over = false;
         if let Some(keeper) = &self.keeper {
             let mut keeper = keeper.borrow_mut();
             // A trial that stopped on an internal error is not kept: another visit runs it
@@ -550,13 +526,16 @@ impl Runs {
                 keeper.keep(summary, pixels);
             }
             if run.finished() {
-                keeper.flush();
+                keeper.release();
             } else {
-                keeper.tick();
+                taken_over = keeper.tick();
             }
             if let Some(why) = keeper.said() {
                 said.notice = Some(why);
             }
+        }
+        if taken_over {
+            self.taken_over();
         }
         ctx.request_repaint();
     }

@@ -1,6 +1,7 @@
 //! The status hook: after each frame the host is told `(key, value)` pairs (the page sets
 //! them as `data-` attributes on the canvas; see docs/links-and-hooks.md).
 
+use super::elsewhere;
 use super::layout::RunButton;
 use super::messages::Messages;
 use super::offer::Offered;
@@ -21,6 +22,15 @@ pub(super) struct Status {
     told: HashMap<String, String>,
     /// The finished ensemble's figures (its serial number with them), worked out once.
     finished: Option<(u64, Vec<(&'static str, String)>)>,
+}
+
+/// The notices over the arena this frame that offer a choice: kept trials
+/// (`super::offer`), and another tab's run (`super::elsewhere`).
+pub(super) struct Offers {
+    /// The offer of kept trials.
+    pub kept: Option<Offered>,
+    /// The notice of another tab's run.
+    pub elsewhere: Option<elsewhere::Shown>,
 }
 
 /// How the lab is laid out this frame (see `super::layout`), for the hook.
@@ -64,7 +74,7 @@ impl Status {
         windows: &Windows,
         config: &sim::Config,
         messages: &Messages,
-        offer: Option<&Offered>,
+        offers: &Offers,
         (seen, layout, camera): (Option<&Seen>, Layout, Camera),
     ) {
         let (Some(host), told, finished) = (&mut self.sink, &mut self.told, &mut self.finished)
@@ -95,7 +105,8 @@ impl Status {
                 .is_some_and(|r| r.shown && places.clear(r.rect.center()))
                 .to_string(),
         );
-        report_offer(&mut sink, &places, offer);
+        report_offer(&mut sink, &places, offers.kept.as_ref());
+        report_elsewhere(&mut sink, &places, offers.elsewhere.as_ref());
         report_posts_and_messages(&mut sink, config, messages);
     }
 }
@@ -421,6 +432,26 @@ fn report_contacts(sink: &mut impl FnMut(&str, &str), runs: &Runs, camera: Camer
         &seconds(live.and_then(crate::live::LiveRun::last_contact)),
     );
     sink("camera-scale", &format!("{:.1}", camera.scale));
+}
+
+/// Tells where the lab stands with another tab's run of its set-up (`asked`, `watching`,
+/// `stopped`, or nothing), and where the notice's buttons are.
+fn report_elsewhere(
+    sink: &mut impl FnMut(&str, &str),
+    places: &Places<'_>,
+    shown: Option<&elsewhere::Shown>,
+) {
+    sink("elsewhere", shown.map_or("", |s| s.state.name()));
+    sink(
+        "watch-at",
+        &shown
+            .and_then(|s| s.watch)
+            .map_or(String::new(), |r| places.at(r)),
+    );
+    sink(
+        "take-over-at",
+        &shown.map_or(String::new(), |s| places.at(s.take_over)),
+    );
 }
 
 /// Tells the offer of kept trials: "kept/total", and where its buttons are.

@@ -1,0 +1,30 @@
+//! The shelf keys of kept runs, and the hashes that name them.
+
+use sim::Plan;
+
+/// Every key of the lab's on the shelf starts with this.
+pub const PREFIX: &str = "snake-scatter/kept/v1/";
+/// The key of the index of kept runs.
+pub(super) const INDEX: &str = "snake-scatter/kept/v1/index";
+
+/// A 64-bit FNV-1a hash of `text`.
+pub(super) fn fnv(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |hash, b| {
+        (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The key of `plan`'s kept trials.
+pub fn plan_key(plan: &Plan) -> u64 {
+    fnv(&serde_json::to_string(plan).unwrap_or_default())
+}
+
+/// The key by which `config`'s kept trials are offered.
+pub fn config_key(config: &sim::Config) -> u64 {
+    fnv(&serde_json::to_string(config).unwrap_or_default())
+}
+
+/// The shelf key of batch `n` of the run of plan `plan`.
+pub(super) fn batch_key(plan: u64, n: u32) -> String {
+    format!("{PREFIX}{plan:016x}/{n}")
+}

@@ -1,0 +1,140 @@
+//! Which tab runs a plan: a lease on the shelf, so that two tabs of one set-up do not both run
+//! it and write its kept trials over each other.
+//!
+//! The tab running a plan writes its lease (`snake-scatter/running/v1/<plan>`: the tab's id
+//! and the wall-clock time, ms) when it starts and renews it every [`RENEW_EVERY_MS`] while it
+//! runs; it removes it when the run ends or is stopped. A lease not renewed for
+//! [`STALE_AFTER_MS`] is taken as gone: its tab was closed, or sent to the background, where
+//! its frames, and so its trials, stop. Tabs tell themselves apart by an id made once per
+//! tab from a counter on the shelf and the clock.
+
+use super::shelf::Shelf;
+
+/// Every lease's key starts with this (not with the kept trials' prefix, whose keys the
+/// keeper tidies).
+const PREFIX: &str = "snake-scatter/running/v1/";
+/// The counter each new tab's id is made from.
+const TABS: &str = "snake-scatter/running/v1/tabs";
+/// How often the running tab renews its lease, ms.
+pub const RENEW_EVERY_MS: u64 = 1_000;
+/// How long a lease lasts without being renewed, ms.
+pub const STALE_AFTER_MS: u64 = 5_000;
+
+/// The shelf key of plan key `plan`'s lease.
+fn key(plan: u64) -> String {
+    format!("{PREFIX}{plan:016x}")
+}
+
+/// A lease as written: which tab holds it, and when it was last renewed (ms since 1970).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Lease {
+    /// The holding tab's id.
+    pub tab: u64,
+    /// When the lease was written, ms since 1970.
+    pub at_ms: u64,
+}
+
+impl Lease {
+    fn text(self) -> String {
+        format!("{:016x} {}", self.tab, self.at_ms)
+    }
+
+    fn parse(text: &str) -> Option<Self> {
+        let (tab, at) = text.split_once(' ')?;
+        Some(Self {
+            tab: u64::from_str_radix(tab, 16).ok()?,
+            at_ms: at.parse().ok()?,
+        })
+    }
+
+    /// Whether it still holds at `now_ms`.
+    pub fn fresh(self, now_ms: u64) -> bool {
+        now_ms.saturating_sub(self.at_ms) < STALE_AFTER_MS
+    }
+}
+
+/// The lease on plan key `plan`, if one is written (and reads).
+pub fn read(shelf: &dyn Shelf, plan: u64) -> Option<Lease> {
+    shelf.get(&key(plan)).as_deref().and_then(Lease::parse)
+}
+
+/// Writes `lease` on plan key `plan`, or says why the shelf would not.
+pub fn write(shelf: &mut dyn Shelf, plan: u64, lease: Lease) -> Result<(), String> {
+    shelf.set(&key(plan), &lease.text())
+}
+
+/// Removes the lease on plan key `plan` if `tab` holds it.
+pub fn release(shelf: &mut dyn Shelf, plan: u64, tab: u64) {
+    if read(shelf, plan).is_some_and(|l| l.tab == tab) {
+        shelf.remove(&key(plan));
+    }
+}
+
+/// Removes every lease gone stale by `now_ms`, and any that does not read.
+pub fn tidy(shelf: &mut dyn Shelf, now_ms: u64) {
+    for k in shelf.keys() {
+        if k.starts_with(PREFIX) && k != TABS {
+            let live = shelf
+                .get(&k)
+                .as_deref()
+                .and_then(Lease::parse)
+                .is_some_and(|l| l.fresh(now_ms));
+            if !live {
+                shelf.remove(&k);
+            }
+        }
+    }
+}
+
+/// A new tab's id: the shelf's count of tabs, bumped, hashed with the clock (two tabs opened
+/// in the same millisecond get different counts; a tab that finds no shelf to count on, its
+/// clock alone).
+pub fn new_tab(shelf: &mut dyn Shelf, now_ns: u128) -> u64 {
+    let count = shelf
+        .get(TABS)
+        .and_then(|t| t.parse::<u64>().ok())
+        .unwrap_or(0)
+        .wrapping_add(1);
+    if let Err(why) = shelf.set(TABS, &count.to_string()) {
+        log::warn!("could not count this tab: {why}");
+    }
+    super::keys::fnv(&format!("{count}/{now_ns}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::shelf::MemoryShelf;
+    use super::*;
+
+    #[test]
+    fn a_lease_reads_back_and_goes_stale() {
+        let mut shelf = MemoryShelf::default();
+        let lease = Lease {
+            tab: u64::MAX - 3,
+            at_ms: 1_000_000,
+        };
+        write(&mut shelf, 7, lease).expect("room");
+        assert_eq!(read(&shelf, 7), Some(lease));
+        assert_eq!(read(&shelf, 8), None, "another plan has none");
+        assert!(lease.fresh(1_000_000 + STALE_AFTER_MS - 1));
+        assert!(!lease.fresh(1_000_000 + STALE_AFTER_MS));
+        release(&mut shelf, 7, 1);
+        assert_eq!(read(&shelf, 7), Some(lease), "only its own tab releases it");
+        release(&mut shelf, 7, lease.tab);
+        assert_eq!(read(&shelf, 7), None);
+    }
+
+    #[test]
+    fn stale_and_unreadable_leases_are_tidied() {
+        let mut shelf = MemoryShelf::default();
+        let now = 50_000;
+        write(&mut shelf, 1, Lease { tab: 1, at_ms: now }).expect("room");
+        write(&mut shelf, 2, Lease { tab: 2, at_ms: 1 }).expect("room");
+        shelf.set(&key(3), "soon").expect("room");
+        let tab = new_tab(&mut shelf, 5);
+        tidy(&mut shelf, now);
+        assert!(read(&shelf, 1).is_some());
+        assert!(shelf.get(&key(2)).is_none() && shelf.get(&key(3)).is_none());
+        assert_ne!(new_tab(&mut shelf, 5), tab, "the count tells tabs apart");
+    }
+}
