@@ -269,3 +269,45 @@ fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
         assert_eq!(status(seen, "kept"), "", "no offer over a whole ensemble");
     }
 }
+
+#[test]
+fn a_tab_closed_mid_run_lets_a_waiting_tab_take_the_rest_over() {
+    let config = config_of(12);
+    let shelf = MemoryShelf::default();
+    let (mut first, one) = lab_of(&shelf, config.clone());
+    click(&mut first, "Run ensemble");
+    click(&mut first, "Run without guessing");
+    step_until(&mut first, "trials finish", || count(&one, "trials") >= 3);
+    let (mut second, two) = lab_of(&shelf, config.clone());
+    click(&mut second, "Run ensemble");
+    click(&mut second, "Run without guessing");
+    assert_eq!(status(&two, "elsewhere"), "asked");
+    // The first tab closes: what it finished is written, and its lease let go at once.
+    let ran = count(&one, "trials");
+    drop(first);
+    let leases: Vec<String> = shelf
+        .keys()
+        .into_iter()
+        .filter(|k| k.starts_with("snake-scatter/running/v1/") && !k.ends_with("/tabs"))
+        .collect();
+    assert!(
+        leases.is_empty(),
+        "its lease is let go, not left to lapse: {leases:?}"
+    );
+    step_until(&mut second, "the waiting tab sees it stopped", || {
+        status(&two, "elsewhere") == "stopped"
+    });
+    second.get_by_label_contains("The other tab no longer runs this set-up");
+    click(&mut second, "Take over");
+    assert_eq!(status(&two, "elsewhere"), "");
+    assert!(
+        count(&two, "trials-resumed") >= ran,
+        "every trial the first tab finished was kept: {} of {ran}",
+        status(&two, "trials-resumed")
+    );
+    step_until(&mut second, "the rest runs", || {
+        !status(&two, "fingerprint").is_empty()
+    });
+    assert_eq!(status(&two, "fingerprint"), uninterrupted_of(config));
+    assert_eq!(status(&two, "notice"), "", "nothing to report");
+}

@@ -14,8 +14,8 @@ pub(super) enum Elsewhere {
     Asked,
     /// Another tab runs it, and its trials are shown here as they are kept.
     Watching,
-    /// The other tab stopped (closed, sent to the background, or the user stopped it) before
-    /// every trial was done.
+    /// No other tab holds the run now (it finished, was stopped or closed, or is in the
+    /// background), and this tab does not have every trial.
     Stopped,
 }
 
@@ -86,8 +86,8 @@ pub(super) fn show(ctx: &egui::Context, state: Elsewhere, commands: &mut Vec<Com
         ),
         Elsewhere::Stopped => (
             "The other tab no longer runs this set-up.",
-            "It was closed, stopped, or sent to the background before every trial was kept \
-             here. Take it over to run the missing trials here.",
+            "It finished, or was stopped, closed or sent to the background. Take it over to \
+             add what it kept and run here any trials still missing.",
         ),
     };
     egui::Area::new(egui::Id::unique("another-tabs-run"))
