@@ -1,7 +1,8 @@
 // Browser soak (not a test; prints figures): runs a long default single-post ensemble in the
 // built page and, every EVERY trials, prints the page's JS heap after a forced garbage
-// collection, the page's wasm memory, the largest worker's wasm memory and the bytes kept in
-// localStorage, with the growth per trial since the first report.
+// collection, the page's wasm memory, the largest worker's wasm memory, the bytes kept in
+// localStorage, the trials kept there and their bytes per trial, and the growth of heap and wasm
+// per trial since the first report.
 //   LAB_URL=http://127.0.0.1:PORT/ TRIALS=20000 EVERY=1000 node tests/e2e/soak.mjs
 import { chromium } from 'playwright-core';
 import { ARGS, url } from './harness.mjs';
@@ -22,21 +23,30 @@ try {
     await cdp.send('HeapProfiler.collectGarbage');
     const heap = await cdp.send('Runtime.getHeapUsage');
     const workers = await Promise.all(page.workers().map((w) => wasmBytes(w).catch(() => NaN)));
-    const stored = await page.evaluate(() => {
+    // Every key and value, as UTF-16 (two bytes a character), and the trials kept: a line
+    // each in the batches `snake-scatter/kept/v1/<plan>/<n>`.
+    const { stored, kept, keptBytes } = await page.evaluate(() => {
       let n = 0;
+      let lines = 0;
+      let batches = 0;
       for (let i = 0; i < localStorage.length; i++) {
         const k = localStorage.key(i);
-        n += k.length + (localStorage.getItem(k) ?? '').length;
+        const v = localStorage.getItem(k) ?? '';
+        n += k.length + v.length;
+        if (/^snake-scatter\/kept\/v1\/[0-9a-f]{16}\/\d+$/.test(k)) {
+          lines += v.split('\n').filter(Boolean).length;
+          batches += k.length + v.length;
+        }
       }
-      return 2 * n; // UTF-16 code units
+      return { stored: 2 * n, kept: lines, keptBytes: batches };
     });
-    return { heap: heap.usedSize, wasm: await wasmBytes(page), worker: Math.max(...workers), stored };
+    return { heap: heap.usedSize, wasm: await wasmBytes(page), worker: Math.max(...workers), stored, kept, keptBytes };
   };
   const mib = (b) => `${(b / 1048576).toFixed(1)} MiB`;
   const per = (now, then, n) => (n > 0 ? ((now - then) / n).toFixed(1) : '—');
   console.log(`${trials} default trials in headless Chromium, ${await read('workers')} workers`);
-  console.log('| trials | page JS heap | page wasm | largest worker wasm | localStorage | heap + wasm growth since the first report, bytes per trial |');
-  console.log('| --- | --- | --- | --- | --- | --- |');
+  console.log('| trials | page JS heap | page wasm | largest worker wasm | localStorage | trials kept | characters a kept trial | heap + wasm growth since the first report, bytes per trial |');
+  console.log('| --- | --- | --- | --- | --- | --- | --- | --- |');
   const began = Date.now();
   let first = null;
   for (let next = every; next <= trials; next += every) {
@@ -48,7 +58,8 @@ try {
     const m = await measure();
     first ??= { done, ...m };
     const growth = per(m.heap + m.wasm, first.heap + first.wasm, done - first.done);
-    console.log(`| ${done} | ${mib(m.heap)} | ${mib(m.wasm)} | ${mib(m.worker)} | ${mib(m.stored)} | ${growth} |`);
+    const perKept = m.kept > 0 ? (m.keptBytes / m.kept).toFixed(0) : '—';
+    console.log(`| ${done} | ${mib(m.heap)} | ${mib(m.wasm)} | ${mib(m.worker)} | ${mib(m.stored)} | ${m.kept} | ${perKept} | ${growth} |`);
   }
   await page.waitForSelector('#lab_canvas[data-fingerprint]', { timeout: 60_000 });
   const seconds = (Date.now() - began) / 1000;
