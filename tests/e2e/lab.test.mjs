@@ -411,9 +411,10 @@ test('a tab sent to the background, then closed, mid-run, loses no finished tria
   }
 });
 
-// The trials a tab ran itself: those it shows, less those it took from the store.
-const ranHere = async (page) =>
-  Number(await canvasData(page, 'trials')) - Number(await canvasData(page, 'trials-resumed'));
+// The trials a tab ran itself: those it shows, less those it took from the store (both read
+// at once, between two of its frames).
+const ranHere = (page) => page.$eval('#lab_canvas', (c) =>
+  Number(c.getAttribute('data-trials')) - Number(c.getAttribute('data-trials-resumed')));
 
 test('a second tab of a running set-up says so, watches, takes over, and the run ends once, on the fingerprint', async () => {
   const want = await uninterrupted();
@@ -439,7 +440,9 @@ test('a second tab of a running set-up says so, watches, takes over, and the run
     // Taken over, the first tab stops, says so and watches; the second runs the rest.
     [x, y] = await buttonAt(second, 'take-over-at');
     await second.mouse.click(x, y);
-    await untilData(first, 'elsewhere', "v === 'watching'", 15_000);
+    await untilData(second, 'elsewhere', "v === ''", 10_000);
+    // The first tab, drawing about a frame a second beside the second, hears of it next frame.
+    await untilData(first, 'elsewhere', "v === 'watching'", 30_000);
     assert.match(await canvasData(first, 'notice'), /took this run over/);
     assert.equal(await canvasData(first, 'workers'), '0', 'its workers stopped');
     const ranFirst = await ranHere(first);

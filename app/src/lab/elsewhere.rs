@@ -90,9 +90,7 @@ pub(super) fn show(ctx: &egui::Context, state: Elsewhere, commands: &mut Vec<Com
              add what it kept and run here any trials still missing.",
         ),
     };
-    egui::Area::new(egui::Id::unique("another-tabs-run"))
-        .anchor(egui::Align2::CENTER_TOP, egui::vec2(140.0, 12.0))
-        .order(egui::Order::Foreground)
+    crate::widgets::noted::notice_area(ctx, "another-tabs-run")
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style())
                 .show(ui, |ui| {

@@ -111,9 +111,7 @@ pub(super) fn show(
 ) -> Offered {
     let Kept { kept: n, total } = kept;
     let missing = total.saturating_sub(n);
-    egui::Area::new(egui::Id::unique("kept-trials-offer"))
-        .anchor(egui::Align2::CENTER_TOP, egui::vec2(140.0, 12.0))
-        .order(egui::Order::Foreground)
+    crate::widgets::noted::notice_area(ctx, "kept-trials-offer")
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style())
                 .show(ui, |ui| {

@@ -19,6 +19,16 @@ pub fn take<T: Clone + Send + Sync + 'static>(ctx: &egui::Context, name: &str) -
 /// The name the arena's rectangle is noted under, each frame, before the windows are shown.
 pub const ARENA: &str = "arena";
 
+/// A notice over the top of the arena, in the middle of it and clear of the phone's bar and
+/// the side panels, named `id`.
+pub fn notice_area(ctx: &egui::Context, id: &str) -> egui::Area {
+    egui::Area::new(egui::Id::unique(id))
+        .pivot(egui::Align2::CENTER_TOP)
+        .fixed_pos(window_area(ctx).center_top() + egui::vec2(0.0, 12.0))
+        .constrain(true)
+        .order(egui::Order::Foreground)
+}
+
 /// Where the windows open: over the arena, clear of the side panels (the controls, Learn),
 /// or the whole content area before the arena was first drawn.
 pub fn window_area(ctx: &egui::Context) -> egui::Rect {
