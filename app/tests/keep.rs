@@ -69,6 +69,12 @@ fn step_until(harness: &mut Lab, what: &str, done: impl Fn() -> bool) {
     panic!("{what}: not after {MAX_FRAMES} frames");
 }
 
+/// Presses *Run ensemble*, and runs without a guess.
+fn run_ensemble(harness: &mut Lab) {
+    click(harness, "Run ensemble");
+    click(harness, "Run without guessing");
+}
+
 fn click(harness: &mut Lab, label: &str) {
     harness.get_by_label(label).click();
     harness.run_steps(3);
@@ -93,8 +99,7 @@ fn uninterrupted_of(config: sim::Config) -> String {
 fn run_partly(shelf: &MemoryShelf, stop_at: u64) {
     let (mut harness, seen) = lab(shelf);
     assert_eq!(status(&seen, "kept"), "", "nothing kept yet");
-    click(&mut harness, "Run ensemble");
-    click(&mut harness, "Run without guessing");
+    run_ensemble(&mut harness);
     step_until(&mut harness, "trials finish", || {
         status(&seen, "trials").parse::<u64>().unwrap_or(0) >= stop_at
     });
@@ -175,8 +180,7 @@ fn a_damaged_shelf_is_a_notice_and_the_lab_runs() {
     );
     assert_eq!(status(&seen, "kept"), "");
     assert!(shelf.keys().is_empty(), "what did not read is gone");
-    click(&mut harness, "Run ensemble");
-    click(&mut harness, "Run without guessing");
+    run_ensemble(&mut harness);
     step_until(&mut harness, "trials finish", || {
         status(&seen, "trials").parse::<u64>().unwrap_or(0) >= 1
     });
@@ -204,15 +208,13 @@ fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
     let config = config_of(80);
     let shelf = MemoryShelf::default();
     let (mut first, one) = lab_of(&shelf, config.clone());
-    click(&mut first, "Run ensemble");
-    click(&mut first, "Run without guessing");
+    run_ensemble(&mut first);
     step_until(&mut first, "a trial finishes", || {
         count(&one, "trials") >= 1
     });
     // The second tab is asked to run it too: it runs nothing, and asks.
     let (mut second, two) = lab_of(&shelf, config.clone());
-    click(&mut second, "Run ensemble");
-    click(&mut second, "Run without guessing");
+    run_ensemble(&mut second);
     assert_eq!(status(&two, "elsewhere"), "asked");
     second.get_by_label_contains("Another tab of this browser is running this set-up");
     assert_eq!(
@@ -275,12 +277,10 @@ fn a_tab_closed_mid_run_lets_a_waiting_tab_take_the_rest_over() {
     let config = config_of(12);
     let shelf = MemoryShelf::default();
     let (mut first, one) = lab_of(&shelf, config.clone());
-    click(&mut first, "Run ensemble");
-    click(&mut first, "Run without guessing");
+    run_ensemble(&mut first);
     step_until(&mut first, "trials finish", || count(&one, "trials") >= 3);
     let (mut second, two) = lab_of(&shelf, config.clone());
-    click(&mut second, "Run ensemble");
-    click(&mut second, "Run without guessing");
+    run_ensemble(&mut second);
     assert_eq!(status(&two, "elsewhere"), "asked");
     // The first tab closes: what it finished is written, and its lease let go at once.
     let ran = count(&one, "trials");

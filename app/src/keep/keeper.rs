@@ -46,11 +46,16 @@ struct Active {
     leased_ms: Option<u64>,
 }
 
-/// The wall clock, ms since 1970.
-fn wall_ms() -> u64 {
+/// The wall clock: the time since 1970.
+fn since_1970() -> Duration {
     web_time::SystemTime::now()
         .duration_since(web_time::UNIX_EPOCH)
-        .map_or(0, |t| t.as_millis() as u64)
+        .unwrap_or_default()
+}
+
+/// The wall clock, ms since 1970.
+fn wall_ms() -> u64 {
+    since_1970().as_millis() as u64
 }
 
 /// Keeps finished trials on a shelf, within a bound, and reads them back.
@@ -162,31 +167,25 @@ impl Keeper {
 
     /// This tab's id, made on first use.
     fn tab(&mut self) -> u64 {
-        *self.tab.get_or_insert_with(|| {
-            let now_ns = web_time::SystemTime::now()
-                .duration_since(web_time::UNIX_EPOCH)
-                .map_or(0, |t| t.as_nanos());
-            lease::new_tab(self.shelf.as_mut(), now_ns)
-        })
+        *self
+            .tab
+            .get_or_insert_with(|| lease::new_tab(self.shelf.as_mut(), since_1970().as_nanos()))
     }
 
     /// The lease another tab holds on plan key `plan`, if one holds it now.
     pub fn holder(&mut self, plan: u64) -> Option<Lease> {
         let (tab, now) = (self.tab(), (self.wall)());
-        lease::read(self.shelf.as_ref(), plan).filter(|l| l.tab != tab && l.fresh(now))
+        lease::held_by_another(self.shelf.as_ref(), plan, tab, now)
     }
 
     /// Whether another tab runs a plan of config key `config` now (as far as the index read
     /// last says which plans it has).
     pub fn running_elsewhere(&mut self, config: u64) -> bool {
-        let plans: Vec<u64> = self
-            .index
-            .runs
-            .iter()
-            .filter(|r| r.config == config)
-            .map(|r| r.plan)
-            .collect();
-        plans.into_iter().any(|plan| self.holder(plan).is_some())
+        let (tab, now) = (self.tab(), (self.wall)());
+        self.index.runs.iter().any(|r| {
+            r.config == config
+                && lease::held_by_another(self.shelf.as_ref(), r.plan, tab, now).is_some()
+        })
     }
 
     /// Writes this tab's lease on the run being kept.

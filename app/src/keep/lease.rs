@@ -58,6 +58,11 @@ pub fn read(shelf: &dyn Shelf, plan: u64) -> Option<Lease> {
     shelf.get(&key(plan)).as_deref().and_then(Lease::parse)
 }
 
+/// The lease on plan key `plan` if a tab other than `tab` holds it at `now_ms`.
+pub fn held_by_another(shelf: &dyn Shelf, plan: u64, tab: u64, now_ms: u64) -> Option<Lease> {
+    read(shelf, plan).filter(|l| l.tab != tab && l.fresh(now_ms))
+}
+
 /// Writes `lease` on plan key `plan`, or says why the shelf would not.
 pub fn write(shelf: &mut dyn Shelf, plan: u64, lease: Lease) -> Result<(), String> {
     shelf.set(&key(plan), &lease.text())

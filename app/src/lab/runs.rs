@@ -91,6 +91,27 @@ pub(super) fn fallback_notice(why: &str) -> String {
     )
 }
 
+/// Hands `run` to `pool` as job `next_job` (then counted), in place of any earlier job, if
+/// there is a working pool; a failed pool leaves it to the page's thread, and says so.
+pub(super) fn hand_to_pool(
+    pool: &mut Option<Box<dyn TrialPool>>,
+    next_job: &mut u64,
+    run: &mut LiveEnsemble,
+    said: &mut Messages,
+) {
+    let Some(pool) = pool else {
+        return;
+    };
+    match pool.failure() {
+        None => {
+            pool.cancel();
+            run.run_on(pool.as_mut(), *next_job);
+            *next_job += 1;
+        }
+        Some(why) => said.notice = Some(fallback_notice(&why)),
+    }
+}
+
 /// Passes on what `pool` has to tell the user; if it has failed, cancels what it still holds
 /// and says so, and returns true: the caller then runs the rest on the page's thread.
 fn heed(pool: &mut dyn TrialPool, said: &mut Messages) -> bool {
@@ -289,19 +310,10 @@ impl Runs {
                         run.resume(kept);
                     }
                 }
-                if let Some(pool) = &mut self.pool {
-                    match pool.failure() {
-                        None => {
-                            if let Some(old) = self.ensemble.as_ref().and_then(LiveEnsemble::job) {
-                                log::debug!("job {old} replaced");
-                            }
-                            pool.cancel();
-                            run.run_on(pool.as_mut(), self.next_job);
-                            self.next_job += 1;
-                        }
-                        Some(why) => said.notice = Some(fallback_notice(&why)),
-                    }
+                if let Some(old) = self.ensemble.as_ref().and_then(LiveEnsemble::job) {
+                    log::debug!("job {old} replaced");
                 }
+                hand_to_pool(&mut self.pool, &mut self.next_job, &mut run, said);
                 self.ensemble = Some(run);
                 if let Some(why) = self.keeper().and_then(|mut k| k.said()) {
                     said.notice = Some(why);

@@ -4,7 +4,7 @@
 
 use super::elsewhere::Watch;
 use super::messages::Messages;
-use super::runs::{Runs, fallback_notice};
+use super::runs::{Runs, hand_to_pool};
 use web_time::{Duration, Instant};
 
 /// How often a watching tab reads what the running tab has kept.
@@ -56,20 +56,8 @@ impl Runs {
                 said.notice = Some(why);
             }
         }
-        match &mut self.pool {
-            Some(pool) => match pool.failure() {
-                None => {
-                    pool.cancel();
-                    run.run_on(pool.as_mut(), self.next_job);
-                    self.next_job += 1;
-                }
-                Some(why) => {
-                    run.fall_back();
-                    said.notice = Some(fallback_notice(&why));
-                }
-            },
-            None => run.fall_back(),
-        }
+        // Held or taken over, it has no job: without a working pool it runs on this thread.
+        hand_to_pool(&mut self.pool, &mut self.next_job, run, said);
         ctx.request_repaint();
     }
 
