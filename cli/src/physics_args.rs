@@ -83,11 +83,11 @@ pub struct PhysicsArgs {
     /// Let segments that are not neighbours pass through each other (compliant engine).
     #[arg(long)]
     pub no_self_contact: bool,
-    /// Longest a trial may run, s.
-    #[arg(long, default_value_t = 120.0, allow_negative_numbers = true)]
-    pub time_cap: f64,
-    /// Read the physics from this JSON configuration (the format the app exports); the
-    /// options above are then ignored.
+    /// Longest a trial may run, s [default: 120, or --config's].
+    #[arg(long, allow_negative_numbers = true)]
+    pub time_cap: Option<f64>,
+    /// Read the physics and the time cap from this JSON configuration (the format the app
+    /// exports); the options above are then ignored, but for --time-cap.
     #[arg(long)]
     pub config: Option<PathBuf>,
 }
@@ -133,7 +133,7 @@ fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> 
             args.torque_limit.map_or(String::new(), |l| l.to_string()),
         ),
         ("post ", "--radius", format!("{} cm", args.radius)),
-        ("time_cap", "--time-cap", format!("{}", args.time_cap)),
+        ("time_cap", "--time-cap", format!("{}", run.time_cap)),
         ("trials", "--trials", format!("{}", run.trials)),
     ];
     fields
@@ -143,14 +143,32 @@ fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> 
 }
 
 impl PhysicsArgs {
+    /// The configuration `--config` names, read and checked, if it names one.
+    fn file(&self) -> Result<Option<Config>> {
+        let Some(path) = &self.config else {
+            return Ok(None);
+        };
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        Ok(Some(
+            Config::from_json(&text).with_context(|| format!("reading {}", path.display()))?,
+        ))
+    }
+
+    /// The time cap, s: `--time-cap`, or else `--config`'s, or else 120 s.
+    fn time_cap(&self) -> Result<f64> {
+        Ok(match self.time_cap {
+            Some(cap) => cap,
+            None => self
+                .file()?
+                .map_or(Config::default().time_cap, |c| c.time_cap),
+        })
+    }
+
     /// The physics: read from `--config`, or built from the options (not yet checked).
     pub fn physics(&self) -> Result<PhysicsConfig> {
-        if let Some(path) = &self.config {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            return Ok(Config::from_json(&text)
-                .with_context(|| format!("reading {}", path.display()))?
-                .physics);
+        if let Some(file) = self.file()? {
+            return Ok(file.physics);
         }
         let radius = self.radius / 100.0;
         let mut config = PhysicsConfig {
@@ -214,7 +232,7 @@ impl PhysicsArgs {
     pub fn config(&self, run: Config) -> Result<Config> {
         let config = Config {
             physics: self.physics()?,
-            time_cap: self.time_cap,
+            time_cap: self.time_cap()?,
             ..run
         };
         check(&config).map_err(|err| match option_of(self, &config, &err.to_string()) {

@@ -147,6 +147,31 @@ fn a_trial_writes_its_record_as_json() {
     assert!(json["record"]["outcome"]["Ok"]["theta"].is_number());
 }
 
+#[test]
+fn a_configuration_files_time_cap_counts_unless_the_option_is_given() {
+    let dir = std::env::temp_dir().join(format!("scatter-time-cap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let file = dir.join("config.json");
+    std::fs::write(&file, r#"{"time_cap": 2}"#).expect("written");
+    let file = file.to_string_lossy().into_owned();
+    let outcome = |extra: &[&str]| {
+        let mut args = vec!["trial", "--place", "2,-30", "--config", file.as_str()];
+        args.extend_from_slice(extra);
+        let out = scatter(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        json["record"]["outcome"].clone()
+    };
+    // The file's 2 s cut the trial short; the option's 120 s let it finish.
+    assert_eq!(outcome(&[])["Err"], "TimedOut");
+    assert!(outcome(&["--time-cap", "120"])["Ok"]["theta"].is_number());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Runs `common` three times into `dir`: as shard 0/2 (`a`), shard 1/2 (`b`), and whole.
 fn run_shards(common: &[&str], dir: &std::path::Path) {
     for (shard, out) in [(Some("0/2"), "a"), (Some("1/2"), "b"), (None, "whole")] {
