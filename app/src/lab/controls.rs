@@ -286,8 +286,15 @@ fn plan_controls(ui: &mut egui::Ui, config: &sim::Config, commands: &mut Vec<Com
     let (mut trials, mut seed) = (config.trials, config.seed);
     let mut grid = config.placement == Placement::Grid;
     let mut placement = config.placement;
+    // Up to a long run's 100,000 (or the set-up's own, if a link asked for more), on a log
+    // scale so that the classroom's hundreds stay easy to pick.
+    let most = config.trials.max(100_000);
     let mut changed = ui
-        .add(egui::Slider::new(&mut trials, 10..=1000).text("trials"))
+        .add(
+            egui::Slider::new(&mut trials, 10..=most)
+                .logarithmic(true)
+                .text("trials"),
+        )
         .on_hover_text("How many collisions to run. More trials, smoother maps.")
         .changed();
     ui.horizontal(|ui| {
