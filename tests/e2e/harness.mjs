@@ -83,3 +83,40 @@ export const untilData = (page, key, test, timeout) =>
     [key, test],
     { timeout, polling: 250 },
   );
+
+/// Run in the page (`page.evaluate(storedTrials)`): the trials the lab has written to its
+/// store, and their characters. Batches `snake-scatter/kept/v1/<plan>/<n>` of one line a trial
+/// live in IndexedDB (database `snake-scatter`, store `kept`), and in localStorage until
+/// IndexedDB has them; localStorage is read first, at once, so a batch that moves across while
+/// IndexedDB is read is still counted.
+export async function storedTrials() {
+  const batch = /^snake-scatter\/kept\/v1\/[0-9a-f]{16}\/\d+$/;
+  const batches = new Map();
+  for (const k of Object.keys(localStorage).filter((k) => batch.test(k))) {
+    batches.set(k, localStorage.getItem(k) ?? '');
+  }
+  // Opened only if it is there (opening would make it, without the lab's store).
+  const there = (await indexedDB.databases()).some((d) => d.name === 'snake-scatter');
+  const db = there && await new Promise((resolve, reject) => {
+    const open = indexedDB.open('snake-scatter');
+    open.onsuccess = () => resolve(open.result);
+    open.onerror = () => reject(open.error);
+  });
+  if (db && db.objectStoreNames.contains('kept')) {
+    const store = db.transaction('kept').objectStore('kept');
+    const all = (req) => new Promise((resolve, reject) => {
+      req.onsuccess = () => resolve(req.result);
+      req.onerror = () => reject(req.error);
+    });
+    const [keys, values] = await Promise.all([all(store.getAllKeys()), all(store.getAll())]);
+    keys.forEach((k, i) => { if (batch.test(k) && !batches.has(k)) batches.set(k, values[i]); });
+  }
+  if (db) db.close();
+  let trials = 0;
+  let chars = 0;
+  for (const [k, v] of batches) {
+    trials += v.split('\n').filter(Boolean).length;
+    chars += k.length + v.length;
+  }
+  return { trials, chars, staged: Object.keys(localStorage).filter((k) => batch.test(k)).length };
+}

@@ -5,7 +5,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 import { readFileSync } from 'node:fs';
-import { url, shots, ARGS, openLab, openTab, canvasData, untilData, pointOf } from './harness.mjs';
+import {
+  url, shots, ARGS, openLab, openTab, canvasData, untilData, pointOf, storedTrials,
+} from './harness.mjs';
 
 test('the lab starts, simulates and shows no error', async () => {
   const { browser, page, problems, warnings, firstFrameMs } = await openLab();
@@ -371,25 +373,21 @@ test('a run reloaded half-way offers its kept trials, and resuming ends on the u
   }
 });
 
-// The trials the page has written to its store, counted from localStorage: one line each,
-// in batches under `snake-scatter/kept/v1/<plan>/<n>`.
-const STORED_TRIALS = () => Object.keys(localStorage)
-  .filter((k) => /^snake-scatter\/kept\/v1\/[0-9a-f]{16}\/\d+$/.test(k))
-  .reduce((n, k) => n + localStorage.getItem(k).split('\n').filter(Boolean).length, 0);
-
 test('a tab sent to the background, then closed, mid-run, loses no finished trial', async () => {
   const { browser, page, problems } = await openLab(`?config=${KEPT_CONFIG}&run`);
   try {
     await untilData(page, 'trials', 'Number(v) >= 30', 180_000);
     // Hidden: everything finished is written at once, before another frame.
-    const hidden = await page.evaluate((count) => {
+    // (The store is counted from the localStorage it stages batches in, read at once, and
+    // the IndexedDB they move to.)
+    const hidden = await page.evaluate(async (count) => {
       const done = Number(document.querySelector('#lab_canvas').getAttribute('data-trials'));
       Object.defineProperty(document, 'visibilityState', { value: 'hidden', configurable: true });
       document.dispatchEvent(new Event('visibilitychange'));
       const stored = new Function(`return (${count})()`)();
       delete document.visibilityState;
-      return { done, stored };
-    }, STORED_TRIALS.toString());
+      return { done, stored: (await stored).trials };
+    }, storedTrials.toString());
     console.log(`hidden after ${hidden.done} trials: ${hidden.stored} stored at once`);
     assert.ok(hidden.stored >= hidden.done, `hidden, ${hidden.stored} of ${hidden.done} finished trials are stored`);
     // Closed (navigated away): the same, and a reopened tab offers every one of them.

@@ -1,11 +1,11 @@
 // Browser soak (not a test; prints figures): runs a long default single-post ensemble in the
 // built page and, every EVERY trials, prints the page's JS heap after a forced garbage
-// collection, the page's wasm memory, the largest worker's wasm memory, the bytes kept in
-// localStorage, the trials kept there and their bytes per trial, and the growth of heap and wasm
-// per trial since the first report.
+// collection, the page's wasm memory, the largest worker's wasm memory, the bytes in
+// localStorage, the trials kept (IndexedDB) and their characters per trial, and the growth of
+// heap and wasm per trial since the first report.
 //   LAB_URL=http://127.0.0.1:PORT/ TRIALS=20000 EVERY=1000 node tests/e2e/soak.mjs
 import { chromium } from 'playwright-core';
-import { ARGS, url } from './harness.mjs';
+import { ARGS, url, storedTrials } from './harness.mjs';
 
 const trials = Number(process.env.TRIALS ?? 20000);
 const every = Number(process.env.EVERY ?? 1000);
@@ -23,23 +23,11 @@ try {
     await cdp.send('HeapProfiler.collectGarbage');
     const heap = await cdp.send('Runtime.getHeapUsage');
     const workers = await Promise.all(page.workers().map((w) => wasmBytes(w).catch(() => NaN)));
-    // Every key and value, as UTF-16 (two bytes a character), and the trials kept: a line
-    // each in the batches `snake-scatter/kept/v1/<plan>/<n>`.
-    const { stored, kept, keptBytes } = await page.evaluate(() => {
-      let n = 0;
-      let lines = 0;
-      let batches = 0;
-      for (let i = 0; i < localStorage.length; i++) {
-        const k = localStorage.key(i);
-        const v = localStorage.getItem(k) ?? '';
-        n += k.length + v.length;
-        if (/^snake-scatter\/kept\/v1\/[0-9a-f]{16}\/\d+$/.test(k)) {
-          lines += v.split('\n').filter(Boolean).length;
-          batches += k.length + v.length;
-        }
-      }
-      return { stored: 2 * n, kept: lines, keptBytes: batches };
-    });
+    // localStorage (the index, the leases, batches on their way), every key and value as
+    // UTF-16 (two bytes a character); and the trials kept, in IndexedDB and localStorage.
+    const stored = await page.evaluate(() => 2 * Object.keys(localStorage)
+      .reduce((n, k) => n + k.length + (localStorage.getItem(k) ?? '').length, 0));
+    const { trials: kept, chars: keptBytes } = await page.evaluate(storedTrials);
     return { heap: heap.usedSize, wasm: await wasmBytes(page), worker: Math.max(...workers), stored, kept, keptBytes };
   };
   const mib = (b) => `${(b / 1048576).toFixed(1)} MiB`;

@@ -1,17 +1,47 @@
-//! The page's [`Shelf`]: the browser's `localStorage`, where the lab keeps finished trials
-//! between visits (see `app::keep`). It is synchronous and small (some 5 MB a site), which the
-//! lab's compact records and its 4 MB bound fit; a write it refuses (its quota, private
-//! browsing) is an error the lab reports, never a panic.
+//! The page's [`Shelf`] (see `app::keep`): the batches of kept trials in IndexedDB, whose
+//! bound is the browser's quota for the site, and everything else (the index of kept runs,
+//! the runs' leases) in `localStorage`, which tabs read and write at once.
+//!
+//! **A copy in memory.** The shelf is synchronous and IndexedDB is not, so the page reads the
+//! whole store before the lab starts and keeps a copy of it, which every read answers from.
+//! A write changes the copy at once and lands in IndexedDB a moment later.
+//!
+//! **Staged in `localStorage`.** Each batch is written to `localStorage` too, at once, and
+//! taken out again when IndexedDB has it: a tab closed before its write landed leaves the
+//! batch there, and the next page to open moves it across. That is also how the batches an
+//! earlier version of the lab kept in `localStorage` come across, once.
+//!
+//! **Tabs.** What a tab writes or deletes it also tells the page's other tabs on a
+//! `BroadcastChannel`, so that each tab's copy stays the store's (a tab watching another's
+//! run sees its batches as they are written). A page opening hears the channel before it
+//! reads the store, and applies what it heard after.
+//!
+//! **Room.** The bound the lab keeps to is half the room the browser says the site has
+//! (`navigator.storage.estimate()`), within [`MOST`]; the page asks the browser to keep its
+//! storage (`navigator.storage.persist()`) when it first writes a batch. A write IndexedDB
+//! refuses (the quota) is said on the next write, which the lab then makes room for. Without
+//! IndexedDB the batches stay in `localStorage`, within the lab's 4 MB bound, as before.
 
-use app::keep::Shelf;
+use crate::idb::{Database, said};
+use app::keep::{BOUND, Shelf, is_batch_key};
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::rc::Rc;
 use wasm_bindgen::JsCast as _;
+use wasm_bindgen::closure::Closure;
+use wasm_bindgen_futures::{JsFuture, spawn_local};
+
+/// The most characters of kept trials the page keeps, whatever the quota: the copy in memory
+/// holds them all (some 150,000 default trials).
+pub const MOST: usize = 200_000_000;
+/// The channel tabs tell each other their writes on.
+const CHANNEL: &str = "snake-scatter/kept/v1";
 
 /// The browser's `localStorage`.
-pub struct LocalShelf(web_sys::Storage);
+struct Local(web_sys::Storage);
 
-impl LocalShelf {
-    /// The page's `localStorage`, or why there is none.
-    pub fn open() -> Result<Self, String> {
+impl Local {
+    fn open() -> Result<Self, String> {
         let window = web_sys::window().ok_or("the page has no window")?;
         match window.local_storage() {
             Ok(Some(storage)) => Ok(Self(storage)),
@@ -19,26 +49,16 @@ impl LocalShelf {
             Err(e) => Err(format!("local storage is off: {}", said(&e))),
         }
     }
-}
 
-/// What a JavaScript error says.
-fn said(e: &wasm_bindgen::JsValue) -> String {
-    e.dyn_ref::<js_sys::Error>()
-        .map(|e| String::from(e.message()))
-        .or_else(|| e.as_string())
-        .unwrap_or_else(|| format!("{e:?}"))
-}
-
-impl Shelf for LocalShelf {
     fn get(&self, key: &str) -> Option<String> {
         self.0.get_item(key).ok().flatten()
     }
 
-    fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+    fn set(&self, key: &str, value: &str) -> Result<(), String> {
         self.0.set_item(key, value).map_err(|e| said(&e))
     }
 
-    fn remove(&mut self, key: &str) {
+    fn remove(&self, key: &str) {
         let _ = self.0.remove_item(key);
     }
 
@@ -47,5 +67,268 @@ impl Shelf for LocalShelf {
         (0..n)
             .filter_map(|i| self.0.key(i).ok().flatten())
             .collect()
+    }
+}
+
+/// The batches as this tab knows them, and what went wrong with a write since last asked.
+#[derive(Default)]
+struct Copy {
+    batches: BTreeMap<String, String>,
+    failed: Option<String>,
+}
+
+/// IndexedDB, this tab's copy of it, and the channel to the other tabs.
+struct Kept {
+    db: Rc<Database>,
+    copy: Rc<RefCell<Copy>>,
+    channel: Option<web_sys::BroadcastChannel>,
+    bound: usize,
+    asked_to_persist: bool,
+}
+
+/// The page's shelf.
+pub struct PageShelf {
+    local: Rc<Local>,
+    /// None without IndexedDB: the batches stay in `localStorage`.
+    kept: Option<Kept>,
+}
+
+impl PageShelf {
+    /// Opens the page's storage and reads its kept trials, or says why nothing can be kept.
+    pub async fn open() -> Result<Self, String> {
+        let local = Rc::new(Local::open()?);
+        let kept = match Kept::open(&local).await {
+            Ok(kept) => Some(kept),
+            Err(why) => {
+                log::warn!("finished trials are kept in local storage only (4 MB): {why}");
+                None
+            }
+        };
+        Ok(Self { local, kept })
+    }
+}
+
+/// A message on the channel: `[key]` deletes, `[key, value]` writes.
+fn message(key: &str, value: Option<&str>) -> js_sys::Array {
+    let message = js_sys::Array::of1(&key.into());
+    if let Some(value) = value {
+        message.push(&value.into());
+    }
+    message
+}
+
+/// Applies a channel message to `copy`.
+fn apply(copy: &mut Copy, data: &wasm_bindgen::JsValue) {
+    let Some(data) = data.dyn_ref::<js_sys::Array>() else {
+        return;
+    };
+    let (Some(key), value) = (data.get(0).as_string(), data.get(1).as_string()) else {
+        return;
+    };
+    if !is_batch_key(&key) {
+        return;
+    }
+    match value {
+        Some(value) => copy.batches.insert(key, value),
+        None => copy.batches.remove(&key),
+    };
+}
+
+impl Kept {
+    async fn open(local: &Rc<Local>) -> Result<Self, String> {
+        let db = Rc::new(Database::open().await?);
+        let copy = Rc::new(RefCell::new(Copy::default()));
+        // Heard while the store is read, applied after it.
+        let heard = Rc::new(RefCell::new(Some(Vec::new())));
+        let channel = web_sys::BroadcastChannel::new(CHANNEL)
+            .map_err(|e| {
+                log::warn!(
+                    "tabs cannot tell each other their kept trials: {}",
+                    said(&e)
+                )
+            })
+            .ok();
+        if let Some(channel) = &channel {
+            let (copy, heard) = (Rc::clone(&copy), Rc::clone(&heard));
+            let listen = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
+                move |event: web_sys::MessageEvent| match heard.borrow_mut().as_mut() {
+                    Some(heard) => heard.push(event.data()),
+                    None => apply(&mut copy.borrow_mut(), &event.data()),
+                },
+            );
+            channel.set_onmessage(Some(listen.as_ref().unchecked_ref()));
+            listen.forget();
+        }
+        let read = db.read_all().await?;
+        {
+            let mut copy = copy.borrow_mut();
+            copy.batches = read.into_iter().filter(|(k, _)| is_batch_key(k)).collect();
+            for data in heard.borrow_mut().take().unwrap_or_default() {
+                apply(&mut copy, &data);
+            }
+        }
+        let size: usize = copy
+            .borrow()
+            .batches
+            .iter()
+            .map(|(k, v)| k.len() + v.len())
+            .sum();
+        let bound = bound(size).await;
+        let mut kept = Self {
+            db,
+            copy,
+            channel,
+            bound,
+            asked_to_persist: false,
+        };
+        kept.move_staged(local);
+        Ok(kept)
+    }
+
+    /// Moves the batches `localStorage` holds (staged by a tab that closed before they
+    /// landed, or kept by an earlier version of the lab) into IndexedDB.
+    fn move_staged(&mut self, local: &Rc<Local>) {
+        for key in local.keys().into_iter().filter(|k| is_batch_key(k)) {
+            if let Some(value) = local.get(&key) {
+                self.write(local, &key, value);
+            }
+        }
+    }
+
+    /// Writes `value` under `key`: into the copy and to the other tabs at once, into
+    /// IndexedDB soon, and out of `localStorage` (where it is staged) once it is there.
+    fn write(&mut self, local: &Rc<Local>, key: &str, value: String) {
+        if let Some(channel) = &self.channel {
+            let _ = channel.post_message(&message(key, Some(&value)));
+        }
+        self.copy
+            .borrow_mut()
+            .batches
+            .insert(key.into(), value.clone());
+        let (db, copy, local, key) = (
+            Rc::clone(&self.db),
+            Rc::clone(&self.copy),
+            Rc::clone(local),
+            key.to_string(),
+        );
+        spawn_local(async move {
+            match db.put(&key, &value).await {
+                // Unless this key was written again since (staged anew).
+                Ok(()) if local.get(&key).as_deref() == Some(value.as_str()) => local.remove(&key),
+                Ok(()) => {}
+                Err(why) => copy.borrow_mut().failed = Some(why),
+            }
+        });
+    }
+
+    /// Asks the browser, once, to keep the site's storage rather than clear it under
+    /// pressure.
+    fn persist(&mut self) {
+        if std::mem::replace(&mut self.asked_to_persist, true) {
+            return;
+        }
+        let Some(storage) = web_sys::window().map(|w| w.navigator().storage()) else {
+            return;
+        };
+        spawn_local(async move {
+            match storage.persist().map(JsFuture::from) {
+                Ok(asked) => match asked.await {
+                    Ok(granted) if granted.as_bool() == Some(true) => {
+                        log::info!("the browser keeps this site's storage");
+                    }
+                    _ => log::info!(
+                        "the browser may clear this site's storage when it runs short of space"
+                    ),
+                },
+                Err(e) => log::info!("could not ask to keep storage: {}", said(&e)),
+            }
+        });
+    }
+}
+
+/// Half the room the browser says the site has, plus what the lab keeps already (in
+/// characters, each at most two bytes), within [`BOUND`] and [`MOST`].
+async fn bound(kept: usize) -> usize {
+    let estimate = async {
+        let storage = web_sys::window()?.navigator().storage();
+        let estimate = JsFuture::from(storage.estimate().ok()?).await.ok()?;
+        let estimate: web_sys::StorageEstimate = estimate.unchecked_into();
+        Some((estimate.get_quota()?, estimate.get_usage().unwrap_or(0.0)))
+    };
+    match estimate.await {
+        Some((quota, usage)) => {
+            let room = ((quota - usage).max(0.0) / 4.0) as usize;
+            (kept + room).clamp(BOUND, MOST)
+        }
+        None => {
+            log::warn!("the browser does not say how much it keeps: the lab keeps 4 MB");
+            BOUND
+        }
+    }
+}
+
+impl Shelf for PageShelf {
+    fn get(&self, key: &str) -> Option<String> {
+        match &self.kept {
+            Some(kept) if is_batch_key(key) => kept
+                .copy
+                .borrow()
+                .batches
+                .get(key)
+                .cloned()
+                .or_else(|| self.local.get(key)),
+            _ => self.local.get(key),
+        }
+    }
+
+    fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let Some(kept) = self.kept.as_mut().filter(|_| is_batch_key(key)) else {
+            return self.local.set(key, value);
+        };
+        if let Some(why) = kept.copy.borrow_mut().failed.take() {
+            return Err(format!("the browser's storage refused a write: {why}"));
+        }
+        kept.persist();
+        // Staged, if there is room; IndexedDB has it a moment later either way.
+        let _ = self.local.set(key, value);
+        kept.write(&self.local, key, value.into());
+        Ok(())
+    }
+
+    fn remove(&mut self, key: &str) {
+        self.local.remove(key);
+        let Some(kept) = self.kept.as_mut().filter(|_| is_batch_key(key)) else {
+            return;
+        };
+        kept.copy.borrow_mut().batches.remove(key);
+        if let Some(channel) = &kept.channel {
+            let _ = channel.post_message(&message(key, None));
+        }
+        let (db, key) = (Rc::clone(&kept.db), key.to_string());
+        spawn_local(async move {
+            if let Err(why) = db.delete(&key).await {
+                log::warn!("could not delete kept trials {key}: {why}");
+            }
+        });
+    }
+
+    fn keys(&self) -> Vec<String> {
+        let mut keys = self.local.keys();
+        if let Some(kept) = &self.kept {
+            let staged: std::collections::BTreeSet<String> = keys.iter().cloned().collect();
+            keys.extend(
+                kept.copy
+                    .borrow()
+                    .batches
+                    .keys()
+                    .filter(|k| !staged.contains(*k))
+                    .cloned(),
+            );
+        }
+        keys
+    }
+
+    fn bound(&self) -> Option<usize> {
+        self.kept.as_ref().map(|k| k.bound)
     }
 }

@@ -115,8 +115,8 @@ fn without_multisampling(canvas: &web_sys::HtmlCanvasElement) {
 }
 
 /// What the page gives the lab: its link, its file and download hooks, its shelf for
-/// finished trials and its pool of workers.
-fn startup() -> app::Startup {
+/// finished trials (opened already, or why not) and its pool of workers.
+fn startup(shelf: Result<crate::shelf::PageShelf, String>) -> app::Startup {
     let query = web_sys::window()
         .and_then(|w| w.location().search().ok())
         .unwrap_or_default();
@@ -136,8 +136,8 @@ fn startup() -> app::Startup {
         let l = w.location();
         Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))
     });
-    // Finished trials are kept in localStorage, so a reload can resume.
-    match crate::shelf::LocalShelf::open() {
+    // Finished trials are kept in the browser's storage, so a reload can resume.
+    match shelf {
         Ok(shelf) => startup.shelf = Some(Box::new(shelf)),
         Err(why) => log::warn!("finished trials are not kept: {why}"),
     }
@@ -183,15 +183,17 @@ pub fn start() {
             return;
         };
         without_multisampling(&canvas);
+        // The kept trials are read before the lab starts, which asks for them at once.
+        let shelf = crate::shelf::PageShelf::open().await;
         let result = eframe::WebRunner::new()
             .start(
                 canvas,
                 web_options(),
-                Box::new(|cc| {
+                Box::new(move |cc| {
                     Ok(Box::new(app::LabApp::new(
                         cc,
                         Some(Box::new(set_status)),
-                        startup(),
+                        startup(shelf),
                     )))
                 }),
             )

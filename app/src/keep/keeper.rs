@@ -11,8 +11,9 @@ use sim::experiment::ensemble::Summary;
 use std::collections::BTreeSet;
 use web_time::{Duration, Instant};
 
-/// The most characters of kept trials on the shelf: 4 MB, under the 5 MB of `localStorage`
-/// every browser gives a page, with room left for the lab's remembered state.
+/// The most characters of kept trials on a shelf that gives no bound of its own: 4 MB, under
+/// the 5 MB of `localStorage` every browser gives a page, with room left for the lab's
+/// remembered state.
 pub const BOUND: usize = 4_000_000;
 /// A batch is written once it holds this many trials...
 pub const BATCH: usize = 16;
@@ -75,9 +76,10 @@ pub struct Keeper {
 }
 
 impl Keeper {
-    /// Keeps trials on `shelf`, within [`BOUND`].
+    /// Keeps trials on `shelf`, within the bound it gives, or else [`BOUND`].
     pub fn new(shelf: Box<dyn Shelf>) -> Self {
-        Self::with_bound(shelf, BOUND)
+        let bound = shelf.bound().unwrap_or(BOUND);
+        Self::with_bound(shelf, bound)
     }
 
     /// Keeps trials on `shelf`, within `bound` characters; reads what it kept before, and
@@ -219,6 +221,11 @@ impl Keeper {
             return None;
         }
         Some(std::mem::take(&mut self.said).join(" "))
+    }
+
+    /// The most characters it keeps on the shelf.
+    pub fn bound(&self) -> usize {
+        self.bound
     }
 
     /// The characters kept on the shelf (an estimate for the index).
@@ -491,5 +498,7 @@ impl Drop for Keeper {
     }
 }
 
+#[cfg(test)]
+mod tab_tests;
 #[cfg(test)]
 pub(super) mod tests;

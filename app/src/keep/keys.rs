@@ -28,3 +28,15 @@ pub fn config_key(config: &sim::Config) -> u64 {
 pub(super) fn batch_key(plan: u64, n: u32) -> String {
     format!("{PREFIX}{plan:016x}/{n}")
 }
+
+/// Whether `key` is the shelf key of a batch of kept trials (`<PREFIX><plan>/<n>`).
+pub fn is_batch_key(key: &str) -> bool {
+    key.strip_prefix(PREFIX)
+        .and_then(|rest| rest.split_once('/'))
+        .is_some_and(|(plan, n)| {
+            plan.len() == 16
+                && plan.bytes().all(|b| b.is_ascii_hexdigit())
+                && !n.is_empty()
+                && n.bytes().all(|b| b.is_ascii_digit())
+        })
+}

@@ -1,5 +1,5 @@
 //! The browser keeps what it has done: each finished trial of an ensemble is stored on the
-//! host's [`Shelf`] (the page's `localStorage`) as it finishes, in small batches, so a
+//! host's [`Shelf`] (the page's IndexedDB) as it finishes, in small batches, so a
 //! reloaded tab or a reopened set-up can resume instead of starting over.
 //!
 //! **Keys.** A run is kept under the hash of its whole [`Plan`](sim::Plan) (the calibrated set-up,
@@ -14,8 +14,9 @@
 //! (`snake-scatter/kept/v1/index`). Whatever under the prefix does not read is dropped with
 //! a message, never a panic.
 //!
-//! **Bound.** At most [`BOUND`] characters (keys, values and the index; the text is ASCII, so
-//! that many bytes) are kept. When a batch would pass it, the runs written least recently go
+//! **Bound.** At most the shelf's own bound ([`Shelf::bound`]: the page's follows the
+//! browser's quota), or else [`BOUND`], characters (keys, values and the index; the text is
+//! ASCII, so that many bytes) are kept. When a batch would pass it, the runs written least recently go
 //! first, and the user is told; a run that alone fills the bound stops being kept, with a
 //! message. A shelf that refuses a write (the browser's own quota) is treated the same way.
 //!
@@ -34,6 +35,6 @@ pub mod record;
 mod shelf;
 
 pub use keeper::{BATCH, BOUND, FLUSH_EVERY, Keeper, Kept};
-pub use keys::{PREFIX, config_key, plan_key};
+pub use keys::{PREFIX, config_key, is_batch_key, plan_key};
 pub use lease::Lease;
 pub use shelf::{MemoryShelf, Shelf};

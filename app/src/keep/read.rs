@@ -70,8 +70,9 @@ impl Keeper {
     /// The trials of `plan` that another tab has kept in its batches from number `from` on,
     /// and the number of the first batch not read yet, to pass next time. It only reads:
     /// this is how a tab watches a run that another tab runs. A batch the index lists but
-    /// the shelf does not hold (the running tab writes each batch before the index, so it is
-    /// lost) is passed over.
+    /// the shelf does not hold yet (the page's shelf hears of other tabs' writes a moment
+    /// after their index names them) is waited for: read next time, unless a later batch is
+    /// there, in which case it was lost and is passed over.
     pub fn read_from(&mut self, plan: &Plan, from: u32) -> (Vec<(Summary, Vec<u32>)>, u32) {
         self.sync();
         let key = plan_key(plan);
@@ -81,13 +82,16 @@ impl Keeper {
             .iter()
             .find(|r| r.plan == key)
             .map_or(0, |r| r.batches);
+        let texts: Vec<Option<String>> = (from..batches)
+            .map(|n| self.shelf.get(&batch_key(key, n)))
+            .collect();
+        // Up to the last batch held: those before it that are missing are lost.
+        let held = texts.iter().rposition(Option::is_some).map_or(0, |i| i + 1);
         let (mut out, mut seen) = (Vec::new(), BTreeSet::new());
-        for n in from..batches {
-            if let Some(text) = self.shelf.get(&batch_key(key, n)) {
-                Batch::decode(&text, plan, &mut seen, &mut out);
-            }
+        for text in texts[..held].iter().flatten() {
+            Batch::decode(text, plan, &mut seen, &mut out);
         }
-        (out, batches.max(from))
+        (out, from + held as u32)
     }
 }
 

@@ -1,6 +1,6 @@
-//! Where a host keeps text between visits: a small key-value store ([`Shelf`]). The page's is
-//! the browser's `localStorage` (in the `web` crate); [`MemoryShelf`] keeps it in memory, for
-//! tests and hosts without storage.
+//! Where a host keeps text between visits: a key-value store ([`Shelf`]). The page's is the
+//! browser's IndexedDB and `localStorage` (in the `web` crate); [`MemoryShelf`] keeps it in
+//! memory, for tests and hosts without storage.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -18,6 +18,11 @@ pub trait Shelf {
     fn remove(&mut self, key: &str);
     /// Every key it holds.
     fn keys(&self) -> Vec<String>;
+    /// The most characters of kept trials it should hold, if it knows (the page's says from
+    /// the browser's quota); the keeper's [`BOUND`](super::BOUND) if `None`.
+    fn bound(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// A shelf in memory. Clones share the same contents, so a test can hand one to a lab and

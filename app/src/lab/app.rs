@@ -197,10 +197,10 @@ impl LabApp {
         let seen = self.arena(ui, &mut commands);
         self.runs.keep_reference();
         let offers = status::Offers {
-            kept: self
-                .runs
-                .offer(&self.state.config)
-                .map(|kept| offer::show(ui.ctx(), kept, self.runs.running(), &mut commands)),
+            kept: self.runs.offer(&self.state.config).map(|kept| {
+                let room = self.runs.store_room();
+                offer::show(ui.ctx(), kept, self.runs.running(), room, &mut commands)
+            }),
             elsewhere: self
                 .runs
                 .elsewhere

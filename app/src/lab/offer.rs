@@ -102,11 +102,12 @@ pub(super) struct Offered {
 }
 
 /// Shows the offer of `kept` over the arena; `running` says an ensemble of the set-up is
-/// running without them.
+/// running without them, and `room` how much the browser keeps (used, most; characters).
 pub(super) fn show(
     ctx: &egui::Context,
     kept: Kept,
     running: bool,
+    room: Option<(usize, usize)>,
     commands: &mut Vec<Command>,
 ) -> Offered {
     let Kept { kept: n, total } = kept;
@@ -125,6 +126,13 @@ pub(super) fn show(
                         ui.label(
                             "The ensemble running now can take them instead of running them again.",
                         );
+                    }
+                    if let Some((used, most)) = room {
+                        ui.weak(format!(
+                            "Finished trials kept in this browser: {} of at most {}.",
+                            megabytes(used),
+                            megabytes(most)
+                        ));
                     }
                     ui.horizontal(|ui| {
                         let resume = ui.button("Resume").on_hover_text(format!(
@@ -150,4 +158,14 @@ pub(super) fn show(
                 .inner
         })
         .inner
+}
+
+/// `chars` characters of kept trials in megabytes, as the user reads them.
+fn megabytes(chars: usize) -> String {
+    let mb = chars as f64 / 1e6;
+    if mb < 10.0 {
+        format!("{mb:.1} MB")
+    } else {
+        format!("{mb:.0} MB")
+    }
 }

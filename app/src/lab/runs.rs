@@ -160,6 +160,11 @@ impl Runs {
         self.keeper.as_ref().map(|k| k.borrow_mut())
     }
 
+    /// The characters of finished trials the browser keeps now, and the most it keeps.
+    pub(super) fn store_room(&self) -> Option<(usize, usize)> {
+        self.keeper().map(|k| (k.used(), k.bound()))
+    }
+
     /// A flush of the kept trials waiting to be written, for the host to call when the page
     /// is hidden (`false`) or closed (`true`: the run's lease is let go as well, so that a
     /// reload or another tab does not wait for it to lapse); none if nothing is kept.

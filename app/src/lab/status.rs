@@ -143,6 +143,12 @@ fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Con
 
 /// Tells the ensemble's progress and its workers' figures, while there is one.
 fn report_ensemble(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
+    sink(
+        "store",
+        &runs
+            .store_room()
+            .map_or(String::new(), |(used, most)| format!("{used}/{most}")),
+    );
     if let Some(run) = &runs.ensemble {
         sink("trials", &run.figures().done.to_string());
         sink("trials-resumed", &run.resumed().to_string());
