@@ -27,12 +27,17 @@ pub fn said(e: &JsValue) -> String {
 /// The page's open database.
 pub struct Database(IdbDatabase);
 
-/// A request's result, once it has one, or its error.
-async fn finished(request: &IdbRequest) -> Result<JsValue, String> {
-    let promise = Promise::new(&mut |resolve: Function, reject: Function| {
+/// A promise of `request`'s success, made at once (so that its handlers are on the request
+/// before any event can fire).
+fn promise_of(request: &IdbRequest) -> Promise {
+    Promise::new(&mut |resolve: Function, reject: Function| {
         request.set_onsuccess(Some(&resolve));
         request.set_onerror(Some(&reject));
-    });
+    })
+}
+
+/// `request`'s result, once `promise` (its [`promise_of`]) has settled, or its error.
+async fn finished(request: &IdbRequest, promise: Promise) -> Result<JsValue, String> {
     JsFuture::from(promise)
         .await
         .map_err(|_| match request.error() {
@@ -40,6 +45,21 @@ async fn finished(request: &IdbRequest) -> Result<JsValue, String> {
             _ => "the request failed".into(),
         })?;
     request.result().map_err(|e| said(&e))
+}
+
+/// How long opening the database may take before the page goes on without it, ms (a
+/// version change another tab blocks, or a browser that never answers).
+const OPEN_TIMEOUT_MS: i32 = 5_000;
+
+/// A promise that resolves to `undefined` after `ms`.
+fn after(ms: i32) -> Promise {
+    Promise::new(&mut |resolve: Function, _| {
+        let set = web_sys::window()
+            .map(|w| w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms));
+        if !matches!(set, Some(Ok(_))) {
+            let _ = resolve.call0(&JsValue::NULL);
+        }
+    })
 }
 
 /// Waits until `transaction` has committed, or says why it did not.
@@ -82,7 +102,15 @@ async fn open_version(
         }
     });
     request.set_onupgradeneeded(Some(upgrade.as_ref().unchecked_ref()));
-    let db = finished(&request).await;
+    let opened = promise_of(&request);
+    let first = Promise::race(&Array::of2(&opened, &after(OPEN_TIMEOUT_MS)));
+    let db = match JsFuture::from(first).await {
+        Ok(v) if v.is_undefined() => Err(format!(
+            "IndexedDB did not open in {} s",
+            OPEN_TIMEOUT_MS / 1000
+        )),
+        _ => finished(&request, opened).await,
+    };
     request.set_onupgradeneeded(None);
     db?.dyn_into()
         .map_err(|_| "IndexedDB gave no database".into())
@@ -128,8 +156,10 @@ impl Database {
         let (_, store) = self.store(IdbTransactionMode::Readonly)?;
         let keys = store.get_all_keys().map_err(|e| said(&e))?;
         let values = store.get_all().map_err(|e| said(&e))?;
-        let keys: Array = finished(&keys).await?.unchecked_into();
-        let values: Array = finished(&values).await?.unchecked_into();
+        // Both promises first, so that neither request can succeed unheard.
+        let (keys_done, values_done) = (promise_of(&keys), promise_of(&values));
+        let keys: Array = finished(&keys, keys_done).await?.unchecked_into();
+        let values: Array = finished(&values, values_done).await?.unchecked_into();
         Ok(keys
             .iter()
             .zip(values.iter())
@@ -137,7 +167,8 @@ impl Database {
             .collect())
     }
 
-    /// Puts `value` under `key` and waits until it is written.
+    /// Puts `value` under `key` and waits until it is written. A refusal for want of room
+    /// says so first: `QuotaExceededError: ...`.
     pub async fn put(&self, key: &str, value: &str) -> Result<(), String> {
         let (transaction, store) = self.store(IdbTransactionMode::Readwrite)?;
         store
@@ -158,8 +189,9 @@ impl Database {
     }
 }
 
-/// Asks the browser to commit `transaction` now rather than when the page next idles, where
-/// it can (`IDBTransaction.commit`): a write made as the page closes then still lands.
+/// Asks the browser to commit `transaction` now rather than once the page's task ends, where
+/// it can (`IDBTransaction.commit`). A write made as the page closes may still not land: the
+/// copy staged in `localStorage` (see the shelf) is what keeps it.
 fn commit(transaction: &IdbTransaction) {
     let commit = js_sys::Reflect::get(transaction, &JsValue::from_str("commit"));
     if let Ok(commit) = commit.and_then(|f| f.dyn_into::<Function>())

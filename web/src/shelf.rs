@@ -17,10 +17,16 @@
 //! reads the store, and applies what it heard after.
 //!
 //! **Room.** The bound the lab keeps to is half the room the browser says the site has
-//! (`navigator.storage.estimate()`), within [`MOST`]; the page asks the browser to keep its
-//! storage (`navigator.storage.persist()`) when it first writes a batch. A write IndexedDB
-//! refuses (the quota) is said on the next write, which the lab then makes room for. Without
-//! IndexedDB the batches stay in `localStorage`, within the lab's 4 MB bound, as before.
+//! (`navigator.storage.estimate()`) plus what is kept already, no less than the 4 MB of
+//! `localStorage` and no more than [`MOST`]; the page asks the browser to keep its storage
+//! (`navigator.storage.persist()`) when it first writes a batch. A write IndexedDB refuses
+//! for want of room (`QuotaExceededError`) is lost, and said on the next write, which the lab
+//! then makes room for; a write it refuses for another reason stays staged, for the next page
+//! to move across. IndexedDB that is missing, or does not open in 5 s, leaves the batches in
+//! `localStorage`, within the lab's 4 MB bound, as before.
+//!
+//! **Left as it is.** A tab of an earlier version of the lab, open at the same time, keeps to
+//! 4 MB of the shared index, and may evict what a tab of this version kept beyond it.
 
 use crate::idb::{Database, said};
 use app::keep::{BOUND, Shelf, is_batch_key};
@@ -70,11 +76,16 @@ impl Local {
     }
 }
 
-/// The batches as this tab knows them, and what went wrong with a write since last asked.
+/// The batches as this tab knows them, what went wrong with a write since last asked, and
+/// how many times each key was written here (so that a write that lands takes its staged
+/// copy out only if no later write staged another).
 #[derive(Default)]
 struct Copy {
     batches: BTreeMap<String, String>,
     failed: Option<String>,
+    writes: BTreeMap<String, u64>,
+    /// A write IndexedDB refused for another reason than room was logged.
+    warned: bool,
 }
 
 /// IndexedDB, this tab's copy of it, and the channel to the other tabs.
@@ -134,32 +145,59 @@ fn apply(copy: &mut Copy, data: &wasm_bindgen::JsValue) {
     };
 }
 
+/// Listens on the channel: what other tabs write goes into `copy`, or into `heard` while that
+/// is `Some` (the store is being read). None if there is no channel.
+fn listen(
+    copy: &Rc<RefCell<Copy>>,
+    heard: &Rc<RefCell<Option<Vec<wasm_bindgen::JsValue>>>>,
+) -> Option<web_sys::BroadcastChannel> {
+    let channel = web_sys::BroadcastChannel::new(CHANNEL)
+        .map_err(|e| {
+            log::warn!(
+                "tabs cannot tell each other their kept trials: {}",
+                said(&e)
+            )
+        })
+        .ok()?;
+    let (copy, heard) = (Rc::clone(copy), Rc::clone(heard));
+    let listen =
+        Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
+            match heard.borrow_mut().as_mut() {
+                Some(heard) => heard.push(event.data()),
+                None => apply(&mut copy.borrow_mut(), &event.data()),
+            }
+        });
+    channel.set_onmessage(Some(listen.as_ref().unchecked_ref()));
+    // It listens as long as the page (or until the channel closes).
+    listen.forget();
+    Some(channel)
+}
+
 impl Kept {
     async fn open(local: &Rc<Local>) -> Result<Self, String> {
         let db = Rc::new(Database::open().await?);
         let copy = Rc::new(RefCell::new(Copy::default()));
         // Heard while the store is read, applied after it.
         let heard = Rc::new(RefCell::new(Some(Vec::new())));
-        let channel = web_sys::BroadcastChannel::new(CHANNEL)
-            .map_err(|e| {
-                log::warn!(
-                    "tabs cannot tell each other their kept trials: {}",
-                    said(&e)
-                )
-            })
-            .ok();
-        if let Some(channel) = &channel {
-            let (copy, heard) = (Rc::clone(&copy), Rc::clone(&heard));
-            let listen = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
-                move |event: web_sys::MessageEvent| match heard.borrow_mut().as_mut() {
-                    Some(heard) => heard.push(event.data()),
-                    None => apply(&mut copy.borrow_mut(), &event.data()),
-                },
-            );
-            channel.set_onmessage(Some(listen.as_ref().unchecked_ref()));
-            listen.forget();
-        }
-        let read = db.read_all().await?;
+        let channel = listen(&copy, &heard);
+        // What is staged, read after the channel listens and before IndexedDB: a batch
+        // written before either is in one of them, or else the channel brings it.
+        let staged: Vec<(String, String)> = local
+            .keys()
+            .into_iter()
+            .filter(|k| is_batch_key(k))
+            .filter_map(|k| Some((k.clone(), local.get(&k)?)))
+            .collect();
+        let read = match db.read_all().await {
+            Ok(read) => read,
+            Err(why) => {
+                if let Some(channel) = &channel {
+                    channel.set_onmessage(None);
+                    channel.close();
+                }
+                return Err(why);
+            }
+        };
         {
             let mut copy = copy.borrow_mut();
             copy.batches = read.into_iter().filter(|(k, _)| is_batch_key(k)).collect();
@@ -173,23 +211,31 @@ impl Kept {
             .iter()
             .map(|(k, v)| k.len() + v.len())
             .sum();
-        let bound = bound(size).await;
         let mut kept = Self {
             db,
             copy,
             channel,
-            bound,
+            bound: bound(size).await,
             asked_to_persist: false,
         };
-        kept.move_staged(local);
+        kept.move_staged(local, staged);
         Ok(kept)
     }
 
-    /// Moves the batches `localStorage` holds (staged by a tab that closed before they
-    /// landed, or kept by an earlier version of the lab) into IndexedDB.
-    fn move_staged(&mut self, local: &Rc<Local>) {
-        for key in local.keys().into_iter().filter(|k| is_batch_key(k)) {
-            if let Some(value) = local.get(&key) {
+    /// Moves the batches that were staged in `localStorage` (by a tab that closed before they
+    /// landed, or kept there by an earlier version of the lab) into IndexedDB. An empty one
+    /// (an earlier version's mark of a batch it could not find) never replaces a batch.
+    fn move_staged(&mut self, local: &Rc<Local>, staged: Vec<(String, String)>) {
+        for (key, value) in staged {
+            let held = self
+                .copy
+                .borrow()
+                .batches
+                .get(&key)
+                .is_some_and(|v| !v.is_empty());
+            if value.is_empty() && held {
+                local.remove(&key);
+            } else {
                 self.write(local, &key, value);
             }
         }
@@ -201,10 +247,13 @@ impl Kept {
         if let Some(channel) = &self.channel {
             let _ = channel.post_message(&message(key, Some(&value)));
         }
-        self.copy
-            .borrow_mut()
-            .batches
-            .insert(key.into(), value.clone());
+        let write = {
+            let mut copy = self.copy.borrow_mut();
+            copy.batches.insert(key.into(), value.clone());
+            let n = copy.writes.entry(key.into()).or_default();
+            *n += 1;
+            *n
+        };
         let (db, copy, local, key) = (
             Rc::clone(&self.db),
             Rc::clone(&self.copy),
@@ -212,11 +261,32 @@ impl Kept {
             key.to_string(),
         );
         spawn_local(async move {
-            match db.put(&key, &value).await {
-                // Unless this key was written again since (staged anew).
-                Ok(()) if local.get(&key).as_deref() == Some(value.as_str()) => local.remove(&key),
+            let landed = db.put(&key, &value).await;
+            let mut copy = copy.borrow_mut();
+            let last = copy.writes.get(&key) == Some(&write);
+            match landed {
+                // Unless this tab wrote the key again since, or another tab staged it anew.
+                Ok(()) if last && local.get(&key).as_deref() == Some(value.as_str()) => {
+                    local.remove(&key);
+                }
                 Ok(()) => {}
-                Err(why) => copy.borrow_mut().failed = Some(why),
+                // No room: the lab makes some at its next write. The batch is lost (a read
+                // finds it missing and its trials run again), so its staged copy goes too.
+                Err(why) if why.starts_with("QuotaExceededError") => {
+                    if last {
+                        local.remove(&key);
+                    }
+                    copy.failed = Some(why);
+                }
+                // Anything else: the staged copy stays, for the next page to move across.
+                Err(why) => {
+                    if !std::mem::replace(&mut copy.warned, true) {
+                        log::warn!("IndexedDB refused a batch of kept trials: {why}");
+                    }
+                }
+            }
+            if last {
+                copy.writes.remove(&key);
             }
         });
     }

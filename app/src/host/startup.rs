@@ -49,8 +49,8 @@ pub struct Startup {
     pub warning: Option<String>,
     /// Workers to run ensembles on; without them, trials are stepped on the UI thread.
     pub pool: Option<Box<dyn TrialPool>>,
-    /// Where finished trials are kept between visits (the page's IndexedDB), so a
-    /// reopened set-up can resume; without it, nothing is kept.
+    /// Where finished trials are kept between visits (the page's IndexedDB and localStorage),
+    /// so a reopened set-up can resume; without it, nothing is kept.
     pub shelf: Option<Box<dyn Shelf>>,
     /// How many workers the link asked for (the host builds the pool).
     pub workers: Option<usize>,

@@ -18,7 +18,8 @@
 //! browser's quota), or else [`BOUND`], characters (keys, values and the index; the text is
 //! ASCII, so that many bytes) are kept. When a batch would pass it, the runs written least recently go
 //! first, and the user is told; a run that alone fills the bound stops being kept, with a
-//! message. A shelf that refuses a write (the browser's own quota) is treated the same way.
+//! message. A shelf that refuses a write (the browser's own quota) is treated the same way
+//! (the page's shelf hears of a refusal a moment after the write, and says so at the next).
 //!
 //! **Tabs.** Tabs of one browser share the shelf. The tab running a plan holds its
 //! [`lease`], so that another tab of the same set-up can tell, watch its trials arrive

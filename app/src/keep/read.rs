@@ -28,13 +28,16 @@ impl Keeper {
             let batch = Batch::decode(text.as_deref().unwrap_or(""), plan, &mut seen, &mut out);
             dropped += batch.unreadable;
             let value = batch.good.join("\n");
-            if text.is_none() || batch.changed {
-                // Smaller than it was, so the shelf takes it; if it does not, the user hears.
-                if let Err(why) = self.shelf.set(&name, &value) {
-                    self.said.push(format!(
-                        "could not rewrite a kept run without its bad lines: {why}"
-                    ));
-                }
+            // A batch missing is left as it is: another tab's write of it may still be on
+            // its way here. One with bad or repeated lines is written again without them
+            // (smaller than it was, so the shelf takes it; if it does not, the user hears).
+            if text.is_some()
+                && batch.changed
+                && let Err(why) = self.shelf.set(&name, &value)
+            {
+                self.said.push(format!(
+                    "could not rewrite a kept run without its bad lines: {why}"
+                ));
             }
             size += name.len() + value.len();
         }
