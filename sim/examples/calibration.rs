@@ -2,8 +2,9 @@
 //! the simulation at the default parameters.
 //!
 //! `cargo run --release -p sim --example calibration [path/to/free_run_markers.csv]`
-//! (default: `data/robot/free_run_markers.csv`). The environment
-//! variables `AMPLITUDE` (rad) and `PERP_SCALE` override those parameters.
+//! (default: `data/robot/free_run_markers.csv`). The environment variable `BODY` (`paper` or
+//! `robot`) picks the body, and `AMPLITUDE` (rad), `PERP_SCALE` and `SEGMENT` (the joint
+//! pitch, m) override those parameters.
 
 use sim::PhysicsConfig;
 use sim::experiment::free_run::{self, GaitFigures};
@@ -14,7 +15,7 @@ use sim::physics::StartPose;
 type Row = (&'static str, fn(&GaitFigures) -> f64, &'static str);
 
 fn main() {
-    // Optional overrides, to see which knob closes a gap: AMPLITUDE (rad) and PERP_SCALE.
+    // Optional overrides, to see which knob closes a gap.
     let knob = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<f64>().ok());
     let path = std::env::args().nth(1).unwrap_or_else(|| {
         concat!(
@@ -43,11 +44,21 @@ fn main() {
         }
     };
     let mut config = PhysicsConfig::default();
+    // BODY=robot: the real robot's own body and its commanded 40 degrees (`sim::Body`).
+    if let Some(body) = std::env::var("BODY")
+        .ok()
+        .and_then(|b| sim::Body::from_name(&b))
+    {
+        config = config.with_body(body);
+    }
     if let Some(amplitude) = knob("AMPLITUDE") {
         config.gait.amplitude = amplitude;
     }
     if let Some(perp_scale) = knob("PERP_SCALE") {
         config.medium = sim::Medium::Wheels { perp_scale };
+    }
+    if let Some(pitch) = knob("SEGMENT") {
+        config.robot.segment_length = pitch;
     }
     let start = StartPose {
         head: DVec2::ZERO,

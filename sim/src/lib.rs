@@ -36,7 +36,7 @@ pub mod model;
 
 pub mod io;
 
-pub use body::{Gait, Robot};
+pub use body::{Body, Gait, Robot};
 pub use experiment::{
     Ensemble, MapGrid, Placement, Plan, Setup, Shard, Statistics, Summary, TrialRecord,
 };

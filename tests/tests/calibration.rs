@@ -18,12 +18,29 @@ const ROBOT_ADVANCE: f64 = 0.3849; // m per cycle
 const ROBOT_AMPLITUDE: f64 = 0.2079; // m, head path peak to peak
 
 fn simulated() -> GaitFigures {
+    simulated_with(&PhysicsConfig::default())
+}
+
+fn simulated_with(config: &PhysicsConfig) -> GaitFigures {
     let start = StartPose {
         head: DVec2::ZERO,
         heading: 0.0,
     };
-    let run = free_run::simulate(&PhysicsConfig::default(), start, 37.0).expect("free run");
+    let run = free_run::simulate(config, start, 37.0).expect("free run");
     free_run::measure(&run.tracks, 7).expect("measurable")
+}
+
+/// The real robot's free run, measured from its marker file.
+fn robot() -> GaitFigures {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../data/robot/free_run_markers.csv"
+    );
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{path}: {e}. The real robot's data is in data/robot/."));
+    let tracks = sim::io::markers::parse(&text).expect("the marker file parses");
+    assert_eq!(tracks.markers.len(), 14);
+    free_run::measure(&tracks, 7).expect("measurable")
 }
 
 fn within(value: f64, target: f64, relative: f64) -> bool {
@@ -79,16 +96,54 @@ fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
 }
 
 #[test]
-fn the_real_run_reads_as_documented() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../data/robot/free_run_markers.csv"
+fn the_robots_own_body_matches_its_free_run_where_documented() {
+    let (r, f) = (
+        robot(),
+        simulated_with(&PhysicsConfig::default().with_body(sim::Body::Robot)),
     );
-    let text = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{path}: {e}. The real robot's data is in data/robot/."));
-    let tracks = sim::io::markers::parse(&text).expect("the marker file parses");
-    assert_eq!(tracks.markers.len(), 14);
-    let f = free_run::measure(&tracks, 7).expect("measurable");
+    // Its period, speed and advance per cycle agree to 3 % (6.67 against 6.76 s, 5.82 against
+    // 5.69 cm/s, 38.82 against 38.49 cm).
+    assert!(
+        within(f.period, r.period, 0.03),
+        "period {} {}",
+        f.period,
+        r.period
+    );
+    assert!(
+        within(f.speed, r.speed, 0.03),
+        "speed {} {}",
+        f.speed,
+        r.speed
+    );
+    assert!(
+        within(f.advance_per_cycle, r.advance_per_cycle, 0.03),
+        "advance {} {}",
+        f.advance_per_cycle,
+        r.advance_per_cycle
+    );
+    // The gaps docs/physics.md documents and leaves open: the head swings 14 % wider (23.7
+    // against 20.8 cm), and the body slips 31 to 44 % less than the robot's.
+    assert!(
+        within(f.lateral_amplitude, r.lateral_amplitude * 1.14, 0.02),
+        "amplitude {} {}",
+        f.lateral_amplitude,
+        r.lateral_amplitude
+    );
+    for (what, sim, real) in [
+        ("mid", f.slip_mid, r.slip_mid),
+        ("tail", f.slip_tail, r.slip_tail),
+        ("tail max", f.slip_tail_max, r.slip_tail_max),
+    ] {
+        assert!(
+            (0.5..0.75).contains(&(sim / real)),
+            "slip {what} {sim} {real}"
+        );
+    }
+}
+
+#[test]
+fn the_real_run_reads_as_documented() {
+    let f = robot();
     assert!(within(f.speed, ROBOT_SPEED, 0.005), "speed {}", f.speed);
     assert!(within(f.period, ROBOT_PERIOD, 0.005), "period {}", f.period);
     assert!(

@@ -5,4 +5,4 @@ pub mod gait;
 pub mod robot;
 
 pub use gait::Gait;
-pub use robot::{Disc, Robot, Segment};
+pub use robot::{Body, Disc, Robot, Segment};

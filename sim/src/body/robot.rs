@@ -35,6 +35,65 @@ pub struct Segment {
     pub inertia: f64,
 }
 
+/// The real robot's mass, kg (the paper's appendix).
+pub const REAL_MASS: f64 = 1.13;
+
+/// A named body: a geometry and the joint amplitude it undulates with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Body {
+    /// The paper's simulation: 5.1 cm segments, `zeta_max` 0.605 rad. The default, and the
+    /// body of the paper's figures.
+    #[default]
+    Paper,
+    /// The real robot's own body ([`Robot::real`]) at the 40 degrees it was commanded, which
+    /// its joints reach in the tracked free run (38.4 to 41.9 degrees, fitted joint by joint,
+    /// 30 degrees of phase apart as commanded).
+    Robot,
+}
+
+impl Body {
+    /// Both, in the order a menu lists them.
+    pub const ALL: [Body; 2] = [Body::Paper, Body::Robot];
+
+    /// Its name in links, configurations and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Body::Paper => "paper",
+            Body::Robot => "robot",
+        }
+    }
+
+    /// The body named `name`, if one is.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|b| b.name() == name)
+    }
+
+    /// What it is, in words.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Body::Paper => "the paper's simulation (5.1 cm segments, 0.605 rad)",
+            Body::Robot => "the real robot's own (5.8 cm segments, 3.7 cm wide, 1.13 kg, 40°)",
+        }
+    }
+
+    /// Its geometry.
+    pub fn robot(self) -> Robot {
+        match self {
+            Body::Paper => Robot::default(),
+            Body::Robot => Robot::real(),
+        }
+    }
+
+    /// Its joint amplitude `zeta_max`, rad.
+    pub fn amplitude(self) -> f64 {
+        match self {
+            Body::Paper => 0.605,
+            Body::Robot => 40f64.to_radians(),
+        }
+    }
+}
+
 /// The robot's dimensions and density, with the paper's simulation values as defaults.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -80,6 +139,25 @@ impl Default for Robot {
 }
 
 impl Robot {
+    /// The real robot's own body, where the default is the paper's simulation's. Its sources:
+    /// the joint pitch, 5.8 cm, is the median distance between neighbouring markers of the
+    /// tracked free run (`data/robot/free_run_markers.csv`, pairs 1 to 12: 5.63 to 5.96 cm,
+    /// median 5.81); the head (6.0 cm), the tail (7.5 cm), the width (3.7 cm) and the mass
+    /// (1.13 kg) are the paper's appendix's. The height (3.5 cm) and the caps stay the
+    /// simulation's, and the density is what gives 1.13 kg over the slabs. Straightened, it
+    /// is 6.0 + 11 x 5.8 + 7.5 = 77.3 cm long, where the paper says about 80 cm.
+    pub fn real() -> Self {
+        let mut robot = Self {
+            segment_length: 0.058,
+            width: 0.037,
+            nose_radius: 0.0185,
+            ..Self::default()
+        };
+        let volume = robot.body_length() * robot.width * robot.height;
+        robot.density = REAL_MASS / volume;
+        robot
+    }
+
     /// Number of segments, `N + 1`.
     pub fn segment_count(&self) -> usize {
         self.joints + 1
@@ -174,12 +252,26 @@ mod tests {
     }
 
     #[test]
+    fn the_real_body_has_the_robots_sizes_and_mass() {
+        let robot = Robot::real();
+        // 6.0 + 11 * 5.8 + 7.5 cm, and the appendix's 1.13 kg.
+        assert!((robot.body_length() - 0.773).abs() < 1e-12);
+        assert!((robot.mass() - REAL_MASS).abs() < 1e-9, "{}", robot.mass());
+        assert_eq!(robot.segment_count(), 13);
+        assert_eq!(Body::from_name("robot"), Some(Body::Robot));
+        assert_eq!(Body::from_name("paper"), Some(Body::Paper));
+        assert_eq!(Body::from_name("snake"), None);
+        assert_eq!(Body::Paper.robot(), Robot::default());
+    }
+
+    #[test]
     fn caps_do_not_leave_box_corners_outside() {
-        let robot = Robot::default();
-        for s in robot.segments() {
-            let front = s.box_offset + s.box_half_length;
-            let back = s.box_offset - s.box_half_length;
-            assert!(front <= s.span / 2.0 + 1e-12 && back >= -s.span / 2.0 - 1e-12);
+        for robot in [Robot::default(), Robot::real()] {
+            for s in robot.segments() {
+                let front = s.box_offset + s.box_half_length;
+                let back = s.box_offset - s.box_half_length;
+                assert!(front <= s.span / 2.0 + 1e-12 && back >= -s.span / 2.0 - 1e-12);
+            }
         }
     }
 }

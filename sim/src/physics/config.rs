@@ -2,7 +2,7 @@
 //! ([`PhysicsConfig::validate`]): the robot, the gait, the ground, the posts and the numerical
 //! settings, including which [`Engine`] steps the robot.
 
-use crate::body::{Gait, Robot};
+use crate::body::{Body, Gait, Robot};
 use crate::world::fields::MAX_RANDOM_FRACTION;
 use crate::world::{Density, Medium, PostLayout};
 use glam::DVec2;
@@ -188,6 +188,22 @@ impl Default for PhysicsConfig {
             servos: Servos::default(),
             integrator: Integrator::default(),
         }
+    }
+}
+
+impl PhysicsConfig {
+    /// This physics with `body`'s geometry and joint amplitude.
+    pub fn with_body(mut self, body: Body) -> Self {
+        self.robot = body.robot();
+        self.gait.amplitude = body.amplitude();
+        self
+    }
+
+    /// The named body this physics has (its geometry and joint amplitude), if it has one.
+    pub fn body(&self) -> Option<Body> {
+        Body::ALL
+            .into_iter()
+            .find(|b| self.robot == b.robot() && self.gait.amplitude == b.amplitude())
     }
 }
 
