@@ -41,6 +41,14 @@ pub enum Solver {
     Rapier,
 }
 
+/// A body by its name.
+fn parse_body(name: &str) -> Result<sim::Body, String> {
+    sim::Body::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = sim::Body::ALL.iter().map(|b| b.name()).collect();
+        format!("no body {name:?}: one of {}", names.join(", "))
+    })
+}
+
 /// The physics every subcommand shares.
 #[derive(Args)]
 pub struct PhysicsArgs {
@@ -53,9 +61,14 @@ pub struct PhysicsArgs {
     /// Post radius, cm.
     #[arg(long, default_value_t = 2.25, allow_negative_numbers = true)]
     pub radius: f64,
-    /// Joint amplitude zeta_max, rad.
-    #[arg(long, default_value_t = 0.605, allow_negative_numbers = true)]
-    pub amplitude: f64,
+    /// The body: `paper` (the paper's simulation: 5.1 cm segments) or `robot` (the real
+    /// robot's own: 5.8 cm segments, 3.7 cm wide, 1.13 kg, commanded 40 degrees).
+    #[arg(long, value_parser = parse_body, default_value = "paper")]
+    pub body: sim::Body,
+    /// Joint amplitude zeta_max, rad [default: the body's, 0.605 for the paper's and 0.698
+    /// (40 degrees) for the robot's].
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude: Option<f64>,
     /// Undulation frequency, Hz.
     #[arg(long, default_value_t = 0.15, allow_negative_numbers = true)]
     pub frequency: f64,
@@ -99,7 +112,7 @@ fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> 
         (
             "gait.amplitude",
             "--amplitude",
-            format!("{}", args.amplitude),
+            format!("{}", run.physics.gait.amplitude),
         ),
         (
             "gait.frequency",
@@ -191,7 +204,10 @@ impl PhysicsArgs {
             post_friction: self.post_friction,
             ..Default::default()
         };
-        config.gait.amplitude = self.amplitude;
+        config = config.with_body(self.body);
+        if let Some(amplitude) = self.amplitude {
+            config.gait.amplitude = amplitude;
+        }
         config.gait.frequency = self.frequency;
         if let Some(dt) = self.dt {
             config.integrator.dt = dt;

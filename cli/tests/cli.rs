@@ -433,6 +433,11 @@ fn a_tracked_run_says_where_its_contacts_came_from() {
         "{table}"
     );
     assert!(!table.contains("Some("), "{table}");
+    // With the robot's own body by default, which the JSON's configuration shows.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("track.json")).expect("json"))
+            .expect("JSON");
+    assert_eq!(json["config"]["robot"]["segment_length"], 0.058);
     for plot in ["track_paths.svg", "track_heading.svg", "track_force.svg"] {
         assert!(out.join(plot).exists(), "{plot}");
     }

@@ -33,6 +33,11 @@ pub struct Args {
     /// its posts and gait period are replaced by the tracked run's.
     #[arg(long)]
     config: Option<PathBuf>,
+    /// The simulation's body: `robot` (the real robot's own: 5.8 cm segments, 3.7 cm wide,
+    /// 1.13 kg, at its commanded 40 degrees), `paper` (the paper's simulation's), or `config`
+    /// (the configuration's own robot and amplitude).
+    #[arg(long, default_value = "robot")]
+    body: String,
     /// The solver, overriding the configuration's: ideal or rapier.
     #[arg(long)]
     engine: Option<String>,
@@ -92,6 +97,11 @@ pub fn run(args: &Args) -> Result<()> {
         }
         None => Config::default(),
     };
+    if args.body != "config" {
+        let body = sim::Body::from_name(&args.body)
+            .with_context(|| format!("--body {}: robot, paper or config", args.body))?;
+        config.physics = config.physics.with_body(body);
+    }
     if let Some(name) = &args.engine {
         config.physics.integrator.engine = Engine::from_name(name).context("--engine")?;
     }

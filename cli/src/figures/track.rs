@@ -12,7 +12,15 @@ use std::path::Path;
 /// Writes the table and the figures of a tracked run's study into `dir`.
 pub fn write_all(dir: &Path, study: &Study, tracked: &TrackedRun) -> Result<()> {
     let sim = study.matched.measures.as_ref().ok();
-    write(dir, "track.md", table(&study.robot, sim))?;
+    let body = study
+        .matched
+        .config
+        .body()
+        .map_or("the configuration's own".to_string(), |b| {
+            b.describe().to_string()
+        });
+    let table = format!("{}Body: {body}.\n", table(&study.robot, sim));
+    write(dir, "track.md", table)?;
     write(dir, "track_paths.svg", paths_plot(study, tracked).svg())?;
     write(
         dir,
