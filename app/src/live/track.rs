@@ -5,13 +5,13 @@
 //!
 //! A bad file changes nothing but the message, which names the file, the line and the column.
 
-use sim::PhysicsConfig;
 use sim::experiment::free_run::Tracks;
 use sim::experiment::matched::{self, MatchedRun, Offset, Sensitivity, StartMatch};
 use sim::experiment::tracked::{ForceRecord, TrackedMeasures, TrackedRun};
 use sim::glam::DVec2;
 use sim::io::markers;
 use sim::world::Post;
+use sim::{Body, PhysicsConfig};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -59,7 +59,10 @@ pub struct LiveTrack {
     /// The last file's outcome: what was read, or why not.
     pub message: Option<Result<String, String>>,
     study: Option<Result<Computed, String>>,
-    /// The physics the study ran with, to see when what it uses changes.
+    /// The body the study gives the simulation: a named one (the real robot's own, unless
+    /// the user picks another), or the lab's set-up's if `None`.
+    pub body: Option<Body>,
+    /// The physics the study ran with (its body in place), to see when what it uses changes.
     basis: Option<PhysicsConfig>,
     dirty: bool,
 }
@@ -75,6 +78,7 @@ impl Default for LiveTrack {
             ),
             message: None,
             study: None,
+            body: Some(Body::Robot),
             basis: None,
             dirty: false,
         }
@@ -104,12 +108,15 @@ fn kind_of(text: &str) -> Option<Kind> {
     }
 }
 
-/// Whether a start-matched run of `a` and of `b` is the same: all but what it replaces (the
-/// posts, the gait's frequency and phase). Compared in place, not cloned, as it runs each frame
-/// and a field's posts can be many.
-fn same_basis(a: &PhysicsConfig, b: &PhysicsConfig) -> bool {
-    a.robot == b.robot
-        && a.gait.amplitude == b.gait.amplitude
+/// Whether a start-matched run of `a` and of `b` with `body` in place (if any) is the same:
+/// all but what it replaces (the posts, the gait's frequency and phase). Compared in place,
+/// not cloned, as it runs each frame and a field's posts can be many.
+fn same_basis(a: &PhysicsConfig, b: &PhysicsConfig, body: Option<Body>) -> bool {
+    let same_body = match body {
+        Some(body) => a.robot == body.robot() && a.gait.amplitude == body.amplitude(),
+        None => a.robot == b.robot && a.gait.amplitude == b.gait.amplitude,
+    };
+    same_body
         && a.medium == b.medium
         && a.post_friction == b.post_friction
         && a.integrator == b.integrator
@@ -217,19 +224,25 @@ impl LiveTrack {
         Some((Sensitivity::of(&c.offsets), matched::offsets().len()))
     }
 
-    /// Does this frame's share of the study with the lab's `physics`: everything but the
-    /// sensitivity at once when the files or the physics changed, then one sensitivity run.
+    /// Does this frame's share of the study with the lab's `physics` (its body replaced by
+    /// [`Self::body`], if one is named): everything but the sensitivity at once when the
+    /// files, the body or the physics changed, then one sensitivity run.
     pub fn step(&mut self, physics: &PhysicsConfig) {
-        if !self.basis.as_ref().is_some_and(|b| same_basis(b, physics)) && self.markers.is_some() {
+        let same = |b: &PhysicsConfig| same_basis(b, physics, self.body);
+        if !self.basis.as_ref().is_some_and(same) && self.markers.is_some() {
             self.dirty = true;
         }
         if self.dirty {
             self.dirty = false;
-            self.basis = Some(physics.clone());
-            self.study = self.run().map(|run| start_study(physics, run));
+            let physics = match self.body {
+                Some(body) => physics.clone().with_body(body),
+                None => physics.clone(),
+            };
+            self.study = self.run().map(|run| start_study(&physics, run));
+            self.basis = Some(physics);
             return;
         }
-        let Some(Ok(c)) = &mut self.study else {
+        let (Some(Ok(c)), Some(physics)) = (&mut self.study, &self.basis) else {
             return;
         };
         let all = matched::offsets();
@@ -244,7 +257,8 @@ impl LiveTrack {
 
     /// Tells the status hook what the study holds: `track-theta` and `track-tau-max` (the
     /// robot's, degrees and s), `track-sim-theta`, `track-sensitivity` (runs done) and
-    /// `track-message` (the last file's outcome, `error: ...` if it was refused), or
+    /// `track-body` (the body's name, or `lab` for the lab's set-up's), `track-message` (the
+    /// last file's outcome, `error: ...` if it was refused), or
     /// `track-error` if the run could not be studied.
     pub fn report(&self, sink: &mut impl FnMut(&str, &str)) {
         match &self.message {
@@ -257,6 +271,7 @@ impl LiveTrack {
             Some(Err(why)) => return sink("track-error", why),
             None => return,
         };
+        sink("track-body", self.body.map_or("lab", Body::name));
         let m = &c.robot.measures;
         sink("track-theta", &format!("{:.2}", m.theta.to_degrees()));
         sink("track-tau-max", &format!("{:.3}", m.tau_max));

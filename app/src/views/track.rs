@@ -85,6 +85,7 @@ impl TrackView {
             }
         });
         files_ui(ui, track);
+        body_ui(ui, track);
         match &track.message {
             Some(Ok(said)) => {
                 ui.weak(said);
@@ -482,5 +483,29 @@ fn sensitivity_ui(ui: &mut egui::Ui, track: &LiveTrack) {
     }
     if done < total {
         ui.add(egui::ProgressBar::new(done as f32 / total as f32));
+    }
+}
+
+/// Which body the simulation is given: a named one, or the lab's set-up's.
+fn body_ui(ui: &mut egui::Ui, track: &mut LiveTrack) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("The simulation's body:");
+        for body in sim::Body::ALL {
+            let label = match body {
+                sim::Body::Robot => "the real robot's",
+                sim::Body::Paper => "the paper's simulation's",
+            };
+            ui.selectable_value(&mut track.body, Some(body), label)
+                .on_hover_text(body.describe());
+        }
+        ui.selectable_value(&mut track.body, None, "the lab's set-up's")
+            .on_hover_text("The robot and joint amplitude set up in the lab.");
+    });
+    if track.body == Some(sim::Body::Robot) {
+        ui.weak(
+            "The real robot's own body: 5.8 cm segments (its markers' spacing), 3.7 cm wide, \
+             1.13 kg, at the 40° it was commanded and its joints reach. The paper's \
+             simulation used 5.1 cm segments at 0.605 rad.",
+        );
     }
 }
