@@ -54,8 +54,10 @@ fn main() {
     if let Some(amplitude) = knob("AMPLITUDE") {
         config.gait.amplitude = amplitude;
     }
-    if let Some(perp_scale) = knob("PERP_SCALE") {
-        config.medium = sim::Medium::Wheels { perp_scale };
+    if let Some(perp_scale) = knob("PERP_SCALE")
+        && let sim::Medium::Wheels { perp_scale: p, .. } = &mut config.medium
+    {
+        *p = perp_scale;
     }
     if let Some(pitch) = knob("SEGMENT") {
         config.robot.segment_length = pitch;

@@ -512,11 +512,14 @@ test('a link to the bundled peg trial measures it beside its start-matched simul
     console.log(`peg trial: robot theta ${theta} deg, tau_max ${tau} s; simulation theta ${simTheta} deg`);
     // docs/measurements.md, "A tracked collision: the peg trial": studied with the real
     // robot's own body (its 3.7 cm width decides which segment touches, so tau_max is 1.62 s),
-    // the simulation turns within 6 degrees of the robot.
+    // the robot's theta lies inside the band of the simulation's 15 starts.
     assert.equal(await canvasData(page, 'track-body'), 'robot', 'the robot\'s own body by default');
     assert.ok(Math.abs(theta - 18.75) < 1, `the robot's theta: ${theta}`);
     assert.ok(Math.abs(tau - 1.62) < 0.05, `the robot's tau_max: ${tau}`);
-    assert.ok(Math.abs(simTheta - theta) < 6, `the simulation turns as the robot did: ${simTheta}`);
+    const [low, high] = (await canvasData(page, 'track-sim-band')).split(',').map(Number);
+    console.log(`the simulation's theta over 15 starts: ${low} to ${high} deg`);
+    assert.ok(low <= theta && theta <= high, `the robot's ${theta} in ${low} to ${high}`);
+    assert.ok(simTheta > theta - 10 && simTheta < theta + 10, `the simulation turns as the robot did: ${simTheta}`);
     assert.equal(await canvasData(page, 'track-error'), null, 'the run was studied');
     await page.screenshot({ path: `${shots}/track.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');

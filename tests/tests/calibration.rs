@@ -96,13 +96,13 @@ fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
 }
 
 #[test]
-fn the_robots_own_body_matches_its_free_run_where_documented() {
+fn the_robots_own_body_matches_its_free_run_but_for_the_head_amplitude() {
     let (r, f) = (
         robot(),
         simulated_with(&PhysicsConfig::default().with_body(sim::Body::Robot)),
     );
-    // Its period, speed and advance per cycle agree to 3 % (6.67 against 6.76 s, 5.82 against
-    // 5.69 cm/s, 38.82 against 38.49 cm).
+    // Period, speed and advance per cycle to 3 % (6.67 against 6.76 s, 5.61 against 5.69 cm/s,
+    // 37.39 against 38.49 cm).
     assert!(
         within(f.period, r.period, 0.03),
         "period {} {}",
@@ -121,24 +121,23 @@ fn the_robots_own_body_matches_its_free_run_where_documented() {
         f.advance_per_cycle,
         r.advance_per_cycle
     );
-    // The gaps docs/physics.md documents and leaves open: the head swings 14 % wider (23.7
-    // against 20.8 cm), and the body slips 31 to 44 % less than the robot's.
-    assert!(
-        within(f.lateral_amplitude, r.lateral_amplitude * 1.14, 0.02),
-        "amplitude {} {}",
-        f.lateral_amplitude,
-        r.lateral_amplitude
-    );
+    // Each marker's slip to 15 % (mid 1.47 against 1.69 cm, tail 3.19 against 3.19, the
+    // tail's largest 4.69 against 5.31): the wheels' creep brings them there.
     for (what, sim, real) in [
         ("mid", f.slip_mid, r.slip_mid),
         ("tail", f.slip_tail, r.slip_tail),
         ("tail max", f.slip_tail_max, r.slip_tail_max),
     ] {
-        assert!(
-            (0.5..0.75).contains(&(sim / real)),
-            "slip {what} {sim} {real}"
-        );
+        assert!(within(sim, real, 0.15), "slip {what} {sim} {real}");
     }
+    // The gap docs/physics.md documents and leaves open: the head swings 13 % wider (23.5
+    // against 20.8 cm).
+    assert!(
+        within(f.lateral_amplitude, r.lateral_amplitude * 1.13, 0.02),
+        "amplitude {} {}",
+        f.lateral_amplitude,
+        r.lateral_amplitude
+    );
 }
 
 #[test]

@@ -11,7 +11,7 @@ use sim::experiment::tracked::{ForceRecord, TrackedMeasures, TrackedRun};
 use sim::glam::DVec2;
 use sim::io::markers;
 use sim::world::Post;
-use sim::{Body, PhysicsConfig};
+use sim::{Body, Medium, PhysicsConfig};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -116,10 +116,19 @@ fn same_basis(a: &PhysicsConfig, b: &PhysicsConfig, body: Option<Body>) -> bool 
         Some(body) => a.robot == body.robot() && a.gait.amplitude == body.amplitude(),
         None => a.robot == b.robot && a.gait.amplitude == b.gait.amplitude,
     };
-    same_body
-        && a.medium == b.medium
-        && a.post_friction == b.post_friction
-        && a.integrator == b.integrator
+    // A named body brings its wheels' creep.
+    let same_medium = match (body, a.medium, b.medium) {
+        (
+            Some(body),
+            Medium::Wheels {
+                perp_scale: pa,
+                creep: ca,
+            },
+            Medium::Wheels { perp_scale: pb, .. },
+        ) => pa == pb && ca == body.creep(),
+        _ => a.medium == b.medium,
+    };
+    same_body && same_medium && a.post_friction == b.post_friction && a.integrator == b.integrator
 }
 
 impl LiveTrack {
@@ -257,7 +266,8 @@ impl LiveTrack {
 
     /// Tells the status hook what the study holds: `track-theta` and `track-tau-max` (the
     /// robot's, degrees and s), `track-sim-theta`, `track-sensitivity` (runs done) and
-    /// `track-body` (the body's name, or `lab` for the lab's set-up's), `track-message` (the
+    /// `track-sim-band` (the sensitivity runs' theta, `min,max` degrees), `track-body` (the
+    /// body's name, or `lab` for the lab's set-up's), `track-message` (the
     /// last file's outcome, `error: ...` if it was refused), or
     /// `track-error` if the run could not be studied.
     pub fn report(&self, sink: &mut impl FnMut(&str, &str)) {
@@ -282,6 +292,12 @@ impl LiveTrack {
             );
         }
         sink("track-sensitivity", &c.offsets.len().to_string());
+        if let Some(band) = Sensitivity::of(&c.offsets).theta {
+            sink(
+                "track-sim-band",
+                &format!("{:.2},{:.2}", band.min.to_degrees(), band.max.to_degrees()),
+            );
+        }
     }
 
     /// Whether work is left for later frames.
@@ -337,6 +353,27 @@ mod tests {
         }
         let said = track.message.clone().expect("said");
         assert_eq!(said, Err("e.csv: line 2: 2 cells, expected 3".to_string()));
+    }
+
+    #[test]
+    fn a_named_body_is_the_same_basis_frame_after_frame() {
+        let lab = PhysicsConfig::default();
+        for body in [Some(Body::Robot), Some(Body::Paper), None] {
+            let basis = match body {
+                Some(body) => lab.clone().with_body(body),
+                None => lab.clone(),
+            };
+            assert!(same_basis(&basis, &lab, body), "{body:?}");
+        }
+        // And a change the study uses is not.
+        let basis = lab.clone().with_body(Body::Robot);
+        let mut moved = lab.clone();
+        moved.post_friction = 0.3;
+        assert!(!same_basis(&basis, &moved, Some(Body::Robot)));
+        assert!(
+            !same_basis(&basis, &lab, None),
+            "the lab's own body differs"
+        );
     }
 
     #[test]

@@ -38,6 +38,9 @@ pub struct Segment {
 /// The real robot's mass, kg (the paper's appendix).
 pub const REAL_MASS: f64 = 1.13;
 
+/// The real robot's wheels' creep speed, m/s, calibrated on its free run ([`Body::creep`]).
+pub const ROBOT_CREEP: f64 = 0.0055;
+
 /// A named body: a geometry and the joint amplitude it undulates with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -48,7 +51,7 @@ pub enum Body {
     Paper,
     /// The real robot's own body ([`Robot::real`]) at the 40 degrees it was commanded, which
     /// its joints reach in the tracked free run (38.4 to 41.9 degrees, fitted joint by joint,
-    /// 30 degrees of phase apart as commanded).
+    /// 30 degrees of phase apart as commanded), on wheels that creep ([`Body::creep`]).
     Robot,
 }
 
@@ -73,7 +76,10 @@ impl Body {
     pub fn describe(self) -> &'static str {
         match self {
             Body::Paper => "the paper's simulation (5.1 cm segments, 0.605 rad)",
-            Body::Robot => "the real robot's own (5.8 cm segments, 3.7 cm wide, 1.13 kg, 40°)",
+            Body::Robot => {
+                "the real robot's own (5.8 cm segments, 3.7 cm wide, 1.13 kg, 40°, wheels that \
+                 creep below 5.5 mm/s)"
+            }
         }
     }
 
@@ -90,6 +96,16 @@ impl Body {
         match self {
             Body::Paper => 0.605,
             Body::Robot => 40f64.to_radians(),
+        }
+    }
+
+    /// Its wheels' creep speed on the wheeled floor, m/s: none for the paper's simulation; for
+    /// the real robot, the largest that keeps its free run's advance per cycle within 3 % of
+    /// the robot's, which brings each of its markers' slips within 15 % (`docs/physics.md`).
+    pub fn creep(self) -> f64 {
+        match self {
+            Body::Paper => 0.0,
+            Body::Robot => ROBOT_CREEP,
         }
     }
 }

@@ -192,18 +192,27 @@ impl Default for PhysicsConfig {
 }
 
 impl PhysicsConfig {
-    /// This physics with `body`'s geometry and joint amplitude.
+    /// This physics with `body`'s geometry, joint amplitude and (on the wheeled floor) its
+    /// wheels' creep.
     pub fn with_body(mut self, body: Body) -> Self {
         self.robot = body.robot();
         self.gait.amplitude = body.amplitude();
+        if let Medium::Wheels { creep, .. } = &mut self.medium {
+            *creep = body.creep();
+        }
         self
     }
 
-    /// The named body this physics has (its geometry and joint amplitude), if it has one.
+    /// The named body this physics has (its geometry, joint amplitude and, on the wheeled
+    /// floor, its wheels' creep), if it has one.
     pub fn body(&self) -> Option<Body> {
-        Body::ALL
-            .into_iter()
-            .find(|b| self.robot == b.robot() && self.gait.amplitude == b.amplitude())
+        Body::ALL.into_iter().find(|b| {
+            let creep = match self.medium {
+                Medium::Wheels { creep, .. } => creep == b.creep(),
+                _ => true,
+            };
+            self.robot == b.robot() && self.gait.amplitude == b.amplitude() && creep
+        })
     }
 }
 
@@ -330,8 +339,9 @@ impl PhysicsConfig {
             within("servos.torque_limit", limit, 0.0, 100.0, " N m")?;
         }
         match self.medium {
-            Medium::Wheels { perp_scale } => {
-                within("medium.perp_scale", perp_scale, 0.01, 10.0, "")?
+            Medium::Wheels { perp_scale, creep } => {
+                within("medium.perp_scale", perp_scale, 0.01, 10.0, "")?;
+                within("medium.creep", creep, 0.0, 0.1, " m/s")?
             }
             Medium::Viscous { reference_speed } => within(
                 "medium.reference_speed",

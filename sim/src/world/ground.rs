@@ -23,6 +23,10 @@ mod wheel {
     pub const P: [f64; 5] = [-7.8e-9, 1.2e-6, -8.7e-5, 0.0030, 0.097];
 }
 
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 /// The viscous medium's default reference speed, m/s: about the wheeled robot's mean speed, so
 /// that the viscous and wheeled robots meet comparable forces.
 pub const VISCOUS_REFERENCE_SPEED: f64 = 0.06;
@@ -35,6 +39,12 @@ pub enum Medium {
     Wheels {
         /// Scale on `F_perp`. The paper used 1.2 to match its experiment; so does this default.
         perp_scale: f64,
+        /// The wheels' creep speed, m/s: below it a wheel's force grows in proportion to its
+        /// slip instead of all at once, as a tyre gives under a side load. 0 (the law as
+        /// measured, and then not written out) by default; the real robot's free run asks
+        /// for 5.5 mm/s (`docs/physics.md`).
+        #[serde(default, skip_serializing_if = "is_zero")]
+        creep: f64,
     },
     /// Resistive-force drag on a rod in 300-micron glass beads, scaled so that its largest
     /// `F_par` equals the wheels'.
@@ -49,7 +59,10 @@ pub enum Medium {
 
 impl Default for Medium {
     fn default() -> Self {
-        Self::Wheels { perp_scale: 1.2 }
+        Self::Wheels {
+            perp_scale: 1.2,
+            creep: 0.0,
+        }
     }
 }
 
@@ -136,14 +149,15 @@ pub struct GroundModel {
 }
 
 impl GroundModel {
-    /// Prepares `medium` with a zero-speed regularisation of `regularization` m/s.
+    /// Prepares `medium` with a zero-speed regularisation of `regularization` m/s (or the
+    /// wheels' creep speed, if larger).
     pub fn new(medium: Medium, regularization: f64) -> Self {
         let par_max = wheel_parallel_max();
         // The granular F_par is largest at psi = 0.
         let (granular_par0, _) = granular_unscaled(0.0);
         let granular_scale = par_max / granular_par0;
         let caps = match medium {
-            Medium::Wheels { perp_scale } => {
+            Medium::Wheels { perp_scale, .. } => {
                 DVec2::new(par_max, perp_scale * wheel_perpendicular(90.0))
             }
             Medium::Granular => {
@@ -151,6 +165,11 @@ impl GroundModel {
                 DVec2::new(par_max, granular_scale * perp90)
             }
             Medium::Viscous { .. } => DVec2::splat(f64::INFINITY),
+        };
+        // The wheels' creep widens the band where the law is linear in the slip.
+        let regularization = match medium {
+            Medium::Wheels { creep, .. } => regularization.max(creep),
+            _ => regularization,
         };
         Self {
             medium,
@@ -164,7 +183,7 @@ impl GroundModel {
     /// from the rolling direction, for the Coulomb-like media.
     fn magnitudes(&self, psi: f64) -> DVec2 {
         match self.medium {
-            Medium::Wheels { perp_scale } => {
+            Medium::Wheels { perp_scale, .. } => {
                 DVec2::new(wheel_parallel(psi), perp_scale * wheel_perpendicular(psi))
             }
             Medium::Granular => {
@@ -220,6 +239,26 @@ impl GroundModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_wheels_creep_is_written_only_when_set_and_widens_the_linear_band() {
+        let json = serde_json::to_string(&Medium::default()).expect("JSON");
+        assert_eq!(json, r#"{"kind":"wheels","perp_scale":1.2}"#);
+        let creeping = Medium::Wheels {
+            perp_scale: 1.2,
+            creep: 0.0055,
+        };
+        let text = serde_json::to_string(&creeping).expect("JSON");
+        assert_eq!(serde_json::from_str::<Medium>(&text).ok(), Some(creeping));
+        // Sliding sideways at 1 mm/s, under the creep speed: the force is the law's share in
+        // proportion, 1/5.5 of it, where without creep it is all of it.
+        let v = DVec2::new(0.0, 0.001);
+        let law = GroundModel::new(Medium::default(), 1e-4).magnitudes(90.0).y;
+        let crept = GroundModel::new(creeping, 1e-4).resistance(v);
+        assert!((crept.damping.y * v.y - law / 5.5).abs() < 1e-12);
+        let held = GroundModel::new(Medium::default(), 1e-4).resistance(v);
+        assert!((held.damping.y * v.y - law).abs() < 1e-12);
+    }
 
     #[test]
     fn wheel_law_values_at_the_ends() {
