@@ -8,7 +8,7 @@ use sim::physics::Engine;
 /// overlap during the gait: 0.75 cm apart at 58°, overlapping by 0.28 cm at 59°
 /// (`docs/physics.md`).
 const SELF_CONTACT_AMPLITUDE_DEG: f64 = 58.0;
-use sim::{Medium, POST_RADIUS, PhysicsConfig, PostLayout};
+use sim::{Body, Medium, POST_RADIUS, PhysicsConfig, PostLayout};
 
 /// The paper's gaps between post surfaces, cm.
 const PAPER_GAPS_CM: [f64; 3] = [5.7, 6.9, 9.0];
@@ -67,6 +67,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     gait_ui(ui, physics);
     friction_ui(ui, physics);
     ground_ui(ui, physics);
+    body_ui(ui, physics);
     solver_ui(ui, physics);
     crate::setup::servos::ui(ui, physics);
     defaults_button(ui, physics);
@@ -364,6 +365,31 @@ fn ground_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
             _ => Medium::default(),
         },
     };
+}
+
+/// Shows the choice of body, a named one or a custom one (set by a link or a file), and
+/// writes a named one into `physics`.
+fn body_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
+    let name = |body: Option<Body>| match body {
+        Some(Body::Paper) => "paper's sim",
+        Some(Body::Robot) => "real robot",
+        None => "custom",
+    };
+    let mut body = physics.body();
+    let shown = egui::ComboBox::from_label("body")
+        .selected_text(name(body))
+        .show_ui(ui, |ui| {
+            for named in Body::ALL {
+                ui.selectable_value(&mut body, Some(named), name(Some(named)))
+                    .on_hover_text(named.describe());
+            }
+        });
+    say_choice(&shown.response, "body", name(body));
+    if let Some(body) = body
+        && physics.body() != Some(body)
+    {
+        *physics = physics.clone().with_body(body);
+    }
 }
 
 /// Shows the choice of solver (how the servos are modelled).
