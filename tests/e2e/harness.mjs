@@ -1,5 +1,6 @@
 // What the end-to-end tests share: where the page is, where screenshots go, Chromium's
 // flags, and opening the lab and reading its status hook.
+import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 
 export const url = process.env.LAB_URL ?? 'http://127.0.0.1:8080/';
@@ -70,6 +71,14 @@ async function visit(page, path) {
 export const canvasData = (page, key) =>
   page.$eval('#lab_canvas', (c, k) => c.getAttribute(`data-${k}`), key);
 
+/// Where the lab drew one of its buttons (its status hook says, as `data-<key>`), as page
+/// coordinates.
+export async function buttonAt(page, key) {
+  const at = await canvasData(page, key);
+  assert.match(at ?? '', /^\d+,\d+$/, `the lab reports where ${key} is`);
+  return at.split(',').map(Number);
+}
+
 /// An `x,y` status value as a point.
 export const pointOf = (text) => {
   const [x, y] = text.split(',').map(Number);
@@ -85,11 +94,11 @@ export const untilData = (page, key, test, timeout) =>
   );
 
 /// Run in the page (`page.evaluate(storedTrials)`): the trials the lab has written to its
-/// store, and their characters. Batches `snake-scatter/kept/v1/<plan>/<n>` of one line a trial
+/// store, and their characters (and, `withBatches`, every batch as `[key, text]`). Batches `snake-scatter/kept/v1/<plan>/<n>` of one line a trial
 /// live in IndexedDB (database `snake-scatter`, store `kept`), and in localStorage until
 /// IndexedDB has them; localStorage is read first, at once, so a batch that moves across while
 /// IndexedDB is read is still counted.
-export async function storedTrials() {
+export async function storedTrials(withBatches = false) {
   const batch = /^snake-scatter\/kept\/v1\/[0-9a-f]{16}\/\d+$/;
   const batches = new Map();
   for (const k of Object.keys(localStorage).filter((k) => batch.test(k))) {
@@ -118,5 +127,6 @@ export async function storedTrials() {
     trials += v.split('\n').filter(Boolean).length;
     chars += k.length + v.length;
   }
-  return { trials, chars, staged: Object.keys(localStorage).filter((k) => batch.test(k)).length };
+  const staged = Object.keys(localStorage).filter((k) => batch.test(k)).length;
+  return { trials, chars, staged, ...(withBatches ? { batches: [...batches] } : {}) };
 }

@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 import { readFileSync } from 'node:fs';
 import {
-  url, shots, ARGS, openLab, openTab, canvasData, untilData, pointOf, storedTrials,
+  url, shots, ARGS, openLab, openTab, canvasData, untilData, pointOf, storedTrials, buttonAt,
 } from './harness.mjs';
 
 test('the lab starts, simulates and shows no error', async () => {
@@ -320,13 +320,6 @@ async function uninterrupted() {
     }
   }
   return reference;
-}
-
-// Where the lab drew one of its offer's buttons (its status hook says), as page coordinates.
-async function buttonAt(page, key) {
-  const at = await canvasData(page, key);
-  assert.match(at ?? '', /^\d+,\d+$/, `the lab reports where ${key} is`);
-  return at.split(',').map(Number);
 }
 
 test('a run reloaded half-way offers its kept trials, and resuming ends on the uninterrupted fingerprint', async () => {

@@ -4,7 +4,7 @@
 // localStorage comes across once.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { shots, url, openLab, canvasData, untilData, storedTrials } from './harness.mjs';
+import { shots, url, openLab, canvasData, untilData, storedTrials, buttonAt } from './harness.mjs';
 
 // 20,000 trials, each capped at 10 s of simulated time so that they run in CI's minutes (a
 // whole trial is some 40 s): every one is still a real trial with its summary and the head
@@ -12,13 +12,6 @@ import { shots, url, openLab, canvasData, untilData, storedTrials } from './harn
 const BIG = { trials: 20000, seed: 7, time_cap: 10 };
 const BIG_CONFIG = encodeURIComponent(JSON.stringify(BIG));
 const RELOAD_AT = 15000;
-
-// Where the lab drew one of its buttons (its status hook says), as page coordinates.
-async function buttonAt(page, key) {
-  const at = await canvasData(page, key);
-  assert.match(at ?? '', /^\d+,\d+$/, `the lab reports where ${key} is`);
-  return at.split(',').map(Number);
-}
 
 // The fingerprint of the 20,000 trials run in one go: the command line's (scripts/e2e passes
 // it as STORE_FINGERPRINT), or else an uninterrupted run in a fresh page.
@@ -78,17 +71,8 @@ test('trials an earlier version kept in localStorage move to IndexedDB once, and
     // (That page has no favicon: the browser's 404 for it is not the lab's.)
     const lab = problems.length;
     const moved = await page.evaluate(async (count) => {
-      const before = await new Function(`return (${count})()`)();
-      const db = await new Promise((resolve, reject) => {
-        const open = indexedDB.open('snake-scatter');
-        open.onsuccess = () => resolve(open.result);
-        open.onerror = () => reject(open.error);
-      });
-      const store = db.transaction('kept').objectStore('kept');
-      const all = (req) => new Promise((resolve) => { req.onsuccess = () => resolve(req.result); });
-      const [keys, values] = await Promise.all([all(store.getAllKeys()), all(store.getAll())]);
-      db.close();
-      keys.forEach((k, i) => localStorage.setItem(k, values[i]));
+      const before = await new Function(`return (${count})(true)`)();
+      for (const [k, v] of before.batches) localStorage.setItem(k, v);
       // (Blocked at first if the browser keeps the lab's page in its back-forward cache, until
       // it lets that page go.)
       await new Promise((resolve, reject) => {

@@ -11,7 +11,7 @@ use sim::experiment::tracked::{ForceRecord, TrackedMeasures, TrackedRun};
 use sim::glam::DVec2;
 use sim::io::markers;
 use sim::world::Post;
-use sim::{Body, Medium, PhysicsConfig};
+use sim::{Body, PhysicsConfig};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -62,8 +62,10 @@ pub struct LiveTrack {
     /// The body the study gives the simulation: a named one (the real robot's own, unless
     /// the user picks another), or the lab's set-up's if `None`.
     pub body: Option<Body>,
-    /// The physics the study ran with (its body in place), to see when what it uses changes.
-    basis: Option<PhysicsConfig>,
+    /// The lab's physics and the body the study ran with, to see when what it uses changes.
+    basis: Option<(PhysicsConfig, Option<Body>)>,
+    /// The physics the study ran with: the lab's, with the body in place.
+    used: Option<PhysicsConfig>,
     dirty: bool,
 }
 
@@ -80,6 +82,7 @@ impl Default for LiveTrack {
             study: None,
             body: Some(Body::Robot),
             basis: None,
+            used: None,
             dirty: false,
         }
     }
@@ -108,27 +111,24 @@ fn kind_of(text: &str) -> Option<Kind> {
     }
 }
 
-/// Whether a start-matched run of `a` and of `b` with `body` in place (if any) is the same:
-/// all but what it replaces (the posts, the gait's frequency and phase). Compared in place,
-/// not cloned, as it runs each frame and a field's posts can be many.
-fn same_basis(a: &PhysicsConfig, b: &PhysicsConfig, body: Option<Body>) -> bool {
-    let same_body = match body {
-        Some(body) => a.robot == body.robot() && a.gait.amplitude == body.amplitude(),
-        None => a.robot == b.robot && a.gait.amplitude == b.gait.amplitude,
-    };
-    // A named body brings its wheels' creep.
-    let same_medium = match (body, a.medium, b.medium) {
-        (
-            Some(body),
-            Medium::Wheels {
-                perp_scale: pa,
-                creep: ca,
-            },
-            Medium::Wheels { perp_scale: pb, .. },
-        ) => pa == pb && ca == body.creep(),
-        _ => a.medium == b.medium,
-    };
-    same_body && same_medium && a.post_friction == b.post_friction && a.integrator == b.integrator
+/// Whether a start-matched run of `a` and of `b` is the same: all but what it replaces (the
+/// posts, the gait's frequency and phase). Compared in place, not cloned, as it runs each frame
+/// and a field's posts can be many.
+fn same_basis(a: &PhysicsConfig, b: &PhysicsConfig) -> bool {
+    a.robot == b.robot
+        && a.gait.amplitude == b.gait.amplitude
+        && a.medium == b.medium
+        && a.post_friction == b.post_friction
+        && a.integrator == b.integrator
+}
+
+/// Whether a study of the lab's `physics` with `body` is the one that ran on `basis`.
+fn same_study(
+    basis: &(PhysicsConfig, Option<Body>),
+    physics: &PhysicsConfig,
+    body: Option<Body>,
+) -> bool {
+    basis.1 == body && same_basis(&basis.0, physics)
 }
 
 impl LiveTrack {
@@ -237,21 +237,22 @@ impl LiveTrack {
     /// [`Self::body`], if one is named): everything but the sensitivity at once when the
     /// files, the body or the physics changed, then one sensitivity run.
     pub fn step(&mut self, physics: &PhysicsConfig) {
-        let same = |b: &PhysicsConfig| same_basis(b, physics, self.body);
+        let same = |b: &(PhysicsConfig, Option<Body>)| same_study(b, physics, self.body);
         if !self.basis.as_ref().is_some_and(same) && self.markers.is_some() {
             self.dirty = true;
         }
         if self.dirty {
             self.dirty = false;
-            let physics = match self.body {
+            let used = match self.body {
                 Some(body) => physics.clone().with_body(body),
                 None => physics.clone(),
             };
-            self.study = self.run().map(|run| start_study(&physics, run));
-            self.basis = Some(physics);
+            self.study = self.run().map(|run| start_study(&used, run));
+            self.basis = Some((physics.clone(), self.body));
+            self.used = Some(used);
             return;
         }
-        let (Some(Ok(c)), Some(physics)) = (&mut self.study, &self.basis) else {
+        let (Some(Ok(c)), Some(physics)) = (&mut self.study, &self.used) else {
             return;
         };
         let all = matched::offsets();
@@ -292,7 +293,7 @@ impl LiveTrack {
             );
         }
         sink("track-sensitivity", &c.offsets.len().to_string());
-        if let Some(band) = Sensitivity::of(&c.offsets).theta {
+        if let Some(band) = self.sensitivity().and_then(|(s, _)| s.theta) {
             sink(
                 "track-sim-band",
                 &format!("{:.2},{:.2}", band.min.to_degrees(), band.max.to_degrees()),
@@ -359,19 +360,16 @@ mod tests {
     fn a_named_body_is_the_same_basis_frame_after_frame() {
         let lab = PhysicsConfig::default();
         for body in [Some(Body::Robot), Some(Body::Paper), None] {
-            let basis = match body {
-                Some(body) => lab.clone().with_body(body),
-                None => lab.clone(),
-            };
-            assert!(same_basis(&basis, &lab, body), "{body:?}");
+            let basis = (lab.clone(), body);
+            assert!(same_study(&basis, &lab, body), "{body:?}");
         }
         // And a change the study uses is not.
-        let basis = lab.clone().with_body(Body::Robot);
+        let basis = (lab.clone(), Some(Body::Robot));
         let mut moved = lab.clone();
         moved.post_friction = 0.3;
-        assert!(!same_basis(&basis, &moved, Some(Body::Robot)));
+        assert!(!same_study(&basis, &moved, Some(Body::Robot)));
         assert!(
-            !same_basis(&basis, &lab, None),
+            !same_study(&basis, &lab, None),
             "the lab's own body differs"
         );
     }

@@ -375,7 +375,8 @@ fn body_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
         Some(Body::Robot) => "real robot",
         None => "custom",
     };
-    let mut body = physics.body();
+    let was = physics.body();
+    let mut body = was;
     let shown = egui::ComboBox::from_label("body")
         .selected_text(name(body))
         .show_ui(ui, |ui| {
@@ -385,8 +386,8 @@ fn body_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
             }
         });
     say_choice(&shown.response, "body", name(body));
-    if let Some(body) = body
-        && physics.body() != Some(body)
+    if body != was
+        && let Some(body) = body
     {
         *physics = physics.clone().with_body(body);
     }
