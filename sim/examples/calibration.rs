@@ -3,8 +3,9 @@
 //!
 //! `cargo run --release -p sim --example calibration [path/to/free_run_markers.csv]`
 //! (default: `data/robot/free_run_markers.csv`). The environment variable `BODY` (`paper` or
-//! `robot`) picks the body, and `AMPLITUDE` (rad), `PERP_SCALE` and `SEGMENT` (the joint
-//! pitch, m) override those parameters.
+//! `robot`) picks the body, and `AMPLITUDE` (rad), `PERP_SCALE`, `CREEP` (m/s), `SEGMENT`
+//! (the joint pitch, m) and `WHEEL_OFFSET` (m) override those parameters. A second table gives
+//! each marker's lateral swing, head to tail.
 
 use sim::PhysicsConfig;
 use sim::experiment::free_run::{self, GaitFigures};
@@ -35,9 +36,10 @@ fn main() {
         .map_err(|e| e.to_string())
         .and_then(|tracks| {
             // The real robot's markers: m0 at the head, m7 mid-body, m13 at the tail end.
-            free_run::measure(&tracks, 7).map_err(|e| e.to_string())
+            let figures = free_run::measure(&tracks, 7).map_err(|e| e.to_string())?;
+            Ok((figures, swings(&tracks)?))
         }) {
-        Ok(figures) => figures,
+        Ok(measured) => measured,
         Err(err) => {
             eprintln!("{path}: {err}");
             std::process::exit(2);
@@ -59,8 +61,16 @@ fn main() {
     {
         *p = perp_scale;
     }
+    if let Some(speed) = knob("CREEP")
+        && let sim::Medium::Wheels { creep, .. } = &mut config.medium
+    {
+        *creep = speed;
+    }
     if let Some(pitch) = knob("SEGMENT") {
         config.robot.segment_length = pitch;
+    }
+    if let Some(offset) = knob("WHEEL_OFFSET") {
+        config.robot.wheel_offset = offset;
     }
     let start = StartPose {
         head: DVec2::ZERO,
@@ -68,9 +78,11 @@ fn main() {
     };
     let simulated = match free_run::simulate(&config, start, 37.0)
         .map_err(|e| e.to_string())
-        .and_then(|run| free_run::measure(&run.tracks, 7).map_err(|e| e.to_string()))
-    {
-        Ok(figures) => figures,
+        .and_then(|run| {
+            let figures = free_run::measure(&run.tracks, 7).map_err(|e| e.to_string())?;
+            Ok((figures, swings(&run.tracks)?))
+        }) {
+        Ok(measured) => measured,
         Err(err) => {
             eprintln!("simulation: {err}");
             std::process::exit(1);
@@ -104,7 +116,35 @@ fn main() {
     println!("| quantity | robot | simulation | simulation / robot |");
     println!("| --- | --- | --- | --- |");
     for (name, get, unit) in rows {
-        let (r, s) = (get(&robot), get(&simulated));
+        let (r, s) = (get(&robot.0), get(&simulated.0));
         println!("| {name} ({unit}) | {r:.2} | {s:.2} | {:.2} |", s / r);
     }
+    println!();
+    println!("| marker | robot's swing (cm) | simulation's (cm) | simulation / robot |");
+    println!("| --- | --- | --- | --- |");
+    for (k, (r, s)) in robot.1.iter().zip(&simulated.1).enumerate() {
+        println!(
+            "| m{k} | {:.2} | {:.2} | {:.2} |",
+            r * 100.0,
+            s * 100.0,
+            s / r
+        );
+    }
+}
+
+/// Each marker's lateral swing, peak to peak, m: measured as the head's is, on its own path.
+fn swings(tracks: &free_run::Tracks) -> Result<Vec<f64>, String> {
+    tracks
+        .markers
+        .iter()
+        .map(|marker| {
+            let alone = free_run::Tracks {
+                times: tracks.times.clone(),
+                markers: vec![marker.clone()],
+            };
+            free_run::measure(&alone, 0)
+                .map(|f| f.lateral_amplitude)
+                .map_err(|e| e.to_string())
+        })
+        .collect()
 }

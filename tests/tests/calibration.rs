@@ -96,33 +96,23 @@ fn the_simulation_is_within_the_documented_gaps_of_the_robot() {
 }
 
 #[test]
-fn the_robots_own_body_matches_its_free_run_but_for_the_head_amplitude() {
+fn the_robots_own_body_matches_its_free_run() {
     let (r, f) = (
         robot(),
         simulated_with(&PhysicsConfig::default().with_body(sim::Body::Robot)),
     );
-    // Period, speed and advance per cycle to 3 % (6.67 against 6.76 s, 5.61 against 5.69 cm/s,
-    // 37.39 against 38.49 cm).
-    assert!(
-        within(f.period, r.period, 0.03),
-        "period {} {}",
-        f.period,
-        r.period
-    );
-    assert!(
-        within(f.speed, r.speed, 0.03),
-        "speed {} {}",
-        f.speed,
-        r.speed
-    );
-    assert!(
-        within(f.advance_per_cycle, r.advance_per_cycle, 0.03),
-        "advance {} {}",
-        f.advance_per_cycle,
-        r.advance_per_cycle
-    );
-    // Each marker's slip to 15 % (mid 1.47 against 1.69 cm, tail 3.19 against 3.19, the
-    // tail's largest 4.69 against 5.31): the wheels' creep brings them there.
+    // Period, speed, advance per cycle and the head's lateral amplitude to 3 % (6.67 against
+    // 6.76 s, 5.72 against 5.69 cm/s, 38.10 against 38.49 cm, 20.56 against 20.79 cm).
+    for (what, sim, real) in [
+        ("period", f.period, r.period),
+        ("speed", f.speed, r.speed),
+        ("advance", f.advance_per_cycle, r.advance_per_cycle),
+        ("head amplitude", f.lateral_amplitude, r.lateral_amplitude),
+    ] {
+        assert!(within(sim, real, 0.03), "{what} {sim} {real}");
+    }
+    // Each marker's slip to 15 % (mid 1.45 against 1.69 cm, tail 3.52 against 3.19, the
+    // tail's largest 5.29 against 5.31).
     for (what, sim, real) in [
         ("mid", f.slip_mid, r.slip_mid),
         ("tail", f.slip_tail, r.slip_tail),
@@ -130,14 +120,49 @@ fn the_robots_own_body_matches_its_free_run_but_for_the_head_amplitude() {
     ] {
         assert!(within(sim, real, 0.15), "slip {what} {sim} {real}");
     }
-    // The gap docs/physics.md documents and leaves open: the head swings 13 % wider (23.5
-    // against 20.8 cm).
-    assert!(
-        within(f.lateral_amplitude, r.lateral_amplitude * 1.13, 0.02),
-        "amplitude {} {}",
-        f.lateral_amplitude,
-        r.lateral_amplitude
+}
+
+/// Each marker's lateral swing, peak to peak, measured as the head's is.
+fn swings(tracks: &free_run::Tracks) -> Vec<f64> {
+    tracks
+        .markers
+        .iter()
+        .map(|marker| {
+            let alone = free_run::Tracks {
+                times: tracks.times.clone(),
+                markers: vec![marker.clone()],
+            };
+            free_run::measure(&alone, 0)
+                .expect("measurable")
+                .lateral_amplitude
+        })
+        .collect()
+}
+
+#[test]
+fn the_robots_own_body_swings_as_the_robot_does_from_head_to_tail() {
+    // The robot's swing grows from 20.8 cm at the head to 29.1 cm at the tail; the paper's
+    // body swings about 20 cm all along, and the robot's shape on wheels at the segments'
+    // middles swings 24 to 27 cm. With its wheels ahead of the middles, every marker is
+    // within 5 % of the robot's.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../data/robot/free_run_markers.csv"
     );
+    let text = std::fs::read_to_string(path).expect("the robot's free run");
+    let real = swings(&sim::io::markers::parse(&text).expect("parses"));
+    let config = PhysicsConfig::default().with_body(sim::Body::Robot);
+    let start = StartPose {
+        head: DVec2::ZERO,
+        heading: 0.0,
+    };
+    let run = free_run::simulate(&config, start, 37.0).expect("free run");
+    let simulated = swings(&run.tracks);
+    assert_eq!(real.len(), simulated.len());
+    assert!(real[13] > real[0] * 1.3, "{real:?}");
+    for (k, (s, r)) in simulated.iter().zip(&real).enumerate() {
+        assert!(within(*s, *r, 0.05), "marker {k}: {s} against {r}");
+    }
 }
 
 #[test]

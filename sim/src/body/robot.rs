@@ -33,13 +33,21 @@ pub struct Segment {
     pub mass: f64,
     /// Moment of inertia about the centre of mass for rotation in the plane, in kg m^2.
     pub inertia: f64,
+    /// Where the wheels' axle crosses the axis, in m from the segment origin (`+` toward the
+    /// head): the point the ground's force acts at, and whose velocity the wheel law reads.
+    pub wheel: f64,
 }
 
 /// The real robot's mass, kg (the paper's appendix).
 pub const REAL_MASS: f64 = 1.13;
 
-/// The real robot's wheels' creep speed, m/s, calibrated on its free run ([`Body::creep`]).
-pub const ROBOT_CREEP: f64 = 0.0055;
+/// How far ahead of each segment's middle the real robot's wheels sit, m, calibrated on its
+/// free run ([`Robot::real`]).
+pub const REAL_WHEEL_OFFSET: f64 = 0.00625;
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
 
 /// A named body: a geometry and the joint amplitude it undulates with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,7 +59,7 @@ pub enum Body {
     Paper,
     /// The real robot's own body ([`Robot::real`]) at the 40 degrees it was commanded, which
     /// its joints reach in the tracked free run (38.4 to 41.9 degrees, fitted joint by joint,
-    /// 30 degrees of phase apart as commanded), on wheels that creep ([`Body::creep`]).
+    /// 30 degrees of phase apart as commanded), with its wheels ahead of each segment's middle.
     Robot,
 }
 
@@ -77,8 +85,8 @@ impl Body {
         match self {
             Body::Paper => "the paper's simulation (5.1 cm segments, 0.605 rad)",
             Body::Robot => {
-                "the real robot's own (5.8 cm segments, 3.7 cm wide, 1.13 kg, 40°, wheels that \
-                 creep below 5.5 mm/s)"
+                "the real robot's own (5.8 cm segments, 3.7 cm wide, 1.13 kg, 40°, wheels 6.25 mm \
+                 ahead of each segment's middle)"
             }
         }
     }
@@ -96,16 +104,6 @@ impl Body {
         match self {
             Body::Paper => 0.605,
             Body::Robot => 40f64.to_radians(),
-        }
-    }
-
-    /// Its wheels' creep speed on the wheeled floor, m/s: none for the paper's simulation; for
-    /// the real robot, the largest that keeps its free run's advance per cycle within 3 % of
-    /// the robot's, which brings each of its markers' slips within 15 % (`docs/physics.md`).
-    pub fn creep(self) -> f64 {
-        match self {
-            Body::Paper => 0.0,
-            Body::Robot => ROBOT_CREEP,
         }
     }
 }
@@ -135,6 +133,10 @@ pub struct Robot {
     pub joint_radius: f64,
     /// Density in kg/m^3.
     pub density: f64,
+    /// How far ahead of each segment's middle its wheels sit, in m (`-` behind it). The
+    /// ground's force acts there. 0, the middle, in the paper's simulation.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub wheel_offset: f64,
 }
 
 impl Default for Robot {
@@ -150,6 +152,7 @@ impl Default for Robot {
             tail_radius: 0.018,
             joint_radius: 0.0185,
             density: 1200.0,
+            wheel_offset: 0.0,
         }
     }
 }
@@ -162,11 +165,16 @@ impl Robot {
     /// (1.13 kg) are the paper's appendix's. The height (3.5 cm) and the caps stay the
     /// simulation's, and the density is what gives 1.13 kg over the slabs. Straightened, it
     /// is 6.0 + 11 x 5.8 + 7.5 = 77.3 cm long, where the paper says about 80 cm.
+    ///
+    /// Its wheels sit 6.25 mm ahead of each segment's middle ([`REAL_WHEEL_OFFSET`]): the
+    /// offset whose head-to-tail profile of lateral swing best matches the free run's 14
+    /// markers, with the wheel law as measured. No other number is fitted.
     pub fn real() -> Self {
         let mut robot = Self {
             segment_length: 0.058,
             width: 0.037,
             nose_radius: 0.0185,
+            wheel_offset: REAL_WHEEL_OFFSET,
             ..Self::default()
         };
         let volume = robot.body_length() * robot.width * robot.height;
@@ -240,6 +248,7 @@ impl Robot {
             discs,
             mass,
             inertia: mass * (span * span + self.width * self.width) / 12.0,
+            wheel: self.wheel_offset,
         }
     }
 }

@@ -98,7 +98,9 @@ impl Placed {
 /// momentum need ([`Placed::assemble`]).
 #[derive(Clone, Copy)]
 pub(crate) struct Sums {
-    /// Of `K_s`: the segment's mass plus `dt` times its ground damping, world frame.
+    /// Of `K_s`: the segment's mass plus `dt` times its ground damping, world frame (the
+    /// mass taken at the centre `c_s`, the damping at the wheels; below, `c_s` stands for
+    /// whichever point each part acts at).
     k: DMat2,
     /// Of `K_s R` and `K_s R c_s`, with `R` the quarter turn.
     n: DMat2,
@@ -158,20 +160,30 @@ impl Placed {
             let m = shapes[s].mass;
             let mass = DMat2::from_diagonal(DVec2::splat(m));
             let (along, across) = (outer(axis, axis), outer(side, side));
-            let k = mass + (along * d.x + across * d.y) * dt;
+            let ground = (along * d.x + across * d.y) * dt;
             // R^T K R turns the axis onto minus the side: the dampings change places.
-            let kp = mass + (across * d.x + along * d.y) * dt;
+            let ground_p = (across * d.x + along * d.y) * dt;
+            let k = mass + ground;
+            let kp = mass + ground_p;
             let kr = k * quarter;
+            // The mass acts at the centre `c` and the ground's damping at the wheels `w`: the
+            // sums take both at `c`, and these terms carry the damping to `w` (exactly zero
+            // where the two coincide, so the bits are then the centre's).
+            let w = c + axis * shapes[s].wheel;
+            let gr = ground * quarter;
+            let moved_z = gr * w - gr * c;
+            let moved_x = ground_p * w - ground_p * c;
+            let moved_w = w.dot(ground_p * w) - c.dot(ground_p * c);
             let mv = before.velocities[s] * m;
             let inertia = shapes[s].inertia;
             let next = sums[s + 1];
             sums[s] = Sums {
                 k: next.k + k,
                 n: next.n + kr,
-                z: next.z + kr * c,
+                z: next.z + kr * c + moved_z,
                 y: next.y + kp,
-                x: next.x + kp * c,
-                w: next.w + c.dot(kp * c) + inertia,
+                x: next.x + kp * c + moved_x,
+                w: next.w + c.dot(kp * c) + moved_w + inertia,
                 g: next.g + mv,
                 h: next.h + before.centres[s].perp_dot(mv) + inertia * before.spins[s],
             };

@@ -22,7 +22,7 @@ use super::config::{PhysicsConfig, Servos};
 use super::contacts::{ContactSearch, Touch};
 use super::dense::{Dense, Row, RowScratch, solve_rows};
 use super::pgs::RowLaw;
-use super::shape::{Kinematics, perp};
+use super::shape::{Kinematics, perp, wheel_velocity};
 use super::solver::{Contact, Solver};
 use super::sym3::Sym3;
 use crate::body::{Gait, Segment};
@@ -155,13 +155,14 @@ impl CompliantBody {
         let mut sc = std::mem::take(&mut self.scratch);
         sc.base.clear();
         let now = &self.now.k;
-        sc.base
-            .extend(now.axes.iter().zip(&now.velocities).map(|(&axis, &v)| {
-                let r = self
-                    .ground
-                    .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
-                (r.damping, r.max_force)
-            }));
+        sc.base.extend((0..self.shapes.len()).map(|s| {
+            let axis = now.axes[s];
+            let v = wheel_velocity(now.velocities[s], axis, now.spins[s], self.shapes[s].wheel);
+            let r = self
+                .ground
+                .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
+            (r.damping, r.max_force)
+        }));
         sc.targets.clear();
         sc.targets
             .extend((1..=self.joints).map(|j| self.gait.angle_and_rate(j, self.joints, t1)));
@@ -358,8 +359,8 @@ impl CompliantBody {
         let mut changed = false;
         sc.end.set_velocities(&sc.u);
         for (s, (d, cap)) in sc.damping.iter_mut().enumerate() {
-            let axis = sc.end.k.axes[s];
-            let v = sc.end.k.velocities[s];
+            let (k, axis) = (&sc.end.k, sc.end.k.axes[s]);
+            let v = wheel_velocity(k.velocities[s], axis, k.spins[s], self.shapes[s].wheel);
             let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
             for (di, (vi, ci)) in [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))] {
                 if *di * vi.abs() > ci * (1.0 + 1e-9) {

@@ -192,27 +192,18 @@ impl Default for PhysicsConfig {
 }
 
 impl PhysicsConfig {
-    /// This physics with `body`'s geometry, joint amplitude and (on the wheeled floor) its
-    /// wheels' creep.
+    /// This physics with `body`'s geometry (its wheels' place included) and joint amplitude.
     pub fn with_body(mut self, body: Body) -> Self {
         self.robot = body.robot();
         self.gait.amplitude = body.amplitude();
-        if let Medium::Wheels { creep, .. } = &mut self.medium {
-            *creep = body.creep();
-        }
         self
     }
 
-    /// The named body this physics has (its geometry, joint amplitude and, on the wheeled
-    /// floor, its wheels' creep), if it has one.
+    /// The named body this physics has (its geometry and joint amplitude), if it has one.
     pub fn body(&self) -> Option<Body> {
-        Body::ALL.into_iter().find(|b| {
-            let creep = match self.medium {
-                Medium::Wheels { creep, .. } => creep == b.creep(),
-                _ => true,
-            };
-            self.robot == b.robot() && self.gait.amplitude == b.amplitude() && creep
-        })
+        Body::ALL
+            .into_iter()
+            .find(|b| self.robot == b.robot() && self.gait.amplitude == b.amplitude())
     }
 }
 
@@ -273,6 +264,9 @@ impl PhysicsConfig {
         if r.nose_radius * 2.0 > r.head_length || r.tail_radius * 2.0 > r.tail_length {
             return bad("the nose and tail caps must fit inside the head and tail".into());
         }
+        // The wheels stay on every segment's span.
+        let half = r.segment_length.min(r.head_length).min(r.tail_length) / 2.0;
+        within("robot.wheel_offset", r.wheel_offset, -half, half, " m")?;
         Ok(())
     }
 

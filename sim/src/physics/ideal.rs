@@ -12,8 +12,8 @@
 //! and the new one at the positions the step ends in (solved twice, the second time about the
 //! pose the first answer gives), so that no momentum appears from moving the body. The ground
 //! force is implicit, as in the rapier engine: per
-//! segment and per axis it is `-D v'` with the secant damping `D` of [`GroundModel::resistance`]
-//! at the segment's current velocity, capped at the law's largest value. Post contacts are
+//! segment and per axis it is `-D v'` at the segment's wheels, with the secant damping `D` of
+//! [`GroundModel::resistance`] at the wheels' current velocity, capped at the law's largest value. Post contacts are
 //! velocity-level constraints with the same soft, heavily damped law as rapier's
 //! (natural frequency and damping ratio), solved by projected Gauss-Seidel on their few rows.
 //!
@@ -22,7 +22,7 @@
 use super::config::PhysicsConfig;
 use super::contacts::{ContactSearch, Touch};
 use super::pgs::{RowLaw, project};
-use super::shape::{Kinematics, dir, perp, rotate};
+use super::shape::{Kinematics, dir, perp, rotate, wheel_velocity};
 use super::solver::{Contact, Solver};
 use super::sym3::{Sym3, outer};
 use crate::body::{Gait, Segment};
@@ -203,7 +203,14 @@ impl IdealBody {
         } = &mut scratch;
         // The ground's resistance at the current velocities.
         base.clear();
-        base.extend(self.axes.iter().zip(&self.velocities).map(|(&axis, &v)| {
+        base.extend((0..self.shapes.len()).map(|s| {
+            let axis = self.axes[s];
+            let v = wheel_velocity(
+                self.velocities[s],
+                axis,
+                self.spins[s],
+                self.shapes[s].wheel,
+            );
             let r = self
                 .ground
                 .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
@@ -230,7 +237,7 @@ impl IdealBody {
             // Where the law's cap binds, the damping becomes cap / |v| on that axis, and
             // again.
             for _ in 0..3 {
-                if !cap_damping(k, damping, &solution) {
+                if !cap_damping(&self.shapes, k, damping, &solution) {
                     break;
                 }
                 solution = self.solve(k, damping, touches, dt);
@@ -355,22 +362,32 @@ impl IdealBody {
             let side = perp(axis);
             let (d, _) = damping[s];
             let m = shape.mass;
-            let kk = DMat2::from_diagonal(DVec2::splat(m))
-                + (outer(axis, axis) * d.x + outer(side, side) * d.y) * dt;
+            let cc = (outer(axis, axis) * d.x + outer(side, side) * d.y) * dt;
+            let kk = DMat2::from_diagonal(DVec2::splat(m)) + cc;
             let g = perp(k.centres[s] - k.centres[0]);
             let kg = kk * g;
+            // The mass acts at the centre and the ground's damping at the wheels: the terms
+            // below take the damping as at the centre, and `moved` carries it to the wheels.
+            // (Where the two coincide it is exactly zero, and the bits are the centre's.)
+            let moved = Moved::new(
+                cc,
+                g,
+                perp(k.centres[s] + axis * shape.wheel - k.centres[0]),
+            );
             a_vv += kk;
-            a_vw += kg;
-            a_ww += g.dot(kg) + shape.inertia;
+            a_vw += kg + moved.vw;
+            a_ww += g.dot(kg) + moved.ww + shape.inertia;
             // The momentum before the step is taken where the segment was, and the unknown
             // one where the step leaves it, so that the balance of angular momentum is exact
             // for the positions the steps go through.
             let before = self.velocities[s] * m;
             let was = perp(self.centres[s] - k.centres[0]);
             let shape_part = kk * k.velocities[s];
-            b_v += before - shape_part;
-            b_w +=
-                was.dot(before) - g.dot(shape_part) + shape.inertia * (self.spins[s] - k.spins[s]);
+            let wheels = wheel_velocity(k.velocities[s], axis, k.spins[s], shape.wheel);
+            let (moved_v, moved_w) = moved.momentum(k.velocities[s], wheels);
+            b_v += before - shape_part - moved_v;
+            b_w += was.dot(before) - g.dot(shape_part) - moved_w
+                + shape.inertia * (self.spins[s] - k.spins[s]);
         }
         let a = Sym3::new(a_vv, a_vw, a_ww);
         let b = DVec3::new(b_v.x, b_v.y, b_w);
@@ -419,6 +436,38 @@ impl IdealBody {
             }
         }
         rows
+    }
+}
+
+/// What moving a segment's ground damping `c` (already `dt` times the law's) from its centre,
+/// at lever arm `g` from the head's, to its wheels, at `gw`, adds to the momentum balance.
+struct Moved {
+    c: DMat2,
+    g: DVec2,
+    gw: DVec2,
+    /// To the coupling of the head's velocity and spin, and to the spin's own entry.
+    vw: DVec2,
+    ww: f64,
+}
+
+impl Moved {
+    fn new(c: DMat2, g: DVec2, gw: DVec2) -> Self {
+        Self {
+            c,
+            g,
+            gw,
+            vw: c * gw - c * g,
+            ww: gw.dot(c * gw) - g.dot(c * g),
+        }
+    }
+
+    /// To the right-hand side, for the shape's velocity at the centre and at the wheels.
+    fn momentum(&self, centre: DVec2, wheels: DVec2) -> (DVec2, f64) {
+        let (at_wheels, at_centre) = (self.c * wheels, self.c * centre);
+        (
+            at_wheels - at_centre,
+            self.gw.dot(at_wheels) - self.g.dot(at_centre),
+        )
     }
 }
 
@@ -476,13 +525,19 @@ impl Solution {
     }
 }
 
-/// Where the ground's cap on its force binds at `solution`'s velocities, lowers the damping on
-/// that axis to cap / |v|. Returns whether any damping changed.
-fn cap_damping(k: &Kinematics, damping: &mut [(DVec2, DVec2)], solution: &Solution) -> bool {
+/// Where the ground's cap on its force binds at the wheels' velocities `solution` gives, lowers
+/// the damping on that axis to cap / |v|. Returns whether any damping changed.
+fn cap_damping(
+    shapes: &[Segment],
+    k: &Kinematics,
+    damping: &mut [(DVec2, DVec2)],
+    solution: &Solution,
+) -> bool {
     let mut changed = false;
     for (s, (d, cap)) in damping.iter_mut().enumerate() {
         let axis = k.axes[s];
-        let v = solution.velocity(k, s);
+        let spin = solution.qdot.z + k.spins[s];
+        let v = wheel_velocity(solution.velocity(k, s), axis, spin, shapes[s].wheel);
         let local = DVec2::new(v.dot(axis), v.dot(perp(axis)));
         for (di, (vi, ci)) in [(&mut d.x, (local.x, cap.x)), (&mut d.y, (local.y, cap.y))] {
             if *di * vi.abs() > ci * (1.0 + 1e-9) {

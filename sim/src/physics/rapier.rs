@@ -6,7 +6,7 @@
 //!   its rate (feed-forward).
 //! - The ground acts through one more joint per segment, to a fixed ground body, with no locked
 //!   axis and a velocity motor on each linear axis. Its frame is moved onto the segment before
-//!   every step, so the axes are the rolling direction and the axle. The motors' damping and
+//!   every step, so the axes are the rolling direction and the axle, at the segment's wheels. The motors' damping and
 //!   force caps come from [`GroundModel::resistance`], so rapier's solver enforces the friction
 //!   implicitly, together with the servos and the post contacts.
 //! - Posts are fixed discs. Contact is rapier's soft contact, heavily damped (no bounce), and
@@ -26,6 +26,8 @@ pub(crate) struct RapierRobot {
     segments: Vec<RigidBodyHandle>,
     servos: Vec<ImpulseJointHandle>,
     wheels: Vec<ImpulseJointHandle>,
+    /// Where each segment's wheels are on it, in its frame.
+    offsets: Vec<Vec2>,
     post_colliders: Vec<ColliderHandle>,
 }
 
@@ -50,13 +52,18 @@ impl RapierRobot {
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
         let segments = insert_segments(&mut world, shapes, placed);
         let servos = insert_servos(&mut world, config, shapes, &segments);
-        let wheels = insert_wheels(&mut world, ground_body, &segments);
+        let offsets: Vec<Vec2> = shapes
+            .iter()
+            .map(|s| Vec2::new(s.wheel as Real, 0.0))
+            .collect();
+        let wheels = insert_wheels(&mut world, ground_body, &segments, &offsets);
         let post_colliders = insert_posts(&mut world, config, posts);
         Self {
             world,
             segments,
             servos,
             wheels,
+            offsets,
             post_colliders,
         }
     }
@@ -83,12 +90,15 @@ impl RapierRobot {
                 motor.damping,
             );
         }
-        for (&segment, &wheel) in self.segments.iter().zip(&self.wheels) {
+        for ((&segment, &wheel), &offset) in
+            self.segments.iter().zip(&self.wheels).zip(&self.offsets)
+        {
             let Some(body) = self.world.bodies.get(segment) else {
                 continue;
             };
-            let pose = *body.position();
-            let local = pose.rotation.inverse() * body.linvel();
+            // The frame at the segment's wheels, and their velocity.
+            let pose = *body.position() * Pose::from_translation(offset);
+            let local = pose.rotation.inverse() * body.velocity_at_point(pose.translation);
             let resistance = ground.resistance(local.as_dvec2());
             let Some(joint) = self.world.impulse_joints.get_mut(wheel, false) else {
                 continue;
@@ -316,15 +326,18 @@ fn insert_servos(
     servos
 }
 
-/// A wheel per segment: a free joint to the ground whose linear motors carry the ground law.
+/// A wheel per segment, at `offsets` on it: a free joint to the ground whose linear motors
+/// carry the ground law.
 fn insert_wheels(
     world: &mut PhysicsWorld,
     ground_body: RigidBodyHandle,
     segments: &[RigidBodyHandle],
+    offsets: &[Vec2],
 ) -> Vec<ImpulseJointHandle> {
     let mut wheels = Vec::with_capacity(segments.len());
-    for &segment in segments {
+    for (&segment, &offset) in segments.iter().zip(offsets) {
         let joint = GenericJointBuilder::new(JointAxesMask::empty())
+            .local_anchor2(offset)
             .contacts_enabled(false)
             .motor_model(JointAxis::LinX, MotorModel::ForceBased)
             .motor_model(JointAxis::LinY, MotorModel::ForceBased);

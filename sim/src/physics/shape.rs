@@ -19,6 +19,12 @@ pub(crate) fn perp(v: DVec2) -> DVec2 {
     DVec2::new(-v.y, v.x)
 }
 
+/// The velocity of a segment's wheels, `wheel` m along its `axis` from its centre, for the
+/// centre's velocity `v` and the segment's `spin`.
+pub(crate) fn wheel_velocity(v: DVec2, axis: DVec2, spin: f64, wheel: f64) -> DVec2 {
+    v + perp(axis) * (wheel * spin)
+}
+
 /// Centres, axes, velocities and spins of every segment for the head segment at `origin`,
 /// `angle` and still, with the joints at the gait's angles and rates at `t`: the velocities
 /// are the shape's own, `w_i` and `phidot_i`.

@@ -387,6 +387,75 @@ mod tests {
         }
     }
 
+    /// A straight robot with its wheels `offset` m ahead of each segment's middle, launched
+    /// sideways at 3 m/s: the turn of its head segment's axis over 24 steps (0.2 s), rad
+    /// counter-clockwise, and the turn the ground's torque predicts for a rigid body, from
+    /// `alpha = tau / I` about the centre of mass.
+    fn sideways_turn(engine: Engine, offset: f64) -> (f64, f64) {
+        let mut config = PhysicsConfig {
+            posts: PostLayout::None,
+            ..Default::default()
+        };
+        config.integrator.engine = engine;
+        config.gait.amplitude = 0.0;
+        config.robot.wheel_offset = offset;
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let mut sim = Simulation::new(config.clone(), start).expect("valid config");
+        let (_, axis0) = sim.segment_pose(0);
+        // The axle's direction, +y in the robot's frame.
+        let side = DVec2::new(-axis0.y, axis0.x);
+        let v0 = 3.0;
+        sim.push(side * v0);
+        let shapes = sim.shapes().to_vec();
+        let mass: f64 = shapes.iter().map(|s| s.mass).sum();
+        let along = |k: usize| sim.segment_pose(k).0.dot(axis0);
+        let com = (0..shapes.len())
+            .map(|k| shapes[k].mass * along(k))
+            .sum::<f64>()
+            / mass;
+        let inertia: f64 = (0..shapes.len())
+            .map(|k| shapes[k].inertia + shapes[k].mass * (along(k) - com).powi(2))
+            .sum();
+        // Every wheel slides sideways at the law's capped force, against the motion, at
+        // `along + offset` on the axis: its torque about the centre of mass (counter-clockwise
+        // positive) is `(along + offset - com) x (-F side)`, with `axis x side = 1`.
+        let ground = GroundModel::new(config.medium, config.integrator.regularization);
+        let force = ground.force(DVec2::Y * v0).length();
+        let torque: f64 = (0..shapes.len())
+            .map(|k| -(along(k) + offset - com) * force)
+            .sum();
+        // Twenty-four steps of dt: each step's spin is the one it ends with, so the turn is
+        // `alpha dt^2 (1 + 2 + ... + n)`.
+        let n = 24;
+        for _ in 0..n {
+            sim.step().expect("finite");
+        }
+        let (_, axis) = sim.segment_pose(0);
+        let dt = config.integrator.dt;
+        let steps = (n * (n + 1) / 2) as f64;
+        (axis0.perp_dot(axis), torque / inertia * dt * dt * steps)
+    }
+
+    #[test]
+    fn wheels_ahead_of_the_middle_turn_a_body_pushed_sideways_as_their_torque_says() {
+        for engine in [Engine::Ideal, Engine::Compliant, Engine::Rapier] {
+            // Only the offset's share: with the wheels at the middles the head and tail's
+            // unequal spans already give a small torque.
+            let (at_middle, predicted_middle) = sideways_turn(engine, 0.0);
+            for offset in [0.01, -0.01] {
+                let (turn, predicted) = sideways_turn(engine, offset);
+                let (share, predicted_share) = (turn - at_middle, predicted - predicted_middle);
+                assert!(
+                    predicted_share.abs() > 1e-3 && (share / predicted_share - 1.0).abs() < 0.05,
+                    "{engine:?} at {offset} m: turned {share} rad, the torque says {predicted_share}"
+                );
+            }
+        }
+    }
+
     /// Pushes a straight robot head first into the post and returns the head's contacts.
     fn head_on_contacts(engine: Engine, post_friction: f64, offset: f64) -> Vec<(Contact, DVec2)> {
         let mut config = PhysicsConfig {
