@@ -48,7 +48,7 @@ pub struct Args {
     /// known; otherwise it is estimated from the markers' centroid.
     #[arg(long, allow_negative_numbers = true)]
     initial_heading: Option<f64>,
-    /// Skip the sensitivity study (15 start offsets).
+    /// Skip the sensitivity study (19 start offsets: heading, side, phase, amplitude).
     #[arg(long)]
     no_sensitivity: bool,
     #[command(flatten)]

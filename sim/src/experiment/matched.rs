@@ -48,7 +48,25 @@ pub struct Offset {
     pub heading: f64,
     /// The head moved sideways (toward `+x` of the heading), m.
     pub lateral: f64,
+    /// Added to the fitted gait phase, rad.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub phase: f64,
+    /// Added to the joint amplitude, rad.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub amplitude: f64,
 }
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// How far the sensitivity study moves the gait's phase either way, rad: the joints' own phases
+/// scatter by up to 3 degrees about the commanded wave in the free run.
+pub const PHASE_UNCERTAINTY: f64 = 5.0 * PI / 180.0;
+
+/// How far it moves the joint amplitude either way, rad: the free run's joints reach 38.4 to
+/// 41.9 degrees where 40 were commanded.
+pub const AMPLITUDE_UNCERTAINTY: f64 = 1.5 * PI / 180.0;
 
 /// A start-matched simulation and its measures.
 #[derive(Clone, Debug)]
@@ -245,7 +263,8 @@ pub fn run_matched(
     period: f64,
     offset: Offset,
 ) -> Result<MatchedRun, SimError> {
-    let config = matched_config(config, tracked, period, start.phase);
+    let mut config = matched_config(config, tracked, period, start.phase + offset.phase);
+    config.gait.amplitude = (config.gait.amplitude + offset.amplitude).max(0.0);
     // As long as the tracked run, but no longer than a trial may run: a file of hours must
     // not hold the lab's thread for minutes.
     let last = tracked.tracks.times.last().copied().unwrap_or(start.time);
@@ -286,7 +305,8 @@ impl Range {
 }
 
 /// The sensitivity study's start offsets: headings `-4, -2, 0, 2, 4` degrees by lateral
-/// offsets `-1, 0, 1` cm.
+/// offsets `-1, 0, 1` cm, then the gait's phase moved by [`PHASE_UNCERTAINTY`] and the joint
+/// amplitude by [`AMPLITUDE_UNCERTAINTY`], each either way.
 pub fn offsets() -> Vec<Offset> {
     let mut out = Vec::new();
     for degrees in [-4.0f64, -2.0, 0.0, 2.0, 4.0] {
@@ -294,8 +314,19 @@ pub fn offsets() -> Vec<Offset> {
             out.push(Offset {
                 heading: degrees.to_radians(),
                 lateral: cm / 100.0,
+                ..Offset::default()
             });
         }
+    }
+    for sign in [-1.0, 1.0] {
+        out.push(Offset {
+            phase: sign * PHASE_UNCERTAINTY,
+            ..Offset::default()
+        });
+        out.push(Offset {
+            amplitude: sign * AMPLITUDE_UNCERTAINTY,
+            ..Offset::default()
+        });
     }
     out
 }
