@@ -62,8 +62,8 @@ pub struct PhysicsArgs {
     #[arg(long, default_value_t = 2.25, allow_negative_numbers = true)]
     pub radius: f64,
     /// The body: `paper` (the paper's simulation: 5.1 cm segments) or `robot` (the real
-    /// robot's own: 5.8 cm segments, 3.7 cm wide, 1.13 kg, commanded 40 degrees, on wheels
-    /// that creep below 5.5 mm/s).
+    /// robot's own: 5.8 cm segments, 3.7 cm wide, 1.13 kg, commanded 40 degrees, its wheels
+    /// 6.25 mm ahead of each segment's middle).
     #[arg(long, value_parser = parse_body, default_value = "paper")]
     pub body: sim::Body,
     /// Joint amplitude zeta_max, rad [default: the body's, 0.605 for the paper's and 0.698

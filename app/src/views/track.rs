@@ -504,9 +504,9 @@ fn body_ui(ui: &mut egui::Ui, track: &mut LiveTrack) {
     if track.body == Some(sim::Body::Robot) {
         ui.weak(
             "The real robot's own body: 5.8 cm segments (its markers' spacing), 3.7 cm wide, \
-             1.13 kg, at the 40° it was commanded and its joints reach, on wheels that creep \
-             sideways below 5.5 mm/s (calibrated on its free run). The paper's simulation \
-             used 5.1 cm segments at 0.605 rad.",
+             1.13 kg, at the 40° it was commanded and its joints reach, with each segment's \
+             wheels 6.25 mm ahead of its middle (calibrated on its free run). The paper's \
+             simulation used 5.1 cm segments at 0.605 rad, with the wheels at the middles.",
         );
     }
 }
