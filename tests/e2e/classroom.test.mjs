@@ -344,7 +344,7 @@ test('on a 1366 x 768 laptop and a phone every window fits the screen', async ()
     for (const [what, query, ready] of [
       ['results', `?config=${config}&run&view=results`, ['results-used', 'v === "20"']],
       // The tracked run's window is at its tallest once its 15 sensitivity runs are in.
-      ['track', '?track=peg', ['track-sensitivity', 'v === "15"']],
+      ['track', '?track=peg', ['track-sensitivity', 'v === "19"']],
       ['states', `?config=${config}&run&view=states`, ['trials', 'v === "20"']],
       ['inspector', `?config=${config}&run&replay=0`, ['replay', 'v === "0"']],
       ['sweep', `?config=${config}&run&view=sweep&gaps=6,9`, ['sweep-points', 'v === "2"']],

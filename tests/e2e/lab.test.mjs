@@ -496,23 +496,24 @@ test('a worker that crashes mid-run (an error event) is replaced, and its trials
 test('a link to the bundled peg trial measures it beside its start-matched simulation', async () => {
   const { browser, page, problems } = await openLab('?track=peg');
   try {
-    // The study runs on the page's thread: the robot and the simulation at once, then the 15
+    // The study runs on the page's thread: the robot and the simulation at once, then the 19
     // sensitivity runs, one a frame.
-    await untilData(page, 'track-sensitivity', 'v === "15"', 240_000);
+    await untilData(page, 'track-sensitivity', 'v === "19"', 240_000);
     const theta = Number(await canvasData(page, 'track-theta'));
     const tau = Number(await canvasData(page, 'track-tau-max'));
     const simTheta = Number(await canvasData(page, 'track-sim-theta'));
     console.log(`peg trial: robot theta ${theta} deg, tau_max ${tau} s; simulation theta ${simTheta} deg`);
     // docs/measurements.md, "A tracked collision: the peg trial": studied with the real
     // robot's own body (its 3.7 cm width decides which segment touches, so tau_max is 1.62 s),
-    // the robot's theta lies inside the band of the simulation's 15 starts.
+    // the robot's theta lies inside the band of the simulation's 19 starts, and the
+    // start-matched run turns as the robot did, 19.0 against 18.75 degrees.
     assert.equal(await canvasData(page, 'track-body'), 'robot', 'the robot\'s own body by default');
     assert.ok(Math.abs(theta - 18.75) < 1, `the robot's theta: ${theta}`);
     assert.ok(Math.abs(tau - 1.62) < 0.05, `the robot's tau_max: ${tau}`);
     const [low, high] = (await canvasData(page, 'track-sim-band')).split(',').map(Number);
-    console.log(`the simulation's theta over 15 starts: ${low} to ${high} deg`);
+    console.log(`the simulation's theta over 19 starts: ${low} to ${high} deg`);
     assert.ok(low <= theta && theta <= high, `the robot's ${theta} in ${low} to ${high}`);
-    assert.ok(simTheta > theta - 10 && simTheta < theta + 10, `the simulation turns as the robot did: ${simTheta}`);
+    assert.ok(Math.abs(simTheta - theta) < 1, `the simulation turns as the robot did: ${simTheta}`);
     assert.equal(await canvasData(page, 'track-error'), null, 'the run was studied');
     await page.screenshot({ path: `${shots}/track.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
