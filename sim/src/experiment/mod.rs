@@ -7,6 +7,7 @@
 //!   trial and a tracked run;
 //! - [`trial`]: one collision, placed in front of the posts, run and measured;
 //! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
+//! - [`accuracy`]: the same trials run two ways, compared trial by trial against a fine step;
 //! - [`ensemble`]: trials gathered into the probability map and kept summaries, mergeable;
 //! - [`statistics`]: an ensemble's quantiles, classes, histograms and fits
 //!   (`docs/measurements.md`);
@@ -18,9 +19,11 @@
 //!
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
+pub mod accuracy;
 pub mod ensemble;
 pub mod field;
 pub mod field_stats;
+mod free_cache;
 pub mod free_run;
 pub mod matched;
 pub mod measure;
