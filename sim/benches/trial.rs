@@ -59,6 +59,7 @@ fn main() {
     println!("| engine | trial | median ms | min ms | max ms | us per step |");
     println!("| --- | --- | --- | --- | --- | --- |");
     let mut medians = Vec::new();
+    let mut saving = f64::NAN;
     // The compliant engine at moderate compliance: the soft springs preset (0.5 N m/rad).
     for engine in [Engine::Ideal, Engine::Compliant, Engine::Rapier] {
         let mut single = PhysicsConfig::default();
@@ -91,19 +92,36 @@ fn main() {
             return;
         };
         let plan = Plan::new(setup, Placement::Random, 1, 1000);
-        let mut wall = Vec::new();
+        let (mut wall, mut stepped) = (Vec::new(), Vec::new());
         for i in 0..trials {
             let began = Instant::now();
             let _ = plan.run(i);
             wall.push(began.elapsed().as_secs_f64() * 1e3);
+            // The same trial stepping every step, interleaved: what reading the free run saves.
+            if engine == Engine::Ideal {
+                let began = Instant::now();
+                let _ = plan.setup.run_stepped(i, plan.start(i));
+                stepped.push(began.elapsed().as_secs_f64() * 1e3);
+            }
         }
         let (median, min, max) = summary(wall);
         println!(
             "| {engine:?} | whole trials (seed 1, first {trials} of 1000) | {median:.1} | {min:.1} | {max:.1} | |"
         );
+        if !stepped.is_empty() {
+            let (every, low, high) = summary(stepped);
+            println!(
+                "| {engine:?} | the same, stepping every step | {every:.1} | {low:.1} | {high:.1} | |"
+            );
+            saving = every / median;
+        }
         row.push(median);
         medians.push(row);
     }
+    println!();
+    println!(
+        "whole trials, reading the free run out of reach of the post / stepping every step, same run: {saving:.2}x faster"
+    );
     println!();
     for (name, k) in [("compliant (soft springs)", 1), ("rapier", 2)] {
         println!(

@@ -35,7 +35,7 @@ fn rapier_repeats_and_matches_its_golden_fingerprint() {
 
 /// The records of four default trials (every measured angle, window and state). Native and
 /// wasm32 must both produce it (`wasm.rs`).
-pub const RECORDS_GOLDEN: u64 = 0x3c9e_821e_fb5b_d1e7;
+pub const RECORDS_GOLDEN: u64 = 0x5728_a25e_b860_4cf6;
 
 #[test]
 fn native_records_match_the_golden_fingerprint() {

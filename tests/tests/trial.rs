@@ -107,3 +107,34 @@ fn a_head_on_collision_is_a_repulsive_head_interaction() {
         "left of the leading point: {phi}"
     );
 }
+
+#[test]
+fn reading_the_free_run_out_of_reach_of_the_post_gives_what_stepping_gives() {
+    // docs/physics.md, "Accuracy against a fine step": a trial reads from its set-up's free
+    // run the stretches where nothing is within reach of a post (a trial that never comes
+    // within reach, and the run-out after the tail has left). Trial by trial that moves theta
+    // by under 0.005 degrees and no contact time or class at all.
+    let s = setup();
+    let mut read_whole = 0;
+    for k in 0..24 {
+        let start = s.place(Placement::Random, 7, k, 24);
+        let (read, stepped) = (s.run(k, start), s.run_stepped(k, start));
+        let (a, b) = (
+            read.outcome.as_ref().expect("measured"),
+            stepped.outcome.as_ref().expect("measured"),
+        );
+        assert!(
+            (a.theta - b.theta).abs().to_degrees() < 0.005,
+            "trial {k}: theta {} against {}",
+            a.theta,
+            b.theta
+        );
+        assert_eq!(a.interaction, b.interaction, "trial {k}");
+        assert_eq!(a.head_windows, b.head_windows, "trial {k}");
+        assert_eq!(a.tau_body, b.tau_body, "trial {k}");
+        assert!((read.duration - stepped.duration).abs() < 1e-9, "trial {k}");
+        assert_eq!(read.path.len(), stepped.path.len(), "trial {k}");
+        read_whole += usize::from(a.interaction == Interaction::None);
+    }
+    assert!(read_whole > 0, "some trials miss the post altogether");
+}

@@ -33,7 +33,7 @@ fn a_bad_config_is_an_error_in_the_browser_too() {
 }
 
 /// Must equal `determinism.rs`'s `RECORDS_GOLDEN`: the measured records match natively too.
-const RECORDS_GOLDEN: u64 = 0x3c9e_821e_fb5b_d1e7;
+const RECORDS_GOLDEN: u64 = 0x5728_a25e_b860_4cf6;
 
 #[wasm_bindgen_test]
 fn wasm_records_match_the_native_fingerprint() {

@@ -365,7 +365,11 @@ impl Runs {
         let Some(trial) = run.ensemble().trials.iter().find(|t| t.index == index) else {
             return;
         };
-        self.replay = Some(Inspector::new(index, run.setup().start(index, trial.start)));
+        // Stepped every step, so that the replay shows the whole run-out too.
+        self.replay = Some(Inspector::new(
+            index,
+            run.setup().start_stepped(index, trial.start),
+        ));
         self.paused = false;
     }
 

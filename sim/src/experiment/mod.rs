@@ -5,7 +5,8 @@
 //! - [`free_run`]: the unobstructed gait's figures, simulated or tracked;
 //! - [`recording`]: a collision's samples and their measurement, the same for a simulated
 //!   trial and a tracked run;
-//! - [`trial`]: one collision, placed in front of the posts, run and measured;
+//! - [`trial`]: one collision, placed in front of the posts, run and measured (reading the
+//!   stretches out of reach of the posts from the free run its set-up keeps, `free_cache`);
 //! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
 //! - [`accuracy`]: the same trials run two ways, compared trial by trial against a fine step;
 //! - [`ensemble`]: trials gathered into the probability map and kept summaries, mergeable;

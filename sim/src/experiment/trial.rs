@@ -6,6 +6,7 @@
 //! configuration. A trial is then fully determined by `(setup, index, head start)`, and the
 //! head start by `(placement, seed, index)`.
 
+use super::free_cache::{FreeCache, Shared, segment_clear};
 use super::free_run;
 pub use super::recording::{Failure, Interaction, Measures};
 use super::recording::{Frame, Recording, row_extent};
@@ -15,6 +16,7 @@ use crate::world::PostLayout;
 use crate::world::vector::{distance, length};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// How heads are placed in the box.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -61,6 +63,9 @@ pub struct Setup {
     pub row_back: f64,
     /// Longest a trial may run, s.
     pub time_cap: f64,
+    /// The free run its trials read where they are out of reach of the posts.
+    #[serde(skip)]
+    free: Shared,
 }
 
 /// One trial's record.
@@ -83,6 +88,15 @@ pub const PATH_STRIDE: usize = 4;
 
 /// How far (m) the head may stray from the posts before the trial counts as escaped.
 const ARENA_RADIUS: f64 = 5.0;
+
+/// How long after the tail has left the row, and after the last contact, the body is taken to
+/// be back on the free gait's cycle, in gait periods: 0.67 s at the default frequency, some 25
+/// times the 0.03 s in which the floor damps a segment's velocity. (Reading the run-out from
+/// the free run straight away moves no trial's theta by 0.005 degrees; `docs/physics.md`.)
+const SETTLE_PERIODS: f64 = 0.1;
+
+/// How many steps apart a trial looks again whether its run-out can be read from the free run.
+const LOOK_EVERY: u64 = 60;
 
 impl Setup {
     /// Runs the free run that calibrates the start heading and sizes the placement box.
@@ -161,7 +175,14 @@ impl Setup {
             row_front,
             row_back,
             time_cap,
+            free: Shared::default(),
         })
+    }
+
+    /// The free run its trials share, made the first time one asks.
+    fn free_run(&self) -> Option<Arc<FreeCache>> {
+        self.free
+            .get(|| FreeCache::build(&self.physics, self.heading, self.time_cap))
     }
 
     /// The head start of trial `index` of `count`, by `placement` from `seed`.
@@ -190,6 +211,20 @@ impl Setup {
         self.start(index, start).finish()
     }
 
+    /// Runs it as [`Self::run`] does, but steps every step, reading nothing from the free run
+    /// (for benchmarks and accuracy checks).
+    pub fn run_stepped(&self, index: u64, start: DVec2) -> TrialRecord {
+        self.start_stepped(index, start).finish()
+    }
+
+    /// Starts it as [`Self::start`] does, to be stepped every step to its end: for a replay
+    /// that shows every moment of the trial.
+    pub fn start_stepped(&self, index: u64, start: DVec2) -> TrialRun {
+        let mut run = self.start(index, start);
+        run.free = None;
+        run
+    }
+
     /// Starts the trial whose head starts at `start`; step it with [`TrialRun::advance`].
     pub fn start(&self, index: u64, start: DVec2) -> TrialRun {
         let pose = StartPose {
@@ -208,7 +243,11 @@ impl Setup {
             Err(e) => (None, Some(Failure::BlewUp(e.to_string()))),
         };
         let segments = self.physics.robot.segment_count();
+        let free = self.free_run();
         TrialRun {
+            free,
+            last_touch: 0.0,
+            looked: None,
             setup: self.clone(),
             record,
             done: failure.is_some(),
@@ -236,6 +275,12 @@ struct Log {
 /// A trial in progress, advanced a few steps at a time so that a UI can draw between them.
 /// [`Setup::run`] is `start` then [`TrialRun::finish`].
 pub struct TrialRun {
+    /// The set-up's free run, where the trial may read it.
+    free: Option<Arc<FreeCache>>,
+    /// When some segment last touched a post, s.
+    last_touch: f64,
+    /// The step at which the trial last looked whether its run-out is free.
+    looked: Option<u64>,
     setup: Setup,
     record: TrialRecord,
     sim: Option<Simulation>,
@@ -276,7 +321,12 @@ impl TrialRun {
             if self.done {
                 break;
             }
-            if let Err(failure) = self.step() {
+            let result = if self.read_free_run() {
+                Err(self.failure.take())
+            } else {
+                self.step()
+            };
+            if let Err(failure) = result {
                 self.failure = failure;
                 self.done = true;
             }
@@ -313,6 +363,7 @@ impl TrialRun {
         let mut on_head = None;
         let mut force = 0.0;
         for c in sim.contacts() {
+            self.last_touch = t;
             touched[c.segment] = true;
             let post = posts[c.post].centre;
             log.side_weight += length(c.force) * (c.point.x - post.x).signum();
@@ -354,6 +405,138 @@ impl TrialRun {
         self.record
     }
 
+    /// Reads the rest of the trial from the set-up's free run, where nothing is within reach of
+    /// a post again: the whole trial, before its first step, if the free run moved to the
+    /// trial's start never comes within reach; or the run-out, once the tail has left the row
+    /// and the body has settled for [`SETTLE_PERIODS`], if the free run turned and moved onto
+    /// the body at the same gait phase never comes within reach. Returns whether it did: the
+    /// trial has then ended, with `self.failure` saying how.
+    fn read_free_run(&mut self) -> bool {
+        let Some(free) = self.free.clone() else {
+            return false;
+        };
+        let Some(sim) = &self.sim else {
+            return false;
+        };
+        let n = sim.steps() as usize;
+        let plan = if n == 0 {
+            let place = Moved {
+                from: free.head[0],
+                to: self.record.start,
+                turn: DVec2::X,
+            };
+            self.end_step(&free, n, 0, &place)
+                .filter(|&end| free.clear_of(sim.posts(), 0..end + 1, |p| place.apply(p)))
+                .map(|_| (0, place))
+        } else {
+            self.run_out(&free, n)
+        };
+        let Some((first, place)) = plan else {
+            return false;
+        };
+        self.log_free(&free, n, first, &place);
+        true
+    }
+
+    /// Where the run-out can be read from the free run from step `n`: the free run's sample at
+    /// the same gait phase, and how it is moved onto the body.
+    fn run_out(&mut self, free: &FreeCache, n: usize) -> Option<(usize, Moved)> {
+        let sim = self.sim.as_ref()?;
+        let log = &self.log.recording;
+        let (out, _) = (log.tail_out?, log.nose_in?);
+        let period = self.setup.physics.gait.period();
+        if sim.time() - out.max(self.last_touch) < SETTLE_PERIODS * period
+            || self.looked.is_some_and(|k| (n as u64) < k + LOOK_EVERY)
+        {
+            return None;
+        }
+        self.looked = Some(n as u64);
+        let posts = sim.posts();
+        let shapes = sim.shapes();
+        if !(0..shapes.len()).all(|k| segment_clear(sim.segment_pose(k).0, &shapes[k], posts)) {
+            return None;
+        }
+        let first = free.period_steps + n % free.period_steps;
+        let (centre, axis) = sim.segment_pose(0);
+        let a0 = free.head_axis[first];
+        let place = Moved {
+            from: free.head_centre[first],
+            to: centre,
+            turn: DVec2::new(a0.dot(axis), a0.perp_dot(axis)),
+        };
+        let end = self.end_step(free, n, first, &place)?;
+        free.clear_of(posts, first + 1..first + (end - n) + 1, |p| place.apply(p))
+            .then_some((first, place))
+    }
+
+    /// The step at which the trial would end if steps `n + 1..` were the free run's samples
+    /// from `first + 1` on, moved by `place`; `None` if the free run is too short.
+    fn end_step(&self, free: &FreeCache, n: usize, first: usize, place: &Moved) -> Option<usize> {
+        let period = self.setup.physics.gait.period();
+        let mut out = self.log.recording.tail_out;
+        for j in n + 1..free.len() {
+            let i = first + (j - n);
+            let t = free.times[j];
+            if out.is_none() && place.apply(*free.tail.get(i)?).y >= self.setup.row_back {
+                out = Some(t);
+            }
+            if out.is_some_and(|o| t >= o + 3.0 * period) || t >= self.setup.time_cap {
+                return (i < free.len()).then_some(j);
+            }
+        }
+        None
+    }
+
+    /// Logs steps `n + 1..` as [`Self::step`] would, from the free run's samples `first + 1..`
+    /// moved by `place`, until the trial ends.
+    fn log_free(&mut self, free: &FreeCache, n: usize, first: usize, place: &Moved) {
+        let setup = &self.setup;
+        let log = &mut self.log.recording;
+        let period = setup.physics.gait.period();
+        self.failure = Some(Failure::TimedOut);
+        for j in n + 1..free.len() {
+            let i = first + (j - n);
+            let (Some(&head), Some(&nose), Some(&tail)) =
+                (free.head.get(i), free.nose.get(i), free.tail.get(i))
+            else {
+                return;
+            };
+            let t = free.times[j];
+            self.record.duration = t;
+            let head = place.apply(head);
+            if distance(head, DVec2::new(0.0, setup.row_back)) > ARENA_RADIUS {
+                self.failure = Some(Failure::Escaped);
+                return;
+            }
+            log.times.push(t);
+            log.head_path.push(head);
+            if j.is_multiple_of(PATH_STRIDE) {
+                self.record.path.push([head.x as f32, head.y as f32]);
+            }
+            log.head_touch.push(false);
+            log.head_contact.push(None);
+            log.head_force.push(0.0);
+            for track in &mut log.segment_touch {
+                track.push(false);
+            }
+            if log.nose_in.is_none() && place.apply(nose).y >= setup.row_front {
+                log.nose_in = Some(t);
+            }
+            if log.tail_out.is_none() && place.apply(tail).y >= setup.row_back {
+                log.tail_out = Some(t);
+            }
+            if let Some(out) = log.tail_out
+                && t >= out + 3.0 * period
+            {
+                self.failure = None;
+                return;
+            }
+            if t >= setup.time_cap {
+                return;
+            }
+        }
+    }
+
     fn measure(&self) -> Result<Measures, Failure> {
         let Some(sim) = &self.sim else {
             return Err(Failure::BlewUp("no simulation".into()));
@@ -370,5 +553,24 @@ impl TrialRun {
             max_head_speed: setup.max_head_speed,
         };
         self.log.recording.measure(&frame, sim.tracking())
+    }
+}
+
+/// A rigid move of the free run onto a trial: `p` goes to `to + turn (p - from)`, with `turn`
+/// the rotation's `(cos, sin)`.
+struct Moved {
+    from: DVec2,
+    to: DVec2,
+    turn: DVec2,
+}
+
+impl Moved {
+    fn apply(&self, p: DVec2) -> DVec2 {
+        let v = p - self.from;
+        self.to
+            + DVec2::new(
+                self.turn.x * v.x - self.turn.y * v.y,
+                self.turn.y * v.x + self.turn.x * v.y,
+            )
     }
 }

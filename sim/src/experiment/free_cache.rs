@@ -1,0 +1,176 @@
+//! The free run every trial of a set-up shares, kept so that a trial need not step the parts of
+//! its run where nothing is within reach of a post.
+//!
+//! Every trial of a set-up starts from the same shape, heading and gait phase, only somewhere
+//! else, and the floor is the same everywhere: until some part of the body comes within reach
+//! of a post, a trial is this free run moved to its start. And a body that has left the posts
+//! behind runs on the free gait's cycle again, from wherever it is: at the same gait phase the
+//! free run is there too, turned and moved. [`super::trial::TrialRun`] reads its head path, its
+//! nose and tail and its segments from here instead of stepping them, in the ideal engine (whose
+//! shape follows the gait exactly), where a gait period is a whole number of steps.
+//! `docs/physics.md` ("Accuracy against a fine step") measures what this changes.
+
+use crate::body::Segment;
+use crate::physics::{Engine, PhysicsConfig, Simulation, StartPose};
+use crate::world::{Post, PostLayout};
+use glam::DVec2;
+use std::sync::{Arc, OnceLock};
+
+/// How long the kept free run is, s (a trial's run rarely goes past 45 s).
+const SECONDS: f64 = 60.0;
+
+/// How close to a post (between the post's surface and a circle around a segment that holds
+/// the whole segment) counts as within reach, m. The engines look for contacts within 2 mm.
+const MARGIN: f64 = 0.01;
+
+/// Above this many posts the kept run is not used (the reach test is one pass over the posts).
+const MOST_POSTS: usize = 16;
+
+/// The kept free run, one sample per step from `t = 0`, from the head at the origin.
+#[derive(Debug)]
+pub(crate) struct FreeCache {
+    /// Steps in one gait period.
+    pub(crate) period_steps: usize,
+    /// Segments per sample.
+    segments: usize,
+    pub(crate) times: Vec<f64>,
+    pub(crate) head: Vec<DVec2>,
+    pub(crate) nose: Vec<DVec2>,
+    pub(crate) tail: Vec<DVec2>,
+    /// The head segment's centre and axis.
+    pub(crate) head_centre: Vec<DVec2>,
+    pub(crate) head_axis: Vec<DVec2>,
+    /// Every segment's centre, sample by sample.
+    centres: Vec<DVec2>,
+    /// Per segment, the radius about its centre that holds the whole segment, m.
+    reach: Vec<f64>,
+}
+
+impl FreeCache {
+    /// The free run of `physics` from `heading` (its posts taken away), if trials can use it:
+    /// the ideal engine, a gait period of a whole number of steps, and few posts.
+    pub(crate) fn build(physics: &PhysicsConfig, heading: f64, time_cap: f64) -> Option<Self> {
+        let dt = physics.integrator.dt;
+        let steps_per_period = physics.gait.period() / dt;
+        let period_steps = steps_per_period.round();
+        if physics.integrator.engine != Engine::Ideal
+            || (steps_per_period - period_steps).abs() > 1e-6
+            || period_steps < 1.0
+            || physics.posts.posts().len() > MOST_POSTS
+        {
+            return None;
+        }
+        let mut free = physics.clone();
+        free.posts = PostLayout::None;
+        let start = StartPose {
+            head: DVec2::ZERO,
+            heading,
+        };
+        let mut sim = Simulation::new(free, start).ok()?;
+        let segments = sim.shapes().len();
+        let count = (SECONDS.min(time_cap) / dt).ceil() as usize + 1;
+        let mut cache = Self {
+            period_steps: period_steps as usize,
+            segments,
+            times: Vec::with_capacity(count),
+            head: Vec::with_capacity(count),
+            nose: Vec::with_capacity(count),
+            tail: Vec::with_capacity(count),
+            head_centre: Vec::with_capacity(count),
+            head_axis: Vec::with_capacity(count),
+            centres: Vec::with_capacity(count * segments),
+            reach: sim.shapes().iter().map(reach).collect(),
+        };
+        cache.keep(&sim);
+        while cache.times.len() < count {
+            sim.step().ok()?;
+            cache.keep(&sim);
+        }
+        Some(cache)
+    }
+
+    fn keep(&mut self, sim: &Simulation) {
+        self.times.push(sim.time());
+        self.head.push(sim.head());
+        self.nose.push(sim.nose_tip());
+        self.tail.push(sim.tail_tip());
+        let (centre, axis) = sim.segment_pose(0);
+        self.head_centre.push(centre);
+        self.head_axis.push(axis);
+        self.centres
+            .extend((0..self.segments).map(|k| sim.segment_pose(k).0));
+    }
+
+    /// Samples kept.
+    pub(crate) fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether, at every sample in `samples`, every segment (placed by `place` from where the
+    /// kept run has it) is out of reach of every post.
+    pub(crate) fn clear_of(
+        &self,
+        posts: &[Post],
+        samples: std::ops::Range<usize>,
+        place: impl Fn(DVec2) -> DVec2,
+    ) -> bool {
+        samples.into_iter().all(|i| {
+            let centres = &self.centres[i * self.segments..(i + 1) * self.segments];
+            centres.iter().zip(&self.reach).all(|(&c, &r)| {
+                let c = place(c);
+                posts
+                    .iter()
+                    .all(|p| c.distance(p.centre) > p.radius + r + MARGIN)
+            })
+        })
+    }
+}
+
+/// Whether a live segment is out of reach of every post.
+pub(crate) fn segment_clear(centre: DVec2, shape: &Segment, posts: &[Post]) -> bool {
+    let r = reach(shape);
+    posts
+        .iter()
+        .all(|p| centre.distance(p.centre) > p.radius + r + MARGIN)
+}
+
+/// The radius about a segment's centre that holds all of it: its box's far corner, or its
+/// farthest disc.
+fn reach(shape: &Segment) -> f64 {
+    let along = (shape.box_offset.abs() + shape.box_half_length).max(0.0);
+    let corner = along.hypot(shape.half_width);
+    shape
+        .discs
+        .iter()
+        .map(|d| d.offset.abs() + d.radius)
+        .fold(corner, f64::max)
+}
+
+/// A set-up's kept free run, made the first time a trial asks (not serialised: each process
+/// or worker makes its own).
+#[derive(Clone, Default)]
+pub(crate) struct Shared(OnceLock<Option<Arc<FreeCache>>>);
+
+impl Shared {
+    /// The kept run, made by `make` if it is not yet.
+    pub(crate) fn get(&self, make: impl FnOnce() -> Option<FreeCache>) -> Option<Arc<FreeCache>> {
+        self.0.get_or_init(|| make().map(Arc::new)).clone()
+    }
+}
+
+impl PartialEq for Shared {
+    /// Set-ups compare by what they are, not by what they have kept.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Shared {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self.0.get() {
+            Some(Some(_)) => "Shared(kept)",
+            Some(None) => "Shared(none)",
+            None => "Shared(not yet)",
+        })
+    }
+}
