@@ -14,9 +14,13 @@ pub(super) fn fnv(text: &str) -> u64 {
     })
 }
 
-/// The key of `plan`'s kept trials.
+/// The key of `plan`'s kept trials: its text and the version of the integration its records
+/// come from (`sim::experiment::trial::RECORDS_VERSION`), so that trials of the same plan kept
+/// by an earlier version, with other bits, are dropped rather than mixed in.
 pub fn plan_key(plan: &Plan) -> u64 {
-    fnv(&serde_json::to_string(plan).unwrap_or_default())
+    let text = serde_json::to_string(plan).unwrap_or_default();
+    let version = sim::experiment::trial::RECORDS_VERSION;
+    fnv(&format!("records/{version}:{text}"))
 }
 
 /// The key by which `config`'s kept trials are offered.

@@ -147,9 +147,16 @@ fn reach(shape: &Segment) -> f64 {
 }
 
 /// A set-up's kept free run, made the first time a trial asks (not serialised: each process
-/// or worker makes its own).
-#[derive(Clone, Default)]
+/// or worker makes its own). A clone starts empty: a cloned set-up may be changed before its
+/// trials run, and must not read the free run of what it was.
+#[derive(Default)]
 pub(crate) struct Shared(OnceLock<Option<Arc<FreeCache>>>);
+
+impl Clone for Shared {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
 
 impl Shared {
     /// The kept run, made by `make` if it is not yet.
@@ -172,5 +179,33 @@ impl std::fmt::Debug for Shared {
             Some(None) => "Shared(none)",
             None => "Shared(not yet)",
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_clone_keeps_nothing_and_makes_its_own() {
+        let shared = Shared::default();
+        let physics = PhysicsConfig::default();
+        let kept = shared.get(|| FreeCache::build(&physics, 0.0, 120.0));
+        let kept = kept.expect("the default set-up keeps a free run");
+        assert_eq!(kept.period_steps, 800);
+        assert_eq!(kept.len(), 7201);
+        // The same one again, without making it.
+        assert!(shared.get(|| panic!("made twice")).is_some());
+        // A clone makes its own.
+        let mut made = false;
+        let _ = shared.clone().get(|| {
+            made = true;
+            None
+        });
+        assert!(made);
+        // Engines whose shape does not follow the gait exactly keep none.
+        let mut compliant = PhysicsConfig::default();
+        compliant.integrator.engine = Engine::Compliant;
+        assert!(FreeCache::build(&compliant, 0.0, 120.0).is_none());
     }
 }

@@ -86,6 +86,11 @@ pub struct TrialRecord {
 /// The head path keeps one sample in this many steps.
 pub const PATH_STRIDE: usize = 4;
 
+/// Which integration a trial's records come from: raised whenever the same plan's trials change
+/// bits, so that trials kept by an earlier version are not mixed with this one's. 2: the
+/// stretches out of reach of the posts are read from the set-up's free run.
+pub const RECORDS_VERSION: u32 = 2;
+
 /// How far (m) the head may stray from the posts before the trial counts as escaped.
 const ARENA_RADIUS: f64 = 5.0;
 
@@ -220,13 +225,15 @@ impl Setup {
     /// Starts it as [`Self::start`] does, to be stepped every step to its end: for a replay
     /// that shows every moment of the trial.
     pub fn start_stepped(&self, index: u64, start: DVec2) -> TrialRun {
-        let mut run = self.start(index, start);
-        run.free = None;
-        run
+        self.start_with(index, start, None)
     }
 
     /// Starts the trial whose head starts at `start`; step it with [`TrialRun::advance`].
     pub fn start(&self, index: u64, start: DVec2) -> TrialRun {
+        self.start_with(index, start, self.free_run())
+    }
+
+    fn start_with(&self, index: u64, start: DVec2, free: Option<Arc<FreeCache>>) -> TrialRun {
         let pose = StartPose {
             head: start,
             heading: self.heading,
@@ -243,7 +250,6 @@ impl Setup {
             Err(e) => (None, Some(Failure::BlewUp(e.to_string()))),
         };
         let segments = self.physics.robot.segment_count();
-        let free = self.free_run();
         TrialRun {
             free,
             last_touch: 0.0,
