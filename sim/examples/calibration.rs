@@ -37,7 +37,10 @@ fn main() {
         .and_then(|tracks| {
             // The real robot's markers: m0 at the head, m7 mid-body, m13 at the tail end.
             let figures = free_run::measure(&tracks, 7).map_err(|e| e.to_string())?;
-            Ok((figures, swings(&tracks)?))
+            Ok((
+                figures,
+                free_run::marker_swings(&tracks).map_err(|e| e.to_string())?,
+            ))
         }) {
         Ok(measured) => measured,
         Err(err) => {
@@ -80,7 +83,10 @@ fn main() {
         .map_err(|e| e.to_string())
         .and_then(|run| {
             let figures = free_run::measure(&run.tracks, 7).map_err(|e| e.to_string())?;
-            Ok((figures, swings(&run.tracks)?))
+            Ok((
+                figures,
+                free_run::marker_swings(&run.tracks).map_err(|e| e.to_string())?,
+            ))
         }) {
         Ok(measured) => measured,
         Err(err) => {
@@ -130,21 +136,4 @@ fn main() {
             s / r
         );
     }
-}
-
-/// Each marker's lateral swing, peak to peak, m: measured as the head's is, on its own path.
-fn swings(tracks: &free_run::Tracks) -> Result<Vec<f64>, String> {
-    tracks
-        .markers
-        .iter()
-        .map(|marker| {
-            let alone = free_run::Tracks {
-                times: tracks.times.clone(),
-                markers: vec![marker.clone()],
-            };
-            free_run::measure(&alone, 0)
-                .map(|f| f.lateral_amplitude)
-                .map_err(|e| e.to_string())
-        })
-        .collect()
 }

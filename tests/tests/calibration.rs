@@ -122,21 +122,9 @@ fn the_robots_own_body_matches_its_free_run() {
     }
 }
 
-/// Each marker's lateral swing, peak to peak, measured as the head's is.
+/// Each marker's lateral swing, peak to peak.
 fn swings(tracks: &free_run::Tracks) -> Vec<f64> {
-    tracks
-        .markers
-        .iter()
-        .map(|marker| {
-            let alone = free_run::Tracks {
-                times: tracks.times.clone(),
-                markers: vec![marker.clone()],
-            };
-            free_run::measure(&alone, 0)
-                .expect("measurable")
-                .lateral_amplitude
-        })
-        .collect()
+    free_run::marker_swings(tracks).expect("measurable")
 }
 
 #[test]

@@ -95,6 +95,22 @@ pub fn record(config: PhysicsConfig, start: StartPose, duration: f64) -> Result<
     })
 }
 
+/// Each marker's lateral swing, peak to peak, m, head first: measured as [`measure`] measures
+/// the head's, each on its own path.
+pub fn marker_swings(tracks: &Tracks) -> Result<Vec<f64>, MeasureError> {
+    tracks
+        .markers
+        .iter()
+        .map(|marker| {
+            let alone = Tracks {
+                times: tracks.times.clone(),
+                markers: vec![marker.clone()],
+            };
+            measure(&alone, 0).map(|f| f.lateral_amplitude)
+        })
+        .collect()
+}
+
 /// The mean direction of travel of the head between `t0` and `t1`, in rad from `+z` toward
 /// `+x`, for a gait of period `period`.
 ///
