@@ -418,9 +418,16 @@ impl TrialRun {
     /// the body at the same gait phase never comes within reach. Returns whether it did: the
     /// trial has then ended, with `self.failure` saying how.
     fn read_free_run(&mut self) -> bool {
-        let Some(free) = self.free.clone() else {
+        // Taken out for the look and put back after it: no reference count moves per step.
+        let Some(free) = self.free.take() else {
             return false;
         };
+        let read = self.read_from(&free);
+        self.free = Some(free);
+        read
+    }
+
+    fn read_from(&mut self, free: &FreeCache) -> bool {
         let Some(sim) = &self.sim else {
             return false;
         };
@@ -431,16 +438,16 @@ impl TrialRun {
                 to: self.record.start,
                 turn: DVec2::X,
             };
-            self.end_step(&free, n, 0, &place)
+            self.end_step(free, n, 0, &place)
                 .filter(|&end| free.clear_of(sim.posts(), 0..end + 1, |p| place.apply(p)))
                 .map(|_| (0, place))
         } else {
-            self.run_out(&free, n)
+            self.run_out(free, n)
         };
         let Some((first, place)) = plan else {
             return false;
         };
-        self.log_free(&free, n, first, &place);
+        self.log_free(free, n, first, &place);
         true
     }
 
