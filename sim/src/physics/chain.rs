@@ -168,12 +168,19 @@ impl Placed {
             let kr = k * quarter;
             // The mass acts at the centre `c` and the ground's damping at the wheels `w`: the
             // sums take both at `c`, and these terms carry the damping to `w` (exactly zero
-            // where the two coincide, so the bits are then the centre's).
-            let w = c + axis * shapes[s].wheel;
-            let gr = ground * quarter;
-            let moved_z = gr * w - gr * c;
-            let moved_x = ground_p * w - ground_p * c;
-            let moved_w = w.dot(ground_p * w) - c.dot(ground_p * c);
+            // where the two coincide, so they are not worked out there, and the bits are then
+            // the centre's).
+            let (moved_z, moved_x, moved_w) = if shapes[s].wheel == 0.0 {
+                (DVec2::ZERO, DVec2::ZERO, 0.0)
+            } else {
+                let w = c + axis * shapes[s].wheel;
+                let gr = ground * quarter;
+                (
+                    gr * w - gr * c,
+                    ground_p * w - ground_p * c,
+                    w.dot(ground_p * w) - c.dot(ground_p * c),
+                )
+            };
             let mv = before.velocities[s] * m;
             let inertia = shapes[s].inertia;
             let next = sums[s + 1];

@@ -368,23 +368,29 @@ impl IdealBody {
             let kg = kk * g;
             // The mass acts at the centre and the ground's damping at the wheels: the terms
             // below take the damping as at the centre, and `moved` carries it to the wheels.
-            // (Where the two coincide it is exactly zero, and the bits are the centre's.)
-            let moved = Moved::new(
-                cc,
-                g,
-                perp(k.centres[s] + axis * shape.wheel - k.centres[0]),
-            );
+            // Where the two coincide it is exactly zero, so it is not worked out there (the
+            // paper's body): the bits are the centre's either way.
+            let moved = (shape.wheel != 0.0).then(|| {
+                Moved::new(
+                    cc,
+                    g,
+                    perp(k.centres[s] + axis * shape.wheel - k.centres[0]),
+                )
+            });
+            let (vw, ww) = moved.as_ref().map_or((DVec2::ZERO, 0.0), |m| (m.vw, m.ww));
             a_vv += kk;
-            a_vw += kg + moved.vw;
-            a_ww += g.dot(kg) + moved.ww + shape.inertia;
+            a_vw += kg + vw;
+            a_ww += g.dot(kg) + ww + shape.inertia;
             // The momentum before the step is taken where the segment was, and the unknown
             // one where the step leaves it, so that the balance of angular momentum is exact
             // for the positions the steps go through.
             let before = self.velocities[s] * m;
             let was = perp(self.centres[s] - k.centres[0]);
             let shape_part = kk * k.velocities[s];
-            let wheels = wheel_velocity(k.velocities[s], axis, k.spins[s], shape.wheel);
-            let (moved_v, moved_w) = moved.momentum(k.velocities[s], wheels);
+            let (moved_v, moved_w) = moved.as_ref().map_or((DVec2::ZERO, 0.0), |m| {
+                let wheels = wheel_velocity(k.velocities[s], axis, k.spins[s], shape.wheel);
+                m.momentum(k.velocities[s], wheels)
+            });
             b_v += before - shape_part - moved_v;
             b_w += was.dot(before) - g.dot(shape_part) - moved_w
                 + shape.inertia * (self.spins[s] - k.spins[s]);
