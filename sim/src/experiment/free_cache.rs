@@ -116,19 +116,25 @@ impl FreeCache {
     ) -> bool {
         samples.into_iter().all(|i| {
             let centres = &self.centres[i * self.segments..(i + 1) * self.segments];
-            centres.iter().zip(&self.reach).all(|(&c, &r)| {
-                let c = place(c);
-                posts
-                    .iter()
-                    .all(|p| c.distance(p.centre) > p.radius + r + MARGIN)
-            })
+            centres
+                .iter()
+                .zip(&self.reach)
+                .all(|(&c, &r)| out_of_reach(place(c), r, posts))
         })
+    }
+
+    /// Whether every segment of `sim` (this run's body, placed anywhere) is out of reach of
+    /// every post.
+    pub(crate) fn body_clear(&self, sim: &Simulation, posts: &[Post]) -> bool {
+        self.reach
+            .iter()
+            .enumerate()
+            .all(|(k, &r)| out_of_reach(sim.segment_pose(k).0, r, posts))
     }
 }
 
-/// Whether a live segment is out of reach of every post.
-pub(crate) fn segment_clear(centre: DVec2, shape: &Segment, posts: &[Post]) -> bool {
-    let r = reach(shape);
+/// Whether a circle of radius `r` about `centre` is out of reach of every post.
+fn out_of_reach(centre: DVec2, r: f64, posts: &[Post]) -> bool {
     posts
         .iter()
         .all(|p| centre.distance(p.centre) > p.radius + r + MARGIN)

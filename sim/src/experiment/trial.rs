@@ -6,7 +6,7 @@
 //! configuration. A trial is then fully determined by `(setup, index, head start)`, and the
 //! head start by `(placement, seed, index)`.
 
-use super::free_cache::{FreeCache, Shared, segment_clear};
+use super::free_cache::{FreeCache, Shared};
 use super::free_run;
 pub use super::recording::{Failure, Interaction, Measures};
 use super::recording::{Frame, Recording, row_extent};
@@ -465,8 +465,7 @@ impl TrialRun {
         }
         self.looked = Some(n as u64);
         let posts = sim.posts();
-        let shapes = sim.shapes();
-        if !(0..shapes.len()).all(|k| segment_clear(sim.segment_pose(k).0, &shapes[k], posts)) {
+        if !free.body_clear(sim, posts) {
             return None;
         }
         let first = free.period_steps + n % free.period_steps;
