@@ -5,6 +5,8 @@
 //! - [`free_run`]: the unobstructed gait's figures, simulated or tracked;
 //! - [`recording`]: a collision's samples and their measurement, the same for a simulated
 //!   trial and a tracked run;
+//! - `setup`: what a configuration's free run says for its trials, and where their heads
+//!   start ([`Setup`]);
 //! - [`trial`]: one collision, placed in front of the posts, run and measured (reading the
 //!   stretches out of reach of the posts from the free run its set-up keeps, `free_cache`);
 //! - [`plan`]: which trials an ensemble (or one shard of it) runs, and from where;
@@ -30,6 +32,7 @@ pub mod matched;
 pub mod measure;
 pub mod plan;
 pub mod recording;
+mod setup;
 pub mod statistics;
 pub mod sweep;
 pub mod tracked;

@@ -28,6 +28,7 @@ use super::sym3::{Sym3, outer};
 use crate::body::{Gait, Segment};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
+use wheels::Moved;
 
 /// The contact law's settings.
 #[derive(Clone, Copy, Debug)]
@@ -445,38 +446,6 @@ impl IdealBody {
     }
 }
 
-/// What moving a segment's ground damping `c` (already `dt` times the law's) from its centre,
-/// at lever arm `g` from the head's, to its wheels, at `gw`, adds to the momentum balance.
-struct Moved {
-    c: DMat2,
-    g: DVec2,
-    gw: DVec2,
-    /// To the coupling of the head's velocity and spin, and to the spin's own entry.
-    vw: DVec2,
-    ww: f64,
-}
-
-impl Moved {
-    fn new(c: DMat2, g: DVec2, gw: DVec2) -> Self {
-        Self {
-            c,
-            g,
-            gw,
-            vw: c * gw - c * g,
-            ww: gw.dot(c * gw) - g.dot(c * g),
-        }
-    }
-
-    /// To the right-hand side, for the shape's velocity at the centre and at the wheels.
-    fn momentum(&self, centre: DVec2, wheels: DVec2) -> (DVec2, f64) {
-        let (at_wheels, at_centre) = (self.c * wheels, self.c * centre);
-        (
-            at_wheels - at_centre,
-            self.gw.dot(at_wheels) - self.g.dot(at_centre),
-        )
-    }
-}
-
 /// A contact row of the ideal engine: `g . qdot + e` is the row's velocity.
 struct Row {
     g: DVec3,
@@ -557,3 +526,4 @@ fn cap_damping(
 
 #[cfg(test)]
 mod tests;
+mod wheels;

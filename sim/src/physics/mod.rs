@@ -6,7 +6,8 @@
 //! - [`simulation`]: [`Simulation`], poses, contacts and joint tracking, whatever the engine;
 //! - `solver`: the private trait every engine implements, and the [`Contact`] it reports;
 //! - `engine`: the one place that chooses the engine;
-//! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom;
+//! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom
+//!   (`ideal/wheels`: its correction for wheels off the segments' middles);
 //! - `sym3`: the ideal engine's 3 x 3 Cholesky solve; `shape`: its placed body's geometry;
 //!   `contacts`: its contact search (through a grid of the posts when there are many);
 //! - `compliant`: compliant servos: the ideal engine's coordinates with the joint angles free,
