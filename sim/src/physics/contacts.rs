@@ -84,8 +84,12 @@ impl ContactSearch {
                 if distance(post.centre, k.centres[0]) > self.reach + post.radius + MARGIN {
                     continue;
                 }
-                for s in 0..shapes.len() {
-                    out.extend(self.touch(shapes, k, s, p));
+                // Only the segments whose bounding circle comes within the margin: the others
+                // have no part that can (the same contacts, found for less).
+                for (s, bound) in self.bounds.iter().enumerate() {
+                    if distance(post.centre, k.centres[s]) <= bound + post.radius + MARGIN {
+                        out.extend(self.touch(shapes, k, s, p));
+                    }
                 }
             }
             return;
