@@ -13,7 +13,7 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::rc::Rc;
 
-/// The most frames a test waits for an ensemble of eight trials (each frame steps 8 ms).
+/// The most frames a test waits for an ensemble of [`TRIALS`] trials (each frame steps 8 ms).
 const MAX_FRAMES: usize = 5_000;
 
 mod common;
@@ -23,8 +23,12 @@ use common::Lab;
 type Seen = Rc<RefCell<BTreeMap<String, String>>>;
 
 fn config() -> sim::Config {
-    config_of(8)
+    config_of(TRIALS)
 }
+
+/// Enough that a run stopped after a few, with the second it waits for its batch to be
+/// written (while the pool's threads run on), is still short of the end.
+const TRIALS: u64 = 60;
 
 fn config_of(trials: u64) -> sim::Config {
     sim::Config {
@@ -117,8 +121,11 @@ fn a_run_cut_short_is_offered_back_and_resumes_to_the_same_fingerprint() {
     let kept = status(&seen, "kept");
     let (n, total) = kept.split_once('/').expect("an offer, kept/total");
     let n: u64 = n.parse().expect("a count");
-    assert!((3..8).contains(&n) && total == "8", "offered {kept}");
-    harness.get_by_label_contains(&format!("{n} of 8 trials of this set-up were kept"));
+    assert!(
+        (3..TRIALS).contains(&n) && total == TRIALS.to_string(),
+        "offered {kept}"
+    );
+    harness.get_by_label_contains(&format!("{n} of {TRIALS} trials of this set-up were kept"));
     assert!(status(&seen, "resume-at").contains(','), "where Resume is");
     click(&mut harness, "Resume");
     assert_eq!(status(&seen, "kept"), "", "the offer is taken");
@@ -130,16 +137,16 @@ fn a_run_cut_short_is_offered_back_and_resumes_to_the_same_fingerprint() {
     step_until(&mut harness, "the resumed run ends", || {
         !status(&seen, "fingerprint").is_empty()
     });
-    assert_eq!(status(&seen, "trials"), "8");
+    assert_eq!(status(&seen, "trials"), TRIALS.to_string());
     assert_eq!(status(&seen, "fingerprint"), uninterrupted());
     assert_eq!(status(&seen, "notice"), "", "nothing to report");
     // A finished run is kept whole: the next visit offers all of it, and resuming it runs
     // nothing.
     drop(harness);
     let (mut harness, seen) = lab(&shelf);
-    assert_eq!(status(&seen, "kept"), "8/8");
+    assert_eq!(status(&seen, "kept"), format!("{TRIALS}/{TRIALS}"));
     click(&mut harness, "Resume");
-    assert_eq!(status(&seen, "trials"), "8");
+    assert_eq!(status(&seen, "trials"), TRIALS.to_string());
     assert_eq!(status(&seen, "fingerprint"), uninterrupted());
 }
 
@@ -151,8 +158,13 @@ fn start_over_drops_the_kept_trials_and_runs_them_all() {
     assert!(!status(&seen, "kept").is_empty(), "an offer");
     click(&mut harness, "Start over");
     assert_eq!(status(&seen, "kept"), "", "nothing offered any more");
-    let done = status(&seen, "trials").parse::<u64>().unwrap_or(9);
-    assert!(done < 2, "the run starts from nothing: {done} done");
+    // (Trials that miss the post are read, not stepped: a few may finish within the click's
+    // frames, but none of them is a kept one.)
+    assert_eq!(
+        count(&seen, "trials-resumed"),
+        0,
+        "the run starts from nothing"
+    );
     step_until(&mut harness, "the run ends", || {
         !status(&seen, "fingerprint").is_empty()
     });
@@ -205,7 +217,8 @@ fn count(seen: &Seen, key: &str) -> u64 {
 
 #[test]
 fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
-    let config = config_of(80);
+    // Enough trials that the first tab is still running once the second has watched two.
+    let config = config_of(200);
     let shelf = MemoryShelf::default();
     let (mut first, one) = lab_of(&shelf, config.clone());
     run_ensemble(&mut first);
@@ -236,7 +249,7 @@ fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
         "every trial it shows came from the first tab"
     );
     assert!(
-        count(&one, "trials") < 60,
+        count(&one, "trials") < 150,
         "the first tab is well short of the end"
     );
     // Taken over: the first tab hears so when it next renews its lease, and watches. (It

@@ -8,10 +8,10 @@ use sim::{PhysicsConfig, Placement, Plan, PostLayout, Servos, Setup, Simulation}
 
 /// The fingerprint of 1200 steps (10 s) of the compliant scene ([`compliant_physics`]), torques
 /// included. If the physics changes on purpose, update it here and in `wasm.rs`.
-pub const COMPLIANT_GOLDEN: u64 = 0x900d_0f0b_7f8a_2902;
+pub const COMPLIANT_GOLDEN: u64 = 0xec7e_8e17_84b3_52e4;
 
 /// The records of four trials of the compliant scene.
-pub const COMPLIANT_RECORDS_GOLDEN: u64 = 0x2aaa_1bf1_df12_e1ae;
+pub const COMPLIANT_RECORDS_GOLDEN: u64 = 0x3365_d7f9_9534_2eba;
 
 fn stiff(engine: Engine) -> PhysicsConfig {
     let mut config = PhysicsConfig::default();

@@ -6,10 +6,10 @@ use sim::physics::Engine;
 
 /// The fingerprint of 600 steps (5 s) of the default single-post scene. Native and wasm32
 /// must both produce it; if the physics changes on purpose, update it here and in `wasm.rs`.
-pub const GOLDEN: u64 = 0x7e7b_c3e0_d1c3_fa51;
+pub const GOLDEN: u64 = 0xb815_06a3_ac2c_bdc7;
 
 /// The same with the rapier engine.
-pub const RAPIER_GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
+pub const RAPIER_GOLDEN: u64 = 0x8032_445e_9181_4d0e;
 
 #[test]
 fn a_run_repeats_bit_for_bit() {
@@ -35,7 +35,7 @@ fn rapier_repeats_and_matches_its_golden_fingerprint() {
 
 /// The records of four default trials (every measured angle, window and state). Native and
 /// wasm32 must both produce it (`wasm.rs`).
-pub const RECORDS_GOLDEN: u64 = 0x5728_a25e_b860_4cf6;
+pub const RECORDS_GOLDEN: u64 = 0x1c65_6047_a001_7ac1;
 
 #[test]
 fn native_records_match_the_golden_fingerprint() {

@@ -6,10 +6,10 @@ use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 wasm_bindgen_test_configure!(run_in_browser);
 
 /// Must equal `determinism.rs`'s `GOLDEN`: wasm32 steps the physics bit for bit as natively.
-const GOLDEN: u64 = 0x7e7b_c3e0_d1c3_fa51;
+const GOLDEN: u64 = 0xb815_06a3_ac2c_bdc7;
 
 /// Must equal `determinism.rs`'s `RAPIER_GOLDEN`.
-const RAPIER_GOLDEN: u64 = 0x9463_94a3_b33f_4fc1;
+const RAPIER_GOLDEN: u64 = 0x8032_445e_9181_4d0e;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_fingerprint() {
@@ -33,7 +33,7 @@ fn a_bad_config_is_an_error_in_the_browser_too() {
 }
 
 /// Must equal `determinism.rs`'s `RECORDS_GOLDEN`: the measured records match natively too.
-const RECORDS_GOLDEN: u64 = 0x5728_a25e_b860_4cf6;
+const RECORDS_GOLDEN: u64 = 0x1c65_6047_a001_7ac1;
 
 #[wasm_bindgen_test]
 fn wasm_records_match_the_native_fingerprint() {
@@ -46,8 +46,8 @@ fn wasm_records_match_the_native_fingerprint() {
 
 /// Must equal `compliance.rs`'s `COMPLIANT_GOLDEN` and `COMPLIANT_RECORDS_GOLDEN`: the
 /// compliant engine, its servo torques and its measured records are the same bits in wasm32.
-const COMPLIANT_GOLDEN: u64 = 0x900d_0f0b_7f8a_2902;
-const COMPLIANT_RECORDS_GOLDEN: u64 = 0x2aaa_1bf1_df12_e1ae;
+const COMPLIANT_GOLDEN: u64 = 0xec7e_8e17_84b3_52e4;
+const COMPLIANT_RECORDS_GOLDEN: u64 = 0x3365_d7f9_9534_2eba;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_compliant_goldens() {

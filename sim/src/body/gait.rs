@@ -77,6 +77,44 @@ impl Gait {
     }
 }
 
+/// The wave's joints set up to be read many times: each joint's phase offset as `(sin, cos)`,
+/// so that every joint's angle and rate at a time cost one `sincos` (of `omega t`) in all,
+/// not one per joint. It agrees with [`Gait::angle_and_rate`] to rounding.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wave {
+    amplitude: f64,
+    omega: f64,
+    /// Per joint, 1 first: `(sin, cos)` of `2 pi i / N + phase`.
+    offsets: Vec<(f64, f64)>,
+}
+
+impl Gait {
+    /// The wave of `n` joints, for reading at many times ([`Wave::motion_into`]).
+    pub fn wave(&self, n: usize) -> Wave {
+        Wave {
+            amplitude: self.amplitude,
+            omega: self.omega(),
+            offsets: (1..=n)
+                .map(|i| libm::sincos(TAU * i as f64 / n as f64 + self.phase))
+                .collect(),
+        }
+    }
+}
+
+impl Wave {
+    /// Every joint's angle and rate at `t`, joint 1 first, into `motion` (cleared first):
+    /// the phase `offset - omega t` by the angle-difference formulas.
+    pub fn motion_into(&self, t: f64, motion: &mut Vec<(f64, f64)>) {
+        let (s, c) = libm::sincos(self.omega * t);
+        let (a, rate) = (self.amplitude, -self.amplitude * self.omega);
+        motion.clear();
+        motion.extend(self.offsets.iter().map(|&(so, co)| {
+            let (sin, cos) = (so * c - co * s, co * c + so * s);
+            (a * sin, rate * cos)
+        }));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,6 +139,28 @@ mod tests {
             let t = 0.37 * i as f64;
             let numeric = (gait.angle(i, 12, t + h) - gait.angle(i, 12, t - h)) / (2.0 * h);
             assert!((numeric - gait.rate(i, 12, t)).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn the_wave_read_at_many_times_agrees_with_the_gait() {
+        let gait = Gait {
+            phase: 0.7,
+            ..Gait::default()
+        };
+        let wave = gait.wave(12);
+        let mut motion = Vec::new();
+        for k in 0..2000 {
+            let t = k as f64 / 120.0;
+            wave.motion_into(t, &mut motion);
+            assert_eq!(motion.len(), 12);
+            for (i, &(angle, rate)) in motion.iter().enumerate() {
+                let (a, r) = gait.angle_and_rate(i + 1, 12, t);
+                assert!(
+                    (angle - a).abs() < 1e-12 && (rate - r).abs() < 1e-12,
+                    "{t} {i}"
+                );
+            }
         }
     }
 }

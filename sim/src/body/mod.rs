@@ -4,5 +4,5 @@
 pub mod gait;
 pub mod robot;
 
-pub use gait::Gait;
+pub use gait::{Gait, Wave};
 pub use robot::{Body, Disc, Robot, Segment};

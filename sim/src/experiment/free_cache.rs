@@ -6,12 +6,14 @@
 //! of a post, a trial is this free run moved to its start. And a body that has left the posts
 //! behind runs on the free gait's cycle again, from wherever it is: at the same gait phase the
 //! free run is there too, turned and moved. [`super::trial::TrialRun`] reads its head path, its
-//! nose and tail and its segments from here instead of stepping them, in the ideal engine (whose
-//! shape follows the gait exactly), where a gait period is a whole number of steps.
+//! nose and tail and its segments from here instead of stepping them, and where it does come
+//! within reach it takes up the engine's state kept last before that and steps on from there:
+//! in the ideal engine (whose shape follows the gait exactly), where a gait period is a whole
+//! number of steps.
 //! `docs/physics.md` ("Accuracy against a fine step") measures what this changes.
 
 use crate::body::Segment;
-use crate::physics::{Engine, PhysicsConfig, Simulation, StartPose};
+use crate::physics::{Engine, IdealState, PhysicsConfig, Simulation, StartPose};
 use crate::world::{Post, PostLayout};
 use glam::DVec2;
 use std::sync::{Arc, OnceLock};
@@ -22,6 +24,10 @@ const SECONDS: f64 = 60.0;
 /// How close to a post (between the post's surface and a circle around a segment that holds
 /// the whole segment) counts as within reach, m. The engines look for contacts within 2 mm.
 const MARGIN: f64 = 0.01;
+
+/// The engine's whole state is kept every this many steps, for a trial to take up where it
+/// comes within reach of a post (it steps at most this many steps more than it must).
+pub(crate) const STATE_EVERY: usize = 8;
 
 /// Above this many posts the kept run is not used (the reach test is one pass over the posts).
 const MOST_POSTS: usize = 16;
@@ -44,6 +50,8 @@ pub(crate) struct FreeCache {
     centres: Vec<DVec2>,
     /// Per segment, the radius about its centre that holds the whole segment, m.
     reach: Vec<f64>,
+    /// The engine's state at every [`STATE_EVERY`]-th sample, from the first.
+    states: Vec<(IdealState, u64)>,
 }
 
 impl FreeCache {
@@ -80,6 +88,7 @@ impl FreeCache {
             head_axis: Vec::with_capacity(count),
             centres: Vec::with_capacity(count * segments),
             reach: sim.shapes().iter().map(reach).collect(),
+            states: Vec::with_capacity(count / STATE_EVERY + 1),
         };
         cache.keep(&sim);
         while cache.times.len() < count {
@@ -90,6 +99,11 @@ impl FreeCache {
     }
 
     fn keep(&mut self, sim: &Simulation) {
+        if self.times.len().is_multiple_of(STATE_EVERY)
+            && let Some(state) = sim.state()
+        {
+            self.states.push(state);
+        }
         self.times.push(sim.time());
         self.head.push(sim.head());
         self.nose.push(sim.nose_tip());
@@ -114,13 +128,34 @@ impl FreeCache {
         samples: std::ops::Range<usize>,
         place: impl Fn(DVec2) -> DVec2,
     ) -> bool {
-        samples.into_iter().all(|i| {
+        self.first_reach(posts, samples, place).is_none()
+    }
+
+    /// The first sample in `samples` at which some segment (placed by `place`) is within
+    /// reach of a post.
+    pub(crate) fn first_reach(
+        &self,
+        posts: &[Post],
+        mut samples: std::ops::Range<usize>,
+        place: impl Fn(DVec2) -> DVec2,
+    ) -> Option<usize> {
+        samples.find(|&i| {
             let centres = &self.centres[i * self.segments..(i + 1) * self.segments];
-            centres
+            !centres
                 .iter()
                 .zip(&self.reach)
                 .all(|(&c, &r)| out_of_reach(place(c), r, posts))
         })
+    }
+
+    /// The last kept state before sample `sample`, and its sample; none before the first
+    /// [`STATE_EVERY`] samples.
+    pub(crate) fn state_before(&self, sample: usize) -> Option<(usize, &(IdealState, u64))> {
+        let k = sample.checked_sub(1)? / STATE_EVERY;
+        if k == 0 {
+            return None;
+        }
+        self.states.get(k).map(|state| (k * STATE_EVERY, state))
     }
 
     /// Whether every segment of `sim` (this run's body, placed anywhere) is out of reach of
@@ -209,6 +244,12 @@ mod tests {
             None
         });
         assert!(made);
+        // The state kept last before a sample, none within the first few steps.
+        assert!(kept.state_before(STATE_EVERY).is_none());
+        let (at, state) = kept.state_before(10 * STATE_EVERY + 1).expect("kept");
+        assert_eq!(at, 10 * STATE_EVERY);
+        assert_eq!(state.1, at as u64);
+        assert_eq!(state.0.time, kept.times[at]);
         // Engines whose shape does not follow the gait exactly keep none.
         let mut compliant = PhysicsConfig::default();
         compliant.integrator.engine = Engine::Compliant;

@@ -36,8 +36,10 @@ pub const PATH_STRIDE: usize = 4;
 
 /// Which integration a trial's records come from: raised whenever the same plan's trials change
 /// bits, so that trials kept by an earlier version are not mixed with this one's. 2: the
-/// stretches out of reach of the posts are read from the set-up's free run.
-pub const RECORDS_VERSION: u32 = 2;
+/// stretches out of reach of the posts are read from the set-up's free run. 3: the approach
+/// to the posts is taken up from it too, the wheel law is read from its table, and the shape
+/// is worked out once a step.
+pub const RECORDS_VERSION: u32 = 3;
 
 /// How far (m) the head may stray from the posts before the trial counts as escaped.
 const ARENA_RADIUS: f64 = 5.0;
@@ -273,23 +275,57 @@ impl TrialRun {
             return false;
         };
         let n = sim.steps() as usize;
-        let plan = if n == 0 {
-            let place = Moved {
-                from: free.head[0],
-                to: self.record.start,
-                turn: DVec2::X,
-            };
-            self.end_step(free, n, 0, &place)
-                .filter(|&end| free.clear_of(sim.posts(), 0..end + 1, |p| place.apply(p)))
-                .map(|_| (0, place))
-        } else {
-            self.run_out(free, n)
-        };
-        let Some((first, place)) = plan else {
+        if n == 0 {
+            return self.approach(free);
+        }
+        let Some((first, place)) = self.run_out(free, n) else {
             return false;
         };
-        self.log_free(free, n, first, &place);
+        self.log_free(free, n, first, &place, free.len());
         true
+    }
+
+    /// Before the first step: reads the whole trial from the free run moved to the trial's
+    /// start if it never comes within reach of a post (and returns true), or else reads it up
+    /// to the last kept state before it does, and takes that state up to step on from there.
+    fn approach(&mut self, free: &FreeCache) -> bool {
+        let place = Moved {
+            from: free.head[0],
+            to: self.record.start,
+            turn: DVec2::X,
+        };
+        let end = self.end_step(free, 0, 0, &place);
+        let Some(sim) = &self.sim else {
+            return false;
+        };
+        let reach = free.first_reach(sim.posts(), 0..end.map_or(free.len(), |e| e + 1), |p| {
+            place.apply(p)
+        });
+        let Some(reach) = reach else {
+            // Out of reach all the way: the whole trial, if the free run lasts that long.
+            if end.is_some() {
+                self.log_free(free, 0, 0, &place, free.len());
+            }
+            return end.is_some();
+        };
+        let Some((last, state)) = free.state_before(reach) else {
+            return false;
+        };
+        if self.log_free(free, 0, 0, &place, last + 1) {
+            return true;
+        }
+        self.failure = None;
+        let shift = place.to - place.from;
+        let Some(sim) = &mut self.sim else {
+            return false;
+        };
+        if !sim.take_up(state, shift) {
+            self.failure = Some(Failure::BlewUp(
+                "the set-up's free run does not fit this trial's body".into(),
+            ));
+            return true;
+        }
+        false
     }
 
     /// Where the run-out can be read from the free run from step `n`: the free run's sample at
@@ -340,26 +376,34 @@ impl TrialRun {
         None
     }
 
-    /// Logs steps `n + 1..` as [`Self::step`] would, from the free run's samples `first + 1..`
-    /// moved by `place`, until the trial ends.
-    fn log_free(&mut self, free: &FreeCache, n: usize, first: usize, place: &Moved) {
+    /// Logs steps `n + 1..until` as [`Self::step`] would, from the free run's samples
+    /// `first + 1..` moved by `place`. Returns whether the trial ended there (`self.failure`
+    /// then says how: timed out too where the free run ran out).
+    fn log_free(
+        &mut self,
+        free: &FreeCache,
+        n: usize,
+        first: usize,
+        place: &Moved,
+        until: usize,
+    ) -> bool {
         let setup = &self.setup;
         let log = &mut self.log.recording;
         let period = setup.physics.gait.period();
         self.failure = Some(Failure::TimedOut);
-        for j in n + 1..free.len() {
+        for j in n + 1..until.min(free.len()) {
             let i = first + (j - n);
             let (Some(&head), Some(&nose), Some(&tail)) =
                 (free.head.get(i), free.nose.get(i), free.tail.get(i))
             else {
-                return;
+                return true;
             };
             let t = free.times[j];
             self.record.duration = t;
             let head = place.apply(head);
             if distance(head, DVec2::new(0.0, setup.row_back)) > ARENA_RADIUS {
                 self.failure = Some(Failure::Escaped);
-                return;
+                return true;
             }
             log.times.push(t);
             log.head_path.push(head);
@@ -382,12 +426,13 @@ impl TrialRun {
                 && t >= out + 3.0 * period
             {
                 self.failure = None;
-                return;
+                return true;
             }
             if t >= setup.time_cap {
-                return;
+                return true;
             }
         }
+        false
     }
 
     fn measure(&self) -> Result<Measures, Failure> {

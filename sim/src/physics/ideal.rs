@@ -21,11 +21,12 @@
 
 use super::config::PhysicsConfig;
 use super::contacts::{ContactSearch, Touch};
+use super::ideal_state::IdealState;
 use super::pgs::{RowLaw, project};
 use super::shape::{Kinematics, dir, perp, rotate, wheel_velocity};
 use super::solver::{Contact, Solver};
 use super::sym3::{Sym3, outer};
-use crate::body::{Gait, Segment};
+use crate::body::{Segment, Wave};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
 use wheels::Moved;
@@ -48,8 +49,8 @@ const PASSES: usize = 2;
 /// The robot as one shape-changing body.
 pub(crate) struct IdealBody {
     shapes: Vec<Segment>,
-    joints: usize,
-    gait: Gait,
+    /// The gait's joints, read once per step.
+    wave: Wave,
     ground: GroundModel,
     law: ContactLaw,
     /// Head segment's axis angle (from `+x`), accumulated: its centre is `centres[0]`.
@@ -78,6 +79,8 @@ struct Scratch {
     damping: Vec<(DVec2, DVec2)>,
     /// The joints' angles and rates at the step's end.
     motion: Vec<(f64, f64)>,
+    /// The shape they give, with the head segment at the origin along `+x` and still.
+    frame: Kinematics,
     /// The shape at the step's end.
     k: Kinematics,
     /// The post contacts of that shape.
@@ -103,12 +106,11 @@ impl IdealBody {
             damping_ratio: i.contact_damping_ratio,
             friction: config.post_friction,
         };
-        let (joints, gait) = (config.robot.joints, config.gait);
+        let wave = config.gait.wave(config.robot.joints);
         let search = ContactSearch::new(&shapes, posts);
         let mut body = Self {
             shapes,
-            joints,
-            gait,
+            wave,
             ground,
             search,
             law,
@@ -140,37 +142,28 @@ impl IdealBody {
 
     /// [`Self::joint_motion`] into `motion`, which it clears first.
     fn joint_motion_into(&self, t: f64, motion: &mut Vec<(f64, f64)>) {
-        motion.clear();
-        motion.extend((1..self.shapes.len()).map(|i| self.gait.angle_and_rate(i, self.joints, t)));
+        self.wave.motion_into(t, motion);
+        motion.truncate(self.shapes.len() - 1);
     }
 
     /// The shape for the head segment at `origin` with axis `angle`, and the joints' angles
     /// and rates `motion` ([`Self::joint_motion`]).
     fn kinematics(&self, origin: DVec2, angle: f64, motion: &[(f64, f64)]) -> Kinematics {
-        let mut k = Kinematics::default();
-        self.kinematics_into(origin, angle, motion, &mut k);
+        let (mut frame, mut k) = (Kinematics::default(), Kinematics::default());
+        self.shape_into(motion, &mut frame);
+        place_into(&frame, origin, angle, &mut k);
         k
     }
 
-    /// [`Self::kinematics`] into `k`'s buffers, which it clears first.
-    fn kinematics_into(
-        &self,
-        origin: DVec2,
-        angle: f64,
-        motion: &[(f64, f64)],
-        k: &mut Kinematics,
-    ) {
+    /// The shape the joints' angles and rates `motion` give, with the head segment at the
+    /// origin along `+x` and still, into `frame`'s buffers (cleared first). Both passes of a
+    /// step place this one shape ([`place_into`]): a `sincos` per joint once per step.
+    fn shape_into(&self, motion: &[(f64, f64)], frame: &mut Kinematics) {
         let n = self.shapes.len();
-        k.centres.clear();
-        k.axes.clear();
-        k.velocities.clear();
-        k.spins.clear();
-        let (mut c, mut a, mut v, mut w) = (origin, angle, DVec2::ZERO, 0.0);
-        let mut d0 = dir(a);
-        k.centres.push(c);
-        k.axes.push(d0);
-        k.velocities.push(v);
-        k.spins.push(w);
+        frame.clear();
+        let (mut c, mut a, mut v, mut w) = (DVec2::ZERO, 0.0, DVec2::ZERO, 0.0);
+        let mut d0 = DVec2::X;
+        frame.push(c, d0, v, w);
         for i in 1..n {
             let back = self.shapes[i - 1].span / 2.0;
             let front = self.shapes[i].span / 2.0;
@@ -181,10 +174,7 @@ impl IdealBody {
             let d1 = dir(a);
             c = joint - d1 * front;
             v = joint_v - perp(d1) * (w * front);
-            k.centres.push(c);
-            k.axes.push(d1);
-            k.velocities.push(v);
-            k.spins.push(w);
+            frame.push(c, d1, v, w);
             d0 = d1;
         }
     }
@@ -198,6 +188,7 @@ impl IdealBody {
             base,
             damping,
             motion,
+            frame,
             k,
             touches,
             pairs,
@@ -223,12 +214,13 @@ impl IdealBody {
         // guess is first the current velocity, then the solved one.
         let (mut guess_v, mut guess_w) = (self.velocities[0], self.spins[0]);
         self.joint_motion_into(t1, motion);
+        self.shape_into(motion, frame);
         let mut pass = 0;
         let solution = loop {
-            self.kinematics_into(
+            place_into(
+                frame,
                 self.centres[0] + guess_v * dt,
                 self.angle + guess_w * dt,
-                motion,
                 k,
             );
             self.search.touches(&self.shapes, k, touches, pairs);
@@ -446,6 +438,19 @@ impl IdealBody {
     }
 }
 
+/// `frame` ([`IdealBody::shape_into`]) with its head segment moved to `origin` and turned to
+/// `angle`, into `k`'s buffers (cleared first).
+fn place_into(frame: &Kinematics, origin: DVec2, angle: f64, k: &mut Kinematics) {
+    let turn = dir(angle);
+    k.clear();
+    k.centres
+        .extend(frame.centres.iter().map(|&c| origin + rotate(turn, c)));
+    k.axes.extend(frame.axes.iter().map(|&a| rotate(turn, a)));
+    k.velocities
+        .extend(frame.velocities.iter().map(|&v| rotate(turn, v)));
+    k.spins.extend_from_slice(&frame.spins);
+}
+
 /// A contact row of the ideal engine: `g . qdot + e` is the row's velocity.
 struct Row {
     g: DVec3,
@@ -483,6 +488,33 @@ impl Solver for IdealBody {
     fn tracks_joints(&self) -> bool {
         // The shape is the gait's by construction.
         false
+    }
+
+    fn state(&self) -> Option<IdealState> {
+        Some(IdealState {
+            angle: self.angle,
+            centres: self.centres.clone(),
+            axes: self.axes.clone(),
+            velocities: self.velocities.clone(),
+            spins: self.spins.clone(),
+            time: self.time,
+        })
+    }
+
+    fn take_up(&mut self, state: &IdealState, shift: DVec2) -> bool {
+        if state.centres.len() != self.centres.len() {
+            return false;
+        }
+        self.angle = state.angle;
+        self.centres.clear();
+        self.centres
+            .extend(state.centres.iter().map(|&c| c + shift));
+        self.axes.clone_from(&state.axes);
+        self.velocities.clone_from(&state.velocities);
+        self.spins.clone_from(&state.spins);
+        self.time = state.time;
+        self.forces.clear();
+        true
     }
 }
 

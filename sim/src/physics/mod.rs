@@ -8,6 +8,8 @@
 //! - `engine`: the one place that chooses the engine;
 //! - `ideal`: ideal servos, the default: the shape is the gait, three degrees of freedom
 //!   (`ideal/wheels`: its correction for wheels off the segments' middles);
+//! - `ideal_state`: the ideal engine's state between steps, kept and taken up again (a trial
+//!   takes up its set-up's free run where it comes within reach of a post);
 //! - `sym3`: the ideal engine's 3 x 3 Cholesky solve; `shape`: its placed body's geometry;
 //!   `contacts`: its contact search (through a grid of the posts when there are many);
 //! - `compliant`: compliant servos: the ideal engine's coordinates with the joint angles free,
@@ -23,6 +25,7 @@ mod contacts;
 mod dense;
 mod engine;
 mod ideal;
+mod ideal_state;
 mod pgs;
 mod rapier;
 mod shape;
@@ -31,5 +34,6 @@ mod solver;
 mod sym3;
 
 pub use config::{Engine, Integrator, PhysicsConfig, Servos, SimError, StartPose, UnknownEngine};
+pub(crate) use ideal_state::IdealState;
 pub use simulation::{Simulation, Tracking};
 pub use solver::Contact;

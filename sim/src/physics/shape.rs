@@ -35,3 +35,22 @@ pub(crate) struct Kinematics {
     pub(crate) velocities: Vec<DVec2>,
     pub(crate) spins: Vec<f64>,
 }
+
+impl Kinematics {
+    #[inline]
+    pub(crate) fn clear(&mut self) {
+        self.centres.clear();
+        self.axes.clear();
+        self.velocities.clear();
+        self.spins.clear();
+    }
+
+    /// Adds a segment's centre, axis, velocity and spin.
+    #[inline]
+    pub(crate) fn push(&mut self, centre: DVec2, axis: DVec2, velocity: DVec2, spin: f64) {
+        self.centres.push(centre);
+        self.axes.push(axis);
+        self.velocities.push(velocity);
+        self.spins.push(spin);
+    }
+}

@@ -6,6 +6,7 @@
 
 use super::config::{PhysicsConfig, SimError, StartPose};
 use super::engine;
+use super::ideal_state::IdealState;
 use super::solver::{Contact, Solver};
 use crate::body::{Gait, Robot, Segment};
 use crate::world::{GroundModel, Post};
@@ -129,6 +130,25 @@ impl Simulation {
         self.contacts.sort_by_key(|c| (c.segment, c.post));
         self.record_tracking();
         self.check_finite()
+    }
+
+    /// The state the next step starts from, with the steps taken, for an engine that can
+    /// take it up again ([`Self::take_up`]): the ideal one.
+    pub(crate) fn state(&self) -> Option<(IdealState, u64)> {
+        Some((self.solver.state()?, self.steps))
+    }
+
+    /// Takes up `state` (from [`Self::state`], of a simulation of the same robot) moved by
+    /// `shift` (m), as if this simulation had stepped there. Returns whether it could.
+    pub(crate) fn take_up(&mut self, state: &(IdealState, u64), shift: DVec2) -> bool {
+        let (state, steps) = state;
+        if !self.solver.take_up(state, shift) {
+            return false;
+        }
+        self.time = state.time;
+        self.steps = *steps;
+        self.contacts.clear();
+        true
     }
 
     fn record_tracking(&mut self) {

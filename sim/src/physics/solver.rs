@@ -2,6 +2,7 @@
 //! [`super::Simulation`] facade steps, and the [`Contact`] forces every engine reports.
 
 use super::config::PhysicsConfig;
+use super::ideal_state::IdealState;
 use crate::world::GroundModel;
 use glam::DVec2;
 
@@ -41,6 +42,18 @@ pub(crate) trait Solver {
 
     /// Whether the joints can depart from the gait, so that their tracking is worth measuring.
     fn tracks_joints(&self) -> bool;
+
+    /// The state a step starts from, for an engine that can take it up again
+    /// ([`Self::take_up`]); none for the others.
+    fn state(&self) -> Option<IdealState> {
+        None
+    }
+
+    /// Takes up `state` moved by `shift` (m), as if it had stepped there; returns whether it
+    /// could.
+    fn take_up(&mut self, _state: &IdealState, _shift: DVec2) -> bool {
+        false
+    }
 
     /// Each servo's torque over the last step, joint 1 first, in N m; empty for an engine
     /// that does not know them.

@@ -11,17 +11,9 @@
 //! force equals the law whenever the velocity at the end of the step equals the one at its
 //! start, and it is dissipative and stable at any step.
 
+use super::wheel_law::{self, wheel_parallel, wheel_parallel_max, wheel_perpendicular};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
-
-/// Coefficients of the measured wheel law, with `psi` in degrees and forces in newtons.
-mod wheel {
-    pub const A: f64 = 0.0011;
-    pub const B: f64 = 0.47;
-    pub const C: f64 = 1.1;
-    pub const E: f64 = -0.19;
-    pub const P: [f64; 5] = [-7.8e-9, 1.2e-6, -8.7e-5, 0.0030, 0.097];
-}
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
@@ -75,24 +67,6 @@ impl std::fmt::Display for Medium {
             Self::Viscous { .. } => "viscous",
         })
     }
-}
-
-/// `F_par(psi)` of the wheels, in N, `psi` in degrees.
-pub fn wheel_parallel(psi: f64) -> f64 {
-    wheel::P.iter().fold(0.0, |acc, p| acc * psi + p)
-}
-
-/// `F_perp(psi)` of the wheels before any scale, in N, `psi` in degrees.
-pub fn wheel_perpendicular(psi: f64) -> f64 {
-    wheel::A * psi + wheel::B / (1.0 + libm::exp(-psi / wheel::C)) + wheel::E
-}
-
-/// The largest `F_par` of the wheels over `psi` in [0, 90] degrees (about 0.135 N near 33°),
-/// the scale the other media are matched to.
-pub fn wheel_parallel_max() -> f64 {
-    (0..=900)
-        .map(|i| wheel_parallel(i as f64 / 10.0))
-        .fold(0.0, f64::max)
 }
 
 /// Granular resistive-force theory (Maladen et al., Science 2009) in shape only.
@@ -226,8 +200,14 @@ impl GroundModel {
                 max_force: self.caps,
             };
         }
-        let psi = libm::atan2(v.y.abs(), v.x.abs()).to_degrees();
-        let m = self.magnitudes(psi).max(DVec2::ZERO);
+        let m = match self.medium {
+            // The law from its table: within `wheel_law::ERROR_BOUND` of the law.
+            Medium::Wheels { perp_scale, .. } => {
+                wheel_law::magnitudes(v) * DVec2::new(1.0, perp_scale)
+            }
+            _ => self.magnitudes(libm::atan2(v.y.abs(), v.x.abs()).to_degrees()),
+        }
+        .max(DVec2::ZERO);
         let speed = v.abs().max(DVec2::splat(self.regularization));
         Resistance {
             damping: m / speed,
@@ -287,8 +267,13 @@ mod tests {
                 let r = ground.resistance(v);
                 let implicit = -r.damping * v;
                 let law = ground.force(v);
+                // The wheels' steps read the law from its table.
+                let within = match medium {
+                    Medium::Wheels { .. } => 1.6 * wheel_law::ERROR_BOUND,
+                    _ => 1e-12,
+                };
                 assert!(
-                    (implicit - law).length() < 1e-12,
+                    (implicit - law).length() < within,
                     "{medium}: {implicit} vs {law}"
                 );
                 assert!(law.abs().cmple(r.max_force + 1e-12).all());

@@ -1,7 +1,8 @@
 //! The world the body moves in: the ground media ([`ground`]), the posts ([`posts`]), their
 //! layouts ([`layout`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
-//! a grid for finding the posts near a point ([`grid`]), and vector lengths with the machine's
-//! square root ([`vector`]).
+//! a grid for finding the posts near a point ([`grid`]), vector lengths with the machine's
+//! square root ([`vector`]), and the measured wheel law with its table for the
+//! engines' steps ([`wheel_law`]).
 //! Imports only [`crate::stats`] from this crate.
 
 pub mod fields;
@@ -10,6 +11,7 @@ pub mod ground;
 pub mod layout;
 pub mod posts;
 pub mod vector;
+pub mod wheel_law;
 
 pub use fields::{Density, Lattice, LatticeKind, RandomField, Rows};
 pub use grid::PostGrid;
