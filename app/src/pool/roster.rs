@@ -22,8 +22,9 @@ pub const DEPTH: usize = 2;
 /// worker at 0.79 of its speed (`THROTTLE_MS=250 node tests/e2e/bench.mjs`). A new job waits
 /// behind at most this much of the old one's work.
 pub const QUEUED_MS: f64 = 1000.0;
-/// The most tasks a worker holds at once.
-pub const MAX_DEPTH: usize = 64;
+/// The most tasks a worker holds at once (trials that miss the post take well under a
+/// millisecond, the mean a few; 512 of those is still under [`QUEUED_MS`]).
+pub const MAX_DEPTH: usize = 512;
 /// The shortest silence that counts as a stall, ms.
 pub const STALL_FLOOR_MS: f64 = 10_000.0;
 /// A stall is this many median trial times of silence (or the floor, if longer).
@@ -99,9 +100,11 @@ impl Roster {
     }
 
     /// How many tasks each worker holds at once: [`DEPTH`] until trials are timed, then enough
-    /// for [`QUEUED_MS`] of work, at most [`MAX_DEPTH`].
+    /// for [`QUEUED_MS`] of work at the recent trials' mean time, at most [`MAX_DEPTH`]. (The
+    /// mean, not the median: a queue lasts its trials' sum, and where a third of the trials
+    /// miss the post and are read in a fraction of a millisecond, the median is one of those.)
     pub fn depth(&self) -> usize {
-        self.median_ms().filter(|m| *m > 0.0).map_or(DEPTH, |m| {
+        self.mean_ms().filter(|m| *m > 0.0).map_or(DEPTH, |m| {
             ((QUEUED_MS / m).ceil() as usize).clamp(DEPTH, MAX_DEPTH)
         })
     }
@@ -170,6 +173,11 @@ impl Roster {
     /// single post's), so the depth and the stall limit start afresh from their defaults.
     pub fn forget_times(&mut self) {
         self.times.clear();
+    }
+
+    /// The mean of the pool's recent trial times, ms, if it has timed any.
+    pub fn mean_ms(&self) -> Option<f64> {
+        (!self.times.is_empty()).then(|| self.times.iter().sum::<f64>() / self.times.len() as f64)
     }
 
     /// The median of the pool's recent trial times, ms, if it has timed any.
@@ -284,6 +292,15 @@ mod tests {
             assert_eq!(roster.depth(), depth, "{ms} ms a trial");
             assert_eq!(roster.room(0), depth);
         }
+        // Three trials read in 0.2 ms and one stepped in 20 ms: the queue lasts their mean.
+        let mut roster = Roster::new(1);
+        roster.ready(0, 0.0);
+        for (k, ms) in [0.2, 0.2, 20.0, 0.2].into_iter().enumerate() {
+            roster.sent(0, 1, k as u64, 0.0);
+            roster.finished(0, 1, k as u64, ms, ms);
+        }
+        assert_eq!(roster.median_ms(), Some(0.2));
+        assert_eq!(roster.depth(), (1000.0f64 / 5.15).ceil() as usize);
     }
 
     #[test]
