@@ -161,8 +161,8 @@ fn start_over_drops_the_kept_trials_and_runs_them_all() {
     // (Trials that miss the post are read, not stepped: a few may finish within the click's
     // frames, but none of them is a kept one.)
     assert_eq!(
-        count(&seen, "trials-resumed"),
-        0,
+        status(&seen, "trials-resumed"),
+        "0",
         "the run starts from nothing"
     );
     step_until(&mut harness, "the run ends", || {

@@ -142,7 +142,9 @@ fn a_killed_ensemble_resumes_to_the_bytes_of_an_uninterrupted_one() {
     let common = [
         "ensemble",
         "--trials",
-        "60",
+        // Enough that the first batch the journal writes (within 0.25 s of the first trial)
+        // is well short of the end: trials that miss the post take well under a millisecond.
+        "600",
         "--seed",
         "5",
         "--noise-resamples",
@@ -155,7 +157,7 @@ fn a_killed_ensemble_resumes_to_the_bytes_of_an_uninterrupted_one() {
     let journal = killed.join("journal.jsonl");
     kill_part_way(&with_out(&common, &killed, &[]), &journal, 3);
     let kept = records(&journal);
-    assert!((3..60).contains(&kept), "{kept} records kept");
+    assert!((3..600).contains(&kept), "{kept} records kept");
     assert!(!killed.join("summary.json").exists(), "no final files yet");
     // A new run refuses the directory, and leaves it as it was.
     let before = files(&killed);

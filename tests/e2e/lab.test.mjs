@@ -300,11 +300,11 @@ test('the address bar follows the set-up, and reopening it gives the same set-up
 // run offers them back, and a worker that dies mid-run is replaced. Each check ends on the
 // fingerprint of the whole ensemble, which must equal an uninterrupted run's: no trial lost,
 // none counted twice.
-// Enough trials (of some 25 ms each in a worker) that a reload or a lost worker comes mid-run.
-// Enough that a run with one worker lasts some 10 s: the second-tab test must find the first
-// tab still running after it has opened and watched 60 trials (400 did, before trials read
-// their run-outs from the free run and became twice as fast).
-const KEPT_TRIALS = 1000;
+// Enough trials (some 5 ms each in a worker) that a reload or a lost worker comes mid-run, and
+// that a run with one worker lasts over 10 s: the second-tab test must find the first tab still
+// running after it has opened and watched 60 trials (1000 left it only ~80 short of the end,
+// once trials took up their approach from the free run too; 400 did before that).
+const KEPT_TRIALS = 2500;
 const KEPT_CONFIG = encodeURIComponent(JSON.stringify({ trials: KEPT_TRIALS, seed: 3 }));
 
 // The fingerprint of the trials run in one go: the command line's if scripts/e2e passes it
