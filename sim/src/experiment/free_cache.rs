@@ -255,4 +255,41 @@ mod tests {
         compliant.integrator.engine = Engine::Compliant;
         assert!(FreeCache::build(&compliant, 0.0, 120.0).is_none());
     }
+
+    #[test]
+    fn a_taken_up_state_steps_on_as_the_run_it_came_from() {
+        let physics = PhysicsConfig::default();
+        let start = StartPose {
+            head: DVec2::new(0.1, -0.2),
+            heading: 0.3,
+        };
+        let new = || Simulation::new(physics.clone(), start).expect("the default robot");
+        let mut run = new();
+        for _ in 0..80 {
+            run.step().expect("steps");
+        }
+        let state = run.state().expect("the ideal engine keeps its state");
+        let (mut same, mut moved) = (new(), new());
+        let shift = DVec2::new(0.5, -0.25);
+        assert!(same.take_up(&state, DVec2::ZERO) && moved.take_up(&state, shift));
+        assert_eq!((same.steps(), same.time()), (run.steps(), run.time()));
+        for sim in [&mut run, &mut same, &mut moved] {
+            for _ in 0..200 {
+                sim.step().expect("steps");
+            }
+        }
+        for k in 0..run.shapes().len() {
+            // Taken up where it was, bit for bit; moved, the same run moved (to rounding).
+            assert_eq!(same.segment_pose(k), run.segment_pose(k), "segment {k}");
+            let (at, axis) = moved.segment_pose(k);
+            assert!(
+                (at - shift - run.segment_pose(k).0).length() < 1e-12,
+                "segment {k}"
+            );
+            assert!(
+                (axis - run.segment_pose(k).1).length() < 1e-12,
+                "segment {k}"
+            );
+        }
+    }
 }
