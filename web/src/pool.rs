@@ -1,6 +1,6 @@
 //! The browser's trial pool: Web Workers, each its own wasm instance of `sim`
-//! (`src/bin/worker.rs`). Each worker holds a few trials at once: two until trials are timed,
-//! then enough for about 1 s of work (`Roster::depth`), so that it does not idle while the
+//! (`src/bin/worker.rs`). Each worker holds several trials at once: two until trials are timed,
+//! then enough for about 1 s of work (`Roster::depth`, up to 512), so that it does not idle while the
 //! page draws. A worker is sent a job's work once ([`ToWorker::Job`]) and then its trials in
 //! batches of indices ([`ToWorker::Run`]), each batch all the room it has; each trial comes
 //! back on its own. Results carry their job's number; those of any job but the current one are

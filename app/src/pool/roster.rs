@@ -22,8 +22,8 @@ pub const DEPTH: usize = 2;
 /// worker at 0.79 of its speed (`THROTTLE_MS=250 node tests/e2e/bench.mjs`). A new job waits
 /// behind at most this much of the old one's work.
 pub const QUEUED_MS: f64 = 1000.0;
-/// The most tasks a worker holds at once (trials that miss the post take well under a
-/// millisecond, the mean a few; 512 of those is still under [`QUEUED_MS`]).
+/// The most tasks a worker holds at once: [`QUEUED_MS`] of work down to a mean trial of
+/// 2 ms (trials that miss the post take well under a millisecond, the mean a few).
 pub const MAX_DEPTH: usize = 512;
 /// The shortest silence that counts as a stall, ms.
 pub const STALL_FLOOR_MS: f64 = 10_000.0;
@@ -31,7 +31,9 @@ pub const STALL_FLOOR_MS: f64 = 10_000.0;
 pub const STALL_FACTOR: f64 = 20.0;
 /// The silence that counts as a stall before the pool has timed any trial, ms.
 pub const STALL_UNTIMED_MS: f64 = 60_000.0;
-/// How many recent trial times the median is taken over.
+/// How many recent trial times the mean (for the depth) and the median (for the stall limit)
+/// are taken over. Trials read in under the clock's millisecond are not timed, so the mean
+/// leans toward stepped ones, and the queue toward shallow.
 const TIMES_KEPT: usize = 64;
 
 /// One worker's slot.

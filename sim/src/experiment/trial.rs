@@ -254,12 +254,13 @@ impl TrialRun {
         self.record
     }
 
-    /// Reads the rest of the trial from the set-up's free run, where nothing is within reach of
-    /// a post again: the whole trial, before its first step, if the free run moved to the
-    /// trial's start never comes within reach; or the run-out, once the tail has left the row
-    /// and the body has settled for [`SETTLE_PERIODS`], if the free run turned and moved onto
-    /// the body at the same gait phase never comes within reach. Returns whether it did: the
-    /// trial has then ended, with `self.failure` saying how.
+    /// Reads from the set-up's free run what is out of reach of the posts: before the first
+    /// step, the whole trial if the free run moved to the trial's start never comes within
+    /// reach, or else its approach ([`Self::approach`], after which the trial steps on); and
+    /// the run-out, once the tail has left the row and the body has settled for
+    /// [`SETTLE_PERIODS`], if the free run turned and moved onto the body at the same gait
+    /// phase never comes within reach. Returns whether the trial has ended, with
+    /// `self.failure` saying how.
     fn read_free_run(&mut self) -> bool {
         // Taken out for the look and put back after it: no reference count moves per step.
         let Some(free) = self.free.take() else {
@@ -377,8 +378,10 @@ impl TrialRun {
     }
 
     /// Logs steps `n + 1..until` as [`Self::step`] would, from the free run's samples
-    /// `first + 1..` moved by `place`. Returns whether the trial ended there (`self.failure`
-    /// then says how: timed out too where the free run ran out).
+    /// `first + 1..` moved by `place`. Returns whether the trial ended on one of them
+    /// (`self.failure` then says how); if not, `self.failure` is a time-out, which the caller
+    /// keeps only where it read to the free run's end (its callers first make sure the trial
+    /// ends within it).
     fn log_free(
         &mut self,
         free: &FreeCache,

@@ -8,8 +8,8 @@
 //! per-axis damping coefficients and force caps, which rapier enforces *implicitly* as joint
 //! motors between each segment and the ground (see [`crate::physics`]). The damping is the
 //! secant of the law at the segment's current velocity, `D = F(v) / |v|`, so the implicit
-//! force equals the law whenever the velocity at the end of the step equals the one at its
-//! start, and it is dissipative and stable at any step.
+//! force equals the law (for the wheels, its table: [`super::wheel_law`]) whenever the velocity
+//! at the end of the step equals the one at its start, and it is dissipative and stable at any step.
 
 use super::wheel_law::{self, wheel_parallel, wheel_parallel_max, wheel_perpendicular};
 use glam::DVec2;

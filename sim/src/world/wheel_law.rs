@@ -2,7 +2,8 @@
 //! and the same law read from a table for the engines' steps: per segment and per step the
 //! law needs the velocity's angle (an `atan2`) and a logistic (an `exp`), and the table needs
 //! one division and a linear interpolation. Its largest difference from the law is
-//! [`ERROR_BOUND`], under 4 parts in a million of the law's sideways force; the test below
+//! [`ERROR_BOUND`] before the sideways scale: 22 parts in a million of the sideways force
+//! where it is largest, near `psi = 0` (where the force is smallest); the test below
 //! checks it over the whole range, and `docs/physics.md` ("Accuracy against a fine step")
 //! what it does to trials.
 
