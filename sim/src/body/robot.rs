@@ -38,6 +38,19 @@ pub struct Segment {
     pub wheel: f64,
 }
 
+impl Segment {
+    /// The radius about the segment's centre that holds all of it, m: its box's far corner, or
+    /// its farthest disc.
+    pub fn reach(&self) -> f64 {
+        let along = (self.box_offset.abs() + self.box_half_length).max(0.0);
+        let corner = along.hypot(self.half_width);
+        self.discs
+            .iter()
+            .map(|d| d.offset.abs() + d.radius)
+            .fold(corner, f64::max)
+    }
+}
+
 /// The real robot's mass, kg (the paper's appendix).
 pub const REAL_MASS: f64 = 1.13;
 

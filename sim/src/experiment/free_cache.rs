@@ -87,7 +87,7 @@ impl FreeCache {
             head_centre: Vec::with_capacity(count),
             head_axis: Vec::with_capacity(count),
             centres: Vec::with_capacity(count * segments),
-            reach: sim.shapes().iter().map(reach).collect(),
+            reach: sim.shapes().iter().map(Segment::reach).collect(),
             states: Vec::with_capacity(count / STATE_EVERY + 1),
         };
         cache.keep(&sim);
@@ -173,18 +173,6 @@ fn out_of_reach(centre: DVec2, r: f64, posts: &[Post]) -> bool {
     posts
         .iter()
         .all(|p| centre.distance(p.centre) > p.radius + r + MARGIN)
-}
-
-/// The radius about a segment's centre that holds all of it: its box's far corner, or its
-/// farthest disc.
-fn reach(shape: &Segment) -> f64 {
-    let along = (shape.box_offset.abs() + shape.box_half_length).max(0.0);
-    let corner = along.hypot(shape.half_width);
-    shape
-        .discs
-        .iter()
-        .map(|d| d.offset.abs() + d.radius)
-        .fold(corner, f64::max)
 }
 
 /// A set-up's kept free run, made the first time a trial asks (not serialised: each process

@@ -46,17 +46,7 @@ impl ContactSearch {
     /// The search for a body of `shapes` among `posts`.
     pub(crate) fn new(shapes: &[Segment], posts: Vec<Post>) -> Self {
         let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
-        let bounds: Vec<f64> = shapes
-            .iter()
-            .map(|shape| {
-                let corner = length(DVec2::new(shape.box_half_length, shape.half_width));
-                shape
-                    .discs
-                    .iter()
-                    .map(|d| d.offset.abs() + d.radius)
-                    .fold(shape.box_offset.abs() + corner, f64::max)
-            })
-            .collect();
+        let bounds: Vec<f64> = shapes.iter().map(Segment::reach).collect();
         let grid = (posts.len() > GRID_ABOVE).then(|| {
             let largest = bounds.iter().copied().fold(0.0, f64::max);
             PostGrid::new(&posts, 2.0 * largest)

@@ -143,7 +143,6 @@ impl IdealBody {
     /// [`Self::joint_motion`] into `motion`, which it clears first.
     fn joint_motion_into(&self, t: f64, motion: &mut Vec<(f64, f64)>) {
         self.wave.motion_into(t, motion);
-        motion.truncate(self.shapes.len() - 1);
     }
 
     /// The shape for the head segment at `origin` with axis `angle`, and the joints' angles
