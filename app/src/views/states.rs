@@ -87,12 +87,7 @@ impl StatesView {
         {
             return;
         }
-        let radius = setup
-            .physics
-            .posts
-            .posts()
-            .first()
-            .map_or(sim::POST_RADIUS, |p| p.radius);
+        let radius = setup.physics.posts.first_radius();
         let model = Drive::new(setup)
             .map_err(|e| format!("The particle model could not be built: {e}"))
             .map(|drive| {

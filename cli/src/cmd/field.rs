@@ -18,7 +18,7 @@ use anyhow::{Result, ensure};
 use rayon::prelude::*;
 use sim::experiment::{FieldEnsemble, FieldSetup, PlacementBox, SinglePostScattering};
 use sim::world::{Density, Lattice, LatticeKind, Post, RandomField};
-use sim::{Config, Ensemble, Placement, Plan, PostLayout, Servos, Setup};
+use sim::{Config, Ensemble, PostLayout, Servos};
 use std::path::Path;
 
 /// The options of `scatter field`.
@@ -261,17 +261,15 @@ fn write_files(dir: &Path, output: &Output, maps: &[DensityMap]) -> Result<()> {
     Ok(())
 }
 
-/// The single-post ensemble behind the prediction: heads over twice the free lateral
-/// amplitude, which holds every start that touches the post.
+/// The single-post ensemble behind the prediction (see [`SinglePostScattering::plan`]).
 fn single_post(args: &Args, base: &Config, radius: f64) -> Result<SinglePostScattering> {
-    let mut physics = base.physics.clone();
-    physics.posts = PostLayout::Single { radius };
-    let mut setup = Setup::new(physics, base.time_cap)?;
-    let b = &mut setup.placement_box;
-    let width = 2.0 * setup.lateral_amplitude;
-    b.min.x -= (width - b.size.x) / 2.0;
-    b.size.x = width;
-    let plan = Plan::new(setup, Placement::Random, args.seed, args.single_trials);
+    let (plan, width) = SinglePostScattering::plan(
+        &base.physics,
+        base.time_cap,
+        radius,
+        args.seed,
+        args.single_trials,
+    )?;
     let ensemble: Ensemble = trials::run(&plan, "single post", None)?;
     SinglePostScattering::of(&ensemble, width, args.seed)
         .ok_or_else(|| anyhow::anyhow!("the single-post ensemble measured no trials"))

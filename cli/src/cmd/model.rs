@@ -3,11 +3,10 @@
 
 use crate::checks;
 use crate::figures;
-use crate::figures::particle::map_top;
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::PhysicsArgs;
 use anyhow::Result;
-use sim::model::particle::{Cell, Drive};
+use sim::model::particle::Drive;
 use sim::{Config, Setup};
 
 /// The summary's file name.
@@ -38,33 +37,11 @@ pub fn run(args: &Args) -> Result<()> {
     let setup = &setup;
     let out = args.output.dir();
     let drive = Drive::new(setup)?;
-    let post_radius = setup
-        .physics
-        .posts
-        .posts()
-        .first()
-        .map_or(sim::POST_RADIUS, |p| p.radius);
+    let post_radius = setup.physics.posts.first_radius();
     let began = std::time::Instant::now();
     let map = drive.state_map(post_radius, eta_bins, phi_bins);
     let seconds = began.elapsed().as_secs_f64();
-    let pinned = map.cells.iter().filter(|c| **c == Cell::Pinned).count();
-    let longest = map.max_per_phi();
-    let summary = serde_json::json!({
-        "schema": "scatter.model/1",
-        "setup": setup,
-        "disc_radius_m": drive.radius(),
-        "post_radius_m": post_radius,
-        "eta_bins": eta_bins,
-        "phi_bins": phi_bins,
-        "states": eta_bins * phi_bins,
-        "allowed_fraction": map.allowed_fraction(),
-        "pinned_states": pinned,
-        "omega_tau_max_rad": map_top(&map),
-        "seconds": seconds,
-        "max_omega_tau_per_phi": (0..map.phi_bins)
-            .map(|r| serde_json::json!({"phi_deg": map.phi(r).to_degrees(), "omega_tau": longest[r]}))
-            .collect::<Vec<_>>(),
-    });
+    let summary = sim::io::export::model_json(setup, &drive, post_radius, &map, seconds);
     let Some(dir) = out else {
         return emit(None, NAME, &summary);
     };

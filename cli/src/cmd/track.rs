@@ -124,16 +124,8 @@ pub fn run(args: &Args) -> Result<()> {
         heading: args.initial_heading.map(f64::to_radians),
     };
     let study = Study::run(&config.physics, &tracked, !args.no_sensitivity)?;
-    let json = serde_json::json!({
-        "schema": "scatter.track/1",
-        "file": args.file.display().to_string(),
-        "posts": tracked.posts,
-        "config": study.matched.config,
-        "start": study.start,
-        "robot": study.robot,
-        "simulation": study.matched.measures.as_ref().map_err(ToString::to_string),
-        "sensitivity": study.sensitivity,
-    });
+    let mut json = sim::io::export::track_json(&study, &tracked);
+    json["file"] = args.file.display().to_string().into();
     let Some(dir) = args.output.dir() else {
         return emit(None, "track.json", &json);
     };

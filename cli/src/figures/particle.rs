@@ -32,14 +32,7 @@ fn map_cells(map: &StateMap, top: f64) -> Vec<PlotCell> {
 
 /// The longest finished `omega tau` in a map.
 pub fn map_top(map: &StateMap) -> f64 {
-    map.cells
-        .iter()
-        .filter_map(|c| match c {
-            Cell::Duration(w) => Some(*w),
-            _ => None,
-        })
-        .fold(0.0, f64::max)
-        .max(1e-9)
+    map.top()
 }
 
 /// The state-space plot: the map as the background, optionally with simulated states on top

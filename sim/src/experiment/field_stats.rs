@@ -18,8 +18,11 @@
 
 use super::ensemble::{Ensemble, MapGrid};
 use super::field::{FieldOutcome, FieldRecord};
-use super::trial::Interaction;
+use super::plan::Plan;
+use super::trial::{Interaction, Placement, Setup};
+use crate::physics::{PhysicsConfig, SimError};
 use crate::stats::{Estimate, Stream, bootstrap, least_squares};
+use crate::world::PostLayout;
 use serde::{Deserialize, Serialize};
 
 /// Distance between the heading's readings for the spread, m.
@@ -266,6 +269,27 @@ pub struct SinglePostScattering {
 }
 
 impl SinglePostScattering {
+    /// The single-post ensemble behind the prediction for a field of `physics`: one post of
+    /// `radius` (m), `trials` heads placed at random over twice the free lateral amplitude
+    /// (which holds every start that touches the post). Returns the plan and that width, m,
+    /// for [`SinglePostScattering::of`].
+    pub fn plan(
+        physics: &PhysicsConfig,
+        time_cap: f64,
+        radius: f64,
+        seed: u64,
+        trials: u64,
+    ) -> Result<(Plan, f64), SimError> {
+        let mut physics = physics.clone();
+        physics.posts = PostLayout::Single { radius };
+        let mut setup = Setup::new(physics, time_cap)?;
+        let b = &mut setup.placement_box;
+        let width = 2.0 * setup.lateral_amplitude;
+        b.min.x -= (width - b.size.x) / 2.0;
+        b.size.x = width;
+        Ok((Plan::new(setup, Placement::Random, seed, trials), width))
+    }
+
     /// From a single-post ensemble whose heads were placed uniformly over `width` (m), which
     /// must hold every start from which the robot touches the post.
     pub fn of(ensemble: &Ensemble, width: f64, seed: u64) -> Option<Self> {

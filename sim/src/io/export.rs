@@ -3,8 +3,11 @@
 //! a file from the app and one from `scatter` read the same.
 
 use crate::experiment::ensemble::{Ensemble, Summary};
+use crate::experiment::matched::Study;
 use crate::experiment::statistics::noisy_theta_histogram;
+use crate::experiment::tracked::TrackedRun;
 use crate::experiment::trial::Setup;
+use crate::model::particle::{Cell, Drive, StateMap};
 use crate::stats::Stream;
 use std::fmt::Write as _;
 
@@ -152,4 +155,50 @@ pub fn map_rgb_of(
         }
     }
     (w, h, image)
+}
+
+/// The summary JSON of the particle model's map (`"schema": "scatter.model/1"`, documented in
+/// docs/cli.md): the set-up, the disc's and the post's radii, the map's size, the allowed and
+/// pinned states, the largest `omega tau` over all and per impact location `phi`, and the
+/// `seconds` the map took.
+pub fn model_json(
+    setup: &Setup,
+    drive: &Drive,
+    post_radius: f64,
+    map: &StateMap,
+    seconds: f64,
+) -> serde_json::Value {
+    let pinned = map.cells.iter().filter(|c| **c == Cell::Pinned).count();
+    let longest = map.max_per_phi();
+    serde_json::json!({
+        "schema": "scatter.model/1",
+        "setup": setup,
+        "disc_radius_m": drive.radius(),
+        "post_radius_m": post_radius,
+        "eta_bins": map.eta_bins,
+        "phi_bins": map.phi_bins,
+        "states": map.eta_bins * map.phi_bins,
+        "allowed_fraction": map.allowed_fraction(),
+        "pinned_states": pinned,
+        "omega_tau_max_rad": map.top(),
+        "seconds": seconds,
+        "max_omega_tau_per_phi": (0..map.phi_bins)
+            .map(|r| serde_json::json!({"phi_deg": map.phi(r).to_degrees(), "omega_tau": longest[r]}))
+            .collect::<Vec<_>>(),
+    })
+}
+
+/// The JSON of a tracked run's study (`"schema": "scatter.track/1"`, documented in docs/cli.md):
+/// the posts, the simulation's physics, the fitted start, the robot's and the simulation's
+/// measures, and the sensitivity study.
+pub fn track_json(study: &Study, tracked: &TrackedRun) -> serde_json::Value {
+    serde_json::json!({
+        "schema": "scatter.track/1",
+        "posts": tracked.posts,
+        "config": study.matched.config,
+        "start": study.start,
+        "robot": study.robot,
+        "simulation": study.matched.measures.as_ref().map_err(ToString::to_string),
+        "sensitivity": study.sensitivity,
+    })
 }

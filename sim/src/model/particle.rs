@@ -105,6 +105,19 @@ pub struct StateMap {
 }
 
 impl StateMap {
+    /// The largest predicted `omega tau` over the allowed states, rad (at least 1e-9, so that
+    /// it can scale a colour ramp).
+    pub fn top(&self) -> f64 {
+        self.cells
+            .iter()
+            .filter_map(|c| match c {
+                Cell::Duration(w) => Some(*w),
+                _ => None,
+            })
+            .fold(0.0, f64::max)
+            .max(1e-9)
+    }
+
     /// The `eta` at the centre of `column`, rad.
     pub fn eta(&self, column: usize) -> f64 {
         -PI + (column as f64 + 0.5) * TAU / self.eta_bins as f64

@@ -19,8 +19,9 @@ pub struct Contact {
     pub point: DVec2,
 }
 
-/// What the facade needs of an engine.
-pub(crate) trait Solver {
+/// What the facade needs of an engine. `Send`, so that a [`super::Simulation`] can move to
+/// another thread (the Python package steps one with its lock released).
+pub(crate) trait Solver: Send {
     /// Advances one step of `config.integrator.dt`, ending at `t_next`, and appends the
     /// step's post contacts to `contacts`.
     fn step(

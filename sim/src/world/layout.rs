@@ -58,6 +58,12 @@ impl PostLayout {
         }
     }
 
+    /// The first post's radius, m, or the paper's [`POST_RADIUS`] if there is none: the
+    /// post the particle model collides with.
+    pub fn first_radius(&self) -> f64 {
+        self.posts().first().map_or(POST_RADIUS, |p| p.radius)
+    }
+
     /// The posts of this layout.
     pub fn posts(&self) -> Vec<Post> {
         match self {
