@@ -112,6 +112,30 @@ ensure_node_packages() {
   fi
 }
 
+# The Python package's tests run in this virtual environment, with these tools from Python's
+# registry (pip waits on the network only once: it keeps its downloads).
+PY_VENV="$ROOT/target/py-venv"
+PY_TOOLS=("maturin==1.16.0" "pytest==9.2.0" numpy pandas tqdm)
+
+ensure_python_venv() {
+  [ -x "$PY_VENV/bin/python" ] || python3 -m venv "$PY_VENV"
+  if ! "$PY_VENV/bin/python" -c 'import numpy, pandas, tqdm, pytest' 2>/dev/null ||
+    [ "$("$PY_VENV/bin/maturin" --version 2>/dev/null || true)" != "maturin 1.16.0" ]; then
+    say "installing ${PY_TOOLS[*]} into target/py-venv"
+    "$PY_VENV/bin/pip" install -q "${PY_TOOLS[@]}"
+  fi
+}
+
+# Builds the Python package's wheel (python/, with maturin) in the dev profile, which gives the
+# same bits as release in about half the build time, into target/wheels; prints its path.
+build_python_wheel() {
+  local wheels="$ROOT/target/wheels"
+  rm -rf "$wheels"
+  PATH="$PY_VENV/bin:$PATH" maturin build -q --profile dev --locked \
+    --manifest-path "$ROOT/python/Cargo.toml" --out "$wheels" >&2
+  ls "$wheels"/snake_scatter-*.whl
+}
+
 # Copies the `scatter` the checks run to $1: $SCATTER_BIN if it is set (scripts/test passes
 # the one `cargo test` has just built, so that no check builds it again with the features of
 # scatter alone), else one built here in $SCATTER_PROFILE (release unless it says dev). A copy,

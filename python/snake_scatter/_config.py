@@ -1,0 +1,40 @@
+"""Configurations from Python: None, a dict, JSON text or a file, turned into the JSON text
+the native module reads."""
+
+import json
+import os
+
+from . import _native
+
+
+def config_text(config):
+    """The JSON text of ``config``: None (every default), a dict (as the app exports it, or a
+    part of it: what is missing takes its default), JSON text, or the path of a JSON file."""
+    if config is None:
+        return "{}"
+    if isinstance(config, dict):
+        return json.dumps(config)
+    if isinstance(config, os.PathLike) or (
+        isinstance(config, str) and not config.lstrip().startswith("{")
+    ):
+        with open(config, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(config, str):
+        return config
+    raise TypeError(
+        "config must be None, a dict, JSON text or the path of a JSON file, "
+        f"not {type(config).__name__}"
+    )
+
+
+def normalise(config=None):
+    """The configuration ``config`` checked, every default filled in, as a dict: what the
+    functions of this package run. Raises ValueError with the reason if it is not valid."""
+    return json.loads(_native.normalise(config_text(config)))
+
+
+def with_changes(config, change):
+    """The normalised ``config`` as a dict, after ``change(dict)`` edited it in place."""
+    full = normalise(config)
+    change(full)
+    return full

@@ -1,0 +1,56 @@
+//! The configuration from Python: JSON text in the format the app exports and `scatter
+//! --config` reads, checked by [`sim::Config::from_json`], so that a bad value raises
+//! `ValueError` with the message `scatter` prints.
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use sim::{Config, ConfigError, SimError};
+
+/// A `ValueError` with `error`'s message.
+pub fn value_error(error: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(error.to_string())
+}
+
+/// A simulation error: `ValueError` for a value out of range, `RuntimeError` when the physics
+/// blew up.
+pub fn sim_error(error: SimError) -> PyErr {
+    match error {
+        SimError::Invalid(_) => value_error(error),
+        other => PyRuntimeError::new_err(other.to_string()),
+    }
+}
+
+/// Parses and checks `text`.
+pub fn parse(text: &str) -> PyResult<Config> {
+    Config::from_json(text).map_err(value_error)
+}
+
+/// Parses `text`, sets the run's size and seed where given, and checks the result.
+pub fn with_run(text: &str, trials: Option<u64>, seed: Option<u64>) -> PyResult<Config> {
+    let mut config = parse(text)?;
+    config.trials = trials.unwrap_or(config.trials);
+    config.seed = seed.unwrap_or(config.seed);
+    config.validate().map_err(value_error)?;
+    Ok(config)
+}
+
+/// Worker threads: at least one, if given.
+pub fn threads(threads: Option<usize>) -> PyResult<Option<usize>> {
+    match threads {
+        Some(0) => Err(value_error("threads must be at least 1")),
+        other => Ok(other),
+    }
+}
+
+/// The configuration `config` (JSON text) checked and written out in full, every default
+/// filled in: what the functions of this package run. Raises ValueError with the reason if
+/// it is not a valid configuration.
+#[pyfunction]
+pub fn normalise(config: &str) -> PyResult<String> {
+    Ok(parse(config)?.to_json())
+}
+
+/// A [`ConfigError`] from a value the caller passed beside the configuration.
+pub fn invalid(message: String) -> PyErr {
+    value_error(ConfigError::Invalid(message))
+}
