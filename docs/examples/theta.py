@@ -6,7 +6,7 @@ fit theta_70 = (180/pi) D/d.
     python docs/examples/theta.py --trials 40 --sweep-trials 20 --no-figure     # quick
 
 The numbers equal `scatter ensemble --trials 500 --seed 1` and `scatter sweep --trials 200
---seed 1` (docs/python.md). The figure needs matplotlib.
+--seed 1` (docs/python.md). It needs pandas, and matplotlib for the figure.
 """
 
 import argparse

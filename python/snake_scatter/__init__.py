@@ -10,11 +10,13 @@ Units: SI inside the documents and arrays (m, s, rad, N), as ``sim`` has them; t
 tables keep ``trials.csv``'s column names, which carry their unit (``theta_deg``,
 ``tau_max_s``). Coordinates are the paper's: ``x`` lateral, ``z`` the initial heading.
 
-Long runs release the interpreter's lock, show a progress bar (tqdm, if installed) and stop
-at Ctrl-C, raising ``Interrupted`` whose ``result`` holds what finished.
+Runs of many trials (``ensemble``, ``field``, ``sweep``) release the interpreter's lock, show
+a progress bar (tqdm, if installed) and stop at Ctrl-C, raising ``Interrupted`` whose
+``result`` holds what finished; so do ``trial`` and ``Simulation.step``. ``model`` and
+``track`` take seconds and run to their end.
 
     >>> import snake_scatter as ss
-    >>> e = ss.ensemble({"physics": {"posts": {"single": {"radius": 0.0225}}}}, trials=50)
+    >>> e = ss.ensemble({"physics": {"posts": {"kind": "single", "radius": 0.03}}}, trials=50)
     >>> e.statistics["theta_70"]          # rad, with its 95 % interval
     >>> e.trials["theta_deg"].hist()      # with pandas
 
@@ -22,7 +24,7 @@ The guide is docs/python.md in the repository.
 """
 
 from . import _native
-from ._config import config_text, normalise
+from ._config import config_text, normalise, whole
 from ._progress import bar
 from ._results import Ensemble, Field, Interrupted, Model, Track, Trial, array
 from ._simulation import Simulation
@@ -56,6 +58,7 @@ def trial(config=None, start=None, index=0, seed=None):
     tau_body, t_transit, ... in rad and s), the head path as an ``(n, 2)`` array in m and the
     duration in s. Raises ``Interrupted`` at Ctrl-C (with no result)."""
     start = None if start is None else (float(start[0]), float(start[1]))
+    index, seed = whole("index", index), whole("seed", seed, optional=True)
     document, path, interrupted = _native.trial(config_text(config), index, start, seed)
     if interrupted:
         raise Interrupted(None)
@@ -81,6 +84,8 @@ def ensemble(config=None, trials=None, seed=None, threads=None, progress=None,
     ``map_extent`` (m) and ``fingerprint``. At Ctrl-C raises ``Interrupted``, whose
     ``result`` is the ensemble of the trials that finished."""
     text = config_text(config)
+    trials, seed, threads = _run_size(trials, seed, threads)
+    noise_resamples = whole("noise_resamples", noise_resamples, 0, 10_000_000)
     total = trials if trials is not None else normalise(text)["trials"]
     with bar(progress, total, "trial") as report:
         out = _native.ensemble(text, trials, seed, threads, noise_resamples, report)
@@ -101,6 +106,9 @@ def field(config, trials=None, seed=None, trap_cycles=3, single_trials=400, thre
     trials come first). Returns a ``Field``; at Ctrl-C raises ``Interrupted`` with what
     finished."""
     text = config_text(config)
+    trials, seed, threads = _run_size(trials, seed, threads)
+    trap_cycles = whole("trap_cycles", trap_cycles, 1, 1000)
+    single_trials = whole("single_trials", single_trials, 0, 10_000_000)
     total = (trials if trials is not None else normalise(text)["trials"]) + single_trials
     with bar(progress, total, "trial") as report:
         out = _native.field(text, trials, seed, trap_cycles, single_trials, threads, report)
@@ -115,4 +123,12 @@ def model(config=None, eta_bins=400, phi_bins=250):
     ``scatter model`` computes it: the predicted ``omega tau`` (rad) over ``eta_bins`` wave
     phases eta in [-180, 180) degrees by ``phi_bins`` impact locations phi in [-90, 90]
     degrees (4 to 4000 each). Returns a ``Model``."""
+    eta_bins, phi_bins = whole("eta_bins", eta_bins), whole("phi_bins", phi_bins)
     return Model.of(_native.model(config_text(config), eta_bins, phi_bins))
+
+
+def _run_size(trials, seed, threads):
+    """A run's trials, seed and threads checked as whole numbers (their ranges are checked
+    with the configuration's)."""
+    return (whole("trials", trials, optional=True), whole("seed", seed, optional=True),
+            whole("threads", threads, optional=True))

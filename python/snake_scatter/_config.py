@@ -2,6 +2,7 @@
 the native module reads."""
 
 import json
+import operator
 import os
 
 from . import _native
@@ -38,3 +39,20 @@ def with_changes(config, change):
     full = normalise(config)
     change(full)
     return full
+
+
+U64 = 2**64 - 1
+
+
+def whole(name, value, low=0, high=U64, optional=False):
+    """``value`` as an int in ``[low, high]`` (None passes if ``optional``), or a ValueError
+    (TypeError for what is not a whole number) that names the argument."""
+    if value is None and optional:
+        return None
+    try:
+        number = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name} must be a whole number, got {value!r}") from None
+    if not low <= number <= high:
+        raise ValueError(f"{name} must be {low} to {high}, got {number}")
+    return number

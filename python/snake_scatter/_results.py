@@ -170,11 +170,13 @@ class Field:
 
     def __repr__(self):
         s = self.statistics
-        rate = s.get("spread_rate")
-        rate = "none" if rate is None else f"{rate['value']:.3g} rad^2/m"
+        number = lambda e, form: "none" if not e or e.get("value") is None else format(
+            e["value"], form)
         return (
             f"Field(area_fraction={self.point['area_fraction']:.3g}, trials={s['trials']}, "
-            f"spread_rate={rate}, trapped={s['trapped']['value']:.2f})"
+            f"spread_rate={number(s.get('spread_rate'), '.3g')} rad^2/m, "
+            f"trapped={number(s.get('trapped'), '.2f')}"
+            f"{', interrupted' if self.interrupted else ''})"
         )
 
 

@@ -1,7 +1,7 @@
 """A simulation to step and read, for experiments of one's own."""
 
 from . import _native
-from ._config import config_text
+from ._config import config_text, whole
 from ._results import array
 
 
@@ -14,19 +14,20 @@ class Simulation:
     along +z on average (as every trial starts). Positions are m, velocities m/s, forces N,
     torques N m, angles rad, times s.
 
-        >>> s = Simulation({"physics": {"posts": "none"}})
+        >>> s = Simulation({"physics": {"posts": {"kind": "none"}}})
         >>> s.step(1200)                  # 10 s at the default 1/120 s step
         >>> s.poses()[:, :2]              # segment centres, m
     """
 
     def __init__(self, config=None, head=(0.0, 0.0), heading=None):
         head = (float(head[0]), float(head[1]))
+        heading = None if heading is None else float(heading)
         self._sim = _native.Simulation(config_text(config), head, heading)
 
     def step(self, steps=1):
         """Advances ``steps`` time steps (the interpreter's lock released). Raises
         RuntimeError if the physics blows up and KeyboardInterrupt at Ctrl-C."""
-        self._sim.step(steps)
+        self._sim.step(whole("steps", steps))
 
     @property
     def time(self):

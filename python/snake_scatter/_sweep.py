@@ -7,11 +7,14 @@ import json
 import math
 
 from . import _native
-from ._config import normalise
+from ._config import normalise, whole
 from ._results import Interrupted
 
 # The gaps `scatter sweep` runs by default, cm.
 GAPS_CM = (4, 5, 5.7, 6.9, 9, 12, 16, 20)
+
+# The paper's post radius, m.
+POST_RADIUS = 0.0225
 
 
 @dataclasses.dataclass
@@ -83,37 +86,54 @@ def sweep(config=None, gaps_cm=GAPS_CM, amplitudes=None, frequencies=None, trial
     one post and then a row of five posts at each gap (cm, between post surfaces), each an
     ensemble of ``trials`` trials with ``seed``, the posts of the configuration's radius.
 
-    The points' statistics and fits are ``scatter sweep``'s for the same physics (it places
-    heads at random; give ``"placement": "random"``). ``threads`` and ``progress`` as for
+    The points run in ``scatter sweep``'s order (frequencies, amplitudes and gaps sorted), and
+    their statistics and fits are its for the same physics (it places heads at random; give
+    ``"placement": "random"``). Every point's configuration is checked before any runs. ``threads`` and ``progress`` as for
     ``ensemble`` (a bar per point). Returns a ``Sweep``; at Ctrl-C raises ``Interrupted``
     whose ``result`` is the sweep of the points that finished."""
     from . import ensemble
 
     base = normalise(config)
-    if not 2 <= trials <= 100_000:
-        raise ValueError(f"trials must be 2 to 100000, got {trials}")
-    radius = base["physics"]["posts"].get("radius", 0.0225)
+    trials = whole("trials", trials, 2, 100_000)
+    seed = whole("seed", seed)
+    posts = base["physics"]["posts"]
+    # A single post's or a row's radius; the paper's for other layouts, as scatter sweep.
+    radius = posts["radius"] if posts["kind"] in ("single", "row") else POST_RADIUS
     gait = base["physics"]["gait"]
-    amplitudes = [gait["amplitude"]] if amplitudes is None else list(amplitudes)
-    frequencies = [gait["frequency"]] if frequencies is None else list(frequencies)
+    # In scatter sweep's order (frequency, amplitude, then the single post and each gap),
+    # which its fits sum in.
+    frequencies = sorted([gait["frequency"]] if frequencies is None else frequencies)
+    amplitudes = sorted([gait["amplitude"]] if amplitudes is None else amplitudes)
+    gaps = [None] + [g / 100 for g in sorted(gaps_cm)]
+    # Every point checked before any runs.
+    runs = []
+    for f in frequencies:
+        for a in amplitudes:
+            for gap in gaps:
+                config = json.loads(json.dumps(base))
+                config["physics"]["gait"].update(amplitude=a, frequency=f)
+                config["physics"]["posts"] = (
+                    {"kind": "single", "radius": radius} if gap is None
+                    else {"kind": "row", "count": 5, "gap": gap, "radius": radius})
+                try:
+                    runs.append((a, f, gap, normalise(config)))
+                except ValueError as bad:
+                    where = "single post" if gap is None else f"gap {gap * 100:g} cm"
+                    raise ValueError(
+                        f"the sweep point at amplitude {a} rad, f {f} Hz, {where}: {bad}"
+                    ) from None
     points, ensembles, rows = [], [], []
+    length = base["physics"]["robot"]["segment_length"]
     try:
-        for f in frequencies:
-            for a in amplitudes:
-                for gap in [None] + [g / 100 for g in gaps_cm]:
-                    config = json.loads(json.dumps(base))
-                    config["physics"]["gait"].update(amplitude=a, frequency=f)
-                    config["physics"]["posts"] = (
-                        {"kind": "single", "radius": radius} if gap is None
-                        else {"kind": "row", "count": 5, "gap": gap, "radius": radius})
-                    e = ensemble(config, trials, seed, threads, progress)
-                    ensembles.append(e)
-                    points.append((a, f, gap, e.statistics))
-                    rows.append(_row(a, f, gap, e.statistics))
-    except Interrupted as stop:
-        fits, d, collapse = _fits(points, base["physics"]["robot"]["segment_length"])
+        for a, f, gap, config in runs:
+            e = ensemble(config, trials, seed, threads, progress)
+            ensembles.append(e)
+            points.append((a, f, gap, e.statistics))
+            rows.append(_row(a, f, gap, e.statistics))
+    except KeyboardInterrupt as stop:
+        fits, d, collapse = _fits(points, length)
         raise Interrupted(Sweep(_frame(rows), fits, d, collapse, ensembles)) from stop
-    fits, d, collapse = _fits(points, base["physics"]["robot"]["segment_length"])
+    fits, d, collapse = _fits(points, length)
     return Sweep(_frame(rows), fits, d, collapse, ensembles)
 
 

@@ -34,10 +34,16 @@ pub fn with_run(text: &str, trials: Option<u64>, seed: Option<u64>) -> PyResult<
     Ok(config)
 }
 
-/// Worker threads: at least one, if given.
+/// The most worker threads a run may ask for.
+const MAX_THREADS: usize = 1024;
+
+/// Worker threads: 1 to [`MAX_THREADS`], if given.
 pub fn threads(threads: Option<usize>) -> PyResult<Option<usize>> {
     match threads {
         Some(0) => Err(value_error("threads must be at least 1")),
+        Some(n) if n > MAX_THREADS => Err(value_error(format!(
+            "threads must be at most {MAX_THREADS}, got {n}"
+        ))),
         other => Ok(other),
     }
 }

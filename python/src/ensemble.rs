@@ -2,19 +2,27 @@
 //! the fits a sweep of ensembles ends with.
 
 use crate::arrays::{Columns, f64_bytes};
-use crate::config::{threads as check_threads, with_run};
+use crate::config::{invalid, threads as check_threads, with_run};
 use crate::runner::{self, Progress, until_done};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use sim::experiment::sweep::InverseGapFit;
 use sim::glam::DVec2;
 use sim::stats::IntervalFit;
-use sim::{Ensemble, MapGrid, Plan, Setup, Summary, TrialRecord};
+use sim::{Ensemble, MapGrid, Placement, Plan, Setup, Summary, TrialRecord};
 
-/// The configuration's plan: its set-up (the free run, calibrated once) and its placement.
-pub fn plan_of(config: &str, trials: Option<u64>, seed: Option<u64>) -> PyResult<Plan> {
+/// The configuration's plan: its set-up (the free run, calibrated once, with the lock
+/// released) and its placement.
+pub fn plan_of(
+    py: Python<'_>,
+    config: &str,
+    trials: Option<u64>,
+    seed: Option<u64>,
+) -> PyResult<Plan> {
     let c = with_run(config, trials, seed)?;
-    let setup = Setup::new(c.physics, c.time_cap).map_err(crate::config::sim_error)?;
+    let setup = py
+        .detach(|| Setup::new(c.physics, c.time_cap))
+        .map_err(crate::config::sim_error)?;
     Ok(Plan::new(setup, c.placement, c.seed, c.trials))
 }
 
@@ -32,11 +40,12 @@ pub fn run_trial(
 /// One trial of the configuration `config` (JSON text), as `scatter trial` runs it.
 ///
 /// `index` is the trial's number in its ensemble (it fixes the random placement with the
-/// configuration's seed, or `seed` if given); `start` is the head's start `(x, z)` in m, in
-/// place of the placement's. Returns `(document, path, interrupted)`: the JSON of
+/// configuration's seed, or `seed` if given; on a grid, one of the configuration's `trials`
+/// places); `start` is the head's start `(x, z)` in m, in place of the placement's. Returns `(document, path, interrupted)`: the JSON of
 /// `scatter trial` (its `record` without the path), the head path as float64 bytes of `(x, z)`
 /// pairs in m (one every 4 steps), and whether Ctrl-C stopped the trial (then there is no
-/// document). Raises ValueError for a bad configuration.
+/// document). Raises ValueError for a bad configuration, a start that is not finite, or an
+/// index outside the grid.
 #[pyfunction]
 #[pyo3(signature = (config, index=0, start=None, seed=None))]
 pub fn trial<'py>(
@@ -46,8 +55,18 @@ pub fn trial<'py>(
     start: Option<(f64, f64)>,
     seed: Option<u64>,
 ) -> PyResult<(Option<String>, Bound<'py, PyBytes>, bool)> {
-    let plan = plan_of(config, None, seed)?;
-    let start = start.map_or_else(|| plan.start(index), |(x, z)| DVec2::new(x, z));
+    let plan = plan_of(py, config, None, seed)?;
+    let start = match start {
+        Some((x, z)) if x.is_finite() && z.is_finite() => DVec2::new(x, z),
+        Some((x, z)) => return Err(invalid(format!("start must be finite, got ({x}, {z})"))),
+        None if plan.placement == Placement::Grid && index >= plan.trials => {
+            return Err(invalid(format!(
+                "index {index} is outside a grid of {} trials",
+                plan.trials
+            )));
+        }
+        None => plan.start(index),
+    };
     let setup = &plan.setup;
     let gathered = runner::run(py, 1, Some(1), None, &|_, stop| {
         run_trial(setup, index, start, stop)
@@ -72,7 +91,8 @@ pub fn trial<'py>(
 /// An ensemble of the configuration `config` (JSON text), as `scatter ensemble` runs it.
 ///
 /// `trials` and `seed` replace the configuration's if given; `threads` workers run the trials
-/// (every core if None); `progress(finished)` is called about ten times a second; Ctrl-C stops
+/// (every core if None); `progress(finished)` is called as trials finish, at most about ten
+/// times a second; Ctrl-C stops
 /// the run and keeps the trials that finished. `noise_resamples` is the placement-noise
 /// model's resample count. Returns a dict: `summary` (the JSON of `summary.json`), `columns`
 /// (the per-trial table, `trials.csv`'s columns and units), `map` (the probability of the head
@@ -90,25 +110,31 @@ pub fn ensemble<'py>(
     noise_resamples: usize,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let plan = plan_of(config, trials, seed)?;
     let threads = check_threads(threads)?;
+    let plan = plan_of(py, config, trials, seed)?;
     let setup = &plan.setup;
+    let mut ensemble = Ensemble::new(MapGrid::default());
+    let grid = ensemble.grid;
+    // Each worker keeps of a trial only what the ensemble counts: its summary and the
+    // pixels its head crossed (what `Ensemble::add` takes from the record), not its path.
     let gathered = runner::run(
         py,
         plan.len(),
         threads,
         Progress::of(progress.as_ref()),
-        &|i, stop| run_trial(setup, i, plan.start(i), stop),
+        &|i, stop| {
+            let record = run_trial(setup, i, plan.start(i), stop)?;
+            Some((Summary::of(&record), grid.pixels_crossed(&record.path)))
+        },
     )?;
-    let mut ensemble = Ensemble::new(MapGrid::default());
-    for (_, record) in &gathered.done {
-        ensemble.add(record);
+    for (_, (summary, pixels)) in gathered.done {
+        ensemble.add_parts(summary, &pixels);
     }
-    let summary = sim::io::export::summary_json(setup, &ensemble, plan.seed, noise_resamples);
+    let summary =
+        py.detach(|| sim::io::export::summary_json(setup, &ensemble, plan.seed, noise_resamples));
     let out = PyDict::new(py);
     out.set_item("summary", summary.to_string())?;
     out.set_item("columns", columns(py, &ensemble.trials)?)?;
-    let grid = ensemble.grid;
     out.set_item("map", f64_bytes(py, ensemble.probability()))?;
     out.set_item("map_shape", (grid.nz, grid.nx))?;
     out.set_item("map_extent", extent(&grid))?;

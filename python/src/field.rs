@@ -50,17 +50,19 @@ pub fn field<'py>(
                 .into(),
         ));
     }
+    // The field's set-up first, so that a bad value stops the run before any trial.
+    let setup = py
+        .detach(|| FieldSetup::new(c.physics.clone(), c.time_cap, trap_cycles))
+        .map_err(sim_error)?;
     let mut progress = Progress::of(progress.as_ref());
     let mut interrupted = false;
     let single = if single_trials > 0 {
-        let (plan, width) = SinglePostScattering::plan(
-            &c.physics,
-            c.time_cap,
-            middle_radius(&c.physics.posts),
-            c.seed,
-            single_trials,
-        )
-        .map_err(sim_error)?;
+        let radius = middle_radius(&c.physics.posts);
+        let (plan, width) = py
+            .detach(|| {
+                SinglePostScattering::plan(&c.physics, c.time_cap, radius, c.seed, single_trials)
+            })
+            .map_err(sim_error)?;
         let setup = &plan.setup;
         let gathered = runner::run(py, plan.len(), threads, progress, &|i, stop| {
             run_trial(setup, i, plan.start(i), stop)
@@ -75,7 +77,6 @@ pub fn field<'py>(
     } else {
         None
     };
-    let setup = FieldSetup::new(c.physics.clone(), c.time_cap, trap_cycles).map_err(sim_error)?;
     let records: Vec<FieldRecord> = if interrupted {
         Vec::new()
     } else {
@@ -91,13 +92,14 @@ pub fn field<'py>(
         ensemble.add(record);
     }
     let entry = (setup.min.y - setup.start_box.min.y - setup.start_box.size.y / 2.0).max(0.0);
+    let statistics = py.detach(|| ensemble.statistics(c.seed, entry));
     let point = serde_json::json!({
         "area_fraction": setup.area_fraction,
         "density_per_m2": setup.density,
         "posts": c.physics.posts.posts().len(),
         "prediction": single.map(|s| s.spread_rate(setup.density)),
         "layout": c.physics.posts,
-        "statistics": ensemble.statistics(c.seed, entry),
+        "statistics": statistics,
     });
     let out = PyDict::new(py);
     out.set_item("point", point.to_string())?;

@@ -39,8 +39,13 @@ pub fn model<'py>(
         }
     }
     let c = parse(config)?;
-    let setup = Setup::new(c.physics, c.time_cap).map_err(sim_error)?;
-    let drive = Drive::new(&setup).map_err(sim_error)?;
+    let (setup, drive) = py
+        .detach(|| {
+            let setup = Setup::new(c.physics, c.time_cap)?;
+            let drive = Drive::new(&setup)?;
+            Ok((setup, drive))
+        })
+        .map_err(sim_error)?;
     let post_radius = setup.physics.posts.first_radius();
     let began = std::time::Instant::now();
     let map = py.detach(|| drive.state_map(post_radius, eta_bins, phi_bins));

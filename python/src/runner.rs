@@ -65,10 +65,10 @@ pub fn run<T: Send>(
     progress: Option<Progress<'_, '_>>,
     job: &(dyn Fn(u64, &AtomicBool) -> Option<T> + Sync),
 ) -> PyResult<Gathered<T>> {
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        builder = builder.num_threads(n);
-    }
+    // No more workers than items: a pool of its own per call, sized to the run.
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let workers = threads.unwrap_or(cores).min(count.max(1) as usize);
+    let builder = rayon::ThreadPoolBuilder::new().num_threads(workers);
     let pool = builder.build().map_err(|e| {
         pyo3::exceptions::PyRuntimeError::new_err(format!("starting the worker threads: {e}"))
     })?;
@@ -95,6 +95,34 @@ pub fn run<T: Send>(
     })
 }
 
+/// Why a run is stopping, if it is.
+#[derive(Default)]
+struct Halt {
+    /// Ctrl-C: the run ends early and keeps what finished.
+    interrupted: bool,
+    /// Another error (a callback's): the run ends and raises it.
+    failure: Option<PyErr>,
+}
+
+impl Halt {
+    /// Whether the run goes on.
+    fn running(&self) -> bool {
+        !self.interrupted && self.failure.is_none()
+    }
+
+    /// Stops the run for `err`, raised by a signal's handler or by the callback: a
+    /// `KeyboardInterrupt` from either is Ctrl-C (it reaches the callback if Ctrl-C comes
+    /// while Python code runs, a tqdm bar's say).
+    fn stop(&mut self, py: Python<'_>, err: PyErr, stop: &AtomicBool) {
+        stop.store(true, Ordering::Relaxed);
+        if err.is_instance_of::<PyKeyboardInterrupt>(py) {
+            self.interrupted = true;
+        } else {
+            self.failure = Some(err);
+        }
+    }
+}
+
 /// The calling thread's part of [`run`]: waits for results until every worker has stopped.
 fn gather<T: Send>(
     py: Python<'_>,
@@ -103,41 +131,38 @@ fn gather<T: Send>(
     progress: Option<Progress<'_, '_>>,
 ) -> PyResult<Gathered<T>> {
     let mut done = Vec::new();
-    let mut interrupted = false;
-    let mut failure: Option<PyErr> = None;
+    let mut halt = Halt::default();
     let mut reported = usize::MAX;
     loop {
         let (back, batch, finished) = py.detach(move || wait(receiver));
         receiver = back;
         done.extend(batch);
-        if failure.is_none()
+        if halt.running()
             && let Err(err) = py.check_signals()
         {
-            stop.store(true, Ordering::Relaxed);
-            if err.is_instance_of::<PyKeyboardInterrupt>(py) {
-                interrupted = true;
-            } else {
-                failure = Some(err);
-            }
+            halt.stop(py, err, stop);
         }
-        if let (Some(progress), None) = (&progress, &failure)
+        if let Some(progress) = &progress
+            && halt.running()
             && done.len() != reported
         {
             reported = done.len();
             if let Err(err) = progress.callback.call1((progress.offset + reported,)) {
-                stop.store(true, Ordering::Relaxed);
-                failure = Some(err);
+                halt.stop(py, err, stop);
             }
         }
         if finished {
             break;
         }
     }
-    if let Some(err) = failure {
+    if let Some(err) = halt.failure {
         return Err(err);
     }
     done.sort_by_key(|(i, _)| *i);
-    Ok(Gathered { done, interrupted })
+    Ok(Gathered {
+        done,
+        interrupted: halt.interrupted,
+    })
 }
 
 /// Where the workers' numbered results arrive.

@@ -25,11 +25,30 @@ pub struct Simulation {
     inner: Mutex<sim::Simulation>,
 }
 
+/// Why a stretch of steps failed, found without the interpreter's lock.
+enum Failed {
+    /// A thread panicked while it held the simulation.
+    Poisoned,
+    /// The physics failed.
+    Sim(sim::SimError),
+}
+
+impl Failed {
+    fn into_py(self) -> PyErr {
+        match self {
+            Self::Poisoned => PyRuntimeError::new_err("the simulation failed in another thread"),
+            Self::Sim(e) => sim_error(e),
+        }
+    }
+}
+
 impl Simulation {
+    fn lock_unattached(&self) -> Result<MutexGuard<'_, sim::Simulation>, Failed> {
+        self.inner.lock().map_err(|_| Failed::Poisoned)
+    }
+
     fn lock(&self) -> PyResult<MutexGuard<'_, sim::Simulation>> {
-        self.inner
-            .lock()
-            .map_err(|_| PyRuntimeError::new_err("the simulation failed in another thread"))
+        self.lock_unattached().map_err(Failed::into_py)
     }
 }
 
@@ -37,11 +56,13 @@ impl Simulation {
 impl Simulation {
     #[new]
     #[pyo3(signature = (config, head=(0.0, 0.0), heading=None))]
-    fn new(config: &str, head: (f64, f64), heading: Option<f64>) -> PyResult<Self> {
+    fn new(py: Python<'_>, config: &str, head: (f64, f64), heading: Option<f64>) -> PyResult<Self> {
         let physics = parse(config)?.physics;
         let heading = match heading {
             Some(h) => h,
-            None => calibrate_heading(&physics).map_err(sim_error)?,
+            None => py
+                .detach(|| calibrate_heading(&physics))
+                .map_err(sim_error)?,
         };
         let start = StartPose {
             head: DVec2::new(head.0, head.1),
@@ -55,17 +76,20 @@ impl Simulation {
 
     /// step(steps=1): advances `steps` steps of the configuration's time step, with the
     /// interpreter's lock released. Raises RuntimeError if the physics blows up, and
-    /// KeyboardInterrupt at Ctrl-C (after the step under way).
+    /// KeyboardInterrupt at Ctrl-C (within 2000 steps).
     #[pyo3(signature = (steps=1))]
     fn step(&self, py: Python<'_>, steps: u64) -> PyResult<()> {
         let mut left = steps;
         while left > 0 {
             let now = left.min(STEPS_PER_LOOK);
-            let mut guard = self.lock()?;
-            let sim: &mut sim::Simulation = &mut guard;
-            py.detach(|| (0..now).try_for_each(|_| sim.step()))
-                .map_err(sim_error)?;
-            drop(guard);
+            // The simulation's lock is taken and given back with the interpreter's released,
+            // so that a thread reading the simulation meanwhile (which holds the
+            // interpreter's) never waits on a thread that waits for it.
+            py.detach(|| {
+                let mut sim = self.lock_unattached()?;
+                (0..now).try_for_each(|_| sim.step()).map_err(Failed::Sim)
+            })
+            .map_err(Failed::into_py)?;
             left -= now;
             py.check_signals()?;
         }

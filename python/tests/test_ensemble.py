@@ -43,18 +43,21 @@ def test_a_thread_count_changes_no_bit():
 
 def test_the_arrays_shapes_and_units():
     e = ss.ensemble(trials=10, seed=1, progress=False, noise_resamples=10)
+    # 5 mm pixels over 1 m across and 2 m along the heading, rows along z.
     assert e.map.shape == (400, 200) and e.map.dtype == np.float64
-    x0, x1, z0, z1 = e.map_extent
-    assert x1 - x0 == pytest.approx(e.map.shape[1] * (z1 - z0) / e.map.shape[0])
+    assert e.map_extent == pytest.approx((-0.5, 0.5, -0.6, 1.4))
     assert 0 <= e.map.min() and e.map.max() <= 1
-    # theta_deg is the summary's theta in degrees, trial by trial.
-    theta = [t for t in e.trials["theta_deg"]]
-    used = e.trials[e.trials["failure"] == ""]
-    assert len(used) == e.statistics["used"]
-    assert all(abs(t) < 180 for t in theta)
-    assert e.statistics["theta_70"]["low"] <= e.statistics["theta_70"]["value"]
-    # The head crossed the pixels it passed, so a used trial's start is on the map with p > 0.
-    assert e.map.sum() > 0
+    counted = e.trials[(e.trials["failure"] == "") & ~e.trials["unphysical"]]
+    assert len(counted) == e.statistics["used"]
+    # theta_deg is degrees of each trial's theta (rad), and the times are seconds.
+    for row in e.trials.head(3).itertuples():
+        alone = ss.trial(index=row.index, seed=1).measures
+        assert row.theta_deg == pytest.approx(np.degrees(alone["theta"]), abs=1e-12)
+        assert row.tau_max_s == alone["tau_max"] and row.t_transit_s == alone["t_transit"]
+        assert row.start_x_m == row.start_x_m  # finite, in m
+    assert np.all(np.abs(e.trials["start_x_m"]) < 0.5)
+    t70 = e.statistics["theta_70"]
+    assert t70["low"] <= t70["value"] <= t70["high"] < np.pi / 2
 
 
 def test_a_trial_is_scatter_trial_s(scatter, config_file):

@@ -66,3 +66,32 @@ def test_the_package_keeps_working_after_an_error():
         ss.trial({"physics": {"gait": {"amplitude": 99}}})
     assert json.loads(json.dumps(ss.normalise()))["trials"] == 200
     assert ss.trial(index=1).duration > 0
+
+
+def test_whole_numbers_out_of_range_or_of_the_wrong_kind():
+    with pytest.raises(ValueError, match="seed must be 0 to"):
+        ss.ensemble(trials=2, seed=-1, progress=False)
+    with pytest.raises(ValueError, match="trials must be 0 to"):
+        ss.ensemble(trials=2**70, progress=False)
+    with pytest.raises(TypeError, match="trials must be a whole number, got 2.5"):
+        ss.ensemble(trials=2.5, progress=False)
+    with pytest.raises(ValueError, match="threads must be at most 1024"):
+        ss.ensemble(trials=2, threads=100_000, progress=False)
+    with pytest.raises(ValueError, match="steps must be 0 to"):
+        ss.Simulation().step(-5)
+    with pytest.raises(ValueError, match="trap_cycles must be 1 to 1000, got 0"):
+        ss.field({}, trap_cycles=0)
+
+
+def test_a_start_that_is_not_finite_or_off_the_grid():
+    with pytest.raises(ValueError, match="start must be finite"):
+        ss.trial(start=(float("nan"), 0.0))
+    with pytest.raises(ValueError, match="index 30 is outside a grid of 20 trials"):
+        ss.trial({"placement": "grid", "trials": 20}, index=30)
+
+
+def test_a_bad_sweep_point_is_refused_before_any_runs():
+    ran = []
+    with pytest.raises(ValueError, match="the sweep point at .* gap -3 cm"):
+        ss.sweep(gaps_cm=(6.9, -3), trials=2, progress=lambda d, t: ran.append(d))
+    assert ran == []

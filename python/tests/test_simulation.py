@@ -55,3 +55,17 @@ def test_the_compliant_engine_reports_its_servos():
     s.step(60)
     torques = s.servo_torques()
     assert torques.shape == (12,) and np.all(np.isfinite(torques))
+
+
+def test_reading_while_another_thread_steps():
+    import threading
+
+    s = ss.Simulation({"physics": {"posts": {"kind": "none"}}})
+    stepper = threading.Thread(target=s.step, args=(20_000,))
+    stepper.start()
+    reads = 0
+    while stepper.is_alive():
+        assert s.poses().shape == (13, 4)
+        reads += 1
+    stepper.join()
+    assert s.steps == 20_000 and reads > 0
