@@ -73,6 +73,12 @@ pub struct PhysicsArgs {
     /// Undulation frequency, Hz.
     #[arg(long, default_value_t = 0.15, allow_negative_numbers = true)]
     pub frequency: f64,
+    /// Waves on the body, k: the joints' phases span 2 pi k from head to tail (0.25 to 4).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub waves: f64,
+    /// Segments, head and tail included [default: the body's, 13].
+    #[arg(long)]
+    pub segments: Option<usize>,
     /// The ground.
     #[arg(long, value_enum, default_value = "wheels")]
     pub medium: Ground,
@@ -109,7 +115,7 @@ pub struct PhysicsArgs {
 /// Which option sets the field a [`Config::validate`] message starts with, and its value as
 /// given.
 fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> {
-    let fields: [(&str, &str, String); 11] = [
+    let fields: [(&str, &str, String); 13] = [
         (
             "gait.amplitude",
             "--amplitude",
@@ -119,6 +125,12 @@ fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> 
             "gait.frequency",
             "--frequency",
             format!("{}", args.frequency),
+        ),
+        ("gait.waves", "--waves", format!("{}", args.waves)),
+        (
+            "robot.joints",
+            "--segments",
+            format!("{}", run.physics.robot.joints + 1),
         ),
         (
             "integrator.dt",
@@ -210,6 +222,11 @@ impl PhysicsArgs {
             config.gait.amplitude = amplitude;
         }
         config.gait.frequency = self.frequency;
+        config.gait.waves = self.waves;
+        if let Some(segments) = self.segments {
+            // Joints between neighbouring segments; 0 segments is refused as 1 is.
+            config.robot.joints = segments.saturating_sub(1);
+        }
         if let Some(dt) = self.dt {
             config.integrator.dt = dt;
         }

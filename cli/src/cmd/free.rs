@@ -30,7 +30,7 @@ pub fn run(args: &Args) -> Result<()> {
         heading,
     };
     let run = free_run::simulate(&config, start, duration)?;
-    let figures = free_run::measure(&run.tracks, 7)?;
+    let figures = free_run::measure(&run.tracks, free_run::mid_marker(config.robot.joints))?;
     emit(
         args.output.dir(),
         "free.json",

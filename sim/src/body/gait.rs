@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
-/// The commanded gait: `zeta_i(t) = zeta_max * sin(2 pi i / N - 2 pi f t + phase)`, `i = 1` at
-/// the head.
+/// The commanded gait: `zeta_i(t) = zeta_max * sin(2 pi k i / N - 2 pi f t + phase)`, `i = 1`
+/// at the head, with `k` waves on the body.
 ///
 /// The bends start at the head and run down to the tail, which drives the robot forward. The
 /// phase is 0 except for a run started to match a tracked robot's shape (a mirror image of the
@@ -19,10 +19,19 @@ pub struct Gait {
     /// The wave's phase at `t = 0`, rad. Default 0, and then not written out.
     #[serde(skip_serializing_if = "is_zero")]
     pub phase: f64,
+    /// `k`, the number of waves on the body: the phase advances by `2 pi k` from the first
+    /// joint's to the last's. Default 1 (the paper's robot), and then not written out, so
+    /// that a configuration without it reads and writes as before.
+    #[serde(skip_serializing_if = "is_one")]
+    pub waves: f64,
 }
 
 fn is_zero(phase: &f64) -> bool {
     *phase == 0.0
+}
+
+fn is_one(waves: &f64) -> bool {
+    *waves == 1.0
 }
 
 impl Default for Gait {
@@ -31,6 +40,7 @@ impl Default for Gait {
             amplitude: 0.605,
             frequency: 0.15,
             phase: 0.0,
+            waves: 1.0,
         }
     }
 }
@@ -46,9 +56,15 @@ impl Gait {
         1.0 / self.frequency
     }
 
+    /// The phase offset of joint `i` (1-based, of `n` joints) along the body: `2 pi k i / N`.
+    /// (At `k = 1` the product with `k` is exact, so the paper's body keeps its bits.)
+    fn offset(&self, i: usize, n: usize) -> f64 {
+        TAU * self.waves * i as f64 / n as f64
+    }
+
     /// The wave phase of joint `i` (1-based, of `n` joints) at time `t`.
     fn phase(&self, i: usize, n: usize, t: f64) -> f64 {
-        let phase = TAU * i as f64 / n as f64 - self.omega() * t;
+        let phase = self.offset(i, n) - self.omega() * t;
         // Not `+ 0.0` at the default: that would turn a -0.0 into +0.0 and change bits.
         if self.phase == 0.0 {
             phase
@@ -95,7 +111,7 @@ impl Gait {
             amplitude: self.amplitude,
             omega: self.omega(),
             offsets: (1..=n)
-                .map(|i| libm::sincos(TAU * i as f64 / n as f64 + self.phase))
+                .map(|i| libm::sincos(self.offset(i, n) + self.phase))
                 .collect(),
         }
     }
@@ -128,6 +144,30 @@ mod tests {
             let now = gait.angle(i, 12, 1.0);
             let later = gait.angle(i + 1, 12, 1.0 + dt);
             assert!((now - later).abs() < 1e-12, "joint {i}: {now} vs {later}");
+        }
+    }
+
+    #[test]
+    fn k_waves_put_k_crests_on_the_body() {
+        let gait = Gait {
+            waves: 2.0,
+            ..Gait::default()
+        };
+        // Two waves on twelve joints: joint i bends as joint i + 6 does.
+        for i in 1..=6 {
+            let (a, b) = (gait.angle(i, 12, 0.3), gait.angle(i + 6, 12, 0.3));
+            assert!((a - b).abs() < 1e-12, "joint {i}: {a} vs {b}");
+        }
+        // The wave read at many times follows k too.
+        let half = Gait {
+            waves: 0.5,
+            ..Gait::default()
+        };
+        let wave = half.wave(12);
+        let mut motion = Vec::new();
+        wave.motion_into(0.3, &mut motion);
+        for (i, &(angle, _)) in (1..=12).zip(&motion) {
+            assert!((angle - half.angle(i, 12, 0.3)).abs() < 1e-12);
         }
     }
 

@@ -268,11 +268,23 @@ fn slip(times: &[f64], head: &[DVec2], marker: &[DVec2], dir: DVec2) -> (f64, f6
     }
 }
 
+/// The mid-body marker of a body of `joints` joints (its markers are the head point, the
+/// joints and the tail tip): marker 7 of the paper's twelve joints.
+pub fn mid_marker(joints: usize) -> usize {
+    joints / 2 + 1
+}
+
 /// Measures the gait figures of `tracks`, with the mid-body marker `mid`.
 pub fn measure(tracks: &Tracks, mid: usize) -> Result<GaitFigures, MeasureError> {
     let Some(head) = tracks.markers.first() else {
         return Err(MeasureError::TooShort("no markers".into()));
     };
+    if mid >= tracks.markers.len() {
+        return Err(MeasureError::TooShort(format!(
+            "no marker {mid} among {}",
+            tracks.markers.len()
+        )));
+    }
     let (times, head) = finite(&tracks.times, head);
     if head.len() < 10 {
         return Err(MeasureError::TooShort("too few head samples".into()));

@@ -74,7 +74,7 @@ impl Setup {
             heading,
         };
         let run = free_run::simulate(&physics, start, 4.0 * period)?;
-        let figures = free_run::measure(&run.tracks, 7)
+        let figures = free_run::measure(&run.tracks, free_run::mid_marker(physics.robot.joints))
             .map_err(|e| SimError::Invalid(format!("the free run cannot be measured: {e}")))?;
         let free_heading =
             free_run::heading_between(&run.tracks, period, period, 4.0 * period).unwrap_or(0.0);

@@ -147,7 +147,7 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
     let times = &tracks.times;
     let onset = onset(&tracks);
     let from_onset = since(&tracks, onset);
-    let gait = free_run::measure(&from_onset, robot.joints / 2 + 1)?;
+    let gait = free_run::measure(&from_onset, free_run::mid_marker(robot.joints))?;
     let dt = median_step(times);
     let touches = touches(run, robot, &tracks);
 

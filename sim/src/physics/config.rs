@@ -259,7 +259,10 @@ impl PhysicsConfig {
         }
         within("robot.density", r.density, 1.0, 1e5, " kg/m^3")?;
         if !(2..=64).contains(&r.joints) {
-            return bad(format!("robot.joints must be 2 to 64, got {}", r.joints));
+            return bad(format!(
+                "robot.joints must be 2 to 64 (3 to 65 segments), got {}",
+                r.joints
+            ));
         }
         if r.nose_radius * 2.0 > r.head_length || r.tail_radius * 2.0 > r.tail_length {
             return bad("the nose and tail caps must fit inside the head and tail".into());
@@ -275,6 +278,7 @@ impl PhysicsConfig {
         within("gait.amplitude", self.gait.amplitude, 0.0, 1.5, " rad")?;
         within("gait.frequency", self.gait.frequency, 0.001, 10.0, " Hz")?;
         within("gait.phase", self.gait.phase, -10.0, 10.0, " rad")?;
+        within("gait.waves", self.gait.waves, 0.25, 4.0, "")?;
         let i = &self.integrator;
         within("integrator.dt", i.dt, 1e-5, 0.1, " s")?;
         within(
