@@ -391,6 +391,37 @@ fn body_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     {
         *physics = physics.clone().with_body(body);
     }
+    shape_ui(ui, physics);
+}
+
+/// Segments, head and tail included, that the body's slider offers.
+const SEGMENTS: std::ops::RangeInclusive<f64> = 5.0..=40.0;
+
+/// The body's length in segments and the number of waves on it: changing either makes the
+/// body a custom one.
+fn shape_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
+    let mut segments = (physics.robot.joints + 1) as f64;
+    let long = 100.0 * physics.robot.segment_length * segments;
+    if slider(
+        ui,
+        (&mut segments, SEGMENTS, 0),
+        format!("segments ({long:.0} cm long)"),
+        "How many segments the body has, head and tail included, each as long as the \
+         body's segments. The paper's robot has 13. Very short bodies barely move: five \
+         segments carrying one wave advance under 1 cm a cycle.",
+    ) {
+        physics.robot.joints = (segments.round() as usize).saturating_sub(1);
+    }
+    let mut waves = physics.gait.waves;
+    if slider(
+        ui,
+        (&mut waves, 0.5..=3.0, 2),
+        "waves on the body (k)",
+        "How many wavelengths of the bend fit on the body at once: joint i bends as \
+         zeta_max sin(2 pi k i / N - 2 pi f t). The paper's robot carries one.",
+    ) {
+        physics.gait.waves = waves;
+    }
 }
 
 /// Shows the choice of solver (how the servos are modelled).

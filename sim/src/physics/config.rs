@@ -192,18 +192,23 @@ impl Default for PhysicsConfig {
 }
 
 impl PhysicsConfig {
-    /// This physics with `body`'s geometry (its wheels' place included) and joint amplitude.
+    /// This physics with `body`'s geometry (its wheels' place included), joint amplitude and
+    /// one wave on the body.
     pub fn with_body(mut self, body: Body) -> Self {
         self.robot = body.robot();
         self.gait.amplitude = body.amplitude();
+        self.gait.waves = 1.0;
         self
     }
 
-    /// The named body this physics has (its geometry and joint amplitude), if it has one.
+    /// The named body this physics has (its geometry, joint amplitude and one wave), if it
+    /// has one.
     pub fn body(&self) -> Option<Body> {
-        Body::ALL
-            .into_iter()
-            .find(|b| self.robot == b.robot() && self.gait.amplitude == b.amplitude())
+        Body::ALL.into_iter().find(|b| {
+            self.robot == b.robot()
+                && self.gait.amplitude == b.amplitude()
+                && self.gait.waves == 1.0
+        })
     }
 }
 
