@@ -26,10 +26,15 @@ def array(data, dtype="<f8", shape=None):
 def table(columns):
     """The native module's ``(name, dtype, data)`` columns as a DataFrame, or as a dict of
     NumPy arrays when pandas is not installed."""
-    data = {
+    return frame({
         name: np.array(values, dtype=object) if dtype == "str" else array(values, dtype)
         for name, dtype, values in columns
-    }
+    })
+
+
+def frame(data):
+    """A dict of equal-length arrays as a DataFrame, or as it is when pandas is not
+    installed."""
     try:
         import pandas
     except ImportError:

@@ -8,7 +8,9 @@ import math
 
 from . import _native
 from ._config import normalise, whole
-from ._results import Interrupted
+import numpy as np
+
+from ._results import Interrupted, frame
 
 # The gaps `scatter sweep` runs by default, cm.
 GAPS_CM = (4, 5, 5.7, 6.9, 9, 12, 16, 20)
@@ -139,10 +141,5 @@ def sweep(config=None, gaps_cm=GAPS_CM, amplitudes=None, frequencies=None, trial
 
 def _frame(rows):
     """The points' rows as a DataFrame, or a dict of arrays without pandas."""
-    try:
-        import pandas
-    except ImportError:
-        import numpy as np
-        keys = list(rows[0]) if rows else []
-        return {k: np.array([r[k] for r in rows]) for k in keys}
-    return pandas.DataFrame(rows)
+    keys = list(rows[0]) if rows else []
+    return frame({k: np.array([r[k] for r in rows]) for k in keys})

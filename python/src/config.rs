@@ -4,9 +4,10 @@
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sim::{Config, ConfigError, SimError};
+use sim::{Config, SimError};
 
-/// A `ValueError` with `error`'s message.
+/// A `ValueError` with `error`'s message: a configuration's, or one about a value passed
+/// beside it.
 pub fn value_error(error: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(error.to_string())
 }
@@ -54,9 +55,4 @@ pub fn threads(threads: Option<usize>) -> PyResult<Option<usize>> {
 #[pyfunction]
 pub fn normalise(config: &str) -> PyResult<String> {
     Ok(parse(config)?.to_json())
-}
-
-/// A [`ConfigError`] from a value the caller passed beside the configuration.
-pub fn invalid(message: String) -> PyErr {
-    value_error(ConfigError::Invalid(message))
 }

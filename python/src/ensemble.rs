@@ -2,7 +2,7 @@
 //! the fits a sweep of ensembles ends with.
 
 use crate::arrays::{Columns, f64_bytes};
-use crate::config::{invalid, threads as check_threads, with_run};
+use crate::config::{threads as check_threads, value_error, with_run};
 use crate::runner::{self, Progress, until_done};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
@@ -58,9 +58,9 @@ pub fn trial<'py>(
     let plan = plan_of(py, config, None, seed)?;
     let start = match start {
         Some((x, z)) if x.is_finite() && z.is_finite() => DVec2::new(x, z),
-        Some((x, z)) => return Err(invalid(format!("start must be finite, got ({x}, {z})"))),
+        Some((x, z)) => return Err(value_error(format!("start must be finite, got ({x}, {z})"))),
         None if plan.placement == Placement::Grid && index >= plan.trials => {
-            return Err(invalid(format!(
+            return Err(value_error(format!(
                 "index {index} is outside a grid of {} trials",
                 plan.trials
             )));

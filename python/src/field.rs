@@ -45,9 +45,8 @@ pub fn field<'py>(
     let c = with_run(config, trials, seed)?;
     let threads = check_threads(threads)?;
     if !c.physics.posts.is_field() {
-        return Err(crate::config::invalid(
-            "physics.posts must be a field (a lattice, rows or a random field) for field trials"
-                .into(),
+        return Err(crate::config::value_error(
+            "physics.posts must be a field (a lattice, rows or a random field) for field trials",
         ));
     }
     // The field's set-up first, so that a bad value stops the run before any trial.

@@ -2,7 +2,7 @@
 //! computes it.
 
 use crate::arrays::f64_bytes;
-use crate::config::{invalid, parse, sim_error};
+use crate::config::{parse, sim_error, value_error};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sim::Setup;
@@ -31,7 +31,7 @@ pub fn model<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     for (name, value) in [("eta_bins", eta_bins), ("phi_bins", phi_bins)] {
         if !BINS.contains(&value) {
-            return Err(invalid(format!(
+            return Err(value_error(format!(
                 "{name} must be {} to {}, got {value}",
                 BINS.start(),
                 BINS.end()

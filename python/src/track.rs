@@ -2,7 +2,7 @@
 //! studies it.
 
 use crate::arrays::f64_bytes;
-use crate::config::{invalid, parse, value_error};
+use crate::config::{parse, value_error};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sim::experiment::free_run::Tracks;
@@ -24,7 +24,7 @@ fn posts_of(posts: &[(f64, f64, f64)]) -> PyResult<Vec<Post>> {
                     radius: r,
                 })
             } else {
-                Err(invalid(format!(
+                Err(value_error(format!(
                     "each post is (x, z, r) in m with 0 < r < 1, got ({x}, {z}, {r})"
                 )))
             }
@@ -69,7 +69,7 @@ pub fn track<'py>(
     };
     if body != "config" {
         let body = Body::from_name(body)
-            .ok_or_else(|| invalid(format!("body {body:?}: robot, paper or config")))?;
+            .ok_or_else(|| value_error(format!("body {body:?}: robot, paper or config")))?;
         config.physics = config.physics.with_body(body);
     }
     config.validate().map_err(value_error)?;

@@ -2,7 +2,7 @@
 //! predicted contact as CSV, and the figures of the model against the simulation (t0, t_f,
 //! omega tau, the longest contact per phi, alpha against gamma, and the collision states).
 
-use crate::figures::particle::{POST_COLOURS, against_identity, identity, map_top, states_plot};
+use crate::figures::particle::{POST_COLOURS, against_identity, identity, states_plot};
 use crate::figures::plot::{ErrorPoint, Layer, Plot};
 use crate::output::write;
 use anyhow::Result;
@@ -207,7 +207,7 @@ fn leaving_angles(pairs: &[Pair]) -> Plot {
 
 /// The model's collision-state map, alone and with the simulated head trials on it.
 fn write_states(dir: &Path, c: &Comparison) -> Result<()> {
-    let top = map_top(c.map);
+    let top = c.map.top();
     let simulated: Vec<[f64; 3]> = c
         .pairs
         .iter()

@@ -1,7 +1,7 @@
 //! The files `scatter model` writes beside `model.json`: the state map as CSV, the map as a
 //! figure, and the longest predicted contact at each impact location.
 
-use crate::figures::particle::{POST_COLOURS, map_top, states_plot};
+use crate::figures::particle::{POST_COLOURS, states_plot};
 use crate::figures::plot::{Layer, Plot};
 use crate::output::write;
 use anyhow::Result;
@@ -19,7 +19,7 @@ pub fn write_all(dir: &Path, map: &StateMap, coarse: &StateMap) -> Result<()> {
         states_plot(
             "Particle model: omega tau over collision states (grey: forbidden)",
             coarse,
-            map_top(coarse),
+            coarse.top(),
             &[],
             true,
         ),

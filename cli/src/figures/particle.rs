@@ -30,11 +30,6 @@ fn map_cells(map: &StateMap, top: f64) -> Vec<PlotCell> {
     cells
 }
 
-/// The longest finished `omega tau` in a map.
-pub fn map_top(map: &StateMap) -> f64 {
-    map.top()
-}
-
 /// The state-space plot: the map as the background, optionally with simulated states on top
 /// as small squares coloured on the same scale.
 pub fn states_plot(
