@@ -56,6 +56,15 @@ impl Gait {
         1.0 / self.frequency
     }
 
+    /// How far the segments' directions swing either side of the body's mean direction, rad,
+    /// on a body of `joints` joints: the joint angles summed from the head make a discrete
+    /// sinusoid of amplitude `zeta_max / (2 sin(pi k / N))`. The paper's body swings 1.17 rad
+    /// (67 degrees); past about pi/2 the body curls back on itself.
+    pub fn tangent_amplitude(&self, joints: usize) -> f64 {
+        let half_step = std::f64::consts::PI * self.waves / joints as f64;
+        self.amplitude / (2.0 * half_step.sin().abs())
+    }
+
     /// The phase offset of joint `i` (1-based, of `n` joints) along the body: `2 pi k i / N`.
     /// (At `k = 1` the product with `k` is exact, so the paper's body keeps its bits.)
     fn offset(&self, i: usize, n: usize) -> f64 {
@@ -145,6 +154,35 @@ mod tests {
             let later = gait.angle(i + 1, 12, 1.0 + dt);
             assert!((now - later).abs() < 1e-12, "joint {i}: {now} vs {later}");
         }
+    }
+
+    #[test]
+    fn the_segments_swing_by_the_tangent_amplitude() {
+        for (waves, joints) in [(1.0, 12), (0.5, 12), (2.0, 25), (1.5, 6)] {
+            let gait = Gait {
+                waves,
+                ..Gait::default()
+            };
+            let swing = gait.tangent_amplitude(joints);
+            let half = std::f64::consts::PI * waves / joints as f64;
+            let t = 1.3;
+            let (mut direction, mut largest) = (0.0, 0.0f64);
+            for j in 1..=joints {
+                direction += gait.angle(j, joints, t);
+                // The sum's closed form: a constant and a sinusoid of the stated amplitude.
+                let constant = swing * (half - gait.omega() * t).cos();
+                let wave = swing * (half * (2 * j + 1) as f64 - gait.omega() * t).cos();
+                assert!(
+                    (direction - (constant - wave)).abs() < 1e-9,
+                    "k {waves}, joint {j}"
+                );
+                largest = largest.max((direction - constant).abs());
+            }
+            assert!(largest <= swing + 1e-9);
+        }
+        // The paper's body: 67 degrees.
+        let paper = Gait::default().tangent_amplitude(12).to_degrees();
+        assert!((paper - 66.97).abs() < 0.01, "{paper}");
     }
 
     #[test]

@@ -108,6 +108,17 @@ pub fn t_975(df: usize) -> f64 {
     }
 }
 
+/// The 95 % interval of a Pearson correlation `r` over `n` pairs, by Fisher's transform
+/// (`atanh r` is near normal with standard error `1 / sqrt(n - 3)`); `None` under four pairs.
+pub fn correlation_interval(r: f64, n: usize) -> Option<(f64, f64)> {
+    if n < 4 || !r.is_finite() {
+        return None;
+    }
+    let z = r.clamp(-1.0, 1.0).atanh();
+    let half = 1.96 / ((n - 3) as f64).sqrt();
+    Some(((z - half).tanh(), (z + half).tanh()))
+}
+
 /// A straight-line fit with 95 % confidence intervals on its coefficients.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IntervalFit {
@@ -147,6 +158,20 @@ impl IntervalFit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_correlations_interval_is_fishers() {
+        let Some((low, high)) = correlation_interval(0.5, 103) else {
+            panic!("103 pairs are enough");
+        };
+        // atanh 0.5 = 0.5493, plus or minus 1.96 / 10.
+        assert!((low - (0.5493f64 - 0.196).tanh()).abs() < 1e-4, "{low}");
+        assert!((high - (0.5493f64 + 0.196).tanh()).abs() < 1e-4, "{high}");
+        assert_eq!(correlation_interval(0.5, 3), None);
+        assert_eq!(correlation_interval(f64::NAN, 50), None);
+        // A perfect correlation's interval is the point.
+        assert_eq!(correlation_interval(1.0, 50), Some((1.0, 1.0)));
+    }
 
     #[test]
     fn a_line_through_known_points() {

@@ -7,7 +7,9 @@ pub mod histogram;
 pub mod quantile;
 pub mod random;
 
-pub use fit::{IntervalFit, LineFit, Moments, fit, least_squares, pearson, t_975};
+pub use fit::{
+    IntervalFit, LineFit, Moments, correlation_interval, fit, least_squares, pearson, t_975,
+};
 pub use histogram::Histogram;
 pub use quantile::{BOOTSTRAP_RESAMPLES, Estimate, bootstrap, bootstrap_quantile, quantile};
 pub use random::Stream;
