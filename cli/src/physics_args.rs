@@ -29,6 +29,28 @@ pub enum Ground {
     Viscous,
 }
 
+impl Ground {
+    /// The ground as the simulation has it.
+    pub fn medium(self) -> Medium {
+        match self {
+            Ground::Wheels => Medium::default(),
+            Ground::Granular => Medium::Granular,
+            Ground::Viscous => Medium::Viscous {
+                reference_speed: sim::world::ground::VISCOUS_REFERENCE_SPEED,
+            },
+        }
+    }
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ground::Wheels => "wheels",
+            Ground::Granular => "granular",
+            Ground::Viscous => "viscous",
+        }
+    }
+}
+
 /// A solver.
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Solver {
@@ -79,6 +101,8 @@ pub struct PhysicsArgs {
     /// Segments, head and tail included [default: the body's, 13].
     #[arg(long)]
     pub segments: Option<usize>,
+    #[command(flatten)]
+    pub shape: ShapeArgs,
     /// The ground.
     #[arg(long, value_enum, default_value = "wheels")]
     pub medium: Ground,
@@ -112,10 +136,70 @@ pub struct PhysicsArgs {
     pub config: Option<PathBuf>,
 }
 
+/// The body's sizes, each in cm, over those of `--body` (whose density is kept, so the mass
+/// follows the size).
+#[derive(Args)]
+pub struct ShapeArgs {
+    /// Interior segment length, joint to joint, cm [default: the body's, 5.1].
+    #[arg(long, allow_negative_numbers = true)]
+    pub segment_length: Option<f64>,
+    /// Body width, cm; the discs at the joints keep their size against it [default: the
+    /// body's, 3.2].
+    #[arg(long, allow_negative_numbers = true)]
+    pub body_width: Option<f64>,
+    /// Head length, nose tip to the first joint, cm [default: the body's, 6.0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub head_length: Option<f64>,
+    /// Radius of the round nose, cm; at most half the head's length [default: the body's,
+    /// 1.92].
+    #[arg(long, allow_negative_numbers = true)]
+    pub nose_radius: Option<f64>,
+    /// Tail length, last joint to the tail tip, cm [default: the body's, 7.5].
+    #[arg(long, allow_negative_numbers = true)]
+    pub tail_length: Option<f64>,
+    /// Radius of the round tail cap, cm; at most half the tail's length [default: the
+    /// body's, 1.8].
+    #[arg(long, allow_negative_numbers = true)]
+    pub tail_radius: Option<f64>,
+}
+
+impl ShapeArgs {
+    /// `robot` with the sizes given; the joints' discs keep their size against the width.
+    fn apply(&self, robot: &mut sim::Robot) {
+        if let Some(cm) = self.body_width {
+            robot.joint_radius *= cm / 100.0 / robot.width;
+        }
+        for (given, field) in [
+            (self.segment_length, &mut robot.segment_length),
+            (self.body_width, &mut robot.width),
+            (self.head_length, &mut robot.head_length),
+            (self.nose_radius, &mut robot.nose_radius),
+            (self.tail_length, &mut robot.tail_length),
+            (self.tail_radius, &mut robot.tail_radius),
+        ] {
+            if let Some(cm) = given {
+                *field = cm / 100.0;
+            }
+        }
+    }
+}
+
 /// Which option sets the field a [`Config::validate`] message starts with, and its value as
 /// given.
 fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> {
-    let fields: [(&str, &str, String); 13] = [
+    let cm = |given: Option<f64>| given.map_or(String::new(), |v| format!("{v} cm"));
+    let shape = &args.shape;
+    let fields: [(&str, &str, String); 19] = [
+        (
+            "robot.segment_length",
+            "--segment-length",
+            cm(shape.segment_length),
+        ),
+        ("robot.width", "--body-width", cm(shape.body_width)),
+        ("robot.head_length", "--head-length", cm(shape.head_length)),
+        ("robot.nose_radius", "--nose-radius", cm(shape.nose_radius)),
+        ("robot.tail_length", "--tail-length", cm(shape.tail_length)),
+        ("robot.tail_radius", "--tail-radius", cm(shape.tail_radius)),
         (
             "gait.amplitude",
             "--amplitude",
@@ -207,13 +291,7 @@ impl PhysicsArgs {
                     radius,
                 },
             },
-            medium: match self.medium {
-                Ground::Wheels => Medium::default(),
-                Ground::Granular => Medium::Granular,
-                Ground::Viscous => Medium::Viscous {
-                    reference_speed: sim::world::ground::VISCOUS_REFERENCE_SPEED,
-                },
-            },
+            medium: self.medium.medium(),
             post_friction: self.post_friction,
             ..Default::default()
         };
@@ -227,6 +305,7 @@ impl PhysicsArgs {
             // Joints between neighbouring segments; 0 segments is refused as 1 is.
             config.robot.joints = segments.saturating_sub(1);
         }
+        self.shape.apply(&mut config.robot);
         if let Some(dt) = self.dt {
             config.integrator.dt = dt;
         }

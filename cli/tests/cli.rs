@@ -45,9 +45,48 @@ fn bad_input_exits_2_with_one_line() {
         &["sweep", "--torque-limits", "strong", "--trials", "3"],
         &["sweep", "--stiffnesses", "50,-2", "--trials", "3"],
         &["field", "--stiffnesses", "1e9", "--trials", "2"],
+        &["free", "--nose-radius", "5"],
+        &["bodies", "--segment-counts", "2", "--trials", "3"],
+        &["bodies", "--media", "sand", "--trials", "3"],
+        &["bodies", "--resume", "--trials", "3"],
     ] {
         refusal(args);
     }
+}
+
+/// A bad size of the body is refused naming the option and the value given; a good one is
+/// the body's.
+#[test]
+fn the_body_s_sizes_are_options() {
+    let line = refusal(&["free", "--segment-length", "0"]);
+    assert!(line.contains("--segment-length 0 cm"), "{line}");
+    assert!(line.contains("robot.segment_length"), "{line}");
+    let line = refusal(&["free", "--nose-radius", "5"]);
+    assert!(line.contains("caps must fit"), "{line}");
+    let out = scatter(&[
+        "free",
+        "--duration",
+        "25",
+        "--segment-length",
+        "6",
+        "--body-width",
+        "4",
+        "--head-length",
+        "8",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let robot = &value["config"]["robot"];
+    assert_eq!(robot["segment_length"], 0.06);
+    assert_eq!(robot["width"], 0.04);
+    assert_eq!(robot["head_length"], 0.08);
+    // The joints' discs keep their size against the width: 1.85 cm at 3.2 cm wide.
+    let disc = robot["joint_radius"].as_f64().unwrap_or(f64::NAN);
+    assert!((disc - 0.0185 * 4.0 / 3.2).abs() < 1e-12, "{disc}");
 }
 
 /// A bad servo value is refused naming the option and the value given.
