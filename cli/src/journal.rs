@@ -7,7 +7,8 @@
 //! `scatter ensemble --out DIR` keeps `DIR/journal.jsonl`; `scatter sweep --out DIR` keeps one
 //! journal per point it runs, `DIR/journal/point-<k>.jsonl`, `k` being the point's number in
 //! the whole sweep (over frequencies, then amplitudes, then the single post and each gap; the
-//! numbers `--shard` counts).
+//! numbers `--shard` counts); `scatter bodies --out DIR` keeps its points' the same way, numbered
+//! over grounds, then bodies, then the single post and the row.
 //!
 //! # Format
 //!
@@ -17,7 +18,9 @@
 //!   MapGrid>, "plan": <the sim::Plan: the whole calibrated set-up, placement, seed, trials and
 //!   shard>}`; a sweep point's header also has `"sweep": {"point": k, "frequencies": [..],
 //!   "amplitudes": [..], "gaps_cm": [..], "shard": {"index": i, "count": n}}` (the sweep's
-//!   points and its shard of them). A run resumes only from a header equal to its own.
+//!   points and its shard of them); a study of bodies' point has `"sweep": {"point": k,
+//!   "study": "bodies", "media": [..], "bodies": [..], "gap_cm": g, "shard": ..}`. A run
+//!   resumes only from a header equal to its own.
 //! - Every further line is one finished trial: `{"index": i, "summary": <sim::Summary>,
 //!   "pixels": [..]}`, the pixels being the map's pixels its head crossed
 //!   ([`sim::MapGrid::pixels_crossed`] on the header's grid): what

@@ -48,6 +48,11 @@ enum Command {
     /// fit theta_70 = (180/pi) D/d and its 95 % prediction band, D against 2 l sin(zeta_max),
     /// and the collapse of theta_70/zeta_max against omega tau_max,70.
     Sweep(cmd::sweep::Args),
+    /// The study of bodies: a base body varied in length, waves and amplitude, each at a
+    /// single post and behind a row on each ground, with theta_70, the classes, the
+    /// correlations of |theta| with tau_max, tau_body and t_transit, and the collapse across
+    /// bodies.
+    Bodies(cmd::bodies::Args),
     /// The particle model of the head-post collision: its map of omega tau over the
     /// collision states (eta, phi) of one post, with the forbidden region, as JSON, CSV and
     /// SVG.
@@ -64,7 +69,8 @@ enum Command {
     /// heading and the post force.
     Track(cmd::track::Args),
     /// Merges shards: the `ensemble.json` files of an ensemble's shards into one ensemble,
-    /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep.
+    /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep;
+    /// or the `bodies.json` files of a study's shards into one study.
     Merge(cmd::merge::Args),
 }
 
@@ -75,6 +81,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Ensemble(args) => cmd::ensemble::run(&args),
         Command::Field(args) => cmd::field::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
+        Command::Bodies(args) => cmd::bodies::run(&args),
         Command::Model(args) => cmd::model::run(&args),
         Command::Compare(args) => cmd::compare::run(&args),
         Command::Remap(args) => cmd::remap::run(&args),

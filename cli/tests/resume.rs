@@ -386,3 +386,64 @@ fn a_killed_sweep_resumes_to_the_bytes_of_an_uninterrupted_one() {
     assert_same(&a, &b, &["sweep.json", "journal/point-1.jsonl"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_killed_study_of_bodies_resumes_and_its_shards_merge_to_the_whole() {
+    let dir = scratch("resume-bodies");
+    let common = [
+        "bodies",
+        "--media",
+        "wheels",
+        "--segment-counts",
+        "13",
+        "--wavelength-counts",
+        "13",
+        "--wave-numbers",
+        "1.5",
+        "--amplitudes",
+        "0.605",
+        "--trials",
+        "12",
+        "--seed",
+        "3",
+        "--threads",
+        "1",
+    ];
+    let (whole, killed) = (dir.join("whole"), dir.join("killed"));
+    ok(&with_out(&common, &whole, &[]));
+    // Two bodies, each at a single post and behind a row.
+    assert!(whole.join("journal/point-3.jsonl").exists());
+    assert!(!whole.join("journal/point-4.jsonl").exists());
+    let second = killed.join("journal/point-1.jsonl");
+    kill_part_way(&with_out(&common, &killed, &[]), &second, 1);
+    assert!(records(&second) < 12, "the second point was not finished");
+    ok(&with_out(&common, &killed, &["--resume"]));
+    let finals = [
+        "bodies.json",
+        "bodies.csv",
+        "collapse.svg",
+        "predictors.svg",
+    ];
+    assert_same(&whole, &killed, &finals);
+    // Its shards, merged, are the whole study.
+    let (a, b, merged) = (dir.join("a"), dir.join("b"), dir.join("merged"));
+    for (shard, out) in [("0/2", &a), ("1/2", &b)] {
+        let args: Vec<&str> = common.iter().copied().chain(["--shard", shard]).collect();
+        ok(&with_out(&args, out, &[]));
+    }
+    let parts = [a.join("bodies.json"), b.join("bodies.json")];
+    let mut args = vec!["merge".to_string()];
+    args.extend(parts.iter().map(|p| p.to_string_lossy().into_owned()));
+    ok(&with_out(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        &merged,
+        &[],
+    ));
+    for name in finals {
+        assert!(
+            std::fs::read(whole.join(name)).ok() == std::fs::read(merged.join(name)).ok(),
+            "{name} differs"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,9 +1,12 @@
 //! `scatter merge`: the shards of an ensemble (their `ensemble.json`) into one ensemble,
-//! written like `scatter ensemble`; or the shards of a sweep (their `sweep.json`) into one
-//! sweep, written like `scatter sweep`.
+//! written like `scatter ensemble`; the shards of a sweep (their `sweep.json`) into one
+//! sweep, written like `scatter sweep`; or the shards of a study of bodies (their
+//! `bodies.json`) into one, written like `scatter bodies`.
 
+use crate::cmd::bodies;
 use crate::cmd::sweep::{self, Results};
 use crate::output::OutputArgs;
+use crate::results::bodies as study;
 use crate::results::ensemble::{ensemble_from_value, read_json, write_ensemble};
 use anyhow::{Context as _, Result, bail, ensure};
 use sim::{Ensemble, Setup};
@@ -12,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// The options of `scatter merge`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The shards' `ensemble.json` or `sweep.json` files.
+    /// The shards' `ensemble.json`, `sweep.json` or `bodies.json` files.
     #[arg(required = true)]
     inputs: Vec<PathBuf>,
     /// Seed for the bootstrap.
@@ -33,30 +36,48 @@ enum Merged {
     Ensemble(Box<Setup>, Ensemble),
     /// Shards of a sweep.
     Sweep(Results),
+    /// Shards of a study of bodies.
+    Bodies(study::Results),
+}
+
+/// What kind of shard a file holds.
+#[derive(PartialEq)]
+enum Kind {
+    Ensemble,
+    Sweep,
+    Bodies,
 }
 
 impl Merged {
     /// Adds the shard read from a file, as `value`.
     fn add(self, value: serde_json::Value) -> Result<Self> {
-        let is_sweep = value["schema"] == "scatter.sweep/1";
-        Ok(match (self, is_sweep) {
-            (Self::Nothing, true) => Self::Sweep(serde_json::from_value(value)?),
-            (Self::Sweep(all), true) => {
+        let kind = if value["schema"] == "scatter.sweep/1" {
+            Kind::Sweep
+        } else if value["schema"] == study::SCHEMA {
+            Kind::Bodies
+        } else {
+            Kind::Ensemble
+        };
+        Ok(match (self, kind) {
+            (Self::Nothing, Kind::Sweep) => Self::Sweep(serde_json::from_value(value)?),
+            (Self::Sweep(all), Kind::Sweep) => {
                 Self::Sweep(add_sweep(all, serde_json::from_value(value)?)?)
             }
-            (Self::Nothing, false) => {
+            (Self::Nothing, Kind::Bodies) => Self::Bodies(serde_json::from_value(value)?),
+            (Self::Bodies(all), Kind::Bodies) => {
+                Self::Bodies(add_study(all, serde_json::from_value(value)?)?)
+            }
+            (Self::Nothing, Kind::Ensemble) => {
                 let (setup, ensemble) = ensemble_from_value(&value)?;
                 Self::Ensemble(Box::new(setup), ensemble)
             }
-            (Self::Ensemble(first, mut all), false) => {
+            (Self::Ensemble(first, mut all), Kind::Ensemble) => {
                 let (setup, ensemble) = ensemble_from_value(&value)?;
                 ensure!(*first == setup, "a shard of a different set-up");
                 all.merge(&ensemble)?;
                 Self::Ensemble(first, all)
             }
-            (Self::Ensemble(..), true) | (Self::Sweep(_), false) => {
-                bail!("cannot merge sweeps with ensembles")
-            }
+            _ => bail!("cannot merge shards of different kinds (ensembles, sweeps, studies)"),
         })
     }
 }
@@ -92,6 +113,43 @@ fn add_sweep(mut all: Results, part: Results) -> Result<Results> {
     Ok(all)
 }
 
+/// `all` with the points of `part`, another shard of the same study of bodies.
+fn add_study(all: study::Results, part: study::Results) -> Result<study::Results> {
+    ensure!(
+        (
+            all.trials_per_point,
+            all.seed,
+            all.frequency,
+            all.base,
+            all.gap
+        ) == (
+            part.trials_per_point,
+            part.seed,
+            part.frequency,
+            part.base,
+            part.gap
+        ),
+        "a shard of another study"
+    );
+    let mut points = all.points;
+    for p in part.points {
+        let key = (&p.body, &p.medium, p.gap);
+        ensure!(
+            !points.iter().any(|q| (&q.body, &q.medium, q.gap) == key),
+            "a point is in two shards"
+        );
+        points.push(p);
+    }
+    Ok(study::Results::new(
+        points,
+        all.trials_per_point,
+        all.seed,
+        all.frequency,
+        all.base,
+        all.gap,
+    ))
+}
+
 /// Reads one shard and adds it to `merged`.
 fn add_file(merged: Merged, path: &Path) -> Result<Merged> {
     let value = read_json(path)?;
@@ -120,6 +178,7 @@ pub fn run(args: &Args) -> Result<()> {
             },
             out,
         ),
+        Merged::Bodies(all) => bodies::finish(all, out),
         Merged::Ensemble(setup, ensemble) => {
             write_ensemble(out, &setup, &ensemble, args.seed, args.noise_resamples)
         }

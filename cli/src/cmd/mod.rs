@@ -1,6 +1,7 @@
 //! The subcommands, one module each: its options (a `clap` [`Args`](clap::Args) struct named
 //! `Args`) and its `run`.
 
+pub mod bodies;
 pub mod compare;
 pub mod ensemble;
 pub mod field;

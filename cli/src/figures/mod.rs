@@ -1,6 +1,7 @@
 //! Every figure and table file the subcommands write beside their JSON: one module a
 //! subcommand (or a family of them), all drawn with the one SVG plot builder, [`plot`].
 
+pub mod bodies;
 pub mod compare;
 pub mod compliance;
 pub mod ensemble;
