@@ -1,9 +1,12 @@
-//! Other bodies than the paper's: fewer or more segments, and more or fewer waves on the body.
-//! Each calibrates, runs trials that measure, and feeds the statistics and the particle model.
+//! Other bodies than the paper's: fewer or more segments, more or fewer waves on the body, and
+//! other sizes. Each calibrates, runs trials that measure, and feeds the statistics and the
+//! particle model; the compliant servos and fields of posts take them too.
 
-use sim::experiment::{Ensemble, MapGrid, Plan};
+use sim::experiment::{Ensemble, FieldSetup, MapGrid, Plan};
 use sim::model::particle::Drive;
-use sim::{Body, PhysicsConfig, Placement, Setup};
+use sim::physics::Engine;
+use sim::world::{Lattice, LatticeKind};
+use sim::{Body, PhysicsConfig, Placement, PostLayout, Servos, Setup};
 
 /// `(segments, waves)` across the range a body may take and still swim past a post.
 const BODIES: [(usize, f64); 5] = [(7, 1.0), (13, 0.5), (13, 2.0), (25, 1.5), (40, 3.0)];
@@ -15,36 +18,75 @@ fn physics(segments: usize, waves: f64) -> PhysicsConfig {
     physics
 }
 
+/// Runs 8 grid trials of `physics` and checks that they measure; gives the set-up.
+fn measures(physics: PhysicsConfig, what: &str) -> Setup {
+    physics.validate().expect(what);
+    let setup = Setup::new(physics, 120.0).expect(what);
+    assert!(setup.advance > 0.0, "{what}: advance {}", setup.advance);
+    assert!(setup.lateral_amplitude > 0.0, "{what}");
+    let plan = Plan::new(setup, Placement::Grid, 1, 8);
+    let mut ensemble = Ensemble::new(MapGrid::default());
+    for input in plan.inputs() {
+        ensemble.add(&plan.setup.run(input.index, input.start));
+    }
+    let stats = ensemble.statistics(plan.setup.physics.gait.omega(), 1);
+    assert_eq!(stats.trials, 8, "{what}");
+    assert!(stats.used >= 6, "{what}: {} of 8 measured", stats.used);
+    assert!(
+        stats.head.trials + stats.body_only.trials > 0,
+        "{what}: no trial touched the post"
+    );
+    for t in ensemble.used() {
+        assert!(t.theta.is_finite() && t.tau_max >= 0.0, "{what}: {t:?}");
+    }
+    plan.setup
+}
+
+#[test]
+fn other_sizes_and_the_compliant_servos_take_any_body() {
+    // Longer, wider segments with a blunt nose and a short tail.
+    let mut sized = physics(10, 1.0);
+    let r = &mut sized.robot;
+    (r.segment_length, r.width, r.head_length, r.nose_radius) = (0.07, 0.045, 0.08, 0.03);
+    (r.tail_length, r.tail_radius) = (0.05, 0.02);
+    let setup = measures(sized, "other sizes");
+    // The particle model's disc is as wide as this body.
+    let drive = Drive::new(&setup).expect("other sizes");
+    assert_eq!(drive.radius(), 0.045 / 2.0);
+    let mut soft = physics(19, 1.5);
+    soft.integrator.engine = Engine::Compliant;
+    soft.servos = Servos::SOFT;
+    measures(soft, "19 segments on soft servos");
+}
+
+#[test]
+fn a_field_takes_any_body() {
+    let mut long = physics(19, 1.5);
+    long.posts = PostLayout::Lattice(Lattice {
+        symmetry: LatticeKind::Square,
+        gap: 0.2,
+        radius: 0.0225,
+        angle: 0.0,
+        rows: 3,
+        columns: 5,
+    });
+    let setup = FieldSetup::new(long, 200.0, 3).expect("a field of 19-segment bodies");
+    let record = setup.run(0, setup.place(1, 0));
+    assert!(record.field_distance > 0.0, "{record:?}");
+    assert!(!record.cycles.is_empty());
+}
+
 #[test]
 fn every_body_calibrates_and_its_trials_measure() {
     for (segments, waves) in BODIES {
         let what = format!("{segments} segments, k = {waves}");
-        let physics = physics(segments, waves);
-        physics.validate().expect(&what);
-        let setup = Setup::new(physics, 120.0).expect(&what);
-        assert!(setup.advance > 0.0, "{what}: advance {}", setup.advance);
-        assert!(setup.lateral_amplitude > 0.0, "{what}");
+        let setup = measures(physics(segments, waves), &what);
         assert!(
             setup.free_heading.abs() < 1e-2,
             "{what}: residual {}",
             setup.free_heading
         );
-        let plan = Plan::new(setup, Placement::Grid, 1, 8);
-        let mut ensemble = Ensemble::new(MapGrid::default());
-        for input in plan.inputs() {
-            ensemble.add(&plan.setup.run(input.index, input.start));
-        }
-        let stats = ensemble.statistics(plan.setup.physics.gait.omega(), 1);
-        assert_eq!(stats.trials, 8, "{what}");
-        assert!(stats.used >= 6, "{what}: {} of 8 measured", stats.used);
-        assert!(
-            stats.head.trials + stats.body_only.trials > 0,
-            "{what}: no trial touched the post"
-        );
-        for t in ensemble.used() {
-            assert!(t.theta.is_finite() && t.tau_max >= 0.0, "{what}: {t:?}");
-        }
-        Drive::new(&plan.setup).expect(&what);
+        Drive::new(&setup).expect(&what);
     }
 }
 
