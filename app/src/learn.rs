@@ -26,10 +26,12 @@ struct Step {
     views: &'static [View],
     /// Compliant servos for the step; `None`: the paper's ideal servos.
     servos: Option<Servos>,
+    /// Another body for the step, `(segments, waves on it)`; `None`: the paper's.
+    body: Option<(usize, f64)>,
 }
 
 /// How many steps Learn has.
-pub const STEP_COUNT: usize = 7;
+pub const STEP_COUNT: usize = 8;
 
 const STEPS: [Step; STEP_COUNT] = [
     Step {
@@ -46,6 +48,7 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: None,
         views: &[],
         servos: None,
+        body: None,
     },
     Step {
         title: "Why the peak sits behind the post",
@@ -60,6 +63,7 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: Some(400),
         views: &[],
         servos: None,
+        body: None,
     },
     Step {
         title: "Contact duration sets the turn",
@@ -75,6 +79,7 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: Some(200),
         views: &[View::States],
         servos: None,
+        body: None,
     },
     Step {
         title: "A particle explains the durations",
@@ -90,6 +95,7 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: Some(60),
         views: &[View::States],
         servos: None,
+        body: None,
     },
     Step {
         title: "A row gives diffraction-like peaks",
@@ -108,6 +114,7 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: Some(400),
         views: &[],
         servos: None,
+        body: None,
     },
     Step {
         title: "Many posts: a random walk, and traps",
@@ -137,6 +144,7 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: Some(20),
         views: &[],
         servos: None,
+        body: None,
     },
     Step {
         title: "Bodies that yield",
@@ -154,6 +162,27 @@ const STEPS: [Step; STEP_COUNT] = [
         trials: None,
         views: &[],
         servos: Some(Servos::SOFT),
+        body: None,
+    },
+    Step {
+        title: "Other bodies",
+        text: "The body's Set-up section changes its segments, the waves it carries and its \
+               sizes. What matters most is how far its segments swing either side of its path, \
+               written under the sliders: 67 degrees on the paper's body. This body is half as \
+               long again and carries one and a half waves: the paper's wave on a longer body, \
+               so the same swing.",
+        look_for: "It swims as fast as the paper's robot and meets the post the same way: about \
+                   half its trials touch the head, for about as long, and theta_70 is close to \
+                   the paper's 4 to 5 degrees. Now set one wave on it (k = 1): the segments swing \
+                   100 degrees, contacts grow shorter and theta_70 more than doubles. Two waves \
+                   on the paper's body swing only 35 degrees: the head stays on the post four \
+                   times as long, yet theta_70 is only 6.5 degrees. Longer contacts turn the \
+                   robot further only within one body.",
+        posts: PostLayout::Single { radius: 0.0225 },
+        trials: Some(300),
+        views: &[],
+        servos: None,
+        body: Some((19, 1.5)),
     },
 ];
 
@@ -197,7 +226,7 @@ impl Learn {
         let asked = ui
             .button(what)
             .on_hover_text(
-                "Loads the step's posts (and servos) with the paper's gait and ground, shows its \
+                "Loads the step's posts (and servos and body) with the paper's gait and ground, shows its \
                  windows and fits the view. Results so far are cleared.",
             )
             .clicked();
@@ -248,6 +277,10 @@ fn action(step: &Step) -> Action {
         posts: step.posts.clone(),
         ..PhysicsConfig::default()
     };
+    if let Some((segments, waves)) = step.body {
+        physics.robot.joints = segments - 1;
+        physics.gait.waves = waves;
+    }
     if let Some(servos) = step.servos {
         physics.integrator.engine = Engine::Compliant;
         physics.servos = servos;

@@ -45,7 +45,7 @@ fn every_control_has_a_name_and_every_number_its_unit() {
         "trials",
         "trials per gap",
         "seed",
-        "segments (66 cm long)",
+        "segments (70 cm long)",
         "waves on the body (k)",
     ] {
         assert!(numbers.contains(&name), "{name:?} not among {numbers:?}");
@@ -67,7 +67,8 @@ fn every_control_has_a_name_and_every_number_its_unit() {
 
 #[test]
 fn the_body_s_sliders_read_a_link_s_body() {
-    // Twenty segments (1.02 m of the paper's 5.1 cm segments) carrying two waves.
+    // Twenty segments (1.05 m with the paper's 5.1 cm segments, its head and tail) carrying
+    // two waves.
     let query = "config=%7B%22physics%22%3A%7B%22robot%22%3A%7B%22joints%22%3A19%7D%2C%22gait%22%3A%7B%22waves%22%3A2.0%7D%7D%7D";
     let all = controls(query);
     let value = |name: &str| {
@@ -75,7 +76,7 @@ fn the_body_s_sliders_read_a_link_s_body() {
             .find(|c| c.0 == Role::Slider && c.1 == name)
             .and_then(|c| c.2)
     };
-    assert_eq!(value("segments (102 cm long)"), Some(20.0), "{all:?}");
+    assert_eq!(value("segments (105 cm long)"), Some(20.0), "{all:?}");
     assert_eq!(value("waves on the body (k)"), Some(2.0));
 }
 

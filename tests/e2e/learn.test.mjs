@@ -122,18 +122,32 @@ test('Learn step 7: Next from the field closes it and fits the view on the soft-
   }, '?learn=6');
 });
 
+test('Learn step 8: a longer body with the same wave scatters as the paper\'s', async () => {
+  await onStep(8, async (page) => {
+    await untilData(page, 'segments', 'v === "19"', 10_000);
+    assert.equal(await canvasData(page, 'waves'), '1.5');
+    await untilData(page, 'trials', 'v === "300"', 240_000);
+    await untilData(page, 'theta-70-deg', 'v !== ""', 10_000);
+    const spread = await number(page, 'theta-70-deg');
+    console.log(`step 8: 19 segments carrying 1.5 waves, theta_70 ${spread}°`);
+    // The study of bodies: 4.8° [3.8, 6.3] over 300 trials, the paper's body 4.5° [3.5, 5.4].
+    assert.ok(spread > 2 && spread < 8, `theta_70 ${spread}°`);
+    assert.equal(await canvasData(page, 'head-visible'), 'true', 'the robot is in view');
+  });
+});
+
 test('on a phone at three pixels per point, Next turns through every Learn step', async () => {
   const { browser, page, problems } = await openLab('?learn=1', {
     screen: { width: 390, height: 844, scale: 3 },
   });
   try {
-    for (let n = 1; n <= 7; n++) {
+    for (let n = 1; n <= 8; n++) {
       await untilData(page, 'learn-step', `v === "${n}"`, 10_000);
       // Long enough for the robot to reach the post and an ensemble to build up.
       await page.waitForTimeout(5000);
       await page.screenshot({ path: `${shots}/learn-step-${n}-phone.png` });
       assert.equal(await canvasData(page, 'message'), '', `step ${n}: no message`);
-      if (n < 7) await press(page, 'learn-next-at');
+      if (n < 8) await press(page, 'learn-next-at');
     }
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {

@@ -123,7 +123,7 @@ fn report_frame(sink: &mut impl FnMut(&str, &str), cpu: Option<f32>, frames: u64
     }
 }
 
-/// Tells the live run's time and joint error, and the engine.
+/// Tells the live run's time and joint error, the engine and the body's segments and waves.
 fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Config) {
     let time = runs.live.as_ref().map_or(0.0, |r| r.sim().time());
     sink("sim-time", &format!("{time:.2}"));
@@ -139,6 +139,9 @@ fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Con
         &error.map_or(String::new(), |e| format!("{e:.2}")),
     );
     sink("engine", config.physics.integrator.engine.name());
+    let physics = &config.physics;
+    sink("segments", &physics.robot.segment_count().to_string());
+    sink("waves", &physics.gait.waves.to_string());
 }
 
 /// Tells the ensemble's progress and its workers' figures, while there is one.

@@ -1,6 +1,7 @@
 //! The set-up panel: posts, gait and ground, each control with its range, units and a tooltip
 //! that says what it does physically.
 
+use crate::setup::inputs::{say_choice, slider};
 use crate::setup::post_editor::PostEditor;
 use sim::physics::Engine;
 
@@ -8,53 +9,10 @@ use sim::physics::Engine;
 /// overlap during the gait: 0.75 cm apart at 58°, overlapping by 0.28 cm at 59°
 /// (`docs/physics.md`).
 const SELF_CONTACT_AMPLITUDE_DEG: f64 = 58.0;
-use sim::{Body, Medium, POST_RADIUS, PhysicsConfig, PostLayout};
+use sim::{Medium, POST_RADIUS, PhysicsConfig, PostLayout};
 
 /// The paper's gaps between post surfaces, cm.
 const PAPER_GAPS_CM: [f64; 3] = [5.7, 6.9, 9.0];
-
-/// A slider over `value` in `range`, shown with `decimals` decimals, with its label and
-/// tooltip; returns whether the user changed the value. Leaving its number box without typing
-/// (as tabbing through the controls does) writes back the value as shown, rounded: that is not
-/// a change, and the value is kept as it was.
-fn slider(
-    ui: &mut egui::Ui,
-    (value, range, decimals): (&mut f64, std::ops::RangeInclusive<f64>, usize),
-    text: impl Into<egui::WidgetText>,
-    tip: &str,
-) -> bool {
-    let old = *value;
-    // The slider is given the value as shown: given more digits, it rounds them away itself
-    // and reports a change on every frame (which a screen reader would read out each time).
-    let mut shown = egui::emath::round_to_decimals(old, decimals);
-    let changed = ui
-        .add(
-            egui::Slider::new(&mut shown, range)
-                .text(text)
-                .fixed_decimals(decimals),
-        )
-        .on_hover_text(tip)
-        .changed();
-    let half_digit = 0.5 * 10f64.powi(-(decimals as i32));
-    if changed && (shown - old).abs() > half_digit * (1.0 + 1e-9) {
-        *value = shown;
-        true
-    } else {
-        false
-    }
-}
-
-/// Tells a screen reader a choice's name and what is chosen (egui's combo box says only that
-/// it is one).
-fn say_choice(response: &egui::Response, name: &str, chosen: &str) {
-    response.widget_info(|| {
-        egui::WidgetInfo::labeled(
-            egui::accesskit::Role::ComboBox,
-            true,
-            format!("{name}: {chosen}"),
-        )
-    });
-}
 
 /// Shows the controls for `physics` (and the post editor's, for custom posts); returns
 /// whether anything changed.
@@ -67,7 +25,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     gait_ui(ui, physics);
     friction_ui(ui, physics);
     ground_ui(ui, physics);
-    body_ui(ui, physics);
+    crate::setup::body::ui(ui, physics);
     solver_ui(ui, physics);
     crate::setup::servos::ui(ui, physics);
     defaults_button(ui, physics);
@@ -365,63 +323,6 @@ fn ground_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
             _ => Medium::default(),
         },
     };
-}
-
-/// Shows the choice of body, a named one or a custom one (set by a link or a file), and
-/// writes a named one into `physics`.
-fn body_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
-    let name = |body: Option<Body>| match body {
-        Some(Body::Paper) => "paper's sim",
-        Some(Body::Robot) => "real robot",
-        None => "custom",
-    };
-    let was = physics.body();
-    let mut body = was;
-    let shown = egui::ComboBox::from_label("body")
-        .selected_text(name(body))
-        .show_ui(ui, |ui| {
-            for named in Body::ALL {
-                ui.selectable_value(&mut body, Some(named), name(Some(named)))
-                    .on_hover_text(named.describe());
-            }
-        });
-    say_choice(&shown.response, "body", name(body));
-    if body != was
-        && let Some(body) = body
-    {
-        *physics = physics.clone().with_body(body);
-    }
-    shape_ui(ui, physics);
-}
-
-/// Segments, head and tail included, that the body's slider offers.
-const SEGMENTS: std::ops::RangeInclusive<f64> = 5.0..=40.0;
-
-/// The body's length in segments and the number of waves on it: changing either makes the
-/// body a custom one.
-fn shape_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
-    let mut segments = (physics.robot.joints + 1) as f64;
-    let long = 100.0 * physics.robot.segment_length * segments;
-    if slider(
-        ui,
-        (&mut segments, SEGMENTS, 0),
-        format!("segments ({long:.0} cm long)"),
-        "How many segments the body has, head and tail included, each as long as the \
-         body's segments. The paper's robot has 13. Very short bodies barely move: five \
-         segments carrying one wave advance under 1 cm a cycle.",
-    ) {
-        physics.robot.joints = (segments.round() as usize).saturating_sub(1);
-    }
-    let mut waves = physics.gait.waves;
-    if slider(
-        ui,
-        (&mut waves, 0.5..=3.0, 2),
-        "waves on the body (k)",
-        "How many wavelengths of the bend fit on the body at once: joint i bends as \
-         zeta_max sin(2 pi k i / N - 2 pi f t). The paper's robot carries one.",
-    ) {
-        physics.gait.waves = waves;
-    }
 }
 
 /// Shows the choice of solver (how the servos are modelled).
