@@ -69,15 +69,14 @@ fn shape_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
         .gait
         .tangent_amplitude(physics.robot.joints)
         .to_degrees();
-    let curls = if swing > 90.0 {
-        ": it curls back on itself"
+    let text = if swing > 360.0 {
+        "Its segments swing more than a full turn about its path: it curls up.".to_string()
+    } else if swing > 90.0 {
+        format!("Its segments swing ±{swing:.0}° about its path: it curls back on itself.")
     } else {
-        ""
+        format!("Its segments swing ±{swing:.0}° about its path.")
     };
-    ui.label(format!(
-        "Its segments swing ±{swing:.0}° about its path{curls}."
-    ))
-    .on_hover_text(
+    ui.label(text).on_hover_text(
         "The joint bends add up along the body: each segment's direction swings by \
              zeta_max / (2 sin(pi k / N)) either side of the body's mean direction.",
     );

@@ -19,7 +19,10 @@ pub fn slider(
         .add(
             egui::Slider::new(&mut shown, range)
                 .text(text)
-                .fixed_decimals(decimals),
+                .fixed_decimals(decimals)
+                // A value from a link or a file outside the slider's range stays as it is
+                // until the user moves the slider.
+                .clamping(egui::SliderClamping::Edits),
         )
         .on_hover_text(tip)
         .changed();
