@@ -3,7 +3,7 @@
 //! Every subcommand writes JSON to stdout (or to `--out DIR`). A bad argument or configuration
 //! prints one line to stderr and exits with code 2.
 //!
-//! With `--out DIR`, `ensemble` and `sweep` also keep every finished trial in a journal there,
+//! With `--out DIR`, `ensemble`, `sweep` and `bodies` also keep every finished trial in a journal there,
 //! from which `--resume` continues a killed run to the files an uninterrupted one writes (see
 //! [`journal`]).
 //!

@@ -189,13 +189,24 @@ impl ShapeArgs {
 fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> {
     let cm = |given: Option<f64>| given.map_or(String::new(), |v| format!("{v} cm"));
     let shape = &args.shape;
-    let fields: [(&str, &str, String); 19] = [
+    let fields: [(&str, &str, String); 21] = [
         (
             "robot.segment_length",
             "--segment-length",
             cm(shape.segment_length),
         ),
         ("robot.width", "--body-width", cm(shape.body_width)),
+        // The joints' discs follow the width.
+        ("robot.joint_radius", "--body-width", cm(shape.body_width)),
+        (
+            "the nose and tail caps",
+            "--nose-radius",
+            format!(
+                "{}, --tail-radius {}",
+                cm(shape.nose_radius),
+                cm(shape.tail_radius)
+            ),
+        ),
         ("robot.head_length", "--head-length", cm(shape.head_length)),
         ("robot.nose_radius", "--nose-radius", cm(shape.nose_radius)),
         ("robot.tail_length", "--tail-length", cm(shape.tail_length)),

@@ -63,6 +63,10 @@ fn the_body_s_sizes_are_options() {
     assert!(line.contains("robot.segment_length"), "{line}");
     let line = refusal(&["free", "--nose-radius", "5"]);
     assert!(line.contains("caps must fit"), "{line}");
+    assert!(line.contains("--nose-radius 5 cm"), "{line}");
+    // A width whose joints' discs would be under 1 mm names the width.
+    let line = refusal(&["free", "--body-width", "0.15"]);
+    assert!(line.contains("--body-width 0.15 cm"), "{line}");
     let out = scatter(&[
         "free",
         "--duration",

@@ -397,9 +397,9 @@ fn a_killed_study_of_bodies_resumes_and_its_shards_merge_to_the_whole() {
         "--segment-counts",
         "13",
         "--wavelength-counts",
-        "13",
+        "7",
         "--wave-numbers",
-        "1.5",
+        "1",
         "--amplitudes",
         "0.605",
         "--trials",
@@ -411,7 +411,8 @@ fn a_killed_study_of_bodies_resumes_and_its_shards_merge_to_the_whole() {
     ];
     let (whole, killed) = (dir.join("whole"), dir.join("killed"));
     ok(&with_out(&common, &whole, &[]));
-    // Two bodies, each at a single post and behind a row.
+    // Two bodies (the base, and 7 segments carrying its wave: k = 0.5), each at a single post
+    // and behind a row.
     assert!(whole.join("journal/point-3.jsonl").exists());
     assert!(!whole.join("journal/point-4.jsonl").exists());
     let second = killed.join("journal/point-1.jsonl");
@@ -439,11 +440,24 @@ fn a_killed_study_of_bodies_resumes_and_its_shards_merge_to_the_whole() {
         &merged,
         &[],
     ));
+    let text = std::fs::read_to_string(whole.join("bodies.json")).expect("the whole's JSON");
+    assert!(
+        text.contains("\"waves\": 0.5"),
+        "the wavelength axis's body is run"
+    );
     for name in finals {
+        let ours = std::fs::read(whole.join(name)).expect("the whole's file");
         assert!(
-            std::fs::read(whole.join(name)).ok() == std::fs::read(merged.join(name)).ok(),
+            std::fs::read(merged.join(name)).ok() == Some(ours),
             "{name} differs"
         );
     }
+    // One shard alone is not the study.
+    let line = refused(&with_out(
+        &["merge", &parts[0].to_string_lossy()],
+        &dir.join("half"),
+        &[],
+    ));
+    assert!(line.contains("a shard is missing"), "{line}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -9,7 +9,7 @@ use crate::checks;
 use crate::journal::{self, Journal};
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::{self, Ground, PhysicsArgs};
-use crate::results::bodies::{BodyPoint, BodySpec, Results};
+use crate::results::bodies::{BodyPoint, BodySpec, Design, Results};
 use crate::trials;
 use anyhow::{Context as _, Result, ensure};
 use sim::{Config, MapGrid, Plan, PostLayout, Setup, Shard};
@@ -108,6 +108,17 @@ impl Point {
     }
 }
 
+/// The grounds asked for, each once, in the order given.
+fn media(args: &Args) -> Vec<Ground> {
+    let mut media: Vec<Ground> = Vec::new();
+    for &medium in &args.media {
+        if !media.iter().any(|m| m.name() == medium.name()) {
+            media.push(medium);
+        }
+    }
+    media
+}
+
 /// The base body.
 fn base_of(config: &Config) -> BodySpec {
     BodySpec {
@@ -158,7 +169,7 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
     let radius = base.physics.posts.first_radius();
     let gap = args.physics.gap / 100.0;
     let mut points = Vec::new();
-    for &medium in &args.media {
+    for medium in media(args) {
         for body in bodies(args, base_of(base)) {
             for gap in [None, Some(gap)] {
                 let mut config = base.clone();
@@ -215,15 +226,15 @@ pub fn run(args: &Args) -> Result<()> {
     for (((_, point), plan), journal) in mine.iter().zip(&plans).zip(&journals) {
         results.push(point.run(plan, journal.as_ref())?);
     }
+    let design = Design {
+        physics: base.physics.clone(),
+        time_cap: base.time_cap,
+        media: media(args).iter().map(|m| m.name().to_string()).collect(),
+        bodies: bodies(args, base_of(&base)),
+        gap: args.physics.gap / 100.0,
+    };
     finish(
-        Results::new(
-            results,
-            per_point,
-            base.seed,
-            base.physics.gait.frequency,
-            base_of(&base),
-            args.physics.gap / 100.0,
-        ),
+        Results::new(results, per_point, base.seed, design),
         args.output.dir(),
     )
 }
@@ -241,7 +252,7 @@ fn journals(
     };
     let study = serde_json::json!({
         "study": "bodies",
-        "media": args.media.iter().map(|m| m.name()).collect::<Vec<_>>(),
+        "media": media(args).iter().map(|m| m.name()).collect::<Vec<_>>(),
         "bodies": bodies(args, base_of(base)),
         "gap_cm": args.physics.gap,
         "shard": shard,

@@ -37,7 +37,7 @@ enum Merged {
     /// Shards of a sweep.
     Sweep(Results),
     /// Shards of a study of bodies.
-    Bodies(study::Results),
+    Bodies(Box<study::Results>),
 }
 
 /// What kind of shard a file holds.
@@ -65,7 +65,7 @@ impl Merged {
             }
             (Self::Nothing, Kind::Bodies) => Self::Bodies(serde_json::from_value(value)?),
             (Self::Bodies(all), Kind::Bodies) => {
-                Self::Bodies(add_study(all, serde_json::from_value(value)?)?)
+                Self::Bodies(Box::new(add_study(*all, serde_json::from_value(value)?)?))
             }
             (Self::Nothing, Kind::Ensemble) => {
                 let (setup, ensemble) = ensemble_from_value(&value)?;
@@ -116,19 +116,8 @@ fn add_sweep(mut all: Results, part: Results) -> Result<Results> {
 /// `all` with the points of `part`, another shard of the same study of bodies.
 fn add_study(all: study::Results, part: study::Results) -> Result<study::Results> {
     ensure!(
-        (
-            all.trials_per_point,
-            all.seed,
-            all.frequency,
-            all.base,
-            all.gap
-        ) == (
-            part.trials_per_point,
-            part.seed,
-            part.frequency,
-            part.base,
-            part.gap
-        ),
+        (all.trials_per_point, all.seed, &all.design)
+            == (part.trials_per_point, part.seed, &part.design),
         "a shard of another study"
     );
     let mut points = all.points;
@@ -144,9 +133,7 @@ fn add_study(all: study::Results, part: study::Results) -> Result<study::Results
         points,
         all.trials_per_point,
         all.seed,
-        all.frequency,
-        all.base,
-        all.gap,
+        all.design,
     ))
 }
 
@@ -178,7 +165,14 @@ pub fn run(args: &Args) -> Result<()> {
             },
             out,
         ),
-        Merged::Bodies(all) => bodies::finish(all, out),
+        Merged::Bodies(all) => {
+            let (have, whole) = (all.points.len(), all.design.points());
+            ensure!(
+                have == whole,
+                "the shards hold {have} of the study's {whole} points: a shard is missing"
+            );
+            bodies::finish(*all, out)
+        }
         Merged::Ensemble(setup, ensemble) => {
             write_ensemble(out, &setup, &ensemble, args.seed, args.noise_resamples)
         }

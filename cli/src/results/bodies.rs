@@ -3,8 +3,8 @@
 //! and the collapse fitted per ground, over every body and over the amplitudes alone.
 
 use serde::{Deserialize, Serialize};
-use sim::Statistics;
 use sim::stats::{Estimate, IntervalFit, correlation_interval};
+use sim::{PhysicsConfig, Statistics};
 
 /// A body of the study: its segments (at the base body's segment length), the waves on it and
 /// its joint amplitude.
@@ -70,8 +70,16 @@ pub struct Predictors {
     pub transit: Option<Correlation>,
 }
 
+impl Correlation {
+    /// Whether it predicts anything: its interval lies above zero.
+    pub fn predicts(&self) -> bool {
+        self.low > 0.0
+    }
+}
+
 impl Predictors {
-    /// The best of the three by `r`, by name, if any is measured.
+    /// The best of the three by `r`, by name, if the largest predicts anything (its interval
+    /// lies above zero).
     pub fn best(&self) -> Option<&'static str> {
         [
             ("tau_max", self.tau_max),
@@ -79,8 +87,9 @@ impl Predictors {
             ("t_transit", self.transit),
         ]
         .into_iter()
-        .filter_map(|(name, c)| Some((name, c?.r)))
-        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .filter_map(|(name, c)| Some((name, c?)))
+        .max_by(|a, b| a.1.r.total_cmp(&b.1.r))
+        .filter(|(_, c)| c.predicts())
         .map(|(name, _)| name)
     }
 
@@ -196,9 +205,10 @@ pub struct PredictorCount {
     pub medium: String,
     /// Points with all three correlations measured.
     pub measured: usize,
-    /// Points where r(|theta|, tau_max) is the largest of the three.
+    /// Points where r(|theta|, tau_max) is the largest of the three, and its interval lies
+    /// above zero.
     pub tau_max_best: usize,
-    /// Points where its interval's low end is above both others' `r`.
+    /// Points where, besides, its interval's low end is above both others' `r`.
     pub tau_max_clearly_best: usize,
 }
 
@@ -217,9 +227,47 @@ impl PredictorCount {
         Self {
             medium: medium.into(),
             measured: measured.len(),
-            tau_max_best: measured.iter().filter(|(t, o)| t.r > o.r).count(),
-            tau_max_clearly_best: measured.iter().filter(|(t, o)| t.low > o.r).count(),
+            tau_max_best: (measured.iter())
+                .filter(|(t, o)| t.r > o.r && t.predicts())
+                .count(),
+            tau_max_clearly_best: (measured.iter())
+                .filter(|(t, o)| t.low > o.r && t.predicts())
+                .count(),
         }
+    }
+}
+
+/// What a study runs: the base physics (the body's sizes, the gait, the engine, the posts'
+/// radius), the time cap, the grounds, the bodies and the row's gap. Shards of one study
+/// have the same.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    /// The base physics.
+    pub physics: PhysicsConfig,
+    /// The longest a trial may run, s.
+    pub time_cap: f64,
+    /// The grounds, in order.
+    pub media: Vec<String>,
+    /// The bodies, in order.
+    pub bodies: Vec<BodySpec>,
+    /// The row's gap, m.
+    pub gap: f64,
+}
+
+impl Design {
+    /// The base body.
+    pub fn base(&self) -> BodySpec {
+        BodySpec {
+            segments: self.physics.robot.segment_count(),
+            waves: self.physics.gait.waves,
+            amplitude: self.physics.gait.amplitude,
+        }
+    }
+
+    /// How many points the whole study has: every body on every ground, at a single post
+    /// and behind the row.
+    pub fn points(&self) -> usize {
+        self.media.len() * self.bodies.len() * 2
     }
 }
 
@@ -244,21 +292,23 @@ pub struct Results {
     pub collapse: Vec<CollapseFit>,
     /// How often tau_max predicts best, per ground.
     pub predictors: Vec<PredictorCount>,
+    /// What the study runs.
+    pub design: Design,
 }
 
 /// The schema `bodies.json` names.
 pub const SCHEMA: &str = "scatter.bodies/1";
 
 impl Results {
-    /// The results of `points`, sorted, with the collapse fitted per ground.
+    /// The results of `points` of the study `design`, sorted, with the collapse fitted per
+    /// ground.
     pub fn new(
         mut points: Vec<BodyPoint>,
         trials_per_point: u64,
         seed: u64,
-        frequency: f64,
-        base: BodySpec,
-        gap: f64,
+        design: Design,
     ) -> Self {
+        let (frequency, base, gap) = (design.physics.gait.frequency, design.base(), design.gap);
         points.sort_by(|a, b| {
             key(a)
                 .partial_cmp(&key(b))
@@ -296,6 +346,7 @@ impl Results {
             points,
             collapse,
             predictors,
+            design,
         }
     }
 }
