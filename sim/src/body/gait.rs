@@ -165,20 +165,27 @@ mod tests {
             };
             let swing = gait.tangent_amplitude(joints);
             let half = std::f64::consts::PI * waves / joints as f64;
-            let t = 1.3;
-            let (mut direction, mut largest) = (0.0, 0.0f64);
-            for j in 1..=joints {
-                direction += gait.angle(j, joints, t);
-                // The sum's closed form: a constant and a sinusoid of the stated amplitude.
+            let mut largest = 0.0f64;
+            for step in 0..200 {
+                let t = gait.period() * step as f64 / 200.0;
                 let constant = swing * (half - gait.omega() * t).cos();
-                let wave = swing * (half * (2 * j + 1) as f64 - gait.omega() * t).cos();
-                assert!(
-                    (direction - (constant - wave)).abs() < 1e-9,
-                    "k {waves}, joint {j}"
-                );
-                largest = largest.max((direction - constant).abs());
+                let mut direction = 0.0;
+                for j in 1..=joints {
+                    direction += gait.angle(j, joints, t);
+                    // The sum's closed form: a constant and a sinusoid of the stated amplitude.
+                    let wave = swing * (half * (2 * j + 1) as f64 - gait.omega() * t).cos();
+                    assert!(
+                        (direction - (constant - wave)).abs() < 1e-9,
+                        "k {waves}, joint {j}"
+                    );
+                    largest = largest.max((direction - constant).abs());
+                }
             }
-            assert!(largest <= swing + 1e-9);
+            // Over a period, some segment reaches the full swing.
+            assert!(
+                (largest - swing).abs() < 1e-3 * swing,
+                "k {waves}: {largest} of {swing}"
+            );
         }
         // The paper's body: 67 degrees.
         let paper = Gait::default().tangent_amplitude(12).to_degrees();
