@@ -130,8 +130,9 @@ test('Learn step 8: a longer body with the same wave scatters as the paper\'s', 
     await untilData(page, 'theta-70-deg', 'v !== ""', 10_000);
     const spread = await number(page, 'theta-70-deg');
     console.log(`step 8: 19 segments carrying 1.5 waves, theta_70 ${spread}°`);
-    // The study of bodies: 4.8° [3.8, 6.3] over 300 trials, the paper's body 4.5° [3.5, 5.4].
-    assert.ok(spread > 2 && spread < 8, `theta_70 ${spread}°`);
+    // The same trials as `scatter bodies` runs for this body (seed 1, 300 trials), with the
+    // same bits: its theta_70 is 4.798° [3.8, 6.3] (the paper's body's 4.45°).
+    assert.equal(spread, 4.8, `theta_70 ${spread}°`);
     assert.equal(await canvasData(page, 'head-visible'), 'true', 'the robot is in view');
   });
 });
