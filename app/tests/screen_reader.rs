@@ -78,6 +78,17 @@ fn the_body_s_sliders_read_a_link_s_body() {
     };
     assert_eq!(value("segments (105 cm long)"), Some(20.0), "{all:?}");
     assert_eq!(value("waves on the body (k)"), Some(2.0));
+    // Three segments carrying four waves: both outside the sliders' ranges (5 to 40, 0.5 to
+    // 3), and kept as the link gives them.
+    let query = "config=%7B%22physics%22%3A%7B%22robot%22%3A%7B%22joints%22%3A2%7D%2C%22gait%22%3A%7B%22waves%22%3A4.0%7D%7D%7D";
+    let all = controls(query);
+    let value = |name: &str| {
+        all.iter()
+            .find(|c| c.0 == Role::Slider && c.1 == name)
+            .and_then(|c| c.2)
+    };
+    assert_eq!(value("segments (19 cm long)"), Some(3.0), "{all:?}");
+    assert_eq!(value("waves on the body (k)"), Some(4.0));
 }
 
 #[test]
