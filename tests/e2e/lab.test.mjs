@@ -434,7 +434,9 @@ test('a second tab of a running set-up says so, watches, takes over, and the run
     // Taken over, the first tab stops, says so and watches; the second runs the rest.
     [x, y] = await buttonAt(second, 'take-over-at');
     await second.mouse.click(x, y);
-    await untilData(second, 'elsewhere', "v === ''", 10_000);
+    // As long as the first tab may take to hear of it (below): on a loaded machine (CI's
+    // e2e stage) 10 s was once not enough.
+    await untilData(second, 'elsewhere', "v === ''", 30_000);
     // The first tab, drawing about a frame a second beside the second, hears of it next frame.
     await untilData(first, 'elsewhere', "v === 'watching'", 30_000);
     assert.match(await canvasData(first, 'notice'), /took this run over/);
