@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# One array task: shard $SLURM_ARRAY_TASK_ID of $SLURM_ARRAY_TASK_COUNT of a `scatter ensemble`
-# or `scatter sweep` (KIND), written to $OUT/shard-<task>/. Submitted by `submit`, which sets
+# One array task: shard $SLURM_ARRAY_TASK_ID of $SLURM_ARRAY_TASK_COUNT of a `scatter ensemble`,
+# `scatter sweep` or `scatter bodies` (KIND), written to $OUT/shard-<task>/. Submitted by `submit`, which sets
 # SCATTER, KIND and OUT; the arguments are the subcommand's own (--trials, --seed, ...).
 # The defaults below are overridden by submit's options or by sbatch's own. Each shard runs
 # with --resume: a requeued or resubmitted task continues from its journal
