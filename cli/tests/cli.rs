@@ -49,6 +49,10 @@ fn bad_input_exits_2_with_one_line() {
         &["bodies", "--segment-counts", "2", "--trials", "3"],
         &["bodies", "--media", "sand", "--trials", "3"],
         &["bodies", "--resume", "--trials", "3"],
+        &[
+            "field", "--layout", "square", "--fields", "2", "--trials", "2",
+        ],
+        &["field", "--fields", "0", "--trials", "2"],
     ] {
         refusal(args);
     }
@@ -485,4 +489,62 @@ fn a_tracked_run_says_where_its_contacts_came_from() {
         assert!(out.join(plot).exists(), "{plot}");
     }
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `scatter field --fields M` runs M random fields per density, each from its own seed, and
+/// gives the spread over them; one field is the run without the option, to the byte.
+#[test]
+fn several_fields_per_density_each_have_their_own_seed() {
+    let dir = std::env::temp_dir().join(format!("scatter-fields-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let common = [
+        "field",
+        "--fractions",
+        "0.01",
+        "--trials",
+        "6",
+        "--single-trials",
+        "20",
+        "--depth",
+        "1",
+    ];
+    let run = |extra: &[&str], out: &str| {
+        let mut args: Vec<String> = common.iter().map(|s| s.to_string()).collect();
+        args.extend(extra.iter().map(|s| s.to_string()));
+        args.extend(["--out".into(), dir.join(out).to_string_lossy().into_owned()]);
+        let output = Command::new(env!("CARGO_BIN_EXE_scatter"))
+            .args(&args)
+            .output()
+            .expect("scatter runs");
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    run(&[], "plain");
+    run(&["--fields", "1"], "one");
+    run(&["--fields", "3"], "three");
+    let read = |out: &str, name: &str| std::fs::read(dir.join(out).join(name)).ok();
+    assert_eq!(read("plain", "field.json"), read("one", "field.json"));
+    assert!(read("one", "field_realisations.csv").is_none());
+    let csv = String::from_utf8(read("three", "field_realisations.csv").unwrap_or_default())
+        .unwrap_or_default();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    let seeds: Vec<&str> = rows[..3]
+        .iter()
+        .map(|r| r.split(',').nth(2).unwrap_or(""))
+        .collect();
+    assert_eq!(seeds, ["1", "4294967297", "8589934593"], "{csv}");
+    assert!(rows[3].contains(",all,"), "{csv}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&read("three", "field.json").unwrap_or_default()).expect("JSON");
+    let point = &json["points"][0];
+    assert_eq!(point["over_fields"]["fields"], 3);
+    assert_eq!(
+        point["statistics"]["trials"], 18,
+        "every field's trials together"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

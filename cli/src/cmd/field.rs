@@ -2,21 +2,22 @@
 //! dilute-limit prediction from a single-post ensemble of the same gait (see
 //! `sim::experiment::field_stats`).
 //!
-//! Writes `field.json` (schema `scatter.field/1`), `field.csv` (a row per density), the plots
+//! Writes `field.json` (schema `scatter.field/1`), `field.csv` (a row per density; with
+//! `--fields M`, `field_realisations.csv`, a row per field and the spread over fields), the plots
 //! `spread_vs_density.svg`, `trapped_vs_density.svg`, `speed_vs_density.svg` and
 //! `spread_vs_distance.svg`, and each density's map as `map_<area fraction>.png`. With
 //! `--config FILE` whose posts are a field (a lattice, rows or a random field), it runs that
 //! field alone, with the file's physics; otherwise the file's physics with the generated fields.
 
 use crate::figures::ensemble::rgb_png;
-use crate::figures::field::{compliance_csv, compliance_plots, csv, plots};
+use crate::figures::field::{compliance_csv, compliance_plots, csv, plots, realisations_csv};
 use crate::output::{OutputArgs, emit, write};
 use crate::physics_args::{PhysicsArgs, ServoAxis, check, setting_name};
-use crate::results::field::{Kind, Output, Point};
+use crate::results::field::{Kind, Output, OverFields, Point, Realisation};
 use crate::{progress, trials};
 use anyhow::{Result, ensure};
 use rayon::prelude::*;
-use sim::experiment::{FieldEnsemble, FieldSetup, PlacementBox, SinglePostScattering};
+use sim::experiment::{FieldEnsemble, FieldRecord, FieldSetup, PlacementBox, SinglePostScattering};
 use sim::world::{Density, Lattice, LatticeKind, Post, RandomField};
 use sim::{Config, Ensemble, PostLayout, Servos};
 use std::path::Path;
@@ -55,9 +56,14 @@ pub struct Args {
     /// Undulations without net progress that count as trapped.
     #[arg(long, default_value_t = 3)]
     trap_cycles: usize,
-    /// Trials per density.
+    /// Trials per density (per field, with --fields).
     #[arg(long, default_value_t = 100)]
     trials: u64,
+    /// Random fields per density, each laid out from its own seed and run with its own
+    /// trials: the spread per metre then has an interval over fields beside the one over
+    /// trials, in `field_realisations.csv` (random fields only).
+    #[arg(long, default_value_t = 1)]
+    fields: u64,
     /// Trials of the single-post ensemble behind the prediction.
     #[arg(long, default_value_t = 400)]
     single_trials: u64,
@@ -88,6 +94,17 @@ pub fn run(args: &Args) -> Result<()> {
         args.single_trials >= 2,
         "--single-trials must be at least 2, got {}",
         args.single_trials
+    );
+    ensure!(
+        (1..=100).contains(&args.fields),
+        "--fields must be 1 to 100, got {}",
+        args.fields
+    );
+    ensure!(
+        args.fields == 1 || matches!(args.layout, Kind::Random) && args.physics.config.is_none(),
+        "--fields {} needs generated random fields (--layout random, no --config field): a \
+         lattice has one layout",
+        args.fields
     );
     trials::limit_threads(args.threads)?;
     let base = args.physics.config(Config::default())?;
@@ -138,10 +155,13 @@ fn run_at(args: &Args, base: Config, servos: Option<Servos>, out: Option<&Path>)
     let mut points = Vec::new();
     let mut maps = Vec::new();
     for (k, &fraction) in fractions.iter().enumerate() {
-        let layout = given
-            .clone()
-            .unwrap_or_else(|| layout(args, fraction, radii, k as u64));
-        let (point, map) = run_density(args, &base, layout, given.is_none(), fraction, &single)?;
+        let layouts: Vec<PostLayout> = match &given {
+            Some(layout) => vec![layout.clone()],
+            None => (0..args.fields)
+                .map(|j| layout(args, fraction, radii, k as u64, j))
+                .collect(),
+        };
+        let (point, map) = run_density(args, &base, layouts, given.is_none(), fraction, &single)?;
         points.push(point);
         maps.push(map);
     }
@@ -194,16 +214,15 @@ fn radii(args: &Args, given: Option<&PostLayout>) -> Result<(f64, f64)> {
 /// box and the posts.
 type DensityMap = (f64, FieldEnsemble, PlacementBox, Vec<Post>);
 
-/// The field trials at one density (`layout`; `generated` when the options made it, so that
-/// an error names `--fractions`): the point's results and its map.
-fn run_density(
+/// One field's set-up and its trials, numbered from `first`.
+fn run_field(
     args: &Args,
     base: &Config,
-    layout: PostLayout,
+    layout: &PostLayout,
     generated: bool,
     fraction: f64,
-    single: &SinglePostScattering,
-) -> Result<(Point, DensityMap)> {
+    first: u64,
+) -> Result<(FieldSetup, Vec<FieldRecord>)> {
     let mut config = base.clone();
     config.physics.posts = layout.clone();
     check(&config).map_err(|e| {
@@ -214,9 +233,8 @@ fn run_density(
         }
     })?;
     let setup = FieldSetup::new(config.physics, config.time_cap, args.trap_cycles)?;
-    let grid = setup.map_grid();
     let bar = progress::trials(args.trials, &format!("area fraction {fraction}"));
-    let records: Vec<_> = (0..args.trials)
+    let records: Vec<_> = (first..first + args.trials)
         .into_par_iter()
         .map(|i| {
             let record = setup.run(i, setup.place(args.seed, i));
@@ -225,31 +243,88 @@ fn run_density(
         })
         .collect();
     bar.finish_and_clear();
-    let mut ensemble = FieldEnsemble::new(grid);
-    for record in records {
-        ensemble.add(record);
+    Ok((setup, records))
+}
+
+/// Where the spread is fitted from: where the heads enter the field, m from their start.
+fn entry_of(setup: &FieldSetup) -> f64 {
+    (setup.min.y - setup.start_box.min.y - setup.start_box.size.y / 2.0).max(0.0)
+}
+
+/// The field trials at one density, over one field or several (`layouts`; `generated` when
+/// the options made them, so that an error names `--fractions`): the point's results (over
+/// every field's trials together, and with several fields each field's and their spread
+/// over fields) and the first field's map.
+fn run_density(
+    args: &Args,
+    base: &Config,
+    layouts: Vec<PostLayout>,
+    generated: bool,
+    fraction: f64,
+    single: &SinglePostScattering,
+) -> Result<(Point, DensityMap)> {
+    let mut runs = Vec::new();
+    for (j, layout) in (0u64..).zip(&layouts) {
+        runs.push(run_field(
+            args,
+            base,
+            layout,
+            generated,
+            fraction,
+            j * args.trials,
+        )?);
     }
-    // The spread is fitted from where the heads enter the field.
-    let entry = (setup.min.y - setup.start_box.min.y - setup.start_box.size.y / 2.0).max(0.0);
-    let statistics = ensemble.statistics(args.seed, entry);
+    let (first, _) = &runs[0];
+    let (grid, entry) = (first.map_grid(), entry_of(first));
+    let mut all = FieldEnsemble::new(grid);
+    let mut map = FieldEnsemble::new(grid);
+    let mut fields = Vec::new();
+    for (j, ((setup, records), layout)) in runs.iter().zip(&layouts).enumerate() {
+        let mut own = FieldEnsemble::new(setup.map_grid());
+        for record in records {
+            all.add(record.clone());
+            if j == 0 {
+                map.add(record.clone());
+            }
+            if layouts.len() > 1 {
+                own.add(record.clone());
+            }
+        }
+        if layouts.len() > 1 {
+            fields.push(Realisation::of(
+                layout,
+                setup,
+                own.statistics(args.seed, entry_of(setup)),
+                single,
+            ));
+        }
+    }
+    let statistics = all.statistics(args.seed, entry);
+    let layout = layouts[0].clone();
     let posts = layout.posts();
     let point = Point {
-        area_fraction: setup.area_fraction,
-        density_per_m2: setup.density,
+        area_fraction: first.area_fraction,
+        density_per_m2: first.density,
         posts: posts.len(),
-        prediction: single.spread_rate(setup.density),
+        prediction: single.spread_rate(first.density),
         layout,
         statistics,
+        over_fields: OverFields::of(&fields),
+        fields,
     };
-    Ok((
-        point,
-        (setup.area_fraction, ensemble, setup.start_box, posts),
-    ))
+    Ok((point, (first.area_fraction, map, first.start_box, posts)))
 }
 
 /// `field.csv`, the plots against density and each density's map into `dir`.
 fn write_files(dir: &Path, output: &Output, maps: &[DensityMap]) -> Result<()> {
     write(dir, "field.csv", csv(&output.points))?;
+    if output.points.iter().any(|p| !p.fields.is_empty()) {
+        write(
+            dir,
+            "field_realisations.csv",
+            realisations_csv(&output.points),
+        )?;
+    }
     for (name, svg) in plots(&output.points) {
         write(dir, name, svg)?;
     }
@@ -276,8 +351,15 @@ fn single_post(args: &Args, base: &Config, radius: f64) -> Result<SinglePostScat
 }
 
 /// The field at `fraction`, its posts' radii from `radius` to `radius_max` (m; a lattice's
-/// are all `radius`).
-fn layout(args: &Args, fraction: f64, (radius, radius_max): (f64, f64), k: u64) -> PostLayout {
+/// are all `radius`): density `k`'s field `j` (a random field's seed is the run's plus `k`,
+/// plus `j` times 2^32).
+fn layout(
+    args: &Args,
+    fraction: f64,
+    (radius, radius_max): (f64, f64),
+    k: u64,
+    j: u64,
+) -> PostLayout {
     let lattice = |symmetry| {
         PostLayout::Lattice(Lattice::with_fraction(
             symmetry,
@@ -298,7 +380,7 @@ fn layout(args: &Args, fraction: f64, (radius, radius_max): (f64, f64), k: u64) 
             min_gap: args.min_gap / 100.0,
             width: args.width,
             depth: args.depth,
-            seed: args.seed.wrapping_add(k),
+            seed: args.seed.wrapping_add(k).wrapping_add(j << 32),
         }),
     }
 }

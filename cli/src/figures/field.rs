@@ -117,6 +117,45 @@ fn cells(e: &Option<Estimate>) -> String {
     }
 }
 
+/// `field_realisations.csv`, with several fields per density: a row per field (its seed,
+/// size, outcomes, spread per metre against its prediction), then a row per density over its
+/// fields (`field` = `all`: the mean with its 95 % t interval over fields).
+pub fn realisations_csv(points: &[Point]) -> String {
+    let mut out = String::from(
+        "point_area_fraction,field,field_seed,posts,area_fraction,trials,crossed,trapped,\
+         spread_rate,spread_rate_low,spread_rate_high,prediction,prediction_low,prediction_high,ratio,ratio_low,ratio_high\n",
+    );
+    for p in points {
+        for (j, f) in p.fields.iter().enumerate() {
+            let s = &f.statistics;
+            let ratio = f.ratio().map_or(String::new(), |r| r.to_string());
+            let _ = writeln!(
+                out,
+                "{},{j},{},{},{},{},{},{},{},{},{ratio},,",
+                p.area_fraction,
+                f.field_seed,
+                f.posts,
+                f.area_fraction,
+                s.trials,
+                s.outcomes.crossed,
+                s.outcomes.trapped,
+                cells(&s.spread_rate),
+                cells(&Some(f.prediction)),
+            );
+        }
+        if let Some(o) = &p.over_fields {
+            let _ = writeln!(
+                out,
+                "{},all,,,,,,,{},,,,{}",
+                p.area_fraction,
+                cells(&Some(o.spread_rate)),
+                cells(&Some(o.ratio)),
+            );
+        }
+    }
+    out
+}
+
 /// `field.csv`: a row per density, its outcomes and every estimate with its interval.
 pub fn csv(points: &[Point]) -> String {
     let mut out = String::from(
