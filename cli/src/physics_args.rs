@@ -167,11 +167,10 @@ impl ShapeArgs {
     /// `robot` with the sizes given; the joints' discs keep their size against the width.
     fn apply(&self, robot: &mut sim::Robot) {
         if let Some(cm) = self.body_width {
-            robot.joint_radius *= cm / 100.0 / robot.width;
+            robot.set_width(cm / 100.0);
         }
         for (given, field) in [
             (self.segment_length, &mut robot.segment_length),
-            (self.body_width, &mut robot.width),
             (self.head_length, &mut robot.head_length),
             (self.nose_radius, &mut robot.nose_radius),
             (self.tail_length, &mut robot.tail_length),

@@ -104,9 +104,7 @@ fn sizes_ui(ui: &mut egui::Ui, robot: &mut Robot) {
         "The body's width: 3.2 cm in the paper's simulation, 3.7 cm on the real robot. The \
          discs at the joints keep their size against it.",
     ) {
-        let scale = value / cm(robot.width);
-        robot.width = value / 100.0;
-        robot.joint_radius *= scale;
+        robot.set_width(value / 100.0);
     }
     let mut value = cm(robot.head_length);
     if slider(

@@ -119,15 +119,6 @@ fn media(args: &Args) -> Vec<Ground> {
     media
 }
 
-/// The base body.
-fn base_of(config: &Config) -> BodySpec {
-    BodySpec {
-        segments: config.physics.robot.segment_count(),
-        waves: config.physics.gait.waves,
-        amplitude: config.physics.gait.amplitude,
-    }
-}
-
 /// The study's bodies: the base, then each axis's, each body once, in the order given.
 fn bodies(args: &Args, base: BodySpec) -> Vec<BodySpec> {
     let amplitudes = if args.amplitudes.is_empty() {
@@ -170,7 +161,7 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
     let gap = args.physics.gap / 100.0;
     let mut points = Vec::new();
     for medium in media(args) {
-        for body in bodies(args, base_of(base)) {
+        for body in bodies(args, BodySpec::of(&base.physics)) {
             for gap in [None, Some(gap)] {
                 let mut config = base.clone();
                 let physics = &mut config.physics;
@@ -230,7 +221,7 @@ pub fn run(args: &Args) -> Result<()> {
         physics: base.physics.clone(),
         time_cap: base.time_cap,
         media: media(args).iter().map(|m| m.name().to_string()).collect(),
-        bodies: bodies(args, base_of(&base)),
+        bodies: bodies(args, BodySpec::of(&base.physics)),
         gap: args.physics.gap / 100.0,
     };
     finish(
@@ -253,7 +244,7 @@ fn journals(
     let study = serde_json::json!({
         "study": "bodies",
         "media": media(args).iter().map(|m| m.name()).collect::<Vec<_>>(),
-        "bodies": bodies(args, base_of(base)),
+        "bodies": bodies(args, BodySpec::of(&base.physics)),
         "gap_cm": args.physics.gap,
         "shard": shard,
     });

@@ -274,34 +274,37 @@ fn run_density(
             j * args.trials,
         )?);
     }
-    let (first, _) = &runs[0];
-    let (grid, entry) = (first.map_grid(), entry_of(first));
+    let several = layouts.len() > 1;
+    let (grid, entry) = (runs[0].0.map_grid(), entry_of(&runs[0].0));
     let mut all = FieldEnsemble::new(grid);
-    let mut map = FieldEnsemble::new(grid);
-    let mut fields = Vec::new();
-    for (j, ((setup, records), layout)) in runs.iter().zip(&layouts).enumerate() {
-        let mut own = FieldEnsemble::new(setup.map_grid());
-        for record in records {
-            all.add(record.clone());
-            if j == 0 {
-                map.add(record.clone());
-            }
-            if layouts.len() > 1 {
-                own.add(record.clone());
+    // With several fields, each field's own ensemble beside the pooled one (the first's is
+    // the map); with one, the pooled ensemble is the field's.
+    let mut own = Vec::new();
+    for ((setup, records), layout) in runs.iter_mut().zip(&layouts) {
+        let mut ensemble = FieldEnsemble::new(setup.map_grid());
+        for record in records.drain(..) {
+            if several {
+                all.add(record.clone());
+                ensemble.add(record);
+            } else {
+                all.add(record);
             }
         }
-        if layouts.len() > 1 {
-            fields.push(Realisation::of(
-                layout,
-                setup,
-                own.statistics(args.seed, entry_of(setup)),
-                single,
-            ));
+        if several {
+            let statistics = ensemble.statistics(args.seed, entry_of(setup));
+            own.push((Realisation::of(layout, setup, statistics, single), ensemble));
         }
     }
     let statistics = all.statistics(args.seed, entry);
+    let first = &runs[0].0;
     let layout = layouts[0].clone();
     let posts = layout.posts();
+    let (fields, mut ensembles): (Vec<Realisation>, Vec<FieldEnsemble>) = own.into_iter().unzip();
+    let map = if several {
+        ensembles.swap_remove(0)
+    } else {
+        all
+    };
     let point = Point {
         area_fraction: first.area_fraction,
         density_per_m2: first.density,

@@ -153,10 +153,7 @@ impl Point {
             tau_max_70: stats.tau_max_70,
             phi_85: stats.phi_85,
             servos: self.servos,
-            classes: (stats.used > 0).then(|| {
-                let used = stats.used as f64;
-                [stats.none, stats.head, stats.body_only].map(|c| c.trials as f64 / used)
-            }),
+            classes: stats.class_fractions(),
         })
     }
 }

@@ -3,7 +3,9 @@
 
 use crate::figures::plot::{ErrorPoint, Layer, Plot};
 use crate::output::write;
-use crate::results::bodies::{BodyPoint, BodySpec, Correlation, Results, is_amplitude_variant};
+use crate::results::bodies::{
+    BodyPoint, BodySpec, Correlation, Results, ground_order, is_amplitude_variant,
+};
 use crate::results::sweep::{COLOURS, degrees};
 use anyhow::Result;
 use std::path::Path;
@@ -99,10 +101,7 @@ fn csv(results: &Results) -> String {
 
 /// A series' colour: one per ground and post set-up, in a fixed order.
 fn colour(medium: &str, row: bool) -> &'static str {
-    let ground = ["wheels", "granular", "viscous"]
-        .iter()
-        .position(|m| *m == medium)
-        .unwrap_or(0);
+    let ground = ground_order(medium).unwrap_or(0);
     COLOURS[(2 * ground + usize::from(row)) % COLOURS.len()]
 }
 

@@ -19,6 +19,15 @@ pub struct BodySpec {
 }
 
 impl BodySpec {
+    /// The body `physics` has.
+    pub fn of(physics: &PhysicsConfig) -> Self {
+        Self {
+            segments: physics.robot.segment_count(),
+            waves: physics.gait.waves,
+            amplitude: physics.gait.amplitude,
+        }
+    }
+
     /// Joints, one fewer than segments.
     pub fn joints(&self) -> usize {
         self.segments.saturating_sub(1)
@@ -160,10 +169,7 @@ impl BodyPoint {
             theta_70: stats.theta_70,
             theta_70_head: stats.theta_70_head,
             tau_max_70: stats.tau_max_70,
-            classes: (stats.used > 0).then(|| {
-                let used = stats.used as f64;
-                [stats.none, stats.head, stats.body_only].map(|c| c.trials as f64 / used)
-            }),
+            classes: stats.class_fractions(),
             predictors: Predictors {
                 tau_max: Correlation::of(stats.correlation_tau_max, touching),
                 tau_body: Correlation::of(stats.correlation_tau_body, touching),
@@ -257,11 +263,7 @@ pub struct Design {
 impl Design {
     /// The base body.
     pub fn base(&self) -> BodySpec {
-        BodySpec {
-            segments: self.physics.robot.segment_count(),
-            waves: self.physics.gait.waves,
-            amplitude: self.physics.gait.amplitude,
-        }
+        BodySpec::of(&self.physics)
     }
 
     /// How many points the whole study has: every body on every ground, at a single post
@@ -359,15 +361,18 @@ pub fn is_amplitude_variant(body: &BodySpec, base: &BodySpec) -> bool {
 /// The order of points however they were run or merged: ground (in the order wheels,
 /// granular, viscous), segments, waves, amplitude, then the single post before the row.
 fn key(p: &BodyPoint) -> (usize, usize, f64, f64, f64) {
-    let ground = ["wheels", "granular", "viscous"]
-        .iter()
-        .position(|m| *m == p.medium)
-        .unwrap_or(usize::MAX);
     (
-        ground,
+        ground_order(&p.medium).unwrap_or(usize::MAX),
         p.body.segments,
         p.body.waves,
         p.body.amplitude,
         p.gap.unwrap_or(-1.0),
     )
+}
+
+/// Where a ground comes in the study's order: wheels, granular, viscous.
+pub fn ground_order(medium: &str) -> Option<usize> {
+    ["wheels", "granular", "viscous"]
+        .iter()
+        .position(|m| *m == medium)
 }

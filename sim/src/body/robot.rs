@@ -195,6 +195,13 @@ impl Robot {
         robot
     }
 
+    /// Sets the body's width, scaling the discs at the joints with it so that they keep their
+    /// size against it.
+    pub fn set_width(&mut self, width: f64) {
+        self.joint_radius *= width / self.width;
+        self.width = width;
+    }
+
     /// Number of segments, `N + 1`.
     pub fn segment_count(&self) -> usize {
         self.joints + 1

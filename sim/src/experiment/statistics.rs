@@ -122,6 +122,14 @@ impl Ensemble {
 }
 
 impl Statistics {
+    /// The fractions of counted trials with no contact, a head contact and a body-only
+    /// contact; `None` if no trial counted.
+    pub fn class_fractions(&self) -> Option<[f64; 3]> {
+        let used = self.used as f64;
+        (self.used > 0)
+            .then(|| [self.none, self.head, self.body_only].map(|c| c.trials as f64 / used))
+    }
+
     /// The statistics of `ensemble`, with bootstrap intervals from `seed`; `omega` is the
     /// gait's angular frequency, rad/s (for `omega tau`).
     pub fn of(ensemble: &Ensemble, omega: f64, seed: u64) -> Self {
