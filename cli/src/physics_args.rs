@@ -103,6 +103,8 @@ pub struct PhysicsArgs {
     pub segments: Option<usize>,
     #[command(flatten)]
     pub shape: ShapeArgs,
+    #[command(flatten)]
+    pub give: GiveArgs,
     /// The ground.
     #[arg(long, value_enum, default_value = "wheels")]
     pub medium: Ground,
@@ -183,12 +185,56 @@ impl ShapeArgs {
     }
 }
 
+/// Posts that yield: each with a mass, sliding on the floor and held by a tether (default:
+/// fixed posts).
+#[derive(Args)]
+pub struct GiveArgs {
+    /// Each post's mass, kg: the posts then yield (slide, or stretch their tether).
+    #[arg(long, allow_negative_numbers = true)]
+    pub post_mass: Option<f64>,
+    /// Coulomb friction between a post that yields and the floor [default: 0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub floor_friction: Option<f64>,
+    /// The spring holding a post that yields to where it stood, N/m [default: 0, none].
+    #[arg(long, allow_negative_numbers = true)]
+    pub tether_stiffness: Option<f64>,
+    /// The tether's damper, N s/m [default: 0, none].
+    #[arg(long, allow_negative_numbers = true)]
+    pub tether_damping: Option<f64>,
+}
+
+impl GiveArgs {
+    /// How the posts yield: none without `--post-mass`, which the others need.
+    fn give(&self) -> Result<Option<sim::Give>> {
+        let Some(mass) = self.post_mass else {
+            for (given, option) in [
+                (self.floor_friction, "--floor-friction"),
+                (self.tether_stiffness, "--tether-stiffness"),
+                (self.tether_damping, "--tether-damping"),
+            ] {
+                if given.is_some() {
+                    anyhow::bail!("{option} needs --post-mass: fixed posts do not move");
+                }
+            }
+            return Ok(None);
+        };
+        Ok(Some(sim::Give {
+            mass,
+            floor_friction: self.floor_friction.unwrap_or(0.0),
+            stiffness: self.tether_stiffness.unwrap_or(0.0),
+            damping: self.tether_damping.unwrap_or(0.0),
+        }))
+    }
+}
+
 /// Which option sets the field a [`Config::validate`] message starts with, and its value as
 /// given.
 fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> {
     let cm = |given: Option<f64>| given.map_or(String::new(), |v| format!("{v} cm"));
     let shape = &args.shape;
-    let fields: [(&str, &str, String); 21] = [
+    let given = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    let give = &args.give;
+    let fields: [(&str, &str, String); 26] = [
         (
             "robot.segment_length",
             "--segment-length",
@@ -253,6 +299,29 @@ fn option_of(args: &PhysicsArgs, run: &Config, message: &str) -> Option<String> 
             args.torque_limit.map_or(String::new(), |l| l.to_string()),
         ),
         ("post ", "--radius", format!("{} cm", args.radius)),
+        ("give.mass", "--post-mass", given(give.post_mass)),
+        (
+            "give.floor_friction",
+            "--floor-friction",
+            given(give.floor_friction),
+        ),
+        (
+            "give.stiffness",
+            "--tether-stiffness",
+            given(give.tether_stiffness),
+        ),
+        (
+            "give.damping",
+            "--tether-damping",
+            given(give.tether_damping),
+        ),
+        (
+            "posts that yield",
+            "--engine",
+            args.engine
+                .to_possible_value()
+                .map_or(String::new(), |v| v.get_name().to_string()),
+        ),
         ("time_cap", "--time-cap", format!("{}", run.time_cap)),
         ("trials", "--trials", format!("{}", run.trials)),
     ];
@@ -303,6 +372,7 @@ impl PhysicsArgs {
             },
             medium: self.medium.medium(),
             post_friction: self.post_friction,
+            give: self.give.give()?,
             ..Default::default()
         };
         config = config.with_body(self.body);

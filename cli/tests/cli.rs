@@ -118,6 +118,34 @@ fn refusal(args: &[&str]) -> String {
 }
 
 #[test]
+fn posts_that_yield_are_refused_by_the_option_at_fault() {
+    let line = refusal(&["trial", "--tether-stiffness", "50"]);
+    assert!(
+        line.contains("--tether-stiffness needs --post-mass"),
+        "{line}"
+    );
+    let line = refusal(&["trial", "--post-mass", "0"]);
+    assert!(
+        line.contains("--post-mass 0") && line.contains("give.mass"),
+        "{line}"
+    );
+    let line = refusal(&["trial", "--post-mass", "0.2", "--floor-friction", "-1"]);
+    assert!(line.contains("--floor-friction -1"), "{line}");
+    let line = refusal(&["trial", "--post-mass", "0.2", "--engine", "rapier"]);
+    assert!(
+        line.contains("--engine rapier") && line.contains("ideal engine"),
+        "{line}"
+    );
+    // And a post that yields runs.
+    let out = scatter(&["trial", "--post-mass", "0.2", "--tether-stiffness", "50"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
 fn negative_numbers_are_values() {
     // Read as a gap, then refused by its range, not by the parser.
     let line = refusal(&["trial", "--gap", "-1", "--posts", "row"]);

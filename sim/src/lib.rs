@@ -45,7 +45,7 @@ pub use physics::{
     Contact, Engine, Integrator, PhysicsConfig, Servos, SimError, Simulation, StartPose,
 };
 pub use stats::{Estimate, Histogram};
-pub use world::{Medium, POST_RADIUS, Post, PostLayout};
+pub use world::{Give, Medium, POST_RADIUS, Post, PostLayout};
 
 /// Re-exported so that callers use the same vector types as this crate.
 pub use glam;

@@ -37,7 +37,22 @@ pub fn compliant_physics() -> PhysicsConfig {
     config
 }
 
-/// [`fingerprint`] of `config`'s scene; each step also folds in the servos' torques.
+/// The default physics with its post yielding every way at once: 0.2 kg, sliding against
+/// floor friction 0.3, on a 20 N/m tether with a damper of 0.5 N s/m.
+pub fn yielding_physics() -> PhysicsConfig {
+    PhysicsConfig {
+        give: Some(sim::Give {
+            mass: 0.2,
+            floor_friction: 0.3,
+            stiffness: 20.0,
+            damping: 0.5,
+        }),
+        ..PhysicsConfig::default()
+    }
+}
+
+/// [`fingerprint`] of `config`'s scene; each step also folds in the servos' torques and,
+/// when posts yield, where they are.
 pub fn fingerprint_of(config: PhysicsConfig, steps: usize) -> (u64, usize) {
     let Ok(mut sim) = Simulation::new(config, collision_start()) else {
         return (0, 0);
@@ -63,6 +78,12 @@ pub fn fingerprint_of(config: PhysicsConfig, steps: usize) -> (u64, usize) {
         }
         for &tau in sim.servo_torques() {
             fold(tau);
+        }
+        if sim.post_velocities().is_some() {
+            for post in sim.posts() {
+                fold(post.centre.x);
+                fold(post.centre.y);
+            }
         }
     }
     (hash, contact_steps)

@@ -63,3 +63,23 @@ fn wasm_matches_the_native_compliant_goldens() {
         "wasm compliant records fingerprint is {records:#x}"
     );
 }
+
+/// Must equal `obstacles.rs`'s `YIELDING_GOLDEN` and `YIELDING_RECORDS_GOLDEN`: a post that
+/// slides and is tethered moves the same bits in wasm32, and so measures the same.
+const YIELDING_GOLDEN: u64 = 0x1c7c_06f7_e8d2_9aa8;
+const YIELDING_RECORDS_GOLDEN: u64 = 0x701c_b52f_7052_2f79;
+
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_yielding_goldens() {
+    let (hash, contacts) = integration::fingerprint_of(integration::yielding_physics(), 1200);
+    assert!(contacts > 0);
+    assert_eq!(
+        hash, YIELDING_GOLDEN,
+        "wasm yielding fingerprint is {hash:#x}"
+    );
+    let records = integration::ensemble_fingerprint_of(integration::yielding_physics(), 4);
+    assert_eq!(
+        records, YIELDING_RECORDS_GOLDEN,
+        "wasm yielding records fingerprint is {records:#x}"
+    );
+}

@@ -48,6 +48,12 @@ pub struct Statistics {
     /// tau_max,70 panel uses); [`Self::theta_70`] is over every counted trial.
     #[serde(default)]
     pub theta_70_head: Option<Estimate>,
+    /// The tail of |theta| over every counted trial: its 90th percentile.
+    #[serde(default)]
+    pub theta_90: Option<Estimate>,
+    /// ... and its 95th.
+    #[serde(default)]
+    pub theta_95: Option<Estimate>,
     /// theta of every counted trial, 2-degree bins over ±60 degrees.
     pub theta_all: Histogram,
     /// theta of head trials that hit a post's left side.
@@ -192,6 +198,8 @@ impl Statistics {
             phi_85: bootstrap_quantile(&phis, 0.85, &mut stream),
             // Drawn last from the stream, so that the estimates above keep their values.
             theta_70_head: bootstrap_quantile(&head_abs, 0.70, &mut stream),
+            theta_90: bootstrap_quantile(&abs, 0.90, &mut stream),
+            theta_95: bootstrap_quantile(&abs, 0.95, &mut stream),
             theta_all: theta_hist(&|_| true),
             theta_head_left: theta_hist(&|t| t.interaction == Interaction::Head && t.side < 0),
             theta_head_right: theta_hist(&|t| t.interaction == Interaction::Head && t.side > 0),

@@ -343,7 +343,8 @@ impl TrialRun {
         }
         self.looked = Some(n as u64);
         let posts = sim.posts();
-        if !free.body_clear(sim, posts) {
+        // Posts that yield must be back at rest: the free run knows nothing of their motion.
+        if !sim.posts_at_rest() || !free.body_clear(sim, posts) {
             return None;
         }
         let first = free.period_steps + n % free.period_steps;

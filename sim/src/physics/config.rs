@@ -4,7 +4,7 @@
 
 use crate::body::{Body, Gait, Robot};
 use crate::world::fields::MAX_RANDOM_FRACTION;
-use crate::world::{Density, Medium, PostLayout};
+use crate::world::{Density, Give, Medium, PostLayout};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -170,6 +170,10 @@ pub struct PhysicsConfig {
     pub posts: PostLayout,
     /// Coulomb friction coefficient between the robot and the posts (0: frictionless).
     pub post_friction: f64,
+    /// How the posts yield to a push; none when they are fixed, as in the paper (and then
+    /// not written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub give: Option<Give>,
     /// The compliant engine's servos; written only when they are not the defaults.
     #[serde(skip_serializing_if = "Servos::is_default")]
     pub servos: Servos,
@@ -185,6 +189,7 @@ impl Default for PhysicsConfig {
             medium: Medium::default(),
             posts: PostLayout::default(),
             post_friction: 0.0,
+            give: None,
             servos: Servos::default(),
             integrator: Integrator::default(),
         }
@@ -332,9 +337,18 @@ impl PhysicsConfig {
         Ok(())
     }
 
-    /// The post friction, the compliant servos and the ground medium.
+    /// The post friction, how posts yield, the compliant servos and the ground medium.
     fn validate_contacts_and_ground(&self) -> Result<(), SimError> {
         within("post_friction", self.post_friction, 0.0, 2.0, "")?;
+        if let Some(give) = &self.give {
+            within("give.mass", give.mass, 1e-3, 1e6, " kg")?;
+            within("give.floor_friction", give.floor_friction, 0.0, 2.0, "")?;
+            within("give.stiffness", give.stiffness, 0.0, 1e9, " N/m")?;
+            within("give.damping", give.damping, 0.0, 1e6, " N s/m")?;
+            if self.integrator.engine != Engine::Ideal {
+                return bad("posts that yield run in the ideal engine only".into());
+            }
+        }
         let servos = &self.servos;
         within("servos.stiffness", servos.stiffness, 0.001, 1e6, " N m/rad")?;
         within("servos.damping", servos.damping, 0.0, 100.0, " N m s/rad")?;

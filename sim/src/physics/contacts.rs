@@ -16,6 +16,10 @@ pub(crate) const MARGIN: f64 = 0.002;
 /// Above this many posts, contacts are searched through a [`PostGrid`].
 const GRID_ABOVE: usize = 16;
 
+/// How far (m) a post may move from where the grid put it before the grid is built again:
+/// the grid's searches reach this much farther.
+const GRID_SLACK: f64 = 0.05;
+
 /// One post contact found at the start of a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Touch {
@@ -40,22 +44,39 @@ pub(crate) struct ContactSearch {
     pub(crate) grid: Option<PostGrid>,
     /// Per segment: the radius about its centre that holds all its parts, m.
     bounds: Vec<f64>,
+    /// With a grid and posts that move, where the grid has each post and its cells' size.
+    binned: Option<(Vec<DVec2>, f64)>,
 }
 
 impl ContactSearch {
-    /// The search for a body of `shapes` among `posts`.
-    pub(crate) fn new(shapes: &[Segment], posts: Vec<Post>) -> Self {
+    /// The search for a body of `shapes` among `posts`, which may move if `movable`
+    /// ([`Self::move_post`]).
+    pub(crate) fn new(shapes: &[Segment], posts: Vec<Post>, movable: bool) -> Self {
         let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
         let bounds: Vec<f64> = shapes.iter().map(Segment::reach).collect();
-        let grid = (posts.len() > GRID_ABOVE).then(|| {
-            let largest = bounds.iter().copied().fold(0.0, f64::max);
-            PostGrid::new(&posts, 2.0 * largest)
-        });
+        let largest = bounds.iter().copied().fold(0.0, f64::max);
+        let grid = (posts.len() > GRID_ABOVE).then(|| PostGrid::new(&posts, 2.0 * largest));
+        let binned = (grid.is_some() && movable)
+            .then(|| (posts.iter().map(|p| p.centre).collect(), 2.0 * largest));
         Self {
             posts,
             reach,
             grid,
             bounds,
+            binned,
+        }
+    }
+
+    /// Moves post `p`'s centre to `centre`, building the grid again once a post has moved
+    /// more than [`GRID_SLACK`] from where the grid has it.
+    pub(crate) fn move_post(&mut self, p: usize, centre: DVec2) {
+        self.posts[p].centre = centre;
+        if let Some((binned, cell)) = &mut self.binned
+            && distance(binned[p], centre) > GRID_SLACK
+        {
+            self.grid = Some(PostGrid::new(&self.posts, *cell));
+            binned.clear();
+            binned.extend(self.posts.iter().map(|p| p.centre));
         }
     }
 
@@ -88,9 +109,19 @@ impl ContactSearch {
         // (post, then segment), so that the contact rows, and so the solve, are the same.
         pairs.clear();
         for (s, bound) in self.bounds.iter().enumerate() {
-            grid.near(k.centres[s], bound + grid.max_radius + MARGIN, |p| {
-                pairs.push((p as u32, s as u32));
-            });
+            // Posts that move may be up to the slack from where the grid has them.
+            let slack = if self.binned.is_some() {
+                GRID_SLACK
+            } else {
+                0.0
+            };
+            grid.near(
+                k.centres[s],
+                bound + grid.max_radius + MARGIN + slack,
+                |p| {
+                    pairs.push((p as u32, s as u32));
+                },
+            );
         }
         pairs.sort_unstable();
         for &(p, s) in pairs.iter() {

@@ -22,10 +22,10 @@
 use super::config::PhysicsConfig;
 use super::contacts::{ContactSearch, Touch};
 use super::ideal_state::IdealState;
-use super::pgs::{RowLaw, project};
 use super::shape::{Kinematics, dir, perp, rotate, wheel_velocity};
 use super::solver::{Contact, Solver};
 use super::sym3::{Sym3, outer};
+use super::yielding::Yielding;
 use crate::body::{Segment, Wave};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
@@ -68,6 +68,8 @@ pub(crate) struct IdealBody {
     scratch: Scratch,
     /// Finds the post contacts.
     search: ContactSearch,
+    /// The posts' motion, when they yield.
+    yielding: Option<Yielding>,
 }
 
 /// The working buffers of one step.
@@ -107,12 +109,14 @@ impl IdealBody {
             friction: config.post_friction,
         };
         let wave = config.gait.wave(config.robot.joints);
-        let search = ContactSearch::new(&shapes, posts);
+        let yielding = config.give.map(|give| Yielding::new(give, &posts));
+        let search = ContactSearch::new(&shapes, posts, yielding.is_some());
         let mut body = Self {
             shapes,
             wave,
             ground,
             search,
+            yielding,
             law,
             angle,
             centres: Vec::new(),
@@ -223,13 +227,18 @@ impl IdealBody {
                 k,
             );
             self.search.touches(&self.shapes, k, touches, pairs);
+            if let Some(y) = &mut self.yielding {
+                y.begin(touches.iter().map(|t| t.post), dt);
+            }
             damping.clear();
             damping.extend_from_slice(base);
             let mut solution = self.solve(k, damping, touches, dt);
             // Where the law's cap binds, the damping becomes cap / |v| on that axis, and
-            // again.
+            // again; the same for the floor under posts that move.
             for _ in 0..3 {
-                if !cap_damping(&self.shapes, k, damping, &solution) {
+                let ground = cap_damping(&self.shapes, k, damping, &solution);
+                let floor = (self.yielding.as_mut()).is_some_and(|y| y.cap(&solution.posts, dt));
+                if !(ground || floor) {
                     break;
                 }
                 solution = self.solve(k, damping, touches, dt);
@@ -243,6 +252,10 @@ impl IdealBody {
         };
         // The pose the solve assumed.
         self.move_to(k, &solution, (guess_v, guess_w), dt);
+        if let Some(y) = &mut self.yielding {
+            let search = &mut self.search;
+            y.finish(&solution.posts, dt, |p, centre| search.move_post(p, centre));
+        }
         self.time = t1;
         self.record_forces(&solution, touches, dt);
         self.scratch = scratch;
@@ -292,7 +305,8 @@ impl IdealBody {
         );
     }
 
-    /// The new head velocity for the given ground damping and contacts.
+    /// The new head velocity (and posts' velocities) for the given ground damping and
+    /// contacts.
     fn solve(
         &self,
         k: &Kinematics,
@@ -302,37 +316,11 @@ impl IdealBody {
     ) -> Solution {
         let (a, b) = self.momentum_system(k, damping, dt);
         let free = a.solve(b);
-        let mut impulses = vec![DVec2::ZERO; touches.len()];
         if touches.is_empty() {
-            return Solution {
-                qdot: free,
-                impulses,
-            };
+            return rows::without_contacts(free, 0, self.yielding.as_ref());
         }
-        let rows = self.contact_rows(k, touches, dt);
-        // Delassus operator W = G A^-1 G^T, and the free velocities.
-        let inv_g: Vec<DVec3> = rows.iter().map(|r| a.solve(r.g)).collect();
-        let m = rows.len();
-        let mut w = vec![0.0; m * m];
-        for i in 0..m {
-            for j in 0..m {
-                w[i * m + j] = rows[i].g.dot(inv_g[j]);
-            }
-        }
-        let free_v: Vec<f64> = rows.iter().map(|r| r.g.dot(free) + r.e).collect();
-        let mut lambda = Vec::new();
-        project(&w, &free_v, |i| rows[i].law, &mut lambda);
-        let mut qdot = free;
-        for (i, row) in rows.iter().enumerate() {
-            qdot += inv_g[i] * lambda[i];
-            let slot = &mut impulses[row.touch];
-            if row.tangent {
-                slot.y = lambda[i];
-            } else {
-                slot.x = lambda[i];
-            }
-        }
-        Solution { qdot, impulses }
+        let rows = rows::contact_rows(&self.law, k, touches, dt);
+        rows::solve(&a, free, &rows, touches, self.yielding.as_ref())
     }
 
     /// The head's momentum balance over the step, `A qdot = b`, without contacts: the ground's
@@ -391,50 +379,6 @@ impl IdealBody {
         let b = DVec3::new(b_v.x, b_v.y, b_w);
         (a, b)
     }
-
-    /// The contact rows: a normal (and, with friction, a tangent) row per touch.
-    fn contact_rows(&self, k: &Kinematics, touches: &[Touch], dt: f64) -> Vec<Row> {
-        let omega = std::f64::consts::TAU * self.law.frequency;
-        let a1 = 2.0 * self.law.damping_ratio + dt * omega;
-        let a2 = dt * omega * a1;
-        let mut rows = Vec::new();
-        for (c, t) in touches.iter().enumerate() {
-            let s = t.segment;
-            let arm = t.point - k.centres[0];
-            let local_arm = t.point - k.centres[s];
-            let shape_velocity = k.velocities[s] + perp(local_arm) * k.spins[s];
-            let normal_row = rows.len();
-            let mut push = |dirn: DVec2, law: RowLaw, tangent: bool| {
-                rows.push(Row {
-                    g: DVec3::new(dirn.x, dirn.y, perp(arm).dot(dirn)),
-                    e: dirn.dot(shape_velocity),
-                    law,
-                    touch: c,
-                    tangent,
-                });
-            };
-            let (bias, soft) = if t.separation > 0.0 {
-                // Speculative: may close the gap, not more.
-                (t.separation / dt, 0.0)
-            } else {
-                (omega / a1 * t.separation, 1.0 / a2)
-            };
-            let normal = RowLaw {
-                bias,
-                soft,
-                friction: None,
-            };
-            push(t.normal, normal, false);
-            if self.law.friction > 0.0 {
-                let tangent = RowLaw {
-                    friction: Some((normal_row, self.law.friction)),
-                    ..RowLaw::default()
-                };
-                push(perp(t.normal), tangent, true);
-            }
-        }
-        rows
-    }
 }
 
 /// `frame` ([`IdealBody::shape_into`]) with its head segment moved to `origin` and turned to
@@ -448,15 +392,6 @@ fn place_into(frame: &Kinematics, origin: DVec2, angle: f64, k: &mut Kinematics)
     k.velocities
         .extend(frame.velocities.iter().map(|&v| rotate(turn, v)));
     k.spins.extend_from_slice(&frame.spins);
-}
-
-/// A contact row of the ideal engine: `g . qdot + e` is the row's velocity.
-struct Row {
-    g: DVec3,
-    e: f64,
-    law: RowLaw,
-    touch: usize,
-    tangent: bool,
 }
 
 impl Solver for IdealBody {
@@ -500,6 +435,15 @@ impl Solver for IdealBody {
         })
     }
 
+    fn moving_posts(&self) -> Option<(&[Post], &[DVec2])> {
+        let y = self.yielding.as_ref()?;
+        Some((&self.search.posts, y.velocities()))
+    }
+
+    fn posts_at_rest(&self) -> bool {
+        self.yielding.as_ref().is_none_or(Yielding::at_rest)
+    }
+
     fn take_up(&mut self, state: &IdealState, shift: DVec2) -> bool {
         if state.centres.len() != self.centres.len() {
             return false;
@@ -513,6 +457,10 @@ impl Solver for IdealBody {
         self.spins.clone_from(&state.spins);
         self.time = state.time;
         self.forces.clear();
+        if let Some(y) = &mut self.yielding {
+            let search = &mut self.search;
+            y.reset(|p, centre| search.move_post(p, centre));
+        }
         true
     }
 }
@@ -521,6 +469,8 @@ struct Solution {
     qdot: DVec3,
     /// Per touch: (normal, tangent) impulse.
     impulses: Vec<DVec2>,
+    /// Per moving post ([`Yielding::moving`]): its velocity at the step's end.
+    posts: Vec<DVec2>,
 }
 
 impl Solution {
@@ -555,6 +505,7 @@ fn cap_damping(
     changed
 }
 
+mod rows;
 #[cfg(test)]
 mod tests;
 mod wheels;

@@ -32,6 +32,7 @@ mod shape;
 pub mod simulation;
 mod solver;
 mod sym3;
+mod yielding;
 
 pub use config::{Engine, Integrator, PhysicsConfig, Servos, SimError, StartPose, UnknownEngine};
 pub(crate) use ideal_state::IdealState;

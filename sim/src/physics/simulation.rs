@@ -108,9 +108,26 @@ impl Simulation {
         self.steps
     }
 
-    /// The posts, in layout order.
+    /// The posts, in layout order, where they are now (posts that yield move).
     pub fn posts(&self) -> &[Post] {
+        self.solver
+            .moving_posts()
+            .map_or(&self.posts, |(posts, _)| posts)
+    }
+
+    /// The posts where they stood at the start, in layout order.
+    pub fn post_anchors(&self) -> &[Post] {
         &self.posts
+    }
+
+    /// Each post's velocity `(x, z)` in m/s, when posts yield; none when they are fixed.
+    pub fn post_velocities(&self) -> Option<&[DVec2]> {
+        self.solver.moving_posts().map(|(_, v)| v)
+    }
+
+    /// Whether every post is at rest where it stood (always, for fixed posts).
+    pub fn posts_at_rest(&self) -> bool {
+        self.solver.posts_at_rest()
     }
 
     /// The segments' shapes, head first.

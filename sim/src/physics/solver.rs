@@ -61,4 +61,15 @@ pub(crate) trait Solver: Send {
     fn servo_torques(&self) -> &[f64] {
         &[]
     }
+
+    /// Where each post is now and its velocity (m, m/s), when posts yield; none when they
+    /// are fixed.
+    fn moving_posts(&self) -> Option<(&[crate::world::Post], &[DVec2])> {
+        None
+    }
+
+    /// Whether every post is at rest where it stood (always, for fixed posts).
+    fn posts_at_rest(&self) -> bool {
+        true
+    }
 }

@@ -17,4 +17,4 @@ pub use fields::{Density, Lattice, LatticeKind, RandomField, Rows};
 pub use grid::PostGrid;
 pub use ground::{GroundModel, Medium, Resistance, VISCOUS_REFERENCE_SPEED};
 pub use layout::PostLayout;
-pub use posts::{POST_RADIUS, Post};
+pub use posts::{Give, POST_RADIUS, Post};

@@ -164,7 +164,7 @@ fn a_post_overlapping_a_side_touches_it_along_the_side_normal() {
         centre: DVec2::new(x, shapes[0].half_width + radius - 0.001),
         radius,
     };
-    let search = super::ContactSearch::new(&shapes, vec![post]);
+    let search = super::ContactSearch::new(&shapes, vec![post], false);
     let mut touches = Vec::new();
     search.touches(&shapes, &k, &mut touches, &mut Vec::new());
     let head = touches
@@ -174,4 +174,60 @@ fn a_post_overlapping_a_side_touches_it_along_the_side_normal() {
     assert!((head.separation + 0.001).abs() < 1e-12, "{head:?}");
     assert!((head.normal - DVec2::new(0.0, -1.0)).length() < 1e-12);
     assert!((head.point - DVec2::new(x, shapes[0].half_width - 0.001)).length() < 1e-12);
+}
+
+/// A robot coasting (the ground all but gone) at step `dt` for 3 s into a 0.3 kg post free
+/// to slide on a frictionless floor. Checks at every step that the post's momentum is the
+/// impulse the contacts report; returns how far the robot's and the post's momentum together
+/// strayed from what the robot had, what it had, and what the post took.
+fn coast_into_a_free_post(dt: f64) -> (f64, DVec2, DVec2) {
+    let mut config = free(Engine::Ideal, dt);
+    config.medium = crate::world::Medium::Viscous {
+        reference_speed: 1e9,
+    };
+    config.post_friction = 0.3;
+    config.give = Some(crate::world::Give::sliding(0.3, 0.0));
+    config.posts = PostLayout::Custom {
+        posts: vec![Post {
+            centre: DVec2::new(0.17, -0.04),
+            radius: 0.0225,
+        }],
+    };
+    let shapes = config.robot.segments();
+    let mut body = new_body(&config, DVec2::ZERO, 0.0);
+    body.push(DVec2::new(0.1, 0.0));
+    let robot = |b: &super::IdealBody| -> DVec2 {
+        (0..shapes.len())
+            .map(|k| b.velocity(k) * shapes[k].mass)
+            .sum()
+    };
+    let start = robot(&body);
+    let (mut given, mut worst) = (DVec2::ZERO, 0.0f64);
+    let mut contacts = Vec::new();
+    while body.time < 3.0 {
+        contacts.clear();
+        body.step(&config, &body.ground.clone(), body.time, &mut contacts);
+        given -= contacts.iter().map(|c| c.force).sum::<DVec2>() * dt;
+        let (_, velocities) = body.moving_posts().expect("the post yields");
+        let post = velocities[0] * 0.3;
+        worst = worst.max((robot(&body) + post - start).length());
+        assert!((post - given).length() < 1e-12, "{post} against {given}");
+    }
+    (worst, start, given)
+}
+
+/// The robot and a post free to slide share the momentum the robot had: what they lose
+/// together is the step's error (it shrinks as the step does), and the post's own momentum is
+/// the impulse the contacts report, to the last bits.
+#[test]
+fn a_free_post_and_the_robot_share_the_momentum_the_robot_had() {
+    let (worst, start, given) = coast_into_a_free_post(1.0 / 120.0);
+    let (fine, ..) = coast_into_a_free_post(1.0 / 480.0);
+    assert!(given.x > 0.1 * start.x, "the post took {given} of {start}");
+    // 2.4e-4 of the momentum at 1/120 s, 4.9e-5 at 1/480 s, when this was written.
+    assert!(
+        worst < 5e-4 * start.length(),
+        "momentum off by {worst} of {start}"
+    );
+    assert!(fine < worst / 3.0, "{fine} at 1/480 s, {worst} at 1/120 s");
 }

@@ -1,0 +1,145 @@
+//! The ideal engine's contact rows, and their solve with the head's momentum balance: a
+//! normal row per touch (and a tangent one with friction), each coupled to its post's motion
+//! when posts yield ([`Yielding`]).
+
+use super::{ContactLaw, Solution};
+use crate::physics::contacts::Touch;
+use crate::physics::pgs::{RowLaw, project};
+use crate::physics::shape::{Kinematics, perp};
+use crate::physics::sym3::Sym3;
+use crate::physics::yielding::Yielding;
+use glam::{DVec2, DVec3};
+
+/// A contact row of the ideal engine: `g . qdot + e` is the row's velocity, less its post's
+/// along `(g.x, g.y)` when the post moves.
+pub(super) struct Row {
+    g: DVec3,
+    e: f64,
+    law: RowLaw,
+    touch: usize,
+    tangent: bool,
+}
+
+impl Row {
+    /// The row's direction on the floor: the normal, or the tangent.
+    fn direction(&self) -> DVec2 {
+        DVec2::new(self.g.x, self.g.y)
+    }
+}
+
+/// The contact rows: a normal (and, with friction, a tangent) row per touch.
+pub(super) fn contact_rows(
+    law: &ContactLaw,
+    k: &Kinematics,
+    touches: &[Touch],
+    dt: f64,
+) -> Vec<Row> {
+    let omega = std::f64::consts::TAU * law.frequency;
+    let a1 = 2.0 * law.damping_ratio + dt * omega;
+    let a2 = dt * omega * a1;
+    let mut rows = Vec::new();
+    for (c, t) in touches.iter().enumerate() {
+        let s = t.segment;
+        let arm = t.point - k.centres[0];
+        let local_arm = t.point - k.centres[s];
+        let shape_velocity = k.velocities[s] + perp(local_arm) * k.spins[s];
+        let normal_row = rows.len();
+        let mut push = |dirn: DVec2, law: RowLaw, tangent: bool| {
+            rows.push(Row {
+                g: DVec3::new(dirn.x, dirn.y, perp(arm).dot(dirn)),
+                e: dirn.dot(shape_velocity),
+                law,
+                touch: c,
+                tangent,
+            });
+        };
+        let (bias, soft) = if t.separation > 0.0 {
+            // Speculative: may close the gap, not more.
+            (t.separation / dt, 0.0)
+        } else {
+            (omega / a1 * t.separation, 1.0 / a2)
+        };
+        let normal = RowLaw {
+            bias,
+            soft,
+            friction: None,
+        };
+        push(t.normal, normal, false);
+        if law.friction > 0.0 {
+            let tangent = RowLaw {
+                friction: Some((normal_row, law.friction)),
+                ..RowLaw::default()
+            };
+            push(perp(t.normal), tangent, true);
+        }
+    }
+    rows
+}
+
+/// The velocities the step gives with no contact: the head's `free`, and each moving post's.
+pub(super) fn without_contacts(
+    free: DVec3,
+    touches: usize,
+    yielding: Option<&Yielding>,
+) -> Solution {
+    Solution {
+        qdot: free,
+        impulses: vec![DVec2::ZERO; touches],
+        posts: yielding.map_or_else(Vec::new, |y| y.moving.iter().map(|m| m.free).collect()),
+    }
+}
+
+/// Solves `rows` (of `touches`) for their impulses, given the head's momentum balance
+/// `a qdot = a free` without them and the posts' motion: the new head velocity, each touch's
+/// impulse and each moving post's velocity.
+pub(super) fn solve(
+    a: &Sym3,
+    free: DVec3,
+    rows: &[Row],
+    touches: &[Touch],
+    yielding: Option<&Yielding>,
+) -> Solution {
+    // Delassus operator W = G A^-1 G^T, and the free velocities; a row on a moving post adds
+    // that post's inverse effective mass along both rows' directions.
+    let inv_g: Vec<DVec3> = rows.iter().map(|r| a.solve(r.g)).collect();
+    let slots: Vec<Option<usize>> = rows
+        .iter()
+        .map(|r| yielding.and_then(|y| y.slot(touches[r.touch].post)))
+        .collect();
+    let m = rows.len();
+    let mut w = vec![0.0; m * m];
+    for i in 0..m {
+        for j in 0..m {
+            w[i * m + j] = rows[i].g.dot(inv_g[j]);
+        }
+    }
+    let mut free_v: Vec<f64> = rows.iter().map(|r| r.g.dot(free) + r.e).collect();
+    let mut solution = without_contacts(free, touches.len(), yielding);
+    if let Some(y) = yielding {
+        for i in 0..m {
+            let Some(si) = slots[i] else { continue };
+            let moving = &y.moving[si];
+            free_v[i] -= rows[i].direction().dot(moving.free);
+            for j in 0..m {
+                if slots[j] == Some(si) {
+                    w[i * m + j] += rows[i].direction().dot(rows[j].direction()) / moving.mass;
+                }
+            }
+        }
+    }
+    let mut lambda = Vec::new();
+    project(&w, &free_v, |i| rows[i].law, &mut lambda);
+    for (i, row) in rows.iter().enumerate() {
+        solution.qdot += inv_g[i] * lambda[i];
+        if let (Some(s), Some(y)) = (slots[i], yielding) {
+            solution.posts[s] -= row.direction() * (lambda[i] / y.moving[s].mass);
+        }
+        let slot = &mut solution.impulses[row.touch];
+        if row.tangent {
+            slot.y = lambda[i];
+        } else {
+            slot.x = lambda[i];
+        }
+    }
+    solution
+}
