@@ -10,9 +10,12 @@ import pytest
 import snake_scatter as ss
 
 ROW = {"physics": {"posts": {"kind": "row", "count": 5, "gap": 0.069, "radius": 0.0225}}}
+# A post that slides against floor friction and is tethered (docs/obstacles.md).
+YIELDING = {"physics": {"give": {"mass": 0.2, "floor_friction": 0.3, "stiffness": 20,
+                                 "damping": 0.5}}}
 
 
-@pytest.mark.parametrize("config", [{}, ROW], ids=["single post", "row"])
+@pytest.mark.parametrize("config", [{}, ROW, YIELDING], ids=["single post", "row", "yielding"])
 def test_fingerprint_and_summary_are_the_cli_s(scatter, config_file, tmp_path, config):
     path = config_file(config)
     out = tmp_path / "out"

@@ -24,6 +24,11 @@ pub struct Args {
     /// Place on an even grid instead of at random.
     #[arg(long)]
     grid: bool,
+    /// Width of the box the heads start in, cm, about the same centre [default: the head's
+    /// lateral swing, or for a row its gap and one post]. Wider than a post and the body
+    /// together, every start from which the robot can touch the post is in it.
+    #[arg(long, allow_negative_numbers = true)]
+    box_width: Option<f64>,
     /// Run only shard `i` of `n` (trials with index % n == i), e.g. `--shard 0/4`.
     #[arg(long, value_parser = Shard::parse)]
     shard: Option<Shard>,
@@ -50,7 +55,16 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let config = args.physics.run(args.grid, args.trials, args.seed)?;
     trials::limit_threads(args.threads)?;
-    let setup = Setup::new(config.physics, config.time_cap)?;
+    let mut setup = Setup::new(config.physics, config.time_cap)?;
+    if let Some(cm) = args.box_width {
+        ensure!(
+            (1.0..=1000.0).contains(&cm),
+            "--box-width {cm}: the box must be 1 to 1000 cm wide"
+        );
+        let b = &mut setup.placement_box;
+        b.min.x -= (cm / 100.0 - b.size.x) / 2.0;
+        b.size.x = cm / 100.0;
+    }
     let plan = Plan::new(setup, config.placement, config.seed, config.trials)
         .sharded(args.shard.unwrap_or_default());
     let out = args.output.dir();

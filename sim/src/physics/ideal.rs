@@ -29,18 +29,8 @@ use super::yielding::Yielding;
 use crate::body::{Segment, Wave};
 use crate::world::{GroundModel, Post};
 use glam::{DMat2, DVec2, DVec3};
+use rows::{ContactLaw, Solution};
 use wheels::Moved;
-
-/// The contact law's settings.
-#[derive(Clone, Copy, Debug)]
-struct ContactLaw {
-    /// Natural frequency, Hz.
-    frequency: f64,
-    /// Damping ratio.
-    damping_ratio: f64,
-    /// Coulomb coefficient between robot and posts.
-    friction: f64,
-}
 
 /// Solves per step: the first about the pose the current velocity predicts, the second about
 /// the pose the first solve's velocity gives.
@@ -462,22 +452,6 @@ impl Solver for IdealBody {
             y.reset(|p, centre| search.move_post(p, centre));
         }
         true
-    }
-}
-
-struct Solution {
-    qdot: DVec3,
-    /// Per touch: (normal, tangent) impulse.
-    impulses: Vec<DVec2>,
-    /// Per moving post ([`Yielding::moving`]): its velocity at the step's end.
-    posts: Vec<DVec2>,
-}
-
-impl Solution {
-    fn velocity(&self, k: &Kinematics, s: usize) -> DVec2 {
-        DVec2::new(self.qdot.x, self.qdot.y)
-            + perp(k.centres[s] - k.centres[0]) * self.qdot.z
-            + k.velocities[s]
     }
 }
 

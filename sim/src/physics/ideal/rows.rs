@@ -1,14 +1,43 @@
-//! The ideal engine's contact rows, and their solve with the head's momentum balance: a
+//! The ideal engine's contact law and rows, and their solve with the head's momentum balance: a
 //! normal row per touch (and a tangent one with friction), each coupled to its post's motion
 //! when posts yield ([`Yielding`]).
 
-use super::{ContactLaw, Solution};
 use crate::physics::contacts::Touch;
 use crate::physics::pgs::{RowLaw, project};
 use crate::physics::shape::{Kinematics, perp};
 use crate::physics::sym3::Sym3;
 use crate::physics::yielding::Yielding;
 use glam::{DVec2, DVec3};
+
+/// The contact law's settings.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ContactLaw {
+    /// Natural frequency, Hz.
+    pub(super) frequency: f64,
+    /// Damping ratio.
+    pub(super) damping_ratio: f64,
+    /// Coulomb coefficient between robot and posts.
+    pub(super) friction: f64,
+}
+
+/// What a step's solve gives.
+pub(super) struct Solution {
+    /// The head's new velocity and spin.
+    pub(super) qdot: DVec3,
+    /// Per touch: (normal, tangent) impulse.
+    pub(super) impulses: Vec<DVec2>,
+    /// Per moving post ([`Yielding::moving`]): its velocity at the step's end.
+    pub(super) posts: Vec<DVec2>,
+}
+
+impl Solution {
+    /// Segment `s`'s new velocity, in the shape `k`.
+    pub(super) fn velocity(&self, k: &Kinematics, s: usize) -> DVec2 {
+        DVec2::new(self.qdot.x, self.qdot.y)
+            + perp(k.centres[s] - k.centres[0]) * self.qdot.z
+            + k.velocities[s]
+    }
+}
 
 /// A contact row of the ideal engine: `g . qdot + e` is the row's velocity, less its post's
 /// along `(g.x, g.y)` when the post moves.
