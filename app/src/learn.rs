@@ -4,7 +4,7 @@
 use crate::views::{View, Views};
 use sim::physics::Engine;
 use sim::world::{Density, RandomField};
-use sim::{PhysicsConfig, PostLayout, Servos};
+use sim::{Give, PhysicsConfig, PostLayout, Servos};
 
 /// What a step asks the lab to do when the user sets it up.
 pub struct Action {
@@ -28,10 +28,12 @@ struct Step {
     servos: Option<Servos>,
     /// Another body for the step, `(segments, waves on it)`; `None`: the paper's.
     body: Option<(usize, f64)>,
+    /// Posts that yield for the step; `None`: the paper's fixed posts.
+    give: Option<Give>,
 }
 
 /// How many steps Learn has.
-pub const STEP_COUNT: usize = 8;
+pub const STEP_COUNT: usize = 9;
 
 const STEPS: [Step; STEP_COUNT] = [
     Step {
@@ -49,6 +51,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[],
         servos: None,
         body: None,
+        give: None,
     },
     Step {
         title: "Why the peak sits behind the post",
@@ -64,6 +67,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[],
         servos: None,
         body: None,
+        give: None,
     },
     Step {
         title: "Contact duration sets the turn",
@@ -80,6 +84,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[View::States],
         servos: None,
         body: None,
+        give: None,
     },
     Step {
         title: "A particle explains the durations",
@@ -96,6 +101,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[View::States],
         servos: None,
         body: None,
+        give: None,
     },
     Step {
         title: "A row gives diffraction-like peaks",
@@ -115,6 +121,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[],
         servos: None,
         body: None,
+        give: None,
     },
     Step {
         title: "Many posts: a random walk, and traps",
@@ -145,6 +152,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[],
         servos: None,
         body: None,
+        give: None,
     },
     Step {
         title: "Bodies that yield",
@@ -163,6 +171,7 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[],
         servos: Some(Servos::SOFT),
         body: None,
+        give: None,
     },
     Step {
         title: "Other bodies",
@@ -183,6 +192,32 @@ const STEPS: [Step; STEP_COUNT] = [
         views: &[],
         servos: None,
         body: Some((19, 1.5)),
+        give: None,
+    },
+    Step {
+        title: "Posts that give way",
+        text: "This post is not fixed: it weighs 200 g and a spring of 100 N/m, with a damper, \
+               holds it where it stood. Pushed, it gives way and springs back: a ring with a \
+               cross marks where it stood, a dashed line its tether, a green line its path. The Set-up's posts yield section makes \
+               it stiffer or softer, or lets it slide on the floor instead.",
+        look_for: "The head still meets the post as often, but the post moves aside instead of \
+                   turning the robot: theta_70 falls to about 2 degrees, half the fixed post's \
+                   4, and the large deflections go first (the 95th percentile of |theta| drops \
+                   from 19 to 13 degrees). Make the spring 30 N/m and the robot barely turns; \
+                   make it 10,000 N/m and it is the fixed post again. The softer the obstacle, \
+                   the fewer the large scattering events.",
+        posts: PostLayout::Single { radius: 0.0225 },
+        trials: Some(300),
+        views: &[],
+        servos: None,
+        body: None,
+        // Damping ratio 0.5: 2 x 0.5 x sqrt(100 N/m x 0.2 kg) = 4.47 N s/m.
+        give: Some(Give {
+            mass: 0.2,
+            floor_friction: 0.0,
+            stiffness: 100.0,
+            damping: 4.472_135_954_999_58,
+        }),
     },
 ];
 
@@ -281,6 +316,7 @@ fn action(step: &Step) -> Action {
         physics.robot.joints = segments - 1;
         physics.gait.waves = waves;
     }
+    physics.give = step.give;
     if let Some(servos) = step.servos {
         physics.integrator.engine = Engine::Compliant;
         physics.servos = servos;

@@ -108,7 +108,7 @@ test('every refused part of a link is named, in words, and numbers are shown rou
   for (const [query, said] of [
     ['?workers=99999&learn=-3&view=nope&replay=abc&lang=en', [
       'workers must be a whole number from 0 to 16; the link has "99999"',
-      'the Learn step must be a whole number from 1 to 8; the link has "-3"',
+      'the Learn step must be a whole number from 1 to 9; the link has "-3"',
       'the view "nope" is unknown', 'the replayed trial must be a whole number', 'the key "lang" is unknown',
     ]],
     [`?config=${encodeURIComponent('{"trials": -5}')}`, ['trials must be a whole number, 0 or more; got integer -5']],
@@ -147,6 +147,28 @@ test('a link opens the collision-state view with the particle model beside the t
     assert.ok(allowed > 0.2 && allowed < 0.8, `a plausible allowed fraction, got ${allowed}`);
     assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
     await page.screenshot({ path: `${shots}/states.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+// The tethered post of `scripts/e2e`'s YIELD_FINGERPRINT: 0.2 kg on 100 N/m, damping ratio 0.5.
+const TETHERED = { mass: 0.2, floor_friction: 0, stiffness: 100, damping: 4.47213595499958 };
+
+test('a link with a tethered post runs its ensemble in the workers with the native fingerprint', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3, physics: { give: TETHERED } }));
+  const { browser, page, problems } = await openLab(`?config=${config}&run`);
+  try {
+    await untilData(page, 'post-give', 'v === "tethered"', 30_000);
+    await untilData(page, 'trials', 'v === "20"', 180_000);
+    assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'the trials ran in Web Workers');
+    if (process.env.YIELD_FINGERPRINT) {
+      assert.equal(await canvasData(page, 'fingerprint'), process.env.YIELD_FINGERPRINT,
+        'the workers move the post as the command line does');
+    }
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    await page.screenshot({ path: `${shots}/tethered.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

@@ -5,6 +5,9 @@ import assert from 'node:assert/strict';
 import { openLab, canvasData, pointOf, untilData, shots } from './harness.mjs';
 
 const LAPTOP = { viewport: { width: 1366, height: 768 } };
+// theta_70 of `scatter ensemble --trials 300 --seed 1 --post-mass 0.2 --tether-stiffness 100
+// --tether-damping 4.47213595499958`, degrees: 1.793 (the fixed post's 300 trials: 4.45).
+const STEP_9_THETA_70 = 1.79;
 const number = async (page, key) => Number(await canvasData(page, key));
 const press = async (page, key) => {
   const at = await canvasData(page, key);
@@ -137,18 +140,35 @@ test('Learn step 8: a longer body with the same wave scatters as the paper\'s', 
   });
 });
 
+test('Learn step 9: a tethered post gives way, and the robot turns less', async () => {
+  await onStep(9, async (page) => {
+    await untilData(page, 'post-give', 'v === "tethered"', 10_000);
+    // The live snake pushes the post aside before the ensemble's trials take the workers.
+    await untilData(page, 'post-moved-cm', 'Number(v) > 0.5', 120_000);
+    console.log(`step 9: the live run moved the post ${await canvasData(page, 'post-moved-cm')} cm`);
+    await untilData(page, 'trials', 'v === "300"', 240_000);
+    await untilData(page, 'theta-70-deg', 'v !== ""', 10_000);
+    const spread = await number(page, 'theta-70-deg');
+    console.log(`step 9: theta_70 ${spread}°`);
+    // The same 300 trials as `scatter ensemble --trials 300 --seed 1 --post-mass 0.2
+    // --tether-stiffness 100 --tether-damping 4.47213595499958`, with the same bits.
+    assert.equal(spread, STEP_9_THETA_70, `theta_70 ${spread}°`);
+    assert.equal(await canvasData(page, 'head-visible'), 'true', 'the robot is in view');
+  });
+});
+
 test('on a phone at three pixels per point, Next turns through every Learn step', async () => {
   const { browser, page, problems } = await openLab('?learn=1', {
     screen: { width: 390, height: 844, scale: 3 },
   });
   try {
-    for (let n = 1; n <= 8; n++) {
+    for (let n = 1; n <= 9; n++) {
       await untilData(page, 'learn-step', `v === "${n}"`, 10_000);
       // Long enough for the robot to reach the post and an ensemble to build up.
       await page.waitForTimeout(5000);
       await page.screenshot({ path: `${shots}/learn-step-${n}-phone.png` });
       assert.equal(await canvasData(page, 'message'), '', `step ${n}: no message`);
-      if (n < 8) await press(page, 'learn-next-at');
+      if (n < 9) await press(page, 'learn-next-at');
     }
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {

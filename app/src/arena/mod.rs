@@ -26,6 +26,8 @@ pub struct Scene<'a> {
     pub sim: Option<&'a Simulation>,
     /// The head's trail.
     pub trail: &'a [DVec2],
+    /// The paths of the posts that moved (posts that yield), each with its index.
+    pub post_trails: &'a [(usize, Vec<DVec2>)],
     /// The particle model's path for the same start, drawn dashed (empty for none).
     pub model_path: &'a [DVec2],
     /// The probability map's texture, its grid, and the fraction of trials at the top of its
@@ -120,7 +122,13 @@ pub fn show(
     let view = *camera;
     let to_world = move |p: Pos2| view.to_world(rect, p);
     let editing = editor.is_some();
-    let (edit, busy, posts, selected) = edit_posts(editor, &response, scene.posts, to_world);
+    // Posts that yield are drawn where the robot's run has them now (when the scene shows
+    // that run's posts).
+    let moving = scene.sim.filter(|s| {
+        !editing && s.post_velocities().is_some() && s.posts().len() == scene.posts.len()
+    });
+    let now = moving.map_or(scene.posts, Simulation::posts);
+    let (edit, busy, posts, selected) = edit_posts(editor, &response, now, to_world);
     let moved = steer(ui, &response, camera, busy);
     if scene.follow && !moved {
         camera.fit_beside(rect, scene.bounds(), scene.key_strip());
@@ -134,6 +142,9 @@ pub fn show(
     marks::grid(&painter, rect, cam, to, visuals);
     draw_placement_box(&painter, scene, to);
     draw_posts(&painter, (&posts, selected), (cam, to), visuals);
+    if let Some(sim) = moving {
+        draw_yielding(&painter, sim, scene.post_trails, (cam, to), visuals);
+    }
     if editing {
         editing_note(&painter, rect, visuals);
     }
@@ -222,6 +233,35 @@ fn draw_posts(
                 post.radius as f32 * cam.scale + 3.0,
                 Stroke::new(2.0, visuals.selection.stroke.color),
             );
+        }
+    }
+}
+
+/// Over posts that yield, drawn where they are: where each stood (a ring and a cross), the
+/// path its centre took since, and its tether to where it stood.
+fn draw_yielding(
+    painter: &egui::Painter,
+    sim: &Simulation,
+    trails: &[(usize, Vec<DVec2>)],
+    (cam, to): (Camera, impl Fn(DVec2) -> Pos2),
+    visuals: &egui::Visuals,
+) {
+    let mark = Stroke::new(1.5, visuals.strong_text_color());
+    // Bluish green (Okabe-Ito), apart from the head trail's orange.
+    let path = Stroke::new(2.0, Color32::from_rgb(0, 158, 115));
+    for (p, trail) in trails {
+        let (Some(stood), Some(now)) = (sim.post_anchors().get(*p), sim.posts().get(*p)) else {
+            continue;
+        };
+        let at = to(stood.centre);
+        painter.circle_stroke(at, stood.radius as f32 * cam.scale, mark);
+        for d in [Vec2::new(4.0, 0.0), Vec2::new(0.0, 4.0)] {
+            painter.line_segment([at - d, at + d], mark);
+        }
+        let line: Vec<Pos2> = trail.iter().map(|&q| to(q)).collect();
+        painter.add(Shape::line(line, path));
+        if sim.config().give.is_some_and(|g| g.stiffness > 0.0) {
+            painter.add(Shape::dashed_line(&[at, to(now.centre)], mark, 4.0, 3.0));
         }
     }
 }

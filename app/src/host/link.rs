@@ -321,7 +321,7 @@ mod tests {
             .unwrap_or_default();
         for part in [
             "workers must be a whole number from 0 to 16; the link has \"99999\"",
-            "the Learn step must be a whole number from 1 to 8; the link has \"-3\"",
+            "the Learn step must be a whole number from 1 to 9; the link has \"-3\"",
             "the view \"nope\" is unknown",
             "the replayed trial must be a whole number",
         ] {

@@ -205,6 +205,7 @@ impl Arena<'_> {
             posts: if reference { &single } else { &posts },
             sim,
             trail,
+            post_trails: &[],
             model_path: &[],
             map: map
                 .texture
@@ -246,7 +247,9 @@ impl Arena<'_> {
         let posts = crate::setup::posts_cache::posts(&run.setup().physics.posts);
         let model_path = match (shown, live) {
             (Some(t), _) => states.predicted_path(&run.setup().physics, t.start(), &posts),
-            (None, Some(l)) => states.predicted_path(l.sim().config(), l.start(), l.sim().posts()),
+            (None, Some(l)) => {
+                states.predicted_path(l.sim().config(), l.start(), l.sim().post_anchors())
+            }
             (None, None) => None,
         }
         .unwrap_or_default();
@@ -257,6 +260,7 @@ impl Arena<'_> {
                 .as_deref()
                 .or(live.map(LiveRun::trail))
                 .unwrap_or_default(),
+            post_trails: live.map(LiveRun::post_trails).unwrap_or_default(),
             model_path,
             map: map
                 .texture
@@ -300,7 +304,7 @@ impl Arena<'_> {
             ..
         } = self;
         let model_path = states
-            .predicted_path(run.sim().config(), run.start(), run.sim().posts())
+            .predicted_path(run.sim().config(), run.start(), run.sim().post_anchors())
             .unwrap_or_default();
         // Asked to fit: the whole of the run's way, not only where the robot is now.
         if fit {
@@ -314,6 +318,7 @@ impl Arena<'_> {
             posts: run.sim().posts(),
             sim: Some(run.sim()),
             trail: run.trail(),
+            post_trails: run.post_trails(),
             model_path,
             map: None,
             lit: Bounds::default(),

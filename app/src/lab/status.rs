@@ -123,7 +123,8 @@ fn report_frame(sink: &mut impl FnMut(&str, &str), cpu: Option<f32>, frames: u64
     }
 }
 
-/// Tells the live run's time and joint error, the engine and the body's segments and waves.
+/// Tells the live run's time and joint error, the engine, the body's segments and waves, and
+/// how the posts yield and how far the live run has moved them.
 fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Config) {
     let time = runs.live.as_ref().map_or(0.0, |r| r.sim().time());
     sink("sim-time", &format!("{time:.2}"));
@@ -142,6 +143,22 @@ fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Con
     let physics = &config.physics;
     sink("segments", &physics.robot.segment_count().to_string());
     sink("waves", &physics.gait.waves.to_string());
+    sink(
+        "post-give",
+        match physics.give {
+            None => "fixed",
+            Some(g) if g.stiffness > 0.0 => "tethered",
+            Some(_) => "sliding",
+        },
+    );
+    // Each post's trail starts where it stood.
+    let moved = runs.live.as_ref().map_or(0.0, |r| {
+        r.post_trails()
+            .iter()
+            .flat_map(|(_, trail)| trail.iter().map(|p| p.distance(trail[0])))
+            .fold(0.0, f64::max)
+    });
+    sink("post-moved-cm", &format!("{:.2}", moved * 100.0));
 }
 
 /// Tells the ensemble's progress and its workers' figures, while there is one.

@@ -22,6 +22,8 @@ const START: DVec2 = DVec2::new(0.015, -0.41);
 const PASSED_DISTANCE: f64 = 0.6;
 /// See [`PASSED_DISTANCE`].
 const PASSED_AFTER: f64 = 2.0;
+/// A post's trail gains a point each time it has moved this far, m.
+const POST_TRAIL_STEP: f64 = 0.001;
 /// The longest a live run goes before it restarts, in s.
 const RUN_LENGTH: f64 = 60.0;
 /// The largest simulated time advanced per frame, in s, so a slow frame never stalls the UI.
@@ -31,6 +33,8 @@ const MAX_FRAME_ADVANCE: f64 = 0.5;
 pub struct LiveRun {
     sim: Simulation,
     trail: Vec<DVec2>,
+    /// The paths of the posts that moved (posts that yield), each with its index.
+    post_trails: Vec<(usize, Vec<DVec2>)>,
     /// When the head's current contact with a post began, s, while it lasts.
     head_contact_since: Option<f64>,
     /// How long the head's last finished contact lasted, s.
@@ -53,6 +57,7 @@ impl LiveRun {
         Ok(Self {
             sim,
             trail,
+            post_trails: Vec::new(),
             head_contact_since: None,
             last_contact: None,
             error: None,
@@ -95,6 +100,43 @@ impl LiveRun {
         &self.trail
     }
 
+    /// The paths of the posts that have moved, each from where it stood, with its index.
+    pub fn post_trails(&self) -> &[(usize, Vec<DVec2>)] {
+        &self.post_trails
+    }
+
+    /// Adds to the trail of each post that has moved a millimetre since its last point.
+    fn record_posts(&mut self) {
+        if self.sim.post_velocities().is_none() {
+            return;
+        }
+        for (p, (now, stood)) in self
+            .sim
+            .posts()
+            .iter()
+            .zip(self.sim.post_anchors())
+            .enumerate()
+        {
+            let (now, stood) = (now.centre, stood.centre);
+            let at = self.post_trails.iter().position(|(q, _)| *q == p);
+            match at {
+                Some(i) => {
+                    let trail = &mut self.post_trails[i].1;
+                    if trail
+                        .last()
+                        .is_some_and(|last| last.distance(now) > POST_TRAIL_STEP)
+                    {
+                        trail.push(now);
+                    }
+                }
+                None if stood.distance(now) > POST_TRAIL_STEP => {
+                    self.post_trails.push((p, vec![stood, now]));
+                }
+                None => {}
+            }
+        }
+    }
+
     /// Whether the run has reached its length, or the robot has passed the posts.
     pub fn finished(&self) -> bool {
         let passed = self.sim.time() > PASSED_AFTER * self.sim.config().gait.period()
@@ -102,9 +144,10 @@ impl LiveRun {
         passed || self.sim.time() >= RUN_LENGTH || self.error.is_some()
     }
 
-    /// Notes the step just taken: the trail, and the head's contact.
+    /// Notes the step just taken: the trails, and the head's contact.
     fn record(&mut self) {
         self.trail.push(self.sim.head());
+        self.record_posts();
         let touching = self.sim.contacts().iter().any(|c| c.segment == 0);
         let now = self.sim.time();
         self.head_contact_since = match (touching, self.head_contact_since) {

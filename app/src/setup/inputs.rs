@@ -7,7 +7,28 @@
 /// a change, and the value is kept as it was.
 pub fn slider(
     ui: &mut egui::Ui,
+    value: (&mut f64, std::ops::RangeInclusive<f64>, usize),
+    text: impl Into<egui::WidgetText>,
+    tip: &str,
+) -> bool {
+    slider_on(ui, value, false, text, tip)
+}
+
+/// [`slider`] on a logarithmic scale, for a value that ranges over decades.
+pub fn log_slider(
+    ui: &mut egui::Ui,
+    value: (&mut f64, std::ops::RangeInclusive<f64>, usize),
+    text: impl Into<egui::WidgetText>,
+    tip: &str,
+) -> bool {
+    slider_on(ui, value, true, text, tip)
+}
+
+/// [`slider`], on a logarithmic scale if `log`.
+fn slider_on(
+    ui: &mut egui::Ui,
     (value, range, decimals): (&mut f64, std::ops::RangeInclusive<f64>, usize),
+    log: bool,
     text: impl Into<egui::WidgetText>,
     tip: &str,
 ) -> bool {
@@ -20,6 +41,7 @@ pub fn slider(
             egui::Slider::new(&mut shown, range)
                 .text(text)
                 .fixed_decimals(decimals)
+                .logarithmic(log)
                 // A value from a link or a file outside the slider's range stays as it is
                 // until the user moves the slider.
                 .clamping(egui::SliderClamping::Edits),

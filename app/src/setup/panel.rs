@@ -24,6 +24,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     posts_ui(ui, physics, editor);
     gait_ui(ui, physics);
     friction_ui(ui, physics);
+    crate::setup::give::ui(ui, physics);
     ground_ui(ui, physics);
     crate::setup::body::ui(ui, physics);
     solver_ui(ui, physics);

@@ -1,0 +1,151 @@
+//! The set-up's section on posts that yield: fixed (the paper's), tethered (a mass on a spring
+//! and damper that springs back) or sliding (a mass pushed along the floor against its
+//! friction), with the mass, the tether's stiffness and damping ratio, and the floor's friction.
+
+use crate::setup::inputs::{log_slider, say_choice, slider};
+use sim::physics::Engine;
+use sim::{Give, PhysicsConfig};
+
+/// What a post does when pushed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Fixed,
+    Tethered,
+    Sliding,
+}
+
+impl Kind {
+    fn of(give: Option<Give>) -> Self {
+        match give {
+            None => Self::Fixed,
+            Some(g) if g.stiffness > 0.0 => Self::Tethered,
+            Some(_) => Self::Sliding,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Fixed => "fixed",
+            Self::Tethered => "tethered",
+            Self::Sliding => "sliding",
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Self::Fixed => "Rigid and immovable, as in the paper.",
+            Self::Tethered => {
+                "Held where it stands by a spring and a damper: pushed, it gives way and \
+                 springs back."
+            }
+            Self::Sliding => {
+                "Free on the floor: pushed harder than its friction, it slides, and stays \
+                 where it stops."
+            }
+        }
+    }
+
+    /// The give a post of this kind starts with when chosen.
+    fn start(self) -> Option<Give> {
+        match self {
+            Self::Fixed => None,
+            Self::Tethered => Some(Give::tethered(0.2, 100.0, 0.5)),
+            Self::Sliding => Some(Give::sliding(0.2, 0.3)),
+        }
+    }
+}
+
+/// Shows how the posts yield and writes it into `physics`.
+pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
+    let was = Kind::of(physics.give);
+    let mut kind = was;
+    let shown = egui::ComboBox::from_label("posts yield")
+        .selected_text(kind.name())
+        .show_ui(ui, |ui| {
+            for k in [Kind::Fixed, Kind::Tethered, Kind::Sliding] {
+                ui.selectable_value(&mut kind, k, k.name())
+                    .on_hover_text(k.describe());
+            }
+        });
+    say_choice(&shown.response, "posts yield", kind.name());
+    shown.response.on_hover_text(
+        "What a post does when the robot pushes it. docs/obstacles.md has the study: the \
+         softer or lighter the post, the fewer the large deflections.",
+    );
+    if kind != was {
+        physics.give = kind.start();
+    }
+    let Some(give) = &mut physics.give else {
+        return;
+    };
+    give_ui(ui, kind, give);
+    if physics.integrator.engine != Engine::Ideal {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "Posts that yield run with ideal servos only: choose them under solver, or fixed \
+             posts.",
+        );
+    }
+}
+
+/// The sliders of a post that yields as `kind`.
+fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
+    // The tether keeps its damping ratio as the mass or the spring changes.
+    let ratio = damping_ratio(give);
+    if log_slider(
+        ui,
+        (&mut give.mass, 0.01..=10.0, 2),
+        "post mass (kg)",
+        "Each post's mass. The robot weighs about 0.9 kg; a post as heavy as a few robots \
+         barely moves when pushed.",
+    ) && kind == Kind::Tethered
+    {
+        give.damping = damper(give, ratio);
+    }
+    if kind == Kind::Tethered {
+        let mut stiffness = give.stiffness;
+        if log_slider(
+            ui,
+            (&mut stiffness, 1.0..=1e6, 0),
+            "tether stiffness (N/m)",
+            "The spring that holds the post where it stood. At 1e6 N/m the post is as good \
+             as fixed; at 10 N/m the robot's push moves it centimetres.",
+        ) {
+            give.stiffness = stiffness;
+            give.damping = damper(give, ratio);
+        }
+        let mut zeta = ratio;
+        if slider(
+            ui,
+            (&mut zeta, 0.0..=2.0, 2),
+            "tether damping ratio",
+            "The tether's damper, as a share of the one that just stops the post ringing \
+             (1): at 0 the post rings after a push, above 1 it creeps back.",
+        ) {
+            give.damping = damper(give, zeta);
+        }
+    } else {
+        slider(
+            ui,
+            (&mut give.floor_friction, 0.0..=1.0, 2),
+            "floor friction μ",
+            "Coulomb friction between the post and the floor: the post moves only when \
+             pushed harder than μ times its weight.",
+        );
+    }
+}
+
+/// The tether's damping ratio, `c / (2 sqrt(k m))` (0 without a spring).
+fn damping_ratio(give: &Give) -> f64 {
+    let critical = 2.0 * (give.stiffness * give.mass).sqrt();
+    if critical > 0.0 {
+        give.damping / critical
+    } else {
+        0.0
+    }
+}
+
+/// The damper, N s/m, that gives `give`'s spring and mass the damping ratio `zeta`.
+fn damper(give: &Give, zeta: f64) -> f64 {
+    2.0 * zeta * (give.stiffness * give.mass).sqrt()
+}
