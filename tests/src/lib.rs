@@ -51,6 +51,43 @@ pub fn yielding_physics() -> PhysicsConfig {
     }
 }
 
+/// The default physics among obstacles of three shapes: a box turned 30° where the default
+/// post stands, a wall behind it and to its left, and an ellipse to its right (the
+/// wall and the ellipse are where a head that misses the box may meet them).
+pub fn shapes_physics() -> PhysicsConfig {
+    use sim::world::{Obstacle, Shape};
+    let obstacles = vec![
+        Obstacle {
+            centre: DVec2::ZERO,
+            shape: Shape::Rectangle {
+                length: 0.06,
+                width: 0.04,
+                angle: 30f64.to_radians(),
+            },
+        },
+        Obstacle {
+            centre: DVec2::new(-0.15, 0.25),
+            shape: Shape::Wall {
+                length: 0.3,
+                thickness: 0.02,
+                angle: 0.2,
+            },
+        },
+        Obstacle {
+            centre: DVec2::new(0.14, 0.12),
+            shape: Shape::Ellipse {
+                a: 0.04,
+                b: 0.02,
+                angle: 1.0,
+            },
+        },
+    ];
+    PhysicsConfig {
+        posts: sim::PostLayout::Obstacles { obstacles },
+        ..PhysicsConfig::default()
+    }
+}
+
 /// [`fingerprint`] of `config`'s scene; each step also folds in the servos' torques and,
 /// when posts yield, where they are.
 pub fn fingerprint_of(config: PhysicsConfig, steps: usize) -> (u64, usize) {

@@ -2,16 +2,18 @@
 //! fixed post, trial by trial; a light or soft one changes the collision; and yielding posts
 //! run only where they can (the ideal engine).
 
-use integration::{ensemble_fingerprint_of, fingerprint_of, yielding_physics};
+use integration::{ensemble_fingerprint_of, fingerprint_of, shapes_physics, yielding_physics};
 use sim::experiment::{Ensemble, Interaction, MapGrid, Plan, TrialRecord};
 use sim::physics::Engine;
+use sim::world::{Obstacle, Shape};
 use sim::{Give, PhysicsConfig, Placement, Setup};
+use sim::{POST_RADIUS, PostLayout, Simulation};
 
 /// A post yielding every way at once (`yielding_physics`): the scene's steps, with where the
 /// post is. `wasm.rs` checks the same goldens in wasm32.
 pub const YIELDING_GOLDEN: u64 = 0x1c7c_06f7_e8d2_9aa8;
 /// The same physics' first four records.
-pub const YIELDING_RECORDS_GOLDEN: u64 = 0x701c_b52f_7052_2f79;
+pub const YIELDING_RECORDS_GOLDEN: u64 = 0x56c7_b3a7_b3dc_f1f9;
 
 /// The paper's single post, yielding as `give` says.
 fn physics(give: Option<Give>) -> PhysicsConfig {
@@ -23,7 +25,12 @@ fn physics(give: Option<Give>) -> PhysicsConfig {
 
 /// 24 grid trials of the paper's set-up with posts that yield as `give` says.
 fn trials(give: Option<Give>) -> (Vec<TrialRecord>, Ensemble) {
-    let setup = Setup::new(physics(give), 120.0).expect("set-up");
+    trials_of(physics(give))
+}
+
+/// 24 grid trials of `physics`.
+fn trials_of(physics: PhysicsConfig) -> (Vec<TrialRecord>, Ensemble) {
+    let setup = Setup::new(physics, 120.0).expect("set-up");
     let plan = Plan::new(setup, Placement::Grid, 3, 24);
     let mut ensemble = Ensemble::new(MapGrid::default());
     let records: Vec<TrialRecord> = plan
@@ -39,7 +46,12 @@ fn trials(give: Option<Give>) -> (Vec<TrialRecord>, Ensemble) {
 /// Compares each trial's scattering angle with the fixed post's: returns the largest
 /// difference in degrees, and how many trials touched the post.
 fn against_fixed(give: Give, fixed: &[TrialRecord]) -> (f64, usize) {
-    let (records, _) = trials(Some(give));
+    against(&trials(Some(give)).0, fixed)
+}
+
+/// Compares each trial's class and scattering angle in `records` with `fixed`'s: the largest
+/// difference in degrees, and how many trials touched the post.
+fn against(records: &[TrialRecord], fixed: &[TrialRecord]) -> (f64, usize) {
     let (mut worst, mut touched) = (0.0f64, 0);
     for (a, b) in records.iter().zip(fixed) {
         let (Ok(m), Ok(f)) = (&a.outcome, &b.outcome) else {
@@ -106,4 +118,144 @@ fn a_yielding_post_repeats_and_matches_its_goldens() {
         records, YIELDING_RECORDS_GOLDEN,
         "native yielding records fingerprint is {records:#x}"
     );
+}
+
+/// The regular polygon of `n` vertices on a circle of `radius`, counter-clockwise.
+fn regular(n: usize, radius: f64) -> Shape {
+    Shape::Polygon {
+        vertices: (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / n as f64;
+                [radius * t.cos(), radius * t.sin()]
+            })
+            .collect(),
+    }
+}
+
+#[test]
+fn the_default_post_as_a_64_gon_scatters_as_the_disc_trial_by_trial() {
+    let (disc, _) = trials(None);
+    let polygon = PhysicsConfig {
+        posts: PostLayout::Obstacles {
+            obstacles: vec![Obstacle {
+                centre: sim::glam::DVec2::ZERO,
+                shape: regular(64, POST_RADIUS),
+            }],
+        },
+        ..PhysicsConfig::default()
+    };
+    let (records, _) = trials_of(polygon);
+    let (worst, touched) = against(&records, &disc);
+    assert!(touched >= 12, "{touched} of 24 trials touched it");
+    assert!(worst < 0.5, "theta {worst} degrees from the disc's");
+}
+
+/// Whether a point lies inside the wall `length` x `thickness` across `x` at the origin.
+fn inside_wall(p: sim::glam::DVec2, length: f64, thickness: f64) -> bool {
+    p.x.abs() < length / 2.0 && p.y.abs() < thickness / 2.0
+}
+
+#[test]
+fn no_engine_lets_the_robot_through_a_wall() {
+    let (length, thickness) = (0.6, 0.02);
+    for engine in [Engine::Ideal, Engine::Compliant, Engine::Rapier] {
+        let mut physics = PhysicsConfig {
+            posts: PostLayout::Obstacles {
+                obstacles: vec![Obstacle {
+                    centre: sim::glam::DVec2::ZERO,
+                    shape: Shape::Wall {
+                        length,
+                        thickness,
+                        angle: 0.0,
+                    },
+                }],
+            },
+            ..PhysicsConfig::default()
+        };
+        physics.integrator.engine = engine;
+        // Headed so that it travels along +z, straight at the wall.
+        let heading = sim::experiment::free_run::calibrate_heading(&physics).expect("heading");
+        let start = sim::physics::StartPose {
+            head: sim::glam::DVec2::new(0.0, -0.3),
+            heading,
+        };
+        let mut sim = Simulation::new(physics, start).expect("the wall");
+        let (mut touching, mut nearest) = (0, f64::INFINITY);
+        for _ in 0..2400 {
+            sim.step().expect("a step");
+            touching += usize::from(!sim.contacts().is_empty());
+            for k in 0..sim.shapes().len() {
+                let (centre, _) = sim.segment_pose(k);
+                if centre.x.abs() < length / 2.0 {
+                    nearest = nearest.min(centre.y.abs() - thickness / 2.0);
+                }
+                assert!(
+                    !inside_wall(centre, length, thickness),
+                    "{engine:?}: segment {k} at {centre} inside the wall at {} s",
+                    sim.time()
+                );
+            }
+        }
+        assert!(touching > 60, "{engine:?}: {touching} steps on the wall");
+        // On the wall itself, not on a disc round it: a segment's centre comes within its
+        // half-width (1.6 cm) and a few millimetres of the wall's face.
+        assert!(
+            nearest < 0.022,
+            "{engine:?}: {nearest} m from the wall at the nearest"
+        );
+    }
+}
+
+/// Obstacles of three shapes (`shapes_physics`): the scene's steps and the first four
+/// records. `wasm.rs` checks the same goldens in wasm32.
+pub const SHAPES_GOLDEN: u64 = 0x914b_f3b9_2cac_056d;
+/// The same physics' first four records.
+pub const SHAPES_RECORDS_GOLDEN: u64 = 0xb06c_d815_8746_2251;
+
+#[test]
+fn obstacles_of_three_shapes_repeat_and_match_their_goldens() {
+    let (a, contacts) = fingerprint_of(shapes_physics(), 1200);
+    assert!(contacts > 0, "the scene should include a contact");
+    assert_eq!(a, fingerprint_of(shapes_physics(), 1200).0);
+    assert_eq!(a, SHAPES_GOLDEN, "native shapes fingerprint is {a:#x}");
+    let records = ensemble_fingerprint_of(shapes_physics(), 4);
+    assert_eq!(
+        records, SHAPES_RECORDS_GOLDEN,
+        "native shapes records fingerprint is {records:#x}"
+    );
+}
+
+#[test]
+fn obstacles_read_from_a_configuration_and_a_bad_one_is_named() {
+    let text = r#"{"physics": {"posts": {"kind": "obstacles", "obstacles": [
+        {"centre": [0, 0], "shape": "rectangle", "length": 0.06, "width": 0.04, "angle": 0.5},
+        {"centre": [0.3, 0], "shape": "polygon", "vertices": [[0.02, 0], [0, 0.02], [-0.02, 0]]}
+    ]}}}"#;
+    let config = sim::Config::from_json(text).expect("two obstacles");
+    let PostLayout::Obstacles { obstacles } = &config.physics.posts else {
+        panic!("{:?}", config.physics.posts);
+    };
+    assert_eq!(obstacles.len(), 2);
+    // Written and read back, the same.
+    let again = sim::Config::from_json(&serde_json::to_string(&config).expect("written"));
+    assert_eq!(again.expect("read back"), config);
+    for (bad, says) in [
+        (
+            r#"{"centre": [0, 0], "shape": "polygon", "vertices": [[0, 0], [0, 0.02], [0.02, 0]]}"#,
+            "obstacle 0: a polygon must be convex and counter-clockwise",
+        ),
+        (
+            r#"{"centre": [0, 0], "shape": "wall", "length": 3, "thickness": 0.02, "angle": 0}"#,
+            "obstacle 0: an obstacle's length must be 0.001 to 2 m",
+        ),
+        (
+            r#"{"centre": [0, 0], "shape": "rectangle", "length": 1.9, "width": 1.9, "angle": 0}"#,
+            "must fit within 1 m of its centre",
+        ),
+    ] {
+        let text =
+            format!(r#"{{"physics": {{"posts": {{"kind": "obstacles", "obstacles": [{bad}]}}}}}}"#);
+        let error = sim::Config::from_json(&text).expect_err(bad).to_string();
+        assert!(error.contains(says), "{bad}: {error}");
+    }
 }

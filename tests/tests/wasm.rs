@@ -67,7 +67,7 @@ fn wasm_matches_the_native_compliant_goldens() {
 /// Must equal `obstacles.rs`'s `YIELDING_GOLDEN` and `YIELDING_RECORDS_GOLDEN`: a post that
 /// slides and is tethered moves the same bits in wasm32, and so measures the same.
 const YIELDING_GOLDEN: u64 = 0x1c7c_06f7_e8d2_9aa8;
-const YIELDING_RECORDS_GOLDEN: u64 = 0x701c_b52f_7052_2f79;
+const YIELDING_RECORDS_GOLDEN: u64 = 0x56c7_b3a7_b3dc_f1f9;
 
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_yielding_goldens() {
@@ -81,5 +81,22 @@ fn wasm_matches_the_native_yielding_goldens() {
     assert_eq!(
         records, YIELDING_RECORDS_GOLDEN,
         "wasm yielding records fingerprint is {records:#x}"
+    );
+}
+
+/// Must equal `obstacles.rs`'s `SHAPES_GOLDEN` and `SHAPES_RECORDS_GOLDEN`: a box, a wall and
+/// an ellipse are met with the same bits in wasm32.
+const SHAPES_GOLDEN: u64 = 0x914b_f3b9_2cac_056d;
+const SHAPES_RECORDS_GOLDEN: u64 = 0xb06c_d815_8746_2251;
+
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_shapes_goldens() {
+    let (hash, contacts) = integration::fingerprint_of(integration::shapes_physics(), 1200);
+    assert!(contacts > 0);
+    assert_eq!(hash, SHAPES_GOLDEN, "wasm shapes fingerprint is {hash:#x}");
+    let records = integration::ensemble_fingerprint_of(integration::shapes_physics(), 4);
+    assert_eq!(
+        records, SHAPES_RECORDS_GOLDEN,
+        "wasm shapes records fingerprint is {records:#x}"
     );
 }

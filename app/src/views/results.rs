@@ -63,6 +63,7 @@ fn describe(setup: &Setup) -> String {
             lattice.gap * 100.0
         ),
         sim::PostLayout::Random(_) => "a random field".to_string(),
+        sim::PostLayout::Obstacles { obstacles } => format!("{} obstacles", obstacles.len()),
     };
     format!(
         "{posts}, zeta_max = {:.2} rad, f = {} Hz",

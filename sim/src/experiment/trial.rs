@@ -449,7 +449,9 @@ impl TrialRun {
             dt: setup.physics.integrator.dt,
             period: setup.physics.gait.period(),
             omega: setup.physics.gait.omega(),
-            posts: sim.posts(),
+            // Where the posts stood: a post that yields is there when the head first meets
+            // it, and the measures are of that meeting.
+            posts: sim.post_anchors(),
             mean_x: self.record.start.x + setup.mean_offset,
             row_back: setup.row_back,
             max_head_speed: setup.max_head_speed,

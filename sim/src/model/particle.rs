@@ -165,9 +165,17 @@ impl StateMap {
 
 impl Drive {
     /// Records the drive of `setup`'s configuration: [`DRIVE_PERIODS`] periods of the free run
-    /// from the calibrated start heading. The disc's radius is half the body width.
+    /// from the calibrated start heading. The disc's radius is half the body width. A set-up
+    /// with obstacles of other shapes than discs is refused.
     pub fn new(setup: &Setup) -> Result<Self, SimError> {
         let physics = &setup.physics;
+        if !physics.posts.outlines().is_empty() {
+            return Err(SimError::Invalid(
+                "the particle model collides with discs only, and this set-up has obstacles of \
+                 other shapes"
+                    .into(),
+            ));
+        }
         let start = StartPose {
             head: DVec2::ZERO,
             heading: setup.heading,

@@ -125,7 +125,7 @@ impl CompliantBody {
         let u = vec![0.0; 3 + joints];
         now.set_velocities(&u);
         Self {
-            search: ContactSearch::new(&shapes, posts, false),
+            search: ContactSearch::new(&shapes, posts, config.posts.outlines(), false),
             shapes,
             joints,
             gait: config.gait,

@@ -445,6 +445,16 @@ impl PhysicsConfig {
             }
             _ => {}
         }
+        if let PostLayout::Obstacles { obstacles } = &self.posts {
+            if obstacles.len() > 1000 {
+                return bad(format!("at most 1000 obstacles, got {}", obstacles.len()));
+            }
+            for (k, obstacle) in obstacles.iter().enumerate() {
+                if let Err(why) = obstacle.shape.check() {
+                    return bad(format!("obstacle {k}: {why}"));
+                }
+            }
+        }
         for (k, post) in self.posts.posts().iter().enumerate() {
             within(&format!("post {k}'s radius"), post.radius, 0.001, 1.0, " m")?;
             within(&format!("post {k}'s x"), post.centre.x, -100.0, 100.0, " m")?;

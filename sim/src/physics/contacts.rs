@@ -3,6 +3,7 @@
 //! [`crate::world::PostGrid`] for the posts near each segment, so that its cost follows the
 //! posts near the robot, not the posts in the field.
 
+use super::convex::{self, Near};
 use super::shape::{Kinematics, perp};
 use crate::body::Segment;
 use crate::world::vector::{distance, length};
@@ -46,12 +47,20 @@ pub(crate) struct ContactSearch {
     bounds: Vec<f64>,
     /// With a grid and posts that move, where the grid has each post and its cells' size.
     binned: Option<(Vec<DVec2>, f64)>,
+    /// Each post's outline in place, where it is not a disc (empty when all are discs).
+    outlines: Vec<Option<Vec<DVec2>>>,
 }
 
 impl ContactSearch {
     /// The search for a body of `shapes` among `posts`, which may move if `movable`
-    /// ([`Self::move_post`]).
-    pub(crate) fn new(shapes: &[Segment], posts: Vec<Post>, movable: bool) -> Self {
+    /// ([`Self::move_post`]); `outlines` has each post's outline where it is not a disc (or
+    /// is empty).
+    pub(crate) fn new(
+        shapes: &[Segment],
+        posts: Vec<Post>,
+        outlines: Vec<Option<Vec<DVec2>>>,
+        movable: bool,
+    ) -> Self {
         let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
         let bounds: Vec<f64> = shapes.iter().map(Segment::reach).collect();
         let largest = bounds.iter().copied().fold(0.0, f64::max);
@@ -64,13 +73,18 @@ impl ContactSearch {
             grid,
             bounds,
             binned,
+            outlines,
         }
     }
 
     /// Moves post `p`'s centre to `centre`, building the grid again once a post has moved
     /// more than [`GRID_SLACK`] from where the grid has it.
     pub(crate) fn move_post(&mut self, p: usize, centre: DVec2) {
+        let by = centre - self.posts[p].centre;
         self.posts[p].centre = centre;
+        if let Some(Some(outline)) = self.outlines.get_mut(p) {
+            outline.iter_mut().for_each(|v| *v += by);
+        }
         if let Some((binned, cell)) = &mut self.binned
             && distance(binned[p], centre) > GRID_SLACK
         {
@@ -132,6 +146,9 @@ impl ContactSearch {
     /// The deepest contact between segment `s` of the body placed by `k` and post `p`, if they
     /// are within [`MARGIN`] of each other.
     fn touch(&self, shapes: &[Segment], k: &Kinematics, s: usize, p: usize) -> Option<Touch> {
+        if let Some(Some(outline)) = self.outlines.get(p) {
+            return touch_outline(&shapes[s], k, s, (p, outline));
+        }
         let (post, shape) = (&self.posts[p], &shapes[s]);
         let (centre, axis) = (k.centres[s], k.axes[s]);
         let mut best: Option<Touch> = None;
@@ -189,4 +206,39 @@ impl ContactSearch {
         }
         best
     }
+}
+
+/// [`ContactSearch::touch`] for post `p` with the outline `outline`: the deepest of segment
+/// `s`'s discs and box against it, if within [`MARGIN`].
+fn touch_outline(
+    shape: &Segment,
+    k: &Kinematics,
+    s: usize,
+    (p, outline): (usize, &[DVec2]),
+) -> Option<Touch> {
+    let (centre, axis) = (k.centres[s], k.axes[s]);
+    let middle = centre + axis * shape.box_offset;
+    let (along, across) = (axis * shape.box_half_length, perp(axis) * shape.half_width);
+    let corners = [
+        middle - along - across,
+        middle + along - across,
+        middle + along + across,
+        middle - along + across,
+    ];
+    let parts = shape
+        .discs
+        .iter()
+        .map(|d| convex::disc(centre + axis * d.offset, d.radius, outline))
+        .chain(std::iter::once(convex::polygon(&corners, outline)));
+    let deepest = parts.fold(None, |best: Option<Near>, n| match best {
+        Some(b) if b.separation <= n.separation => Some(b),
+        _ => Some(n),
+    })?;
+    (deepest.separation <= MARGIN).then_some(Touch {
+        segment: s,
+        post: p,
+        point: deepest.point,
+        normal: deepest.normal,
+        separation: deepest.separation,
+    })
 }

@@ -100,7 +100,8 @@ impl IdealBody {
         };
         let wave = config.gait.wave(config.robot.joints);
         let yielding = config.give.map(|give| Yielding::new(give, &posts));
-        let search = ContactSearch::new(&shapes, posts, yielding.is_some());
+        let outlines = config.posts.outlines();
+        let search = ContactSearch::new(&shapes, posts, outlines, yielding.is_some());
         let mut body = Self {
             shapes,
             wave,

@@ -22,6 +22,7 @@ mod chain;
 mod compliant;
 pub mod config;
 mod contacts;
+mod convex;
 mod dense;
 mod engine;
 mod ideal;

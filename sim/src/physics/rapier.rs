@@ -350,20 +350,30 @@ fn insert_wheels(
     wheels
 }
 
-/// Each post as a fixed body with a ball collider.
+/// Each post as a fixed body with a ball collider, or a convex polygon where its layout gives
+/// it an outline.
 fn insert_posts(
     world: &mut PhysicsWorld,
     config: &PhysicsConfig,
     posts: &[Post],
 ) -> Vec<ColliderHandle> {
+    let outlines = config.posts.outlines();
     let mut post_colliders = Vec::with_capacity(posts.len());
     for (k, post) in posts.iter().enumerate() {
         let body = world
             .bodies
             .insert(RigidBodyBuilder::fixed().translation(vec2(post.centre)));
+        let shape = outlines
+            .get(k)
+            .and_then(Option::as_ref)
+            .and_then(|outline| {
+                let points: Vec<Vec2> = outline.iter().map(|&v| vec2(v - post.centre)).collect();
+                ColliderBuilder::convex_polyline(points)
+            })
+            .unwrap_or_else(|| ColliderBuilder::ball(post.radius as Real));
         post_colliders.push(
             world.colliders.insert_with_parent(
-                ColliderBuilder::ball(post.radius as Real)
+                shape
                     .friction(config.post_friction as Real)
                     .friction_combine_rule(CoefficientCombineRule::Min)
                     .restitution(0.0)

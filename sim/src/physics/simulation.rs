@@ -125,7 +125,8 @@ impl Simulation {
         self.solver.moving_posts().map(|(_, v)| v)
     }
 
-    /// Whether every post is at rest where it stood (always, for fixed posts).
+    /// Whether every post is at rest: still, and a tethered one where it stood (always, for
+    /// fixed posts).
     pub fn posts_at_rest(&self) -> bool {
         self.solver.posts_at_rest()
     }

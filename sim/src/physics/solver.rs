@@ -68,7 +68,7 @@ pub(crate) trait Solver: Send {
         None
     }
 
-    /// Whether every post is at rest where it stood (always, for fixed posts).
+    /// Whether every post is at rest (always, for fixed posts).
     fn posts_at_rest(&self) -> bool {
         true
     }

@@ -24,7 +24,8 @@ pub(crate) const GRAVITY: f64 = 9.81;
 /// by less than its friction creeps at most this fast.
 pub(crate) const CREEP: f64 = 1e-3;
 
-/// A post below this offset (m) and speed (m/s) is at rest where it stood, and put there.
+/// A post slower than this (m/s), and if tethered nearer than this (m) to where it stood, is
+/// at rest, and is put there: still, and on its tether back where it stood.
 const REST: f64 = 1e-9;
 
 /// One post that moves over the current step.
@@ -49,7 +50,7 @@ pub(crate) struct Yielding {
     offsets: Vec<DVec2>,
     /// Each post's velocity, m/s.
     velocities: Vec<DVec2>,
-    /// The posts not at rest where they stood, in order.
+    /// The posts not at rest, in order.
     awake: Vec<usize>,
     /// The posts that move over the current step, in order.
     pub(crate) moving: Vec<Moving>,
@@ -136,8 +137,12 @@ impl Yielding {
             let p = m.post;
             let mut x = self.offsets[p] + u * dt;
             let mut u = u;
-            if length(x) < REST && length(u) < REST {
-                (x, u) = (DVec2::ZERO, DVec2::ZERO);
+            let tethered = self.give.stiffness > 0.0;
+            if length(u) < REST && (!tethered || length(x) < REST) {
+                u = DVec2::ZERO;
+                if tethered {
+                    x = DVec2::ZERO;
+                }
             } else {
                 self.awake.push(p);
             }
@@ -149,16 +154,19 @@ impl Yielding {
 
     /// Puts every post back at rest where it stood. Calls `moved` for each that had moved.
     pub(crate) fn reset(&mut self, mut moved: impl FnMut(usize, DVec2)) {
-        for &p in &self.awake {
-            self.offsets[p] = DVec2::ZERO;
-            self.velocities[p] = DVec2::ZERO;
-            moved(p, self.anchors[p]);
+        for p in 0..self.anchors.len() {
+            if self.offsets[p] != DVec2::ZERO || self.velocities[p] != DVec2::ZERO {
+                self.offsets[p] = DVec2::ZERO;
+                self.velocities[p] = DVec2::ZERO;
+                moved(p, self.anchors[p]);
+            }
         }
         self.awake.clear();
         self.moving.clear();
     }
 
-    /// Whether every post is at rest where it stood.
+    /// Whether every post is at rest (a tethered one where it stood, a sliding one wherever
+    /// it stopped).
     pub(crate) fn at_rest(&self) -> bool {
         self.awake.is_empty()
     }

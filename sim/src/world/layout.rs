@@ -1,7 +1,8 @@
-//! Where the posts stand: none, one, a row, a custom list, or a field of them
+//! Where the posts stand: none, one, a row, a custom list, a field of them, or obstacles of any shape
 //! ([`super::fields`]).
 
 use super::fields::{Lattice, RandomField, Rows};
+use super::obstacles::Obstacle;
 use super::posts::{POST_RADIUS, Post};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,12 @@ pub enum PostLayout {
     Lattice(Lattice),
     /// A random field (random sequential adsorption).
     Random(RandomField),
+    /// Obstacles of any shape (discs, rectangles, walls, convex polygons, ellipses), each
+    /// laid out as a post of its reach ([`Obstacle::bounds`]).
+    Obstacles {
+        /// The obstacles.
+        obstacles: Vec<Obstacle>,
+    },
 }
 
 impl Default for PostLayout {
@@ -86,6 +93,20 @@ impl PostLayout {
             Self::Rows(rows) => rows.posts(),
             Self::Lattice(lattice) => lattice.posts(),
             Self::Random(field) => field.posts(),
+            Self::Obstacles { obstacles } => obstacles.iter().map(Obstacle::bounds).collect(),
+        }
+    }
+
+    /// Each post's outline in place (a convex polygon, counter-clockwise), where it is not a
+    /// disc; empty when every post is one.
+    pub fn outlines(&self) -> Vec<Option<Vec<DVec2>>> {
+        match self {
+            Self::Obstacles { obstacles }
+                if obstacles.iter().any(|o| o.shape.outline().is_some()) =>
+            {
+                obstacles.iter().map(Obstacle::placed_outline).collect()
+            }
+            _ => Vec::new(),
         }
     }
 

@@ -164,7 +164,7 @@ fn a_post_overlapping_a_side_touches_it_along_the_side_normal() {
         centre: DVec2::new(x, shapes[0].half_width + radius - 0.001),
         radius,
     };
-    let search = super::ContactSearch::new(&shapes, vec![post], false);
+    let search = super::ContactSearch::new(&shapes, vec![post], Vec::new(), false);
     let mut touches = Vec::new();
     search.touches(&shapes, &k, &mut touches, &mut Vec::new());
     let head = touches
