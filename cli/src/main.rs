@@ -14,6 +14,7 @@ mod checks;
 mod cmd;
 mod figures;
 mod journal;
+mod obstacle_args;
 mod output;
 mod physics_args;
 mod progress;

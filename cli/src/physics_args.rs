@@ -77,6 +77,13 @@ pub struct PhysicsArgs {
     /// Post set-up.
     #[arg(long, value_enum, default_value = "single")]
     pub posts: Posts,
+    /// An obstacle of any shape, in place of the posts (repeat it for several):
+    /// `disc:R`, `box:LENGTH,WIDTH[,ANGLE]`, `wall:LENGTH,THICKNESS[,ANGLE]`,
+    /// `ellipse:A,B[,ANGLE]` or `polygon:N,R[,ANGLE]`, in cm and degrees, each optionally
+    /// `@X,Z` (its centre, cm; the origin by default). ANGLE turns the length from across the
+    /// robot's heading (`+x`) toward it.
+    #[arg(long, value_parser = crate::obstacle_args::parse)]
+    pub obstacle: Vec<sim::world::Obstacle>,
     /// Gap between neighbouring post surfaces in a row, cm.
     #[arg(long, default_value_t = 6.9, allow_negative_numbers = true)]
     pub gap: f64,
@@ -375,6 +382,11 @@ impl PhysicsArgs {
             give: self.give.give()?,
             ..Default::default()
         };
+        if !self.obstacle.is_empty() {
+            config.posts = PostLayout::Obstacles {
+                obstacles: self.obstacle.clone(),
+            };
+        }
         config = config.with_body(self.body);
         if let Some(amplitude) = self.amplitude {
             config.gait.amplitude = amplitude;

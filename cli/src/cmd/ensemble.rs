@@ -25,8 +25,9 @@ pub struct Args {
     #[arg(long)]
     grid: bool,
     /// Width of the box the heads start in, cm, about the same centre [default: the head's
-    /// lateral swing, or for a row its gap and one post]. Wider than a post and the body
-    /// together, every start from which the robot can touch the post is in it.
+    /// lateral swing, or for a row its gap and one post]. At least twice the swing, the post
+    /// and the body's width together, and every start from which the robot can touch a
+    /// single post is in it.
     #[arg(long, allow_negative_numbers = true)]
     box_width: Option<f64>,
     /// Run only shard `i` of `n` (trials with index % n == i), e.g. `--shard 0/4`.
