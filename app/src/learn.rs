@@ -202,8 +202,8 @@ const STEPS: [Step; STEP_COUNT] = [
                it stiffer or softer, or lets it slide on the floor instead.",
         look_for: "The head still meets the post as often, but the post moves aside instead of \
                    turning the robot: theta_70 falls to about 2 degrees, half the fixed post's \
-                   4, and the large deflections go first (the 95th percentile of |theta| drops \
-                   from 19 to 13 degrees). Make the spring 30 N/m and the robot barely turns; \
+                   4, and the large deflections shrink with it (the 95th percentile of |theta| \
+                   drops from 19 to 13 degrees). Make the spring 30 N/m and the robot barely turns; \
                    make it 10,000 N/m and it is the fixed post again. The softer the obstacle, \
                    the fewer the large scattering events.",
         posts: PostLayout::Single { radius: 0.0225 },

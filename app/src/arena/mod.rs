@@ -18,10 +18,15 @@ use sim::experiment::trial::PlacementBox;
 use sim::glam::DVec2;
 use sim::{Post, Simulation};
 
+/// A post's outline about its centre, where it is not a disc.
+pub type Outline = Option<Vec<DVec2>>;
+
 /// What the arena shows.
 pub struct Scene<'a> {
-    /// The posts.
+    /// The posts (for an obstacle of another shape, the disc that holds it).
     pub posts: &'a [Post],
+    /// Each post's outline about its centre where it is not a disc (empty when all are).
+    pub outlines: Vec<Outline>,
     /// The robot, if one is moving.
     pub sim: Option<&'a Simulation>,
     /// The head's trail.
@@ -141,7 +146,12 @@ pub fn show(
     draw_map(&painter, scene, to);
     marks::grid(&painter, rect, cam, to, visuals);
     draw_placement_box(&painter, scene, to);
-    draw_posts(&painter, (&posts, selected), (cam, to), visuals);
+    draw_posts(
+        &painter,
+        (&posts, &scene.outlines, selected),
+        (cam, to),
+        visuals,
+    );
     if let Some(sim) = moving {
         draw_yielding(&painter, sim, scene.post_trails, (cam, to), visuals);
     }
@@ -217,15 +227,20 @@ fn draw_placement_box(painter: &egui::Painter, scene: &Scene, to: impl Fn(DVec2)
     }
 }
 
-/// Draws `posts` to scale, ringing the `selected` one.
+/// Draws `posts` to scale, each as its outline where it has one, ringing the `selected` one.
 fn draw_posts(
     painter: &egui::Painter,
-    (posts, selected): (&[Post], Option<usize>),
+    (posts, outlines, selected): (&[Post], &[Outline], Option<usize>),
     (cam, to): (Camera, impl Fn(DVec2) -> Pos2),
     visuals: &egui::Visuals,
 ) {
     let post_colour = visuals.widgets.inactive.fg_stroke.color;
     for (k, post) in posts.iter().enumerate() {
+        if let Some(Some(outline)) = outlines.get(k) {
+            let points = outline.iter().map(|&v| to(post.centre + v)).collect();
+            painter.add(Shape::convex_polygon(points, post_colour, Stroke::NONE));
+            continue;
+        }
         painter.circle_filled(to(post.centre), post.radius as f32 * cam.scale, post_colour);
         if selected == Some(k) {
             painter.circle_stroke(
@@ -234,6 +249,17 @@ fn draw_posts(
                 Stroke::new(2.0, visuals.selection.stroke.color),
             );
         }
+    }
+}
+
+/// Each post's outline about its centre in `layout`, where it is not a disc (empty when all
+/// are).
+pub fn outlines(layout: &sim::PostLayout) -> Vec<Outline> {
+    match layout {
+        sim::PostLayout::Obstacles { obstacles } => {
+            obstacles.iter().map(|o| o.shape.outline()).collect()
+        }
+        _ => Vec::new(),
     }
 }
 

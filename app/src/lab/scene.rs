@@ -203,6 +203,8 @@ impl Arena<'_> {
         }];
         let scene = Scene {
             posts: if reference { &single } else { &posts },
+            // A field's posts are discs.
+            outlines: Vec::new(),
             sim,
             trail,
             post_trails: &[],
@@ -255,6 +257,7 @@ impl Arena<'_> {
         .unwrap_or_default();
         let scene = Scene {
             posts: &posts,
+            outlines: arena::outlines(&run.setup().physics.posts),
             sim: shown.and_then(|t| t.sim()).or(live.map(LiveRun::sim)),
             trail: trial_path
                 .as_deref()
@@ -314,8 +317,11 @@ impl Arena<'_> {
             }
             camera.fit_beside(ui.available_rect_before_wrap(), reach, 0.0);
         }
+        // Where the posts stood: the editor's, and where the arena draws posts that do not
+        // yield (it draws those that do where the run has them).
         let scene = Scene {
-            posts: run.sim().posts(),
+            posts: run.sim().post_anchors(),
+            outlines: arena::outlines(&run.sim().config().posts),
             sim: Some(run.sim()),
             trail: run.trail(),
             post_trails: run.post_trails(),

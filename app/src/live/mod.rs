@@ -35,6 +35,8 @@ pub struct LiveRun {
     trail: Vec<DVec2>,
     /// The paths of the posts that moved (posts that yield), each with its index.
     post_trails: Vec<(usize, Vec<DVec2>)>,
+    /// Per post, where its path is in `post_trails`, once it has moved.
+    trail_of: Vec<Option<usize>>,
     /// When the head's current contact with a post began, s, while it lasts.
     head_contact_since: Option<f64>,
     /// How long the head's last finished contact lasted, s.
@@ -58,6 +60,7 @@ impl LiveRun {
             sim,
             trail,
             post_trails: Vec::new(),
+            trail_of: Vec::new(),
             head_contact_since: None,
             last_contact: None,
             error: None,
@@ -110,6 +113,7 @@ impl LiveRun {
         if self.sim.post_velocities().is_none() {
             return;
         }
+        self.trail_of.resize(self.sim.posts().len(), None);
         for (p, (now, stood)) in self
             .sim
             .posts()
@@ -118,8 +122,7 @@ impl LiveRun {
             .enumerate()
         {
             let (now, stood) = (now.centre, stood.centre);
-            let at = self.post_trails.iter().position(|(q, _)| *q == p);
-            match at {
+            match self.trail_of[p] {
                 Some(i) => {
                     let trail = &mut self.post_trails[i].1;
                     if trail
@@ -130,6 +133,7 @@ impl LiveRun {
                     }
                 }
                 None if stood.distance(now) > POST_TRAIL_STEP => {
+                    self.trail_of[p] = Some(self.post_trails.len());
                     self.post_trails.push((p, vec![stood, now]));
                 }
                 None => {}

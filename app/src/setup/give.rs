@@ -49,6 +49,7 @@ impl Kind {
     fn start(self) -> Option<Give> {
         match self {
             Self::Fixed => None,
+            // On a frictionless floor, until the friction slider says otherwise.
             Self::Tethered => Some(Give::tethered(0.2, 100.0, 0.5)),
             Self::Sliding => Some(Give::sliding(0.2, 0.3)),
         }
@@ -124,15 +125,14 @@ fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
         ) {
             give.damping = damper(give, zeta);
         }
-    } else {
-        slider(
-            ui,
-            (&mut give.floor_friction, 0.0..=1.0, 2),
-            "floor friction μ",
-            "Coulomb friction between the post and the floor: the post moves only when \
-             pushed harder than μ times its weight.",
-        );
     }
+    slider(
+        ui,
+        (&mut give.floor_friction, 0.0..=1.0, 2),
+        "floor friction μ",
+        "Coulomb friction between the post and the floor: the post slides only when pushed \
+         (or pulled by its tether) harder than μ times its weight, and creeps below that.",
+    );
 }
 
 /// The tether's damping ratio, `c / (2 sqrt(k m))` (0 without a spring).

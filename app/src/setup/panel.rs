@@ -42,6 +42,8 @@ struct PostChoice {
     field: bool,
     /// Custom posts are chosen.
     custom: bool,
+    /// Obstacles of other shapes (from a link or a file) stand there.
+    obstacles: bool,
     /// The gap between the row's post surfaces, cm.
     gap_cm: f64,
     /// The posts' radius, cm.
@@ -64,6 +66,7 @@ impl PostChoice {
             row,
             field: posts.is_field(),
             custom: matches!(posts, PostLayout::Custom { .. }),
+            obstacles: matches!(posts, PostLayout::Obstacles { .. }),
             gap_cm,
             radius_cm,
         }
@@ -105,6 +108,10 @@ fn posts_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdi
     if !choice.custom && choice.row {
         posts_changed |= row_gap_ui(ui, &mut choice.gap_cm);
     }
+    if choice.obstacles && !posts_changed {
+        obstacles_note(ui, &physics.posts);
+        return;
+    }
     posts_changed |= !choice.custom
         && slider(
             ui,
@@ -125,16 +132,18 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
         row,
         field,
         custom,
+        obstacles,
         radius_cm,
         ..
     } = choice;
     ui.horizontal(|ui| {
         if ui
-            .selectable_label(!*custom && !*row && !*field, "Single post")
+            .selectable_label(!*custom && !*row && !*field && !*obstacles, "Single post")
             .on_hover_text("One rigid post: the basic active collision.")
             .clicked()
         {
             (*row, *custom, *field, posts_changed) = (false, false, false, true);
+            *obstacles = false;
         }
         if ui
             .selectable_label(!*custom && *row, "Row of five")
@@ -142,6 +151,7 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
             .clicked()
         {
             (*row, *custom, *field, posts_changed) = (true, false, false, true);
+            *obstacles = false;
         }
         if ui
             .selectable_label(*field, "Field")
@@ -165,6 +175,18 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
         }
     });
     posts_changed
+}
+
+/// Says what stands in the arena when it is obstacles of other shapes than discs.
+fn obstacles_note(ui: &mut egui::Ui, posts: &PostLayout) {
+    let PostLayout::Obstacles { obstacles } = posts else {
+        return;
+    };
+    ui.label(format!(
+        "{} obstacles of any shape, from a link or a file (docs/obstacles.md). They are \
+         drawn as they are and run as any posts; choose a layout above to replace them.",
+        obstacles.len()
+    ));
 }
 
 /// Shows the custom posts' controls (new posts' radius, snapping, the selected post's radius,
