@@ -153,11 +153,21 @@ test('a link opens the collision-state view with the particle model beside the t
   }
 });
 
-// The tethered post of `scripts/e2e`'s YIELD_FINGERPRINT: 0.2 kg on 100 N/m, damping ratio 0.5.
+// The set-up of `scripts/e2e`'s YIELD_FINGERPRINT: a box turned 30° where the post stands, a
+// wall behind it to the left and a disc to the right, every one of them tethered (0.2 kg on
+// 100 N/m, damping ratio 0.5).
 const TETHERED = { mass: 0.2, floor_friction: 0, stiffness: 100, damping: 4.47213595499958 };
+const SHAPES = {
+  kind: 'obstacles',
+  obstacles: [
+    { centre: [0, 0], shape: 'rectangle', length: 0.06, width: 0.04, angle: 0.5 },
+    { centre: [-0.15, 0.25], shape: 'wall', length: 0.3, thickness: 0.02, angle: 0.2 },
+    { centre: [0.14, 0.12], shape: 'disc', radius: 0.0225 },
+  ],
+};
 
-test('a link with a tethered post runs its ensemble in the workers with the native fingerprint', async () => {
-  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3, physics: { give: TETHERED } }));
+test('a link with a box, a wall and a tethered post runs its ensemble in the workers with the native fingerprint', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3, physics: { give: TETHERED, posts: SHAPES } }));
   const { browser, page, problems } = await openLab(`?config=${config}&run`);
   try {
     await untilData(page, 'post-give', 'v === "tethered"', 30_000);
@@ -165,10 +175,10 @@ test('a link with a tethered post runs its ensemble in the workers with the nati
     assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'the trials ran in Web Workers');
     if (process.env.YIELD_FINGERPRINT) {
       assert.equal(await canvasData(page, 'fingerprint'), process.env.YIELD_FINGERPRINT,
-        'the workers move the post as the command line does');
+        'the workers meet the shapes and move them as the command line does');
     }
     assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
-    await page.screenshot({ path: `${shots}/tethered.png` });
+    await page.screenshot({ path: `${shots}/shapes.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();
