@@ -198,8 +198,9 @@ const STEPS: [Step; STEP_COUNT] = [
         title: "Posts that give way",
         text: "This post is not fixed: it weighs 200 g and a spring of 100 N/m, with a damper, \
                holds it where it stood. Pushed, it gives way and springs back: a ring with a \
-               cross marks where it stood, a dashed line its tether, a green line its path. The Set-up's posts yield section makes \
-               it stiffer or softer, or lets it slide on the floor instead.",
+               cross marks where it stood, a dashed line its tether, a green line its path. \
+               Under the Set-up's post contact, posts yield makes it stiffer or softer, or \
+               lets it slide instead.",
         look_for: "The head still meets the post as often, but the post moves aside instead of \
                    turning the robot: theta_70 falls to about 2 degrees, half the fixed post's \
                    4, and the large deflections shrink with it (the 95th percentile of |theta| \

@@ -361,6 +361,15 @@ impl PhysicsArgs {
         })
     }
 
+    /// Refuses `--obstacle` for a subcommand that lays out its own posts.
+    pub fn no_obstacles(&self, command: &str) -> Result<()> {
+        anyhow::ensure!(
+            self.obstacle.is_empty(),
+            "--obstacle: scatter {command} lays out its own posts"
+        );
+        Ok(())
+    }
+
     /// The physics: read from `--config`, or built from the options (not yet checked).
     pub fn physics(&self) -> Result<PhysicsConfig> {
         if let Some(file) = self.file()? {

@@ -23,8 +23,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdito
     // rounding never alters the set-up.
     posts_ui(ui, physics, editor);
     gait_ui(ui, physics);
-    friction_ui(ui, physics);
-    crate::setup::give::ui(ui, physics);
+    contact_ui(ui, physics);
     ground_ui(ui, physics);
     crate::setup::body::ui(ui, physics);
     solver_ui(ui, physics);
@@ -184,7 +183,8 @@ fn obstacles_note(ui: &mut egui::Ui, posts: &PostLayout) {
     };
     ui.label(format!(
         "{} obstacles of any shape, from a link or a file (docs/obstacles.md). They are \
-         drawn as they are and run as any posts; choose a layout above to replace them.",
+         drawn as they are and run as any posts. A layout above replaces them (Custom with \
+         discs as wide as each reaches).",
         obstacles.len()
     ));
 }
@@ -294,6 +294,25 @@ fn self_contact_warning(ui: &mut egui::Ui, physics: &PhysicsConfig) {
             ),
         );
     }
+}
+
+/// The posts' contact, folded under one line that says it: their friction with the robot and
+/// whether they yield.
+fn contact_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
+    let give = match physics.give {
+        None => "fixed",
+        Some(g) if g.stiffness > 0.0 => "tethered",
+        Some(_) => "sliding",
+    };
+    egui::CollapsingHeader::new(format!(
+        "post contact: μ {:.2}, {give}",
+        physics.post_friction
+    ))
+    .id_salt("post contact")
+    .show(ui, |ui| {
+        friction_ui(ui, physics);
+        crate::setup::give::ui(ui, physics);
+    });
 }
 
 /// Shows the post friction's slider and the button back to frictionless posts.

@@ -194,6 +194,7 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
 
 /// Runs `scatter bodies`: the study's points (those of its shard), then its files.
 pub fn run(args: &Args) -> Result<()> {
+    args.physics.no_obstacles("bodies")?;
     ensure!(
         !args.resume || args.output.dir().is_some(),
         "--resume needs --out DIR, where the journals are"

@@ -81,6 +81,7 @@ pub struct Args {
 
 /// Runs `scatter field`.
 pub fn run(args: &Args) -> Result<()> {
+    args.physics.no_obstacles("field")?;
     ensure!(
         !args.fractions.is_empty(),
         "--fractions needs at least one value"

@@ -219,6 +219,7 @@ fn points(args: &Args, base: &Config) -> Result<Vec<Point>> {
 
 /// Runs `scatter sweep`: the sweep's points (those of its shard), then the fits and files.
 pub fn run(args: &Args) -> Result<()> {
+    args.physics.no_obstacles("sweep")?;
     ensure!(
         !args.resume || args.output.dir().is_some(),
         "--resume needs --out DIR, where the journals are"

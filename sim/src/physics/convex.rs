@@ -87,8 +87,9 @@ pub(crate) fn polygon(part: &[DVec2], poly: &[DVec2]) -> Near {
         let n = outward(a, b);
         let (deepest, d) = deepest(part, a, n);
         if d > best.separation {
+            // On the edge itself: the part's deepest vertex may lie beyond its ends.
             best = Near {
-                point: deepest - n * d,
+                point: closest_on_edge(deepest, a, b),
                 normal: n,
                 separation: d,
             };
@@ -114,14 +115,22 @@ pub(crate) fn polygon(part: &[DVec2], poly: &[DVec2]) -> Near {
         separation: f64::INFINITY,
         ..best
     };
+    // (Where a vertex touches an edge exactly, the separating axis's normal stands for it.)
+    let toward = |from: DVec2, to: DVec2, d: f64| {
+        if d > 0.0 {
+            (to - from) / d
+        } else {
+            best.normal
+        }
+    };
     for &v in part {
         for (a, b) in edges(poly) {
             let q = closest_on_edge(v, a, b);
             let d = length(v - q);
-            if d < apart.separation && d > 0.0 {
+            if d < apart.separation {
                 apart = Near {
                     point: q,
-                    normal: (v - q) / d,
+                    normal: toward(q, v, d),
                     separation: d,
                 };
             }
@@ -131,10 +140,10 @@ pub(crate) fn polygon(part: &[DVec2], poly: &[DVec2]) -> Near {
         for (a, b) in edges(part) {
             let q = closest_on_edge(v, a, b);
             let d = length(q - v);
-            if d < apart.separation && d > 0.0 {
+            if d < apart.separation {
                 apart = Near {
                     point: v,
-                    normal: (q - v) / d,
+                    normal: toward(v, q, d),
                     separation: d,
                 };
             }
@@ -208,5 +217,14 @@ mod tests {
         assert!((near.separation + 0.01).abs() < 1e-12, "{near:?}");
         assert!((near.normal - DVec2::Y).length() < 1e-12);
         assert!((near.point - DVec2::new(0.0, 0.16)).length() < 1e-12);
+        // A long part lying along the top face and past its end, a little sunk: the point
+        // stays on the face, not beyond its corner.
+        let long = [(-0.05, 0.095), (0.3, 0.095), (0.3, 0.12), (-0.05, 0.12)]
+            .map(|(x, y)| DVec2::new(x, y))
+            .to_vec();
+        let near = polygon(&long, &sq);
+        assert!((near.separation + 0.005).abs() < 1e-12, "{near:?}");
+        assert!((near.normal - DVec2::Y).length() < 1e-12);
+        assert!(near.point.x.abs() <= 0.1 + 1e-12, "{near:?}");
     }
 }

@@ -368,8 +368,11 @@ fn insert_posts(
             .and_then(Option::as_ref)
             .and_then(|outline| {
                 let points: Vec<Vec2> = outline.iter().map(|&v| vec2(v - post.centre)).collect();
-                ColliderBuilder::convex_polyline(points)
+                // Every vertex kept: parry's `convex_polyline` drops those where the outline
+                // turns by under about 1.5 degrees, and would thin a long ellipse.
+                SharedShape::convex_polyline_unmodified(points).map(ColliderBuilder::new)
             })
+            // A checked outline has three vertices or more, and no edge of zero length.
             .unwrap_or_else(|| ColliderBuilder::ball(post.radius as Real));
         post_colliders.push(
             world.colliders.insert_with_parent(

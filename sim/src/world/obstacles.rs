@@ -149,7 +149,9 @@ impl Shape {
             if v.is_finite() && v.abs() <= 100.0 {
                 Ok(())
             } else {
-                Err(format!("an obstacle's angle must be finite (rad), got {v}"))
+                Err(format!(
+                    "an obstacle's angle must be -100 to 100 rad, got {v}"
+                ))
             }
         };
         match self {
@@ -188,11 +190,20 @@ fn convex(vertices: &[[f64; 2]]) -> Result<(), String> {
         return Err("a polygon's vertices must be finite and within 2 m of its centre".into());
     }
     for i in 0..n {
-        let (a, b, c) = (v[i], v[(i + 1) % n], v[(i + 2) % n]);
-        if (b - a).perp_dot(c - b) <= 0.0 {
+        let (a, b) = (v[i], v[(i + 1) % n]);
+        if length(b - a) < 1e-4 {
             return Err(format!(
-                "a polygon must be convex and counter-clockwise: vertex {} turns the wrong way",
-                (i + 1) % n
+                "a polygon's edges must be 0.1 mm or longer: edge {i} is not"
+            ));
+        }
+        // Every other vertex strictly to the left of each edge: convex and counter-clockwise
+        // (a star's turns are all to the left too, but its vertices are not).
+        if let Some(k) = (0..n)
+            .filter(|&k| k != i && k != (i + 1) % n)
+            .find(|&k| (b - a).perp_dot(v[k] - a) <= 0.0)
+        {
+            return Err(format!(
+                "a polygon must be convex and counter-clockwise: vertex {k} is not left of edge {i}"
             ));
         }
     }
