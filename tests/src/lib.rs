@@ -145,3 +145,20 @@ pub fn ensemble_fingerprint_of(physics: PhysicsConfig, trials: u64) -> u64 {
     }
     ensemble.fingerprint()
 }
+
+/// The goldens of [`yielding_physics`]: its scene's fingerprint (1200 steps, with where the
+/// post is) and its first four records', natively and in wasm32 alike.
+pub const YIELDING_GOLDENS: (u64, u64) = (0x1c7c_06f7_e8d2_9aa8, 0x56c7_b3a7_b3dc_f1f9);
+
+/// The goldens of [`shapes_physics`], as [`YIELDING_GOLDENS`].
+pub const SHAPES_GOLDENS: (u64, u64) = (0x914b_f3b9_2cac_056d, 0xb06c_d815_8746_2251);
+
+/// Checks that `physics()`, a scene with a contact, gives `goldens`: its 1200-step scene's
+/// fingerprint and its first four records'; each message names `what`.
+pub fn check_goldens(what: &str, physics: fn() -> PhysicsConfig, (scene, records): (u64, u64)) {
+    let (hash, contacts) = fingerprint_of(physics(), 1200);
+    assert!(contacts > 0, "{what}: the scene should include a contact");
+    assert_eq!(hash, scene, "{what} fingerprint is {hash:#x}");
+    let got = ensemble_fingerprint_of(physics(), 4);
+    assert_eq!(got, records, "{what} records fingerprint is {got:#x}");
+}

@@ -1,19 +1,16 @@
 //! Posts that yield: a post too heavy to push, or held by a tether too stiff to stretch, is the
 //! fixed post, trial by trial; a light or soft one changes the collision; and yielding posts
-//! run only where they can (the ideal engine).
+//! run only where they can (the ideal engine). Obstacles of other shapes: a 64-gon is the disc,
+//! no engine lets the robot through a wall, and a bad shape is named.
 
-use integration::{ensemble_fingerprint_of, fingerprint_of, shapes_physics, yielding_physics};
+use integration::{
+    SHAPES_GOLDENS, YIELDING_GOLDENS, check_goldens, fingerprint_of, shapes_physics,
+    yielding_physics,
+};
 use sim::experiment::{Ensemble, Interaction, MapGrid, Plan, TrialRecord};
 use sim::physics::Engine;
 use sim::world::{Obstacle, Shape};
-use sim::{Give, PhysicsConfig, Placement, Setup};
-use sim::{POST_RADIUS, PostLayout, Simulation};
-
-/// A post yielding every way at once (`yielding_physics`): the scene's steps, with where the
-/// post is. `wasm.rs` checks the same goldens in wasm32.
-pub const YIELDING_GOLDEN: u64 = 0x1c7c_06f7_e8d2_9aa8;
-/// The same physics' first four records.
-pub const YIELDING_RECORDS_GOLDEN: u64 = 0x56c7_b3a7_b3dc_f1f9;
+use sim::{Give, POST_RADIUS, PhysicsConfig, Placement, PostLayout, Setup, Simulation};
 
 /// The paper's single post, yielding as `give` says.
 fn physics(give: Option<Give>) -> PhysicsConfig {
@@ -109,15 +106,9 @@ fn posts_that_yield_run_in_the_ideal_engine_only() {
 
 #[test]
 fn a_yielding_post_repeats_and_matches_its_goldens() {
-    let (a, contacts) = fingerprint_of(yielding_physics(), 1200);
-    assert!(contacts > 0, "the scene should include a post contact");
+    let a = fingerprint_of(yielding_physics(), 1200).0;
     assert_eq!(a, fingerprint_of(yielding_physics(), 1200).0);
-    assert_eq!(a, YIELDING_GOLDEN, "native yielding fingerprint is {a:#x}");
-    let records = ensemble_fingerprint_of(yielding_physics(), 4);
-    assert_eq!(
-        records, YIELDING_RECORDS_GOLDEN,
-        "native yielding records fingerprint is {records:#x}"
-    );
+    check_goldens("native yielding", yielding_physics, YIELDING_GOLDENS);
 }
 
 /// The regular polygon of `n` vertices on a circle of `radius`, counter-clockwise.
@@ -206,23 +197,12 @@ fn no_engine_lets_the_robot_through_a_wall() {
     }
 }
 
-/// Obstacles of three shapes (`shapes_physics`): the scene's steps and the first four
-/// records. `wasm.rs` checks the same goldens in wasm32.
-pub const SHAPES_GOLDEN: u64 = 0x914b_f3b9_2cac_056d;
-/// The same physics' first four records.
-pub const SHAPES_RECORDS_GOLDEN: u64 = 0xb06c_d815_8746_2251;
-
+/// Obstacles of three shapes (`shapes_physics`): `wasm.rs` checks the same goldens in wasm32.
 #[test]
 fn obstacles_of_three_shapes_repeat_and_match_their_goldens() {
-    let (a, contacts) = fingerprint_of(shapes_physics(), 1200);
-    assert!(contacts > 0, "the scene should include a contact");
+    let a = fingerprint_of(shapes_physics(), 1200).0;
     assert_eq!(a, fingerprint_of(shapes_physics(), 1200).0);
-    assert_eq!(a, SHAPES_GOLDEN, "native shapes fingerprint is {a:#x}");
-    let records = ensemble_fingerprint_of(shapes_physics(), 4);
-    assert_eq!(
-        records, SHAPES_RECORDS_GOLDEN,
-        "native shapes records fingerprint is {records:#x}"
-    );
+    check_goldens("native shapes", shapes_physics, SHAPES_GOLDENS);
 }
 
 #[test]

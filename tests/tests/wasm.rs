@@ -64,39 +64,23 @@ fn wasm_matches_the_native_compliant_goldens() {
     );
 }
 
-/// Must equal `obstacles.rs`'s `YIELDING_GOLDEN` and `YIELDING_RECORDS_GOLDEN`: a post that
-/// slides and is tethered moves the same bits in wasm32, and so measures the same.
-const YIELDING_GOLDEN: u64 = 0x1c7c_06f7_e8d2_9aa8;
-const YIELDING_RECORDS_GOLDEN: u64 = 0x56c7_b3a7_b3dc_f1f9;
-
+/// A post that slides and is tethered moves the same bits in wasm32 as natively
+/// (`obstacles.rs`), and so measures the same.
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_yielding_goldens() {
-    let (hash, contacts) = integration::fingerprint_of(integration::yielding_physics(), 1200);
-    assert!(contacts > 0);
-    assert_eq!(
-        hash, YIELDING_GOLDEN,
-        "wasm yielding fingerprint is {hash:#x}"
-    );
-    let records = integration::ensemble_fingerprint_of(integration::yielding_physics(), 4);
-    assert_eq!(
-        records, YIELDING_RECORDS_GOLDEN,
-        "wasm yielding records fingerprint is {records:#x}"
+    integration::check_goldens(
+        "wasm yielding",
+        integration::yielding_physics,
+        integration::YIELDING_GOLDENS,
     );
 }
 
-/// Must equal `obstacles.rs`'s `SHAPES_GOLDEN` and `SHAPES_RECORDS_GOLDEN`: a box, a wall and
-/// an ellipse are met with the same bits in wasm32.
-const SHAPES_GOLDEN: u64 = 0x914b_f3b9_2cac_056d;
-const SHAPES_RECORDS_GOLDEN: u64 = 0xb06c_d815_8746_2251;
-
+/// A box, a wall and an ellipse are met with the same bits in wasm32 as natively.
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_shapes_goldens() {
-    let (hash, contacts) = integration::fingerprint_of(integration::shapes_physics(), 1200);
-    assert!(contacts > 0);
-    assert_eq!(hash, SHAPES_GOLDEN, "wasm shapes fingerprint is {hash:#x}");
-    let records = integration::ensemble_fingerprint_of(integration::shapes_physics(), 4);
-    assert_eq!(
-        records, SHAPES_RECORDS_GOLDEN,
-        "wasm shapes records fingerprint is {records:#x}"
+    integration::check_goldens(
+        "wasm shapes",
+        integration::shapes_physics,
+        integration::SHAPES_GOLDENS,
     );
 }

@@ -12,21 +12,19 @@ pub use camera::{Bounds, Camera};
 pub use robot::{FORCE, FULL_RED_DEG, HEAD, tracking_errors};
 
 use crate::setup::post_editor::PostEditor;
+use crate::setup::posts_cache::Outline;
 use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 use sim::experiment::ensemble::MapGrid;
 use sim::experiment::trial::PlacementBox;
 use sim::glam::DVec2;
 use sim::{Post, Simulation};
 
-/// A post's outline about its centre, where it is not a disc.
-pub type Outline = Option<Vec<DVec2>>;
-
 /// What the arena shows.
 pub struct Scene<'a> {
     /// The posts (for an obstacle of another shape, the disc that holds it).
     pub posts: &'a [Post],
     /// Each post's outline about its centre where it is not a disc (empty when all are).
-    pub outlines: Vec<Outline>,
+    pub outlines: &'a [Outline],
     /// The robot, if one is moving.
     pub sim: Option<&'a Simulation>,
     /// The head's trail.
@@ -148,7 +146,7 @@ pub fn show(
     draw_placement_box(&painter, scene, to);
     draw_posts(
         &painter,
-        (&posts, &scene.outlines, selected),
+        (&posts, scene.outlines, selected),
         (cam, to),
         visuals,
     );
@@ -249,17 +247,6 @@ fn draw_posts(
                 Stroke::new(2.0, visuals.selection.stroke.color),
             );
         }
-    }
-}
-
-/// Each post's outline about its centre in `layout`, where it is not a disc (empty when all
-/// are).
-pub fn outlines(layout: &sim::PostLayout) -> Vec<Outline> {
-    match layout {
-        sim::PostLayout::Obstacles { obstacles } => {
-            obstacles.iter().map(|o| o.shape.outline()).collect()
-        }
-        _ => Vec::new(),
     }
 }
 

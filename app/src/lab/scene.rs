@@ -204,7 +204,7 @@ impl Arena<'_> {
         let scene = Scene {
             posts: if reference { &single } else { &posts },
             // A field's posts are discs.
-            outlines: Vec::new(),
+            outlines: &[],
             sim,
             trail,
             post_trails: &[],
@@ -247,6 +247,7 @@ impl Arena<'_> {
         let live = runs.live.as_ref().filter(|_| live_shown);
         let trial_path = shown.map(|t| trail_of(t.path()));
         let posts = crate::setup::posts_cache::posts(&run.setup().physics.posts);
+        let outlines = crate::setup::posts_cache::outlines(&run.setup().physics.posts);
         let model_path = match (shown, live) {
             (Some(t), _) => states.predicted_path(&run.setup().physics, t.start(), &posts),
             (None, Some(l)) => {
@@ -257,7 +258,7 @@ impl Arena<'_> {
         .unwrap_or_default();
         let scene = Scene {
             posts: &posts,
-            outlines: arena::outlines(&run.setup().physics.posts),
+            outlines: &outlines,
             sim: shown.and_then(|t| t.sim()).or(live.map(LiveRun::sim)),
             trail: trial_path
                 .as_deref()
@@ -306,6 +307,7 @@ impl Arena<'_> {
             forces,
             ..
         } = self;
+        let outlines = crate::setup::posts_cache::outlines(&run.sim().config().posts);
         let model_path = states
             .predicted_path(run.sim().config(), run.start(), run.sim().post_anchors())
             .unwrap_or_default();
@@ -321,7 +323,7 @@ impl Arena<'_> {
         // yield (it draws those that do where the run has them).
         let scene = Scene {
             posts: run.sim().post_anchors(),
-            outlines: arena::outlines(&run.sim().config().posts),
+            outlines: &outlines,
             sim: Some(run.sim()),
             trail: run.trail(),
             post_trails: run.post_trails(),

@@ -143,14 +143,7 @@ fn report_live(sink: &mut impl FnMut(&str, &str), runs: &Runs, config: &sim::Con
     let physics = &config.physics;
     sink("segments", &physics.robot.segment_count().to_string());
     sink("waves", &physics.gait.waves.to_string());
-    sink(
-        "post-give",
-        match physics.give {
-            None => "fixed",
-            Some(g) if g.stiffness > 0.0 => "tethered",
-            Some(_) => "sliding",
-        },
-    );
+    sink("post-give", crate::setup::give::name_of(physics.give));
     // Each post's trail starts where it stood.
     let moved = runs.live.as_ref().map_or(0.0, |r| {
         r.post_trails()

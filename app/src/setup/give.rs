@@ -15,6 +15,7 @@ enum Kind {
 }
 
 impl Kind {
+    /// What `give` makes a post: a tether, with floor friction or without, is tethered.
     fn of(give: Option<Give>) -> Self {
         match give {
             None => Self::Fixed,
@@ -56,6 +57,11 @@ impl Kind {
     }
 }
 
+/// The name of what `give` makes a post: fixed, tethered or sliding.
+pub fn name_of(give: Option<Give>) -> &'static str {
+    Kind::of(give).name()
+}
+
 /// Shows how the posts yield and writes it into `physics`.
 pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let was = Kind::of(physics.give);
@@ -92,7 +98,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
 /// The sliders of a post that yields as `kind`.
 fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
     // The tether keeps its damping ratio as the mass or the spring changes.
-    let ratio = damping_ratio(give);
+    let ratio = give.damping_ratio();
     if log_slider(
         ui,
         (&mut give.mass, 0.01..=10.0, 2),
@@ -101,7 +107,7 @@ fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
          barely moves when pushed.",
     ) && kind == Kind::Tethered
     {
-        give.damping = damper(give, ratio);
+        *give = give.with_damping_ratio(ratio);
     }
     if kind == Kind::Tethered {
         let mut stiffness = give.stiffness;
@@ -113,7 +119,7 @@ fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
              as fixed; at 10 N/m the robot's push moves it centimetres.",
         ) {
             give.stiffness = stiffness;
-            give.damping = damper(give, ratio);
+            *give = give.with_damping_ratio(ratio);
         }
         let mut zeta = ratio;
         if slider(
@@ -123,7 +129,7 @@ fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
             "The tether's damper, as a share of the one that just stops the post ringing \
              (1): at 0 the post rings after a push, above 1 it creeps back.",
         ) {
-            give.damping = damper(give, zeta);
+            *give = give.with_damping_ratio(zeta);
         }
     }
     slider(
@@ -133,19 +139,4 @@ fn give_ui(ui: &mut egui::Ui, kind: Kind, give: &mut Give) {
         "Coulomb friction between the post and the floor: the post slides only when pushed \
          (or pulled by its tether) harder than μ times its weight, and creeps below that.",
     );
-}
-
-/// The tether's damping ratio, `c / (2 sqrt(k m))` (0 without a spring).
-fn damping_ratio(give: &Give) -> f64 {
-    let critical = 2.0 * (give.stiffness * give.mass).sqrt();
-    if critical > 0.0 {
-        give.damping / critical
-    } else {
-        0.0
-    }
-}
-
-/// The damper, N s/m, that gives `give`'s spring and mass the damping ratio `zeta`.
-fn damper(give: &Give, zeta: f64) -> f64 {
-    2.0 * zeta * (give.stiffness * give.mass).sqrt()
 }

@@ -299,11 +299,7 @@ fn self_contact_warning(ui: &mut egui::Ui, physics: &PhysicsConfig) {
 /// The posts' contact, folded under one line that says it: their friction with the robot and
 /// whether they yield.
 fn contact_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
-    let give = match physics.give {
-        None => "fixed",
-        Some(g) if g.stiffness > 0.0 => "tethered",
-        Some(_) => "sliding",
-    };
+    let give = crate::setup::give::name_of(physics.give);
     egui::CollapsingHeader::new(format!(
         "post contact: μ {:.2}, {give}",
         physics.post_friction

@@ -1,7 +1,8 @@
-//! The posts of a layout, generated once: a random field's generation (random sequential
-//! adsorption) is not free, and the lab asks for the posts of its set-ups on every frame (the
-//! scene, the status hook).
+//! The posts of a layout and their outlines, generated once: a random field's generation
+//! (random sequential adsorption) is not free, and the lab asks for the posts of its set-ups
+//! on every frame (the scene, the status hook).
 
+use sim::glam::DVec2;
 use sim::{Post, PostLayout};
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -9,25 +10,45 @@ use std::sync::Arc;
 /// How many layouts' posts are kept: the set-up's and the ensemble's, with room to spare.
 const KEPT: usize = 4;
 
+/// A post's outline about its centre, where it is not a disc.
+pub type Outline = Option<Vec<DVec2>>;
+
+/// A layout's posts and their outlines.
+type Made = (Arc<[Post]>, Arc<[Outline]>);
+
 thread_local! {
-    /// The layouts asked for lately, the newest first, with their posts.
-    static KEPT_POSTS: RefCell<Vec<(PostLayout, Arc<[Post]>)>> = const { RefCell::new(Vec::new()) };
+    /// The layouts asked for lately, the newest first, with their posts and outlines.
+    static KEPT_POSTS: RefCell<Vec<(PostLayout, Made)>> = const { RefCell::new(Vec::new()) };
 }
 
 /// `layout`'s posts (`PostLayout::posts`), generated only the first time they are asked for.
 pub fn posts(layout: &PostLayout) -> Arc<[Post]> {
+    made(layout).0
+}
+
+/// `layout`'s outlines about each post's centre (`PostLayout::local_outlines`), made only the
+/// first time they are asked for.
+pub fn outlines(layout: &PostLayout) -> Arc<[Outline]> {
+    made(layout).1
+}
+
+/// `layout`'s posts and outlines, from the kept ones or made and kept.
+fn made(layout: &PostLayout) -> Made {
     KEPT_POSTS.with(|kept| {
         let mut kept = kept.borrow_mut();
         if let Some(k) = kept.iter().position(|(l, _)| l == layout) {
             let entry = kept.remove(k);
-            let posts = Arc::clone(&entry.1);
+            let made = (Arc::clone(&entry.1.0), Arc::clone(&entry.1.1));
             kept.insert(0, entry);
-            return posts;
+            return made;
         }
-        let posts: Arc<[Post]> = layout.posts().into();
-        kept.insert(0, (layout.clone(), Arc::clone(&posts)));
+        let made: Made = (layout.posts().into(), layout.local_outlines().into());
+        kept.insert(
+            0,
+            (layout.clone(), (Arc::clone(&made.0), Arc::clone(&made.1))),
+        );
         kept.truncate(KEPT);
-        posts
+        made
     })
 }
 

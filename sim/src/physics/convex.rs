@@ -115,38 +115,30 @@ pub(crate) fn polygon(part: &[DVec2], poly: &[DVec2]) -> Near {
         separation: f64::INFINITY,
         ..best
     };
-    // (Where a vertex touches an edge exactly, the separating axis's normal stands for it.)
-    let toward = |from: DVec2, to: DVec2, d: f64| {
-        if d > 0.0 {
-            (to - from) / d
-        } else {
-            best.normal
+    // Each candidate pair: a point on the obstacle and one on the part. (Where they touch
+    // exactly, the separating axis's normal stands for theirs.)
+    let mut consider = |on_obstacle: DVec2, on_part: DVec2| {
+        let d = length(on_part - on_obstacle);
+        if d < apart.separation {
+            apart = Near {
+                point: on_obstacle,
+                normal: if d > 0.0 {
+                    (on_part - on_obstacle) / d
+                } else {
+                    best.normal
+                },
+                separation: d,
+            };
         }
     };
     for &v in part {
         for (a, b) in edges(poly) {
-            let q = closest_on_edge(v, a, b);
-            let d = length(v - q);
-            if d < apart.separation {
-                apart = Near {
-                    point: q,
-                    normal: toward(q, v, d),
-                    separation: d,
-                };
-            }
+            consider(closest_on_edge(v, a, b), v);
         }
     }
     for &v in poly {
         for (a, b) in edges(part) {
-            let q = closest_on_edge(v, a, b);
-            let d = length(q - v);
-            if d < apart.separation {
-                apart = Near {
-                    point: v,
-                    normal: toward(v, q, d),
-                    separation: d,
-                };
-            }
+            consider(v, closest_on_edge(v, a, b));
         }
     }
     apart

@@ -2,7 +2,7 @@
 //! ([`super::fields`]).
 
 use super::fields::{Lattice, RandomField, Rows};
-use super::obstacles::Obstacle;
+use super::obstacles::{Obstacle, Shape};
 use super::posts::{POST_RADIUS, Post};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -100,11 +100,25 @@ impl PostLayout {
     /// Each post's outline in place (a convex polygon, counter-clockwise), where it is not a
     /// disc; empty when every post is one.
     pub fn outlines(&self) -> Vec<Option<Vec<DVec2>>> {
+        let Self::Obstacles { obstacles } = self else {
+            return Vec::new();
+        };
+        self.local_outlines()
+            .into_iter()
+            .zip(obstacles)
+            .map(|(outline, o)| Some(outline?.into_iter().map(|v| o.centre + v).collect()))
+            .collect()
+    }
+
+    /// [`Self::outlines`] about each post's centre (where a post that yields takes it along).
+    pub fn local_outlines(&self) -> Vec<Option<Vec<DVec2>>> {
         match self {
             Self::Obstacles { obstacles }
-                if obstacles.iter().any(|o| o.shape.outline().is_some()) =>
+                if obstacles
+                    .iter()
+                    .any(|o| !matches!(o.shape, Shape::Disc { .. })) =>
             {
-                obstacles.iter().map(Obstacle::placed_outline).collect()
+                obstacles.iter().map(|o| o.shape.outline()).collect()
             }
             _ => Vec::new(),
         }

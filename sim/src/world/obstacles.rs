@@ -67,33 +67,41 @@ pub struct Obstacle {
 }
 
 impl Shape {
-    /// The outline about the centre, counter-clockwise; none for a disc.
-    pub fn outline(&self) -> Option<Vec<DVec2>> {
-        let turned = |half: DVec2, angle: f64| {
-            let (sin, cos) = libm::sincos(angle);
-            let (u, v) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
-            [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                .map(|(s, t)| u * (s * half.x) + v * (t * half.y))
-                .to_vec()
-        };
-        match self {
-            Self::Disc { .. } => None,
+    /// A rectangle's or a wall's length, its size across (width or thickness) with that
+    /// size's name, and its angle.
+    fn sides(&self) -> Option<(f64, f64, &'static str, f64)> {
+        match *self {
             Self::Rectangle {
                 length,
                 width,
                 angle,
-            } => Some(turned(DVec2::new(*length, *width) / 2.0, *angle)),
+            } => Some((length, width, "width", angle)),
             Self::Wall {
                 length,
                 thickness,
                 angle,
-            } => Some(turned(DVec2::new(*length, *thickness) / 2.0, *angle)),
+            } => Some((length, thickness, "thickness", angle)),
+            _ => None,
+        }
+    }
+
+    /// The outline about the centre, counter-clockwise; none for a disc.
+    pub fn outline(&self) -> Option<Vec<DVec2>> {
+        if let Some((length, across, _, angle)) = self.sides() {
+            let (u, v) = frame(angle);
+            let half = DVec2::new(length, across) / 2.0;
+            return Some(
+                [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                    .map(|(s, t)| u * (s * half.x) + v * (t * half.y))
+                    .to_vec(),
+            );
+        }
+        match self {
             Self::Polygon { vertices } => {
                 Some(vertices.iter().map(|&[x, z]| DVec2::new(x, z)).collect())
             }
             Self::Ellipse { a, b, angle } => {
-                let (sin, cos) = libm::sincos(*angle);
-                let (u, v) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
+                let (u, v) = frame(*angle);
                 Some(
                     (0..ELLIPSE_VERTICES)
                         .map(|k| {
@@ -104,6 +112,7 @@ impl Shape {
                         .collect(),
                 )
             }
+            _ => None,
         }
     }
 
@@ -154,28 +163,24 @@ impl Shape {
                 ))
             }
         };
+        if let Some((length, across, name, a)) = self.sides() {
+            return size("length", length).and(size(name, across)).and(angle(a));
+        }
         match self {
             Self::Disc { radius } => size("radius", *radius),
-            Self::Rectangle {
-                length,
-                width,
-                angle: a,
-            } => size("length", *length)
-                .and(size("width", *width))
-                .and(angle(*a)),
-            Self::Wall {
-                length,
-                thickness,
-                angle: a,
-            } => size("length", *length)
-                .and(size("thickness", *thickness))
-                .and(angle(*a)),
             Self::Ellipse { a, b, angle: t } => size("semi-axis a", *a)
                 .and(size("semi-axis b", *b))
                 .and(angle(*t)),
             Self::Polygon { vertices } => convex(vertices),
+            Self::Rectangle { .. } | Self::Wall { .. } => Ok(()),
         }
     }
+}
+
+/// The unit vectors along `angle` and a quarter turn from it.
+fn frame(angle: f64) -> (DVec2, DVec2) {
+    let (sin, cos) = libm::sincos(angle);
+    (DVec2::new(cos, sin), DVec2::new(-sin, cos))
 }
 
 /// Whether `vertices` make a convex, counter-clockwise polygon of 3 to 256 vertices within
@@ -217,17 +222,6 @@ impl Obstacle {
             centre: self.centre,
             radius: self.shape.reach(),
         }
-    }
-
-    /// The outline in place, counter-clockwise; none for a disc.
-    pub fn placed_outline(&self) -> Option<Vec<DVec2>> {
-        Some(
-            self.shape
-                .outline()?
-                .into_iter()
-                .map(|v| self.centre + v)
-                .collect(),
-        )
     }
 }
 

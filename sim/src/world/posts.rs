@@ -53,7 +53,26 @@ impl Give {
             mass,
             floor_friction: 0.0,
             stiffness,
-            damping: 2.0 * zeta * (stiffness * mass).sqrt(),
+            damping: 0.0,
+        }
+        .with_damping_ratio(zeta)
+    }
+
+    /// This give with its tether's damper set to the damping ratio `zeta`: `2 zeta sqrt(k m)`.
+    pub fn with_damping_ratio(self, zeta: f64) -> Self {
+        Self {
+            damping: 2.0 * zeta * (self.stiffness * self.mass).sqrt(),
+            ..self
+        }
+    }
+
+    /// The tether's damping ratio, `c / (2 sqrt(k m))`; 0 without a spring.
+    pub fn damping_ratio(&self) -> f64 {
+        let critical = 2.0 * (self.stiffness * self.mass).sqrt();
+        if critical > 0.0 {
+            self.damping / critical
+        } else {
+            0.0
         }
     }
 }
