@@ -73,6 +73,7 @@ pub fn parse(text: &str) -> Result<Obstacle, String> {
     Ok(Obstacle {
         centre: DVec2::new(x, z) / 100.0,
         shape,
+        give: None,
     })
 }
 

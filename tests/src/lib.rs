@@ -64,6 +64,7 @@ pub fn shapes_physics() -> PhysicsConfig {
                 width: 0.04,
                 angle: 30f64.to_radians(),
             },
+            give: None,
         },
         Obstacle {
             centre: DVec2::new(-0.15, 0.25),
@@ -72,6 +73,7 @@ pub fn shapes_physics() -> PhysicsConfig {
                 thickness: 0.02,
                 angle: 0.2,
             },
+            give: None,
         },
         Obstacle {
             centre: DVec2::new(0.14, 0.12),
@@ -80,6 +82,7 @@ pub fn shapes_physics() -> PhysicsConfig {
                 b: 0.02,
                 angle: 1.0,
             },
+            give: None,
         },
     ];
     PhysicsConfig {

@@ -111,6 +111,82 @@ fn a_yielding_post_repeats_and_matches_its_goldens() {
     check_goldens("native yielding", yielding_physics, YIELDING_GOLDENS);
 }
 
+/// A disc as wide as the paper's post at `x` on the row line, yielding as `give` says.
+fn disc_at(x: f64, give: Option<Give>) -> Obstacle {
+    Obstacle {
+        centre: sim::glam::DVec2::new(x, 0.0),
+        shape: Shape::Disc {
+            radius: POST_RADIUS,
+        },
+        give,
+    }
+}
+
+/// The obstacles `obstacles`, and every post yielding as `every` says.
+fn obstacles(obstacles: Vec<Obstacle>, every: Option<Give>) -> PhysicsConfig {
+    PhysicsConfig {
+        posts: PostLayout::Obstacles { obstacles },
+        give: every,
+        ..PhysicsConfig::default()
+    }
+}
+
+/// The paper's post as an obstacle that yields as `own` says, and a second post, 30 cm to its
+/// left, that yields as every post does.
+fn own_way(own: Option<Give>, every: Option<Give>) -> PhysicsConfig {
+    obstacles(vec![disc_at(0.0, own), disc_at(-0.3, None)], every)
+}
+
+#[test]
+fn an_obstacle_yields_its_own_way_and_its_neighbour_as_every_post_does() {
+    let soft = Give::tethered(0.2, 100.0, 0.5);
+    // The paper's post yielding its own way, or as every post does: the same trials, bit for
+    // bit.
+    let alone = |own, every| obstacles(vec![disc_at(0.0, own)], every);
+    assert!(
+        trials_of(alone(Some(soft), None)).0 == trials(Some(soft)).0,
+        "its own way differs from every post's"
+    );
+    // The head meets the first post; it yields, and the fixed one beside it stays.
+    let mut sim =
+        Simulation::new(own_way(Some(soft), None), integration::collision_start()).expect("valid");
+    let mut moved = 0.0f64;
+    for _ in 0..1200 {
+        sim.step().expect("a step");
+        moved = moved.max(sim.posts()[0].centre.distance(sim.post_anchors()[0].centre));
+        assert_eq!(
+            sim.posts()[1],
+            sim.post_anchors()[1],
+            "the fixed post moved"
+        );
+    }
+    assert!(moved > 1e-3, "the soft post moved {moved} m");
+    // Its own way wins over every post's: held stiffly among light sliding posts, it is
+    // the fixed post.
+    let stiff = Give::tethered(1.0, 1e8, 1.0);
+    let (held, _) = trials_of(alone(Some(stiff), Some(Give::sliding(0.05, 0.1))));
+    let (worst, touched) = against(&held, &trials(None).0);
+    assert!(touched >= 12, "{touched} of 24 trials touched it");
+    assert!(worst < 0.01, "theta {worst} degrees from the fixed post's");
+}
+
+#[test]
+fn an_obstacles_own_give_is_checked_and_runs_in_the_ideal_engine_only() {
+    let mut config = own_way(Some(Give::sliding(-1.0, 0.3)), None);
+    let error = config.validate().expect_err("a negative mass").to_string();
+    assert!(error.contains("posts.obstacles[0].give.mass"), "{error}");
+    config = own_way(Some(Give::sliding(0.2, 0.3)), None);
+    config.validate().expect("ideal");
+    config.integrator.engine = Engine::Rapier;
+    let error = config.validate().expect_err("rapier2d").to_string();
+    assert!(error.contains("ideal engine"), "{error}");
+    // Written and read back, it is the same set-up; without one, nothing is written.
+    let text = serde_json::to_string(&own_way(Some(Give::sliding(0.2, 0.3)), None)).expect("json");
+    assert_eq!(text.matches("\"give\"").count(), 1, "{text}");
+    let back: PhysicsConfig = serde_json::from_str(&text).expect("read back");
+    assert_eq!(back, own_way(Some(Give::sliding(0.2, 0.3)), None));
+}
+
 /// The regular polygon of `n` vertices on a circle of `radius`, counter-clockwise.
 fn regular(n: usize, radius: f64) -> Shape {
     Shape::Polygon {
@@ -131,6 +207,7 @@ fn the_default_post_as_a_64_gon_scatters_as_the_disc_trial_by_trial() {
             obstacles: vec![Obstacle {
                 centre: sim::glam::DVec2::ZERO,
                 shape: regular(64, POST_RADIUS),
+                give: None,
             }],
         },
         ..PhysicsConfig::default()
@@ -159,6 +236,7 @@ fn no_engine_lets_the_robot_through_a_wall() {
                         thickness,
                         angle: 0.0,
                     },
+                    give: None,
                 }],
             },
             ..PhysicsConfig::default()

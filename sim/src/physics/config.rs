@@ -171,7 +171,7 @@ pub struct PhysicsConfig {
     /// Coulomb friction coefficient between the robot and the posts (0: frictionless).
     pub post_friction: f64,
     /// How the posts yield to a push; none when they are fixed, as in the paper (and then
-    /// not written).
+    /// not written). An obstacle may yield in its own way instead (`Obstacle::give`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub give: Option<Give>,
     /// The compliant engine's servos; written only when they are not the defaults.
@@ -197,6 +197,20 @@ impl Default for PhysicsConfig {
 }
 
 impl PhysicsConfig {
+    /// How each of the layout's `n` posts yields (`None`: it is fixed): its own way if it
+    /// has one, else as every post does. `None` when no post yields.
+    pub fn post_gives(&self, n: usize) -> Option<Vec<Option<Give>>> {
+        let own = self.posts.own_gives();
+        if self.give.is_none() && own.iter().all(Option::is_none) {
+            return None;
+        }
+        Some(
+            (0..n)
+                .map(|k| own.get(k).copied().flatten().or(self.give))
+                .collect(),
+        )
+    }
+
     /// This physics with `body`'s geometry (its wheels' place included), joint amplitude and
     /// one wave on the body.
     pub fn with_body(mut self, body: Body) -> Self {
@@ -340,14 +354,34 @@ impl PhysicsConfig {
     /// The post friction, how posts yield, the compliant servos and the ground medium.
     fn validate_contacts_and_ground(&self) -> Result<(), SimError> {
         within("post_friction", self.post_friction, 0.0, 2.0, "")?;
-        if let Some(give) = &self.give {
-            within("give.mass", give.mass, 1e-3, 1e6, " kg")?;
-            within("give.floor_friction", give.floor_friction, 0.0, 2.0, "")?;
-            within("give.stiffness", give.stiffness, 0.0, 1e9, " N/m")?;
-            within("give.damping", give.damping, 0.0, 1e6, " N s/m")?;
-            if self.integrator.engine != Engine::Ideal {
-                return bad("posts that yield run in the ideal engine only".into());
-            }
+        let own = self.posts.own_gives();
+        let gives = self.give.iter().map(|g| ("give".to_string(), g)).chain(
+            own.iter()
+                .enumerate()
+                .filter_map(|(k, g)| Some((format!("posts.obstacles[{k}].give"), g.as_ref()?))),
+        );
+        let mut any = false;
+        for (name, give) in gives {
+            within(&format!("{name}.mass"), give.mass, 1e-3, 1e6, " kg")?;
+            within(
+                &format!("{name}.floor_friction"),
+                give.floor_friction,
+                0.0,
+                2.0,
+                "",
+            )?;
+            within(
+                &format!("{name}.stiffness"),
+                give.stiffness,
+                0.0,
+                1e9,
+                " N/m",
+            )?;
+            within(&format!("{name}.damping"), give.damping, 0.0, 1e6, " N s/m")?;
+            any = true;
+        }
+        if any && self.integrator.engine != Engine::Ideal {
+            return bad("posts that yield run in the ideal engine only".into());
         }
         let servos = &self.servos;
         within("servos.stiffness", servos.stiffness, 0.001, 1e6, " N m/rad")?;

@@ -99,7 +99,9 @@ impl IdealBody {
             friction: config.post_friction,
         };
         let wave = config.gait.wave(config.robot.joints);
-        let yielding = config.give.map(|give| Yielding::new(give, &posts));
+        let yielding = config
+            .post_gives(posts.len())
+            .map(|gives| Yielding::new(gives, &posts));
         let outlines = config.posts.outlines();
         let search = ContactSearch::new(&shapes, posts, outlines, yielding.is_some());
         let mut body = Self {

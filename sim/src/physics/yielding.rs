@@ -1,5 +1,6 @@
 //! Posts that yield ([`Give`]): each a disc that slides on the floor against Coulomb friction
-//! and is held to where it stood by an optional spring and damper. A post does not turn.
+//! and is held to where it stood by an optional spring and damper, each post in its own way
+//! or fixed. A post does not turn.
 //!
 //! Over a step of `dt` a post's velocity `u'` solves
 //!
@@ -43,7 +44,8 @@ pub(crate) struct Moving {
 
 /// The posts' motion.
 pub(crate) struct Yielding {
-    give: Give,
+    /// How each post yields (`None`: it is fixed).
+    gives: Vec<Option<Give>>,
     /// Where each post stood, m.
     anchors: Vec<DVec2>,
     /// Each post's offset from there, m.
@@ -57,10 +59,10 @@ pub(crate) struct Yielding {
 }
 
 impl Yielding {
-    /// `posts` at rest where they stand, yielding as `give` says.
-    pub(crate) fn new(give: Give, posts: &[Post]) -> Self {
+    /// `posts` at rest where they stand, each yielding as `gives` says.
+    pub(crate) fn new(gives: Vec<Option<Give>>, posts: &[Post]) -> Self {
         Self {
-            give,
+            gives,
             anchors: posts.iter().map(|p| p.centre).collect(),
             offsets: vec![DVec2::ZERO; posts.len()],
             velocities: vec![DVec2::ZERO; posts.len()],
@@ -70,7 +72,8 @@ impl Yielding {
     }
 
     /// Starts a step of `dt` in which the robot touches the posts `touched` (in order, each
-    /// maybe more than once): every post that moves over it, touched or awake.
+    /// maybe more than once): every post that moves over it, touched (and not fixed) or
+    /// awake.
     pub(crate) fn begin(&mut self, touched: impl Iterator<Item = usize>, dt: f64) {
         self.moving.clear();
         let mut touched = touched.peekable();
@@ -84,21 +87,18 @@ impl Yielding {
             };
             while touched.next_if(|&t| t == post).is_some() {}
             while awake.next_if(|&a| a == post).is_some() {}
+            let Some(give) = self.gives[post] else {
+                continue;
+            };
             let speed = length(self.velocities[post]);
-            let damping = self.friction() / speed.max(CREEP);
-            self.moving.push(self.moving_with(post, damping, dt));
+            let damping = friction(&give) / speed.max(CREEP);
+            self.moving.push(self.moving_with(post, give, damping, dt));
         }
     }
 
-    /// The floor's largest force on a post, N.
-    fn friction(&self) -> f64 {
-        self.give.floor_friction * self.give.mass * GRAVITY
-    }
-
-    /// `post`'s effective mass and free velocity over a step of `dt` with floor damping
-    /// `damping`.
-    fn moving_with(&self, post: usize, damping: f64, dt: f64) -> Moving {
-        let g = &self.give;
+    /// `post`'s effective mass and free velocity over a step of `dt`, yielding as `g` with
+    /// floor damping `damping`.
+    fn moving_with(&self, post: usize, g: Give, damping: f64, dt: f64) -> Moving {
         let mass = g.mass + dt * (g.damping + damping) + dt * dt * g.stiffness;
         let momentum = self.velocities[post] * g.mass - self.offsets[post] * (dt * g.stiffness);
         Moving {
@@ -117,12 +117,15 @@ impl Yielding {
     /// Where the floor's cap binds at the velocities `after` (one per moving post), lowers
     /// its damping to cap / speed. Returns whether any damping changed.
     pub(crate) fn cap(&mut self, after: &[DVec2], dt: f64) -> bool {
-        let cap = self.friction();
         let mut changed = false;
         for (i, &u) in after.iter().enumerate() {
             let (m, speed) = (self.moving[i], length(u));
+            let Some(give) = self.gives[m.post] else {
+                continue;
+            };
+            let cap = friction(&give);
             if m.damping * speed > cap * (1.0 + 1e-9) {
-                self.moving[i] = self.moving_with(m.post, cap / speed, dt);
+                self.moving[i] = self.moving_with(m.post, give, cap / speed, dt);
                 changed = true;
             }
         }
@@ -137,7 +140,7 @@ impl Yielding {
             let p = m.post;
             let mut x = self.offsets[p] + u * dt;
             let mut u = u;
-            let tethered = self.give.stiffness > 0.0;
+            let tethered = self.gives[p].is_some_and(|g| g.stiffness > 0.0);
             if length(u) < REST && (!tethered || length(x) < REST) {
                 u = DVec2::ZERO;
                 if tethered {
@@ -177,6 +180,11 @@ impl Yielding {
     }
 }
 
+/// The floor's largest force on a post that yields as `give`, N.
+fn friction(give: &Give) -> f64 {
+    give.floor_friction * give.mass * GRAVITY
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -208,7 +216,7 @@ mod tests {
     #[test]
     fn a_sliding_post_stops_where_coulomb_friction_stops_it() {
         // 0.2 kg at 0.3 m/s against mu = 0.4: it stops after u^2 / (2 mu g) = 11.5 mm.
-        let mut y = Yielding::new(Give::sliding(0.2, 0.4), &post());
+        let mut y = Yielding::new(vec![Some(Give::sliding(0.2, 0.4))], &post());
         y.velocities[0] = DVec2::new(0.3, 0.0);
         y.awake.push(0);
         let path = coast(&mut y, 2000, 1e-4);
@@ -220,7 +228,7 @@ mod tests {
     #[test]
     fn a_tethered_post_rings_at_its_frequency_and_comes_to_rest() {
         // 0.1 kg on 40 N/m: 20 rad/s, a period of 0.314 s; lightly damped.
-        let mut y = Yielding::new(Give::tethered(0.1, 40.0, 0.02), &post());
+        let mut y = Yielding::new(vec![Some(Give::tethered(0.1, 40.0, 0.02))], &post());
         y.offsets[0] = DVec2::new(0.01, 0.0);
         y.awake.push(0);
         let path = coast(&mut y, 3000, 1e-4);
@@ -231,7 +239,7 @@ mod tests {
             (quarter - expected).abs() < 2e-3,
             "{quarter} against {expected}"
         );
-        let mut y = Yielding::new(Give::tethered(0.1, 40.0, 1.0), &post());
+        let mut y = Yielding::new(vec![Some(Give::tethered(0.1, 40.0, 1.0))], &post());
         y.offsets[0] = DVec2::new(0.01, 0.0);
         y.awake.push(0);
         coast(&mut y, 100_000, 1e-3);

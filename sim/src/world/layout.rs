@@ -3,7 +3,7 @@
 
 use super::fields::{Lattice, RandomField, Rows};
 use super::obstacles::{Obstacle, Shape};
-use super::posts::{POST_RADIUS, Post};
+use super::posts::{Give, POST_RADIUS, Post};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -120,6 +120,15 @@ impl PostLayout {
             {
                 obstacles.iter().map(|o| o.shape.outline()).collect()
             }
+            _ => Vec::new(),
+        }
+    }
+
+    /// How each obstacle yields of its own, in place of how every post does (`None`: as
+    /// every post does); empty for a layout of posts, which all yield alike.
+    pub fn own_gives(&self) -> Vec<Option<Give>> {
+        match self {
+            Self::Obstacles { obstacles } => obstacles.iter().map(|o| o.give).collect(),
             _ => Vec::new(),
         }
     }

@@ -3,7 +3,7 @@
 //! outline, a convex polygon, and lay out the obstacles as posts of their bounding radius for
 //! everything that only needs to know where an obstacle is and how far it reaches.
 
-use super::posts::Post;
+use super::posts::{Give, Post};
 use super::vector::length;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -56,7 +56,7 @@ pub enum Shape {
     },
 }
 
-/// An obstacle: a shape at a centre.
+/// An obstacle: a shape at a centre, and how it yields if not as the layout's posts do.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Obstacle {
     /// Centre `(x, z)`, m.
@@ -64,6 +64,10 @@ pub struct Obstacle {
     /// Its shape about the centre.
     #[serde(flatten)]
     pub shape: Shape,
+    /// How this obstacle yields, in place of how every post does (`PhysicsConfig::give`);
+    /// `None`: as every post does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub give: Option<Give>,
 }
 
 impl Shape {
