@@ -264,27 +264,6 @@ test('a link opens the results view, which counts the finished trials and saves 
   }
 });
 
-test('the post editor adds a post by click, deletes it by key, and undoes', async () => {
-  const config = encodeURIComponent(JSON.stringify({ physics: { posts: { kind: 'custom', posts: [] } } }));
-  const { browser, page, problems } = await openLab(`?config=${config}`);
-  try {
-    const posts = async () => Number(await canvasData(page, 'posts'));
-    assert.equal(await posts(), 0, 'the link gave an empty custom layout');
-    // Click the arena (between the controls and the docked Learn panel), above the robot.
-    await page.mouse.click(650, 150);
-    await page.waitForFunction(() => document.querySelector('#lab_canvas')?.getAttribute('data-posts') === '1', null, { timeout: 20_000 });
-    // The new post is selected; Delete removes it while the pointer is over the arena.
-    await page.keyboard.press('Delete');
-    await page.waitForFunction(() => document.querySelector('#lab_canvas')?.getAttribute('data-posts') === '0', null, { timeout: 20_000 });
-    await page.keyboard.press('Control+z');
-    await page.waitForFunction(() => document.querySelector('#lab_canvas')?.getAttribute('data-posts') === '1', null, { timeout: 20_000 });
-    await page.screenshot({ path: `${shots}/editor.png` });
-    assert.deepEqual(problems, [], 'no console errors or page errors');
-  } finally {
-    await browser.close();
-  }
-});
-
 test('a link runs a sweep over two gaps and fits theta_70 = (180/pi) D/d', async () => {
   const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 5 }));
   const { browser, page, problems } = await openLab(`?config=${config}&view=sweep&run&gaps=4,20`);

@@ -4,11 +4,13 @@
 //! looks at everything there is.
 
 mod camera;
+mod editing;
 mod marks;
 mod robot;
 
 use camera::SCALES;
 pub use camera::{Bounds, Camera};
+pub use editing::{SIZE_HANDLE, TURN_HANDLE};
 pub use robot::{FORCE, FULL_RED_DEG, HEAD, tracking_errors};
 
 use crate::setup::post_editor::PostEditor;
@@ -17,7 +19,11 @@ use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 use sim::experiment::ensemble::MapGrid;
 use sim::experiment::trial::PlacementBox;
 use sim::glam::DVec2;
+use sim::world::Obstacle;
 use sim::{Post, Simulation};
+
+/// A post that moved (a post that yields): its index and the path its centre took.
+pub type PostTrail = (usize, Vec<DVec2>);
 
 /// What the arena shows.
 pub struct Scene<'a> {
@@ -30,7 +36,7 @@ pub struct Scene<'a> {
     /// The head's trail.
     pub trail: &'a [DVec2],
     /// The paths of the posts that moved (posts that yield), each with its index.
-    pub post_trails: &'a [(usize, Vec<DVec2>)],
+    pub post_trails: &'a [PostTrail],
     /// The particle model's path for the same start, drawn dashed (empty for none).
     pub model_path: &'a [DVec2],
     /// The probability map's texture, its grid, and the fraction of trials at the top of its
@@ -108,13 +114,14 @@ fn steer(ui: &egui::Ui, response: &egui::Response, camera: &mut Camera, busy: bo
     moved
 }
 
-/// Draws `scene` filling `ui`, and handles pan and zoom of `camera`. With an `editor`, the
-/// posts can be edited; returns the new layout when an edit is committed.
+/// Draws `scene` filling `ui`, and handles pan and zoom of `camera`. With an `editor` and
+/// the obstacles it edits, they can be edited; returns the new obstacles when an edit is
+/// committed.
 pub fn show(
     ui: &mut egui::Ui,
     camera: &mut Camera,
     scene: &Scene,
-    editor: Option<&mut PostEditor>,
+    editor: Option<(&mut PostEditor, &[Obstacle])>,
 ) -> Shown {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
     let response = response.accessible_name(
@@ -127,12 +134,15 @@ pub fn show(
     let editing = editor.is_some();
     // Posts that yield are drawn where the robot's run has them now (when the scene shows
     // that run's posts).
-    let moving = scene.sim.filter(|s| {
-        !editing && s.post_velocities().is_some() && s.posts().len() == scene.posts.len()
-    });
+    let pushed = scene
+        .sim
+        .filter(|s| s.post_velocities().is_some() && s.posts().len() == scene.posts.len());
+    let moving = pushed.filter(|_| !editing);
     let now = moving.map_or(scene.posts, Simulation::posts);
-    let (edit, busy, posts, selected) = edit_posts(editor, &response, now, to_world);
-    let moved = steer(ui, &response, camera, busy);
+    let metres = 1.0 / f64::from(camera.scale);
+    let edited = editing::edit(editor, &response, (now, scene.outlines), to_world, metres);
+    let posts = &edited.posts;
+    let moved = steer(ui, &response, camera, edited.busy);
     if scene.follow && !moved {
         camera.fit_beside(rect, scene.bounds(), scene.key_strip());
     }
@@ -146,15 +156,26 @@ pub fn show(
     draw_placement_box(&painter, scene, to);
     draw_posts(
         &painter,
-        (&posts, scene.outlines, selected),
+        (posts, &edited.outlines, edited.selected),
         (cam, to),
         visuals,
     );
-    if let Some(sim) = moving {
-        draw_yielding(&painter, sim, scene.post_trails, (cam, to), visuals);
+    if let (Some(handles), Some(k)) = (edited.handles, edited.selected) {
+        editing::draw_handles(&painter, (handles, posts[k].centre), to, visuals);
+    }
+    if let Some(sim) = pushed {
+        // The editor draws the posts where they stand; each that moved is also drawn, in
+        // outline, where it is.
+        let ghosts = editing.then_some(scene.outlines);
+        draw_yielding(
+            &painter,
+            (sim, scene.post_trails, ghosts),
+            (cam, to),
+            visuals,
+        );
     }
     if editing {
-        editing_note(&painter, rect, visuals);
+        editing::note(&painter, rect, visuals);
     }
     draw_model_path(&painter, scene.model_path, to, rect);
     draw_trail(&painter, scene.trail, to);
@@ -168,32 +189,14 @@ pub fn show(
     }
     let head = scene
         .sim
-        .map(|sim| draw_robot(&painter, sim, scene, &posts, (cam, to, rect), visuals));
+        .map(|sim| draw_robot(&painter, sim, scene, posts, (cam, to, rect), visuals));
     fit_button(ui, camera, scene, rect);
     Shown {
-        edited: edit,
+        edited: edited.edit,
         clicked,
         moved,
         head,
         rect,
-    }
-}
-
-/// Lets `editor`, if there is one, handle the pointer over the arena: returns the edit
-/// committed, whether the editor is busy with the pointer, the posts to draw and the one
-/// selected.
-fn edit_posts(
-    editor: Option<&mut PostEditor>,
-    response: &egui::Response,
-    posts: &[Post],
-    to_world: impl Fn(Pos2) -> DVec2,
-) -> (Option<Vec<Post>>, bool, Vec<Post>, Option<usize>) {
-    match editor {
-        Some(e) => {
-            let (edit, busy) = e.interact(response, posts, to_world);
-            (edit, busy, e.shown(posts), e.selected)
-        }
-        None => (None, false, posts.to_vec(), None),
     }
 }
 
@@ -235,8 +238,13 @@ fn draw_posts(
     let post_colour = visuals.widgets.inactive.fg_stroke.color;
     for (k, post) in posts.iter().enumerate() {
         if let Some(Some(outline)) = outlines.get(k) {
-            let points = outline.iter().map(|&v| to(post.centre + v)).collect();
-            painter.add(Shape::convex_polygon(points, post_colour, Stroke::NONE));
+            let points: Vec<Pos2> = outline.iter().map(|&v| to(post.centre + v)).collect();
+            let ring = if selected == Some(k) {
+                editing::ring(visuals)
+            } else {
+                Stroke::NONE
+            };
+            painter.add(Shape::convex_polygon(points, post_colour, ring));
             continue;
         }
         painter.circle_filled(to(post.centre), post.radius as f32 * cam.scale, post_colour);
@@ -244,24 +252,29 @@ fn draw_posts(
             painter.circle_stroke(
                 to(post.centre),
                 post.radius as f32 * cam.scale + 3.0,
-                Stroke::new(2.0, visuals.selection.stroke.color),
+                editing::ring(visuals),
             );
         }
     }
 }
 
 /// Over posts that yield, drawn where they are: where each stood (a ring and a cross), the
-/// path its centre took since, and its tether to where it stood.
+/// path its centre took since, and its tether to where it stood. With `ghosts` (the posts'
+/// outlines), each that moved is outlined where it is, for the editor draws posts where they
+/// stood.
 fn draw_yielding(
     painter: &egui::Painter,
-    sim: &Simulation,
-    trails: &[(usize, Vec<DVec2>)],
+    (sim, trails, ghosts): (&Simulation, &[PostTrail], Option<&[Outline]>),
     (cam, to): (Camera, impl Fn(DVec2) -> Pos2),
     visuals: &egui::Visuals,
 ) {
     let mark = Stroke::new(1.5, visuals.strong_text_color());
     // Bluish green (Okabe-Ito), apart from the head trail's orange.
     let path = Stroke::new(2.0, Color32::from_rgb(0, 158, 115));
+    let gives = sim
+        .config()
+        .post_gives(sim.posts().len())
+        .unwrap_or_default();
     for (p, trail) in trails {
         let (Some(stood), Some(now)) = (sim.post_anchors().get(*p), sim.posts().get(*p)) else {
             continue;
@@ -273,21 +286,25 @@ fn draw_yielding(
         }
         let line: Vec<Pos2> = trail.iter().map(|&q| to(q)).collect();
         painter.add(Shape::line(line, path));
-        if sim.config().give.is_some_and(|g| g.stiffness > 0.0) {
+        if gives
+            .get(*p)
+            .copied()
+            .flatten()
+            .is_some_and(|g| g.stiffness > 0.0)
+        {
             painter.add(Shape::dashed_line(&[at, to(now.centre)], mark, 4.0, 3.0));
         }
+        match ghosts.map(|g| g.get(*p)) {
+            Some(Some(Some(outline))) => {
+                let points = outline.iter().map(|&v| to(now.centre + v)).collect();
+                painter.add(Shape::closed_line(points, path));
+            }
+            Some(_) => {
+                painter.circle_stroke(to(now.centre), now.radius as f32 * cam.scale, path);
+            }
+            None => {}
+        }
     }
-}
-
-/// Says, at the arena's top left, how to edit the posts.
-fn editing_note(painter: &egui::Painter, rect: Rect, visuals: &egui::Visuals) {
-    painter.text(
-        rect.left_top() + Vec2::new(8.0, 28.0),
-        egui::Align2::LEFT_TOP,
-        "Editing posts: click to add, drag to move, right-click or Delete to remove.",
-        egui::FontId::proportional(13.0),
-        visuals.strong_text_color(),
-    );
 }
 
 /// Draws the particle model's path dashed, with a note of what it is, when there is one.
@@ -394,8 +411,8 @@ fn draw_robot(
 
 /// What the user did in the arena this frame.
 pub struct Shown {
-    /// The custom posts after an edit.
-    pub edited: Option<Vec<Post>>,
+    /// The custom layout's obstacles after an edit.
+    pub edited: Option<Vec<Obstacle>>,
     /// Where the arena was clicked (not editing), `(x, z)` in m.
     pub clicked: Option<DVec2>,
     /// Whether the user panned or zoomed.

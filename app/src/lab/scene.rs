@@ -335,14 +335,22 @@ impl Arena<'_> {
             follow: false,
             forces: *forces,
         };
-        // Custom posts are edited in the arena while no ensemble holds them.
-        let custom = matches!(config.physics.posts, sim::PostLayout::Custom { .. });
-        let editor = custom.then_some(editor);
+        // A custom layout is edited in the arena while no ensemble holds it.
+        let custom = matches!(
+            config.physics.posts,
+            sim::PostLayout::Custom { .. } | sim::PostLayout::Obstacles { .. }
+        );
+        let obstacles = if custom {
+            crate::setup::post_editor::obstacles_of(&config.physics.posts)
+        } else {
+            Vec::new()
+        };
+        let editor = custom.then_some((editor, &obstacles[..]));
         let arena = arena::show(ui, camera, &scene, editor);
         let seen = Seen::of(&arena, scene.model_path.len());
-        if let Some(posts) = arena.edited {
+        if let Some(obstacles) = arena.edited {
             let mut physics = config.physics.clone();
-            physics.posts = sim::PostLayout::Custom { posts };
+            physics.posts = crate::setup::post_editor::layout_of(obstacles);
             commands.push(Command::SetPhysics(physics));
         }
         seen

@@ -436,6 +436,19 @@ fn report_buttons(sink: &mut impl FnMut(&str, &str), places: &Places<'_>) {
         "save-results-at",
         &super::windows::save_button_at(ctx, "results.png").map_or(String::new(), |r| places.at(r)),
     );
+    let add_box =
+        crate::widgets::noted::take::<egui::Rect>(ctx, crate::setup::custom_panel::ADD_BOX);
+    sink(
+        "add-box-at",
+        &add_box.map_or(String::new(), |r| places.at(r)),
+    );
+    for (key, name) in [
+        ("turn-handle-at", crate::arena::TURN_HANDLE),
+        ("size-handle-at", crate::arena::SIZE_HANDLE),
+    ] {
+        let at = crate::widgets::noted::take::<egui::Pos2>(ctx, name);
+        sink(key, &at.map_or(String::new(), |p| places.point(p)));
+    }
 }
 
 /// Tells when the live run's head and last contacts were, and the camera's scale.

@@ -64,35 +64,56 @@ pub fn name_of(give: Option<Give>) -> &'static str {
 
 /// Shows how the posts yield and writes it into `physics`.
 pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
-    let was = Kind::of(physics.give);
-    let mut kind = was;
-    let shown = egui::ComboBox::from_label("posts yield")
-        .selected_text(kind.name())
-        .show_ui(ui, |ui| {
-            for k in [Kind::Fixed, Kind::Tethered, Kind::Sliding] {
-                ui.selectable_value(&mut kind, k, k.name())
-                    .on_hover_text(k.describe());
-            }
-        });
-    say_choice(&shown.response, "posts yield", kind.name());
-    shown.response.on_hover_text(
-        "What a post does when the robot pushes it. docs/obstacles.md has the study: the \
-         softer or lighter the post, the fewer the large deflections.",
-    );
-    if kind != was {
-        physics.give = kind.start();
-    }
-    let Some(give) = &mut physics.give else {
-        return;
-    };
-    give_ui(ui, kind, give);
-    if physics.integrator.engine != Engine::Ideal {
+    let tip = "What a post does when the robot pushes it. docs/obstacles.md has the study: the \
+               softer or lighter the post, the fewer the large deflections.";
+    let fixed = (Kind::Fixed.name(), Kind::Fixed.describe());
+    choose(ui, ("posts yield", tip), fixed, &mut physics.give);
+    if physics.give.is_some() && physics.integrator.engine != Engine::Ideal {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             "Posts that yield run with ideal servos only: choose them under solver, or fixed \
              posts.",
         );
     }
+}
+
+/// Shows the choice named `label` (with its tooltip) of how a post yields, `give`, with its
+/// sliders; no give is called `none` (its name and what it means). Returns whether it
+/// changed.
+pub fn choose(
+    ui: &mut egui::Ui,
+    (label, tip): (&str, &str),
+    none: (&str, &str),
+    give: &mut Option<Give>,
+) -> bool {
+    let before = *give;
+    let was = Kind::of(*give);
+    let mut kind = was;
+    let name = |k: Kind| if k == Kind::Fixed { none.0 } else { k.name() };
+    let describe = |k: Kind| {
+        if k == Kind::Fixed {
+            none.1
+        } else {
+            k.describe()
+        }
+    };
+    let shown = egui::ComboBox::from_label(label)
+        .selected_text(name(kind))
+        .show_ui(ui, |ui| {
+            for k in [Kind::Fixed, Kind::Tethered, Kind::Sliding] {
+                ui.selectable_value(&mut kind, k, name(k))
+                    .on_hover_text(describe(k));
+            }
+        });
+    say_choice(&shown.response, label, name(kind));
+    shown.response.on_hover_text(tip);
+    if kind != was {
+        *give = kind.start();
+    }
+    if let Some(g) = give {
+        give_ui(ui, kind, g);
+    }
+    *give != before
 }
 
 /// The sliders of a post that yields as `kind`.

@@ -11,7 +11,7 @@ pub fn slider(
     text: impl Into<egui::WidgetText>,
     tip: &str,
 ) -> bool {
-    slider_on(ui, value, false, text, tip)
+    slider_on(ui, value, (false, false), text, tip)
 }
 
 /// [`slider`] on a logarithmic scale, for a value that ranges over decades.
@@ -21,14 +21,26 @@ pub fn log_slider(
     text: impl Into<egui::WidgetText>,
     tip: &str,
 ) -> bool {
-    slider_on(ui, value, true, text, tip)
+    slider_on(ui, value, (true, false), text, tip)
 }
 
-/// [`slider`], on a logarithmic scale if `log`.
+/// [`slider`], on a logarithmic scale if `log`, whose value changes only when the slider is
+/// let go (or typed in, or moved by the keys): for an edit that means a new calibration.
+pub fn released_slider(
+    ui: &mut egui::Ui,
+    value: (&mut f64, std::ops::RangeInclusive<f64>, usize),
+    log: bool,
+    text: impl Into<egui::WidgetText>,
+    tip: &str,
+) -> bool {
+    slider_on(ui, value, (log, true), text, tip)
+}
+
+/// [`slider`], on a logarithmic scale if `log`, changing only when let go if `released`.
 fn slider_on(
     ui: &mut egui::Ui,
     (value, range, decimals): (&mut f64, std::ops::RangeInclusive<f64>, usize),
-    log: bool,
+    (log, released): (bool, bool),
     text: impl Into<egui::WidgetText>,
     tip: &str,
 ) -> bool {
@@ -36,7 +48,7 @@ fn slider_on(
     // The slider is given the value as shown: given more digits, it rounds them away itself
     // and reports a change on every frame (which a screen reader would read out each time).
     let mut shown = egui::emath::round_to_decimals(old, decimals);
-    let changed = ui
+    let response = ui
         .add(
             egui::Slider::new(&mut shown, range)
                 .text(text)
@@ -46,8 +58,12 @@ fn slider_on(
                 // until the user moves the slider.
                 .clamping(egui::SliderClamping::Edits),
         )
-        .on_hover_text(tip)
-        .changed();
+        .on_hover_text(tip);
+    let changed = if released {
+        response.drag_stopped() || (response.changed() && !response.dragged())
+    } else {
+        response.changed()
+    };
     let half_digit = 0.5 * 10f64.powi(-(decimals as i32));
     if changed && (shown - old).abs() > half_digit * (1.0 + 1e-9) {
         *value = shown;

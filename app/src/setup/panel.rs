@@ -39,10 +39,8 @@ struct PostChoice {
     row: bool,
     /// A field is chosen.
     field: bool,
-    /// Custom posts are chosen.
+    /// Custom posts or obstacles of any shape are chosen.
     custom: bool,
-    /// Obstacles of other shapes (from a link or a file) stand there.
-    obstacles: bool,
     /// The gap between the row's post surfaces, cm.
     gap_cm: f64,
     /// The posts' radius, cm.
@@ -64,8 +62,10 @@ impl PostChoice {
         Self {
             row,
             field: posts.is_field(),
-            custom: matches!(posts, PostLayout::Custom { .. }),
-            obstacles: matches!(posts, PostLayout::Obstacles { .. }),
+            custom: matches!(
+                posts,
+                PostLayout::Custom { .. } | PostLayout::Obstacles { .. }
+            ),
             gap_cm,
             radius_cm,
         }
@@ -97,7 +97,7 @@ fn posts_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdi
     let was_custom = choice.custom;
     let mut posts_changed = layout_buttons(ui, &mut physics.posts, &mut choice);
     if choice.custom {
-        custom_posts_ui(ui, &mut physics.posts, editor, was_custom);
+        crate::setup::custom_panel::ui(ui, &mut physics.posts, editor, was_custom);
     }
     if choice.field
         && let Some(layout) = crate::setup::field::ui(ui, &physics.posts, choice.radius_cm / 100.0)
@@ -106,10 +106,6 @@ fn posts_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig, editor: &mut PostEdi
     }
     if !choice.custom && choice.row {
         posts_changed |= row_gap_ui(ui, &mut choice.gap_cm);
-    }
-    if choice.obstacles && !posts_changed {
-        obstacles_note(ui, &physics.posts);
-        return;
     }
     posts_changed |= !choice.custom
         && slider(
@@ -131,18 +127,16 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
         row,
         field,
         custom,
-        obstacles,
         radius_cm,
         ..
     } = choice;
     ui.horizontal(|ui| {
         if ui
-            .selectable_label(!*custom && !*row && !*field && !*obstacles, "Single post")
+            .selectable_label(!*custom && !*row && !*field, "Single post")
             .on_hover_text("One rigid post: the basic active collision.")
             .clicked()
         {
             (*row, *custom, *field, posts_changed) = (false, false, false, true);
-            *obstacles = false;
         }
         if ui
             .selectable_label(!*custom && *row, "Row of five")
@@ -150,7 +144,6 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
             .clicked()
         {
             (*row, *custom, *field, posts_changed) = (true, false, false, true);
-            *obstacles = false;
         }
         if ui
             .selectable_label(*field, "Field")
@@ -166,7 +159,10 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
         }
         if ui
             .selectable_label(*custom, "Custom")
-            .on_hover_text("Place posts yourself: click the arena to add, drag to move.")
+            .on_hover_text(
+                "Place posts and obstacles yourself: a disc, a box, a wall or a polygon. Click \
+                 the arena to add, drag to move, the handles to turn and to size.",
+            )
             .clicked()
             && !*custom
         {
@@ -174,63 +170,6 @@ fn layout_buttons(ui: &mut egui::Ui, posts: &mut PostLayout, choice: &mut PostCh
         }
     });
     posts_changed
-}
-
-/// Says what stands in the arena when it is obstacles of other shapes than discs.
-fn obstacles_note(ui: &mut egui::Ui, posts: &PostLayout) {
-    let PostLayout::Obstacles { obstacles } = posts else {
-        return;
-    };
-    ui.label(format!(
-        "{} obstacles of any shape, from a link or a file (docs/obstacles.md). They are \
-         drawn as they are and run as any posts. A layout above replaces them (Custom with \
-         discs as wide as each reaches).",
-        obstacles.len()
-    ));
-}
-
-/// Shows the custom posts' controls (new posts' radius, snapping, the selected post's radius,
-/// undo) and writes their edits into `posts`.
-fn custom_posts_ui(
-    ui: &mut egui::Ui,
-    posts: &mut PostLayout,
-    editor: &mut PostEditor,
-    was_custom: bool,
-) {
-    if !was_custom {
-        // Start from the posts shown now.
-        *posts = PostLayout::Custom {
-            posts: posts.posts(),
-        };
-    }
-    let mut new_cm = editor.radius * 100.0;
-    if ui
-        .add(egui::Slider::new(&mut new_cm, 0.5..=6.0).text("new posts' radius (cm)"))
-        .on_hover_text("The radius of the posts you add by clicking the arena.")
-        .changed()
-    {
-        editor.radius = new_cm / 100.0;
-    }
-    ui.checkbox(&mut editor.snap, "snap to the row")
-        .on_hover_text("Added and moved posts land on the row line z = 0, on a 0.5 cm grid.");
-    let shown = posts.posts();
-    let mut edited = editor.radius_ui(ui, &shown);
-    ui.horizontal(|ui| {
-        if ui
-            .add_enabled(editor.can_undo(), egui::Button::new("Undo"))
-            .on_hover_text("Back to the posts before the last edit (also Ctrl+Z).")
-            .clicked()
-            || (editor.can_undo()
-                && ui.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z)))
-        {
-            edited = editor.undo();
-        }
-        let n = shown.len();
-        ui.weak(format!("{n} post{}", if n == 1 { "" } else { "s" }));
-    });
-    if let Some(edited) = edited {
-        *posts = PostLayout::Custom { posts: edited };
-    }
 }
 
 /// Shows the row's gap slider and the paper's gaps; returns whether the gap changed.
@@ -300,8 +239,14 @@ fn self_contact_warning(ui: &mut egui::Ui, physics: &PhysicsConfig) {
 /// whether they yield.
 fn contact_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let give = crate::setup::give::name_of(physics.give);
+    let own = physics.posts.own_gives().iter().flatten().count();
+    let own = match own {
+        0 => String::new(),
+        1 => ", 1 its own way".to_string(),
+        n => format!(", {n} their own way"),
+    };
     egui::CollapsingHeader::new(format!(
-        "post contact: μ {:.2}, {give}",
+        "post contact: μ {:.2}, {give}{own}",
         physics.post_friction
     ))
     .id_salt("post contact")

@@ -1,34 +1,96 @@
-//! The post editor: with custom posts, click the arena to add a post, drag a post to move it,
-//! and delete it with the Delete key or its context menu; snap to the row line, a radius for
-//! each post, and undo. An edit is committed when it is finished (a drag when it is released),
-//! because a new layout means a new calibration.
+//! The post editor: with custom posts, click the arena to add a disc, a box, a wall or a
+//! polygon, drag an obstacle to move it, drag the selected one's round handle to turn it and
+//! its square handle to size it, and delete it with the Delete key or its context menu; snap
+//! to the row line, and undo. An edit is committed when it is finished (a drag when it is
+//! released), because a new layout means a new calibration.
+//!
+//! The editor works on obstacles. A layout of discs alone is kept as custom posts, as links
+//! and files have always written it; any other shape makes it a layout of obstacles.
 
+use crate::setup::shape_edit::{self, Kind};
 use egui::{Pos2, Response};
-use sim::Post;
+use sim::PostLayout;
 use sim::glam::DVec2;
+use sim::world::{Obstacle, Shape};
 
-/// The most posts the editor places (each adds colliders to every trial).
+/// The most obstacles the editor places (each adds colliders to every trial).
 pub const MAX_POSTS: usize = 40;
 /// Undo steps kept.
 const UNDO: usize = 50;
+/// How far (points) the turning handle stands out beyond the selected obstacle's reach.
+const TURN_OUT: f64 = 16.0;
+/// How near (points) the pointer must be to a handle, or to a thin obstacle, to take it.
+const GRIP: f64 = 8.0;
+
+/// The obstacles `layout` shows, to edit: custom posts as discs, obstacles as they are.
+pub fn obstacles_of(layout: &PostLayout) -> Vec<Obstacle> {
+    match layout {
+        PostLayout::Obstacles { obstacles } => obstacles.clone(),
+        other => other
+            .posts()
+            .into_iter()
+            .map(|p| Obstacle {
+                centre: p.centre,
+                shape: Shape::Disc { radius: p.radius },
+                give: None,
+            })
+            .collect(),
+    }
+}
+
+/// The layout of `obstacles`: custom posts if every one is a disc that yields as every post
+/// does, else obstacles.
+pub fn layout_of(obstacles: Vec<Obstacle>) -> PostLayout {
+    let discs: Option<Vec<sim::Post>> = obstacles
+        .iter()
+        .map(|o| (matches!(o.shape, Shape::Disc { .. }) && o.give.is_none()).then(|| o.bounds()))
+        .collect();
+    match discs {
+        Some(posts) => PostLayout::Custom { posts },
+        None => PostLayout::Obstacles { obstacles },
+    }
+}
+
+/// What a drag holds of the obstacle it moves.
+#[derive(Clone, Debug, PartialEq)]
+enum Grip {
+    /// Its body, grabbed this far from its centre, m.
+    Body(DVec2),
+    /// Its turning handle, grabbed at this direction from its centre with the shape as it was.
+    Turn(f64, Shape),
+    /// Its size handle.
+    Size,
+}
+
+/// The selected obstacle's handles, in the arena's coordinates, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Handles {
+    /// The round handle that turns it (none for a disc).
+    pub turn: Option<DVec2>,
+    /// The square handle that sizes it.
+    pub size: DVec2,
+}
 
 /// The editor's state.
 pub struct PostEditor {
-    /// The radius of posts added, m.
+    /// The radius of discs added, m.
     pub radius: f64,
-    /// Snap added and moved posts onto the row line `z = 0` and a 0.5 cm grid along it.
+    /// What a click on the arena adds.
+    pub kind: Kind,
+    /// Snap added and moved obstacles onto the row line `z = 0` and a 0.5 cm grid along it.
     pub snap: bool,
-    /// The post last clicked, for Delete, the context menu and its radius.
+    /// The obstacle last clicked, for Delete, the context menu, its handles and its sizes.
     pub selected: Option<usize>,
-    /// A post being dragged: its index and where it is now.
-    dragging: Option<(usize, DVec2)>,
-    undo: Vec<Vec<Post>>,
+    /// An obstacle being dragged: its index, what was grabbed, and how it is now.
+    dragging: Option<(usize, Grip, Obstacle)>,
+    undo: Vec<Vec<Obstacle>>,
 }
 
 impl Default for PostEditor {
     fn default() -> Self {
         Self {
             radius: sim::POST_RADIUS,
+            kind: Kind::Disc,
             snap: true,
             selected: None,
             dragging: None,
@@ -51,14 +113,14 @@ impl PostEditor {
         !self.undo.is_empty()
     }
 
-    /// The layout before the last edit.
-    pub fn undo(&mut self) -> Option<Vec<Post>> {
+    /// The obstacles before the last edit.
+    pub fn undo(&mut self) -> Option<Vec<Obstacle>> {
         self.selected = None;
         self.undo.pop()
     }
 
     /// Records `before` and returns `after` as the committed edit.
-    fn commit(&mut self, before: &[Post], after: Vec<Post>) -> Option<Vec<Post>> {
+    pub fn commit(&mut self, before: &[Obstacle], after: Vec<Obstacle>) -> Option<Vec<Obstacle>> {
         self.undo.push(before.to_vec());
         if self.undo.len() > UNDO {
             self.undo.remove(0);
@@ -66,62 +128,126 @@ impl PostEditor {
         Some(after)
     }
 
-    /// Where post `k` is drawn now (moved while dragged).
-    pub fn shown(&self, posts: &[Post]) -> Vec<Post> {
-        let mut shown = posts.to_vec();
-        if let Some((k, at)) = self.dragging
-            && let Some(p) = shown.get_mut(k)
+    /// The obstacles as drawn now (the one dragged as it is moved, turned or sized).
+    pub fn shown(&self, obstacles: &[Obstacle]) -> Vec<Obstacle> {
+        let mut shown = obstacles.to_vec();
+        if let Some((k, _, now)) = &self.dragging
+            && let Some(o) = shown.get_mut(*k)
         {
-            p.centre = at;
+            *o = now.clone();
         }
         shown
     }
 
-    /// Handles the arena's pointer and keys for `posts`; `to_world` maps a screen point to the
-    /// arena. Returns the new layout when an edit is committed, and whether the pointer is
-    /// busy editing (so the view does not pan).
+    /// The handles of the selected obstacle among `shown`, with `metres` metres to a point
+    /// on the screen.
+    pub fn handles(&self, shown: &[Obstacle], metres: f64) -> Option<Handles> {
+        let o = shown.get(self.selected?)?;
+        let out = o.shape.reach() + TURN_OUT * metres;
+        Some(Handles {
+            turn: shape_edit::angle(&o.shape)
+                .map(|a| o.centre + DVec2::new(a.cos(), a.sin()) * out),
+            size: o.centre + shape_edit::size_handle(&o.shape),
+        })
+    }
+
+    /// What a drag that starts at `at` takes hold of: the selected obstacle's handles first,
+    /// then the topmost obstacle under it.
+    fn grab(&self, obstacles: &[Obstacle], at: DVec2, metres: f64) -> Option<(usize, Grip)> {
+        let grip = GRIP * metres;
+        if let (Some(k), Some(h)) = (self.selected, self.handles(obstacles, metres)) {
+            let o = &obstacles[k];
+            if h.size.distance(at) <= grip {
+                return Some((k, Grip::Size));
+            }
+            if h.turn.is_some_and(|t| t.distance(at) <= grip) {
+                let d = at - o.centre;
+                return Some((k, Grip::Turn(d.y.atan2(d.x), o.shape.clone())));
+            }
+        }
+        self.under(obstacles, at, metres)
+            .map(|k| (k, Grip::Body(at - obstacles[k].centre)))
+    }
+
+    /// The topmost obstacle under `at`, within a few points of a thin one.
+    fn under(&self, obstacles: &[Obstacle], at: DVec2, metres: f64) -> Option<usize> {
+        obstacles
+            .iter()
+            .rposition(|o| shape_edit::holds(&o.shape, at - o.centre, GRIP * metres / 2.0))
+    }
+
+    /// `o` as the drag `grip` leaves it with the pointer at `at`.
+    fn dragged(&self, o: &Obstacle, grip: &Grip, at: DVec2) -> Obstacle {
+        let mut o = o.clone();
+        match grip {
+            Grip::Body(offset) => o.centre = self.place(at - *offset),
+            Grip::Turn(from, shape) => {
+                let d = at - o.centre;
+                o.shape = shape_edit::turned(shape, d.y.atan2(d.x) - from);
+            }
+            Grip::Size => o.shape = shape_edit::sized(&o.shape, at - o.centre),
+        }
+        o
+    }
+
+    /// Handles the arena's pointer and keys for `obstacles`; `to_world` maps a screen point
+    /// to the arena, at `metres` metres a point. Returns the new obstacles when an edit is
+    /// committed, and whether the pointer is busy editing (so the view does not pan).
     pub fn interact(
         &mut self,
         response: &Response,
-        posts: &[Post],
+        obstacles: &[Obstacle],
         to_world: impl Fn(Pos2) -> DVec2,
-    ) -> (Option<Vec<Post>>, bool) {
-        let hit = |at: DVec2| posts.iter().position(|p| p.centre.distance(at) <= p.radius);
+        metres: f64,
+    ) -> (Option<Vec<Obstacle>>, bool) {
         let pointer = response.interact_pointer_pos().map(&to_world);
-        let mut edit = None;
+        if self.selected.is_some_and(|k| k >= obstacles.len()) {
+            self.selected = None;
+        }
+        // A drag takes hold of what was under the pointer where it was pressed (the pointer
+        // may have moved on by the frame the drag is told).
+        let pressed = response
+            .ctx
+            .input(|i| i.pointer.press_origin())
+            .map(&to_world);
         if response.drag_started()
-            && let Some(at) = pointer
-            && let Some(k) = hit(at)
+            && let Some(at) = pressed.or(pointer)
+            && let Some((k, grip)) = self.grab(obstacles, at, metres)
         {
-            self.dragging = Some((k, posts[k].centre));
+            self.dragging = Some((k, grip, obstacles[k].clone()));
             self.selected = Some(k);
         }
-        if let Some((k, _)) = self.dragging {
-            if let Some(at) = pointer {
-                self.dragging = Some((k, self.place(at)));
+        if let Some((k, grip, now)) = self.dragging.take() {
+            if k >= obstacles.len() {
+                return (None, false);
             }
+            let now = pointer.map_or(now, |at| self.dragged(&obstacles[k], &grip, at));
+            self.dragging = Some((k, grip, now));
+            let mut edit = None;
             if response.drag_stopped() {
-                let moved = self.shown(posts);
+                let moved = self.shown(obstacles);
                 self.dragging = None;
-                if moved != posts {
-                    edit = self.commit(posts, moved);
+                if moved != obstacles {
+                    edit = self.commit(obstacles, moved);
                 }
             }
             return (edit, true);
         }
+        let mut edit = None;
         if response.clicked()
             && let Some(at) = pointer
         {
-            match hit(at) {
+            match self.under(obstacles, at, metres) {
                 Some(k) => self.selected = Some(k),
-                None if posts.len() < MAX_POSTS => {
-                    let mut added = posts.to_vec();
-                    added.push(Post {
+                None if obstacles.len() < MAX_POSTS => {
+                    let mut added = obstacles.to_vec();
+                    added.push(Obstacle {
                         centre: self.place(at),
-                        radius: self.radius,
+                        shape: self.kind.shape(self.radius),
+                        give: None,
                     });
                     self.selected = Some(added.len() - 1);
-                    edit = self.commit(posts, added);
+                    edit = self.commit(obstacles, added);
                 }
                 None => {}
             }
@@ -129,53 +255,50 @@ impl PostEditor {
         if response.secondary_clicked()
             && let Some(at) = pointer
         {
-            self.selected = hit(at);
+            self.selected = self.under(obstacles, at, metres);
         }
+        edit.or_else(|| self.delete(response, obstacles))
+            .map_or((None, false), |e| (Some(e), false))
+    }
+
+    /// Deletes the selected obstacle on the Delete key (over the arena) or its context menu.
+    fn delete(&mut self, response: &Response, obstacles: &[Obstacle]) -> Option<Vec<Obstacle>> {
         let mut delete = response.hovered()
             && response
                 .ctx
                 .input(|i| i.key_pressed(egui::Key::Delete) || i.key_pressed(egui::Key::Backspace));
-        if self.selected.is_some() {
+        if let Some(k) = self.selected {
+            let what = obstacles
+                .get(k)
+                .map_or("post", |o| shape_edit::name(&o.shape));
             response.context_menu(|ui| {
-                if ui.button("Delete post").clicked() {
+                if ui.button(format!("Delete {what}")).clicked() {
                     delete = true;
                     ui.close();
                 }
             });
         }
-        if delete
-            && let Some(k) = self.selected.take()
-            && k < posts.len()
-        {
-            let mut kept = posts.to_vec();
-            kept.remove(k);
-            edit = self.commit(posts, kept);
+        if !delete {
+            return None;
         }
-        (edit, false)
-    }
-
-    /// The selected post's radius control; returns the new layout if it changed.
-    pub fn radius_ui(&mut self, ui: &mut egui::Ui, posts: &[Post]) -> Option<Vec<Post>> {
-        let k = self.selected.filter(|&k| k < posts.len())?;
-        let mut cm = posts[k].radius * 100.0;
-        let response = ui
-            .add(egui::Slider::new(&mut cm, 0.5..=6.0).text("selected post's radius (cm)"))
-            .on_hover_text("The radius of the post you last clicked.");
-        // Committed when the slider is let go, like a drag.
-        if (response.drag_stopped() || (response.changed() && !response.dragged()))
-            && (cm / 100.0 - posts[k].radius).abs() > 1e-12
-        {
-            let mut resized = posts.to_vec();
-            resized[k].radius = cm / 100.0;
-            return self.commit(posts, resized);
-        }
-        None
+        let k = self.selected.take().filter(|&k| k < obstacles.len())?;
+        let mut kept = obstacles.to_vec();
+        kept.remove(k);
+        self.commit(obstacles, kept)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn disc(x: f64) -> Obstacle {
+        Obstacle {
+            centre: DVec2::new(x, 0.0),
+            shape: Shape::Disc { radius: 0.02 },
+            give: None,
+        }
+    }
 
     #[test]
     fn snapping_puts_posts_on_the_row_line_and_a_half_centimetre_grid() {
@@ -187,22 +310,73 @@ mod tests {
     #[test]
     fn undo_gives_back_the_layout_before_each_edit() {
         let mut editor = PostEditor::default();
-        let one = vec![Post {
-            centre: DVec2::ZERO,
-            radius: 0.02,
-        }];
-        let two = vec![
-            one[0],
-            Post {
-                centre: DVec2::X * 0.1,
-                radius: 0.02,
-            },
-        ];
+        let one = vec![disc(0.0)];
+        let two = vec![disc(0.0), disc(0.1)];
         assert_eq!(editor.commit(&one, two.clone()), Some(two.clone()));
         assert_eq!(editor.commit(&two, Vec::new()), Some(Vec::new()));
         assert_eq!(editor.undo(), Some(two));
         assert_eq!(editor.undo(), Some(one));
         assert_eq!(editor.undo(), None);
         assert!(!editor.can_undo());
+    }
+
+    #[test]
+    fn discs_stay_custom_posts_and_any_other_shape_makes_obstacles() {
+        let posts = PostLayout::Custom {
+            posts: vec![disc(0.0).bounds(), disc(0.1).bounds()],
+        };
+        assert_eq!(
+            layout_of(obstacles_of(&posts)),
+            posts,
+            "bit for bit as before"
+        );
+        let mut with_box = obstacles_of(&posts);
+        with_box.push(Obstacle {
+            centre: DVec2::ZERO,
+            shape: Kind::Box.shape(0.02),
+            give: None,
+        });
+        let layout = layout_of(with_box.clone());
+        assert_eq!(
+            layout,
+            PostLayout::Obstacles {
+                obstacles: with_box
+            }
+        );
+        assert_eq!(obstacles_of(&layout).len(), 3);
+    }
+
+    #[test]
+    fn a_handle_is_taken_before_the_body_and_a_drag_turns_about_the_centre() {
+        let mut editor = PostEditor {
+            selected: Some(0),
+            ..PostEditor::default()
+        };
+        let boxed = vec![Obstacle {
+            centre: DVec2::new(0.0, 0.2),
+            shape: Kind::Box.shape(0.02),
+            give: None,
+        }];
+        let metres = 0.001;
+        let h = editor.handles(&boxed, metres).expect("selected");
+        let turn = h.turn.expect("a box turns");
+        let (k, grip) = editor.grab(&boxed, turn, metres).expect("the handle");
+        assert!(k == 0 && matches!(grip, Grip::Turn(..)));
+        // Taken a quarter turn round: the box points along +z.
+        let to = boxed[0].centre + (turn - boxed[0].centre).perp();
+        let turned = editor.dragged(&boxed[0], &grip, to);
+        let a = shape_edit::angle(&turned.shape).expect("a box points");
+        assert!((a - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{a}");
+        assert_eq!(turned.centre, boxed[0].centre);
+        // The size handle sizes it; the middle moves it.
+        let (_, grip) = editor.grab(&boxed, h.size, metres).expect("the handle");
+        assert_eq!(grip, Grip::Size);
+        let (_, grip) = editor
+            .grab(&boxed, boxed[0].centre, metres)
+            .expect("the body");
+        assert!(matches!(grip, Grip::Body(_)));
+        editor.snap = false;
+        let moved = editor.dragged(&boxed[0], &grip, DVec2::new(0.1, 0.3));
+        assert!(moved.centre.distance(DVec2::new(0.1, 0.3)) < 1e-12);
     }
 }

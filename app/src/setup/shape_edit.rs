@@ -1,0 +1,297 @@
+//! What the editor does to one obstacle's shape: the kinds it adds, where a shape's handles
+//! are, how a handle turns or sizes it, and whether a point is on it. Lengths in m, angles in
+//! rad from `+x` toward `+z`, points about the obstacle's centre.
+
+use sim::glam::DVec2;
+use sim::world::Shape;
+
+/// The smallest size the editor gives a shape's side, radius or semi-axis, m.
+const SMALLEST: f64 = 0.005;
+/// The largest side the editor gives a box or a wall, m (so that it fits within 1 m of its
+/// centre).
+const LONGEST: f64 = 1.0;
+/// The largest radius, semi-axis or polygon reach the editor gives, m.
+const WIDEST: f64 = 0.5;
+
+/// The kinds of obstacle the editor adds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kind {
+    /// A post: a disc.
+    #[default]
+    Disc,
+    /// A rectangle, 10 x 5 cm.
+    Box,
+    /// A wall, 20 cm long and 1 cm thick, across the path.
+    Wall,
+    /// A regular hexagon 4 cm from centre to corner.
+    Polygon,
+}
+
+impl Kind {
+    /// Every kind, with its button's name and what it adds.
+    pub const ALL: [(Self, &'static str, &'static str); 4] = [
+        (Self::Disc, "Disc", "A post, of the radius set below."),
+        (Self::Box, "Box", "A box 10 cm long and 5 cm wide."),
+        (
+            Self::Wall,
+            "Wall",
+            "A wall 20 cm long and 1 cm thick, across the path.",
+        ),
+        (
+            Self::Polygon,
+            "Polygon",
+            "A regular hexagon, 4 cm from its centre to a corner.",
+        ),
+    ];
+
+    /// The shape an added obstacle of this kind has; a disc has radius `radius`.
+    pub fn shape(self, radius: f64) -> Shape {
+        match self {
+            Self::Disc => Shape::Disc { radius },
+            Self::Box => Shape::Rectangle {
+                length: 0.10,
+                width: 0.05,
+                angle: 0.0,
+            },
+            Self::Wall => Shape::Wall {
+                length: 0.20,
+                thickness: 0.01,
+                angle: 0.0,
+            },
+            Self::Polygon => {
+                let vertices = (0..6)
+                    .map(|k| {
+                        let (s, c) = (std::f64::consts::TAU * k as f64 / 6.0).sin_cos();
+                        [0.04 * c, 0.04 * s]
+                    })
+                    .collect();
+                Shape::Polygon { vertices }
+            }
+        }
+    }
+}
+
+/// The word for `shape` in the editor's controls.
+pub fn name(shape: &Shape) -> &'static str {
+    match shape {
+        Shape::Disc { .. } => "disc",
+        Shape::Rectangle { .. } => "box",
+        Shape::Wall { .. } => "wall",
+        Shape::Polygon { .. } => "polygon",
+        Shape::Ellipse { .. } => "ellipse",
+    }
+}
+
+/// The direction the shape points in: its own angle, a polygon's first vertex's, none for a
+/// disc (turning one changes nothing).
+pub fn angle(shape: &Shape) -> Option<f64> {
+    match shape {
+        Shape::Disc { .. } => None,
+        Shape::Rectangle { angle, .. }
+        | Shape::Wall { angle, .. }
+        | Shape::Ellipse { angle, .. } => Some(*angle),
+        Shape::Polygon { vertices } => vertices.first().map(|&[x, z]| z.atan2(x)),
+    }
+}
+
+/// `shape` turned by `by` about its centre.
+pub fn turned(shape: &Shape, by: f64) -> Shape {
+    let mut turned = shape.clone();
+    match &mut turned {
+        Shape::Disc { .. } => {}
+        Shape::Rectangle { angle, .. }
+        | Shape::Wall { angle, .. }
+        | Shape::Ellipse { angle, .. } => {
+            *angle = wrap(*angle + by);
+        }
+        Shape::Polygon { vertices } => {
+            let (s, c) = by.sin_cos();
+            for v in vertices {
+                *v = [c * v[0] - s * v[1], s * v[0] + c * v[1]];
+            }
+        }
+    }
+    turned
+}
+
+/// `shape` with its direction set to `to`.
+pub fn turned_to(shape: &Shape, to: f64) -> Shape {
+    angle(shape).map_or_else(|| shape.clone(), |now| turned(shape, to - now))
+}
+
+/// Where the size handle of `shape` is: a disc's rim, a box's or a wall's corner, the corner
+/// of an ellipse's box, a polygon's first vertex.
+pub fn size_handle(shape: &Shape) -> DVec2 {
+    match shape {
+        Shape::Disc { radius } => DVec2::new(*radius, 0.0),
+        Shape::Rectangle {
+            length,
+            width: across,
+            angle,
+        }
+        | Shape::Wall {
+            length,
+            thickness: across,
+            angle,
+        } => {
+            let (u, v) = frame(*angle);
+            u * (length / 2.0) + v * (across / 2.0)
+        }
+        Shape::Ellipse { a, b, angle } => {
+            let (u, v) = frame(*angle);
+            u * *a + v * *b
+        }
+        Shape::Polygon { vertices } => vertices
+            .first()
+            .map_or(DVec2::ZERO, |&[x, z]| DVec2::new(x, z)),
+    }
+}
+
+/// `shape` with its size handle moved to `at`, each size kept within the editor's bounds
+/// (its direction kept: sizing does not turn it).
+pub fn sized(shape: &Shape, at: DVec2) -> Shape {
+    let side = |v: f64| (2.0 * v.abs()).clamp(SMALLEST, LONGEST);
+    let semi = |v: f64| v.abs().clamp(SMALLEST, WIDEST);
+    match shape {
+        Shape::Disc { .. } => Shape::Disc {
+            radius: semi(at.length()),
+        },
+        Shape::Rectangle { angle, .. } => {
+            let l = local(at, *angle);
+            Shape::Rectangle {
+                length: side(l.x),
+                width: side(l.y),
+                angle: *angle,
+            }
+        }
+        Shape::Wall { angle, .. } => {
+            let l = local(at, *angle);
+            Shape::Wall {
+                length: side(l.x),
+                thickness: side(l.y),
+                angle: *angle,
+            }
+        }
+        Shape::Ellipse { angle, .. } => {
+            let l = local(at, *angle);
+            Shape::Ellipse {
+                a: semi(l.x),
+                b: semi(l.y),
+                angle: *angle,
+            }
+        }
+        Shape::Polygon { vertices } => {
+            let now = size_handle(shape).length();
+            let reach = shape.reach();
+            if now <= 0.0 || reach <= 0.0 {
+                return shape.clone();
+            }
+            // Scaled so that the first vertex goes as far out as `at`, the whole within bounds.
+            let scale = at.length() / now;
+            let scale = scale.clamp(SMALLEST / reach, WIDEST / reach);
+            Shape::Polygon {
+                vertices: vertices
+                    .iter()
+                    .map(|v| [v[0] * scale, v[1] * scale])
+                    .collect(),
+            }
+        }
+    }
+}
+
+/// Whether `at` lies on `shape` or within `slack` of it.
+pub fn holds(shape: &Shape, at: DVec2, slack: f64) -> bool {
+    let Some(outline) = shape.outline() else {
+        return at.length() <= shape.reach() + slack;
+    };
+    let n = outline.len();
+    let inside =
+        (0..n).all(|i| (outline[(i + 1) % n] - outline[i]).perp_dot(at - outline[i]) >= 0.0);
+    inside
+        || (0..n).any(|i| {
+            let (a, b) = (outline[i], outline[(i + 1) % n]);
+            let t = ((at - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            at.distance(a + (b - a) * t) <= slack
+        })
+}
+
+/// `at` in the frame of a shape pointing along `angle`.
+fn local(at: DVec2, angle: f64) -> DVec2 {
+    let (u, v) = frame(angle);
+    DVec2::new(at.dot(u), at.dot(v))
+}
+
+/// The unit vectors along `angle` and a quarter turn from it.
+fn frame(angle: f64) -> (DVec2, DVec2) {
+    let (s, c) = angle.sin_cos();
+    (DVec2::new(c, s), DVec2::new(-s, c))
+}
+
+/// `angle` in `(-pi, pi]`.
+fn wrap(angle: f64) -> f64 {
+    let a = angle.rem_euclid(std::f64::consts::TAU);
+    if a > std::f64::consts::PI {
+        a - std::f64::consts::TAU
+    } else {
+        a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn every_added_kind_is_an_obstacle_the_engines_take() {
+        for (kind, _, _) in Kind::ALL {
+            let shape = kind.shape(0.0225);
+            assert_eq!(shape.check(), Ok(()), "{kind:?}");
+            // Sized out to the editor's largest and in to its smallest, it still is.
+            for far in [10.0, 0.0] {
+                let s = sized(&shape, size_handle(&shape) * far);
+                assert_eq!(s.check(), Ok(()), "{kind:?} sized by {far}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_box_turns_a_quarter_and_sizes_from_its_corner() {
+        let b = Kind::Box.shape(0.02);
+        let t = turned_to(&b, FRAC_PI_2);
+        assert!((angle(&t).expect("a box points") - FRAC_PI_2).abs() < 1e-12);
+        // Its corner is now at (-width/2, length/2).
+        let corner = size_handle(&t);
+        assert!(
+            corner.distance(DVec2::new(-0.025, 0.05)) < 1e-12,
+            "{corner}"
+        );
+        // Dragging that corner to (-0.1, 0.2) makes it 40 cm long and 20 cm wide.
+        let Shape::Rectangle { length, width, .. } = sized(&t, DVec2::new(-0.1, 0.2)) else {
+            panic!("still a box");
+        };
+        assert!((length - 0.4).abs() < 1e-12 && (width - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_polygon_turns_and_scales_about_its_centre() {
+        let p = Kind::Polygon.shape(0.02);
+        let t = turned(&p, 0.3);
+        assert!((angle(&t).expect("it points") - 0.3).abs() < 1e-12);
+        assert!((t.reach() - p.reach()).abs() < 1e-12);
+        let s = sized(&t, size_handle(&t) * 2.0);
+        assert!((s.reach() - 2.0 * p.reach()).abs() < 1e-12);
+        assert_eq!(s.check(), Ok(()));
+    }
+
+    #[test]
+    fn a_point_is_on_a_wall_only_near_it() {
+        let w = Kind::Wall.shape(0.02);
+        assert!(holds(&w, DVec2::new(0.09, 0.004), 0.0));
+        assert!(!holds(&w, DVec2::new(0.0, 0.02), 0.005));
+        assert!(holds(&w, DVec2::new(0.0, 0.008), 0.005));
+        assert!(!holds(&w, DVec2::new(0.12, 0.0), 0.005));
+        let d = Kind::Disc.shape(0.02);
+        assert!(holds(&d, DVec2::new(0.0, 0.021), 0.002) && !holds(&d, DVec2::X * 0.03, 0.002));
+    }
+}
