@@ -6,7 +6,7 @@ use crate::config::{parse, sim_error, value_error};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sim::Setup;
-use sim::model::particle::{Cell, Drive};
+use sim::model::particle::{self, Cell, Drive};
 
 /// Columns or rows the map may have.
 const BINS: std::ops::RangeInclusive<usize> = 4..=4000;
@@ -42,6 +42,7 @@ pub fn model<'py>(
     let (setup, drive) = py
         .detach(|| {
             let setup = Setup::new(c.physics, c.time_cap)?;
+            particle::state_map_radius(&setup.physics.posts)?;
             let drive = Drive::new(&setup)?;
             Ok((setup, drive))
         })

@@ -180,7 +180,8 @@ fn pairs() -> &'static Vec<sim::model::particle::Pair> {
     PAIRS.get_or_init(|| {
         let (setup, ensemble, _) = ensemble();
         let drive = sim::model::particle::Drive::new(setup).expect("the default drive");
-        sim::model::particle::compare(&drive, &setup.physics.posts.posts(), &ensemble.trials)
+        let posts = sim::model::surface::Surface::of_layout(&setup.physics.posts);
+        sim::model::particle::compare(&drive, &posts, &ensemble.trials)
     })
 }
 

@@ -8,7 +8,7 @@ use egui_plot::{HoverPosition, MarkerShape, PlotImage, PlotPoint, Points};
 use sim::experiment::ensemble::Ensemble;
 use sim::experiment::trial::{Interaction, Setup};
 use sim::glam::DVec2;
-use sim::model::particle::{Cell, Drive, StateMap};
+use sim::model::particle::{self, Cell, Drive, StateMap, Surface};
 use sim::{PhysicsConfig, Post};
 
 /// The map's resolution here: enough to read, cheap enough to build in a frame or two.
@@ -87,10 +87,10 @@ impl StatesView {
         {
             return;
         }
-        let radius = setup.physics.posts.first_radius();
-        let model = Drive::new(setup)
+        let model = particle::state_map_radius(&setup.physics.posts)
+            .and_then(|radius| Ok((radius, Drive::new(setup)?)))
             .map_err(|e| format!("The particle model could not be built: {e}"))
-            .map(|drive| {
+            .map(|(radius, drive)| {
                 let map = drive.state_map(radius, ETA_BINS, PHI_BINS);
                 let top = map
                     .cells
@@ -152,7 +152,7 @@ impl StatesView {
             .as_ref()
             .is_some_and(|(s, p, _)| *s == start && p.as_slice() == posts);
         if !fresh {
-            let path = model.drive.trace(start, posts).path;
+            let path = model.drive.trace(start, &Surface::discs(posts)).path;
             self.last_path = Some((start, posts.to_vec(), path));
         }
         self.last_path.as_ref().map(|(_, _, path)| path.as_slice())

@@ -59,7 +59,7 @@ pub fn run(args: &Args) -> Result<()> {
 /// The particle model against the simulated head collisions of an ensemble, trial by trial.
 fn compare(setup: &Setup, ensemble: &Ensemble, seed: u64, out: Option<&Path>) -> Result<()> {
     let drive = Drive::new(setup)?;
-    let posts = setup.physics.posts.posts();
+    let posts = particle::Surface::of_layout(&setup.physics.posts);
     let omega = setup.physics.gait.omega();
     let pairs = particle::compare(&drive, &posts, &ensemble.trials);
     let both: Vec<(&Pair, particle::Contact)> = pairs
@@ -81,8 +81,10 @@ fn compare(setup: &Setup, ensemble: &Ensemble, seed: u64, out: Option<&Path>) ->
             Some(sim::experiment::measure::wrap(p.simulated.alpha? - p.simulated.gamma?).abs())
         })
         .collect();
-    let post_radius = posts.first().map_or(sim::POST_RADIUS, |p| p.radius);
-    let map = drive.state_map(post_radius, 120, 60);
+    // The map of collision states is a disc's: none for obstacles of other shapes.
+    let map = particle::state_map_radius(&setup.physics.posts)
+        .ok()
+        .map(|radius| drive.state_map(radius, 120, 60));
     let summary = serde_json::json!({
         "schema": "scatter.compare/1",
         "setup": setup,
@@ -110,7 +112,7 @@ fn compare(setup: &Setup, ensemble: &Ensemble, seed: u64, out: Option<&Path>) ->
             pairs: &pairs,
             both: &both,
             finished: &finished,
-            map: &map,
+            map: map.as_ref(),
             omega,
             per_phi: &per_phi(&pairs, omega, 10.0),
         },

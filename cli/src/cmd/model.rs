@@ -6,7 +6,7 @@ use crate::figures;
 use crate::output::{OutputArgs, emit};
 use crate::physics_args::PhysicsArgs;
 use anyhow::Result;
-use sim::model::particle::Drive;
+use sim::model::particle::{self, Drive};
 use sim::{Config, Setup};
 
 /// The summary's file name.
@@ -36,8 +36,8 @@ pub fn run(args: &Args) -> Result<()> {
     let setup = Setup::new(config.physics, config.time_cap)?;
     let setup = &setup;
     let out = args.output.dir();
+    let post_radius = particle::state_map_radius(&setup.physics.posts)?;
     let drive = Drive::new(setup)?;
-    let post_radius = setup.physics.posts.first_radius();
     let began = std::time::Instant::now();
     let map = drive.state_map(post_radius, eta_bins, phi_bins);
     let seconds = began.elapsed().as_secs_f64();

@@ -21,8 +21,9 @@ pub struct Comparison<'a> {
     pub both: &'a [Both<'a>],
     /// `(simulated, predicted)` omega tau of the contacts both finish.
     pub finished: &'a [(f64, f64)],
-    /// The model's map of omega tau over the collision states.
-    pub map: &'a StateMap,
+    /// The model's map of omega tau over the collision states (none about an obstacle that
+    /// is not a disc).
+    pub map: Option<&'a StateMap>,
     /// The gait's angular frequency (rad/s).
     pub omega: f64,
     /// The rows per reflected-phi bin, as `compare.json` has them.
@@ -140,34 +141,38 @@ fn longest_per_phi(c: &Comparison) -> Plot {
             .filter_map(|r| Some((r["phi_deg"].as_f64()?, r[key].as_f64()?)))
             .collect()
     };
-    let map = c.map;
-    let longest = map.max_per_phi();
+    let every_state = c.map.map(|map| {
+        let longest = map.max_per_phi();
+        Layer::Line {
+            points: (0..map.phi_bins)
+                .filter_map(|r| Some((map.phi(r).to_degrees(), longest[r]?)))
+                .collect(),
+            colour: "#999999",
+            dashed: true,
+            label: "model, every allowed state".into(),
+        }
+    });
     Plot {
         title: "Longest contact at each impact location".into(),
         x_label: "impact location phi (degrees, reflected; -90 = leading point)".into(),
         y_label: "max omega tau (rad)".into(),
-        layers: vec![
-            Layer::Line {
-                points: (0..map.phi_bins)
-                    .filter_map(|r| Some((map.phi(r).to_degrees(), longest[r]?)))
-                    .collect(),
-                colour: "#999999",
-                dashed: true,
-                label: "model, every allowed state".into(),
-            },
-            Layer::Line {
-                points: curve("predicted_max_omega_tau"),
-                colour: POST_COLOURS[4],
-                dashed: false,
-                label: "model, the trials' starts".into(),
-            },
-            Layer::Line {
-                points: curve("simulated_max_omega_tau"),
-                colour: POST_COLOURS[0],
-                dashed: false,
-                label: "simulation".into(),
-            },
-        ],
+        layers: every_state
+            .into_iter()
+            .chain([
+                Layer::Line {
+                    points: curve("predicted_max_omega_tau"),
+                    colour: POST_COLOURS[4],
+                    dashed: false,
+                    label: "model, the trials' starts".into(),
+                },
+                Layer::Line {
+                    points: curve("simulated_max_omega_tau"),
+                    colour: POST_COLOURS[0],
+                    dashed: false,
+                    label: "simulation".into(),
+                },
+            ])
+            .collect(),
     }
 }
 
@@ -205,9 +210,13 @@ fn leaving_angles(pairs: &[Pair]) -> Plot {
     }
 }
 
-/// The model's collision-state map, alone and with the simulated head trials on it.
+/// The model's collision-state map, alone and with the simulated head trials on it (nothing
+/// without a map).
 fn write_states(dir: &Path, c: &Comparison) -> Result<()> {
-    let top = c.map.top();
+    let Some(map) = c.map else {
+        return Ok(());
+    };
+    let top = map.top();
     let simulated: Vec<[f64; 3]> = c
         .pairs
         .iter()
@@ -219,14 +228,14 @@ fn write_states(dir: &Path, c: &Comparison) -> Result<()> {
     write(
         dir,
         "states_model.svg",
-        states_plot("Collision states: particle model", c.map, top, &[], true),
+        states_plot("Collision states: particle model", map, top, &[], true),
     )?;
     write(
         dir,
         "states_simulated.svg",
         states_plot(
             "Collision states: simulated head trials",
-            c.map,
+            map,
             top,
             &simulated,
             false,

@@ -1,7 +1,8 @@
 //! The self-propelled particle model of a head-post collision (`docs/particle-model.md`).
 //!
 //! The head is a disc as wide as the body, driven at the velocity of its own unobstructed
-//! path. Touching a post, it slides frictionlessly along the surface with the drive's
+//! path. Touching a post (or an obstacle of another convex shape, [`Surface`]), it slides
+//! frictionlessly along the surface with the drive's
 //! tangential part, never backward (it waits instead), and leaves at the first moment the
 //! drive points out of the post. From geometry and the gait alone, with no forces and no body,
 //! the model says when the head arrives (`t0`), where (`phi`) and at which phase (`eta`), and
@@ -15,11 +16,13 @@
 //! each straight piece of the path), `t_f` is the start of the first step whose drive points
 //! outward, so it is late by less than one step.
 
+pub use super::surface::Surface;
 use crate::experiment::ensemble::Summary;
 use crate::experiment::free_run;
 use crate::experiment::measure;
 use crate::experiment::trial::{Interaction, Setup};
 use crate::physics::{SimError, StartPose};
+use crate::world::PostLayout;
 use crate::world::posts::Post;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -165,17 +168,9 @@ impl StateMap {
 
 impl Drive {
     /// Records the drive of `setup`'s configuration: [`DRIVE_PERIODS`] periods of the free run
-    /// from the calibrated start heading. The disc's radius is half the body width. A set-up
-    /// with obstacles of other shapes than discs is refused.
+    /// from the calibrated start heading. The disc's radius is half the body width.
     pub fn new(setup: &Setup) -> Result<Self, SimError> {
         let physics = &setup.physics;
-        if !physics.posts.outlines().is_empty() {
-            return Err(SimError::Invalid(
-                "the particle model collides with discs only, and this set-up has obstacles of \
-                 other shapes"
-                    .into(),
-            ));
-        }
         let start = StartPose {
             head: DVec2::ZERO,
             heading: setup.heading,
@@ -224,7 +219,7 @@ impl Drive {
 
     /// The first contact of a head starting at `start` among `posts`, if it touches one
     /// before the drive ends.
-    pub fn predict(&self, start: DVec2, posts: &[Post]) -> Option<Contact> {
+    pub fn predict(&self, start: DVec2, posts: &[Surface]) -> Option<Contact> {
         let mut contacts = Vec::new();
         self.follow(
             start,
@@ -240,7 +235,7 @@ impl Drive {
     }
 
     /// The particle's whole path from `start`, through every contact, to the end of the drive.
-    pub fn trace(&self, start: DVec2, posts: &[Post]) -> Trace {
+    pub fn trace(&self, start: DVec2, posts: &[Surface]) -> Trace {
         let mut trace = Trace::default();
         let mut path = Vec::with_capacity(self.path.len());
         self.follow(
@@ -268,10 +263,10 @@ impl Drive {
     pub fn state_map(&self, post_radius: f64, eta_bins: usize, phi_bins: usize) -> StateMap {
         let eta_bins = eta_bins.max(1);
         let phi_bins = phi_bins.max(1);
-        let post = [Post {
+        let post = [Surface::Disc(Post {
             centre: DVec2::ZERO,
             radius: post_radius,
-        }];
+        })];
         let reach = self.radius + post_radius;
         let mut map = StateMap {
             eta_bins,
@@ -369,7 +364,7 @@ impl Drive {
         &self,
         start: DVec2,
         from: usize,
-        posts: &[Post],
+        posts: &[Surface],
         lateral_origin: f64,
         mut touching: Option<Contact>,
         first_only: bool,
@@ -385,7 +380,7 @@ impl Drive {
             let v = self.velocity(i);
             let mut left = h;
             if let Some(mut contact) = touching {
-                let normal = (p - posts[contact.post].centre).normalize();
+                let normal = posts[contact.post].normal(p);
                 if v.dot(normal) > 0.0 {
                     let (alpha, gamma) = measure::leave_angles(v, normal);
                     contact.t_f = Some(self.times[i]);
@@ -402,15 +397,13 @@ impl Drive {
                 let entry = posts
                     .iter()
                     .enumerate()
-                    .filter_map(|(k, post)| {
-                        entry_time(p - post.centre, v, self.radius + post.radius, h).map(|s| (k, s))
-                    })
+                    .filter_map(|(k, post)| post.entry_time(p, v, self.radius, h).map(|s| (k, s)))
                     .min_by(|a, b| a.1.total_cmp(&b.1));
                 match entry {
                     Some((k, s)) => {
                         p += v * s;
                         left = h - s;
-                        let centre = posts[k].centre;
+                        let centre = posts[k].centre();
                         touching = Some(Contact {
                             post: k,
                             t0: self.times[i] + s,
@@ -428,7 +421,7 @@ impl Drive {
                 }
             }
             if let Some(contact) = touching {
-                p = slide(p, v, &posts[contact.post], self.radius, left);
+                p = posts[contact.post].slide(p, v, self.radius, left);
             }
             if let Some(out) = positions.as_deref_mut() {
                 out.push(p);
@@ -454,7 +447,7 @@ pub struct Pair {
 }
 
 /// Pairs every counted head trial of `trials` with the model's prediction for its start.
-pub fn compare(drive: &Drive, posts: &[Post], trials: &[Summary]) -> Vec<Pair> {
+pub fn compare(drive: &Drive, posts: &[Surface], trials: &[Summary]) -> Vec<Pair> {
     trials
         .iter()
         .filter(|t| t.counts() && t.interaction == Interaction::Head)
@@ -479,41 +472,19 @@ pub fn compare(drive: &Drive, posts: &[Post], trials: &[Summary]) -> Vec<Pair> {
         .collect()
 }
 
-/// When, within `h`, a disc at `offset` from a post's centre moving at `v` first comes within
-/// `reach` of it (`None` if it does not, or is on the surface moving away).
-fn entry_time(offset: DVec2, v: DVec2, reach: f64, h: f64) -> Option<f64> {
-    let b = offset.dot(v);
-    if b >= 0.0 {
-        return None;
-    }
-    let c = offset.length_squared() - reach * reach;
-    if c <= 0.0 {
-        return Some(0.0);
-    }
-    let a = v.length_squared();
-    let disc = b * b - a * c;
-    if disc < 0.0 {
-        return None;
-    }
-    let s = (-b - disc.sqrt()) / a;
-    (s <= h).then_some(s)
-}
-
-/// The disc at `p` on `post` moved for `dt` by the tangential part of `v`, frictionlessly
-/// and never backward (against `+z`); it stays on the surface.
-fn slide(p: DVec2, v: DVec2, post: &Post, radius: f64, dt: f64) -> DVec2 {
-    let reach = radius + post.radius;
-    let offset = p - post.centre;
-    let normal = offset.normalize();
-    let tangent = normal.perp();
-    let along = v.dot(tangent);
-    let angle = libm::atan2(normal.y, normal.x);
-    let angle = if along * tangent.y < 0.0 {
-        angle
+/// The post radius the map of collision states ([`Drive::state_map`]) is drawn for: the
+/// layout's first post. The map is a disc's; a layout with obstacles of other shapes is
+/// refused.
+pub fn state_map_radius(layout: &PostLayout) -> Result<f64, SimError> {
+    if layout.outlines().is_empty() {
+        Ok(layout.first_radius())
     } else {
-        angle + along * dt / reach
-    };
-    post.centre + DVec2::new(libm::cos(angle), libm::sin(angle)) * reach
+        Err(SimError::Invalid(
+            "the map of collision states is drawn about a disc, and this set-up has obstacles \
+             of other shapes (its head paths and contacts are predicted all the same)"
+                .into(),
+        ))
+    }
 }
 
 #[cfg(test)]
@@ -543,11 +514,11 @@ mod tests {
         Drive::from_path(times, path, -x0, omega, 0.016)
     }
 
-    fn post(x: f64, z: f64) -> Post {
-        Post {
+    fn post(x: f64, z: f64) -> Surface {
+        Surface::Disc(Post {
             centre: DVec2::new(x, z),
             radius: 0.0225,
-        }
+        })
     }
 
     #[test]
@@ -691,5 +662,47 @@ mod tests {
             checked += 1;
         }
         assert!(checked >= 5, "only {checked} trials touched");
+    }
+
+    #[test]
+    fn the_post_as_a_64_gon_is_predicted_as_the_disc() {
+        let drive = wave(0.0);
+        let gon = Surface::Polygon {
+            centre: DVec2::ZERO,
+            outline: (0..64)
+                .map(|k| {
+                    let (s, c) = libm::sincos(TAU * k as f64 / 64.0);
+                    DVec2::new(c, s) * 0.0225
+                })
+                .collect(),
+        };
+        let mut checked = 0;
+        for k in 0..30 {
+            let start = DVec2::new(-0.09 + 0.006 * f64::from(k), -0.45);
+            let (a, b) = (
+                drive.predict(start, &[post(0.0, 0.0)]),
+                drive.predict(start, std::slice::from_ref(&gon)),
+            );
+            let (Some(a), Some(b)) = (a, b) else {
+                assert_eq!(a.is_some(), b.is_some(), "start {start}");
+                continue;
+            };
+            assert!((a.t0 - b.t0).abs() < 0.01, "t0 {} against {}", a.t0, b.t0);
+            assert!(
+                (a.phi - b.phi).abs() < 0.01,
+                "phi {} against {}",
+                a.phi,
+                b.phi
+            );
+            if let (Some(ta), Some(tb)) = (a.tau(), b.tau()) {
+                let (wa, wb) = (drive.omega * ta, drive.omega * tb);
+                assert!(
+                    (wa - wb).abs() < 0.05 + 0.05 * wa,
+                    "omega tau {wa} against {wb}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked >= 5, "only {checked} finished contacts");
     }
 }
