@@ -74,6 +74,7 @@ pub fn parse(text: &str) -> Result<Obstacle, String> {
         centre: DVec2::new(x, z) / 100.0,
         shape,
         give: None,
+        fixed: false,
     })
 }
 

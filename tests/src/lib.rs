@@ -65,6 +65,7 @@ pub fn shapes_physics() -> PhysicsConfig {
                 angle: 30f64.to_radians(),
             },
             give: None,
+            fixed: false,
         },
         Obstacle {
             centre: DVec2::new(-0.15, 0.25),
@@ -74,6 +75,7 @@ pub fn shapes_physics() -> PhysicsConfig {
                 angle: 0.2,
             },
             give: None,
+            fixed: false,
         },
         Obstacle {
             centre: DVec2::new(0.14, 0.12),
@@ -83,6 +85,7 @@ pub fn shapes_physics() -> PhysicsConfig {
                 angle: 1.0,
             },
             give: None,
+            fixed: false,
         },
     ];
     PhysicsConfig {

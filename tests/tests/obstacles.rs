@@ -119,6 +119,7 @@ fn disc_at(x: f64, give: Option<Give>) -> Obstacle {
             radius: POST_RADIUS,
         },
         give,
+        fixed: false,
     }
 }
 
@@ -161,6 +162,26 @@ fn an_obstacle_yields_its_own_way_and_its_neighbour_as_every_post_does() {
         );
     }
     assert!(moved > 1e-3, "the soft post moved {moved} m");
+    // Fixed among posts that all yield, it stays where it stood; alone, it is the fixed post
+    // bit for bit.
+    let fixed = Obstacle {
+        fixed: true,
+        ..disc_at(0.0, None)
+    };
+    let among = obstacles(vec![fixed.clone(), disc_at(-0.3, None)], Some(soft));
+    let mut sim = Simulation::new(among, integration::collision_start()).expect("valid");
+    for _ in 0..1200 {
+        sim.step().expect("a step");
+        assert_eq!(
+            sim.posts()[0],
+            sim.post_anchors()[0],
+            "the fixed post moved"
+        );
+    }
+    assert!(
+        trials_of(obstacles(vec![fixed], Some(soft))).0 == trials(None).0,
+        "a fixed obstacle among yielding posts is not the fixed post"
+    );
     // Its own way wins over every post's: held stiffly among light sliding posts, it is
     // the fixed post.
     let stiff = Give::tethered(1.0, 1e8, 1.0);
@@ -172,6 +193,12 @@ fn an_obstacle_yields_its_own_way_and_its_neighbour_as_every_post_does() {
 
 #[test]
 fn an_obstacles_own_give_is_checked_and_runs_in_the_ideal_engine_only() {
+    let mut both = own_way(Some(Give::sliding(0.2, 0.3)), None);
+    if let PostLayout::Obstacles { obstacles } = &mut both.posts {
+        obstacles[0].fixed = true;
+    }
+    let error = both.validate().expect_err("fixed and yielding").to_string();
+    assert!(error.contains("posts.obstacles[0] is fixed"), "{error}");
     let mut config = own_way(Some(Give::sliding(-1.0, 0.3)), None);
     let error = config.validate().expect_err("a negative mass").to_string();
     assert!(error.contains("posts.obstacles[0].give.mass"), "{error}");
@@ -208,6 +235,7 @@ fn the_default_post_as_a_64_gon_scatters_as_the_disc_trial_by_trial() {
                 centre: sim::glam::DVec2::ZERO,
                 shape: regular(64, POST_RADIUS),
                 give: None,
+                fixed: false,
             }],
         },
         ..PhysicsConfig::default()
@@ -237,6 +265,7 @@ fn no_engine_lets_the_robot_through_a_wall() {
                         angle: 0.0,
                     },
                     give: None,
+                    fixed: false,
                 }],
             },
             ..PhysicsConfig::default()

@@ -29,24 +29,23 @@ impl Surface {
     /// The surfaces of `layout`'s posts, in order: each post's disc, or its outline where it
     /// has one.
     pub fn of_layout(layout: &PostLayout) -> Vec<Self> {
-        let outlines = layout.outlines();
-        layout
-            .posts()
-            .into_iter()
+        Self::placed(&layout.posts(), &layout.local_outlines())
+    }
+
+    /// The surfaces of `posts`, each with its outline in `outlines` about its centre where it
+    /// has one ([`PostLayout::local_outlines`]), a disc where it has none.
+    pub fn placed(posts: &[Post], outlines: &[Option<Vec<DVec2>>]) -> Vec<Self> {
+        posts
+            .iter()
             .enumerate()
             .map(|(k, post)| match outlines.get(k) {
                 Some(Some(outline)) => Self::Polygon {
                     centre: post.centre,
-                    outline: outline.clone(),
+                    outline: outline.iter().map(|&v| post.centre + v).collect(),
                 },
-                _ => Self::Disc(post),
+                _ => Self::Disc(*post),
             })
             .collect()
-    }
-
-    /// The surfaces of `posts`, discs all.
-    pub fn discs(posts: &[Post]) -> Vec<Self> {
-        posts.iter().copied().map(Self::Disc).collect()
     }
 
     /// The centre impact locations are measured from, m.
@@ -66,8 +65,9 @@ impl Surface {
         };
         let (q, d) = closest(outline, p);
         if d <= radius {
-            // Touching already: entering if it moves into the surface.
-            return ((p - q).dot(v) < 0.0).then_some(0.0);
+            // Touching already (or inside): entering if it moves into the surface.
+            let out = if d > 0.0 { p - q } else { p - self.centre() };
+            return (out.dot(v) < 0.0).then_some(0.0);
         }
         let n = outline.len();
         let faces = (0..n).filter_map(|i| {
@@ -224,6 +224,10 @@ mod tests {
             None
         );
         assert_eq!(face.entry_time(DVec2::new(0.01, -0.2), v, r, 1.0), None);
+        // Started inside it: in contact at once if it moves inward, not if it moves out.
+        let inside = DVec2::new(0.0, -0.01);
+        assert_eq!(face.entry_time(inside, v, r, 10.0), Some(0.0));
+        assert_eq!(face.entry_time(inside, -v, r, 10.0), None);
     }
 
     #[test]

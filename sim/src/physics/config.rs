@@ -198,17 +198,14 @@ impl Default for PhysicsConfig {
 
 impl PhysicsConfig {
     /// How each of the layout's `n` posts yields (`None`: it is fixed): its own way if it
-    /// has one, else as every post does. `None` when no post yields.
+    /// has one (fixed, or a give of its own), else as every post does. `None` when no post
+    /// yields.
     pub fn post_gives(&self, n: usize) -> Option<Vec<Option<Give>>> {
-        let own = self.posts.own_gives();
-        if self.give.is_none() && own.iter().all(Option::is_none) {
-            return None;
-        }
-        Some(
-            (0..n)
-                .map(|k| own.get(k).copied().flatten().or(self.give))
-                .collect(),
-        )
+        let own = self.posts.own_ways();
+        let gives: Vec<Option<Give>> = (0..n)
+            .map(|k| own.get(k).copied().flatten().unwrap_or(self.give))
+            .collect();
+        gives.iter().any(Option::is_some).then_some(gives)
     }
 
     /// This physics with `body`'s geometry (its wheels' place included), joint amplitude and
@@ -354,11 +351,19 @@ impl PhysicsConfig {
     /// The post friction, how posts yield, the compliant servos and the ground medium.
     fn validate_contacts_and_ground(&self) -> Result<(), SimError> {
         within("post_friction", self.post_friction, 0.0, 2.0, "")?;
-        let own = self.posts.own_gives();
+        if let PostLayout::Obstacles { obstacles } = &self.posts
+            && let Some(k) = obstacles.iter().position(|o| o.fixed && o.give.is_some())
+        {
+            return bad(format!(
+                "posts.obstacles[{k}] is fixed and has a give of its own: it may have one or \
+                 the other"
+            ));
+        }
+        let own = self.posts.own_ways();
         let gives = self.give.iter().map(|g| ("give".to_string(), g)).chain(
-            own.iter()
-                .enumerate()
-                .filter_map(|(k, g)| Some((format!("posts.obstacles[{k}].give"), g.as_ref()?))),
+            own.iter().enumerate().filter_map(|(k, g)| {
+                Some((format!("posts.obstacles[{k}].give"), g.as_ref()?.as_ref()?))
+            }),
         );
         let mut any = false;
         for (name, give) in gives {

@@ -124,11 +124,12 @@ impl PostLayout {
         }
     }
 
-    /// How each obstacle yields of its own, in place of how every post does (`None`: as
-    /// every post does); empty for a layout of posts, which all yield alike.
-    pub fn own_gives(&self) -> Vec<Option<Give>> {
+    /// How each obstacle yields of its own, in place of how every post does
+    /// ([`Obstacle::own_way`]: `None` as every post does); empty for a layout of posts,
+    /// which all yield alike.
+    pub fn own_ways(&self) -> Vec<Option<Option<Give>>> {
         match self {
-            Self::Obstacles { obstacles } => obstacles.iter().map(|o| o.give).collect(),
+            Self::Obstacles { obstacles } => obstacles.iter().map(Obstacle::own_way).collect(),
             _ => Vec::new(),
         }
     }

@@ -56,7 +56,7 @@ pub enum Shape {
     },
 }
 
-/// An obstacle: a shape at a centre, and how it yields if not as the layout's posts do.
+/// An obstacle: a shape at a centre, and how it yields if not as every post does.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Obstacle {
     /// Centre `(x, z)`, m.
@@ -65,9 +65,12 @@ pub struct Obstacle {
     #[serde(flatten)]
     pub shape: Shape,
     /// How this obstacle yields, in place of how every post does (`PhysicsConfig::give`);
-    /// `None`: as every post does.
+    /// `None`: as every post does (unless it is `fixed`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub give: Option<Give>,
+    /// Whether this obstacle stays fixed however every post yields (then it has no `give`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fixed: bool,
 }
 
 impl Shape {
@@ -220,6 +223,16 @@ fn convex(vertices: &[[f64; 2]]) -> Result<(), String> {
 }
 
 impl Obstacle {
+    /// How this obstacle yields if not as every post does: `Some(None)` if it is fixed,
+    /// `Some(Some(give))` its own way; `None` as every post does.
+    pub fn own_way(&self) -> Option<Option<Give>> {
+        if self.fixed {
+            Some(None)
+        } else {
+            self.give.map(Some)
+        }
+    }
+
     /// The post that stands for this obstacle where only its place and reach count.
     pub fn bounds(&self) -> Post {
         Post {
