@@ -37,6 +37,7 @@ pub fn ui(ui: &mut egui::Ui, posts: &mut PostLayout, editor: &mut PostEditor, wa
          grid.",
         );
     let shown = post_editor::obstacles_of(posts);
+    editor.sync(&shown);
     let mut edited = selected_ui(ui, editor, &shown);
     ui.horizontal(|ui| {
         if ui
@@ -104,22 +105,10 @@ fn selected_ui(
         )
         .then(|| shape_edit::turned_to(shape, degrees.to_radians()))
     });
-    let mut own = obstacles[k].give;
-    let yields = crate::setup::give::choose(
-        ui,
-        (
-            "it yields",
-            "How this one gives way when pushed, in place of how every post does (under post \
-             contact).",
-        ),
-        ("as every post", "As every post does, under post contact."),
-        &mut own,
-    );
     let mut after = obstacles.to_vec();
-    if yields {
-        // Set as it is moved, like the post contact's sliders, and not kept for undo.
-        after[k].give = own;
-        return Some(after);
+    if crate::setup::give::own_ui(ui, &mut after[k]) {
+        // Set as a slider moves, like the post contact's; one undo step for the lot.
+        return editor.commit_give(k, obstacles, after);
     }
     after[k].shape = turned.or(resized)?;
     (after[k].shape.check().is_ok() && after != obstacles)
@@ -131,7 +120,7 @@ fn selected_ui(
 fn sizes_ui(ui: &mut egui::Ui, shape: &Shape) -> Option<Shape> {
     let mut size = |value: f64, range: std::ops::RangeInclusive<f64>, text: &str, tip: &str| {
         let mut cm = value * 100.0;
-        released_slider(ui, (&mut cm, range, 1), true, text, tip).then_some(cm / 100.0)
+        released_slider(ui, (&mut cm, range, 2), true, text, tip).then_some(cm / 100.0)
     };
     match shape.clone() {
         Shape::Disc { radius } => size(radius, 0.5..=50.0, "its radius (cm)", "The disc's radius.")

@@ -4,6 +4,7 @@
 
 use crate::setup::inputs::{log_slider, say_choice, slider};
 use sim::physics::Engine;
+use sim::world::Obstacle;
 use sim::{Give, PhysicsConfig};
 
 /// What a post does when pushed.
@@ -68,13 +69,60 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
                softer or lighter the post, the fewer the large deflections.";
     let fixed = (Kind::Fixed.name(), Kind::Fixed.describe());
     choose(ui, ("posts yield", tip), fixed, &mut physics.give);
-    if physics.give.is_some() && physics.integrator.engine != Engine::Ideal {
+    let own = physics
+        .posts
+        .own_ways()
+        .into_iter()
+        .flatten()
+        .any(|g| g.is_some());
+    if (physics.give.is_some() || own) && physics.integrator.engine != Engine::Ideal {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             "Posts that yield run with ideal servos only: choose them under solver, or fixed \
              posts.",
         );
     }
+}
+
+/// Shows how one obstacle yields, and writes it into `obstacle`: as every post does, fixed
+/// (whatever every post does), or tethered or sliding its own way. Returns whether it changed.
+pub fn own_ui(ui: &mut egui::Ui, obstacle: &mut Obstacle) -> bool {
+    const EVERY: &str = "as every post";
+    let before = (obstacle.fixed, obstacle.give);
+    let was = if obstacle.fixed {
+        Kind::Fixed.name()
+    } else if obstacle.give.is_none() {
+        EVERY
+    } else {
+        Kind::of(obstacle.give).name()
+    };
+    let mut chosen = was;
+    let shown = egui::ComboBox::from_label("it yields")
+        .selected_text(chosen)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut chosen, EVERY, EVERY)
+                .on_hover_text("As every post does, under post contact.");
+            for k in [Kind::Fixed, Kind::Tethered, Kind::Sliding] {
+                ui.selectable_value(&mut chosen, k.name(), k.name())
+                    .on_hover_text(k.describe());
+            }
+        });
+    say_choice(&shown.response, "it yields", chosen);
+    shown.response.on_hover_text(
+        "How this one gives way when pushed, in place of how every post does (under post \
+         contact).",
+    );
+    if chosen != was {
+        let kind = [Kind::Fixed, Kind::Tethered, Kind::Sliding]
+            .into_iter()
+            .find(|k| k.name() == chosen);
+        obstacle.fixed = kind == Some(Kind::Fixed);
+        obstacle.give = kind.and_then(Kind::start);
+    }
+    if let Some(give) = &mut obstacle.give {
+        give_ui(ui, Kind::of(Some(*give)), give);
+    }
+    (obstacle.fixed, obstacle.give) != before
 }
 
 /// Shows the choice named `label` (with its tooltip) of how a post yields, `give`, with its

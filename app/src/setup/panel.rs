@@ -239,7 +239,7 @@ fn self_contact_warning(ui: &mut egui::Ui, physics: &PhysicsConfig) {
 /// whether they yield.
 fn contact_ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
     let give = crate::setup::give::name_of(physics.give);
-    let own = physics.posts.own_gives().iter().flatten().count();
+    let own = physics.posts.own_ways().iter().flatten().count();
     let own = match own {
         0 => String::new(),
         1 => ", 1 its own way".to_string(),

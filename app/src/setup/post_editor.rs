@@ -33,6 +33,7 @@ pub fn obstacles_of(layout: &PostLayout) -> Vec<Obstacle> {
                 centre: p.centre,
                 shape: Shape::Disc { radius: p.radius },
                 give: None,
+                fixed: false,
             })
             .collect(),
     }
@@ -43,7 +44,9 @@ pub fn obstacles_of(layout: &PostLayout) -> Vec<Obstacle> {
 pub fn layout_of(obstacles: Vec<Obstacle>) -> PostLayout {
     let discs: Option<Vec<sim::Post>> = obstacles
         .iter()
-        .map(|o| (matches!(o.shape, Shape::Disc { .. }) && o.give.is_none()).then(|| o.bounds()))
+        .map(|o| {
+            (matches!(o.shape, Shape::Disc { .. }) && o.own_way().is_none()).then(|| o.bounds())
+        })
         .collect();
     match discs {
         Some(posts) => PostLayout::Custom { posts },
@@ -84,6 +87,13 @@ pub struct PostEditor {
     /// An obstacle being dragged: its index, what was grabbed, and how it is now.
     dragging: Option<(usize, Grip, Obstacle)>,
     undo: Vec<Vec<Obstacle>>,
+    /// The obstacle whose give the last edit changed: further changes to it (a slider being
+    /// moved) join that edit's undo step.
+    give_edit: Option<usize>,
+    /// The layout last seen, and the one the last edit gives: a layout that is neither came
+    /// from elsewhere (a link, a file, a Learn step), and the editor starts afresh on it.
+    seen: Option<Vec<Obstacle>>,
+    expected: Option<Vec<Obstacle>>,
 }
 
 impl Default for PostEditor {
@@ -95,6 +105,9 @@ impl Default for PostEditor {
             selected: None,
             dragging: None,
             undo: Vec::new(),
+            give_edit: None,
+            seen: None,
+            expected: None,
         }
     }
 }
@@ -116,16 +129,59 @@ impl PostEditor {
     /// The obstacles before the last edit.
     pub fn undo(&mut self) -> Option<Vec<Obstacle>> {
         self.selected = None;
-        self.undo.pop()
+        self.dragging = None;
+        self.give_edit = None;
+        let before = self.undo.pop()?;
+        self.expected = Some(before.clone());
+        Some(before)
     }
 
     /// Records `before` and returns `after` as the committed edit.
     pub fn commit(&mut self, before: &[Obstacle], after: Vec<Obstacle>) -> Option<Vec<Obstacle>> {
+        self.give_edit = None;
+        self.push(before, after)
+    }
+
+    /// Records `before` and returns `after`, a change to how obstacle `k` yields: changes to
+    /// the same obstacle's give one after another are one undo step.
+    pub fn commit_give(
+        &mut self,
+        k: usize,
+        before: &[Obstacle],
+        after: Vec<Obstacle>,
+    ) -> Option<Vec<Obstacle>> {
+        if self.give_edit == Some(k) {
+            self.expected = Some(after.clone());
+            return Some(after);
+        }
+        self.give_edit = Some(k);
+        self.push(before, after)
+    }
+
+    fn push(&mut self, before: &[Obstacle], after: Vec<Obstacle>) -> Option<Vec<Obstacle>> {
         self.undo.push(before.to_vec());
         if self.undo.len() > UNDO {
             self.undo.remove(0);
         }
+        self.expected = Some(after.clone());
         Some(after)
+    }
+
+    /// Takes note of the layout `obstacles` shows now: one that neither the editor saw last
+    /// nor its last edit gives came from elsewhere, so the selection, a drag and the undo
+    /// steps (which were about another layout) are dropped.
+    pub fn sync(&mut self, obstacles: &[Obstacle]) {
+        if self.seen.as_deref() == Some(obstacles) {
+            return;
+        }
+        let own = self.expected.as_deref() == Some(obstacles);
+        if self.seen.is_some() && !own {
+            self.selected = None;
+            self.dragging = None;
+            self.undo.clear();
+            self.give_edit = None;
+        }
+        self.seen = Some(obstacles.to_vec());
     }
 
     /// The obstacles as drawn now (the one dragged as it is moved, turned or sized).
@@ -157,6 +213,11 @@ impl PostEditor {
         let grip = GRIP * metres;
         if let (Some(k), Some(h)) = (self.selected, self.handles(obstacles, metres)) {
             let o = &obstacles[k];
+            // Inside a shape too small for its handles to stand clear, the drag moves it.
+            let small = o.shape.reach() < 3.0 * grip;
+            if small && shape_edit::holds(&o.shape, at - o.centre, 0.0) {
+                return Some((k, Grip::Body(at - o.centre)));
+            }
             if h.size.distance(at) <= grip {
                 return Some((k, Grip::Size));
             }
@@ -200,9 +261,14 @@ impl PostEditor {
         to_world: impl Fn(Pos2) -> DVec2,
         metres: f64,
     ) -> (Option<Vec<Obstacle>>, bool) {
+        self.sync(obstacles);
         let pointer = response.interact_pointer_pos().map(&to_world);
         if self.selected.is_some_and(|k| k >= obstacles.len()) {
             self.selected = None;
+        }
+        // A drag that ended while the editor was not shown is over.
+        if !(response.dragged() || response.drag_stopped()) {
+            self.dragging = None;
         }
         // A drag takes hold of what was under the pointer where it was pressed (the pointer
         // may have moved on by the frame the drag is told).
@@ -245,6 +311,7 @@ impl PostEditor {
                         centre: self.place(at),
                         shape: self.kind.shape(self.radius),
                         give: None,
+                        fixed: false,
                     });
                     self.selected = Some(added.len() - 1);
                     edit = self.commit(obstacles, added);
@@ -297,6 +364,7 @@ mod tests {
             centre: DVec2::new(x, 0.0),
             shape: Shape::Disc { radius: 0.02 },
             give: None,
+            fixed: false,
         }
     }
 
@@ -335,6 +403,7 @@ mod tests {
             centre: DVec2::ZERO,
             shape: Kind::Box.shape(0.02),
             give: None,
+            fixed: false,
         });
         let layout = layout_of(with_box.clone());
         assert_eq!(
@@ -347,6 +416,38 @@ mod tests {
     }
 
     #[test]
+    fn a_layout_from_elsewhere_drops_the_selection_and_the_undo_steps() {
+        let mut editor = PostEditor::default();
+        let one = vec![disc(0.0)];
+        editor.sync(&one);
+        let two = editor
+            .commit(&one, vec![disc(0.0), disc(0.1)])
+            .expect("an edit");
+        editor.selected = Some(1);
+        // Its own edit, seen before and after it lands: kept.
+        editor.sync(&one);
+        editor.sync(&two);
+        assert!(editor.can_undo() && editor.selected == Some(1));
+        // A link's layout: dropped.
+        editor.sync(&[disc(0.3)]);
+        assert!(!editor.can_undo() && editor.selected.is_none());
+    }
+
+    #[test]
+    fn changes_to_one_obstacles_give_are_one_undo_step() {
+        let mut editor = PostEditor::default();
+        let mut a = vec![disc(0.0)];
+        let start = a.clone();
+        for mass in [0.1, 0.2, 0.3] {
+            let mut b = a.clone();
+            b[0].give = Some(sim::Give::sliding(mass, 0.3));
+            a = editor.commit_give(0, &a, b).expect("an edit");
+        }
+        assert_eq!(editor.undo(), Some(start));
+        assert!(!editor.can_undo());
+    }
+
+    #[test]
     fn a_handle_is_taken_before_the_body_and_a_drag_turns_about_the_centre() {
         let mut editor = PostEditor {
             selected: Some(0),
@@ -356,6 +457,7 @@ mod tests {
             centre: DVec2::new(0.0, 0.2),
             shape: Kind::Box.shape(0.02),
             give: None,
+            fixed: false,
         }];
         let metres = 0.001;
         let h = editor.handles(&boxed, metres).expect("selected");

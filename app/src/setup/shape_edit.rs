@@ -82,16 +82,29 @@ pub fn name(shape: &Shape) -> &'static str {
     }
 }
 
-/// The direction the shape points in: its own angle, a polygon's first vertex's, none for a
-/// disc (turning one changes nothing).
+/// The direction the shape points in: its own angle, a polygon's farthest vertex's
+/// ([`far_vertex`]), none for a disc (turning one changes nothing).
 pub fn angle(shape: &Shape) -> Option<f64> {
     match shape {
         Shape::Disc { .. } => None,
         Shape::Rectangle { angle, .. }
         | Shape::Wall { angle, .. }
         | Shape::Ellipse { angle, .. } => Some(*angle),
-        Shape::Polygon { vertices } => vertices.first().map(|&[x, z]| z.atan2(x)),
+        Shape::Polygon { vertices } => far_vertex(vertices).map(|v| v.y.atan2(v.x)),
     }
+}
+
+/// A polygon's vertex that its handles hold: the first as far from its centre as any (to a
+/// part in 1e9, so that turning a regular polygon keeps the same one).
+fn far_vertex(vertices: &[[f64; 2]]) -> Option<DVec2> {
+    let far = vertices
+        .iter()
+        .map(|&[x, z]| x.hypot(z))
+        .fold(0.0, f64::max);
+    vertices
+        .iter()
+        .map(|&[x, z]| DVec2::new(x, z))
+        .find(|v| far > 0.0 && v.length() >= far * (1.0 - 1e-9))
 }
 
 /// `shape` turned by `by` about its centre.
@@ -120,7 +133,7 @@ pub fn turned_to(shape: &Shape, to: f64) -> Shape {
 }
 
 /// Where the size handle of `shape` is: a disc's rim, a box's or a wall's corner, the corner
-/// of an ellipse's box, a polygon's first vertex.
+/// of an ellipse's box, a polygon's farthest vertex.
 pub fn size_handle(shape: &Shape) -> DVec2 {
     match shape {
         Shape::Disc { radius } => DVec2::new(*radius, 0.0),
@@ -141,9 +154,7 @@ pub fn size_handle(shape: &Shape) -> DVec2 {
             let (u, v) = frame(*angle);
             u * *a + v * *b
         }
-        Shape::Polygon { vertices } => vertices
-            .first()
-            .map_or(DVec2::ZERO, |&[x, z]| DVec2::new(x, z)),
+        Shape::Polygon { vertices } => far_vertex(vertices).unwrap_or(DVec2::ZERO),
     }
 }
 
@@ -186,7 +197,7 @@ pub fn sized(shape: &Shape, at: DVec2) -> Shape {
             if now <= 0.0 || reach <= 0.0 {
                 return shape.clone();
             }
-            // Scaled so that the first vertex goes as far out as `at`, the whole within bounds.
+            // Scaled so that the farthest vertex goes as far out as `at`, within bounds.
             let scale = at.length() / now;
             let scale = scale.clamp(SMALLEST / reach, WIDEST / reach);
             Shape::Polygon {
@@ -282,6 +293,18 @@ mod tests {
         let s = sized(&t, size_handle(&t) * 2.0);
         assert!((s.reach() - 2.0 * p.reach()).abs() < 1e-12);
         assert_eq!(s.check(), Ok(()));
+    }
+
+    #[test]
+    fn a_polygon_is_held_by_its_farthest_vertex() {
+        // Its first vertex at the centre: the handles take the farthest one.
+        let p = Shape::Polygon {
+            vertices: vec![[0.0, 0.0], [0.03, -0.01], [0.04, 0.02], [-0.01, 0.03]],
+        };
+        assert!((angle(&p).expect("it points") - 0.02f64.atan2(0.04)).abs() < 1e-12);
+        assert!(size_handle(&p).distance(DVec2::new(0.04, 0.02)) < 1e-12);
+        let s = sized(&p, size_handle(&p) * 1.5);
+        assert!((s.reach() - 1.5 * p.reach()).abs() < 1e-12);
     }
 
     #[test]

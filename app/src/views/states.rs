@@ -19,6 +19,13 @@ const FORBIDDEN: Color32 = Color32::from_rgb(150, 150, 150);
 /// The model for one set-up.
 struct Model {
     drive: Drive,
+    /// The map of collision states, or why there is none (about an obstacle that is not a
+    /// disc).
+    states: Result<Map, String>,
+}
+
+/// The model's map of collision states, drawn.
+struct Map {
     map: StateMap,
     /// The longest finished `omega tau`, the top of the colour scale.
     top: f64,
@@ -77,6 +84,31 @@ fn colour(cell: Cell, top: f64) -> Color32 {
     }
 }
 
+/// `map` drawn into a texture, with the top of its colour scale.
+fn drawn_map(ctx: &egui::Context, map: StateMap) -> Map {
+    let top = map
+        .cells
+        .iter()
+        .filter_map(|c| match c {
+            Cell::Duration(w) => Some(*w),
+            _ => None,
+        })
+        .fold(1e-9, f64::max);
+    // Image row 0 is the largest phi: the top of the screen.
+    let pixels = (0..PHI_BINS)
+        .rev()
+        .flat_map(|row| {
+            map.cells[row * ETA_BINS..(row + 1) * ETA_BINS]
+                .iter()
+                .map(|c| colour(*c, top))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let image = egui::ColorImage::new([ETA_BINS, PHI_BINS], pixels);
+    let texture = ctx.load_texture("collision states", image, egui::TextureOptions::NEAREST);
+    Map { map, top, texture }
+}
+
 impl StatesView {
     /// Builds the model for `setup` unless it is already built for it.
     fn ensure(&mut self, ctx: &egui::Context, setup: &Setup) {
@@ -87,38 +119,13 @@ impl StatesView {
         {
             return;
         }
-        let model = particle::state_map_radius(&setup.physics.posts)
-            .and_then(|radius| Ok((radius, Drive::new(setup)?)))
+        let model = Drive::new(setup)
             .map_err(|e| format!("The particle model could not be built: {e}"))
-            .map(|(radius, drive)| {
-                let map = drive.state_map(radius, ETA_BINS, PHI_BINS);
-                let top = map
-                    .cells
-                    .iter()
-                    .filter_map(|c| match c {
-                        Cell::Duration(w) => Some(*w),
-                        _ => None,
-                    })
-                    .fold(1e-9, f64::max);
-                // Image row 0 is the largest phi: the top of the screen.
-                let pixels = (0..PHI_BINS)
-                    .rev()
-                    .flat_map(|row| {
-                        map.cells[row * ETA_BINS..(row + 1) * ETA_BINS]
-                            .iter()
-                            .map(|c| colour(*c, top))
-                            .collect::<Vec<_>>()
-                    })
-                    .collect();
-                let image = egui::ColorImage::new([ETA_BINS, PHI_BINS], pixels);
-                let texture =
-                    ctx.load_texture("collision states", image, egui::TextureOptions::NEAREST);
-                Model {
-                    drive,
-                    map,
-                    top,
-                    texture,
-                }
+            .map(|drive| {
+                let states = particle::state_map_radius(&setup.physics.posts)
+                    .map(|radius| drawn_map(ctx, drive.state_map(radius, ETA_BINS, PHI_BINS)))
+                    .map_err(|e| format!("No map here: {e}."));
+                Model { drive, states }
             });
         self.model = Some((setup.physics.clone(), model));
         self.last_path = None;
@@ -127,7 +134,7 @@ impl StatesView {
     /// The fraction of allowed collision states in the model's map, once it is built.
     pub fn allowed_fraction(&self) -> Option<f64> {
         match &self.model {
-            Some((_, Ok(model))) => Some(model.map.allowed_fraction()),
+            Some((_, Ok(Model { states: Ok(m), .. }))) => Some(m.map.allowed_fraction()),
             _ => None,
         }
     }
@@ -152,7 +159,11 @@ impl StatesView {
             .as_ref()
             .is_some_and(|(s, p, _)| *s == start && p.as_slice() == posts);
         if !fresh {
-            let path = model.drive.trace(start, &Surface::discs(posts)).path;
+            let outlines = crate::setup::posts_cache::outlines(&physics.posts);
+            let path = model
+                .drive
+                .trace(start, &Surface::placed(posts, &outlines))
+                .path;
             self.last_path = Some((start, posts.to_vec(), path));
         }
         self.last_path.as_ref().map(|(_, _, path)| path.as_slice())
@@ -173,7 +184,15 @@ impl StatesView {
             return None;
         };
         let model = match model {
-            Ok(model) => model,
+            Ok(Model {
+                states: Ok(map), ..
+            }) => map,
+            Ok(Model {
+                states: Err(why), ..
+            }) => {
+                ui.label(why);
+                return None;
+            }
             Err(why) => {
                 ui.colored_label(ui.visuals().error_fg_color, why);
                 return None;
@@ -246,7 +265,7 @@ fn head_states(setup: &Setup, ensemble: &Ensemble) -> Vec<HeadState> {
 /// the index of the trial whose square was clicked.
 fn states_chart(
     ui: &mut egui::Ui,
-    model: &Model,
+    model: &Map,
     (heads, show_model): (&[HeadState], bool),
     exports: &mut Vec<Export>,
 ) -> Option<u64> {
@@ -407,7 +426,7 @@ fn turn_fit(ui: &mut egui::Ui, heads: &[HeadState]) {
 }
 
 /// Says what the axes and colours mean, with the colour bar, and how many trials are shown.
-fn key(ui: &mut egui::Ui, model: &Model, trials: usize) {
+fn key(ui: &mut egui::Ui, model: &Map, trials: usize) {
     crate::widgets::colours::colour_bar(
         ui,
         "model omega tau",

@@ -210,10 +210,19 @@ fn leaving_angles(pairs: &[Pair]) -> Plot {
     }
 }
 
-/// The model's collision-state map, alone and with the simulated head trials on it (nothing
-/// without a map).
+/// The model's collision-state map, alone and with the simulated head trials on it; without
+/// a map, none (and an earlier run's are taken away, so that no stale map is left beside
+/// these results).
 fn write_states(dir: &Path, c: &Comparison) -> Result<()> {
     let Some(map) = c.map else {
+        for name in ["states_model.svg", "states_simulated.svg"] {
+            match std::fs::remove_file(dir.join(name)) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(anyhow::anyhow!("{}: {e}", dir.join(name).display()));
+                }
+                _ => {}
+            }
+        }
         return Ok(());
     };
     let top = map.top();
