@@ -157,7 +157,7 @@ pub fn ensemble_fingerprint_of(physics: PhysicsConfig, trials: u64) -> u64 {
 pub const YIELDING_GOLDENS: (u64, u64) = (0x1c7c_06f7_e8d2_9aa8, 0x56c7_b3a7_b3dc_f1f9);
 
 /// The goldens of [`shapes_physics`], as [`YIELDING_GOLDENS`].
-pub const SHAPES_GOLDENS: (u64, u64) = (0x914b_f3b9_2cac_056d, 0xb06c_d815_8746_2251);
+pub const SHAPES_GOLDENS: (u64, u64) = (0x914b_f3b9_2cac_056d, 0x1dc8_d939_4c35_dcfd);
 
 /// Checks that `physics()`, a scene with a contact, gives `goldens`: its 1200-step scene's
 /// fingerprint and its first four records'; each message names `what`.

@@ -82,8 +82,9 @@ pub struct Measures {
     /// Index of the post of the longest head contact.
     pub post: Option<usize>,
     /// How the head left at the end of its longest contact: the direction of its velocity
-    /// (`alpha`) and of the post's tangent at the contact point (`gamma`), rad from `+z`
-    /// toward `+x` ([`measure::leave_angles`]).
+    /// (`alpha`) and of the post's tangent at the contact point (`gamma`; on an obstacle's
+    /// outline, the tangent where it is nearest the head), rad from `+z` toward `+x`
+    /// ([`measure::leave_angles`]).
     #[serde(default)]
     pub alpha: Option<f64>,
     /// See [`Self::alpha`].
@@ -138,6 +139,29 @@ pub struct Recording {
     pub tail_out: Option<f64>,
 }
 
+/// The outward normal of the post the head touches at `point` (both about the post's
+/// centre, the head's disc centred at `head`): a disc's radial one at the contact point, or,
+/// where the post has an outline, the one from the outline's nearest point to the head (a
+/// face's normal along a face, and round a corner the direction from the corner to the head,
+/// as the head rounds it).
+fn surface_normal(point: DVec2, head: DVec2, outline: Option<&Option<Vec<DVec2>>>) -> DVec2 {
+    let Some(Some(outline)) = outline else {
+        return point.normalize_or_zero();
+    };
+    let n = outline.len();
+    let nearest = (0..n)
+        .map(|i| {
+            let (a, b) = (outline[i], outline[(i + 1) % n]);
+            let t = ((head - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            a + (b - a) * t
+        })
+        .min_by(|x, y| x.distance(head).total_cmp(&y.distance(head)));
+    nearest
+        .map(|q| (head - q).normalize_or_zero())
+        .filter(|v| *v != DVec2::ZERO)
+        .unwrap_or_else(|| point.normalize_or_zero())
+}
+
 /// What a recording is measured against: the free gait and the row.
 #[derive(Clone, Copy, Debug)]
 pub struct Frame<'a> {
@@ -151,6 +175,10 @@ pub struct Frame<'a> {
     pub omega: f64,
     /// The posts that [`Recording::head_contact`] indexes.
     pub posts: &'a [Post],
+    /// Each post's outline about its centre where it is not a disc
+    /// ([`crate::world::PostLayout::local_outlines`]; empty when all are): the head leaves
+    /// along its face, not along a circle about its centre.
+    pub outlines: &'a [Option<Vec<DVec2>>],
     /// The free head path's mean lateral position `x`, m, for the wave phase `eta`.
     pub mean_x: f64,
     /// `z` of the row's trailing edge, m.
@@ -253,7 +281,9 @@ impl Recording {
             if let Some(&Some((point, p))) = head_contact.get(j) {
                 let (a, b) = (j.saturating_sub(1), (j + 1).min(times.len() - 1));
                 let velocity = (head_path[b] - head_path[a]) / (times[b] - times[a]).max(dt);
-                let normal = (point - posts[p].centre).normalize_or_zero();
+                let centre = posts[p].centre;
+                let normal =
+                    surface_normal(point - centre, head_path[j] - centre, frame.outlines.get(p));
                 let (va, vg) = measure::leave_angles(velocity, normal);
                 (alpha, gamma) = (Some(va), Some(vg));
             }
@@ -310,4 +340,39 @@ struct State {
     side: i8,
     alpha: Option<f64>,
     gamma: Option<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_normal_is_a_discs_radius_or_from_an_outline_to_the_head() {
+        let radial = surface_normal(DVec2::new(0.03, 0.04), DVec2::ZERO, None);
+        assert!(radial.distance(DVec2::new(0.6, 0.8)) < 1e-12);
+        // A 4 cm square, counter-clockwise; the head's centre 1.6 cm out.
+        let square = Some(vec![
+            DVec2::new(-0.02, -0.02),
+            DVec2::new(0.02, -0.02),
+            DVec2::new(0.02, 0.02),
+            DVec2::new(-0.02, 0.02),
+        ]);
+        for (point, head, normal) in [
+            (DVec2::new(0.02, 0.015), DVec2::new(0.036, 0.015), DVec2::X),
+            (
+                DVec2::new(0.005, -0.02),
+                DVec2::new(0.005, -0.036),
+                -DVec2::Y,
+            ),
+            // Round the corner, along the diagonal.
+            (
+                DVec2::new(0.02, 0.02),
+                DVec2::new(0.02, 0.02) + DVec2::ONE * (0.016 / 2f64.sqrt()),
+                DVec2::ONE / 2f64.sqrt(),
+            ),
+        ] {
+            let got = surface_normal(point, head, Some(&square));
+            assert!(got.distance(normal) < 1e-12, "{point}: {got}");
+        }
+    }
 }

@@ -191,6 +191,7 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         period: gait.period,
         omega: std::f64::consts::TAU / gait.period,
         posts: &posts,
+        outlines: &[],
         mean_x: settled.iter().sum::<f64>() / settled.len().max(1) as f64,
         row_back,
         max_head_speed: f64::INFINITY,

@@ -452,6 +452,7 @@ impl TrialRun {
             // Where the posts stood: a post that yields is there when the head first meets
             // it, and the measures are of that meeting.
             posts: sim.post_anchors(),
+            outlines: &setup.physics.posts.local_outlines(),
             mean_x: self.record.start.x + setup.mean_offset,
             row_back: setup.row_back,
             max_head_speed: setup.max_head_speed,
