@@ -154,10 +154,10 @@ pub fn ensemble_fingerprint_of(physics: PhysicsConfig, trials: u64) -> u64 {
 
 /// The goldens of [`yielding_physics`]: its scene's fingerprint (1200 steps, with where the
 /// post is) and its first four records', natively and in wasm32 alike.
-pub const YIELDING_GOLDENS: (u64, u64) = (0x1c7c_06f7_e8d2_9aa8, 0x56c7_b3a7_b3dc_f1f9);
+pub const YIELDING_GOLDENS: (u64, u64) = (0x1c7c_06f7_e8d2_9aa8, 0xa3aa_857e_eebf_573e);
 
 /// The goldens of [`shapes_physics`], as [`YIELDING_GOLDENS`].
-pub const SHAPES_GOLDENS: (u64, u64) = (0x914b_f3b9_2cac_056d, 0x1dc8_d939_4c35_dcfd);
+pub const SHAPES_GOLDENS: (u64, u64) = (0x914b_f3b9_2cac_056d, 0x58aa_a6af_fb53_e6b7);
 
 /// Checks that `physics()`, a scene with a contact, gives `goldens`: its 1200-step scene's
 /// fingerprint and its first four records'; each message names `what`.

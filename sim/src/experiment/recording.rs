@@ -126,8 +126,9 @@ pub struct Recording {
     pub head_touch: Vec<bool>,
     /// `segment_touch[k][i]`: whether segment `k` (0 the head) touched a post at sample `i`.
     pub segment_touch: Vec<Vec<bool>>,
-    /// Per sample: the head's contact point on a post and the post's index, if any.
-    pub head_contact: Vec<Option<(DVec2, usize)>>,
+    /// Per sample: the head's contact point on a post, the post's index and where the post's
+    /// centre was then (a post that yields moves), if the head touched one.
+    pub head_contact: Vec<Option<(DVec2, usize, DVec2)>>,
     /// The force on the head at each sample, N (0 where unknown).
     pub head_force: Vec<f64>,
     /// Sum of contact force times the side of the post touched (`+` its `+x` side), for the
@@ -140,26 +141,39 @@ pub struct Recording {
 }
 
 /// The outward normal of the post the head touches at `point` (both about the post's
-/// centre, the head's disc centred at `head`): a disc's radial one at the contact point, or,
-/// where the post has an outline, the one from the outline's nearest point to the head (a
-/// face's normal along a face, and round a corner the direction from the corner to the head,
-/// as the head rounds it).
+/// centre, the head's nose disc centred at `head`): a disc's radial one at the contact point,
+/// or, where the post has an outline, the normal of the face the contact point lies on, and
+/// at a corner the direction from the corner to the head (as the head rounds it).
 fn surface_normal(point: DVec2, head: DVec2, outline: Option<&Option<Vec<DVec2>>>) -> DVec2 {
     let Some(Some(outline)) = outline else {
         return point.normalize_or_zero();
     };
     let n = outline.len();
+    // The outline's feature nearest the contact point: a face, or a corner at either end.
     let nearest = (0..n)
         .map(|i| {
             let (a, b) = (outline[i], outline[(i + 1) % n]);
-            let t = ((head - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-            a + (b - a) * t
+            let t = (point - a).dot(b - a) / (b - a).length_squared();
+            let q = a + (b - a) * t.clamp(0.0, 1.0);
+            (q.distance(point), i, t)
         })
-        .min_by(|x, y| x.distance(head).total_cmp(&y.distance(head)));
-    nearest
-        .map(|q| (head - q).normalize_or_zero())
+        .min_by(|x, y| x.0.total_cmp(&y.0));
+    let Some((_, i, t)) = nearest else {
+        return point.normalize_or_zero();
+    };
+    let (a, b) = (outline[i], outline[(i + 1) % n]);
+    // Within a part in 1e6 of an end, the contact is at that corner.
+    let corner = if t <= 1e-6 {
+        Some(a)
+    } else if t >= 1.0 - 1e-6 {
+        Some(b)
+    } else {
+        None
+    };
+    corner
+        .map(|c| (head - c).normalize_or_zero())
         .filter(|v| *v != DVec2::ZERO)
-        .unwrap_or_else(|| point.normalize_or_zero())
+        .unwrap_or_else(|| DVec2::new(b.y - a.y, a.x - b.x).normalize_or_zero())
 }
 
 /// What a recording is measured against: the free gait and the row.
@@ -173,8 +187,6 @@ pub struct Frame<'a> {
     pub period: f64,
     /// The undulation's angular frequency, rad/s.
     pub omega: f64,
-    /// The posts that [`Recording::head_contact`] indexes.
-    pub posts: &'a [Post],
     /// Each post's outline about its centre where it is not a disc
     /// ([`crate::world::PostLayout::local_outlines`]; empty when all are): the head leaves
     /// along its face, not along a circle about its centre.
@@ -267,7 +279,7 @@ impl Recording {
     /// at its end; with no head contact, the side the body touched on.
     fn collision_state(&self, frame: &Frame, head_windows: &[Window], any_touch: bool) -> State {
         let (times, head_path, head_contact) = (&self.times, &self.head_path, &self.head_contact);
-        let (dt, posts) = (frame.dt, frame.posts);
+        let dt = frame.dt;
         let longest = head_windows
             .iter()
             .max_by(|a, b| a.duration().total_cmp(&b.duration()));
@@ -278,18 +290,16 @@ impl Recording {
             let j = times
                 .partition_point(|&t| t < w.end - 1e-9)
                 .min(times.len() - 1);
-            if let Some(&Some((point, p))) = head_contact.get(j) {
+            if let Some(&Some((point, p, centre))) = head_contact.get(j) {
                 let (a, b) = (j.saturating_sub(1), (j + 1).min(times.len() - 1));
                 let velocity = (head_path[b] - head_path[a]) / (times[b] - times[a]).max(dt);
-                let centre = posts[p].centre;
                 let normal =
                     surface_normal(point - centre, head_path[j] - centre, frame.outlines.get(p));
                 let (va, vg) = measure::leave_angles(velocity, normal);
                 (alpha, gamma) = (Some(va), Some(vg));
             }
             let i = times.partition_point(|&t| t < w.start + dt - 1e-9);
-            if let Some(&Some((point, p))) = head_contact.get(i) {
-                let centre = posts[p].centre;
+            if let Some(&Some((point, p, centre))) = head_contact.get(i) {
                 phi = Some(measure::impact_location(point, centre));
                 post = Some(p);
                 side = if point.x >= centre.x { 1 } else { -1 };
@@ -347,7 +357,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_normal_is_a_discs_radius_or_from_an_outline_to_the_head() {
+    fn the_normal_is_a_discs_radius_a_faces_or_from_a_corner_to_the_head() {
         let radial = surface_normal(DVec2::new(0.03, 0.04), DVec2::ZERO, None);
         assert!(radial.distance(DVec2::new(0.6, 0.8)) < 1e-12);
         // A 4 cm square, counter-clockwise; the head's centre 1.6 cm out.
@@ -364,6 +374,8 @@ mod tests {
                 DVec2::new(0.005, -0.036),
                 -DVec2::Y,
             ),
+            // On a face, its normal, wherever the nose is.
+            (DVec2::new(0.02, 0.0), DVec2::new(0.025, -0.03), DVec2::X),
             // Round the corner, along the diagonal.
             (
                 DVec2::new(0.02, 0.02),

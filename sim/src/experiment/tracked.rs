@@ -190,7 +190,6 @@ pub fn measure(run: &TrackedRun, robot: &Robot) -> Result<TrackedMeasures, Track
         dt,
         period: gait.period,
         omega: std::f64::consts::TAU / gait.period,
-        posts: &posts,
         outlines: &[],
         mean_x: settled.iter().sum::<f64>() / settled.len().max(1) as f64,
         row_back,
@@ -344,7 +343,7 @@ fn record(
         let touching = recording.head_touch[i];
         recording
             .head_contact
-            .push(touching.then_some((point, post)));
+            .push(touching.then_some((point, post, posts[post].centre)));
         recording
             .head_force
             .push(if touching { force } else { 0.0 });

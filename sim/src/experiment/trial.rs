@@ -218,7 +218,7 @@ impl TrialRun {
             log.side_weight += length(c.force) * (c.point.x - post.x).signum();
             if c.segment == 0 {
                 force += length(c.force);
-                on_head = Some((c.point, c.post));
+                on_head = Some((c.point, c.post, post));
             }
         }
         log.head_touch.push(touched[0]);
@@ -449,9 +449,6 @@ impl TrialRun {
             dt: setup.physics.integrator.dt,
             period: setup.physics.gait.period(),
             omega: setup.physics.gait.omega(),
-            // Where the posts stood: a post that yields is there when the head first meets
-            // it, and the measures are of that meeting.
-            posts: sim.post_anchors(),
             outlines: &setup.physics.posts.local_outlines(),
             mean_x: self.record.start.x + setup.mean_offset,
             row_back: setup.row_back,
