@@ -199,6 +199,14 @@ fn an_obstacles_own_give_is_checked_and_runs_in_the_ideal_engine_only() {
     }
     let error = both.validate().expect_err("fixed and yielding").to_string();
     assert!(error.contains("posts.obstacles[0] is fixed"), "{error}");
+    // Every post's give with every obstacle fixed: nothing yields, and any engine runs it.
+    let mut none = own_way(None, Some(Give::sliding(0.2, 0.3)));
+    if let PostLayout::Obstacles { obstacles } = &mut none.posts {
+        obstacles.iter_mut().for_each(|o| o.fixed = true);
+    }
+    none.integrator.engine = Engine::Compliant;
+    assert!(!none.any_yields() && none.post_gives(2).is_none());
+    none.validate().expect("nothing yields");
     let mut config = own_way(Some(Give::sliding(-1.0, 0.3)), None);
     let error = config.validate().expect_err("a negative mass").to_string();
     assert!(error.contains("posts.obstacles[0].give.mass"), "{error}");

@@ -69,13 +69,7 @@ pub fn ui(ui: &mut egui::Ui, physics: &mut PhysicsConfig) {
                softer or lighter the post, the fewer the large deflections.";
     let fixed = (Kind::Fixed.name(), Kind::Fixed.describe());
     choose(ui, ("posts yield", tip), fixed, &mut physics.give);
-    let own = physics
-        .posts
-        .own_ways()
-        .into_iter()
-        .flatten()
-        .any(|g| g.is_some());
-    if (physics.give.is_some() || own) && physics.integrator.engine != Engine::Ideal {
+    if physics.any_yields() && physics.integrator.engine != Engine::Ideal {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             "Posts that yield run with ideal servos only: choose them under solver, or fixed \

@@ -150,7 +150,11 @@ impl PostEditor {
         before: &[Obstacle],
         after: Vec<Obstacle>,
     ) -> Option<Vec<Obstacle>> {
-        if self.give_edit == Some(k) {
+        let kind = |o: &[Obstacle]| {
+            o.get(k)
+                .map(|o| (o.fixed, o.give.map(|g| g.stiffness > 0.0)))
+        };
+        if self.give_edit == Some(k) && kind(before) == kind(&after) {
             self.expected = Some(after.clone());
             return Some(after);
         }
@@ -165,6 +169,13 @@ impl PostEditor {
         }
         self.expected = Some(after.clone());
         Some(after)
+    }
+
+    /// Selects obstacle `k` (or none); a later change to how it yields starts an undo step of
+    /// its own.
+    fn select(&mut self, k: Option<usize>) {
+        self.selected = k;
+        self.give_edit = None;
     }
 
     /// Takes note of the layout `obstacles` shows now: one that neither the editor saw last
@@ -182,6 +193,7 @@ impl PostEditor {
             self.give_edit = None;
         }
         self.seen = Some(obstacles.to_vec());
+        self.expected = None;
     }
 
     /// The obstacles as drawn now (the one dragged as it is moved, turned or sized).
@@ -281,7 +293,7 @@ impl PostEditor {
             && let Some((k, grip)) = self.grab(obstacles, at, metres)
         {
             self.dragging = Some((k, grip, obstacles[k].clone()));
-            self.selected = Some(k);
+            self.select(Some(k));
         }
         if let Some((k, grip, now)) = self.dragging.take() {
             if k >= obstacles.len() {
@@ -304,7 +316,7 @@ impl PostEditor {
             && let Some(at) = pointer
         {
             match self.under(obstacles, at, metres) {
-                Some(k) => self.selected = Some(k),
+                Some(k) => self.select(Some(k)),
                 None if obstacles.len() < MAX_POSTS => {
                     let mut added = obstacles.to_vec();
                     added.push(Obstacle {
@@ -313,7 +325,7 @@ impl PostEditor {
                         give: None,
                         fixed: false,
                     });
-                    self.selected = Some(added.len() - 1);
+                    self.select(Some(added.len() - 1));
                     edit = self.commit(obstacles, added);
                 }
                 None => {}
@@ -322,7 +334,7 @@ impl PostEditor {
         if response.secondary_clicked()
             && let Some(at) = pointer
         {
-            self.selected = self.under(obstacles, at, metres);
+            self.select(self.under(obstacles, at, metres));
         }
         edit.or_else(|| self.delete(response, obstacles))
             .map_or((None, false), |e| (Some(e), false))
@@ -443,6 +455,12 @@ mod tests {
             b[0].give = Some(sim::Give::sliding(mass, 0.3));
             a = editor.commit_give(0, &a, b).expect("an edit");
         }
+        // Another kind is a step of its own.
+        let slid = a.clone();
+        let mut b = a.clone();
+        b[0].give = Some(sim::Give::tethered(0.3, 100.0, 0.5));
+        editor.commit_give(0, &a, b).expect("an edit");
+        assert_eq!(editor.undo(), Some(slid));
         assert_eq!(editor.undo(), Some(start));
         assert!(!editor.can_undo());
     }

@@ -197,6 +197,14 @@ impl Default for PhysicsConfig {
 }
 
 impl PhysicsConfig {
+    /// Whether any post yields ([`Self::post_gives`] is some), without laying out the posts:
+    /// an obstacle with a give of its own, or every post's give for a post that takes it.
+    pub fn any_yields(&self) -> bool {
+        let own = self.posts.own_ways();
+        own.iter().any(|w| matches!(w, Some(Some(_))))
+            || (self.give.is_some() && (own.is_empty() || own.iter().any(Option::is_none)))
+    }
+
     /// How each of the layout's `n` posts yields (`None`: it is fixed): its own way if it
     /// has one (fixed, or a give of its own), else as every post does. `None` when no post
     /// yields.
@@ -365,7 +373,6 @@ impl PhysicsConfig {
                 Some((format!("posts.obstacles[{k}].give"), g.as_ref()?.as_ref()?))
             }),
         );
-        let mut any = false;
         for (name, give) in gives {
             within(&format!("{name}.mass"), give.mass, 1e-3, 1e6, " kg")?;
             within(
@@ -383,9 +390,8 @@ impl PhysicsConfig {
                 " N/m",
             )?;
             within(&format!("{name}.damping"), give.damping, 0.0, 1e6, " N s/m")?;
-            any = true;
         }
-        if any && self.integrator.engine != Engine::Ideal {
+        if self.any_yields() && self.integrator.engine != Engine::Ideal {
             return bad("posts that yield run in the ideal engine only".into());
         }
         let servos = &self.servos;
