@@ -52,16 +52,16 @@ pub fn edit(
     };
     let (edit, busy) = editor.interact(response, obstacles, to_world, metres);
     let shown = editor.shown(obstacles);
-    let any_outline = shown.iter().any(|o| o.shape.outline().is_some());
+    let mut outlines: Vec<Outline> = shown.iter().map(|o| o.shape.outline()).collect();
+    // None when every post is a disc, as a layout's own outlines are.
+    if outlines.iter().all(Option::is_none) {
+        outlines.clear();
+    }
     Edited {
         edit,
         busy,
         posts: shown.iter().map(Obstacle::bounds).collect(),
-        outlines: if any_outline {
-            shown.iter().map(|o| o.shape.outline()).collect()
-        } else {
-            Vec::new()
-        },
+        outlines,
         selected: editor.selected,
         handles: editor.handles(&shown, metres),
     }

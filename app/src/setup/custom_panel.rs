@@ -122,63 +122,29 @@ fn sizes_ui(ui: &mut egui::Ui, shape: &Shape) -> Option<Shape> {
         let mut cm = value * 100.0;
         released_slider(ui, (&mut cm, range, 2), true, text, tip).then_some(cm / 100.0)
     };
-    match shape.clone() {
-        Shape::Disc { radius } => size(radius, 0.5..=50.0, "its radius (cm)", "The disc's radius.")
-            .map(|radius| Shape::Disc { radius }),
-        Shape::Rectangle {
-            length,
-            width,
-            angle,
-        } => {
-            let l = size(
-                length,
-                0.5..=100.0,
-                "its length (cm)",
-                "Along its direction.",
-            );
-            let w = size(
-                width,
-                0.5..=100.0,
-                "its width (cm)",
-                "Across its direction.",
-            );
-            (l.is_some() || w.is_some()).then(|| Shape::Rectangle {
-                length: l.unwrap_or(length),
-                width: w.unwrap_or(width),
-                angle,
-            })
-        }
-        Shape::Wall {
-            length,
-            thickness,
-            angle,
-        } => {
-            let l = size(
-                length,
-                0.5..=100.0,
-                "its length (cm)",
-                "Along its direction.",
-            );
-            let t = size(thickness, 0.5..=100.0, "its thickness (cm)", "Across it.");
-            (l.is_some() || t.is_some()).then(|| Shape::Wall {
-                length: l.unwrap_or(length),
-                thickness: t.unwrap_or(thickness),
-                angle,
-            })
-        }
-        Shape::Ellipse { a, b, angle } => {
-            let sa = size(
-                a,
-                0.5..=50.0,
-                "its semi-axis a (cm)",
-                "Along its direction.",
-            );
-            let sb = size(b, 0.5..=50.0, "its semi-axis b (cm)", "Across it.");
-            (sa.is_some() || sb.is_some()).then(|| Shape::Ellipse {
-                a: sa.unwrap_or(a),
-                b: sb.unwrap_or(b),
-                angle,
-            })
+    if let Some(s) = shape_edit::sizes(shape) {
+        let range = 0.5..=shape_edit::largest(s.halves) * 100.0;
+        let [along_name, across_name] = s.names;
+        let along = size(
+            s.along,
+            range.clone(),
+            &format!("its {along_name} (cm)"),
+            "Along its direction.",
+        );
+        let across = size(
+            s.across,
+            range,
+            &format!("its {across_name} (cm)"),
+            "Across its direction.",
+        );
+        return (along.is_some() || across.is_some()).then(|| {
+            shape_edit::with_sizes(shape, along.unwrap_or(s.along), across.unwrap_or(s.across))
+        });
+    }
+    match shape {
+        Shape::Disc { radius } => {
+            size(*radius, 0.5..=50.0, "its radius (cm)", "The disc's radius.")
+                .map(|radius| Shape::Disc { radius })
         }
         Shape::Polygon { .. } => {
             let reach = shape.reach();
@@ -190,5 +156,7 @@ fn sizes_ui(ui: &mut egui::Ui, shape: &Shape) -> Option<Shape> {
             )
             .map(|r| shape_edit::sized(shape, shape_edit::size_handle(shape) * (r / reach)))
         }
+        // Sized above, by their two sizes.
+        Shape::Rectangle { .. } | Shape::Wall { .. } | Shape::Ellipse { .. } => None,
     }
 }

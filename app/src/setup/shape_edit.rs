@@ -3,7 +3,7 @@
 //! rad from `+x` toward `+z`, points about the obstacle's centre.
 
 use sim::glam::DVec2;
-use sim::world::Shape;
+use sim::world::{Shape, polygon};
 
 /// The smallest size the editor gives a shape's side, radius or semi-axis, m.
 const SMALLEST: f64 = 0.005;
@@ -132,65 +132,108 @@ pub fn turned_to(shape: &Shape, to: f64) -> Shape {
     angle(shape).map_or_else(|| shape.clone(), |now| turned(shape, to - now))
 }
 
+/// A box's, a wall's or an ellipse's two sizes, along its direction and across it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sizes {
+    /// Along its direction, m.
+    pub along: f64,
+    /// Across it, m.
+    pub across: f64,
+    /// Their names in the panel.
+    pub names: [&'static str; 2],
+    /// Whether they are half-sizes from the centre (an ellipse's semi-axes), not whole ones.
+    pub halves: bool,
+    /// Its direction, rad.
+    pub angle: f64,
+}
+
+/// `shape`'s two sizes, if it is a box, a wall or an ellipse.
+pub fn sizes(shape: &Shape) -> Option<Sizes> {
+    let (along, across, names, halves, angle) = match *shape {
+        Shape::Rectangle {
+            length,
+            width,
+            angle,
+        } => (length, width, ["length", "width"], false, angle),
+        Shape::Wall {
+            length,
+            thickness,
+            angle,
+        } => (length, thickness, ["length", "thickness"], false, angle),
+        Shape::Ellipse { a, b, angle } => (a, b, ["semi-axis a", "semi-axis b"], true, angle),
+        Shape::Disc { .. } | Shape::Polygon { .. } => return None,
+    };
+    Some(Sizes {
+        along,
+        across,
+        names,
+        halves,
+        angle,
+    })
+}
+
+/// `shape` (a box, a wall or an ellipse) with its two sizes set to `along` and `across`;
+/// another shape as it is.
+pub fn with_sizes(shape: &Shape, along: f64, across: f64) -> Shape {
+    match *shape {
+        Shape::Rectangle { angle, .. } => Shape::Rectangle {
+            length: along,
+            width: across,
+            angle,
+        },
+        Shape::Wall { angle, .. } => Shape::Wall {
+            length: along,
+            thickness: across,
+            angle,
+        },
+        Shape::Ellipse { angle, .. } => Shape::Ellipse {
+            a: along,
+            b: across,
+            angle,
+        },
+        Shape::Disc { .. } | Shape::Polygon { .. } => shape.clone(),
+    }
+}
+
 /// Where the size handle of `shape` is: a disc's rim, a box's or a wall's corner, the corner
 /// of an ellipse's box, a polygon's farthest vertex.
 pub fn size_handle(shape: &Shape) -> DVec2 {
+    if let Some(s) = sizes(shape) {
+        let (u, v) = frame(s.angle);
+        let k = if s.halves { 1.0 } else { 2.0 };
+        return u * (s.along / k) + v * (s.across / k);
+    }
     match shape {
         Shape::Disc { radius } => DVec2::new(*radius, 0.0),
-        Shape::Rectangle {
-            length,
-            width: across,
-            angle,
-        }
-        | Shape::Wall {
-            length,
-            thickness: across,
-            angle,
-        } => {
-            let (u, v) = frame(*angle);
-            u * (length / 2.0) + v * (across / 2.0)
-        }
-        Shape::Ellipse { a, b, angle } => {
-            let (u, v) = frame(*angle);
-            u * *a + v * *b
-        }
         Shape::Polygon { vertices } => far_vertex(vertices).unwrap_or(DVec2::ZERO),
+        _ => DVec2::ZERO,
     }
+}
+
+/// The largest a side (a whole size, or a half one if `halves`) may be in the editor, m.
+pub fn largest(halves: bool) -> f64 {
+    if halves { WIDEST } else { LONGEST }
 }
 
 /// `shape` with its size handle moved to `at`, each size kept within the editor's bounds
 /// (its direction kept: sizing does not turn it).
 pub fn sized(shape: &Shape, at: DVec2) -> Shape {
-    let side = |v: f64| (2.0 * v.abs()).clamp(SMALLEST, LONGEST);
     let semi = |v: f64| v.abs().clamp(SMALLEST, WIDEST);
+    if let Some(s) = sizes(shape) {
+        let l = local(at, s.angle);
+        let size = |v: f64| {
+            if s.halves {
+                semi(v)
+            } else {
+                (2.0 * v.abs()).clamp(SMALLEST, LONGEST)
+            }
+        };
+        return with_sizes(shape, size(l.x), size(l.y));
+    }
     match shape {
         Shape::Disc { .. } => Shape::Disc {
             radius: semi(at.length()),
         },
-        Shape::Rectangle { angle, .. } => {
-            let l = local(at, *angle);
-            Shape::Rectangle {
-                length: side(l.x),
-                width: side(l.y),
-                angle: *angle,
-            }
-        }
-        Shape::Wall { angle, .. } => {
-            let l = local(at, *angle);
-            Shape::Wall {
-                length: side(l.x),
-                thickness: side(l.y),
-                angle: *angle,
-            }
-        }
-        Shape::Ellipse { angle, .. } => {
-            let l = local(at, *angle);
-            Shape::Ellipse {
-                a: semi(l.x),
-                b: semi(l.y),
-                angle: *angle,
-            }
-        }
         Shape::Polygon { vertices } => {
             let now = size_handle(shape).length();
             let reach = shape.reach();
@@ -207,6 +250,8 @@ pub fn sized(shape: &Shape, at: DVec2) -> Shape {
                     .collect(),
             }
         }
+        // Sized above, by their two sizes.
+        Shape::Rectangle { .. } | Shape::Wall { .. } | Shape::Ellipse { .. } => shape.clone(),
     }
 }
 
@@ -215,15 +260,8 @@ pub fn holds(shape: &Shape, at: DVec2, slack: f64) -> bool {
     let Some(outline) = shape.outline() else {
         return at.length() <= shape.reach() + slack;
     };
-    let n = outline.len();
-    let inside =
-        (0..n).all(|i| (outline[(i + 1) % n] - outline[i]).perp_dot(at - outline[i]) >= 0.0);
-    inside
-        || (0..n).any(|i| {
-            let (a, b) = (outline[i], outline[(i + 1) % n]);
-            let t = ((at - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-            at.distance(a + (b - a) * t) <= slack
-        })
+    polygon::contains(&outline, at)
+        || polygon::nearest_edge(&outline, at).is_some_and(|near| near.distance <= slack)
 }
 
 /// `at` in the frame of a shape pointing along `angle`.

@@ -8,8 +8,8 @@
 use super::free_run;
 use super::measure::{self, Window};
 use crate::physics::Tracking;
-use crate::world::Post;
 use crate::world::vector::distance;
+use crate::world::{Post, polygon};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -148,20 +148,12 @@ fn surface_normal(point: DVec2, head: DVec2, outline: Option<&Option<Vec<DVec2>>
     let Some(Some(outline)) = outline else {
         return point.normalize_or_zero();
     };
-    let n = outline.len();
     // The outline's feature nearest the contact point: a face, or a corner at either end.
-    let nearest = (0..n)
-        .map(|i| {
-            let (a, b) = (outline[i], outline[(i + 1) % n]);
-            let t = (point - a).dot(b - a) / (b - a).length_squared();
-            let q = a + (b - a) * t.clamp(0.0, 1.0);
-            (q.distance(point), i, t)
-        })
-        .min_by(|x, y| x.0.total_cmp(&y.0));
-    let Some((_, i, t)) = nearest else {
+    let Some(near) = polygon::nearest_edge(outline, point) else {
         return point.normalize_or_zero();
     };
-    let (a, b) = (outline[i], outline[(i + 1) % n]);
+    let (a, b) = (outline[near.edge], outline[(near.edge + 1) % outline.len()]);
+    let t = near.along;
     // Within a part in 1e6 of an end, the contact is at that corner.
     let corner = if t <= 1e-6 {
         Some(a)

@@ -7,7 +7,7 @@
 //! entry is exact (each face and corner is solved for), and a slide is the tangential step put
 //! back on the offset surface, exact along a face and within the step's square round a corner.
 
-use crate::world::{Post, PostLayout};
+use crate::world::{Post, PostLayout, polygon};
 use glam::DVec2;
 
 /// A surface the head meets.
@@ -69,9 +69,7 @@ impl Surface {
             let out = if d > 0.0 { p - q } else { p - self.centre() };
             return (out.dot(v) < 0.0).then_some(0.0);
         }
-        let n = outline.len();
-        let faces = (0..n).filter_map(|i| {
-            let (a, b) = (outline[i], outline[(i + 1) % n]);
+        let faces = polygon::edges(outline).filter_map(|(a, b)| {
             let edge = b - a;
             let out = DVec2::new(edge.y, -edge.x).normalize();
             let closing = v.dot(out);
@@ -80,8 +78,9 @@ impl Surface {
                 return None;
             }
             let s = gap / -closing;
-            let along = (p + v * s - a).dot(edge) / edge.length_squared();
-            (0.0..=1.0).contains(&along).then_some(s)
+            (0.0..=1.0)
+                .contains(&polygon::along(p + v * s, a, b))
+                .then_some(s)
         });
         let corners = outline
             .iter()
@@ -131,21 +130,10 @@ impl Surface {
 
 /// The point of the convex polygon `outline` nearest `p`, and how far it is (0 inside).
 fn closest(outline: &[DVec2], p: DVec2) -> (DVec2, f64) {
-    let n = outline.len();
-    let inside =
-        (0..n).all(|i| (outline[(i + 1) % n] - outline[i]).perp_dot(p - outline[i]) >= 0.0);
-    if inside {
+    if polygon::contains(outline, p) {
         return (p, 0.0);
     }
-    (0..n)
-        .map(|i| {
-            let (a, b) = (outline[i], outline[(i + 1) % n]);
-            let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-            let q = a + (b - a) * t;
-            (q, q.distance(p))
-        })
-        .min_by(|x, y| x.1.total_cmp(&y.1))
-        .unwrap_or((p, 0.0))
+    polygon::nearest_edge(outline, p).map_or((p, 0.0), |near| (near.point, near.distance))
 }
 
 /// When, within `h`, a point at `offset` from a disc's centre moving at `v` first comes

@@ -201,8 +201,10 @@ impl PhysicsConfig {
     /// an obstacle with a give of its own, or every post's give for a post that takes it.
     pub fn any_yields(&self) -> bool {
         let own = self.posts.own_ways();
-        own.iter().any(|w| matches!(w, Some(Some(_))))
-            || (self.give.is_some() && (own.is_empty() || own.iter().any(Option::is_none)))
+        if own.is_empty() {
+            return self.give.is_some();
+        }
+        own.into_iter().any(|way| self.give_of(way).is_some())
     }
 
     /// How each of the layout's `n` posts yields (`None`: it is fixed): its own way if it
@@ -211,9 +213,15 @@ impl PhysicsConfig {
     pub fn post_gives(&self, n: usize) -> Option<Vec<Option<Give>>> {
         let own = self.posts.own_ways();
         let gives: Vec<Option<Give>> = (0..n)
-            .map(|k| own.get(k).copied().flatten().unwrap_or(self.give))
+            .map(|k| self.give_of(own.get(k).copied().flatten()))
             .collect();
         gives.iter().any(Option::is_some).then_some(gives)
+    }
+
+    /// How a post with its own way `own` ([`crate::world::Obstacle::own_way`]) yields: that
+    /// way if it has one (fixed, or a give of its own), else as every post does.
+    fn give_of(&self, own: Option<Option<Give>>) -> Option<Give> {
+        own.unwrap_or(self.give)
     }
 
     /// This physics with `body`'s geometry (its wheels' place included), joint amplitude and

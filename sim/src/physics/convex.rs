@@ -7,6 +7,7 @@
 //! each other, the separating-axis test over both polygons' edge normals gives the axis of
 //! least overlap, and the deepest vertex along it.
 
+use crate::world::polygon::{closest_on_edge, edges, outward};
 use crate::world::vector::length;
 use glam::DVec2;
 
@@ -19,24 +20,6 @@ pub(crate) struct Near {
     pub(crate) normal: DVec2,
     /// Surface separation, m: negative when they overlap.
     pub(crate) separation: f64,
-}
-
-/// The outward unit normal of the edge from `a` to `b` of a counter-clockwise polygon.
-fn outward(a: DVec2, b: DVec2) -> DVec2 {
-    let e = b - a;
-    DVec2::new(e.y, -e.x) / length(e)
-}
-
-/// The point of segment `a`-`b` closest to `p`.
-fn closest_on_edge(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
-    let e = b - a;
-    let t = ((p - a).dot(e) / e.dot(e)).clamp(0.0, 1.0);
-    a + e * t
-}
-
-/// The edges of a closed polygon, each as its two ends.
-fn edges(poly: &[DVec2]) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
-    (0..poly.len()).map(|i| (poly[i], poly[(i + 1) % poly.len()]))
 }
 
 /// A disc of `radius` at `centre` against the obstacle `poly`.

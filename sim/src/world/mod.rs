@@ -1,6 +1,7 @@
-//! The world the body moves in: the ground media ([`ground`]), the posts ([`posts`]), their
-//! layouts ([`layout`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
-//! a grid for finding the posts near a point ([`grid`]), vector lengths with the machine's
+//! The world the body moves in: the ground media ([`ground`]), the posts ([`posts`]),
+//! obstacles of other shapes ([`obstacles`]), their layouts ([`layout`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
+//! a grid for finding the posts near a point ([`grid`]), the geometry of obstacles' convex
+//! outlines ([`polygon`]), vector lengths with the machine's
 //! square root ([`vector`]), and the measured wheel law with its table for the
 //! engines' steps ([`wheel_law`]).
 //! Imports only [`crate::stats`] from this crate.
@@ -10,6 +11,7 @@ pub mod grid;
 pub mod ground;
 pub mod layout;
 pub mod obstacles;
+pub mod polygon;
 pub mod posts;
 pub mod vector;
 pub mod wheel_law;
