@@ -45,6 +45,8 @@ struct Active {
     full: bool,
     /// When this tab last wrote the run's lease (the wall clock, ms); none once released.
     leased_ms: Option<u64>,
+    /// The round of the run's lease (how often the run changed hands before this tab took it).
+    round: u64,
 }
 
 /// The wall clock: the time since 1970.
@@ -197,8 +199,13 @@ impl Keeper {
             return;
         };
         active.leased_ms = Some(now);
-        let plan = active.plan;
-        if let Err(why) = lease::write(self.shelf.as_mut(), plan, Lease { tab, at_ms: now }) {
+        let (plan, round) = (active.plan, active.round);
+        let lease = Lease {
+            tab,
+            at_ms: now,
+            round,
+        };
+        if let Err(why) = lease::write(self.shelf.as_mut(), plan, lease) {
             log::warn!("could not mark this tab as running its set-up: {why}");
         }
     }
@@ -277,6 +284,8 @@ impl Keeper {
             self.evict(i);
         }
         let kept = self.read(plan);
+        // One round on from whoever held it last: a take-over outranks the tab it takes from.
+        let round = lease::read(self.shelf.as_ref(), key).map_or(0, |l| l.round + 1);
         self.active = Some(Active {
             plan: key,
             config,
@@ -286,6 +295,7 @@ impl Keeper {
             since: None,
             full: false,
             leased_ms: None,
+            round,
         });
         self.claim();
         kept
@@ -319,12 +329,18 @@ impl Keeper {
         let Some(active) = &self.active else {
             return false;
         };
-        let plan = active.plan;
+        let (plan, round) = (active.plan, active.round);
         let due = active
             .leased_ms
             .is_none_or(|at| now.saturating_sub(at) >= lease::RENEW_EVERY_MS);
         // Looked at every frame (one read), so that a run taken over stops at once.
-        if self.holder(plan).is_some() {
+        let own = Lease {
+            tab: self.tab(),
+            at_ms: now,
+            round,
+        };
+        let other = self.holder(plan);
+        if other.is_some_and(|l| l.outranks(own)) {
             self.flush();
             self.active = None;
             self.said.push(
@@ -333,7 +349,9 @@ impl Keeper {
             );
             return true;
         }
-        if due {
+        // A lease of another tab that does not outrank this one's was written by the tab this
+        // one took the run from, before it heard: this tab writes its own back at once.
+        if due || other.is_some() {
             self.claim();
         }
         false

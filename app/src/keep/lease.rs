@@ -7,6 +7,12 @@
 //! [`STALE_AFTER_MS`] is taken as gone: its tab was closed, or sent to the background, where
 //! its frames, and so its trials, stop. Tabs tell themselves apart by an id made once per
 //! tab from a counter on the shelf and the clock.
+//!
+//! A lease also counts how often the run changed hands (its [`Lease::round`]): a tab that
+//! takes a run over writes one more than it read. A browser hands one tab's writes to the
+//! others a moment late, so the tab that was running may renew its lease over the new one
+//! before it hears of it; its lease's lower round then tells both tabs which write to keep
+//! ([`Lease::outranks`]), and the run ends in one tab, not in neither or both.
 
 use super::shelf::Shelf;
 
@@ -32,19 +38,29 @@ pub struct Lease {
     pub tab: u64,
     /// When the lease was written, ms since 1970.
     pub at_ms: u64,
+    /// How many times the run changed hands before this tab took it.
+    pub round: u64,
 }
 
 impl Lease {
     fn text(self) -> String {
-        format!("{:016x} {}", self.tab, self.at_ms)
+        format!("{:016x} {} {}", self.tab, self.at_ms, self.round)
     }
 
+    /// Reads a lease's text; one an earlier version wrote, without a round, is of round 0.
     fn parse(text: &str) -> Option<Self> {
-        let (tab, at) = text.split_once(' ')?;
-        Some(Self {
-            tab: u64::from_str_radix(tab, 16).ok()?,
-            at_ms: at.parse().ok()?,
-        })
+        let mut words = text.split(' ');
+        let tab = u64::from_str_radix(words.next()?, 16).ok()?;
+        let at_ms = words.next()?.parse().ok()?;
+        let round = words.next().map_or(Some(0), |r| r.parse().ok())?;
+        Some(Self { tab, at_ms, round })
+    }
+
+    /// Whether this lease, written by another tab, wins over `own`, this tab's: it is of a
+    /// later round (that tab took the run over), or of the same round and the larger tab id
+    /// (two tabs took it at once; both settle on the same one).
+    pub fn outranks(self, own: Self) -> bool {
+        (self.round, self.tab) > (own.round, own.tab)
     }
 
     /// Whether it still holds at `now_ms`.
@@ -117,6 +133,7 @@ mod tests {
         let lease = Lease {
             tab: u64::MAX - 3,
             at_ms: 1_000_000,
+            round: 2,
         };
         write(&mut shelf, 7, lease).expect("room");
         assert_eq!(read(&shelf, 7), Some(lease));
@@ -130,11 +147,37 @@ mod tests {
     }
 
     #[test]
+    fn a_lease_without_a_round_reads_as_round_0_and_a_later_round_outranks() {
+        let mut shelf = MemoryShelf::default();
+        shelf.set(&key(4), "00000000000000ff 1234").expect("room");
+        let old = read(&shelf, 4).expect("an earlier version's lease reads");
+        assert_eq!((old.tab, old.at_ms, old.round), (255, 1234, 0));
+        shelf.set(&key(4), "00000000000000ff 1234 x").expect("room");
+        assert_eq!(read(&shelf, 4), None, "a round that does not read");
+        let next = Lease {
+            tab: 1,
+            round: 1,
+            ..old
+        };
+        assert!(next.outranks(old) && !old.outranks(next));
+        let same = Lease { tab: 256, ..old };
+        assert!(
+            same.outranks(old) && !old.outranks(same),
+            "the same round: the larger id"
+        );
+    }
+
+    #[test]
     fn stale_and_unreadable_leases_are_tidied() {
         let mut shelf = MemoryShelf::default();
         let now = 50_000;
-        write(&mut shelf, 1, Lease { tab: 1, at_ms: now }).expect("room");
-        write(&mut shelf, 2, Lease { tab: 2, at_ms: 1 }).expect("room");
+        let lease = |tab, at_ms| Lease {
+            tab,
+            at_ms,
+            round: 0,
+        };
+        write(&mut shelf, 1, lease(1, now)).expect("room");
+        write(&mut shelf, 2, lease(2, 1)).expect("room");
         shelf.set(&key(3), "soon").expect("room");
         let tab = new_tab(&mut shelf, 5);
         tidy(&mut shelf, now);

@@ -97,6 +97,32 @@ fn a_run_taken_over_stops_being_kept_in_the_first_tab_and_no_trial_is_lost() {
 }
 
 #[test]
+fn a_take_over_holds_when_the_first_tab_renews_its_lease_before_it_hears() {
+    let shelf = MemoryShelf::default();
+    let plan = plan(4, 100);
+    let key = plan_key(&plan);
+    // Both tabs open before either runs (a keeper new on the page tidies away leases stale
+    // by the real clock, as the tests' one is).
+    let (mut a, mut b) = (tab(&shelf), tab(&shelf));
+    keep_all(&mut a, &plan, config(4, 100), 0..10);
+    b.begin(&plan, config(4, 100));
+    // What a browser may do: tab a has not yet seen b's lease when it renews its own.
+    a.claim();
+    assert!(b.holder(key).is_some(), "a's renewal stands for now");
+    assert!(
+        !b.tick(),
+        "b keeps the run: a's lease is of the round before"
+    );
+    assert!(a.holder(key).is_some(), "b has written its lease back");
+    assert!(a.tick(), "tab a hears that its run was taken over");
+    assert!(!b.tick());
+    assert!(
+        a.holder(key).is_some() && b.holder(key).is_none(),
+        "b alone holds it"
+    );
+}
+
+#[test]
 fn tabs_running_different_set_ups_keep_each_others_runs() {
     let shelf = MemoryShelf::default();
     let (p, q) = (plan(3, 200), plan(4, 200));
