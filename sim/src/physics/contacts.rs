@@ -40,11 +40,11 @@ pub(crate) struct ContactSearch {
     pub(crate) posts: Vec<Post>,
     /// The robot's reach from the head segment's centre, m: posts farther than this plus
     /// their radius are skipped.
-    reach: f64,
+    pub(crate) reach: f64,
     /// With many posts, a grid to find those near each segment.
     pub(crate) grid: Option<PostGrid>,
     /// Per segment: the radius about its centre that holds all its parts, m.
-    bounds: Vec<f64>,
+    pub(crate) bounds: Vec<f64>,
     /// With a grid and posts that move, where the grid has each post and its cells' size.
     binned: Option<(Vec<DVec2>, f64)>,
     /// Each post's outline in place, where it is not a disc (empty when all are discs).
@@ -217,14 +217,7 @@ fn touch_outline(
     (p, outline): (usize, &[DVec2]),
 ) -> Option<Touch> {
     let (centre, axis) = (k.centres[s], k.axes[s]);
-    let middle = centre + axis * shape.box_offset;
-    let (along, across) = (axis * shape.box_half_length, perp(axis) * shape.half_width);
-    let corners = [
-        middle - along - across,
-        middle + along - across,
-        middle + along + across,
-        middle - along + across,
-    ];
+    let corners = box_corners(shape, k, s);
     let parts = shape
         .discs
         .iter()
@@ -241,4 +234,18 @@ fn touch_outline(
         normal: deepest.normal,
         separation: deepest.separation,
     })
+}
+
+/// The corners of segment `s`'s box, of shape `shape`, in the body placed by `k`,
+/// counter-clockwise.
+pub(crate) fn box_corners(shape: &Segment, k: &Kinematics, s: usize) -> [DVec2; 4] {
+    let (centre, axis) = (k.centres[s], k.axes[s]);
+    let middle = centre + axis * shape.box_offset;
+    let (along, across) = (axis * shape.box_half_length, perp(axis) * shape.half_width);
+    [
+        middle - along - across,
+        middle + along - across,
+        middle + along + across,
+        middle - along + across,
+    ]
 }

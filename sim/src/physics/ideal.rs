@@ -38,7 +38,7 @@ const PASSES: usize = 2;
 
 /// The robot as one shape-changing body.
 pub(crate) struct IdealBody {
-    shapes: Vec<Segment>,
+    pub(crate) shapes: Vec<Segment>,
     /// The gait's joints, read once per step.
     wave: Wave,
     ground: GroundModel,
@@ -84,7 +84,7 @@ struct Scratch {
 impl IdealBody {
     /// The body for `config` (its `shapes`, `posts` and `ground` already worked out) in the
     /// gait's shape at `t = 0`, head segment at `origin` with axis `angle` (from `+x`), at rest.
-    pub fn new(
+    pub(crate) fn new(
         config: &PhysicsConfig,
         shapes: Vec<Segment>,
         posts: Vec<Post>,
@@ -180,49 +180,21 @@ impl IdealBody {
         let t1 = self.time + dt;
         // The step's buffers, kept from step to step so that a step allocates nothing.
         let mut scratch = std::mem::take(&mut self.scratch);
-        let Scratch {
-            base,
-            damping,
-            motion,
-            frame,
-            k,
-            touches,
-            pairs,
-        } = &mut scratch;
-        // The ground's resistance at the current velocities.
-        base.clear();
-        base.extend((0..self.shapes.len()).map(|s| {
-            let axis = self.axes[s];
-            let v = wheel_velocity(
-                self.velocities[s],
-                axis,
-                self.spins[s],
-                self.shapes[s].wheel,
-            );
-            let r = self
-                .ground
-                .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
-            (r.damping, r.max_force)
-        }));
-        // The shape at the end of the step, with the head where a guess of its velocity takes
-        // it: the momentum balance must be taken about the configuration the step ends in, or
-        // moving the body afterwards would change its momentum with no force to do it. The
-        // guess is first the current velocity, then the solved one.
-        let (mut guess_v, mut guess_w) = (self.velocities[0], self.spins[0]);
-        self.joint_motion_into(t1, motion);
-        self.shape_into(motion, frame);
+        self.begin_step(t1, &mut scratch);
+        let mut guess = (self.velocities[0], self.spins[0]);
         let mut pass = 0;
         let solution = loop {
-            place_into(
-                frame,
-                self.centres[0] + guess_v * dt,
-                self.angle + guess_w * dt,
-                k,
-            );
-            self.search.touches(&self.shapes, k, touches, pairs);
+            self.place(guess, dt, &mut scratch);
             if let Some(y) = &mut self.yielding {
-                y.begin(touches.iter().map(|t| t.post), dt);
+                y.begin(scratch.touches.iter().map(|t| t.post), dt);
             }
+            let Scratch {
+                base,
+                damping,
+                k,
+                touches,
+                ..
+            } = &mut scratch;
             damping.clear();
             damping.extend_from_slice(base);
             let mut solution = self.solve(k, damping, touches, dt);
@@ -240,18 +212,73 @@ impl IdealBody {
             if pass == PASSES {
                 break solution;
             }
-            guess_v = DVec2::new(solution.qdot.x, solution.qdot.y);
-            guess_w = solution.qdot.z;
+            guess = solution.head_velocity();
         };
-        // The pose the solve assumed.
-        self.move_to(k, &solution, (guess_v, guess_w), dt);
+        self.finish_step(&solution, guess, t1, dt, &scratch);
+        self.scratch = scratch;
+    }
+
+    /// What a step ending at `t1` needs before its solves, into `scratch`: the ground's
+    /// resistance at the current velocities, and the shape the gait gives at `t1`.
+    fn begin_step(&self, t1: f64, scratch: &mut Scratch) {
+        scratch.base.clear();
+        scratch.base.extend((0..self.shapes.len()).map(|s| {
+            let axis = self.axes[s];
+            let v = wheel_velocity(
+                self.velocities[s],
+                axis,
+                self.spins[s],
+                self.shapes[s].wheel,
+            );
+            let r = self
+                .ground
+                .resistance(DVec2::new(v.dot(axis), v.dot(perp(axis))));
+            (r.damping, r.max_force)
+        }));
+        self.joint_motion_into(t1, &mut scratch.motion);
+        self.shape_into(&scratch.motion, &mut scratch.frame);
+    }
+
+    /// The shape at the end of the step, with the head where a guess of its velocity and
+    /// spin takes it, into `scratch.k`, and its post contacts into `scratch.touches`: the
+    /// momentum balance must be taken about the configuration the step ends in, or moving the
+    /// body afterwards would change its momentum with no force to do it. The guess is first
+    /// the current velocity, then the solved one.
+    fn place(&self, (guess_v, guess_w): (DVec2, f64), dt: f64, scratch: &mut Scratch) {
+        let Scratch {
+            frame,
+            k,
+            touches,
+            pairs,
+            ..
+        } = scratch;
+        place_into(
+            frame,
+            self.centres[0] + guess_v * dt,
+            self.angle + guess_w * dt,
+            k,
+        );
+        self.search.touches(&self.shapes, k, touches, pairs);
+    }
+
+    /// Ends the step at `t1`: the pose the solve assumed (`assumed`, the head's velocity and
+    /// spin it placed the shape by) moved to the one `solution` gives, the posts moved, and the
+    /// step's post forces kept.
+    fn finish_step(
+        &mut self,
+        solution: &Solution,
+        assumed: (DVec2, f64),
+        t1: f64,
+        dt: f64,
+        scratch: &Scratch,
+    ) {
+        self.move_to(&scratch.k, solution, assumed, dt);
         if let Some(y) = &mut self.yielding {
             let search = &mut self.search;
             y.finish(&solution.posts, dt, |p, centre| search.move_post(p, centre));
         }
         self.time = t1;
-        self.record_forces(&solution, touches, dt);
-        self.scratch = scratch;
+        self.record_forces(solution, &scratch.touches, dt);
     }
 
     /// Moves every segment to the end of the step: the solved shape `k`, moved rigidly from
@@ -278,6 +305,11 @@ impl IdealBody {
             self.velocities[s] = velocity + perp(offset) * spin + rotate(turn, k.velocities[s]);
             self.spins[s] = k.spins[s] + spin;
         }
+    }
+
+    /// The post forces of the last step.
+    pub(crate) fn forces(&self) -> &[Contact] {
+        &self.forces
     }
 
     /// Keeps the step's contact forces: each touch's impulse over the step, as a force.
@@ -482,6 +514,7 @@ fn cap_damping(
     changed
 }
 
+pub(crate) mod crowd;
 mod rows;
 #[cfg(test)]
 mod tests;

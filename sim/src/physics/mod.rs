@@ -16,17 +16,21 @@
 //!   each sprung toward the gait ([`Servos`]); `chain`: its placed chain, point rows and
 //!   self-contacts; `dense`: its Cholesky solve and contact rows;
 //! - `pgs`: the contact solve the ideal and compliant engines share (projected Gauss-Seidel);
-//! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints.
+//! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints;
+//! - [`crowd`]: [`Crowd`], several robots of the ideal engine meeting each other
+//!   (`ideal/crowd`: their joint solve; `meet`: where two robots' bodies touch).
 
 mod chain;
 mod compliant;
 pub mod config;
 mod contacts;
 mod convex;
+pub mod crowd;
 mod dense;
 mod engine;
 mod ideal;
 mod ideal_state;
+mod meet;
 mod pgs;
 mod rapier;
 mod shape;
@@ -36,6 +40,7 @@ mod sym3;
 mod yielding;
 
 pub use config::{Engine, Integrator, PhysicsConfig, Servos, SimError, StartPose, UnknownEngine};
+pub use crowd::{Crowd, Meeting, Member};
 pub(crate) use ideal_state::IdealState;
 pub use simulation::{Simulation, Tracking};
 pub use solver::Contact;

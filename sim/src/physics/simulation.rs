@@ -44,7 +44,7 @@ pub struct Simulation {
 
 /// Centres and axis angles (rapier convention, from `+x`) of the segments in the gait's shape
 /// at `t = 0`, for a head at `start`.
-fn start_shape(
+pub(super) fn start_shape(
     robot: &Robot,
     gait: &Gait,
     shapes: &[Segment],

@@ -31,6 +31,11 @@ pub(super) struct Solution {
 }
 
 impl Solution {
+    /// The head's new velocity and spin, apart.
+    pub(super) fn head_velocity(&self) -> (DVec2, f64) {
+        (DVec2::new(self.qdot.x, self.qdot.y), self.qdot.z)
+    }
+
     /// Segment `s`'s new velocity, in the shape `k`.
     pub(super) fn velocity(&self, k: &Kinematics, s: usize) -> DVec2 {
         DVec2::new(self.qdot.x, self.qdot.y)
@@ -42,11 +47,13 @@ impl Solution {
 /// A contact row of the ideal engine: `g . qdot + e` is the row's velocity, less its post's
 /// along `(g.x, g.y)` when the post moves.
 pub(super) struct Row {
-    g: DVec3,
-    e: f64,
-    law: RowLaw,
-    touch: usize,
-    tangent: bool,
+    pub(super) g: DVec3,
+    pub(super) e: f64,
+    pub(super) law: RowLaw,
+    /// The touch it is a row of.
+    pub(super) touch: usize,
+    /// Whether it is the touch's tangent (friction) row.
+    pub(super) tangent: bool,
 }
 
 impl Row {
@@ -63,9 +70,6 @@ pub(super) fn contact_rows(
     touches: &[Touch],
     dt: f64,
 ) -> Vec<Row> {
-    let omega = std::f64::consts::TAU * law.frequency;
-    let a1 = 2.0 * law.damping_ratio + dt * omega;
-    let a2 = dt * omega * a1;
     let mut rows = Vec::new();
     for (c, t) in touches.iter().enumerate() {
         let s = t.segment;
@@ -82,27 +86,40 @@ pub(super) fn contact_rows(
                 tangent,
             });
         };
-        let (bias, soft) = if t.separation > 0.0 {
-            // Speculative: may close the gap, not more.
-            (t.separation / dt, 0.0)
-        } else {
-            (omega / a1 * t.separation, 1.0 / a2)
-        };
-        let normal = RowLaw {
-            bias,
-            soft,
-            friction: None,
-        };
-        push(t.normal, normal, false);
-        if law.friction > 0.0 {
-            let tangent = RowLaw {
-                friction: Some((normal_row, law.friction)),
-                ..RowLaw::default()
-            };
+        push(t.normal, law.normal(t.separation, dt), false);
+        if let Some(tangent) = law.tangent(normal_row) {
             push(perp(t.normal), tangent, true);
         }
     }
     rows
+}
+
+impl ContactLaw {
+    /// The law of a normal row at `separation` (m): speculative while apart (the step may
+    /// close the gap, not more), the soft, damped law once they overlap.
+    pub(super) fn normal(&self, separation: f64, dt: f64) -> RowLaw {
+        let omega = std::f64::consts::TAU * self.frequency;
+        let a1 = 2.0 * self.damping_ratio + dt * omega;
+        let a2 = dt * omega * a1;
+        let (bias, soft) = if separation > 0.0 {
+            (separation / dt, 0.0)
+        } else {
+            (omega / a1 * separation, 1.0 / a2)
+        };
+        RowLaw {
+            bias,
+            soft,
+            friction: None,
+        }
+    }
+
+    /// The law of the tangent row of normal row `normal_row`, if there is friction.
+    pub(super) fn tangent(&self, normal_row: usize) -> Option<RowLaw> {
+        (self.friction > 0.0).then(|| RowLaw {
+            friction: Some((normal_row, self.friction)),
+            ..RowLaw::default()
+        })
+    }
 }
 
 /// The velocities the step gives with no contact: the head's `free`, and each moving post's.

@@ -1,0 +1,176 @@
+//! Several robots on one floor, among the same posts, meeting each other: the [`Crowd`]
+//! facade over the ideal engine's crowd (`ideal/crowd.rs`). Each robot starts in its gait's
+//! shape at `t = 0`, at rest, from its own [`StartPose`] and with its own gait phase; every
+//! robot has the configuration's body and gait otherwise. Robots meet each other under the
+//! posts' contact law and friction.
+//!
+//! Only the ideal engine carries contacts between robots, and only among fixed posts: a
+//! crowd of another engine, or among posts that yield, is refused with a reason.
+
+use super::config::{Engine, PhysicsConfig, SimError, StartPose};
+use super::ideal::IdealBody;
+use super::ideal::crowd::IdealCrowd;
+pub use super::ideal::crowd::Meeting;
+use super::simulation::start_shape;
+use super::solver::{Contact, Solver};
+use crate::body::Segment;
+use crate::world::GroundModel;
+use glam::DVec2;
+
+/// The most robots a crowd may hold.
+pub const MOST_ROBOTS: usize = 200;
+
+/// One robot of a crowd: where it starts, and its gait's phase.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Member {
+    /// Its start.
+    pub start: StartPose,
+    /// Added to the gait's phase at `t = 0`, rad.
+    pub phase: f64,
+}
+
+impl From<StartPose> for Member {
+    fn from(start: StartPose) -> Self {
+        Self { start, phase: 0.0 }
+    }
+}
+
+/// Robots stepped together, each with its own post contacts, and the forces between them.
+pub struct Crowd {
+    config: PhysicsConfig,
+    inner: IdealCrowd,
+    shapes: Vec<Segment>,
+    time: f64,
+    steps: u64,
+}
+
+impl Crowd {
+    /// The robots of `config`, one for each of `members`.
+    pub fn new(config: PhysicsConfig, members: &[Member]) -> Result<Self, SimError> {
+        config.validate()?;
+        if config.integrator.engine != Engine::Ideal {
+            return Err(SimError::Invalid(
+                "robots meet each other only in the ideal engine".into(),
+            ));
+        }
+        let posts = config.posts.posts();
+        if config.post_gives(posts.len()).is_some() {
+            return Err(SimError::Invalid(
+                "robots meet each other only among fixed posts".into(),
+            ));
+        }
+        if members.is_empty() || members.len() > MOST_ROBOTS {
+            return Err(SimError::Invalid(format!(
+                "a crowd holds 1 to {MOST_ROBOTS} robots, not {}",
+                members.len()
+            )));
+        }
+        if !members
+            .iter()
+            .all(|m| m.start.head.is_finite() && m.start.heading.is_finite() && m.phase.is_finite())
+        {
+            return Err(SimError::Invalid(
+                "every robot's start pose and phase must be finite".into(),
+            ));
+        }
+        let shapes = config.robot.segments();
+        let ground = GroundModel::new(config.medium, config.integrator.regularization);
+        let bodies = members
+            .iter()
+            .map(|m| {
+                let mut own = config.clone();
+                own.gait.phase += m.phase;
+                let placed = start_shape(&own.robot, &own.gait, &shapes, &m.start);
+                let (origin, angle) = placed[0];
+                IdealBody::new(&own, shapes.clone(), posts.clone(), ground, origin, angle)
+            })
+            .collect();
+        Ok(Self {
+            config,
+            inner: IdealCrowd::new(bodies),
+            shapes,
+            time: 0.0,
+            steps: 0,
+        })
+    }
+
+    /// Advances every robot one step of the configuration's `dt`.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let dt = self.config.integrator.dt;
+        self.inner.advance(dt);
+        self.time += dt;
+        self.steps += 1;
+        for body in &self.inner.bodies {
+            for s in 0..self.shapes.len() {
+                if !(body.pose(s).0.is_finite() && body.velocity(s).is_finite()) {
+                    return Err(SimError::NonFinite {
+                        time: self.time,
+                        what: "a robot's position or velocity",
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The configuration every robot runs.
+    pub fn config(&self) -> &PhysicsConfig {
+        &self.config
+    }
+
+    /// How many robots.
+    pub fn robots(&self) -> usize {
+        self.inner.bodies.len()
+    }
+
+    /// The segments' shapes, head first (every robot's).
+    pub fn shapes(&self) -> &[Segment] {
+        &self.shapes
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Centre `(x, z)` in m and axis direction (toward the head) of robot `r`'s `segment`.
+    pub fn segment_pose(&self, r: usize, segment: usize) -> (DVec2, DVec2) {
+        self.inner.bodies[r].pose(segment)
+    }
+
+    /// Velocity `(x, z)` of robot `r`'s `segment`'s centre of mass, m/s.
+    pub fn segment_velocity(&self, r: usize, segment: usize) -> DVec2 {
+        self.inner.bodies[r].velocity(segment)
+    }
+
+    /// Robot `r`'s head point: the centre of its nose disc.
+    pub fn head(&self, r: usize) -> DVec2 {
+        let (centre, axis) = self.segment_pose(r, 0);
+        centre + axis * self.shapes[0].discs[0].offset
+    }
+
+    /// Robot `r`'s linear momentum, kg m/s.
+    pub fn momentum(&self, r: usize) -> DVec2 {
+        (0..self.shapes.len())
+            .map(|s| self.segment_velocity(r, s) * self.shapes[s].mass)
+            .sum()
+    }
+
+    /// The force from every post on robot `r`'s segments over the last step.
+    pub fn contacts(&self, r: usize) -> &[Contact] {
+        self.inner.bodies[r].forces()
+    }
+
+    /// The forces between robots over the last step.
+    pub fn meetings(&self) -> &[Meeting] {
+        self.inner.meetings()
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,153 @@
+//! The crowd's known answers: robots out of reach run as alone, bit for bit; what two robots
+//! exchange in a collision balances; a pair mirrored runs mirrored.
+
+use super::{Crowd, Member};
+use crate::physics::ideal::IdealBody;
+use crate::physics::ideal::crowd::IdealCrowd;
+use crate::physics::solver::Solver;
+use crate::physics::{PhysicsConfig, Simulation, StartPose};
+use crate::world::{GroundModel, Medium};
+use glam::DVec2;
+
+fn start(x: f64, z: f64, heading: f64) -> StartPose {
+    StartPose {
+        head: DVec2::new(x, z),
+        heading,
+    }
+}
+
+#[test]
+fn robots_out_of_each_others_reach_run_as_alone_bit_for_bit() {
+    let config = PhysicsConfig::default();
+    let starts = [start(0.0, 0.0, 0.3), start(4.0, 1.0, -2.0)];
+    let members: Vec<Member> = starts.iter().map(|&s| s.into()).collect();
+    let mut crowd = Crowd::new(config.clone(), &members).expect("a valid crowd");
+    let mut alone: Vec<Simulation> = starts
+        .iter()
+        .map(|&s| Simulation::new(config.clone(), s).expect("a valid run"))
+        .collect();
+    for _ in 0..1_500 {
+        crowd.step().expect("finite");
+        alone.iter_mut().for_each(|s| s.step().expect("finite"));
+        assert!(crowd.meetings().is_empty());
+    }
+    for (r, sim) in alone.iter().enumerate() {
+        for s in 0..crowd.shapes().len() {
+            assert_eq!(
+                crowd.segment_pose(r, s),
+                sim.segment_pose(s),
+                "robot {r} segment {s}"
+            );
+            assert_eq!(crowd.segment_velocity(r, s), sim.segment_velocity(s));
+        }
+        assert_eq!(crowd.head(r), sim.head());
+    }
+}
+
+/// Robot `r`'s linear momentum in `crowd`.
+fn momentum(crowd: &IdealCrowd, r: usize) -> DVec2 {
+    let body = &crowd.bodies[r];
+    (0..body.shapes.len())
+        .map(|s| body.velocity(s) * body.shapes[s].mass)
+        .sum()
+}
+
+/// Robot 0, pushed along +x, runs into robot 1, whose body lies across its path, on a floor
+/// that barely resists (far below what a configuration may ask), at `dt / fine`: how much the
+/// two robots' total momentum changed, over how much robot 0's did.
+fn momentum_imbalance(fine: u32) -> f64 {
+    let mut config = PhysicsConfig::default();
+    config.integrator.dt /= f64::from(fine);
+    let ground = GroundModel::new(
+        Medium::Viscous {
+            reference_speed: 1e15,
+        },
+        config.integrator.regularization,
+    );
+    let shapes = config.robot.segments();
+    let body = |head: DVec2, angle: f64| {
+        IdealBody::new(&config, shapes.clone(), Vec::new(), ground, head, angle)
+    };
+    let mut crowd = IdealCrowd::new(vec![
+        body(DVec2::new(0.0, 0.0), 0.0),
+        body(DVec2::new(0.5, -0.4), -std::f64::consts::FRAC_PI_2),
+    ]);
+    crowd.bodies[0].push(DVec2::new(0.2, 0.0));
+    crowd.bodies[1].push(DVec2::new(-0.02, 0.03));
+    let before = [momentum(&crowd, 0), momentum(&crowd, 1)];
+    let mut touched = 0;
+    for _ in 0..600 * fine {
+        crowd.advance(config.integrator.dt);
+        touched += usize::from(!crowd.meetings().is_empty());
+    }
+    let after = [momentum(&crowd, 0), momentum(&crowd, 1)];
+    let exchanged = after[0] - before[0];
+    assert!(touched > 10, "they met ({touched} steps)");
+    assert!(
+        exchanged.length() > 0.05,
+        "robot 0 lost momentum to robot 1: {exchanged}"
+    );
+    let total = (after[0] + after[1]) - (before[0] + before[1]);
+    total.length() / exchanged.length()
+}
+
+#[test]
+fn the_momentum_two_robots_exchange_balances() {
+    // The contact's impulse acts on both, equal and opposite; what is left over is each
+    // robot's own step (its shape turned with the head's change of spin, second order in dt
+    // a step), so it shrinks with the step.
+    let (coarse, fine) = (momentum_imbalance(1), momentum_imbalance(8));
+    assert!(
+        coarse < 5e-3,
+        "at the default step, {coarse} of the exchange is unbalanced"
+    );
+    assert!(
+        fine < coarse / 4.0,
+        "an eighth of the step leaves {fine} against {coarse}"
+    );
+}
+
+#[test]
+fn a_pair_mirrored_about_the_line_between_them_runs_mirrored() {
+    // From heading 0 a robot travels toward -x; from heading pi / 2, toward +z. Robot 0 along
+    // the x axis, robot 1 across its path. Mirrored in x = 0, both undulate the other way
+    // (their gaits half a period on).
+    let config = PhysicsConfig::default();
+    let pair = |mirror: bool| {
+        let members = [
+            Member {
+                start: start(0.0, 0.0, 0.0),
+                phase: 0.0,
+            },
+            Member {
+                start: start(-0.6, -0.35, std::f64::consts::FRAC_PI_2),
+                phase: 0.7,
+            },
+        ];
+        let mirrored = members.map(|mut r| {
+            if mirror {
+                r.start.head.x = -r.start.head.x;
+                r.start.heading = -r.start.heading;
+                r.phase += std::f64::consts::PI;
+            }
+            r
+        });
+        Crowd::new(config.clone(), &mirrored).expect("a valid pair")
+    };
+    let (mut plain, mut mirror) = (pair(false), pair(true));
+    let mut met = 0;
+    for _ in 0..4_000 {
+        plain.step().expect("finite");
+        mirror.step().expect("finite");
+        met += usize::from(!plain.meetings().is_empty());
+        assert_eq!(plain.meetings().len(), mirror.meetings().len());
+    }
+    assert!(met > 50, "they met ({met} steps)");
+    for r in 0..2 {
+        let (p, q) = (plain.head(r), mirror.head(r));
+        assert!(
+            (p.x + q.x).abs() < 1e-6 && (p.y - q.y).abs() < 1e-6,
+            "robot {r}: {p} against {q}"
+        );
+    }
+}

@@ -1,0 +1,349 @@
+//! Several robots of the ideal engine on one floor, meeting each other: each robot is the
+//! three degrees of freedom of [`IdealBody`], and where two come within reach, one step solves
+//! them together: both momentum balances, each robot's post rows, and a normal (and, with
+//! friction, a tangent) row per contact between them, whose impulse acts on both robots, equal
+//! and opposite at one point, so that what one robot loses in momentum the other gains. A
+//! robot within reach of no other steps alone, exactly as it would on its own.
+
+use super::rows::{Row, Solution, contact_rows};
+use super::{IdealBody, PASSES, Scratch, cap_damping};
+use crate::physics::contacts::MARGIN;
+use crate::physics::meet::{self, Meet, Placed};
+use crate::physics::pgs::{RowLaw, project};
+use crate::physics::shape::perp;
+use crate::physics::sym3::Sym3;
+use crate::world::vector::distance;
+use glam::{DVec2, DVec3};
+
+/// How far (m) beyond their reaches two robots' head segments may be and still be searched
+/// for contacts: more than either moves in a step.
+const SLACK: f64 = 0.05;
+
+/// The force between two robots over the last step, at one contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Meeting {
+    /// One robot, the lower index of the two.
+    pub a: usize,
+    /// Its segment, 0 at the head.
+    pub segment_a: usize,
+    /// The other robot.
+    pub b: usize,
+    /// Its segment.
+    pub segment_b: usize,
+    /// Force on robot `a`, N `(x, z)`; robot `b` feels its opposite.
+    pub force: DVec2,
+    /// Where it acts, m.
+    pub point: DVec2,
+}
+
+/// The robots, and the contacts between them the last step solved.
+pub(crate) struct IdealCrowd {
+    pub(crate) bodies: Vec<IdealBody>,
+    meetings: Vec<Meeting>,
+}
+
+/// One robot's part of a step solved together: its solve's inputs.
+struct Member<'a> {
+    body: &'a IdealBody,
+    scratch: &'a Scratch,
+}
+
+/// A contact row on one or two robots: its velocity is the sum over its parts of
+/// `g . qdot` of that robot, plus `e`.
+struct Joint {
+    parts: [(usize, DVec3); 2],
+    /// How many of `parts` it has.
+    count: usize,
+    e: f64,
+    law: RowLaw,
+}
+
+impl Joint {
+    fn parts(&self) -> &[(usize, DVec3)] {
+        &self.parts[..self.count]
+    }
+}
+
+impl IdealCrowd {
+    /// The robots `bodies`, of one configuration: they meet each other under its contact law
+    /// and friction, as they meet posts.
+    pub(crate) fn new(bodies: Vec<IdealBody>) -> Self {
+        Self {
+            bodies,
+            meetings: Vec::new(),
+        }
+    }
+
+    /// The forces between robots over the last step.
+    pub(crate) fn meetings(&self) -> &[Meeting] {
+        &self.meetings
+    }
+
+    /// Advances every robot by `dt`.
+    pub(crate) fn advance(&mut self, dt: f64) {
+        let pairs = self.pairs_within_reach();
+        let mut together = vec![false; self.bodies.len()];
+        for &(a, b) in &pairs {
+            together[a] = true;
+            together[b] = true;
+        }
+        self.meetings.clear();
+        for (body, _) in self.bodies.iter_mut().zip(&together).filter(|(_, t)| !**t) {
+            body.advance(dt);
+        }
+        if !pairs.is_empty() {
+            let members: Vec<usize> = (0..self.bodies.len()).filter(|&r| together[r]).collect();
+            self.advance_together(&members, &pairs, dt);
+        }
+    }
+
+    /// The pairs of robots (`a < b`) whose head segments are within their reaches, and the
+    /// slack, of each other: the only ones that may touch within the step.
+    fn pairs_within_reach(&self) -> Vec<(usize, usize)> {
+        let mut pairs = Vec::new();
+        for (a, ra) in self.bodies.iter().enumerate() {
+            for (b, rb) in self.bodies.iter().enumerate().skip(a + 1) {
+                let reach = ra.search.reach + rb.search.reach + MARGIN + SLACK;
+                if distance(ra.centres[0], rb.centres[0]) <= reach {
+                    pairs.push((a, b));
+                }
+            }
+        }
+        pairs
+    }
+
+    /// Steps robots `members` (in order) together, searching the robot pairs `pairs` for
+    /// contacts.
+    fn advance_together(&mut self, members: &[usize], pairs: &[(usize, usize)], dt: f64) {
+        let mut scratches: Vec<Scratch> = members
+            .iter()
+            .map(|&r| std::mem::take(&mut self.bodies[r].scratch))
+            .collect();
+        let t1: Vec<f64> = members.iter().map(|&r| self.bodies[r].time + dt).collect();
+        for (j, &r) in members.iter().enumerate() {
+            self.bodies[r].begin_step(t1[j], &mut scratches[j]);
+        }
+        let slot = |r: usize| members.binary_search(&r).ok();
+        let mut guesses: Vec<(DVec2, f64)> = members
+            .iter()
+            .map(|&r| (self.bodies[r].velocities[0], self.bodies[r].spins[0]))
+            .collect();
+        let mut meets = Vec::new();
+        let mut pass = 0;
+        let (solutions, impulses) = loop {
+            for (j, &r) in members.iter().enumerate() {
+                self.bodies[r].place(guesses[j], dt, &mut scratches[j]);
+                let s = &mut scratches[j];
+                s.damping.clear();
+                s.damping.extend_from_slice(&s.base);
+            }
+            meets.clear();
+            for &(a, b) in pairs {
+                let (ja, jb) = (slot(a).unwrap_or(0), slot(b).unwrap_or(0));
+                let placed = |j: usize, r: usize| Placed {
+                    shapes: &self.bodies[r].shapes,
+                    k: &scratches[j].k,
+                    bounds: &self.bodies[r].search.bounds,
+                };
+                meet::meets((a, &placed(ja, a)), (b, &placed(jb, b)), &mut meets);
+            }
+            let mut solved = self.solve_together(members, &scratches, &meets, &slot, dt);
+            for _ in 0..3 {
+                let mut changed = false;
+                for (j, &r) in members.iter().enumerate() {
+                    let s = &mut scratches[j];
+                    changed |=
+                        cap_damping(&self.bodies[r].shapes, &s.k, &mut s.damping, &solved.0[j]);
+                }
+                if !changed {
+                    break;
+                }
+                solved = self.solve_together(members, &scratches, &meets, &slot, dt);
+            }
+            pass += 1;
+            if pass == PASSES {
+                break solved;
+            }
+            guesses = solved.0.iter().map(Solution::head_velocity).collect();
+        };
+        for (j, &r) in members.iter().enumerate() {
+            let body = &mut self.bodies[r];
+            body.finish_step(&solutions[j], guesses[j], t1[j], dt, &scratches[j]);
+            body.scratch = std::mem::take(&mut scratches[j]);
+        }
+        self.meetings.extend(
+            meets
+                .iter()
+                .zip(impulses)
+                .filter(|(_, j)| j.x != 0.0 || j.y != 0.0)
+                .map(|(m, j)| Meeting {
+                    a: m.a,
+                    segment_a: m.segment_a,
+                    b: m.b,
+                    segment_b: m.segment_b,
+                    force: (m.normal * j.x + perp(m.normal) * j.y) / dt,
+                    point: m.point,
+                }),
+        );
+    }
+
+    /// One solve of robots `members` together, each by its `scratches` entry, with the
+    /// contacts `meets` between them (`slot` gives a robot's place in `members`): each
+    /// member's solution, and each meet's (normal, tangent) impulse.
+    fn solve_together(
+        &self,
+        members: &[usize],
+        scratches: &[Scratch],
+        meets: &[Meet],
+        slot: &dyn Fn(usize) -> Option<usize>,
+        dt: f64,
+    ) -> (Vec<Solution>, Vec<DVec2>) {
+        let law = &self.bodies[members[0]].law;
+        let team: Vec<Member> = members
+            .iter()
+            .zip(scratches)
+            .map(|(&r, scratch)| Member {
+                body: &self.bodies[r],
+                scratch,
+            })
+            .collect();
+        let systems: Vec<(Sym3, DVec3)> = team
+            .iter()
+            .map(|m| {
+                let (a, b) = m.body.momentum_system(&m.scratch.k, &m.scratch.damping, dt);
+                let free = a.solve(b);
+                (a, free)
+            })
+            .collect();
+        // Each member's post rows, then two rows (or one) per meet.
+        let mut joints = Vec::new();
+        let mut post_rows: Vec<Vec<Row>> = Vec::new();
+        for (j, m) in team.iter().enumerate() {
+            let rows = contact_rows(law, &m.scratch.k, &m.scratch.touches, dt);
+            let offset = joints.len();
+            joints.extend(rows.iter().map(|row| Joint {
+                parts: [(j, row.g), (j, DVec3::ZERO)],
+                count: 1,
+                e: row.e,
+                law: RowLaw {
+                    friction: row.law.friction.map(|(n, mu)| (n + offset, mu)),
+                    ..row.law
+                },
+            }));
+            post_rows.push(rows);
+        }
+        let first_meet_row = joints.len();
+        for meet in meets {
+            let (ja, jb) = (slot(meet.a).unwrap_or(0), slot(meet.b).unwrap_or(0));
+            let normal_row = joints.len();
+            let mut push = |dirn: DVec2, law: RowLaw| {
+                let (ga, ea) = row_on(&team[ja], meet.segment_a, meet.point, dirn);
+                let (gb, eb) = row_on(&team[jb], meet.segment_b, meet.point, dirn);
+                joints.push(Joint {
+                    parts: [(ja, ga), (jb, -gb)],
+                    count: 2,
+                    e: ea - eb,
+                    law,
+                });
+            };
+            push(meet.normal, law.normal(meet.separation, dt));
+            if let Some(tangent) = law.tangent(normal_row) {
+                push(perp(meet.normal), tangent);
+            }
+        }
+        let lambda = project_joints(&joints, &systems);
+        let mut qdots: Vec<DVec3> = systems.iter().map(|(_, free)| *free).collect();
+        for (joint, l) in joints.iter().zip(&lambda) {
+            for &(j, g) in joint.parts() {
+                qdots[j] += systems[j].0.solve(g) * *l;
+            }
+        }
+        let mut at = 0;
+        let solutions = team
+            .iter()
+            .enumerate()
+            .map(|(j, m)| {
+                let mut impulses = vec![DVec2::ZERO; m.scratch.touches.len()];
+                for row in &post_rows[j] {
+                    let slot = &mut impulses[row.touch];
+                    if row.tangent {
+                        slot.y = lambda[at];
+                    } else {
+                        slot.x = lambda[at];
+                    }
+                    at += 1;
+                }
+                Solution {
+                    qdot: qdots[j],
+                    impulses,
+                    posts: Vec::new(),
+                }
+            })
+            .collect();
+        let per_meet = if law.friction > 0.0 { 2 } else { 1 };
+        let impulses = (0..meets.len())
+            .map(|c| {
+                let row = first_meet_row + c * per_meet;
+                let tangent = if per_meet == 2 { lambda[row + 1] } else { 0.0 };
+                DVec2::new(lambda[row], tangent)
+            })
+            .collect();
+        (solutions, impulses)
+    }
+}
+
+/// The row of direction `dirn` at `point` on segment `s` of member `m`: `g` (its velocity is
+/// `g . qdot + e`) and `e`, the shape's own velocity there.
+fn row_on(m: &Member, s: usize, point: DVec2, dirn: DVec2) -> (DVec3, f64) {
+    let k = &m.scratch.k;
+    let arm = point - k.centres[0];
+    let shape_velocity = k.velocities[s] + perp(point - k.centres[s]) * k.spins[s];
+    (
+        DVec3::new(dirn.x, dirn.y, perp(arm).dot(dirn)),
+        dirn.dot(shape_velocity),
+    )
+}
+
+/// The joints' impulses by projected Gauss-Seidel: their Delassus operator over every
+/// member's momentum balance (`systems`: each member's matrix and free velocity).
+fn project_joints(joints: &[Joint], systems: &[(Sym3, DVec3)]) -> Vec<f64> {
+    let inverse: Vec<Vec<DVec3>> = joints
+        .iter()
+        .map(|joint| {
+            joint
+                .parts()
+                .iter()
+                .map(|&(j, g)| systems[j].0.solve(g))
+                .collect()
+        })
+        .collect();
+    let m = joints.len();
+    let mut w = vec![0.0; m * m];
+    for (i, ji) in joints.iter().enumerate() {
+        for (j, jj) in joints.iter().enumerate() {
+            let mut sum = 0.0;
+            for &(mi, g) in ji.parts() {
+                for (&(mj, _), inv) in jj.parts().iter().zip(&inverse[j]) {
+                    if mi == mj {
+                        sum += g.dot(*inv);
+                    }
+                }
+            }
+            w[i * m + j] = sum;
+        }
+    }
+    let free_v: Vec<f64> = joints
+        .iter()
+        .map(|joint| {
+            joint
+                .parts()
+                .iter()
+                .map(|&(j, g)| g.dot(systems[j].1))
+                .sum::<f64>()
+                + joint.e
+        })
+        .collect();
+    let mut lambda = Vec::new();
+    project(&w, &free_v, |i| joints[i].law, &mut lambda);
+    lambda
+}
