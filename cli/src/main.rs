@@ -69,6 +69,11 @@ enum Command {
     /// both, the start fit, the sensitivity to the start, and plots of the head paths, the
     /// heading and the post force.
     Track(cmd::track::Args),
+    /// Two robots meeting at crossing angles beta on an open floor (no posts): per angle,
+    /// each robot's theta, what touched first and the contact times, trial by trial; theta_70
+    /// per robot, whether the meeting repels or attracts, and the correlation of |theta|
+    /// with tau_max.
+    Pair(cmd::pair::Args),
     /// Merges shards: the `ensemble.json` files of an ensemble's shards into one ensemble,
     /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep;
     /// or the `bodies.json` files of a study's shards into one study.
@@ -87,6 +92,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Compare(args) => cmd::compare::run(&args),
         Command::Remap(args) => cmd::remap::run(&args),
         Command::Track(args) => cmd::track::run(&args),
+        Command::Pair(args) => cmd::pair::run(&args),
         Command::Merge(args) => cmd::merge::run(&args),
     }
 }

@@ -168,3 +168,91 @@ pub fn check_goldens(what: &str, physics: fn() -> PhysicsConfig, (scene, records
     let got = ensemble_fingerprint_of(physics(), 4);
     assert_eq!(got, records, "{what} records fingerprint is {got:#x}");
 }
+
+/// FNV-1a over the bits of `values`, from `hash`.
+fn fold_bits(hash: u64, values: impl IntoIterator<Item = f64>) -> u64 {
+    let mut hash = hash;
+    for x in values {
+        for byte in x.to_bits().to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    hash
+}
+
+/// The fingerprint of `trials` pair trials at 90 degrees (seed 3): every record's starts,
+/// thetas, contact times and first touch, and how many trials the robots touched in (0 if
+/// the set-up or a trial fails).
+pub fn pair_fingerprint(trials: u64) -> (u64, usize) {
+    use sim::experiment::pair::PairSetup;
+    let Ok(setup) = PairSetup::new(PhysicsConfig::default(), std::f64::consts::FRAC_PI_2) else {
+        return (0, 0);
+    };
+    let (mut hash, mut met) = (0xcbf2_9ce4_8422_2325, 0);
+    for i in 0..trials {
+        let Ok(r) = setup.run(3, i) else {
+            return (0, met);
+        };
+        met += usize::from(r.contact > 0.0);
+        let first = f64::from(r.first as u8);
+        hash = fold_bits(
+            hash,
+            [r.starts[0].x, r.starts[0].y, r.starts[1].x, r.starts[1].y]
+                .into_iter()
+                .chain(r.theta)
+                .chain(r.tau_max)
+                .chain([r.contact, first]),
+        );
+    }
+    (hash, met)
+}
+
+/// The fingerprint of a crowd of six robots on a ring 1 m across, each travelling toward
+/// its middle (a robot from heading h travels toward h - 90 degrees), stepped `steps` steps:
+/// every head, every step, and how many steps robots touched in.
+pub fn crowd_fingerprint(steps: usize) -> (u64, usize) {
+    use sim::physics::{Crowd, Member};
+    let members: Vec<Member> = (0..6)
+        .map(|i| {
+            let a = std::f64::consts::TAU * f64::from(i) / 6.0;
+            // The ring's sines and cosines exactly (the platform's own may differ in a bit).
+            let half_root_3 = 3.0_f64.sqrt() / 2.0;
+            let sin = [
+                0.0,
+                half_root_3,
+                half_root_3,
+                0.0,
+                -half_root_3,
+                -half_root_3,
+            ];
+            let cos = [1.0, 0.5, -0.5, -1.0, -0.5, 0.5];
+            let k = i as usize;
+            Member {
+                start: StartPose {
+                    head: DVec2::new(0.5 * sin[k], 0.5 * cos[k]),
+                    heading: a + 1.5 * std::f64::consts::PI,
+                },
+                phase: 0.9 * f64::from(i),
+            }
+        })
+        .collect();
+    let Ok(mut crowd) = Crowd::new(PhysicsConfig::default(), &members) else {
+        return (0, 0);
+    };
+    let (mut hash, mut touching) = (0xcbf2_9ce4_8422_2325, 0);
+    for _ in 0..steps {
+        if crowd.step().is_err() {
+            return (0, touching);
+        }
+        touching += usize::from(!crowd.meetings().is_empty());
+        hash = fold_bits(
+            hash,
+            (0..crowd.robots()).flat_map(|r| {
+                let head = crowd.head(r);
+                [head.x, head.y]
+            }),
+        );
+    }
+    (hash, touching)
+}

@@ -84,3 +84,24 @@ fn wasm_matches_the_native_shapes_goldens() {
         integration::SHAPES_GOLDENS,
     );
 }
+
+/// Must equal `robots.rs`'s `PAIR_GOLDEN` and `CROWD_GOLDEN`: robots meet each other with the
+/// same bits in wasm32 as natively.
+const PAIR_GOLDEN: (u64, usize) = (0x4dc9_dc1c_11c2_77e4, 8);
+const CROWD_GOLDEN: (u64, usize) = (0xc104_7349_9b65_1d5e, 104);
+
+#[wasm_bindgen_test]
+fn wasm_pair_and_crowd_match_the_native_goldens() {
+    let pair = integration::pair_fingerprint(8);
+    assert_eq!(
+        pair, PAIR_GOLDEN,
+        "wasm pair fingerprint is ({:#x}, {})",
+        pair.0, pair.1
+    );
+    let crowd = integration::crowd_fingerprint(2_400);
+    assert_eq!(
+        crowd, CROWD_GOLDEN,
+        "wasm crowd fingerprint is ({:#x}, {})",
+        crowd.0, crowd.1
+    );
+}

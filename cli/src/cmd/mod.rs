@@ -8,6 +8,7 @@ pub mod field;
 pub mod free;
 pub mod merge;
 pub mod model;
+pub mod pair;
 pub mod remap;
 pub mod sweep;
 pub mod track;

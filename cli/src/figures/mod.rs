@@ -7,6 +7,7 @@ pub mod compliance;
 pub mod ensemble;
 pub mod field;
 pub mod model;
+pub mod pair;
 pub mod particle;
 pub mod plot;
 pub mod remap;

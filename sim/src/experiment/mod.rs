@@ -18,7 +18,9 @@
 //! - [`field`]: long runs through a field of posts, their end classes and records;
 //! - [`field_stats`]: field ensembles, the heading's spread, and the dilute-limit prediction;
 //! - [`tracked`]: a tracked run of the real robot, measured as a trial is;
-//! - [`matched`]: a simulation started as a tracked run started, and its sensitivity.
+//! - [`matched`]: a simulation started as a tracked run started, and its sensitivity;
+//! - [`pair`]: two robots meeting at a crossing angle, trial by trial; [`pair_stats`]: their
+//!   ensemble's statistics.
 //!
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
@@ -30,6 +32,8 @@ mod free_cache;
 pub mod free_run;
 pub mod matched;
 pub mod measure;
+pub mod pair;
+pub mod pair_stats;
 pub mod plan;
 pub mod recording;
 mod setup;

@@ -1,5 +1,5 @@
 //! Several robots on one floor, among the same posts, meeting each other: the [`Crowd`]
-//! facade over the ideal engine's crowd (`ideal/crowd.rs`). Each robot starts in its gait's
+//! facade over the ideal engine's crowd (`crowd/step.rs`). Each robot starts in its gait's
 //! shape at `t = 0`, at rest, from its own [`StartPose`] and with its own gait phase; every
 //! robot has the configuration's body and gait otherwise. Robots meet each other under the
 //! posts' contact law and friction.
@@ -9,13 +9,13 @@
 
 use super::config::{Engine, PhysicsConfig, SimError, StartPose};
 use super::ideal::IdealBody;
-use super::ideal::crowd::IdealCrowd;
-pub use super::ideal::crowd::Meeting;
 use super::simulation::start_shape;
 use super::solver::{Contact, Solver};
 use crate::body::Segment;
 use crate::world::GroundModel;
 use glam::DVec2;
+use step::IdealCrowd;
+pub use step::Meeting;
 
 /// The most robots a crowd may hold.
 pub const MOST_ROBOTS: usize = 200;
@@ -172,5 +172,6 @@ impl Crowd {
     }
 }
 
+mod step;
 #[cfg(test)]
 mod tests;

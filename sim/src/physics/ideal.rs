@@ -34,7 +34,7 @@ use wheels::Moved;
 
 /// Solves per step: the first about the pose the current velocity predicts, the second about
 /// the pose the first solve's velocity gives.
-const PASSES: usize = 2;
+pub(crate) const PASSES: usize = 2;
 
 /// The robot as one shape-changing body.
 pub(crate) struct IdealBody {
@@ -42,43 +42,43 @@ pub(crate) struct IdealBody {
     /// The gait's joints, read once per step.
     wave: Wave,
     ground: GroundModel,
-    law: ContactLaw,
+    pub(crate) law: ContactLaw,
     /// Head segment's axis angle (from `+x`), accumulated: its centre is `centres[0]`.
     angle: f64,
     /// Per segment, at the current time: centre, axis direction, velocity, spin.
-    centres: Vec<DVec2>,
+    pub(crate) centres: Vec<DVec2>,
     axes: Vec<DVec2>,
-    velocities: Vec<DVec2>,
-    spins: Vec<f64>,
-    time: f64,
+    pub(crate) velocities: Vec<DVec2>,
+    pub(crate) spins: Vec<f64>,
+    pub(crate) time: f64,
     /// The post forces of the last step, at most one per (segment, post) pair: the deepest
     /// of the segment's parts.
     forces: Vec<Contact>,
     /// Buffers a step fills and empties again, kept so that stepping allocates nothing.
-    scratch: Scratch,
+    pub(crate) scratch: Scratch,
     /// Finds the post contacts.
-    search: ContactSearch,
+    pub(crate) search: ContactSearch,
     /// The posts' motion, when they yield.
     yielding: Option<Yielding>,
 }
 
 /// The working buffers of one step.
 #[derive(Default)]
-struct Scratch {
+pub(crate) struct Scratch {
     /// Per segment: the ground's damping and force caps at the step's start.
-    base: Vec<(DVec2, DVec2)>,
+    pub(crate) base: Vec<(DVec2, DVec2)>,
     /// The same, as the caps bind.
-    damping: Vec<(DVec2, DVec2)>,
+    pub(crate) damping: Vec<(DVec2, DVec2)>,
     /// The joints' angles and rates at the step's end.
-    motion: Vec<(f64, f64)>,
+    pub(crate) motion: Vec<(f64, f64)>,
     /// The shape they give, with the head segment at the origin along `+x` and still.
-    frame: Kinematics,
+    pub(crate) frame: Kinematics,
     /// The shape at the step's end.
-    k: Kinematics,
+    pub(crate) k: Kinematics,
     /// The post contacts of that shape.
-    touches: Vec<Touch>,
+    pub(crate) touches: Vec<Touch>,
     /// The (post, segment) pairs the grid says may touch.
-    pairs: Vec<(u32, u32)>,
+    pub(crate) pairs: Vec<(u32, u32)>,
 }
 
 impl IdealBody {
@@ -176,7 +176,7 @@ impl IdealBody {
     }
 
     /// Advances by `dt`.
-    fn advance(&mut self, dt: f64) {
+    pub(crate) fn advance(&mut self, dt: f64) {
         let t1 = self.time + dt;
         // The step's buffers, kept from step to step so that a step allocates nothing.
         let mut scratch = std::mem::take(&mut self.scratch);
@@ -220,7 +220,7 @@ impl IdealBody {
 
     /// What a step ending at `t1` needs before its solves, into `scratch`: the ground's
     /// resistance at the current velocities, and the shape the gait gives at `t1`.
-    fn begin_step(&self, t1: f64, scratch: &mut Scratch) {
+    pub(crate) fn begin_step(&self, t1: f64, scratch: &mut Scratch) {
         scratch.base.clear();
         scratch.base.extend((0..self.shapes.len()).map(|s| {
             let axis = self.axes[s];
@@ -244,7 +244,7 @@ impl IdealBody {
     /// momentum balance must be taken about the configuration the step ends in, or moving the
     /// body afterwards would change its momentum with no force to do it. The guess is first
     /// the current velocity, then the solved one.
-    fn place(&self, (guess_v, guess_w): (DVec2, f64), dt: f64, scratch: &mut Scratch) {
+    pub(crate) fn place(&self, (guess_v, guess_w): (DVec2, f64), dt: f64, scratch: &mut Scratch) {
         let Scratch {
             frame,
             k,
@@ -264,7 +264,7 @@ impl IdealBody {
     /// Ends the step at `t1`: the pose the solve assumed (`assumed`, the head's velocity and
     /// spin it placed the shape by) moved to the one `solution` gives, the posts moved, and the
     /// step's post forces kept.
-    fn finish_step(
+    pub(crate) fn finish_step(
         &mut self,
         solution: &Solution,
         assumed: (DVec2, f64),
@@ -350,7 +350,7 @@ impl IdealBody {
 
     /// The head's momentum balance over the step, `A qdot = b`, without contacts: the ground's
     /// damping taken implicitly, the momentum before the step where the segments were.
-    fn momentum_system(
+    pub(crate) fn momentum_system(
         &self,
         k: &Kinematics,
         damping: &[(DVec2, DVec2)],
@@ -492,7 +492,7 @@ impl Solver for IdealBody {
 
 /// Where the ground's cap on its force binds at the wheels' velocities `solution` gives, lowers
 /// the damping on that axis to cap / |v|. Returns whether any damping changed.
-fn cap_damping(
+pub(crate) fn cap_damping(
     shapes: &[Segment],
     k: &Kinematics,
     damping: &mut [(DVec2, DVec2)],
@@ -514,8 +514,7 @@ fn cap_damping(
     changed
 }
 
-pub(crate) mod crowd;
-mod rows;
+pub(crate) mod rows;
 #[cfg(test)]
 mod tests;
 mod wheels;

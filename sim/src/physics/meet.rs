@@ -44,9 +44,6 @@ pub(crate) fn meets(a: (usize, &Placed), b: (usize, &Placed), out: &mut Vec<Meet
                 continue;
             }
             let near = deepest(pa, sa, pb, sb);
-            if sa == 0 && sb == 0 {
-                eprintln!("gap {gap} sep {}", near.separation);
-            }
             if near.separation <= MARGIN {
                 out.push(Meet {
                     a: ia,

@@ -18,7 +18,7 @@
 //! - `pgs`: the contact solve the ideal and compliant engines share (projected Gauss-Seidel);
 //! - `rapier`: rapier2d, thirteen bodies and twelve stiff servo joints;
 //! - [`crowd`]: [`Crowd`], several robots of the ideal engine meeting each other
-//!   (`ideal/crowd`: their joint solve; `meet`: where two robots' bodies touch).
+//!   (`crowd/step`: their joint step; `meet`: where two robots' bodies touch).
 
 mod chain;
 mod compliant;

@@ -1,9 +1,9 @@
 //! The crowd's known answers: robots out of reach run as alone, bit for bit; what two robots
 //! exchange in a collision balances; a pair mirrored runs mirrored.
 
+use super::step::IdealCrowd;
 use super::{Crowd, Member};
 use crate::physics::ideal::IdealBody;
-use crate::physics::ideal::crowd::IdealCrowd;
 use crate::physics::solver::Solver;
 use crate::physics::{PhysicsConfig, Simulation, StartPose};
 use crate::world::{GroundModel, Medium};

@@ -11,33 +11,33 @@ use glam::{DVec2, DVec3};
 
 /// The contact law's settings.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct ContactLaw {
+pub(crate) struct ContactLaw {
     /// Natural frequency, Hz.
-    pub(super) frequency: f64,
+    pub(crate) frequency: f64,
     /// Damping ratio.
-    pub(super) damping_ratio: f64,
+    pub(crate) damping_ratio: f64,
     /// Coulomb coefficient between robot and posts.
-    pub(super) friction: f64,
+    pub(crate) friction: f64,
 }
 
 /// What a step's solve gives.
-pub(super) struct Solution {
+pub(crate) struct Solution {
     /// The head's new velocity and spin.
-    pub(super) qdot: DVec3,
+    pub(crate) qdot: DVec3,
     /// Per touch: (normal, tangent) impulse.
-    pub(super) impulses: Vec<DVec2>,
+    pub(crate) impulses: Vec<DVec2>,
     /// Per moving post ([`Yielding::moving`]): its velocity at the step's end.
-    pub(super) posts: Vec<DVec2>,
+    pub(crate) posts: Vec<DVec2>,
 }
 
 impl Solution {
     /// The head's new velocity and spin, apart.
-    pub(super) fn head_velocity(&self) -> (DVec2, f64) {
+    pub(crate) fn head_velocity(&self) -> (DVec2, f64) {
         (DVec2::new(self.qdot.x, self.qdot.y), self.qdot.z)
     }
 
     /// Segment `s`'s new velocity, in the shape `k`.
-    pub(super) fn velocity(&self, k: &Kinematics, s: usize) -> DVec2 {
+    pub(crate) fn velocity(&self, k: &Kinematics, s: usize) -> DVec2 {
         DVec2::new(self.qdot.x, self.qdot.y)
             + perp(k.centres[s] - k.centres[0]) * self.qdot.z
             + k.velocities[s]
@@ -46,14 +46,14 @@ impl Solution {
 
 /// A contact row of the ideal engine: `g . qdot + e` is the row's velocity, less its post's
 /// along `(g.x, g.y)` when the post moves.
-pub(super) struct Row {
-    pub(super) g: DVec3,
-    pub(super) e: f64,
-    pub(super) law: RowLaw,
+pub(crate) struct Row {
+    pub(crate) g: DVec3,
+    pub(crate) e: f64,
+    pub(crate) law: RowLaw,
     /// The touch it is a row of.
-    pub(super) touch: usize,
+    pub(crate) touch: usize,
     /// Whether it is the touch's tangent (friction) row.
-    pub(super) tangent: bool,
+    pub(crate) tangent: bool,
 }
 
 impl Row {
@@ -64,7 +64,7 @@ impl Row {
 }
 
 /// The contact rows: a normal (and, with friction, a tangent) row per touch.
-pub(super) fn contact_rows(
+pub(crate) fn contact_rows(
     law: &ContactLaw,
     k: &Kinematics,
     touches: &[Touch],
@@ -97,7 +97,7 @@ pub(super) fn contact_rows(
 impl ContactLaw {
     /// The law of a normal row at `separation` (m): speculative while apart (the step may
     /// close the gap, not more), the soft, damped law once they overlap.
-    pub(super) fn normal(&self, separation: f64, dt: f64) -> RowLaw {
+    pub(crate) fn normal(&self, separation: f64, dt: f64) -> RowLaw {
         let omega = std::f64::consts::TAU * self.frequency;
         let a1 = 2.0 * self.damping_ratio + dt * omega;
         let a2 = dt * omega * a1;
@@ -114,7 +114,7 @@ impl ContactLaw {
     }
 
     /// The law of the tangent row of normal row `normal_row`, if there is friction.
-    pub(super) fn tangent(&self, normal_row: usize) -> Option<RowLaw> {
+    pub(crate) fn tangent(&self, normal_row: usize) -> Option<RowLaw> {
         (self.friction > 0.0).then(|| RowLaw {
             friction: Some((normal_row, self.friction)),
             ..RowLaw::default()
@@ -123,7 +123,7 @@ impl ContactLaw {
 }
 
 /// The velocities the step gives with no contact: the head's `free`, and each moving post's.
-pub(super) fn without_contacts(
+pub(crate) fn without_contacts(
     free: DVec3,
     touches: usize,
     yielding: Option<&Yielding>,
@@ -138,7 +138,7 @@ pub(super) fn without_contacts(
 /// Solves `rows` (of `touches`) for their impulses, given the head's momentum balance
 /// `a qdot = a free` without them and the posts' motion: the new head velocity, each touch's
 /// impulse and each moving post's velocity.
-pub(super) fn solve(
+pub(crate) fn solve(
     a: &Sym3,
     free: DVec3,
     rows: &[Row],

@@ -1,13 +1,13 @@
-//! Several robots of the ideal engine on one floor, meeting each other: each robot is the
+//! The step of several robots of the ideal engine on one floor, meeting each other: each robot is the
 //! three degrees of freedom of [`IdealBody`], and where two come within reach, one step solves
 //! them together: both momentum balances, each robot's post rows, and a normal (and, with
 //! friction, a tangent) row per contact between them, whose impulse acts on both robots, equal
 //! and opposite at one point, so that what one robot loses in momentum the other gains. A
 //! robot within reach of no other steps alone, exactly as it would on its own.
 
-use super::rows::{Row, Solution, contact_rows};
-use super::{IdealBody, PASSES, Scratch, cap_damping};
 use crate::physics::contacts::MARGIN;
+use crate::physics::ideal::rows::{Row, Solution, contact_rows};
+use crate::physics::ideal::{IdealBody, PASSES, Scratch, cap_damping};
 use crate::physics::meet::{self, Meet, Placed};
 use crate::physics::pgs::{RowLaw, project};
 use crate::physics::shape::perp;
@@ -34,6 +34,9 @@ pub struct Meeting {
     pub force: DVec2,
     /// Where it acts, m.
     pub point: DVec2,
+    /// The two segments' surface separation at the step's start, m: negative where they
+    /// overlap.
+    pub separation: f64,
 }
 
 /// The robots, and the contacts between them the last step solved.
@@ -183,6 +186,7 @@ impl IdealCrowd {
                     segment_b: m.segment_b,
                     force: (m.normal * j.x + perp(m.normal) * j.y) / dt,
                     point: m.point,
+                    separation: m.separation,
                 }),
         );
     }

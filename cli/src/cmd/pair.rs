@@ -1,0 +1,109 @@
+//! `scatter pair`: two robots meeting at crossing angles beta, on an open floor (the physics
+//! options' posts are not laid out). Per angle, an ensemble of
+//! trials (both robots' starts spread over one undulation and the free path's lateral swing,
+//! from the seed): each robot's theta, what touched first, the contact times; and the
+//! ensemble's theta_70 per robot with its interval, whether the meeting repels or attracts,
+//! tau_max,70 and the correlation of |theta| with tau_max.
+//!
+//! Writes `pair.json` (the configuration, each angle's set-up and statistics) to stdout or
+//! `--out DIR`; with `--out`, also `pair_trials.csv` (a row a trial) and `pair_theta70.svg`
+//! (theta_70 per robot against beta).
+
+use crate::figures::pair as figures;
+use crate::output::{OutputArgs, emit, write};
+use crate::physics_args::PhysicsArgs;
+use crate::{progress, trials};
+use anyhow::{Context as _, Result, ensure};
+use rayon::prelude::*;
+use sim::Config;
+use sim::experiment::pair::{PairRecord, PairSetup};
+use sim::experiment::pair_stats::PairStatistics;
+
+/// The options of `scatter pair`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    physics: PhysicsArgs,
+    /// Crossing angles, degrees (10 to 180 either way): robot 1's path is robot 0's turned by
+    /// beta; 180 is head-on.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "45,90,135,180",
+        allow_hyphen_values = true
+    )]
+    beta: Vec<f64>,
+    /// Trials per angle.
+    #[arg(long, default_value_t = 200)]
+    trials: u64,
+    /// Seed for the starts and the bootstrap, the same at every angle.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// One angle's ensemble.
+struct Angle {
+    setup: PairSetup,
+    records: Vec<PairRecord>,
+    statistics: PairStatistics,
+}
+
+/// Runs `scatter pair`.
+pub fn run(args: &Args) -> Result<()> {
+    args.physics.no_obstacles("pair")?;
+    trials::limit_threads(args.threads)?;
+    let config = args.physics.config(Config {
+        trials: args.trials,
+        seed: args.seed,
+        ..Config::default()
+    })?;
+    ensure!(!args.beta.is_empty(), "--beta needs at least one angle");
+    let mut angles = Vec::new();
+    for &beta in &args.beta {
+        let setup = PairSetup::new(config.physics.clone(), beta.to_radians())
+            .with_context(|| format!("--beta {beta}"))?;
+        let bar = progress::trials(config.trials, &format!("beta {beta} deg"));
+        let records = (0..config.trials)
+            .into_par_iter()
+            .map(|i| {
+                let record = setup.run(config.seed, i);
+                bar.inc(1);
+                record
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        bar.finish();
+        let statistics = PairStatistics::of(&records, config.seed);
+        angles.push(Angle {
+            setup,
+            records,
+            statistics,
+        });
+    }
+    let json = serde_json::json!({
+        "schema": "scatter.pair/1",
+        "config": config,
+        "angles": angles.iter().map(|a| serde_json::json!({
+            "beta_deg": a.setup.beta.to_degrees(),
+            "setup": {
+                "phases": a.setup.phases,
+                "advance_m": a.setup.advance,
+                "lateral_m": a.setup.lateral,
+                "duration_s": a.setup.duration,
+            },
+            "statistics": a.statistics,
+        })).collect::<Vec<_>>(),
+    });
+    emit(args.output.dir(), "pair.json", &json)?;
+    if let Some(dir) = args.output.dir() {
+        let rows = angles.iter().map(|a| (a.setup.beta, a.records.as_slice()));
+        write(dir, "pair_trials.csv", figures::trials_csv(rows))?;
+        let points = angles.iter().map(|a| (a.setup.beta, &a.statistics));
+        write(dir, "pair_theta70.svg", figures::theta_70(points))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,71 @@
+//! What `scatter pair` writes beside `pair.json`: `pair_trials.csv`, a row a trial, and
+//! `pair_theta70.svg`, each robot's theta_70 against the crossing angle.
+
+use crate::figures::plot::{Layer, Plot};
+use crate::results::sweep::{COLOURS, degrees};
+use sim::experiment::pair::{FirstTouch, PairRecord};
+use sim::experiment::pair_stats::PairStatistics;
+use std::fmt::Write as _;
+
+/// The trials of every angle (`(beta, records)`, beta in rad) as CSV, angles in degrees.
+pub fn trials_csv<'a>(angles: impl Iterator<Item = (f64, &'a [PairRecord])>) -> String {
+    let mut csv = String::from(
+        "beta_deg,index,x0_m,z0_m,x1_m,z1_m,theta0_deg,theta1_deg,away0_deg,away1_deg,\
+         first,contact_s,tau_max0_s,tau_max1_s,still_touching\n",
+    );
+    for (beta, records) in angles {
+        for r in records {
+            let first = match r.first {
+                FirstTouch::None => "none",
+                FirstTouch::HeadOnHead => "head_on_head",
+                FirstTouch::HeadZeroOnBody => "head_zero_on_body",
+                FirstTouch::HeadOneOnBody => "head_one_on_body",
+                FirstTouch::BodyOnBody => "body_on_body",
+            };
+            let _ = writeln!(
+                csv,
+                "{},{},{:.5},{:.5},{:.5},{:.5},{:.4},{:.4},{:.4},{:.4},{first},{:.4},{:.4},{:.4},{}",
+                beta.to_degrees(),
+                r.index,
+                r.starts[0].x,
+                r.starts[0].y,
+                r.starts[1].x,
+                r.starts[1].y,
+                r.theta[0].to_degrees(),
+                r.theta[1].to_degrees(),
+                r.away[0].to_degrees(),
+                r.away[1].to_degrees(),
+                r.contact,
+                r.tau_max[0],
+                r.tau_max[1],
+                r.still_touching,
+            );
+        }
+    }
+    csv
+}
+
+/// Each robot's theta_70 over every trial, with its 95 % interval, against beta (rad), as SVG.
+pub fn theta_70<'a>(angles: impl Iterator<Item = (f64, &'a PairStatistics)>) -> String {
+    let angles: Vec<_> = angles.collect();
+    let layers = (0..2)
+        .map(|k| Layer::Points {
+            points: angles
+                .iter()
+                .filter_map(|(beta, s)| {
+                    let (v, lo, hi) = degrees(s.robots[k].theta_70.as_ref()?);
+                    Some((beta.to_degrees(), v, Some((lo, hi))))
+                })
+                .collect(),
+            colour: COLOURS[k],
+            label: format!("robot {k}"),
+        })
+        .collect();
+    Plot {
+        title: "Two robots meeting: theta_70 against the crossing angle".into(),
+        x_label: "crossing angle beta (deg)".into(),
+        y_label: "theta_70 (deg), 95 % interval".into(),
+        layers,
+    }
+    .svg()
+}

@@ -1,0 +1,297 @@
+//! Two robots meeting at a crossing angle `beta` (`docs/many-robots.md`): each trial starts
+//! both robots at rest, one travelling along `+z` and the other along `+z` turned by `beta`,
+//! their heads spread over one advance of the gait along their paths and over the free
+//! path's lateral swing across them, as a single post's trials are, and each at one of
+//! [`PHASES`] gait phases, so that they meet at every phase of each other's gait; the paths
+//! cross at the origin. A trial runs until both robots would, running free,
+//! have gone [`PAST`] beyond the crossing, and measures each robot's scattering angle from its
+//! head's advance over the last gait period, who touched whom first with what, and how long.
+
+use super::free_run::{self, GaitFigures};
+use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
+use crate::stats::random::{splitmix, unit};
+use crate::world::PostLayout;
+use crate::world::vector::length;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// The gait phases a robot may start at, evenly over one period: each trial draws each
+/// robot's, so that the two robots meet at every phase of each other's gait.
+pub const PHASES: usize = 16;
+/// How far before the crossing each head starts, at the least, m.
+pub const BEFORE: f64 = 0.5;
+/// The least crossing angle, rad (10 degrees): below it both robots' starts overlap.
+pub const LEAST_BETA: f64 = std::f64::consts::PI / 18.0;
+/// How far beyond the crossing a free robot would be when a trial ends, m.
+pub const PAST: f64 = 0.6;
+
+/// What touched first between the two robots: the segments of the closest contact of the
+/// first step they touched in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FirstTouch {
+    /// They never touched.
+    None,
+    /// Head segment on head segment.
+    HeadOnHead,
+    /// Robot 0's head segment on robot 1's body.
+    HeadZeroOnBody,
+    /// Robot 1's head segment on robot 0's body.
+    HeadOneOnBody,
+    /// Body on body, neither head.
+    BodyOnBody,
+}
+
+/// A robot's start at one gait phase: the heading that sends it along `+z` from there, and
+/// its free head path's mean lateral offset from its start.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PhaseStart {
+    /// Added to the gait's phase at `t = 0`, rad.
+    pub phase: f64,
+    /// The start heading, rad.
+    pub heading: f64,
+    /// The free head path's mean lateral offset, m.
+    pub offset: f64,
+}
+
+/// The free run's figures a pair's trials are placed by.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairSetup {
+    /// The physics both robots run (no posts).
+    pub physics: PhysicsConfig,
+    /// The crossing angle, rad: robot 1 travels along `+z` turned by it toward `+x`.
+    pub beta: f64,
+    /// The gait phases a robot may start at, each with its calibrated start.
+    pub phases: Vec<PhaseStart>,
+    /// The free head's advance per gait period, m.
+    pub advance: f64,
+    /// The free head path's peak-to-peak lateral swing, m.
+    pub lateral: f64,
+    /// How long each trial runs, s.
+    pub duration: f64,
+}
+
+/// One pair trial.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairRecord {
+    /// The trial's index.
+    pub index: u64,
+    /// Each robot's head start, m.
+    pub starts: [DVec2; 2],
+    /// Each robot's scattering angle, rad: its head's advance over the last gait period
+    /// against its path before, positive toward `+x` of that path (clockwise seen from `+y`).
+    pub theta: [f64; 2],
+    /// What touched first.
+    pub first: FirstTouch,
+    /// How long any part of one touched any part of the other, s.
+    pub contact: f64,
+    /// Per robot: the longest unbroken contact of its head segment with the other robot, s
+    /// (`tau_max` against the other robot).
+    pub tau_max: [f64; 2],
+    /// Whether they were still touching in the last gait period (then theta is not a
+    /// scattering angle yet).
+    pub still_touching: bool,
+    /// Each robot's theta signed away from the side of its path the other robot started on,
+    /// rad: positive where it turned away from the other (repulsive), negative toward it.
+    pub away: [f64; 2],
+}
+
+impl PairSetup {
+    /// The set-up of robots of `physics` (its posts left out) meeting at `beta` (rad).
+    pub fn new(physics: PhysicsConfig, beta: f64) -> Result<Self, SimError> {
+        if !beta.is_finite() || !(LEAST_BETA..=std::f64::consts::PI).contains(&beta.abs()) {
+            return Err(SimError::Invalid(
+                "the crossing angle beta must be 10 to 180 degrees either way (robots of one \
+                 gait side by side start over each other and never overtake)"
+                    .into(),
+            ));
+        }
+        let mut physics = physics;
+        physics.posts = PostLayout::None;
+        let period = physics.gait.period();
+        let (first, figures) = free_from(&physics, 0.0)?;
+        let advance = figures.advance_per_cycle;
+        if advance <= 1e-6 {
+            return Err(SimError::Invalid(
+                "the free robot does not advance: there is no crossing to meet at".into(),
+            ));
+        }
+        let mut phases = vec![first];
+        for k in 1..PHASES {
+            let phase = std::f64::consts::TAU * k as f64 / PHASES as f64;
+            phases.push(free_from(&physics, phase)?.0);
+        }
+        // From the farthest start to PAST beyond, and a period to measure theta over.
+        let duration = (BEFORE + advance + PAST) / advance * period + period;
+        Ok(Self {
+            physics,
+            beta,
+            phases,
+            advance,
+            lateral: figures.lateral_amplitude,
+            duration,
+        })
+    }
+
+    /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start and gait phase.
+    pub fn start(&self, seed: u64, index: u64, r: u64) -> Member {
+        let h = splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)));
+        let (u, v) = (unit(h), unit(splitmix(h)));
+        let start = &self.phases[(splitmix(splitmix(h)) % PHASES as u64) as usize];
+        // Along its own path, +z turned by its angle: across by the swing, back by an advance.
+        let across = (u - 0.5) * self.lateral - start.offset;
+        let along = -BEFORE - v * self.advance;
+        let turn = self.turn(r as usize);
+        Member {
+            start: StartPose {
+                head: rotate(DVec2::new(across, along), turn),
+                heading: start.heading + turn,
+            },
+            phase: start.phase,
+        }
+    }
+
+    /// Runs trial `index` by `seed`.
+    pub fn run(&self, seed: u64, index: u64) -> Result<PairRecord, SimError> {
+        let members = [self.start(seed, index, 0), self.start(seed, index, 1)];
+        let starts = members.map(|m| m.start);
+        let mut crowd = Crowd::new(self.physics.clone(), &members)?;
+        let dt = self.physics.integrator.dt;
+        let period_steps = (self.physics.gait.period() / dt).round().max(1.0) as usize;
+        let steps = (self.duration / dt).ceil() as usize;
+        let mut heads: [Vec<DVec2>; 2] = [Vec::with_capacity(steps), Vec::with_capacity(steps)];
+        let mut watch = Contacts::default();
+        for step in 0..steps {
+            crowd.step()?;
+            for (r, path) in heads.iter_mut().enumerate() {
+                path.push(crowd.head(r));
+            }
+            watch.see(&crowd, dt, step + period_steps >= steps);
+        }
+        let theta = [0, 1].map(|r| self.theta(r, &heads[r], period_steps));
+        let away = [0, 1].map(|r| {
+            let path = rotate(DVec2::Y, self.turn(r));
+            let other = starts[1 - r].head - starts[r].head;
+            let side = (path.y * other.x - path.x * other.y).signum();
+            -theta[r] * side
+        });
+        Ok(PairRecord {
+            index,
+            starts: starts.map(|s| s.head),
+            theta,
+            first: watch.first.unwrap_or(FirstTouch::None),
+            contact: watch.contact,
+            tau_max: watch.tau_max,
+            still_touching: watch.late,
+            away,
+        })
+    }
+}
+
+impl PairSetup {
+    /// Robot `r`'s scattering angle from its head's path `path` (a sample a step): its
+    /// advance over the last `period_steps` against its path before.
+    fn theta(&self, r: usize, path: &[DVec2], period_steps: usize) -> f64 {
+        let last = path[path.len() - 1] - path[path.len().saturating_sub(period_steps + 1)];
+        signed_angle(rotate(DVec2::Y, self.turn(r)), last)
+    }
+
+    /// How far robot `r`'s path is turned from `+z`, rad.
+    fn turn(&self, r: usize) -> f64 {
+        if r == 0 { 0.0 } else { self.beta }
+    }
+}
+
+/// The start at gait phase `phase` (rad) of `physics`: its calibrated heading and lateral
+/// offset, and the free run's figures from there.
+fn free_from(physics: &PhysicsConfig, phase: f64) -> Result<(PhaseStart, GaitFigures), SimError> {
+    let mut own = physics.clone();
+    own.gait.phase += phase;
+    let period = own.gait.period();
+    let heading = free_run::calibrate_heading(&own)?;
+    let start = StartPose {
+        head: DVec2::ZERO,
+        heading,
+    };
+    let run = free_run::simulate(&own, start, 4.0 * period)?;
+    let figures = free_run::measure(&run.tracks, free_run::mid_marker(own.robot.joints))
+        .map_err(|e| SimError::Invalid(format!("the free run cannot be measured: {e}")))?;
+    let settled: Vec<f64> = (run.tracks.times.iter().zip(&run.tracks.markers[0]))
+        .filter(|(t, _)| **t >= period && **t <= 3.0 * period)
+        .map(|(_, p)| p.x)
+        .collect();
+    let offset = settled.iter().sum::<f64>() / settled.len().max(1) as f64;
+    Ok((
+        PhaseStart {
+            phase,
+            heading,
+            offset,
+        },
+        figures,
+    ))
+}
+
+/// What a trial's steps said of the contacts between the two robots.
+#[derive(Default)]
+struct Contacts {
+    first: Option<FirstTouch>,
+    contact: f64,
+    /// Per robot: its head's unbroken contact so far, and the longest.
+    head_run: [f64; 2],
+    tau_max: [f64; 2],
+    late: bool,
+}
+
+impl Contacts {
+    /// Takes in the step just taken (of `dt`), `late` if it is in the last gait period.
+    fn see(&mut self, crowd: &Crowd, dt: f64, late: bool) {
+        let meetings = crowd.meetings();
+        if meetings.is_empty() {
+            self.head_run = [0.0; 2];
+            return;
+        }
+        self.contact += dt;
+        self.late |= late;
+        let head = [
+            meetings.iter().any(|m| m.segment_a == 0),
+            meetings.iter().any(|m| m.segment_b == 0),
+        ];
+        // The first step's closest contact says who touched whom with what (by the
+        // geometry, not by how the solve shares the impulse among contacts).
+        let closest = meetings
+            .iter()
+            .min_by(|a, b| a.separation.total_cmp(&b.separation));
+        if let Some(m) = closest {
+            self.first
+                .get_or_insert(match (m.segment_a == 0, m.segment_b == 0) {
+                    (true, true) => FirstTouch::HeadOnHead,
+                    (true, false) => FirstTouch::HeadZeroOnBody,
+                    (false, true) => FirstTouch::HeadOneOnBody,
+                    (false, false) => FirstTouch::BodyOnBody,
+                });
+        }
+        for ((run, longest), touching) in self.head_run.iter_mut().zip(&mut self.tau_max).zip(head)
+        {
+            *run = if touching { *run + dt } else { 0.0 };
+            *longest = longest.max(*run);
+        }
+    }
+}
+
+/// `v` turned by `angle` toward `+x` from `+z` (the headings' sense).
+fn rotate(v: DVec2, angle: f64) -> DVec2 {
+    let (s, c) = (libm::sin(angle), libm::cos(angle));
+    DVec2::new(v.x * c + v.y * s, -v.x * s + v.y * c)
+}
+
+/// The angle from `from` to `to`, rad, positive in the headings' sense.
+fn signed_angle(from: DVec2, to: DVec2) -> f64 {
+    if length(to) < 1e-12 {
+        return 0.0;
+    }
+    let cross = from.y * to.x - from.x * to.y;
+    libm::atan2(cross, from.dot(to))
+}
+
+#[cfg(test)]
+mod tests;
