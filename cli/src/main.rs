@@ -74,6 +74,10 @@ enum Command {
     /// per robot, whether the meeting repels or attracts, and the correlation of |theta|
     /// with tau_max.
     Pair(cmd::pair::Args),
+    /// Crowds of robots in a periodic or walled arena against density: collisions per robot per metre,
+    /// the mean free path, the heading's turn per metre (beside the dilute limit from a pair
+    /// ensemble) and autocorrelation, the polar order and jams.
+    Crowd(cmd::crowd::Args),
     /// Merges shards: the `ensemble.json` files of an ensemble's shards into one ensemble,
     /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep;
     /// or the `bodies.json` files of a study's shards into one study.
@@ -93,6 +97,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Remap(args) => cmd::remap::run(&args),
         Command::Track(args) => cmd::track::run(&args),
         Command::Pair(args) => cmd::pair::run(&args),
+        Command::Crowd(args) => cmd::crowd::run(&args),
         Command::Merge(args) => cmd::merge::run(&args),
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod bodies;
 pub mod compare;
+pub mod crowd;
 pub mod ensemble;
 pub mod field;
 pub mod free;

@@ -25,6 +25,7 @@
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
 pub mod accuracy;
+pub mod arena;
 pub mod ensemble;
 pub mod field;
 pub mod field_stats;

@@ -90,6 +90,17 @@ impl PairStatistics {
     }
 }
 
+/// The mean of theta squared over both robots of the trials of `records` that touched and
+/// parted, rad^2: what one meeting adds to a robot's heading's spread (none without any).
+pub fn mean_square_theta(records: &[PairRecord]) -> Option<f64> {
+    let squares: Vec<f64> = records
+        .iter()
+        .filter(|r| r.contact > 0.0 && !r.still_touching)
+        .flat_map(|r| r.theta.map(|t| t * t))
+        .collect();
+    (!squares.is_empty()).then(|| squares.iter().sum::<f64>() / squares.len() as f64)
+}
+
 /// Robot `k`'s statistics over `records` (those that parted), of which `met` touched.
 fn robot(
     records: &[&PairRecord],

@@ -38,7 +38,7 @@ impl From<StartPose> for Member {
 /// Robots stepped together, each with its own post contacts, and the forces between them.
 pub struct Crowd {
     config: PhysicsConfig,
-    inner: IdealCrowd,
+    pub(super) inner: IdealCrowd,
     shapes: Vec<Segment>,
     time: f64,
     steps: u64,
@@ -47,6 +47,33 @@ pub struct Crowd {
 impl Crowd {
     /// The robots of `config`, one for each of `members`.
     pub fn new(config: PhysicsConfig, members: &[Member]) -> Result<Self, SimError> {
+        Self::build(config, members, None)
+    }
+
+    /// The robots of `config`, one for each of `members`, on a periodic floor with no posts,
+    /// `side` m a side about the origin: a robot whose head segment leaves the square comes
+    /// back in across it, and robots meet across its edges.
+    pub fn periodic(
+        config: PhysicsConfig,
+        members: &[Member],
+        side: f64,
+    ) -> Result<Self, SimError> {
+        if !config.posts.posts().is_empty() {
+            return Err(SimError::Invalid("a periodic floor has no posts".into()));
+        }
+        if !(side.is_finite() && side > 0.0) {
+            return Err(SimError::Invalid(format!(
+                "a periodic floor's side must be positive, got {side}"
+            )));
+        }
+        Self::build(config, members, Some(side))
+    }
+
+    fn build(
+        config: PhysicsConfig,
+        members: &[Member],
+        period: Option<f64>,
+    ) -> Result<Self, SimError> {
         config.validate()?;
         if config.integrator.engine != Engine::Ideal {
             return Err(SimError::Invalid(
@@ -87,11 +114,23 @@ impl Crowd {
             .collect();
         Ok(Self {
             config,
-            inner: IdealCrowd::new(bodies),
+            inner: IdealCrowd::new(bodies, period),
             shapes,
             time: 0.0,
             steps: 0,
         })
+    }
+
+    /// Every segment's centre of robot `member` of `config` at the start, head first (where
+    /// [`Self::new`] would put it), to check a crowd's starts before building it.
+    pub fn start_centres(config: &PhysicsConfig, member: &Member) -> Vec<DVec2> {
+        let mut own = config.clone();
+        own.gait.phase += member.phase;
+        let shapes = own.robot.segments();
+        start_shape(&own.robot, &own.gait, &shapes, &member.start)
+            .into_iter()
+            .map(|(centre, _)| centre)
+            .collect()
     }
 
     /// Advances every robot one step of the configuration's `dt`.
@@ -152,6 +191,12 @@ impl Crowd {
     pub fn head(&self, r: usize) -> DVec2 {
         let (centre, axis) = self.segment_pose(r, 0);
         centre + axis * self.shapes[0].discs[0].offset
+    }
+
+    /// Robot `r`'s head point as if it had never been moved back into a periodic floor's
+    /// square (its head point itself, off one): the path it travelled.
+    pub fn unwrapped_head(&self, r: usize) -> DVec2 {
+        self.head(r) - self.inner.wraps[r]
     }
 
     /// Robot `r`'s linear momentum, kg m/s.

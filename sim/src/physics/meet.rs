@@ -23,6 +23,9 @@ pub(crate) struct Meet {
     pub(crate) normal: DVec2,
     /// Surface separation, m: negative when they overlap.
     pub(crate) separation: f64,
+    /// What was added to robot `b`'s positions to meet it (its image across a periodic
+    /// floor's edge; zero otherwise): `point` less this is the point on `b` itself.
+    pub(crate) shift_b: DVec2,
 }
 
 /// A robot placed for a search: its segments' shapes, its shape `k`, and per segment the
@@ -53,6 +56,7 @@ pub(crate) fn meets(a: (usize, &Placed), b: (usize, &Placed), out: &mut Vec<Meet
                     point: near.point,
                     normal: near.normal,
                     separation: near.separation,
+                    shift_b: DVec2::ZERO,
                 });
             }
         }

@@ -28,7 +28,7 @@ pub(crate) fn wheel_velocity(v: DVec2, axis: DVec2, spin: f64, wheel: f64) -> DV
 /// Centres, axes, velocities and spins of every segment for the head segment at `origin`,
 /// `angle` and still, with the joints at the gait's angles and rates at `t`: the velocities
 /// are the shape's own, `w_i` and `phidot_i`.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(crate) struct Kinematics {
     pub(crate) centres: Vec<DVec2>,
     pub(crate) axes: Vec<DVec2>,

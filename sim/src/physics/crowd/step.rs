@@ -19,6 +19,9 @@ use glam::{DVec2, DVec3};
 /// for contacts: more than either moves in a step.
 const SLACK: f64 = 0.05;
 
+/// Above this many robots, those within reach of each other are found through a grid.
+const GRID_ABOVE: usize = 8;
+
 /// The force between two robots over the last step, at one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Meeting {
@@ -43,6 +46,12 @@ pub struct Meeting {
 pub(crate) struct IdealCrowd {
     pub(crate) bodies: Vec<IdealBody>,
     meetings: Vec<Meeting>,
+    /// On a periodic floor, its period (m) in `x` and `z`: a robot whose head segment leaves
+    /// the square of that side about the origin comes back in across it, and robots meet
+    /// across its edges.
+    period: Option<f64>,
+    /// Per robot, how far it has been moved back into the square, m.
+    pub(crate) wraps: Vec<DVec2>,
 }
 
 /// One robot's part of a step solved together: its solve's inputs.
@@ -70,10 +79,39 @@ impl Joint {
 impl IdealCrowd {
     /// The robots `bodies`, of one configuration: they meet each other under its contact law
     /// and friction, as they meet posts.
-    pub(crate) fn new(bodies: Vec<IdealBody>) -> Self {
+    pub(crate) fn new(bodies: Vec<IdealBody>, period: Option<f64>) -> Self {
+        let wraps = vec![DVec2::ZERO; bodies.len()];
         Self {
             bodies,
             meetings: Vec::new(),
+            period,
+            wraps,
+        }
+    }
+
+    /// What to add to robot `b`'s positions to bring it to its image nearest robot `a` (zero
+    /// off a periodic floor).
+    fn image(&self, a: usize, b: usize) -> DVec2 {
+        let Some(p) = self.period else {
+            return DVec2::ZERO;
+        };
+        let d = self.bodies[b].centres[0] - self.bodies[a].centres[0];
+        -p * DVec2::new((d.x / p).round(), (d.y / p).round())
+    }
+
+    /// On a periodic floor, moves each robot whose head segment has left the square back
+    /// into it.
+    fn wrap(&mut self) {
+        let Some(p) = self.period else {
+            return;
+        };
+        for (body, wrapped) in self.bodies.iter_mut().zip(&mut self.wraps) {
+            let c = body.centres[0];
+            let by = -p * DVec2::new(((c.x + p / 2.0) / p).floor(), ((c.y + p / 2.0) / p).floor());
+            if by != DVec2::ZERO {
+                body.centres.iter_mut().for_each(|c| *c += by);
+                *wrapped += by;
+            }
         }
     }
 
@@ -98,20 +136,66 @@ impl IdealCrowd {
             let members: Vec<usize> = (0..self.bodies.len()).filter(|&r| together[r]).collect();
             self.advance_together(&members, &pairs, dt);
         }
+        self.wrap();
     }
 
     /// The pairs of robots (`a < b`) whose head segments are within their reaches, and the
-    /// slack, of each other: the only ones that may touch within the step.
-    fn pairs_within_reach(&self) -> Vec<(usize, usize)> {
+    /// slack, of each other: the only ones that may touch within the step. In order of `a`,
+    /// then `b`; above [`GRID_ABOVE`] robots through a uniform grid, so that the search costs
+    /// O(N), not O(N^2).
+    pub(super) fn pairs_within_reach(&self) -> Vec<(usize, usize)> {
+        let near = |a: usize, b: usize| {
+            let (ra, rb) = (&self.bodies[a], &self.bodies[b]);
+            let reach = ra.search.reach + rb.search.reach + MARGIN + SLACK;
+            distance(ra.centres[0], rb.centres[0] + self.image(a, b)) <= reach
+        };
+        let n = self.bodies.len();
+        // Cells as wide as the farthest two robots can reach: a pair within reach is in one
+        // cell or two neighbouring ones. On a periodic floor, a whole number of them across
+        // it, wrapping round.
+        let widest = self
+            .bodies
+            .iter()
+            .map(|b| b.search.reach)
+            .fold(0.0, f64::max);
+        let reach = 2.0 * widest + MARGIN + SLACK;
+        let (cell, across) = match self.period {
+            Some(p) => {
+                let across = (p / reach).floor();
+                (p / across.max(1.0), Some(across as i64))
+            }
+            None => (reach, None),
+        };
         let mut pairs = Vec::new();
-        for (a, ra) in self.bodies.iter().enumerate() {
-            for (b, rb) in self.bodies.iter().enumerate().skip(a + 1) {
-                let reach = ra.search.reach + rb.search.reach + MARGIN + SLACK;
-                if distance(ra.centres[0], rb.centres[0]) <= reach {
-                    pairs.push((a, b));
+        if n <= GRID_ABOVE || across.is_some_and(|m| m < 3) {
+            for a in 0..n {
+                pairs.extend((a + 1..n).filter(|&b| near(a, b)).map(|b| (a, b)));
+            }
+            return pairs;
+        }
+        let half = self.period.map_or(0.0, |p| p / 2.0);
+        let wrapped = |k: i64| across.map_or(k, |m| k.rem_euclid(m));
+        let key = |r: usize| {
+            let c = (self.bodies[r].centres[0] + DVec2::splat(half)) / cell;
+            (wrapped(c.x.floor() as i64), wrapped(c.y.floor() as i64))
+        };
+        let mut binned: Vec<((i64, i64), usize)> = (0..n).map(|r| (key(r), r)).collect();
+        binned.sort_unstable();
+        for a in 0..n {
+            let (x, z) = key(a);
+            for dx in -1..=1 {
+                for dz in -1..=1 {
+                    let at = (wrapped(x + dx), wrapped(z + dz));
+                    let from = binned.partition_point(|&(k, _)| k < at);
+                    for &(_, b) in binned[from..].iter().take_while(|&&(k, _)| k == at) {
+                        if b > a && near(a, b) {
+                            pairs.push((a, b));
+                        }
+                    }
                 }
             }
         }
+        pairs.sort_unstable();
         pairs
     }
 
@@ -143,12 +227,26 @@ impl IdealCrowd {
             meets.clear();
             for &(a, b) in pairs {
                 let (ja, jb) = (slot(a).unwrap_or(0), slot(b).unwrap_or(0));
-                let placed = |j: usize, r: usize| Placed {
+                // Robot b at its image nearest robot a (itself, off a periodic floor).
+                let shift = self.image(a, b);
+                let mut image = None;
+                if shift != DVec2::ZERO {
+                    let mut k = scratches[jb].k.clone();
+                    k.centres.iter_mut().for_each(|c| *c += shift);
+                    image = Some(k);
+                }
+                let placed = |r: usize, k| Placed {
                     shapes: &self.bodies[r].shapes,
-                    k: &scratches[j].k,
+                    k,
                     bounds: &self.bodies[r].search.bounds,
                 };
-                meet::meets((a, &placed(ja, a)), (b, &placed(jb, b)), &mut meets);
+                let from = meets.len();
+                meet::meets(
+                    (a, &placed(a, &scratches[ja].k)),
+                    (b, &placed(b, image.as_ref().unwrap_or(&scratches[jb].k))),
+                    &mut meets,
+                );
+                meets[from..].iter_mut().for_each(|m| m.shift_b = shift);
             }
             let mut solved = self.solve_together(members, &scratches, &meets, &slot, dt);
             for _ in 0..3 {
@@ -242,7 +340,8 @@ impl IdealCrowd {
             let normal_row = joints.len();
             let mut push = |dirn: DVec2, law: RowLaw| {
                 let (ga, ea) = row_on(&team[ja], meet.segment_a, meet.point, dirn);
-                let (gb, eb) = row_on(&team[jb], meet.segment_b, meet.point, dirn);
+                // On robot b's own positions, not its image's.
+                let (gb, eb) = row_on(&team[jb], meet.segment_b, meet.point - meet.shift_b, dirn);
                 joints.push(Joint {
                     parts: [(ja, ga), (jb, -gb)],
                     count: 2,

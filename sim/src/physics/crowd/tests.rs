@@ -68,10 +68,13 @@ fn momentum_imbalance(fine: u32) -> f64 {
     let body = |head: DVec2, angle: f64| {
         IdealBody::new(&config, shapes.clone(), Vec::new(), ground, head, angle)
     };
-    let mut crowd = IdealCrowd::new(vec![
-        body(DVec2::new(0.0, 0.0), 0.0),
-        body(DVec2::new(0.5, -0.4), -std::f64::consts::FRAC_PI_2),
-    ]);
+    let mut crowd = IdealCrowd::new(
+        vec![
+            body(DVec2::new(0.0, 0.0), 0.0),
+            body(DVec2::new(0.5, -0.4), -std::f64::consts::FRAC_PI_2),
+        ],
+        None,
+    );
     crowd.bodies[0].push(DVec2::new(0.2, 0.0));
     crowd.bodies[1].push(DVec2::new(-0.02, 0.03));
     let before = [momentum(&crowd, 0), momentum(&crowd, 1)];
@@ -150,4 +153,82 @@ fn a_pair_mirrored_about_the_line_between_them_runs_mirrored() {
             "robot {r}: {p} against {q}"
         );
     }
+}
+
+#[test]
+fn the_grid_finds_the_pairs_within_reach_that_every_pair_finds() {
+    // Fifty robots over 4 m x 4 m, from the tests' own stream of numbers.
+    let mut x: u64 = 7;
+    let mut draw = || {
+        x = crate::stats::random::splitmix(x);
+        crate::stats::random::unit(x)
+    };
+    let members: Vec<Member> = (0..50)
+        .map(|_| start(4.0 * draw() - 2.0, 4.0 * draw() - 2.0, 7.0 * draw()).into())
+        .collect();
+    let crowd = Crowd::new(PhysicsConfig::default(), &members).expect("a valid crowd");
+    let found = crowd.inner.pairs_within_reach();
+    let mut every = Vec::new();
+    for a in 0..50 {
+        for b in a + 1..50 {
+            let (ra, rb) = (&crowd.inner.bodies[a], &crowd.inner.bodies[b]);
+            let reach = ra.search.reach + rb.search.reach + 0.002 + 0.05;
+            if (ra.centres[0] - rb.centres[0]).length() <= reach {
+                every.push((a, b));
+            }
+        }
+    }
+    assert!(
+        every.len() > 20 && every.len() < 50 * 49 / 2,
+        "{} pairs",
+        every.len()
+    );
+    assert_eq!(found, every);
+}
+
+#[test]
+fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
+    // The mirrored pair's meeting, once in the middle of a 3 m floor and once moved by half
+    // of it, so that they meet across its corner; the same, up to rounding.
+    let config = PhysicsConfig {
+        posts: crate::world::PostLayout::None,
+        ..PhysicsConfig::default()
+    };
+    let pair = |by: DVec2| {
+        let members = [
+            Member {
+                start: start(by.x, by.y, 0.0),
+                phase: 0.0,
+            },
+            Member {
+                start: start(by.x - 0.7, by.y + 0.9, -std::f64::consts::FRAC_PI_2),
+                phase: 0.0,
+            },
+        ];
+        Crowd::periodic(config.clone(), &members, 3.0).expect("a valid pair")
+    };
+    let (mut middle, mut edge) = (pair(DVec2::ZERO), pair(DVec2::new(1.2, 1.4)));
+    let mut met = 0;
+    for _ in 0..4_000 {
+        middle.step().expect("finite");
+        edge.step().expect("finite");
+        met += usize::from(!edge.meetings().is_empty());
+    }
+    assert!(met > 20, "they met across the edge ({met} steps)");
+    for r in 0..2 {
+        let moved = edge.unwrapped_head(r) - DVec2::new(1.2, 1.4);
+        assert!(
+            (moved - middle.unwrapped_head(r)).length() < 1e-6,
+            "robot {r}"
+        );
+        let head = edge.head(r);
+        assert!(
+            head.x.abs() <= 1.6 && head.y.abs() <= 1.6,
+            "robot {r} is on the floor: {head}"
+        );
+    }
+    assert!(Crowd::periodic(config.clone(), &[start(0.0, 0.0, 0.0).into()], 0.0).is_err());
+    let mut posts = config;
+    posts.posts = crate::world::PostLayout::Single { radius: 0.03 };
+    assert!(Crowd::periodic(posts, &[start(0.0, 0.0, 0.0).into()], 3.0).is_err());
 }

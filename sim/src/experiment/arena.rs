@@ -1,0 +1,403 @@
+//! A crowd of robots in a square arena, walled or periodic (`docs/many-robots.md`): each
+//! robot starts at rest at a random place, heading and gait phase (from the seed) where its
+//! body touches no other's and no wall; the crowd runs for a while; and what it does is
+//! measured, per gait period: each robot's advance and heading, its collisions with other
+//! robots (a pair's contact begun after at least [`APART_PERIODS`] of a gait period without
+//! one) and with the walls, the heading's turn per metre and its
+//! autocorrelation, the polar order, and jams (a contact with other robots unbroken for more
+//! than [`JAM_PERIODS`] gait periods).
+
+use super::measure::wrap;
+use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
+use crate::stats::random::{splitmix, unit};
+use crate::world::vector::length;
+use crate::world::{Obstacle, PostLayout, Shape};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The walls' thickness, m.
+const WALL: f64 = 0.02;
+/// The longest piece of wall, m (an obstacle reaches at most 1 m from its centre).
+const WALL_PIECE: f64 = 1.9;
+/// How far (m) a robot's segment centres keep from each other's and from the walls at the
+/// start: more than a segment's width, so that no parts touch.
+const CLEAR: f64 = 0.06;
+/// Tries to place each robot before the arena is called too full.
+const TRIES: usize = 2_000;
+/// A pair's contact begun after less than this many gait periods without one continues the
+/// collision before it (bodies sliding along each other touch on and off).
+pub const APART_PERIODS: f64 = 0.5;
+/// A contact with other robots unbroken for more than this many gait periods is a jam.
+pub const JAM_PERIODS: f64 = 3.0;
+/// The longest lag of the heading's autocorrelation, gait periods.
+pub const LAGS: usize = 8;
+/// The most robots an arena holds.
+pub const MOST_ROBOTS: usize = 60;
+
+/// An arena's edges.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Edges {
+    /// Walls all round.
+    Walled,
+    /// None: a robot leaving across one side comes back in across the other, and robots
+    /// meet across them (a crowd without walls, as in a wider floor of the same density).
+    #[default]
+    Periodic,
+}
+
+/// A crowd's set-up: the physics (its posts replaced by the walls, or none), how many
+/// robots, and the arena's side and edges.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArenaSetup {
+    /// The physics every robot runs; its posts are the arena's walls.
+    pub physics: PhysicsConfig,
+    /// Robots.
+    pub robots: usize,
+    /// The arena's inner side, m.
+    pub side: f64,
+    /// Its edges.
+    pub edges: Edges,
+    /// How long it runs, s.
+    pub duration: f64,
+}
+
+/// What one run of a crowd measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArenaRecord {
+    /// Robots.
+    pub robots: usize,
+    /// The fraction of the arena's floor the robots' bodies cover.
+    pub area_fraction: f64,
+    /// The heads' total advance, period by period, m.
+    pub distance: f64,
+    /// Collisions between robots, counted per robot (a pair's first touch counts for both).
+    pub collisions: usize,
+    /// Collisions with the walls, per robot.
+    pub wall_hits: usize,
+    /// Collisions with other robots per robot per metre, 1/m.
+    pub collisions_per_metre: f64,
+    /// The mean free path between collisions with other robots, m (none without any).
+    pub mean_free_path: Option<f64>,
+    /// The heading's squared turn per metre over the periods with no wall contact, rad^2/m.
+    pub turn_per_metre: f64,
+    /// The heading's autocorrelation, `<cos(psi(t + k T) - psi(t))>` for lags k = 1 to
+    /// [`LAGS`] periods (as many as the run is long less one), over every robot and start.
+    pub autocorrelation: Vec<f64>,
+    /// The polar order, `|<unit heading>|` over the robots, averaged over the run's second half.
+    pub polar_order: f64,
+    /// Robots that were ever jammed.
+    pub jammed: usize,
+    /// The fraction of robot-time spent in jams.
+    pub jammed_time: f64,
+}
+
+impl ArenaSetup {
+    /// The set-up, checked: 1 to [`MOST_ROBOTS`] robots in an arena 0.5 to 20 m a side, for
+    /// 1 to 3,600 s.
+    pub fn new(
+        physics: PhysicsConfig,
+        robots: usize,
+        (side, edges): (f64, Edges),
+        duration: f64,
+    ) -> Result<Self, SimError> {
+        if !(1..=MOST_ROBOTS).contains(&robots) {
+            return Err(SimError::Invalid(format!(
+                "an arena holds 1 to {MOST_ROBOTS} robots, not {robots}"
+            )));
+        }
+        if !(0.5..=20.0).contains(&side) {
+            return Err(SimError::Invalid(format!(
+                "the arena's side must be 0.5 to 20 m, got {side}"
+            )));
+        }
+        if !(1.0..=3_600.0).contains(&duration) {
+            return Err(SimError::Invalid(format!(
+                "a crowd runs 1 to 3600 s, not {duration}"
+            )));
+        }
+        let mut physics = physics;
+        physics.posts = match edges {
+            Edges::Walled => walls(side),
+            Edges::Periodic => PostLayout::None,
+        };
+        physics.validate()?;
+        Ok(Self {
+            physics,
+            robots,
+            side,
+            edges,
+            duration,
+        })
+    }
+
+    /// The fraction of the floor the robots' bodies cover.
+    pub fn area_fraction(&self) -> f64 {
+        let r = &self.physics.robot;
+        self.robots as f64 * r.body_length() * r.width / (self.side * self.side)
+    }
+
+    /// The robots' starts for `seed`: each at a random place, heading and gait phase where it
+    /// clears the walls and every robot placed before it; an error if the arena is too full.
+    pub fn starts(&self, seed: u64) -> Result<Vec<Member>, SimError> {
+        let mut placed: Vec<Vec<DVec2>> = Vec::new();
+        let mut members = Vec::new();
+        let mut h = splitmix(seed);
+        let half = self.side / 2.0 - CLEAR;
+        for r in 0..self.robots {
+            let mut found = None;
+            for _ in 0..TRIES {
+                let mut draw = || {
+                    h = splitmix(h);
+                    unit(h)
+                };
+                let member = Member {
+                    start: StartPose {
+                        head: DVec2::new((2.0 * draw() - 1.0) * half, (2.0 * draw() - 1.0) * half),
+                        heading: std::f64::consts::TAU * draw(),
+                    },
+                    phase: std::f64::consts::TAU * draw(),
+                };
+                let centres = Crowd::start_centres(&self.physics, &member);
+                let inside = self.edges == Edges::Periodic
+                    || centres.iter().all(|c| c.x.abs() < half && c.y.abs() < half);
+                let clear = placed
+                    .iter()
+                    .flatten()
+                    .all(|p| centres.iter().all(|c| self.apart(*c, *p) > 2.0 * CLEAR));
+                if inside && clear {
+                    found = Some((member, centres));
+                    break;
+                }
+            }
+            let Some((member, centres)) = found else {
+                return Err(SimError::Invalid(format!(
+                    "{} robots do not fit at random in an arena {} m a side (placed {r})",
+                    self.robots, self.side
+                )));
+            };
+            members.push(member);
+            placed.push(centres);
+        }
+        Ok(members)
+    }
+
+    /// How far apart two points are on the arena's floor (across its edges, if periodic), m.
+    fn apart(&self, a: DVec2, b: DVec2) -> f64 {
+        let d = b - a;
+        match self.edges {
+            Edges::Walled => length(d),
+            Edges::Periodic => {
+                let p = self.side;
+                length(d - p * DVec2::new((d.x / p).round(), (d.y / p).round()))
+            }
+        }
+    }
+
+    /// The crowd from the starts of `seed`, on the arena's floor.
+    pub fn crowd(&self, seed: u64) -> Result<Crowd, SimError> {
+        let members = self.starts(seed)?;
+        match self.edges {
+            Edges::Walled => Crowd::new(self.physics.clone(), &members),
+            Edges::Periodic => Crowd::periodic(self.physics.clone(), &members, self.side),
+        }
+    }
+
+    /// Runs the crowd from the starts of `seed` and measures it.
+    pub fn run(&self, seed: u64) -> Result<ArenaRecord, SimError> {
+        let mut crowd = self.crowd(seed)?;
+        let dt = self.physics.integrator.dt;
+        let period_steps = ((self.physics.gait.period() / dt).round() as usize).max(1);
+        let periods = ((self.duration / dt) as usize / period_steps).max(2);
+        let n = self.robots;
+        let mut watch = Watch::new(n, dt, period_steps);
+        let mut heads = vec![(0..n).map(|r| crowd.unwrapped_head(r)).collect::<Vec<_>>()];
+        let mut walled = vec![vec![false; n]];
+        for _ in 0..periods {
+            let mut wall = vec![false; n];
+            for _ in 0..period_steps {
+                crowd.step()?;
+                watch.see(&crowd);
+                for (r, w) in wall.iter_mut().enumerate() {
+                    *w |= !crowd.contacts(r).is_empty();
+                }
+            }
+            heads.push((0..n).map(|r| crowd.unwrapped_head(r)).collect());
+            walled.push(wall);
+        }
+        Ok(watch.record(self, &heads, &walled))
+    }
+}
+
+/// The four walls of an arena `side` m a side inside, in pieces of at most [`WALL_PIECE`].
+fn walls(side: f64) -> PostLayout {
+    let pieces = (side / WALL_PIECE).ceil().max(1.0) as usize;
+    let piece = side / pieces as f64;
+    let out = (side + WALL) / 2.0;
+    let mut obstacles = Vec::new();
+    for k in 0..pieces {
+        let along = -side / 2.0 + piece * (k as f64 + 0.5);
+        for (centre, angle) in [
+            (DVec2::new(along, -out), 0.0),
+            (DVec2::new(along, out), 0.0),
+            (DVec2::new(-out, along), std::f64::consts::FRAC_PI_2),
+            (DVec2::new(out, along), std::f64::consts::FRAC_PI_2),
+        ] {
+            obstacles.push(Obstacle {
+                centre,
+                shape: Shape::Wall {
+                    length: piece + WALL,
+                    thickness: WALL,
+                    angle,
+                },
+                give: None,
+                fixed: false,
+            });
+        }
+    }
+    PostLayout::Obstacles { obstacles }
+}
+
+/// What the steps of a run said of the contacts between robots.
+struct Watch {
+    dt: f64,
+    period: f64,
+    /// The time now, s.
+    time: f64,
+    /// Per pair of robots that have touched, when they last did (s).
+    last_touch: BTreeMap<(usize, usize), f64>,
+    /// Per robot: for how long it has touched another robot unbroken.
+    unbroken: Vec<f64>,
+    /// Collisions, counted per robot (two for each pair's).
+    collisions: usize,
+    jammed: Vec<bool>,
+    jammed_time: f64,
+}
+
+impl Watch {
+    fn new(n: usize, dt: f64, period_steps: usize) -> Self {
+        Self {
+            dt,
+            period: dt * period_steps as f64,
+            time: 0.0,
+            last_touch: BTreeMap::new(),
+            unbroken: vec![0.0; n],
+            collisions: 0,
+            jammed: vec![false; n],
+            jammed_time: 0.0,
+        }
+    }
+
+    /// Takes in the step just taken: a pair that touches after [`APART_PERIODS`] or more
+    /// apart (or for the first time) has collided.
+    fn see(&mut self, crowd: &Crowd) {
+        self.time += self.dt;
+        let mut now = vec![false; self.unbroken.len()];
+        for m in crowd.meetings() {
+            now[m.a] = true;
+            now[m.b] = true;
+            let apart = APART_PERIODS * self.period;
+            let last = self.last_touch.insert((m.a, m.b), self.time);
+            // A pair touching at several contacts in one step collides once.
+            if last.is_none_or(|t| t < self.time && self.time - t >= apart + 0.5 * self.dt) {
+                self.collisions += 2;
+            }
+        }
+        for (r, touching) in now.into_iter().enumerate() {
+            self.unbroken[r] = if touching {
+                self.unbroken[r] + self.dt
+            } else {
+                0.0
+            };
+            if self.unbroken[r] > JAM_PERIODS * self.period {
+                self.jammed[r] = true;
+                self.jammed_time += self.dt;
+            }
+        }
+    }
+
+    /// The record, from the heads at the end of each period (`heads[k][r]`, the start first)
+    /// and whether each robot touched a wall in each period (`walled[k][r]`, for the period
+    /// ending at `heads[k]`).
+    fn record(self, setup: &ArenaSetup, heads: &[Vec<DVec2>], walled: &[Vec<bool>]) -> ArenaRecord {
+        let n = setup.robots;
+        // Per period and robot: the advance, and its direction.
+        let steps: Vec<Vec<DVec2>> = heads
+            .windows(2)
+            .map(|w| (0..n).map(|r| w[1][r] - w[0][r]).collect())
+            .collect();
+        let angle = |v: DVec2| libm::atan2(v.x, v.y);
+        let distance: f64 = steps.iter().flatten().map(|v| length(*v)).sum();
+        let (mut turn, mut turned_over) = (0.0, 0.0);
+        for k in 1..steps.len() {
+            for r in 0..n {
+                if walled[k][r] || walled[k + 1][r] {
+                    continue;
+                }
+                turn += wrap(angle(steps[k][r]) - angle(steps[k - 1][r])).powi(2);
+                turned_over += length(steps[k][r]);
+            }
+        }
+        let autocorrelation = (1..=LAGS.min(steps.len().saturating_sub(1)))
+            .map(|lag| {
+                let cosines: Vec<f64> = (lag..steps.len())
+                    .flat_map(|k| (0..n).map(move |r| (k, r)))
+                    .map(|(k, r)| libm::cos(angle(steps[k][r]) - angle(steps[k - lag][r])))
+                    .collect();
+                cosines.iter().sum::<f64>() / cosines.len() as f64
+            })
+            .collect();
+        let second_half = &steps[steps.len() / 2..];
+        let polar_order = second_half
+            .iter()
+            .map(|step| {
+                let sum: DVec2 = step
+                    .iter()
+                    .filter(|v| length(**v) > 0.0)
+                    .map(|v| *v / length(*v))
+                    .sum();
+                length(sum) / n as f64
+            })
+            .sum::<f64>()
+            / second_half.len().max(1) as f64;
+        let wall_hits = walled
+            .windows(2)
+            .map(|w| (0..n).filter(|&r| w[1][r] && !w[0][r]).count())
+            .sum();
+        let time = setup.duration.max(self.dt) * n as f64;
+        ArenaRecord {
+            robots: n,
+            area_fraction: setup.area_fraction(),
+            distance,
+            collisions: self.collisions,
+            wall_hits,
+            collisions_per_metre: self.collisions as f64 / distance.max(1e-12),
+            mean_free_path: (self.collisions > 0).then(|| distance / self.collisions as f64),
+            turn_per_metre: turn / turned_over.max(1e-12),
+            autocorrelation,
+            polar_order,
+            jammed: self.jammed.iter().filter(|j| **j).count(),
+            jammed_time: self.jammed_time / time,
+        }
+    }
+}
+
+/// The dilute limit's turn per metre, rad^2/m: a robot that meets others `collisions_per_metre`
+/// times a metre, each meeting turning it as a pair's does, independently. `pairs` holds, per
+/// crossing angle beta (rad, 0 to pi), the mean squared theta of the pair trials that met and
+/// parted; in a crowd of headings spread evenly, crossing angles are even over 0 to pi and
+/// meetings come in proportion to the robots' speed toward each other, `2 v sin(beta / 2)`, so
+/// each angle is weighted by `sin(beta / 2)`. None without angles.
+pub fn dilute_turn_per_metre(collisions_per_metre: f64, pairs: &[(f64, f64)]) -> Option<f64> {
+    let (weighted, weights) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(s, w), &(beta, mean_square)| {
+            let weight = libm::sin(beta / 2.0);
+            (s + weight * mean_square, w + weight)
+        });
+    (weights > 0.0).then(|| collisions_per_metre * weighted / weights)
+}
+
+#[cfg(test)]
+mod tests;

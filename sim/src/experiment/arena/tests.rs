@@ -1,0 +1,114 @@
+//! A crowd in an arena: one robot alone goes straight and meets nobody, a crowd's starts
+//! touch nothing, it repeats, and an arena too full is refused.
+
+use super::{ArenaSetup, Edges, dilute_turn_per_metre};
+use crate::physics::PhysicsConfig;
+
+#[test]
+fn a_robot_alone_in_a_wide_arena_meets_nobody_and_keeps_its_heading() {
+    let setup =
+        ArenaSetup::new(PhysicsConfig::default(), 1, (12.0, Edges::Walled), 60.0).expect("valid");
+    let mut record = setup.run(2).expect("finite");
+    if record.wall_hits > 0 {
+        // A start near a wall: another seed.
+        record = setup.run(3).expect("finite");
+    }
+    assert_eq!(record.collisions, 0);
+    assert_eq!(record.mean_free_path, None);
+    assert!(record.distance > 1.0, "it advanced {} m", record.distance);
+    assert!(
+        (record.polar_order - 1.0).abs() < 1e-9,
+        "one robot is ordered"
+    );
+    assert!(
+        record.autocorrelation[0] > 0.999,
+        "{:?}",
+        record.autocorrelation
+    );
+    assert!(
+        record.turn_per_metre < 1e-3,
+        "{} rad^2/m",
+        record.turn_per_metre
+    );
+}
+
+#[test]
+fn a_crowds_starts_touch_nothing_and_its_run_repeats() {
+    let setup =
+        ArenaSetup::new(PhysicsConfig::default(), 12, (3.0, Edges::Walled), 20.0).expect("valid");
+    let mut crowd = setup.crowd(5).expect("they fit");
+    crowd.step().expect("finite");
+    assert!(crowd.meetings().is_empty(), "no robot starts on another");
+    assert!(
+        (0..12).all(|r| crowd.contacts(r).is_empty()),
+        "nor on a wall"
+    );
+    let record = setup.run(5).expect("finite");
+    assert_eq!(setup.run(5).expect("finite"), record);
+    assert!(
+        record.collisions > 0,
+        "twelve robots in 3 m x 3 m meet in 20 s"
+    );
+    assert!(record.area_fraction > 0.02 && record.area_fraction < 0.04);
+}
+
+#[test]
+fn an_arena_too_full_or_out_of_range_is_refused() {
+    let full = ArenaSetup::new(PhysicsConfig::default(), 60, (1.0, Edges::Walled), 10.0)
+        .expect("valid numbers");
+    assert!(
+        full.starts(1).is_err(),
+        "sixty robots do not fit in 1 m x 1 m"
+    );
+    assert!(ArenaSetup::new(PhysicsConfig::default(), 0, (3.0, Edges::Periodic), 10.0).is_err());
+    assert!(ArenaSetup::new(PhysicsConfig::default(), 61, (3.0, Edges::Periodic), 10.0).is_err());
+    assert!(ArenaSetup::new(PhysicsConfig::default(), 5, (0.1, Edges::Periodic), 10.0).is_err());
+    assert!(
+        ArenaSetup::new(
+            PhysicsConfig::default(),
+            5,
+            (3.0, Edges::Periodic),
+            f64::NAN
+        )
+        .is_err()
+    );
+}
+
+#[test]
+fn the_dilute_limit_weights_each_angle_by_how_often_robots_meet_at_it() {
+    let half_turn = std::f64::consts::PI;
+    assert_eq!(dilute_turn_per_metre(2.0, &[]), None);
+    let one = dilute_turn_per_metre(2.0, &[(half_turn, 0.1)]).expect("one angle");
+    assert!((one - 0.2).abs() < 1e-12, "{one}");
+    // Head-on meetings come sin(90 deg) / sin(30 deg) = twice as often as those at 60 deg.
+    let two = dilute_turn_per_metre(1.0, &[(half_turn / 3.0, 0.3), (half_turn, 0.0)]).expect("two");
+    assert!((two - 0.1).abs() < 1e-12, "{two}");
+}
+
+#[test]
+fn a_periodic_crowd_starts_clear_across_its_edges_and_keeps_its_robots_on_the_floor() {
+    let setup =
+        ArenaSetup::new(PhysicsConfig::default(), 20, (3.0, Edges::Periodic), 30.0).expect("valid");
+    let mut crowd = setup.crowd(8).expect("they fit");
+    crowd.step().expect("finite");
+    assert!(
+        crowd.meetings().is_empty(),
+        "no robot starts on another, across an edge either"
+    );
+    for _ in 0..3_000 {
+        crowd.step().expect("finite");
+    }
+    for r in 0..20 {
+        let (centre, _) = crowd.segment_pose(r, 0);
+        assert!(
+            centre.x.abs() <= 1.5 && centre.y.abs() <= 1.5,
+            "robot {r} at {centre}"
+        );
+    }
+    let record = setup.run(8).expect("finite");
+    assert!(record.collisions > 0 && record.wall_hits == 0, "{record:?}");
+    assert!(
+        record.mean_free_path.is_some_and(|m| m > 0.05),
+        "{record:?}"
+    );
+}
