@@ -33,7 +33,7 @@ struct Step {
 }
 
 /// How many steps Learn has.
-pub const STEP_COUNT: usize = 9;
+pub const STEP_COUNT: usize = 10;
 
 const STEPS: [Step; STEP_COUNT] = [
     Step {
@@ -219,6 +219,25 @@ const STEPS: [Step; STEP_COUNT] = [
             stiffness: 100.0,
             damping: 4.472_135_954_999_58,
         }),
+    },
+    Step {
+        title: "Robots meeting robots",
+        text: "The window beside the arena runs two robots whose paths cross at an angle, \
+               trial after trial, each in its own colour: an active collision between like \
+               individuals. The other robot is an obstacle that moves, and pushes back. \
+               Choose a crowd to put up to 40 of them on a floor whose edges wrap round.",
+        look_for: "Head-on (180 degrees) a meeting is like a post: both robots turn by about the \
+                   same angle, theta_70 near 13 degrees, and the longer the heads touch, the \
+                   more they turn. Crossing at 90 degrees they attract: each turns toward the \
+                   side the other came from, by 11 degrees on average. At 45 degrees they fall \
+                   in beside each other and travel on together. In a crowd, each robot turns \
+                   about twice as fast as independent pair meetings would turn it.",
+        posts: PostLayout::Single { radius: 0.0225 },
+        trials: None,
+        views: &[View::Robots],
+        servos: None,
+        body: None,
+        give: None,
     },
 ];
 

@@ -14,7 +14,7 @@ use crate::views::{View, Views};
 use sim::Placement;
 
 /// The window toggles under the ensemble's buttons: the view, its label and its tooltip.
-const TOGGLES: [(View, &str, &str); 5] = [
+const TOGGLES: [(View, &str, &str); 6] = [
     (
         View::States,
         "Collision states and the particle model",
@@ -43,6 +43,12 @@ const TOGGLES: [(View, &str, &str); 5] = [
         "Tracked run: the robot beside the simulation",
         "Bring a real robot's tracked collision (markers, force record) and compare it \
                  with a simulation started the same way.",
+    ),
+    (
+        View::Robots,
+        "Robots meeting robots",
+        "Two robots meeting at a crossing angle, or a crowd of them, live: an active \
+                 collision between like individuals.",
     ),
 ];
 

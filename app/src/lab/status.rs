@@ -98,6 +98,7 @@ impl Status {
         let places = Places::new(ctx);
         report_layout(&mut sink, &places, seen, &layout);
         report_contacts(&mut sink, runs, camera);
+        report_robots(&mut sink, &places, windows);
         sink(
             "run-visible",
             &layout
@@ -448,6 +449,33 @@ fn report_buttons(sink: &mut impl FnMut(&str, &str), places: &Places<'_>) {
     ] {
         let at = crate::widgets::noted::take::<egui::Pos2>(ctx, name);
         sink(key, &at.map_or(String::new(), |p| places.point(p)));
+    }
+}
+
+/// Tells what the *Robots* window runs (robots, simulated time, steps in which two touched,
+/// why nothing runs) and where its choices of a pair and a crowd are.
+fn report_robots(sink: &mut impl FnMut(&str, &str), places: &Places<'_>, windows: &Windows) {
+    let figures = windows.robots.figures();
+    let f = figures.as_ref();
+    sink("robots", &f.map_or(String::new(), |f| f.robots.to_string()));
+    sink(
+        "robots-time",
+        &f.map_or(String::new(), |f| format!("{:.1}", f.time)),
+    );
+    sink(
+        "robots-contact-steps",
+        &f.map_or(String::new(), |f| f.contact_steps.to_string()),
+    );
+    sink(
+        "robots-error",
+        f.and_then(|f| f.error.as_deref()).unwrap_or(""),
+    );
+    for (key, name) in [
+        ("robots-pair-at", crate::views::robots::PAIR_CHOICE),
+        ("robots-crowd-at", crate::views::robots::CROWD_CHOICE),
+    ] {
+        let rect = crate::widgets::noted::take::<egui::Rect>(places.ctx, name);
+        sink(key, &rect.map_or(String::new(), |r| places.at(r)));
     }
 }
 

@@ -10,6 +10,7 @@ use crate::live::ensemble::LiveEnsemble;
 use crate::views::inspector::Inspector;
 use crate::views::remap::RemapView;
 use crate::views::results::ResultsView;
+use crate::views::robots::RobotsView;
 use crate::views::states::StatesView;
 use crate::views::sweep::{SweepAction, SweepView};
 use crate::views::{View, Views};
@@ -31,6 +32,8 @@ pub(super) struct Windows {
     pub learn: Learn,
     /// The tracked run and its window.
     pub tracks: super::tracks::Tracks,
+    /// The robots window's own state.
+    pub robots: RobotsView,
 }
 
 /// A button that saves its window as the PNG `name`; returns whether it was pressed. Where
@@ -60,6 +63,7 @@ impl Windows {
             sweep: SweepView::default(),
             learn: Learn::default(),
             tracks,
+            robots: RobotsView::default(),
         }
     }
 
@@ -92,6 +96,11 @@ impl Windows {
         }
         if self.views.contains(View::Sweep) {
             self.sweep_window(ctx, runs.sweep_progress(), (&mut *commands, &mut exports));
+        }
+        if self.views.contains(View::Robots) {
+            self.robots_window(ctx, &config.physics, commands);
+        } else {
+            self.robots.stop();
         }
         if let Some(replay) = &runs.replay {
             inspector_window(ctx, replay, (&mut *commands, &mut exports));
@@ -134,6 +143,26 @@ impl Windows {
         }
         if let Some(index) = picked {
             commands.push(Command::Replay(index));
+        }
+    }
+
+    fn robots_window(
+        &mut self,
+        ctx: &egui::Context,
+        physics: &sim::PhysicsConfig,
+        commands: &mut Vec<Command>,
+    ) {
+        let mut open = true;
+        placed(
+            "Robots meeting robots",
+            ctx,
+            (egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 12.0)),
+            egui::vec2(420.0, 620.0),
+            &mut open,
+        )
+        .show(ctx, |ui| self.robots.ui(ui, physics));
+        if !open {
+            commands.push(Command::Close(View::Robots));
         }
     }
 

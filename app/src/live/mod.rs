@@ -6,6 +6,7 @@
 
 pub(crate) mod ensemble;
 pub(crate) mod field;
+pub mod robots;
 pub mod track;
 
 use sim::glam::DVec2;

@@ -7,6 +7,7 @@ pub mod inspector;
 pub mod predict;
 pub mod remap;
 pub mod results;
+pub mod robots;
 pub mod servo_charts;
 pub mod states;
 pub mod sweep;
@@ -25,16 +26,19 @@ pub enum View {
     Sweep,
     /// A tracked run beside its start-matched simulation (`view=track`).
     Track,
+    /// Robots meeting robots, live (`view=robots`).
+    Robots,
 }
 
 impl View {
     /// Every view, in the order a link names them.
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 6] = [
         Self::States,
         Self::Remap,
         Self::Results,
         Self::Sweep,
         Self::Track,
+        Self::Robots,
     ];
 
     /// The view's key in a link.
@@ -45,6 +49,7 @@ impl View {
             Self::Results => "results",
             Self::Sweep => "sweep",
             Self::Track => "track",
+            Self::Robots => "robots",
         }
     }
 

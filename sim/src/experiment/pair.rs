@@ -99,13 +99,7 @@ pub struct PairRecord {
 impl PairSetup {
     /// The set-up of robots of `physics` (its posts left out) meeting at `beta` (rad).
     pub fn new(physics: PhysicsConfig, beta: f64) -> Result<Self, SimError> {
-        if !beta.is_finite() || !(LEAST_BETA..=std::f64::consts::PI).contains(&beta.abs()) {
-            return Err(SimError::Invalid(
-                "the crossing angle beta must be 10 to 180 degrees either way (robots of one \
-                 gait side by side start over each other and never overtake)"
-                    .into(),
-            ));
-        }
+        check_beta(beta)?;
         let mut physics = physics;
         physics.posts = PostLayout::None;
         let period = physics.gait.period();
@@ -151,11 +145,27 @@ impl PairSetup {
         }
     }
 
+    /// The same set-up at another crossing angle (rad), without calibrating again: the
+    /// starts at each phase do not depend on it.
+    pub fn turned(&self, beta: f64) -> Result<Self, SimError> {
+        check_beta(beta)?;
+        Ok(Self {
+            beta,
+            ..self.clone()
+        })
+    }
+
+    /// The two robots of trial `index` by `seed`, at their starts, ready to step.
+    pub fn crowd(&self, seed: u64, index: u64) -> Result<Crowd, SimError> {
+        let members = [self.start(seed, index, 0), self.start(seed, index, 1)];
+        Crowd::new(self.physics.clone(), &members)
+    }
+
     /// Runs trial `index` by `seed`.
     pub fn run(&self, seed: u64, index: u64) -> Result<PairRecord, SimError> {
         let members = [self.start(seed, index, 0), self.start(seed, index, 1)];
         let starts = members.map(|m| m.start);
-        let mut crowd = Crowd::new(self.physics.clone(), &members)?;
+        let mut crowd = self.crowd(seed, index)?;
         let dt = self.physics.integrator.dt;
         let period_steps = (self.physics.gait.period() / dt).round().max(1.0) as usize;
         let steps = (self.duration / dt).ceil() as usize;
@@ -200,6 +210,18 @@ impl PairSetup {
     fn turn(&self, r: usize) -> f64 {
         if r == 0 { 0.0 } else { self.beta }
     }
+}
+
+/// Refuses a crossing angle out of range.
+fn check_beta(beta: f64) -> Result<(), SimError> {
+    if !beta.is_finite() || !(LEAST_BETA..=std::f64::consts::PI).contains(&beta.abs()) {
+        return Err(SimError::Invalid(
+            "the crossing angle beta must be 10 to 180 degrees either way (robots of one gait \
+             side by side start over each other and never overtake)"
+                .into(),
+        ));
+    }
+    Ok(())
 }
 
 /// The start at gait phase `phase` (rad) of `physics`: its calibrated heading and lateral

@@ -64,6 +64,14 @@ fn a_crossing_angle_outside_a_half_turn_either_way_is_refused() {
         PairSetup::new(PhysicsConfig::default(), 0.1).is_err(),
         "side by side"
     );
-    assert!(PairSetup::new(PhysicsConfig::default(), -std::f64::consts::PI).is_ok());
+    let setup = PairSetup::new(PhysicsConfig::default(), -std::f64::consts::PI).expect("valid");
+    assert!(setup.turned(0.0).is_err());
+    let turned = setup.turned(1.0).expect("valid");
+    assert_eq!(
+        turned.run(1, 0),
+        PairSetup::new(PhysicsConfig::default(), 1.0)
+            .expect("valid")
+            .run(1, 0)
+    );
     assert!(PairSetup::new(PhysicsConfig::default(), f64::NAN).is_err());
 }
