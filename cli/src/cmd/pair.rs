@@ -6,8 +6,9 @@
 //! tau_max,70 and the correlation of |theta| with tau_max.
 //!
 //! Writes `pair.json` (the configuration, each angle's set-up and statistics) to stdout or
-//! `--out DIR`; with `--out`, also `pair_trials.csv` (a row a trial) and `pair_theta70.svg`
-//! (theta_70 per robot against beta).
+//! `--out DIR`; with `--out`, also `pair_trials.csv` (a row a trial), `pair_theta70.svg`
+//! (theta_70 per robot against beta), `pair_theta.svg` (theta's distribution at each angle)
+//! and `pair_map_<beta>.png` (each angle's map of head paths).
 
 use crate::figures::pair as figures;
 use crate::output::{OutputArgs, emit, write};
@@ -104,6 +105,12 @@ pub fn run(args: &Args) -> Result<()> {
         write(dir, "pair_trials.csv", figures::trials_csv(rows))?;
         let points = angles.iter().map(|a| (a.setup.beta, &a.statistics));
         write(dir, "pair_theta70.svg", figures::theta_70(points))?;
+        let rows = angles.iter().map(|a| (a.setup.beta, a.records.as_slice()));
+        write(dir, "pair_theta.svg", figures::theta_distribution(rows))?;
+        for a in &angles {
+            let name = format!("pair_map_{:.0}.png", a.setup.beta.to_degrees());
+            crate::figures::ensemble::rgb_png(figures::map_rgb(&a.records), &dir.join(name))?;
+        }
     }
     Ok(())
 }

@@ -1,8 +1,11 @@
-//! What `scatter pair` writes beside `pair.json`: `pair_trials.csv`, a row a trial, and
-//! `pair_theta70.svg`, each robot's theta_70 against the crossing angle.
+//! What `scatter pair` writes beside `pair.json`: `pair_trials.csv`, a row a trial,
+//! `pair_theta70.svg`, each robot's theta_70 against the crossing angle, `pair_theta.svg`,
+//! the distribution of theta at each angle, and `pair_map_<beta>.png`, each angle's map of
+//! head paths.
 
 use crate::figures::plot::{Layer, Plot};
 use crate::results::sweep::{COLOURS, degrees};
+use sim::Histogram;
 use sim::experiment::pair::{FirstTouch, PairRecord};
 use sim::experiment::pair_stats::PairStatistics;
 use std::fmt::Write as _;
@@ -43,6 +46,54 @@ pub fn trials_csv<'a>(angles: impl Iterator<Item = (f64, &'a [PairRecord])>) -> 
         }
     }
     csv
+}
+
+/// The distribution of theta (both robots, the trials that parted) at each angle
+/// (`(beta, records)`, beta in rad), as SVG: a line per angle, counts per 4-degree bin.
+pub fn theta_distribution<'a>(angles: impl Iterator<Item = (f64, &'a [PairRecord])>) -> String {
+    let layers = angles
+        .enumerate()
+        .map(|(k, (beta, records))| {
+            let thetas = records
+                .iter()
+                .filter(|r| !r.still_touching)
+                .flat_map(|r| r.theta.map(f64::to_degrees));
+            let h = Histogram::of(thetas, -90.0, 90.0, 45);
+            Layer::Line {
+                points: h
+                    .edges
+                    .windows(2)
+                    .zip(&h.counts)
+                    .map(|(e, c)| ((e[0] + e[1]) / 2.0, *c))
+                    .collect(),
+                colour: COLOURS[k % COLOURS.len()],
+                dashed: false,
+                label: format!("beta {:.0}°", beta.to_degrees()),
+            }
+        })
+        .collect();
+    Plot {
+        title: "Two robots meeting: theta of both robots, the trials that parted".into(),
+        x_label: "theta (deg)".into(),
+        y_label: "robots per 4° bin".into(),
+        layers,
+    }
+    .svg()
+}
+
+/// A pair ensemble's map of head paths ([`sim::experiment::pair_stats::map`]) as an RGB
+/// image, `z` up, with its colour bar.
+pub fn map_rgb(records: &[PairRecord]) -> (usize, usize, Vec<u8>) {
+    let nowhere = sim::experiment::PlacementBox {
+        min: sim::glam::DVec2::splat(f64::INFINITY),
+        size: sim::glam::DVec2::ZERO,
+    };
+    sim::io::export::map_rgb_of(
+        sim::experiment::pair::map_grid(),
+        &sim::experiment::pair_stats::map(records),
+        &[],
+        nowhere,
+    )
 }
 
 /// Each robot's theta_70 over every trial, with its 95 % interval, against beta (rad), as SVG.

@@ -7,6 +7,7 @@
 //! have gone [`PAST`] beyond the crossing, and measures each robot's scattering angle from its
 //! head's advance over the last gait period, who touched whom first with what, and how long.
 
+use super::ensemble::MapGrid;
 use super::free_run::{self, GaitFigures};
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
@@ -94,6 +95,20 @@ pub struct PairRecord {
     /// Each robot's theta signed away from the side of its path the other robot started on,
     /// rad: positive where it turned away from the other (repulsive), negative toward it.
     pub away: [f64; 2],
+    /// The pixels of [`map_grid`] either robot's head crossed (not written out).
+    #[serde(skip)]
+    pub pixels: Vec<u32>,
+}
+
+/// The grid of a pair ensemble's map of head paths: 1 cm pixels over 2.4 m about the
+/// crossing.
+pub fn map_grid() -> MapGrid {
+    MapGrid {
+        min: DVec2::splat(-1.2),
+        pixel: 0.01,
+        nx: 240,
+        nz: 240,
+    }
 }
 
 impl PairSetup {
@@ -194,6 +209,7 @@ impl PairSetup {
             tau_max: watch.tau_max,
             still_touching: watch.late,
             away,
+            pixels: crossed(&heads),
         })
     }
 }
@@ -298,6 +314,21 @@ impl Contacts {
             *longest = longest.max(*run);
         }
     }
+}
+
+/// The pixels of [`map_grid`] that either of the head paths `heads` crossed, each once.
+fn crossed(heads: &[Vec<DVec2>; 2]) -> Vec<u32> {
+    let grid = map_grid();
+    let mut pixels: Vec<u32> = heads
+        .iter()
+        .flat_map(|path| {
+            let points: Vec<[f32; 2]> = path.iter().map(|p| [p.x as f32, p.y as f32]).collect();
+            grid.pixels_crossed(&points)
+        })
+        .collect();
+    pixels.sort_unstable();
+    pixels.dedup();
+    pixels
 }
 
 /// `v` turned by `angle` toward `+x` from `+z` (the headings' sense).

@@ -90,6 +90,21 @@ impl PairStatistics {
     }
 }
 
+/// The pair ensemble's map: per pixel of [`super::pair::map_grid`], the fraction of
+/// `records` in which either robot's head crossed it.
+pub fn map(records: &[PairRecord]) -> Vec<f64> {
+    let grid = super::pair::map_grid();
+    let mut counts = vec![0.0; grid.nx * grid.nz];
+    for r in records {
+        for &p in &r.pixels {
+            counts[p as usize] += 1.0;
+        }
+    }
+    let n = records.len().max(1) as f64;
+    counts.iter_mut().for_each(|c| *c /= n);
+    counts
+}
+
 /// The mean of theta squared over both robots of the trials of `records` that touched and
 /// parted, rad^2: what one meeting adds to a robot's heading's spread (none without any).
 pub fn mean_square_theta(records: &[PairRecord]) -> Option<f64> {
