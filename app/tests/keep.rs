@@ -217,8 +217,9 @@ fn count(seen: &Seen, key: &str) -> u64 {
 
 #[test]
 fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
-    // Enough trials that the first tab is still running once the second has watched two.
-    let config = config_of(200);
+    // Enough trials that the first tab is still running once the second has watched two:
+    // the second's first read may come after the first tab has kept a hundred or more.
+    let config = config_of(1000);
     let shelf = MemoryShelf::default();
     let (mut first, one) = lab_of(&shelf, config.clone());
     run_ensemble(&mut first);
@@ -249,7 +250,7 @@ fn a_second_tab_of_a_running_set_up_watches_it_then_takes_it_over() {
         "every trial it shows came from the first tab"
     );
     assert!(
-        count(&one, "trials") < 150,
+        count(&one, "trials") < 900,
         "the first tab is well short of the end"
     );
     // Taken over: the first tab hears so when it next renews its lease, and watches. (It

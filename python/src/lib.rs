@@ -1,5 +1,5 @@
 //! The native half of the Python package `snake_scatter` (`snake_scatter._native`): the
-//! simulation's trials, ensembles, fields, particle model and tracked runs, called from
+//! simulation's trials, ensembles, fields, particle model, tracked runs and pairs of robots, called from
 //! Python with a configuration in the format the app and the command line share.
 //!
 //! Each function takes the configuration as JSON text and returns JSON text for what is
@@ -15,6 +15,7 @@ mod config;
 mod ensemble;
 mod field;
 mod model;
+mod pair;
 mod runner;
 mod simulation;
 mod track;
@@ -32,6 +33,8 @@ mod native {
     use super::field::field;
     #[pymodule_export]
     use super::model::model;
+    #[pymodule_export]
+    use super::pair::pair;
     #[pymodule_export]
     use super::simulation::Simulation;
     #[pymodule_export]

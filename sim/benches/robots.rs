@@ -2,7 +2,7 @@
 //!
 //! - A pair trial at 90 degrees against a single-post trial of the paper's set-up (the first
 //!   [`TRIALS`] of each, seed 1), wall time per trial and the ratio.
-//! - A crowd of 10, 20 and 50 robots on periodic floors of one area fraction (about 3 %), 20 s each:
+//! - A crowd of 10, 20 and 50 robots on periodic floors of one area fraction (about 1.4 %), 20 s each:
 //!   wall seconds per simulated second (under 1 is faster than real time) and the cost per
 //!   robot per step, which stays flat if the search between robots costs O(N).
 //!
@@ -42,7 +42,7 @@ fn main() {
     let crowds: Vec<ArenaSetup> = [10usize, 20, 50]
         .iter()
         .map(|&n| {
-            let side = 3.0 * (n as f64 / 12.0).sqrt();
+            let side = 4.0 * (n as f64 / 10.0).sqrt();
             ArenaSetup::new(
                 PhysicsConfig::default(),
                 n,

@@ -321,7 +321,7 @@ mod tests {
             .unwrap_or_default();
         for part in [
             "workers must be a whole number from 0 to 16; the link has \"99999\"",
-            "the Learn step must be a whole number from 1 to 9; the link has \"-3\"",
+            "the Learn step must be a whole number from 1 to 10; the link has \"-3\"",
             "the view \"nope\" is unknown",
             "the replayed trial must be a whole number",
         ] {
@@ -331,7 +331,7 @@ mod tests {
         let startup = from_query("?run&view=plots");
         assert!(startup.run && startup.views.is_empty());
         assert!(startup.warning.is_some_and(|w| w.contains("plots")
-            && w.contains(r#"(known: "states", "remap", "results", "sweep", "track")"#)));
+            && w.contains(r#"(known: "states", "remap", "results", "sweep", "track", "robots")"#)));
         // The bundled peg trial opens its view; another name is a warning.
         let peg = from_query("track=peg");
         assert!(peg.track && peg.views.contains(View::Track) && peg.warning.is_none());

@@ -123,7 +123,7 @@ mod tests {
         assert_eq!(View::from_key("plots"), None);
         assert_eq!(
             View::known_keys(),
-            r#""states", "remap", "results", "sweep", "track""#
+            r#""states", "remap", "results", "sweep", "track", "robots""#
         );
         let mut views: Views = [View::Sweep, View::States].into_iter().collect();
         assert_eq!(

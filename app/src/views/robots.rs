@@ -1,7 +1,9 @@
 //! The *Robots* window: robots meeting robots, live. A pair meeting at a crossing angle (its
-//! trials one after another, each robot's turn written beside it as it leaves), or a crowd
-//! on a periodic floor (by number and floor size); each robot in its own colour, with its
-//! head's trail. It runs the lab's gait and body on the ideal servos, without posts.
+//! trials one after another), or a crowd on a periodic floor (by number and floor size); each
+//! robot in its own colour, with its head's trail. It runs the lab's gait and body without
+//! posts; robots meet each other only in the ideal engine, and another engine says so in the
+//! window. The pair is calibrated (16 free runs) on the page's thread when it first runs and
+//! again when the lab's physics changes.
 
 use crate::live::robots::{Kind, LiveRobots};
 use sim::PhysicsConfig;
@@ -40,7 +42,7 @@ impl Default for RobotsView {
             mode: Mode::Pair,
             beta: 90.0,
             robots: 20,
-            side: 3.0,
+            side: 4.0,
             pair: None,
             live: None,
         }
@@ -106,12 +108,15 @@ impl RobotsView {
             Mode::Crowd => {
                 let robots = ui.add(egui::Slider::new(&mut self.robots, 2..=40).text("robots"));
                 let side = ui.add(
-                    egui::Slider::new(&mut self.side, 1.5..=6.0)
+                    egui::Slider::new(&mut self.side, 3.5..=8.0)
                         .step_by(0.1)
                         .suffix(" m")
                         .text("floor's side (periodic)"),
                 );
-                restart |= robots.changed() || side.changed();
+                // Placed again once a drag ends, not at every frame of it.
+                let settled =
+                    |r: &egui::Response| r.drag_stopped() || (r.changed() && !r.dragged());
+                restart |= settled(&robots) || settled(&side);
             }
         }
         restart |= ui

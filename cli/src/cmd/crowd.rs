@@ -31,8 +31,9 @@ pub struct Args {
     /// Robots in the arena, one crowd for each (1 to 60).
     #[arg(long, value_delimiter = ',', default_value = "2,5,10,20")]
     robots: Vec<usize>,
-    /// The arena's inner side, m (0.5 to 20).
-    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    /// The arena's inner side, m (0.5 to 20; periodic, more than twice as far as two robots
+    /// reach: 3.1 m for the paper's body).
+    #[arg(long, default_value_t = 4.0, allow_negative_numbers = true)]
     side: f64,
     /// The arena's edges: periodic (a robot leaving across one side comes back across the
     /// other) or walled.
@@ -167,7 +168,12 @@ fn density(setup: &ArenaSetup, runs: &[ArenaRecord], pairs: &[(f64, f64)]) -> De
         robots: setup.robots,
         area_fraction: setup.area_fraction(),
         collisions_per_metre: rate,
-        mean_free_path: Mean::of(runs.iter().filter_map(|r| r.mean_free_path)),
+        mean_free_path: {
+            let (distance, collisions) = runs
+                .iter()
+                .fold((0.0, 0), |(d, c), r| (d + r.distance, c + r.collisions));
+            (collisions > 0).then(|| distance / collisions as f64)
+        },
         turn_per_metre: Mean::of(runs.iter().map(|r| r.turn_per_metre)),
         dilute_turn_per_metre: rate.and_then(|r| arena::dilute_turn_per_metre(r.mean, pairs)),
         autocorrelation: (0..lags)

@@ -85,20 +85,8 @@ pub fn run(args: &Args) -> Result<()> {
             statistics,
         });
     }
-    let json = serde_json::json!({
-        "schema": "scatter.pair/1",
-        "config": config,
-        "angles": angles.iter().map(|a| serde_json::json!({
-            "beta_deg": a.setup.beta.to_degrees(),
-            "setup": {
-                "phases": a.setup.phases,
-                "advance_m": a.setup.advance,
-                "lateral_m": a.setup.lateral,
-                "duration_s": a.setup.duration,
-            },
-            "statistics": a.statistics,
-        })).collect::<Vec<_>>(),
-    });
+    let summary: Vec<_> = angles.iter().map(|a| (&a.setup, &a.statistics)).collect();
+    let json = sim::io::export::pair_json(&config, &summary);
     emit(args.output.dir(), "pair.json", &json)?;
     if let Some(dir) = args.output.dir() {
         let rows = angles.iter().map(|a| (a.setup.beta, a.records.as_slice()));

@@ -38,8 +38,9 @@ pub struct Density {
     pub area_fraction: f64,
     /// Collisions with other robots per robot per metre, 1/m.
     pub collisions_per_metre: Option<Mean>,
-    /// The mean free path, m, over the runs with a collision.
-    pub mean_free_path: Option<Mean>,
+    /// The mean free path, m: every run's advance over every run's collisions (none without
+    /// any).
+    pub mean_free_path: Option<f64>,
     /// The heading's squared turn per metre away from the walls, rad^2/m.
     pub turn_per_metre: Option<Mean>,
     /// The dilute limit's turn per metre at the measured collision rate, rad^2/m.

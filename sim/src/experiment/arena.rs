@@ -7,6 +7,7 @@
 //! autocorrelation, the polar order, and jams (a contact with other robots unbroken for more
 //! than [`JAM_PERIODS`] gait periods).
 
+use super::free_run;
 use super::measure::wrap;
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
@@ -30,6 +31,10 @@ const TRIES: usize = 2_000;
 pub const APART_PERIODS: f64 = 0.5;
 /// A contact with other robots unbroken for more than this many gait periods is a jam.
 pub const JAM_PERIODS: f64 = 3.0;
+/// The lag of the turn per metre, gait periods.
+pub const TURN_LAG: usize = 4;
+/// A period whose advance is under this fraction of the free advance is stalled.
+pub const STALLED: f64 = 0.25;
 /// The longest lag of the heading's autocorrelation, gait periods.
 pub const LAGS: usize = 8;
 /// The most robots an arena holds.
@@ -61,6 +66,8 @@ pub struct ArenaSetup {
     pub edges: Edges,
     /// How long it runs, s.
     pub duration: f64,
+    /// A free robot's advance per gait period, m.
+    pub free_advance: f64,
 }
 
 /// What one run of a crowd measured.
@@ -80,7 +87,10 @@ pub struct ArenaRecord {
     pub collisions_per_metre: f64,
     /// The mean free path between collisions with other robots, m (none without any).
     pub mean_free_path: Option<f64>,
-    /// The heading's squared turn per metre over the periods with no wall contact, rad^2/m.
+    /// The heading's squared turn per metre, rad^2/m: the mean squared change of a robot's
+    /// heading (its advance's direction over a gait period) over [`TURN_LAG`] periods, over the
+    /// mean distance it travelled between them; leaving out windows with a period at a wall or
+    /// one whose advance is under [`STALLED`] of the free advance.
     pub turn_per_metre: f64,
     /// The heading's autocorrelation, `<cos(psi(t + k T) - psi(t))>` for lags k = 1 to
     /// [`LAGS`] periods (as many as the run is long less one), over every robot and start.
@@ -123,12 +133,21 @@ impl ArenaSetup {
             Edges::Periodic => PostLayout::None,
         };
         physics.validate()?;
+        let least = Crowd::least_periodic_side(&physics);
+        if edges == Edges::Periodic && side <= least {
+            return Err(SimError::Invalid(format!(
+                "a periodic arena must be more than {least:.2} m a side for robots of this body \
+                 (twice as far as two can reach), got {side}"
+            )));
+        }
+        let free_advance = free_advance(&physics)?;
         Ok(Self {
             physics,
             robots,
             side,
             edges,
             duration,
+            free_advance,
         })
     }
 
@@ -230,6 +249,21 @@ impl ArenaSetup {
     }
 }
 
+/// A free robot's advance per gait period for `physics`, m (its posts left out).
+fn free_advance(physics: &PhysicsConfig) -> Result<f64, SimError> {
+    let mut free = physics.clone();
+    free.posts = PostLayout::None;
+    let period = free.gait.period();
+    let start = StartPose {
+        head: DVec2::ZERO,
+        heading: 0.0,
+    };
+    let run = free_run::simulate(&free, start, 4.0 * period)?;
+    let figures = free_run::measure(&run.tracks, free_run::mid_marker(free.robot.joints))
+        .map_err(|e| SimError::Invalid(format!("the free run cannot be measured: {e}")))?;
+    Ok(figures.advance_per_cycle)
+}
+
 /// The four walls of an arena `side` m a side inside, in pieces of at most [`WALL_PIECE`].
 fn walls(side: f64) -> PostLayout {
     let pieces = (side / WALL_PIECE).ceil().max(1.0) as usize;
@@ -252,7 +286,7 @@ fn walls(side: f64) -> PostLayout {
                     angle,
                 },
                 give: None,
-                fixed: false,
+                fixed: true,
             });
         }
     }
@@ -329,14 +363,24 @@ impl Watch {
             .collect();
         let angle = |v: DVec2| libm::atan2(v.x, v.y);
         let distance: f64 = steps.iter().flatten().map(|v| length(*v)).sum();
+        // Over TURN_LAG periods at a time, so that a meeting's turn spread over two periods
+        // counts whole; leaving out windows with a period at a wall (`walled[j + 1]` is period
+        // j's) or a period stalled, whose heading says nothing.
+        let stalled = |v: DVec2| length(v) < STALLED * setup.free_advance;
         let (mut turn, mut turned_over) = (0.0, 0.0);
-        for k in 1..steps.len() {
+        for k in TURN_LAG..steps.len() {
             for r in 0..n {
-                if walled[k][r] || walled[k + 1][r] {
+                let window = k - TURN_LAG..=k;
+                if window
+                    .clone()
+                    .any(|j| walled[j + 1][r] || stalled(steps[j][r]))
+                {
                     continue;
                 }
-                turn += wrap(angle(steps[k][r]) - angle(steps[k - 1][r])).powi(2);
-                turned_over += length(steps[k][r]);
+                turn += wrap(angle(steps[k][r]) - angle(steps[k - TURN_LAG][r])).powi(2);
+                turned_over += (k - TURN_LAG + 1..=k)
+                    .map(|j| length(steps[j][r]))
+                    .sum::<f64>();
             }
         }
         let autocorrelation = (1..=LAGS.min(steps.len().saturating_sub(1)))
@@ -365,7 +409,7 @@ impl Watch {
             .windows(2)
             .map(|w| (0..n).filter(|&r| w[1][r] && !w[0][r]).count())
             .sum();
-        let time = setup.duration.max(self.dt) * n as f64;
+        let time = (steps.len() as f64 * self.period).max(self.dt) * n as f64;
         ArenaRecord {
             robots: n,
             area_fraction: setup.area_fraction(),

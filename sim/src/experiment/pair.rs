@@ -80,7 +80,8 @@ pub struct PairRecord {
     /// Each robot's head start, m.
     pub starts: [DVec2; 2],
     /// Each robot's scattering angle, rad: its head's advance over the last gait period
-    /// against its path before, positive toward `+x` of that path (clockwise seen from `+y`).
+    /// against its path before, positive in the headings' sense (turning from `+z` toward
+    /// `+x`, clockwise in the `(x, z)` plane drawn with `x` to the right and `z` up).
     pub theta: [f64; 2],
     /// What touched first.
     pub first: FirstTouch,

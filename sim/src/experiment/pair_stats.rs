@@ -51,7 +51,7 @@ pub struct RobotStatistics {
 pub struct PairStatistics {
     /// Trials.
     pub trials: usize,
-    /// Trials in which the robots touched.
+    /// Trials in which the robots touched and parted.
     pub met: usize,
     /// Trials in which they still touched in the last gait period: their thetas are not yet
     /// scattering angles, and every figure of [`Self::robots`] leaves them out.

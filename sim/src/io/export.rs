@@ -202,3 +202,29 @@ pub fn track_json(study: &Study, tracked: &TrackedRun) -> serde_json::Value {
         "sensitivity": study.sensitivity,
     })
 }
+
+/// The JSON of a pair study (`"schema": "scatter.pair/1"`, `scatter pair`'s `pair.json`): the
+/// configuration, and per crossing angle its set-up (the phases' starts, the free advance and
+/// swing, how long a trial runs) and its statistics.
+pub fn pair_json(
+    config: &crate::io::config::Config,
+    angles: &[(
+        &crate::experiment::pair::PairSetup,
+        &crate::experiment::pair_stats::PairStatistics,
+    )],
+) -> serde_json::Value {
+    serde_json::json!({
+        "schema": "scatter.pair/1",
+        "config": config,
+        "angles": angles.iter().map(|(setup, statistics)| serde_json::json!({
+            "beta_deg": setup.beta.to_degrees(),
+            "setup": {
+                "phases": setup.phases,
+                "advance_m": setup.advance,
+                "lateral_m": setup.lateral,
+                "duration_s": setup.duration,
+            },
+            "statistics": statistics,
+        })).collect::<Vec<_>>(),
+    })
+}

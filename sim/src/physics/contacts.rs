@@ -61,7 +61,7 @@ impl ContactSearch {
         outlines: Vec<Option<Vec<DVec2>>>,
         movable: bool,
     ) -> Self {
-        let reach = shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0;
+        let reach = body_reach(shapes);
         let bounds: Vec<f64> = shapes.iter().map(Segment::reach).collect();
         let largest = bounds.iter().copied().fold(0.0, f64::max);
         let grid = (posts.len() > GRID_ABOVE).then(|| PostGrid::new(&posts, 2.0 * largest));
@@ -234,6 +234,11 @@ fn touch_outline(
         normal: deepest.normal,
         separation: deepest.separation,
     })
+}
+
+/// How far a body of `shapes` reaches from its head segment's centre, at the most, m.
+pub(crate) fn body_reach(shapes: &[Segment]) -> f64 {
+    shapes.iter().map(|s| s.span).sum::<f64>() + shapes[0].half_width * 2.0
 }
 
 /// The corners of segment `s`'s box, of shape `shape`, in the body placed by `k`,

@@ -61,12 +61,23 @@ impl Crowd {
         if !config.posts.posts().is_empty() {
             return Err(SimError::Invalid("a periodic floor has no posts".into()));
         }
-        if !(side.is_finite() && side > 0.0) {
+        let least = Self::least_periodic_side(&config);
+        if !(side.is_finite() && side > least) {
             return Err(SimError::Invalid(format!(
-                "a periodic floor's side must be positive, got {side}"
+                "a periodic floor must be more than {least:.2} m a side for robots of this body \
+                 (twice as far as two can reach, so that only one image of each is in reach), \
+                 got {side}"
             )));
         }
         Self::build(config, members, Some(side))
+    }
+
+    /// The least side of a periodic floor for robots of `config`'s body, m: twice as far as
+    /// two robots' head segments can be and still touch, so that at most one image of a robot
+    /// is within reach of another, and none of itself.
+    pub fn least_periodic_side(config: &PhysicsConfig) -> f64 {
+        let reach = super::contacts::body_reach(&config.robot.segments());
+        2.0 * (2.0 * reach + super::contacts::MARGIN + step::SLACK)
     }
 
     fn build(

@@ -64,10 +64,11 @@ fn a_run_taken_over_stops_being_kept_in_the_first_tab_and_no_trial_is_lost() {
     let shelf = MemoryShelf::default();
     let plan = plan(3, 100);
     let key = plan_key(&plan);
-    let mut a = tab(&shelf);
+    // Both tabs open before either runs (a keeper new on the page tidies away leases stale
+    // by the real clock, as the tests' one is).
+    let (mut a, mut b) = (tab(&shelf), tab(&shelf));
     keep_all(&mut a, &plan, config(3, 100), 0..20);
     // Tab b takes it over, with what tab a kept.
-    let mut b = tab(&shelf);
     let kept = b.begin(&plan, config(3, 100));
     assert_eq!(kept.len(), 20);
     assert!(a.holder(key).is_some(), "b holds it now");

@@ -67,10 +67,15 @@ fn an_arena_too_full_or_out_of_range_is_refused() {
         ArenaSetup::new(
             PhysicsConfig::default(),
             5,
-            (3.0, Edges::Periodic),
+            (3.5, Edges::Periodic),
             f64::NAN
         )
         .is_err()
+    );
+    let small = ArenaSetup::new(PhysicsConfig::default(), 5, (3.0, Edges::Periodic), 10.0);
+    assert!(
+        small.is_err(),
+        "a periodic floor too small for two robots' reach"
     );
 }
 
@@ -88,7 +93,7 @@ fn the_dilute_limit_weights_each_angle_by_how_often_robots_meet_at_it() {
 #[test]
 fn a_periodic_crowd_starts_clear_across_its_edges_and_keeps_its_robots_on_the_floor() {
     let setup =
-        ArenaSetup::new(PhysicsConfig::default(), 20, (3.0, Edges::Periodic), 30.0).expect("valid");
+        ArenaSetup::new(PhysicsConfig::default(), 20, (3.5, Edges::Periodic), 30.0).expect("valid");
     let mut crowd = setup.crowd(8).expect("they fit");
     crowd.step().expect("finite");
     assert!(
@@ -101,7 +106,7 @@ fn a_periodic_crowd_starts_clear_across_its_edges_and_keeps_its_robots_on_the_fl
     for r in 0..20 {
         let (centre, _) = crowd.segment_pose(r, 0);
         assert!(
-            centre.x.abs() <= 1.5 && centre.y.abs() <= 1.5,
+            centre.x.abs() <= 1.75 && centre.y.abs() <= 1.75,
             "robot {r} at {centre}"
         );
     }

@@ -17,7 +17,7 @@ use glam::{DVec2, DVec3};
 
 /// How far (m) beyond their reaches two robots' head segments may be and still be searched
 /// for contacts: more than either moves in a step.
-const SLACK: f64 = 0.05;
+pub(super) const SLACK: f64 = 0.05;
 
 /// Above this many robots, those within reach of each other are found through a grid.
 const GRID_ABOVE: usize = 8;
@@ -37,8 +37,8 @@ pub struct Meeting {
     pub force: DVec2,
     /// Where it acts, m.
     pub point: DVec2,
-    /// The two segments' surface separation at the step's start, m: negative where they
-    /// overlap.
+    /// The two segments' surface separation in the pose the step's solve assumed, m:
+    /// negative where they overlap.
     pub separation: f64,
 }
 
@@ -132,9 +132,10 @@ impl IdealCrowd {
         for (body, _) in self.bodies.iter_mut().zip(&together).filter(|(_, t)| !**t) {
             body.advance(dt);
         }
-        if !pairs.is_empty() {
-            let members: Vec<usize> = (0..self.bodies.len()).filter(|&r| together[r]).collect();
-            self.advance_together(&members, &pairs, dt);
+        // Each group of robots linked by pairs within reach is solved on its own, so that a
+        // solve's rows are those of one group, however many robots the crowd has.
+        for (members, group) in groups(self.bodies.len(), &pairs) {
+            self.advance_together(&members, &group, dt);
         }
         self.wrap();
     }
@@ -393,6 +394,47 @@ impl IdealCrowd {
             .collect();
         (solutions, impulses)
     }
+}
+
+/// A group of robots linked by pairs within reach: its robots, and its pairs.
+type Group = (Vec<usize>, Vec<(usize, usize)>);
+
+/// The groups of robots (of `n`) that `pairs` link, each with its robots in order and its
+/// pairs in order, the groups in order of their first robot; robots in no pair are in none.
+fn groups(n: usize, pairs: &[(usize, usize)]) -> Vec<Group> {
+    let mut root: Vec<usize> = (0..n).collect();
+    fn find(root: &mut [usize], mut r: usize) -> usize {
+        while root[r] != r {
+            root[r] = root[root[r]];
+            r = root[r];
+        }
+        r
+    }
+    for &(a, b) in pairs {
+        let (ra, rb) = (find(&mut root, a), find(&mut root, b));
+        root[ra.max(rb)] = ra.min(rb);
+    }
+    // Per group: its root, robots and pairs.
+    let mut out: Vec<(usize, Group)> = Vec::new();
+    let mut slot: Vec<Option<usize>> = vec![None; n];
+    for &(a, b) in pairs {
+        let r = find(&mut root, a);
+        let at = *slot[r].get_or_insert_with(|| {
+            out.push((r, (Vec::new(), Vec::new())));
+            out.len() - 1
+        });
+        let (members, group) = &mut out[at].1;
+        members.extend([a, b]);
+        group.push((a, b));
+    }
+    out.sort_by_key(|(r, _)| *r);
+    out.into_iter()
+        .map(|(_, (mut members, group))| {
+            members.sort_unstable();
+            members.dedup();
+            (members, group)
+        })
+        .collect()
 }
 
 /// The row of direction `dirn` at `point` on segment `s` of member `m`: `g` (its velocity is

@@ -188,7 +188,7 @@ fn the_grid_finds_the_pairs_within_reach_that_every_pair_finds() {
 
 #[test]
 fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
-    // The mirrored pair's meeting, once in the middle of a 3 m floor and once moved by half
+    // The mirrored pair's meeting, once in the middle of a 3.5 m floor and once moved by half
     // of it, so that they meet across its corner; the same, up to rounding.
     let config = PhysicsConfig {
         posts: crate::world::PostLayout::None,
@@ -205,9 +205,9 @@ fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
                 phase: 0.0,
             },
         ];
-        Crowd::periodic(config.clone(), &members, 3.0).expect("a valid pair")
+        Crowd::periodic(config.clone(), &members, 3.5).expect("a valid pair")
     };
-    let (mut middle, mut edge) = (pair(DVec2::ZERO), pair(DVec2::new(1.2, 1.4)));
+    let (mut middle, mut edge) = (pair(DVec2::ZERO), pair(DVec2::new(1.2, 1.6)));
     let mut met = 0;
     for _ in 0..4_000 {
         middle.step().expect("finite");
@@ -216,19 +216,22 @@ fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
     }
     assert!(met > 20, "they met across the edge ({met} steps)");
     for r in 0..2 {
-        let moved = edge.unwrapped_head(r) - DVec2::new(1.2, 1.4);
+        let moved = edge.unwrapped_head(r) - DVec2::new(1.2, 1.6);
         assert!(
             (moved - middle.unwrapped_head(r)).length() < 1e-6,
             "robot {r}"
         );
         let head = edge.head(r);
         assert!(
-            head.x.abs() <= 1.6 && head.y.abs() <= 1.6,
+            head.x.abs() <= 1.85 && head.y.abs() <= 1.85,
             "robot {r} is on the floor: {head}"
         );
     }
     assert!(Crowd::periodic(config.clone(), &[start(0.0, 0.0, 0.0).into()], 0.0).is_err());
+    let least = Crowd::least_periodic_side(&config);
+    assert!((3.0..3.5).contains(&least), "{least}");
+    assert!(Crowd::periodic(config.clone(), &[start(0.0, 0.0, 0.0).into()], least).is_err());
     let mut posts = config;
     posts.posts = crate::world::PostLayout::Single { radius: 0.03 };
-    assert!(Crowd::periodic(posts, &[start(0.0, 0.0, 0.0).into()], 3.0).is_err());
+    assert!(Crowd::periodic(posts, &[start(0.0, 0.0, 0.0).into()], 3.5).is_err());
 }
