@@ -10,7 +10,7 @@ Units: SI inside the documents and arrays (m, s, rad, N), as ``sim`` has them; t
 tables keep ``trials.csv``'s column names, which carry their unit (``theta_deg``,
 ``tau_max_s``). Coordinates are the paper's: ``x`` lateral, ``z`` the initial heading.
 
-Runs of many trials (``ensemble``, ``field``, ``sweep``, ``pair``) release the interpreter's lock, show
+Runs of many trials (``ensemble``, ``field``, ``sweep``, ``pair``, ``crowd``) release the interpreter's lock, show
 a progress bar (tqdm, if installed) and stop at Ctrl-C, raising ``Interrupted`` whose
 ``result`` holds what finished; so do ``trial`` and ``Simulation.step``. ``model`` and
 ``track`` take seconds and run to their end.
@@ -27,12 +27,14 @@ from . import _native
 from ._config import config_text, normalise, whole
 from ._progress import bar
 from ._results import Ensemble, Field, Interrupted, Model, Track, Trial, array
+from ._crowd import Crowd, crowd
 from ._pair import Pair, pair
 from ._simulation import Simulation
 from ._sweep import sweep
 from ._track import track
 
 __all__ = [
+    "Crowd",
     "Ensemble",
     "Field",
     "Interrupted",
@@ -44,6 +46,7 @@ __all__ = [
     "ensemble",
     "field",
     "model",
+    "crowd",
     "normalise",
     "pair",
     "sweep",

@@ -1,5 +1,5 @@
 //! The native half of the Python package `snake_scatter` (`snake_scatter._native`): the
-//! simulation's trials, ensembles, fields, particle model, tracked runs and pairs of robots, called from
+//! simulation's trials, ensembles, fields, particle model, tracked runs, pairs and crowds of robots, called from
 //! Python with a configuration in the format the app and the command line share.
 //!
 //! Each function takes the configuration as JSON text and returns JSON text for what is
@@ -12,6 +12,7 @@
 
 mod arrays;
 mod config;
+mod crowd;
 mod ensemble;
 mod field;
 mod model;
@@ -27,6 +28,8 @@ use pyo3::prelude::*;
 mod native {
     #[pymodule_export]
     use super::config::normalise;
+    #[pymodule_export]
+    use super::crowd::crowd;
     #[pymodule_export]
     use super::ensemble::{ensemble, interval_fit, inverse_gap_fit, trial};
     #[pymodule_export]

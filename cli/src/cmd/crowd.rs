@@ -11,17 +11,15 @@
 use crate::figures::crowd as figures;
 use crate::output::{OutputArgs, emit, write};
 use crate::physics_args::PhysicsArgs;
-use crate::results::crowd::{Density, Mean};
 use crate::{progress, trials};
 use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use sim::Config;
-use sim::experiment::arena::{self, ArenaRecord, ArenaSetup, Edges};
+use sim::experiment::arena::{ArenaSetup, Edges, PAIR_ANGLES_DEG};
+use sim::experiment::crowd_stats::CrowdStatistics;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
-
-/// The crossing angles of the pair ensemble behind the dilute limit, degrees.
-const PAIR_ANGLES: [f64; 6] = [30.0, 60.0, 90.0, 120.0, 150.0, 180.0];
+use sim::io::export::crowd_json;
 
 /// The options of `scatter crowd`.
 #[derive(clap::Args)]
@@ -109,26 +107,19 @@ pub fn run(args: &Args) -> Result<()> {
         })
         .collect::<Result<Vec<_>>>()?;
     bar.finish();
-    let densities: Vec<Density> = setups
+    let densities: Vec<CrowdStatistics> = setups
         .iter()
         .zip(records.chunks(args.runs as usize))
-        .map(|(setup, runs)| density(setup, runs, &pairs))
+        .map(|(setup, runs)| CrowdStatistics::of(setup, runs, &pairs))
         .collect();
-    emit(
-        args.output.dir(),
-        "crowd.json",
-        &serde_json::json!({
-            "schema": "scatter.crowd/1",
-            "config": config,
-            "side_m": args.side,
-            "edges": setups.first().map(|s| s.edges),
-            "duration_s": args.duration,
-            "pair_mean_square_theta": pairs.iter().map(|&(b, m)| serde_json::json!({
-                "beta_deg": b.to_degrees(), "rad2": m,
-            })).collect::<Vec<_>>(),
-            "densities": densities,
-        }),
-    )?;
+    let edges = setups.first().map_or(Edges::Periodic, |s| s.edges);
+    let json = crowd_json(
+        &config,
+        (args.side, edges, args.duration),
+        &pairs,
+        &densities,
+    );
+    emit(args.output.dir(), "crowd.json", &json)?;
     if let Some(dir) = args.output.dir() {
         write(dir, "crowd_runs.csv", figures::runs_csv(&densities))?;
         write(dir, "crowd_turn.svg", figures::turn(&densities))?;
@@ -143,7 +134,7 @@ fn pair_turns(config: &Config, trials: u64) -> Result<Vec<(f64, f64)>> {
         return Ok(Vec::new());
     }
     let mut out = Vec::new();
-    for beta in PAIR_ANGLES {
+    for beta in PAIR_ANGLES_DEG {
         let setup = PairSetup::new(config.physics.clone(), beta.to_radians())?;
         let records = (0..trials)
             .into_par_iter()
@@ -154,33 +145,4 @@ fn pair_turns(config: &Config, trials: u64) -> Result<Vec<(f64, f64)>> {
         }
     }
     Ok(out)
-}
-
-/// The means of one crowd's `runs`.
-fn density(setup: &ArenaSetup, runs: &[ArenaRecord], pairs: &[(f64, f64)]) -> Density {
-    let rate = Mean::of(runs.iter().map(|r| r.collisions_per_metre));
-    let lags = runs
-        .iter()
-        .map(|r| r.autocorrelation.len())
-        .min()
-        .unwrap_or(0);
-    Density {
-        robots: setup.robots,
-        area_fraction: setup.area_fraction(),
-        collisions_per_metre: rate,
-        mean_free_path: {
-            let (distance, collisions) = runs
-                .iter()
-                .fold((0.0, 0), |(d, c), r| (d + r.distance, c + r.collisions));
-            (collisions > 0).then(|| distance / collisions as f64)
-        },
-        turn_per_metre: Mean::of(runs.iter().map(|r| r.turn_per_metre)),
-        dilute_turn_per_metre: rate.and_then(|r| arena::dilute_turn_per_metre(r.mean, pairs)),
-        autocorrelation: (0..lags)
-            .filter_map(|k| Mean::of(runs.iter().map(|r| r.autocorrelation[k])))
-            .collect(),
-        polar_order: Mean::of(runs.iter().map(|r| r.polar_order)),
-        jammed: Mean::of(runs.iter().map(|r| r.jammed as f64 / r.robots as f64)),
-        runs: runs.to_vec(),
-    }
 }

@@ -3,12 +3,12 @@
 //! against the area fraction.
 
 use crate::figures::plot::{Layer, Plot};
-use crate::results::crowd::Density;
 use crate::results::sweep::COLOURS;
+use sim::experiment::crowd_stats::CrowdStatistics;
 use std::fmt::Write as _;
 
 /// Every run of every crowd as CSV.
-pub fn runs_csv(densities: &[Density]) -> String {
+pub fn runs_csv(densities: &[CrowdStatistics]) -> String {
     let mut csv = String::from(
         "robots,area_fraction,run,distance_m,collisions,wall_hits,collisions_per_metre,\
          mean_free_path_m,turn_per_metre_rad2,polar_order,jammed,jammed_time\n",
@@ -38,7 +38,7 @@ pub fn runs_csv(densities: &[Density]) -> String {
 
 /// The turn per metre, measured (mean and standard error over runs) and from the dilute
 /// limit, against the area fraction, as SVG.
-pub fn turn(densities: &[Density]) -> String {
+pub fn turn(densities: &[CrowdStatistics]) -> String {
     let measured = densities
         .iter()
         .filter_map(|d| {

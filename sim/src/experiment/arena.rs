@@ -31,6 +31,8 @@ const TRIES: usize = 2_000;
 pub const APART_PERIODS: f64 = 0.5;
 /// A contact with other robots unbroken for more than this many gait periods is a jam.
 pub const JAM_PERIODS: f64 = 3.0;
+/// The crossing angles of the pair ensemble behind the dilute limit, degrees.
+pub const PAIR_ANGLES_DEG: [f64; 6] = [30.0, 60.0, 90.0, 120.0, 150.0, 180.0];
 /// The lag of the turn per metre, gait periods.
 pub const TURN_LAG: usize = 4;
 /// A period whose advance is under this fraction of the free advance is stalled.

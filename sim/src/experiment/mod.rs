@@ -20,12 +20,15 @@
 //! - [`tracked`]: a tracked run of the real robot, measured as a trial is;
 //! - [`matched`]: a simulation started as a tracked run started, and its sensitivity;
 //! - [`pair`]: two robots meeting at a crossing angle, trial by trial; [`pair_stats`]: their
-//!   ensemble's statistics.
+//!   ensemble's statistics;
+//! - [`arena`]: a crowd in a periodic or walled arena, run by run; [`crowd_stats`]: its
+//!   figures over its runs.
 //!
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
 pub mod accuracy;
 pub mod arena;
+pub mod crowd_stats;
 pub mod ensemble;
 pub mod field;
 pub mod field_stats;

@@ -1,4 +1,5 @@
-"""Two robots meeting, from Python against `scatter pair`'s."""
+"""Two robots meeting and crowds of them, from Python against `scatter pair`'s and `scatter
+crowd`'s."""
 
 import json
 
@@ -33,3 +34,26 @@ def test_a_bad_angle_is_a_value_error():
         ss.pair(beta=[5], trials=2, progress=False)
     with pytest.raises(ValueError, match="beta"):
         ss.pair(beta="sideways", trials=2, progress=False)
+
+
+def test_a_crowd_study_is_scatter_crowd_s(scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "crowd"
+    code, _, stderr = scatter("crowd", "--config", path, "--robots", "3,6", "--runs", 2,
+                              "--duration", 20, "--pair-trials", 2, "--seed", 2, "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "crowd.json").read_text())
+    c = ss.crowd(path, robots=[3, 6], runs=2, duration=20, pair_trials=2, seed=2,
+                 progress=False)
+    assert c.summary == theirs
+    assert [d["robots"] for d in c.densities] == [3, 6]
+    assert len(c.runs) == 4 and list(c.runs["run"]) == [0, 1, 0, 1]
+    csv = (out / "crowd_runs.csv").read_text().splitlines()
+    assert len(csv) == 5
+
+
+def test_a_floor_too_small_or_bad_edges_is_a_value_error():
+    with pytest.raises(ValueError, match="periodic"):
+        ss.crowd(robots=[3], side=2.0, duration=5, pair_trials=0, progress=False)
+    with pytest.raises(ValueError, match="edges"):
+        ss.crowd(robots=[3], edges="round", progress=False)

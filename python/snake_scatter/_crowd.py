@@ -1,0 +1,65 @@
+"""Crowds of robots in an arena against density, as ``scatter crowd`` runs them."""
+
+import dataclasses
+import json
+
+import numpy as np
+
+from . import _native
+from ._config import config_text, whole
+from ._progress import bar
+from ._results import table
+
+
+@dataclasses.dataclass
+class Crowd:
+    """Crowds at several numbers of robots.
+
+    ``summary``: ``crowd.json`` as ``scatter crowd`` writes it; ``densities``: its crowds, each
+    with ``robots``, ``area_fraction``, ``collisions_per_metre``, ``mean_free_path`` (m),
+    ``turn_per_metre`` (rad^2/m) beside ``dilute_turn_per_metre``, ``autocorrelation``,
+    ``polar_order`` and ``jammed``, each a mean over runs with its standard error (``mean``,
+    ``error``); ``runs``: one row per run, the columns of ``crowd_runs.csv``."""
+
+    summary: dict
+    runs: object
+
+    @property
+    def densities(self):
+        """The crowds, from the sparsest asked for."""
+        return self.summary["densities"]
+
+    @classmethod
+    def of(cls, out):
+        return cls(summary=json.loads(out["summary"]), runs=table(out["columns"]))
+
+    def __repr__(self):
+        parts = []
+        for d in self.densities:
+            turn = d["turn_per_metre"]
+            value = "-" if turn is None else f"{turn['mean']:.3f}"
+            parts.append(f"{d['robots']} robots: turn {value} rad^2/m")
+        return f"Crowd({'; '.join(parts)})"
+
+
+def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", duration=120.0,
+          runs=3, seed=None, pair_trials=100, threads=None, progress=None):
+    """Crowds of ``robots`` robots (each number 1 to 60) on a floor ``side`` m a side
+    (``edges`` ``"periodic"``, more than 3.1 m for the paper's body, or ``"walled"``), ``runs``
+    runs of ``duration`` s each from ``seed`` on, beside the dilute limit from ``pair_trials``
+    pair trials at each of 30 to 180 degrees (0: none), as ``scatter crowd --config`` runs
+    them; the configuration's posts are not laid out. ``threads`` and ``progress`` as for
+    ``ensemble``. Returns a ``Crowd``; Ctrl-C raises KeyboardInterrupt and keeps nothing."""
+    text = config_text(config)
+    counts = [whole("robots", n, 1, 60) for n in np.atleast_1d(robots).tolist()]
+    runs = whole("runs", runs, 1, 1000)
+    seed = whole("seed", seed, optional=True)
+    pair_trials = whole("pair_trials", pair_trials, 0, 10_000_000)
+    threads = whole("threads", threads, optional=True)
+    if edges not in ("periodic", "walled"):
+        raise ValueError(f'edges must be "periodic" or "walled", got {edges!r}')
+    total = pair_trials * 6 + runs * len(counts)
+    with bar(progress, total, "trial or run") as report:
+        out = _native.crowd(text, counts, float(side), edges, float(duration), runs, seed,
+                            pair_trials, threads, report)
+    return Crowd.of(out)

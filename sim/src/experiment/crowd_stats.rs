@@ -1,0 +1,88 @@
+//! A crowd's figures over its runs (`docs/many-robots.md`): per crowd, the means of the runs'
+//! measures with their standard errors, the mean free path pooled over the runs, and the
+//! dilute limit's turn per metre at the measured collision rate.
+
+use super::arena::{self, ArenaRecord, ArenaSetup};
+use serde::{Deserialize, Serialize};
+
+/// A mean over runs and its standard error (none under two runs).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mean {
+    /// The mean.
+    pub mean: f64,
+    /// Its standard error.
+    pub error: Option<f64>,
+}
+
+impl Mean {
+    /// The mean of `values` (none without any).
+    pub fn of(values: impl Iterator<Item = f64>) -> Option<Self> {
+        let values: Vec<f64> = values.collect();
+        if values.is_empty() {
+            return None;
+        }
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let error = (values.len() > 1).then(|| {
+            let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+            (var / n).sqrt()
+        });
+        Some(Self { mean, error })
+    }
+}
+
+/// One crowd's runs and their figures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CrowdStatistics {
+    /// Robots.
+    pub robots: usize,
+    /// The fraction of the floor their bodies cover.
+    pub area_fraction: f64,
+    /// Collisions with other robots per robot per metre, 1/m.
+    pub collisions_per_metre: Option<Mean>,
+    /// The mean free path, m: every run's advance over every run's collisions (none without
+    /// any).
+    pub mean_free_path: Option<f64>,
+    /// The heading's squared turn per metre ([`ArenaRecord::turn_per_metre`]), rad^2/m.
+    pub turn_per_metre: Option<Mean>,
+    /// The dilute limit's turn per metre at the measured collision rate, rad^2/m.
+    pub dilute_turn_per_metre: Option<f64>,
+    /// The heading's autocorrelation at lags of 1, 2, ... gait periods.
+    pub autocorrelation: Vec<Mean>,
+    /// The polar order.
+    pub polar_order: Option<Mean>,
+    /// The fraction of robots ever jammed.
+    pub jammed: Option<Mean>,
+    /// Each run's record.
+    pub runs: Vec<ArenaRecord>,
+}
+
+impl CrowdStatistics {
+    /// The figures of `runs` of `setup`, the dilute limit from `pairs` (per crossing angle in
+    /// rad, the pair ensemble's mean theta squared; see [`arena::dilute_turn_per_metre`]).
+    pub fn of(setup: &ArenaSetup, runs: &[ArenaRecord], pairs: &[(f64, f64)]) -> Self {
+        let rate = Mean::of(runs.iter().map(|r| r.collisions_per_metre));
+        let lags = runs
+            .iter()
+            .map(|r| r.autocorrelation.len())
+            .min()
+            .unwrap_or(0);
+        let (distance, collisions) = runs
+            .iter()
+            .fold((0.0, 0), |(d, c), r| (d + r.distance, c + r.collisions));
+        Self {
+            robots: setup.robots,
+            area_fraction: setup.area_fraction(),
+            collisions_per_metre: rate,
+            mean_free_path: (collisions > 0).then(|| distance / collisions as f64),
+            turn_per_metre: Mean::of(runs.iter().map(|r| r.turn_per_metre)),
+            dilute_turn_per_metre: rate.and_then(|r| arena::dilute_turn_per_metre(r.mean, pairs)),
+            autocorrelation: (0..lags)
+                .filter_map(|k| Mean::of(runs.iter().map(|r| r.autocorrelation[k])))
+                .collect(),
+            polar_order: Mean::of(runs.iter().map(|r| r.polar_order)),
+            jammed: Mean::of(runs.iter().map(|r| r.jammed as f64 / r.robots as f64)),
+            runs: runs.to_vec(),
+        }
+    }
+}
