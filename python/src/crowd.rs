@@ -9,7 +9,6 @@ use sim::experiment::arena::{ArenaSetup, Edges, PAIR_ANGLES_DEG};
 use sim::experiment::crowd_stats::CrowdStatistics;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
-use std::sync::atomic::Ordering;
 
 /// Crowds of the configuration `config` (JSON text; its posts are not laid out), one for each
 /// number in `robots` (1 to 60), each `runs` runs from seeds `seed`, `seed + 1`, ... (the
@@ -69,20 +68,13 @@ pub fn crowd<'py>(
             let setup = py
                 .detach(|| PairSetup::new(c.physics.clone(), beta.to_radians()))
                 .map_err(sim_error)?;
-            let gathered = runner::run(py, pair_trials, threads, progress, &|i, stop| {
-                (!stop.load(Ordering::Relaxed)).then(|| setup.run(c.seed, i))
-            })?;
-            if gathered.interrupted {
-                return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
-                    "stopped by Ctrl-C",
-                ));
+            let (records, interrupted) =
+                runner::run_whole(py, pair_trials, threads, progress, &|i| {
+                    setup.run(c.seed, i)
+                })?;
+            if interrupted {
+                return Err(stopped());
             }
-            let records = gathered
-                .done
-                .into_iter()
-                .map(|(_, r)| r)
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(sim_error)?;
             progress = progress.map(|p| p.after(records.len()));
             if let Some(m) = mean_square_theta(&records) {
                 pairs.push((beta.to_radians(), m));
@@ -92,21 +84,14 @@ pub fn crowd<'py>(
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..runs).map(move |k| (i, k)))
         .collect();
-    let gathered = runner::run(py, jobs.len() as u64, threads, progress, &|j, stop| {
-        let (i, k) = jobs[j as usize];
-        (!stop.load(Ordering::Relaxed)).then(|| setups[i].run(c.seed.wrapping_add(k)))
-    })?;
-    if gathered.interrupted {
-        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
-            "stopped by Ctrl-C",
-        ));
+    let (records, interrupted) =
+        runner::run_whole(py, jobs.len() as u64, threads, progress, &|j| {
+            let (i, k) = jobs[j as usize];
+            setups[i].run(c.seed.wrapping_add(k))
+        })?;
+    if interrupted {
+        return Err(stopped());
     }
-    let records = gathered
-        .done
-        .into_iter()
-        .map(|(_, r)| r)
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(sim_error)?;
     let crowds: Vec<CrowdStatistics> = setups
         .iter()
         .zip(records.chunks(runs as usize))
@@ -117,6 +102,11 @@ pub fn crowd<'py>(
     out.set_item("summary", summary.to_string())?;
     out.set_item("columns", columns(py, &crowds)?)?;
     Ok(out)
+}
+
+/// What a crowd study raises at Ctrl-C: it keeps nothing.
+fn stopped() -> PyErr {
+    pyo3::exceptions::PyKeyboardInterrupt::new_err("stopped by Ctrl-C")
 }
 
 /// One row per run: the columns of `crowd_runs.csv`.

@@ -6,9 +6,8 @@ use crate::ensemble::extent;
 use crate::runner::{self, Progress};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sim::experiment::pair::{FirstTouch, PairRecord, PairSetup, map_grid};
+use sim::experiment::pair::{PairRecord, PairSetup, map_grid};
 use sim::experiment::pair_stats::{self, PairStatistics};
-use std::sync::atomic::Ordering;
 
 /// Pair trials of the configuration `config` (JSON text; its posts are not laid out) at each
 /// crossing angle of `beta_deg` (degrees, 10 to 180 either way), as `scatter pair --config`
@@ -48,16 +47,9 @@ pub fn pair<'py>(
     let mut angles: Vec<(PairSetup, Vec<PairRecord>, PairStatistics)> = Vec::new();
     let mut interrupted = false;
     for setup in setups {
-        let gathered = runner::run(py, c.trials, threads, progress, &|i, stop| {
-            (!stop.load(Ordering::Relaxed)).then(|| setup.run(c.seed, i))
-        })?;
-        let records = gathered
-            .done
-            .into_iter()
-            .map(|(_, r)| r)
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(sim_error)?;
-        if gathered.interrupted {
+        let (records, stopped) =
+            runner::run_whole(py, c.trials, threads, progress, &|i| setup.run(c.seed, i))?;
+        if stopped {
             interrupted = true;
             break;
         }
@@ -105,19 +97,7 @@ fn columns<'py>(
     c.float("theta1_deg", col(&|r| r.theta[1].to_degrees()))?;
     c.float("away0_deg", col(&|r| r.away[0].to_degrees()))?;
     c.float("away1_deg", col(&|r| r.away[1].to_degrees()))?;
-    c.text(
-        "first",
-        rows.iter().map(|(_, r)| {
-            match r.first {
-                FirstTouch::None => "none",
-                FirstTouch::HeadOnHead => "head_on_head",
-                FirstTouch::HeadZeroOnBody => "head_zero_on_body",
-                FirstTouch::HeadOneOnBody => "head_one_on_body",
-                FirstTouch::BodyOnBody => "body_on_body",
-            }
-            .to_owned()
-        }),
-    )?;
+    c.text("first", rows.iter().map(|(_, r)| r.first.name().to_owned()))?;
     c.float("contact_s", col(&|r| r.contact))?;
     c.float("tau_max0_s", col(&|r| r.tau_max[0]))?;
     c.float("tau_max1_s", col(&|r| r.tau_max[1]))?;

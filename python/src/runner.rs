@@ -196,3 +196,25 @@ pub fn until_done(stop: &AtomicBool, mut advance: impl FnMut(usize) -> bool) -> 
         }
     }
 }
+
+/// [`run`] for jobs that run whole (they look at the stop flag only before they start) and may
+/// fail: every finished item in number order, the first failure as the error, and whether
+/// Ctrl-C stopped the run.
+pub fn run_whole<T: Send>(
+    py: Python<'_>,
+    count: u64,
+    threads: Option<usize>,
+    progress: Option<Progress<'_, '_>>,
+    job: &(dyn Fn(u64) -> Result<T, sim::physics::SimError> + Sync),
+) -> PyResult<(Vec<T>, bool)> {
+    let gathered = run(py, count, threads, progress, &|i, stop| {
+        (!stop.load(Ordering::Relaxed)).then(|| job(i))
+    })?;
+    let done = gathered
+        .done
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(crate::config::sim_error)?;
+    Ok((done, gathered.interrupted))
+}

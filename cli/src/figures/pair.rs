@@ -6,7 +6,7 @@
 use crate::figures::plot::{Layer, Plot};
 use crate::results::sweep::{COLOURS, degrees};
 use sim::Histogram;
-use sim::experiment::pair::{FirstTouch, PairRecord};
+use sim::experiment::pair::PairRecord;
 use sim::experiment::pair_stats::PairStatistics;
 use std::fmt::Write as _;
 
@@ -18,13 +18,7 @@ pub fn trials_csv<'a>(angles: impl Iterator<Item = (f64, &'a [PairRecord])>) -> 
     );
     for (beta, records) in angles {
         for r in records {
-            let first = match r.first {
-                FirstTouch::None => "none",
-                FirstTouch::HeadOnHead => "head_on_head",
-                FirstTouch::HeadZeroOnBody => "head_zero_on_body",
-                FirstTouch::HeadOneOnBody => "head_one_on_body",
-                FirstTouch::BodyOnBody => "body_on_body",
-            };
+            let first = r.first.name();
             let _ = writeln!(
                 csv,
                 "{},{},{:.5},{:.5},{:.5},{:.5},{:.4},{:.4},{:.4},{:.4},{first},{:.4},{:.4},{:.4},{}",

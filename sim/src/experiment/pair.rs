@@ -55,6 +55,19 @@ pub struct PhaseStart {
     pub offset: f64,
 }
 
+impl FirstTouch {
+    /// Its name, as the trials' CSV and JSON write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::HeadOnHead => "head_on_head",
+            Self::HeadZeroOnBody => "head_zero_on_body",
+            Self::HeadOneOnBody => "head_one_on_body",
+            Self::BodyOnBody => "body_on_body",
+        }
+    }
+}
+
 /// The free run's figures a pair's trials are placed by.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairSetup {
