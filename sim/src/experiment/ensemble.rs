@@ -12,6 +12,7 @@ use super::measure::Window;
 
 use super::trial::{Failure, Interaction, TrialRecord};
 use crate::stats::quantile;
+use crate::stats::random::{FNV_START, fnv1a};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -266,18 +267,15 @@ impl Ensemble {
     /// map's counts: two ensembles with the same fingerprint hold the same results, whatever
     /// order their trials arrived in or wherever they ran.
     pub fn fingerprint(&self) -> u64 {
-        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-        let mut eat = |bytes: &[u8]| {
-            for &b in bytes {
-                hash ^= u64::from(b);
-                hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
-            }
-        };
+        let mut hash = FNV_START;
         for t in &self.trials {
-            eat(serde_json::to_string(t).unwrap_or_default().as_bytes());
+            hash = fnv1a(
+                hash,
+                serde_json::to_string(t).unwrap_or_default().as_bytes(),
+            );
         }
         for c in &self.counts {
-            eat(&c.to_le_bytes());
+            hash = fnv1a(hash, &c.to_le_bytes());
         }
         hash
     }

@@ -5,6 +5,7 @@
 
 use super::pair::{FirstTouch, PairRecord};
 use crate::stats::fit::{correlation_interval, pearson};
+use crate::stats::random::{FNV_START, fnv1a};
 use crate::stats::{Estimate, Stream, bootstrap, bootstrap_quantile};
 use serde::{Deserialize, Serialize};
 
@@ -60,6 +61,8 @@ pub struct PairStatistics {
     pub first: FirstTouches,
     /// Robot 0's and robot 1's statistics.
     pub robots: [RobotStatistics; 2],
+    /// The trials' [`fingerprint`], in hex.
+    pub fingerprint: String,
 }
 
 impl PairStatistics {
@@ -86,8 +89,22 @@ impl PairStatistics {
             still_touching: records.iter().filter(|r| r.still_touching).count(),
             first,
             robots,
+            fingerprint: format!("{:016x}", fingerprint(records)),
         }
     }
+}
+
+/// A 64-bit FNV-1a hash of every record of `records` (as JSON, in index order): equal
+/// fingerprints, equal trials, whatever order they finished in or wherever they ran.
+pub fn fingerprint(records: &[PairRecord]) -> u64 {
+    let mut ordered: Vec<&PairRecord> = records.iter().collect();
+    ordered.sort_by_key(|r| r.index);
+    ordered.iter().fold(FNV_START, |hash, r| {
+        fnv1a(
+            hash,
+            serde_json::to_string(r).unwrap_or_default().as_bytes(),
+        )
+    })
 }
 
 /// The pair ensemble's map: per pixel of [`super::pair::map_grid`], the fraction of

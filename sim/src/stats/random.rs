@@ -9,6 +9,17 @@ pub fn splitmix(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The 64-bit FNV-1a hash's start: fold bytes into it with [`fnv1a`].
+pub const FNV_START: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// `hash` with `bytes` folded in by 64-bit FNV-1a: the fingerprints of results, which equal
+/// results give wherever they ran.
+pub fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(hash, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
 /// A uniform number in [0, 1) from the top 53 bits of `x`.
 pub fn unit(x: u64) -> f64 {
     (x >> 11) as f64 / (1u64 << 53) as f64

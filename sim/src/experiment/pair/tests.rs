@@ -1,5 +1,5 @@
-//! Pair trials: they repeat bit for bit, a robot that meets nothing goes straight on, and a
-//! pair that meets is turned.
+//! Pair trials: they repeat bit for bit (and their fingerprint with them), a robot that meets
+//! nothing goes straight on, and a pair that meets is turned.
 
 use super::{FirstTouch, PairSetup};
 use crate::physics::{PhysicsConfig, Simulation};
@@ -46,6 +46,13 @@ fn pair_trials_repeat_and_a_pair_that_meets_is_turned() {
         "most pairs meet at 90 degrees: {}",
         met.len()
     );
+    // Their fingerprint does not depend on the order they finished in, but on every figure.
+    let print = crate::experiment::pair_stats::fingerprint(&records);
+    let mut shuffled = records.clone();
+    shuffled.reverse();
+    assert_eq!(crate::experiment::pair_stats::fingerprint(&shuffled), print);
+    shuffled[1].theta[1] = f64::from_bits(shuffled[1].theta[1].to_bits() ^ 1);
+    assert_ne!(crate::experiment::pair_stats::fingerprint(&shuffled), print);
     for r in &met {
         assert!(r.contact > 0.0);
         assert!(
