@@ -1,5 +1,6 @@
 // End-to-end tests of robots meeting robots: the Robots window runs a pair live and meets,
-// switches to a crowd of twenty on a periodic floor, and Learn's step on robots opens it.
+// switches to a crowd of twenty on a periodic floor, a link runs a pair ensemble in the
+// workers to the command line's fingerprint, and Learn's step on robots opens the window.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { shots, openLab, canvasData, untilData, buttonAt } from './harness.mjs';
@@ -25,6 +26,32 @@ test('the Robots window runs a pair that meets, then a crowd of twenty, live', a
     await untilData(page, 'robots-contact-steps', 'Number(v) > 0', 120_000);
     await page.screenshot({ path: `${shots}/robots-crowd.png` });
     assert.equal(await canvasData(page, 'robots-error'), '', 'no error');
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a link to a pair ensemble at 90° runs it in the workers with the native fingerprint', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 20, seed: 3 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&view=robots&robots=pair:90&run`);
+  try {
+    await untilData(page, 'pair-fingerprint', 'v && v.length === 16', 240_000);
+    assert.equal(await canvasData(page, 'pair-done'), '20');
+    assert.equal(await canvasData(page, 'pair-failed'), '0', 'no trial failed');
+    assert.equal(await canvasData(page, 'pair-beta'), '90.0');
+    const met = Number(await canvasData(page, 'pair-met'));
+    const workers = Number(await canvasData(page, 'workers'));
+    console.log(`20 pair trials at 90 degrees in ${workers} worker(s); ${met} met`);
+    assert.ok(workers >= 1, 'the pair trials ran in Web Workers');
+    assert.ok(met >= 10, 'most pairs at 90 degrees meet');
+    assert.equal(await canvasData(page, 'pair-fingerprint'), process.env.PAIR_FINGERPRINT,
+      'the workers give the same pair records as scatter pair');
+    // The address bar carries the window's settings once the link has settled.
+    await page.waitForFunction(() => location.search.includes('robots=pair:90'), null,
+      { timeout: 10_000, polling: 200 });
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    await page.screenshot({ path: `${shots}/robots-pair-ensemble.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

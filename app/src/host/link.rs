@@ -4,8 +4,11 @@
 //! `N` and sets that step up; `workers=N` sizes the pool of background workers (0: none, trials
 //! run on the page's own thread); `replay=I` replays trial `I` of the ensemble over the arena,
 //! with the particle model's path, once it has run; `view=sweep` opens the sweep view, and with
-//! `run` runs the sweep (the config's trials per gap) at `gaps=4,9,20` (cm, the view's gaps). Parsing never panics: a bad link gives a
-//! message, and the lab starts with its remembered set-up instead.
+//! `run` runs the sweep (the config's trials per gap) at `gaps=4,9,20` (cm, the view's gaps);
+//! `view=robots` opens the *Robots* window, `robots=pair:90` (a pair crossing at 90°) or
+//! `robots=crowd:20:4` (20 robots on a periodic floor 4 m a side) sets it up, and with `run` a
+//! pair's ensemble runs (the config's trials and seed) instead of the set-up's. Parsing never
+//! panics: a bad link gives a message, and the lab starts with its remembered set-up instead.
 //!
 //! The [`Follower`] keeps a host's copy of the link (the page's address bar) up to date as the
 //! set-up and the open views change.
@@ -62,7 +65,7 @@ fn parse_gaps(value: &str) -> Result<Vec<f64>, String> {
 
 /// The keys a link may have.
 const KNOWN_KEYS: &str = "config, run, forces, projector, speak, learn, workers, replay, view, \
-                          track, gaps";
+                          track, gaps, robots";
 
 /// Reads a page query (with or without the leading `?`). Every part not understood is named in
 /// `warning`; the rest still counts.
@@ -142,6 +145,10 @@ fn read_pair(startup: &mut Startup, key: &str, value: &str) -> Result<(), String
             ));
         }
         "gaps" => startup.sweep_gaps = Some(parse_gaps(value)?),
+        "robots" => {
+            let value = decode(value).unwrap_or_default();
+            startup.robots = Some(crate::views::robots::Settings::from_link(&value)?);
+        }
         _ => return Err(format!("the key {key:?} is unknown (known: {KNOWN_KEYS})")),
     }
     Ok(())
@@ -158,8 +165,8 @@ pub struct Follower {
     sink: Option<LinkSink>,
     /// Link keys the lab keeps as they came (the number of workers), each with its `&`.
     kept: String,
-    /// The set-up and open views the link was last made for, and that link.
-    made: Option<(sim::Config, Views, String)>,
+    /// The set-up, open views and windows' keys the link was last made for, and that link.
+    made: Option<(sim::Config, Views, String, String)>,
     /// The query last given to the sink.
     told: Option<String>,
     /// A changed query waiting to settle, and since when.
@@ -178,24 +185,34 @@ impl Follower {
         }
     }
 
-    /// The query that reproduces `config` and the open `views`, with the kept keys.
-    pub fn address(&self, config: &sim::Config, views: Views) -> String {
-        to_address(config, views, &self.kept)
+    /// The query that reproduces `config` and the open `views`, with the open windows' own
+    /// keys `windows` (each with its leading `&`, such as the *Robots* window's `&robots=`)
+    /// and the kept keys.
+    pub fn address(&self, config: &sim::Config, views: Views, windows: &str) -> String {
+        to_address(config, views, &format!("{windows}{}", self.kept))
     }
 
-    /// Called once a frame with the lab as it is: tells the host its link once a change has
-    /// settled, and asks `ctx` for the frame that will tell it.
-    pub fn follow(&mut self, ctx: &egui::Context, config: &sim::Config, views: Views) {
+    /// Called once a frame with the lab as it is (its set-up, open views and the open
+    /// windows' own keys): tells the host its link once a change has settled, and asks `ctx`
+    /// for the frame that will tell it.
+    pub fn follow(
+        &mut self,
+        ctx: &egui::Context,
+        config: &sim::Config,
+        (views, windows): (Views, &str),
+    ) {
         if self.sink.is_none() {
             return;
         }
         // The link is made again only when the set-up or the views change, not every frame.
-        let same =
-            |(made, open, _): &(sim::Config, Views, String)| made == config && *open == views;
+        let same = |(made, open, keys, _): &(sim::Config, Views, String, String)| {
+            made == config && *open == views && keys == windows
+        };
         if !self.made.as_ref().is_some_and(same) {
-            self.made = Some((config.clone(), views, self.address(config, views)));
+            let query = self.address(config, views, windows);
+            self.made = Some((config.clone(), views, windows.to_owned(), query));
         }
-        let Some((_, _, query)) = &self.made else {
+        let Some((_, _, _, query)) = &self.made else {
             return;
         };
         if self.told.as_deref() == Some(query.as_str()) {

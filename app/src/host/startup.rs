@@ -37,6 +37,9 @@ pub struct Startup {
     pub views: Views,
     /// With `run` and the sweep view: run the sweep at these gaps (m) instead of one ensemble.
     pub sweep_gaps: Option<Vec<f64>>,
+    /// The *Robots* window's settings (the link's `robots=`); with `run`, the window open and
+    /// a pair, its ensemble runs instead of the set-up's.
+    pub robots: Option<crate::views::robots::Settings>,
     /// Replay this trial of the ensemble once it has finished.
     pub replay: Option<u64>,
     /// Saves exported files (the page downloads them; the desktop writes them).

@@ -127,7 +127,11 @@ impl LabApp {
 
     /// The query that reproduces the set-up and the open views (it does not run on open).
     pub fn address(&self) -> String {
-        self.link.address(&self.state.config, self.windows.views)
+        self.link.address(
+            &self.state.config,
+            self.windows.views,
+            &self.windows.link_keys(),
+        )
     }
 
     /// Saves a window's snapshot once the host has delivered it.
@@ -229,8 +233,9 @@ impl LabApp {
             &offers,
             (seen.as_ref(), layout, self.state.camera),
         );
+        let keys = self.windows.link_keys();
         self.link
-            .follow(ui.ctx(), &self.state.config, self.windows.views);
+            .follow(ui.ctx(), &self.state.config, (self.windows.views, &keys));
     }
 
     /// Sets the zoom (the projector's, or none) and whether egui speaks to the screen reader,

@@ -80,6 +80,10 @@ impl LabApp {
             Command::StartSweep { gaps, trials } => {
                 runs.start_sweep(ctx, gaps, trials, state, &mut self.windows.sweep, said);
             }
+            Command::RunPairs(setup) => {
+                let (trials, seed) = (state.config.trials, state.config.seed);
+                runs.start_pairs(ctx, (*setup, trials, seed), said);
+            }
             Command::Export(export) => self.export(ctx, export),
         }
     }

@@ -76,6 +76,8 @@ pub(super) enum Command {
         /// Trials per gap.
         trials: u64,
     },
+    /// Run the pair ensemble of this calibrated pair (the set-up's trials and seed).
+    RunPairs(Box<sim::experiment::pair::PairSetup>),
     /// Save a window or a chart as PNG, or a chart's numbers as CSV.
     Export(crate::widgets::chart::Export),
 }

@@ -15,6 +15,7 @@ mod fonts;
 mod layout;
 mod messages;
 mod offer;
+mod pair_run;
 mod remembered;
 mod runs;
 mod scene;

@@ -9,6 +9,7 @@ use crate::keep::Keeper;
 use crate::live::LiveRun;
 use crate::live::ensemble::LiveEnsemble;
 use crate::live::field::LiveField;
+use crate::live::pairs::LivePairs;
 use crate::pool::TrialPool;
 use crate::views::inspector::Inspector;
 use crate::views::sweep::SweepView;
@@ -49,6 +50,8 @@ pub(super) struct Runs {
     pub ensemble: Option<LiveEnsemble>,
     /// The field run being run or last run (instead of an ensemble, for fields of posts).
     pub field: Option<LiveField>,
+    /// The pair ensemble being run or last run (`super::pair_run`), instead of either.
+    pub pairs: Option<LivePairs>,
     /// Workers for ensembles and field runs, if the host has them.
     pub pool: Option<Box<dyn TrialPool>>,
     /// Keeps finished trials between visits, if the host can; shared with the host's flush
@@ -114,7 +117,7 @@ pub(super) fn hand_to_pool(
 
 /// Passes on what `pool` has to tell the user; if it has failed, cancels what it still holds
 /// and says so, and returns true: the caller then runs the rest on the page's thread.
-fn heed(pool: &mut dyn TrialPool, said: &mut Messages) -> bool {
+pub(super) fn heed(pool: &mut dyn TrialPool, said: &mut Messages) -> bool {
     if let Some(notice) = pool.notice() {
         said.notice = Some(notice);
     }
@@ -138,6 +141,7 @@ impl Runs {
             live: None,
             ensemble: None,
             field: None,
+            pairs: None,
             pool,
             keeper: keeper.map(|k| Rc::new(RefCell::new(k))),
             elsewhere: None,
@@ -189,13 +193,15 @@ impl Runs {
     pub fn running(&self) -> bool {
         self.ensemble.as_ref().is_some_and(|e| !e.finished())
             || self.field.as_ref().is_some_and(|f| !f.finished())
+            || self.pairs.as_ref().is_some_and(|p| !p.finished())
     }
 
     /// How many background workers run the ensemble or the field run, if a pool runs it.
     pub fn workers(&self) -> Option<usize> {
-        let job = match &self.field {
-            Some(field) => field.job(),
-            None => self.ensemble.as_ref().and_then(LiveEnsemble::job),
+        let job = match (&self.field, &self.pairs) {
+            (Some(field), _) => field.job(),
+            (None, Some(pairs)) => pairs.job(),
+            (None, None) => self.ensemble.as_ref().and_then(LiveEnsemble::job),
         };
         match (&self.pool, job) {
             (Some(pool), Some(_)) => Some(pool.size()),
@@ -235,8 +241,9 @@ impl Runs {
         }
     }
 
-    /// Drops the ensemble and its results, the replay and the sweep, and stops the workers;
-    /// returns whether there was an ensemble. Its finished trials stay kept.
+    /// Drops the ensemble (or the field run, or the pair ensemble) and its results, the replay
+    /// and the sweep, and stops the workers; returns whether there was one. An ensemble's
+    /// finished trials stay kept.
     pub fn drop_ensemble(&mut self) -> bool {
         if let Some(mut keeper) = self.keeper() {
             keeper.release();
@@ -248,7 +255,8 @@ impl Runs {
         self.replay = None;
         self.sweep = None;
         let field = self.field.take().is_some();
-        self.ensemble.take().is_some() || field
+        let pairs = self.pairs.take().is_some();
+        self.ensemble.take().is_some() || field || pairs
     }
 
     /// Clears the stopped or finished run, and does not offer its kept trials back (they stay
@@ -292,7 +300,7 @@ impl Runs {
             ctx.request_repaint();
             return;
         }
-        if self.field.take().is_some()
+        if (self.field.take().is_some() || self.pairs.take().is_some())
             && let Some(pool) = &mut self.pool
         {
             pool.cancel();
@@ -337,19 +345,10 @@ impl Runs {
                 self.drop_ensemble();
                 self.serial += 1;
                 said.message = None;
-                said.notice = match self.pool.as_mut().map(|p| (p.failure(), p)) {
-                    Some((None, pool)) => {
-                        run.run_on(pool.as_mut(), self.next_job);
-                        self.next_job += 1;
-                        None
-                    }
-                    Some((Some(why), _)) => Some(fallback_notice(&why)),
-                    None => Some(
-                        "Field trials run on the page's own thread, a few milliseconds each \
-                         frame."
-                            .into(),
-                    ),
-                };
+                said.notice = self.hand_over(
+                    |pool, id| run.run_on(pool, id),
+                    "Field trials run on the page's own thread, a few milliseconds each frame.",
+                );
                 self.field = Some(run);
                 state.camera.scale = state.camera.scale.min(300.0);
             }
@@ -426,6 +425,8 @@ impl Runs {
         self.follow_sweep(ctx, state, view, said);
         if self.field.is_some() {
             self.advance_field(ctx, said);
+        } else if self.pairs.is_some() {
+            self.advance_pairs(ctx, said);
         } else if self.ensemble.is_some() {
             self.advance_ensemble(ctx, said);
         }

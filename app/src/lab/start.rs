@@ -17,6 +17,7 @@ use crate::host::snapshot::Snapshot;
 use crate::host::startup::{Startup, StatusSink};
 use crate::keep::Keeper;
 use crate::setup::post_editor::PostEditor;
+use crate::views::robots::RobotsView;
 use crate::views::{View, Views};
 
 impl LabApp {
@@ -56,6 +57,9 @@ impl LabApp {
             asking: None,
             guess: None,
         };
+        // A link's robots settings; with `run`, its pair's ensemble runs once calibrated.
+        let pairs = startup.run && !refused && startup.views.contains(View::Robots);
+        app.windows.robots = RobotsView::from_link(startup.robots.unwrap_or_default(), pairs);
         if let (Some(register), Some(flush)) = (startup.on_hide, app.runs.flush_on_hide()) {
             register(flush);
         }
@@ -99,13 +103,17 @@ impl LabApp {
     }
 
     /// Runs what the link asked for: the sweep at its gaps when the link opens the sweep
-    /// view, else the ensemble. `message` is shown again if starting cleared it.
+    /// view, nothing here when the *Robots* window runs its pair's ensemble, else the
+    /// ensemble. `message` is shown again if starting cleared it.
     fn run_at_start(
         &mut self,
         ctx: &egui::Context,
         (views, sweep_gaps): (Views, Option<Vec<f64>>),
         message: Option<String>,
     ) {
+        if self.windows.robots.runs_pairs_on_open() {
+            return;
+        }
         let run = if views.contains(View::Sweep) {
             Command::StartSweep {
                 gaps: sweep_gaps.unwrap_or_else(|| self.windows.sweep.gaps()),

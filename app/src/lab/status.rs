@@ -99,6 +99,7 @@ impl Status {
         report_layout(&mut sink, &places, seen, &layout);
         report_contacts(&mut sink, runs, camera);
         report_robots(&mut sink, &places, windows);
+        report_pairs(&mut sink, runs);
         sink(
             "run-visible",
             &layout
@@ -473,10 +474,47 @@ fn report_robots(sink: &mut impl FnMut(&str, &str), places: &Places<'_>, windows
     for (key, name) in [
         ("robots-pair-at", crate::views::robots::PAIR_CHOICE),
         ("robots-crowd-at", crate::views::robots::CROWD_CHOICE),
+        ("pair-run-at", crate::views::pairs::RUN_BUTTON),
     ] {
         let rect = crate::widgets::noted::take::<egui::Rect>(places.ctx, name);
         sink(key, &rect.map_or(String::new(), |r| places.at(r)));
     }
+}
+
+/// Tells how far the pair ensemble has got (trials done, asked and failed, in how many the
+/// robots met, the crossing angle in degrees, the workers running it), and once every trial is in, its records'
+/// fingerprint, which `scatter pair`'s `pair.json` gives for the same trials.
+fn report_pairs(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
+    let pairs = runs.pairs.as_ref();
+    if pairs.is_some() {
+        sink("workers", &runs.workers().unwrap_or(0).to_string());
+    }
+    let count =
+        |f: &dyn Fn(&crate::live::pairs::LivePairs) -> String| pairs.map_or(String::new(), f);
+    sink("pair-done", &count(&|p| p.done().to_string()));
+    sink("pair-trials", &count(&|p| p.total().to_string()));
+    sink("pair-failed", &count(&|p| p.failed().len().to_string()));
+    sink(
+        "pair-met",
+        &count(&|p| {
+            p.records()
+                .iter()
+                .filter(|r| r.contact > 0.0)
+                .count()
+                .to_string()
+        }),
+    );
+    sink(
+        "pair-beta",
+        &count(&|p| format!("{:.1}", p.setup().beta.to_degrees())),
+    );
+    let finished = pairs.filter(|p| p.finished());
+    sink(
+        "pair-fingerprint",
+        finished
+            .and_then(|p| p.statistics())
+            .map_or("", |s| s.fingerprint.as_str()),
+    );
 }
 
 /// Tells when the live run's head and last contacts were, and the camera's scale.

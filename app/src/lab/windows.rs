@@ -10,7 +10,7 @@ use crate::live::ensemble::LiveEnsemble;
 use crate::views::inspector::Inspector;
 use crate::views::remap::RemapView;
 use crate::views::results::ResultsView;
-use crate::views::robots::RobotsView;
+use crate::views::robots::{RobotsAsk, RobotsView};
 use crate::views::states::StatesView;
 use crate::views::sweep::{SweepAction, SweepView};
 use crate::views::{View, Views};
@@ -67,6 +67,16 @@ impl Windows {
         }
     }
 
+    /// The open windows' own keys for the link (each with its leading `&`): the *Robots*
+    /// window's settings while it is open.
+    pub fn link_keys(&self) -> String {
+        if self.views.contains(View::Robots) {
+            self.robots.link_keys()
+        } else {
+            String::new()
+        }
+    }
+
     /// Shows every open window over what `runs` holds (`config` is the next run's set-up).
     /// `model_setup` is the particle model's set-up (given while the state view is open). Learn is not a window: it docks beside
     /// the arena (see `super::layout`).
@@ -98,7 +108,7 @@ impl Windows {
             self.sweep_window(ctx, runs.sweep_progress(), (&mut *commands, &mut exports));
         }
         if self.views.contains(View::Robots) {
-            self.robots_window(ctx, &config.physics, commands);
+            self.robots_window(ctx, (runs, config), commands);
         } else {
             self.robots.stop();
         }
@@ -149,20 +159,28 @@ impl Windows {
     fn robots_window(
         &mut self,
         ctx: &egui::Context,
-        physics: &sim::PhysicsConfig,
+        (runs, config): (&Runs, &sim::Config),
         commands: &mut Vec<Command>,
     ) {
         let mut open = true;
-        placed(
+        let asked = placed(
             "Robots meeting robots",
             ctx,
             (egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 12.0)),
-            egui::vec2(420.0, 620.0),
+            egui::vec2(420.0, TALL),
             &mut open,
         )
-        .show(ctx, |ui| self.robots.ui(ui, physics));
+        .show(ctx, |ui| {
+            let pairs = (runs.pairs.as_ref(), config.trials, config.seed);
+            self.robots.ui(ui, &config.physics, pairs)
+        });
         if !open {
             commands.push(Command::Close(View::Robots));
+        }
+        match asked.and_then(|r| r.inner).flatten() {
+            Some(RobotsAsk::RunPairs(setup)) => commands.push(Command::RunPairs(setup)),
+            Some(RobotsAsk::StopPairs) => commands.push(Command::StopEnsemble),
+            None => {}
         }
     }
 

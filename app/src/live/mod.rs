@@ -2,10 +2,12 @@
 //! that a first visit sees one. It restarts once the robot has passed the posts.
 //!
 //! The runs of many trials live beside it: an ensemble (`ensemble.rs`), a field of posts
-//! (`field.rs`) and a tracked robot run beside its simulation ([`track`]).
+//! (`field.rs`), a pair ensemble (`pairs.rs`), a tracked robot run beside its simulation
+//! ([`track`]), and robots meeting robots played live ([`robots`]).
 
 pub(crate) mod ensemble;
 pub(crate) mod field;
+pub(crate) mod pairs;
 pub mod robots;
 pub mod track;
 

@@ -6,7 +6,7 @@ use sim::{MapGrid, PhysicsConfig, Placement, Plan, PostLayout, Setup, Shard};
 fn parts(f: Finished) -> (Summary, Vec<u32>) {
     match f.trial {
         Trial::Ensemble { summary, pixels } => (summary, pixels),
-        Trial::Field(record) => panic!("an ensemble's job gave field trial {}", record.index),
+        other => panic!("an ensemble's job gave {other:?}"),
     }
 }
 
@@ -14,7 +14,7 @@ fn parts(f: Finished) -> (Summary, Vec<u32>) {
 fn plan_of(job: &Job) -> &Plan {
     match &job.work {
         Work::Ensemble(plan) => plan,
-        Work::Field(_) => panic!("job {} is a field's", job.id),
+        other => panic!("job {} is not an ensemble's: {other:?}", job.id),
     }
 }
 
@@ -327,7 +327,7 @@ fn a_field_runs_in_the_pool_and_in_a_worker_as_it_runs_here() {
         .into_iter()
         .map(|f| match f.trial {
             Trial::Field(record) => *record,
-            Trial::Ensemble { .. } => panic!("a field's job gave an ensemble's trial"),
+            other => panic!("a field's job gave {other:?}"),
         })
         .collect();
     assert_eq!(
@@ -355,4 +355,81 @@ fn a_field_runs_in_the_pool_and_in_a_worker_as_it_runs_here() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn a_pair_ensemble_runs_in_the_pool_and_in_a_worker_as_it_runs_here() {
+    let setup = sim::experiment::pair::PairSetup::new(
+        PhysicsConfig::default(),
+        std::f64::consts::FRAC_PI_2,
+    )
+    .expect("a valid pair");
+    let work = PairWork {
+        setup: setup.clone(),
+        seed: 3,
+        trials: 2,
+    };
+    assert!(work.check().is_ok());
+    let here: Vec<_> = (0..2).map(|k| setup.run(3, k).expect("finite")).collect();
+    let mut pool = ThreadPool::new(2);
+    pool.start(Job::of(6, Work::Pair(work.clone())));
+    let mut got = Vec::new();
+    let began = std::time::Instant::now();
+    while got.len() < 2 && began.elapsed().as_secs() < 120 {
+        got.extend(pool.drain());
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    got.sort_by_key(|f| f.index);
+    let pixels_and_records = |f: &Finished| match &f.trial {
+        Trial::Pair {
+            record: Ok(record),
+            pixels,
+        } => {
+            let mut record = (**record).clone();
+            record.pixels = pixels.clone();
+            record
+        }
+        other => panic!("a pair's job gave {other:?}"),
+    };
+    let records: Vec<_> = got.iter().map(pixels_and_records).collect();
+    assert_eq!(
+        records, here,
+        "the pool's pair trials, pixels and all, are the ones run here"
+    );
+    // A Web Worker's handling of the same job, through its messages' JSON.
+    let mut worker = WorkerState::default();
+    let mut heard = Vec::new();
+    let text = |m: ToWorker| m.to_json().expect("written");
+    let job = ToWorker::Job {
+        job: 6,
+        work: Box::new(Work::Pair(work)),
+    };
+    worker.handle(&text(job), || 0.0, |a| heard.push(a));
+    let run = ToWorker::Run {
+        job: 6,
+        indices: vec![1, 2],
+    };
+    worker.handle(&text(run), || 0.0, |a| heard.push(a));
+    match &heard[..] {
+        [FromWorker::Finished(f), FromWorker::Error(why)] => {
+            assert_eq!(pixels_and_records(f), here[1]);
+            assert!(
+                why.contains("trial 2 is not one of its pair ensemble's 2"),
+                "{why}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    // A pair with a crossing angle out of range is refused with the reason.
+    let mut bad = PairWork {
+        setup,
+        seed: 3,
+        trials: 2,
+    };
+    bad.setup.beta = 0.0;
+    assert!(
+        Work::Pair(bad)
+            .check()
+            .is_err_and(|why| why.contains("crossing angle"))
+    );
 }

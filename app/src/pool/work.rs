@@ -1,10 +1,11 @@
-//! What a job's trials are ([`Work`]): an ensemble's [`Plan`], or a field of posts
-//! ([`FieldWork`]); whether they can run ([`check_plan`], [`Work::check`]); and what one trial
-//! of either gives back ([`Trial`]).
+//! What a job's trials are ([`Work`]): an ensemble's [`Plan`], a field of posts
+//! ([`FieldWork`]) or two robots meeting ([`PairWork`]); whether they can run ([`check_plan`],
+//! [`Work::check`]); and what one trial of each gives back ([`Trial`]).
 
 use serde::{Deserialize, Serialize};
 use sim::Plan;
 use sim::experiment::ensemble::{MapGrid, Summary};
+use sim::experiment::pair::{PHASES, PairRecord, PairSetup};
 use sim::experiment::trial::Failure;
 use sim::experiment::{FieldOutcome, FieldRecord, FieldSetup};
 
@@ -44,6 +45,56 @@ impl FieldWork {
     }
 }
 
+/// The trials of a pair ensemble: two robots meeting at the set-up's crossing angle, the
+/// seed that places them, and how many trials there are (indices `0..trials`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairWork {
+    /// The calibrated pair.
+    pub setup: PairSetup,
+    /// The placement seed.
+    pub seed: u64,
+    /// How many trials.
+    pub trials: u64,
+}
+
+impl PairWork {
+    /// Whether it can run, or why not: its physics, size and seed are ones a config may have,
+    /// its crossing angle is one a pair may meet at, and it has a start at every gait phase.
+    pub fn check(&self) -> Result<(), String> {
+        self.setup
+            .turned(self.setup.beta)
+            .map_err(|e| e.to_string())?;
+        if self.setup.phases.len() != PHASES {
+            return Err(format!(
+                "its pair has starts at {} gait phases, not {PHASES}",
+                self.setup.phases.len()
+            ));
+        }
+        let config = sim::Config {
+            physics: self.setup.physics.clone(),
+            trials: self.trials,
+            seed: self.seed,
+            ..sim::Config::default()
+        };
+        config.validate().map_err(|e| e.to_string())
+    }
+
+    /// Runs trial `index` to its end: its record and the pixels of the pair's map its heads
+    /// crossed, or why it stopped.
+    pub fn run(&self, index: u64) -> Trial {
+        match self.setup.run(self.seed, index) {
+            Ok(mut record) => Trial::Pair {
+                pixels: std::mem::take(&mut record.pixels),
+                record: Ok(Box::new(record)),
+            },
+            Err(why) => Trial::Pair {
+                record: Err(why.to_string()),
+                pixels: Vec::new(),
+            },
+        }
+    }
+}
+
 /// What a job runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -52,6 +103,8 @@ pub enum Work {
     Ensemble(Plan),
     /// A field of posts.
     Field(FieldWork),
+    /// Two robots meeting.
+    Pair(PairWork),
 }
 
 /// What one trial gave back.
@@ -73,6 +126,15 @@ pub enum Trial {
     },
     /// A field trial's record, with its head path (for the field's own map).
     Field(Box<FieldRecord>),
+    /// A pair trial's record, or why it stopped, and the pixels of the pair's map
+    /// ([`sim::experiment::pair::map_grid`]) either head crossed (the record does not carry
+    /// them across).
+    Pair {
+        /// The record, or why the trial stopped.
+        record: Result<Box<PairRecord>, String>,
+        /// The map's pixels its heads crossed.
+        pixels: Vec<u32>,
+    },
 }
 
 impl Work {
@@ -81,6 +143,7 @@ impl Work {
         match self {
             Self::Ensemble(plan) => Box::new(plan.indices()),
             Self::Field(field) => Box::new(0..field.trials),
+            Self::Pair(pair) => Box::new(0..pair.trials),
         }
     }
 
@@ -89,15 +152,18 @@ impl Work {
         match self {
             Self::Ensemble(plan) => plan.seed,
             Self::Field(field) => field.seed,
+            Self::Pair(pair) => pair.seed,
         }
     }
 
     /// Whether it can run, or why not: an ensemble's plan is one a config may have
-    /// ([`check_plan`]), and so is a field's ([`FieldWork::check`]).
+    /// ([`check_plan`]), and so is a field's ([`FieldWork::check`]) and a pair's
+    /// ([`PairWork::check`]).
     pub fn check(&self) -> Result<(), String> {
         match self {
             Self::Ensemble(plan) => check_plan(plan),
             Self::Field(field) => field.check(),
+            Self::Pair(pair) => pair.check(),
         }
     }
 
@@ -109,6 +175,11 @@ impl Work {
             Self::Field(field) => Err(format!(
                 "trial {index} is not one of its field's {}",
                 field.trials
+            )),
+            Self::Pair(pair) if index < pair.trials => Ok(()),
+            Self::Pair(pair) => Err(format!(
+                "trial {index} is not one of its pair ensemble's {}",
+                pair.trials
             )),
         }
     }
@@ -124,23 +195,24 @@ impl Work {
                 }
             }
             Self::Field(field) => Trial::Field(Box::new(field.run(index))),
+            Self::Pair(pair) => pair.run(index),
         }
     }
 
     /// Trial `index` as failed, `failure` saying why (it stopped on an internal error).
     pub fn failed(&self, index: u64, failure: Failure) -> Trial {
+        let why = match &failure {
+            Failure::Panicked(why) | Failure::BlewUp(why) => {
+                format!("{} ({why})", failure.in_words())
+            }
+            _ => failure.in_words().to_owned(),
+        };
         match self {
             Self::Ensemble(plan) => Trial::Ensemble {
                 summary: Summary::failed(index, plan.start(index), failure),
                 pixels: Vec::new(),
             },
             Self::Field(field) => {
-                let why = match &failure {
-                    Failure::Panicked(why) | Failure::BlewUp(why) => {
-                        format!("{} ({why})", failure.in_words())
-                    }
-                    _ => failure.in_words().to_owned(),
-                };
                 // Built here, not by starting the trial again: that may be what failed.
                 let start = field.setup.place(field.seed, index);
                 Trial::Field(Box::new(FieldRecord::empty(
@@ -149,6 +221,10 @@ impl Work {
                     FieldOutcome::BlewUp(why),
                 )))
             }
+            Self::Pair(_) => Trial::Pair {
+                record: Err(why),
+                pixels: Vec::new(),
+            },
         }
     }
 }

@@ -4,6 +4,7 @@
 
 pub mod field;
 pub mod inspector;
+pub mod pairs;
 pub mod predict;
 pub mod remap;
 pub mod results;
