@@ -203,7 +203,9 @@ impl LabApp {
         let offers = status::Offers {
             kept: self.runs.offer(&self.state.config).map(|kept| {
                 let room = self.runs.store_room();
-                offer::show(ui.ctx(), kept, self.runs.running(), room, &mut commands)
+                // Only an ensemble of the set-up can take them, not a pair ensemble.
+                let running = self.runs.ensemble.as_ref().is_some_and(|e| !e.finished());
+                offer::show(ui.ctx(), kept, running, room, &mut commands)
             }),
             elsewhere: self
                 .runs

@@ -21,13 +21,19 @@ impl Runs {
             said.message = Some(format!("This pair ensemble cannot run: {why}"));
             return;
         }
+        let stopped = self.running().then(|| {
+            "The run under way was stopped for the pair ensemble (trials it kept stay kept)."
+                .to_owned()
+        });
         self.drop_ensemble();
         self.serial += 1;
-        said.message = None;
-        said.notice = self.hand_over(
-            |pool, id| run.run_on(pool, id),
-            "Pair trials run on the page's own thread, one a frame.",
-        );
+        // A message (a link's warning, say) stays: nothing was wrong with the set-up.
+        said.notice = self
+            .hand_over(
+                |pool, id| run.run_on(pool, id),
+                "Pair trials run on the page's own thread, one a frame.",
+            )
+            .or(stopped);
         self.pairs = Some(run);
         ctx.request_repaint();
     }

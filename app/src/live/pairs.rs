@@ -10,13 +10,16 @@ use web_time::{Duration, Instant};
 
 /// The least wall time between two workings-out of the statistics while trials come in.
 const STATISTICS_EVERY: Duration = Duration::from_secs(2);
+/// While trials come in, the statistics take at most this share of the page's time: the
+/// next working-out waits at least this many times as long as the last took.
+const STATISTICS_SPACING: u32 = 20;
 
 /// A pair ensemble being run.
 pub struct LivePairs {
     work: PairWork,
     /// The finished trials, in index order.
     records: Vec<PairRecord>,
-    /// Trials that stopped on an error, with why (the first few).
+    /// Trials that stopped on an error, with why, in the order they came.
     failed: Vec<(u64, String)>,
     /// Per pixel of [`map_grid`], the trials in which either head crossed it.
     counts: Vec<u32>,
@@ -25,8 +28,9 @@ pub struct LivePairs {
     /// The pool job running it, if a pool runs it.
     job: Option<u64>,
     statistics: Option<PairStatistics>,
-    /// When the statistics were last worked out, and over how many trials.
-    reckoned: Option<(Instant, usize)>,
+    /// When the statistics were last worked out, over how many trials, and how long until
+    /// the next may be.
+    reckoned: Option<(Instant, usize, Duration)>,
     started: Instant,
     /// Bumped whenever the map changes, so the view knows to refresh its texture.
     pub revision: u64,
@@ -141,17 +145,19 @@ impl LivePairs {
             || self.failed.iter().any(|(i, _)| *i == index)
     }
 
-    /// Works the statistics out again if trials came in and it has been a while, or all are
-    /// in.
+    /// Works the statistics out again if trials came in and it has been a while (two seconds,
+    /// or twenty times as long as the last working-out took), or all are in.
     fn reckon(&mut self) {
         let n = self.records.len();
         let due = match self.reckoned {
             None => n > 0,
-            Some((at, then)) => n != then && (self.finished() || at.elapsed() >= STATISTICS_EVERY),
+            Some((at, then, wait)) => n != then && (self.finished() || at.elapsed() >= wait),
         };
         if due {
+            let began = Instant::now();
             self.statistics = Some(PairStatistics::of(&self.records, self.work.seed));
-            self.reckoned = Some((Instant::now(), n));
+            let wait = STATISTICS_EVERY.max(began.elapsed() * STATISTICS_SPACING);
+            self.reckoned = Some((Instant::now(), n, wait));
         }
     }
 

@@ -60,7 +60,12 @@ impl Settings {
     pub fn to_link(self) -> String {
         match self.mode {
             Mode::Pair => format!("pair:{}", self.beta),
-            Mode::Crowd => format!("crowd:{}:{}", self.robots, self.side),
+            // The slider's tenths, without its binary fractions' last digits.
+            Mode::Crowd => format!(
+                "crowd:{}:{}",
+                self.robots,
+                (self.side * 10.0).round() / 10.0
+            ),
         }
     }
 
@@ -202,9 +207,10 @@ impl RobotsView {
             .filter(|p| self.settings.mode == Mode::Pair && p.setup().beta == beta)
             .and_then(|p| self.map.texture(ui.ctx(), p));
         self.live_ui(ui, physics, map);
+        // A link's run is for its first frame only, whether or not the pair can run.
+        let run = std::mem::take(&mut self.run_pending);
         if self.settings.mode == Mode::Pair && !matches!(self.live, Some(Err(_))) {
             let pressed = super::pairs::section(ui, (pairs, trials, seed));
-            let run = std::mem::take(&mut self.run_pending);
             ask = match pressed {
                 Some(Ask::Stop) => Some(RobotsAsk::StopPairs),
                 Some(Ask::Run) => self.pair_ask(physics),
@@ -217,6 +223,8 @@ impl RobotsView {
 
     /// The pair calibrated for `physics` at the window's angle, to run its ensemble.
     fn pair_ask(&mut self, physics: &PhysicsConfig) -> Option<RobotsAsk> {
+        // A new run's map, not the last one's.
+        self.map = PairMap::default();
         match self.calibrated(physics) {
             Ok(pair) => Some(RobotsAsk::RunPairs(Box::new(pair))),
             Err(why) => {
