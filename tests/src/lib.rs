@@ -234,6 +234,7 @@ pub fn crowd_fingerprint(steps: usize) -> (u64, usize) {
                     heading: a + 1.5 * std::f64::consts::PI,
                 },
                 phase: 0.9 * f64::from(i),
+                gait: None,
             }
         })
         .collect();

@@ -5,7 +5,6 @@
 
 use crate::live::pairs::LivePairs;
 use sim::Estimate;
-use sim::experiment::pair::map_grid;
 use sim::experiment::pair_stats::PairStatistics;
 
 /// Where the section's run button was drawn, for the status hook.
@@ -76,7 +75,7 @@ pub fn section(
     if let Some(statistics) = pairs.statistics() {
         figures(ui, statistics);
     }
-    let g = map_grid();
+    let g = pairs.setup().grid();
     ui.weak(format!(
         "Under the pair: both heads' paths in {} trials, over {:.1} m about the crossing \
          (1 cm pixels), at {:.0}°.",
@@ -136,7 +135,7 @@ fn figures(ui: &mut egui::Ui, s: &PairStatistics) {
 
 impl PairMap {
     /// The texture of `pairs`' map of head paths (per pixel, the fraction of trials in which
-    /// either head crossed it, over [`map_grid`]), made again when trials have come in; none
+    /// either head crossed it, over its set-up's grid), made again when trials have come in; none
     /// before the first.
     pub fn texture(&mut self, ctx: &egui::Context, pairs: &LivePairs) -> Option<egui::TextureId> {
         let n = pairs.records().len();
@@ -153,7 +152,7 @@ impl PairMap {
                 .iter()
                 .map(|&c| f64::from(c) / n as f64)
                 .collect();
-            let image = crate::arena::map_image_of(map_grid(), &p).image;
+            let image = crate::arena::map_image_of(pairs.setup().grid(), &p).image;
             let texture = match self.shown.take() {
                 Some((_, _, mut texture)) => {
                     texture.set(image, egui::TextureOptions::NEAREST);

@@ -5,6 +5,9 @@
 //! ensemble's theta_70 per robot with its interval, whether the meeting repels or attracts,
 //! tau_max,70 and the correlation of |theta| with tau_max.
 //!
+//! With `--other-frequency` or `--other-amplitude`, robot 1 runs a gait of its own, and
+//! `--beta 0` has it start behind robot 0 and overtake it.
+//!
 //! Writes `pair.json` (the configuration, each angle's set-up and statistics) to stdout or
 //! `--out DIR`; with `--out`, also `pair_trials.csv` (a row a trial), `pair_theta70.svg`
 //! (theta_70 per robot against beta), `pair_theta.svg` (theta's distribution at each angle)
@@ -34,6 +37,13 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     beta: Vec<f64>,
+    /// Robot 1's own undulation frequency, Hz (default: robot 0's, the physics options'). With
+    /// a gait of its own, beta may be 0: robot 1 starts behind robot 0 and overtakes it.
+    #[arg(long)]
+    other_frequency: Option<f64>,
+    /// Robot 1's own joint amplitude zeta_max, rad (default: robot 0's).
+    #[arg(long)]
+    other_amplitude: Option<f64>,
     /// Trials per angle.
     #[arg(long, default_value_t = 200)]
     trials: u64,
@@ -65,9 +75,19 @@ pub fn run(args: &Args) -> Result<()> {
     })?;
     ensure!(!args.beta.is_empty(), "--beta needs at least one angle");
     let mut angles = Vec::new();
+    let other = (args.other_frequency.is_some() || args.other_amplitude.is_some()).then(|| {
+        let mut gait = config.physics.gait;
+        gait.frequency = args.other_frequency.unwrap_or(gait.frequency);
+        gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
+        gait
+    });
     for &beta in &args.beta {
-        let setup = PairSetup::new(config.physics.clone(), beta.to_radians())
-            .with_context(|| format!("--beta {beta}"))?;
+        let physics = config.physics.clone();
+        let setup = match other {
+            Some(gait) => PairSetup::with_other_gait(physics, beta.to_radians(), gait),
+            None => PairSetup::new(physics, beta.to_radians()),
+        }
+        .with_context(|| format!("--beta {beta}"))?;
         let bar = progress::trials(config.trials, &format!("beta {beta} deg"));
         let records = (0..config.trials)
             .into_par_iter()
@@ -97,7 +117,10 @@ pub fn run(args: &Args) -> Result<()> {
         write(dir, "pair_theta.svg", figures::theta_distribution(rows))?;
         for a in &angles {
             let name = format!("pair_map_{:.0}.png", a.setup.beta.to_degrees());
-            crate::figures::ensemble::rgb_png(figures::map_rgb(&a.records), &dir.join(name))?;
+            crate::figures::ensemble::rgb_png(
+                figures::map_rgb(&a.records, a.setup.grid()),
+                &dir.join(name),
+            )?;
         }
     }
     Ok(())

@@ -77,13 +77,13 @@ pub fn theta_distribution<'a>(angles: impl Iterator<Item = (f64, &'a [PairRecord
 
 /// A pair ensemble's map of head paths ([`sim::experiment::pair_stats::map`]) as an RGB
 /// image, `z` up, with its colour bar.
-pub fn map_rgb(records: &[PairRecord]) -> (usize, usize, Vec<u8>) {
+pub fn map_rgb(records: &[PairRecord], grid: sim::MapGrid) -> (usize, usize, Vec<u8>) {
     let nowhere = sim::experiment::PlacementBox {
         min: sim::glam::DVec2::splat(f64::INFINITY),
         size: sim::glam::DVec2::ZERO,
     };
     sim::io::export::map_rgb_of(
-        sim::experiment::pair::map_grid(),
+        grid,
         &sim::experiment::pair_stats::map(records),
         &[],
         nowhere,

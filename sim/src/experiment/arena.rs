@@ -179,6 +179,7 @@ impl ArenaSetup {
                         heading: std::f64::consts::TAU * draw(),
                     },
                     phase: std::f64::consts::TAU * draw(),
+                    gait: None,
                 };
                 let centres = Crowd::start_centres(&self.physics, &member);
                 let inside = self.edges == Edges::Periodic

@@ -6,9 +6,15 @@
 //! cross at the origin. A trial runs until both robots would, running free,
 //! have gone [`PAST`] beyond the crossing, and measures each robot's scattering angle from its
 //! head's advance over the last gait period, who touched whom first with what, and how long.
+//!
+//! Robot 1 may have a gait of its own ([`PairSetup::with_other_gait`], calibrated as robot
+//! 0's is). Then the two may also share one path, `beta = 0`: robot 1 starts behind robot 0's
+//! tail and, being faster, overtakes it; the trial runs until robot 1's head would, running
+//! free, be [`PAST`] beyond robot 0's.
 
 use super::ensemble::MapGrid;
 use super::free_run::{self, GaitFigures};
+use crate::body::Gait;
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
@@ -25,6 +31,12 @@ pub const BEFORE: f64 = 0.5;
 pub const LEAST_BETA: f64 = std::f64::consts::PI / 18.0;
 /// How far beyond the crossing a free robot would be when a trial ends, m.
 pub const PAST: f64 = 0.6;
+/// How far behind robot 0's tail robot 1's head starts when it overtakes, at the least, m.
+pub const BEHIND: f64 = 0.15;
+/// How much faster than robot 0 robot 1 must be to overtake it.
+pub const LEAST_OVERTAKING: f64 = 1.2;
+/// The longest a pair trial may run, s.
+pub const LONGEST: f64 = 600.0;
 
 /// What touched first between the two robots: the segments of the closest contact of the
 /// first step they touched in.
@@ -83,6 +95,22 @@ pub struct PairSetup {
     pub lateral: f64,
     /// How long each trial runs, s.
     pub duration: f64,
+    /// Robot 1's own gait, calibrated, if it has one; else it runs robot 0's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub other: Option<Box<OtherRobot>>,
+}
+
+/// Robot 1's own gait, and its figures as robot 0's are (the same body and ground).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OtherRobot {
+    /// Its gait.
+    pub gait: Gait,
+    /// The gait phases it may start at, each with its calibrated start.
+    pub phases: Vec<PhaseStart>,
+    /// Its free head's advance per gait period, m.
+    pub advance: f64,
+    /// Its free head path's peak-to-peak lateral swing, m.
+    pub lateral: f64,
 }
 
 /// One pair trial.
@@ -109,13 +137,14 @@ pub struct PairRecord {
     /// Each robot's theta signed away from the side of its path the other robot started on,
     /// rad: positive where it turned away from the other (repulsive), negative toward it.
     pub away: [f64; 2],
-    /// The pixels of [`map_grid`] either robot's head crossed (not written out).
+    /// The pixels of the set-up's [`PairSetup::grid`] either robot's head crossed (not
+    /// written out).
     #[serde(skip)]
     pub pixels: Vec<u32>,
 }
 
-/// The grid of a pair ensemble's map of head paths: 1 cm pixels over 2.4 m about the
-/// crossing.
+/// The grid of a pair ensemble's map of head paths about a crossing: 1 cm pixels over 2.4 m
+/// about it. Every pair's grid ([`PairSetup::grid`]) has its 240 x 240 pixels.
 pub fn map_grid() -> MapGrid {
     MapGrid {
         min: DVec2::splat(-1.2),
@@ -128,42 +157,144 @@ pub fn map_grid() -> MapGrid {
 impl PairSetup {
     /// The set-up of robots of `physics` (its posts left out) meeting at `beta` (rad).
     pub fn new(physics: PhysicsConfig, beta: f64) -> Result<Self, SimError> {
-        check_beta(beta)?;
+        Self::build(physics, beta, None)
+    }
+
+    /// The set-up of a robot of `physics` (its posts left out) meeting one of the same body
+    /// running `gait` (robot 1) at `beta` (rad); at `beta = 0` robot 1 overtakes robot 0,
+    /// and must be [`LEAST_OVERTAKING`] times as fast.
+    pub fn with_other_gait(
+        physics: PhysicsConfig,
+        beta: f64,
+        gait: Gait,
+    ) -> Result<Self, SimError> {
+        Self::build(physics, beta, Some(gait))
+    }
+
+    fn build(physics: PhysicsConfig, beta: f64, other: Option<Gait>) -> Result<Self, SimError> {
+        check_beta(beta, other.is_some())?;
         let mut physics = physics;
         physics.posts = PostLayout::None;
-        let period = physics.gait.period();
-        let (first, figures) = free_from(&physics, 0.0)?;
-        let advance = figures.advance_per_cycle;
-        if advance <= 1e-6 {
-            return Err(SimError::Invalid(
-                "the free robot does not advance: there is no crossing to meet at".into(),
-            ));
-        }
-        let mut phases = vec![first];
-        for k in 1..PHASES {
-            let phase = std::f64::consts::TAU * k as f64 / PHASES as f64;
-            phases.push(free_from(&physics, phase)?.0);
-        }
-        // From the farthest start to PAST beyond, and a period to measure theta over.
-        let duration = (BEFORE + advance + PAST) / advance * period + period;
-        Ok(Self {
+        let (phases, advance, lateral) = calibrate(&physics)?;
+        let other = match other {
+            Some(gait) => {
+                let mut own = physics.clone();
+                own.gait = gait;
+                own.validate()?;
+                let (phases, advance, lateral) = calibrate(&own)?;
+                Some(Box::new(OtherRobot {
+                    gait,
+                    phases,
+                    advance,
+                    lateral,
+                }))
+            }
+            None => None,
+        };
+        let mut setup = Self {
             physics,
             beta,
             phases,
             advance,
-            lateral: figures.lateral_amplitude,
-            duration,
-        })
+            lateral,
+            duration: 0.0,
+            other,
+        };
+        setup.duration = setup.trial_length()?;
+        Ok(setup)
     }
 
-    /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start and gait phase.
+    /// How long a trial runs, s: from the farthest start until both robots, running free,
+    /// would be [`PAST`] beyond the crossing (robot 1's head beyond robot 0's when it
+    /// overtakes), and a period more to measure theta over.
+    fn trial_length(&self) -> Result<f64, SimError> {
+        let period = |r| self.gait(r).period();
+        let measure = period(0).max(period(1));
+        if self.beta != 0.0 {
+            let run = |r| {
+                let advance = self.advance(r);
+                (BEFORE + advance + PAST) / advance * period(r)
+            };
+            return Ok(run(0).max(run(1)) + measure);
+        }
+        let speed = |r| self.advance(r) / period(r);
+        if speed(1) < LEAST_OVERTAKING * speed(0) {
+            return Err(SimError::Invalid(format!(
+                "to overtake, robot 1 must be at least {LEAST_OVERTAKING} times as fast as robot \
+                 0; it runs {:.3} m/s against {:.3} m/s",
+                speed(1),
+                speed(0)
+            )));
+        }
+        let length = self.physics.robot.body_length();
+        let gap = self.advance(0) + length + BEHIND + self.advance(1) + length + PAST;
+        let duration = gap / (speed(1) - speed(0)) + measure;
+        if duration > LONGEST {
+            return Err(SimError::Invalid(format!(
+                "robot 1 would take {duration:.0} s to overtake robot 0 (at most {LONGEST:.0} s)"
+            )));
+        }
+        Ok(duration)
+    }
+
+    /// The grid of the ensemble's map: [`map_grid`] about a crossing; when robot 1 overtakes,
+    /// its 240 x 240 pixels stretched over the whole overtaking, from robot 1's farthest
+    /// start to where robot 0 would be at the end, across the path as far.
+    pub fn grid(&self) -> MapGrid {
+        let crossing = map_grid();
+        if self.beta != 0.0 {
+            return crossing;
+        }
+        let length = self.physics.robot.body_length();
+        let from = -self.advance(0) - length - BEHIND - self.advance(1) - 0.2;
+        let to = self.advance(0) / self.gait(0).period() * self.duration + 0.2;
+        let pixel = (to - from) / crossing.nz as f64;
+        MapGrid {
+            min: DVec2::new(-pixel * crossing.nx as f64 / 2.0, from),
+            pixel,
+            ..crossing
+        }
+    }
+
+    /// Robot `r`'s gait.
+    pub fn gait(&self, r: usize) -> Gait {
+        match (&self.other, r) {
+            (Some(other), 1) => other.gait,
+            _ => self.physics.gait,
+        }
+    }
+
+    /// Robot `r`'s free head's advance per gait period, m.
+    pub fn advance(&self, r: usize) -> f64 {
+        match (&self.other, r) {
+            (Some(other), 1) => other.advance,
+            _ => self.advance,
+        }
+    }
+
+    /// Robot `r`'s calibrated starts and free lateral swing (m).
+    fn calibrated(&self, r: usize) -> (&[PhaseStart], f64) {
+        match (&self.other, r) {
+            (Some(other), 1) => (&other.phases, other.lateral),
+            _ => (&self.phases, self.lateral),
+        }
+    }
+
+    /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start, gait phase and gait.
     pub fn start(&self, seed: u64, index: u64, r: u64) -> Member {
         let h = splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)));
         let (u, v) = (unit(h), unit(splitmix(h)));
-        let start = &self.phases[(splitmix(splitmix(h)) % PHASES as u64) as usize];
-        // Along its own path, +z turned by its angle: across by the swing, back by an advance.
-        let across = (u - 0.5) * self.lateral - start.offset;
-        let along = -BEFORE - v * self.advance;
+        let (phases, lateral) = self.calibrated(r as usize);
+        let start = &phases[(splitmix(splitmix(h)) % PHASES as u64) as usize];
+        // Along its own path, +z turned by its angle: across by the swing, back by an advance
+        // (and when overtaking, robot 0 from the crossing and robot 1 behind robot 0's tail).
+        let across = (u - 0.5) * lateral - start.offset;
+        let back = v * self.advance(r as usize);
+        let along = match (self.beta == 0.0, r) {
+            (false, _) => -BEFORE - back,
+            (true, 0) => -back,
+            (true, _) => -self.advance(0) - self.physics.robot.body_length() - BEHIND - back,
+        };
         let turn = self.turn(r as usize);
         Member {
             start: StartPose {
@@ -171,17 +302,20 @@ impl PairSetup {
                 heading: start.heading + turn,
             },
             phase: start.phase,
+            gait: self.other.as_ref().filter(|_| r == 1).map(|o| o.gait),
         }
     }
 
     /// The same set-up at another crossing angle (rad), without calibrating again: the
     /// starts at each phase do not depend on it.
     pub fn turned(&self, beta: f64) -> Result<Self, SimError> {
-        check_beta(beta)?;
-        Ok(Self {
+        check_beta(beta, self.other.is_some())?;
+        let mut setup = Self {
             beta,
             ..self.clone()
-        })
+        };
+        setup.duration = setup.trial_length()?;
+        Ok(setup)
     }
 
     /// The two robots of trial `index` by `seed`, at their starts, ready to step.
@@ -196,8 +330,9 @@ impl PairSetup {
         let starts = members.map(|m| m.start);
         let mut crowd = self.crowd(seed, index)?;
         let dt = self.physics.integrator.dt;
-        let period_steps = (self.physics.gait.period() / dt).round().max(1.0) as usize;
+        let period_steps = [0, 1].map(|r| (self.gait(r).period() / dt).round().max(1.0) as usize);
         let steps = (self.duration / dt).ceil() as usize;
+        let last_period = period_steps[0].max(period_steps[1]);
         let mut heads: [Vec<DVec2>; 2] = [Vec::with_capacity(steps), Vec::with_capacity(steps)];
         let mut watch = Contacts::default();
         for step in 0..steps {
@@ -205,9 +340,9 @@ impl PairSetup {
             for (r, path) in heads.iter_mut().enumerate() {
                 path.push(crowd.head(r));
             }
-            watch.see(&crowd, dt, step + period_steps >= steps);
+            watch.see(&crowd, dt, step + last_period >= steps);
         }
-        let theta = [0, 1].map(|r| self.theta(r, &heads[r], period_steps));
+        let theta = [0, 1].map(|r| self.theta(r, &heads[r], period_steps[r]));
         let away = [0, 1].map(|r| {
             let path = rotate(DVec2::Y, self.turn(r));
             let other = starts[1 - r].head - starts[r].head;
@@ -223,7 +358,7 @@ impl PairSetup {
             tau_max: watch.tau_max,
             still_touching: watch.late,
             away,
-            pixels: crossed(&heads),
+            pixels: crossed(self.grid(), &heads),
         })
     }
 }
@@ -242,16 +377,39 @@ impl PairSetup {
     }
 }
 
-/// Refuses a crossing angle out of range.
-fn check_beta(beta: f64) -> Result<(), SimError> {
+/// Refuses a crossing angle out of range (`beta = 0`, one robot overtaking the other, needs
+/// two gaits: `overtaking`).
+fn check_beta(beta: f64, overtaking: bool) -> Result<(), SimError> {
+    if overtaking && beta == 0.0 {
+        return Ok(());
+    }
     if !beta.is_finite() || !(LEAST_BETA..=std::f64::consts::PI).contains(&beta.abs()) {
         return Err(SimError::Invalid(
-            "the crossing angle beta must be 10 to 180 degrees either way (robots of one gait \
-             side by side start over each other and never overtake)"
+            "the crossing angle beta must be 10 to 180 degrees either way, or 0 for one robot \
+             overtaking another of a faster gait (robots of one gait side by side start over \
+             each other and never overtake)"
                 .into(),
         ));
     }
     Ok(())
+}
+
+/// The calibrated starts at each of [`PHASES`] gait phases of `physics`, its free advance per
+/// period and its lateral swing (m).
+fn calibrate(physics: &PhysicsConfig) -> Result<(Vec<PhaseStart>, f64, f64), SimError> {
+    let (first, figures) = free_from(physics, 0.0)?;
+    let advance = figures.advance_per_cycle;
+    if advance <= 1e-6 {
+        return Err(SimError::Invalid(
+            "the free robot does not advance: there is no crossing to meet at".into(),
+        ));
+    }
+    let mut phases = vec![first];
+    for k in 1..PHASES {
+        let phase = std::f64::consts::TAU * k as f64 / PHASES as f64;
+        phases.push(free_from(physics, phase)?.0);
+    }
+    Ok((phases, advance, figures.lateral_amplitude))
 }
 
 /// The start at gait phase `phase` (rad) of `physics`: its calibrated heading and lateral
@@ -330,9 +488,8 @@ impl Contacts {
     }
 }
 
-/// The pixels of [`map_grid`] that either of the head paths `heads` crossed, each once.
-fn crossed(heads: &[Vec<DVec2>; 2]) -> Vec<u32> {
-    let grid = map_grid();
+/// The pixels of `grid` that either of the head paths `heads` crossed, each once.
+fn crossed(grid: MapGrid, heads: &[Vec<DVec2>; 2]) -> Vec<u32> {
     let mut pixels: Vec<u32> = heads
         .iter()
         .flat_map(|path| {

@@ -107,8 +107,9 @@ pub fn fingerprint(records: &[PairRecord]) -> u64 {
     })
 }
 
-/// The pair ensemble's map: per pixel of [`super::pair::map_grid`], the fraction of
-/// `records` in which either robot's head crossed it.
+/// The pair ensemble's map: per pixel of its set-up's grid
+/// ([`super::pair::PairSetup::grid`], whose pixels are always [`super::pair::map_grid`]'s),
+/// the fraction of `records` in which either robot's head crossed it.
 pub fn map(records: &[PairRecord]) -> Vec<f64> {
     let grid = super::pair::map_grid();
     let mut counts = vec![0.0; grid.nx * grid.nz];

@@ -205,7 +205,8 @@ pub fn track_json(study: &Study, tracked: &TrackedRun) -> serde_json::Value {
 
 /// The JSON of a pair study (`"schema": "scatter.pair/1"`, `scatter pair`'s `pair.json`): the
 /// configuration, and per crossing angle its set-up (the phases' starts, the free advance and
-/// swing, how long a trial runs) and its statistics.
+/// swing, how long a trial runs, and robot 1's own gait and figures as `robot_1` if it has
+/// one) and its statistics.
 pub fn pair_json(
     config: &crate::io::config::Config,
     angles: &[(
@@ -213,17 +214,29 @@ pub fn pair_json(
         &crate::experiment::pair_stats::PairStatistics,
     )],
 ) -> serde_json::Value {
+    let setup_json = |setup: &crate::experiment::pair::PairSetup| {
+        let mut json = serde_json::json!({
+            "phases": setup.phases,
+            "advance_m": setup.advance,
+            "lateral_m": setup.lateral,
+            "duration_s": setup.duration,
+        });
+        if let Some(other) = &setup.other {
+            json["robot_1"] = serde_json::json!({
+                "gait": other.gait,
+                "phases": other.phases,
+                "advance_m": other.advance,
+                "lateral_m": other.lateral,
+            });
+        }
+        json
+    };
     serde_json::json!({
         "schema": "scatter.pair/1",
         "config": config,
         "angles": angles.iter().map(|(setup, statistics)| serde_json::json!({
             "beta_deg": setup.beta.to_degrees(),
-            "setup": {
-                "phases": setup.phases,
-                "advance_m": setup.advance,
-                "lateral_m": setup.lateral,
-                "duration_s": setup.duration,
-            },
+            "setup": setup_json(setup),
             "statistics": statistics,
         })).collect::<Vec<_>>(),
     })

@@ -1,7 +1,8 @@
 //! Several robots on one floor, among the same posts, meeting each other: the [`Crowd`]
 //! facade over the ideal engine's crowd (`crowd/step.rs`). Each robot starts in its gait's
-//! shape at `t = 0`, at rest, from its own [`StartPose`] and with its own gait phase; every
-//! robot has the configuration's body and gait otherwise. Robots meet each other under the
+//! shape at `t = 0`, at rest, from its own [`StartPose`], with its own gait phase and, if
+//! given, its own gait (amplitude, frequency, waves on the body); every robot has the
+//! configuration's body, and its gait where none is given. Robots meet each other under the
 //! posts' contact law and friction.
 //!
 //! Only the ideal engine carries contacts between robots, and only among fixed posts: a
@@ -11,7 +12,7 @@ use super::config::{Engine, PhysicsConfig, SimError, StartPose};
 use super::ideal::IdealBody;
 use super::simulation::start_shape;
 use super::solver::{Contact, Solver};
-use crate::body::Segment;
+use crate::body::{Gait, Segment};
 use crate::world::GroundModel;
 use glam::DVec2;
 use step::IdealCrowd;
@@ -20,18 +21,37 @@ pub use step::Meeting;
 /// The most robots a crowd may hold.
 pub const MOST_ROBOTS: usize = 200;
 
-/// One robot of a crowd: where it starts, and its gait's phase.
+/// One robot of a crowd: where it starts, its gait's phase, and its own gait if it has one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Member {
     /// Its start.
     pub start: StartPose,
     /// Added to the gait's phase at `t = 0`, rad.
     pub phase: f64,
+    /// Its own gait, or `None` for the configuration's (its phase is added to too).
+    pub gait: Option<Gait>,
 }
 
 impl From<StartPose> for Member {
     fn from(start: StartPose) -> Self {
-        Self { start, phase: 0.0 }
+        Self {
+            start,
+            phase: 0.0,
+            gait: None,
+        }
+    }
+}
+
+impl Member {
+    /// The configuration `config` runs for this robot: its own gait, if it has one, at its
+    /// phase.
+    pub fn own(&self, config: &PhysicsConfig) -> PhysicsConfig {
+        let mut own = config.clone();
+        if let Some(gait) = self.gait {
+            own.gait = gait;
+        }
+        own.gait.phase += self.phase;
+        own
     }
 }
 
@@ -111,13 +131,15 @@ impl Crowd {
                 "every robot's start pose and phase must be finite".into(),
             ));
         }
+        for m in members.iter().filter(|m| m.gait.is_some()) {
+            m.own(&config).validate()?;
+        }
         let shapes = config.robot.segments();
         let ground = GroundModel::new(config.medium, config.integrator.regularization);
         let bodies = members
             .iter()
             .map(|m| {
-                let mut own = config.clone();
-                own.gait.phase += m.phase;
+                let own = m.own(&config);
                 let placed = start_shape(&own.robot, &own.gait, &shapes, &m.start);
                 let (origin, angle) = placed[0];
                 IdealBody::new(&own, shapes.clone(), posts.clone(), ground, origin, angle)
@@ -135,8 +157,7 @@ impl Crowd {
     /// Every segment's centre of robot `member` of `config` at the start, head first (where
     /// [`Self::new`] would put it), to check a crowd's starts before building it.
     pub fn start_centres(config: &PhysicsConfig, member: &Member) -> Vec<DVec2> {
-        let mut own = config.clone();
-        own.gait.phase += member.phase;
+        let own = member.own(config);
         let shapes = own.robot.segments();
         start_shape(&own.robot, &own.gait, &shapes, &member.start)
             .into_iter()

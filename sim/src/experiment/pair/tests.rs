@@ -1,5 +1,6 @@
 //! Pair trials: they repeat bit for bit (and their fingerprint with them), a robot that meets
-//! nothing goes straight on, and a pair that meets is turned.
+//! nothing goes straight on, a pair that meets is turned, a second gait like the first runs
+//! as one gait, and a faster robot overtakes a slower one.
 
 use super::{FirstTouch, PairSetup};
 use crate::physics::{PhysicsConfig, Simulation};
@@ -81,4 +82,51 @@ fn a_crossing_angle_outside_a_half_turn_either_way_is_refused() {
             .run(1, 0)
     );
     assert!(PairSetup::new(PhysicsConfig::default(), f64::NAN).is_err());
+}
+
+#[test]
+fn a_second_gait_like_the_first_runs_as_one_gait() {
+    let physics = PhysicsConfig::default();
+    let beta = std::f64::consts::FRAC_PI_2;
+    let one = PairSetup::new(physics.clone(), beta).expect("a valid set-up");
+    let two = PairSetup::with_other_gait(physics.clone(), beta, physics.gait).expect("valid");
+    assert_eq!(two.duration, one.duration);
+    for i in 0..2 {
+        assert_eq!(
+            two.run(5, i).expect("finite"),
+            one.run(5, i).expect("finite")
+        );
+    }
+}
+
+#[test]
+fn a_faster_robot_starts_behind_a_slower_one_touches_it_and_overtakes() {
+    let physics = PhysicsConfig::default();
+    let mut fast = physics.gait;
+    fast.frequency *= 2.0;
+    let setup = PairSetup::with_other_gait(physics.clone(), 0.0, fast).expect("valid");
+    let dt = physics.integrator.dt;
+    for i in 0..2 {
+        let record = setup.run(1, i).expect("finite");
+        assert!(record.contact > 0.0, "trial {i}: they never touched");
+        assert_eq!(record.first, FirstTouch::HeadOneOnBody, "trial {i}");
+        let mut crowd = setup.crowd(1, i).expect("valid");
+        assert!(crowd.head(1).y < crowd.head(0).y, "robot 1 starts behind");
+        for _ in 0..(setup.duration / dt).ceil() as usize {
+            crowd.step().expect("finite");
+        }
+        assert!(
+            crowd.head(1).y > crowd.head(0).y + 0.3,
+            "trial {i}: robot 1 ended at {:?}, robot 0 at {:?}",
+            crowd.head(1),
+            crowd.head(0)
+        );
+    }
+    // Overtaking needs two gaits, and a faster robot behind.
+    let why = PairSetup::new(physics.clone(), 0.0).expect_err("one gait at 0");
+    assert!(why.to_string().contains("overtaking"), "{why}");
+    let mut slow = physics.gait;
+    slow.frequency /= 2.0;
+    let why = PairSetup::with_other_gait(physics, 0.0, slow).expect_err("slower behind");
+    assert!(why.to_string().contains("times as fast"), "{why}");
 }

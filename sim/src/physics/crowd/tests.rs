@@ -1,5 +1,6 @@
-//! The crowd's known answers: robots out of reach run as alone, bit for bit; what two robots
-//! exchange in a collision balances; a pair mirrored runs mirrored.
+//! The crowd's known answers: robots out of reach run as alone, bit for bit (one of them on a
+//! gait of its own); what two robots exchange in a collision balances; a pair mirrored runs
+//! mirrored.
 
 use super::step::IdealCrowd;
 use super::{Crowd, Member};
@@ -20,11 +21,16 @@ fn start(x: f64, z: f64, heading: f64) -> StartPose {
 fn robots_out_of_each_others_reach_run_as_alone_bit_for_bit() {
     let config = PhysicsConfig::default();
     let starts = [start(0.0, 0.0, 0.3), start(4.0, 1.0, -2.0)];
-    let members: Vec<Member> = starts.iter().map(|&s| s.into()).collect();
+    let mut members: Vec<Member> = starts.iter().map(|&s| s.into()).collect();
+    // Robot 1 on a gait of its own, at its own phase.
+    let mut own = config.gait;
+    (own.frequency, own.amplitude) = (0.3, 0.5);
+    members[1].gait = Some(own);
+    members[1].phase = 0.4;
     let mut crowd = Crowd::new(config.clone(), &members).expect("a valid crowd");
-    let mut alone: Vec<Simulation> = starts
+    let mut alone: Vec<Simulation> = members
         .iter()
-        .map(|&s| Simulation::new(config.clone(), s).expect("a valid run"))
+        .map(|m| Simulation::new(m.own(&config), m.start).expect("a valid run"))
         .collect();
     for _ in 0..1_500 {
         crowd.step().expect("finite");
@@ -121,10 +127,12 @@ fn a_pair_mirrored_about_the_line_between_them_runs_mirrored() {
             Member {
                 start: start(0.0, 0.0, 0.0),
                 phase: 0.0,
+                gait: None,
             },
             Member {
                 start: start(-0.6, -0.35, std::f64::consts::FRAC_PI_2),
                 phase: 0.7,
+                gait: None,
             },
         ];
         let mirrored = members.map(|mut r| {
@@ -199,10 +207,12 @@ fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
             Member {
                 start: start(by.x, by.y, 0.0),
                 phase: 0.0,
+                gait: None,
             },
             Member {
                 start: start(by.x - 0.7, by.y + 0.9, -std::f64::consts::FRAC_PI_2),
                 phase: 0.0,
+                gait: None,
             },
         ];
         Crowd::periodic(config.clone(), &members, 3.5).expect("a valid pair")
