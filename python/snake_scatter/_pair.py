@@ -21,13 +21,15 @@ class Pair:
     of abs(theta) with tau_max; angles in rad, times in s); ``trials``: one row per trial, the
     columns of ``pair_trials.csv``; ``maps``: per angle in degrees, its map of head paths (the
     fraction of trials either head crossed each 1 cm pixel, rows along z); ``map_extent``:
-    ``(x_min, x_max, z_min, z_max)`` in m; ``interrupted``: whether Ctrl-C stopped it (the
+    ``(x_min, x_max, z_min, z_max)`` in m about a crossing; ``map_extents``: per angle, its
+    map's (an overtaking's spans the whole overtaking); ``interrupted``: whether Ctrl-C stopped it (the
     angles that finished are kept)."""
 
     summary: dict
     trials: object
     maps: dict
     map_extent: tuple
+    map_extents: dict
     interrupted: bool
 
     def statistics(self, beta_deg):
@@ -46,6 +48,7 @@ class Pair:
             trials=table(out["columns"]),
             maps={b: array(m, shape=out["map_shape"]) for b, m in zip(angles, out["maps"])},
             map_extent=tuple(out["map_extent"]),
+            map_extents={b: tuple(e) for b, e in zip(angles, out["map_extents"])},
             interrupted=out["interrupted"],
         )
 
@@ -60,11 +63,13 @@ class Pair:
 
 
 def pair(config=None, beta=(45, 90, 135, 180), trials=None, seed=None, threads=None,
-         progress=None):
+         progress=None, other_frequency=None, other_amplitude=None):
     """Two robots meeting at each crossing angle of ``beta`` (degrees, 10 to 180 either way),
     on an open floor (the configuration's posts are not laid out), as ``scatter pair --config``
     runs them: ``trials`` per angle (the configuration's if None) from ``seed``. ``threads``
-    and ``progress`` as for ``ensemble``. Returns a ``Pair``; at Ctrl-C raises
+    and ``progress`` as for ``ensemble``. With ``other_frequency`` (Hz) or ``other_amplitude``
+    (rad), robot 1 runs a gait of its own, and an angle may be 0: robot 1 starts behind robot 0
+    and overtakes it, as ``scatter pair --other-frequency`` runs it. Returns a ``Pair``; at Ctrl-C raises
     ``Interrupted`` with the angles that finished."""
     text = config_text(config)
     trials, seed = whole("trials", trials, optional=True), whole("seed", seed, optional=True)
@@ -75,7 +80,8 @@ def pair(config=None, beta=(45, 90, 135, 180), trials=None, seed=None, threads=N
         raise ValueError(f"beta must be angles in degrees, got {beta!r}") from None
     per_angle = trials if trials is not None else normalise(text)["trials"]
     with bar(progress, per_angle * len(angles), "trial") as report:
-        out = _native.pair(text, angles, trials, seed, threads, report)
+        other = [None if v is None else float(v) for v in (other_frequency, other_amplitude)]
+        out = _native.pair(text, angles, trials, seed, threads, report, *other)
     result = Pair.of(out)
     if result.interrupted:
         raise Interrupted(result)

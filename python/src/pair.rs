@@ -12,14 +12,18 @@ use sim::experiment::pair_stats::{self, PairStatistics};
 /// Pair trials of the configuration `config` (JSON text; its posts are not laid out) at each
 /// crossing angle of `beta_deg` (degrees, 10 to 180 either way), as `scatter pair --config`
 /// runs them: `trials` per angle and `seed` replace the configuration's if given; `threads`
-/// and `progress(finished)` as for `ensemble`, counted over every angle.
+/// and `progress(finished)` as for `ensemble`, counted over every angle. With
+/// `other_frequency` or `other_amplitude`, robot 1 runs a gait of its own (the rest of it
+/// robot 0's), and an angle may be 0: robot 1 overtakes robot 0.
 ///
 /// Returns a dict: `summary` (the JSON of `pair.json`, over the angles that finished),
 /// `columns` (one row per trial, the columns of `pair_trials.csv`), `maps` (per angle that
-/// finished, float64 bytes of its map of head paths), `map_shape`, `map_extent` and
+/// finished, float64 bytes of its map of head paths), `map_shape`, `map_extent` (about a
+/// crossing), `map_extents` (per angle that finished: an overtaking's spans it) and
 /// `interrupted`. Raises ValueError for a bad configuration or angle.
 #[pyfunction]
-#[pyo3(signature = (config, beta_deg, trials=None, seed=None, threads=None, progress=None))]
+#[pyo3(signature = (config, beta_deg, trials=None, seed=None, threads=None, progress=None, other_frequency=None, other_amplitude=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn pair<'py>(
     py: Python<'py>,
     config: &str,
@@ -28,8 +32,16 @@ pub fn pair<'py>(
     seed: Option<u64>,
     threads: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
+    other_frequency: Option<f64>,
+    other_amplitude: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = with_run(config, trials, seed)?;
+    let other = (other_frequency.is_some() || other_amplitude.is_some()).then(|| {
+        let mut gait = c.physics.gait;
+        gait.frequency = other_frequency.unwrap_or(gait.frequency);
+        gait.amplitude = other_amplitude.unwrap_or(gait.amplitude);
+        gait
+    });
     let threads = check_threads(threads)?;
     if beta_deg.is_empty() {
         return Err(value_error("beta_deg needs at least one angle"));
@@ -39,7 +51,12 @@ pub fn pair<'py>(
         .detach(|| {
             beta_deg
                 .iter()
-                .map(|b| PairSetup::new(c.physics.clone(), b.to_radians()))
+                .map(|b| match other {
+                    Some(gait) => {
+                        PairSetup::with_other_gait(c.physics.clone(), b.to_radians(), gait)
+                    }
+                    None => PairSetup::new(c.physics.clone(), b.to_radians()),
+                })
                 .collect::<Result<Vec<_>, _>>()
         })
         .map_err(sim_error)?;
@@ -72,6 +89,11 @@ pub fn pair<'py>(
     out.set_item("maps", maps)?;
     out.set_item("map_shape", (grid.nz, grid.nx))?;
     out.set_item("map_extent", extent(&grid))?;
+    let extents = PyList::empty(py);
+    for (setup, _, _) in &angles {
+        extents.append(extent(&setup.grid()))?;
+    }
+    out.set_item("map_extents", extents)?;
     out.set_item("interrupted", interrupted)?;
     Ok(out)
 }
