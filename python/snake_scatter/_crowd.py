@@ -43,13 +43,17 @@ class Crowd:
 
 
 def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", duration=120.0,
-          runs=3, seed=None, pair_trials=100, threads=None, progress=None):
+          runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None,
+          post_radius=0.0225):
     """Crowds of ``robots`` robots (each number 1 to 60) on a floor ``side`` m a side
     (``edges`` ``"periodic"``, more than 3.1 m for the paper's body, or ``"walled"``), ``runs``
     runs of ``duration`` s each from ``seed`` on, beside the dilute limit from ``pair_trials``
     pair trials at each of 30 to 180 degrees (0: none), as ``scatter crowd --config`` runs
     them; the configuration's posts are not laid out. ``threads`` and ``progress`` as for
-    ``ensemble``. Returns a ``Crowd``; Ctrl-C raises KeyboardInterrupt and keeps nothing."""
+    ``ensemble``. A walled floor may hold posts: a random field of posts ``post_radius`` m in
+    radius covering ``post_fraction`` of it (0.001 to 0.3), laid out afresh for each run, as
+    ``scatter crowd --post-fraction`` lays them. Returns a ``Crowd``; Ctrl-C raises
+    KeyboardInterrupt and keeps nothing."""
     text = config_text(config)
     counts = [whole("robots", n, 1, 60) for n in np.atleast_1d(robots).tolist()]
     runs = whole("runs", runs, 1, 1000)
@@ -60,6 +64,7 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
         raise ValueError(f'edges must be "periodic" or "walled", got {edges!r}')
     total = pair_trials * 6 + runs * len(counts)
     with bar(progress, total, "trial or run") as report:
+        fraction = None if post_fraction is None else float(post_fraction)
         out = _native.crowd(text, counts, float(side), edges, float(duration), runs, seed,
-                            pair_trials, threads, report)
+                            pair_trials, threads, report, fraction, float(post_radius))
     return Crowd.of(out)

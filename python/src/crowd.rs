@@ -5,7 +5,7 @@ use crate::config::{sim_error, threads as check_threads, value_error, with_run};
 use crate::runner::{self, Progress};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sim::experiment::arena::{ArenaSetup, Edges, PAIR_ANGLES_DEG};
+use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
 use sim::experiment::crowd_stats::CrowdStatistics;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
@@ -13,14 +13,15 @@ use sim::experiment::pair_stats::mean_square_theta;
 /// Crowds of the configuration `config` (JSON text; its posts are not laid out), one for each
 /// number in `robots` (1 to 60), each `runs` runs from seeds `seed`, `seed + 1`, ... (the
 /// configuration's seed if None), `duration` s each on a floor `side` m a side with `edges`
-/// `"periodic"` or `"walled"`; beside them the dilute limit from `pair_trials` pair trials at
+/// `"periodic"` or `"walled"` (a walled floor with a random field of posts of `post_radius` m
+/// covering `post_fraction` of it, laid out afresh for each run, if given); beside them the dilute limit from `pair_trials` pair trials at
 /// each of 30 to 180 degrees (0: none), as `scatter crowd --config` runs them. `threads` and
 /// `progress(finished)` as for `ensemble`, counting pair trials and then runs.
 ///
 /// Returns a dict: `summary` (the JSON of `crowd.json`) and `columns` (one row per run, the
 /// columns of `crowd_runs.csv`). Raises ValueError for a bad configuration or arena.
 #[pyfunction]
-#[pyo3(signature = (config, robots, side=4.0, edges="periodic", duration=120.0, runs=3, seed=None, pair_trials=100, threads=None, progress=None))]
+#[pyo3(signature = (config, robots, side=4.0, edges="periodic", duration=120.0, runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None, post_radius=sim::POST_RADIUS))]
 #[allow(clippy::too_many_arguments)]
 pub fn crowd<'py>(
     py: Python<'py>,
@@ -34,6 +35,8 @@ pub fn crowd<'py>(
     pair_trials: u64,
     threads: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
+    post_fraction: Option<f64>,
+    post_radius: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     // The configuration's trials are the pair trials per angle, as `scatter crowd` has them.
     let c = with_run(config, Some(pair_trials.max(1)), seed)?;
@@ -57,7 +60,14 @@ pub fn crowd<'py>(
         .detach(|| {
             robots
                 .iter()
-                .map(|&n| ArenaSetup::new(c.physics.clone(), n, (side, edges), duration))
+                .map(|&n| {
+                    let posts = post_fraction.map(|area_fraction| ArenaPosts {
+                        area_fraction,
+                        radius: post_radius,
+                    });
+                    ArenaSetup::new(c.physics.clone(), n, (side, edges), duration)?
+                        .with_posts(posts)
+                })
                 .collect::<Result<Vec<_>, _>>()
         })
         .map_err(sim_error)?;

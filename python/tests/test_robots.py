@@ -29,6 +29,22 @@ def test_a_pair_study_is_scatter_pair_s(scatter, config_file, tmp_path):
     assert np.allclose(theta, p.trials["theta0_deg"], atol=1e-4)
 
 
+def test_an_overtaking_is_scatter_pair_s(scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "overtake"
+    code, _, stderr = scatter("pair", "--config", path, "--beta", "0", "--other-frequency", 0.3,
+                              "--trials", 2, "--seed", 2, "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "pair.json").read_text())
+    p = ss.pair(path, beta=0, trials=2, seed=2, other_frequency=0.3, progress=False)
+    assert p.summary == theirs
+    assert theirs["angles"][0]["setup"]["robot_1"]["gait"]["frequency"] == 0.3
+    x0, x1, z0, z1 = p.map_extents[0.0]
+    assert z1 - z0 > 3.0 and x1 - x0 == pytest.approx(z1 - z0)
+    with pytest.raises(ValueError, match="overtaking"):
+        ss.pair(beta=0, trials=2, progress=False)
+
+
 def test_a_bad_angle_is_a_value_error():
     with pytest.raises(ValueError, match="beta"):
         ss.pair(beta=[5], trials=2, progress=False)
@@ -50,6 +66,22 @@ def test_a_crowd_study_is_scatter_crowd_s(scatter, config_file, tmp_path):
     assert len(c.runs) == 4 and list(c.runs["run"]) == [0, 1, 0, 1]
     csv = (out / "crowd_runs.csv").read_text().splitlines()
     assert len(csv) == 5
+
+
+def test_a_walled_crowd_among_posts_is_scatter_crowd_s(scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "posts"
+    code, _, stderr = scatter("crowd", "--config", path, "--robots", "3", "--runs", 1,
+                              "--edges", "walled", "--side", 2.5, "--post-fraction", 0.03,
+                              "--duration", 20, "--pair-trials", 0, "--seed", 4, "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "crowd.json").read_text())
+    c = ss.crowd(path, robots=[3], runs=1, edges="walled", side=2.5, post_fraction=0.03,
+                 duration=20, pair_trials=0, seed=4, progress=False)
+    assert c.summary == theirs
+    assert c.densities[0]["posts"] == {"area_fraction": 0.03, "radius": 0.0225}
+    with pytest.raises(ValueError, match="walled"):
+        ss.crowd(robots=[3], post_fraction=0.03, duration=5, pair_trials=0, progress=False)
 
 
 def test_a_floor_too_small_or_bad_edges_is_a_value_error():

@@ -4,6 +4,9 @@
 //! order and jams, each as the mean over runs with its standard error; beside the turn per
 //! metre, the dilute limit's, from a pair ensemble at crossing angles 30 to 180 degrees.
 //!
+//! With `--post-fraction`, a walled arena holds a random field of posts as well (each run its
+//! own), and each crowd counts collisions with posts per metre.
+//!
 //! Writes `crowd.json` to stdout or `--out DIR`; with `--out`, also `crowd_runs.csv` (a row a
 //! run) and `crowd_turn.svg` (the turn per metre, measured and predicted, against the area
 //! fraction).
@@ -15,7 +18,7 @@ use crate::{progress, trials};
 use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use sim::Config;
-use sim::experiment::arena::{ArenaSetup, Edges, PAIR_ANGLES_DEG};
+use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
 use sim::experiment::crowd_stats::CrowdStatistics;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
@@ -37,6 +40,13 @@ pub struct Args {
     /// other) or walled.
     #[arg(long, value_enum, default_value = "periodic")]
     edges: EdgesArg,
+    /// Posts standing in a walled arena: their share of its floor (0.001 to 0.3), a random
+    /// field laid out afresh for each run (default: none).
+    #[arg(long)]
+    post_fraction: Option<f64>,
+    /// The posts' radius, m (0.005 to 0.1).
+    #[arg(long, default_value_t = sim::POST_RADIUS)]
+    post_radius: f64,
     /// How long each run lasts, s (1 to 3600).
     #[arg(long, default_value_t = 120.0, allow_negative_numbers = true)]
     duration: f64,
@@ -89,10 +99,15 @@ pub fn run(args: &Args) -> Result<()> {
                 EdgesArg::Periodic => Edges::Periodic,
                 EdgesArg::Walled => Edges::Walled,
             };
-            ArenaSetup::new(config.physics.clone(), n, (args.side, edges), args.duration)
+            let posts = args.post_fraction.map(|area_fraction| ArenaPosts {
+                area_fraction,
+                radius: args.post_radius,
+            });
+            ArenaSetup::new(config.physics.clone(), n, (args.side, edges), args.duration)?
+                .with_posts(posts)
         })
         .collect::<Result<Vec<_>, _>>()
-        .context("--robots, --side or --duration")?;
+        .context("--robots, --side, --duration or the posts")?;
     let pairs = pair_turns(&config, args.pair_trials)?;
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..args.runs).map(move |k| (i, k)))

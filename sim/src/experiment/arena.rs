@@ -6,13 +6,20 @@
 //! one) and with the walls, the heading's turn per metre and its
 //! autocorrelation, the polar order, and jams (a contact with other robots unbroken for more
 //! than [`JAM_PERIODS`] gait periods).
+//!
+//! A walled arena may hold posts too ([`ArenaSetup::with_posts`]): a random field of equal
+//! posts laid out afresh for each run from its seed once the robots are placed (less the posts
+//! within reach of their starts), which the robots scatter off; each run then counts its
+//! robots' collisions with posts as well.
 
+use super::arena_posts;
+pub use super::arena_posts::{ArenaPosts, POST_GAP};
 use super::free_run;
 use super::measure::wrap;
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::vector::length;
-use crate::world::{Obstacle, PostLayout, Shape};
+use crate::world::{Obstacle, Post, PostLayout, Shape};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -70,6 +77,9 @@ pub struct ArenaSetup {
     pub duration: f64,
     /// A free robot's advance per gait period, m.
     pub free_advance: f64,
+    /// The posts standing in a walled arena, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub posts: Option<ArenaPosts>,
 }
 
 /// What one run of a crowd measured.
@@ -85,6 +95,13 @@ pub struct ArenaRecord {
     pub collisions: usize,
     /// Collisions with the walls, per robot.
     pub wall_hits: usize,
+    /// Collisions with posts, counted per robot (a robot's contact with a post begun after at
+    /// least [`APART_PERIODS`] of a gait period without one).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub post_hits: usize,
+    /// Posts standing in the arena.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub posts: usize,
     /// Collisions with other robots per robot per metre, 1/m.
     pub collisions_per_metre: f64,
     /// The mean free path between collisions with other robots, m (none without any).
@@ -150,7 +167,58 @@ impl ArenaSetup {
             edges,
             duration,
             free_advance,
+            posts: None,
         })
+    }
+
+    /// The same arena, walled, with `posts` standing in it (if any; see
+    /// [`ArenaPosts::check`]).
+    pub fn with_posts(self, posts: Option<ArenaPosts>) -> Result<Self, SimError> {
+        let Some(posts) = posts else {
+            return Ok(self);
+        };
+        if self.edges != Edges::Walled {
+            return Err(SimError::Invalid(
+                "posts stand only in a walled arena (a periodic floor's posts would have to \
+                 repeat across its edges)"
+                    .into(),
+            ));
+        }
+        posts.check(self.side, self.physics.posts.posts().len())?;
+        Ok(Self {
+            posts: Some(posts),
+            ..self
+        })
+    }
+
+    /// The posts of the run from `seed`, inside the walls (none without posts): the random
+    /// field, less the posts within reach of a robot's start (the robots are placed first).
+    pub fn field(&self, seed: u64) -> Result<Vec<Post>, SimError> {
+        Ok(self.field_among(seed, &self.starts(seed)?))
+    }
+
+    /// The posts of the run from `seed` among the robots starting as `members`.
+    fn field_among(&self, seed: u64, members: &[Member]) -> Vec<Post> {
+        let Some(posts) = self.posts else {
+            return Vec::new();
+        };
+        let starts: Vec<DVec2> = members
+            .iter()
+            .flat_map(|m| Crowd::start_centres(&self.physics, m))
+            .collect();
+        posts.field(
+            self.side,
+            splitmix(seed ^ 0x706f_7374_7321),
+            (&starts, CLEAR),
+        )
+    }
+
+    /// The physics of the run from `seed` with its robots starting as `members`: the walls,
+    /// and the posts of [`Self::field`] after them.
+    fn floor(&self, seed: u64, members: &[Member]) -> PhysicsConfig {
+        let mut physics = self.physics.clone();
+        arena_posts::stand(&mut physics.posts, &self.field_among(seed, members));
+        physics
     }
 
     /// The fraction of the floor the robots' bodies cover.
@@ -221,7 +289,7 @@ impl ArenaSetup {
     pub fn crowd(&self, seed: u64) -> Result<Crowd, SimError> {
         let members = self.starts(seed)?;
         match self.edges {
-            Edges::Walled => Crowd::new(self.physics.clone(), &members),
+            Edges::Walled => Crowd::new(self.floor(seed, &members), &members),
             Edges::Periodic => Crowd::periodic(self.physics.clone(), &members, self.side),
         }
     }
@@ -235,20 +303,24 @@ impl ArenaSetup {
         let n = self.robots;
         let mut watch = Watch::new(n, dt, period_steps);
         let mut heads = vec![(0..n).map(|r| crowd.unwrapped_head(r)).collect::<Vec<_>>()];
+        // The layout's walls come first, the posts after them.
+        let walls = self.physics.posts.posts().len();
         let mut walled = vec![vec![false; n]];
         for _ in 0..periods {
             let mut wall = vec![false; n];
             for _ in 0..period_steps {
                 crowd.step()?;
-                watch.see(&crowd);
+                watch.see(&crowd, walls);
                 for (r, w) in wall.iter_mut().enumerate() {
-                    *w |= !crowd.contacts(r).is_empty();
+                    *w |= crowd.contacts(r).iter().any(|c| c.post < walls);
                 }
             }
             heads.push((0..n).map(|r| crowd.unwrapped_head(r)).collect());
             walled.push(wall);
         }
-        Ok(watch.record(self, &heads, &walled))
+        let mut record = watch.record(self, &heads, &walled);
+        record.posts = crowd.config().posts.posts().len() - walls;
+        Ok(record)
     }
 }
 
@@ -304,6 +376,10 @@ struct Watch {
     time: f64,
     /// Per pair of robots that have touched, when they last did (s).
     last_touch: BTreeMap<(usize, usize), f64>,
+    /// Per robot and post that have touched, when they last did (s).
+    post_touch: BTreeMap<(usize, usize), f64>,
+    /// Collisions with posts.
+    post_hits: usize,
     /// Per robot: for how long it has touched another robot unbroken.
     unbroken: Vec<f64>,
     /// Collisions, counted per robot (two for each pair's).
@@ -319,6 +395,8 @@ impl Watch {
             period: dt * period_steps as f64,
             time: 0.0,
             last_touch: BTreeMap::new(),
+            post_touch: BTreeMap::new(),
+            post_hits: 0,
             unbroken: vec![0.0; n],
             collisions: 0,
             jammed: vec![false; n],
@@ -327,18 +405,28 @@ impl Watch {
     }
 
     /// Takes in the step just taken: a pair that touches after [`APART_PERIODS`] or more
-    /// apart (or for the first time) has collided.
-    fn see(&mut self, crowd: &Crowd) {
+    /// apart (or for the first time) has collided, and so has a robot and a post (the
+    /// layout's posts from `walls` on; those before it are the walls).
+    fn see(&mut self, crowd: &Crowd, walls: usize) {
         self.time += self.dt;
+        let (time, dt) = (self.time, self.dt);
+        let apart = APART_PERIODS * self.period;
+        // Several contacts of one pair in one step are one touch.
+        let begins =
+            |last: Option<f64>| last.is_none_or(|t| t < time && time - t >= apart + 0.5 * dt);
         let mut now = vec![false; self.unbroken.len()];
         for m in crowd.meetings() {
             now[m.a] = true;
             now[m.b] = true;
-            let apart = APART_PERIODS * self.period;
-            let last = self.last_touch.insert((m.a, m.b), self.time);
-            // A pair touching at several contacts in one step collides once.
-            if last.is_none_or(|t| t < self.time && self.time - t >= apart + 0.5 * self.dt) {
+            if begins(self.last_touch.insert((m.a, m.b), time)) {
                 self.collisions += 2;
+            }
+        }
+        for r in 0..now.len() {
+            for c in crowd.contacts(r).iter().filter(|c| c.post >= walls) {
+                if begins(self.post_touch.insert((r, c.post), time)) {
+                    self.post_hits += 1;
+                }
             }
         }
         for (r, touching) in now.into_iter().enumerate() {
@@ -408,10 +496,7 @@ impl Watch {
             })
             .sum::<f64>()
             / second_half.len().max(1) as f64;
-        let wall_hits = walled
-            .windows(2)
-            .map(|w| (0..n).filter(|&r| w[1][r] && !w[0][r]).count())
-            .sum();
+        let wall_hits = hits(walled);
         let time = (steps.len() as f64 * self.period).max(self.dt) * n as f64;
         ArenaRecord {
             robots: n,
@@ -419,6 +504,8 @@ impl Watch {
             distance,
             collisions: self.collisions,
             wall_hits,
+            post_hits: self.post_hits,
+            posts: 0,
             collisions_per_metre: self.collisions as f64 / distance.max(1e-12),
             mean_free_path: (self.collisions > 0).then(|| distance / self.collisions as f64),
             turn_per_metre: turn / turned_over.max(1e-12),
@@ -428,6 +515,25 @@ impl Watch {
             jammed_time: self.jammed_time / time,
         }
     }
+}
+
+/// How many times a robot began touching, over `touched` (per period and robot, whether it
+/// touched): each period in which it touched after one in which it did not.
+fn hits(touched: &[Vec<bool>]) -> usize {
+    touched
+        .windows(2)
+        .map(|w| {
+            w[1].iter()
+                .zip(&w[0])
+                .filter(|(now, before)| **now && !**before)
+                .count()
+        })
+        .sum()
+}
+
+/// Whether a count is zero (to leave it out of a record that has none).
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// The dilute limit's turn per metre, rad^2/m: a robot that meets others `collisions_per_metre`

@@ -53,6 +53,12 @@ pub struct CrowdStatistics {
     pub polar_order: Option<Mean>,
     /// The fraction of robots ever jammed.
     pub jammed: Option<Mean>,
+    /// The posts standing in the arena, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub posts: Option<arena::ArenaPosts>,
+    /// Collisions with posts per robot per metre, 1/m (among posts only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub post_hits_per_metre: Option<Mean>,
     /// Each run's record.
     pub runs: Vec<ArenaRecord>,
 }
@@ -82,6 +88,10 @@ impl CrowdStatistics {
                 .collect(),
             polar_order: Mean::of(runs.iter().map(|r| r.polar_order)),
             jammed: Mean::of(runs.iter().map(|r| r.jammed as f64 / r.robots as f64)),
+            posts: setup.posts,
+            post_hits_per_metre: setup
+                .posts
+                .and_then(|_| Mean::of(runs.iter().map(|r| r.post_hits as f64 / r.distance))),
             runs: runs.to_vec(),
         }
     }

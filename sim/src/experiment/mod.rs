@@ -28,6 +28,7 @@
 
 pub mod accuracy;
 pub mod arena;
+pub mod arena_posts;
 pub mod crowd_stats;
 pub mod ensemble;
 pub mod field;

@@ -8,6 +8,8 @@ use crate::world::{Density, Give, Medium, PostLayout};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+/// The most obstacles a layout may hold.
+pub const MOST_OBSTACLES: usize = 1000;
 /// Numerical settings. Defaults are the shipped ones; the convergence study in
 /// `docs/physics.md` shows what they cost in accuracy.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -499,8 +501,11 @@ impl PhysicsConfig {
             _ => {}
         }
         if let PostLayout::Obstacles { obstacles } = &self.posts {
-            if obstacles.len() > 1000 {
-                return bad(format!("at most 1000 obstacles, got {}", obstacles.len()));
+            if obstacles.len() > MOST_OBSTACLES {
+                return bad(format!(
+                    "at most {MOST_OBSTACLES} obstacles, got {}",
+                    obstacles.len()
+                ));
             }
             for (k, obstacle) in obstacles.iter().enumerate() {
                 if let Err(why) = obstacle.shape.check() {

@@ -1,7 +1,8 @@
 //! A crowd in an arena: one robot alone goes straight and meets nobody, a crowd's starts
-//! touch nothing, it repeats, and an arena too full is refused.
+//! touch nothing, it repeats, an arena too full is refused, and a walled arena's posts stand
+//! clear of the walls and the starts and are hit.
 
-use super::{ArenaSetup, Edges, dilute_turn_per_metre};
+use super::{ArenaPosts, ArenaSetup, Edges, dilute_turn_per_metre};
 use crate::physics::PhysicsConfig;
 
 #[test]
@@ -116,4 +117,63 @@ fn a_periodic_crowd_starts_clear_across_its_edges_and_keeps_its_robots_on_the_fl
         record.mean_free_path.is_some_and(|m| m > 0.05),
         "{record:?}"
     );
+}
+
+#[test]
+fn posts_in_a_walled_arena_stand_clear_of_walls_and_starts_and_robots_hit_them() {
+    let posts = ArenaPosts {
+        area_fraction: 0.03,
+        radius: 0.0225,
+    };
+    let plain =
+        ArenaSetup::new(PhysicsConfig::default(), 4, (2.5, Edges::Walled), 40.0).expect("valid");
+    let setup = plain.clone().with_posts(Some(posts)).expect("valid posts");
+    let field = setup.field(4).expect("they fit");
+    assert!(field.len() > 50, "{} posts", field.len());
+    assert_ne!(
+        setup.field(5).expect("they fit"),
+        field,
+        "each run lays its own field"
+    );
+    let inner = setup.side / 2.0;
+    assert!(
+        field
+            .iter()
+            .all(|p| p.centre.abs().max_element() < inner - 0.1)
+    );
+    for m in setup.starts(4).expect("they fit") {
+        for c in crate::physics::Crowd::start_centres(&setup.physics, &m) {
+            assert!(
+                field
+                    .iter()
+                    .all(|p| (c - p.centre).length() > p.radius + 0.05)
+            );
+        }
+    }
+    let record = setup.run(4).expect("finite");
+    assert!(record.post_hits > 0, "no robot hit a post");
+    assert_eq!(setup.run(4).expect("finite"), record, "it repeats");
+    assert_eq!(plain.run(4).expect("finite").post_hits, 0);
+    // Posts only with walls, and in range.
+    let periodic =
+        ArenaSetup::new(PhysicsConfig::default(), 4, (4.0, Edges::Periodic), 40.0).expect("valid");
+    let why = periodic.with_posts(Some(posts)).expect_err("periodic");
+    assert!(why.to_string().contains("walled"), "{why}");
+    let crowded = ArenaSetup::new(PhysicsConfig::default(), 4, (10.0, Edges::Walled), 40.0)
+        .expect("valid")
+        .with_posts(Some(posts))
+        .expect_err("too many posts");
+    assert!(crowded.to_string().contains("at most"), "{crowded}");
+    for bad in [
+        ArenaPosts {
+            area_fraction: 0.5,
+            ..posts
+        },
+        ArenaPosts {
+            radius: 0.5,
+            ..posts
+        },
+    ] {
+        assert!(plain.clone().with_posts(Some(bad)).is_err(), "{bad:?}");
+    }
 }

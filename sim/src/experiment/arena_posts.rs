@@ -1,0 +1,97 @@
+//! Posts standing in a crowd's walled arena (`super::arena`, `docs/many-robots.md`): a random
+//! field of equal posts over the floor less a margin along the walls, laid out for each run
+//! once its robots are placed, less the posts within reach of their starts.
+
+use crate::physics::SimError;
+use crate::physics::config::MOST_OBSTACLES;
+use crate::world::vector::length;
+use crate::world::{Density, Obstacle, Post, PostLayout, RandomField, Shape};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// The least gap between two posts' surfaces in an arena, m: room for a robot's body.
+pub const POST_GAP: f64 = 0.1;
+/// How far (m) posts' centres keep from the walls: room for a robot to pass.
+const CLEAR_OF_WALLS: f64 = 0.15;
+
+/// Posts standing in a walled arena: a random field of equal posts (random sequential
+/// adsorption, [`POST_GAP`] apart at the least), laid out afresh for each run's seed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArenaPosts {
+    /// The posts' cross-sections' share of the floor they stand on.
+    pub area_fraction: f64,
+    /// Their radius, m.
+    pub radius: f64,
+}
+
+impl ArenaPosts {
+    /// Whether they can stand in an arena `side` m a side with `walls` pieces of wall, or why
+    /// not: 0.1 to 30 % of its floor, each 0.5 to 10 cm in radius, and with the walls no more
+    /// obstacles than a layout may hold.
+    pub fn check(&self, side: f64, walls: usize) -> Result<(), SimError> {
+        if !(0.001..=0.3).contains(&self.area_fraction) {
+            return Err(SimError::Invalid(format!(
+                "the posts' area fraction must be 0.001 to 0.3, got {}",
+                self.area_fraction
+            )));
+        }
+        if !(0.005..=0.1).contains(&self.radius) {
+            return Err(SimError::Invalid(format!(
+                "the posts' radius must be 0.005 to 0.1 m, got {}",
+                self.radius
+            )));
+        }
+        let inner = side - 2.0 * CLEAR_OF_WALLS;
+        let most = MOST_OBSTACLES.saturating_sub(walls);
+        let asked =
+            self.area_fraction * inner * inner / (std::f64::consts::PI * self.radius * self.radius);
+        if asked > most as f64 {
+            return Err(SimError::Invalid(format!(
+                "{asked:.0} posts would stand in the arena, and it holds at most {most} (with its \
+                 walls, {MOST_OBSTACLES} obstacles): fewer or larger posts, or a smaller arena"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The posts in an arena `side` m a side about the origin, from `seed`, less those within
+    /// `clear` m of a post's surface of any of `starts` (the robots' segment centres).
+    pub fn field(&self, side: f64, seed: u64, (starts, clear): (&[DVec2], f64)) -> Vec<Post> {
+        let inner = side - 2.0 * CLEAR_OF_WALLS;
+        let field = RandomField {
+            density: Density::AreaFraction(self.area_fraction),
+            radius_min: self.radius,
+            radius_max: self.radius,
+            min_gap: POST_GAP,
+            width: inner,
+            depth: inner,
+            seed,
+        };
+        // The field fills z from 0 to its depth; the arena is centred on the origin.
+        field
+            .posts()
+            .into_iter()
+            .map(|post| Post {
+                centre: post.centre - DVec2::new(0.0, inner / 2.0),
+                ..post
+            })
+            .filter(|post| {
+                starts
+                    .iter()
+                    .all(|c| length(*c - post.centre) > post.radius + clear)
+            })
+            .collect()
+    }
+}
+
+/// Stands `posts` in `layout` (an arena's walls), after the walls.
+pub fn stand(layout: &mut PostLayout, posts: &[Post]) {
+    if let PostLayout::Obstacles { obstacles } = layout {
+        obstacles.extend(posts.iter().map(|p| Obstacle {
+            centre: p.centre,
+            shape: Shape::Disc { radius: p.radius },
+            give: None,
+            fixed: true,
+        }));
+    }
+}
