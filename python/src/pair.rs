@@ -49,15 +49,8 @@ pub fn pair<'py>(
     // Every angle's set-up first, so that a bad one stops the run before any trial.
     let setups = py
         .detach(|| {
-            beta_deg
-                .iter()
-                .map(|b| match other {
-                    Some(gait) => {
-                        PairSetup::with_other_gait(c.physics.clone(), b.to_radians(), gait)
-                    }
-                    None => PairSetup::new(c.physics.clone(), b.to_radians()),
-                })
-                .collect::<Result<Vec<_>, _>>()
+            let betas: Vec<f64> = beta_deg.iter().map(|b| b.to_radians()).collect();
+            PairSetup::at_angles(&c.physics, &betas, other)
         })
         .map_err(sim_error)?;
     let mut progress = Progress::of(progress.as_ref());

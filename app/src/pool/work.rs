@@ -64,11 +64,13 @@ impl PairWork {
         self.setup
             .turned(self.setup.beta)
             .map_err(|e| e.to_string())?;
-        if self.setup.phases.len() != PHASES {
-            return Err(format!(
-                "its pair has starts at {} gait phases, not {PHASES}",
-                self.setup.phases.len()
-            ));
+        let other = self.setup.other.as_ref().map(|o| o.phases.len());
+        for phases in std::iter::once(self.setup.phases.len()).chain(other) {
+            if phases != PHASES {
+                return Err(format!(
+                    "its pair has starts at {phases} gait phases, not {PHASES}"
+                ));
+            }
         }
         let config = sim::Config {
             physics: self.setup.physics.clone(),

@@ -39,10 +39,10 @@ pub struct Args {
     beta: Vec<f64>,
     /// Robot 1's own undulation frequency, Hz (default: robot 0's, the physics options'). With
     /// a gait of its own, beta may be 0: robot 1 starts behind robot 0 and overtakes it.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     other_frequency: Option<f64>,
     /// Robot 1's own joint amplitude zeta_max, rad (default: robot 0's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     other_amplitude: Option<f64>,
     /// Trials per angle.
     #[arg(long, default_value_t = 200)]
@@ -81,13 +81,10 @@ pub fn run(args: &Args) -> Result<()> {
         gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
         gait
     });
-    for &beta in &args.beta {
-        let physics = config.physics.clone();
-        let setup = match other {
-            Some(gait) => PairSetup::with_other_gait(physics, beta.to_radians(), gait),
-            None => PairSetup::new(physics, beta.to_radians()),
-        }
-        .with_context(|| format!("--beta {beta}"))?;
+    let betas: Vec<f64> = args.beta.iter().map(|b| b.to_radians()).collect();
+    let setups = PairSetup::at_angles(&config.physics, &betas, other)
+        .context("--beta, --other-frequency or --other-amplitude")?;
+    for (setup, beta) in setups.into_iter().zip(&args.beta) {
         let bar = progress::trials(config.trials, &format!("beta {beta} deg"));
         let records = (0..config.trials)
             .into_par_iter()

@@ -95,13 +95,16 @@ pub struct ArenaRecord {
     pub collisions: usize,
     /// Collisions with the walls, per robot.
     pub wall_hits: usize,
-    /// Collisions with posts, counted per robot (a robot's contact with a post begun after at
-    /// least [`APART_PERIODS`] of a gait period without one).
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub post_hits: usize,
-    /// Posts standing in the arena.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub posts: usize,
+    /// Among posts: collisions with them, counted per robot (a robot's contact with a post
+    /// begun after at least [`APART_PERIODS`] of a gait period without one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub post_hits: Option<usize>,
+    /// Among posts: how many stood in the arena.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub posts: Option<usize>,
+    /// Among posts: the share of the floor they stood on that they covered.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub post_fraction: Option<f64>,
     /// Collisions with other robots per robot per metre, 1/m.
     pub collisions_per_metre: f64,
     /// The mean free path between collisions with other robots, m (none without any).
@@ -318,8 +321,14 @@ impl ArenaSetup {
             heads.push((0..n).map(|r| crowd.unwrapped_head(r)).collect());
             walled.push(wall);
         }
+        let hits = watch.post_hits;
         let mut record = watch.record(self, &heads, &walled);
-        record.posts = crowd.config().posts.posts().len() - walls;
+        if self.posts.is_some() {
+            let posts = &crowd.config().posts.posts()[walls..];
+            record.post_hits = Some(hits);
+            record.posts = Some(posts.len());
+            record.post_fraction = Some(ArenaPosts::covered(self.side, posts));
+        }
         Ok(record)
     }
 }
@@ -504,8 +513,9 @@ impl Watch {
             distance,
             collisions: self.collisions,
             wall_hits,
-            post_hits: self.post_hits,
-            posts: 0,
+            post_hits: None,
+            posts: None,
+            post_fraction: None,
             collisions_per_metre: self.collisions as f64 / distance.max(1e-12),
             mean_free_path: (self.collisions > 0).then(|| distance / self.collisions as f64),
             turn_per_metre: turn / turned_over.max(1e-12),
@@ -529,11 +539,6 @@ fn hits(touched: &[Vec<bool>]) -> usize {
                 .count()
         })
         .sum()
-}
-
-/// Whether a count is zero (to leave it out of a record that has none).
-fn is_zero(n: &usize) -> bool {
-    *n == 0
 }
 
 /// The dilute limit's turn per metre, rad^2/m: a robot that meets others `collisions_per_metre`

@@ -13,6 +13,9 @@ use serde::{Deserialize, Serialize};
 pub const POST_GAP: f64 = 0.1;
 /// How far (m) posts' centres keep from the walls: room for a robot to pass.
 const CLEAR_OF_WALLS: f64 = 0.15;
+/// The share of a floor that discs placed at random, each where it overlaps none before it,
+/// cover once no more fit (random sequential adsorption's jamming limit).
+const JAMMING: f64 = 0.547;
 
 /// Posts standing in a walled arena: a random field of equal posts (random sequential
 /// adsorption, [`POST_GAP`] apart at the least), laid out afresh for each run's seed.
@@ -26,8 +29,9 @@ pub struct ArenaPosts {
 
 impl ArenaPosts {
     /// Whether they can stand in an arena `side` m a side with `walls` pieces of wall, or why
-    /// not: 0.1 to 30 % of its floor, each 0.5 to 10 cm in radius, and with the walls no more
-    /// obstacles than a layout may hold.
+    /// not: 0.1 to 30 % of its floor, and no more than random placement [`POST_GAP`] apart
+    /// can cover; each 0.5 to 10 cm in radius; and with the walls no more obstacles than a
+    /// layout may hold.
     pub fn check(&self, side: f64, walls: usize) -> Result<(), SimError> {
         if !(0.001..=0.3).contains(&self.area_fraction) {
             return Err(SimError::Invalid(format!(
@@ -41,6 +45,16 @@ impl ArenaPosts {
                 self.radius
             )));
         }
+        // Each post keeps a disc of half the least gap about it clear of every other's.
+        let room = self.radius / (self.radius + POST_GAP / 2.0);
+        let most = JAMMING * room * room;
+        if self.area_fraction > most {
+            return Err(SimError::Invalid(format!(
+                "posts of {} m at least {POST_GAP} m apart cover at most {most:.3} of a floor at \
+                 random, not {}",
+                self.radius, self.area_fraction
+            )));
+        }
         let inner = side - 2.0 * CLEAR_OF_WALLS;
         let most = MOST_OBSTACLES.saturating_sub(walls);
         let asked =
@@ -52,6 +66,17 @@ impl ArenaPosts {
             )));
         }
         Ok(())
+    }
+
+    /// The share of an arena `side` m a side that `posts` (laid out by [`Self::field`]) cover
+    /// of the floor they stand on.
+    pub fn covered(side: f64, posts: &[Post]) -> f64 {
+        let inner = side - 2.0 * CLEAR_OF_WALLS;
+        posts
+            .iter()
+            .map(|p| std::f64::consts::PI * p.radius * p.radius)
+            .sum::<f64>()
+            / (inner * inner)
     }
 
     /// The posts in an arena `side` m a side about the origin, from `seed`, less those within

@@ -89,9 +89,12 @@ impl CrowdStatistics {
             polar_order: Mean::of(runs.iter().map(|r| r.polar_order)),
             jammed: Mean::of(runs.iter().map(|r| r.jammed as f64 / r.robots as f64)),
             posts: setup.posts,
-            post_hits_per_metre: setup
-                .posts
-                .and_then(|_| Mean::of(runs.iter().map(|r| r.post_hits as f64 / r.distance))),
+            post_hits_per_metre: setup.posts.and_then(|_| {
+                Mean::of(
+                    runs.iter()
+                        .map(|r| r.post_hits.unwrap_or(0) as f64 / r.distance.max(1e-12)),
+                )
+            }),
             runs: runs.to_vec(),
         }
     }

@@ -9,8 +9,9 @@
 //!
 //! Robot 1 may have a gait of its own ([`PairSetup::with_other_gait`], calibrated as robot
 //! 0's is). Then the two may also share one path, `beta = 0`: robot 1 starts behind robot 0's
-//! tail and, being faster, overtakes it; the trial runs until robot 1's head would, running
-//! free, be [`PAST`] beyond robot 0's.
+//! tail and, being faster, overtakes it; the trial runs until robot 1's tail would, running
+//! free, be [`PAST`] beyond robot 0's head (robot 1's head a body length and [`PAST`] beyond
+//! it).
 
 use super::ensemble::MapGrid;
 use super::free_run::{self, GaitFigures};
@@ -171,17 +172,44 @@ impl PairSetup {
         Self::build(physics, beta, Some(gait))
     }
 
+    /// The set-ups at each of `betas` (rad), calibrated once (robot 1 on `other` if given):
+    /// what `scatter pair` and the Python package run.
+    pub fn at_angles(
+        physics: &PhysicsConfig,
+        betas: &[f64],
+        other: Option<Gait>,
+    ) -> Result<Vec<Self>, SimError> {
+        let mut setups: Vec<Self> = Vec::with_capacity(betas.len());
+        for &beta in betas {
+            let setup = match setups.first() {
+                Some(first) => first.turned(beta),
+                None => Self::build(physics.clone(), beta, other),
+            }
+            .map_err(|e| {
+                SimError::Invalid(format!("at beta {} degrees: {e}", beta.to_degrees()))
+            })?;
+            setups.push(setup);
+        }
+        Ok(setups)
+    }
+
     fn build(physics: PhysicsConfig, beta: f64, other: Option<Gait>) -> Result<Self, SimError> {
         check_beta(beta, other.is_some())?;
         let mut physics = physics;
         physics.posts = PostLayout::None;
+        let own = other.map(|gait| PhysicsConfig {
+            gait,
+            ..physics.clone()
+        });
+        if let Some(own) = &own {
+            own.validate()
+                .map_err(|e| SimError::Invalid(format!("robot 1's gait: {e}")))?;
+        }
         let (phases, advance, lateral) = calibrate(&physics)?;
-        let other = match other {
-            Some(gait) => {
-                let mut own = physics.clone();
-                own.gait = gait;
-                own.validate()?;
-                let (phases, advance, lateral) = calibrate(&own)?;
+        let other = match (other, own) {
+            (Some(gait), Some(own)) => {
+                let (phases, advance, lateral) = calibrate(&own)
+                    .map_err(|e| SimError::Invalid(format!("robot 1's gait: {e}")))?;
                 Some(Box::new(OtherRobot {
                     gait,
                     phases,
@@ -189,7 +217,7 @@ impl PairSetup {
                     lateral,
                 }))
             }
-            None => None,
+            _ => None,
         };
         let mut setup = Self {
             physics,
@@ -205,9 +233,20 @@ impl PairSetup {
     }
 
     /// How long a trial runs, s: from the farthest start until both robots, running free,
-    /// would be [`PAST`] beyond the crossing (robot 1's head beyond robot 0's when it
-    /// overtakes), and a period more to measure theta over.
+    /// would be [`PAST`] beyond the crossing (robot 1's tail beyond robot 0's head when it
+    /// overtakes), and a period more to measure theta over; at most [`LONGEST`].
     fn trial_length(&self) -> Result<f64, SimError> {
+        let duration = self.free_length()?;
+        if duration > LONGEST {
+            return Err(SimError::Invalid(format!(
+                "a trial would run {duration:.0} s (at most {LONGEST:.0} s): robot 1 is too slow"
+            )));
+        }
+        Ok(duration)
+    }
+
+    /// [`Self::trial_length`] without its bound.
+    fn free_length(&self) -> Result<f64, SimError> {
         let period = |r| self.gait(r).period();
         let measure = period(0).max(period(1));
         if self.beta != 0.0 {
@@ -228,26 +267,23 @@ impl PairSetup {
         }
         let length = self.physics.robot.body_length();
         let gap = self.advance(0) + length + BEHIND + self.advance(1) + length + PAST;
-        let duration = gap / (speed(1) - speed(0)) + measure;
-        if duration > LONGEST {
-            return Err(SimError::Invalid(format!(
-                "robot 1 would take {duration:.0} s to overtake robot 0 (at most {LONGEST:.0} s)"
-            )));
-        }
-        Ok(duration)
+        Ok(gap / (speed(1) - speed(0)) + measure)
     }
 
     /// The grid of the ensemble's map: [`map_grid`] about a crossing; when robot 1 overtakes,
     /// its 240 x 240 pixels stretched over the whole overtaking, from robot 1's farthest
-    /// start to where robot 0 would be at the end, across the path as far.
+    /// start to where the farther robot would be at the end running free, across the path as
+    /// far.
     pub fn grid(&self) -> MapGrid {
         let crossing = map_grid();
         if self.beta != 0.0 {
             return crossing;
         }
         let length = self.physics.robot.body_length();
-        let from = -self.advance(0) - length - BEHIND - self.advance(1) - 0.2;
-        let to = self.advance(0) / self.gait(0).period() * self.duration + 0.2;
+        let behind = self.advance(0) + length + BEHIND;
+        let from = -behind - self.advance(1) - 0.2;
+        let travel = |r| self.advance(r) / self.gait(r).period() * self.duration;
+        let to = travel(0).max(travel(1) - behind) + 0.2;
         let pixel = (to - from) / crossing.nz as f64;
         MapGrid {
             min: DVec2::new(-pixel * crossing.nx as f64 / 2.0, from),
@@ -283,12 +319,12 @@ impl PairSetup {
     /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start, gait phase and gait.
     pub fn start(&self, seed: u64, index: u64, r: u64) -> Member {
         let h = splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)));
-        let (u, v) = (unit(h), unit(splitmix(h)));
-        let (phases, lateral) = self.calibrated(r as usize);
+        let v = unit(splitmix(h));
+        let phases = self.calibrated(r as usize).0;
         let start = &phases[(splitmix(splitmix(h)) % PHASES as u64) as usize];
         // Along its own path, +z turned by its angle: across by the swing, back by an advance
         // (and when overtaking, robot 0 from the crossing and robot 1 behind robot 0's tail).
-        let across = (u - 0.5) * lateral - start.offset;
+        let across = self.lane(seed, index, r) - start.offset;
         let back = v * self.advance(r as usize);
         let along = match (self.beta == 0.0, r) {
             (false, _) => -BEFORE - back,
@@ -304,6 +340,13 @@ impl PairSetup {
             phase: start.phase,
             gait: self.other.as_ref().filter(|_| r == 1).map(|o| o.gait),
         }
+    }
+
+    /// Robot `r`'s path's offset across itself in trial `index` by `seed`, m: where its head
+    /// would swing about, running free (its start less the start's phase's offset).
+    fn lane(&self, seed: u64, index: u64, r: u64) -> f64 {
+        let h = splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)));
+        (unit(h) - 0.5) * self.calibrated(r as usize).1
     }
 
     /// The same set-up at another crossing angle (rad), without calibrating again: the
@@ -346,7 +389,14 @@ impl PairSetup {
         let away = [0, 1].map(|r| {
             let path = rotate(DVec2::Y, self.turn(r));
             let other = starts[1 - r].head - starts[r].head;
-            let side = (path.y * other.x - path.x * other.y).signum();
+            let side = if self.beta == 0.0 {
+                // One path: the side of the other's lane, not of its start, which its gait
+                // phase moves as much.
+                let own = self.lane(seed, index, r as u64);
+                (self.lane(seed, index, 1 - r as u64) - own).signum()
+            } else {
+                (path.y * other.x - path.x * other.y).signum()
+            };
             -theta[r] * side
         });
         Ok(PairRecord {

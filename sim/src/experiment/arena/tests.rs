@@ -151,9 +151,15 @@ fn posts_in_a_walled_arena_stand_clear_of_walls_and_starts_and_robots_hit_them()
         }
     }
     let record = setup.run(4).expect("finite");
-    assert!(record.post_hits > 0, "no robot hit a post");
+    assert!(
+        record.post_hits.is_some_and(|h| h > 0),
+        "no robot hit a post"
+    );
+    assert_eq!(record.posts, Some(field.len()));
+    let covered = record.post_fraction.expect("among posts");
+    assert!((0.025..=0.03).contains(&covered), "they covered {covered}");
     assert_eq!(setup.run(4).expect("finite"), record, "it repeats");
-    assert_eq!(plain.run(4).expect("finite").post_hits, 0);
+    assert_eq!(plain.run(4).expect("finite").post_hits, None);
     // Posts only with walls, and in range.
     let periodic =
         ArenaSetup::new(PhysicsConfig::default(), 4, (4.0, Edges::Periodic), 40.0).expect("valid");
@@ -171,6 +177,11 @@ fn posts_in_a_walled_arena_stand_clear_of_walls_and_starts_and_robots_hit_them()
         },
         ArenaPosts {
             radius: 0.5,
+            ..posts
+        },
+        // More than random placement 10 cm apart can cover.
+        ArenaPosts {
+            area_fraction: 0.1,
             ..posts
         },
     ] {

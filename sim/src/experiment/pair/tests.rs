@@ -109,14 +109,19 @@ fn a_faster_robot_starts_behind_a_slower_one_touches_it_and_overtakes() {
     for i in 0..2 {
         let record = setup.run(1, i).expect("finite");
         assert!(record.contact > 0.0, "trial {i}: they never touched");
+        assert!(
+            !record.still_touching,
+            "trial {i}: still touching at the end"
+        );
         assert_eq!(record.first, FirstTouch::HeadOneOnBody, "trial {i}");
         let mut crowd = setup.crowd(1, i).expect("valid");
         assert!(crowd.head(1).y < crowd.head(0).y, "robot 1 starts behind");
         for _ in 0..(setup.duration / dt).ceil() as usize {
             crowd.step().expect("finite");
         }
+        // Robot 1's head more than a body length ahead: it has passed.
         assert!(
-            crowd.head(1).y > crowd.head(0).y + 0.3,
+            crowd.head(1).y > crowd.head(0).y + physics.robot.body_length(),
             "trial {i}: robot 1 ended at {:?}, robot 0 at {:?}",
             crowd.head(1),
             crowd.head(0)
