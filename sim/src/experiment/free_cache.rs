@@ -30,7 +30,7 @@ const MARGIN: f64 = 0.01;
 pub(crate) const STATE_EVERY: usize = 8;
 
 /// Above this many posts the kept run is not used (the reach test is one pass over the posts).
-const MOST_POSTS: usize = 16;
+pub(crate) const MOST_POSTS: usize = 16;
 
 /// The kept free run, one sample per step from `t = 0`, from the head at the origin.
 #[derive(Debug)]
@@ -191,6 +191,15 @@ impl Shared {
     /// The kept run, made by `make` if it is not yet.
     pub(crate) fn get(&self, make: impl FnOnce() -> Option<FreeCache>) -> Option<Arc<FreeCache>> {
         self.0.get_or_init(|| make().map(Arc::new)).clone()
+    }
+
+    /// A copy holding the run this one has made, for a set-up whose free run is the same (the
+    /// kept run has no posts, so another layout's is this one).
+    pub(crate) fn same_run(&self) -> Self {
+        match self.0.get() {
+            Some(kept) => Self(OnceLock::from(kept.clone())),
+            None => Self::default(),
+        }
     }
 }
 

@@ -22,7 +22,10 @@
 //! - [`pair`]: two robots meeting at a crossing angle, trial by trial; [`pair_stats`]: their
 //!   ensemble's statistics;
 //! - [`arena`]: a crowd in a periodic or walled arena, run by run; [`crowd_stats`]: its
-//!   figures over its runs.
+//!   figures over its runs;
+//! - [`design`]: posts laid out in a region to steer robots or sort two gaits, the beam that
+//!   crosses a layout and the baselines it is measured against; [`design_score`]: what a
+//!   layout's trials score.
 //!
 //! Built on [`crate::physics`], [`crate::body`], [`crate::world`] and [`crate::stats`].
 
@@ -30,6 +33,8 @@ pub mod accuracy;
 pub mod arena;
 pub mod arena_posts;
 pub mod crowd_stats;
+pub mod design;
+pub mod design_score;
 pub mod ensemble;
 pub mod field;
 pub mod field_stats;

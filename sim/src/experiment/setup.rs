@@ -3,7 +3,7 @@
 //! computed once and shared by every trial of the configuration, and where each trial's head
 //! starts. [`super::trial`] runs the trials.
 
-use super::free_cache::{FreeCache, Shared};
+use super::free_cache::{FreeCache, MOST_POSTS, Shared};
 use super::free_run;
 use super::recording::row_extent;
 use crate::physics::{PhysicsConfig, SimError, Simulation, StartPose};
@@ -143,6 +143,30 @@ impl Setup {
             time_cap,
             free: Shared::default(),
         })
+    }
+
+    /// This set-up with `posts` for its posts and its heads started in `placement_box`. The
+    /// calibration runs without posts, so it stands; only the row's extent changes, and the
+    /// free run kept so far is shared (when the new posts are few enough for trials to read it).
+    /// The caller keeps the box clear of the posts.
+    pub fn with_posts(&self, posts: PostLayout, placement_box: PlacementBox) -> Self {
+        let mut physics = self.physics.clone();
+        physics.posts = posts;
+        let laid = physics.posts.posts();
+        let (row_front, row_back) = row_extent(&laid);
+        let free = if laid.len() <= MOST_POSTS {
+            self.free.same_run()
+        } else {
+            Shared::default()
+        };
+        Self {
+            physics,
+            placement_box,
+            row_front,
+            row_back,
+            free,
+            ..self.clone()
+        }
     }
 
     /// The free run its trials share, made the first time one asks.

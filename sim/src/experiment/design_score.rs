@@ -1,0 +1,250 @@
+//! What a designed layout is scored by: the exit headings of the robots that crossed it
+//! ([`super::design`]), read as the objective asks, in degrees, lower better.
+//!
+//! - **Steer**: how far the mean exit heading is from a target angle, plus a hundredth of the
+//!   headings' standard deviation as a tie-break.
+//! - **Sort**: minus the separation of two gaits' mean exit headings.
+//!
+//! A trial that was not measured (timed out, trapped, left the arena) or was unphysical did not
+//! leave with a heading: it counts as a 90-degree miss, charged by the share of such trials.
+
+use super::trial::TrialRecord;
+use crate::stats::quantile::{Estimate, bootstrap};
+use crate::stats::random::Stream;
+use serde::{Deserialize, Serialize};
+
+/// What a lost trial costs, degrees, times the share of lost trials.
+pub const LOST_DEGREES: f64 = 90.0;
+
+/// The weight of the spread (degrees of standard deviation) in the steer objective.
+const SPREAD_WEIGHT: f64 = 0.01;
+
+/// What a design is for.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Objective {
+    /// Send the robots off at `target` (rad, positive toward `+x`).
+    Steer {
+        /// The exit heading wanted, rad.
+        target: f64,
+    },
+    /// Part two gaits' exit headings as far as possible.
+    Sort,
+}
+
+impl Objective {
+    /// How many gaits it needs.
+    pub fn gaits(self) -> usize {
+        match self {
+            Self::Steer { .. } => 1,
+            Self::Sort => 2,
+        }
+    }
+
+    /// Its name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Steer { .. } => "steer",
+            Self::Sort => "sort",
+        }
+    }
+
+    /// The score of `trials` (one list a gait, trial `i` of each from the same start), degrees,
+    /// lower better; `None` without two measured trials of each gait.
+    pub fn score(self, trials: &[Vec<TrialRecord>]) -> Option<f64> {
+        self.of(&exits(trials))
+    }
+
+    /// [`Self::score`] with its bootstrap 95 % interval, the trials resampled by index (each
+    /// index with all its gaits, as they started alike).
+    pub fn estimate(self, trials: &[Vec<TrialRecord>], seed: u64) -> Option<Estimate> {
+        let rows = exits(trials);
+        let mut stream = Stream::new(seed ^ 0x6465_7369_676e);
+        bootstrap(&rows, &mut stream, |rows| {
+            let picked: Vec<Vec<Option<f64>>> = rows.cloned().collect();
+            self.of(&picked)
+        })
+    }
+
+    /// The score of rows of exit headings (one row a trial index, one entry a gait).
+    fn of(self, rows: &[Vec<Option<f64>>]) -> Option<f64> {
+        let gaits = rows.first()?.len();
+        let headings: Vec<Heading> = (0..gaits)
+            .map(|k| Heading::of(rows.iter().map(|row| row[k])))
+            .collect::<Option<_>>()?;
+        let lost = headings.iter().map(|h| h.lost).sum::<f64>() / gaits as f64;
+        let penalty = LOST_DEGREES * lost;
+        Some(match (self, headings.as_slice()) {
+            (Self::Steer { target }, [h, ..]) => {
+                angle_between(h.mean, target).to_degrees().abs()
+                    + SPREAD_WEIGHT * h.spread.to_degrees()
+                    + penalty
+            }
+            (Self::Sort, [a, b, ..]) => -angle_between(a.mean, b.mean).to_degrees().abs() + penalty,
+            _ => return None,
+        })
+    }
+}
+
+/// The mean exit headings of `trials`, degrees, one a gait (`None` for a gait without two
+/// measured trials).
+pub fn mean_headings(trials: &[Vec<TrialRecord>]) -> Vec<Option<f64>> {
+    let rows = exits(trials);
+    let gaits = rows.first().map_or(0, Vec::len);
+    (0..gaits)
+        .map(|k| Heading::of(rows.iter().map(|row| row[k])).map(|h| h.mean.to_degrees()))
+        .collect()
+}
+
+/// A gait's exit headings, summed up.
+struct Heading {
+    /// The circular mean, rad.
+    mean: f64,
+    /// The circular standard deviation, rad.
+    spread: f64,
+    /// The share of trials not measured.
+    lost: f64,
+}
+
+impl Heading {
+    fn of(thetas: impl Iterator<Item = Option<f64>>) -> Option<Self> {
+        let (mut s, mut c, mut n, mut all) = (0.0, 0.0, 0usize, 0usize);
+        for theta in thetas {
+            all += 1;
+            if let Some(t) = theta {
+                s += t.sin();
+                c += t.cos();
+                n += 1;
+            }
+        }
+        if n < 2 {
+            return None;
+        }
+        let length = (s * s + c * c).sqrt() / n as f64;
+        Some(Self {
+            mean: s.atan2(c),
+            spread: (-2.0 * length.clamp(1e-12, 1.0).ln()).sqrt(),
+            lost: (all - n) as f64 / all as f64,
+        })
+    }
+}
+
+/// Each trial index's exit heading per gait, rad (`None` where the trial does not count).
+fn exits(trials: &[Vec<TrialRecord>]) -> Vec<Vec<Option<f64>>> {
+    let n = trials.iter().map(Vec::len).min().unwrap_or(0);
+    (0..n)
+        .map(|i| {
+            trials
+                .iter()
+                .map(|gait| match &gait[i].outcome {
+                    Ok(m) if !m.unphysical => Some(m.theta),
+                    _ => None,
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `a - b`, wrapped into `(-pi, pi]`.
+fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    if d > std::f64::consts::PI {
+        d - std::f64::consts::TAU
+    } else {
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::trial::{Failure, Interaction, Measures};
+    use glam::DVec2;
+
+    fn record(theta: Option<f64>) -> TrialRecord {
+        TrialRecord {
+            index: 0,
+            start: DVec2::ZERO,
+            outcome: theta.map_or(Err(Failure::TimedOut), |theta| {
+                Ok(Measures {
+                    theta,
+                    interaction: Interaction::None,
+                    side: 0,
+                    attractive: false,
+                    head_windows: Vec::new(),
+                    tau_max: 0.0,
+                    tau_second: 0.0,
+                    tau_body: 0.0,
+                    t_transit: 8.0,
+                    phi: None,
+                    eta: None,
+                    alpha: None,
+                    gamma: None,
+                    post: None,
+                    unphysical: false,
+                    tracking: None,
+                })
+            }),
+            path: Vec::new(),
+            duration: 0.0,
+        }
+    }
+
+    fn trials(thetas: &[Option<f64>]) -> Vec<TrialRecord> {
+        thetas
+            .iter()
+            .map(|&t| record(t.map(f64::to_radians)))
+            .collect()
+    }
+
+    #[test]
+    fn steering_scores_the_miss_of_the_mean_and_charges_for_lost_trials() {
+        let steer = Objective::Steer {
+            target: 30f64.to_radians(),
+        };
+        let on = trials(&[Some(30.0), Some(30.0), Some(30.0), Some(30.0)]);
+        assert!(steer.score(&[on]).expect("a score").abs() < 1e-9);
+        let off = trials(&[Some(10.0), Some(10.0), Some(10.0), Some(10.0)]);
+        assert!((steer.score(&[off]).expect("a score") - 20.0).abs() < 1e-6);
+        let spread = trials(&[Some(20.0), Some(40.0), Some(20.0), Some(40.0)]);
+        let score = steer.score(&[spread]).expect("a score");
+        assert!(score > 0.05 && score < 0.2, "{score}");
+        let lost = trials(&[Some(30.0), Some(30.0), Some(30.0), None]);
+        assert!((steer.score(&[lost]).expect("a score") - 22.5).abs() < 1e-6);
+        assert_eq!(steer.score(&[trials(&[Some(30.0), None])]), None);
+    }
+
+    #[test]
+    fn sorting_scores_minus_the_separation_across_the_wrap() {
+        let a = trials(&[Some(170.0), Some(170.0)]);
+        let b = trials(&[Some(-170.0), Some(-170.0)]);
+        let score = Objective::Sort.score(&[a, b]).expect("a score");
+        assert!((score + 20.0).abs() < 1e-9, "{score}");
+        let a = trials(&[Some(-20.0), Some(-20.0), Some(-20.0)]);
+        let b = trials(&[Some(25.0), Some(25.0), Some(25.0)]);
+        assert!((Objective::Sort.score(&[a.clone(), b]).expect("a score") + 45.0).abs() < 1e-9);
+        assert_eq!(
+            Objective::Sort.score(&[a]),
+            None,
+            "one gait cannot be sorted"
+        );
+    }
+
+    #[test]
+    fn the_interval_holds_the_score_and_narrows_with_trials() {
+        let steer = Objective::Steer { target: 0.0 };
+        let thetas = |n: usize| -> Vec<Option<f64>> {
+            (0..n)
+                .map(|i| Some(((i * 37) % 41) as f64 - 20.0 + 5.0))
+                .collect()
+        };
+        let small = [trials(&thetas(40))];
+        let large = [trials(&thetas(400))];
+        let a = steer.estimate(&small, 1).expect("an interval");
+        let b = steer.estimate(&large, 1).expect("an interval");
+        for e in [a, b] {
+            assert!(e.low <= e.value && e.value <= e.high, "{e:?}");
+        }
+        assert!(b.high - b.low < a.high - a.low, "{a:?} {b:?}");
+    }
+}
