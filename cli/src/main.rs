@@ -19,6 +19,7 @@ mod output;
 mod physics_args;
 mod progress;
 mod results;
+mod search;
 mod trials;
 
 use clap::{Parser, Subcommand};
@@ -78,6 +79,10 @@ enum Command {
     /// the mean free path, the heading's turn per metre (beside the dilute limit from a pair
     /// ensemble) and autocorrelation, the polar order and jams.
     Crowd(cmd::crowd::Args),
+    /// Designed terrain: a search (CMA-ES) for the layout of a few posts in a region that
+    /// steers a beam of robots to a target heading, or sorts two gaits apart; verified on
+    /// fresh trials beside no posts, one post, a row and a lattice.
+    Design(cmd::design::Args),
     /// Merges shards: the `ensemble.json` files of an ensemble's shards into one ensemble,
     /// written like `ensemble`; or the `sweep.json` files of a sweep's shards into one sweep;
     /// or the `bodies.json` files of a study's shards into one study.
@@ -98,6 +103,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Track(args) => cmd::track::run(&args),
         Command::Pair(args) => cmd::pair::run(&args),
         Command::Crowd(args) => cmd::crowd::run(&args),
+        Command::Design(args) => cmd::design::run(&args),
         Command::Merge(args) => cmd::merge::run(&args),
     }
 }

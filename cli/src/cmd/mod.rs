@@ -4,6 +4,7 @@
 pub mod bodies;
 pub mod compare;
 pub mod crowd;
+pub mod design;
 pub mod ensemble;
 pub mod field;
 pub mod free;

@@ -5,6 +5,7 @@ pub mod bodies;
 pub mod compare;
 pub mod compliance;
 pub mod crowd;
+pub mod design;
 pub mod ensemble;
 pub mod field;
 pub mod model;

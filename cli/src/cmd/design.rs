@@ -1,0 +1,418 @@
+//! `scatter design`: search for the layout of `--count` posts in a region that best steers a
+//! beam of robots to a target heading (`--objective steer --target DEG`), or sorts two gaits
+//! apart (`--objective sort` with `--other-amplitude` or `--other-frequency`); then verify it
+//! on fresh trials beside the baselines (no posts, one post, a row, a lattice).
+//!
+//! The search is CMA-ES ([`crate::search`]); each generation's candidates run the same starts.
+//! Writes `design.json` (the space, every generation's scores, the layout, and the fresh
+//! trials' objective with its interval beside each baseline's) to stdout or `--out DIR`; with
+//! `--out`, also `design_curve.svg` (the search's scores per generation), `design_map.png` (the
+//! fresh trials' head paths through the layout; to sort, `design_map_1.png` is the second
+//! gait's) and `design_config.json` (the layout as a
+//! configuration, for `scatter ensemble --config`).
+
+use crate::figures::design as figures;
+use crate::output::{OutputArgs, emit, write};
+use crate::physics_args::PhysicsArgs;
+use crate::search::{self, Generation, Options};
+use crate::{progress, trials};
+use anyhow::{Context as _, Result, ensure};
+use rayon::prelude::*;
+use serde::Serialize;
+use sim::experiment::TrialRecord;
+use sim::experiment::design::{Baseline, DesignSetup, Family, Region, Space, fresh_seed};
+use sim::experiment::design_score::{Objective, mean_headings};
+use sim::glam::DVec2;
+use sim::stats::quantile::Estimate;
+use sim::world::{Post, PostLayout};
+
+/// What a design is for.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Goal {
+    /// Send the robots off at `--target` degrees.
+    Steer,
+    /// Part two gaits' exit headings (the physics options' gait and `--other-*`'s).
+    Sort,
+}
+
+/// How the search places the posts.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Shape {
+    /// Each post anywhere in the region (two coordinates a post).
+    Free,
+    /// The posts strung evenly along a bent line: its middle, direction, spacing and bend.
+    Chain,
+}
+
+/// The options of `scatter design`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    physics: PhysicsArgs,
+    /// What the layout is for.
+    #[arg(long, value_enum, default_value = "steer")]
+    objective: Goal,
+    /// The exit heading to steer to, degrees (positive toward +x).
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    target: f64,
+    /// To sort: the second gait's joint amplitude zeta_max, rad.
+    #[arg(long, allow_negative_numbers = true)]
+    other_amplitude: Option<f64>,
+    /// To sort: the second gait's undulation frequency, Hz.
+    #[arg(long, allow_negative_numbers = true)]
+    other_frequency: Option<f64>,
+    /// How the search places the posts.
+    #[arg(long, value_enum, default_value = "chain")]
+    family: Shape,
+    /// Posts to lay out (each of `--radius`).
+    #[arg(long, default_value_t = 6)]
+    count: usize,
+    /// The region the posts stand in, whole: `X0,Z0,X1,Z1` in cm (the robots come from -z).
+    #[arg(long, default_value = "-20,0,20,30", allow_hyphen_values = true)]
+    region: String,
+    /// The smallest gap between two posts' surfaces, cm.
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    min_gap: f64,
+    /// The beam's width, cm: the heads start across it, centred on the region [default: the
+    /// region's width].
+    #[arg(long, allow_negative_numbers = true)]
+    beam: Option<f64>,
+    /// Start the search from this layout: a configuration file whose posts are a custom list
+    /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
+    /// the layout is only verified [default: a lattice over the middle of the region].
+    #[arg(long)]
+    start: Option<std::path::PathBuf>,
+    /// Generations of the search (0: verify the start only).
+    #[arg(long, default_value_t = 12)]
+    generations: usize,
+    /// Candidates a generation [default: CMA-ES's for the dimension, 4 + 3 ln(2 count)].
+    #[arg(long)]
+    population: Option<usize>,
+    /// Trials each candidate is scored on (each gait).
+    #[arg(long, default_value_t = 24)]
+    trials: u64,
+    /// Fresh trials the layout and the baselines are verified on (each gait).
+    #[arg(long, default_value_t = 300)]
+    fresh: u64,
+    /// The first step size of the search, as a share of the region.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    sigma: f64,
+    /// Seed for the search, its trials and the fresh trials.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// One layout's fresh trials, summed up.
+#[derive(Serialize)]
+struct Verified {
+    name: String,
+    posts: Vec<Post>,
+    /// The objective, degrees, with its 95 % interval (lower is better).
+    objective: Option<Estimate>,
+    /// Each gait's mean exit heading, degrees.
+    mean_headings: Vec<Option<f64>>,
+    /// Trials not measured or unphysical, each gait.
+    lost: Vec<usize>,
+}
+
+/// What `design.json` holds.
+#[derive(Serialize)]
+struct Report<'a> {
+    objective: Objective,
+    space: Space,
+    beam: f64,
+    physics: &'a sim::PhysicsConfig,
+    other_gait: Option<sim::Gait>,
+    search: SearchReport<'a>,
+    fresh: FreshReport,
+}
+
+#[derive(Serialize)]
+struct SearchReport<'a> {
+    seed: u64,
+    trials: u64,
+    evaluations: usize,
+    stopped: &'a str,
+    generations: &'a [Generation],
+    /// The layout's point in the unit cube (two coordinates a post).
+    coordinates: &'a [f64],
+    /// The layout's score on the last generation's trials, degrees.
+    score: f64,
+}
+
+#[derive(Serialize)]
+struct FreshReport {
+    seed: u64,
+    trials: u64,
+    design: Verified,
+    baselines: Vec<Verified>,
+    /// The best baseline's name (lowest objective).
+    best_baseline: Option<String>,
+    /// Whether the design's interval lies wholly below every baseline's.
+    beats_every_baseline: bool,
+}
+
+/// Runs `scatter design`.
+pub fn run(args: &Args) -> Result<()> {
+    args.physics.no_obstacles("design")?;
+    trials::limit_threads(args.threads)?;
+    let config = args.physics.config(sim::Config::default())?;
+    let (objective, other) = objective(args, &config.physics)?;
+    let space = Space {
+        family: match args.family {
+            Shape::Free => Family::Free,
+            Shape::Chain => Family::Chain,
+        },
+        region: region(&args.region)?,
+        posts: args.count,
+        radius: args.physics.radius / 100.0,
+        gap: args.min_gap / 100.0,
+    };
+    space
+        .check()
+        .map_err(anyhow::Error::msg)
+        .context("--count, --region, --radius or --min-gap")?;
+    ensure!(args.trials >= 2, "--trials must be at least 2");
+    ensure!(args.fresh >= 2, "--fresh must be at least 2");
+    ensure!(
+        args.population.is_none_or(|p| p >= 2),
+        "--population must be at least 2"
+    );
+    ensure!(
+        args.sigma.is_finite() && args.sigma > 0.0 && args.sigma <= 1.0,
+        "--sigma must be in (0, 1]"
+    );
+    let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
+    let design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
+        .context("--beam or the physics options")?;
+
+    let options = Options {
+        generations: args.generations,
+        population: args.population,
+        trials: args.trials,
+        seed: args.seed,
+        sigma: args.sigma,
+    };
+    ensure!(
+        args.start.is_none() || space.family == Family::Free,
+        "--start: a layout file gives free posts; use it with --family free"
+    );
+    let given = args
+        .start
+        .as_deref()
+        .map(|f| start(f, &space))
+        .transpose()?;
+    let start = match (&given, space.family) {
+        (Some(posts), _) => space.coordinates(posts),
+        // The lattice drawn in to the middle 60 % of the region, so that the first
+        // generation's candidates do not start on its edges.
+        (None, Family::Free) => {
+            let lattice = space.coordinates(&Baseline::Lattice.posts(&space));
+            lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
+        }
+        // A straight row across the middle, its posts twice the gap apart.
+        (None, Family::Chain) => vec![0.5, 0.5, 0.5, 0.25, 0.5],
+    };
+    let mut found = search::search(&design, objective, start, options, |g| {
+        eprintln!(
+            "generation {:>3}: best {:8.3}, median {:8.3}, sigma {:.3}",
+            g.generation, g.best, g.median, g.sigma
+        );
+    })?;
+    if let (0, Some(posts)) = (args.generations, given) {
+        // Verifying a layout: its own posts, not their round trip through the unit cube.
+        found.posts = posts;
+    }
+
+    let fresh = fresh_seed(args.seed, args.generations as u64);
+    let verify = |name: &str, posts: &[Post]| -> Result<(Verified, Vec<Vec<TrialRecord>>)> {
+        let records = run_fresh(&design, posts, fresh, args.fresh, name);
+        let verified = Verified {
+            name: name.into(),
+            posts: posts.to_vec(),
+            objective: objective.estimate(&records, args.seed),
+            mean_headings: mean_headings(&records),
+            lost: records
+                .iter()
+                .map(|g| g.iter().filter(|r| !counts(r)).count())
+                .collect(),
+        };
+        Ok((verified, records))
+    };
+    let (verified, records) = verify("design", &found.posts)?;
+    let baselines = Baseline::ALL
+        .iter()
+        .map(|b| verify(b.name(), &b.posts(&space)).map(|(v, _)| v))
+        .collect::<Result<Vec<_>>>()?;
+    let best = baselines
+        .iter()
+        .filter_map(|b| Some((b, b.objective?)))
+        .min_by(|a, b| a.1.value.total_cmp(&b.1.value));
+    let beats = verified.objective.is_some_and(|d| {
+        baselines
+            .iter()
+            .all(|b| b.objective.is_some_and(|e| d.high < e.low))
+    });
+    let report = Report {
+        objective,
+        space,
+        beam,
+        physics: &config.physics,
+        other_gait: other,
+        search: SearchReport {
+            seed: args.seed,
+            trials: args.trials,
+            evaluations: found.evaluations,
+            stopped: &found.stopped,
+            generations: &found.history,
+            coordinates: &found.x,
+            score: found.score,
+        },
+        fresh: FreshReport {
+            seed: fresh,
+            trials: args.fresh,
+            best_baseline: best.map(|(b, _)| b.name.clone()),
+            design: verified,
+            baselines,
+            beats_every_baseline: beats,
+        },
+    };
+    emit(args.output.dir(), "design.json", &report)?;
+    if let Some(dir) = args.output.dir() {
+        write(dir, "design_curve.svg", figures::curve(&found.history))?;
+        for (k, gait) in records.iter().enumerate() {
+            let name = if k == 0 {
+                "design_map.png".to_string()
+            } else {
+                format!("design_map_{k}.png")
+            };
+            let setup = design.setup(k, &found.posts);
+            crate::figures::ensemble::rgb_png(
+                figures::map_rgb(gait, &setup, &space),
+                &dir.join(name),
+            )?;
+        }
+        let mut layout = config.clone();
+        layout.physics.posts = PostLayout::Custom {
+            posts: found.posts.clone(),
+        };
+        write(dir, "design_config.json", layout.to_json())?;
+    }
+    Ok(())
+}
+
+/// The objective the options ask for, and the second gait to sort against.
+fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Option<sim::Gait>)> {
+    let other = (args.other_amplitude.is_some() || args.other_frequency.is_some()).then(|| {
+        let mut gait = physics.gait;
+        gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
+        gait.frequency = args.other_frequency.unwrap_or(gait.frequency);
+        gait
+    });
+    match args.objective {
+        Goal::Steer => {
+            ensure!(
+                other.is_none(),
+                "--other-amplitude and --other-frequency are for --objective sort"
+            );
+            ensure!(
+                args.target.is_finite() && args.target.abs() <= 180.0,
+                "--target must be in [-180, 180] degrees, not {}",
+                args.target
+            );
+            Ok((
+                Objective::Steer {
+                    target: args.target.to_radians(),
+                },
+                None,
+            ))
+        }
+        Goal::Sort => {
+            let other = other.context(
+                "--objective sort needs a second gait: --other-amplitude or --other-frequency",
+            )?;
+            ensure!(
+                other != physics.gait,
+                "--objective sort needs a second gait unlike the first"
+            );
+            Ok((Objective::Sort, Some(other)))
+        }
+    }
+}
+
+/// The posts of the layout in `file`, a configuration whose posts are a custom list of the
+/// space's number of posts.
+fn start(file: &std::path::Path, space: &Space) -> Result<Vec<Post>> {
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("--start: reading {}", file.display()))?;
+    let config =
+        sim::Config::from_json(&text).with_context(|| format!("--start: {}", file.display()))?;
+    let PostLayout::Custom { posts } = config.physics.posts else {
+        anyhow::bail!("--start: {} holds no custom list of posts", file.display());
+    };
+    ensure!(
+        posts.len() == space.posts,
+        "--start: {} holds {} posts, not --count's {}",
+        file.display(),
+        posts.len(),
+        space.posts
+    );
+    Ok(posts)
+}
+
+/// `X0,Z0,X1,Z1` in cm, as a region in m.
+fn region(text: &str) -> Result<Region> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .ok()
+        .filter(|v: &Vec<f64>| v.len() == 4)
+        .with_context(|| format!("--region must be X0,Z0,X1,Z1 in cm, not {text:?}"))?;
+    let (a, b) = (
+        DVec2::new(values[0], values[1]) / 100.0,
+        DVec2::new(values[2], values[3]) / 100.0,
+    );
+    ensure!(
+        a.x < b.x && a.y < b.y,
+        "--region's first corner must be below and left of its second, not {text:?}"
+    );
+    Ok(Region { min: a, max: b })
+}
+
+/// Whether a trial left with a heading.
+fn counts(record: &TrialRecord) -> bool {
+    record.outcome.as_ref().is_ok_and(|m| !m.unphysical)
+}
+
+/// Each gait's `trials` fresh trials through `posts`, on every thread, in index order.
+fn run_fresh(
+    design: &DesignSetup,
+    posts: &[Post],
+    seed: u64,
+    trials: u64,
+    name: &str,
+) -> Vec<Vec<TrialRecord>> {
+    let plans = design.plans(posts, seed, trials);
+    let bar = progress::trials(trials * plans.len() as u64, &format!("fresh: {name}"));
+    let records = plans
+        .iter()
+        .map(|plan| {
+            (0..trials)
+                .into_par_iter()
+                .map(|i| {
+                    let record = plan.run(i);
+                    bar.inc(1);
+                    record
+                })
+                .collect()
+        })
+        .collect();
+    bar.finish();
+    records
+}

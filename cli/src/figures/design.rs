@@ -1,0 +1,59 @@
+//! `scatter design`'s figures: the search's scores per generation, and the map of the fresh
+//! trials' head paths through the layout.
+
+use crate::figures::plot::{Layer, Plot};
+use crate::search::Generation;
+use sim::experiment::TrialRecord;
+use sim::experiment::design::Space;
+use sim::io::palette::okabe_ito::SERIES_HEX;
+use sim::{Ensemble, MapGrid, Setup};
+
+/// Each generation's best and median score, degrees, as SVG.
+pub fn curve(history: &[Generation]) -> String {
+    let line = |pick: fn(&Generation) -> f64| -> Vec<(f64, f64)> {
+        history
+            .iter()
+            .map(|g| (g.generation as f64, pick(g)))
+            .collect()
+    };
+    Plot {
+        title: "The search: each generation's scores (lower is better)".into(),
+        x_label: "generation".into(),
+        y_label: "score (deg)".into(),
+        layers: vec![
+            Layer::Line {
+                points: line(|g| g.best),
+                colour: SERIES_HEX[0],
+                dashed: false,
+                label: "best candidate".into(),
+            },
+            Layer::Line {
+                points: line(|g| g.median),
+                colour: SERIES_HEX[1],
+                dashed: true,
+                label: "median candidate".into(),
+            },
+        ],
+    }
+    .svg()
+}
+
+/// The map of `records` (one gait's fresh trials) through `setup`'s posts, over the region
+/// with half a metre either side, 60 cm before it and 1.4 m after it.
+pub fn map_rgb(records: &[TrialRecord], setup: &Setup, space: &Space) -> (usize, usize, Vec<u8>) {
+    let region = space.region;
+    let pixel = 0.005;
+    let min = region.min - sim::glam::DVec2::new(0.5, 0.6);
+    let size = region.size() + sim::glam::DVec2::new(1.0, 2.0);
+    let grid = MapGrid {
+        min,
+        pixel,
+        nx: (size.x / pixel).ceil() as usize,
+        nz: (size.y / pixel).ceil() as usize,
+    };
+    let mut ensemble = Ensemble::new(grid);
+    for record in records {
+        ensemble.add(record);
+    }
+    sim::io::export::map_rgb(&ensemble, setup)
+}

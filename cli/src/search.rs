@@ -1,0 +1,289 @@
+//! The search behind `scatter design`: CMA-ES (the `cmaes` crate) over a design's unit cube of
+//! post coordinates.
+//!
+//! The objective is noisy: each candidate is scored on a few dozen trials. Three things keep
+//! the noise from steering the search:
+//! - every candidate of a generation runs the same starts (common random numbers,
+//!   [`sim::experiment::design::generation_seed`]), so candidates are compared on the same
+//!   robots, and each generation draws new ones, so no layout is tuned to one set of starts;
+//! - the layout returned is the distribution's final mean, which averages over the last
+//!   generations' selections, rather than the best single candidate, which is the luckiest;
+//! - the caller verifies it on fresh trials the search never used.
+
+use anyhow::{Result, anyhow};
+use cmaes::{CMAESOptions, DVector};
+use sim::experiment::design::{DesignSetup, PENALTY_PER_METRE, generation_seed};
+use sim::experiment::design_score::{LOST_DEGREES, Objective};
+use sim::world::Post;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How a search runs.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Generations to run.
+    pub generations: usize,
+    /// Candidates a generation (`None`: CMA-ES's default for the dimension).
+    pub population: Option<usize>,
+    /// Trials a candidate is scored on (each gait).
+    pub trials: u64,
+    /// The seed of the search and its trials.
+    pub seed: u64,
+    /// The first step size, in the unit cube's units.
+    pub sigma: f64,
+}
+
+/// One generation's figures.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Generation {
+    /// From 0.
+    pub generation: usize,
+    /// The seed its candidates' trials ran from.
+    pub seed: u64,
+    /// Its best candidate's score (penalties included), degrees.
+    pub best: f64,
+    /// Its candidates' median score, degrees.
+    pub median: f64,
+    /// The step size after it.
+    pub sigma: f64,
+}
+
+/// What a search found.
+#[derive(Clone, Debug)]
+pub struct Found {
+    /// The final mean, in the unit cube.
+    pub x: Vec<f64>,
+    /// Its layout.
+    pub posts: Vec<Post>,
+    /// Its score on the last generation's trials (penalties included), degrees.
+    pub score: f64,
+    /// Every generation, in order.
+    pub history: Vec<Generation>,
+    /// Candidates scored.
+    pub evaluations: usize,
+    /// Why the search stopped.
+    pub stopped: String,
+}
+
+/// `x` folded into the unit cube, each coordinate reflected at 0 and 1 as often as it takes:
+/// CMA-ES samples the whole space, and a point outside the region is the layout at its
+/// mirror image rather than a penalty, which would add a cliff to a noisy objective.
+pub fn fold(x: &[f64]) -> Vec<f64> {
+    x.iter()
+        .map(|&u| {
+            let t = u.rem_euclid(2.0);
+            if t > 1.0 { 2.0 - t } else { t }
+        })
+        .collect()
+}
+
+/// The layout at a point CMA-ES samples: [`fold`]ed into the unit cube, laid out, and
+/// repaired to keep the smallest gap ([`sim::experiment::design::Space::repair`]).
+pub fn layout(design: &DesignSetup, x: &[f64]) -> Vec<Post> {
+    let space = &design.space;
+    space.repair(&space.layout(&fold(x)))
+}
+
+/// A candidate's score: the objective over its trials from `seed`, plus the penalty for the
+/// gap it still breaks once repaired; a layout without enough measured trials scores as every
+/// trial lost.
+pub fn score(design: &DesignSetup, objective: Objective, x: &[f64], seed: u64, trials: u64) -> f64 {
+    let posts = layout(design, x);
+    let measured = objective.score(&design.run(&posts, seed, trials));
+    measured.unwrap_or(LOST_DEGREES) + PENALTY_PER_METRE * design.space.shortfall(&posts)
+}
+
+/// Searches from `start` (a point of the unit cube), calling `progress` after each generation.
+pub fn search(
+    design: &DesignSetup,
+    objective: Objective,
+    start: Vec<f64>,
+    options: Options,
+    mut progress: impl FnMut(&Generation),
+) -> Result<Found> {
+    if options.generations == 0 {
+        let start = fold(&start);
+        let seed = generation_seed(options.seed, 0);
+        return Ok(Found {
+            posts: layout(design, &start),
+            score: score(design, objective, &start, seed, options.trials),
+            x: start,
+            history: Vec::new(),
+            evaluations: 0,
+            stopped: "no generations asked for".into(),
+        });
+    }
+    let seed = AtomicU64::new(generation_seed(options.seed, 0));
+    let scores = Mutex::new(Vec::new());
+    let function = |x: &DVector<f64>| {
+        let s = score(
+            design,
+            objective,
+            x.as_slice(),
+            seed.load(Ordering::SeqCst),
+            options.trials,
+        );
+        scores.lock().unwrap_or_else(|e| e.into_inner()).push(s);
+        s
+    };
+    let mut cmaes = CMAESOptions::new(start, options.sigma)
+        .population_size(
+            options
+                .population
+                .unwrap_or(4 + (3.0 * (design.space.dimension() as f64).ln()) as usize),
+        )
+        .max_generations(options.generations)
+        // The objective is noisy: a flat stretch of it is not convergence.
+        .tol_fun(0.0)
+        .tol_fun_hist(0.0)
+        .seed(options.seed)
+        .build(function)
+        .map_err(|e| anyhow!("the search's options: {e:?}"))?;
+    let mut history = Vec::new();
+    let stopped = loop {
+        let generation = history.len();
+        let run_seed = generation_seed(options.seed, generation as u64);
+        seed.store(run_seed, Ordering::SeqCst);
+        let end = cmaes.next_parallel();
+        let mut generation_scores =
+            std::mem::take(&mut *scores.lock().unwrap_or_else(|e| e.into_inner()));
+        if !generation_scores.is_empty() {
+            generation_scores.sort_by(f64::total_cmp);
+            let g = Generation {
+                generation,
+                seed: run_seed,
+                best: generation_scores[0],
+                median: generation_scores[generation_scores.len() / 2],
+                sigma: cmaes.sigma(),
+            };
+            progress(&g);
+            history.push(g);
+        }
+        if let Some(end) = end {
+            break format!("{:?}", end.reasons);
+        }
+    };
+    let evaluations = cmaes.function_evals();
+    let x = fold(cmaes.mean().as_slice());
+    let last = history
+        .last()
+        .map_or(generation_seed(options.seed, 0), |g| g.seed);
+    let score = score(design, objective, &x, last, options.trials);
+    Ok(Found {
+        posts: layout(design, &x),
+        x,
+        score,
+        history,
+        evaluations,
+        stopped,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sim::PhysicsConfig;
+    use sim::experiment::design::{Family, Region, Space};
+    use sim::glam::DVec2;
+
+    fn one_post() -> DesignSetup {
+        let space = Space {
+            family: Family::Free,
+            region: Region {
+                min: DVec2::new(-0.3, 0.0),
+                max: DVec2::new(0.3, 0.1),
+            },
+            posts: 1,
+            radius: 0.0225,
+            gap: 0.0,
+        };
+        DesignSetup::new(&PhysicsConfig::default(), None, space, 0.04, 120.0).expect("set-up")
+    }
+
+    /// The best layout for steering straight on is known: a post out of every robot's reach,
+    /// which turns none of them. Started with the post in the beam's middle, the search finds
+    /// one at least as good on fresh trials, within the known post's interval.
+    #[test]
+    fn the_search_finds_a_layout_as_good_as_a_known_one() {
+        let design = one_post();
+        let objective = Objective::Steer { target: 0.0 };
+        let fresh = 0xf7e5;
+        let known = design.run(&design.space.layout(&[0.0, 0.5]), fresh, 60);
+        let known_estimate = objective.estimate(&known, 1).expect("an interval");
+        let middle = design.run(&design.space.layout(&[0.5, 0.5]), fresh, 60);
+        let start_score = objective.score(&middle).expect("a score");
+        assert!(
+            start_score > known_estimate.high + 0.05,
+            "the start is worse: {start_score} against {known_estimate:?}"
+        );
+        let options = Options {
+            generations: 8,
+            population: Some(6),
+            trials: 16,
+            seed: 4,
+            sigma: 0.2,
+        };
+        let found = search(&design, objective, vec![0.5, 0.5], options, |_| {}).expect("a search");
+        assert_eq!(found.history.len(), 8);
+        let got = objective
+            .score(&design.run(&found.posts, fresh, 60))
+            .expect("a score");
+        assert!(
+            // Free runs turn by rounding errors alone (1e-13 degrees): ties are equal.
+            got <= known_estimate.high + 1e-9,
+            "found {:?} scoring {got}, the known post {known_estimate:?}",
+            found.posts
+        );
+    }
+
+    #[test]
+    fn a_search_repeats_from_its_seed() {
+        let design = one_post();
+        let objective = Objective::Steer { target: 0.3 };
+        let options = Options {
+            generations: 2,
+            population: Some(4),
+            trials: 4,
+            seed: 9,
+            sigma: 0.3,
+        };
+        let run = || search(&design, objective, vec![0.5, 0.5], options, |_| {}).expect("ran");
+        let (a, b) = (run(), run());
+        assert_eq!(a.x, b.x);
+        assert_eq!(a.score, b.score);
+        assert_eq!(a.evaluations, 8);
+    }
+
+    #[test]
+    fn a_point_outside_is_its_mirror_image_inside() {
+        assert_eq!(
+            fold(&[0.25, 1.25, -0.25, 2.25, -1.75]),
+            [0.25, 0.75, 0.25, 0.25, 0.25]
+        );
+        let design = one_post();
+        let objective = Objective::Steer { target: 0.0 };
+        let inside = score(&design, objective, &[0.75, 0.25], 3, 4);
+        assert_eq!(score(&design, objective, &[1.25, -0.25], 3, 4), inside);
+    }
+
+    #[test]
+    fn posts_too_crowded_to_repair_cost_their_shortfall() {
+        let mut design = one_post();
+        design.space.posts = 2;
+        design.space.gap = 0.05;
+        let objective = Objective::Steer { target: 0.0 };
+        // Both posts far out of the beam's reach: repaired apart, they cost nothing.
+        let apart = score(&design, objective, &[0.0, 0.5, 1.0, 0.5], 3, 4);
+        let repaired = score(&design, objective, &[0.0, 0.5, 0.0, 0.5], 3, 4);
+        assert_eq!(layout(&design, &[0.0, 0.5, 0.0, 0.5]).len(), 2);
+        assert!((repaired - apart).abs() < 1e-6, "{apart} {repaired}");
+        // A region too shallow and narrow for two: what is left costs its shortfall.
+        design.space.region.max.x = design.space.region.min.x + 0.1;
+        let posts = layout(&design, &[0.5, 0.5, 0.5, 0.5]);
+        let short = design.space.shortfall(&posts);
+        assert!(short > 0.0);
+        let got = score(&design, objective, &[0.5, 0.5, 0.5, 0.5], 3, 4);
+        let measured = objective.score(&design.run(&posts, 3, 4)).expect("a score");
+        assert!((got - measured - PENALTY_PER_METRE * short).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,120 @@
+//! `scatter design`: its refusals, and a small search's files and verdict.
+
+use std::process::Command;
+
+fn scatter(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_scatter"))
+        .args(args)
+        .output()
+        .expect("scatter runs")
+}
+
+#[test]
+fn a_bad_design_is_refused_in_one_line_naming_the_option() {
+    for (args, words) in [
+        (&["design", "--count", "0"][..], "--count"),
+        (&["design", "--count", "40"], "1 to 16 posts"),
+        (&["design", "--region", "1,2,3"], "--region"),
+        (&["design", "--region", "20,0,-20,30"], "--region"),
+        (&["design", "--min-gap", "-1"], "gap"),
+        (&["design", "--target", "400"], "--target"),
+        (&["design", "--objective", "sort"], "second gait"),
+        (&["design", "--other-amplitude", "0.8"], "--objective sort"),
+        (&["design", "--trials", "1"], "--trials"),
+        (&["design", "--sigma", "0"], "--sigma"),
+        (&["design", "--beam", "0"], "beam"),
+        (&["design", "--start", "/nonexistent.json"], "--family free"),
+        (
+            &["design", "--family", "free", "--start", "/nonexistent.json"],
+            "--start: reading",
+        ),
+        (
+            &["design", "--obstacle", "disc:3"],
+            "lays out its own posts",
+        ),
+    ] {
+        let out = scatter(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(words), "{args:?}: {stderr}");
+    }
+}
+
+/// Two generations of a small search: every generation is reported, the fresh trials ran on a
+/// seed no generation used, the verdict follows from the intervals, and the layout it writes
+/// is a configuration that verifies to the same figures.
+#[test]
+fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
+    let dir = std::env::temp_dir().join(format!("scatter-design-{}", std::process::id()));
+    let common = [
+        "--family",
+        "free",
+        "--count",
+        "3",
+        "--region",
+        "-15,0,15,20",
+        "--trials",
+        "4",
+        "--fresh",
+        "12",
+        "--seed",
+        "5",
+    ];
+    let dir_text = dir.to_str().expect("a path");
+    let mut args = vec!["design", "--generations", "2", "--population", "4"];
+    args.extend(common);
+    args.extend(["--out", dir_text]);
+    let out = scatter(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).expect(name);
+    let json: serde_json::Value = serde_json::from_str(&read("design.json")).expect("JSON");
+    let generations = json["search"]["generations"]
+        .as_array()
+        .expect("generations");
+    assert_eq!(generations.len(), 2);
+    assert_eq!(json["search"]["evaluations"], 8);
+    let fresh = &json["fresh"];
+    let fresh_seed = fresh["seed"].as_u64().expect("a seed");
+    assert!(
+        generations
+            .iter()
+            .all(|g| g["seed"].as_u64() != Some(fresh_seed))
+    );
+    let design = &fresh["design"]["objective"];
+    let beats = fresh["baselines"]
+        .as_array()
+        .expect("baselines")
+        .iter()
+        .all(|b| design["high"].as_f64() < b["objective"]["low"].as_f64());
+    assert_eq!(fresh["beats_every_baseline"], beats);
+    assert_eq!(fresh["baselines"].as_array().map(Vec::len), Some(4));
+    assert!(read("design_curve.svg").starts_with("<svg"));
+    assert!(std::fs::metadata(dir.join("design_map.png")).is_ok_and(|m| m.len() > 1000));
+
+    // The layout written out, verified again from the same seed, scores the same.
+    let config = dir.join("design_config.json");
+    let again = dir.join("again");
+    let mut args = vec!["design", "--generations", "0", "--start"];
+    args.push(config.to_str().expect("a path"));
+    args.extend(common);
+    args.extend(["--out", again.to_str().expect("a path")]);
+    let out = scatter(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(again.join("design.json")).expect("design.json");
+    let verified: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(verified["fresh"]["design"]["objective"], *design);
+    assert_eq!(
+        verified["search"]["generations"].as_array().map(Vec::len),
+        Some(0)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
