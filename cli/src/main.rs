@@ -12,6 +12,7 @@
 
 mod checks;
 mod cmd;
+mod design_journal;
 mod figures;
 mod journal;
 mod obstacle_args;

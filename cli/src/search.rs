@@ -10,10 +10,11 @@
 //!   generations' selections, rather than the best single candidate, which is the luckiest;
 //! - the caller verifies it on fresh trials the search never used.
 
+use crate::design_journal::Journal;
 use anyhow::{Result, anyhow};
 use cmaes::{CMAESOptions, DVector};
 use sim::experiment::design::{DesignSetup, PENALTY_PER_METRE, generation_seed};
-use sim::experiment::design_score::{LOST_DEGREES, Objective};
+use sim::experiment::design_score::Objective;
 use sim::world::Post;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -85,20 +86,23 @@ pub fn layout(design: &DesignSetup, x: &[f64]) -> Vec<Post> {
 }
 
 /// A candidate's score: the objective over its trials from `seed`, plus the penalty for the
-/// gap it still breaks once repaired; a layout without enough measured trials scores as every
-/// trial lost.
+/// gap it still breaks once repaired; a layout without enough measured trials scores the
+/// objective's worst.
 pub fn score(design: &DesignSetup, objective: Objective, x: &[f64], seed: u64, trials: u64) -> f64 {
     let posts = layout(design, x);
     let measured = objective.score(&design.run(&posts, seed, trials));
-    measured.unwrap_or(LOST_DEGREES) + PENALTY_PER_METRE * design.space.shortfall(&posts)
+    measured.unwrap_or(objective.worst()) + PENALTY_PER_METRE * design.space.shortfall(&posts)
 }
 
 /// Searches from `start` (a point of the unit cube), calling `progress` after each generation.
+/// With a `journal`, a candidate it holds takes its score from there, and every other is kept
+/// in it as it is scored.
 pub fn search(
     design: &DesignSetup,
     objective: Objective,
     start: Vec<f64>,
     options: Options,
+    journal: Option<&Journal>,
     mut progress: impl FnMut(&Generation),
 ) -> Result<Found> {
     if options.generations == 0 {
@@ -114,15 +118,25 @@ pub fn search(
         });
     }
     let seed = AtomicU64::new(generation_seed(options.seed, 0));
+    let current = AtomicU64::new(0);
     let scores = Mutex::new(Vec::new());
+    let failed = Mutex::new(None);
     let function = |x: &DVector<f64>| {
-        let s = score(
-            design,
-            objective,
-            x.as_slice(),
-            seed.load(Ordering::SeqCst),
-            options.trials,
-        );
+        let (g, x) = (current.load(Ordering::SeqCst), x.as_slice());
+        let kept = journal.and_then(|j| j.score(g, x));
+        let s = kept.unwrap_or_else(|| {
+            let s = score(
+                design,
+                objective,
+                x,
+                seed.load(Ordering::SeqCst),
+                options.trials,
+            );
+            if let Some(Err(e)) = journal.map(|j| j.keep(g, x, s)) {
+                *failed.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+            }
+            s
+        });
         scores.lock().unwrap_or_else(|e| e.into_inner()).push(s);
         s
     };
@@ -140,11 +154,15 @@ pub fn search(
         .build(function)
         .map_err(|e| anyhow!("the search's options: {e:?}"))?;
     let mut history = Vec::new();
+    let mut generation = 0;
     let stopped = loop {
-        let generation = history.len();
         let run_seed = generation_seed(options.seed, generation as u64);
         seed.store(run_seed, Ordering::SeqCst);
+        current.store(generation as u64, Ordering::SeqCst);
         let end = cmaes.next_parallel();
+        if let Some(e) = failed.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            return Err(e);
+        }
         let mut generation_scores =
             std::mem::take(&mut *scores.lock().unwrap_or_else(|e| e.into_inner()));
         if !generation_scores.is_empty() {
@@ -162,6 +180,7 @@ pub fn search(
         if let Some(end) = end {
             break format!("{:?}", end.reasons);
         }
+        generation += 1;
     };
     let evaluations = cmaes.function_evals();
     let x = fold(cmaes.mean().as_slice());
@@ -223,7 +242,8 @@ mod tests {
             seed: 4,
             sigma: 0.2,
         };
-        let found = search(&design, objective, vec![0.5, 0.5], options, |_| {}).expect("a search");
+        let found =
+            search(&design, objective, vec![0.5, 0.5], options, None, |_| {}).expect("a search");
         assert_eq!(found.history.len(), 8);
         let got = objective
             .score(&design.run(&found.posts, fresh, 60))
@@ -247,7 +267,8 @@ mod tests {
             seed: 9,
             sigma: 0.3,
         };
-        let run = || search(&design, objective, vec![0.5, 0.5], options, |_| {}).expect("ran");
+        let run =
+            || search(&design, objective, vec![0.5, 0.5], options, None, |_| {}).expect("ran");
         let (a, b) = (run(), run());
         assert_eq!(a.x, b.x);
         assert_eq!(a.score, b.score);

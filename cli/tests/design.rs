@@ -18,6 +18,9 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
         (&["design", "--region", "20,0,-20,30"], "--region"),
         (&["design", "--min-gap", "-1"], "gap"),
         (&["design", "--target", "400"], "--target"),
+        (&["design", "--target", "120"], "[-90, 90]"),
+        (&["design", "--region", "300,0,320,30"], "within 2 m"),
+        (&["design", "--beam", "500"], "beam"),
         (&["design", "--objective", "sort"], "second gait"),
         (&["design", "--other-amplitude", "0.8"], "--objective sort"),
         (&["design", "--trials", "1"], "--trials"),
@@ -90,7 +93,14 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
         .as_array()
         .expect("baselines")
         .iter()
-        .all(|b| design["high"].as_f64() < b["objective"]["low"].as_f64());
+        .all(
+            |b| match (design["high"].as_f64(), b["objective"]["low"].as_f64()) {
+                (Some(high), Some(low)) => high < low,
+                _ => false,
+            },
+        );
+    let shortfall = fresh["shortfall"].as_f64().expect("a shortfall");
+    let beats = beats && shortfall <= 1e-9;
     assert_eq!(fresh["beats_every_baseline"], beats);
     assert_eq!(fresh["baselines"].as_array().map(Vec::len), Some(4));
     assert!(read("design_curve.svg").starts_with("<svg"));
@@ -117,4 +127,64 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
         Some(0)
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A search of one generation, resumed for two, ends with the files a search of two writes; a
+/// directory with its journal is refused without `--resume`, and with another seed.
+#[test]
+fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
+    let base = std::env::temp_dir().join(format!("scatter-design-resume-{}", std::process::id()));
+    let (whole, cut) = (base.join("whole"), base.join("cut"));
+    let run = |generations: &str, dir: &std::path::Path, seed: &str, resume: bool| {
+        let mut args = vec![
+            "design",
+            "--count",
+            "2",
+            "--region",
+            "-12,0,12,15",
+            "--population",
+            "3",
+            "--trials",
+            "3",
+            "--fresh",
+            "4",
+            "--seed",
+            seed,
+            "--generations",
+            generations,
+            "--out",
+        ];
+        args.push(dir.to_str().expect("a path"));
+        if resume {
+            args.push("--resume");
+        }
+        scatter(&args)
+    };
+    assert!(run("2", &whole, "8", false).status.success());
+    assert!(run("1", &cut, "8", false).status.success());
+    let refused = run("2", &cut, "8", false);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("add --resume"));
+    let other = run("2", &cut, "9", true);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&other.stderr).contains("its seed differs"));
+    let resumed = run("2", &cut, "8", true);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&resumed.stderr).contains("3 candidates' scores from the journal")
+    );
+    for name in [
+        "design.json",
+        "design_journal.jsonl",
+        "design_curve.svg",
+        "design_map.png",
+    ] {
+        let read = |dir: &std::path::Path| std::fs::read(dir.join(name)).expect(name);
+        assert!(read(&whole) == read(&cut), "{name} differs");
+    }
+    let _ = std::fs::remove_dir_all(&base);
 }

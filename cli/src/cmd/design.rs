@@ -9,8 +9,10 @@
 //! `--out`, also `design_curve.svg` (the search's scores per generation), `design_map.png` (the
 //! fresh trials' head paths through the layout; to sort, `design_map_1.png` is the second
 //! gait's) and `design_config.json` (the layout as a
-//! configuration, for `scatter ensemble --config`).
+//! configuration, for `scatter ensemble --config`). With `--out`, the search keeps a journal
+//! there (`crate::design_journal`), and `--resume` goes on with it.
 
+use crate::design_journal::Journal;
 use crate::figures::design as figures;
 use crate::output::{OutputArgs, emit, write};
 use crate::physics_args::PhysicsArgs;
@@ -52,7 +54,8 @@ pub struct Args {
     /// What the layout is for.
     #[arg(long, value_enum, default_value = "steer")]
     objective: Goal,
-    /// The exit heading to steer to, degrees (positive toward +x).
+    /// The exit heading to steer to, degrees (-90 to 90, positive toward +x; a trial ends
+    /// once it has crossed the region toward +z).
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     target: f64,
     /// To sort: the second gait's joint amplitude zeta_max, rad.
@@ -79,13 +82,15 @@ pub struct Args {
     beam: Option<f64>,
     /// Start the search from this layout: a configuration file whose posts are a custom list
     /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
-    /// the layout is only verified [default: a lattice over the middle of the region].
+    /// the layout is only verified [default: for free posts, a lattice over the middle of the
+    /// region; for a chain, a straight row across its middle].
     #[arg(long)]
     start: Option<std::path::PathBuf>,
     /// Generations of the search (0: verify the start only).
     #[arg(long, default_value_t = 12)]
     generations: usize,
-    /// Candidates a generation [default: CMA-ES's for the dimension, 4 + 3 ln(2 count)].
+    /// Candidates a generation [default: CMA-ES's, 4 + 3 ln(dimension): 8 for a chain, 11
+    /// for six free posts].
     #[arg(long)]
     population: Option<usize>,
     /// Trials each candidate is scored on (each gait).
@@ -100,6 +105,10 @@ pub struct Args {
     /// Seed for the search, its trials and the fresh trials.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Go on with the search whose journal is in `--out` (killed, or finished and asked for
+    /// more generations): the candidates it scored take their scores from there.
+    #[arg(long)]
+    resume: bool,
     /// Worker threads (default: every core).
     #[arg(long)]
     threads: Option<usize>,
@@ -149,11 +158,13 @@ struct SearchReport<'a> {
 struct FreshReport {
     seed: u64,
     trials: u64,
+    /// How far the design's posts break the smallest gap, m (a design counts only at 0).
+    shortfall: f64,
     design: Verified,
     baselines: Vec<Verified>,
     /// The best baseline's name (lowest objective).
     best_baseline: Option<String>,
-    /// Whether the design's interval lies wholly below every baseline's.
+    /// Whether the design keeps the gap and its interval lies wholly below every baseline's.
     beats_every_baseline: bool,
 }
 
@@ -163,30 +174,13 @@ pub fn run(args: &Args) -> Result<()> {
     trials::limit_threads(args.threads)?;
     let config = args.physics.config(sim::Config::default())?;
     let (objective, other) = objective(args, &config.physics)?;
-    let space = Space {
-        family: match args.family {
-            Shape::Free => Family::Free,
-            Shape::Chain => Family::Chain,
-        },
-        region: region(&args.region)?,
-        posts: args.count,
-        radius: args.physics.radius / 100.0,
-        gap: args.min_gap / 100.0,
-    };
-    space
-        .check()
-        .map_err(anyhow::Error::msg)
-        .context("--count, --region, --radius or --min-gap")?;
-    ensure!(args.trials >= 2, "--trials must be at least 2");
-    ensure!(args.fresh >= 2, "--fresh must be at least 2");
-    ensure!(
-        args.population.is_none_or(|p| p >= 2),
-        "--population must be at least 2"
-    );
-    ensure!(
-        args.sigma.is_finite() && args.sigma > 0.0 && args.sigma <= 1.0,
-        "--sigma must be in (0, 1]"
-    );
+    let space = space(args)?;
+    check_search(args)?;
+    let given = args
+        .start
+        .as_deref()
+        .map(|f| start(f, &space))
+        .transpose()?;
     let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
     let design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
         .context("--beam or the physics options")?;
@@ -198,15 +192,6 @@ pub fn run(args: &Args) -> Result<()> {
         seed: args.seed,
         sigma: args.sigma,
     };
-    ensure!(
-        args.start.is_none() || space.family == Family::Free,
-        "--start: a layout file gives free posts; use it with --family free"
-    );
-    let given = args
-        .start
-        .as_deref()
-        .map(|f| start(f, &space))
-        .transpose()?;
     let start = match (&given, space.family) {
         (Some(posts), _) => space.coordinates(posts),
         // The lattice drawn in to the middle 60 % of the region, so that the first
@@ -215,49 +200,34 @@ pub fn run(args: &Args) -> Result<()> {
             let lattice = space.coordinates(&Baseline::Lattice.posts(&space));
             lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
         }
-        // A straight row across the middle, its posts twice the gap apart.
+        // A straight row across the middle, its posts 1.5 times the least spacing apart
+        // (kept whole in the region where it is longer than the region is wide).
         (None, Family::Chain) => vec![0.5, 0.5, 0.5, 0.25, 0.5],
     };
-    let mut found = search::search(&design, objective, start, options, |g| {
+    let journal = open_journal(args, &config, other, &design, objective, &start)?;
+    if let Some(j) = journal.as_ref().filter(|j| j.len() > 0) {
+        eprintln!("resuming: {} candidates' scores from the journal", j.len());
+    }
+    let mut found = search::search(&design, objective, start, options, journal.as_ref(), |g| {
         eprintln!(
             "generation {:>3}: best {:8.3}, median {:8.3}, sigma {:.3}",
             g.generation, g.best, g.median, g.sigma
         );
     })?;
+    if let Some(journal) = journal {
+        journal.finish()?;
+    }
     if let (0, Some(posts)) = (args.generations, given) {
         // Verifying a layout: its own posts, not their round trip through the unit cube.
         found.posts = posts;
     }
-
     let fresh = fresh_seed(args.seed, args.generations as u64);
-    let verify = |name: &str, posts: &[Post]| -> Result<(Verified, Vec<Vec<TrialRecord>>)> {
-        let records = run_fresh(&design, posts, fresh, args.fresh, name);
-        let verified = Verified {
-            name: name.into(),
-            posts: posts.to_vec(),
-            objective: objective.estimate(&records, args.seed),
-            mean_headings: mean_headings(&records),
-            lost: records
-                .iter()
-                .map(|g| g.iter().filter(|r| !counts(r)).count())
-                .collect(),
-        };
-        Ok((verified, records))
-    };
-    let (verified, records) = verify("design", &found.posts)?;
-    let baselines = Baseline::ALL
+    let (verified, records) = verify(&design, objective, "design", &found.posts, fresh, args);
+    let baselines: Vec<Verified> = Baseline::ALL
         .iter()
-        .map(|b| verify(b.name(), &b.posts(&space)).map(|(v, _)| v))
-        .collect::<Result<Vec<_>>>()?;
-    let best = baselines
-        .iter()
-        .filter_map(|b| Some((b, b.objective?)))
-        .min_by(|a, b| a.1.value.total_cmp(&b.1.value));
-    let beats = verified.objective.is_some_and(|d| {
-        baselines
-            .iter()
-            .all(|b| b.objective.is_some_and(|e| d.high < e.low))
-    });
+        .map(|b| verify(&design, objective, b.name(), &b.posts(&space), fresh, args).0)
+        .collect();
+    let shortfall = space.shortfall(&found.posts);
     let report = Report {
         objective,
         space,
@@ -273,37 +243,164 @@ pub fn run(args: &Args) -> Result<()> {
             coordinates: &found.x,
             score: found.score,
         },
-        fresh: FreshReport {
-            seed: fresh,
-            trials: args.fresh,
-            best_baseline: best.map(|(b, _)| b.name.clone()),
-            design: verified,
-            baselines,
-            beats_every_baseline: beats,
-        },
+        fresh: FreshReport::of(fresh, args.fresh, verified, baselines, shortfall),
     };
     emit(args.output.dir(), "design.json", &report)?;
     if let Some(dir) = args.output.dir() {
-        write(dir, "design_curve.svg", figures::curve(&found.history))?;
-        for (k, gait) in records.iter().enumerate() {
-            let name = if k == 0 {
-                "design_map.png".to_string()
-            } else {
-                format!("design_map_{k}.png")
-            };
-            let setup = design.setup(k, &found.posts);
-            crate::figures::ensemble::rgb_png(
-                figures::map_rgb(gait, &setup, &space),
-                &dir.join(name),
-            )?;
-        }
-        let mut layout = config.clone();
-        layout.physics.posts = PostLayout::Custom {
-            posts: found.posts.clone(),
-        };
-        write(dir, "design_config.json", layout.to_json())?;
+        write_files(dir, &design, &found, &records, &config)?;
     }
     Ok(())
+}
+
+impl FreshReport {
+    /// The fresh trials' report: the best baseline, and whether the design beats them all.
+    fn of(
+        seed: u64,
+        trials: u64,
+        design: Verified,
+        baselines: Vec<Verified>,
+        shortfall: f64,
+    ) -> Self {
+        let best = baselines
+            .iter()
+            .filter_map(|b| Some((b, b.objective?)))
+            .min_by(|a, b| a.1.value.total_cmp(&b.1.value))
+            .map(|(b, _)| b.name.clone());
+        let beats = shortfall <= 1e-9
+            && design.objective.is_some_and(|d| {
+                baselines
+                    .iter()
+                    .all(|b| b.objective.is_some_and(|e| d.high < e.low))
+            });
+        Self {
+            seed,
+            trials,
+            shortfall,
+            design,
+            baselines,
+            best_baseline: best,
+            beats_every_baseline: beats,
+        }
+    }
+}
+
+/// The design's files beside `design.json`: the curve, each gait's map, the layout.
+fn write_files(
+    dir: &std::path::Path,
+    design: &DesignSetup,
+    found: &search::Found,
+    records: &[Vec<TrialRecord>],
+    config: &sim::Config,
+) -> Result<()> {
+    write(dir, "design_curve.svg", figures::curve(&found.history))?;
+    for (k, gait) in records.iter().enumerate() {
+        let name = if k == 0 {
+            "design_map.png".to_string()
+        } else {
+            format!("design_map_{k}.png")
+        };
+        let setup = design.setup(k, &found.posts);
+        crate::figures::ensemble::rgb_png(
+            figures::map_rgb(gait, &setup, &design.space),
+            &dir.join(name),
+        )?;
+    }
+    let mut layout = config.clone();
+    layout.physics.posts = PostLayout::Custom {
+        posts: found.posts.clone(),
+    };
+    write(dir, "design_config.json", layout.to_json())
+}
+
+/// The search's journal in `--out`, if there is one: everything that decides its candidates
+/// and their scores, but the number of generations, names it.
+fn open_journal(
+    args: &Args,
+    config: &sim::Config,
+    other: Option<sim::Gait>,
+    design: &DesignSetup,
+    objective: Objective,
+    start: &[f64],
+) -> Result<Option<Journal>> {
+    let Some(dir) = args.output.dir() else {
+        ensure!(!args.resume, "--resume needs --out, where the journal is");
+        return Ok(None);
+    };
+    let search = serde_json::json!({
+        "objective": objective,
+        "space": design.space,
+        "beam": design.beam,
+        "physics": config.physics,
+        "time_cap": config.time_cap,
+        "other_gait": other,
+        "seed": args.seed,
+        "trials": args.trials,
+        "population": args.population,
+        "sigma": args.sigma,
+        "start": start,
+    });
+    Journal::open(dir, search, args.resume).map(Some)
+}
+
+/// The space the options ask for, checked.
+fn space(args: &Args) -> Result<Space> {
+    let space = Space {
+        family: match args.family {
+            Shape::Free => Family::Free,
+            Shape::Chain => Family::Chain,
+        },
+        region: region(&args.region)?,
+        posts: args.count,
+        radius: args.physics.radius / 100.0,
+        gap: args.min_gap / 100.0,
+    };
+    space
+        .check()
+        .map_err(anyhow::Error::msg)
+        .context("--count, --region, --radius or --min-gap")?;
+    ensure!(
+        args.start.is_none() || space.family == Family::Free,
+        "--start: a layout file gives free posts; use it with --family free"
+    );
+    Ok(space)
+}
+
+/// The search's and the verification's sizes, checked.
+fn check_search(args: &Args) -> Result<()> {
+    ensure!(args.trials >= 2, "--trials must be at least 2");
+    ensure!(args.fresh >= 2, "--fresh must be at least 2");
+    ensure!(
+        args.population.is_none_or(|p| p >= 2),
+        "--population must be at least 2"
+    );
+    ensure!(
+        args.sigma.is_finite() && args.sigma > 0.0 && args.sigma <= 1.0,
+        "--sigma must be in (0, 1]"
+    );
+    Ok(())
+}
+
+/// `posts`' fresh trials, summed up, and the trials.
+fn verify(
+    design: &DesignSetup,
+    objective: Objective,
+    name: &str,
+    posts: &[Post],
+    seed: u64,
+    args: &Args,
+) -> (Verified, Vec<Vec<TrialRecord>>) {
+    let records = run_fresh(design, posts, seed, args.fresh, name);
+    let verified = Verified {
+        name: name.into(),
+        posts: posts.to_vec(),
+        objective: objective.estimate(&records, args.seed),
+        mean_headings: mean_headings(&records),
+        lost: records
+            .iter()
+            .map(|g| g.iter().filter(|r| !counts(r)).count())
+            .collect(),
+    };
+    (verified, records)
 }
 
 /// The objective the options ask for, and the second gait to sort against.
@@ -321,8 +418,8 @@ fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Op
                 "--other-amplitude and --other-frequency are for --objective sort"
             );
             ensure!(
-                args.target.is_finite() && args.target.abs() <= 180.0,
-                "--target must be in [-180, 180] degrees, not {}",
+                args.target.is_finite() && args.target.abs() <= 90.0,
+                "--target must be in [-90, 90] degrees, not {}",
                 args.target
             );
             Ok((
@@ -361,6 +458,31 @@ fn start(file: &std::path::Path, space: &Space) -> Result<Vec<Post>> {
         file.display(),
         posts.len(),
         space.posts
+    );
+    let (low, high) = (
+        space.region.min + space.radius - 1e-9,
+        space.region.max - space.radius + 1e-9,
+    );
+    for (k, p) in posts.iter().enumerate() {
+        ensure!(
+            (p.radius - space.radius).abs() <= 1e-9,
+            "--start: post {k} of {} has radius {} m, not --radius's {} m",
+            file.display(),
+            p.radius,
+            space.radius
+        );
+        ensure!(
+            p.centre.cmpge(low).all() && p.centre.cmple(high).all(),
+            "--start: post {k} of {} does not stand whole in --region",
+            file.display()
+        );
+    }
+    let short = space.shortfall(&posts);
+    ensure!(
+        short <= 1e-9,
+        "--start: the posts of {} are {:.2} cm short of --min-gap in all",
+        file.display(),
+        short * 100.0
     );
     Ok(posts)
 }

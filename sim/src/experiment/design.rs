@@ -59,6 +59,10 @@ pub enum Family {
     Chain,
 }
 
+/// How far from the origin a region's corners may be, and how wide a beam, m: a trial counts
+/// as escaped 5 m from the origin's side of its posts, so everything stays well inside that.
+pub const MOST_REACH: f64 = 2.0;
+
 /// The largest curvature of a [`Family::Chain`], 1/m: bent no tighter than a 10 cm radius.
 pub const MOST_BEND: f64 = 10.0;
 
@@ -104,9 +108,11 @@ impl Space {
         let corners = [self.region.min, self.region.max];
         if corners
             .iter()
-            .any(|c| !c.is_finite() || c.abs().max_element() > 10.0)
+            .any(|c| !c.is_finite() || c.abs().max_element() > MOST_REACH)
         {
-            return Err("the region's corners must be finite, within 10 m of the origin".into());
+            return Err(format!(
+                "the region's corners must be finite, within {MOST_REACH} m of the origin"
+            ));
         }
         if size.min_element() < 2.0 * self.radius {
             return Err(format!(
@@ -309,7 +315,9 @@ impl Baseline {
 
 /// A design's set-up: the space, the beam of robots that crosses it, and each gait's
 /// calibrated free run (one, or two to sort apart).
-#[derive(Clone, Debug)]
+/// Not `Clone`: a cloned [`Setup`] keeps no free run, so a clone's trials would each run
+/// their own.
+#[derive(Debug)]
 pub struct DesignSetup {
     /// What the design may change.
     pub space: Space,
@@ -330,9 +338,9 @@ impl DesignSetup {
         time_cap: f64,
     ) -> Result<Self, SimError> {
         space.check().map_err(SimError::Invalid)?;
-        if !(beam.is_finite() && beam > 0.0 && beam <= 10.0) {
+        if !(beam.is_finite() && beam > 0.0 && beam <= MOST_REACH) {
             return Err(SimError::Invalid(format!(
-                "the beam's width must be in (0, 10] m, not {beam}"
+                "the beam's width must be in (0, {MOST_REACH}] m, not {beam}"
             )));
         }
         let mut bare = physics.clone();
@@ -379,7 +387,13 @@ impl DesignSetup {
         let layout = PostLayout::Custom {
             posts: posts.to_vec(),
         };
-        base.with_posts(layout, placement_box)
+        let mut setup = base.with_posts(layout, placement_box);
+        if posts.is_empty() {
+            // No posts: the trial still crosses the region before its run-out counts.
+            setup.row_front = region.min.y;
+            setup.row_back = region.max.y;
+        }
+        setup
     }
 
     /// Each gait's plan of `trials` trials through `posts` from `seed`: trial `i` of every gait

@@ -6,7 +6,9 @@
 //! - **Sort**: minus the separation of two gaits' mean exit headings.
 //!
 //! A trial that was not measured (timed out, trapped, left the arena) or was unphysical did not
-//! leave with a heading: it counts as a 90-degree miss, charged by the share of such trials.
+//! leave with a heading. The mean and spread are over the trials that did; the others add 90
+//! degrees times their share. A layout with fewer than two measured trials of a gait scores
+//! [`Objective::worst`], worse than any layout that lets some through.
 
 use super::trial::TrialRecord;
 use crate::stats::quantile::{Estimate, bootstrap};
@@ -18,6 +20,9 @@ pub const LOST_DEGREES: f64 = 90.0;
 
 /// The weight of the spread (degrees of standard deviation) in the steer objective.
 const SPREAD_WEIGHT: f64 = 0.01;
+
+/// The largest circular standard deviation [`Heading`] gives, degrees: `sqrt(-2 ln 1e-12)` rad.
+const MOST_SPREAD_DEGREES: f64 = 426.0;
 
 /// What a design is for.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -46,6 +51,16 @@ impl Objective {
         match self {
             Self::Steer { .. } => "steer",
             Self::Sort => "sort",
+        }
+    }
+
+    /// The score of a layout with fewer than two measured trials of some gait: no worse
+    /// score is possible with them (a steer misses by at most 180 degrees and its spread is
+    /// at most some 426 degrees; a sort scores at most the lost trials' 90).
+    pub fn worst(self) -> f64 {
+        match self {
+            Self::Steer { .. } => 180.0 + LOST_DEGREES + SPREAD_WEIGHT * MOST_SPREAD_DEGREES,
+            Self::Sort => LOST_DEGREES,
         }
     }
 
@@ -212,6 +227,29 @@ mod tests {
         let lost = trials(&[Some(30.0), Some(30.0), Some(30.0), None]);
         assert!((steer.score(&[lost]).expect("a score") - 22.5).abs() < 1e-6);
         assert_eq!(steer.score(&[trials(&[Some(30.0), None])]), None);
+    }
+
+    #[test]
+    fn losing_every_trial_is_worse_than_losing_all_but_two() {
+        for objective in [
+            Objective::Steer {
+                target: 90f64.to_radians(),
+            },
+            Objective::Steer {
+                target: -90f64.to_radians(),
+            },
+            Objective::Sort,
+        ] {
+            let mut two = vec![None; 98];
+            two.extend([Some(-90.0), Some(90.0)]);
+            let gaits = vec![trials(&two); objective.gaits()];
+            let score = objective.score(&gaits).expect("a score");
+            assert!(score < objective.worst(), "{objective:?}: {score}");
+            let none = vec![trials(&[None; 100]); objective.gaits()];
+            assert_eq!(objective.score(&none), None);
+        }
+        let spread = (-2.0 * 1e-12f64.ln()).sqrt().to_degrees();
+        assert!(spread <= MOST_SPREAD_DEGREES && spread > MOST_SPREAD_DEGREES - 1.0);
     }
 
     #[test]

@@ -1,0 +1,283 @@
+//! The journal of a design's search in `--out DIR`: every candidate's score, kept on disk as it
+//! is scored, so that `--resume` can continue a search that was killed, or run more
+//! generations of one that finished, and end with the files an uninterrupted search writes.
+//!
+//! The search is deterministic from its seed: resumed, CMA-ES proposes the same candidates
+//! again, and each one the journal holds takes its score from there instead of running its
+//! trials.
+//!
+//! `DIR/design_journal.jsonl` is JSON Lines. Line 1 names the search: `{"schema":
+//! "scatter.design-journal/1", "search": {...}}`, everything that decides its candidates and
+//! their scores but the number of generations. Every further line is one candidate:
+//! `{"generation": g, "x": [..], "score": s}`, `x` its point as CMA-ES proposed it. Floats are
+//! written so that they read back exactly. A last line cut short by a kill is dropped. While a
+//! search runs, candidates are in the order they were scored; when it ends, the journal is
+//! rewritten in generation order (into a temporary file, then renamed over it), so that a
+//! finished journal is the same bytes however the search went.
+
+use anyhow::{Context as _, Result, bail, ensure};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The journal's file name in `--out DIR`.
+pub const FILE: &str = "design_journal.jsonl";
+
+const SCHEMA: &str = "scatter.design-journal/1";
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    schema: String,
+    search: serde_json::Value,
+}
+
+#[derive(Clone, Serialize, Deserialize)]
+struct Line {
+    generation: u64,
+    x: Vec<f64>,
+    score: f64,
+}
+
+/// An open journal: the scores read back, and the file new ones go to.
+pub struct Journal {
+    kept: HashMap<(u64, Vec<u64>), f64>,
+    header: Header,
+    /// Every line, read back or kept since.
+    lines: Mutex<Vec<Line>>,
+    file: Mutex<std::fs::File>,
+    path: PathBuf,
+}
+
+impl Journal {
+    /// Opens `dir`'s journal for the search `search`: a new one, or (with `resume`) the one
+    /// there, if it is this search's. Without `resume`, a journal already there is refused.
+    pub fn open(dir: &Path, search: serde_json::Value, resume: bool) -> Result<Self> {
+        let path = dir.join(FILE);
+        let header = Header {
+            schema: SCHEMA.into(),
+            search,
+        };
+        let mut lines = Vec::new();
+        if path.exists() {
+            ensure!(
+                resume,
+                "{} holds a design's journal: add --resume to go on with it, or pick another --out",
+                dir.display()
+            );
+            lines = read(&path, &header)?;
+        } else {
+            std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
+            let mut text = serde_json::to_string(&header).context("writing the journal")?;
+            text.push('\n');
+            std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+        }
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .with_context(|| format!("opening {}", path.display()))?;
+        Ok(Self {
+            kept: lines
+                .iter()
+                .map(|l| ((l.generation, bits(&l.x)), l.score))
+                .collect(),
+            header,
+            lines: Mutex::new(lines),
+            file: Mutex::new(file),
+            path,
+        })
+    }
+
+    /// How many scores it held when it was opened.
+    pub fn len(&self) -> usize {
+        self.kept.len()
+    }
+
+    /// The score kept for the candidate `x` of generation `generation`, if any.
+    pub fn score(&self, generation: u64, x: &[f64]) -> Option<f64> {
+        self.kept.get(&(generation, bits(x))).copied()
+    }
+
+    /// Keeps a candidate's score, written to the file at once.
+    pub fn keep(&self, generation: u64, x: &[f64], score: f64) -> Result<()> {
+        let line = Line {
+            generation,
+            x: x.to_vec(),
+            score,
+        };
+        let mut text = serde_json::to_string(&line).context("writing the journal")?;
+        text.push('\n');
+        let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        file.write_all(text.as_bytes())
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        self.lines
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(line);
+        Ok(())
+    }
+
+    /// Rewrites the journal in generation order, each generation's candidates by their
+    /// coordinates' bits.
+    pub fn finish(self) -> Result<()> {
+        let mut lines = self.lines.into_inner().unwrap_or_else(|e| e.into_inner());
+        lines.sort_by_key(|l| (l.generation, bits(&l.x)));
+        let mut text = serde_json::to_string(&self.header).context("writing the journal")?;
+        text.push('\n');
+        for line in &lines {
+            text += &serde_json::to_string(line).context("writing the journal")?;
+            text.push('\n');
+        }
+        let temporary = self.path.with_extension("jsonl.part");
+        std::fs::write(&temporary, text)
+            .with_context(|| format!("writing {}", temporary.display()))?;
+        std::fs::rename(&temporary, &self.path)
+            .with_context(|| format!("writing {}", self.path.display()))
+    }
+}
+
+/// The candidates' scores in the journal at `path`, checked against `header`; a last line
+/// cut short is cut off the file.
+fn read(path: &Path, header: &Header) -> Result<Vec<Line>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut lines = text.split_inclusive('\n');
+    let first = lines.next().unwrap_or_default();
+    let theirs: Header = serde_json::from_str(first.trim_end()).with_context(|| {
+        format!(
+            "{}: line 1 is not a design journal's header",
+            path.display()
+        )
+    })?;
+    if theirs.schema != header.schema {
+        bail!("{}: not a {SCHEMA} journal", path.display());
+    }
+    if theirs.search != header.search {
+        let field = differing(&theirs.search, &header.search).unwrap_or_default();
+        bail!(
+            "{} is another search's journal (its {field} differs): pick another --out",
+            path.display()
+        );
+    }
+    let mut kept = Vec::new();
+    let mut good = first.len();
+    for (k, line) in lines.enumerate() {
+        let whole = line.ends_with('\n');
+        match serde_json::from_str::<Line>(line.trim_end()) {
+            Ok(l) if whole => {
+                kept.push(l);
+                good += line.len();
+            }
+            // The last line, cut short: dropped.
+            _ if !whole => break,
+            Ok(_) | Err(_) => bail!(
+                "{}: line {} is not a candidate's score",
+                path.display(),
+                k + 2
+            ),
+        }
+    }
+    if good < text.len() {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .with_context(|| format!("opening {}", path.display()))?;
+        file.set_len(good as u64)
+            .with_context(|| format!("cutting {}", path.display()))?;
+    }
+    Ok(kept)
+}
+
+/// The first field (as a dotted path) in which two JSON values differ.
+fn differing(a: &serde_json::Value, b: &serde_json::Value) -> Option<String> {
+    match (a, b) {
+        (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+            let keys = x.keys().chain(y.keys());
+            for key in keys {
+                match (x.get(key), y.get(key)) {
+                    (Some(u), Some(v)) if u == v => {}
+                    (Some(u), Some(v)) => {
+                        return Some(match differing(u, v) {
+                            Some(inner) if !inner.is_empty() => format!("{key}.{inner}"),
+                            _ => key.clone(),
+                        });
+                    }
+                    _ => return Some(key.clone()),
+                }
+            }
+            None
+        }
+        _ if a == b => None,
+        _ => Some(String::new()),
+    }
+}
+
+/// A point's coordinates as their bits, to look it up exactly.
+fn bits(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("design-journal-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    #[test]
+    fn scores_read_back_exactly_and_a_cut_line_is_dropped() {
+        let dir = dir("read");
+        let search = serde_json::json!({"seed": 3, "space": {"posts": 2}});
+        let journal = Journal::open(&dir, search.clone(), false).expect("a new journal");
+        let x = [0.1 + 0.2, 1.0 / 3.0];
+        journal.keep(0, &x, 12.345_678_901_234_567).expect("kept");
+        journal.keep(1, &[0.5, 0.5], -3.0).expect("kept");
+        drop(journal);
+        // A kill in the middle of a line.
+        let path = dir.join(FILE);
+        let mut text = std::fs::read_to_string(&path).expect("the file");
+        text.push_str("{\"generation\": 2, \"x\": [0.");
+        std::fs::write(&path, &text).expect("written");
+        let again = Journal::open(&dir, search.clone(), true).expect("resumed");
+        assert_eq!(again.len(), 2);
+        assert_eq!(again.score(0, &x), Some(12.345_678_901_234_567));
+        assert_eq!(again.score(1, &[0.5, 0.5]), Some(-3.0));
+        assert_eq!(again.score(0, &[0.5, 0.5]), None, "another generation's");
+        assert!(
+            std::fs::read_to_string(&path)
+                .expect("the file")
+                .ends_with("}\n")
+        );
+        // Finished, in generation order whatever the order they were kept in.
+        again.keep(0, &[0.9, 0.9], 1.0).expect("kept");
+        again.finish().expect("finished");
+        let text = std::fs::read_to_string(&path).expect("the file");
+        let generations: Vec<u64> = text
+            .lines()
+            .skip(1)
+            .map(|l| serde_json::from_str::<Line>(l).expect("a line").generation)
+            .collect();
+        assert_eq!(generations, [0, 0, 1]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn another_search_or_no_resume_is_refused() {
+        let dir = dir("refuse");
+        let search = serde_json::json!({"seed": 3, "space": {"posts": 2}});
+        drop(Journal::open(&dir, search.clone(), false).expect("a new journal"));
+        let err = Journal::open(&dir, search.clone(), false)
+            .err()
+            .expect("refused");
+        assert!(err.to_string().contains("add --resume"), "{err}");
+        let other = serde_json::json!({"seed": 3, "space": {"posts": 4}});
+        let err = Journal::open(&dir, other, true).err().expect("refused");
+        assert!(err.to_string().contains("its space.posts differs"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
