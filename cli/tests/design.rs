@@ -188,3 +188,78 @@ fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
     }
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A search killed part-way through, resumed, ends with the files an uninterrupted search
+/// writes: the journal keeps every candidate scored before the kill.
+#[test]
+fn a_killed_search_resumes_to_the_uninterrupted_files() {
+    let base = std::env::temp_dir().join(format!("scatter-design-kill-{}", std::process::id()));
+    let (whole, killed) = (base.join("whole"), base.join("killed"));
+    let args = |dir: &std::path::Path| -> Vec<String> {
+        [
+            "design",
+            "--count",
+            "2",
+            "--region",
+            "-12,0,12,15",
+            "--population",
+            "3",
+            "--trials",
+            "3",
+            "--fresh",
+            "4",
+            "--seed",
+            "6",
+            "--generations",
+            "40",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([dir.to_str().expect("a path").to_string()])
+        .collect()
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_scatter"))
+        .args(args(&killed))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("scatter starts");
+    let journal = killed.join("design_journal.jsonl");
+    let lines = || std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count());
+    let started = std::time::Instant::now();
+    while lines() < 5 && started.elapsed() < std::time::Duration::from_secs(120) {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let running = child.try_wait().expect("its status").is_none();
+    child.kill().expect("killed");
+    let _ = child.wait();
+    assert!(running, "the search ended before it could be killed");
+    let before = lines();
+    assert!((5..121).contains(&before), "{before} lines when killed");
+
+    let mut resume = args(&killed);
+    resume.push("--resume".into());
+    let out = Command::new(env!("CARGO_BIN_EXE_scatter"))
+        .args(&resume)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_scatter"))
+        .args(args(&whole))
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in ["design.json", "design_journal.jsonl", "design_map.png"] {
+        let read = |dir: &std::path::Path| std::fs::read(dir.join(name)).expect(name);
+        assert!(read(&whole) == read(&killed), "{name} differs");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
