@@ -13,7 +13,10 @@
 //! written so that they read back exactly. A last line cut short by a kill is dropped. While a
 //! search runs, candidates are in the order they were scored; when it ends, the journal is
 //! rewritten in generation order (into a temporary file, then renamed over it), so that a
-//! finished journal is the same bytes however the search went.
+//! finished journal is the same bytes however the search went. (It keeps every line it read
+//! back: a search resumed for fewer generations than its journal holds ends with its own
+//! `design.json`, but with the longer journal.) The header names the build's version and the
+//! version of the trials' integration, so that scores from another build are not reused.
 
 use anyhow::{Context as _, Result, bail, ensure};
 use serde::{Deserialize, Serialize};
@@ -46,7 +49,8 @@ pub struct Journal {
     header: Header,
     /// Every line, read back or kept since.
     lines: Mutex<Vec<Line>>,
-    file: Mutex<std::fs::File>,
+    /// The file, and its length after the last whole line.
+    file: Mutex<(std::fs::File, u64)>,
     path: PathBuf,
 }
 
@@ -71,12 +75,20 @@ impl Journal {
             std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
             let mut text = serde_json::to_string(&header).context("writing the journal")?;
             text.push('\n');
-            std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+            // Whole or not at all: a kill while writing leaves no journal.
+            let temporary = path.with_extension("jsonl.part");
+            std::fs::write(&temporary, text)
+                .and_then(|()| std::fs::rename(&temporary, &path))
+                .with_context(|| format!("writing {}", path.display()))?;
         }
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(&path)
             .with_context(|| format!("opening {}", path.display()))?;
+        let length = file
+            .metadata()
+            .with_context(|| format!("reading {}", path.display()))?
+            .len();
         Ok(Self {
             kept: lines
                 .iter()
@@ -84,7 +96,7 @@ impl Journal {
                 .collect(),
             header,
             lines: Mutex::new(lines),
-            file: Mutex::new(file),
+            file: Mutex::new((file, length)),
             path,
         })
     }
@@ -99,8 +111,13 @@ impl Journal {
         self.kept.get(&(generation, bits(x))).copied()
     }
 
-    /// Keeps a candidate's score, written to the file at once.
+    /// Keeps a candidate's score, written to the file at once. A score or point that is not
+    /// finite (which JSON cannot hold; the search stops on it) is not kept. A write that fails
+    /// part-way is cut back off the file.
     pub fn keep(&self, generation: u64, x: &[f64], score: f64) -> Result<()> {
+        if !score.is_finite() || x.iter().any(|v| !v.is_finite()) {
+            return Ok(());
+        }
         let line = Line {
             generation,
             x: x.to_vec(),
@@ -109,8 +126,12 @@ impl Journal {
         let mut text = serde_json::to_string(&line).context("writing the journal")?;
         text.push('\n');
         let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
-        file.write_all(text.as_bytes())
-            .with_context(|| format!("writing {}", self.path.display()))?;
+        let (handle, length) = &mut *file;
+        if let Err(e) = handle.write_all(text.as_bytes()) {
+            let _ = handle.set_len(*length);
+            return Err(e).with_context(|| format!("writing {}", self.path.display()));
+        }
+        *length += text.len() as u64;
         self.lines
             .lock()
             .unwrap_or_else(|e| e.into_inner())

@@ -21,6 +21,10 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
         (&["design", "--target", "120"], "[-90, 90]"),
         (&["design", "--region", "300,0,320,30"], "within 2 m"),
         (&["design", "--beam", "500"], "beam"),
+        (
+            &["design", "--region", "150,0,190,30", "--beam", "100"],
+            "beam reaches",
+        ),
         (&["design", "--objective", "sort"], "second gait"),
         (&["design", "--other-amplitude", "0.8"], "--objective sort"),
         (&["design", "--trials", "1"], "--trials"),
@@ -50,6 +54,7 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
 #[test]
 fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
     let dir = std::env::temp_dir().join(format!("scatter-design-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
     let common = [
         "--family",
         "free",
@@ -96,7 +101,9 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
         .all(
             |b| match (design["high"].as_f64(), b["objective"]["low"].as_f64()) {
                 (Some(high), Some(low)) => high < low,
-                _ => false,
+                // A baseline that let too few robots through scores the worst there is.
+                (Some(_), None) => true,
+                (None, _) => false,
             },
         );
     let shortfall = fresh["shortfall"].as_f64().expect("a shortfall");
@@ -134,6 +141,7 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
 #[test]
 fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
     let base = std::env::temp_dir().join(format!("scatter-design-resume-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
     let (whole, cut) = (base.join("whole"), base.join("cut"));
     let run = |generations: &str, dir: &std::path::Path, seed: &str, resume: bool| {
         let mut args = vec![
@@ -194,6 +202,7 @@ fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
 #[test]
 fn a_killed_search_resumes_to_the_uninterrupted_files() {
     let base = std::env::temp_dir().join(format!("scatter-design-kill-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
     let (whole, killed) = (base.join("whole"), base.join("killed"));
     let args = |dir: &std::path::Path| -> Vec<String> {
         [

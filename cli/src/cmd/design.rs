@@ -54,8 +54,8 @@ pub struct Args {
     /// What the layout is for.
     #[arg(long, value_enum, default_value = "steer")]
     objective: Goal,
-    /// The exit heading to steer to, degrees (-90 to 90, positive toward +x; a trial ends
-    /// once it has crossed the region toward +z).
+    /// The exit heading to steer to, degrees (-90 to 90, positive toward +x: a trial ends
+    /// three undulations after its tail has passed the posts toward +z).
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     target: f64,
     /// To sort: the second gait's joint amplitude zeta_max, rad.
@@ -261,6 +261,8 @@ impl FreshReport {
         baselines: Vec<Verified>,
         shortfall: f64,
     ) -> Self {
+        // A baseline with no objective let fewer than two robots through: the worst score
+        // there is, which any design with one beats.
         let best = baselines
             .iter()
             .filter_map(|b| Some((b, b.objective?)))
@@ -270,7 +272,7 @@ impl FreshReport {
             && design.objective.is_some_and(|d| {
                 baselines
                     .iter()
-                    .all(|b| b.objective.is_some_and(|e| d.high < e.low))
+                    .all(|b| b.objective.is_none_or(|e| d.high < e.low))
             });
         Self {
             seed,
@@ -326,7 +328,13 @@ fn open_journal(
         ensure!(!args.resume, "--resume needs --out, where the journal is");
         return Ok(None);
     };
+    if args.generations == 0 {
+        // Only verifying: nothing to keep.
+        return Ok(None);
+    }
     let search = serde_json::json!({
+        "scatter": env!("CARGO_PKG_VERSION"),
+        "records_version": sim::experiment::trial::RECORDS_VERSION,
         "objective": objective,
         "space": design.space,
         "beam": design.beam,

@@ -343,6 +343,13 @@ impl DesignSetup {
                 "the beam's width must be in (0, {MOST_REACH}] m, not {beam}"
             )));
         }
+        let side = space.region.centre().x.abs() + beam / 2.0;
+        if side > MOST_REACH {
+            return Err(SimError::Invalid(format!(
+                "the beam reaches {side:.2} m from the origin across; it must stay within \
+                 {MOST_REACH} m"
+            )));
+        }
         let mut bare = physics.clone();
         bare.posts = PostLayout::None;
         let mut physics = vec![bare.clone()];
