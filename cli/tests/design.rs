@@ -2,11 +2,52 @@
 
 use std::process::Command;
 
-fn scatter(args: &[&str]) -> std::process::Output {
+fn scatter<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_scatter"))
         .args(args)
         .output()
         .expect("scatter runs")
+}
+
+/// An empty directory under the system's temporary one, for this test and this process.
+fn temporary(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("scatter-design-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A small search's arguments: two posts, three candidates of three trials a generation,
+/// into `dir`.
+fn search_args(dir: &std::path::Path, seed: &str, generations: &str) -> Vec<String> {
+    [
+        "design",
+        "--count",
+        "2",
+        "--region",
+        "-12,0,12,15",
+        "--population",
+        "3",
+        "--trials",
+        "3",
+        "--fresh",
+        "4",
+        "--seed",
+        seed,
+        "--generations",
+        generations,
+        "--out",
+        dir.to_str().expect("a path"),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// Whether the files `names` in `a` and `b` are the same bytes.
+fn assert_same_files(a: &std::path::Path, b: &std::path::Path, names: &[&str]) {
+    for name in names {
+        let read = |dir: &std::path::Path| std::fs::read(dir.join(name)).expect(name);
+        assert!(read(a) == read(b), "{name} differs");
+    }
 }
 
 #[test]
@@ -53,8 +94,7 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
 /// is a configuration that verifies to the same figures.
 #[test]
 fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
-    let dir = std::env::temp_dir().join(format!("scatter-design-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = temporary("small");
     let common = [
         "--family",
         "free",
@@ -140,31 +180,12 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
 /// directory with its journal is refused without `--resume`, and with another seed.
 #[test]
 fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
-    let base = std::env::temp_dir().join(format!("scatter-design-resume-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base = temporary("resume");
     let (whole, cut) = (base.join("whole"), base.join("cut"));
     let run = |generations: &str, dir: &std::path::Path, seed: &str, resume: bool| {
-        let mut args = vec![
-            "design",
-            "--count",
-            "2",
-            "--region",
-            "-12,0,12,15",
-            "--population",
-            "3",
-            "--trials",
-            "3",
-            "--fresh",
-            "4",
-            "--seed",
-            seed,
-            "--generations",
-            generations,
-            "--out",
-        ];
-        args.push(dir.to_str().expect("a path"));
+        let mut args = search_args(dir, seed, generations);
         if resume {
-            args.push("--resume");
+            args.push("--resume".into());
         }
         scatter(&args)
     };
@@ -185,15 +206,13 @@ fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
     assert!(
         String::from_utf8_lossy(&resumed.stderr).contains("3 candidates' scores from the journal")
     );
-    for name in [
+    let names = [
         "design.json",
         "design_journal.jsonl",
         "design_curve.svg",
         "design_map.png",
-    ] {
-        let read = |dir: &std::path::Path| std::fs::read(dir.join(name)).expect(name);
-        assert!(read(&whole) == read(&cut), "{name} differs");
-    }
+    ];
+    assert_same_files(&whole, &cut, &names);
     let _ = std::fs::remove_dir_all(&base);
 }
 
@@ -201,33 +220,9 @@ fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
 /// writes: the journal keeps every candidate scored before the kill.
 #[test]
 fn a_killed_search_resumes_to_the_uninterrupted_files() {
-    let base = std::env::temp_dir().join(format!("scatter-design-kill-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base = temporary("kill");
     let (whole, killed) = (base.join("whole"), base.join("killed"));
-    let args = |dir: &std::path::Path| -> Vec<String> {
-        [
-            "design",
-            "--count",
-            "2",
-            "--region",
-            "-12,0,12,15",
-            "--population",
-            "3",
-            "--trials",
-            "3",
-            "--fresh",
-            "4",
-            "--seed",
-            "6",
-            "--generations",
-            "40",
-            "--out",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([dir.to_str().expect("a path").to_string()])
-        .collect()
-    };
+    let args = |dir: &std::path::Path| search_args(dir, "6", "40");
     let mut child = Command::new(env!("CARGO_BIN_EXE_scatter"))
         .args(args(&killed))
         .stderr(std::process::Stdio::null())
@@ -248,27 +243,15 @@ fn a_killed_search_resumes_to_the_uninterrupted_files() {
 
     let mut resume = args(&killed);
     resume.push("--resume".into());
-    let out = Command::new(env!("CARGO_BIN_EXE_scatter"))
-        .args(&resume)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let out = Command::new(env!("CARGO_BIN_EXE_scatter"))
-        .args(args(&whole))
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    for name in ["design.json", "design_journal.jsonl", "design_map.png"] {
-        let read = |dir: &std::path::Path| std::fs::read(dir.join(name)).expect(name);
-        assert!(read(&whole) == read(&killed), "{name} differs");
+    for run in [resume, args(&whole)] {
+        let out = scatter(&run);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
+    let names = ["design.json", "design_journal.jsonl", "design_map.png"];
+    assert_same_files(&whole, &killed, &names);
     let _ = std::fs::remove_dir_all(&base);
 }

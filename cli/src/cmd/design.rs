@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use sim::experiment::TrialRecord;
 use sim::experiment::design::{Baseline, DesignSetup, Family, Region, Space, fresh_seed};
-use sim::experiment::design_score::{Objective, mean_headings};
+use sim::experiment::design_score::{Objective, lost, mean_headings};
 use sim::glam::DVec2;
 use sim::stats::quantile::Estimate;
 use sim::world::{Post, PostLayout};
@@ -403,10 +403,7 @@ fn verify(
         posts: posts.to_vec(),
         objective: objective.estimate(&records, args.seed),
         mean_headings: mean_headings(&records),
-        lost: records
-            .iter()
-            .map(|g| g.iter().filter(|r| !counts(r)).count())
-            .collect(),
+        lost: lost(&records),
     };
     (verified, records)
 }
@@ -513,11 +510,6 @@ fn region(text: &str) -> Result<Region> {
         "--region's first corner must be below and left of its second, not {text:?}"
     );
     Ok(Region { min: a, max: b })
-}
-
-/// Whether a trial left with a heading.
-fn counts(record: &TrialRecord) -> bool {
-    record.outcome.as_ref().is_ok_and(|m| !m.unphysical)
 }
 
 /// Each gait's `trials` fresh trials through `posts`, on every thread, in index order.

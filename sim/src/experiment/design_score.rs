@@ -111,6 +111,14 @@ pub fn mean_headings(trials: &[Vec<TrialRecord>]) -> Vec<Option<f64>> {
         .collect()
 }
 
+/// How many trials of each gait left with no heading (not measured, or unphysical).
+pub fn lost(trials: &[Vec<TrialRecord>]) -> Vec<usize> {
+    trials
+        .iter()
+        .map(|gait| gait.iter().filter(|r| exit(r).is_none()).count())
+        .collect()
+}
+
 /// A gait's exit headings, summed up.
 struct Heading {
     /// The circular mean, rad.
@@ -148,16 +156,16 @@ impl Heading {
 fn exits(trials: &[Vec<TrialRecord>]) -> Vec<Vec<Option<f64>>> {
     let n = trials.iter().map(Vec::len).min().unwrap_or(0);
     (0..n)
-        .map(|i| {
-            trials
-                .iter()
-                .map(|gait| match &gait[i].outcome {
-                    Ok(m) if !m.unphysical => Some(m.theta),
-                    _ => None,
-                })
-                .collect()
-        })
+        .map(|i| trials.iter().map(|gait| exit(&gait[i])).collect())
         .collect()
+}
+
+/// A trial's exit heading, rad, if it counts: measured and physical.
+fn exit(record: &TrialRecord) -> Option<f64> {
+    match &record.outcome {
+        Ok(m) if !m.unphysical => Some(m.theta),
+        _ => None,
+    }
 }
 
 /// `a - b`, wrapped into `(-pi, pi]`.
