@@ -41,9 +41,9 @@ pub struct Generation {
     pub generation: usize,
     /// The seed its candidates' trials ran from.
     pub seed: u64,
-    /// Its best candidate's score (penalties included), degrees.
+    /// Its best candidate's score (penalties included), in the objective's unit.
     pub best: f64,
-    /// Its candidates' median score, degrees.
+    /// Its candidates' median score, in the objective's unit.
     pub median: f64,
     /// The step size after it.
     pub sigma: f64,
@@ -56,7 +56,7 @@ pub struct Found {
     pub x: Vec<f64>,
     /// Its layout.
     pub posts: Vec<Post>,
-    /// Its score on the last generation's trials (penalties included), degrees.
+    /// Its score on the last generation's trials (penalties included), in the objective's unit.
     pub score: f64,
     /// Every generation, in order.
     pub history: Vec<Generation>,

@@ -68,6 +68,23 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
         ),
         (&["design", "--objective", "sort"], "second gait"),
         (&["design", "--other-amplitude", "0.8"], "--objective sort"),
+        (
+            &["design", "--objective", "gate", "--other-amplitude", "0.8"],
+            "--objective sort",
+        ),
+        (&["design", "--window", "20"], "--objective gate"),
+        (
+            &["design", "--objective", "gate", "--window", "0"],
+            "--window",
+        ),
+        (
+            &["design", "--objective", "gate", "--window", "200"],
+            "(0, 180]",
+        ),
+        (
+            &["design", "--objective", "gate", "--target", "-95"],
+            "--target",
+        ),
         (&["design", "--trials", "1"], "--trials"),
         (&["design", "--sigma", "0"], "--sigma"),
         (&["design", "--beam", "0"], "beam"),
@@ -174,6 +191,47 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
         Some(0)
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A gate counts the robots that leave inside its window, in percent: without posts every robot
+/// goes straight on, so a window about 0 degrees holds them all and one about 40 holds none.
+#[test]
+fn a_gate_scores_the_percentage_inside_its_window() {
+    for (target, no_posts) in [("0", -100.0), ("40", 0.0)] {
+        let out = scatter(&[
+            "design",
+            "--objective",
+            "gate",
+            "--target",
+            target,
+            "--window",
+            "20",
+            "--count",
+            "2",
+            "--generations",
+            "1",
+            "--population",
+            "2",
+            "--trials",
+            "3",
+            "--fresh",
+            "6",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        assert_eq!(json["objective"]["kind"], "gate");
+        let empty = &json["fresh"]["baselines"][0];
+        assert_eq!(empty["name"], "no posts");
+        assert_eq!(
+            empty["objective"]["value"].as_f64(),
+            Some(no_posts),
+            "{empty}"
+        );
+    }
 }
 
 /// A search of one generation, resumed for two, ends with the files a search of two writes; a

@@ -1,6 +1,8 @@
 //! `scatter design`: search for the layout of `--count` posts in a region that best steers a
 //! beam of robots to a target heading (`--objective steer --target DEG`), or sorts two gaits
-//! apart (`--objective sort` with `--other-amplitude` or `--other-frequency`); then verify it
+//! apart (`--objective sort` with `--other-amplitude` or `--other-frequency`), or sends as many
+//! robots as it can off inside a window of headings (`--objective gate --target DEG --window
+//! DEG`); then verify it
 //! on fresh trials beside the baselines (no posts, one post, a row, a lattice).
 //!
 //! The search is CMA-ES ([`crate::search`]); each generation's candidates run the same starts.
@@ -35,6 +37,8 @@ enum Goal {
     Steer,
     /// Part two gaits' exit headings (the physics options' gait and `--other-*`'s).
     Sort,
+    /// Send as many robots as possible off within `--window` of `--target` degrees.
+    Gate,
 }
 
 /// How the search places the posts.
@@ -54,10 +58,15 @@ pub struct Args {
     /// What the layout is for.
     #[arg(long, value_enum, default_value = "steer")]
     objective: Goal,
-    /// The exit heading to steer to, degrees (-90 to 90, positive toward +x: a trial ends
-    /// three undulations after its tail has passed the posts toward +z).
+    /// The exit heading to steer to, or the middle of the gate's window, degrees (-90 to 90,
+    /// positive toward +x: a trial ends three undulations after its tail has passed the posts
+    /// toward +z).
     #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     target: f64,
+    /// To gate: the window's width, degrees (a robot counts if it leaves headed within half of
+    /// it of `--target`).
+    #[arg(long, allow_negative_numbers = true)]
+    window: Option<f64>,
     /// To sort: the second gait's joint amplitude zeta_max, rad.
     #[arg(long, allow_negative_numbers = true)]
     other_amplitude: Option<f64>,
@@ -121,7 +130,7 @@ pub struct Args {
 struct Verified {
     name: String,
     posts: Vec<Post>,
-    /// The objective, degrees, with its 95 % interval (lower is better).
+    /// The objective (degrees; for gate, percent), with its 95 % interval (lower is better).
     objective: Option<Estimate>,
     /// Each gait's mean exit heading, degrees.
     mean_headings: Vec<Option<f64>>,
@@ -150,7 +159,7 @@ struct SearchReport<'a> {
     generations: &'a [Generation],
     /// The layout's point in the unit cube (two coordinates a post).
     coordinates: &'a [f64],
-    /// The layout's score on the last generation's trials, degrees.
+    /// The layout's score on the last generation's trials, in the objective's unit.
     score: f64,
 }
 
@@ -247,7 +256,7 @@ pub fn run(args: &Args) -> Result<()> {
     };
     emit(args.output.dir(), "design.json", &report)?;
     if let Some(dir) = args.output.dir() {
-        write_files(dir, &design, &found, &records, &config)?;
+        write_files(dir, &design, &found, &records, &config, objective)?;
     }
     Ok(())
 }
@@ -293,8 +302,13 @@ fn write_files(
     found: &search::Found,
     records: &[Vec<TrialRecord>],
     config: &sim::Config,
+    objective: Objective,
 ) -> Result<()> {
-    write(dir, "design_curve.svg", figures::curve(&found.history))?;
+    write(
+        dir,
+        "design_curve.svg",
+        figures::curve(&found.history, objective.unit()),
+    )?;
     for (k, gait) in records.iter().enumerate() {
         let name = if k == 0 {
             "design_map.png".to_string()
@@ -408,6 +422,9 @@ fn verify(
     (verified, records)
 }
 
+/// The gate's window when `--window` is not given, degrees.
+const DEFAULT_WINDOW: f64 = 10.0;
+
 /// The objective the options ask for, and the second gait to sort against.
 fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Option<sim::Gait>)> {
     let other = (args.other_amplitude.is_some() || args.other_frequency.is_some()).then(|| {
@@ -416,20 +433,38 @@ fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Op
         gait.frequency = args.other_frequency.unwrap_or(gait.frequency);
         gait
     });
+    ensure!(
+        args.window.is_none() || matches!(args.objective, Goal::Gate),
+        "--window is for --objective gate"
+    );
+    if matches!(args.objective, Goal::Steer | Goal::Gate) {
+        ensure!(
+            other.is_none(),
+            "--other-amplitude and --other-frequency are for --objective sort"
+        );
+        ensure!(
+            args.target.is_finite() && args.target.abs() <= 90.0,
+            "--target must be in [-90, 90] degrees, not {}",
+            args.target
+        );
+    }
     match args.objective {
-        Goal::Steer => {
+        Goal::Steer => Ok((
+            Objective::Steer {
+                target: args.target.to_radians(),
+            },
+            None,
+        )),
+        Goal::Gate => {
+            let width = args.window.unwrap_or(DEFAULT_WINDOW);
             ensure!(
-                other.is_none(),
-                "--other-amplitude and --other-frequency are for --objective sort"
-            );
-            ensure!(
-                args.target.is_finite() && args.target.abs() <= 90.0,
-                "--target must be in [-90, 90] degrees, not {}",
-                args.target
+                width.is_finite() && width > 0.0 && width <= 180.0,
+                "--window must be in (0, 180] degrees, not {width}"
             );
             Ok((
-                Objective::Steer {
+                Objective::Gate {
                     target: args.target.to_radians(),
+                    width: width.to_radians(),
                 },
                 None,
             ))

@@ -8,8 +8,8 @@ use sim::experiment::design::Space;
 use sim::io::palette::okabe_ito::SERIES_HEX;
 use sim::{Ensemble, MapGrid, Setup};
 
-/// Each generation's best and median score, degrees, as SVG.
-pub fn curve(history: &[Generation]) -> String {
+/// Each generation's best and median score, in `unit` (the objective's), as SVG.
+pub fn curve(history: &[Generation], unit: &str) -> String {
     let line = |pick: fn(&Generation) -> f64| -> Vec<(f64, f64)> {
         history
             .iter()
@@ -19,7 +19,7 @@ pub fn curve(history: &[Generation]) -> String {
     Plot {
         title: "The search: each generation's scores (lower is better)".into(),
         x_label: "generation".into(),
-        y_label: "score (deg)".into(),
+        y_label: format!("score ({unit})"),
         layers: vec![
             Layer::Line {
                 points: line(|g| g.best),

@@ -4,10 +4,12 @@
 //! - **Steer**: how far the mean exit heading is from a target angle, plus a hundredth of the
 //!   headings' standard deviation as a tie-break.
 //! - **Sort**: minus the separation of two gaits' mean exit headings.
+//! - **Gate**: minus the percentage of robots that leave headed inside a window of headings,
+//!   in percent rather than degrees.
 //!
 //! A trial that was not measured (timed out, trapped, left the arena) or was unphysical did not
 //! leave with a heading. The mean and spread are over the trials that did; the others add 90
-//! degrees times their share. A layout with fewer than two measured trials of a gait scores
+//! degrees times their share (for gate they are robots outside the window). A layout with fewer than two measured trials of a gait scores
 //! [`Objective::worst`], worse than any layout that lets some through.
 
 use super::trial::TrialRecord;
@@ -35,13 +37,21 @@ pub enum Objective {
     },
     /// Part two gaits' exit headings as far as possible.
     Sort,
+    /// Send as many robots as possible off with a heading within `width / 2` of `target`
+    /// (both rad).
+    Gate {
+        /// The window's middle, rad.
+        target: f64,
+        /// The window's width, rad.
+        width: f64,
+    },
 }
 
 impl Objective {
     /// How many gaits it needs.
     pub fn gaits(self) -> usize {
         match self {
-            Self::Steer { .. } => 1,
+            Self::Steer { .. } | Self::Gate { .. } => 1,
             Self::Sort => 2,
         }
     }
@@ -51,16 +61,27 @@ impl Objective {
         match self {
             Self::Steer { .. } => "steer",
             Self::Sort => "sort",
+            Self::Gate { .. } => "gate",
+        }
+    }
+
+    /// The unit of its scores: degrees, or percent of the robots for gate.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::Steer { .. } | Self::Sort => "deg",
+            Self::Gate { .. } => "%",
         }
     }
 
     /// The score of a layout with fewer than two measured trials of some gait: no worse
     /// score is possible with them (a steer misses by at most 180 degrees and its spread is
-    /// at most some 426 degrees; a sort scores at most the lost trials' 90).
+    /// at most some 426 degrees; a sort scores at most the lost trials' 90; a gate at most 0,
+    /// nobody in the window, so one percent more).
     pub fn worst(self) -> f64 {
         match self {
             Self::Steer { .. } => 180.0 + LOST_DEGREES + SPREAD_WEIGHT * MOST_SPREAD_DEGREES,
             Self::Sort => LOST_DEGREES,
+            Self::Gate { .. } => 1.0,
         }
     }
 
@@ -96,6 +117,15 @@ impl Objective {
                     + penalty
             }
             (Self::Sort, [a, b, ..]) => -angle_between(a.mean, b.mean).to_degrees().abs() + penalty,
+            (Self::Gate { target, width }, [_, ..]) => {
+                let inside = rows
+                    .iter()
+                    .filter(|row| {
+                        row[0].is_some_and(|t| angle_between(t, target).abs() <= width / 2.0)
+                    })
+                    .count();
+                -100.0 * inside as f64 / rows.len() as f64
+            }
             _ => return None,
         })
     }
@@ -247,6 +277,10 @@ mod tests {
                 target: -90f64.to_radians(),
             },
             Objective::Sort,
+            Objective::Gate {
+                target: 0.0,
+                width: 10f64.to_radians(),
+            },
         ] {
             let mut two = vec![None; 98];
             two.extend([Some(-90.0), Some(90.0)]);
@@ -274,6 +308,35 @@ mod tests {
             None,
             "one gait cannot be sorted"
         );
+    }
+
+    #[test]
+    fn gating_scores_minus_the_share_inside_the_window_and_counts_lost_trials_outside() {
+        let gate = Objective::Gate {
+            target: 20f64.to_radians(),
+            width: 10f64.to_radians(),
+        };
+        assert_eq!(gate.unit(), "%");
+        // 16, 20 and 24 are inside; 26 and -20 are outside; None is lost.
+        let some = trials(&[
+            Some(16.0),
+            Some(24.0),
+            Some(20.0),
+            Some(26.0),
+            Some(-20.0),
+            None,
+        ]);
+        let score = gate.score(&[some]).expect("a score");
+        assert!((score + 50.0).abs() < 1e-6, "{score}");
+        let across = Objective::Gate {
+            target: 180f64.to_radians(),
+            width: 20f64.to_radians(),
+        };
+        let wrapped = trials(&[Some(175.0), Some(-175.0), Some(0.0), Some(0.0)]);
+        assert!((across.score(&[wrapped]).expect("a score") + 50.0).abs() < 1e-6);
+        let none_inside = trials(&[Some(-40.0), Some(60.0)]);
+        let score = gate.score(&[none_inside]).expect("a score");
+        assert!(score == 0.0 && score < gate.worst(), "{score}");
     }
 
     #[test]
