@@ -6,14 +6,18 @@
 //! - every candidate of a generation runs the same starts (common random numbers,
 //!   [`sim::experiment::design::generation_seed`]), so candidates are compared on the same
 //!   robots, and each generation draws new ones, so no layout is tuned to one set of starts;
-//! - the layout returned is the distribution's final mean, which averages over the last
-//!   generations' selections, rather than the best single candidate, which is the luckiest;
+//! - the layout returned is one of the distribution's means (the start, or the mean after some
+//!   generation), each of which averages over a generation's selection, rather than the best
+//!   single candidate, which is the luckiest; which mean is picked on trials of their own
+//!   ([`sim::experiment::design::selection_seed`], [`SELECTION_TRIALS`] times a candidate's),
+//!   so a search that wandered off ends no worse than where it was best;
 //! - the caller verifies it on fresh trials the search never used.
 
 use crate::design_journal::Journal;
 use anyhow::{Result, anyhow};
 use cmaes::{CMAESOptions, DVector};
-use sim::experiment::design::{DesignSetup, PENALTY_PER_METRE, generation_seed};
+use rayon::prelude::*;
+use sim::experiment::design::{DesignSetup, PENALTY_PER_METRE, generation_seed, selection_seed};
 use sim::experiment::design_score::Objective;
 use sim::world::Post;
 use std::sync::Mutex;
@@ -47,17 +51,27 @@ pub struct Generation {
     pub median: f64,
     /// The step size after it.
     pub sigma: f64,
+    /// The distribution's mean after it, scored on the selection trials.
+    pub selection: Option<f64>,
 }
+
+/// How many times a candidate's trials each mean is scored on when the search picks one.
+pub const SELECTION_TRIALS: u64 = 2;
 
 /// What a search found.
 #[derive(Clone, Debug)]
 pub struct Found {
-    /// The final mean, in the unit cube.
+    /// The mean picked, in the unit cube.
     pub x: Vec<f64>,
     /// Its layout.
     pub posts: Vec<Post>,
-    /// Its score on the last generation's trials (penalties included), in the objective's unit.
+    /// Its score on the selection trials (penalties included), in the objective's unit; with
+    /// no generations, the start's on generation 0's trials.
     pub score: f64,
+    /// The generation after which the picked mean was the distribution's (`None`: the start).
+    pub picked: Option<usize>,
+    /// The start's score on the selection trials (`None` with no generations).
+    pub start_score: Option<f64>,
     /// Every generation, in order.
     pub history: Vec<Generation>,
     /// Candidates scored.
@@ -112,6 +126,8 @@ pub fn search(
             posts: layout(design, &start),
             score: score(design, objective, &start, seed, options.trials),
             x: start,
+            picked: None,
+            start_score: None,
             history: Vec::new(),
             evaluations: 0,
             stopped: "no generations asked for".into(),
@@ -120,6 +136,7 @@ pub fn search(
     let seed = AtomicU64::new(generation_seed(options.seed, 0));
     let current = AtomicU64::new(0);
     let scores = Mutex::new(Vec::new());
+    let mut means = vec![fold(&start)];
     let failed = Mutex::new(None);
     let function = |x: &DVector<f64>| {
         let (g, x) = (current.load(Ordering::SeqCst), x.as_slice());
@@ -173,9 +190,11 @@ pub fn search(
                 best: generation_scores[0],
                 median: generation_scores[generation_scores.len() / 2],
                 sigma: cmaes.sigma(),
+                selection: None,
             };
             progress(&g);
             history.push(g);
+            means.push(fold(cmaes.mean().as_slice()));
         }
         if let Some(end) = end {
             break format!("{:?}", end.reasons);
@@ -183,19 +202,41 @@ pub fn search(
         generation += 1;
     };
     let evaluations = cmaes.function_evals();
-    let x = fold(cmaes.mean().as_slice());
-    let last = history
-        .last()
-        .map_or(generation_seed(options.seed, 0), |g| g.seed);
-    let score = score(design, objective, &x, last, options.trials);
+    let (picked, selection) = pick(design, objective, &means, options);
+    for (g, score) in history.iter_mut().zip(&selection[1..]) {
+        g.selection = Some(*score);
+    }
+    let x = means.swap_remove(picked);
     Ok(Found {
         posts: layout(design, &x),
         x,
-        score,
+        score: selection[picked],
+        picked: picked.checked_sub(1),
+        start_score: selection.first().copied(),
         history,
         evaluations,
         stopped,
     })
+}
+
+/// Which of `means` (the start, then the mean after each generation) scores best on the
+/// selection trials (the first of equals), and every mean's score there.
+fn pick(
+    design: &DesignSetup,
+    objective: Objective,
+    means: &[Vec<f64>],
+    options: Options,
+) -> (usize, Vec<f64>) {
+    let seed = selection_seed(options.seed, options.generations as u64);
+    let trials = SELECTION_TRIALS * options.trials;
+    let scores: Vec<f64> = means
+        .par_iter()
+        .map(|x| score(design, objective, x, seed, trials))
+        .collect();
+    let best = (0..scores.len())
+        .min_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(a.cmp(&b)))
+        .unwrap_or(0);
+    (best, scores)
 }
 
 #[cfg(test)]
@@ -273,6 +314,36 @@ mod tests {
         assert_eq!(a.x, b.x);
         assert_eq!(a.score, b.score);
         assert_eq!(a.evaluations, 8);
+    }
+
+    /// The layout kept is whichever of the start and the generations' means scores best on
+    /// the selection trials, and its score is its own there.
+    #[test]
+    fn the_layout_kept_is_the_mean_best_on_the_selection_trials() {
+        let design = one_post();
+        let objective = Objective::Steer { target: 0.3 };
+        let options = Options {
+            generations: 3,
+            population: Some(4),
+            trials: 4,
+            seed: 2,
+            sigma: 0.3,
+        };
+        let found = search(&design, objective, vec![0.5, 0.5], options, None, |_| {}).expect("ran");
+        let mut all = vec![found.start_score.expect("the start's score")];
+        all.extend(
+            found
+                .history
+                .iter()
+                .map(|g| g.selection.expect("a mean's score")),
+        );
+        assert_eq!(all.len(), 4);
+        let least = all.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(found.score, least);
+        assert_eq!(all[found.picked.map_or(0, |g| g + 1)], least);
+        let seed = selection_seed(options.seed, 3);
+        let again = score(&design, objective, &found.x, seed, SELECTION_TRIALS * 4);
+        assert_eq!(again, found.score);
     }
 
     #[test]

@@ -164,7 +164,8 @@ fn a_small_design_writes_its_search_its_verdict_and_its_layout() {
             },
         );
     let shortfall = fresh["shortfall"].as_f64().expect("a shortfall");
-    let beats = beats && shortfall <= 1e-9;
+    // A micrometre short counts as kept (sim::experiment::design::GAP_TOLERANCE).
+    let beats = beats && shortfall <= 1e-6;
     assert_eq!(fresh["beats_every_baseline"], beats);
     assert_eq!(fresh["baselines"].as_array().map(Vec::len), Some(4));
     assert!(read("design_curve.svg").starts_with("<svg"));

@@ -24,7 +24,9 @@ use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use serde::Serialize;
 use sim::experiment::TrialRecord;
-use sim::experiment::design::{Baseline, DesignSetup, Family, Region, Space, fresh_seed};
+use sim::experiment::design::{
+    Baseline, DesignSetup, Family, GAP_TOLERANCE, Region, Space, fresh_seed,
+};
 use sim::experiment::design_score::{Objective, lost, mean_headings};
 use sim::glam::DVec2;
 use sim::stats::quantile::Estimate;
@@ -92,7 +94,8 @@ pub struct Args {
     /// Start the search from this layout: a configuration file whose posts are a custom list
     /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
     /// the layout is only verified [default: for free posts, a lattice over the middle of the
-    /// region; for a chain, a straight row across its middle].
+    /// region; for a chain, a straight wall through its middle at 45 degrees, slanted toward
+    /// the target's side, with the least gaps].
     #[arg(long)]
     start: Option<std::path::PathBuf>,
     /// Generations of the search (0: verify the start only).
@@ -157,10 +160,15 @@ struct SearchReport<'a> {
     evaluations: usize,
     stopped: &'a str,
     generations: &'a [Generation],
-    /// The layout's point in the unit cube (two coordinates a post).
+    /// The layout's point in the unit cube (its family's coordinates).
     coordinates: &'a [f64],
-    /// The layout's score on the last generation's trials, in the objective's unit.
+    /// The generation after which the layout was the search's mean (`null`: the start).
+    picked: Option<usize>,
+    /// The layout's score on the selection trials (with no generations, the start's on the
+    /// first generation's trials), in the objective's unit.
     score: f64,
+    /// The start's score on the selection trials.
+    start_score: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -173,7 +181,8 @@ struct FreshReport {
     baselines: Vec<Verified>,
     /// The best baseline's name (lowest objective).
     best_baseline: Option<String>,
-    /// Whether the design keeps the gap and its interval lies wholly below every baseline's.
+    /// Whether the design keeps the gap (to [`GAP_TOLERANCE`]) and its interval lies wholly
+    /// below every baseline's.
     beats_every_baseline: bool,
 }
 
@@ -209,9 +218,16 @@ pub fn run(args: &Args) -> Result<()> {
             let lattice = space.coordinates(&Baseline::Lattice.posts(&space));
             lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
         }
-        // A straight row across the middle, its posts 1.5 times the least spacing apart
-        // (kept whole in the region where it is longer than the region is wide).
-        (None, Family::Chain) => vec![0.5, 0.5, 0.5, 0.25, 0.5],
+        // A straight wall through the middle, slanted 45 degrees toward the side the target
+        // is on (for sort, toward +x), its gaps the least allowed (kept whole in the region
+        // where it is longer than the region is wide).
+        (None, Family::Chain) => {
+            let toward = match objective {
+                Objective::Steer { target } | Objective::Gate { target, .. } => target,
+                Objective::Sort => 1.0,
+            };
+            vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5]
+        }
     };
     let journal = open_journal(args, &config, other, &design, objective, &start)?;
     if let Some(j) = journal.as_ref().filter(|j| j.len() > 0) {
@@ -250,7 +266,9 @@ pub fn run(args: &Args) -> Result<()> {
             stopped: &found.stopped,
             generations: &found.history,
             coordinates: &found.x,
+            picked: found.picked,
             score: found.score,
+            start_score: found.start_score,
         },
         fresh: FreshReport::of(fresh, args.fresh, verified, baselines, shortfall),
     };
@@ -277,7 +295,7 @@ impl FreshReport {
             .filter_map(|b| Some((b, b.objective?)))
             .min_by(|a, b| a.1.value.total_cmp(&b.1.value))
             .map(|(b, _)| b.name.clone());
-        let beats = shortfall <= 1e-9
+        let beats = shortfall <= GAP_TOLERANCE
             && design.objective.is_some_and(|d| {
                 baselines
                     .iter()
@@ -519,7 +537,7 @@ fn start(file: &std::path::Path, space: &Space) -> Result<Vec<Post>> {
     }
     let short = space.shortfall(&posts);
     ensure!(
-        short <= 1e-9,
+        short <= GAP_TOLERANCE,
         "--start: the posts of {} are {:.2} cm short of --min-gap in all",
         file.display(),
         short * 100.0

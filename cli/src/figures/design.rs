@@ -8,7 +8,8 @@ use sim::experiment::design::Space;
 use sim::io::palette::okabe_ito::SERIES_HEX;
 use sim::{Ensemble, MapGrid, Setup};
 
-/// Each generation's best and median score, in `unit` (the objective's), as SVG.
+/// Each generation's best and median score, and its mean's on the selection trials, in `unit`
+/// (the objective's), as SVG.
 pub fn curve(history: &[Generation], unit: &str) -> String {
     let line = |pick: fn(&Generation) -> f64| -> Vec<(f64, f64)> {
         history
@@ -32,6 +33,15 @@ pub fn curve(history: &[Generation], unit: &str) -> String {
                 colour: SERIES_HEX[1],
                 dashed: true,
                 label: "median candidate".into(),
+            },
+            Layer::Line {
+                points: history
+                    .iter()
+                    .filter_map(|g| Some((g.generation as f64, g.selection?)))
+                    .collect(),
+                colour: SERIES_HEX[2],
+                dashed: false,
+                label: "mean, on the selection trials".into(),
             },
         ],
     }

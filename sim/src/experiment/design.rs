@@ -24,6 +24,11 @@ pub const MOST_DESIGN_POSTS: usize = 16;
 /// centimetre short of the smallest gap costs 10 degrees.
 pub const PENALTY_PER_METRE: f64 = 1000.0;
 
+/// The shortfall of the smallest gap a design may keep and still count as keeping it, m (a
+/// micrometre): [`Space::repair`] moves posts pressed into a corner apart in ever smaller
+/// steps, and can stop a fraction of a micrometre short.
+pub const GAP_TOLERANCE: f64 = 1e-6;
+
 /// The rectangle the posts must stand in, whole, `(x, z)` in m. The robots come from `-z`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Region {
@@ -426,15 +431,35 @@ pub fn generation_seed(seed: u64, generation: u64) -> u64 {
     splitmix(seed ^ splitmix(generation.wrapping_add(1)))
 }
 
+/// The seed of the trials a search picks its layout on, among the means it went through: none
+/// of the first `generations` generations' seeds.
+pub fn selection_seed(seed: u64, generations: u64) -> u64 {
+    unused(
+        splitmix(seed ^ 0x7069_636b_2074_7269),
+        &generation_seeds(seed, generations),
+    )
+}
+
 /// The seed of the fresh trials a design is verified on: none of the first `generations`
-/// generations' seeds (it steps on until it is none of them).
+/// generations' seeds, nor the selection's ([`selection_seed`]).
 pub fn fresh_seed(seed: u64, generations: u64) -> u64 {
-    let used: Vec<u64> = (0..generations).map(|g| generation_seed(seed, g)).collect();
-    let mut fresh = splitmix(seed ^ 0x6672_6573_6820_7472);
-    while used.contains(&fresh) {
-        fresh = splitmix(fresh);
+    let mut used = generation_seeds(seed, generations);
+    used.push(selection_seed(seed, generations));
+    unused(splitmix(seed ^ 0x6672_6573_6820_7472), &used)
+}
+
+/// The seeds of the first `generations` generations.
+fn generation_seeds(seed: u64, generations: u64) -> Vec<u64> {
+    (0..generations).map(|g| generation_seed(seed, g)).collect()
+}
+
+/// `first`, or the first seed after it (stepping by [`splitmix`]) that is not `used`.
+fn unused(first: u64, used: &[u64]) -> u64 {
+    let mut seed = first;
+    while used.contains(&seed) {
+        seed = splitmix(seed);
     }
-    fresh
+    seed
 }
 
 #[cfg(test)]

@@ -202,6 +202,9 @@ fn fresh_trials_use_no_seed_the_search_did() {
     for seed in [0, 1, 7, u64::MAX] {
         let fresh = fresh_seed(seed, 50);
         assert!((0..50).all(|g| generation_seed(seed, g) != fresh));
+        let selection = selection_seed(seed, 50);
+        assert!((0..50).all(|g| generation_seed(seed, g) != selection));
+        assert_ne!(selection, fresh);
         assert_ne!(generation_seed(seed, 0), generation_seed(seed, 1));
     }
 }
