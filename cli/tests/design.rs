@@ -74,6 +74,21 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
         ),
         (&["design", "--window", "20"], "--objective gate"),
         (
+            &[
+                "design",
+                "--objective",
+                "collimate",
+                "--other-amplitude",
+                "0.8",
+            ],
+            "--objective sort",
+        ),
+        (&["design", "--diffuser", "1"], "--diffuser"),
+        (
+            &["design", "--diffuser", "20", "--diffuser-posts", "0"],
+            "--diffuser-posts",
+        ),
+        (
             &["design", "--objective", "gate", "--window", "0"],
             "--window",
         ),
@@ -233,6 +248,87 @@ fn a_gate_scores_the_percentage_inside_its_window() {
             "{empty}"
         );
     }
+}
+
+/// A diffuser stands in front of every layout, the baselines' too, and spreads the beam; the
+/// layout file lists it first, and starting again from that file verifies the same layout.
+#[test]
+fn a_diffuser_stands_in_every_layout_and_its_file_starts_again() {
+    let dir = temporary("diffuser");
+    let common = [
+        "--objective",
+        "collimate",
+        "--diffuser",
+        "15",
+        "--diffuser-posts",
+        "2",
+        "--beam",
+        "8",
+        "--family",
+        "free",
+        "--count",
+        "2",
+        "--region",
+        "-15,0,15,20",
+        "--trials",
+        "3",
+        "--fresh",
+        "6",
+        "--seed",
+        "3",
+    ];
+    let mut args = vec!["design", "--generations", "1", "--population", "2"];
+    args.extend(common);
+    args.extend(["--out", dir.to_str().expect("a path")]);
+    let out = scatter(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |dir: &std::path::Path| -> serde_json::Value {
+        let text = std::fs::read_to_string(dir.join("design.json")).expect("design.json");
+        serde_json::from_str(&text).expect("JSON")
+    };
+    let json = read(&dir);
+    assert_eq!(json["diffuser"].as_array().map(Vec::len), Some(2));
+    let empty = &json["fresh"]["baselines"][0];
+    assert_eq!(empty["name"], "no posts");
+    let spread = empty["objective"]["value"].as_f64().expect("a spread");
+    assert!(
+        spread > 0.1,
+        "the diffuser alone spreads the beam: {spread}"
+    );
+    let config = dir.join("design_config.json");
+    let text = std::fs::read_to_string(&config).expect("design_config.json");
+    let layout: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let posts = layout["physics"]["posts"]["posts"]
+        .as_array()
+        .expect("posts");
+    assert_eq!(posts.len(), 4, "the diffuser's two, then the design's two");
+    assert_eq!(posts[0], json["diffuser"][0]);
+
+    let again = dir.join("again");
+    let mut args = vec!["design", "--generations", "0", "--start"];
+    args.push(config.to_str().expect("a path"));
+    args.extend(common);
+    args.extend(["--out", again.to_str().expect("a path")]);
+    let out = scatter(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let verified = read(&again);
+    assert_eq!(
+        verified["fresh"]["design"]["posts"],
+        json["fresh"]["design"]["posts"]
+    );
+    assert_eq!(
+        verified["fresh"]["design"]["objective"],
+        json["fresh"]["design"]["objective"]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A search of one generation, resumed for two, ends with the files a search of two writes; a

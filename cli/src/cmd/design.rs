@@ -1,8 +1,9 @@
 //! `scatter design`: search for the layout of `--count` posts in a region that best steers a
 //! beam of robots to a target heading (`--objective steer --target DEG`), or sorts two gaits
-//! apart (`--objective sort` with `--other-amplitude` or `--other-frequency`), or sends as many
-//! robots as it can off inside a window of headings (`--objective gate --target DEG --window
-//! DEG`); then verify it
+//! apart (`--objective sort` with `--other-amplitude` or `--other-frequency`), sends them off
+//! as nearly parallel as it can (`--objective collimate`, behind a `--diffuser` that spreads
+//! them first), or sends as many as it can off inside a window of headings (`--objective gate
+//! --target DEG --window DEG`); then verify it
 //! on fresh trials beside the baselines (no posts, one post, a row, a lattice).
 //!
 //! The search is CMA-ES ([`crate::search`]); each generation's candidates run the same starts.
@@ -39,6 +40,9 @@ enum Goal {
     Steer,
     /// Part two gaits' exit headings (the physics options' gait and `--other-*`'s).
     Sort,
+    /// Send the robots off as nearly parallel as possible (the smallest theta_70 of their exit
+    /// headings about their mean); with `--diffuser`, so that they come in spread.
+    Collimate,
     /// Send as many robots as possible off within `--window` of `--target` degrees.
     Gate,
 }
@@ -91,6 +95,17 @@ pub struct Args {
     /// region's width].
     #[arg(long, allow_negative_numbers = true)]
     beam: Option<f64>,
+    /// A row of `--diffuser-posts` posts of `--radius` in every layout, across the beam's
+    /// middle, their centres this far in front of the region, cm: it spreads the beam over
+    /// headings before the region.
+    #[arg(long, allow_negative_numbers = true)]
+    diffuser: Option<f64>,
+    /// How many posts the diffuser has.
+    #[arg(long, default_value_t = 1)]
+    diffuser_posts: usize,
+    /// The gap between the diffuser's posts' surfaces, cm.
+    #[arg(long, default_value_t = 5.7, allow_negative_numbers = true)]
+    diffuser_gap: f64,
     /// Start the search from this layout: a configuration file whose posts are a custom list
     /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
     /// the layout is only verified [default: for free posts, a lattice over the middle of the
@@ -149,6 +164,8 @@ struct Report<'a> {
     beam: f64,
     physics: &'a sim::PhysicsConfig,
     other_gait: Option<sim::Gait>,
+    /// The posts every layout has in front of the region.
+    diffuser: &'a [Post],
     search: SearchReport<'a>,
     fresh: FreshReport,
 }
@@ -194,14 +211,23 @@ pub fn run(args: &Args) -> Result<()> {
     let (objective, other) = objective(args, &config.physics)?;
     let space = space(args)?;
     check_search(args)?;
+    let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
+    let mut design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
+        .context("--beam or the physics options")?;
+    if let Some(ahead) = args.diffuser {
+        design = design
+            .with_diffuser(
+                ahead / 100.0,
+                args.diffuser_posts,
+                args.diffuser_gap / 100.0,
+            )
+            .context("--diffuser, --diffuser-posts or --diffuser-gap")?;
+    }
     let given = args
         .start
         .as_deref()
-        .map(|f| start(f, &space))
+        .map(|f| start(f, &space, &design.diffuser))
         .transpose()?;
-    let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
-    let design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
-        .context("--beam or the physics options")?;
 
     let options = Options {
         generations: args.generations,
@@ -224,7 +250,7 @@ pub fn run(args: &Args) -> Result<()> {
         (None, Family::Chain) => {
             let toward = match objective {
                 Objective::Steer { target } | Objective::Gate { target, .. } => target,
-                Objective::Sort => 1.0,
+                Objective::Sort | Objective::Collimate => 1.0,
             };
             vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5]
         }
@@ -259,6 +285,7 @@ pub fn run(args: &Args) -> Result<()> {
         beam,
         physics: &config.physics,
         other_gait: other,
+        diffuser: &design.diffuser,
         search: SearchReport {
             seed: args.seed,
             trials: args.trials,
@@ -340,8 +367,14 @@ fn write_files(
         )?;
     }
     let mut layout = config.clone();
+    // The diffuser first, as `start` reads it back.
     layout.physics.posts = PostLayout::Custom {
-        posts: found.posts.clone(),
+        posts: design
+            .diffuser
+            .iter()
+            .chain(&found.posts)
+            .copied()
+            .collect(),
     };
     write(dir, "design_config.json", layout.to_json())
 }
@@ -373,6 +406,7 @@ fn open_journal(
         "physics": config.physics,
         "time_cap": config.time_cap,
         "other_gait": other,
+        "diffuser": design.diffuser,
         "seed": args.seed,
         "trials": args.trials,
         "population": args.population,
@@ -455,11 +489,11 @@ fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Op
         args.window.is_none() || matches!(args.objective, Goal::Gate),
         "--window is for --objective gate"
     );
+    ensure!(
+        other.is_none() || matches!(args.objective, Goal::Sort),
+        "--other-amplitude and --other-frequency are for --objective sort"
+    );
     if matches!(args.objective, Goal::Steer | Goal::Gate) {
-        ensure!(
-            other.is_none(),
-            "--other-amplitude and --other-frequency are for --objective sort"
-        );
         ensure!(
             args.target.is_finite() && args.target.abs() <= 90.0,
             "--target must be in [-90, 90] degrees, not {}",
@@ -473,6 +507,7 @@ fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Op
             },
             None,
         )),
+        Goal::Collimate => Ok((Objective::Collimate, None)),
         Goal::Gate => {
             let width = args.window.unwrap_or(DEFAULT_WINDOW);
             ensure!(
@@ -501,15 +536,25 @@ fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Op
 }
 
 /// The posts of the layout in `file`, a configuration whose posts are a custom list of the
-/// space's number of posts.
-fn start(file: &std::path::Path, space: &Space) -> Result<Vec<Post>> {
+/// space's number of posts (after the `diffuser`'s posts, if they lead the list, which are left
+/// out).
+fn start(file: &std::path::Path, space: &Space, diffuser: &[Post]) -> Result<Vec<Post>> {
     let text = std::fs::read_to_string(file)
         .with_context(|| format!("--start: reading {}", file.display()))?;
     let config =
         sim::Config::from_json(&text).with_context(|| format!("--start: {}", file.display()))?;
-    let PostLayout::Custom { posts } = config.physics.posts else {
+    let PostLayout::Custom { mut posts } = config.physics.posts else {
         anyhow::bail!("--start: {} holds no custom list of posts", file.display());
     };
+    // A design's file lists its diffuser first.
+    let leads = posts.len() >= diffuser.len()
+        && posts
+            .iter()
+            .zip(diffuser)
+            .all(|(p, d)| p.centre.distance(d.centre) <= 1e-9);
+    if leads {
+        posts.drain(..diffuser.len());
+    }
     ensure!(
         posts.len() == space.posts,
         "--start: {} holds {} posts, not --count's {}",

@@ -329,6 +329,9 @@ pub struct DesignSetup {
     /// The beam's width, m: the heads start spread evenly at random across it, centred on the
     /// region, and over one undulation in front of it.
     pub beam: f64,
+    /// The posts every layout has in front of the region, across the beam's middle, that
+    /// spread the beam over headings before it reaches the region ([`Self::with_diffuser`]).
+    pub diffuser: Vec<Post>,
     /// Each gait's set-up, without posts, its free run kept.
     gaits: Vec<Setup>,
 }
@@ -372,7 +375,53 @@ impl DesignSetup {
                 Ok(setup)
             })
             .collect::<Result<Vec<_>, SimError>>()?;
-        Ok(Self { space, beam, gaits })
+        Ok(Self {
+            space,
+            beam,
+            diffuser: Vec::new(),
+            gaits,
+        })
+    }
+
+    /// This set-up with a diffuser: a row of `count` posts of the space's radius across the
+    /// beam's middle, `gap` m between their surfaces, their centres `ahead` m in front of the
+    /// region's front edge (at least a radius and the smallest gap, so no post in the region
+    /// comes closer than the gap).
+    pub fn with_diffuser(mut self, ahead: f64, count: usize, gap: f64) -> Result<Self, SimError> {
+        let (r, least) = (self.space.radius, self.space.radius + self.space.gap);
+        if !(ahead.is_finite() && ahead >= least && ahead <= MOST_REACH) {
+            return Err(SimError::Invalid(format!(
+                "the diffuser must stand {least:.3} to {MOST_REACH} m in front of the region, \
+                 not {ahead} m"
+            )));
+        }
+        if !(1..=MOST_DESIGN_POSTS).contains(&count) || !(gap.is_finite() && gap > 0.0) {
+            return Err(SimError::Invalid(format!(
+                "a diffuser is 1 to {MOST_DESIGN_POSTS} posts with a gap above 0 m, not {count} \
+                 posts {gap} m apart"
+            )));
+        }
+        let region = self.space.region;
+        let spacing = 2.0 * r + gap;
+        let posts: Vec<Post> = (0..count)
+            .map(|k| Post {
+                centre: DVec2::new(
+                    region.centre().x + (k as f64 - (count as f64 - 1.0) / 2.0) * spacing,
+                    region.min.y - ahead,
+                ),
+                radius: r,
+            })
+            .collect();
+        if posts
+            .iter()
+            .any(|p| p.centre.abs().max_element() + r > MOST_REACH)
+        {
+            return Err(SimError::Invalid(format!(
+                "the diffuser must stay within {MOST_REACH} m of the origin"
+            )));
+        }
+        self.diffuser = posts;
+        Ok(self)
     }
 
     /// How many gaits cross the region (2 when sorting).
@@ -380,30 +429,41 @@ impl DesignSetup {
         self.gaits.len()
     }
 
-    /// Gait `k`'s set-up with `posts`, its heads in the beam: the box's front edge as far in
-    /// front of the region as a set-up keeps it in front of its posts, so no layout in the
-    /// region touches a robot at the start, and every layout's trials start alike.
+    /// Gait `k`'s set-up with `posts` (and the diffuser, if there is one), its heads in the
+    /// beam: the box's front edge as far in front of the region (or the diffuser) as a set-up
+    /// keeps it in front of its posts, so no layout touches a robot at the start, and every
+    /// layout's trials start alike.
     pub fn setup(&self, k: usize, posts: &[Post]) -> Setup {
         let base = &self.gaits[k];
         let b = base.placement_box;
         // Without posts the row's front is at z = 0: the box's back edge is the clearance.
         let clearance = b.min.y + b.size.y;
         let region = self.space.region;
+        let front = self
+            .diffuser
+            .iter()
+            .map(|d| d.centre.y - d.radius)
+            .fold(region.min.y, f64::min);
         let placement_box = PlacementBox {
             min: DVec2::new(
                 region.centre().x - base.mean_offset - self.beam / 2.0,
-                region.min.y + clearance - b.size.y,
+                front + clearance - b.size.y,
             ),
             size: DVec2::new(self.beam, b.size.y),
         };
+        let laid: Vec<Post> = self.diffuser.iter().chain(posts).copied().collect();
         let layout = PostLayout::Custom {
-            posts: posts.to_vec(),
+            posts: laid.clone(),
         };
         let mut setup = base.with_posts(layout, placement_box);
-        if posts.is_empty() {
+        if laid.is_empty() {
             // No posts: the trial still crosses the region before its run-out counts.
             setup.row_front = region.min.y;
             setup.row_back = region.max.y;
+        } else if !self.diffuser.is_empty() {
+            // Behind a diffuser every layout's trials cross the whole region, whatever
+            // stands in it.
+            setup.row_back = setup.row_back.max(region.max.y);
         }
         setup
     }

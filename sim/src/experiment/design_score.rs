@@ -4,6 +4,8 @@
 //! - **Steer**: how far the mean exit heading is from a target angle, plus a hundredth of the
 //!   headings' standard deviation as a tie-break.
 //! - **Sort**: minus the separation of two gaits' mean exit headings.
+//! - **Collimate**: the spread of the exit headings, their theta_70 about their mean (the
+//!   angle within which 70 % of them leave either side of it).
 //! - **Gate**: minus the percentage of robots that leave headed inside a window of headings,
 //!   in percent rather than degrees.
 //!
@@ -13,7 +15,7 @@
 //! [`Objective::worst`], worse than any layout that lets some through.
 
 use super::trial::TrialRecord;
-use crate::stats::quantile::{Estimate, bootstrap};
+use crate::stats::quantile::{Estimate, bootstrap, quantile};
 use crate::stats::random::Stream;
 use serde::{Deserialize, Serialize};
 
@@ -37,6 +39,9 @@ pub enum Objective {
     },
     /// Part two gaits' exit headings as far as possible.
     Sort,
+    /// Send the robots off as nearly parallel as possible: the smallest theta_70 of the exit
+    /// headings about their mean.
+    Collimate,
     /// Send as many robots as possible off with a heading within `width / 2` of `target`
     /// (both rad).
     Gate {
@@ -51,7 +56,7 @@ impl Objective {
     /// How many gaits it needs.
     pub fn gaits(self) -> usize {
         match self {
-            Self::Steer { .. } | Self::Gate { .. } => 1,
+            Self::Steer { .. } | Self::Collimate | Self::Gate { .. } => 1,
             Self::Sort => 2,
         }
     }
@@ -61,6 +66,7 @@ impl Objective {
         match self {
             Self::Steer { .. } => "steer",
             Self::Sort => "sort",
+            Self::Collimate => "collimate",
             Self::Gate { .. } => "gate",
         }
     }
@@ -68,19 +74,21 @@ impl Objective {
     /// The unit of its scores: degrees, or percent of the robots for gate.
     pub fn unit(self) -> &'static str {
         match self {
-            Self::Steer { .. } | Self::Sort => "deg",
+            Self::Steer { .. } | Self::Sort | Self::Collimate => "deg",
             Self::Gate { .. } => "%",
         }
     }
 
     /// The score of a layout with fewer than two measured trials of some gait: no worse
     /// score is possible with them (a steer misses by at most 180 degrees and its spread is
-    /// at most some 426 degrees; a sort scores at most the lost trials' 90; a gate at most 0,
-    /// nobody in the window, so one percent more).
+    /// at most some 426 degrees; a sort scores at most the lost trials' 90; a collimation
+    /// at most 180 and the lost trials' 90; a gate at most 0, nobody in the window, so one
+    /// percent more).
     pub fn worst(self) -> f64 {
         match self {
             Self::Steer { .. } => 180.0 + LOST_DEGREES + SPREAD_WEIGHT * MOST_SPREAD_DEGREES,
             Self::Sort => LOST_DEGREES,
+            Self::Collimate => 180.0 + LOST_DEGREES,
             Self::Gate { .. } => 1.0,
         }
     }
@@ -117,6 +125,15 @@ impl Objective {
                     + penalty
             }
             (Self::Sort, [a, b, ..]) => -angle_between(a.mean, b.mean).to_degrees().abs() + penalty,
+            (Self::Collimate, [h, ..]) => {
+                let mut off: Vec<f64> = rows
+                    .iter()
+                    .filter_map(|row| row[0])
+                    .map(|t| angle_between(t, h.mean).abs())
+                    .collect();
+                off.sort_by(f64::total_cmp);
+                quantile(&off, 0.70).to_degrees() + penalty
+            }
             (Self::Gate { target, width }, [_, ..]) => {
                 let inside = rows
                     .iter()
@@ -277,6 +294,7 @@ mod tests {
                 target: -90f64.to_radians(),
             },
             Objective::Sort,
+            Objective::Collimate,
             Objective::Gate {
                 target: 0.0,
                 width: 10f64.to_radians(),
@@ -337,6 +355,28 @@ mod tests {
         let none_inside = trials(&[Some(-40.0), Some(60.0)]);
         let score = gate.score(&[none_inside]).expect("a score");
         assert!(score == 0.0 && score < gate.worst(), "{score}");
+    }
+
+    #[test]
+    fn collimating_scores_the_theta_70_about_the_mean_heading() {
+        let collimate = Objective::Collimate;
+        // All leaving at 40 degrees, whatever the angle: nothing to narrow.
+        let parallel = trials(&[Some(40.0); 5]);
+        assert!(collimate.score(&[parallel]).expect("a score").abs() < 1e-9);
+        // Ten headings 1 to 10 degrees either side of 20: 70 % lie within 7 of it.
+        let thetas: Vec<Option<f64>> = (1..=10)
+            .flat_map(|k| [Some(20.0 + k as f64), Some(20.0 - k as f64)])
+            .collect();
+        let score = collimate.score(&[trials(&thetas)]).expect("a score");
+        let sorted: Vec<f64> = (1..=10).flat_map(|k| [k as f64; 2]).collect();
+        let expected = quantile(&sorted, 0.70);
+        assert!(
+            (score - expected).abs() < 1e-6,
+            "{score} against {expected}"
+        );
+        assert!(score > 6.0 && score < 8.0, "{score}");
+        let lost = trials(&[Some(40.0), Some(40.0), Some(40.0), None]);
+        assert!((collimate.score(&[lost]).expect("a score") - 22.5).abs() < 1e-6);
     }
 
     #[test]

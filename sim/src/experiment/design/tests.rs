@@ -281,3 +281,47 @@ fn sorting_calibrates_the_second_gait_on_its_own() {
     assert!(DesignSetup::new(&physics, Some(bad), space(1), 0.2, 120.0).is_err());
     assert!(DesignSetup::new(&physics, None, space(1), 0.0, 120.0).is_err());
 }
+
+#[test]
+fn a_diffuser_stands_in_every_layout_and_spreads_the_beam() {
+    let physics = PhysicsConfig::default();
+    let s = space(2);
+    let design = || DesignSetup::new(&physics, None, s, 0.06, 120.0).expect("a design set-up");
+    let too_close = design().with_diffuser(s.radius + s.gap / 2.0, 1, 0.05);
+    assert!(too_close.is_err(), "closer than the gap to the region");
+    assert!(design().with_diffuser(f64::NAN, 1, 0.05).is_err());
+    assert!(design().with_diffuser(0.2, 0, 0.05).is_err());
+    assert!(design().with_diffuser(0.2, 3, 0.0).is_err());
+    assert!(design().with_diffuser(0.2, 16, 0.3).is_err(), "beyond 2 m");
+    let design = design().with_diffuser(0.2, 3, 0.057).expect("a diffuser");
+    let diffuser = design.diffuser.clone();
+    let spacing = 2.0 * s.radius + 0.057;
+    for (k, p) in diffuser.iter().enumerate() {
+        let x = (k as f64 - 1.0) * spacing;
+        assert!(p.centre.distance(DVec2::new(x, -0.2)) < 1e-12, "{p:?}");
+    }
+    let row = Baseline::Row.posts(&s);
+    for posts in [Vec::new(), row.clone()] {
+        let setup = design.setup(0, &posts);
+        let laid = setup.physics.posts.posts();
+        assert_eq!(laid[..3], diffuser[..]);
+        assert_eq!(laid.len(), posts.len() + 3);
+        let b = setup.placement_box;
+        assert!(b.min.y + b.size.y < -0.2 - s.radius, "{b:?}");
+        assert!(
+            setup.row_back >= s.region.max.y,
+            "the trials cross the region"
+        );
+    }
+    // A narrow beam through the diffuser alone comes out spread over headings; without it
+    // the beam goes straight on.
+    let spread = Objective::Collimate
+        .score(&design.run(&[], 5, 16))
+        .expect("a score");
+    let bare = DesignSetup::new(&physics, None, s, 0.06, 120.0).expect("a design set-up");
+    let straight = Objective::Collimate
+        .score(&bare.run(&[], 5, 16))
+        .expect("a score");
+    assert!(straight < 0.01, "{straight}");
+    assert!(spread > 5.0, "theta_70 about the mean {spread} deg");
+}
