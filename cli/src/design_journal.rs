@@ -17,9 +17,16 @@
 //! back: a search resumed for fewer generations than its journal holds ends with its own
 //! `design.json`, but with the longer journal.) The header names the build's version and the
 //! version of the trials' integration, so that scores from another build are not reused.
+//!
+//! A search cut into shards (`--shard i/n`, all into the same `DIR`) keeps shard `i`'s scores
+//! in `DIR/design_journal.shard-i-of-n.jsonl`. Every journal reads every other one in `DIR`
+//! too (the same header, or it is refused), so each shard takes the others' scores from their
+//! files, and a search run without `--shard` after them finds every score the shards kept and
+//! ends with the journal, in generation order, that an uninterrupted search writes.
 
 use anyhow::{Context as _, Result, bail, ensure};
 use serde::{Deserialize, Serialize};
+use sim::Shard;
 use std::collections::HashMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -43,40 +50,69 @@ struct Line {
     score: f64,
 }
 
+/// The journal's file name for `shard` ([`FILE`] for the whole search).
+fn file_name(shard: Shard) -> String {
+    if shard == Shard::WHOLE {
+        FILE.into()
+    } else {
+        format!(
+            "design_journal.shard-{}-of-{}.jsonl",
+            shard.index, shard.count
+        )
+    }
+}
+
+/// Whether `name` is a design journal's file name, a shard's or the whole search's.
+fn is_journal(name: &str) -> bool {
+    name == FILE || (name.starts_with("design_journal.shard-") && name.ends_with(".jsonl"))
+}
+
 /// An open journal: the scores read back, and the file new ones go to.
 pub struct Journal {
     kept: HashMap<(u64, Vec<u64>), f64>,
     header: Header,
-    /// Every line, read back or kept since.
+    /// Every line of its own file, read back or kept since.
     lines: Mutex<Vec<Line>>,
+    /// The lines of the other journals in its directory (other shards').
+    others: Vec<Line>,
     /// The file, and its length after the last whole line.
     file: Mutex<(std::fs::File, u64)>,
     path: PathBuf,
 }
 
 impl Journal {
-    /// Opens `dir`'s journal for the search `search`: a new one, or (with `resume`) the one
-    /// there, if it is this search's. Without `resume`, a journal already there is refused.
-    pub fn open(dir: &Path, search: serde_json::Value, resume: bool) -> Result<Self> {
-        let path = dir.join(FILE);
+    /// Opens `dir`'s journal of `shard` for the search `search`: a new one, or (with
+    /// `resume`) the one there, if it is this search's, beside every other journal in `dir`.
+    /// Without `resume`, a journal already there (any shard's) is refused.
+    pub fn open(dir: &Path, search: serde_json::Value, resume: bool, shard: Shard) -> Result<Self> {
+        let name = file_name(shard);
+        let path = dir.join(&name);
         let header = Header {
             schema: SCHEMA.into(),
             search,
         };
+        let neighbours = journals(dir)?;
+        ensure!(
+            resume || neighbours.is_empty(),
+            "{} holds a design's journal: add --resume to go on with it, or pick another --out",
+            dir.display()
+        );
         let mut lines = Vec::new();
+        let mut others = Vec::new();
+        for other in neighbours
+            .iter()
+            .filter(|p| p.file_name() != path.file_name())
+        {
+            others.extend(read(other, &header, false)?);
+        }
         if path.exists() {
-            ensure!(
-                resume,
-                "{} holds a design's journal: add --resume to go on with it, or pick another --out",
-                dir.display()
-            );
-            lines = read(&path, &header)?;
+            lines = read(&path, &header, true)?;
         } else {
             std::fs::create_dir_all(dir).with_context(|| format!("making {}", dir.display()))?;
             let mut text = serde_json::to_string(&header).context("writing the journal")?;
             text.push('\n');
             // Whole or not at all: a kill while writing leaves no journal.
-            let temporary = path.with_extension("jsonl.part");
+            let temporary = dir.join(format!("{name}.part"));
             std::fs::write(&temporary, text)
                 .and_then(|()| std::fs::rename(&temporary, &path))
                 .with_context(|| format!("writing {}", path.display()))?;
@@ -90,12 +126,14 @@ impl Journal {
             .with_context(|| format!("reading {}", path.display()))?
             .len();
         Ok(Self {
-            kept: lines
+            kept: others
                 .iter()
+                .chain(&lines)
                 .map(|l| ((l.generation, bits(&l.x)), l.score))
                 .collect(),
             header,
             lines: Mutex::new(lines),
+            others,
             file: Mutex::new((file, length)),
             path,
         })
@@ -140,27 +178,46 @@ impl Journal {
     }
 
     /// Rewrites the journal in generation order, each generation's candidates by their
-    /// coordinates' bits.
+    /// coordinates' bits, with every other journal's scores it read (each candidate once).
     pub fn finish(self) -> Result<()> {
         let mut lines = self.lines.into_inner().unwrap_or_else(|e| e.into_inner());
+        lines.extend(self.others);
         lines.sort_by_key(|l| (l.generation, bits(&l.x)));
+        lines.dedup_by_key(|l| (l.generation, bits(&l.x)));
         let mut text = serde_json::to_string(&self.header).context("writing the journal")?;
         text.push('\n');
         for line in &lines {
             text += &serde_json::to_string(line).context("writing the journal")?;
             text.push('\n');
         }
-        let temporary = self.path.with_extension("jsonl.part");
+        let mut temporary = self.path.clone().into_os_string();
+        temporary.push(".part");
         std::fs::write(&temporary, text)
-            .with_context(|| format!("writing {}", temporary.display()))?;
+            .with_context(|| format!("writing {}", self.path.display()))?;
         std::fs::rename(&temporary, &self.path)
             .with_context(|| format!("writing {}", self.path.display()))
     }
 }
 
+/// Every design journal in `dir` (none if `dir` does not exist).
+fn journals(dir: &Path) -> Result<Vec<PathBuf>> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(Vec::new());
+    };
+    let mut found = Vec::new();
+    for entry in entries {
+        let entry = entry.with_context(|| format!("reading {}", dir.display()))?;
+        if entry.file_name().to_str().is_some_and(is_journal) {
+            found.push(entry.path());
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
 /// The candidates' scores in the journal at `path`, checked against `header`; a last line
-/// cut short is cut off the file.
-fn read(path: &Path, header: &Header) -> Result<Vec<Line>> {
+/// cut short is dropped, and with `cut`, cut off the file.
+fn read(path: &Path, header: &Header, cut: bool) -> Result<Vec<Line>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let mut lines = text.split_inclusive('\n');
@@ -199,7 +256,7 @@ fn read(path: &Path, header: &Header) -> Result<Vec<Line>> {
             ),
         }
     }
-    if good < text.len() {
+    if cut && good < text.len() {
         let file = std::fs::OpenOptions::new()
             .write(true)
             .open(path)
@@ -254,7 +311,8 @@ mod tests {
     fn scores_read_back_exactly_and_a_cut_line_is_dropped() {
         let dir = dir("read");
         let search = serde_json::json!({"seed": 3, "space": {"posts": 2}});
-        let journal = Journal::open(&dir, search.clone(), false).expect("a new journal");
+        let journal =
+            Journal::open(&dir, search.clone(), false, Shard::WHOLE).expect("a new journal");
         let x = [0.1 + 0.2, 1.0 / 3.0];
         journal.keep(0, &x, 12.345_678_901_234_567).expect("kept");
         journal.keep(1, &[0.5, 0.5], -3.0).expect("kept");
@@ -264,7 +322,7 @@ mod tests {
         let mut text = std::fs::read_to_string(&path).expect("the file");
         text.push_str("{\"generation\": 2, \"x\": [0.");
         std::fs::write(&path, &text).expect("written");
-        let again = Journal::open(&dir, search.clone(), true).expect("resumed");
+        let again = Journal::open(&dir, search.clone(), true, Shard::WHOLE).expect("resumed");
         assert_eq!(again.len(), 2);
         assert_eq!(again.score(0, &x), Some(12.345_678_901_234_567));
         assert_eq!(again.score(1, &[0.5, 0.5]), Some(-3.0));
@@ -288,16 +346,56 @@ mod tests {
     }
 
     #[test]
+    fn shards_read_each_others_scores_and_the_whole_search_ends_with_them_all() {
+        let dir = dir("shards");
+        let search = serde_json::json!({"seed": 3, "space": {"posts": 2}});
+        let shard = |i| Shard::new(i, 2).expect("a shard");
+        let first = Journal::open(&dir, search.clone(), false, shard(0)).expect("shard 0");
+        first.keep(0, &[0.1, 0.1], 1.0).expect("kept");
+        drop(first);
+        let refused = Journal::open(&dir, search.clone(), false, shard(1));
+        assert!(
+            refused.is_err(),
+            "another shard's journal is there: --resume"
+        );
+        let second = Journal::open(&dir, search.clone(), true, shard(1)).expect("shard 1");
+        assert_eq!(second.score(0, &[0.1, 0.1]), Some(1.0), "shard 0's score");
+        second.keep(0, &[0.2, 0.2], 2.0).expect("kept");
+        drop(second);
+        assert!(dir.join("design_journal.shard-1-of-2.jsonl").exists());
+        let whole = Journal::open(&dir, search.clone(), true, Shard::WHOLE).expect("the whole");
+        assert_eq!(whole.len(), 2);
+        assert_eq!(whole.score(0, &[0.2, 0.2]), Some(2.0), "shard 1's score");
+        whole.keep(1, &[0.3, 0.3], 3.0).expect("kept");
+        whole.finish().expect("finished");
+        let text = std::fs::read_to_string(dir.join(FILE)).expect("the whole journal");
+        let scores: Vec<f64> = text
+            .lines()
+            .skip(1)
+            .map(|l| serde_json::from_str::<Line>(l).expect("a line").score)
+            .collect();
+        assert_eq!(scores, [1.0, 2.0, 3.0]);
+        let other = serde_json::json!({"seed": 4, "space": {"posts": 2}});
+        let err = Journal::open(&dir, other, true, shard(0))
+            .err()
+            .expect("refused");
+        assert!(err.to_string().contains("its seed differs"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn another_search_or_no_resume_is_refused() {
         let dir = dir("refuse");
         let search = serde_json::json!({"seed": 3, "space": {"posts": 2}});
-        drop(Journal::open(&dir, search.clone(), false).expect("a new journal"));
-        let err = Journal::open(&dir, search.clone(), false)
+        drop(Journal::open(&dir, search.clone(), false, Shard::WHOLE).expect("a new journal"));
+        let err = Journal::open(&dir, search.clone(), false, Shard::WHOLE)
             .err()
             .expect("refused");
         assert!(err.to_string().contains("add --resume"), "{err}");
         let other = serde_json::json!({"seed": 3, "space": {"posts": 4}});
-        let err = Journal::open(&dir, other, true).err().expect("refused");
+        let err = Journal::open(&dir, other, true, Shard::WHOLE)
+            .err()
+            .expect("refused");
         assert!(err.to_string().contains("its space.posts differs"), "{err}");
         let _ = std::fs::remove_dir_all(&dir);
     }

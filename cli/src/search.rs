@@ -17,11 +17,13 @@ use crate::design_journal::Journal;
 use anyhow::{Result, anyhow};
 use cmaes::{CMAESOptions, DVector};
 use rayon::prelude::*;
+use sim::Shard;
 use sim::experiment::design::{DesignSetup, PENALTY_PER_METRE, generation_seed, selection_seed};
 use sim::experiment::design_score::Objective;
+use sim::stats::random::splitmix;
 use sim::world::Post;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 /// How a search runs.
 #[derive(Clone, Copy, Debug)]
@@ -36,6 +38,9 @@ pub struct Options {
     pub seed: u64,
     /// The first step size, in the unit cube's units.
     pub sigma: f64,
+    /// The share of the candidates this run scores (the others' scores come from their
+    /// shards' journals).
+    pub shard: Shard,
 }
 
 /// One generation's figures.
@@ -108,9 +113,98 @@ pub fn score(design: &DesignSetup, objective: Objective, x: &[f64], seed: u64, t
     measured.unwrap_or(objective.worst()) + PENALTY_PER_METRE * design.space.shortfall(&posts)
 }
 
+/// How a search ended.
+#[derive(Debug)]
+pub enum Searched {
+    /// Every generation ran: what it found.
+    Found(Found),
+    /// A shard scored its share of `generation`, and `waiting` of its candidates are other
+    /// shards' to score: run it again once they have.
+    Waiting {
+        /// The first generation not yet scored whole.
+        generation: usize,
+        /// Its candidates another shard scores.
+        waiting: usize,
+    },
+}
+
+/// Which shard of `count` scores the candidate `x`: a hash of its coordinates' bits, the same
+/// in every shard.
+pub fn owner(x: &[f64], count: u64) -> u64 {
+    let hash = x
+        .iter()
+        .fold(0x6f77_6e65_72u64, |h, v| splitmix(h ^ v.to_bits()));
+    hash % count.max(1)
+}
+
+/// Scores a search's candidates: from the journal where it holds them, by running their
+/// trials where this shard owns them, and otherwise not (they wait for another shard).
+struct Scorer<'a> {
+    design: &'a DesignSetup,
+    objective: Objective,
+    options: Options,
+    journal: Option<&'a Journal>,
+    /// The generation being scored, and its trials' seed.
+    generation: AtomicU64,
+    seed: AtomicU64,
+    /// This generation's scores, its candidates left to other shards, and a journal error.
+    scores: Mutex<Vec<f64>>,
+    waiting: AtomicUsize,
+    failed: Mutex<Option<anyhow::Error>>,
+}
+
+impl Scorer<'_> {
+    /// Readies it for generation `generation`.
+    fn begin(&self, generation: usize) {
+        let seed = generation_seed(self.options.seed, generation as u64);
+        self.seed.store(seed, Ordering::SeqCst);
+        self.generation.store(generation as u64, Ordering::SeqCst);
+        self.waiting.store(0, Ordering::SeqCst);
+    }
+
+    /// `x`'s score. One another shard scores gets a stand-in, and the generation is waiting.
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        let g = self.generation.load(Ordering::SeqCst);
+        if let Some(s) = self.journal.and_then(|j| j.score(g, x)) {
+            return self.keep(s);
+        }
+        let shard = self.options.shard;
+        if owner(x, shard.count) != shard.index {
+            self.waiting.fetch_add(1, Ordering::SeqCst);
+            return 0.0;
+        }
+        let seed = self.seed.load(Ordering::SeqCst);
+        let s = score(self.design, self.objective, x, seed, self.options.trials);
+        if let Some(Err(e)) = self.journal.map(|j| j.keep(g, x, s)) {
+            *self.failed.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+        }
+        self.keep(s)
+    }
+
+    fn keep(&self, s: f64) -> f64 {
+        self.scores
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(s);
+        s
+    }
+
+    /// The generation's scores, sorted, and how many of its candidates wait for other shards;
+    /// or the journal's error.
+    fn end(&self) -> Result<(Vec<f64>, usize)> {
+        if let Some(e) = self.failed.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            return Err(e);
+        }
+        let mut scores =
+            std::mem::take(&mut *self.scores.lock().unwrap_or_else(|e| e.into_inner()));
+        scores.sort_by(f64::total_cmp);
+        Ok((scores, self.waiting.load(Ordering::SeqCst)))
+    }
+}
+
 /// Searches from `start` (a point of the unit cube), calling `progress` after each generation.
-/// With a `journal`, a candidate it holds takes its score from there, and every other is kept
-/// in it as it is scored.
+/// With a `journal`, a candidate it holds takes its score from there, and every other this
+/// shard owns is kept in it as it is scored.
 pub fn search(
     design: &DesignSetup,
     objective: Objective,
@@ -118,11 +212,11 @@ pub fn search(
     options: Options,
     journal: Option<&Journal>,
     mut progress: impl FnMut(&Generation),
-) -> Result<Found> {
+) -> Result<Searched> {
     if options.generations == 0 {
         let start = fold(&start);
         let seed = generation_seed(options.seed, 0);
-        return Ok(Found {
+        return Ok(Searched::Found(Found {
             posts: layout(design, &start),
             score: score(design, objective, &start, seed, options.trials),
             x: start,
@@ -131,32 +225,21 @@ pub fn search(
             history: Vec::new(),
             evaluations: 0,
             stopped: "no generations asked for".into(),
-        });
+        }));
     }
-    let seed = AtomicU64::new(generation_seed(options.seed, 0));
-    let current = AtomicU64::new(0);
-    let scores = Mutex::new(Vec::new());
-    let mut means = vec![fold(&start)];
-    let failed = Mutex::new(None);
-    let function = |x: &DVector<f64>| {
-        let (g, x) = (current.load(Ordering::SeqCst), x.as_slice());
-        let kept = journal.and_then(|j| j.score(g, x));
-        let s = kept.unwrap_or_else(|| {
-            let s = score(
-                design,
-                objective,
-                x,
-                seed.load(Ordering::SeqCst),
-                options.trials,
-            );
-            if let Some(Err(e)) = journal.map(|j| j.keep(g, x, s)) {
-                *failed.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
-            }
-            s
-        });
-        scores.lock().unwrap_or_else(|e| e.into_inner()).push(s);
-        s
+    let scorer = Scorer {
+        design,
+        objective,
+        options,
+        journal,
+        generation: AtomicU64::new(0),
+        seed: AtomicU64::new(generation_seed(options.seed, 0)),
+        scores: Mutex::new(Vec::new()),
+        waiting: AtomicUsize::new(0),
+        failed: Mutex::new(None),
     };
+    let mut means = vec![fold(&start)];
+    let function = |x: &DVector<f64>| scorer.evaluate(x.as_slice());
     let mut cmaes = CMAESOptions::new(start, options.sigma)
         .population_size(
             options
@@ -173,22 +256,21 @@ pub fn search(
     let mut history = Vec::new();
     let mut generation = 0;
     let stopped = loop {
-        let run_seed = generation_seed(options.seed, generation as u64);
-        seed.store(run_seed, Ordering::SeqCst);
-        current.store(generation as u64, Ordering::SeqCst);
+        scorer.begin(generation);
         let end = cmaes.next_parallel();
-        if let Some(e) = failed.lock().unwrap_or_else(|e| e.into_inner()).take() {
-            return Err(e);
+        let (scores, waiting) = scorer.end()?;
+        if waiting > 0 {
+            return Ok(Searched::Waiting {
+                generation,
+                waiting,
+            });
         }
-        let mut generation_scores =
-            std::mem::take(&mut *scores.lock().unwrap_or_else(|e| e.into_inner()));
-        if !generation_scores.is_empty() {
-            generation_scores.sort_by(f64::total_cmp);
+        if !scores.is_empty() {
             let g = Generation {
                 generation,
-                seed: run_seed,
-                best: generation_scores[0],
-                median: generation_scores[generation_scores.len() / 2],
+                seed: generation_seed(options.seed, generation as u64),
+                best: scores[0],
+                median: scores[scores.len() / 2],
                 sigma: cmaes.sigma(),
                 selection: None,
             };
@@ -207,7 +289,7 @@ pub fn search(
         g.selection = Some(*score);
     }
     let x = means.swap_remove(picked);
-    Ok(Found {
+    Ok(Searched::Found(Found {
         posts: layout(design, &x),
         x,
         score: selection[picked],
@@ -216,7 +298,7 @@ pub fn search(
         history,
         evaluations,
         stopped,
-    })
+    }))
 }
 
 /// Which of `means` (the start, then the mean after each generation) scores best on the
@@ -245,6 +327,14 @@ mod tests {
     use sim::PhysicsConfig;
     use sim::experiment::design::{Family, Region, Space};
     use sim::glam::DVec2;
+
+    /// What a whole search found.
+    fn found(searched: Result<Searched>) -> Found {
+        match searched.expect("a search") {
+            Searched::Found(found) => found,
+            Searched::Waiting { .. } => panic!("a whole search waits for no shard"),
+        }
+    }
 
     fn one_post() -> DesignSetup {
         let space = Space {
@@ -282,9 +372,16 @@ mod tests {
             trials: 16,
             seed: 4,
             sigma: 0.2,
+            shard: Shard::WHOLE,
         };
-        let found =
-            search(&design, objective, vec![0.5, 0.5], options, None, |_| {}).expect("a search");
+        let found = found(search(
+            &design,
+            objective,
+            vec![0.5, 0.5],
+            options,
+            None,
+            |_| {},
+        ));
         assert_eq!(found.history.len(), 8);
         let got = objective
             .score(&design.run(&found.posts, fresh, 60))
@@ -307,9 +404,18 @@ mod tests {
             trials: 4,
             seed: 9,
             sigma: 0.3,
+            shard: Shard::WHOLE,
         };
-        let run =
-            || search(&design, objective, vec![0.5, 0.5], options, None, |_| {}).expect("ran");
+        let run = || {
+            found(search(
+                &design,
+                objective,
+                vec![0.5, 0.5],
+                options,
+                None,
+                |_| {},
+            ))
+        };
         let (a, b) = (run(), run());
         assert_eq!(a.x, b.x);
         assert_eq!(a.score, b.score);
@@ -328,8 +434,16 @@ mod tests {
             trials: 4,
             seed: 2,
             sigma: 0.3,
+            shard: Shard::WHOLE,
         };
-        let found = search(&design, objective, vec![0.5, 0.5], options, None, |_| {}).expect("ran");
+        let found = found(search(
+            &design,
+            objective,
+            vec![0.5, 0.5],
+            options,
+            None,
+            |_| {},
+        ));
         let mut all = vec![found.start_score.expect("the start's score")];
         all.extend(
             found
@@ -344,6 +458,61 @@ mod tests {
         let seed = selection_seed(options.seed, 3);
         let again = score(&design, objective, &found.x, seed, SELECTION_TRIALS * 4);
         assert_eq!(again, found.score);
+    }
+
+    /// Two shards sharing a directory's journals, run in turn until both have scored every
+    /// generation, leave a search without shards nothing to score, and it finds what a
+    /// search of its own finds.
+    #[test]
+    fn shards_together_find_what_one_search_finds() {
+        let design = one_post();
+        let objective = Objective::Steer { target: 0.3 };
+        let options = Options {
+            generations: 3,
+            population: Some(4),
+            trials: 4,
+            seed: 6,
+            sigma: 0.3,
+            shard: Shard::WHOLE,
+        };
+        let start = || vec![0.5, 0.5];
+        let alone = found(search(&design, objective, start(), options, None, |_| {}));
+        let dir = std::env::temp_dir().join(format!("search-shards-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let header = serde_json::json!({"search": "shards"});
+        let mut rounds = 0;
+        loop {
+            let mut done = 0;
+            for i in 0..2 {
+                let shard = Shard::new(i, 2).expect("a shard");
+                let journal = Journal::open(&dir, header.clone(), true, shard).expect("a journal");
+                let options = Options { shard, ..options };
+                match search(&design, objective, start(), options, Some(&journal), |_| {}) {
+                    Ok(Searched::Found(_)) => done += 1,
+                    Ok(Searched::Waiting { waiting, .. }) => assert!(waiting > 0),
+                    Err(e) => panic!("{e}"),
+                }
+            }
+            rounds += 1;
+            if done == 2 {
+                break;
+            }
+            assert!(rounds <= 3, "each round scores at least a generation");
+        }
+        let journal = Journal::open(&dir, header, true, Shard::WHOLE).expect("the whole");
+        assert_eq!(journal.len(), 12, "the shards scored every candidate");
+        let joined = found(search(
+            &design,
+            objective,
+            start(),
+            options,
+            Some(&journal),
+            |_| {},
+        ));
+        assert_eq!(joined.x, alone.x);
+        assert_eq!(joined.score, alone.score);
+        assert_eq!(joined.picked, alone.picked);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

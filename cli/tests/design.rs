@@ -101,6 +101,20 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
             "--target",
         ),
         (&["design", "--trials", "1"], "--trials"),
+        (&["design", "--shard", "0/2"], "--shard needs --out"),
+        (&["design", "--shard", "2/2"], "--shard"),
+        (
+            &[
+                "design",
+                "--shard",
+                "0/2",
+                "--generations",
+                "0",
+                "--out",
+                "/tmp",
+            ],
+            "--shard",
+        ),
         (&["design", "--sigma", "0"], "--sigma"),
         (&["design", "--beam", "0"], "beam"),
         (&["design", "--start", "/nonexistent.json"], "--family free"),
@@ -366,6 +380,54 @@ fn a_search_resumed_for_more_generations_ends_as_an_uninterrupted_one() {
         "design_journal.jsonl",
         "design_curve.svg",
         "design_map.png",
+    ];
+    assert_same_files(&whole, &cut, &names);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Two shards, run in turn into one directory until each has scored every generation, then a
+/// run without `--shard`, end with the files one uninterrupted search writes.
+#[test]
+fn shards_run_in_turn_end_with_the_uninterrupted_files() {
+    let base = temporary("shards");
+    let (whole, cut) = (base.join("whole"), base.join("cut"));
+    assert!(scatter(&search_args(&whole, "8", "2")).status.success());
+    let mut rounds = 0;
+    loop {
+        let mut complete = 0;
+        for shard in ["0/2", "1/2"] {
+            let mut args = search_args(&cut, "8", "2");
+            args.extend(["--shard", shard, "--resume"].map(String::from));
+            let out = scatter(&args);
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(out.status.success(), "{stderr}");
+            assert!(
+                !cut.join("design.json").exists(),
+                "a shard writes no results"
+            );
+            complete += usize::from(stderr.contains("every generation is scored"));
+        }
+        rounds += 1;
+        if complete == 2 {
+            break;
+        }
+        assert!(rounds <= 2, "each round scores at least a generation");
+    }
+    let mut args = search_args(&cut, "8", "2");
+    args.push("--resume".into());
+    let out = scatter(&args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("6 candidates' scores from the journals"),
+        "{stderr}"
+    );
+    let names = [
+        "design.json",
+        "design_journal.jsonl",
+        "design_curve.svg",
+        "design_map.png",
+        "design_config.json",
     ];
     assert_same_files(&whole, &cut, &names);
     let _ = std::fs::remove_dir_all(&base);

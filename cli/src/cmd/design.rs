@@ -19,11 +19,12 @@ use crate::design_journal::Journal;
 use crate::figures::design as figures;
 use crate::output::{OutputArgs, emit, write};
 use crate::physics_args::PhysicsArgs;
-use crate::search::{self, Generation, Options};
+use crate::search::{self, Generation, Options, Searched};
 use crate::{progress, trials};
 use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use serde::Serialize;
+use sim::Shard;
 use sim::experiment::TrialRecord;
 use sim::experiment::design::{
     Baseline, DesignSetup, Family, GAP_TOLERANCE, Region, Space, fresh_seed,
@@ -136,6 +137,12 @@ pub struct Args {
     /// more generations): the candidates it scored take their scores from there.
     #[arg(long)]
     resume: bool,
+    /// Score only this shard's share of the candidates (`i/n`), into the journal in `--out`
+    /// that every shard shares: each run scores its share of the first generation not scored
+    /// whole and stops; once every generation is, a run without `--shard`, with `--resume`,
+    /// verifies the layout and writes the files.
+    #[arg(long, value_parser = Shard::parse)]
+    shard: Option<Shard>,
     /// Worker threads (default: every core).
     #[arg(long)]
     threads: Option<usize>,
@@ -211,60 +218,60 @@ pub fn run(args: &Args) -> Result<()> {
     let (objective, other) = objective(args, &config.physics)?;
     let space = space(args)?;
     check_search(args)?;
-    let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
-    let mut design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
-        .context("--beam or the physics options")?;
-    if let Some(ahead) = args.diffuser {
-        design = design
-            .with_diffuser(
-                ahead / 100.0,
-                args.diffuser_posts,
-                args.diffuser_gap / 100.0,
-            )
-            .context("--diffuser, --diffuser-posts or --diffuser-gap")?;
-    }
+    let design = design_setup(args, &config, space, other)?;
     let given = args
         .start
         .as_deref()
         .map(|f| start(f, &space, &design.diffuser))
         .transpose()?;
-
     let options = Options {
         generations: args.generations,
         population: args.population,
         trials: args.trials,
         seed: args.seed,
         sigma: args.sigma,
+        shard: args.shard.unwrap_or(Shard::WHOLE),
     };
-    let start = match (&given, space.family) {
-        (Some(posts), _) => space.coordinates(posts),
-        // The lattice drawn in to the middle 60 % of the region, so that the first
-        // generation's candidates do not start on its edges.
-        (None, Family::Free) => {
-            let lattice = space.coordinates(&Baseline::Lattice.posts(&space));
-            lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
-        }
-        // A straight wall through the middle, slanted 45 degrees toward the side the target
-        // is on (for sort, toward +x), its gaps the least allowed (kept whole in the region
-        // where it is longer than the region is wide).
-        (None, Family::Chain) => {
-            let toward = match objective {
-                Objective::Steer { target } | Objective::Gate { target, .. } => target,
-                Objective::Sort | Objective::Collimate => 1.0,
-            };
-            vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5]
-        }
-    };
+    let start = start_point(given.as_deref(), &space, objective);
     let journal = open_journal(args, &config, other, &design, objective, &start)?;
     if let Some(j) = journal.as_ref().filter(|j| j.len() > 0) {
-        eprintln!("resuming: {} candidates' scores from the journal", j.len());
+        eprintln!("resuming: {} candidates' scores from the journals", j.len());
     }
-    let mut found = search::search(&design, objective, start, options, journal.as_ref(), |g| {
+    let searched = search::search(&design, objective, start, options, journal.as_ref(), |g| {
         eprintln!(
             "generation {:>3}: best {:8.3}, median {:8.3}, sigma {:.3}",
             g.generation, g.best, g.median, g.sigma
         );
     })?;
+    let mut found = match (searched, args.shard) {
+        (
+            Searched::Waiting {
+                generation,
+                waiting,
+            },
+            Some(shard),
+        ) => {
+            eprintln!(
+                "shard {}/{}: its share of generation {generation} is scored; {waiting} of its \
+                 candidates are other shards': run again with --resume once they have scored \
+                 them",
+                shard.index, shard.count
+            );
+            return Ok(());
+        }
+        (Searched::Waiting { .. }, None) => {
+            anyhow::bail!("the search waited for a shard although it is not cut into shards")
+        }
+        (Searched::Found(_), Some(shard)) => {
+            eprintln!(
+                "shard {}/{}: every generation is scored; run once more without --shard, \
+                 with --resume, to verify the layout and write its files",
+                shard.index, shard.count
+            );
+            return Ok(());
+        }
+        (Searched::Found(found), None) => found,
+    };
     if let Some(journal) = journal {
         journal.finish()?;
     }
@@ -272,17 +279,78 @@ pub fn run(args: &Args) -> Result<()> {
         // Verifying a layout: its own posts, not their round trip through the unit cube.
         found.posts = posts;
     }
+    report(args, &config, other, &design, objective, &found)
+}
+
+/// The design's set-up: the space's beam through the physics options' robot (and the second
+/// gait), with its diffuser.
+fn design_setup(
+    args: &Args,
+    config: &sim::Config,
+    space: Space,
+    other: Option<sim::Gait>,
+) -> Result<DesignSetup> {
+    let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
+    let design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
+        .context("--beam or the physics options")?;
+    let Some(ahead) = args.diffuser else {
+        return Ok(design);
+    };
+    design
+        .with_diffuser(
+            ahead / 100.0,
+            args.diffuser_posts,
+            args.diffuser_gap / 100.0,
+        )
+        .context("--diffuser, --diffuser-posts or --diffuser-gap")
+}
+
+/// Where the search starts, in the unit cube: the given layout's point, or the family's
+/// default.
+fn start_point(given: Option<&[Post]>, space: &Space, objective: Objective) -> Vec<f64> {
+    match (given, space.family) {
+        (Some(posts), _) => space.coordinates(posts),
+        // The lattice drawn in to the middle 60 % of the region, so that the first
+        // generation's candidates do not start on its edges.
+        (None, Family::Free) => {
+            let lattice = space.coordinates(&Baseline::Lattice.posts(space));
+            lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
+        }
+        // A straight wall through the middle, slanted 45 degrees toward the side the target
+        // is on (for sort and collimate, toward +x), its gaps the least allowed (kept whole
+        // in the region where it is longer than the region is wide).
+        (None, Family::Chain) => {
+            let toward = match objective {
+                Objective::Steer { target } | Objective::Gate { target, .. } => target,
+                Objective::Sort | Objective::Collimate => 1.0,
+            };
+            vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5]
+        }
+    }
+}
+
+/// Verifies `found` on fresh trials beside the baselines, and writes `design.json` (and with
+/// `--out`, the curve, the maps and the layout).
+fn report(
+    args: &Args,
+    config: &sim::Config,
+    other: Option<sim::Gait>,
+    design: &DesignSetup,
+    objective: Objective,
+    found: &search::Found,
+) -> Result<()> {
+    let space = design.space;
     let fresh = fresh_seed(args.seed, args.generations as u64);
-    let (verified, records) = verify(&design, objective, "design", &found.posts, fresh, args);
+    let (verified, records) = verify(design, objective, "design", &found.posts, fresh, args);
     let baselines: Vec<Verified> = Baseline::ALL
         .iter()
-        .map(|b| verify(&design, objective, b.name(), &b.posts(&space), fresh, args).0)
+        .map(|b| verify(design, objective, b.name(), &b.posts(&space), fresh, args).0)
         .collect();
     let shortfall = space.shortfall(&found.posts);
     let report = Report {
         objective,
         space,
-        beam,
+        beam: design.beam,
         physics: &config.physics,
         other_gait: other,
         diffuser: &design.diffuser,
@@ -301,7 +369,7 @@ pub fn run(args: &Args) -> Result<()> {
     };
     emit(args.output.dir(), "design.json", &report)?;
     if let Some(dir) = args.output.dir() {
-        write_files(dir, &design, &found, &records, &config, objective)?;
+        write_files(dir, design, found, &records, config, objective)?;
     }
     Ok(())
 }
@@ -413,7 +481,7 @@ fn open_journal(
         "sigma": args.sigma,
         "start": start,
     });
-    Journal::open(dir, search, args.resume).map(Some)
+    Journal::open(dir, search, args.resume, args.shard.unwrap_or(Shard::WHOLE)).map(Some)
 }
 
 /// The space the options ask for, checked.
@@ -451,6 +519,16 @@ fn check_search(args: &Args) -> Result<()> {
         args.sigma.is_finite() && args.sigma > 0.0 && args.sigma <= 1.0,
         "--sigma must be in (0, 1]"
     );
+    if args.shard.is_some() {
+        ensure!(
+            args.output.dir().is_some(),
+            "--shard needs --out, the directory where the shards share their journals"
+        );
+        ensure!(
+            args.generations > 0,
+            "--shard cuts a search's candidates: it needs --generations above 0"
+        );
+    }
     Ok(())
 }
 
