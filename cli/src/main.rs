@@ -118,8 +118,19 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(err) => {
+            // clap's first paragraph, on one line: "error: the following required arguments
+            // were not provided: --diffuser <DIFFUSER>".
             let text = err.to_string();
-            let line = text.lines().next().unwrap_or("bad arguments");
+            let words: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let line = if words.is_empty() {
+                "error: bad arguments".to_string()
+            } else {
+                words.join(" ")
+            };
             eprintln!("{line}");
             return ExitCode::from(2);
         }

@@ -83,10 +83,30 @@ fn a_bad_design_is_refused_in_one_line_naming_the_option() {
             ],
             "--objective sort",
         ),
-        (&["design", "--diffuser", "1"], "--diffuser"),
+        (
+            &["design", "--diffuser", "1"],
+            "--diffuser must be 5.25 to 200 cm",
+        ),
         (
             &["design", "--diffuser", "20", "--diffuser-posts", "0"],
-            "--diffuser-posts",
+            "--diffuser-posts must be 1 to 10",
+        ),
+        (
+            &["design", "--diffuser", "20", "--diffuser-gap", "0"],
+            "--diffuser-gap must be above 0",
+        ),
+        (&["design", "--diffuser-posts", "2"], "--diffuser"),
+        (
+            &[
+                "design",
+                "--objective",
+                "sort",
+                "--other-amplitude",
+                "0.8",
+                "--target",
+                "20",
+            ],
+            "--target is for --objective steer or gate",
         ),
         (
             &["design", "--objective", "gate", "--window", "0"],
@@ -338,6 +358,34 @@ fn a_diffuser_stands_in_every_layout_and_its_file_starts_again() {
         verified["fresh"]["design"]["posts"],
         json["fresh"]["design"]["posts"]
     );
+    // The file, with another diffuser or none.
+    let config_text = config.to_str().expect("a path");
+    for (diffuser, words) in [
+        (Some("16"), "are not this --diffuser's"),
+        (None, "lists the diffuser's posts first"),
+    ] {
+        let mut args = vec!["design", "--generations", "0", "--start", config_text];
+        let without: Vec<&str> = match diffuser {
+            Some(d) => common
+                .iter()
+                .map(|&a| if a == "15" { d } else { a })
+                .collect(),
+            None => {
+                let mut rest = common.to_vec();
+                let at = rest
+                    .iter()
+                    .position(|&a| a == "--diffuser")
+                    .expect("--diffuser");
+                rest.drain(at..at + 4);
+                rest
+            }
+        };
+        args.extend(without);
+        let out = scatter(&args);
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(words), "{stderr}");
+    }
     assert_eq!(
         verified["fresh"]["design"]["objective"],
         json["fresh"]["design"]["objective"]

@@ -21,18 +21,18 @@ use crate::output::{OutputArgs, emit, write};
 use crate::physics_args::PhysicsArgs;
 use crate::search::{self, Generation, Options, Searched};
 use crate::{progress, trials};
-use anyhow::{Context as _, Result, ensure};
+use anyhow::{Result, ensure};
+use options::{check_search, design_setup, objective, space, start, start_point};
 use rayon::prelude::*;
 use serde::Serialize;
 use sim::Shard;
 use sim::experiment::TrialRecord;
-use sim::experiment::design::{
-    Baseline, DesignSetup, Family, GAP_TOLERANCE, Region, Space, fresh_seed,
-};
+use sim::experiment::design::{Baseline, DesignSetup, GAP_TOLERANCE, Space, fresh_seed};
 use sim::experiment::design_score::{Objective, lost, mean_headings};
-use sim::glam::DVec2;
 use sim::stats::quantile::Estimate;
 use sim::world::{Post, PostLayout};
+
+mod options;
 
 /// What a design is for.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -67,9 +67,9 @@ pub struct Args {
     objective: Goal,
     /// The exit heading to steer to, or the middle of the gate's window, degrees (-90 to 90,
     /// positive toward +x: a trial ends three undulations after its tail has passed the posts
-    /// toward +z).
-    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
-    target: f64,
+    /// toward +z) [default: 30].
+    #[arg(long, allow_negative_numbers = true)]
+    target: Option<f64>,
     /// To gate: the window's width, degrees (a robot counts if it leaves headed within half of
     /// it of `--target`).
     #[arg(long, allow_negative_numbers = true)]
@@ -102,16 +102,21 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     diffuser: Option<f64>,
     /// How many posts the diffuser has.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, requires = "diffuser")]
     diffuser_posts: usize,
     /// The gap between the diffuser's posts' surfaces, cm.
-    #[arg(long, default_value_t = 5.7, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = 5.7,
+        allow_negative_numbers = true,
+        requires = "diffuser"
+    )]
     diffuser_gap: f64,
     /// Start the search from this layout: a configuration file whose posts are a custom list
     /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
     /// the layout is only verified [default: for free posts, a lattice over the middle of the
     /// region; for a chain, a straight wall through its middle at 45 degrees, slanted toward
-    /// the target's side, with the least gaps].
+    /// the target's side (for sort and collimate, toward +x), with the least gaps].
     #[arg(long)]
     start: Option<std::path::PathBuf>,
     /// Generations of the search (0: verify the start only).
@@ -282,53 +287,6 @@ pub fn run(args: &Args) -> Result<()> {
     report(args, &config, other, &design, objective, &found)
 }
 
-/// The design's set-up: the space's beam through the physics options' robot (and the second
-/// gait), with its diffuser.
-fn design_setup(
-    args: &Args,
-    config: &sim::Config,
-    space: Space,
-    other: Option<sim::Gait>,
-) -> Result<DesignSetup> {
-    let beam = args.beam.map_or(space.region.size().x, |b| b / 100.0);
-    let design = DesignSetup::new(&config.physics, other, space, beam, config.time_cap)
-        .context("--beam or the physics options")?;
-    let Some(ahead) = args.diffuser else {
-        return Ok(design);
-    };
-    design
-        .with_diffuser(
-            ahead / 100.0,
-            args.diffuser_posts,
-            args.diffuser_gap / 100.0,
-        )
-        .context("--diffuser, --diffuser-posts or --diffuser-gap")
-}
-
-/// Where the search starts, in the unit cube: the given layout's point, or the family's
-/// default.
-fn start_point(given: Option<&[Post]>, space: &Space, objective: Objective) -> Vec<f64> {
-    match (given, space.family) {
-        (Some(posts), _) => space.coordinates(posts),
-        // The lattice drawn in to the middle 60 % of the region, so that the first
-        // generation's candidates do not start on its edges.
-        (None, Family::Free) => {
-            let lattice = space.coordinates(&Baseline::Lattice.posts(space));
-            lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
-        }
-        // A straight wall through the middle, slanted 45 degrees toward the side the target
-        // is on (for sort and collimate, toward +x), its gaps the least allowed (kept whole
-        // in the region where it is longer than the region is wide).
-        (None, Family::Chain) => {
-            let toward = match objective {
-                Objective::Steer { target } | Objective::Gate { target, .. } => target,
-                Objective::Sort | Objective::Collimate => 1.0,
-            };
-            vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5]
-        }
-    }
-}
-
 /// Verifies `found` on fresh trials beside the baselines, and writes `design.json` (and with
 /// `--out`, the curve, the maps and the layout).
 fn report(
@@ -484,54 +442,6 @@ fn open_journal(
     Journal::open(dir, search, args.resume, args.shard.unwrap_or(Shard::WHOLE)).map(Some)
 }
 
-/// The space the options ask for, checked.
-fn space(args: &Args) -> Result<Space> {
-    let space = Space {
-        family: match args.family {
-            Shape::Free => Family::Free,
-            Shape::Chain => Family::Chain,
-        },
-        region: region(&args.region)?,
-        posts: args.count,
-        radius: args.physics.radius / 100.0,
-        gap: args.min_gap / 100.0,
-    };
-    space
-        .check()
-        .map_err(anyhow::Error::msg)
-        .context("--count, --region, --radius or --min-gap")?;
-    ensure!(
-        args.start.is_none() || space.family == Family::Free,
-        "--start: a layout file gives free posts; use it with --family free"
-    );
-    Ok(space)
-}
-
-/// The search's and the verification's sizes, checked.
-fn check_search(args: &Args) -> Result<()> {
-    ensure!(args.trials >= 2, "--trials must be at least 2");
-    ensure!(args.fresh >= 2, "--fresh must be at least 2");
-    ensure!(
-        args.population.is_none_or(|p| p >= 2),
-        "--population must be at least 2"
-    );
-    ensure!(
-        args.sigma.is_finite() && args.sigma > 0.0 && args.sigma <= 1.0,
-        "--sigma must be in (0, 1]"
-    );
-    if args.shard.is_some() {
-        ensure!(
-            args.output.dir().is_some(),
-            "--shard needs --out, the directory where the shards share their journals"
-        );
-        ensure!(
-            args.generations > 0,
-            "--shard cuts a search's candidates: it needs --generations above 0"
-        );
-    }
-    Ok(())
-}
-
 /// `posts`' fresh trials, summed up, and the trials.
 fn verify(
     design: &DesignSetup,
@@ -550,142 +460,6 @@ fn verify(
         lost: lost(&records),
     };
     (verified, records)
-}
-
-/// The gate's window when `--window` is not given, degrees.
-const DEFAULT_WINDOW: f64 = 10.0;
-
-/// The objective the options ask for, and the second gait to sort against.
-fn objective(args: &Args, physics: &sim::PhysicsConfig) -> Result<(Objective, Option<sim::Gait>)> {
-    let other = (args.other_amplitude.is_some() || args.other_frequency.is_some()).then(|| {
-        let mut gait = physics.gait;
-        gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
-        gait.frequency = args.other_frequency.unwrap_or(gait.frequency);
-        gait
-    });
-    ensure!(
-        args.window.is_none() || matches!(args.objective, Goal::Gate),
-        "--window is for --objective gate"
-    );
-    ensure!(
-        other.is_none() || matches!(args.objective, Goal::Sort),
-        "--other-amplitude and --other-frequency are for --objective sort"
-    );
-    if matches!(args.objective, Goal::Steer | Goal::Gate) {
-        ensure!(
-            args.target.is_finite() && args.target.abs() <= 90.0,
-            "--target must be in [-90, 90] degrees, not {}",
-            args.target
-        );
-    }
-    match args.objective {
-        Goal::Steer => Ok((
-            Objective::Steer {
-                target: args.target.to_radians(),
-            },
-            None,
-        )),
-        Goal::Collimate => Ok((Objective::Collimate, None)),
-        Goal::Gate => {
-            let width = args.window.unwrap_or(DEFAULT_WINDOW);
-            ensure!(
-                width.is_finite() && width > 0.0 && width <= 180.0,
-                "--window must be in (0, 180] degrees, not {width}"
-            );
-            Ok((
-                Objective::Gate {
-                    target: args.target.to_radians(),
-                    width: width.to_radians(),
-                },
-                None,
-            ))
-        }
-        Goal::Sort => {
-            let other = other.context(
-                "--objective sort needs a second gait: --other-amplitude or --other-frequency",
-            )?;
-            ensure!(
-                other != physics.gait,
-                "--objective sort needs a second gait unlike the first"
-            );
-            Ok((Objective::Sort, Some(other)))
-        }
-    }
-}
-
-/// The posts of the layout in `file`, a configuration whose posts are a custom list of the
-/// space's number of posts (after the `diffuser`'s posts, if they lead the list, which are left
-/// out).
-fn start(file: &std::path::Path, space: &Space, diffuser: &[Post]) -> Result<Vec<Post>> {
-    let text = std::fs::read_to_string(file)
-        .with_context(|| format!("--start: reading {}", file.display()))?;
-    let config =
-        sim::Config::from_json(&text).with_context(|| format!("--start: {}", file.display()))?;
-    let PostLayout::Custom { mut posts } = config.physics.posts else {
-        anyhow::bail!("--start: {} holds no custom list of posts", file.display());
-    };
-    // A design's file lists its diffuser first.
-    let leads = posts.len() >= diffuser.len()
-        && posts
-            .iter()
-            .zip(diffuser)
-            .all(|(p, d)| p.centre.distance(d.centre) <= 1e-9);
-    if leads {
-        posts.drain(..diffuser.len());
-    }
-    ensure!(
-        posts.len() == space.posts,
-        "--start: {} holds {} posts, not --count's {}",
-        file.display(),
-        posts.len(),
-        space.posts
-    );
-    let (low, high) = (
-        space.region.min + space.radius - 1e-9,
-        space.region.max - space.radius + 1e-9,
-    );
-    for (k, p) in posts.iter().enumerate() {
-        ensure!(
-            (p.radius - space.radius).abs() <= 1e-9,
-            "--start: post {k} of {} has radius {} m, not --radius's {} m",
-            file.display(),
-            p.radius,
-            space.radius
-        );
-        ensure!(
-            p.centre.cmpge(low).all() && p.centre.cmple(high).all(),
-            "--start: post {k} of {} does not stand whole in --region",
-            file.display()
-        );
-    }
-    let short = space.shortfall(&posts);
-    ensure!(
-        short <= GAP_TOLERANCE,
-        "--start: the posts of {} are {:.2} cm short of --min-gap in all",
-        file.display(),
-        short * 100.0
-    );
-    Ok(posts)
-}
-
-/// `X0,Z0,X1,Z1` in cm, as a region in m.
-fn region(text: &str) -> Result<Region> {
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|v| v.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .ok()
-        .filter(|v: &Vec<f64>| v.len() == 4)
-        .with_context(|| format!("--region must be X0,Z0,X1,Z1 in cm, not {text:?}"))?;
-    let (a, b) = (
-        DVec2::new(values[0], values[1]) / 100.0,
-        DVec2::new(values[2], values[3]) / 100.0,
-    );
-    ensure!(
-        a.x < b.x && a.y < b.y,
-        "--region's first corner must be below and left of its second, not {text:?}"
-    );
-    Ok(Region { min: a, max: b })
 }
 
 /// Each gait's `trials` fresh trials through `posts`, on every thread, in index order.

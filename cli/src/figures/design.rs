@@ -49,12 +49,14 @@ pub fn curve(history: &[Generation], unit: &str) -> String {
 }
 
 /// The map of `records` (one gait's fresh trials) through `setup`'s posts, over the region
-/// with half a metre either side, 60 cm before it and 1.4 m after it.
+/// with half a metre either side, from 10 cm before the start box (or 60 cm before the region,
+/// if that is further) to 1.4 m after the region.
 pub fn map_rgb(records: &[TrialRecord], setup: &Setup, space: &Space) -> (usize, usize, Vec<u8>) {
     let region = space.region;
     let pixel = 0.005;
-    let min = region.min - sim::glam::DVec2::new(0.5, 0.6);
-    let size = region.size() + sim::glam::DVec2::new(1.0, 2.0);
+    let front = (setup.placement_box.min.y - 0.1).min(region.min.y - 0.6);
+    let min = sim::glam::DVec2::new(region.min.x - 0.5, front);
+    let size = sim::glam::DVec2::new(region.size().x + 1.0, region.max.y + 1.4 - front);
     let grid = MapGrid {
         min,
         pixel,

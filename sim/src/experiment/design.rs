@@ -395,10 +395,13 @@ impl DesignSetup {
                  not {ahead} m"
             )));
         }
-        if !(1..=MOST_DESIGN_POSTS).contains(&count) || !(gap.is_finite() && gap > 0.0) {
+        // Beyond this many posts in all, a trial no longer reads the kept free run.
+        let room = MOST_DESIGN_POSTS - self.space.posts;
+        if !(1..=room).contains(&count) || !(gap.is_finite() && gap > 0.0) {
             return Err(SimError::Invalid(format!(
-                "a diffuser is 1 to {MOST_DESIGN_POSTS} posts with a gap above 0 m, not {count} \
-                 posts {gap} m apart"
+                "a diffuser beside {} posts is 1 to {room} posts with a gap above 0 m, not \
+                 {count} posts {gap} m apart",
+                self.space.posts
             )));
         }
         let region = self.space.region;

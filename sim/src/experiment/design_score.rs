@@ -1,18 +1,20 @@
 //! What a designed layout is scored by: the exit headings of the robots that crossed it
-//! ([`super::design`]), read as the objective asks, in degrees, lower better.
+//! ([`super::design`]), read as the objective asks, in degrees (a gate's in percent), lower
+//! better.
 //!
 //! - **Steer**: how far the mean exit heading is from a target angle, plus a hundredth of the
 //!   headings' standard deviation as a tie-break.
 //! - **Sort**: minus the separation of two gaits' mean exit headings.
 //! - **Collimate**: the spread of the exit headings, their theta_70 about their mean (the
-//!   angle within which 70 % of them leave either side of it).
+//!   angle either side of it within which 70 % of the measured trials leave).
 //! - **Gate**: minus the percentage of robots that leave headed inside a window of headings,
 //!   in percent rather than degrees.
 //!
 //! A trial that was not measured (timed out, trapped, left the arena) or was unphysical did not
 //! leave with a heading. The mean and spread are over the trials that did; the others add 90
-//! degrees times their share (for gate they are robots outside the window). A layout with fewer than two measured trials of a gait scores
-//! [`Objective::worst`], worse than any layout that lets some through.
+//! degrees times their share (for a gate they are robots outside the window). A layout with
+//! fewer than two measured trials of a gait scores [`Objective::worst`], worse than any layout
+//! that lets some through (a gate needs no measured trial: it counts them).
 
 use super::trial::TrialRecord;
 use crate::stats::quantile::{Estimate, bootstrap, quantile};
@@ -79,7 +81,8 @@ impl Objective {
         }
     }
 
-    /// The score of a layout with fewer than two measured trials of some gait: no worse
+    /// The score of a layout with fewer than two measured trials of some gait (for a gate,
+    /// with no trials at all): no worse
     /// score is possible with them (a steer misses by at most 180 degrees and its spread is
     /// at most some 426 degrees; a sort scores at most the lost trials' 90; a collimation
     /// at most 180 and the lost trials' 90; a gate at most 0, nobody in the window, so one
@@ -93,8 +96,9 @@ impl Objective {
         }
     }
 
-    /// The score of `trials` (one list a gait, trial `i` of each from the same start), degrees,
-    /// lower better; `None` without two measured trials of each gait.
+    /// The score of `trials` (one list a gait, trial `i` of each from the same start), in the
+    /// objective's unit, lower better; `None` without two measured trials of each gait (for a
+    /// gate, without trials).
     pub fn score(self, trials: &[Vec<TrialRecord>]) -> Option<f64> {
         self.of(&exits(trials))
     }
@@ -112,6 +116,9 @@ impl Objective {
 
     /// The score of rows of exit headings (one row a trial index, one entry a gait).
     fn of(self, rows: &[Vec<Option<f64>>]) -> Option<f64> {
+        if let Self::Gate { target, width } = self {
+            return gate(rows, target, width);
+        }
         let gaits = rows.first()?.len();
         let headings: Vec<Heading> = (0..gaits)
             .map(|k| Heading::of(rows.iter().map(|row| row[k])))
@@ -134,18 +141,25 @@ impl Objective {
                 off.sort_by(f64::total_cmp);
                 quantile(&off, 0.70).to_degrees() + penalty
             }
-            (Self::Gate { target, width }, [_, ..]) => {
-                let inside = rows
-                    .iter()
-                    .filter(|row| {
-                        row[0].is_some_and(|t| angle_between(t, target).abs() <= width / 2.0)
-                    })
-                    .count();
-                -100.0 * inside as f64 / rows.len() as f64
-            }
             _ => return None,
         })
     }
+}
+
+/// Minus the percentage of the first gait's `rows` headed within `width / 2` of `target`
+/// (a lost trial is outside); `None` without rows.
+fn gate(rows: &[Vec<Option<f64>>], target: f64, width: f64) -> Option<f64> {
+    let inside = rows
+        .iter()
+        .filter(|row| {
+            row.first()
+                .copied()
+                .flatten()
+                .is_some_and(|t| angle_between(t, target).abs() <= width / 2.0)
+        })
+        .count();
+    // 0 - x, not -x: no one inside is 0, not -0.
+    (!rows.is_empty()).then(|| 0.0 - 100.0 * inside as f64 / rows.len() as f64)
 }
 
 /// The mean exit headings of `trials`, degrees, one a gait (`None` for a gait without two
@@ -306,7 +320,13 @@ mod tests {
             let score = objective.score(&gaits).expect("a score");
             assert!(score < objective.worst(), "{objective:?}: {score}");
             let none = vec![trials(&[None; 100]); objective.gaits()];
-            assert_eq!(objective.score(&none), None);
+            if let Objective::Gate { .. } = objective {
+                // A gate counts the robots in its window: with none measured, none are.
+                assert_eq!(objective.score(&none), Some(0.0));
+                assert!(0.0 < objective.worst());
+            } else {
+                assert_eq!(objective.score(&none), None);
+            }
         }
         let spread = (-2.0 * 1e-12f64.ln()).sqrt().to_degrees();
         assert!(spread <= MOST_SPREAD_DEGREES && spread > MOST_SPREAD_DEGREES - 1.0);
@@ -354,7 +374,14 @@ mod tests {
         assert!((across.score(&[wrapped]).expect("a score") + 50.0).abs() < 1e-6);
         let none_inside = trials(&[Some(-40.0), Some(60.0)]);
         let score = gate.score(&[none_inside]).expect("a score");
-        assert!(score == 0.0 && score < gate.worst(), "{score}");
+        assert!(
+            score == 0.0 && score.is_sign_positive() && score < gate.worst(),
+            "{score}"
+        );
+        // One robot through, in the window, beats none in it.
+        let one = trials(&[Some(20.0), None, None]);
+        assert!(gate.score(&[one]).expect("a score") < 0.0);
+        assert_eq!(gate.score(&[Vec::new()]), None);
     }
 
     #[test]

@@ -292,7 +292,12 @@ fn a_diffuser_stands_in_every_layout_and_spreads_the_beam() {
     assert!(design().with_diffuser(f64::NAN, 1, 0.05).is_err());
     assert!(design().with_diffuser(0.2, 0, 0.05).is_err());
     assert!(design().with_diffuser(0.2, 3, 0.0).is_err());
-    assert!(design().with_diffuser(0.2, 16, 0.3).is_err(), "beyond 2 m");
+    assert!(design().with_diffuser(0.2, 14, 0.4).is_err(), "beyond 2 m");
+    assert!(design().with_diffuser(0.2, 14, 0.01).is_ok());
+    assert!(
+        design().with_diffuser(0.2, 15, 0.01).is_err(),
+        "16 posts in all at most"
+    );
     let design = design().with_diffuser(0.2, 3, 0.057).expect("a diffuser");
     let diffuser = design.diffuser.clone();
     let spacing = 2.0 * s.radius + 0.057;
