@@ -133,7 +133,7 @@ pub enum Searched {
 pub fn owner(x: &[f64], count: u64) -> u64 {
     let hash = x
         .iter()
-        .fold(0x6f77_6e65_72u64, |h, v| splitmix(h ^ v.to_bits()));
+        .fold(0x006f_776e_6572_u64, |h, v| splitmix(h ^ v.to_bits()));
     hash % count.max(1)
 }
 

@@ -17,11 +17,11 @@
 
 use crate::design_journal::Journal;
 use crate::figures::design as figures;
-use crate::output::{OutputArgs, emit, write};
-use crate::physics_args::PhysicsArgs;
+use crate::output::{emit, write};
 use crate::search::{self, Generation, Options, Searched};
 use crate::{progress, trials};
 use anyhow::{Result, ensure};
+pub use options::Args;
 use options::{check_search, design_setup, objective, space, start, start_point};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -33,127 +33,6 @@ use sim::stats::quantile::Estimate;
 use sim::world::{Post, PostLayout};
 
 mod options;
-
-/// What a design is for.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Goal {
-    /// Send the robots off at `--target` degrees.
-    Steer,
-    /// Part two gaits' exit headings (the physics options' gait and `--other-*`'s).
-    Sort,
-    /// Send the robots off as nearly parallel as possible (the smallest theta_70 of their exit
-    /// headings about their mean); with `--diffuser`, so that they come in spread.
-    Collimate,
-    /// Send as many robots as possible off within `--window` of `--target` degrees.
-    Gate,
-}
-
-/// How the search places the posts.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum Shape {
-    /// Each post anywhere in the region (two coordinates a post).
-    Free,
-    /// The posts strung evenly along a bent line: its middle, direction, spacing and bend.
-    Chain,
-}
-
-/// The options of `scatter design`.
-#[derive(clap::Args)]
-pub struct Args {
-    #[command(flatten)]
-    physics: PhysicsArgs,
-    /// What the layout is for.
-    #[arg(long, value_enum, default_value = "steer")]
-    objective: Goal,
-    /// The exit heading to steer to, or the middle of the gate's window, degrees (-90 to 90,
-    /// positive toward +x: a trial ends three undulations after its tail has passed the posts
-    /// toward +z) [default: 30].
-    #[arg(long, allow_negative_numbers = true)]
-    target: Option<f64>,
-    /// To gate: the window's width, degrees (a robot counts if it leaves headed within half of
-    /// it of `--target`).
-    #[arg(long, allow_negative_numbers = true)]
-    window: Option<f64>,
-    /// To sort: the second gait's joint amplitude zeta_max, rad.
-    #[arg(long, allow_negative_numbers = true)]
-    other_amplitude: Option<f64>,
-    /// To sort: the second gait's undulation frequency, Hz.
-    #[arg(long, allow_negative_numbers = true)]
-    other_frequency: Option<f64>,
-    /// How the search places the posts.
-    #[arg(long, value_enum, default_value = "chain")]
-    family: Shape,
-    /// Posts to lay out (each of `--radius`).
-    #[arg(long, default_value_t = 6)]
-    count: usize,
-    /// The region the posts stand in, whole: `X0,Z0,X1,Z1` in cm (the robots come from -z).
-    #[arg(long, default_value = "-20,0,20,30", allow_hyphen_values = true)]
-    region: String,
-    /// The smallest gap between two posts' surfaces, cm.
-    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
-    min_gap: f64,
-    /// The beam's width, cm: the heads start across it, centred on the region [default: the
-    /// region's width].
-    #[arg(long, allow_negative_numbers = true)]
-    beam: Option<f64>,
-    /// A row of `--diffuser-posts` posts of `--radius` in every layout, across the beam's
-    /// middle, their centres this far in front of the region, cm: it spreads the beam over
-    /// headings before the region.
-    #[arg(long, allow_negative_numbers = true)]
-    diffuser: Option<f64>,
-    /// How many posts the diffuser has.
-    #[arg(long, default_value_t = 1, requires = "diffuser")]
-    diffuser_posts: usize,
-    /// The gap between the diffuser's posts' surfaces, cm.
-    #[arg(
-        long,
-        default_value_t = 5.7,
-        allow_negative_numbers = true,
-        requires = "diffuser"
-    )]
-    diffuser_gap: f64,
-    /// Start the search from this layout: a configuration file whose posts are a custom list
-    /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
-    /// the layout is only verified [default: for free posts, a lattice over the middle of the
-    /// region; for a chain, a straight wall through its middle at 45 degrees, slanted toward
-    /// the target's side (for sort and collimate, toward +x), with the least gaps].
-    #[arg(long)]
-    start: Option<std::path::PathBuf>,
-    /// Generations of the search (0: verify the start only).
-    #[arg(long, default_value_t = 12)]
-    generations: usize,
-    /// Candidates a generation [default: CMA-ES's, 4 + 3 ln(dimension): 8 for a chain, 11
-    /// for six free posts].
-    #[arg(long)]
-    population: Option<usize>,
-    /// Trials each candidate is scored on (each gait).
-    #[arg(long, default_value_t = 24)]
-    trials: u64,
-    /// Fresh trials the layout and the baselines are verified on (each gait).
-    #[arg(long, default_value_t = 300)]
-    fresh: u64,
-    /// The first step size of the search, as a share of the region.
-    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
-    sigma: f64,
-    /// Seed for the search, its trials and the fresh trials.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Go on with the search whose journal is in `--out` (killed, or finished and asked for
-    /// more generations): the candidates it scored take their scores from there.
-    #[arg(long)]
-    resume: bool,
-    /// Score only this shard's share of the candidates (`i/n`), into the journal in `--out`
-    /// that every shard shares: each run scores its share of the first generation not scored
-    /// whole and stops; once every generation is, a run without `--shard`, with `--resume`,
-    /// verifies the layout and writes the files.
-    #[arg(long, value_parser = Shard::parse)]
-    shard: Option<Shard>,
-    /// Worker threads (default: every core).
-    #[arg(long)]
-    threads: Option<usize>,
-    #[command(flatten)]
-    output: OutputArgs,
-}
 
 /// One layout's fresh trials, summed up.
 #[derive(Serialize)]

@@ -397,7 +397,7 @@ impl DesignSetup {
         }
         // Beyond this many posts in all, a trial no longer reads the kept free run.
         let room = MOST_DESIGN_POSTS - self.space.posts;
-        if !(1..=room).contains(&count) || !(gap.is_finite() && gap > 0.0) {
+        if !((1..=room).contains(&count) && gap.is_finite() && gap > 0.0) {
             return Err(SimError::Invalid(format!(
                 "a diffuser beside {} posts is 1 to {room} posts with a gap above 0 m, not \
                  {count} posts {gap} m apart",

@@ -1,15 +1,138 @@
-//! What `scatter design`'s options ask for, read and checked: the objective, the space, the
-//! search's sizes, the design's set-up with its diffuser, and where the search starts (a
-//! layout file's posts, or the family's default).
+//! `scatter design`'s options (`Args`), and what they ask for, read and checked: the
+//! objective, the space, the search's sizes, the design's set-up with its diffuser, and where
+//! the search starts (a layout file's posts, or the family's default).
 
-use super::{Args, Goal, Shape};
+use crate::output::OutputArgs;
+use crate::physics_args::PhysicsArgs;
 use anyhow::{Context as _, Result, ensure};
+use sim::Shard;
 use sim::experiment::design::{
     Baseline, DesignSetup, Family, GAP_TOLERANCE, MOST_DESIGN_POSTS, MOST_REACH, Region, Space,
 };
 use sim::experiment::design_score::Objective;
 use sim::glam::DVec2;
 use sim::world::{Post, PostLayout};
+
+/// What a design is for.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(super) enum Goal {
+    /// Send the robots off at `--target` degrees.
+    Steer,
+    /// Part two gaits' exit headings (the physics options' gait and `--other-*`'s).
+    Sort,
+    /// Send the robots off as nearly parallel as possible (the smallest theta_70 of their exit
+    /// headings about their mean); with `--diffuser`, so that they come in spread.
+    Collimate,
+    /// Send as many robots as possible off within `--window` of `--target` degrees.
+    Gate,
+}
+
+/// How the search places the posts.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(super) enum Shape {
+    /// Each post anywhere in the region (two coordinates a post).
+    Free,
+    /// The posts strung evenly along a bent line: its middle, direction, spacing and bend.
+    Chain,
+}
+
+/// The options of `scatter design`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub(super) physics: PhysicsArgs,
+    /// What the layout is for.
+    #[arg(long, value_enum, default_value = "steer")]
+    pub(super) objective: Goal,
+    /// The exit heading to steer to, or the middle of the gate's window, degrees (-90 to 90,
+    /// positive toward +x: a trial ends three undulations after its tail has passed the posts
+    /// toward +z) [default: 30].
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) target: Option<f64>,
+    /// To gate: the window's width, degrees (a robot counts if it leaves headed within half of
+    /// it of `--target`).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) window: Option<f64>,
+    /// To sort: the second gait's joint amplitude zeta_max, rad.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) other_amplitude: Option<f64>,
+    /// To sort: the second gait's undulation frequency, Hz.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) other_frequency: Option<f64>,
+    /// How the search places the posts.
+    #[arg(long, value_enum, default_value = "chain")]
+    pub(super) family: Shape,
+    /// Posts to lay out (each of `--radius`).
+    #[arg(long, default_value_t = 6)]
+    pub(super) count: usize,
+    /// The region the posts stand in, whole: `X0,Z0,X1,Z1` in cm (the robots come from -z).
+    #[arg(long, default_value = "-20,0,20,30", allow_hyphen_values = true)]
+    pub(super) region: String,
+    /// The smallest gap between two posts' surfaces, cm.
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    pub(super) min_gap: f64,
+    /// The beam's width, cm: the heads start across it, centred on the region [default: the
+    /// region's width].
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) beam: Option<f64>,
+    /// A row of `--diffuser-posts` posts of `--radius` in every layout, across the beam's
+    /// middle, their centres this far in front of the region, cm: it spreads the beam over
+    /// headings before the region.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) diffuser: Option<f64>,
+    /// How many posts the diffuser has.
+    #[arg(long, default_value_t = 1, requires = "diffuser")]
+    pub(super) diffuser_posts: usize,
+    /// The gap between the diffuser's posts' surfaces, cm.
+    #[arg(
+        long,
+        default_value_t = 5.7,
+        allow_negative_numbers = true,
+        requires = "diffuser"
+    )]
+    pub(super) diffuser_gap: f64,
+    /// Start the search from this layout: a configuration file whose posts are a custom list
+    /// of `--count` posts (the `design_config.json` a design writes). With `--generations 0`,
+    /// the layout is only verified [default: for free posts, a lattice over the middle of the
+    /// region; for a chain, a straight wall through its middle at 45 degrees, slanted toward
+    /// the target's side (for sort and collimate, toward +x), with the least gaps].
+    #[arg(long)]
+    pub(super) start: Option<std::path::PathBuf>,
+    /// Generations of the search (0: verify the start only).
+    #[arg(long, default_value_t = 12)]
+    pub(super) generations: usize,
+    /// Candidates a generation [default: CMA-ES's, 4 + 3 ln(dimension): 8 for a chain, 11
+    /// for six free posts].
+    #[arg(long)]
+    pub(super) population: Option<usize>,
+    /// Trials each candidate is scored on (each gait).
+    #[arg(long, default_value_t = 24)]
+    pub(super) trials: u64,
+    /// Fresh trials the layout and the baselines are verified on (each gait).
+    #[arg(long, default_value_t = 300)]
+    pub(super) fresh: u64,
+    /// The first step size of the search, as a share of the region.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    pub(super) sigma: f64,
+    /// Seed for the search, its trials and the fresh trials.
+    #[arg(long, default_value_t = 1)]
+    pub(super) seed: u64,
+    /// Go on with the search whose journal is in `--out` (killed, or finished and asked for
+    /// more generations): the candidates it scored take their scores from there.
+    #[arg(long)]
+    pub(super) resume: bool,
+    /// Score only this shard's share of the candidates (`i/n`), into the journal in `--out`
+    /// that every shard shares: each run scores its share of the first generation not scored
+    /// whole and stops; once every generation is, a run without `--shard`, with `--resume`,
+    /// verifies the layout and writes the files.
+    #[arg(long, value_parser = Shard::parse)]
+    pub(super) shard: Option<Shard>,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    pub(super) threads: Option<usize>,
+    #[command(flatten)]
+    pub(super) output: OutputArgs,
+}
 
 /// The design's set-up: the space's beam through the physics options' robot (and the second
 /// gait), with its diffuser.
