@@ -85,8 +85,7 @@ impl Journal {
     /// `resume`) the one there, if it is this search's, beside every other journal in `dir`.
     /// Without `resume`, a journal already there (any shard's) is refused.
     pub fn open(dir: &Path, search: serde_json::Value, resume: bool, shard: Shard) -> Result<Self> {
-        let name = file_name(shard);
-        let path = dir.join(&name);
+        let path = dir.join(file_name(shard));
         let header = Header {
             schema: SCHEMA.into(),
             search,
@@ -112,7 +111,7 @@ impl Journal {
             let mut text = serde_json::to_string(&header).context("writing the journal")?;
             text.push('\n');
             // Whole or not at all: a kill while writing leaves no journal.
-            let temporary = dir.join(format!("{name}.part"));
+            let temporary = part(&path);
             std::fs::write(&temporary, text)
                 .and_then(|()| std::fs::rename(&temporary, &path))
                 .with_context(|| format!("writing {}", path.display()))?;
@@ -190,13 +189,19 @@ impl Journal {
             text += &serde_json::to_string(line).context("writing the journal")?;
             text.push('\n');
         }
-        let mut temporary = self.path.clone().into_os_string();
-        temporary.push(".part");
+        let temporary = part(&self.path);
         std::fs::write(&temporary, text)
             .with_context(|| format!("writing {}", self.path.display()))?;
         std::fs::rename(&temporary, &self.path)
             .with_context(|| format!("writing {}", self.path.display()))
     }
+}
+
+/// Where a journal at `path` is written before it is renamed over it.
+fn part(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_os_string();
+    name.push(".part");
+    PathBuf::from(name)
 }
 
 /// Every design journal in `dir` (none if `dir` does not exist).

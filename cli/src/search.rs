@@ -144,9 +144,8 @@ struct Scorer<'a> {
     objective: Objective,
     options: Options,
     journal: Option<&'a Journal>,
-    /// The generation being scored, and its trials' seed.
+    /// The generation being scored.
     generation: AtomicU64,
-    seed: AtomicU64,
     /// This generation's scores, its candidates left to other shards, and a journal error.
     scores: Mutex<Vec<f64>>,
     waiting: AtomicUsize,
@@ -156,8 +155,6 @@ struct Scorer<'a> {
 impl Scorer<'_> {
     /// Readies it for generation `generation`.
     fn begin(&self, generation: usize) {
-        let seed = generation_seed(self.options.seed, generation as u64);
-        self.seed.store(seed, Ordering::SeqCst);
         self.generation.store(generation as u64, Ordering::SeqCst);
         self.waiting.store(0, Ordering::SeqCst);
     }
@@ -173,7 +170,7 @@ impl Scorer<'_> {
             self.waiting.fetch_add(1, Ordering::SeqCst);
             return 0.0;
         }
-        let seed = self.seed.load(Ordering::SeqCst);
+        let seed = generation_seed(self.options.seed, g);
         let s = score(self.design, self.objective, x, seed, self.options.trials);
         if let Some(Err(e)) = self.journal.map(|j| j.keep(g, x, s)) {
             *self.failed.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
@@ -233,7 +230,6 @@ pub fn search(
         options,
         journal,
         generation: AtomicU64::new(0),
-        seed: AtomicU64::new(generation_seed(options.seed, 0)),
         scores: Mutex::new(Vec::new()),
         waiting: AtomicUsize::new(0),
         failed: Mutex::new(None),
@@ -316,7 +312,7 @@ fn pick(
         .map(|x| score(design, objective, x, seed, trials))
         .collect();
     let best = (0..scores.len())
-        .min_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(a.cmp(&b)))
+        .min_by(|&a, &b| scores[a].total_cmp(&scores[b]))
         .unwrap_or(0);
     (best, scores)
 }
@@ -327,6 +323,18 @@ mod tests {
     use sim::PhysicsConfig;
     use sim::experiment::design::{Family, Region, Space};
     use sim::glam::DVec2;
+
+    /// A whole search's options: `generations` of `population` candidates on `trials` trials.
+    fn whole(generations: usize, population: usize, trials: u64, seed: u64, sigma: f64) -> Options {
+        Options {
+            generations,
+            population: Some(population),
+            trials,
+            seed,
+            sigma,
+            shard: Shard::WHOLE,
+        }
+    }
 
     /// What a whole search found.
     fn found(searched: Result<Searched>) -> Found {
@@ -366,14 +374,7 @@ mod tests {
             start_score > known_estimate.high + 0.05,
             "the start is worse: {start_score} against {known_estimate:?}"
         );
-        let options = Options {
-            generations: 8,
-            population: Some(6),
-            trials: 16,
-            seed: 4,
-            sigma: 0.2,
-            shard: Shard::WHOLE,
-        };
+        let options = whole(8, 6, 16, 4, 0.2);
         let found = found(search(
             &design,
             objective,
@@ -398,14 +399,7 @@ mod tests {
     fn a_search_repeats_from_its_seed() {
         let design = one_post();
         let objective = Objective::Steer { target: 0.3 };
-        let options = Options {
-            generations: 2,
-            population: Some(4),
-            trials: 4,
-            seed: 9,
-            sigma: 0.3,
-            shard: Shard::WHOLE,
-        };
+        let options = whole(2, 4, 4, 9, 0.3);
         let run = || {
             found(search(
                 &design,
@@ -428,14 +422,7 @@ mod tests {
     fn the_layout_kept_is_the_mean_best_on_the_selection_trials() {
         let design = one_post();
         let objective = Objective::Steer { target: 0.3 };
-        let options = Options {
-            generations: 3,
-            population: Some(4),
-            trials: 4,
-            seed: 2,
-            sigma: 0.3,
-            shard: Shard::WHOLE,
-        };
+        let options = whole(3, 4, 4, 2, 0.3);
         let found = found(search(
             &design,
             objective,
@@ -467,14 +454,7 @@ mod tests {
     fn shards_together_find_what_one_search_finds() {
         let design = one_post();
         let objective = Objective::Steer { target: 0.3 };
-        let options = Options {
-            generations: 3,
-            population: Some(4),
-            trials: 4,
-            seed: 6,
-            sigma: 0.3,
-            shard: Shard::WHOLE,
-        };
+        let options = whole(3, 4, 4, 6, 0.3);
         let start = || vec![0.5, 0.5];
         let alone = found(search(&design, objective, start(), options, None, |_| {}));
         let dir = std::env::temp_dir().join(format!("search-shards-{}", std::process::id()));

@@ -114,10 +114,10 @@ pub fn run(args: &Args) -> Result<()> {
         trials: args.trials,
         seed: args.seed,
         sigma: args.sigma,
-        shard: args.shard.unwrap_or(Shard::WHOLE),
+        shard: shard(args),
     };
     let start = start_point(given.as_deref(), &space, objective);
-    let journal = open_journal(args, &config, other, &design, objective, &start)?;
+    let journal = open_journal(args, &config, &design, objective, &start)?;
     if let Some(j) = journal.as_ref().filter(|j| j.len() > 0) {
         eprintln!("resuming: {} candidates' scores from the journals", j.len());
     }
@@ -163,7 +163,12 @@ pub fn run(args: &Args) -> Result<()> {
         // Verifying a layout: its own posts, not their round trip through the unit cube.
         found.posts = posts;
     }
-    report(args, &config, other, &design, objective, &found)
+    report(args, &config, &design, objective, &found)
+}
+
+/// The share of the search this run scores: `--shard`'s, or the whole.
+fn shard(args: &Args) -> Shard {
+    args.shard.unwrap_or(Shard::WHOLE)
 }
 
 /// Verifies `found` on fresh trials beside the baselines, and writes `design.json` (and with
@@ -171,7 +176,6 @@ pub fn run(args: &Args) -> Result<()> {
 fn report(
     args: &Args,
     config: &sim::Config,
-    other: Option<sim::Gait>,
     design: &DesignSetup,
     objective: Objective,
     found: &search::Found,
@@ -189,7 +193,7 @@ fn report(
         space,
         beam: design.beam,
         physics: &config.physics,
-        other_gait: other,
+        other_gait: design.other_gait(),
         diffuser: &design.diffuser,
         search: SearchReport {
             seed: args.seed,
@@ -274,12 +278,7 @@ fn write_files(
     let mut layout = config.clone();
     // The diffuser first, as `start` reads it back.
     layout.physics.posts = PostLayout::Custom {
-        posts: design
-            .diffuser
-            .iter()
-            .chain(&found.posts)
-            .copied()
-            .collect(),
+        posts: design.laid(&found.posts),
     };
     write(dir, "design_config.json", layout.to_json())
 }
@@ -289,7 +288,6 @@ fn write_files(
 fn open_journal(
     args: &Args,
     config: &sim::Config,
-    other: Option<sim::Gait>,
     design: &DesignSetup,
     objective: Objective,
     start: &[f64],
@@ -310,7 +308,7 @@ fn open_journal(
         "beam": design.beam,
         "physics": config.physics,
         "time_cap": config.time_cap,
-        "other_gait": other,
+        "other_gait": design.other_gait(),
         "diffuser": design.diffuser,
         "seed": args.seed,
         "trials": args.trials,
@@ -318,7 +316,7 @@ fn open_journal(
         "sigma": args.sigma,
         "start": start,
     });
-    Journal::open(dir, search, args.resume, args.shard.unwrap_or(Shard::WHOLE)).map(Some)
+    Journal::open(dir, search, args.resume, shard(args)).map(Some)
 }
 
 /// `posts`' fresh trials, summed up, and the trials.

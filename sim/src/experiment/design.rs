@@ -432,6 +432,16 @@ impl DesignSetup {
         self.gaits.len()
     }
 
+    /// The second gait, the one sorted against the first, if there is one.
+    pub fn other_gait(&self) -> Option<Gait> {
+        self.gaits.get(1).map(|s| s.physics.gait)
+    }
+
+    /// Every post a layout of `posts` stands with: the diffuser's first, then `posts`.
+    pub fn laid(&self, posts: &[Post]) -> Vec<Post> {
+        self.diffuser.iter().chain(posts).copied().collect()
+    }
+
     /// Gait `k`'s set-up with `posts` (and the diffuser, if there is one), its heads in the
     /// beam: the box's front edge as far in front of the region (or the diffuser) as a set-up
     /// keeps it in front of its posts, so no layout touches a robot at the start, and every
@@ -454,12 +464,12 @@ impl DesignSetup {
             ),
             size: DVec2::new(self.beam, b.size.y),
         };
-        let laid: Vec<Post> = self.diffuser.iter().chain(posts).copied().collect();
+        let bare = posts.is_empty() && self.diffuser.is_empty();
         let layout = PostLayout::Custom {
-            posts: laid.clone(),
+            posts: self.laid(posts),
         };
         let mut setup = base.with_posts(layout, placement_box);
-        if laid.is_empty() {
+        if bare {
             // No posts: the trial still crosses the region before its run-out counts.
             setup.row_front = region.min.y;
             setup.row_back = region.max.y;
