@@ -18,7 +18,7 @@ use anyhow::{Result, anyhow};
 use cmaes::{CMAESOptions, DVector};
 use rayon::prelude::*;
 use sim::Shard;
-use sim::experiment::design::{DesignSetup, PENALTY_PER_METRE, generation_seed, selection_seed};
+use sim::experiment::design::{DesignSetup, fold, generation_seed, selection_seed};
 use sim::experiment::design_score::Objective;
 use sim::stats::random::splitmix;
 use sim::world::Post;
@@ -85,32 +85,12 @@ pub struct Found {
     pub stopped: String,
 }
 
-/// `x` folded into the unit cube, each coordinate reflected at 0 and 1 as often as it takes:
-/// CMA-ES samples the whole space, and a point outside the region is the layout at its
-/// mirror image rather than a penalty, which would add a cliff to a noisy objective.
-pub fn fold(x: &[f64]) -> Vec<f64> {
-    x.iter()
-        .map(|&u| {
-            let t = u.rem_euclid(2.0);
-            if t > 1.0 { 2.0 - t } else { t }
-        })
-        .collect()
-}
-
-/// The layout at a point CMA-ES samples: [`fold`]ed into the unit cube, laid out, and
-/// repaired to keep the smallest gap ([`sim::experiment::design::Space::repair`]).
-pub fn layout(design: &DesignSetup, x: &[f64]) -> Vec<Post> {
-    let space = &design.space;
-    space.repair(&space.layout(&fold(x)))
-}
-
 /// A candidate's score: the objective over its trials from `seed`, plus the penalty for the
-/// gap it still breaks once repaired; a layout without enough measured trials scores the
-/// objective's worst.
+/// gap it still breaks once repaired ([`Objective::penalised`]).
 pub fn score(design: &DesignSetup, objective: Objective, x: &[f64], seed: u64, trials: u64) -> f64 {
-    let posts = layout(design, x);
+    let posts = design.space.candidate(x);
     let measured = objective.score(&design.run(&posts, seed, trials));
-    measured.unwrap_or(objective.worst()) + PENALTY_PER_METRE * design.space.shortfall(&posts)
+    objective.penalised(measured, design.space.shortfall(&posts))
 }
 
 /// How a search ended.
@@ -214,7 +194,7 @@ pub fn search(
         let start = fold(&start);
         let seed = generation_seed(options.seed, 0);
         return Ok(Searched::Found(Found {
-            posts: layout(design, &start),
+            posts: design.space.candidate(&start),
             score: score(design, objective, &start, seed, options.trials),
             x: start,
             picked: None,
@@ -286,7 +266,7 @@ pub fn search(
     }
     let x = means.swap_remove(picked);
     Ok(Searched::Found(Found {
-        posts: layout(design, &x),
+        posts: design.space.candidate(&x),
         x,
         score: selection[picked],
         picked: picked.checked_sub(1),
@@ -321,7 +301,7 @@ fn pick(
 mod tests {
     use super::*;
     use sim::PhysicsConfig;
-    use sim::experiment::design::{Family, Region, Space};
+    use sim::experiment::design::{Family, PENALTY_PER_METRE, Region, Space};
     use sim::glam::DVec2;
 
     /// A whole search's options: `generations` of `population` candidates on `trials` trials.
@@ -516,11 +496,11 @@ mod tests {
         // Both posts far out of the beam's reach: repaired apart, they cost nothing.
         let apart = score(&design, objective, &[0.0, 0.5, 1.0, 0.5], 3, 4);
         let repaired = score(&design, objective, &[0.0, 0.5, 0.0, 0.5], 3, 4);
-        assert_eq!(layout(&design, &[0.0, 0.5, 0.0, 0.5]).len(), 2);
+        assert_eq!(design.space.candidate(&[0.0, 0.5, 0.0, 0.5]).len(), 2);
         assert!((repaired - apart).abs() < 1e-6, "{apart} {repaired}");
         // A region too shallow and narrow for two: what is left costs its shortfall.
         design.space.region.max.x = design.space.region.min.x + 0.1;
-        let posts = layout(&design, &[0.5, 0.5, 0.5, 0.5]);
+        let posts = design.space.candidate(&[0.5, 0.5, 0.5, 0.5]);
         let short = design.space.shortfall(&posts);
         assert!(short > 0.0);
         let got = score(&design, objective, &[0.5, 0.5, 0.5, 0.5], 3, 4);

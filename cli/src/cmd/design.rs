@@ -27,8 +27,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 use sim::Shard;
 use sim::experiment::TrialRecord;
-use sim::experiment::design::{Baseline, DesignSetup, GAP_TOLERANCE, Space, fresh_seed};
-use sim::experiment::design_score::{Objective, lost, mean_headings};
+use sim::experiment::design::{Baseline, DesignSetup, Space, fresh_seed};
+use sim::experiment::design_score::{Objective, beats_every_baseline, lost, mean_headings};
 use sim::stats::quantile::Estimate;
 use sim::world::{Post, PostLayout};
 
@@ -89,7 +89,7 @@ struct FreshReport {
     baselines: Vec<Verified>,
     /// The best baseline's name (lowest objective).
     best_baseline: Option<String>,
-    /// Whether the design keeps the gap (to [`GAP_TOLERANCE`]) and its interval lies wholly
+    /// Whether the design keeps the gap (to [`sim::experiment::design::GAP_TOLERANCE`]) and its interval lies wholly
     /// below every baseline's.
     beats_every_baseline: bool,
 }
@@ -231,12 +231,8 @@ impl FreshReport {
             .filter_map(|b| Some((b, b.objective?)))
             .min_by(|a, b| a.1.value.total_cmp(&b.1.value))
             .map(|(b, _)| b.name.clone());
-        let beats = shortfall <= GAP_TOLERANCE
-            && design.objective.is_some_and(|d| {
-                baselines
-                    .iter()
-                    .all(|b| b.objective.is_none_or(|e| d.high < e.low))
-            });
+        let estimates: Vec<_> = baselines.iter().map(|b| b.objective).collect();
+        let beats = beats_every_baseline(design.objective.as_ref(), &estimates, shortfall);
         Self {
             seed,
             trials,

@@ -147,6 +147,27 @@ impl Space {
         }
     }
 
+    /// Where a search starts by default, in the unit cube, for a target on the side `toward`
+    /// points to (its sign). Free posts: the lattice drawn in to the middle 60 % of the region,
+    /// so that the first generation's candidates do not start on its edges. A chain: a
+    /// straight wall through the middle, slanted 45 degrees toward that side, its gaps the
+    /// least allowed (kept whole in the region where it is longer than the region is wide).
+    pub fn start(&self, toward: f64) -> Vec<f64> {
+        match self.family {
+            Family::Free => {
+                let lattice = self.coordinates(&Baseline::Lattice.posts(self));
+                lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
+            }
+            Family::Chain => vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5],
+        }
+    }
+
+    /// The layout at a point a search samples anywhere: [`fold`]ed into the unit cube, laid
+    /// out, and [`Self::repair`]ed to keep the smallest gap.
+    pub fn candidate(&self, x: &[f64]) -> Vec<Post> {
+        self.repair(&self.layout(&fold(x)))
+    }
+
     /// The layout at `x`, a point of the unit cube, as the family places it (each post kept
     /// whole in the region; coordinates outside `[0, 1]` are clamped).
     pub fn layout(&self, x: &[f64]) -> Vec<Post> {
@@ -321,8 +342,9 @@ impl Baseline {
 /// A design's set-up: the space, the beam of robots that crosses it, and each gait's
 /// calibrated free run (one, or two to sort apart).
 /// Not `Clone`: a cloned [`Setup`] keeps no free run, so a clone's trials would each run
-/// their own.
-#[derive(Debug)]
+/// their own (share one behind an `Arc`). Sent to another thread or a worker, it keeps none
+/// either: its trials there share the one the first of them runs.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignSetup {
     /// What the design may change.
     pub space: Space,
@@ -496,6 +518,18 @@ impl DesignSetup {
             .map(|plan| plan.indices().map(|i| plan.run(i)).collect())
             .collect()
     }
+}
+
+/// `x` folded into the unit cube, each coordinate reflected at 0 and 1 as often as it takes:
+/// a search samples the whole space, and a point outside the region is the layout at its
+/// mirror image rather than a penalty, which would add a cliff to a noisy objective.
+pub fn fold(x: &[f64]) -> Vec<f64> {
+    x.iter()
+        .map(|&u| {
+            let t = u.rem_euclid(2.0);
+            if t > 1.0 { 2.0 - t } else { t }
+        })
+        .collect()
 }
 
 /// The seed of a search's generation `generation` (from 0): every candidate of a generation

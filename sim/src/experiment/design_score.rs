@@ -16,6 +16,8 @@
 //! fewer than two measured trials of a gait scores [`Objective::worst`], worse than any layout
 //! that lets some through (a gate needs no measured trial: it counts them).
 
+use super::design::PENALTY_PER_METRE;
+use super::ensemble::Summary;
 use super::trial::TrialRecord;
 use crate::stats::quantile::{Estimate, bootstrap, quantile};
 use crate::stats::random::Stream;
@@ -96,16 +98,31 @@ impl Objective {
         }
     }
 
+    /// The side its exits are wanted on, for a search's start ([`super::design::Space::start`]): the
+    /// target's for steer and gate, `+x` (1) for sort and collimate.
+    pub fn side(self) -> f64 {
+        match self {
+            Self::Steer { target } | Self::Gate { target, .. } => target,
+            Self::Sort | Self::Collimate => 1.0,
+        }
+    }
+
+    /// A candidate layout's score: `measured` (its [`Self::score`]), or the worst without one,
+    /// plus the penalty for the `shortfall` (m) of the smallest gap it breaks.
+    pub fn penalised(self, measured: Option<f64>, shortfall: f64) -> f64 {
+        measured.unwrap_or(self.worst()) + PENALTY_PER_METRE * shortfall
+    }
+
     /// The score of `trials` (one list a gait, trial `i` of each from the same start), in the
     /// objective's unit, lower better; `None` without two measured trials of each gait (for a
     /// gate, without trials).
-    pub fn score(self, trials: &[Vec<TrialRecord>]) -> Option<f64> {
+    pub fn score(self, trials: &[Vec<impl Exit>]) -> Option<f64> {
         self.of(&exits(trials))
     }
 
     /// [`Self::score`] with its bootstrap 95 % interval, the trials resampled by index (each
     /// index with all its gaits, as they started alike).
-    pub fn estimate(self, trials: &[Vec<TrialRecord>], seed: u64) -> Option<Estimate> {
+    pub fn estimate(self, trials: &[Vec<impl Exit>], seed: u64) -> Option<Estimate> {
         let rows = exits(trials);
         let mut stream = Stream::new(seed ^ 0x6465_7369_676e);
         bootstrap(&rows, &mut stream, |rows| {
@@ -146,6 +163,23 @@ impl Objective {
     }
 }
 
+/// Whether a design's fresh-trial estimate beats every baseline's: it keeps the smallest gap
+/// (within [`super::design::GAP_TOLERANCE`] of it, `shortfall` m short) and its interval lies
+/// wholly below each baseline's. A baseline without an estimate let fewer than two robots
+/// through, the worst score there is, which any design with one beats.
+pub fn beats_every_baseline(
+    design: Option<&Estimate>,
+    baselines: &[Option<Estimate>],
+    shortfall: f64,
+) -> bool {
+    shortfall <= super::design::GAP_TOLERANCE
+        && design.is_some_and(|d| {
+            baselines
+                .iter()
+                .all(|b| b.as_ref().is_none_or(|e| d.high < e.low))
+        })
+}
+
 /// Minus the percentage of the first gait's `rows` headed within `width / 2` of `target`
 /// (a lost trial is outside); `None` without rows.
 fn gate(rows: &[Vec<Option<f64>>], target: f64, width: f64) -> Option<f64> {
@@ -164,7 +198,7 @@ fn gate(rows: &[Vec<Option<f64>>], target: f64, width: f64) -> Option<f64> {
 
 /// The mean exit headings of `trials`, degrees, one a gait (`None` for a gait without two
 /// measured trials).
-pub fn mean_headings(trials: &[Vec<TrialRecord>]) -> Vec<Option<f64>> {
+pub fn mean_headings(trials: &[Vec<impl Exit>]) -> Vec<Option<f64>> {
     let rows = exits(trials);
     let gaits = rows.first().map_or(0, Vec::len);
     (0..gaits)
@@ -173,10 +207,10 @@ pub fn mean_headings(trials: &[Vec<TrialRecord>]) -> Vec<Option<f64>> {
 }
 
 /// How many trials of each gait left with no heading (not measured, or unphysical).
-pub fn lost(trials: &[Vec<TrialRecord>]) -> Vec<usize> {
+pub fn lost(trials: &[Vec<impl Exit>]) -> Vec<usize> {
     trials
         .iter()
-        .map(|gait| gait.iter().filter(|r| exit(r).is_none()).count())
+        .map(|gait| gait.iter().filter(|r| r.exit().is_none()).count())
         .collect()
 }
 
@@ -214,18 +248,31 @@ impl Heading {
 }
 
 /// Each trial index's exit heading per gait, rad (`None` where the trial does not count).
-fn exits(trials: &[Vec<TrialRecord>]) -> Vec<Vec<Option<f64>>> {
+fn exits(trials: &[Vec<impl Exit>]) -> Vec<Vec<Option<f64>>> {
     let n = trials.iter().map(Vec::len).min().unwrap_or(0);
     (0..n)
-        .map(|i| trials.iter().map(|gait| exit(&gait[i])).collect())
+        .map(|i| trials.iter().map(|gait| gait[i].exit()).collect())
         .collect()
 }
 
-/// A trial's exit heading, rad, if it counts: measured and physical.
-fn exit(record: &TrialRecord) -> Option<f64> {
-    match &record.outcome {
-        Ok(m) if !m.unphysical => Some(m.theta),
-        _ => None,
+/// What a trial left with: a whole record, or the summary a worker sends back of one.
+pub trait Exit {
+    /// The trial's exit heading, rad, if it counts: measured and physical.
+    fn exit(&self) -> Option<f64>;
+}
+
+impl Exit for TrialRecord {
+    fn exit(&self) -> Option<f64> {
+        match &self.outcome {
+            Ok(m) if !m.unphysical => Some(m.theta),
+            _ => None,
+        }
+    }
+}
+
+impl Exit for Summary {
+    fn exit(&self) -> Option<f64> {
+        (self.failure.is_none() && !self.unphysical).then_some(self.theta)
     }
 }
 
@@ -381,7 +428,7 @@ mod tests {
         // One robot through, in the window, beats none in it.
         let one = trials(&[Some(20.0), None, None]);
         assert!(gate.score(&[one]).expect("a score") < 0.0);
-        assert_eq!(gate.score(&[Vec::new()]), None);
+        assert_eq!(gate.score(&[Vec::<TrialRecord>::new()]), None);
     }
 
     #[test]

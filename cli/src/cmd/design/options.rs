@@ -7,7 +7,7 @@ use crate::physics_args::PhysicsArgs;
 use anyhow::{Context as _, Result, ensure};
 use sim::Shard;
 use sim::experiment::design::{
-    Baseline, DesignSetup, Family, GAP_TOLERANCE, MOST_DESIGN_POSTS, MOST_REACH, Region, Space,
+    DesignSetup, Family, GAP_TOLERANCE, MOST_DESIGN_POSTS, MOST_REACH, Region, Space,
 };
 use sim::experiment::design_score::Objective;
 use sim::glam::DVec2;
@@ -179,24 +179,9 @@ pub(super) fn design_setup(
 /// Where the search starts, in the unit cube: the given layout's point, or the family's
 /// default.
 pub(super) fn start_point(given: Option<&[Post]>, space: &Space, objective: Objective) -> Vec<f64> {
-    match (given, space.family) {
-        (Some(posts), _) => space.coordinates(posts),
-        // The lattice drawn in to the middle 60 % of the region, so that the first
-        // generation's candidates do not start on its edges.
-        (None, Family::Free) => {
-            let lattice = space.coordinates(&Baseline::Lattice.posts(space));
-            lattice.iter().map(|u| 0.2 + 0.6 * u).collect()
-        }
-        // A straight wall through the middle, slanted 45 degrees toward the side the target
-        // is on (for sort and collimate, toward +x), its gaps the least allowed (kept whole
-        // in the region where it is longer than the region is wide).
-        (None, Family::Chain) => {
-            let toward = match objective {
-                Objective::Steer { target } | Objective::Gate { target, .. } => target,
-                Objective::Sort | Objective::Collimate => 1.0,
-            };
-            vec![0.5, 0.5, if toward < 0.0 { 0.25 } else { 0.75 }, 0.0, 0.5]
-        }
+    match given {
+        Some(posts) => space.coordinates(posts),
+        None => space.start(objective.side()),
     }
 }
 
