@@ -33,7 +33,7 @@ struct Step {
 }
 
 /// How many steps Learn has.
-pub const STEP_COUNT: usize = 10;
+pub const STEP_COUNT: usize = 11;
 
 const STEPS: [Step; STEP_COUNT] = [
     Step {
@@ -235,6 +235,28 @@ const STEPS: [Step; STEP_COUNT] = [
         posts: PostLayout::Single { radius: 0.0225 },
         trials: None,
         views: &[View::Robots],
+        servos: None,
+        body: None,
+        give: None,
+    },
+    Step {
+        title: "Build a lens for robots",
+        text: "Posts can be laid out on purpose. The Design window searches for a chain of \
+               four posts that sends as many robots as it can out through a window of headings \
+               20 degrees wide around 30 degrees to the right. Press Search: each generation, \
+               CMA-ES proposes eight layouts (and its mean), every one of them meets the same \
+               16 robots, and the next generation moves toward the layouts that did best.",
+        look_for: "The curve falls as the search learns: its best layouts soon send a quarter or \
+                   more of the robots through, where one post sends almost none. When it has \
+                   picked a layout, press Verify on fresh trials: the layout and four plain ones \
+                   (no posts, one post, a row, a lattice) meet 200 new robots. The design lets \
+                   37 % through [30, 44], every plain layout 4 % or fewer. It is a wall with the \
+                   smallest gaps across the left half of the beam, slanted up to the right: the \
+                   robots that meet it slide along it and leave its end turned toward the \
+                   window.",
+        posts: PostLayout::None,
+        trials: None,
+        views: &[View::Design],
         servos: None,
         body: None,
         give: None,

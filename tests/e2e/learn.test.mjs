@@ -162,13 +162,13 @@ test('on a phone at three pixels per point, Next turns through every Learn step'
     screen: { width: 390, height: 844, scale: 3 },
   });
   try {
-    for (let n = 1; n <= 10; n++) {
+    for (let n = 1; n <= 11; n++) {
       await untilData(page, 'learn-step', `v === "${n}"`, 10_000);
       // Long enough for the robot to reach the post and an ensemble to build up.
       await page.waitForTimeout(5000);
       await page.screenshot({ path: `${shots}/learn-step-${n}-phone.png` });
       assert.equal(await canvasData(page, 'message'), '', `step ${n}: no message`);
-      if (n < 10) await press(page, 'learn-next-at');
+      if (n < 11) await press(page, 'learn-next-at');
     }
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {

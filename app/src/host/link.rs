@@ -7,7 +7,9 @@
 //! `run` runs the sweep (the config's trials per gap) at `gaps=4,9,20` (cm, the view's gaps);
 //! `view=robots` opens the *Robots* window, `robots=pair:90` (a pair crossing at 90°) or
 //! `robots=crowd:20:4` (20 robots on a periodic floor 4 m a side) sets it up, and with `run` a
-//! pair's ensemble runs (the config's trials and seed) instead of the set-up's. Parsing never
+//! pair's ensemble runs (the config's trials and seed) instead of the set-up's; `view=design`
+//! opens the *Design* window, `design=steer,target:15,posts:3,generations:6` sets its search up
+//! (`crate::views::design_settings`), and with `run` the search runs instead. Parsing never
 //! panics: a bad link gives a message, and the lab starts with its remembered set-up instead.
 //!
 //! The [`Follower`] keeps a host's copy of the link (the page's address bar) up to date as the
@@ -65,7 +67,7 @@ fn parse_gaps(value: &str) -> Result<Vec<f64>, String> {
 
 /// The keys a link may have.
 const KNOWN_KEYS: &str = "config, run, forces, projector, speak, learn, workers, replay, view, \
-                          track, gaps, robots";
+                          track, gaps, robots, design";
 
 /// Reads a page query (with or without the leading `?`). Every part not understood is named in
 /// `warning`; the rest still counts.
@@ -148,6 +150,10 @@ fn read_pair(startup: &mut Startup, key: &str, value: &str) -> Result<(), String
         "robots" => {
             let value = decode(value).unwrap_or_default();
             startup.robots = Some(crate::views::robots::Settings::from_link(&value)?);
+        }
+        "design" => {
+            let value = decode(value).unwrap_or_default();
+            startup.design = Some(crate::views::design::Settings::from_link(&value)?);
         }
         _ => return Err(format!("the key {key:?} is unknown (known: {KNOWN_KEYS})")),
     }
@@ -338,7 +344,7 @@ mod tests {
             .unwrap_or_default();
         for part in [
             "workers must be a whole number from 0 to 16; the link has \"99999\"",
-            "the Learn step must be a whole number from 1 to 10; the link has \"-3\"",
+            "the Learn step must be a whole number from 1 to 11; the link has \"-3\"",
             "the view \"nope\" is unknown",
             "the replayed trial must be a whole number",
         ] {
@@ -348,7 +354,9 @@ mod tests {
         let startup = from_query("?run&view=plots");
         assert!(startup.run && startup.views.is_empty());
         assert!(startup.warning.is_some_and(|w| w.contains("plots")
-            && w.contains(r#"(known: "states", "remap", "results", "sweep", "track", "robots")"#)));
+            && w.contains(
+                r#"(known: "states", "remap", "results", "sweep", "track", "robots", "design")"#
+            )));
         // The bundled peg trial opens its view; another name is a warning.
         let peg = from_query("track=peg");
         assert!(peg.track && peg.views.contains(View::Track) && peg.warning.is_none());
@@ -376,6 +384,22 @@ mod tests {
         assert_eq!(startup.views, views);
         assert_eq!(startup.workers, Some(2));
         assert!(!startup.run && startup.warning.is_none());
+    }
+
+    #[test]
+    fn a_design_link_sets_up_the_window_and_a_bad_one_says_why() {
+        let startup = from_query("?view=design&run&design=gate%2Ctarget:20%2Cposts:2");
+        assert!(startup.views.contains(View::Design) && startup.run);
+        assert!(startup.warning.is_none(), "{:?}", startup.warning);
+        let settings = startup.design.expect("settings were read");
+        assert_eq!(settings.goal, crate::views::design::Goal::Gate);
+        assert_eq!((settings.target, settings.posts), (20.0, 2));
+        let bad = from_query("design=steer,posts:99");
+        assert!(bad.design.is_none());
+        assert!(
+            bad.warning
+                .is_some_and(|w| w.contains("posts must be a whole number"))
+        );
     }
 
     #[test]

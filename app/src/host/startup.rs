@@ -40,6 +40,9 @@ pub struct Startup {
     /// The *Robots* window's settings (the link's `robots=`); with `run`, the window open and
     /// a pair, its ensemble runs instead of the set-up's.
     pub robots: Option<crate::views::robots::Settings>,
+    /// The *Design* window's settings (the link's `design=`); with `run` and the window open,
+    /// its search runs instead of the set-up's ensemble.
+    pub design: Option<crate::views::design::Settings>,
     /// Replay this trial of the ensemble once it has finished.
     pub replay: Option<u64>,
     /// Saves exported files (the page downloads them; the desktop writes them).

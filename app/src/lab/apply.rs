@@ -4,6 +4,7 @@
 use super::app::{Guessed, LabApp, save_file};
 use super::command::Command;
 use crate::learn::Action;
+use crate::views::design::DesignAsk;
 use crate::views::predict::Answer;
 use crate::widgets::chart::Export;
 
@@ -84,7 +85,36 @@ impl LabApp {
                 let (trials, seed) = (state.config.trials, state.config.seed);
                 runs.start_pairs(ctx, (*setup, trials, seed), said);
             }
+            Command::Design(ask) => self.design(ctx, ask),
             Command::Export(export) => self.export(ctx, export),
+        }
+    }
+
+    /// Carries out what the *Design* window asked.
+    fn design(&mut self, ctx: &egui::Context, ask: DesignAsk) {
+        let (state, runs, said) = (&mut self.state, &mut self.runs, &mut self.messages);
+        match ask {
+            DesignAsk::Search(settings) => {
+                let physics = (&state.config.physics, state.config.time_cap);
+                runs.start_design(ctx, settings, physics, said);
+            }
+            DesignAsk::Stop => {
+                runs.drop_ensemble();
+            }
+            DesignAsk::Verify => runs.verify_design(ctx),
+            DesignAsk::UseLayout(posts) => {
+                // The search stays: only the set-up's posts change.
+                let design = runs.design.take();
+                let mut physics = state.config.physics.clone();
+                physics.posts = sim::PostLayout::Custom { posts };
+                self.apply_one(ctx, Command::SetPhysics(physics));
+                self.runs.design = design;
+                self.messages.notice = Some(
+                    "The design's layout is now the set-up's custom posts: run an ensemble on \
+                     it, or share its link."
+                        .into(),
+                );
+            }
         }
     }
 
@@ -100,6 +130,10 @@ impl LabApp {
         if let Some(trials) = action.trials {
             state.config.trials = trials;
             runs.start_ensemble(ctx, state, said);
+        }
+        if action.views.contains(crate::views::View::Design) {
+            // The step's search is the window's first one.
+            self.windows.design.settings = crate::views::design::Settings::default();
         }
         self.windows.views = action.views;
         self.follow.fit_next();

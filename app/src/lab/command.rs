@@ -78,6 +78,8 @@ pub(super) enum Command {
     },
     /// Run the pair ensemble of this calibrated pair (the set-up's trials and seed).
     RunPairs(Box<sim::experiment::pair::PairSetup>),
+    /// What the *Design* window asked: search, stop, verify, or use its layout.
+    Design(crate::views::design::DesignAsk),
     /// Save a window or a chart as PNG, or a chart's numbers as CSV.
     Export(crate::widgets::chart::Export),
 }

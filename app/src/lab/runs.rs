@@ -7,6 +7,7 @@ use super::messages::Messages;
 use super::remembered::State;
 use crate::keep::Keeper;
 use crate::live::LiveRun;
+use crate::live::design::LiveDesign;
 use crate::live::ensemble::LiveEnsemble;
 use crate::live::field::LiveField;
 use crate::live::pairs::LivePairs;
@@ -52,6 +53,8 @@ pub(super) struct Runs {
     pub field: Option<LiveField>,
     /// The pair ensemble being run or last run (`super::pair_run`), instead of either.
     pub pairs: Option<LivePairs>,
+    /// The design search being run or last run (`super::design_run`), instead of any.
+    pub design: Option<LiveDesign>,
     /// Workers for ensembles and field runs, if the host has them.
     pub pool: Option<Box<dyn TrialPool>>,
     /// Keeps finished trials between visits, if the host can; shared with the host's flush
@@ -142,6 +145,7 @@ impl Runs {
             ensemble: None,
             field: None,
             pairs: None,
+            design: None,
             pool,
             keeper: keeper.map(|k| Rc::new(RefCell::new(k))),
             elsewhere: None,
@@ -256,7 +260,8 @@ impl Runs {
         self.sweep = None;
         let field = self.field.take().is_some();
         let pairs = self.pairs.take().is_some();
-        self.ensemble.take().is_some() || field || pairs
+        let design = self.design.take().is_some();
+        self.ensemble.take().is_some() || field || pairs || design
     }
 
     /// Clears the stopped or finished run, and does not offer its kept trials back (they stay
@@ -300,7 +305,8 @@ impl Runs {
             ctx.request_repaint();
             return;
         }
-        if (self.field.take().is_some() || self.pairs.take().is_some())
+        let design = self.design.take().is_some();
+        if (self.field.take().is_some() || self.pairs.take().is_some() || design)
             && let Some(pool) = &mut self.pool
         {
             pool.cancel();
@@ -427,6 +433,8 @@ impl Runs {
             self.advance_field(ctx, said);
         } else if self.pairs.is_some() {
             self.advance_pairs(ctx, said);
+        } else if self.design.is_some() {
+            self.advance_design(ctx, said);
         } else if self.ensemble.is_some() {
             self.advance_ensemble(ctx, said);
         }

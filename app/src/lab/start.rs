@@ -17,6 +17,7 @@ use crate::host::snapshot::Snapshot;
 use crate::host::startup::{Startup, StatusSink};
 use crate::keep::Keeper;
 use crate::setup::post_editor::PostEditor;
+use crate::views::design::DesignView;
 use crate::views::robots::RobotsView;
 use crate::views::{View, Views};
 
@@ -60,6 +61,9 @@ impl LabApp {
         // A link's robots settings; with `run`, its pair's ensemble runs once calibrated.
         let pairs = startup.run && !refused && startup.views.contains(View::Robots);
         app.windows.robots = RobotsView::from_link(startup.robots.unwrap_or_default(), pairs);
+        // A link's design settings; with `run`, its search runs as the window opens.
+        let search = startup.run && !refused && startup.views.contains(View::Design);
+        app.windows.design = DesignView::from_link(startup.design.unwrap_or_default(), search);
         if let (Some(register), Some(flush)) = (startup.on_hide, app.runs.flush_on_hide()) {
             register(flush);
         }
@@ -103,7 +107,8 @@ impl LabApp {
     }
 
     /// Runs what the link asked for: the sweep at its gaps when the link opens the sweep
-    /// view, nothing here when the *Robots* window runs its pair's ensemble, else the
+    /// view, nothing here when the *Robots* window runs its pair's ensemble or the *Design*
+    /// window its search, else the
     /// ensemble. `message` is shown again if starting cleared it.
     fn run_at_start(
         &mut self,
@@ -111,7 +116,7 @@ impl LabApp {
         (views, sweep_gaps): (Views, Option<Vec<f64>>),
         message: Option<String>,
     ) {
-        if self.windows.robots.runs_pairs_on_open() {
+        if self.windows.robots.runs_pairs_on_open() || self.windows.design.searches_on_open() {
             return;
         }
         let run = if views.contains(View::Sweep) {

@@ -5,6 +5,7 @@ use super::elsewhere;
 use super::layout::RunButton;
 use super::messages::Messages;
 use super::offer::Offered;
+use super::places::Places;
 use super::runs::Runs;
 use super::scene::Seen;
 use super::windows::Windows;
@@ -98,8 +99,9 @@ impl Status {
         let places = Places::new(ctx);
         report_layout(&mut sink, &places, seen, &layout);
         report_contacts(&mut sink, runs, camera);
-        report_robots(&mut sink, &places, windows);
-        report_pairs(&mut sink, runs);
+        super::status_runs::report_robots(&mut sink, &places, windows);
+        super::status_runs::report_pairs(&mut sink, runs);
+        super::status_runs::report_design(&mut sink, &places, runs);
         sink(
             "run-visible",
             &layout
@@ -316,41 +318,6 @@ fn report_replay(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
     }
 }
 
-/// Where things are, in the page's CSS pixels, so a test can press or look for them.
-struct Places<'a> {
-    /// The lab's context.
-    ctx: &'a egui::Context,
-    /// CSS pixels per egui point.
-    zoom: f32,
-}
-
-impl<'a> Places<'a> {
-    /// Places in `ctx`.
-    fn new(ctx: &'a egui::Context) -> Self {
-        Self {
-            ctx,
-            zoom: ctx.zoom_factor(),
-        }
-    }
-
-    /// A point, as `x,y`.
-    fn point(&self, p: egui::Pos2) -> String {
-        format!("{:.0},{:.0}", p.x * self.zoom, p.y * self.zoom)
-    }
-
-    /// A rectangle's centre, as `x,y`.
-    fn at(&self, r: egui::Rect) -> String {
-        self.point(r.center())
-    }
-
-    /// Seen: not under a window (panels lie in the background layer).
-    fn clear(&self, p: egui::Pos2) -> bool {
-        self.ctx
-            .layer_id_at(p)
-            .is_none_or(|l| l.order == egui::Order::Background)
-    }
-}
-
 /// Tells where the head, the prompt, the sheet's and run buttons, the track's files, the
 /// results' save button and the focus are, and the layout's state.
 fn report_layout(
@@ -451,70 +418,6 @@ fn report_buttons(sink: &mut impl FnMut(&str, &str), places: &Places<'_>) {
         let at = crate::widgets::noted::take::<egui::Pos2>(ctx, name);
         sink(key, &at.map_or(String::new(), |p| places.point(p)));
     }
-}
-
-/// Tells what the *Robots* window runs (robots, simulated time, steps in which two touched,
-/// why nothing runs) and where its choices of a pair and a crowd are.
-fn report_robots(sink: &mut impl FnMut(&str, &str), places: &Places<'_>, windows: &Windows) {
-    let figures = windows.robots.figures();
-    let f = figures.as_ref();
-    sink("robots", &f.map_or(String::new(), |f| f.robots.to_string()));
-    sink(
-        "robots-time",
-        &f.map_or(String::new(), |f| format!("{:.1}", f.time)),
-    );
-    sink(
-        "robots-contact-steps",
-        &f.map_or(String::new(), |f| f.contact_steps.to_string()),
-    );
-    sink(
-        "robots-error",
-        f.and_then(|f| f.error.as_deref()).unwrap_or(""),
-    );
-    for (key, name) in [
-        ("robots-pair-at", crate::views::robots::PAIR_CHOICE),
-        ("robots-crowd-at", crate::views::robots::CROWD_CHOICE),
-        ("pair-run-at", crate::views::pairs::RUN_BUTTON),
-    ] {
-        let rect = crate::widgets::noted::take::<egui::Rect>(places.ctx, name);
-        sink(key, &rect.map_or(String::new(), |r| places.at(r)));
-    }
-}
-
-/// Tells how far the pair ensemble has got (trials done, asked and failed, in how many the
-/// robots met, the crossing angle in degrees, the workers running it), and once every trial is in, its records'
-/// fingerprint, which `scatter pair`'s `pair.json` gives for the same trials.
-fn report_pairs(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
-    let pairs = runs.pairs.as_ref();
-    if pairs.is_some() {
-        sink("workers", &runs.workers().unwrap_or(0).to_string());
-    }
-    let count =
-        |f: &dyn Fn(&crate::live::pairs::LivePairs) -> String| pairs.map_or(String::new(), f);
-    sink("pair-done", &count(&|p| p.done().to_string()));
-    sink("pair-trials", &count(&|p| p.total().to_string()));
-    sink("pair-failed", &count(&|p| p.failed().len().to_string()));
-    sink(
-        "pair-met",
-        &count(&|p| {
-            p.records()
-                .iter()
-                .filter(|r| r.contact > 0.0)
-                .count()
-                .to_string()
-        }),
-    );
-    sink(
-        "pair-beta",
-        &count(&|p| format!("{:.1}", p.setup().beta.to_degrees())),
-    );
-    let finished = pairs.filter(|p| p.finished());
-    sink(
-        "pair-fingerprint",
-        finished
-            .and_then(|p| p.statistics())
-            .map_or("", |s| s.fingerprint.as_str()),
-    );
 }
 
 /// Tells when the live run's head and last contacts were, and the camera's scale.

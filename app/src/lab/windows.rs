@@ -7,6 +7,7 @@ use super::layout::{TALL, placed};
 use super::runs::{Reference, Runs};
 use crate::learn::Learn;
 use crate::live::ensemble::LiveEnsemble;
+use crate::views::design::DesignView;
 use crate::views::inspector::Inspector;
 use crate::views::remap::RemapView;
 use crate::views::results::ResultsView;
@@ -34,6 +35,8 @@ pub(super) struct Windows {
     pub tracks: super::tracks::Tracks,
     /// The robots window's own state.
     pub robots: RobotsView,
+    /// The design window's own state.
+    pub design: DesignView,
 }
 
 /// A button that saves its window as the PNG `name`; returns whether it was pressed. Where
@@ -64,17 +67,21 @@ impl Windows {
             learn: Learn::default(),
             tracks,
             robots: RobotsView::default(),
+            design: DesignView::default(),
         }
     }
 
     /// The open windows' own keys for the link (each with its leading `&`): the *Robots*
     /// window's settings while it is open.
     pub fn link_keys(&self) -> String {
+        let mut keys = String::new();
         if self.views.contains(View::Robots) {
-            self.robots.link_keys()
-        } else {
-            String::new()
+            keys.push_str(&self.robots.link_keys());
         }
+        if self.views.contains(View::Design) {
+            keys.push_str(&self.design.link_keys());
+        }
+        keys
     }
 
     /// Shows every open window over what `runs` holds (`config` is the next run's set-up).
@@ -111,6 +118,9 @@ impl Windows {
             self.robots_window(ctx, (runs, config), commands);
         } else {
             self.robots.stop();
+        }
+        if self.views.contains(View::Design) {
+            self.design_window(ctx, runs, (&mut *commands, &mut exports));
         }
         if let Some(replay) = &runs.replay {
             inspector_window(ctx, replay, (&mut *commands, &mut exports));
@@ -181,6 +191,33 @@ impl Windows {
             Some(RobotsAsk::RunPairs(setup)) => commands.push(Command::RunPairs(setup)),
             Some(RobotsAsk::StopPairs) => commands.push(Command::StopEnsemble),
             None => {}
+        }
+    }
+
+    fn design_window(
+        &mut self,
+        ctx: &egui::Context,
+        runs: &Runs,
+        (commands, exports): (&mut Vec<Command>, &mut Vec<Export>),
+    ) {
+        let mut open = true;
+        let asked = placed(
+            "Design",
+            ctx,
+            (egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 12.0)),
+            egui::vec2(420.0, TALL),
+            &mut open,
+        )
+        .show(ctx, |ui| {
+            egui::ScrollArea::vertical()
+                .show(ui, |ui| self.design.ui(ui, runs.design.as_ref(), exports))
+                .inner
+        });
+        if !open {
+            commands.push(Command::Close(View::Design));
+        }
+        if let Some(ask) = asked.and_then(|r| r.inner).flatten() {
+            commands.push(Command::Design(ask));
         }
     }
 

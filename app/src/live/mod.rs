@@ -3,8 +3,11 @@
 //!
 //! The runs of many trials live beside it: an ensemble (`ensemble.rs`), a field of posts
 //! (`field.rs`), a pair ensemble (`pairs.rs`), a tracked robot run beside its simulation
-//! ([`track`]), and robots meeting robots played live ([`robots`]).
+//! ([`track`]), robots meeting robots played live ([`robots`]), and a design search, a
+//! generation of candidate layouts at a time ([`design`], its CMA-ES in [`design_search`]).
 
+pub mod design;
+pub mod design_search;
 pub(crate) mod ensemble;
 pub(crate) mod field;
 pub(crate) mod pairs;

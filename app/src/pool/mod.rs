@@ -18,7 +18,7 @@ mod work;
 pub use job::{Feed, Finished, Job, Task, TrialPool, run, run_trial};
 pub use message::{FromWorker, MAX_BATCH, ToWorker, WorkerState};
 pub use roster::{DEPTH, MAX_DEPTH, QUEUED_MS, Roster};
-pub use work::{FieldWork, PairWork, Trial, Work, check_index, check_plan};
+pub use work::{DesignWork, FieldWork, PairWork, Trial, Work, check_index, check_plan};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native;

@@ -1,13 +1,17 @@
 //! What a job's trials are ([`Work`]): an ensemble's [`Plan`], a field of posts
-//! ([`FieldWork`]) or two robots meeting ([`PairWork`]); whether they can run ([`check_plan`],
-//! [`Work::check`]); and what one trial of each gives back ([`Trial`]).
+//! ([`FieldWork`]), two robots meeting ([`PairWork`]) or a round of a design search
+//! ([`DesignWork`]); whether they can run ([`check_plan`], [`Work::check`]); and what one trial
+//! of each gives back ([`Trial`]).
 
 use serde::{Deserialize, Serialize};
-use sim::Plan;
+use sim::experiment::design::{DesignSetup, MOST_DESIGN_POSTS};
 use sim::experiment::ensemble::{MapGrid, Summary};
 use sim::experiment::pair::{PHASES, PairRecord, PairSetup};
 use sim::experiment::trial::Failure;
 use sim::experiment::{FieldOutcome, FieldRecord, FieldSetup};
+use sim::world::Post;
+use sim::{Placement, Plan};
+use std::sync::Arc;
 
 /// The trials of a field of posts: its calibrated set-up, the seed that places the heads, and
 /// how many there are (indices `0..trials`).
@@ -97,6 +101,78 @@ impl PairWork {
     }
 }
 
+/// The trials of a round of a design search: every layout's trials through the design's beam,
+/// each gait's, from one seed (trial `i` of every layout and gait from the same start). Trial
+/// `index` is layout `index / (gaits * trials)`, then gait, then trial.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignWork {
+    /// The design: its space, beam, diffuser and calibrated gaits (shared, so that every
+    /// trial of the job reads one free run).
+    pub design: Arc<DesignSetup>,
+    /// The layouts, each its posts in the region (the diffuser is added).
+    pub layouts: Vec<Vec<Post>>,
+    /// The placement seed.
+    pub seed: u64,
+    /// Trials a layout and gait.
+    pub trials: u64,
+}
+
+impl DesignWork {
+    /// How many trials in all.
+    pub fn count(&self) -> u64 {
+        self.layouts.len() as u64 * self.design.gaits() as u64 * self.trials
+    }
+
+    /// Trial `index`'s layout, gait and trial of that layout and gait.
+    pub fn locate(&self, index: u64) -> (usize, usize, u64) {
+        let per_layout = self.design.gaits() as u64 * self.trials.max(1);
+        let layout = index / per_layout;
+        let rest = index % per_layout;
+        (
+            layout as usize,
+            (rest / self.trials.max(1)) as usize,
+            rest % self.trials.max(1),
+        )
+    }
+
+    /// The plan that layout `layout`'s trials on gait `gait` come from.
+    pub fn plan(&self, layout: usize, gait: usize) -> Plan {
+        let posts = &self.layouts[layout];
+        let setup = self.design.setup(gait, posts);
+        Plan::new(setup, Placement::Random, self.seed, self.trials)
+    }
+
+    /// Whether it can run, or why not: it has layouts of at most [`MOST_DESIGN_POSTS`] posts
+    /// with the diffuser, and its plans are ones a config may have.
+    pub fn check(&self) -> Result<(), String> {
+        if self.layouts.is_empty() {
+            return Err("its design round has no layouts".into());
+        }
+        let most = self.layouts.iter().map(Vec::len).max().unwrap_or(0);
+        if most + self.design.diffuser.len() > MOST_DESIGN_POSTS {
+            return Err(format!(
+                "a layout of its design round has more than {MOST_DESIGN_POSTS} posts"
+            ));
+        }
+        (0..self.design.gaits()).try_for_each(|k| check_plan(&self.plan(0, k)))
+    }
+
+    /// Runs trial `index` to its end.
+    pub fn run(&self, index: u64) -> Trial {
+        let (layout, gait, i) = self.locate(index);
+        ensemble_trial(&self.plan(layout, gait), i)
+    }
+}
+
+/// Runs trial `index` of `plan`: its summary and the map pixels its head crossed.
+fn ensemble_trial(plan: &Plan, index: u64) -> Trial {
+    let record = plan.run(index);
+    Trial::Ensemble {
+        pixels: MapGrid::default().pixels_crossed(&record.path),
+        summary: Summary::of(&record),
+    }
+}
+
 /// What a job runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -107,6 +183,8 @@ pub enum Work {
     Field(FieldWork),
     /// Two robots meeting.
     Pair(PairWork),
+    /// A round of a design search.
+    Design(DesignWork),
 }
 
 /// What one trial gave back.
@@ -146,6 +224,7 @@ impl Work {
             Self::Ensemble(plan) => Box::new(plan.indices()),
             Self::Field(field) => Box::new(0..field.trials),
             Self::Pair(pair) => Box::new(0..pair.trials),
+            Self::Design(design) => Box::new(0..design.count()),
         }
     }
 
@@ -155,6 +234,7 @@ impl Work {
             Self::Ensemble(plan) => plan.seed,
             Self::Field(field) => field.seed,
             Self::Pair(pair) => pair.seed,
+            Self::Design(design) => design.seed,
         }
     }
 
@@ -166,6 +246,7 @@ impl Work {
             Self::Ensemble(plan) => check_plan(plan),
             Self::Field(field) => field.check(),
             Self::Pair(pair) => pair.check(),
+            Self::Design(design) => design.check(),
         }
     }
 
@@ -183,21 +264,21 @@ impl Work {
                 "trial {index} is not one of its pair ensemble's {}",
                 pair.trials
             )),
+            Self::Design(design) if index < design.count() => Ok(()),
+            Self::Design(design) => Err(format!(
+                "trial {index} is not one of its design round's {}",
+                design.count()
+            )),
         }
     }
 
     /// Runs trial `index` to its end.
     pub fn run(&self, index: u64) -> Trial {
         match self {
-            Self::Ensemble(plan) => {
-                let record = plan.run(index);
-                Trial::Ensemble {
-                    pixels: MapGrid::default().pixels_crossed(&record.path),
-                    summary: Summary::of(&record),
-                }
-            }
+            Self::Ensemble(plan) => ensemble_trial(plan, index),
             Self::Field(field) => Trial::Field(Box::new(field.run(index))),
             Self::Pair(pair) => pair.run(index),
+            Self::Design(design) => design.run(index),
         }
     }
 
@@ -227,6 +308,13 @@ impl Work {
                 record: Err(why),
                 pixels: Vec::new(),
             },
+            Self::Design(design) => {
+                let (layout, gait, i) = design.locate(index);
+                Trial::Ensemble {
+                    summary: Summary::failed(i, design.plan(layout, gait).start(i), failure),
+                    pixels: Vec::new(),
+                }
+            }
         }
     }
 }

@@ -2,6 +2,9 @@
 //!
 //! Each window that shows results has its module here.
 
+pub mod design;
+mod design_plots;
+pub mod design_settings;
 pub mod field;
 pub mod inspector;
 pub mod pairs;
@@ -29,17 +32,20 @@ pub enum View {
     Track,
     /// Robots meeting robots, live (`view=robots`).
     Robots,
+    /// Designed terrain: search for a layout of posts (`view=design`).
+    Design,
 }
 
 impl View {
     /// Every view, in the order a link names them.
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::States,
         Self::Remap,
         Self::Results,
         Self::Sweep,
         Self::Track,
         Self::Robots,
+        Self::Design,
     ];
 
     /// The view's key in a link.
@@ -51,6 +57,7 @@ impl View {
             Self::Sweep => "sweep",
             Self::Track => "track",
             Self::Robots => "robots",
+            Self::Design => "design",
         }
     }
 
@@ -124,7 +131,7 @@ mod tests {
         assert_eq!(View::from_key("plots"), None);
         assert_eq!(
             View::known_keys(),
-            r#""states", "remap", "results", "sweep", "track", "robots""#
+            r#""states", "remap", "results", "sweep", "track", "robots", "design""#
         );
         let mut views: Views = [View::Sweep, View::States].into_iter().collect();
         assert_eq!(
