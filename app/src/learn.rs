@@ -250,10 +250,10 @@ const STEPS: [Step; STEP_COUNT] = [
                    more of the robots through, where one post sends almost none. When it has \
                    picked a layout, press Verify on fresh trials: the layout and four plain ones \
                    (no posts, one post, a row, a lattice) meet 200 new robots. The design lets \
-                   37 % through [30, 44], every plain layout 4 % or fewer. It is a wall with the \
-                   smallest gaps across the left half of the beam, slanted up to the right: the \
-                   robots that meet it slide along it and leave its end turned toward the \
-                   window.",
+                   37 % through [30.5, 43.5], every plain layout 4 % or fewer. It is a wall \
+                   with the smallest gaps across the left half of the beam, slanted up to the \
+                   right: the robots that meet it slide along it and leave its end turned \
+                   toward the window.",
         posts: PostLayout::None,
         trials: None,
         views: &[View::Design],

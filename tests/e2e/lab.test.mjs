@@ -108,7 +108,7 @@ test('every refused part of a link is named, in words, and numbers are shown rou
   for (const [query, said] of [
     ['?workers=99999&learn=-3&view=nope&replay=abc&lang=en', [
       'workers must be a whole number from 0 to 16; the link has "99999"',
-      'the Learn step must be a whole number from 1 to 10; the link has "-3"',
+      'the Learn step must be a whole number from 1 to 11; the link has "-3"',
       'the view "nope" is unknown', 'the replayed trial must be a whole number', 'the key "lang" is unknown',
     ]],
     [`?config=${encodeURIComponent('{"trials": -5}')}`, ['trials must be a whole number, 0 or more; got integer -5']],

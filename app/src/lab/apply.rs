@@ -31,18 +31,23 @@ impl LabApp {
             Command::SetUpStep(action) => self.set_up_step(ctx, action),
             Command::SetPhysics(physics) => {
                 state.config.physics = physics;
+                // A design search holds its own copy of the physics: it carries on.
+                let design = runs.design.take();
                 if runs.drop_ensemble() {
                     said.notice =
                         Some("The set-up changed, so the ensemble's results were cleared.".into());
                 }
                 runs.restart(&state.config.physics, said);
+                runs.keep_design(design);
             }
             Command::Import(config) => {
                 state.config = config;
+                let design = runs.design.take();
                 said.notice = runs.drop_ensemble().then(|| {
                     "A set-up was imported, so the ensemble's results were cleared.".into()
                 });
                 runs.restart(&state.config.physics, said);
+                runs.keep_design(design);
             }
             Command::SetPlan {
                 trials,
@@ -98,17 +103,13 @@ impl LabApp {
                 let physics = (&state.config.physics, state.config.time_cap);
                 runs.start_design(ctx, settings, physics, said);
             }
-            DesignAsk::Stop => {
-                runs.drop_ensemble();
-            }
+            DesignAsk::Stop => runs.halt_design(),
             DesignAsk::Verify => runs.verify_design(ctx),
             DesignAsk::UseLayout(posts) => {
-                // The search stays: only the set-up's posts change.
-                let design = runs.design.take();
+                // The search stays (SetPhysics keeps it): only the set-up's posts change.
                 let mut physics = state.config.physics.clone();
                 physics.posts = sim::PostLayout::Custom { posts };
                 self.apply_one(ctx, Command::SetPhysics(physics));
-                self.runs.design = design;
                 self.messages.notice = Some(
                     "The design's layout is now the set-up's custom posts: run an ensemble on \
                      it, or share its link."

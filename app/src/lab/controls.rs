@@ -14,7 +14,7 @@ use crate::views::{View, Views};
 use sim::Placement;
 
 /// The window toggles under the ensemble's buttons: the view, its label and its tooltip.
-const TOGGLES: [(View, &str, &str); 6] = [
+const TOGGLES: [(View, &str, &str); 7] = [
     (
         View::States,
         "Collision states and the particle model",
@@ -49,6 +49,12 @@ const TOGGLES: [(View, &str, &str); 6] = [
         "Robots meeting robots",
         "Two robots meeting at a crossing angle, or a crowd of them, live: an active \
                  collision between like individuals.",
+    ),
+    (
+        View::Design,
+        "Design: posts that steer robots",
+        "Search for the layout of a few posts that steers, sorts, collimates or gates the \
+                 robots crossing it, then prove it on fresh trials against plain layouts.",
     ),
 ];
 

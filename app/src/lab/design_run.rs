@@ -52,6 +52,25 @@ impl Runs {
         }
     }
 
+    /// Puts back `design`, taken out while the other runs were dropped: its round, whose pool
+    /// job was cancelled with them, goes to the pool again.
+    pub fn keep_design(&mut self, design: Option<LiveDesign>) {
+        self.design = design;
+        if let Some(design) = &mut self.design {
+            design.requeue();
+        }
+    }
+
+    /// Stops the design search's round under way, keeping what it found.
+    pub fn halt_design(&mut self) {
+        if let Some(pool) = &mut self.pool {
+            pool.cancel();
+        }
+        if let Some(design) = &mut self.design {
+            design.halt();
+        }
+    }
+
     /// Hands a new round to the pool, takes the workers' finished trials, or runs one here,
     /// while the search runs.
     pub(super) fn advance_design(&mut self, ctx: &egui::Context, said: &mut Messages) {

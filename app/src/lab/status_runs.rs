@@ -39,8 +39,8 @@ pub(super) fn report_robots(
 }
 
 /// Tells how far the pair ensemble has got (trials done, asked and failed, in how many the
-/// robots met, the crossing angle in degrees, the workers running it), and once every trial is in, its records'
-/// fingerprint, which `scatter pair`'s `pair.json` gives for the same trials.
+/// robots met, the crossing angle in degrees, the workers running it), and once every trial is
+/// in, its records' fingerprint, which `scatter pair`'s `pair.json` gives for the same trials.
 pub(super) fn report_pairs(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
     let pairs = runs.pairs.as_ref();
     if pairs.is_some() {
@@ -75,10 +75,10 @@ pub(super) fn report_pairs(sink: &mut impl FnMut(&str, &str), runs: &Runs) {
 }
 
 /// Tells how far the design search has got: its phase (`searching`, `picking`, `picked`,
-/// `verifying`, `verified`, `stopped`), the workers its rounds run on, the generations scored, the last one's best score,
-/// the kept layout's selection score, the verdict on fresh trials (`beats` or `does not
-/// beat`, once verified), the design's fresh score, why it stopped, and where the window's
-/// search and verify buttons and choice of goal are.
+/// `verifying`, `verified`, `stopped`), the workers its rounds run on, the generations scored,
+/// the last one's best score, the kept layout's selection score, the verdict on fresh trials
+/// (`beats` or `does not beat`, once verified), the design's fresh score, why it stopped, and
+/// where the window's search and verify buttons and choice of goal are.
 pub(super) fn report_design(sink: &mut impl FnMut(&str, &str), places: &Places<'_>, runs: &Runs) {
     let design = runs.design.as_ref();
     let phase = design.map(|d| d.phase());

@@ -41,7 +41,7 @@ pub struct Verified {
 /// Where the search stands.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Phase {
-    /// Scoring generation `0`'s candidates.
+    /// Scoring this generation's candidates (from 0).
     Searching(usize),
     /// Scoring the means on the selection trials.
     Picking,
@@ -248,6 +248,26 @@ impl LiveDesign {
         self.job
     }
 
+    /// Hands the round to a pool again on the next frame (the pool's job was cancelled under
+    /// it: the set-up changed, say); the trials in stay in.
+    pub fn requeue(&mut self) {
+        self.job = None;
+    }
+
+    /// Stops the round under way, keeping what is done: a search stopped before it picked a
+    /// layout says so, and a verification stopped leaves the picked layout to verify again.
+    pub fn halt(&mut self) {
+        if self.round.take().is_none() {
+            return;
+        }
+        self.job = None;
+        self.phase = if self.picked.is_some() {
+            Phase::Picked
+        } else {
+            Phase::Stopped("stopped before it picked a layout".into())
+        };
+    }
+
     /// Whether it has a new round for a pool job (unless it runs on the UI thread).
     pub fn wants_job(&self) -> bool {
         self.round.is_some() && self.job.is_none() && !self.here
@@ -366,7 +386,8 @@ impl LiveDesign {
     }
 
     fn verified(&mut self, round: &Round) {
-        let seed = round.work.seed;
+        // The bootstrap's seed is the search's, as on the command line.
+        let seed = self.seed;
         self.verified = Self::layouts_trials(round)
             .iter()
             .enumerate()

@@ -6,10 +6,10 @@
 //! used, with the map of the design's head paths (`docs/design.md`).
 
 use super::design_plots::{curve, layout_plot};
-pub use super::design_settings::{Goal, Settings};
 use super::design_settings::{
-    MOST_FRESH, MOST_GENERATIONS, MOST_POPULATION, MOST_POSTS, MOST_TRIALS,
+    DEPTHS, MOST_FRESH, MOST_GENERATIONS, MOST_POPULATION, MOST_POSTS, MOST_TRIALS, WIDTHS,
 };
+pub use super::design_settings::{Goal, Settings};
 use crate::live::design::{LiveDesign, Phase};
 use crate::widgets::chart::Export;
 use sim::world::Post;
@@ -104,8 +104,8 @@ impl DesignView {
         });
         let Some(live) = live else {
             ui.weak(
-                "The search's curve and its best layout so far appear here as generations \
-                 finish.",
+                "The search's curve and each generation's best layout appear here as \
+                 generations finish.",
             );
             return ask;
         };
@@ -114,7 +114,7 @@ impl DesignView {
         let texture = self.map_texture(ui.ctx(), live);
         layout_plot(ui, live, texture);
         curve(ui, live, exports);
-        if let Some((_, _, posts)) = live.picked()
+        if let Some((_, _, posts)) = live.picked().filter(|_| !running)
             && ui
                 .button("Use this layout in the lab")
                 .on_hover_text(
@@ -131,6 +131,7 @@ impl DesignView {
     /// The settings: what for, the posts and the search's size.
     fn settings_ui(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings;
+        let goal = s.goal;
         let choice = egui::ComboBox::from_label("What the layout is for")
             .selected_text(s.goal.key())
             .show_ui(ui, |ui| {
@@ -139,6 +140,10 @@ impl DesignView {
                 }
             });
         crate::widgets::noted::note(ui.ctx(), GOAL_CHOICE, choice.response.rect);
+        if s.goal != goal {
+            // Each goal has its own region by default.
+            s.region = s.goal.region();
+        }
         ui.weak(match s.goal {
             Goal::Steer => {
                 "Turn the robots to a heading: the mean exit heading's distance from it."
@@ -165,6 +170,16 @@ impl DesignView {
                     .text("second gait's amplitude (rad)"),
             );
         }
+        ui.add(
+            egui::Slider::new(&mut s.region.0, WIDTHS.0..=WIDTHS.1)
+                .text("region's width (cm)")
+                .step_by(1.0),
+        );
+        ui.add(
+            egui::Slider::new(&mut s.region.1, DEPTHS.0..=DEPTHS.1)
+                .text("region's depth (cm)")
+                .step_by(1.0),
+        );
         ui.add(egui::Slider::new(&mut s.posts, 1..=MOST_POSTS).text("posts, in a chain"));
         ui.add(egui::Slider::new(&mut s.generations, 1..=MOST_GENERATIONS).text("generations"));
         ui.add(

@@ -80,8 +80,9 @@ fn outline(post: &Post) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// The layout shown ([`LiveDesign::shown_posts`]) in its region, the diffuser in front, and
-/// `map` (the design's fresh-trial map over the default [`MapGrid`]) under them.
+/// The layout shown ([`LiveDesign::shown_posts`]: the kept one, or the last generation's
+/// best) in its region, the diffuser in front, and `map` (the design's fresh-trial map over the
+/// default [`MapGrid`]) under them.
 pub fn layout_plot(ui: &mut egui::Ui, live: &LiveDesign, map: Option<egui::TextureId>) {
     let design = live.design();
     let region = design.space.region;
@@ -90,7 +91,7 @@ pub fn layout_plot(ui: &mut egui::Ui, live: &LiveDesign, map: Option<egui::Textu
         "The layout kept, and where its robots' heads went on the fresh trials (they come \
          from below)."
     } else {
-        "The best layout so far in its region (green); the robots come from below."
+        "The last generation's best layout in its region (green); the robots come from below."
     });
     let (lo, hi) = (region.min * 100.0, region.max * 100.0);
     let ink = ui.visuals().strong_text_color();

@@ -25,6 +25,16 @@ impl Goal {
     /// Every goal, in the order the window offers them.
     pub const ALL: [Self; 4] = [Self::Steer, Self::Sort, Self::Collimate, Self::Gate];
 
+    /// Its region's width and depth by default, cm: 40 by 30 to steer and gate, 60 by 40 to
+    /// sort and collimate, where the searches that worked on the command line had room for a
+    /// long wall.
+    pub fn region(self) -> (f64, f64) {
+        match self {
+            Self::Steer | Self::Gate => (40.0, 30.0),
+            Self::Sort | Self::Collimate => (60.0, 40.0),
+        }
+    }
+
     /// Its name in the window and in links.
     pub fn key(self) -> &'static str {
         match self {
@@ -47,6 +57,8 @@ pub struct Settings {
     pub window: f64,
     /// To sort: the second gait's joint amplitude, rad.
     pub other_amplitude: f64,
+    /// The region's width and depth, cm (the robots come from its front, `-z`).
+    pub region: (f64, f64),
     /// Posts to lay out.
     pub posts: usize,
     /// Generations of the search.
@@ -69,6 +81,7 @@ impl Default for Settings {
             target: 30.0,
             window: 20.0,
             other_amplitude: 0.45,
+            region: Goal::Gate.region(),
             posts: 4,
             generations: 10,
             population: 8,
@@ -80,11 +93,18 @@ impl Default for Settings {
 }
 
 /// Each decimal setting's link key and range.
-const DECIMALS: [(&str, (f64, f64)); 3] = [
+const DECIMALS: [(&str, (f64, f64)); 5] = [
     ("target", (-60.0, 60.0)),
     ("window", (5.0, 60.0)),
     ("other", (0.2, 1.2)),
+    ("width", WIDTHS),
+    ("depth", DEPTHS),
 ];
+
+/// The region's widths and depths the window offers, cm.
+pub const WIDTHS: (f64, f64) = (20.0, 80.0);
+/// See [`WIDTHS`].
+pub const DEPTHS: (f64, f64) = (10.0, 50.0);
 
 /// The most posts, generations, candidates and trials the window offers: a generation of the
 /// most is some thousand trials, a minute or two in a browser.
@@ -124,12 +144,11 @@ impl Settings {
     }
 
     /// The design they set up with the lab's `physics` (its posts aside) and `time_cap` (s):
-    /// a chain of posts in a region 40 cm wide and 30 cm deep, crossed by a beam as wide (60
-    /// by 40 cm to sort and collimate, the beam 12 cm behind a diffuser of three posts 20 cm in
+    /// a chain of posts in the region, centred across the robots' path, crossed by a beam as
+    /// wide (at most 40 cm to sort, and 12 cm wide behind a diffuser of three posts 20 cm in
     /// front to collimate), posts 3 cm apart at least. Calibrating runs the free runs here.
     pub fn design(&self, physics: &PhysicsConfig, time_cap: f64) -> Result<DesignSetup, String> {
-        let wide = matches!(self.goal, Goal::Sort | Goal::Collimate);
-        let (half, depth) = if wide { (0.3, 0.4) } else { (0.2, 0.3) };
+        let (half, depth) = (self.region.0 / 200.0, self.region.1 / 100.0);
         let space = Space {
             family: Family::Chain,
             region: Region {
@@ -146,6 +165,7 @@ impl Settings {
         });
         let beam = match self.goal {
             Goal::Collimate => 0.12,
+            Goal::Sort => (2.0 * half).min(0.4),
             _ => 2.0 * half,
         };
         let design =
@@ -172,12 +192,14 @@ impl Settings {
     /// Their link value: the goal, then `key:value` for each setting.
     pub fn to_link(self) -> String {
         format!(
-            "{},target:{},window:{},other:{},posts:{},generations:{},population:{},trials:{},\
-             fresh:{},seed:{}",
+            "{},target:{},window:{},other:{},width:{},depth:{},posts:{},generations:{},\
+             population:{},trials:{},fresh:{},seed:{}",
             self.goal.key(),
             self.target,
             self.window,
             self.other_amplitude,
+            self.region.0,
+            self.region.1,
             self.posts,
             self.generations,
             self.population,
@@ -187,21 +209,22 @@ impl Settings {
         )
     }
 
-    /// Reads a link value ([`Self::to_link`]'s form; settings left out keep their defaults),
-    /// or says what is wrong with it.
+    /// Reads a link value ([`Self::to_link`]'s form; settings left out keep their defaults,
+    /// the region the goal's), or says what is wrong with it.
     pub fn from_link(value: &str) -> Result<Self, String> {
         let mut parts = value.split(',');
         let goal = parts.next().unwrap_or_default();
+        let goal = Goal::ALL
+            .into_iter()
+            .find(|g| g.key() == goal)
+            .ok_or_else(|| {
+                format!(
+                    "the design's goal {goal:?} is unknown (known: steer, sort, collimate, gate)"
+                )
+            })?;
         let mut settings = Self {
-            goal: Goal::ALL
-                .into_iter()
-                .find(|g| g.key() == goal)
-                .ok_or_else(|| {
-                    format!(
-                        "the design's goal {goal:?} is unknown (known: steer, sort, collimate, \
-                         gate)"
-                    )
-                })?,
+            goal,
+            region: goal.region(),
             ..Self::default()
         };
         for part in parts {
@@ -226,6 +249,8 @@ impl Settings {
             match key {
                 "target" => self.target = value,
                 "window" => self.window = value,
+                "width" => self.region.0 = value,
+                "depth" => self.region.1 = value,
                 _ => self.other_amplitude = value,
             }
             return Ok(());
@@ -240,7 +265,7 @@ impl Settings {
             _ => {
                 return Err(format!(
                     "the design's setting {key:?} is unknown (known: target, window, other, \
-                     posts, generations, population, trials, fresh, seed)"
+                     width, depth, posts, generations, population, trials, fresh, seed)"
                 ));
             }
         };
@@ -281,13 +306,18 @@ mod tests {
         };
         assert_eq!(Settings::from_link(&settings.to_link()), Ok(settings));
         assert_eq!(
-            Settings::from_link("sort,posts:2").map(|s| (s.goal, s.posts, s.trials)),
-            Ok((Goal::Sort, 2, Settings::default().trials))
+            Settings::from_link("sort,posts:2").map(|s| (s.goal, s.posts, s.trials, s.region)),
+            Ok((Goal::Sort, 2, Settings::default().trials, (60.0, 40.0)))
+        );
+        assert_eq!(
+            Settings::from_link("steer,depth:20").map(|s| s.region),
+            Ok((40.0, 20.0))
         );
         for (link, says) in [
             ("lens", "goal \"lens\" is unknown"),
             ("steer,posts:7", "posts must be a whole number from 1 to 6"),
             ("steer,target:90", "target must be from -60 to 60"),
+            ("steer,width:100", "width must be from 20 to 80"),
             (
                 "steer,population:3",
                 "population must be a whole number from 4",

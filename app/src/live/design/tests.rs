@@ -83,6 +83,31 @@ fn a_small_search_picks_a_mean_and_verifies_it_against_every_baseline() {
     assert!(map.iter().any(|&c| c > 0));
 }
 
+#[test]
+fn a_halted_search_keeps_what_it_found() {
+    let mut live = LiveDesign::new(design(), STEER, 0.25, size());
+    live.advance();
+    live.halt();
+    assert!(!live.running());
+    assert!(matches!(live.phase(), Phase::Stopped(why) if why.contains("before it picked")));
+    let mut live = LiveDesign::new(design(), STEER, 0.25, size());
+    run_here(&mut live);
+    let picked = live.picked().expect("picked");
+    live.verify();
+    live.advance();
+    live.halt();
+    assert_eq!(
+        live.phase(),
+        &Phase::Picked,
+        "a stopped verification leaves the layout kept"
+    );
+    assert_eq!(live.picked(), Some(picked));
+    assert_eq!(live.history().len(), 2);
+    live.verify();
+    run_here(&mut live);
+    assert!(matches!(live.phase(), Phase::Verified(_)));
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn a_round_on_the_thread_pool_gives_what_it_gives_here() {
