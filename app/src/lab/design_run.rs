@@ -4,7 +4,8 @@
 //! frame.
 
 use super::messages::Messages;
-use super::runs::{Runs, heed};
+use super::pooled::carry_on;
+use super::runs::Runs;
 use crate::live::design::LiveDesign;
 use crate::views::design::Settings;
 
@@ -87,15 +88,7 @@ impl Runs {
             run.fall_back();
         }
         if run.running() {
-            match (&mut self.pool, run.job()) {
-                (Some(pool), Some(_)) => {
-                    run.take(pool.drain());
-                    if heed(pool.as_mut(), said) {
-                        run.fall_back();
-                    }
-                }
-                _ => run.advance(),
-            }
+            carry_on(&mut self.pool, &mut run, said);
             ctx.request_repaint();
         }
         self.design = Some(run);

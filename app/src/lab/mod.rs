@@ -18,6 +18,7 @@ mod messages;
 mod offer;
 mod pair_run;
 mod places;
+mod pooled;
 mod remembered;
 mod runs;
 mod scene;

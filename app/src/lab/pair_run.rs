@@ -2,7 +2,8 @@
 //! to the host's pool of workers when there is a working one, and takes in its trials.
 
 use super::messages::Messages;
-use super::runs::{Runs, fallback_notice, heed};
+use super::pooled::{carry_on, fallback_notice};
+use super::runs::Runs;
 use crate::live::pairs::LivePairs;
 use crate::pool::TrialPool;
 use sim::experiment::pair::PairSetup;
@@ -65,15 +66,7 @@ impl Runs {
         let Some(run) = self.pairs.as_mut().filter(|r| !r.finished()) else {
             return;
         };
-        match (&mut self.pool, run.job()) {
-            (Some(pool), Some(_)) => {
-                run.take(pool.drain());
-                if heed(pool.as_mut(), said) {
-                    run.fall_back();
-                }
-            }
-            _ => run.advance(),
-        }
+        carry_on(&mut self.pool, run, said);
         ctx.request_repaint();
     }
 }

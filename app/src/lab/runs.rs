@@ -4,6 +4,7 @@
 
 use super::elsewhere::Watch;
 use super::messages::Messages;
+use super::pooled::{carry_on, hand_to_pool};
 use super::remembered::State;
 use crate::keep::Keeper;
 use crate::live::LiveRun;
@@ -87,49 +88,6 @@ pub(super) struct Runs {
     pub paused: bool,
     /// Take one physics step on the next frame (while paused).
     pub step_once: bool,
-}
-
-/// Says that trials moved back onto the page's own thread, and why.
-pub(super) fn fallback_notice(why: &str) -> String {
-    format!(
-        "Trials run on the page's own thread, more slowly: the background workers are \
-         unavailable ({why})."
-    )
-}
-
-/// Hands `run` to `pool` as job `next_job` (then counted), in place of any earlier job, if
-/// there is a working pool; a failed pool leaves it to the page's thread, and says so.
-pub(super) fn hand_to_pool(
-    pool: &mut Option<Box<dyn TrialPool>>,
-    next_job: &mut u64,
-    run: &mut LiveEnsemble,
-    said: &mut Messages,
-) {
-    let Some(pool) = pool else {
-        return;
-    };
-    match pool.failure() {
-        None => {
-            pool.cancel();
-            run.run_on(pool.as_mut(), *next_job);
-            *next_job += 1;
-        }
-        Some(why) => said.notice = Some(fallback_notice(&why)),
-    }
-}
-
-/// Passes on what `pool` has to tell the user; if it has failed, cancels what it still holds
-/// and says so, and returns true: the caller then runs the rest on the page's thread.
-pub(super) fn heed(pool: &mut dyn TrialPool, said: &mut Messages) -> bool {
-    if let Some(notice) = pool.notice() {
-        said.notice = Some(notice);
-    }
-    let Some(why) = pool.failure() else {
-        return false;
-    };
-    pool.cancel();
-    said.notice = Some(fallback_notice(&why));
-    true
 }
 
 impl Runs {
@@ -505,7 +463,7 @@ impl Runs {
                     run.run_on(pool.as_mut(), self.next_job);
                     self.next_job += 1;
                 }
-                if heed(pool.as_mut(), said) {
+                if super::pooled::heed(pool.as_mut(), said) {
                     run.fall_back();
                 }
             }
@@ -531,15 +489,7 @@ impl Runs {
             }
             return;
         }
-        match (&mut self.pool, run.job()) {
-            (Some(pool), Some(_)) => {
-                run.take(pool.drain());
-                if heed(pool.as_mut(), said) {
-                    run.fall_back();
-                }
-            }
-            _ => run.advance(),
-        }
+        carry_on(&mut self.pool, run, said);
         let fresh = run.fresh();
         let mut taken_over = false;
         if let Some(keeper) = &self.keeper {

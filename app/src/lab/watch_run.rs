@@ -4,7 +4,8 @@
 
 use super::elsewhere::Watch;
 use super::messages::Messages;
-use super::runs::{Runs, hand_to_pool};
+use super::pooled::hand_to_pool;
+use super::runs::Runs;
 use web_time::{Duration, Instant};
 
 /// How often a watching tab reads what the running tab has kept.

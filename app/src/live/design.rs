@@ -93,9 +93,9 @@ pub struct LiveDesign {
     workers: usize,
     phase: Phase,
     history: Vec<Generation>,
-    /// The means (the start, then after each generation) and their selection scores.
-    means: Vec<(Vec<f64>, f64)>,
-    picked: Option<usize>,
+    /// The mean kept (0: the start; `g`: after generation `g`, counted from 1), its score on
+    /// the selection trials and its layout.
+    picked: Option<(usize, f64, Vec<Post>)>,
     verified: Vec<Verified>,
     /// Per pixel of the default [`MapGrid`], the fresh trials of the design whose head crossed
     /// it, and over how many trials.
@@ -125,6 +125,7 @@ impl LiveDesign {
     /// its first generation ready to hand out.
     pub fn new(design: DesignSetup, objective: Objective, sigma: f64, size: Size) -> Self {
         let start = design.space.start(objective.side());
+        let grid = MapGrid::default();
         let mut live = Self {
             search: Search::new(start, sigma, size.population, size.seed),
             design: Arc::new(design),
@@ -139,10 +140,9 @@ impl LiveDesign {
             workers: 0,
             phase: Phase::Searching(0),
             history: Vec::new(),
-            means: Vec::new(),
             picked: None,
             verified: Vec::new(),
-            map: (vec![0; MapGrid::default().nx * MapGrid::default().nz], 0),
+            map: (vec![0; grid.nx * grid.nz], 0),
             revision: 0,
         };
         live.next_round();
@@ -211,12 +211,11 @@ impl LiveDesign {
 
     /// Runs the picked layout and the baselines on fresh trials (once picked).
     pub fn verify(&mut self) {
-        let Some(picked) = self.picked else {
+        let Some((_, _, posts)) = &self.picked else {
             return;
         };
-        let x = self.means[picked].0.clone();
         let space = &self.design.space;
-        let layouts = std::iter::once(space.candidate(&x))
+        let layouts = std::iter::once(posts.clone())
             .chain(Baseline::ALL.iter().map(|b| b.posts(space)))
             .collect();
         let seed = fresh_seed(self.seed, self.generations as u64);
@@ -342,11 +341,17 @@ impl LiveDesign {
 
     /// Once the round is in: its layouts' trials, one list a gait.
     fn layouts_trials(round: &Round) -> Vec<Vec<Vec<Summary>>> {
+        let trials = (round.work.trials as usize).max(1);
         let gaits = round.work.design.gaits();
-        let trials = round.work.trials as usize;
-        let all: Vec<Summary> = round.summaries.iter().flatten().cloned().collect();
-        all.chunks(gaits * trials.max(1))
-            .map(|layout| layout.chunks(trials.max(1)).map(<[_]>::to_vec).collect())
+        round
+            .summaries
+            .chunks(gaits * trials)
+            .map(|layout| {
+                layout
+                    .chunks(trials)
+                    .map(|gait| gait.iter().flatten().cloned().collect())
+                    .collect()
+            })
             .collect()
     }
 
@@ -374,11 +379,9 @@ impl LiveDesign {
                 self.next_round();
             }
             Kind::Selection => {
-                let best = (0..scores.len())
-                    .min_by(|&a, &b| scores[a].total_cmp(&scores[b]))
-                    .unwrap_or(0);
-                self.means = round.xs.into_iter().zip(scores).collect();
-                self.picked = Some(best);
+                let best = lowest(&scores);
+                let posts = round.work.layouts.get(best).cloned().unwrap_or_default();
+                self.picked = scores.get(best).map(|&score| (best, score, posts));
                 self.phase = Phase::Picked;
             }
             Kind::Verify => self.verified(&round),
@@ -427,12 +430,10 @@ impl LiveDesign {
         &self.history
     }
 
-    /// The picked layout's mean index (0: the start; `g`: after generation `g - 1`), its
-    /// selection score and its posts.
+    /// The picked layout's mean index (0: the start; `g`: after generation `g`, counted from
+    /// 1), its selection score and its posts.
     pub fn picked(&self) -> Option<(usize, f64, Vec<Post>)> {
-        let k = self.picked?;
-        let (x, score) = self.means.get(k)?;
-        Some((k, *score, self.design.space.candidate(x)))
+        self.picked.clone()
     }
 
     /// The layout to draw: the picked one, or else the last generation's best candidate.
@@ -474,16 +475,21 @@ impl LiveDesign {
     }
 }
 
+/// The index of the lowest of `scores` (the first of equals; 0 if there are none).
+fn lowest(scores: &[f64]) -> usize {
+    (0..scores.len())
+        .min_by(|&a, &b| scores[a].total_cmp(&scores[b]))
+        .unwrap_or(0)
+}
+
 /// A generation's figures from its candidates' scores (the last the mean's) and layouts.
 fn generation_figures(scores: &[f64], layouts: &[Vec<Post>]) -> Generation {
     let (mean, samples) = scores.split_last().unwrap_or((&f64::NAN, &[]));
     let mut sorted = samples.to_vec();
     sorted.sort_by(f64::total_cmp);
-    let best = (0..samples.len())
-        .min_by(|&a, &b| samples[a].total_cmp(&samples[b]))
-        .unwrap_or(0);
+    let best = lowest(samples);
     Generation {
-        best: sorted.first().copied().unwrap_or(f64::NAN),
+        best: samples.get(best).copied().unwrap_or(f64::NAN),
         median: sorted.get(sorted.len() / 2).copied().unwrap_or(f64::NAN),
         mean: *mean,
         best_posts: layouts.get(best).cloned().unwrap_or_default(),

@@ -125,13 +125,13 @@ impl DesignWork {
 
     /// Trial `index`'s layout, gait and trial of that layout and gait.
     pub fn locate(&self, index: u64) -> (usize, usize, u64) {
-        let per_layout = self.design.gaits() as u64 * self.trials.max(1);
-        let layout = index / per_layout;
+        let trials = self.trials.max(1);
+        let per_layout = self.design.gaits() as u64 * trials;
         let rest = index % per_layout;
         (
-            layout as usize,
-            (rest / self.trials.max(1)) as usize,
-            rest % self.trials.max(1),
+            (index / per_layout) as usize,
+            (rest / trials) as usize,
+            rest % trials,
         )
     }
 
