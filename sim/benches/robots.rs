@@ -1,7 +1,8 @@
 //! Prints what robots meeting robots cost: `cargo bench -p sim --bench robots`.
 //!
 //! - A pair trial at 90 degrees against a single-post trial of the paper's set-up (the first
-//!   [`TRIALS`] of each, seed 1), wall time per trial and the ratio.
+//!   [`TRIALS`] of each, seed 1), wall time per trial and the ratio; and the same pair trials
+//!   stepped every step, reading nothing from the robots' kept free runs.
 //! - A crowd of 10, 20 and 50 robots on periodic floors of one area fraction (about 1.4 %), 20 s each:
 //!   wall seconds per simulated second (under 1 is faster than real time) and the cost per
 //!   robot per step, which stays flat if the search between robots costs O(N).
@@ -52,7 +53,7 @@ fn main() {
             .expect("valid")
         })
         .collect();
-    let (mut singles, mut pairs) = (Vec::new(), Vec::new());
+    let (mut singles, mut pairs, mut stepped) = (Vec::new(), Vec::new(), Vec::new());
     let mut crowd_times = vec![Vec::new(); crowds.len()];
     for _ in 0..repeats {
         singles.push(
@@ -69,13 +70,20 @@ fn main() {
                 }
             }) / TRIALS as f64,
         );
+        stepped.push(
+            timed(|| {
+                for i in 0..TRIALS {
+                    std::hint::black_box(pair.run_stepped(1, i).expect("a finite trial"));
+                }
+            }) / TRIALS as f64,
+        );
         for (setup, out) in crowds.iter().zip(&mut crowd_times) {
             out.push(timed(|| {
                 std::hint::black_box(setup.run(1).expect("a finite run"));
             }));
         }
     }
-    let (single, pair) = (median(singles), median(pairs));
+    let (single, pair, stepped) = (median(singles), median(pairs), median(stepped));
     println!("one core, {repeats} runs interleaved, medians");
     println!("| trial | ms per trial | / single post |");
     println!("| --- | --- | --- |");
@@ -87,6 +95,11 @@ fn main() {
         "| pair at 90 degrees | {:.2} | {:.2} |",
         pair * 1e3,
         pair / single
+    );
+    println!(
+        "| pair at 90 degrees, stepped every step | {:.2} | {:.2} |",
+        stepped * 1e3,
+        stepped / single
     );
     println!();
     let steps = CROWD_SECONDS / PhysicsConfig::default().integrator.dt;

@@ -2,7 +2,7 @@
 //! (which `wasm.rs` checks in wasm32 too).
 
 /// The first eight pair trials at 90 degrees: their records' fingerprint, and how many met.
-pub const PAIR_GOLDEN: (u64, usize) = (0x4dc9_dc1c_11c2_77e4, 8);
+pub const PAIR_GOLDEN: (u64, usize) = (0x059a_bcb5_9c11_a86a, 8);
 /// A crowd of six, 2,400 steps: its heads' fingerprint, and the steps in which robots touched.
 pub const CROWD_GOLDEN: (u64, usize) = (0xc104_7349_9b65_1d5e, 104);
 

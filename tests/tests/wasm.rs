@@ -87,7 +87,7 @@ fn wasm_matches_the_native_shapes_goldens() {
 
 /// Must equal `robots.rs`'s `PAIR_GOLDEN` and `CROWD_GOLDEN`: robots meet each other with the
 /// same bits in wasm32 as natively.
-const PAIR_GOLDEN: (u64, usize) = (0x4dc9_dc1c_11c2_77e4, 8);
+const PAIR_GOLDEN: (u64, usize) = (0x059a_bcb5_9c11_a86a, 8);
 const CROWD_GOLDEN: (u64, usize) = (0xc104_7349_9b65_1d5e, 104);
 
 #[wasm_bindgen_test]

@@ -23,7 +23,7 @@ const SECONDS: f64 = 60.0;
 
 /// How close to a post (between the post's surface and a circle around a segment that holds
 /// the whole segment) counts as within reach, m. The engines look for contacts within 2 mm.
-const MARGIN: f64 = 0.01;
+pub(crate) const MARGIN: f64 = 0.01;
 
 /// The engine's whole state is kept every this many steps, for a trial to take up where it
 /// comes within reach of a post (it steps at most this many steps more than it must).
@@ -31,6 +31,16 @@ pub(crate) const STATE_EVERY: usize = 8;
 
 /// Above this many posts the kept run is not used (the reach test is one pass over the posts).
 pub(crate) const MOST_POSTS: usize = 16;
+
+/// How long after the last contact (and, behind posts, after the tail has left the row) the
+/// body is taken to be back on the free gait's cycle, in gait periods: 0.67 s at the default
+/// frequency, some 25 times the 0.03 s in which the floor damps a segment's velocity. (Reading
+/// the run-out from the free run straight away moves no trial's theta by 0.005 degrees;
+/// `docs/physics.md`.)
+pub(crate) const SETTLE_PERIODS: f64 = 0.1;
+
+/// How many steps apart a trial looks again whether its run-out can be read from the free run.
+pub(crate) const LOOK_EVERY: u64 = 60;
 
 /// The kept free run, one sample per step from `t = 0`, from the head at the origin.
 #[derive(Debug)]
@@ -49,7 +59,13 @@ pub(crate) struct FreeCache {
     /// Every segment's centre, sample by sample.
     centres: Vec<DVec2>,
     /// Per segment, the radius about its centre that holds the whole segment, m.
-    reach: Vec<f64>,
+    pub(crate) reach: Vec<f64>,
+    /// Every sample's mean of the segments' centres.
+    pub(crate) middles: Vec<DVec2>,
+    /// The farthest any segment reaches from the mean of the centres in any sample, m.
+    pub(crate) span: f64,
+    /// The farthest any segment's centre moves from one sample to the next, m.
+    pub(crate) most_move: f64,
     /// The engine's state at every [`STATE_EVERY`]-th sample, from the first.
     states: Vec<(IdealState, u64)>,
 }
@@ -88,6 +104,9 @@ impl FreeCache {
             head_axis: Vec::with_capacity(count),
             centres: Vec::with_capacity(count * segments),
             reach: sim.shapes().iter().map(Segment::reach).collect(),
+            middles: Vec::with_capacity(count),
+            span: 0.0,
+            most_move: 0.0,
             states: Vec::with_capacity(count / STATE_EVERY + 1),
         };
         cache.keep(&sim);
@@ -113,6 +132,26 @@ impl FreeCache {
         self.head_axis.push(axis);
         self.centres
             .extend((0..self.segments).map(|k| sim.segment_pose(k).0));
+        let i = self.times.len() - 1;
+        let now = self.centres_at(i);
+        let middle = now.iter().sum::<DVec2>() / self.segments as f64;
+        let span = (now.iter().zip(&self.reach))
+            .map(|(&c, &r)| c.distance(middle) + r)
+            .fold(0.0, f64::max);
+        let moved = match i.checked_sub(1) {
+            Some(before) => (now.iter().zip(self.centres_at(before)))
+                .map(|(&c, &b)| c.distance(b))
+                .fold(0.0, f64::max),
+            None => 0.0,
+        };
+        self.middles.push(middle);
+        self.span = self.span.max(span);
+        self.most_move = self.most_move.max(moved);
+    }
+
+    /// Every segment's centre at sample `i`, head first.
+    pub(crate) fn centres_at(&self, i: usize) -> &[DVec2] {
+        &self.centres[i * self.segments..(i + 1) * self.segments]
     }
 
     /// Samples kept.
@@ -140,8 +179,8 @@ impl FreeCache {
         place: impl Fn(DVec2) -> DVec2,
     ) -> Option<usize> {
         samples.find(|&i| {
-            let centres = &self.centres[i * self.segments..(i + 1) * self.segments];
-            !centres
+            !self
+                .centres_at(i)
                 .iter()
                 .zip(&self.reach)
                 .all(|(&c, &r)| out_of_reach(place(c), r, posts))
@@ -165,6 +204,41 @@ impl FreeCache {
             .iter()
             .enumerate()
             .all(|(k, &r)| out_of_reach(sim.segment_pose(k).0, r, posts))
+    }
+}
+
+/// A rigid move of the free run onto a trial: `p` goes to `to + turn (p - from)`, with `turn`
+/// the rotation's `(cos, sin)`.
+pub(crate) struct Moved {
+    pub(crate) from: DVec2,
+    pub(crate) to: DVec2,
+    pub(crate) turn: DVec2,
+}
+
+impl Moved {
+    /// The move that puts the head segment of `free`'s sample `sample` at `centre`, its axis
+    /// along `axis`.
+    pub(crate) fn onto(free: &FreeCache, sample: usize, centre: DVec2, axis: DVec2) -> Self {
+        let a0 = free.head_axis[sample];
+        Self {
+            from: free.head_centre[sample],
+            to: centre,
+            turn: DVec2::new(a0.dot(axis), a0.perp_dot(axis)),
+        }
+    }
+
+    pub(crate) fn apply(&self, p: DVec2) -> DVec2 {
+        let v = p - self.from;
+        self.to
+            + DVec2::new(
+                self.turn.x * v.x - self.turn.y * v.y,
+                self.turn.y * v.x + self.turn.x * v.y,
+            )
+    }
+
+    /// A kept engine state moved as its points are.
+    pub(crate) fn state(&self, state: &(IdealState, u64)) -> (IdealState, u64) {
+        (state.0.placed(self.from, self.to, self.turn), state.1)
     }
 }
 

@@ -14,18 +14,20 @@
 //! it).
 
 use super::ensemble::MapGrid;
-use super::free_run::{self, GaitFigures};
+use super::free_cache::FreeCache;
 use crate::body::Gait;
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
 use crate::world::vector::length;
+use calibrate::calibrate;
+pub use calibrate::{PHASES, PhaseStart};
+use contacts::Contacts;
+pub use contacts::FirstTouch;
+use free::{FreeRuns, Kept};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-/// The gait phases a robot may start at, evenly over one period: each trial draws each
-/// robot's, so that the two robots meet at every phase of each other's gait.
-pub const PHASES: usize = 16;
 /// How far before the crossing each head starts, at the least, m.
 pub const BEFORE: f64 = 0.5;
 /// The least crossing angle, rad (10 degrees): below it both robots' starts overlap.
@@ -38,48 +40,6 @@ pub const BEHIND: f64 = 0.15;
 pub const LEAST_OVERTAKING: f64 = 1.2;
 /// The longest a pair trial may run, s.
 pub const LONGEST: f64 = 600.0;
-
-/// What touched first between the two robots: the segments of the closest contact of the
-/// first step they touched in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FirstTouch {
-    /// They never touched.
-    None,
-    /// Head segment on head segment.
-    HeadOnHead,
-    /// Robot 0's head segment on robot 1's body.
-    HeadZeroOnBody,
-    /// Robot 1's head segment on robot 0's body.
-    HeadOneOnBody,
-    /// Body on body, neither head.
-    BodyOnBody,
-}
-
-/// A robot's start at one gait phase: the heading that sends it along `+z` from there, and
-/// its free head path's mean lateral offset from its start.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PhaseStart {
-    /// Added to the gait's phase at `t = 0`, rad.
-    pub phase: f64,
-    /// The start heading, rad.
-    pub heading: f64,
-    /// The free head path's mean lateral offset, m.
-    pub offset: f64,
-}
-
-impl FirstTouch {
-    /// Its name, as the trials' CSV and JSON write it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::HeadOnHead => "head_on_head",
-            Self::HeadZeroOnBody => "head_zero_on_body",
-            Self::HeadOneOnBody => "head_one_on_body",
-            Self::BodyOnBody => "body_on_body",
-        }
-    }
-}
 
 /// The free run's figures a pair's trials are placed by.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,6 +59,9 @@ pub struct PairSetup {
     /// Robot 1's own gait, calibrated, if it has one; else it runs robot 0's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub other: Option<Box<OtherRobot>>,
+    /// The robots' free runs, kept for the trials to read (`pair/free.rs`).
+    #[serde(skip, default = "kept_runs")]
+    kept: Kept,
 }
 
 /// Robot 1's own gait, and its figures as robot 0's are (the same body and ground).
@@ -227,6 +190,7 @@ impl PairSetup {
             lateral,
             duration: 0.0,
             other,
+            kept: kept_runs(),
         };
         setup.duration = setup.trial_length()?;
         Ok(setup)
@@ -318,10 +282,8 @@ impl PairSetup {
 
     /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start, gait phase and gait.
     pub fn start(&self, seed: u64, index: u64, r: u64) -> Member {
-        let h = splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)));
-        let v = unit(splitmix(h));
-        let phases = self.calibrated(r as usize).0;
-        let start = &phases[(splitmix(splitmix(h)) % PHASES as u64) as usize];
+        let v = unit(splitmix(Self::draw(seed, index, r)));
+        let start = &self.calibrated(r as usize).0[self.phase_index(seed, index, r)];
         // Along its own path, +z turned by its angle: across by the swing, back by an advance
         // (and when overtaking, robot 0 from the crossing and robot 1 behind robot 0's tail).
         let across = self.lane(seed, index, r) - start.offset;
@@ -345,8 +307,17 @@ impl PairSetup {
     /// Robot `r`'s path's offset across itself in trial `index` by `seed`, m: where its head
     /// would swing about, running free (its start less the start's phase's offset).
     fn lane(&self, seed: u64, index: u64, r: u64) -> f64 {
-        let h = splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)));
-        (unit(h) - 0.5) * self.calibrated(r as usize).1
+        (unit(Self::draw(seed, index, r)) - 0.5) * self.calibrated(r as usize).1
+    }
+
+    /// Which of [`PHASES`] gait phases robot `r` of trial `index` by `seed` starts at.
+    fn phase_index(&self, seed: u64, index: u64, r: u64) -> usize {
+        (splitmix(splitmix(Self::draw(seed, index, r))) % PHASES as u64) as usize
+    }
+
+    /// The random number robot `r`'s start in trial `index` by `seed` is drawn from.
+    fn draw(seed: u64, index: u64, r: u64) -> u64 {
+        splitmix(seed ^ splitmix(index.wrapping_mul(2).wrapping_add(r)))
     }
 
     /// The same set-up at another crossing angle (rad), without calibrating again: the
@@ -355,6 +326,7 @@ impl PairSetup {
         check_beta(beta, self.other.is_some())?;
         let mut setup = Self {
             beta,
+            kept: self.kept.same_run(),
             ..self.clone()
         };
         setup.duration = setup.trial_length()?;
@@ -367,8 +339,47 @@ impl PairSetup {
         Crowd::new(self.physics.clone(), &members)
     }
 
-    /// Runs trial `index` by `seed`.
+    /// The kept free runs of trial `index` by `seed`'s two robots (a trial of `steps`), if
+    /// both can be kept.
+    fn free_runs(&self, seed: u64, index: u64, steps: usize) -> Option<FreeRuns> {
+        let run = |r: u64| {
+            let k = self.phase_index(seed, index, r);
+            let slot = if self.other.is_some() && r == 1 {
+                PHASES + k
+            } else {
+                k
+            };
+            let physics = self.start(seed, index, r).own(&self.physics);
+            let heading = self.calibrated(r as usize).0[k].heading;
+            self.kept.get(slot, || {
+                FreeCache::build(&physics, heading, self.kept_seconds())
+            })
+        };
+        Some(FreeRuns::new([run(0)?, run(1)?], steps))
+    }
+
+    /// How long each kept run is, s: a crossing trial's length and two gait periods more
+    /// (the run-out reads from a sample up to two periods in). The same at every angle, so
+    /// that a trial reads the same whichever set-up of the same robots runs it.
+    fn kept_seconds(&self) -> f64 {
+        let period = |r| self.gait(r).period();
+        let run = |r| (BEFORE + self.advance(r) + PAST) / self.advance(r) * period(r);
+        run(0).max(run(1)) + 3.0 * period(0).max(period(1))
+    }
+
+    /// Runs trial `index` by `seed`, reading the stretches where the robots are out of each
+    /// other's reach from their kept free runs (`pair/free.rs`).
     pub fn run(&self, seed: u64, index: u64) -> Result<PairRecord, SimError> {
+        self.run_reading(seed, index, true)
+    }
+
+    /// Runs trial `index` by `seed` as [`Self::run`] does, but steps every step, reading
+    /// nothing from the free runs: what the reading is measured against.
+    pub fn run_stepped(&self, seed: u64, index: u64) -> Result<PairRecord, SimError> {
+        self.run_reading(seed, index, false)
+    }
+
+    fn run_reading(&self, seed: u64, index: u64, read: bool) -> Result<PairRecord, SimError> {
         let members = [self.start(seed, index, 0), self.start(seed, index, 1)];
         let starts = members.map(|m| m.start);
         let mut crowd = self.crowd(seed, index)?;
@@ -378,12 +389,21 @@ impl PairSetup {
         let last_period = period_steps[0].max(period_steps[1]);
         let mut heads: [Vec<DVec2>; 2] = [Vec::with_capacity(steps), Vec::with_capacity(steps)];
         let mut watch = Contacts::default();
-        for step in 0..steps {
+        let mut free = read.then(|| self.free_runs(seed, index, steps)).flatten();
+        let mut step = match &mut free {
+            Some(free) => free.approach(&mut crowd, &mut heads)?,
+            None => 0,
+        };
+        while step < steps {
             crowd.step()?;
             for (r, path) in heads.iter_mut().enumerate() {
                 path.push(crowd.head(r));
             }
             watch.see(&crowd, dt, step + last_period >= steps);
+            step += 1;
+            if free.as_mut().is_some_and(|f| f.run_out(&crowd, &mut heads)) {
+                break;
+            }
         }
         let theta = [0, 1].map(|r| self.theta(r, &heads[r], period_steps[r]));
         let away = [0, 1].map(|r| {
@@ -444,100 +464,6 @@ fn check_beta(beta: f64, overtaking: bool) -> Result<(), SimError> {
     Ok(())
 }
 
-/// The calibrated starts at each of [`PHASES`] gait phases of `physics`, its free advance per
-/// period and its lateral swing (m).
-fn calibrate(physics: &PhysicsConfig) -> Result<(Vec<PhaseStart>, f64, f64), SimError> {
-    let (first, figures) = free_from(physics, 0.0)?;
-    let advance = figures.advance_per_cycle;
-    if advance <= 1e-6 {
-        return Err(SimError::Invalid(
-            "the free robot does not advance: there is no crossing to meet at".into(),
-        ));
-    }
-    let mut phases = vec![first];
-    for k in 1..PHASES {
-        let phase = std::f64::consts::TAU * k as f64 / PHASES as f64;
-        phases.push(free_from(physics, phase)?.0);
-    }
-    Ok((phases, advance, figures.lateral_amplitude))
-}
-
-/// The start at gait phase `phase` (rad) of `physics`: its calibrated heading and lateral
-/// offset, and the free run's figures from there.
-fn free_from(physics: &PhysicsConfig, phase: f64) -> Result<(PhaseStart, GaitFigures), SimError> {
-    let mut own = physics.clone();
-    own.gait.phase += phase;
-    let period = own.gait.period();
-    let heading = free_run::calibrate_heading(&own)?;
-    let start = StartPose {
-        head: DVec2::ZERO,
-        heading,
-    };
-    let run = free_run::simulate(&own, start, 4.0 * period)?;
-    let figures = free_run::measure(&run.tracks, free_run::mid_marker(own.robot.joints))
-        .map_err(|e| SimError::Invalid(format!("the free run cannot be measured: {e}")))?;
-    let settled: Vec<f64> = (run.tracks.times.iter().zip(&run.tracks.markers[0]))
-        .filter(|(t, _)| **t >= period && **t <= 3.0 * period)
-        .map(|(_, p)| p.x)
-        .collect();
-    let offset = settled.iter().sum::<f64>() / settled.len().max(1) as f64;
-    Ok((
-        PhaseStart {
-            phase,
-            heading,
-            offset,
-        },
-        figures,
-    ))
-}
-
-/// What a trial's steps said of the contacts between the two robots.
-#[derive(Default)]
-struct Contacts {
-    first: Option<FirstTouch>,
-    contact: f64,
-    /// Per robot: its head's unbroken contact so far, and the longest.
-    head_run: [f64; 2],
-    tau_max: [f64; 2],
-    late: bool,
-}
-
-impl Contacts {
-    /// Takes in the step just taken (of `dt`), `late` if it is in the last gait period.
-    fn see(&mut self, crowd: &Crowd, dt: f64, late: bool) {
-        let meetings = crowd.meetings();
-        if meetings.is_empty() {
-            self.head_run = [0.0; 2];
-            return;
-        }
-        self.contact += dt;
-        self.late |= late;
-        let head = [
-            meetings.iter().any(|m| m.segment_a == 0),
-            meetings.iter().any(|m| m.segment_b == 0),
-        ];
-        // The first step's closest contact says who touched whom with what (by the
-        // geometry, not by how the solve shares the impulse among contacts).
-        let closest = meetings
-            .iter()
-            .min_by(|a, b| a.separation.total_cmp(&b.separation));
-        if let Some(m) = closest {
-            self.first
-                .get_or_insert(match (m.segment_a == 0, m.segment_b == 0) {
-                    (true, true) => FirstTouch::HeadOnHead,
-                    (true, false) => FirstTouch::HeadZeroOnBody,
-                    (false, true) => FirstTouch::HeadOneOnBody,
-                    (false, false) => FirstTouch::BodyOnBody,
-                });
-        }
-        for ((run, longest), touching) in self.head_run.iter_mut().zip(&mut self.tau_max).zip(head)
-        {
-            *run = if touching { *run + dt } else { 0.0 };
-            *longest = longest.max(*run);
-        }
-    }
-}
-
 /// The pixels of `grid` that either of the head paths `heads` crossed, each once.
 fn crossed(grid: MapGrid, heads: &[Vec<DVec2>; 2]) -> Vec<u32> {
     let mut pixels: Vec<u32> = heads
@@ -550,6 +476,11 @@ fn crossed(grid: MapGrid, heads: &[Vec<DVec2>; 2]) -> Vec<u32> {
     pixels.sort_unstable();
     pixels.dedup();
     pixels
+}
+
+/// An empty store of kept free runs: one slot per gait phase of each robot's gait.
+fn kept_runs() -> Kept {
+    Kept::new(2 * PHASES)
 }
 
 /// `v` turned by `angle` toward `+x` from `+z` (the headings' sense).
@@ -567,5 +498,8 @@ fn signed_angle(from: DVec2, to: DVec2) -> f64 {
     libm::atan2(cross, from.dot(to))
 }
 
+mod calibrate;
+mod contacts;
+mod free;
 #[cfg(test)]
 mod tests;

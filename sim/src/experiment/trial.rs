@@ -6,7 +6,7 @@
 //! configuration. A trial is then fully determined by `(setup, index, head start)`, and the
 //! head start by `(placement, seed, index)`.
 
-use super::free_cache::FreeCache;
+use super::free_cache::{FreeCache, LOOK_EVERY, Moved, SETTLE_PERIODS};
 pub use super::recording::{Failure, Interaction, Measures};
 use super::recording::{Frame, Recording};
 pub use super::setup::{Placement, PlacementBox, Setup};
@@ -43,15 +43,6 @@ pub const RECORDS_VERSION: u32 = 3;
 
 /// How far (m) the head may stray from the posts before the trial counts as escaped.
 const ARENA_RADIUS: f64 = 5.0;
-
-/// How long after the tail has left the row, and after the last contact, the body is taken to
-/// be back on the free gait's cycle, in gait periods: 0.67 s at the default frequency, some 25
-/// times the 0.03 s in which the floor damps a segment's velocity. (Reading the run-out from
-/// the free run straight away moves no trial's theta by 0.005 degrees; `docs/physics.md`.)
-const SETTLE_PERIODS: f64 = 0.1;
-
-/// How many steps apart a trial looks again whether its run-out can be read from the free run.
-const LOOK_EVERY: u64 = 60;
 
 impl Setup {
     /// Runs the trial whose head starts at `start`, to the end.
@@ -349,12 +340,7 @@ impl TrialRun {
         }
         let first = free.period_steps + n % free.period_steps;
         let (centre, axis) = sim.segment_pose(0);
-        let a0 = free.head_axis[first];
-        let place = Moved {
-            from: free.head_centre[first],
-            to: centre,
-            turn: DVec2::new(a0.dot(axis), a0.perp_dot(axis)),
-        };
+        let place = Moved::onto(free, first, centre, axis);
         let end = self.end_step(free, n, first, &place)?;
         free.clear_of(posts, first + 1..first + (end - n) + 1, |p| place.apply(p))
             .then_some((first, place))
@@ -455,24 +441,5 @@ impl TrialRun {
             max_head_speed: setup.max_head_speed,
         };
         self.log.recording.measure(&frame, sim.tracking())
-    }
-}
-
-/// A rigid move of the free run onto a trial: `p` goes to `to + turn (p - from)`, with `turn`
-/// the rotation's `(cos, sin)`.
-struct Moved {
-    from: DVec2,
-    to: DVec2,
-    turn: DVec2,
-}
-
-impl Moved {
-    fn apply(&self, p: DVec2) -> DVec2 {
-        let v = p - self.from;
-        self.to
-            + DVec2::new(
-                self.turn.x * v.x - self.turn.y * v.y,
-                self.turn.y * v.x + self.turn.x * v.y,
-            )
     }
 }

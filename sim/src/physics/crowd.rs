@@ -10,6 +10,7 @@
 
 use super::config::{Engine, PhysicsConfig, SimError, StartPose};
 use super::ideal::IdealBody;
+use super::ideal_state::IdealState;
 use super::simulation::start_shape;
 use super::solver::{Contact, Solver};
 use crate::body::{Gait, Segment};
@@ -246,6 +247,32 @@ impl Crowd {
     /// The forces between robots over the last step.
     pub fn meetings(&self) -> &[Meeting] {
         self.inner.meetings()
+    }
+
+    /// Takes up, for every robot at once, a kept state of a robot of the same body and gait
+    /// (from [`super::Simulation::state`]: all at one time and step), each placed onto its
+    /// robot by its own rigid move ([`IdealState::placed`]), as if the crowd had stepped
+    /// there. Returns whether it could: one state for each robot, all at the same step.
+    pub(crate) fn take_up(&mut self, states: &[(IdealState, u64)]) -> bool {
+        let Some((first, steps)) = states.first() else {
+            return false;
+        };
+        if states.len() != self.robots()
+            || states
+                .iter()
+                .any(|(s, k)| k != steps || s.time != first.time)
+        {
+            return false;
+        }
+        for (body, (state, _)) in self.inner.bodies.iter_mut().zip(states) {
+            if !body.take_up(state, DVec2::ZERO) {
+                return false;
+            }
+        }
+        self.inner.forget_meetings();
+        self.time = first.time;
+        self.steps = *steps;
+        true
     }
 }
 

@@ -64,23 +64,48 @@ pub(crate) fn meets(a: (usize, &Placed), b: (usize, &Placed), out: &mut Vec<Meet
 }
 
 /// The deepest contact between segment `sa` of `pa` and segment `sb` of `pb`, over every
-/// pair of their parts: the normal from `pb`'s part toward `pa`'s.
+/// pair of their parts: the normal from `pb`'s part toward `pa`'s. A box or a disc whose
+/// circle is farther than [`MARGIN`] from the other part's circle is not looked at (it cannot
+/// be within [`MARGIN`]); if none is near, the separation is infinite.
 fn deepest(pa: &Placed, sa: usize, pb: &Placed, sb: usize) -> convex::Near {
     let (shape_a, shape_b) = (&pa.shapes[sa], &pb.shapes[sb]);
-    let (box_a, box_b) = (
-        box_corners(shape_a, pa.k, sa),
-        box_corners(shape_b, pb.k, sb),
-    );
     let disc_at = |p: &Placed, s: usize, offset: f64| p.k.centres[s] + p.k.axes[s] * offset;
-    let mut best = convex::polygon(&box_a, &box_b);
+    // Each box's middle and the radius of the circle through its corners.
+    let circle = |p: &Placed, s: usize, shape: &Segment| {
+        let middle = disc_at(p, s, shape.box_offset);
+        let (l, w) = (shape.box_half_length, shape.half_width);
+        (middle, (l * l + w * w).sqrt())
+    };
+    let (circle_a, circle_b) = (circle(pa, sa, shape_a), circle(pb, sb, shape_b));
+    let near = |(c, r): (DVec2, f64), (d, s): (DVec2, f64)| distance(c, d) <= r + s + MARGIN;
+    let mut best = convex::Near {
+        point: DVec2::ZERO,
+        normal: DVec2::X,
+        separation: f64::INFINITY,
+    };
     let mut keep = |n: convex::Near| {
         if n.separation < best.separation {
             best = n;
         }
     };
+    let boxes = std::cell::OnceCell::new();
+    let boxes = || {
+        *boxes.get_or_init(|| {
+            (
+                box_corners(shape_a, pa.k, sa),
+                box_corners(shape_b, pb.k, sb),
+            )
+        })
+    };
+    if near(circle_a, circle_b) {
+        let (box_a, box_b) = boxes();
+        keep(convex::polygon(&box_a, &box_b));
+    }
     for da in &shape_a.discs {
         let ca = disc_at(pa, sa, da.offset);
-        keep(convex::disc(ca, da.radius, &box_b));
+        if near((ca, da.radius), circle_b) {
+            keep(convex::disc(ca, da.radius, &boxes().1));
+        }
         for db in &shape_b.discs {
             let cb = disc_at(pb, sb, db.offset);
             let d = length(ca - cb);
@@ -95,12 +120,15 @@ fn deepest(pa: &Placed, sa: usize, pb: &Placed, sb: usize) -> convex::Near {
         }
     }
     for db in &shape_b.discs {
-        // `b`'s disc against `a`'s box: the normal from `a` toward `b`, turned round.
-        let n = convex::disc(disc_at(pb, sb, db.offset), db.radius, &box_a);
-        keep(convex::Near {
-            normal: -n.normal,
-            ..n
-        });
+        let cb = disc_at(pb, sb, db.offset);
+        if near((cb, db.radius), circle_a) {
+            // `b`'s disc against `a`'s box: the normal from `a` toward `b`, turned round.
+            let n = convex::disc(cb, db.radius, &boxes().0);
+            keep(convex::Near {
+                normal: -n.normal,
+                ..n
+            });
+        }
     }
     best
 }

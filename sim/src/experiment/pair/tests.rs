@@ -135,3 +135,51 @@ fn a_faster_robot_starts_behind_a_slower_one_touches_it_and_overtakes() {
     let why = PairSetup::with_other_gait(physics, 0.0, slow).expect_err("slower behind");
     assert!(why.to_string().contains("times as fast"), "{why}");
 }
+
+#[test]
+fn reading_the_free_runs_changes_no_pair_trial() {
+    let physics = PhysicsConfig::default();
+    let dt = physics.integrator.dt;
+    let mut fast = physics.gait;
+    fast.frequency *= 2.0;
+    let setups = [
+        PairSetup::new(physics.clone(), std::f64::consts::FRAC_PI_2).expect("valid"),
+        PairSetup::new(physics.clone(), std::f64::consts::PI).expect("valid"),
+        PairSetup::with_other_gait(physics.clone(), 0.0, fast).expect("valid"),
+    ];
+    let mut read_any = 0;
+    for (setup, trials) in setups.iter().zip([6, 3, 2]) {
+        let steps = (setup.duration / dt).ceil() as usize;
+        for index in 0..trials {
+            let read = setup.run(4, index).expect("finite");
+            let stepped = setup.run_stepped(4, index).expect("finite");
+            let beta = setup.beta.to_degrees();
+            assert_eq!(read.first, stepped.first, "{beta} degrees, trial {index}");
+            assert_eq!(read.still_touching, stepped.still_touching);
+            assert_eq!(read.starts, stepped.starts);
+            for r in 0..2 {
+                let turned = (read.theta[r] - stepped.theta[r]).abs();
+                assert!(
+                    turned < 1e-6,
+                    "{beta} degrees, trial {index}: theta by {turned}"
+                );
+                assert!((read.tau_max[r] - stepped.tau_max[r]).abs() <= dt * 1.001);
+            }
+            assert!((read.contact - stepped.contact).abs() <= dt * 1.001);
+            // It did read: the approach is taken up from the kept runs.
+            let mut runs = setup
+                .free_runs(4, index, steps)
+                .expect("the ideal engine keeps them");
+            let mut crowd = setup.crowd(4, index).expect("valid");
+            let mut heads = [Vec::new(), Vec::new()];
+            let approach = runs.approach(&mut crowd, &mut heads).expect("it fits");
+            assert_eq!(crowd.steps() as usize, approach);
+            assert_eq!(heads[0].len(), approach);
+            read_any += usize::from(approach > 0);
+        }
+    }
+    assert!(
+        read_any >= 9,
+        "most trials read their approach: {read_any} of 11"
+    );
+}

@@ -120,6 +120,11 @@ impl IdealCrowd {
         &self.meetings
     }
 
+    /// Forgets the last step's contacts between robots (a state taken up has none).
+    pub(crate) fn forget_meetings(&mut self) {
+        self.meetings.clear();
+    }
+
     /// Advances every robot by `dt`.
     pub(crate) fn advance(&mut self, dt: f64) {
         let pairs = self.pairs_within_reach();
@@ -140,15 +145,17 @@ impl IdealCrowd {
         self.wrap();
     }
 
-    /// The pairs of robots (`a < b`) whose head segments are within their reaches, and the
-    /// slack, of each other: the only ones that may touch within the step. In order of `a`,
-    /// then `b`; above [`GRID_ABOVE`] robots through a uniform grid, so that the search costs
-    /// O(N), not O(N^2).
+    /// The pairs of robots (`a < b`) with a segment each within their reaches, and the slack,
+    /// of each other: the only ones that may touch within the step. (The head segments are
+    /// looked at first: farther apart than both bodies reach, no segments can be near.) In
+    /// order of `a`, then `b`; above [`GRID_ABOVE`] robots through a uniform grid, so that the
+    /// search costs O(N), not O(N^2).
     pub(super) fn pairs_within_reach(&self) -> Vec<(usize, usize)> {
         let near = |a: usize, b: usize| {
             let (ra, rb) = (&self.bodies[a], &self.bodies[b]);
+            let shift = self.image(a, b);
             let reach = ra.search.reach + rb.search.reach + MARGIN + SLACK;
-            distance(ra.centres[0], rb.centres[0] + self.image(a, b)) <= reach
+            distance(ra.centres[0], rb.centres[0] + shift) <= reach && segments_near(ra, rb, shift)
         };
         let n = self.bodies.len();
         // Cells as wide as the farthest two robots can reach: a pair within reach is in one
@@ -491,4 +498,21 @@ fn project_joints(joints: &[Joint], systems: &[(Sym3, DVec3)]) -> Vec<f64> {
     let mut lambda = Vec::new();
     project(&w, &free_v, |i| joints[i].law, &mut lambda);
     lambda
+}
+
+/// Whether some segment of `a` and some segment of `b` (moved by `shift`) are within their
+/// bounds, [`MARGIN`] and [`SLACK`] of each other. No centre of `b`'s is farther from its
+/// head segment's than `b` reaches, so a segment of `a` farther from that than it, `b`'s
+/// reach and `b`'s largest bound is near none of `b`'s.
+fn segments_near(a: &IdealBody, b: &IdealBody, shift: DVec2) -> bool {
+    let head = b.centres[0] + shift;
+    let largest = b.search.bounds.iter().copied().fold(0.0, f64::max);
+    (a.centres.iter().zip(&a.search.bounds)).any(|(&c, &r)| {
+        let within = |d: DVec2, s: f64| {
+            let reach = r + s + MARGIN + SLACK;
+            (c - d).length_squared() <= reach * reach
+        };
+        within(head, b.search.reach + largest)
+            && (b.centres.iter().zip(&b.search.bounds)).any(|(&d, &s)| within(d + shift, s))
+    })
 }

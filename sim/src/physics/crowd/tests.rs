@@ -179,9 +179,13 @@ fn the_grid_finds_the_pairs_within_reach_that_every_pair_finds() {
     let mut every = Vec::new();
     for a in 0..50 {
         for b in a + 1..50 {
+            // Some segment of each within both bounds, the margin and the slack.
             let (ra, rb) = (&crowd.inner.bodies[a], &crowd.inner.bodies[b]);
-            let reach = ra.search.reach + rb.search.reach + 0.002 + 0.05;
-            if (ra.centres[0] - rb.centres[0]).length() <= reach {
+            let near = (ra.centres.iter().zip(&ra.search.bounds)).any(|(&c, &r)| {
+                (rb.centres.iter().zip(&rb.search.bounds))
+                    .any(|(&d, &s)| (c - d).length() <= r + s + 0.002 + 0.05)
+            });
+            if near {
                 every.push((a, b));
             }
         }
