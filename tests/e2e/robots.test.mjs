@@ -58,6 +58,29 @@ test('a link to a pair ensemble at 90° runs it in the workers with the native f
   }
 });
 
+test('a link to an overtaking pair runs its ensemble in the workers with the native fingerprint', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 4, seed: 2 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&view=robots&robots=overtake:0.3&run`);
+  try {
+    await untilData(page, 'pair-fingerprint', 'v && v.length === 16', 240_000);
+    assert.equal(await canvasData(page, 'pair-done'), '4');
+    assert.equal(await canvasData(page, 'pair-failed'), '0', 'no trial failed');
+    assert.equal(await canvasData(page, 'pair-beta'), '0.0', 'one path');
+    assert.equal(await canvasData(page, 'pair-fingerprint'), process.env.OVERTAKE_FINGERPRINT,
+      'the workers give the same overtaking records as scatter pair --beta 0 --other-frequency 0.3');
+    await page.waitForFunction(() => location.search.includes('robots=overtake:0.3'), null,
+      { timeout: 10_000, polling: 200 });
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    // The live pair runs on one path beside the map: robot 1 behind robot 0.
+    const robots = await canvasData(page, 'robots');
+    assert.equal(robots, '2');
+    await page.screenshot({ path: `${shots}/robots-overtaking.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
 test('Learn step 10 opens the Robots window on a pair', async () => {
   const { browser, page, problems } = await openLab('?learn=10');
   try {

@@ -7,7 +7,7 @@ use super::windows::Windows;
 use crate::live::design::Phase;
 
 /// Tells what the *Robots* window runs (robots, simulated time, steps in which two touched,
-/// why nothing runs) and where its choices of a pair and a crowd are.
+/// why nothing runs) and where its choices of a pair, overtaking and a crowd are.
 pub(super) fn report_robots(
     sink: &mut impl FnMut(&str, &str),
     places: &Places<'_>,
@@ -30,6 +30,7 @@ pub(super) fn report_robots(
     );
     for (key, name) in [
         ("robots-pair-at", crate::views::robots::PAIR_CHOICE),
+        ("robots-overtake-at", crate::views::robots::OVERTAKE_CHOICE),
         ("robots-crowd-at", crate::views::robots::CROWD_CHOICE),
         ("pair-run-at", crate::views::pairs::RUN_BUTTON),
     ] {

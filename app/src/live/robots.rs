@@ -113,6 +113,20 @@ impl LiveRobots {
         }
     }
 
+    /// The square of floor to show, its middle and half its side (m): a crowd's floor, or a
+    /// pair's map's.
+    pub fn floor(&self) -> (DVec2, f64) {
+        match &self.kind {
+            Kind::Crowd { setup, .. } => (DVec2::ZERO, setup.side / 2.0),
+            Kind::Pair { setup, .. } => {
+                let grid = setup.grid();
+                let half = grid.pixel * grid.nx as f64 / 2.0;
+                let tall = grid.pixel * grid.nz as f64 / 2.0;
+                (grid.min + DVec2::new(half, tall), half.max(tall))
+            }
+        }
+    }
+
     /// Advances by `dt` s of wall time (at most a quarter of a second); a pair whose trial is
     /// done starts the next, a crowd past its run starts again from its next seed.
     pub fn advance(&mut self, dt: f64) -> Result<(), SimError> {

@@ -53,10 +53,15 @@ pub fn section(
         ui.weak("The map of both heads' paths builds up under the pair as trials finish.");
         return ask;
     };
-    ui.label(format!(
-        "Crossing at {:.0}°:",
-        pairs.setup().beta.to_degrees()
-    ));
+    let setup = pairs.setup();
+    let other = setup.other.as_ref().filter(|_| setup.beta == 0.0);
+    ui.label(match other {
+        Some(o) => format!(
+            "Overtaking, robot 1 at {:.2} Hz against robot 0's {:.2} Hz:",
+            o.gait.frequency, setup.physics.gait.frequency
+        ),
+        None => format!("Crossing at {:.0}°:", setup.beta.to_degrees()),
+    });
     crate::widgets::progress::trials_bar(
         ui,
         (pairs.done(), pairs.total()),
@@ -76,13 +81,19 @@ pub fn section(
         figures(ui, statistics);
     }
     let g = pairs.setup().grid();
-    ui.weak(format!(
-        "Under the pair: both heads' paths in {} trials, over {:.1} m about the crossing \
-         (1 cm pixels), at {:.0}°.",
-        pairs.records().len(),
-        g.nx as f64 * g.pixel,
-        pairs.setup().beta.to_degrees()
-    ));
+    let (side, pixel) = (g.nx as f64 * g.pixel, g.pixel * 100.0);
+    let n = pairs.records().len();
+    ui.weak(match other {
+        Some(_) => format!(
+            "Under the pair: both heads' paths in {n} trials, over the whole overtaking, \
+             {side:.1} m square ({pixel:.1} cm pixels)."
+        ),
+        None => format!(
+            "Under the pair: both heads' paths in {n} trials, over {side:.1} m about the \
+             crossing ({pixel:.0} cm pixels), at {:.0}°.",
+            pairs.setup().beta.to_degrees()
+        ),
+    });
     ask
 }
 

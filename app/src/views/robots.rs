@@ -5,7 +5,8 @@
 //! robots meet each other only in the ideal engine, and another engine says so in the
 //! window. The pair is calibrated (16 free runs) on the page's thread when it first runs and
 //! again when the lab's physics changes. A link carries the window's settings
-//! (`robots=pair:90`, `robots=crowd:20:4`; [`Settings`]).
+//! (`robots=pair:90`, `robots=overtake:0.3`, `robots=crowd:20:4`; [`Settings`]). Overtaking
+//! is a pair on one path: robot 1, on a faster gait of its own, starts behind robot 0's tail.
 
 use super::pairs::{Ask, PairMap};
 use crate::live::pairs::LivePairs;
@@ -18,16 +19,21 @@ use sim::glam::DVec2;
 pub const CROWD_CHOICE: &str = "robots crowd";
 /// Where the window's *Pair* choice was drawn, for the status hook.
 pub const PAIR_CHOICE: &str = "robots pair";
+/// Where the window's *Overtaking* choice was drawn, for the status hook.
+pub const OVERTAKE_CHOICE: &str = "robots overtake";
 
 /// What the window runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Mode {
     Pair,
+    Overtake,
     Crowd,
 }
 
 /// The crossing angles the window offers, degrees.
 const BETA_DEG: (f64, f64) = (10.0, 180.0);
+/// Robot 1's gait frequencies it offers when overtaking, Hz (robot 0 runs the lab's).
+const OTHER_HZ: (f64, f64) = (0.05, 1.0);
 /// The crowds it offers, robots.
 const ROBOTS: (usize, usize) = (2, 40);
 /// The periodic floors it offers, m a side.
@@ -39,6 +45,8 @@ pub struct Settings {
     mode: Mode,
     /// The pair's crossing angle, degrees.
     beta: f64,
+    /// When overtaking, robot 1's gait frequency, Hz.
+    other_hz: f64,
     /// The crowd's robots, and its floor's side (m).
     robots: usize,
     side: f64,
@@ -49,6 +57,7 @@ impl Default for Settings {
         Self {
             mode: Mode::Pair,
             beta: 90.0,
+            other_hz: 0.3,
             robots: 20,
             side: 4.0,
         }
@@ -56,10 +65,12 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// The link's value: `pair:<beta in degrees>` or `crowd:<robots>:<side in m>`.
+    /// The link's value: `pair:<beta in degrees>`, `overtake:<robot 1's frequency in Hz>` or
+    /// `crowd:<robots>:<side in m>`.
     pub fn to_link(self) -> String {
         match self.mode {
             Mode::Pair => format!("pair:{}", self.beta),
+            Mode::Overtake => format!("overtake:{}", (self.other_hz * 100.0).round() / 100.0),
             // The slider's tenths, without its binary fractions' last digits.
             Mode::Crowd => format!(
                 "crowd:{}:{}",
@@ -89,6 +100,11 @@ impl Settings {
                 beta: number(beta, BETA_DEG, "crossing angle (degrees)")?,
                 ..defaults
             }),
+            ["overtake", hz] => Ok(Self {
+                mode: Mode::Overtake,
+                other_hz: number(hz, OTHER_HZ, "overtaking robot's frequency (Hz)")?,
+                ..defaults
+            }),
             ["crowd", robots, side] => Ok(Self {
                 mode: Mode::Crowd,
                 robots: robots
@@ -106,7 +122,8 @@ impl Settings {
                 ..defaults
             }),
             _ => Err(format!(
-                "the robots {value:?} are not \"pair:<beta in degrees>\" or \
+                "the robots {value:?} are not \"pair:<beta in degrees>\", \
+                 \"overtake:<robot 1's frequency in Hz>\" or \
                  \"crowd:<robots>:<floor's side in m>\""
             )),
         }
@@ -125,8 +142,9 @@ pub enum RobotsAsk {
 #[derive(Default)]
 pub struct RobotsView {
     settings: Settings,
-    /// The pair calibrated for the lab's physics, and that physics (posts aside).
-    pair: Option<(PhysicsConfig, PairSetup)>,
+    /// The pair calibrated for the lab's physics, that physics (posts aside), and robot 1's
+    /// own gait frequency when it overtakes.
+    pair: Option<(PhysicsConfig, Option<f64>, PairSetup)>,
     /// The robots running, or why they cannot.
     live: Option<Result<LiveRobots, String>>,
     /// The pair ensemble's map.
@@ -153,7 +171,7 @@ impl RobotsView {
     pub fn from_link(settings: Settings, run: bool) -> Self {
         Self {
             settings,
-            run_pending: run && settings.mode == Mode::Pair,
+            run_pending: run && settings.mode != Mode::Crowd,
             ..Self::default()
         }
     }
@@ -201,15 +219,16 @@ impl RobotsView {
         (pairs, trials, seed): (Option<&LivePairs>, u64, u64),
     ) -> Option<RobotsAsk> {
         let mut ask = None;
-        // The pair ensemble's map under the live pair, at the same crossing angle.
-        let beta = self.settings.beta.to_radians();
+        // The pair ensemble's map under the live pair, of the same pair.
+        let (beta, other) = self.settings.pair();
         let map = pairs
-            .filter(|p| self.settings.mode == Mode::Pair && p.setup().beta == beta)
+            .filter(|p| self.settings.mode != Mode::Crowd && p.setup().beta == beta)
+            .filter(|p| p.setup().other.as_ref().map(|o| o.gait.frequency) == other)
             .and_then(|p| self.map.texture(ui.ctx(), p));
         self.live_ui(ui, physics, map);
         // A link's run is for its first frame only, whether or not the pair can run.
         let run = std::mem::take(&mut self.run_pending);
-        if self.settings.mode == Mode::Pair && !matches!(self.live, Some(Err(_))) {
+        if self.settings.mode != Mode::Crowd && !matches!(self.live, Some(Err(_))) {
             let pressed = super::pairs::section(ui, (pairs, trials, seed));
             ask = match pressed {
                 Some(Ask::Stop) => Some(RobotsAsk::StopPairs),
@@ -246,10 +265,17 @@ impl RobotsView {
         let s = &mut self.settings;
         ui.horizontal(|ui| {
             let pair = ui.radio_value(&mut s.mode, Mode::Pair, "A pair");
+            let overtake = ui
+                .radio_value(&mut s.mode, Mode::Overtake, "Overtaking")
+                .on_hover_text(
+                    "Two robots on one path: robot 1, on a faster gait of its own, starts behind \
+                     robot 0's tail and overtakes it.",
+                );
             let crowd = ui.radio_value(&mut s.mode, Mode::Crowd, "A crowd");
             crate::widgets::noted::note(ui.ctx(), PAIR_CHOICE, pair.rect);
+            crate::widgets::noted::note(ui.ctx(), OVERTAKE_CHOICE, overtake.rect);
             crate::widgets::noted::note(ui.ctx(), CROWD_CHOICE, crowd.rect);
-            restart |= pair.changed() || crowd.changed();
+            restart |= pair.changed() || overtake.changed() || crowd.changed();
         });
         match s.mode {
             Mode::Pair => {
@@ -260,6 +286,21 @@ impl RobotsView {
                         .text("crossing angle beta"),
                 );
                 restart |= beta.changed();
+            }
+            Mode::Overtake => {
+                let hz = ui
+                    .add(
+                        egui::Slider::new(&mut s.other_hz, OTHER_HZ.0..=OTHER_HZ.1)
+                            .step_by(0.05)
+                            .suffix(" Hz")
+                            .text("robot 1's frequency"),
+                    )
+                    .on_hover_text(
+                        "Robot 1's gait frequency; robot 0 runs the lab's. Robot 1 must be at \
+                         least 1.2 times as fast to overtake.",
+                    );
+                let settled = hz.drag_stopped() || (hz.changed() && !hz.dragged());
+                restart |= settled;
             }
             Mode::Crowd => {
                 let robots =
@@ -304,7 +345,9 @@ impl RobotsView {
     /// The robots for the settings and `physics`: a pair calibrated once for the physics.
     fn start(&mut self, physics: &PhysicsConfig) -> Result<LiveRobots, String> {
         match self.settings.mode {
-            Mode::Pair => LiveRobots::pair(self.calibrated(physics)?, 0).map_err(|e| e.to_string()),
+            Mode::Pair | Mode::Overtake => {
+                LiveRobots::pair(self.calibrated(physics)?, 0).map_err(|e| e.to_string())
+            }
             Mode::Crowd => {
                 let mut own = physics.clone();
                 own.posts = sim::PostLayout::None;
@@ -314,19 +357,37 @@ impl RobotsView {
         }
     }
 
-    /// The pair of `physics` (its posts left out) at the window's crossing angle, calibrated
-    /// once for the physics.
+    /// The pair of `physics` (its posts left out) at the window's crossing angle, or
+    /// overtaking, calibrated once for the physics (and robot 1's gait).
     fn calibrated(&mut self, physics: &PhysicsConfig) -> Result<PairSetup, String> {
         let mut own = physics.clone();
         own.posts = sim::PostLayout::None;
-        let beta = self.settings.beta.to_radians();
-        let pair = match &self.pair {
-            Some((calibrated, setup)) if *calibrated == own => setup.turned(beta),
-            _ => PairSetup::new(own.clone(), beta),
+        let (beta, other) = self.settings.pair();
+        let pair = match (&self.pair, other) {
+            (Some((calibrated, hz, setup)), _) if *calibrated == own && *hz == other => {
+                setup.turned(beta)
+            }
+            (_, None) => PairSetup::new(own.clone(), beta),
+            (_, Some(hz)) => {
+                let mut gait = own.gait;
+                gait.frequency = hz;
+                PairSetup::with_other_gait(own.clone(), beta, gait)
+            }
         }
         .map_err(|e| e.to_string())?;
-        self.pair = Some((own, pair.clone()));
+        self.pair = Some((own, other, pair.clone()));
         Ok(pair)
+    }
+}
+
+impl Settings {
+    /// The pair the settings run: its crossing angle (rad; 0 when overtaking) and robot 1's
+    /// own gait frequency (Hz), if it has one.
+    fn pair(&self) -> (f64, Option<f64>) {
+        match self.mode {
+            Mode::Overtake => (0.0, Some(self.other_hz)),
+            _ => (self.beta.to_radians(), None),
+        }
     }
 }
 
@@ -335,6 +396,12 @@ fn summary(live: &LiveRobots) -> String {
     let dt = live.sim().config().integrator.dt;
     let touched = live.contact_steps() as f64 * dt;
     match live.kind() {
+        Kind::Pair { index, setup } if setup.beta == 0.0 => format!(
+            "Overtaking {}: {:.1} s of {:.0} s; touching for {touched:.1} s so far.",
+            index + 1,
+            live.sim().time(),
+            setup.duration
+        ),
         Kind::Pair { index, setup } => format!(
             "Pair {} at {:.0}°: {:.1} s of {:.0} s; touching for {touched:.1} s so far.",
             index + 1,
@@ -371,11 +438,14 @@ fn draw(ui: &mut egui::Ui, live: &LiveRobots, map: Option<egui::TextureId>) {
         let whole = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         painter.image(map, rect, whole, egui::Color32::WHITE);
     }
-    // The floor shown: a crowd's square, or 2.4 m about the pair's crossing.
-    let half = live.side().map_or(1.2, |s| s / 2.0);
+    // The floor shown: a crowd's square, or the pair's map's (2.4 m about the crossing, or
+    // the whole of an overtaking).
+    let (middle, half) = live.floor();
     let scale = rect.width() / (2.0 * half as f32);
-    let to_screen =
-        |p: DVec2| rect.center() + egui::vec2(p.x as f32 * scale, -(p.y as f32) * scale);
+    let to_screen = |p: DVec2| {
+        let p = p - middle;
+        rect.center() + egui::vec2(p.x as f32 * scale, -(p.y as f32) * scale)
+    };
     if live.side().is_some() {
         painter.rect_stroke(
             rect.shrink(1.0),
@@ -415,7 +485,13 @@ mod tests {
 
     #[test]
     fn settings_round_trip_through_a_link_and_bad_ones_are_named() {
-        for link in ["pair:90", "pair:12.5", "crowd:20:4", "crowd:2:7.5"] {
+        for link in [
+            "pair:90",
+            "pair:12.5",
+            "overtake:0.3",
+            "crowd:20:4",
+            "crowd:2:7.5",
+        ] {
             let settings = Settings::from_link(link).expect("a valid link");
             assert_eq!(settings.to_link(), link);
         }
@@ -430,6 +506,8 @@ mod tests {
             ("crowd:41:4", "whole number from 2 to 40"),
             ("crowd:20:100", "floor's side"),
             ("crowd:20", "are not"),
+            ("overtake:0", "overtaking robot's frequency"),
+            ("overtake:fast", "overtaking robot's frequency"),
             ("trio:3", "are not"),
         ] {
             let why = Settings::from_link(bad).expect_err(bad);
@@ -458,6 +536,16 @@ mod tests {
             "it advanced {} s",
             crowd.sim().time()
         );
+        // Overtaking: robot 1 on its own gait, behind robot 0 on one path; too slow, refused.
+        view.settings.mode = Mode::Overtake;
+        let overtaking = view.start(&physics).expect("an overtaking pair");
+        assert_eq!(overtaking.sim().robots(), 2);
+        let (behind, ahead) = (overtaking.sim().head(1), overtaking.sim().head(0));
+        assert!(behind.y < ahead.y - 0.5, "robot 1 starts behind robot 0");
+        view.settings.other_hz = 0.16;
+        let why = view.start(&physics).err().expect("too slow to overtake");
+        assert!(why.contains("at least 1.2 times as fast"), "{why}");
+        view.settings.mode = Mode::Pair;
         let mut compliant = physics;
         compliant.integrator.engine = Engine::Compliant;
         let why = view.start(&compliant).err().expect("refused");
