@@ -42,7 +42,7 @@ impl LivePairs {
         let grid = map_grid();
         Self {
             work: PairWork {
-                setup,
+                setup: std::sync::Arc::new(setup),
                 seed,
                 trials,
             },

@@ -365,7 +365,7 @@ fn a_pair_ensemble_runs_in_the_pool_and_in_a_worker_as_it_runs_here() {
     )
     .expect("a valid pair");
     let work = PairWork {
-        setup: setup.clone(),
+        setup: std::sync::Arc::new(setup.clone()),
         seed: 3,
         trials: 2,
     };
@@ -422,11 +422,11 @@ fn a_pair_ensemble_runs_in_the_pool_and_in_a_worker_as_it_runs_here() {
     }
     // A pair with a crossing angle out of range is refused with the reason.
     let mut bad = PairWork {
-        setup,
+        setup: std::sync::Arc::new(setup),
         seed: 3,
         trials: 2,
     };
-    bad.setup.beta = 0.0;
+    std::sync::Arc::make_mut(&mut bad.setup).beta = 0.0;
     assert!(
         Work::Pair(bad)
             .check()

@@ -53,8 +53,9 @@ impl FieldWork {
 /// seed that places them, and how many trials there are (indices `0..trials`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairWork {
-    /// The calibrated pair.
-    pub setup: PairSetup,
+    /// The calibrated pair, shared by every task of the job (so that the free runs its trials
+    /// keep are made once, not once a task).
+    pub setup: Arc<PairSetup>,
     /// The placement seed.
     pub seed: u64,
     /// How many trials.

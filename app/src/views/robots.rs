@@ -4,7 +4,8 @@
 //! its own colour, with its head's trail. It runs the lab's gait and body without posts;
 //! robots meet each other only in the ideal engine, and another engine says so in the
 //! window. The pair is calibrated (16 free runs) on the page's thread when it first runs and
-//! again when the lab's physics changes. A link carries the window's settings
+//! again when the lab's physics changes; overtaking calibrates robot 1's gait too (16 more)
+//! when it first runs and when its frequency changes, keeping robot 0's. A link carries the window's settings
 //! (`robots=pair:90`, `robots=overtake:0.3`, `robots=crowd:20:4`; [`Settings`]). Overtaking
 //! is a pair on one path: robot 1, on a faster gait of its own, starts behind robot 0's tail.
 
@@ -70,7 +71,7 @@ impl Settings {
     pub fn to_link(self) -> String {
         match self.mode {
             Mode::Pair => format!("pair:{}", self.beta),
-            Mode::Overtake => format!("overtake:{}", (self.other_hz * 100.0).round() / 100.0),
+            Mode::Overtake => format!("overtake:{}", self.other_hz),
             // The slider's tenths, without its binary fractions' last digits.
             Mode::Crowd => format!(
                 "crowd:{}:{}",
@@ -102,7 +103,7 @@ impl Settings {
             }),
             ["overtake", hz] => Ok(Self {
                 mode: Mode::Overtake,
-                other_hz: number(hz, OTHER_HZ, "overtaking robot's frequency (Hz)")?,
+                other_hz: hundredths(number(hz, OTHER_HZ, "overtaking robot's frequency (Hz)")?),
                 ..defaults
             }),
             ["crowd", robots, side] => Ok(Self {
@@ -221,14 +222,19 @@ impl RobotsView {
         let mut ask = None;
         // The pair ensemble's map under the live pair, of the same pair.
         let (beta, other) = self.settings.pair();
+        let mut own = physics.clone();
+        own.posts = sim::PostLayout::None;
         let map = pairs
             .filter(|p| self.settings.mode != Mode::Crowd && p.setup().beta == beta)
             .filter(|p| p.setup().other.as_ref().map(|o| o.gait.frequency) == other)
+            .filter(|p| p.setup().physics == own)
             .and_then(|p| self.map.texture(ui.ctx(), p));
         self.live_ui(ui, physics, map);
         // A link's run is for its first frame only, whether or not the pair can run.
         let run = std::mem::take(&mut self.run_pending);
-        if self.settings.mode != Mode::Crowd && !matches!(self.live, Some(Err(_))) {
+        // Under a pair that cannot run, only a running ensemble's progress and Stop.
+        let failed = matches!(self.live, Some(Err(_)));
+        if self.settings.mode != Mode::Crowd && (!failed || pairs.is_some_and(|p| !p.finished())) {
             let pressed = super::pairs::section(ui, (pairs, trials, seed));
             ask = match pressed {
                 Some(Ask::Stop) => Some(RobotsAsk::StopPairs),
@@ -299,6 +305,8 @@ impl RobotsView {
                         "Robot 1's gait frequency; robot 0 runs the lab's. Robot 1 must be at \
                          least 1.2 times as fast to overtake.",
                     );
+                // To the hundredth, so that the link carries exactly the frequency that runs.
+                s.other_hz = hundredths(s.other_hz);
                 let settled = hz.drag_stopped() || (hz.changed() && !hz.dragged());
                 restart |= settled;
             }
@@ -363,16 +371,20 @@ impl RobotsView {
         let mut own = physics.clone();
         own.posts = sim::PostLayout::None;
         let (beta, other) = self.settings.pair();
-        let pair = match (&self.pair, other) {
-            (Some((calibrated, hz, setup)), _) if *calibrated == own && *hz == other => {
+        let gait = other.map(|hz| sim::Gait {
+            frequency: hz,
+            ..own.gait
+        });
+        let pair = match &self.pair {
+            // The same robots at another angle, or robot 0 kept with robot 1 on another gait.
+            Some((calibrated, hz, setup)) if *calibrated == own && *hz == other => {
                 setup.turned(beta)
             }
-            (_, None) => PairSetup::new(own.clone(), beta),
-            (_, Some(hz)) => {
-                let mut gait = own.gait;
-                gait.frequency = hz;
-                PairSetup::with_other_gait(own.clone(), beta, gait)
-            }
+            Some((calibrated, _, setup)) if *calibrated == own => setup.with_robot_one(beta, gait),
+            _ => match gait {
+                None => PairSetup::new(own.clone(), beta),
+                Some(gait) => PairSetup::with_other_gait(own.clone(), beta, gait),
+            },
         }
         .map_err(|e| e.to_string())?;
         self.pair = Some((own, other, pair.clone()));
@@ -389,6 +401,11 @@ impl Settings {
             _ => (self.beta.to_radians(), None),
         }
     }
+}
+
+/// `hz` to the nearest hundredth: the number a link's two decimals read back as.
+fn hundredths(hz: f64) -> f64 {
+    (hz * 100.0).round() / 100.0
 }
 
 /// One line on the run: its time, and how long the robots have touched.

@@ -160,19 +160,56 @@ impl PairSetup {
         check_beta(beta, other.is_some())?;
         let mut physics = physics;
         physics.posts = PostLayout::None;
-        let own = other.map(|gait| PhysicsConfig {
-            gait,
-            ..physics.clone()
-        });
-        if let Some(own) = &own {
-            own.validate()
-                .map_err(|e| SimError::Invalid(format!("robot 1's gait: {e}")))?;
-        }
-        let (phases, advance, lateral) = calibrate(&physics)?;
-        let other = match (other, own) {
-            (Some(gait), Some(own)) => {
-                let (phases, advance, lateral) = calibrate(&own)
-                    .map_err(|e| SimError::Invalid(format!("robot 1's gait: {e}")))?;
+        let (phases, advance, lateral) = calibrate(&physics, &|_| Ok(()))?;
+        let zero = Self {
+            physics,
+            beta,
+            phases,
+            advance,
+            lateral,
+            duration: 0.0,
+            other: None,
+            kept: kept_runs(),
+        };
+        zero.with_robot_one(beta, other)
+    }
+
+    /// The same robot 0, its calibration kept, meeting robot 1 on `gait` (or on robot 0's own
+    /// gait, with `None`) at `beta` (rad): only robot 1's gait is calibrated. Overtaking
+    /// (`beta = 0`) robot 1 must be [`LEAST_OVERTAKING`] times as fast, which its first free
+    /// run says before the others are run.
+    pub fn with_robot_one(&self, beta: f64, gait: Option<Gait>) -> Result<Self, SimError> {
+        check_beta(beta, gait.is_some())?;
+        let same = self.other.as_ref().map(|o| o.gait) == gait;
+        let other = match gait {
+            _ if same => self.other.clone(),
+            None => None,
+            Some(gait) => {
+                let own = PhysicsConfig {
+                    gait,
+                    ..self.physics.clone()
+                };
+                let robot_one = |e: SimError| SimError::Invalid(format!("robot 1's gait: {e}"));
+                own.validate().map_err(robot_one)?;
+                let speed = self.advance / self.physics.gait.period();
+                let fast_enough = |advance: f64| {
+                    let theirs = advance / gait.period();
+                    if beta != 0.0 || theirs >= LEAST_OVERTAKING * speed {
+                        return Ok(());
+                    }
+                    Err(SimError::Invalid(format!(
+                        "to overtake, robot 1 must be at least {LEAST_OVERTAKING} times as fast \
+                         as robot 0; it runs {theirs:.3} m/s against {speed:.3} m/s"
+                    )))
+                };
+                let (phases, advance, lateral) = calibrate(&own, &fast_enough).map_err(|e| {
+                    // The speed says what is wrong itself; anything else is robot 1's gait's.
+                    if e.to_string().starts_with("to overtake") {
+                        e
+                    } else {
+                        robot_one(e)
+                    }
+                })?;
                 Some(Box::new(OtherRobot {
                     gait,
                     phases,
@@ -180,17 +217,17 @@ impl PairSetup {
                     lateral,
                 }))
             }
-            _ => None,
         };
         let mut setup = Self {
-            physics,
             beta,
-            phases,
-            advance,
-            lateral,
-            duration: 0.0,
             other,
-            kept: kept_runs(),
+            duration: 0.0,
+            kept: if same {
+                self.kept.shared()
+            } else {
+                kept_runs()
+            },
+            ..self.clone()
         };
         setup.duration = setup.trial_length()?;
         Ok(setup)
@@ -326,7 +363,7 @@ impl PairSetup {
         check_beta(beta, self.other.is_some())?;
         let mut setup = Self {
             beta,
-            kept: self.kept.same_run(),
+            kept: self.kept.shared(),
             ..self.clone()
         };
         setup.duration = setup.trial_length()?;

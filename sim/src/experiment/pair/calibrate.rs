@@ -23,8 +23,12 @@ pub struct PhaseStart {
 }
 
 /// The calibrated starts at each of [`PHASES`] gait phases of `physics`, its free advance per
-/// period and its lateral swing (m).
-pub(super) fn calibrate(physics: &PhysicsConfig) -> Result<(Vec<PhaseStart>, f64, f64), SimError> {
+/// period and its lateral swing (m). `check` is told the advance from the first phase's free
+/// run, and its error stops the calibration there.
+pub(super) fn calibrate(
+    physics: &PhysicsConfig,
+    check: &dyn Fn(f64) -> Result<(), SimError>,
+) -> Result<(Vec<PhaseStart>, f64, f64), SimError> {
     let (first, figures) = free_from(physics, 0.0)?;
     let advance = figures.advance_per_cycle;
     if advance <= 1e-6 {
@@ -32,6 +36,7 @@ pub(super) fn calibrate(physics: &PhysicsConfig) -> Result<(Vec<PhaseStart>, f64
             "the free robot does not advance: there is no crossing to meet at".into(),
         ));
     }
+    check(advance)?;
     let mut phases = vec![first];
     for k in 1..PHASES {
         let phase = std::f64::consts::TAU * k as f64 / PHASES as f64;

@@ -22,14 +22,21 @@ use std::sync::Arc;
 
 /// The kept free runs a pair's trials read, in slots: one per gait phase of robot 0's gait,
 /// and one per phase of robot 1's when it has a gait of its own, each made the first time a
-/// trial asks (not serialised: each process or worker makes its own; a clone starts empty).
-#[derive(Clone)]
-pub(super) struct Kept(Vec<Shared>);
+/// trial asks (not serialised: each process or worker makes its own). A clone starts empty:
+/// a cloned set-up may be changed before its trials run; [`Kept::shared`] shares the store
+/// with a set-up of the same robots.
+pub(super) struct Kept(Arc<Vec<Shared>>);
+
+impl Clone for Kept {
+    fn clone(&self) -> Self {
+        Self::new(self.0.len())
+    }
+}
 
 impl Kept {
     /// `slots` empty slots.
     pub(super) fn new(slots: usize) -> Self {
-        Self((0..slots).map(|_| Shared::default()).collect())
+        Self(Arc::new((0..slots).map(|_| Shared::default()).collect()))
     }
 
     /// The run in `slot`, made by `make` if it is not yet (none past the last slot).
@@ -41,10 +48,10 @@ impl Kept {
         self.0.get(slot)?.get(make)
     }
 
-    /// A copy holding the runs this one has made (for the same robots at another angle: the
-    /// free runs do not depend on it).
-    pub(super) fn same_run(&self) -> Self {
-        Self(self.0.iter().map(Shared::same_run).collect())
+    /// The same store, for a set-up of the same robots (at another angle: the free runs do
+    /// not depend on it), so that the runs either makes serve both.
+    pub(super) fn shared(&self) -> Self {
+        Self(Arc::clone(&self.0))
     }
 }
 
