@@ -7,6 +7,11 @@
 //! With `--post-fraction`, a walled arena holds a random field of posts as well (each run its
 //! own), and each crowd counts collisions with posts per metre.
 //!
+//! With `--other-amplitude` or `--other-waves`, `--other-share` of the robots (the last
+//! placed) run a second gait of the crowd's frequency, and each crowd gives each gait's
+//! collisions per metre and turn per metre as well; the dilute limit, built from pairs of one
+//! gait, is not predicted for it.
+//!
 //! Writes `crowd.json` to stdout or `--out DIR`; with `--out`, also `crowd_runs.csv` (a row a
 //! run) and `crowd_turn.svg` (the turn per metre, measured and predicted, against the area
 //! fraction).
@@ -47,6 +52,15 @@ pub struct Args {
     /// The posts' radius, m (0.005 to 0.1).
     #[arg(long, default_value_t = sim::POST_RADIUS)]
     post_radius: f64,
+    /// A second gait for some robots: its amplitude zeta_max, rad (default: the crowd's).
+    #[arg(long, allow_negative_numbers = true)]
+    other_amplitude: Option<f64>,
+    /// The second gait's waves on the body (default: the crowd's).
+    #[arg(long, allow_negative_numbers = true)]
+    other_waves: Option<f64>,
+    /// The share of robots on the second gait, the last placed (0 to 1).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    other_share: f64,
     /// How long each run lasts, s (1 to 3600).
     #[arg(long, default_value_t = 120.0, allow_negative_numbers = true)]
     duration: f64,
@@ -103,12 +117,19 @@ pub fn run(args: &Args) -> Result<()> {
                 area_fraction,
                 radius: args.post_radius,
             });
-            ArenaSetup::new(config.physics.clone(), n, (args.side, edges), args.duration)?
-                .with_posts(posts)
+            let setup =
+                ArenaSetup::new(config.physics.clone(), n, (args.side, edges), args.duration)?
+                    .with_posts(posts)?;
+            match other_gait(args, &config) {
+                Some(gait) => setup.with_mix(gait, args.other_share),
+                None => Ok(setup),
+            }
         })
         .collect::<Result<Vec<_>, _>>()
-        .context("--robots, --side, --duration or the posts")?;
-    let pairs = pair_turns(&config, args.pair_trials)?;
+        .context("--robots, --side, --duration, the posts or the second gait")?;
+    // A dilute limit of pairs of one gait says nothing of a crowd of two.
+    let mixed = other_gait(args, &config).is_some();
+    let pairs = pair_turns(&config, if mixed { 0 } else { args.pair_trials })?;
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..args.runs).map(move |k| (i, k)))
         .collect();
@@ -140,6 +161,17 @@ pub fn run(args: &Args) -> Result<()> {
         write(dir, "crowd_turn.svg", figures::turn(&densities))?;
     }
     Ok(())
+}
+
+/// The second gait, if `--other-amplitude` or `--other-waves` asks for one: the crowd's
+/// with those changed.
+fn other_gait(args: &Args, config: &Config) -> Option<sim::Gait> {
+    (args.other_amplitude.is_some() || args.other_waves.is_some()).then(|| {
+        let mut gait = config.physics.gait;
+        gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
+        gait.waves = args.other_waves.unwrap_or(gait.waves);
+        gait
+    })
 }
 
 /// Per crossing angle (rad), the mean squared theta of `trials` pair trials that met and

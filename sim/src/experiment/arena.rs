@@ -7,27 +7,27 @@
 //! autocorrelation, the polar order, and jams (a contact with other robots unbroken for more
 //! than [`JAM_PERIODS`] gait periods).
 //!
+//! Some of its robots may run a second gait ([`ArenaSetup::with_mix`], [`Mix`]), of the
+//! crowd's period; each run then measures each gait's robots apart as well.
+//!
 //! A walled arena may hold posts too ([`ArenaSetup::with_posts`]): a random field of equal
 //! posts laid out afresh for each run from its seed once the robots are placed (less the posts
 //! within reach of their starts), which the robots scatter off; each run then counts its
 //! robots' collisions with posts as well.
 
+use super::arena_mix::{self, Mix};
 use super::arena_posts;
 pub use super::arena_posts::{ArenaPosts, POST_GAP};
-use super::free_run;
 use super::measure::wrap;
+use crate::body::Gait;
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::vector::length;
-use crate::world::{Obstacle, Post, PostLayout, Shape};
+use crate::world::{Post, PostLayout};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// The walls' thickness, m.
-const WALL: f64 = 0.02;
-/// The longest piece of wall, m (an obstacle reaches at most 1 m from its centre).
-const WALL_PIECE: f64 = 1.9;
 /// How far (m) a robot's segment centres keep from each other's and from the walls at the
 /// start: more than a segment's width, so that no parts touch.
 const CLEAR: f64 = 0.06;
@@ -80,6 +80,9 @@ pub struct ArenaSetup {
     /// The posts standing in a walled arena, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub posts: Option<ArenaPosts>,
+    /// The robots of a second gait, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mix: Option<Mix>,
 }
 
 /// What one run of a crowd measured.
@@ -123,6 +126,22 @@ pub struct ArenaRecord {
     pub jammed: usize,
     /// The fraction of robot-time spent in jams.
     pub jammed_time: f64,
+    /// With a second gait: each gait's robots' figures, the crowd's gait first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by_gait: Option<[GaitFigures; 2]>,
+}
+
+/// One gait's robots' figures in a run of a crowd of two gaits.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GaitFigures {
+    /// Its robots.
+    pub robots: usize,
+    /// Their heads' total advance, m.
+    pub distance: f64,
+    /// Their collisions with other robots (of either gait) per robot per metre, 1/m.
+    pub collisions_per_metre: f64,
+    /// Their heading's squared turn per metre, rad^2/m, as [`ArenaRecord::turn_per_metre`].
+    pub turn_per_metre: f64,
 }
 
 impl ArenaSetup {
@@ -151,7 +170,7 @@ impl ArenaSetup {
         }
         let mut physics = physics;
         physics.posts = match edges {
-            Edges::Walled => walls(side),
+            Edges::Walled => arena_posts::walls(side),
             Edges::Periodic => PostLayout::None,
         };
         physics.validate()?;
@@ -162,7 +181,7 @@ impl ArenaSetup {
                  (twice as far as two can reach), got {side}"
             )));
         }
-        let free_advance = free_advance(&physics)?;
+        let free_advance = arena_mix::free_advance(&physics)?;
         Ok(Self {
             physics,
             robots,
@@ -171,7 +190,30 @@ impl ArenaSetup {
             duration,
             free_advance,
             posts: None,
+            mix: None,
         })
+    }
+
+    /// The same arena with `share` (0 to 1) of its robots, the last placed, running `gait`
+    /// ([`Mix::new`]: of the crowd's period).
+    pub fn with_mix(self, gait: Gait, share: f64) -> Result<Self, SimError> {
+        let mix = Mix::new(&self.physics, self.robots, gait, share)?;
+        Ok(Self {
+            mix: Some(mix),
+            ..self
+        })
+    }
+
+    /// Robot `r`'s own gait, if it runs the second one.
+    fn gait_of(&self, r: usize) -> Option<Gait> {
+        self.mix.filter(|m| m.runs(r, self.robots)).map(|m| m.gait)
+    }
+
+    /// A free robot's advance per period on robot `r`'s gait, m.
+    fn free_advance_of(&self, r: usize) -> f64 {
+        self.mix
+            .filter(|m| m.runs(r, self.robots))
+            .map_or(self.free_advance, |m| m.free_advance)
     }
 
     /// The same arena, walled, with `posts` standing in it (if any; see
@@ -250,7 +292,7 @@ impl ArenaSetup {
                         heading: std::f64::consts::TAU * draw(),
                     },
                     phase: std::f64::consts::TAU * draw(),
-                    gait: None,
+                    gait: self.gait_of(r),
                 };
                 let centres = Crowd::start_centres(&self.physics, &member);
                 let inside = self.edges == Edges::Periodic
@@ -333,50 +375,6 @@ impl ArenaSetup {
     }
 }
 
-/// A free robot's advance per gait period for `physics`, m (its posts left out).
-fn free_advance(physics: &PhysicsConfig) -> Result<f64, SimError> {
-    let mut free = physics.clone();
-    free.posts = PostLayout::None;
-    let period = free.gait.period();
-    let start = StartPose {
-        head: DVec2::ZERO,
-        heading: 0.0,
-    };
-    let run = free_run::simulate(&free, start, 4.0 * period)?;
-    let figures = free_run::measure(&run.tracks, free_run::mid_marker(free.robot.joints))
-        .map_err(|e| SimError::Invalid(format!("the free run cannot be measured: {e}")))?;
-    Ok(figures.advance_per_cycle)
-}
-
-/// The four walls of an arena `side` m a side inside, in pieces of at most [`WALL_PIECE`].
-fn walls(side: f64) -> PostLayout {
-    let pieces = (side / WALL_PIECE).ceil().max(1.0) as usize;
-    let piece = side / pieces as f64;
-    let out = (side + WALL) / 2.0;
-    let mut obstacles = Vec::new();
-    for k in 0..pieces {
-        let along = -side / 2.0 + piece * (k as f64 + 0.5);
-        for (centre, angle) in [
-            (DVec2::new(along, -out), 0.0),
-            (DVec2::new(along, out), 0.0),
-            (DVec2::new(-out, along), std::f64::consts::FRAC_PI_2),
-            (DVec2::new(out, along), std::f64::consts::FRAC_PI_2),
-        ] {
-            obstacles.push(Obstacle {
-                centre,
-                shape: Shape::Wall {
-                    length: piece + WALL,
-                    thickness: WALL,
-                    angle,
-                },
-                give: None,
-                fixed: true,
-            });
-        }
-    }
-    PostLayout::Obstacles { obstacles }
-}
-
 /// What the steps of a run said of the contacts between robots.
 struct Watch {
     dt: f64,
@@ -393,6 +391,8 @@ struct Watch {
     unbroken: Vec<f64>,
     /// Collisions, counted per robot (two for each pair's).
     collisions: usize,
+    /// Per robot, its collisions.
+    own_collisions: Vec<usize>,
     jammed: Vec<bool>,
     jammed_time: f64,
 }
@@ -408,6 +408,7 @@ impl Watch {
             post_hits: 0,
             unbroken: vec![0.0; n],
             collisions: 0,
+            own_collisions: vec![0; n],
             jammed: vec![false; n],
             jammed_time: 0.0,
         }
@@ -429,6 +430,8 @@ impl Watch {
             now[m.b] = true;
             if begins(self.last_touch.insert((m.a, m.b), time)) {
                 self.collisions += 2;
+                self.own_collisions[m.a] += 1;
+                self.own_collisions[m.b] += 1;
             }
         }
         for r in 0..now.len() {
@@ -466,21 +469,27 @@ impl Watch {
         // Over TURN_LAG periods at a time, so that a meeting's turn spread over two periods
         // counts whole; leaving out windows with a period at a wall (`walled[j + 1]` is period
         // j's) or a period stalled, whose heading says nothing.
-        let stalled = |v: DVec2| length(v) < STALLED * setup.free_advance;
+        let stalled = |v: DVec2, r: usize| length(v) < STALLED * setup.free_advance_of(r);
         let (mut turn, mut turned_over) = (0.0, 0.0);
+        // Per robot too, for each gait's figures.
+        let (mut own_turn, mut own_over) = (vec![0.0; n], vec![0.0; n]);
         for k in TURN_LAG..steps.len() {
             for r in 0..n {
                 let window = k - TURN_LAG..=k;
                 if window
                     .clone()
-                    .any(|j| walled[j + 1][r] || stalled(steps[j][r]))
+                    .any(|j| walled[j + 1][r] || stalled(steps[j][r], r))
                 {
                     continue;
                 }
-                turn += wrap(angle(steps[k][r]) - angle(steps[k - TURN_LAG][r])).powi(2);
-                turned_over += (k - TURN_LAG + 1..=k)
+                let turned = wrap(angle(steps[k][r]) - angle(steps[k - TURN_LAG][r])).powi(2);
+                let over = (k - TURN_LAG + 1..=k)
                     .map(|j| length(steps[j][r]))
                     .sum::<f64>();
+                turn += turned;
+                turned_over += over;
+                own_turn[r] += turned;
+                own_over[r] += over;
             }
         }
         let autocorrelation = (1..=LAGS.min(steps.len().saturating_sub(1)))
@@ -506,6 +515,23 @@ impl Watch {
             .sum::<f64>()
             / second_half.len().max(1) as f64;
         let wall_hits = hits(walled);
+        let by_gait = setup.mix.map(|mix| {
+            [false, true].map(|second| {
+                let ours: Vec<usize> = (0..n).filter(|&r| mix.runs(r, n) == second).collect();
+                let distance: f64 = ours
+                    .iter()
+                    .map(|&r| steps.iter().map(|s| length(s[r])).sum::<f64>())
+                    .sum();
+                let collisions: usize = ours.iter().map(|&r| self.own_collisions[r]).sum();
+                let sum = |of: &[f64]| ours.iter().map(|&r| of[r]).sum::<f64>();
+                GaitFigures {
+                    robots: ours.len(),
+                    distance,
+                    collisions_per_metre: collisions as f64 / distance.max(1e-12),
+                    turn_per_metre: sum(&own_turn) / sum(&own_over).max(1e-12),
+                }
+            })
+        });
         let time = (steps.len() as f64 * self.period).max(self.dt) * n as f64;
         ArenaRecord {
             robots: n,
@@ -523,6 +549,7 @@ impl Watch {
             polar_order,
             jammed: self.jammed.iter().filter(|j| **j).count(),
             jammed_time: self.jammed_time / time,
+            by_gait,
         }
     }
 }

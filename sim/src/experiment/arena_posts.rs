@@ -120,3 +120,37 @@ pub fn stand(layout: &mut PostLayout, posts: &[Post]) {
         }));
     }
 }
+
+/// The walls' thickness, m.
+const WALL: f64 = 0.02;
+/// The longest piece of wall, m (an obstacle reaches at most 1 m from its centre).
+const WALL_PIECE: f64 = 1.9;
+
+/// The four walls of an arena `side` m a side inside, in pieces of at most [`WALL_PIECE`].
+pub(crate) fn walls(side: f64) -> PostLayout {
+    let pieces = (side / WALL_PIECE).ceil().max(1.0) as usize;
+    let piece = side / pieces as f64;
+    let out = (side + WALL) / 2.0;
+    let mut obstacles = Vec::new();
+    for k in 0..pieces {
+        let along = -side / 2.0 + piece * (k as f64 + 0.5);
+        for (centre, angle) in [
+            (DVec2::new(along, -out), 0.0),
+            (DVec2::new(along, out), 0.0),
+            (DVec2::new(-out, along), std::f64::consts::FRAC_PI_2),
+            (DVec2::new(out, along), std::f64::consts::FRAC_PI_2),
+        ] {
+            obstacles.push(Obstacle {
+                centre,
+                shape: Shape::Wall {
+                    length: piece + WALL,
+                    thickness: WALL,
+                    angle,
+                },
+                give: None,
+                fixed: true,
+            });
+        }
+    }
+    PostLayout::Obstacles { obstacles }
+}

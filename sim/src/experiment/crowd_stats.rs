@@ -2,7 +2,8 @@
 //! measures with their standard errors, the mean free path pooled over the runs, and the
 //! dilute limit's turn per metre at the measured collision rate.
 
-use super::arena::{self, ArenaRecord, ArenaSetup};
+use super::arena::{self, ArenaRecord, ArenaSetup, GaitFigures};
+use crate::body::Gait;
 use serde::{Deserialize, Serialize};
 
 /// A mean over runs and its standard error (none under two runs).
@@ -59,8 +60,24 @@ pub struct CrowdStatistics {
     /// Collisions with posts per robot per metre, 1/m (among posts only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub post_hits_per_metre: Option<Mean>,
+    /// With a second gait: each gait's robots' figures, the crowd's gait first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by_gait: Option<[GaitStatistics; 2]>,
     /// Each run's record.
     pub runs: Vec<ArenaRecord>,
+}
+
+/// One gait's robots in a crowd of two gaits, over the runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GaitStatistics {
+    /// The gait (its phase aside: each robot draws its own).
+    pub gait: Gait,
+    /// Its robots.
+    pub robots: usize,
+    /// Their collisions with other robots per robot per metre, 1/m.
+    pub collisions_per_metre: Option<Mean>,
+    /// Their heading's squared turn per metre, rad^2/m.
+    pub turn_per_metre: Option<Mean>,
 }
 
 impl CrowdStatistics {
@@ -95,7 +112,26 @@ impl CrowdStatistics {
                         .map(|r| r.post_hits.unwrap_or(0) as f64 / r.distance.max(1e-12)),
                 )
             }),
+            by_gait: by_gait(setup, runs),
             runs: runs.to_vec(),
         }
     }
+}
+
+/// Each gait's figures over `runs` of `setup`, if it has a second gait.
+fn by_gait(setup: &ArenaSetup, runs: &[ArenaRecord]) -> Option<[GaitStatistics; 2]> {
+    let mix = setup.mix?;
+    let gaits = [setup.physics.gait, mix.gait];
+    let mut k = 0;
+    Some(gaits.map(|gait| {
+        let of = |r: &ArenaRecord| r.by_gait.map(|g| g[k]);
+        let figures: Vec<GaitFigures> = runs.iter().filter_map(of).collect();
+        k += 1;
+        GaitStatistics {
+            gait,
+            robots: figures.first().map_or(0, |f| f.robots),
+            collisions_per_metre: Mean::of(figures.iter().map(|f| f.collisions_per_metre)),
+            turn_per_metre: Mean::of(figures.iter().map(|f| f.turn_per_metre)),
+        }
+    }))
 }

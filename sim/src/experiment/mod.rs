@@ -21,8 +21,8 @@
 //! - [`matched`]: a simulation started as a tracked run started, and its sensitivity;
 //! - [`pair`]: two robots meeting at a crossing angle, trial by trial; [`pair_stats`]: their
 //!   ensemble's statistics;
-//! - [`arena`]: a crowd in a periodic or walled arena, run by run; [`crowd_stats`]: its
-//!   figures over its runs;
+//! - [`arena`]: a crowd in a periodic or walled arena, run by run, its robots of one gait or
+//!   two ([`arena_mix`]); [`crowd_stats`]: its figures over its runs;
 //! - [`design`]: posts laid out in a region to steer robots or sort two gaits, the beam that
 //!   crosses a layout and the baselines it is measured against; [`design_score`]: what a
 //!   layout's trials score.
@@ -31,6 +31,7 @@
 
 pub mod accuracy;
 pub mod arena;
+pub mod arena_mix;
 pub mod arena_posts;
 pub mod crowd_stats;
 pub mod design;

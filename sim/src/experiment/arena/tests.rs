@@ -1,6 +1,7 @@
 //! A crowd in an arena: one robot alone goes straight and meets nobody, a crowd's starts
-//! touch nothing, it repeats, an arena too full is refused, and a walled arena's posts stand
-//! clear of the walls and the starts and are hit.
+//! touch nothing, it repeats, an arena too full is refused, a walled arena's posts stand
+//! clear of the walls and the starts and are hit, and a second gait like the first runs as
+//! one while each gait's figures add up to the crowd's.
 
 use super::{ArenaPosts, ArenaSetup, Edges, dilute_turn_per_metre};
 use crate::physics::PhysicsConfig;
@@ -187,4 +188,56 @@ fn posts_in_a_walled_arena_stand_clear_of_walls_and_starts_and_robots_hit_them()
     ] {
         assert!(plain.clone().with_posts(Some(bad)).is_err(), "{bad:?}");
     }
+}
+
+#[test]
+fn a_second_gait_like_the_first_runs_as_one_and_each_gaits_figures_add_up() {
+    let physics = PhysicsConfig::default();
+    let one = ArenaSetup::new(physics.clone(), 12, (3.0, Edges::Walled), 20.0).expect("valid");
+    // The crowd's own gait as the second: the same runs, bit for bit, with each gait's figures.
+    let same = one.clone().with_mix(physics.gait, 0.5).expect("valid");
+    let (plain, mixed) = (one.run(5).expect("finite"), same.run(5).expect("finite"));
+    assert_eq!(plain.by_gait, None);
+    let by_gait = mixed.by_gait.expect("two gaits' figures");
+    assert_eq!(
+        super::ArenaRecord {
+            by_gait: None,
+            ..mixed.clone()
+        },
+        plain
+    );
+    assert_eq!([by_gait[0].robots, by_gait[1].robots], [6, 6]);
+    let distance = by_gait[0].distance + by_gait[1].distance;
+    assert!((distance - plain.distance).abs() < 1e-9 * plain.distance);
+    let collisions: f64 = by_gait
+        .iter()
+        .map(|g| g.collisions_per_metre * g.distance)
+        .sum();
+    assert!(
+        (collisions - plain.collisions as f64).abs() < 1e-6,
+        "{collisions}"
+    );
+    // A gait of its own amplitude: the last four robots run it.
+    let mut wide = physics.gait;
+    wide.amplitude = 0.9;
+    let two = one.clone().with_mix(wide, 1.0 / 3.0).expect("valid");
+    let members = two.starts(5).expect("they fit");
+    let ours: Vec<bool> = members.iter().map(|m| m.gait == Some(wide)).collect();
+    assert_eq!(ours, [vec![false; 8], vec![true; 4]].concat());
+    let mix = two.mix.expect("a mix");
+    assert!(
+        mix.free_advance > 0.0 && (mix.free_advance - one.free_advance).abs() > 1e-3,
+        "its own free advance: {} m against {} m",
+        mix.free_advance,
+        one.free_advance
+    );
+    let record = two.run(5).expect("finite");
+    assert_eq!(record.by_gait.map(|g| g[1].robots), Some(4));
+    // Another frequency, or a share out of range, is refused with the reason.
+    let mut fast = physics.gait;
+    fast.frequency = 0.3;
+    let why = one.clone().with_mix(fast, 0.5).expect_err("another period");
+    assert!(why.to_string().contains("one gait period"), "{why}");
+    let why = one.with_mix(wide, 1.5).expect_err("a share past 1");
+    assert!(why.to_string().contains("share"), "{why}");
 }
