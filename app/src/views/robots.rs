@@ -220,14 +220,16 @@ impl RobotsView {
         (pairs, trials, seed): (Option<&LivePairs>, u64, u64),
     ) -> Option<RobotsAsk> {
         let mut ask = None;
-        // The pair ensemble's map under the live pair, of the same pair.
-        let (beta, other) = self.settings.pair();
-        let mut own = physics.clone();
-        own.posts = sim::PostLayout::None;
+        // The pair ensemble's map under the live pair, if it is the same pair.
+        let shown = match &self.live {
+            Some(Ok(live)) => match live.kind() {
+                Kind::Pair { setup, .. } => Some(setup.as_ref()),
+                Kind::Crowd { .. } => None,
+            },
+            _ => None,
+        };
         let map = pairs
-            .filter(|p| self.settings.mode != Mode::Crowd && p.setup().beta == beta)
-            .filter(|p| p.setup().other.as_ref().map(|o| o.gait.frequency) == other)
-            .filter(|p| p.setup().physics == own)
+            .filter(|p| shown.is_some_and(|s| s == p.setup()))
             .and_then(|p| self.map.texture(ui.ctx(), p));
         self.live_ui(ui, physics, map);
         // A link's run is for its first frame only, whether or not the pair can run.

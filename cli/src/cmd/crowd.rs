@@ -105,6 +105,7 @@ pub fn run(args: &Args) -> Result<()> {
         seed: args.seed,
         ..Config::default()
     })?;
+    let other = other_gait(args, &config);
     let setups = args
         .robots
         .iter()
@@ -120,7 +121,7 @@ pub fn run(args: &Args) -> Result<()> {
             let setup =
                 ArenaSetup::new(config.physics.clone(), n, (args.side, edges), args.duration)?
                     .with_posts(posts)?;
-            match other_gait(args, &config) {
+            match other {
                 Some(gait) => setup.with_mix(gait, args.other_share),
                 None => Ok(setup),
             }
@@ -128,8 +129,7 @@ pub fn run(args: &Args) -> Result<()> {
         .collect::<Result<Vec<_>, _>>()
         .context("--robots, --side, --duration, the posts or the second gait")?;
     // A dilute limit of pairs of one gait says nothing of a crowd of two.
-    let mixed = other_gait(args, &config).is_some();
-    let pairs = pair_turns(&config, if mixed { 0 } else { args.pair_trials })?;
+    let pairs = pair_turns(&config, if other.is_some() { 0 } else { args.pair_trials })?;
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..args.runs).map(move |k| (i, k)))
         .collect();

@@ -122,13 +122,13 @@ impl CrowdStatistics {
 fn by_gait(setup: &ArenaSetup, runs: &[ArenaRecord]) -> Option<[GaitStatistics; 2]> {
     let mix = setup.mix?;
     let gaits = [setup.physics.gait, mix.gait];
-    let mut k = 0;
-    Some(gaits.map(|gait| {
-        let of = |r: &ArenaRecord| r.by_gait.map(|g| g[k]);
-        let figures: Vec<GaitFigures> = runs.iter().filter_map(of).collect();
-        k += 1;
+    Some([0, 1].map(|k| {
+        let figures: Vec<GaitFigures> = runs
+            .iter()
+            .filter_map(|r| r.by_gait.map(|g| g[k]))
+            .collect();
         GaitStatistics {
-            gait,
+            gait: gaits[k],
             robots: figures.first().map_or(0, |f| f.robots),
             collisions_per_metre: Mean::of(figures.iter().map(|f| f.collisions_per_metre)),
             turn_per_metre: Mean::of(figures.iter().map(|f| f.turn_per_metre)),

@@ -107,7 +107,7 @@ impl FreeRuns {
         let reach = self.first_reach(&places, ([0, 0], 0), 1, (len - 1).min(self.steps));
         let reach = match reach {
             None if len > self.steps => {
-                self.read(&places, [0, 0], 0, heads);
+                self.read(&places, [0, 0], 0, self.steps, heads);
                 return Ok(self.steps);
             }
             None => len - 1,
@@ -125,7 +125,7 @@ impl FreeRuns {
                 "the pair's kept free runs do not fit its robots".into(),
             ));
         }
-        self.read_until(&places, [0, 0], 0, last, heads);
+        self.read(&places, [0, 0], 0, last, heads);
         self.last_touch = crowd.time();
         Ok(last)
     }
@@ -163,18 +163,13 @@ impl FreeRuns {
         {
             return false;
         }
-        self.read(&places, first, n, heads);
+        self.read(&places, first, n, self.steps, heads);
         true
     }
 
-    /// Pushes onto `heads` steps `n + 1..=` the trial's end, from each kept run's samples
-    /// `first[r] + 1..` moved by `places[r]`.
-    fn read(&self, places: &[Moved; 2], first: [usize; 2], n: usize, heads: &mut [Vec<DVec2>; 2]) {
-        self.read_until(places, first, n, self.steps, heads);
-    }
-
-    /// Pushes onto `heads` steps `n + 1..=until`, as [`Self::read`] does.
-    fn read_until(
+    /// Pushes onto `heads` steps `n + 1..=until`, from each kept run's samples `first[r] + 1..`
+    /// moved by `places[r]`.
+    fn read(
         &self,
         places: &[Moved; 2],
         first: [usize; 2],
@@ -224,23 +219,33 @@ impl FreeRuns {
         }
         let placed = |r: usize| {
             let run = &self.runs[r];
-            (run.centres_at(at[r]).iter().zip(&run.reach))
-                .map(move |(&c, &reach)| (places[r].apply(c), reach))
+            run.centres_at(at[r])
+                .iter()
+                .map(move |&c| places[r].apply(c))
         };
-        placed(0)
-            .flat_map(|(c, r)| placed(1).map(move |(d, s)| c.distance(d) - r - s - MARGIN))
-            .fold(f64::INFINITY, f64::min)
+        self.least_gap(placed(0), placed(1))
     }
 
     /// Whether `crowd`'s two robots, where they are, are out of each other's reach.
     fn bodies_apart(&self, crowd: &Crowd) -> bool {
-        let segments = crowd.shapes().len();
-        let [a, b] = &self.runs;
-        (0..segments).all(|k| {
-            (0..segments).all(|l| {
-                let (c, d) = (crowd.segment_pose(0, k).0, crowd.segment_pose(1, l).0);
-                c.distance(d) > a.reach[k] + b.reach[l] + MARGIN
+        let centres = |r: usize| (0..crowd.shapes().len()).map(move |k| crowd.segment_pose(r, k).0);
+        self.least_gap(centres(0), centres(1)) > 0.0
+    }
+
+    /// The least, over a segment of each robot (their centres `a` and `b`, head first), of
+    /// the distance less both segments' reaches and [`MARGIN`], m.
+    fn least_gap(
+        &self,
+        a: impl Iterator<Item = DVec2>,
+        b: impl Iterator<Item = DVec2> + Clone,
+    ) -> f64 {
+        let [ra, rb] = [&self.runs[0].reach, &self.runs[1].reach];
+        a.zip(ra)
+            .flat_map(|(c, r)| {
+                b.clone()
+                    .zip(rb)
+                    .map(move |(d, s)| c.distance(d) - r - s - MARGIN)
             })
-        })
+            .fold(f64::INFINITY, f64::min)
     }
 }
