@@ -64,7 +64,7 @@ pub enum Solver {
 }
 
 /// A body by its name.
-fn parse_body(name: &str) -> Result<sim::Body, String> {
+pub fn parse_body(name: &str) -> Result<sim::Body, String> {
     sim::Body::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = sim::Body::ALL.iter().map(|b| b.name()).collect();
         format!("no body {name:?}: one of {}", names.join(", "))

@@ -118,6 +118,20 @@ fn refusal(args: &[&str]) -> String {
 }
 
 #[test]
+fn a_crowds_second_body_is_refused_with_the_reason() {
+    let line = refusal(&["crowd", "--other-segments", "1", "--pair-trials", "0"]);
+    assert!(
+        line.contains("second kind") && line.contains("robot.joints"),
+        "{line}"
+    );
+    let line = refusal(&["crowd", "--other-body", "sand"]);
+    assert!(line.contains("no body \"sand\""), "{line}");
+    let narrow = ["crowd", "--other-segments", "40", "--side", "3.5"];
+    let line = refusal(&[&narrow[..], &["--pair-trials", "0"]].concat());
+    assert!(line.contains("both bodies"), "{line}");
+}
+
+#[test]
 fn posts_that_yield_are_refused_by_the_option_at_fault() {
     let line = refusal(&["trial", "--tether-stiffness", "50"]);
     assert!(

@@ -19,7 +19,10 @@ class Crowd:
     with ``robots``, ``area_fraction``, ``collisions_per_metre``, ``mean_free_path`` (m),
     ``turn_per_metre`` (rad^2/m) beside ``dilute_turn_per_metre``, ``autocorrelation``,
     ``polar_order`` and ``jammed``, each a mean over runs with its standard error (``mean``,
-    ``error``); ``runs``: one row per run, the columns of ``crowd_runs.csv``."""
+    ``error``), and in a crowd of two kinds ``by_gait``: each kind's ``gait``, ``robot`` (a
+    body of its own, beside the crowd's), ``robots``, ``collisions_per_metre`` and
+    ``turn_per_metre``, the crowd's kind first; ``runs``: one row per run, the columns of
+    ``crowd_runs.csv``."""
 
     summary: dict
     runs: object
@@ -44,7 +47,8 @@ class Crowd:
 
 def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", duration=120.0,
           runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None,
-          post_radius=0.0225):
+          post_radius=0.0225, other_amplitude=None, other_waves=None, other_body=None,
+          other_segments=None, other_share=0.5):
     """Crowds of ``robots`` robots (each number 1 to 60) on a floor ``side`` m a side
     (``edges`` ``"periodic"``, more than 3.1 m for the paper's body, or ``"walled"``), ``runs``
     runs of ``duration`` s each from ``seed`` on, beside the dilute limit from ``pair_trials``
@@ -52,8 +56,13 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     them; the configuration's posts are not laid out. ``threads`` and ``progress`` as for
     ``ensemble``. A walled floor may hold posts: a random field of posts ``post_radius`` m in
     radius covering ``post_fraction`` of it (0.001 to 0.3), laid out afresh for each run, as
-    ``scatter crowd --post-fraction`` lays them. Returns a ``Crowd``; Ctrl-C raises
-    KeyboardInterrupt and keeps nothing."""
+    ``scatter crowd --post-fraction`` lays them.
+
+    A crowd of two kinds: with any of ``other_amplitude`` (rad; ``other_body``'s by default),
+    ``other_waves``, ``other_body`` (``"paper"`` or ``"robot"``) and ``other_segments``,
+    ``other_share`` of the robots (the last placed, 0 to 1) run that gait, of the crowd's
+    frequency, on that body, as ``scatter crowd --other-*`` runs them; the dilute limit is not
+    predicted then. Returns a ``Crowd``; Ctrl-C raises KeyboardInterrupt and keeps nothing."""
     text = config_text(config)
     counts = [whole("robots", n, 1, 60) for n in np.atleast_1d(robots).tolist()]
     runs = whole("runs", runs, 1, 1000)
@@ -62,9 +71,15 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     threads = whole("threads", threads, optional=True)
     if edges not in ("periodic", "walled"):
         raise ValueError(f'edges must be "periodic" or "walled", got {edges!r}')
-    total = pair_trials * 6 + runs * len(counts)
+    other = (None if other_amplitude is None else float(other_amplitude),
+             None if other_waves is None else float(other_waves),
+             None if other_body is None else str(other_body),
+             whole("other_segments", other_segments, 0, 1000, optional=True))
+    mixed = any(o is not None for o in other)
+    total = (0 if mixed else pair_trials * 6) + runs * len(counts)
     with bar(progress, total, "trial or run") as report:
         fraction = None if post_fraction is None else float(post_fraction)
         out = _native.crowd(text, counts, float(side), edges, float(duration), runs, seed,
-                            pair_trials, threads, report, fraction, float(post_radius))
+                            pair_trials, threads, report, fraction, float(post_radius), other,
+                            float(other_share))
     return Crowd.of(out)

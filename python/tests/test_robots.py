@@ -89,3 +89,25 @@ def test_a_floor_too_small_or_bad_edges_is_a_value_error():
         ss.crowd(robots=[3], side=2.0, duration=5, pair_trials=0, progress=False)
     with pytest.raises(ValueError, match="edges"):
         ss.crowd(robots=[3], edges="round", progress=False)
+
+
+def test_a_crowd_of_two_bodies_is_scatter_crowd_s(scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "bodies"
+    code, _, stderr = scatter("crowd", "--config", path, "--robots", "4", "--runs", 1,
+                              "--other-body", "robot", "--other-segments", 9,
+                              "--other-share", 0.5, "--duration", 20, "--seed", 3,
+                              "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "crowd.json").read_text())
+    c = ss.crowd(path, robots=[4], runs=1, other_body="robot", other_segments=9,
+                 duration=20, seed=3, progress=False)
+    assert c.summary == theirs
+    kinds = c.densities[0]["by_gait"]
+    assert [k["robots"] for k in kinds] == [2, 2]
+    assert [k["robot"]["joints"] for k in kinds] == [12, 8]
+    assert c.summary["pair_mean_square_theta"] == []
+    with pytest.raises(ValueError, match="no body"):
+        ss.crowd(robots=[3], other_body="sand", duration=5, progress=False)
+    with pytest.raises(ValueError, match="second kind"):
+        ss.crowd(robots=[3], other_segments=1, duration=5, progress=False)

@@ -235,6 +235,7 @@ pub fn crowd_fingerprint(steps: usize) -> (u64, usize) {
                 },
                 phase: 0.9 * f64::from(i),
                 gait: None,
+                robot: None,
             }
         })
         .collect();

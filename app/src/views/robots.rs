@@ -483,10 +483,10 @@ fn draw(ui: &mut egui::Ui, live: &LiveRobots, map: Option<egui::TextureId>) {
             }
         }
     }
-    let width_px = (crowd.config().robot.width as f32 * scale).max(2.0);
     for r in 0..crowd.robots() {
+        let width_px = (2.0 * crowd.shapes(r)[0].half_width as f32 * scale).max(2.0);
         let stroke = egui::Stroke::new(width_px, colour(r));
-        for (s, shape) in crowd.shapes().iter().enumerate() {
+        for (s, shape) in crowd.shapes(r).iter().enumerate() {
             let (centre, axis) = crowd.segment_pose(r, s);
             let half_span = axis * (shape.span / 2.0);
             painter.line_segment(

@@ -7,10 +7,11 @@
 //! With `--post-fraction`, a walled arena holds a random field of posts as well (each run its
 //! own), and each crowd counts collisions with posts per metre.
 //!
-//! With `--other-amplitude` or `--other-waves`, `--other-share` of the robots (the last
-//! placed) run a second gait of the crowd's frequency, and each crowd gives each gait's
-//! collisions per metre and turn per metre as well; the dilute limit, built from pairs of one
-//! gait, is not predicted for it.
+//! With `--other-amplitude`, `--other-waves`, `--other-body` or `--other-segments`,
+//! `--other-share` of the robots (the last placed) are of a second kind: a second gait of the
+//! crowd's frequency, on a body of their own if one is given. Each crowd then gives each
+//! kind's collisions per metre and turn per metre as well; the dilute limit, built from pairs
+//! of one kind, is not predicted for it.
 //!
 //! Writes `crowd.json` to stdout or `--out DIR`; with `--out`, also `crowd_runs.csv` (a row a
 //! run) and `crowd_turn.svg` (the turn per metre, measured and predicted, against the area
@@ -18,12 +19,13 @@
 
 use crate::figures::crowd as figures;
 use crate::output::{OutputArgs, emit, write};
-use crate::physics_args::PhysicsArgs;
+use crate::physics_args::{PhysicsArgs, parse_body};
 use crate::{progress, trials};
 use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use sim::Config;
 use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
+use sim::experiment::arena_mix::OtherKind;
 use sim::experiment::crowd_stats::CrowdStatistics;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
@@ -52,13 +54,20 @@ pub struct Args {
     /// The posts' radius, m (0.005 to 0.1).
     #[arg(long, default_value_t = sim::POST_RADIUS)]
     post_radius: f64,
-    /// A second gait for some robots: its amplitude zeta_max, rad (default: the crowd's).
+    /// A second kind of robot: its gait's amplitude zeta_max, rad (default: its body's with
+    /// --other-body, otherwise the crowd's).
     #[arg(long, allow_negative_numbers = true)]
     other_amplitude: Option<f64>,
-    /// The second gait's waves on the body (default: the crowd's).
+    /// The second kind's waves on the body (default: the crowd's).
     #[arg(long, allow_negative_numbers = true)]
     other_waves: Option<f64>,
-    /// The share of robots on the second gait, the last placed (0 to 1).
+    /// The second kind's body, `paper` or `robot`, as --body (default: the crowd's).
+    #[arg(long, value_parser = parse_body)]
+    other_body: Option<sim::Body>,
+    /// The second kind's segments, head and tail included (default: its body's).
+    #[arg(long)]
+    other_segments: Option<usize>,
+    /// The share of robots of the second kind, the last placed (0 to 1).
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     other_share: f64,
     /// How long each run lasts, s (1 to 3600).
@@ -105,7 +114,7 @@ pub fn run(args: &Args) -> Result<()> {
         seed: args.seed,
         ..Config::default()
     })?;
-    let other = other_gait(args, &config);
+    let other = other_kind(args, &config);
     let setups = args
         .robots
         .iter()
@@ -122,12 +131,12 @@ pub fn run(args: &Args) -> Result<()> {
                 ArenaSetup::new(config.physics.clone(), n, (args.side, edges), args.duration)?
                     .with_posts(posts)?;
             match other {
-                Some(gait) => setup.with_mix(gait, args.other_share),
+                Some(kind) => setup.with_mix(kind, args.other_share),
                 None => Ok(setup),
             }
         })
         .collect::<Result<Vec<_>, _>>()
-        .context("--robots, --side, --duration, the posts or the second gait")?;
+        .context("--robots, --side, --duration, the posts or the second kind of robot")?;
     // A dilute limit of pairs of one gait says nothing of a crowd of two.
     let pairs = pair_turns(&config, if other.is_some() { 0 } else { args.pair_trials })?;
     let jobs: Vec<(usize, u64)> = (0..setups.len())
@@ -163,15 +172,15 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The second gait, if `--other-amplitude` or `--other-waves` asks for one: the crowd's
-/// with those changed.
-fn other_gait(args: &Args, config: &Config) -> Option<sim::Gait> {
-    (args.other_amplitude.is_some() || args.other_waves.is_some()).then(|| {
-        let mut gait = config.physics.gait;
-        gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
-        gait.waves = args.other_waves.unwrap_or(gait.waves);
-        gait
-    })
+/// The second kind of robot, if an `--other-` option asks for one ([`OtherKind::of`]).
+fn other_kind(args: &Args, config: &Config) -> Option<(sim::Gait, Option<sim::Robot>)> {
+    let kind = OtherKind {
+        amplitude: args.other_amplitude,
+        waves: args.other_waves,
+        body: args.other_body,
+        segments: args.other_segments,
+    };
+    kind.of(&config.physics)
 }
 
 /// Per crossing angle (rad), the mean squared theta of `trials` pair trials that met and

@@ -1,10 +1,11 @@
 //! What `scatter crowd` writes beside `crowd.json`: `crowd_runs.csv`, a row a run, and
-//! `crowd_turn.svg`, the heading's turn per metre, measured and from the dilute limit,
-//! against the area fraction.
+//! `crowd_turn.svg`, the heading's turn per metre, measured (over every robot, and over each
+//! kind's robots in a crowd of two kinds) and from the dilute limit, against the area
+//! fraction.
 
-use crate::figures::plot::{Layer, Plot};
+use crate::figures::plot::{ErrorPoint, Layer, Plot};
 use crate::results::sweep::COLOURS;
-use sim::experiment::crowd_stats::CrowdStatistics;
+use sim::experiment::crowd_stats::{CrowdStatistics, GaitStatistics, Mean};
 use std::fmt::Write as _;
 
 /// Every run of every crowd as CSV.
@@ -36,26 +37,74 @@ pub fn runs_csv(densities: &[CrowdStatistics]) -> String {
     csv
 }
 
-/// The turn per metre, measured (mean and standard error over runs) and from the dilute
-/// limit, against the area fraction, as SVG.
+/// A mean turn per metre at `area_fraction`, with its standard error as a bar.
+fn point(area_fraction: f64, turn: Option<Mean>) -> Option<ErrorPoint> {
+    let t = turn?;
+    let bar = t.error.map(|e| (t.mean - e, t.mean + e));
+    Some((area_fraction, t.mean, bar))
+}
+
+/// Kind `k` of a crowd of the two `kinds`, in words short enough for the legend: its gait's
+/// amplitude, and its waves and segments where the two kinds' differ.
+fn kind(k: usize, kinds: &[GaitStatistics; 2]) -> String {
+    let g = &kinds[k];
+    let mut words = format!("{}: {:.3} rad", ["crowd's", "second"][k], g.gait.amplitude);
+    if kinds[0].gait.waves != kinds[1].gait.waves {
+        let _ = write!(words, ", {} waves", g.gait.waves);
+    }
+    if let Some(r) = g.robot {
+        let _ = write!(words, ", {} segments", r.joints + 1);
+    }
+    words
+}
+
+/// The turn per metre, measured (mean and standard error over runs; each kind's too in a
+/// crowd of two) and from the dilute limit, against the area fraction, as SVG.
 pub fn turn(densities: &[CrowdStatistics]) -> String {
     let measured = densities
         .iter()
-        .filter_map(|d| {
-            let t = d.turn_per_metre?;
-            let bar = t.error.map(|e| (t.mean - e, t.mean + e));
-            Some((d.area_fraction, t.mean, bar))
-        })
+        .filter_map(|d| point(d.area_fraction, d.turn_per_metre))
         .collect();
     let predicted: Vec<(f64, f64)> = densities
         .iter()
         .filter_map(|d| Some((d.area_fraction, d.dilute_turn_per_metre?)))
         .collect();
+    let kinds = densities.first().and_then(|d| d.by_gait.as_ref());
+    let label = match kinds {
+        Some(_) => "every robot, mean ± s.e.",
+        None => "measured, mean ± s.e.",
+    };
     let mut layers = vec![Layer::Points {
         points: measured,
         colour: COLOURS[0],
-        label: "measured, mean ± s.e.".into(),
+        label: label.into(),
     }];
+    if let Some(kinds) = kinds {
+        for k in 0..2 {
+            let points: Vec<ErrorPoint> = densities
+                .iter()
+                .filter_map(|d| point(d.area_fraction, d.by_gait.as_ref()?[k].turn_per_metre))
+                .collect();
+            // The highest bar's top, and a third above it for the legend: the turn rises
+            // with density, so the densest crowd's points sit under the legend otherwise.
+            let top = points
+                .iter()
+                .map(|&(_, y, e)| e.map_or(y, |e| e.1))
+                .fold(0.0, f64::max);
+            let right = densities
+                .iter()
+                .map(|d| d.area_fraction)
+                .fold(0.0, f64::max);
+            layers.push(Layer::Room {
+                point: (right, 1.45 * top),
+            });
+            layers.push(Layer::Points {
+                points,
+                colour: COLOURS[2 + k],
+                label: kind(k, kinds),
+            });
+        }
+    }
     if !predicted.is_empty() {
         layers.push(Layer::Line {
             points: predicted,

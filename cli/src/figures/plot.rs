@@ -54,6 +54,11 @@ pub enum Layer {
         /// Legend label.
         label: String,
     },
+    /// Nothing drawn: a point the axes reach to, such as room above the data for the legend.
+    Room {
+        /// The point `(x, y)`.
+        point: (f64, f64),
+    },
 }
 
 /// A plot: title, axis labels, and layers drawn in order.
@@ -133,6 +138,7 @@ impl Plot {
                     see(l, 0.0);
                     see(r, h);
                 }),
+                Layer::Room { point: (x, y) } => see(*x, *y),
             }
         }
         if x0 > x1 {
@@ -268,7 +274,7 @@ fn draw<'a>(
     layer: &'a Layer,
 ) -> Option<(&'a str, &'a str, &'static str)> {
     match layer {
-        Layer::Cells { .. } => None,
+        Layer::Cells { .. } | Layer::Room { .. } => None,
         Layer::Band {
             points,
             colour,

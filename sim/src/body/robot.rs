@@ -122,7 +122,7 @@ impl Body {
 }
 
 /// The robot's dimensions and density, with the paper's simulation values as defaults.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Robot {
     /// Number of joints (motors) `N`; there are `N + 1` segments.

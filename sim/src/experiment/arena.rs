@@ -7,19 +7,21 @@
 //! autocorrelation, the polar order, and jams (a contact with other robots unbroken for more
 //! than [`JAM_PERIODS`] gait periods).
 //!
-//! Some of its robots may run a second gait ([`ArenaSetup::with_mix`], [`Mix`]), of the
-//! crowd's period; each run then measures each gait's robots apart as well.
+//! Some of its robots may be of a second kind ([`ArenaSetup::with_mix`], [`Mix`]): a second
+//! gait of the crowd's period, and a body of their own if given; each run then measures each
+//! kind's robots apart as well.
 //!
 //! A walled arena may hold posts too ([`ArenaSetup::with_posts`]): a random field of equal
 //! posts laid out afresh for each run from its seed once the robots are placed (less the posts
 //! within reach of their starts), which the robots scatter off; each run then counts its
 //! robots' collisions with posts as well.
 
+pub use super::arena_mix::GaitFigures;
 use super::arena_mix::{self, Mix};
 use super::arena_posts;
 pub use super::arena_posts::{ArenaPosts, POST_GAP};
 use super::measure::wrap;
-use crate::body::Gait;
+use crate::body::{Gait, Robot};
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::vector::length;
@@ -80,7 +82,7 @@ pub struct ArenaSetup {
     /// The posts standing in a walled arena, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub posts: Option<ArenaPosts>,
-    /// The robots of a second gait, if any.
+    /// The robots of a second kind (gait and body), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mix: Option<Mix>,
 }
@@ -126,22 +128,9 @@ pub struct ArenaRecord {
     pub jammed: usize,
     /// The fraction of robot-time spent in jams.
     pub jammed_time: f64,
-    /// With a second gait: each gait's robots' figures, the crowd's gait first.
+    /// With a second kind of robot: each kind's robots' figures, the crowd's kind first.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub by_gait: Option<[GaitFigures; 2]>,
-}
-
-/// One gait's robots' figures in a run of a crowd of two gaits.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GaitFigures {
-    /// Its robots.
-    pub robots: usize,
-    /// Their heads' total advance, m.
-    pub distance: f64,
-    /// Their collisions with other robots (of either gait) per robot per metre, 1/m.
-    pub collisions_per_metre: f64,
-    /// Their heading's squared turn per metre, rad^2/m, as [`ArenaRecord::turn_per_metre`].
-    pub turn_per_metre: f64,
 }
 
 impl ArenaSetup {
@@ -174,7 +163,7 @@ impl ArenaSetup {
             Edges::Periodic => PostLayout::None,
         };
         physics.validate()?;
-        let least = Crowd::least_periodic_side(&physics);
+        let least = Crowd::least_periodic_side([physics.robot]);
         if edges == Edges::Periodic && side <= least {
             return Err(SimError::Invalid(format!(
                 "a periodic arena must be more than {least:.2} m a side for robots of this body \
@@ -195,24 +184,39 @@ impl ArenaSetup {
     }
 
     /// The same arena with `share` (0 to 1) of its robots, the last placed, running `gait`
-    /// ([`Mix::new`]: of the crowd's period).
-    pub fn with_mix(self, gait: Gait, share: f64) -> Result<Self, SimError> {
-        let mix = Mix::new(&self.physics, self.robots, gait, share)?;
+    /// on `robot`'s body if given ([`Mix::new`]: of the crowd's period; on a periodic floor,
+    /// one wide enough for both bodies).
+    pub fn with_mix(
+        self,
+        (gait, robot): (Gait, Option<Robot>),
+        share: f64,
+    ) -> Result<Self, SimError> {
+        let mix = Mix::new(&self.physics, self.robots, (gait, robot), share)?;
+        let least = Crowd::least_periodic_side([
+            self.physics.robot,
+            mix.robot.unwrap_or(self.physics.robot),
+        ]);
+        if self.edges == Edges::Periodic && mix.robot.is_some() && self.side <= least {
+            return Err(SimError::Invalid(format!(
+                "a periodic arena must be more than {least:.2} m a side for robots of both \
+                 bodies (twice as far as two can reach), got {}",
+                self.side
+            )));
+        }
         Ok(Self {
             mix: Some(mix),
             ..self
         })
     }
 
-    /// Robot `r`'s own gait, if it runs the second one.
-    fn gait_of(&self, r: usize) -> Option<Gait> {
-        self.mix.filter(|m| m.runs(r, self.robots)).map(|m| m.gait)
+    /// The second kind, if robot `r` is of it.
+    fn kind_of(&self, r: usize) -> Option<Mix> {
+        self.mix.filter(|m| m.runs(r, self.robots))
     }
 
     /// A free robot's advance per period on robot `r`'s gait, m.
     fn free_advance_of(&self, r: usize) -> f64 {
-        self.mix
-            .filter(|m| m.runs(r, self.robots))
+        self.kind_of(r)
             .map_or(self.free_advance, |m| m.free_advance)
     }
 
@@ -268,8 +272,14 @@ impl ArenaSetup {
 
     /// The fraction of the floor the robots' bodies cover.
     pub fn area_fraction(&self) -> f64 {
-        let r = &self.physics.robot;
-        self.robots as f64 * r.body_length() * r.width / (self.side * self.side)
+        let covered: f64 = (0..self.robots)
+            .map(|r| {
+                let body = self.kind_of(r).and_then(|m| m.robot);
+                let body = body.unwrap_or(self.physics.robot);
+                body.body_length() * body.width
+            })
+            .sum();
+        covered / (self.side * self.side)
     }
 
     /// The robots' starts for `seed`: each at a random place, heading and gait phase where it
@@ -292,7 +302,8 @@ impl ArenaSetup {
                         heading: std::f64::consts::TAU * draw(),
                     },
                     phase: std::f64::consts::TAU * draw(),
-                    gait: self.gait_of(r),
+                    gait: self.kind_of(r).map(|m| m.gait),
+                    robot: self.kind_of(r).and_then(|m| m.robot),
                 };
                 let centres = Crowd::start_centres(&self.physics, &member);
                 let inside = self.edges == Edges::Periodic
@@ -516,21 +527,7 @@ impl Watch {
             / second_half.len().max(1) as f64;
         let wall_hits = hits(walled);
         let by_gait = setup.mix.map(|mix| {
-            [false, true].map(|second| {
-                let ours: Vec<usize> = (0..n).filter(|&r| mix.runs(r, n) == second).collect();
-                let distance: f64 = ours
-                    .iter()
-                    .map(|&r| steps.iter().map(|s| length(s[r])).sum::<f64>())
-                    .sum();
-                let collisions: usize = ours.iter().map(|&r| self.own_collisions[r]).sum();
-                let sum = |of: &[f64]| ours.iter().map(|&r| of[r]).sum::<f64>();
-                GaitFigures {
-                    robots: ours.len(),
-                    distance,
-                    collisions_per_metre: collisions as f64 / distance.max(1e-12),
-                    turn_per_metre: sum(&own_turn) / sum(&own_over).max(1e-12),
-                }
-            })
+            arena_mix::figures(&mix, &steps, &self.own_collisions, (&own_turn, &own_over))
         });
         let time = (steps.len() as f64 * self.period).max(self.dt) * n as f64;
         ArenaRecord {

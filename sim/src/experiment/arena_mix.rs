@@ -1,39 +1,96 @@
-//! Robots of a second gait in a crowd ([`Mix`]): the last robots placed run it. It keeps the
-//! crowd's gait period (its frequency), so that every robot's heading is read once a period
-//! at the same phase of its own gait, as a single gait's are; it may change the amplitude
-//! and the waves on the body, and with them the robot's speed and reach.
+//! Robots of a second kind in a crowd ([`Mix`]): a second gait, and a body of their own if
+//! they have one; the last robots placed are of it. It keeps the crowd's gait period (its
+//! frequency), so that every robot's heading is read once a period at the same phase of its
+//! own gait, as a single gait's are; it may change the amplitude, the waves on the body and
+//! the body itself (its segments, their sizes), and with them the robot's speed and reach.
+//!
+//! Each run measures each kind's robots apart as well ([`GaitFigures`]).
 
 use super::free_run;
-use crate::body::Gait;
+use crate::body::{Body, Gait, Robot};
 use crate::physics::{PhysicsConfig, SimError, StartPose};
 use crate::world::PostLayout;
+use crate::world::vector::length;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-/// A second gait in a crowd, and how many of its robots run it.
+/// A second kind of robot in a crowd, and how many robots are of it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mix {
-    /// The gait (its phase is each robot's own, drawn at its start).
+    /// Its gait (its phase is each robot's own, drawn at its start).
     pub gait: Gait,
-    /// How many robots run it: the last ones placed.
+    /// Its body, or `None` for the crowd's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<Robot>,
+    /// How many robots are of it: the last ones placed.
     pub robots: usize,
-    /// A free robot's advance per gait period on it, m.
+    /// A free robot's advance per gait period, m.
     pub free_advance: f64,
 }
 
+/// A second kind of robot as asked for: what differs from the crowd's (each `None` for the
+/// crowd's), as `scatter crowd --other-amplitude`, `--other-waves`, `--other-body` and
+/// `--other-segments` give it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OtherKind {
+    /// Its gait's amplitude `zeta_max`, rad (with `body`, that body's by default).
+    pub amplitude: Option<f64>,
+    /// Its gait's waves on the body.
+    pub waves: Option<f64>,
+    /// A named body of its own.
+    pub body: Option<Body>,
+    /// Its segments, head and tail included (0 is refused as 1 is, by the check of its body).
+    pub segments: Option<usize>,
+}
+
+impl OtherKind {
+    /// Its gait, and its body if it has one of its own, from the crowd's `physics`; `None` if
+    /// nothing differs.
+    pub fn of(&self, physics: &PhysicsConfig) -> Option<(Gait, Option<Robot>)> {
+        let bodied = self.body.is_some() || self.segments.is_some();
+        if !(self.amplitude.is_some() || self.waves.is_some() || bodied) {
+            return None;
+        }
+        let (mut gait, mut robot) = (physics.gait, physics.robot);
+        if let Some(body) = self.body {
+            robot = body.robot();
+            gait.amplitude = body.amplitude();
+        }
+        if let Some(segments) = self.segments {
+            robot.joints = segments.saturating_sub(1);
+        }
+        gait.amplitude = self.amplitude.unwrap_or(gait.amplitude);
+        gait.waves = self.waves.unwrap_or(gait.waves);
+        Some((gait, bodied.then_some(robot)))
+    }
+}
+
+/// One kind's robots' figures in a run of a crowd of two kinds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GaitFigures {
+    /// Its robots.
+    pub robots: usize,
+    /// Their heads' total advance, m.
+    pub distance: f64,
+    /// Their collisions with other robots (of either kind) per robot per metre, 1/m.
+    pub collisions_per_metre: f64,
+    /// Their heading's squared turn per metre, rad^2/m, measured as the crowd's is.
+    pub turn_per_metre: f64,
+}
+
 impl Mix {
-    /// `share` (0 to 1) of `robots` robots of `physics` running `gait` instead of its own
-    /// (rounded to the nearest whole robot), checked: `gait` must be valid and keep the
-    /// crowd's period.
+    /// `share` (0 to 1) of `robots` robots of `physics` running `gait` instead of its own,
+    /// on `robot`'s body if given (rounded to the nearest whole robot), checked: the gait and
+    /// body must be valid and the gait must keep the crowd's period.
     pub fn new(
         physics: &PhysicsConfig,
         robots: usize,
-        gait: Gait,
+        (gait, robot): (Gait, Option<Robot>),
         share: f64,
     ) -> Result<Self, SimError> {
         if !(share.is_finite() && (0.0..=1.0).contains(&share)) {
             return Err(SimError::Invalid(format!(
-                "the share of robots on the second gait must be 0 to 1, got {share}"
+                "the share of robots of the second kind must be 0 to 1, got {share}"
             )));
         }
         let (own, theirs) = (physics.gait.period(), gait.period());
@@ -41,28 +98,57 @@ impl Mix {
             return Err(SimError::Invalid(format!(
                 "the robots of one crowd keep one gait period, so that each robot's heading is \
                  read once a period: the second gait's frequency must be the crowd's ({} Hz), \
-                 got {} Hz (mix amplitudes or waves on the body)",
+                 got {} Hz (mix amplitudes, waves on the body or bodies)",
                 physics.gait.frequency, gait.frequency
             )));
         }
         let other = PhysicsConfig {
             gait,
+            robot: robot.unwrap_or(physics.robot),
             ..physics.clone()
         };
         other
             .validate()
-            .map_err(|e| SimError::Invalid(format!("the second gait: {e}")))?;
+            .map_err(|e| SimError::Invalid(format!("the second kind of robot: {e}")))?;
         Ok(Self {
             gait,
+            robot,
             robots: (share * robots as f64).round() as usize,
             free_advance: free_advance(&other)?,
         })
     }
 
-    /// Whether robot `r` of a crowd of `robots` runs this gait.
+    /// Whether robot `r` of a crowd of `robots` is of this kind.
     pub fn runs(&self, r: usize, robots: usize) -> bool {
         r + self.robots >= robots
     }
+}
+
+/// Each kind's figures in a run of the crowd of `mix` (the crowd's kind first), from each
+/// robot's advances per period (`steps[k][r]`), its collisions with other robots, and its
+/// squared turn and the distance it was turned over.
+pub(crate) fn figures(
+    mix: &Mix,
+    steps: &[Vec<DVec2>],
+    collisions: &[usize],
+    (turn, over): (&[f64], &[f64]),
+) -> [GaitFigures; 2] {
+    let n = collisions.len();
+    [false, true].map(|second| {
+        let ours: Vec<usize> = (0..n).filter(|&r| mix.runs(r, n) == second).collect();
+        let distance: f64 = ours
+            .iter()
+            .map(|&r| steps.iter().map(|s| length(s[r])).sum::<f64>())
+            .sum();
+        let hits: usize = ours.iter().map(|&r| collisions[r]).sum();
+        let sum = |of: &[f64]| ours.iter().map(|&r| of[r]).sum::<f64>();
+        GaitFigures {
+            robots: ours.len(),
+            distance,
+            collisions_per_metre: hits as f64 / distance.max(1e-12),
+            turn_per_metre: sum(turn) / sum(over).max(1e-12),
+        }
+    })
 }
 
 /// A free robot's advance per gait period for `physics`, m (its posts left out).

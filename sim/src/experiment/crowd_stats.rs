@@ -3,7 +3,7 @@
 //! dilute limit's turn per metre at the measured collision rate.
 
 use super::arena::{self, ArenaRecord, ArenaSetup, GaitFigures};
-use crate::body::Gait;
+use crate::body::{Gait, Robot};
 use serde::{Deserialize, Serialize};
 
 /// A mean over runs and its standard error (none under two runs).
@@ -60,18 +60,21 @@ pub struct CrowdStatistics {
     /// Collisions with posts per robot per metre, 1/m (among posts only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub post_hits_per_metre: Option<Mean>,
-    /// With a second gait: each gait's robots' figures, the crowd's gait first.
+    /// With a second kind of robot: each kind's robots' figures, the crowd's kind first.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub by_gait: Option<[GaitStatistics; 2]>,
     /// Each run's record.
     pub runs: Vec<ArenaRecord>,
 }
 
-/// One gait's robots in a crowd of two gaits, over the runs.
+/// One kind's robots in a crowd of two kinds (gaits, and bodies if given), over the runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GaitStatistics {
     /// The gait (its phase aside: each robot draws its own).
     pub gait: Gait,
+    /// The body, when the second kind has one of its own (the crowd's, beside it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<Robot>,
     /// Its robots.
     pub robots: usize,
     /// Their collisions with other robots per robot per metre, 1/m.
@@ -118,10 +121,11 @@ impl CrowdStatistics {
     }
 }
 
-/// Each gait's figures over `runs` of `setup`, if it has a second gait.
+/// Each kind's figures over `runs` of `setup`, if it has a second kind of robot.
 fn by_gait(setup: &ArenaSetup, runs: &[ArenaRecord]) -> Option<[GaitStatistics; 2]> {
     let mix = setup.mix?;
     let gaits = [setup.physics.gait, mix.gait];
+    let bodies = [mix.robot.map(|_| setup.physics.robot), mix.robot];
     Some([0, 1].map(|k| {
         let figures: Vec<GaitFigures> = runs
             .iter()
@@ -129,6 +133,7 @@ fn by_gait(setup: &ArenaSetup, runs: &[ArenaRecord]) -> Option<[GaitStatistics; 
             .collect();
         GaitStatistics {
             gait: gaits[k],
+            robot: bodies[k],
             robots: figures.first().map_or(0, |f| f.robots),
             collisions_per_metre: Mean::of(figures.iter().map(|f| f.collisions_per_metre)),
             turn_per_metre: Mean::of(figures.iter().map(|f| f.turn_per_metre)),

@@ -338,6 +338,7 @@ impl PairSetup {
             },
             phase: start.phase,
             gait: self.other.as_ref().filter(|_| r == 1).map(|o| o.gait),
+            robot: None,
         }
     }
 

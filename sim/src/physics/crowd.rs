@@ -1,9 +1,9 @@
 //! Several robots on one floor, among the same posts, meeting each other: the [`Crowd`]
 //! facade over the ideal engine's crowd (`crowd/step.rs`). Each robot starts in its gait's
 //! shape at `t = 0`, at rest, from its own [`StartPose`], with its own gait phase and, if
-//! given, its own gait (amplitude, frequency, waves on the body); every robot has the
-//! configuration's body, and its gait where none is given. Robots meet each other under the
-//! posts' contact law and friction.
+//! given, its own gait (amplitude, frequency, waves on the body) and its own body (its
+//! segments, their sizes and mass); every robot has the configuration's body and gait where
+//! none is given. Robots meet each other under the posts' contact law and friction.
 //!
 //! Only the ideal engine carries contacts between robots, and only among fixed posts: a
 //! crowd of another engine, or among posts that yield, is refused with a reason.
@@ -13,7 +13,7 @@ use super::ideal::IdealBody;
 use super::ideal_state::IdealState;
 use super::simulation::start_shape;
 use super::solver::{Contact, Solver};
-use crate::body::{Gait, Segment};
+use crate::body::{Gait, Robot, Segment};
 use crate::world::GroundModel;
 use glam::DVec2;
 use step::IdealCrowd;
@@ -22,7 +22,8 @@ pub use step::Meeting;
 /// The most robots a crowd may hold.
 pub const MOST_ROBOTS: usize = 200;
 
-/// One robot of a crowd: where it starts, its gait's phase, and its own gait if it has one.
+/// One robot of a crowd: where it starts, its gait's phase, and its own gait and body if it
+/// has them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Member {
     /// Its start.
@@ -31,6 +32,8 @@ pub struct Member {
     pub phase: f64,
     /// Its own gait, or `None` for the configuration's (its phase is added to too).
     pub gait: Option<Gait>,
+    /// Its own body, or `None` for the configuration's.
+    pub robot: Option<Robot>,
 }
 
 impl From<StartPose> for Member {
@@ -39,17 +42,21 @@ impl From<StartPose> for Member {
             start,
             phase: 0.0,
             gait: None,
+            robot: None,
         }
     }
 }
 
 impl Member {
-    /// The configuration `config` runs for this robot: its own gait, if it has one, at its
-    /// phase.
+    /// The configuration `config` runs for this robot: its own gait and body, if it has
+    /// them, at its phase.
     pub fn own(&self, config: &PhysicsConfig) -> PhysicsConfig {
         let mut own = config.clone();
         if let Some(gait) = self.gait {
             own.gait = gait;
+        }
+        if let Some(robot) = self.robot {
+            own.robot = robot;
         }
         own.gait.phase += self.phase;
         own
@@ -60,7 +67,6 @@ impl Member {
 pub struct Crowd {
     config: PhysicsConfig,
     pub(super) inner: IdealCrowd,
-    shapes: Vec<Segment>,
     time: f64,
     steps: u64,
 }
@@ -82,22 +88,26 @@ impl Crowd {
         if !config.posts.posts().is_empty() {
             return Err(SimError::Invalid("a periodic floor has no posts".into()));
         }
-        let least = Self::least_periodic_side(&config);
+        let least =
+            Self::least_periodic_side(members.iter().map(|m| m.robot.unwrap_or(config.robot)));
         if !(side.is_finite() && side > least) {
             return Err(SimError::Invalid(format!(
-                "a periodic floor must be more than {least:.2} m a side for robots of this body \
-                 (twice as far as two can reach, so that only one image of each is in reach), \
-                 got {side}"
+                "a periodic floor must be more than {least:.2} m a side for robots of these \
+                 bodies (twice as far as two can reach, so that only one image of each is in \
+                 reach), got {side}"
             )));
         }
         Self::build(config, members, Some(side))
     }
 
-    /// The least side of a periodic floor for robots of `config`'s body, m: twice as far as
-    /// two robots' head segments can be and still touch, so that at most one image of a robot
-    /// is within reach of another, and none of itself.
-    pub fn least_periodic_side(config: &PhysicsConfig) -> f64 {
-        let reach = super::contacts::body_reach(&config.robot.segments());
+    /// The least side of a periodic floor for robots of the bodies `robots`, m: twice as far
+    /// as two robots' head segments can be and still touch, so that at most one image of a
+    /// robot is within reach of another, and none of itself.
+    pub fn least_periodic_side(robots: impl IntoIterator<Item = Robot>) -> f64 {
+        let reach = robots
+            .into_iter()
+            .map(|r| super::contacts::body_reach(&r.segments()))
+            .fold(0.0, f64::max);
         2.0 * (2.0 * reach + super::contacts::MARGIN + step::SLACK)
     }
 
@@ -132,24 +142,26 @@ impl Crowd {
                 "every robot's start pose and phase must be finite".into(),
             ));
         }
-        for m in members.iter().filter(|m| m.gait.is_some()) {
+        for m in members
+            .iter()
+            .filter(|m| m.gait.is_some() || m.robot.is_some())
+        {
             m.own(&config).validate()?;
         }
-        let shapes = config.robot.segments();
         let ground = GroundModel::new(config.medium, config.integrator.regularization);
         let bodies = members
             .iter()
             .map(|m| {
                 let own = m.own(&config);
+                let shapes = own.robot.segments();
                 let placed = start_shape(&own.robot, &own.gait, &shapes, &m.start);
                 let (origin, angle) = placed[0];
-                IdealBody::new(&own, shapes.clone(), posts.clone(), ground, origin, angle)
+                IdealBody::new(&own, shapes, posts.clone(), ground, origin, angle)
             })
             .collect();
         Ok(Self {
             config,
             inner: IdealCrowd::new(bodies, period),
-            shapes,
             time: 0.0,
             steps: 0,
         })
@@ -173,7 +185,7 @@ impl Crowd {
         self.time += dt;
         self.steps += 1;
         for body in &self.inner.bodies {
-            for s in 0..self.shapes.len() {
+            for s in 0..body.shapes.len() {
                 if !(body.pose(s).0.is_finite() && body.velocity(s).is_finite()) {
                     return Err(SimError::NonFinite {
                         time: self.time,
@@ -185,7 +197,7 @@ impl Crowd {
         Ok(())
     }
 
-    /// The configuration every robot runs.
+    /// The configuration every robot runs, but for a robot's own gait and body.
     pub fn config(&self) -> &PhysicsConfig {
         &self.config
     }
@@ -195,9 +207,9 @@ impl Crowd {
         self.inner.bodies.len()
     }
 
-    /// The segments' shapes, head first (every robot's).
-    pub fn shapes(&self) -> &[Segment] {
-        &self.shapes
+    /// Robot `r`'s segments' shapes, head first.
+    pub fn shapes(&self, r: usize) -> &[Segment] {
+        &self.inner.bodies[r].shapes
     }
 
     /// Simulated time, s.
@@ -223,7 +235,7 @@ impl Crowd {
     /// Robot `r`'s head point: the centre of its nose disc.
     pub fn head(&self, r: usize) -> DVec2 {
         let (centre, axis) = self.segment_pose(r, 0);
-        centre + axis * self.shapes[0].discs[0].offset
+        centre + axis * self.shapes(r)[0].discs[0].offset
     }
 
     /// Robot `r`'s head point as if it had never been moved back into a periodic floor's
@@ -234,8 +246,9 @@ impl Crowd {
 
     /// Robot `r`'s linear momentum, kg m/s.
     pub fn momentum(&self, r: usize) -> DVec2 {
-        (0..self.shapes.len())
-            .map(|s| self.segment_velocity(r, s) * self.shapes[s].mass)
+        let shapes = self.shapes(r);
+        (0..shapes.len())
+            .map(|s| self.segment_velocity(r, s) * shapes[s].mass)
             .sum()
     }
 

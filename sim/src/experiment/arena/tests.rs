@@ -1,9 +1,11 @@
 //! A crowd in an arena: one robot alone goes straight and meets nobody, a crowd's starts
 //! touch nothing, it repeats, an arena too full is refused, a walled arena's posts stand
-//! clear of the walls and the starts and are hit, and a second gait like the first runs as
-//! one while each gait's figures add up to the crowd's.
+//! clear of the walls and the starts and are hit, a second gait like the first runs as one
+//! while each gait's figures add up to the crowd's, and robots of a body of their own are
+//! built of it.
 
 use super::{ArenaPosts, ArenaSetup, Edges, dilute_turn_per_metre};
+use crate::body::Robot;
 use crate::physics::PhysicsConfig;
 
 #[test]
@@ -195,7 +197,10 @@ fn a_second_gait_like_the_first_runs_as_one_and_each_gaits_figures_add_up() {
     let physics = PhysicsConfig::default();
     let one = ArenaSetup::new(physics.clone(), 12, (3.0, Edges::Walled), 20.0).expect("valid");
     // The crowd's own gait as the second: the same runs, bit for bit, with each gait's figures.
-    let same = one.clone().with_mix(physics.gait, 0.5).expect("valid");
+    let same = one
+        .clone()
+        .with_mix((physics.gait, None), 0.5)
+        .expect("valid");
     let (plain, mixed) = (one.run(5).expect("finite"), same.run(5).expect("finite"));
     assert_eq!(plain.by_gait, None);
     let by_gait = mixed.by_gait.expect("two gaits' figures");
@@ -220,7 +225,10 @@ fn a_second_gait_like_the_first_runs_as_one_and_each_gaits_figures_add_up() {
     // A gait of its own amplitude: the last four robots run it.
     let mut wide = physics.gait;
     wide.amplitude = 0.9;
-    let two = one.clone().with_mix(wide, 1.0 / 3.0).expect("valid");
+    let two = one
+        .clone()
+        .with_mix((wide, None), 1.0 / 3.0)
+        .expect("valid");
     let members = two.starts(5).expect("they fit");
     let ours: Vec<bool> = members.iter().map(|m| m.gait == Some(wide)).collect();
     assert_eq!(ours, [vec![false; 8], vec![true; 4]].concat());
@@ -236,8 +244,74 @@ fn a_second_gait_like_the_first_runs_as_one_and_each_gaits_figures_add_up() {
     // Another frequency, or a share out of range, is refused with the reason.
     let mut fast = physics.gait;
     fast.frequency = 0.3;
-    let why = one.clone().with_mix(fast, 0.5).expect_err("another period");
+    let why = one
+        .clone()
+        .with_mix((fast, None), 0.5)
+        .expect_err("another period");
     assert!(why.to_string().contains("one gait period"), "{why}");
-    let why = one.with_mix(wide, 1.5).expect_err("a share past 1");
+    let why = one.with_mix((wide, None), 1.5).expect_err("a share past 1");
     assert!(why.to_string().contains("share"), "{why}");
+}
+
+#[test]
+fn robots_of_a_body_of_their_own_run_on_it_and_the_crowds_body_as_theirs_runs_as_one() {
+    let physics = PhysicsConfig::default();
+    let one = ArenaSetup::new(physics.clone(), 10, (3.0, Edges::Walled), 15.0).expect("valid");
+    // The crowd's own body as the second kind's: the same run, bit for bit.
+    let same = one
+        .clone()
+        .with_mix((physics.gait, Some(physics.robot)), 0.5)
+        .expect("valid");
+    let mixed = same.run(3).expect("finite");
+    assert_eq!(
+        super::ArenaRecord {
+            by_gait: None,
+            ..mixed
+        },
+        one.run(3).expect("finite")
+    );
+    // Nine segments of the real robot's body: the last half of the robots are built of them,
+    // cover their own share of the floor and advance by their own free run.
+    let short = Robot {
+        joints: 8,
+        ..Robot::real()
+    };
+    let two = one
+        .clone()
+        .with_mix((physics.gait, Some(short)), 0.5)
+        .expect("valid");
+    let crowd = two.crowd(3).expect("they fit");
+    let segments: Vec<usize> = (0..10).map(|r| crowd.shapes(r).len()).collect();
+    assert_eq!(segments, [vec![13; 5], vec![9; 5]].concat());
+    let covered = |r: &Robot| r.body_length() * r.width / 9.0;
+    let expected = 5.0 * (covered(&physics.robot) + covered(&short));
+    assert!((two.area_fraction() - expected).abs() < 1e-12);
+    let mix = two.mix.expect("a mix");
+    assert!(
+        (mix.free_advance - one.free_advance).abs() > 1e-3,
+        "its own free advance: {} m against {} m",
+        mix.free_advance,
+        one.free_advance
+    );
+    let record = two.run(3).expect("finite");
+    assert_eq!(record.by_gait.map(|g| g[1].robots), Some(5));
+    // A periodic floor too narrow for a longer body, or a body out of range, is refused.
+    let long = Robot {
+        joints: 30,
+        ..physics.robot
+    };
+    let periodic =
+        ArenaSetup::new(physics.clone(), 4, (3.5, Edges::Periodic), 15.0).expect("valid");
+    let why = periodic
+        .with_mix((physics.gait, Some(long)), 0.5)
+        .expect_err("too narrow");
+    assert!(why.to_string().contains("both bodies"), "{why}");
+    let none = Robot {
+        joints: 0,
+        ..physics.robot
+    };
+    let why = one
+        .with_mix((physics.gait, Some(none)), 0.5)
+        .expect_err("no joints");
+    assert!(why.to_string().contains("robot.joints"), "{why}");
 }

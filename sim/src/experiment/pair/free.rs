@@ -228,7 +228,8 @@ impl FreeRuns {
 
     /// Whether `crowd`'s two robots, where they are, are out of each other's reach.
     fn bodies_apart(&self, crowd: &Crowd) -> bool {
-        let centres = |r: usize| (0..crowd.shapes().len()).map(move |k| crowd.segment_pose(r, k).0);
+        let centres =
+            |r: usize| (0..crowd.shapes(r).len()).map(move |k| crowd.segment_pose(r, k).0);
         self.least_gap(centres(0), centres(1)) > 0.0
     }
 

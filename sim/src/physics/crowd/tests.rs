@@ -1,9 +1,10 @@
 //! The crowd's known answers: robots out of reach run as alone, bit for bit (one of them on a
-//! gait of its own); what two robots exchange in a collision balances; a pair mirrored runs
-//! mirrored.
+//! gait of its own, one on a body of its own); what two robots exchange in a collision
+//! balances, between bodies alike or not; a pair mirrored runs mirrored.
 
 use super::step::IdealCrowd;
 use super::{Crowd, Member};
+use crate::body::Robot;
 use crate::physics::ideal::IdealBody;
 use crate::physics::solver::Solver;
 use crate::physics::{PhysicsConfig, Simulation, StartPose};
@@ -20,13 +21,22 @@ fn start(x: f64, z: f64, heading: f64) -> StartPose {
 #[test]
 fn robots_out_of_each_others_reach_run_as_alone_bit_for_bit() {
     let config = PhysicsConfig::default();
-    let starts = [start(0.0, 0.0, 0.3), start(4.0, 1.0, -2.0)];
+    let starts = [
+        start(0.0, 0.0, 0.3),
+        start(4.0, 1.0, -2.0),
+        start(-4.0, 3.0, 1.0),
+    ];
     let mut members: Vec<Member> = starts.iter().map(|&s| s.into()).collect();
-    // Robot 1 on a gait of its own, at its own phase.
+    // Robot 1 on a gait of its own, at its own phase; robot 2 on the real robot's body of
+    // nine segments.
     let mut own = config.gait;
     (own.frequency, own.amplitude) = (0.3, 0.5);
     members[1].gait = Some(own);
     members[1].phase = 0.4;
+    members[2].robot = Some(Robot {
+        joints: 8,
+        ..Robot::real()
+    });
     let mut crowd = Crowd::new(config.clone(), &members).expect("a valid crowd");
     let mut alone: Vec<Simulation> = members
         .iter()
@@ -38,7 +48,7 @@ fn robots_out_of_each_others_reach_run_as_alone_bit_for_bit() {
         assert!(crowd.meetings().is_empty());
     }
     for (r, sim) in alone.iter().enumerate() {
-        for s in 0..crowd.shapes().len() {
+        for s in 0..crowd.shapes(r).len() {
             assert_eq!(
                 crowd.segment_pose(r, s),
                 sim.segment_pose(s),
@@ -58,26 +68,30 @@ fn momentum(crowd: &IdealCrowd, r: usize) -> DVec2 {
         .sum()
 }
 
-/// Robot 0, pushed along +x, runs into robot 1, whose body lies across its path, on a floor
-/// that barely resists (far below what a configuration may ask), at `dt / fine`: how much the
-/// two robots' total momentum changed, over how much robot 0's did.
-fn momentum_imbalance(fine: u32) -> f64 {
+/// Robot 0, pushed along +x, runs into robot 1 (of the body `other`), whose body lies across
+/// its path, on a floor that barely resists (far below what a configuration may ask), at
+/// `dt / fine`: how much the two robots' total momentum changed, over how much robot 0's did.
+fn momentum_imbalance(fine: u32, other: Robot) -> f64 {
     let mut config = PhysicsConfig::default();
     config.integrator.dt /= f64::from(fine);
+    let theirs = PhysicsConfig {
+        robot: other,
+        ..config.clone()
+    };
     let ground = GroundModel::new(
         Medium::Viscous {
             reference_speed: 1e15,
         },
         config.integrator.regularization,
     );
-    let shapes = config.robot.segments();
-    let body = |head: DVec2, angle: f64| {
-        IdealBody::new(&config, shapes.clone(), Vec::new(), ground, head, angle)
+    let body = |config: &PhysicsConfig, head: DVec2, angle: f64| {
+        let shapes = config.robot.segments();
+        IdealBody::new(config, shapes, Vec::new(), ground, head, angle)
     };
     let mut crowd = IdealCrowd::new(
         vec![
-            body(DVec2::new(0.0, 0.0), 0.0),
-            body(DVec2::new(0.5, -0.4), -std::f64::consts::FRAC_PI_2),
+            body(&config, DVec2::new(0.0, 0.0), 0.0),
+            body(&theirs, DVec2::new(0.5, -0.4), -std::f64::consts::FRAC_PI_2),
         ],
         None,
     );
@@ -104,16 +118,23 @@ fn momentum_imbalance(fine: u32) -> f64 {
 fn the_momentum_two_robots_exchange_balances() {
     // The contact's impulse acts on both, equal and opposite; what is left over is each
     // robot's own step (its shape turned with the head's change of spin, second order in dt
-    // a step), so it shrinks with the step.
-    let (coarse, fine) = (momentum_imbalance(1), momentum_imbalance(8));
-    assert!(
-        coarse < 5e-3,
-        "at the default step, {coarse} of the exchange is unbalanced"
-    );
-    assert!(
-        fine < coarse / 4.0,
-        "an eighth of the step leaves {fine} against {coarse}"
-    );
+    // a step), so it shrinks with the step. So it does between robots of two bodies: the
+    // real robot's, wider and heavier, of nine segments, across the paper's.
+    let shorter_real = Robot {
+        joints: 8,
+        ..Robot::real()
+    };
+    for other in [Robot::default(), shorter_real] {
+        let (coarse, fine) = (momentum_imbalance(1, other), momentum_imbalance(8, other));
+        assert!(
+            coarse < 5e-3,
+            "at the default step, {coarse} of the exchange is unbalanced ({other:?})"
+        );
+        assert!(
+            fine < coarse / 4.0,
+            "an eighth of the step leaves {fine} against {coarse} ({other:?})"
+        );
+    }
 }
 
 #[test]
@@ -128,11 +149,13 @@ fn a_pair_mirrored_about_the_line_between_them_runs_mirrored() {
                 start: start(0.0, 0.0, 0.0),
                 phase: 0.0,
                 gait: None,
+                robot: None,
             },
             Member {
                 start: start(-0.6, -0.35, std::f64::consts::FRAC_PI_2),
                 phase: 0.7,
                 gait: None,
+                robot: None,
             },
         ];
         let mirrored = members.map(|mut r| {
@@ -165,14 +188,22 @@ fn a_pair_mirrored_about_the_line_between_them_runs_mirrored() {
 
 #[test]
 fn the_grid_finds_the_pairs_within_reach_that_every_pair_finds() {
-    // Fifty robots over 4 m x 4 m, from the tests' own stream of numbers.
+    // Fifty robots over 4 m x 4 m, from the tests' own stream of numbers; every third of a
+    // body twice as long (25 segments), so that reaches differ.
     let mut x: u64 = 7;
     let mut draw = || {
         x = crate::stats::random::splitmix(x);
         crate::stats::random::unit(x)
     };
+    let long = Robot {
+        joints: 24,
+        ..Robot::default()
+    };
     let members: Vec<Member> = (0..50)
-        .map(|_| start(4.0 * draw() - 2.0, 4.0 * draw() - 2.0, 7.0 * draw()).into())
+        .map(|i| Member {
+            robot: (i % 3 == 0).then_some(long),
+            ..start(4.0 * draw() - 2.0, 4.0 * draw() - 2.0, 7.0 * draw()).into()
+        })
         .collect();
     let crowd = Crowd::new(PhysicsConfig::default(), &members).expect("a valid crowd");
     let found = crowd.inner.pairs_within_reach();
@@ -212,11 +243,13 @@ fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
                 start: start(by.x, by.y, 0.0),
                 phase: 0.0,
                 gait: None,
+                robot: None,
             },
             Member {
                 start: start(by.x - 0.7, by.y + 0.9, -std::f64::consts::FRAC_PI_2),
                 phase: 0.0,
                 gait: None,
+                robot: None,
             },
         ];
         Crowd::periodic(config.clone(), &members, 3.5).expect("a valid pair")
@@ -242,7 +275,7 @@ fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
         );
     }
     assert!(Crowd::periodic(config.clone(), &[start(0.0, 0.0, 0.0).into()], 0.0).is_err());
-    let least = Crowd::least_periodic_side(&config);
+    let least = Crowd::least_periodic_side([config.robot]);
     assert!((3.0..3.5).contains(&least), "{least}");
     assert!(Crowd::periodic(config.clone(), &[start(0.0, 0.0, 0.0).into()], least).is_err());
     let mut posts = config;
