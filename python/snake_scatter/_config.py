@@ -56,3 +56,12 @@ def whole(name, value, low=0, high=U64, optional=False):
     if not low <= number <= high:
         raise ValueError(f"{name} must be {low} to {high}, got {number}")
     return number
+
+
+def other_kind(amplitude=None, frequency=None, waves=None, body=None, segments=None):
+    """A second kind of robot as the native functions take it: its amplitude (rad), frequency
+    (Hz), waves, body's name and segments, each None for the first kind's."""
+    number = (lambda v: None if v is None else float(v))
+    return (number(amplitude), number(frequency), number(waves),
+            None if body is None else str(body),
+            whole("other_segments", segments, 0, 1000, optional=True))

@@ -6,7 +6,7 @@ import json
 import numpy as np
 
 from . import _native
-from ._config import config_text, whole
+from ._config import config_text, other_kind, whole
 from ._progress import bar
 from ._results import table
 
@@ -71,10 +71,8 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     threads = whole("threads", threads, optional=True)
     if edges not in ("periodic", "walled"):
         raise ValueError(f'edges must be "periodic" or "walled", got {edges!r}')
-    other = (None if other_amplitude is None else float(other_amplitude),
-             None if other_waves is None else float(other_waves),
-             None if other_body is None else str(other_body),
-             whole("other_segments", other_segments, 0, 1000, optional=True))
+    other = other_kind(amplitude=other_amplitude, waves=other_waves, body=other_body,
+                       segments=other_segments)
     mixed = any(o is not None for o in other)
     total = (0 if mixed else pair_trials * 6) + runs * len(counts)
     with bar(progress, total, "trial or run") as report:

@@ -6,7 +6,7 @@ import json
 import numpy as np
 
 from . import _native
-from ._config import config_text, normalise, whole
+from ._config import config_text, normalise, other_kind, whole
 from ._progress import bar
 from ._results import Interrupted, array, table
 
@@ -63,14 +63,18 @@ class Pair:
 
 
 def pair(config=None, beta=(45, 90, 135, 180), trials=None, seed=None, threads=None,
-         progress=None, other_frequency=None, other_amplitude=None):
+         progress=None, other_frequency=None, other_amplitude=None, other_body=None,
+         other_segments=None):
     """Two robots meeting at each crossing angle of ``beta`` (degrees, 10 to 180 either way),
     on an open floor (the configuration's posts are not laid out), as ``scatter pair --config``
     runs them: ``trials`` per angle (the configuration's if None) from ``seed``. ``threads``
     and ``progress`` as for ``ensemble``. With ``other_frequency`` (Hz) or ``other_amplitude``
     (rad), robot 1 runs a gait of its own, and an angle may be 0: robot 1 starts behind robot 0
-    and overtakes it, as ``scatter pair --other-frequency`` runs it. Returns a ``Pair``; at Ctrl-C raises
-    ``Interrupted`` with the angles that finished."""
+    and overtakes it, as ``scatter pair --other-frequency`` runs it. With ``other_body``
+    (``"paper"`` or ``"robot"``, its amplitude unless ``other_amplitude`` is given) or
+    ``other_segments``, robot 1 is built of a body of its own, as ``scatter pair
+    --other-body`` builds it. Returns a ``Pair``; at Ctrl-C raises ``Interrupted`` with the
+    angles that finished."""
     text = config_text(config)
     trials, seed = whole("trials", trials, optional=True), whole("seed", seed, optional=True)
     threads = whole("threads", threads, optional=True)
@@ -80,8 +84,9 @@ def pair(config=None, beta=(45, 90, 135, 180), trials=None, seed=None, threads=N
         raise ValueError(f"beta must be angles in degrees, got {beta!r}") from None
     per_angle = trials if trials is not None else normalise(text)["trials"]
     with bar(progress, per_angle * len(angles), "trial") as report:
-        other = [None if v is None else float(v) for v in (other_frequency, other_amplitude)]
-        out = _native.pair(text, angles, trials, seed, threads, report, *other)
+        other = other_kind(amplitude=other_amplitude, frequency=other_frequency,
+                           body=other_body, segments=other_segments)
+        out = _native.pair(text, angles, trials, seed, threads, report, other)
     result = Pair.of(out)
     if result.interrupted:
         raise Interrupted(result)

@@ -4,6 +4,7 @@
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use sim::experiment::other_kind::OtherKind;
 use sim::{Config, SimError};
 
 /// A `ValueError` with `error`'s message: a configuration's, or one about a value passed
@@ -55,4 +56,32 @@ pub fn threads(threads: Option<usize>) -> PyResult<Option<usize>> {
 #[pyfunction]
 pub fn normalise(config: &str) -> PyResult<String> {
     Ok(parse(config)?.to_json())
+}
+
+/// A second kind of robot: its amplitude (rad), frequency (Hz), waves, body's name and
+/// segments, each None for the first kind's.
+pub type Other = (
+    Option<f64>,
+    Option<f64>,
+    Option<f64>,
+    Option<String>,
+    Option<usize>,
+);
+
+/// The second kind `other` asks for, its body's name checked.
+pub fn other_kind(other: Other) -> PyResult<OtherKind> {
+    let (amplitude, frequency, waves, body, segments) = other;
+    let body = body
+        .map(|name| {
+            sim::Body::from_name(&name)
+                .ok_or_else(|| value_error(format!("no body {name:?}: paper or robot")))
+        })
+        .transpose()?;
+    Ok(OtherKind {
+        amplitude,
+        frequency,
+        waves,
+        body,
+        segments,
+    })
 }

@@ -1,12 +1,13 @@
 //! Crowds of robots in an arena against density, as `scatter crowd --config` runs them.
 
 use crate::arrays::Columns;
-use crate::config::{sim_error, threads as check_threads, value_error, with_run};
+use crate::config::{
+    Other, other_kind, sim_error, threads as check_threads, value_error, with_run,
+};
 use crate::runner::{self, Progress};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
-use sim::experiment::arena_mix::OtherKind;
 use sim::experiment::crowd_stats::CrowdStatistics;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
@@ -17,15 +18,16 @@ use sim::experiment::pair_stats::mean_square_theta;
 /// `"periodic"` or `"walled"` (a walled floor with a random field of posts of `post_radius` m
 /// covering `post_fraction` of it, laid out afresh for each run, if given); beside them the
 /// dilute limit from `pair_trials` pair trials at each of 30 to 180 degrees (0: none), as
-/// `scatter crowd --config` runs them. `other` is `(amplitude, waves, body, segments)` of a
-/// second kind of robot, each None for the crowd's (all None: one kind), and `other_share` of
-/// the robots are of it, as `scatter crowd --other-*` (no dilute limit then). `threads` and
+/// `scatter crowd --config` runs them. `other` is `(amplitude, frequency, waves, body,
+/// segments)` of a second kind of robot, each None for the crowd's (all None: one kind; a
+/// frequency of its own is refused), and `other_share` of the robots are of it, as `scatter
+/// crowd --other-*` (no dilute limit then). `threads` and
 /// `progress(finished)` as for `ensemble`, counting pair trials and then runs.
 ///
 /// Returns a dict: `summary` (the JSON of `crowd.json`) and `columns` (one row per run, the
 /// columns of `crowd_runs.csv`). Raises ValueError for a bad configuration or arena.
 #[pyfunction]
-#[pyo3(signature = (config, robots, side=4.0, edges="periodic", duration=120.0, runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None, post_radius=sim::POST_RADIUS, other=(None, None, None, None), other_share=0.5))]
+#[pyo3(signature = (config, robots, side=4.0, edges="periodic", duration=120.0, runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None, post_radius=sim::POST_RADIUS, other=(None, None, None, None, None), other_share=0.5))]
 #[allow(clippy::too_many_arguments)]
 pub fn crowd<'py>(
     py: Python<'py>,
@@ -56,20 +58,7 @@ pub fn crowd<'py>(
             )));
         }
     };
-    let (amplitude, waves, body, segments) = other;
-    let body = body
-        .map(|name| {
-            sim::Body::from_name(&name)
-                .ok_or_else(|| value_error(format!("no body {name:?}: paper or robot")))
-        })
-        .transpose()?;
-    let kind = OtherKind {
-        amplitude,
-        waves,
-        body,
-        segments,
-    }
-    .of(&c.physics);
+    let kind = other_kind(other)?.of(&c.physics);
     if robots.is_empty() || !(1..=1000).contains(&runs) {
         return Err(value_error(format!(
             "robots needs at least one number and runs must be 1 to 1000, got {} numbers and {runs}",
@@ -138,10 +127,6 @@ pub fn crowd<'py>(
     out.set_item("columns", columns(py, &crowds)?)?;
     Ok(out)
 }
-
-/// A second kind of robot: its amplitude (rad), waves, body's name and segments, each None
-/// for the crowd's.
-type Other = (Option<f64>, Option<f64>, Option<String>, Option<usize>);
 
 /// What a crowd study raises at Ctrl-C: it keeps nothing.
 fn stopped() -> PyErr {

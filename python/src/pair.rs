@@ -1,7 +1,9 @@
 //! Two robots meeting at crossing angles, as `scatter pair --config` runs them.
 
 use crate::arrays::{Columns, f64_bytes};
-use crate::config::{sim_error, threads as check_threads, value_error, with_run};
+use crate::config::{
+    Other, other_kind, sim_error, threads as check_threads, value_error, with_run,
+};
 use crate::ensemble::extent;
 use crate::runner::{self, Progress};
 use pyo3::prelude::*;
@@ -12,9 +14,9 @@ use sim::experiment::pair_stats::{self, PairStatistics};
 /// Pair trials of the configuration `config` (JSON text; its posts are not laid out) at each
 /// crossing angle of `beta_deg` (degrees, 10 to 180 either way), as `scatter pair --config`
 /// runs them: `trials` per angle and `seed` replace the configuration's if given; `threads`
-/// and `progress(finished)` as for `ensemble`, counted over every angle. With
-/// `other_frequency` or `other_amplitude`, robot 1 runs a gait of its own (the rest of it
-/// robot 0's), and an angle may be 0: robot 1 overtakes robot 0.
+/// and `progress(finished)` as for `ensemble`, counted over every angle. `other` is
+/// `(amplitude, frequency, waves, body, segments)` of robot 1's own kind, each None for robot
+/// 0's: with a gait of its own, an angle may be 0 and robot 1 overtakes robot 0.
 ///
 /// Returns a dict: `summary` (the JSON of `pair.json`, over the angles that finished),
 /// `columns` (one row per trial, the columns of `pair_trials.csv`), `maps` (per angle that
@@ -22,7 +24,7 @@ use sim::experiment::pair_stats::{self, PairStatistics};
 /// crossing), `map_extents` (per angle that finished: an overtaking's spans it) and
 /// `interrupted`. Raises ValueError for a bad configuration or angle.
 #[pyfunction]
-#[pyo3(signature = (config, beta_deg, trials=None, seed=None, threads=None, progress=None, other_frequency=None, other_amplitude=None))]
+#[pyo3(signature = (config, beta_deg, trials=None, seed=None, threads=None, progress=None, other=(None, None, None, None, None)))]
 #[allow(clippy::too_many_arguments)]
 pub fn pair<'py>(
     py: Python<'py>,
@@ -32,16 +34,10 @@ pub fn pair<'py>(
     seed: Option<u64>,
     threads: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
-    other_frequency: Option<f64>,
-    other_amplitude: Option<f64>,
+    other: Other,
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = with_run(config, trials, seed)?;
-    let other = (other_frequency.is_some() || other_amplitude.is_some()).then(|| {
-        let mut gait = c.physics.gait;
-        gait.frequency = other_frequency.unwrap_or(gait.frequency);
-        gait.amplitude = other_amplitude.unwrap_or(gait.amplitude);
-        gait
-    });
+    let other = other_kind(other)?.of(&c.physics);
     let threads = check_threads(threads)?;
     if beta_deg.is_empty() {
         return Err(value_error("beta_deg needs at least one angle"));

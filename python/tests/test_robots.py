@@ -45,6 +45,22 @@ def test_an_overtaking_is_scatter_pair_s(scatter, config_file, tmp_path):
         ss.pair(beta=0, trials=2, progress=False)
 
 
+def test_a_pair_of_two_bodies_is_scatter_pair_s(scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "two-bodies"
+    code, _, stderr = scatter("pair", "--config", path, "--beta", "90", "--other-body", "robot",
+                              "--other-segments", 9, "--trials", 2, "--seed", 2, "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "pair.json").read_text())
+    p = ss.pair(path, beta=90, trials=2, seed=2, other_body="robot", other_segments=9,
+                progress=False)
+    assert p.summary == theirs
+    robot_1 = theirs["angles"][0]["setup"]["robot_1"]
+    assert robot_1["robot"]["joints"] == 8 and robot_1["gait"]["amplitude"] > 0.69
+    with pytest.raises(ValueError, match="no body"):
+        ss.pair(beta=90, trials=2, other_body="sand", progress=False)
+
+
 def test_a_bad_angle_is_a_value_error():
     with pytest.raises(ValueError, match="beta"):
         ss.pair(beta=[5], trials=2, progress=False)

@@ -382,7 +382,9 @@ impl RobotsView {
             Some((calibrated, hz, setup)) if *calibrated == own && *hz == other => {
                 setup.turned(beta)
             }
-            Some((calibrated, _, setup)) if *calibrated == own => setup.with_robot_one(beta, gait),
+            Some((calibrated, _, setup)) if *calibrated == own => {
+                setup.with_robot_one(beta, gait.map(|g| (g, None)))
+            }
             _ => match gait {
                 None => PairSetup::new(own.clone(), beta),
                 Some(gait) => PairSetup::with_other_gait(own.clone(), beta, gait),

@@ -25,8 +25,8 @@ use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use sim::Config;
 use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
-use sim::experiment::arena_mix::OtherKind;
 use sim::experiment::crowd_stats::CrowdStatistics;
+use sim::experiment::other_kind::OtherKind;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
 use sim::io::export::crowd_json;
@@ -176,6 +176,7 @@ pub fn run(args: &Args) -> Result<()> {
 fn other_kind(args: &Args, config: &Config) -> Option<(sim::Gait, Option<sim::Robot>)> {
     let kind = OtherKind {
         amplitude: args.other_amplitude,
+        frequency: None,
         waves: args.other_waves,
         body: args.other_body,
         segments: args.other_segments,

@@ -6,7 +6,8 @@
 //! tau_max,70 and the correlation of |theta| with tau_max.
 //!
 //! With `--other-frequency` or `--other-amplitude`, robot 1 runs a gait of its own, and
-//! `--beta 0` has it start behind robot 0 and overtake it.
+//! `--beta 0` has it start behind robot 0 and overtake it; with `--other-body` or
+//! `--other-segments`, it is built of a body of its own (and may overtake if faster).
 //!
 //! Writes `pair.json` (the configuration, each angle's set-up and statistics) to stdout or
 //! `--out DIR`; with `--out`, also `pair_trials.csv` (a row a trial), `pair_theta70.svg`
@@ -15,11 +16,12 @@
 
 use crate::figures::pair as figures;
 use crate::output::{OutputArgs, emit, write};
-use crate::physics_args::PhysicsArgs;
+use crate::physics_args::{PhysicsArgs, parse_body};
 use crate::{progress, trials};
 use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use sim::Config;
+use sim::experiment::other_kind::OtherKind;
 use sim::experiment::pair::{PairRecord, PairSetup};
 use sim::experiment::pair_stats::PairStatistics;
 
@@ -41,9 +43,16 @@ pub struct Args {
     /// a gait of its own, beta may be 0: robot 1 starts behind robot 0 and overtakes it.
     #[arg(long, allow_negative_numbers = true)]
     other_frequency: Option<f64>,
-    /// Robot 1's own joint amplitude zeta_max, rad (default: robot 0's).
+    /// Robot 1's own joint amplitude zeta_max, rad (default: its body's with --other-body,
+    /// otherwise robot 0's).
     #[arg(long, allow_negative_numbers = true)]
     other_amplitude: Option<f64>,
+    /// Robot 1's own body, `paper` or `robot`, as --body (default: robot 0's).
+    #[arg(long, value_parser = parse_body)]
+    other_body: Option<sim::Body>,
+    /// Robot 1's segments, head and tail included (default: its body's).
+    #[arg(long)]
+    other_segments: Option<usize>,
     /// Trials per angle.
     #[arg(long, default_value_t = 200)]
     trials: u64,
@@ -75,15 +84,16 @@ pub fn run(args: &Args) -> Result<()> {
     })?;
     ensure!(!args.beta.is_empty(), "--beta needs at least one angle");
     let mut angles = Vec::new();
-    let other = (args.other_frequency.is_some() || args.other_amplitude.is_some()).then(|| {
-        let mut gait = config.physics.gait;
-        gait.frequency = args.other_frequency.unwrap_or(gait.frequency);
-        gait.amplitude = args.other_amplitude.unwrap_or(gait.amplitude);
-        gait
-    });
+    let other = OtherKind {
+        amplitude: args.other_amplitude,
+        frequency: args.other_frequency,
+        body: args.other_body,
+        segments: args.other_segments,
+        ..OtherKind::default()
+    };
     let betas: Vec<f64> = args.beta.iter().map(|b| b.to_radians()).collect();
-    let setups = PairSetup::at_angles(&config.physics, &betas, other)
-        .context("--beta, --other-frequency or --other-amplitude")?;
+    let setups = PairSetup::at_angles(&config.physics, &betas, other.of(&config.physics))
+        .context("--beta or robot 1's own gait or body (--other-*)")?;
     for (setup, beta) in setups.into_iter().zip(&args.beta) {
         let bar = progress::trials(config.trials, &format!("beta {beta} deg"));
         let records = (0..config.trials)

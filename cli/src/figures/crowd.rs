@@ -45,15 +45,21 @@ fn point(area_fraction: f64, turn: Option<Mean>) -> Option<ErrorPoint> {
 }
 
 /// Kind `k` of a crowd of the two `kinds`, in words short enough for the legend: its gait's
-/// amplitude, and its waves and segments where the two kinds' differ.
+/// amplitude, and its waves, segments and segment length where the two kinds' differ.
 fn kind(k: usize, kinds: &[GaitStatistics; 2]) -> String {
     let g = &kinds[k];
     let mut words = format!("{}: {:.3} rad", ["crowd's", "second"][k], g.gait.amplitude);
     if kinds[0].gait.waves != kinds[1].gait.waves {
         let _ = write!(words, ", {} waves", g.gait.waves);
     }
-    if let Some(r) = g.robot {
-        let _ = write!(words, ", {} segments", r.joints + 1);
+    if let ([Some(a), Some(b)], Some(r)) = ([kinds[0].robot, kinds[1].robot], g.robot) {
+        let (count, length) = (r.joints + 1, 100.0 * r.segment_length);
+        let _ = match (a.joints != b.joints, a.segment_length != b.segment_length) {
+            (true, true) => write!(words, ", {count} × {length:.1} cm segments"),
+            (true, false) => write!(words, ", {count} segments"),
+            (false, true) => write!(words, ", {length:.1} cm segments"),
+            (false, false) => Ok(()),
+        };
     }
     words
 }

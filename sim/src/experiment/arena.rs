@@ -196,7 +196,11 @@ impl ArenaSetup {
             self.physics.robot,
             mix.robot.unwrap_or(self.physics.robot),
         ]);
-        if self.edges == Edges::Periodic && mix.robot.is_some() && self.side <= least {
+        if self.edges == Edges::Periodic
+            && mix.robot.is_some()
+            && mix.robots > 0
+            && self.side <= least
+        {
             return Err(SimError::Invalid(format!(
                 "a periodic arena must be more than {least:.2} m a side for robots of both \
                  bodies (twice as far as two can reach), got {}",

@@ -7,7 +7,7 @@
 //! Each run measures each kind's robots apart as well ([`GaitFigures`]).
 
 use super::free_run;
-use crate::body::{Body, Gait, Robot};
+use crate::body::{Gait, Robot};
 use crate::physics::{PhysicsConfig, SimError, StartPose};
 use crate::world::PostLayout;
 use crate::world::vector::length;
@@ -26,43 +26,6 @@ pub struct Mix {
     pub robots: usize,
     /// A free robot's advance per gait period, m.
     pub free_advance: f64,
-}
-
-/// A second kind of robot as asked for: what differs from the crowd's (each `None` for the
-/// crowd's), as `scatter crowd --other-amplitude`, `--other-waves`, `--other-body` and
-/// `--other-segments` give it.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct OtherKind {
-    /// Its gait's amplitude `zeta_max`, rad (with `body`, that body's by default).
-    pub amplitude: Option<f64>,
-    /// Its gait's waves on the body.
-    pub waves: Option<f64>,
-    /// A named body of its own.
-    pub body: Option<Body>,
-    /// Its segments, head and tail included (0 is refused as 1 is, by the check of its body).
-    pub segments: Option<usize>,
-}
-
-impl OtherKind {
-    /// Its gait, and its body if it has one of its own, from the crowd's `physics`; `None` if
-    /// nothing differs.
-    pub fn of(&self, physics: &PhysicsConfig) -> Option<(Gait, Option<Robot>)> {
-        let bodied = self.body.is_some() || self.segments.is_some();
-        if !(self.amplitude.is_some() || self.waves.is_some() || bodied) {
-            return None;
-        }
-        let (mut gait, mut robot) = (physics.gait, physics.robot);
-        if let Some(body) = self.body {
-            robot = body.robot();
-            gait.amplitude = body.amplitude();
-        }
-        if let Some(segments) = self.segments {
-            robot.joints = segments.saturating_sub(1);
-        }
-        gait.amplitude = self.amplitude.unwrap_or(gait.amplitude);
-        gait.waves = self.waves.unwrap_or(gait.waves);
-        Some((gait, bodied.then_some(robot)))
-    }
 }
 
 /// One kind's robots' figures in a run of a crowd of two kinds.

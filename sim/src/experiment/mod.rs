@@ -19,6 +19,7 @@
 //! - [`field_stats`]: field ensembles, the heading's spread, and the dilute-limit prediction;
 //! - [`tracked`]: a tracked run of the real robot, measured as a trial is;
 //! - [`matched`]: a simulation started as a tracked run started, and its sensitivity;
+//! - [`other_kind`]: a second kind of robot as asked for, its gait and body;
 //! - [`pair`]: two robots meeting at a crossing angle, trial by trial; [`pair_stats`]: their
 //!   ensemble's statistics;
 //! - [`arena`]: a crowd in a periodic or walled arena, run by run, its robots of one gait or
@@ -43,6 +44,7 @@ mod free_cache;
 pub mod free_run;
 pub mod matched;
 pub mod measure;
+pub mod other_kind;
 pub mod pair;
 pub mod pair_stats;
 pub mod plan;

@@ -8,14 +8,14 @@
 //! head's advance over the last gait period, who touched whom first with what, and how long.
 //!
 //! Robot 1 may have a gait of its own ([`PairSetup::with_other_gait`], calibrated as robot
-//! 0's is). Then the two may also share one path, `beta = 0`: robot 1 starts behind robot 0's
+//! 0's is), and a body of its own ([`PairSetup::with_other_robot`]). Then the two may also share one path, `beta = 0`: robot 1 starts behind robot 0's
 //! tail and, being faster, overtakes it; the trial runs until robot 1's tail would, running
 //! free, be [`PAST`] beyond robot 0's head (robot 1's head a body length and [`PAST`] beyond
 //! it).
 
 use super::ensemble::MapGrid;
 use super::free_cache::FreeCache;
-use crate::body::Gait;
+use crate::body::{Gait, Robot};
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::PostLayout;
@@ -56,7 +56,7 @@ pub struct PairSetup {
     pub lateral: f64,
     /// How long each trial runs, s.
     pub duration: f64,
-    /// Robot 1's own gait, calibrated, if it has one; else it runs robot 0's.
+    /// Robot 1's own gait (and body), calibrated, if it has one; else it runs robot 0's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub other: Option<Box<OtherRobot>>,
     /// The robots' free runs, kept for the trials to read (`pair/free.rs`).
@@ -64,11 +64,15 @@ pub struct PairSetup {
     kept: Kept,
 }
 
-/// Robot 1's own gait, and its figures as robot 0's are (the same body and ground).
+/// Robot 1's own gait, its own body if it has one, and its figures as robot 0's are (on the
+/// same ground).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OtherRobot {
     /// Its gait.
     pub gait: Gait,
+    /// Its body, or `None` for robot 0's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<Robot>,
     /// The gait phases it may start at, each with its calibrated start.
     pub phases: Vec<PhaseStart>,
     /// Its free head's advance per gait period, m.
@@ -132,15 +136,25 @@ impl PairSetup {
         beta: f64,
         gait: Gait,
     ) -> Result<Self, SimError> {
-        Self::build(physics, beta, Some(gait))
+        Self::build(physics, beta, Some((gait, None)))
     }
 
-    /// The set-ups at each of `betas` (rad), calibrated once (robot 1 on `other` if given):
-    /// what `scatter pair` and the Python package run.
+    /// The set-up of a robot of `physics` meeting one of the body `robot` running `gait`
+    /// (robot 1) at `beta` (rad), as [`Self::with_other_gait`].
+    pub fn with_other_robot(
+        physics: PhysicsConfig,
+        beta: f64,
+        (gait, robot): (Gait, Robot),
+    ) -> Result<Self, SimError> {
+        Self::build(physics, beta, Some((gait, Some(robot))))
+    }
+
+    /// The set-ups at each of `betas` (rad), calibrated once (robot 1 of `other`'s gait and
+    /// body if given): what `scatter pair` and the Python package run.
     pub fn at_angles(
         physics: &PhysicsConfig,
         betas: &[f64],
-        other: Option<Gait>,
+        other: Option<(Gait, Option<Robot>)>,
     ) -> Result<Vec<Self>, SimError> {
         let mut setups: Vec<Self> = Vec::with_capacity(betas.len());
         for &beta in betas {
@@ -156,7 +170,11 @@ impl PairSetup {
         Ok(setups)
     }
 
-    fn build(physics: PhysicsConfig, beta: f64, other: Option<Gait>) -> Result<Self, SimError> {
+    fn build(
+        physics: PhysicsConfig,
+        beta: f64,
+        other: Option<(Gait, Option<Robot>)>,
+    ) -> Result<Self, SimError> {
         check_beta(beta, other.is_some())?;
         let mut physics = physics;
         physics.posts = PostLayout::None;
@@ -174,22 +192,32 @@ impl PairSetup {
         zero.with_robot_one(beta, other)
     }
 
-    /// The same robot 0, its calibration kept, meeting robot 1 on `gait` (or on robot 0's own
-    /// gait, with `None`) at `beta` (rad): only robot 1's gait is calibrated. Overtaking
-    /// (`beta = 0`) robot 1 must be [`LEAST_OVERTAKING`] times as fast, which its first free
-    /// run says before the others are run.
-    pub fn with_robot_one(&self, beta: f64, gait: Option<Gait>) -> Result<Self, SimError> {
-        check_beta(beta, gait.is_some())?;
-        let same = self.other.as_ref().map(|o| o.gait) == gait;
-        let other = match gait {
+    /// The same robot 0, its calibration kept, meeting robot 1 of `one`'s gait, and body if
+    /// given (or robot 0's own gait and body, with `None`), at `beta` (rad): only robot 1 is
+    /// calibrated. Overtaking (`beta = 0`) robot 1 must be [`LEAST_OVERTAKING`] times as
+    /// fast, which its first free run says before the others are run.
+    pub fn with_robot_one(
+        &self,
+        beta: f64,
+        one: Option<(Gait, Option<Robot>)>,
+    ) -> Result<Self, SimError> {
+        check_beta(beta, one.is_some())?;
+        let same = self.other.as_ref().map(|o| (o.gait, o.robot)) == one;
+        let other = match one {
             _ if same => self.other.clone(),
             None => None,
-            Some(gait) => {
+            Some((gait, robot)) => {
                 let own = PhysicsConfig {
                     gait,
+                    robot: robot.unwrap_or(self.physics.robot),
                     ..self.physics.clone()
                 };
-                let robot_one = |e: SimError| SimError::Invalid(format!("robot 1's gait: {e}"));
+                let what = if robot.is_some() {
+                    "gait and body"
+                } else {
+                    "gait"
+                };
+                let robot_one = |e: SimError| SimError::Invalid(format!("robot 1's {what}: {e}"));
                 own.validate().map_err(robot_one)?;
                 let speed = self.advance / self.physics.gait.period();
                 let fast_enough = |advance: f64| {
@@ -212,6 +240,7 @@ impl PairSetup {
                 })?;
                 Some(Box::new(OtherRobot {
                     gait,
+                    robot,
                     phases,
                     advance,
                     lateral,
@@ -266,8 +295,8 @@ impl PairSetup {
                 speed(0)
             )));
         }
-        let length = self.physics.robot.body_length();
-        let gap = self.advance(0) + length + BEHIND + self.advance(1) + length + PAST;
+        let length = |r| self.body(r).body_length();
+        let gap = self.advance(0) + length(0) + BEHIND + self.advance(1) + length(1) + PAST;
         Ok(gap / (speed(1) - speed(0)) + measure)
     }
 
@@ -298,6 +327,14 @@ impl PairSetup {
         match (&self.other, r) {
             (Some(other), 1) => other.gait,
             _ => self.physics.gait,
+        }
+    }
+
+    /// Robot `r`'s body.
+    pub fn body(&self, r: usize) -> Robot {
+        match (&self.other, r) {
+            (Some(other), 1) => other.robot.unwrap_or(self.physics.robot),
+            _ => self.physics.robot,
         }
     }
 
@@ -338,7 +375,7 @@ impl PairSetup {
             },
             phase: start.phase,
             gait: self.other.as_ref().filter(|_| r == 1).map(|o| o.gait),
-            robot: None,
+            robot: self.other.as_ref().filter(|_| r == 1).and_then(|o| o.robot),
         }
     }
 

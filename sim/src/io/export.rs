@@ -205,8 +205,8 @@ pub fn track_json(study: &Study, tracked: &TrackedRun) -> serde_json::Value {
 
 /// The JSON of a pair study (`"schema": "scatter.pair/1"`, `scatter pair`'s `pair.json`): the
 /// configuration, and per crossing angle its set-up (the phases' starts, the free advance and
-/// swing, how long a trial runs, and robot 1's own gait and figures as `robot_1` if it has
-/// one) and its statistics.
+/// swing, how long a trial runs, and robot 1's own gait, body if it has one of its own, and
+/// figures as `robot_1` if it has them) and its statistics.
 pub fn pair_json(
     config: &crate::io::config::Config,
     angles: &[(
@@ -228,6 +228,9 @@ pub fn pair_json(
                 "advance_m": other.advance,
                 "lateral_m": other.lateral,
             });
+            if let Some(robot) = &other.robot {
+                json["robot_1"]["robot"] = serde_json::json!(robot);
+            }
         }
         json
     };

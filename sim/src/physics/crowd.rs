@@ -88,15 +88,6 @@ impl Crowd {
         if !config.posts.posts().is_empty() {
             return Err(SimError::Invalid("a periodic floor has no posts".into()));
         }
-        let least =
-            Self::least_periodic_side(members.iter().map(|m| m.robot.unwrap_or(config.robot)));
-        if !(side.is_finite() && side > least) {
-            return Err(SimError::Invalid(format!(
-                "a periodic floor must be more than {least:.2} m a side for robots of these \
-                 bodies (twice as far as two can reach, so that only one image of each is in \
-                 reach), got {side}"
-            )));
-        }
         Self::build(config, members, Some(side))
     }
 
@@ -147,6 +138,18 @@ impl Crowd {
             .filter(|m| m.gait.is_some() || m.robot.is_some())
         {
             m.own(&config).validate()?;
+        }
+        if let Some(side) = period {
+            // The bodies checked first: the least side builds their segments.
+            let least =
+                Self::least_periodic_side(members.iter().map(|m| m.robot.unwrap_or(config.robot)));
+            if !(side.is_finite() && side > least) {
+                return Err(SimError::Invalid(format!(
+                    "a periodic floor must be more than {least:.2} m a side for robots of \
+                     these bodies (twice as far as two can reach, so that only one image of \
+                     each is in reach), got {side}"
+                )));
+            }
         }
         let ground = GroundModel::new(config.medium, config.integrator.regularization);
         let bodies = members

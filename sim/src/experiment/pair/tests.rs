@@ -1,8 +1,10 @@
 //! Pair trials: they repeat bit for bit (and their fingerprint with them), a robot that meets
 //! nothing goes straight on, a pair that meets is turned, a second gait like the first runs
-//! as one gait, and a faster robot overtakes a slower one.
+//! as one gait, a robot 1 of its own body is built of it, and a faster robot overtakes a
+//! slower one.
 
 use super::{FirstTouch, PairSetup};
+use crate::body::{Gait, Robot};
 use crate::physics::{PhysicsConfig, Simulation};
 
 #[test]
@@ -100,6 +102,41 @@ fn a_second_gait_like_the_first_runs_as_one_gait() {
 }
 
 #[test]
+fn a_robot_of_its_own_body_is_built_of_it_and_robot_0s_body_runs_as_one() {
+    let physics = PhysicsConfig::default();
+    let beta = std::f64::consts::FRAC_PI_2;
+    let one = PairSetup::new(physics.clone(), beta).expect("a valid set-up");
+    let same = PairSetup::with_other_robot(physics.clone(), beta, (physics.gait, physics.robot))
+        .expect("valid");
+    assert_eq!(
+        same.run(5, 0).expect("finite"),
+        one.run(5, 0).expect("finite")
+    );
+    let short = Robot {
+        joints: 8,
+        ..Robot::real()
+    };
+    let two =
+        PairSetup::with_other_robot(physics.clone(), beta, (physics.gait, short)).expect("valid");
+    let crowd = two.crowd(5, 0).expect("valid");
+    assert_eq!([crowd.shapes(0).len(), crowd.shapes(1).len()], [13, 9]);
+    assert_eq!(two.body(1), short);
+    assert!(
+        (two.advance(1) - one.advance).abs() > 1e-3,
+        "its own free advance: {} m against {} m",
+        two.advance(1),
+        one.advance
+    );
+    let none = Robot {
+        joints: 0,
+        ..physics.robot
+    };
+    let why =
+        PairSetup::with_other_robot(physics, beta, (Gait::default(), none)).expect_err("no joints");
+    assert!(why.to_string().contains("robot 1's gait and body"), "{why}");
+}
+
+#[test]
 fn a_faster_robot_starts_behind_a_slower_one_touches_it_and_overtakes() {
     let physics = PhysicsConfig::default();
     let mut fast = physics.gait;
@@ -146,9 +183,15 @@ fn reading_the_free_runs_changes_no_pair_trial() {
         PairSetup::new(physics.clone(), std::f64::consts::FRAC_PI_2).expect("valid"),
         PairSetup::new(physics.clone(), std::f64::consts::PI).expect("valid"),
         PairSetup::with_other_gait(physics.clone(), 0.0, fast).expect("valid"),
+        PairSetup::with_other_robot(
+            physics.clone(),
+            std::f64::consts::FRAC_PI_2,
+            (physics.gait, Robot::real()),
+        )
+        .expect("valid"),
     ];
     let mut read_any = 0;
-    for (setup, trials) in setups.iter().zip([6, 3, 2]) {
+    for (setup, trials) in setups.iter().zip([6, 3, 2, 2]) {
         let steps = (setup.duration / dt).ceil() as usize;
         for index in 0..trials {
             let read = setup.run(4, index).expect("finite");
@@ -179,7 +222,7 @@ fn reading_the_free_runs_changes_no_pair_trial() {
         }
     }
     assert!(
-        read_any >= 9,
-        "most trials read their approach: {read_any} of 11"
+        read_any >= 10,
+        "most trials read their approach: {read_any} of 13"
     );
 }

@@ -77,8 +77,8 @@ impl Joint {
 }
 
 impl IdealCrowd {
-    /// The robots `bodies`, of one configuration: they meet each other under its contact law
-    /// and friction, as they meet posts.
+    /// The robots `bodies`, of one configuration but for each one's own gait and body: they
+    /// meet each other under its contact law and friction, as they meet posts.
     pub(crate) fn new(bodies: Vec<IdealBody>, period: Option<f64>) -> Self {
         let wraps = vec![DVec2::ZERO; bodies.len()];
         Self {
