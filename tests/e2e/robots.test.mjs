@@ -1,6 +1,7 @@
 // End-to-end tests of robots meeting robots: the Robots window runs a pair live and meets,
-// switches to a crowd of twenty on a periodic floor, a link runs a pair ensemble in the
-// workers to the command line's fingerprint, and Learn's step on robots opens the window.
+// switches to a crowd of twenty on a periodic floor, links run a pair ensemble, a pair of two
+// bodies and an overtaking in the workers to the command line's fingerprints, and Learn's
+// step on robots opens the window.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { shots, openLab, canvasData, untilData, buttonAt } from './harness.mjs';
@@ -52,6 +53,25 @@ test('a link to a pair ensemble at 90° runs it in the workers with the native f
       { timeout: 10_000, polling: 200 });
     assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
     await page.screenshot({ path: `${shots}/robots-pair-ensemble.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a link to a pair of two bodies runs its ensemble in the workers with the native fingerprint', async () => {
+  const config = encodeURIComponent(JSON.stringify({ trials: 4, seed: 2 }));
+  const { browser, page, problems } = await openLab(`?config=${config}&view=robots&robots=pair:90:9&run`);
+  try {
+    await untilData(page, 'pair-fingerprint', 'v && v.length === 16', 240_000);
+    assert.equal(await canvasData(page, 'pair-done'), '4');
+    assert.equal(await canvasData(page, 'pair-failed'), '0', 'no trial failed');
+    assert.equal(await canvasData(page, 'pair-fingerprint'), process.env.BODIES_FINGERPRINT,
+      'the workers give the same records as scatter pair --beta 90 --other-segments 9');
+    await page.waitForFunction(() => location.search.includes('robots=pair:90:9'), null,
+      { timeout: 10_000, polling: 200 });
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    await page.screenshot({ path: `${shots}/robots-two-bodies.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

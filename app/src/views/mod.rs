@@ -12,6 +12,7 @@ pub mod predict;
 pub mod remap;
 pub mod results;
 pub mod robots;
+mod robots_settings;
 pub mod servo_charts;
 pub mod states;
 pub mod sweep;

@@ -5,11 +5,15 @@
 //! robots meet each other only in the ideal engine, and another engine says so in the
 //! window. The pair is calibrated (16 free runs) on the page's thread when it first runs and
 //! again when the lab's physics changes; overtaking calibrates robot 1's gait too (16 more)
-//! when it first runs and when its frequency changes, keeping robot 0's. A link carries the window's settings
-//! (`robots=pair:90`, `robots=overtake:0.3`, `robots=crowd:20:4`; [`Settings`]). Overtaking
-//! is a pair on one path: robot 1, on a faster gait of its own, starts behind robot 0's tail.
+//! when it first runs and when its frequency changes, keeping robot 0's; so does robot 1 of a
+//! pair given a number of segments of its own (the lab's body, shorter or longer). A link
+//! carries the window's settings (`robots=pair:90`, `robots=pair:90:9`, `robots=overtake:0.3`,
+//! `robots=crowd:20:4`; [`Settings`]). Overtaking is a pair on one path: robot 1, on a faster
+//! gait of its own, starts behind robot 0's tail.
 
 use super::pairs::{Ask, PairMap};
+pub use super::robots_settings::Settings;
+use super::robots_settings::{BETA_DEG, Mode, OTHER_HZ, ROBOTS, SEGMENTS, SIDE_M, hundredths};
 use crate::live::pairs::LivePairs;
 use crate::live::robots::{Kind, LiveRobots};
 use sim::PhysicsConfig;
@@ -22,114 +26,6 @@ pub const CROWD_CHOICE: &str = "robots crowd";
 pub const PAIR_CHOICE: &str = "robots pair";
 /// Where the window's *Overtaking* choice was drawn, for the status hook.
 pub const OVERTAKE_CHOICE: &str = "robots overtake";
-
-/// What the window runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Mode {
-    Pair,
-    Overtake,
-    Crowd,
-}
-
-/// The crossing angles the window offers, degrees.
-const BETA_DEG: (f64, f64) = (10.0, 180.0);
-/// Robot 1's gait frequencies it offers when overtaking, Hz (robot 0 runs the lab's).
-const OTHER_HZ: (f64, f64) = (0.05, 1.0);
-/// The crowds it offers, robots.
-const ROBOTS: (usize, usize) = (2, 40);
-/// The periodic floors it offers, m a side.
-const SIDE_M: (f64, f64) = (3.5, 8.0);
-
-/// What the window runs and with what: the settings a link carries.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Settings {
-    mode: Mode,
-    /// The pair's crossing angle, degrees.
-    beta: f64,
-    /// When overtaking, robot 1's gait frequency, Hz.
-    other_hz: f64,
-    /// The crowd's robots, and its floor's side (m).
-    robots: usize,
-    side: f64,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            mode: Mode::Pair,
-            beta: 90.0,
-            other_hz: 0.3,
-            robots: 20,
-            side: 4.0,
-        }
-    }
-}
-
-impl Settings {
-    /// The link's value: `pair:<beta in degrees>`, `overtake:<robot 1's frequency in Hz>` or
-    /// `crowd:<robots>:<side in m>`.
-    pub fn to_link(self) -> String {
-        match self.mode {
-            Mode::Pair => format!("pair:{}", self.beta),
-            Mode::Overtake => format!("overtake:{}", self.other_hz),
-            // The slider's tenths, without its binary fractions' last digits.
-            Mode::Crowd => format!(
-                "crowd:{}:{}",
-                self.robots,
-                (self.side * 10.0).round() / 10.0
-            ),
-        }
-    }
-
-    /// Reads a link's value (see [`Settings::to_link`]), or says what is wrong with it.
-    pub fn from_link(value: &str) -> Result<Self, String> {
-        let parts: Vec<&str> = value.split(':').collect();
-        let number = |text: &str, (low, high): (f64, f64), what: &str| {
-            text.parse::<f64>()
-                .ok()
-                .filter(|v| (low..=high).contains(v))
-                .ok_or_else(|| {
-                    format!(
-                        "the robots' {what} must be from {low} to {high}; the link has {text:?}"
-                    )
-                })
-        };
-        let defaults = Self::default();
-        match parts.as_slice() {
-            ["pair", beta] => Ok(Self {
-                mode: Mode::Pair,
-                beta: number(beta, BETA_DEG, "crossing angle (degrees)")?,
-                ..defaults
-            }),
-            ["overtake", hz] => Ok(Self {
-                mode: Mode::Overtake,
-                other_hz: hundredths(number(hz, OTHER_HZ, "overtaking robot's frequency (Hz)")?),
-                ..defaults
-            }),
-            ["crowd", robots, side] => Ok(Self {
-                mode: Mode::Crowd,
-                robots: robots
-                    .parse::<usize>()
-                    .ok()
-                    .filter(|n| (ROBOTS.0..=ROBOTS.1).contains(n))
-                    .ok_or_else(|| {
-                        format!(
-                            "the robots in a crowd must be a whole number from {} to {}; the \
-                             link has {robots:?}",
-                            ROBOTS.0, ROBOTS.1
-                        )
-                    })?,
-                side: number(side, SIDE_M, "floor's side (m)")?,
-                ..defaults
-            }),
-            _ => Err(format!(
-                "the robots {value:?} are not \"pair:<beta in degrees>\", \
-                 \"overtake:<robot 1's frequency in Hz>\" or \
-                 \"crowd:<robots>:<floor's side in m>\""
-            )),
-        }
-    }
-}
 
 /// What the window asks of the lab.
 pub enum RobotsAsk {
@@ -144,8 +40,8 @@ pub enum RobotsAsk {
 pub struct RobotsView {
     settings: Settings,
     /// The pair calibrated for the lab's physics, that physics (posts aside), and robot 1's
-    /// own gait frequency when it overtakes.
-    pair: Option<(PhysicsConfig, Option<f64>, PairSetup)>,
+    /// own gait frequency when it overtakes and own segments if it has them.
+    pair: Option<(PhysicsConfig, RobotOne, PairSetup)>,
     /// The robots running, or why they cannot.
     live: Option<Result<LiveRobots, String>>,
     /// The pair ensemble's map.
@@ -153,6 +49,9 @@ pub struct RobotsView {
     /// Run the pair ensemble on the next frame (a link asked for it).
     run_pending: bool,
 }
+
+/// What robot 1 of a pair has of its own: its gait frequency (Hz), its segments.
+type RobotOne = (Option<f64>, Option<usize>);
 
 /// The figures the status hook reports of the window.
 pub struct RobotsFigures {
@@ -293,7 +192,7 @@ impl RobotsView {
                         .suffix("°")
                         .text("crossing angle beta"),
                 );
-                restart |= beta.changed();
+                restart |= beta.changed() || segments_ui(ui, &mut s.segments, physics);
             }
             Mode::Overtake => {
                 let hz = ui
@@ -372,44 +271,49 @@ impl RobotsView {
     fn calibrated(&mut self, physics: &PhysicsConfig) -> Result<PairSetup, String> {
         let mut own = physics.clone();
         own.posts = sim::PostLayout::None;
-        let (beta, other) = self.settings.pair();
-        let gait = other.map(|hz| sim::Gait {
-            frequency: hz,
+        let (beta, hz, segments) = self.settings.pair();
+        let gait = sim::Gait {
+            frequency: hz.unwrap_or(own.gait.frequency),
             ..own.gait
+        };
+        let body = segments.map(|n| sim::Robot {
+            joints: n - 1,
+            ..own.robot
         });
+        let one = (hz.is_some() || body.is_some()).then_some((gait, body));
         let pair = match &self.pair {
-            // The same robots at another angle, or robot 0 kept with robot 1 on another gait.
-            Some((calibrated, hz, setup)) if *calibrated == own && *hz == other => {
+            // The same robots at another angle, or robot 0 kept with another robot 1.
+            Some((calibrated, kept, setup)) if *calibrated == own && *kept == (hz, segments) => {
                 setup.turned(beta)
             }
-            Some((calibrated, _, setup)) if *calibrated == own => {
-                setup.with_robot_one(beta, gait.map(|g| (g, None)))
-            }
-            _ => match gait {
+            Some((calibrated, _, setup)) if *calibrated == own => setup.with_robot_one(beta, one),
+            _ => match one {
                 None => PairSetup::new(own.clone(), beta),
-                Some(gait) => PairSetup::with_other_gait(own.clone(), beta, gait),
+                Some((gait, None)) => PairSetup::with_other_gait(own.clone(), beta, gait),
+                Some((gait, Some(body))) => {
+                    PairSetup::with_other_robot(own.clone(), beta, (gait, body))
+                }
             },
         }
         .map_err(|e| e.to_string())?;
-        self.pair = Some((own, other, pair.clone()));
+        self.pair = Some((own, (hz, segments), pair.clone()));
         Ok(pair)
     }
 }
 
-impl Settings {
-    /// The pair the settings run: its crossing angle (rad; 0 when overtaking) and robot 1's
-    /// own gait frequency (Hz), if it has one.
-    fn pair(&self) -> (f64, Option<f64>) {
-        match self.mode {
-            Mode::Overtake => (0.0, Some(self.other_hz)),
-            _ => (self.beta.to_radians(), None),
-        }
-    }
-}
-
-/// `hz` to the nearest hundredth: the number a link's two decimals read back as.
-fn hundredths(hz: f64) -> f64 {
-    (hz * 100.0).round() / 100.0
+/// The pair's robot 1's segments: the lab's body's, or as many of its own (`segments`).
+/// Returns whether they changed once a drag ended.
+fn segments_ui(ui: &mut egui::Ui, segments: &mut Option<usize>, physics: &PhysicsConfig) -> bool {
+    let lab = physics.robot.joints + 1;
+    let mut n = segments.unwrap_or(lab);
+    let slider = ui
+        .add(egui::Slider::new(&mut n, SEGMENTS.0..=SEGMENTS.1).text("robot 1's segments"))
+        .on_hover_text(
+            "Robot 1 built of the lab's body with this many segments, shorter or longer than \
+             robot 0's (the lab's); its own free run is calibrated when it first runs.",
+        );
+    *segments = (n != lab).then_some(n);
+    slider.drag_stopped() || (slider.changed() && !slider.dragged())
 }
 
 /// One line on the run: its time, and how long the robots have touched.
@@ -424,9 +328,13 @@ fn summary(live: &LiveRobots) -> String {
             setup.duration
         ),
         Kind::Pair { index, setup } => format!(
-            "Pair {} at {:.0}°: {:.1} s of {:.0} s; touching for {touched:.1} s so far.",
+            "Pair {} at {:.0}°{}: {:.1} s of {:.0} s; touching for {touched:.1} s so far.",
             index + 1,
             setup.beta.to_degrees(),
+            match setup.body(1) {
+                one if one != setup.body(0) => format!(", robot 1 of {} segments", one.joints + 1),
+                _ => String::new(),
+            },
             live.sim().time(),
             setup.duration
         ),
@@ -505,39 +413,17 @@ mod tests {
     use super::{Mode, RobotsView, Settings};
 
     #[test]
-    fn settings_round_trip_through_a_link_and_bad_ones_are_named() {
-        for link in [
-            "pair:90",
-            "pair:12.5",
-            "overtake:0.3",
-            "crowd:20:4",
-            "crowd:2:7.5",
-        ] {
-            let settings = Settings::from_link(link).expect("a valid link");
-            assert_eq!(settings.to_link(), link);
-        }
+    fn a_links_window_says_its_keys_and_whether_it_runs_pairs() {
         let crowd = Settings::from_link("crowd:33:5").expect("a crowd");
-        assert_eq!(
-            (crowd.mode, crowd.robots, crowd.side),
-            (Mode::Crowd, 33, 5.0)
-        );
-        for (bad, says) in [
-            ("pair:5", "crossing angle"),
-            ("pair:NaN", "crossing angle"),
-            ("crowd:41:4", "whole number from 2 to 40"),
-            ("crowd:20:100", "floor's side"),
-            ("crowd:20", "are not"),
-            ("overtake:0", "overtaking robot's frequency"),
-            ("overtake:fast", "overtaking robot's frequency"),
-            ("trio:3", "are not"),
-        ] {
-            let why = Settings::from_link(bad).expect_err(bad);
-            assert!(why.contains(says), "{bad}: {why}");
-        }
         let view = RobotsView::from_link(crowd, true);
         assert!(!view.runs_pairs_on_open(), "a crowd runs no pair ensemble");
         assert_eq!(view.link_keys(), "&robots=crowd:33:5");
+        let pair = Settings::from_link("pair:90:9").expect("a pair of two bodies");
+        let view = RobotsView::from_link(pair, true);
+        assert!(view.runs_pairs_on_open());
+        assert_eq!(view.link_keys(), "&robots=pair:90:9");
     }
+
     use sim::PhysicsConfig;
     use sim::physics::Engine;
 
@@ -566,7 +452,15 @@ mod tests {
         view.settings.other_hz = 0.16;
         let why = view.start(&physics).err().expect("too slow to overtake");
         assert!(why.contains("at least 1.2 times as fast"), "{why}");
+        // A pair of two bodies: robot 1 of nine segments, robot 0 of the lab's thirteen.
         view.settings.mode = Mode::Pair;
+        view.settings.segments = Some(9);
+        let two = view.start(&physics).expect("a pair of two bodies");
+        assert_eq!(
+            [two.sim().shapes(0).len(), two.sim().shapes(1).len()],
+            [13, 9]
+        );
+        view.settings.segments = None;
         let mut compliant = physics;
         compliant.integrator.engine = Engine::Compliant;
         let why = view.start(&compliant).err().expect("refused");

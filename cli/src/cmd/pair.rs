@@ -40,7 +40,8 @@ pub struct Args {
     )]
     beta: Vec<f64>,
     /// Robot 1's own undulation frequency, Hz (default: robot 0's, the physics options'). With
-    /// a gait of its own, beta may be 0: robot 1 starts behind robot 0 and overtakes it.
+    /// a gait or body of its own, beta may be 0: robot 1 starts behind robot 0 and overtakes
+    /// it, if it is faster.
     #[arg(long, allow_negative_numbers = true)]
     other_frequency: Option<f64>,
     /// Robot 1's own joint amplitude zeta_max, rad (default: its body's with --other-body,

@@ -209,7 +209,9 @@ impl Robot {
 
     /// Length along the straightened body from the nose tip to the tail tip, in m.
     pub fn body_length(&self) -> f64 {
-        self.head_length + (self.joints - 1) as f64 * self.segment_length + self.tail_length
+        // A body of no joints is refused by its check; it must not panic before it.
+        let interior = self.joints.saturating_sub(1) as f64;
+        self.head_length + interior * self.segment_length + self.tail_length
     }
 
     /// The span of segment `k` (0 is the head), in m.

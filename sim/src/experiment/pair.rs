@@ -354,7 +354,7 @@ impl PairSetup {
         }
     }
 
-    /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start, gait phase and gait.
+    /// Robot `r` (0 or 1) of trial `index`, by `seed`: its start, gait phase, gait and body.
     pub fn start(&self, seed: u64, index: u64, r: u64) -> Member {
         let v = unit(splitmix(Self::draw(seed, index, r)));
         let start = &self.calibrated(r as usize).0[self.phase_index(seed, index, r)];
@@ -531,8 +531,8 @@ fn check_beta(beta: f64, overtaking: bool) -> Result<(), SimError> {
     if !beta.is_finite() || !(LEAST_BETA..=std::f64::consts::PI).contains(&beta.abs()) {
         return Err(SimError::Invalid(
             "the crossing angle beta must be 10 to 180 degrees either way, or 0 for one robot \
-             overtaking another of a faster gait (robots of one gait side by side start over \
-             each other and never overtake)"
+             overtaking another, of a faster gait or body of its own (robots of one gait and \
+             body side by side start over each other and never overtake)"
                 .into(),
         ));
     }
@@ -553,7 +553,7 @@ fn crossed(grid: MapGrid, heads: &[Vec<DVec2>; 2]) -> Vec<u32> {
     pixels
 }
 
-/// An empty store of kept free runs: one slot per gait phase of each robot's gait.
+/// An empty store of kept free runs: one slot per gait phase of each robot.
 fn kept_runs() -> Kept {
     Kept::new(2 * PHASES)
 }

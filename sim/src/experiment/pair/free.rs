@@ -21,7 +21,7 @@ use glam::DVec2;
 use std::sync::Arc;
 
 /// The kept free runs a pair's trials read, in slots: one per gait phase of robot 0's gait,
-/// and one per phase of robot 1's when it has a gait of its own, each made the first time a
+/// and one per phase of robot 1's when it has a gait or body of its own, each made the first time a
 /// trial asks (not serialised: each process or worker makes its own). A clone starts empty:
 /// a cloned set-up may be changed before its trials run; [`Kept::shared`] shares the store
 /// with a set-up of the same robots.
