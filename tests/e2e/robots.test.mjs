@@ -66,6 +66,7 @@ test('a link to a pair of two bodies runs its ensemble in the workers with the n
     await untilData(page, 'pair-fingerprint', 'v && v.length === 16', 240_000);
     assert.equal(await canvasData(page, 'pair-done'), '4');
     assert.equal(await canvasData(page, 'pair-failed'), '0', 'no trial failed');
+    assert.ok(Number(await canvasData(page, 'workers')) >= 1, 'the pair trials ran in Web Workers');
     assert.equal(await canvasData(page, 'pair-fingerprint'), process.env.BODIES_FINGERPRINT,
       'the workers give the same records as scatter pair --beta 90 --other-segments 9');
     await page.waitForFunction(() => location.search.includes('robots=pair:90:9'), null,

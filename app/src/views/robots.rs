@@ -192,7 +192,9 @@ impl RobotsView {
                         .suffix("°")
                         .text("crossing angle beta"),
                 );
-                restart |= beta.changed() || segments_ui(ui, &mut s.segments, physics);
+                // Both drawn every frame, whichever changed.
+                let segments = segments_ui(ui, &mut s.segments, physics);
+                restart |= beta.changed() || segments;
             }
             Mode::Overtake => {
                 let hz = ui
@@ -306,8 +308,10 @@ impl RobotsView {
 fn segments_ui(ui: &mut egui::Ui, segments: &mut Option<usize>, physics: &PhysicsConfig) -> bool {
     let lab = physics.robot.joints + 1;
     let mut n = segments.unwrap_or(lab);
+    // The slider's range holds the lab's count and a link's, so that neither is clamped.
+    let range = SEGMENTS.0.min(lab).min(n)..=SEGMENTS.1.max(lab).max(n);
     let slider = ui
-        .add(egui::Slider::new(&mut n, SEGMENTS.0..=SEGMENTS.1).text("robot 1's segments"))
+        .add(egui::Slider::new(&mut n, range).text("robot 1's segments"))
         .on_hover_text(
             "Robot 1 built of the lab's body with this many segments, shorter or longer than \
              robot 0's (the lab's); its own free run is calibrated when it first runs.",

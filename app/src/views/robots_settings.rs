@@ -18,9 +18,11 @@ pub(super) const OTHER_HZ: (f64, f64) = (0.05, 1.0);
 pub(super) const ROBOTS: (usize, usize) = (2, 40);
 /// The periodic floors it offers, m a side.
 pub(super) const SIDE_M: (f64, f64) = (3.5, 8.0);
-/// The segments robot 1 of a pair may have of its own, head and tail included (robot 0 has
-/// the lab's body).
+/// The segments the window's slider offers robot 1 of a pair, head and tail included (robot
+/// 0 has the lab's body); it reaches the lab's own count and a link's too.
 pub(super) const SEGMENTS: (usize, usize) = (5, 25);
+/// The segments a link may give robot 1: as many as a body may have.
+pub(super) const LINK_SEGMENTS: (usize, usize) = (3, 65);
 
 /// What the window runs and with what: the settings a link carries.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,7 +94,7 @@ impl Settings {
             ["pair", beta, segments] => Ok(Self {
                 mode: Mode::Pair,
                 beta: number(beta, BETA_DEG, "crossing angle (degrees)")?,
-                segments: Some(whole(segments, SEGMENTS, "robot 1's segments")?),
+                segments: Some(whole(segments, LINK_SEGMENTS, "segments of robot 1")?),
                 ..defaults
             }),
             ["overtake", hz] => Ok(Self {
@@ -167,8 +169,8 @@ mod tests {
         for (bad, says) in [
             ("pair:5", "crossing angle"),
             ("pair:NaN", "crossing angle"),
-            ("pair:90:3", "robot 1's segments"),
-            ("pair:90:x", "robot 1's segments"),
+            ("pair:90:2", "segments of robot 1"),
+            ("pair:90:x", "segments of robot 1"),
             ("crowd:41:4", "whole number from 2 to 40"),
             ("crowd:20:100", "floor's side"),
             ("crowd:20", "are not"),
