@@ -17,6 +17,7 @@ use super::robots_settings::{BETA_DEG, Mode, OTHER_HZ, ROBOTS, SEGMENTS, SIDE_M,
 use crate::live::pairs::LivePairs;
 use crate::live::robots::{Kind, LiveRobots};
 use sim::PhysicsConfig;
+use sim::experiment::other_kind::OtherKind;
 use sim::experiment::pair::PairSetup;
 use sim::glam::DVec2;
 
@@ -274,28 +275,19 @@ impl RobotsView {
         let mut own = physics.clone();
         own.posts = sim::PostLayout::None;
         let (beta, hz, segments) = self.settings.pair();
-        let gait = sim::Gait {
-            frequency: hz.unwrap_or(own.gait.frequency),
-            ..own.gait
-        };
-        let body = segments.map(|n| sim::Robot {
-            joints: n - 1,
-            ..own.robot
-        });
-        let one = (hz.is_some() || body.is_some()).then_some((gait, body));
+        let one = OtherKind {
+            frequency: hz,
+            segments,
+            ..OtherKind::default()
+        }
+        .of(&own);
         let pair = match &self.pair {
             // The same robots at another angle, or robot 0 kept with another robot 1.
             Some((calibrated, kept, setup)) if *calibrated == own && *kept == (hz, segments) => {
                 setup.turned(beta)
             }
             Some((calibrated, _, setup)) if *calibrated == own => setup.with_robot_one(beta, one),
-            _ => match one {
-                None => PairSetup::new(own.clone(), beta),
-                Some((gait, None)) => PairSetup::with_other_gait(own.clone(), beta, gait),
-                Some((gait, Some(body))) => {
-                    PairSetup::with_other_robot(own.clone(), beta, (gait, body))
-                }
-            },
+            _ => PairSetup::with_other(own.clone(), beta, one),
         }
         .map_err(|e| e.to_string())?;
         self.pair = Some((own, (hz, segments), pair.clone()));

@@ -295,6 +295,7 @@ impl ArenaSetup {
         let half = self.side / 2.0 - CLEAR;
         for r in 0..self.robots {
             let mut found = None;
+            let kind = self.kind_of(r);
             for _ in 0..TRIES {
                 let mut draw = || {
                     h = splitmix(h);
@@ -306,8 +307,8 @@ impl ArenaSetup {
                         heading: std::f64::consts::TAU * draw(),
                     },
                     phase: std::f64::consts::TAU * draw(),
-                    gait: self.kind_of(r).map(|m| m.gait),
-                    robot: self.kind_of(r).and_then(|m| m.robot),
+                    gait: kind.map(|m| m.gait),
+                    robot: kind.and_then(|m| m.robot),
                 };
                 let centres = Crowd::start_centres(&self.physics, &member);
                 let inside = self.edges == Edges::Periodic

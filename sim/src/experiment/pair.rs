@@ -125,7 +125,7 @@ pub fn map_grid() -> MapGrid {
 impl PairSetup {
     /// The set-up of robots of `physics` (its posts left out) meeting at `beta` (rad).
     pub fn new(physics: PhysicsConfig, beta: f64) -> Result<Self, SimError> {
-        Self::build(physics, beta, None)
+        Self::with_other(physics, beta, None)
     }
 
     /// The set-up of a robot of `physics` (its posts left out) meeting one of the same body
@@ -136,7 +136,7 @@ impl PairSetup {
         beta: f64,
         gait: Gait,
     ) -> Result<Self, SimError> {
-        Self::build(physics, beta, Some((gait, None)))
+        Self::with_other(physics, beta, Some((gait, None)))
     }
 
     /// The set-up of a robot of `physics` meeting one of the body `robot` running `gait`
@@ -146,7 +146,7 @@ impl PairSetup {
         beta: f64,
         (gait, robot): (Gait, Robot),
     ) -> Result<Self, SimError> {
-        Self::build(physics, beta, Some((gait, Some(robot))))
+        Self::with_other(physics, beta, Some((gait, Some(robot))))
     }
 
     /// The set-ups at each of `betas` (rad), calibrated once (robot 1 of `other`'s gait and
@@ -160,7 +160,7 @@ impl PairSetup {
         for &beta in betas {
             let setup = match setups.first() {
                 Some(first) => first.turned(beta),
-                None => Self::build(physics.clone(), beta, other),
+                None => Self::with_other(physics.clone(), beta, other),
             }
             .map_err(|e| {
                 SimError::Invalid(format!("at beta {} degrees: {e}", beta.to_degrees()))
@@ -170,7 +170,10 @@ impl PairSetup {
         Ok(setups)
     }
 
-    fn build(
+    /// The set-up of a robot of `physics` (its posts left out) meeting robot 1 of `other`'s
+    /// gait and body, if given (else robot 0's), at `beta` (rad), as
+    /// [`Self::with_other_gait`] and [`Self::with_other_robot`].
+    pub fn with_other(
         physics: PhysicsConfig,
         beta: f64,
         other: Option<(Gait, Option<Robot>)>,
