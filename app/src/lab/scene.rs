@@ -341,7 +341,7 @@ impl Arena<'_> {
             sim::PostLayout::Custom { .. } | sim::PostLayout::Obstacles { .. }
         );
         let obstacles = if custom {
-            crate::setup::post_editor::obstacles_of(&config.physics.posts)
+            config.physics.posts.obstacles()
         } else {
             Vec::new()
         };

@@ -36,7 +36,7 @@ pub fn ui(ui: &mut egui::Ui, posts: &mut PostLayout, editor: &mut PostEditor, wa
             "Added and moved obstacles land with their centre on the row line z = 0, on a 0.5 cm \
          grid.",
         );
-    let shown = post_editor::obstacles_of(posts);
+    let shown = posts.obstacles();
     editor.sync(&shown);
     let mut edited = selected_ui(ui, editor, &shown);
     ui.horizontal(|ui| {

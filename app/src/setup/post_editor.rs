@@ -22,23 +22,6 @@ const TURN_OUT: f64 = 16.0;
 /// How near (points) the pointer must be to a handle, or to a thin obstacle, to take it.
 const GRIP: f64 = 8.0;
 
-/// The obstacles `layout` shows, to edit: custom posts as discs, obstacles as they are.
-pub fn obstacles_of(layout: &PostLayout) -> Vec<Obstacle> {
-    match layout {
-        PostLayout::Obstacles { obstacles } => obstacles.clone(),
-        other => other
-            .posts()
-            .into_iter()
-            .map(|p| Obstacle {
-                centre: p.centre,
-                shape: Shape::Disc { radius: p.radius },
-                give: None,
-                fixed: false,
-            })
-            .collect(),
-    }
-}
-
 /// The layout of `obstacles`: custom posts if every one is a disc that yields as every post
 /// does, else obstacles.
 pub fn layout_of(obstacles: Vec<Obstacle>) -> PostLayout {
@@ -405,12 +388,8 @@ mod tests {
         let posts = PostLayout::Custom {
             posts: vec![disc(0.0).bounds(), disc(0.1).bounds()],
         };
-        assert_eq!(
-            layout_of(obstacles_of(&posts)),
-            posts,
-            "bit for bit as before"
-        );
-        let mut with_box = obstacles_of(&posts);
+        assert_eq!(layout_of(posts.obstacles()), posts, "bit for bit as before");
+        let mut with_box = posts.obstacles();
         with_box.push(Obstacle {
             centre: DVec2::ZERO,
             shape: Kind::Box.shape(0.02),
@@ -424,7 +403,7 @@ mod tests {
                 obstacles: with_box
             }
         );
-        assert_eq!(obstacles_of(&layout).len(), 3);
+        assert_eq!(layout.obstacles().len(), 3);
     }
 
     #[test]

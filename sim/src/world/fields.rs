@@ -254,6 +254,17 @@ impl RandomField {
     /// so counting them would cover less) or, by number density, the asked number; or as many
     /// as random sequential adsorption placed before it gave up (see the module's notes).
     pub fn posts(&self) -> Vec<Post> {
+        self.adsorb(false)
+    }
+
+    /// [`Self::posts`] on a floor that repeats the region across its edges (a periodic
+    /// floor): no two posts closer than the gap across an edge either.
+    pub fn periodic_posts(&self) -> Vec<Post> {
+        self.adsorb(true)
+    }
+
+    /// Random sequential adsorption in the region, its edges joined if `periodic`.
+    fn adsorb(&self, periodic: bool) -> Vec<Post> {
         let target = self.target_count();
         let goal = match self.density {
             Density::AreaFraction(phi) => phi * self.area() - self.mean_post_area() / 2.0,
@@ -261,10 +272,8 @@ impl RandomField {
         };
         let mut covered = 0.0;
         let mut stream = Stream::new(self.seed);
-        let reach = 2.0 * self.radius_max + self.min_gap;
-        let cell = reach.max(1e-6);
+        let cells = Cells::new(self, periodic);
         let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-        let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
         let mut posts: Vec<Post> = Vec::with_capacity(target);
         let mut proposals = 0;
         let enough = |n: usize, covered: f64| match self.density {
@@ -282,24 +291,87 @@ impl RandomField {
             } else {
                 self.radius_min
             };
-            let (ci, cj) = key(centre);
-            let clear = (ci - 1..=ci + 1).all(|i| {
-                (cj - 1..=cj + 1).all(|j| {
-                    grid.get(&(i, j)).is_none_or(|near| {
-                        near.iter().all(|&k| {
-                            let other = &posts[k];
-                            distance(centre, other.centre) - radius - other.radius >= self.min_gap
-                        })
+            let key = cells.key(centre);
+            let clear = cells.around(key).all(|near| {
+                grid.get(&near).is_none_or(|near| {
+                    near.iter().all(|&k| {
+                        let other = &posts[k];
+                        let image = other.centre + cells.image(centre - other.centre);
+                        distance(centre, image) - radius - other.radius >= self.min_gap
                     })
                 })
             });
             if clear {
-                grid.entry((ci, cj)).or_default().push(posts.len());
+                grid.entry(key).or_default().push(posts.len());
                 posts.push(Post { centre, radius });
                 covered += std::f64::consts::PI * radius * radius;
             }
         }
         posts
+    }
+}
+
+/// The cells of a random field's search for the posts near a proposal: square cells of at
+/// least the reach between two posts' centres that can come too close; on a periodic floor, a
+/// whole number of them across the region, counted round.
+struct Cells {
+    /// The cells' size, m.
+    size: DVec2,
+    /// On a periodic floor, the region's width and depth, m, and the cells across each.
+    period: Option<(DVec2, (i64, i64))>,
+}
+
+impl Cells {
+    fn new(field: &RandomField, periodic: bool) -> Self {
+        let reach = (2.0 * field.radius_max + field.min_gap).max(1e-6);
+        if !periodic {
+            return Self {
+                size: DVec2::splat(reach),
+                period: None,
+            };
+        }
+        let region = DVec2::new(field.width, field.depth);
+        let across = |length: f64| ((length / reach).floor() as i64).max(1);
+        let count = (across(region.x), across(region.y));
+        Self {
+            size: DVec2::new(region.x / count.0 as f64, region.y / count.1 as f64),
+            period: Some((region, count)),
+        }
+    }
+
+    /// The cell that holds `p`.
+    fn key(&self, p: DVec2) -> (i64, i64) {
+        match self.period {
+            None => (
+                (p.x / self.size.x).floor() as i64,
+                (p.y / self.size.y).floor() as i64,
+            ),
+            Some((region, count)) => (
+                (((p.x + region.x / 2.0) / self.size.x).floor() as i64).rem_euclid(count.0),
+                ((p.y / self.size.y).floor() as i64).rem_euclid(count.1),
+            ),
+        }
+    }
+
+    /// The cell `key` and its eight neighbours (counted round a periodic floor).
+    fn around(&self, (i, j): (i64, i64)) -> impl Iterator<Item = (i64, i64)> + '_ {
+        let round = move |k: i64, n: Option<i64>| n.map_or(k, |n| k.rem_euclid(n));
+        let counts = self.period.map(|(_, c)| c);
+        (i - 1..=i + 1).flat_map(move |a| {
+            (j - 1..=j + 1)
+                .map(move |b| (round(a, counts.map(|c| c.0)), round(b, counts.map(|c| c.1))))
+        })
+    }
+
+    /// What to add to a post's centre `d` m from a point to bring it to its image nearest
+    /// that point: zero off a periodic floor.
+    fn image(&self, d: DVec2) -> DVec2 {
+        match self.period {
+            None => DVec2::ZERO,
+            Some((region, _)) => {
+                region * DVec2::new((d.x / region.x).round(), (d.y / region.y).round())
+            }
+        }
     }
 }
 
@@ -451,6 +523,45 @@ mod tests {
             );
             assert_eq!(posts, field.posts(), "the seed fixes the field");
         }
+    }
+
+    #[test]
+    fn a_periodic_field_keeps_its_gap_across_the_edges() {
+        let field = RandomField {
+            density: Density::AreaFraction(0.05),
+            radius_min: 0.03,
+            radius_max: 0.03,
+            min_gap: 0.1,
+            width: 1.2,
+            depth: 1.0,
+            seed: 3,
+        };
+        let posts = field.periodic_posts();
+        assert_eq!(posts.len(), field.target_count());
+        let region = DVec2::new(field.width, field.depth);
+        let nearest_image = |a: DVec2, b: DVec2| {
+            let d = b - a;
+            (d - region * (d / region).round()).length()
+        };
+        let gaps = posts.iter().enumerate().flat_map(|(i, a)| {
+            posts[i + 1..]
+                .iter()
+                .map(move |b| nearest_image(a.centre, b.centre) - a.radius - b.radius)
+        });
+        assert!(gaps.fold(f64::INFINITY, f64::min) >= 0.1 - 1e-12);
+        // The field off a periodic floor has posts that would be too close across an edge.
+        let plain = field.posts();
+        let across = plain.iter().enumerate().any(|(i, a)| {
+            plain[i + 1..]
+                .iter()
+                .any(|b| nearest_image(a.centre, b.centre) - a.radius - b.radius < 0.1)
+        });
+        assert!(across, "this seed's plain field crowds its edges");
+        assert!(
+            posts
+                .iter()
+                .all(|p| p.centre.x.abs() <= 0.6 && (0.0..=1.0).contains(&p.centre.y))
+        );
     }
 
     #[test]

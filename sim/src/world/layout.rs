@@ -97,6 +97,24 @@ impl PostLayout {
         }
     }
 
+    /// The obstacles of this layout: its obstacles as they are, or its posts as discs that
+    /// yield as every post does.
+    pub fn obstacles(&self) -> Vec<Obstacle> {
+        match self {
+            Self::Obstacles { obstacles } => obstacles.clone(),
+            other => other
+                .posts()
+                .into_iter()
+                .map(|p| Obstacle {
+                    centre: p.centre,
+                    shape: Shape::Disc { radius: p.radius },
+                    give: None,
+                    fixed: false,
+                })
+                .collect(),
+        }
+    }
+
     /// Each post's outline in place (a convex polygon, counter-clockwise), where it is not a
     /// disc; empty when every post is one.
     pub fn outlines(&self) -> Vec<Option<Vec<DVec2>>> {

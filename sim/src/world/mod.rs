@@ -1,5 +1,6 @@
 //! The world the body moves in: the ground media ([`ground`]), the posts ([`posts`]),
-//! obstacles of other shapes ([`obstacles`]), their layouts ([`layout`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
+//! obstacles of other shapes ([`obstacles`]), their layouts ([`layout`]), their images on a
+//! periodic floor ([`periodic`]), the fields of posts ([`fields`]: lattices, rows, random fields), and
 //! a grid for finding the posts near a point ([`grid`]), the geometry of obstacles' convex
 //! outlines ([`polygon`]), vector lengths with the machine's
 //! square root ([`vector`]), and the measured wheel law with its table for the
@@ -11,6 +12,7 @@ pub mod grid;
 pub mod ground;
 pub mod layout;
 pub mod obstacles;
+pub mod periodic;
 pub mod polygon;
 pub mod posts;
 pub mod vector;
