@@ -5,6 +5,7 @@ use crate::journal::{self, Journal, Record};
 use crate::progress;
 use anyhow::{Context as _, Result, anyhow};
 use rayon::prelude::*;
+use sim::experiment::SinglePostScattering;
 use sim::experiment::plan::TrialInput;
 use sim::{Ensemble, MapGrid, Plan};
 use std::sync::mpsc;
@@ -72,6 +73,20 @@ pub fn run(plan: &Plan, label: &str, journal: Option<&Journal>) -> Result<Ensemb
         writer.finish(&records)?;
     }
     Ok(journal::ensemble_of(grid, &records))
+}
+
+/// What one post of `radius` (m) does to a robot of `physics` passing it alone: a single-post
+/// ensemble of `trials` trials from `seed` ([`SinglePostScattering::plan`]), with a progress
+/// bar.
+pub fn single_post(
+    physics: &sim::PhysicsConfig,
+    time_cap: f64,
+    (radius, seed, trials): (f64, u64, u64),
+) -> Result<SinglePostScattering> {
+    let (plan, width) = SinglePostScattering::plan(physics, time_cap, radius, seed, trials)?;
+    let ensemble = run(&plan, "single post", None)?;
+    SinglePostScattering::of(&ensemble, width, seed)
+        .ok_or_else(|| anyhow!("the single-post ensemble measured no trials"))
 }
 
 /// Runs the trials on `threads` worker threads (`--threads`), or on every core if `None`.

@@ -132,6 +132,14 @@ fn a_crowds_second_body_is_refused_with_the_reason() {
 }
 
 #[test]
+fn a_crowds_posts_out_of_range_are_refused_with_the_reason() {
+    let line = refusal(&["crowd", "--post-fraction", "0.03", "--post-trials", "1"]);
+    assert!(line.contains("--post-trials"), "{line}");
+    let line = refusal(&["crowd", "--post-fraction", "0.5", "--pair-trials", "0"]);
+    assert!(line.contains("area fraction"), "{line}");
+}
+
+#[test]
 fn posts_that_yield_are_refused_by_the_option_at_fault() {
     let line = refusal(&["trial", "--tether-stiffness", "50"]);
     assert!(

@@ -48,15 +48,17 @@ class Crowd:
 def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", duration=120.0,
           runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None,
           post_radius=0.0225, other_amplitude=None, other_waves=None, other_body=None,
-          other_segments=None, other_share=0.5):
+          other_segments=None, other_share=0.5, post_trials=400):
     """Crowds of ``robots`` robots (each number 1 to 60) on a floor ``side`` m a side
     (``edges`` ``"periodic"``, more than 3.1 m for the paper's body, or ``"walled"``), ``runs``
     runs of ``duration`` s each from ``seed`` on, beside the dilute limit from ``pair_trials``
     pair trials at each of 30 to 180 degrees (0: none), as ``scatter crowd --config`` runs
     them; the configuration's posts are not laid out. ``threads`` and ``progress`` as for
-    ``ensemble``. A walled floor may hold posts: a random field of posts ``post_radius`` m in
-    radius covering ``post_fraction`` of it (0.001 to 0.3), laid out afresh for each run, as
-    ``scatter crowd --post-fraction`` lays them.
+    ``ensemble``. The floor may hold posts: a random field of posts ``post_radius`` m in
+    radius covering ``post_fraction`` of it (0.001 to 0.3), laid out afresh for each run (on a
+    periodic floor, repeating across its edges), as ``scatter crowd --post-fraction`` lays
+    them; the dilute limit then adds the posts' share, from ``post_trials`` trials of a single
+    post (``single_post`` in the summary), and predicts the collisions with posts.
 
     A crowd of two kinds: with any of ``other_amplitude`` (rad; ``other_body``'s by default),
     ``other_waves``, ``other_body`` (``"paper"`` or ``"robot"``) and ``other_segments``,
@@ -68,16 +70,18 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     runs = whole("runs", runs, 1, 1000)
     seed = whole("seed", seed, optional=True)
     pair_trials = whole("pair_trials", pair_trials, 0, 10_000_000)
+    post_trials = whole("post_trials", post_trials, 2, 10_000_000)
     threads = whole("threads", threads, optional=True)
     if edges not in ("periodic", "walled"):
         raise ValueError(f'edges must be "periodic" or "walled", got {edges!r}')
     other = other_kind(amplitude=other_amplitude, waves=other_waves, body=other_body,
                        segments=other_segments)
     mixed = any(o is not None for o in other)
-    total = (0 if mixed else pair_trials * 6) + runs * len(counts)
+    single = post_fraction is not None and pair_trials > 0 and not mixed
+    total = (0 if mixed else pair_trials * 6) + (post_trials if single else 0) + runs * len(counts)
     with bar(progress, total, "trial or run") as report:
         fraction = None if post_fraction is None else float(post_fraction)
         out = _native.crowd(text, counts, float(side), edges, float(duration), runs, seed,
                             pair_trials, threads, report, fraction, float(post_radius), other,
-                            float(other_share))
+                            float(other_share), post_trials)
     return Crowd.of(out)

@@ -8,26 +8,27 @@ use crate::runner::{self, Progress};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
-use sim::experiment::crowd_stats::CrowdStatistics;
+use sim::experiment::crowd_stats::{CrowdStatistics, Dilute};
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
 
 /// Crowds of the configuration `config` (JSON text; its posts are not laid out), one for each
 /// number in `robots` (1 to 60), each `runs` runs from seeds `seed`, `seed + 1`, ... (the
 /// configuration's seed if None), `duration` s each on a floor `side` m a side with `edges`
-/// `"periodic"` or `"walled"` (a walled floor with a random field of posts of `post_radius` m
-/// covering `post_fraction` of it, laid out afresh for each run, if given); beside them the
-/// dilute limit from `pair_trials` pair trials at each of 30 to 180 degrees (0: none), as
-/// `scatter crowd --config` runs them. `other` is `(amplitude, frequency, waves, body,
+/// `"periodic"` or `"walled"` (with a random field of posts of `post_radius` m covering
+/// `post_fraction` of it, laid out afresh for each run, if given); beside them the dilute
+/// limit from `pair_trials` pair trials at each of 30 to 180 degrees (0: none) and, among
+/// posts, `post_trials` trials of a single post, as `scatter crowd --config` runs them. `other` is `(amplitude, frequency, waves, body,
 /// segments)` of a second kind of robot, each None for the crowd's (all None: one kind; a
 /// frequency of its own is refused), and `other_share` of the robots are of it, as `scatter
 /// crowd --other-*` (no dilute limit then). `threads` and
-/// `progress(finished)` as for `ensemble`, counting pair trials and then runs.
+/// `progress(finished)` as for `ensemble`, counting pair trials, single-post trials and then
+/// runs.
 ///
 /// Returns a dict: `summary` (the JSON of `crowd.json`) and `columns` (one row per run, the
 /// columns of `crowd_runs.csv`). Raises ValueError for a bad configuration or arena.
 #[pyfunction]
-#[pyo3(signature = (config, robots, side=4.0, edges="periodic", duration=120.0, runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None, post_radius=sim::POST_RADIUS, other=(None, None, None, None, None), other_share=0.5))]
+#[pyo3(signature = (config, robots, side=4.0, edges="periodic", duration=120.0, runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None, post_radius=sim::POST_RADIUS, other=(None, None, None, None, None), other_share=0.5, post_trials=400))]
 #[allow(clippy::too_many_arguments)]
 pub fn crowd<'py>(
     py: Python<'py>,
@@ -45,6 +46,7 @@ pub fn crowd<'py>(
     post_radius: f64,
     other: Other,
     other_share: f64,
+    post_trials: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     // The configuration's trials are the pair trials per angle, as `scatter crowd` has them.
     let c = with_run(config, Some(pair_trials.max(1)), seed)?;
@@ -63,6 +65,11 @@ pub fn crowd<'py>(
         return Err(value_error(format!(
             "robots needs at least one number and runs must be 1 to 1000, got {} numbers and {runs}",
             robots.len()
+        )));
+    }
+    if post_trials < 2 {
+        return Err(value_error(format!(
+            "post_trials must be at least 2, got {post_trials}"
         )));
     }
     let setups = py
@@ -97,13 +104,22 @@ pub fn crowd<'py>(
                     setup.run(c.seed, i)
                 })?;
             if interrupted {
-                return Err(stopped());
+                return Err(stopped_error());
             }
             progress = progress.map(|p| p.after(records.len()));
             if let Some(m) = mean_square_theta(&records) {
                 pairs.push((beta.to_radians(), m));
             }
         }
+    }
+    let mut dilute = Dilute { pairs, post: None };
+    if post_fraction.is_some() && pair_trials > 0 && kind.is_none() {
+        let (single, stopped, after) =
+            crate::field::single_post(py, &c, (post_radius, post_trials), threads, progress)?;
+        if stopped {
+            return Err(stopped_error());
+        }
+        (dilute.post, progress) = (single, after);
     }
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..runs).map(move |k| (i, k)))
@@ -114,14 +130,14 @@ pub fn crowd<'py>(
             setups[i].run(c.seed.wrapping_add(k))
         })?;
     if interrupted {
-        return Err(stopped());
+        return Err(stopped_error());
     }
     let crowds: Vec<CrowdStatistics> = setups
         .iter()
         .zip(records.chunks(runs as usize))
-        .map(|(setup, runs)| CrowdStatistics::of(setup, runs, &pairs))
+        .map(|(setup, runs)| CrowdStatistics::of(setup, runs, &dilute))
         .collect();
-    let summary = sim::io::export::crowd_json(&c, (side, edges, duration), &pairs, &crowds);
+    let summary = sim::io::export::crowd_json(&c, (side, edges, duration), &dilute, &crowds);
     let out = PyDict::new(py);
     out.set_item("summary", summary.to_string())?;
     out.set_item("columns", columns(py, &crowds)?)?;
@@ -129,7 +145,7 @@ pub fn crowd<'py>(
 }
 
 /// What a crowd study raises at Ctrl-C: it keeps nothing.
-fn stopped() -> PyErr {
+fn stopped_error() -> PyErr {
     pyo3::exceptions::PyKeyboardInterrupt::new_err("stopped by Ctrl-C")
 }
 

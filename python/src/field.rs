@@ -57,22 +57,10 @@ pub fn field<'py>(
     let mut interrupted = false;
     let single = if single_trials > 0 {
         let radius = middle_radius(&c.physics.posts);
-        let (plan, width) = py
-            .detach(|| {
-                SinglePostScattering::plan(&c.physics, c.time_cap, radius, c.seed, single_trials)
-            })
-            .map_err(sim_error)?;
-        let setup = &plan.setup;
-        let gathered = runner::run(py, plan.len(), threads, progress, &|i, stop| {
-            run_trial(setup, i, plan.start(i), stop)
-        })?;
-        interrupted = gathered.interrupted;
-        progress = progress.map(|p| p.after(gathered.done.len()));
-        let mut ensemble = Ensemble::new(MapGrid::default());
-        for (_, record) in &gathered.done {
-            ensemble.add(record);
-        }
-        SinglePostScattering::of(&ensemble, width, c.seed)
+        let (single, stopped, after) =
+            single_post(py, &c, (radius, single_trials), threads, progress)?;
+        (interrupted, progress) = (stopped, after);
+        single
     } else {
         None
     };
@@ -112,6 +100,36 @@ pub fn field<'py>(
     out.set_item("map_extent", extent(&ensemble.grid))?;
     out.set_item("interrupted", interrupted)?;
     Ok(out)
+}
+
+/// A single-post ensemble of `trials` trials of the configuration `c` with one post of
+/// `radius` m ([`SinglePostScattering::plan`]) and what it says: the post's scattering (None
+/// if no trial was measured), whether Ctrl-C stopped it, and the progress after it.
+pub(crate) fn single_post<'a, 'py>(
+    py: Python<'py>,
+    c: &sim::Config,
+    (radius, trials): (f64, u64),
+    threads: Option<usize>,
+    progress: Option<Progress<'a, 'py>>,
+) -> PyResult<(
+    Option<SinglePostScattering>,
+    bool,
+    Option<Progress<'a, 'py>>,
+)> {
+    let (plan, width) = py
+        .detach(|| SinglePostScattering::plan(&c.physics, c.time_cap, radius, c.seed, trials))
+        .map_err(sim_error)?;
+    let setup = &plan.setup;
+    let gathered = runner::run(py, plan.len(), threads, progress, &|i, stop| {
+        run_trial(setup, i, plan.start(i), stop)
+    })?;
+    let progress = progress.map(|p| p.after(gathered.done.len()));
+    let mut ensemble = Ensemble::new(MapGrid::default());
+    for (_, record) in &gathered.done {
+        ensemble.add(record);
+    }
+    let single = SinglePostScattering::of(&ensemble, width, c.seed);
+    Ok((single, gathered.interrupted, progress))
 }
 
 /// One row per field trial.

@@ -96,8 +96,27 @@ def test_a_walled_crowd_among_posts_is_scatter_crowd_s(scatter, config_file, tmp
                  duration=20, pair_trials=0, seed=4, progress=False)
     assert c.summary == theirs
     assert c.densities[0]["posts"] == {"area_fraction": 0.03, "radius": 0.0225}
-    with pytest.raises(ValueError, match="walled"):
-        ss.crowd(robots=[3], post_fraction=0.03, duration=5, pair_trials=0, progress=False)
+    assert "single_post" not in c.summary, "no dilute limit without pair trials"
+    with pytest.raises(ValueError, match="post_trials"):
+        ss.crowd(robots=[3], post_fraction=0.03, duration=5, post_trials=1, progress=False)
+
+
+def test_a_periodic_crowd_among_posts_and_its_dilute_limit_are_scatter_crowd_s(
+        scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "periodic-posts"
+    code, _, stderr = scatter("crowd", "--config", path, "--robots", "3", "--runs", 1,
+                              "--side", 3.5, "--post-fraction", 0.02, "--duration", 20,
+                              "--pair-trials", 2, "--post-trials", 6, "--seed", 4, "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "crowd.json").read_text())
+    c = ss.crowd(path, robots=[3], runs=1, side=3.5, post_fraction=0.02, duration=20,
+                 pair_trials=2, post_trials=6, seed=4, progress=False)
+    assert c.summary == theirs
+    assert c.summary["single_post"]["width"] > 0
+    crowd = c.densities[0]
+    assert crowd["posts_per_m2"] > 0
+    assert crowd["dilute_post_hits_per_metre"] >= 0
 
 
 def test_a_floor_too_small_or_bad_edges_is_a_value_error():

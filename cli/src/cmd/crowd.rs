@@ -4,8 +4,10 @@
 //! order and jams, each as the mean over runs with its standard error; beside the turn per
 //! metre, the dilute limit's, from a pair ensemble at crossing angles 30 to 180 degrees.
 //!
-//! With `--post-fraction`, a walled arena holds a random field of posts as well (each run its
-//! own), and each crowd counts collisions with posts per metre.
+//! With `--post-fraction`, the arena holds a random field of posts as well (each run its own;
+//! on a periodic floor, repeating across its edges), and each crowd counts collisions with
+//! posts per metre; the dilute limit then adds what the posts turn a robot by, from a
+//! single post's ensemble of `--post-trials` trials, and predicts the collisions with posts.
 //!
 //! With `--other-amplitude`, `--other-waves`, `--other-body` or `--other-segments`,
 //! `--other-share` of the robots (the last placed) are of a second kind: a second gait of the
@@ -25,7 +27,7 @@ use anyhow::{Context as _, Result, ensure};
 use rayon::prelude::*;
 use sim::Config;
 use sim::experiment::arena::{ArenaPosts, ArenaSetup, Edges, PAIR_ANGLES_DEG};
-use sim::experiment::crowd_stats::CrowdStatistics;
+use sim::experiment::crowd_stats::{CrowdStatistics, Dilute};
 use sim::experiment::other_kind::OtherKind;
 use sim::experiment::pair::PairSetup;
 use sim::experiment::pair_stats::mean_square_theta;
@@ -47,8 +49,8 @@ pub struct Args {
     /// other) or walled.
     #[arg(long, value_enum, default_value = "periodic")]
     edges: EdgesArg,
-    /// Posts standing in a walled arena: their share of its floor (0.001 to 0.3), a random
-    /// field laid out afresh for each run (default: none).
+    /// Posts standing in the arena: their share of its floor (0.001 to 0.3), a random field
+    /// laid out afresh for each run (default: none).
     #[arg(long)]
     post_fraction: Option<f64>,
     /// The posts' radius, m (0.005 to 0.1).
@@ -82,6 +84,9 @@ pub struct Args {
     /// Pair trials per crossing angle for the dilute limit (0: no prediction).
     #[arg(long, default_value_t = 100)]
     pair_trials: u64,
+    /// Among posts, trials of the single-post ensemble behind the dilute limit (2 or more).
+    #[arg(long, default_value_t = 400)]
+    post_trials: u64,
     /// Worker threads (default: every core).
     #[arg(long)]
     threads: Option<usize>,
@@ -137,8 +142,24 @@ pub fn run(args: &Args) -> Result<()> {
         })
         .collect::<Result<Vec<_>, _>>()
         .context("--robots, --side, --duration, the posts or the second kind of robot")?;
+    ensure!(
+        args.post_trials >= 2,
+        "--post-trials must be at least 2, got {}",
+        args.post_trials
+    );
     // A dilute limit of pairs of one gait says nothing of a crowd of two.
-    let pairs = pair_turns(&config, if other.is_some() { 0 } else { args.pair_trials })?;
+    let pair_trials = if other.is_some() { 0 } else { args.pair_trials };
+    let dilute = Dilute {
+        pairs: pair_turns(&config, pair_trials)?,
+        post: match args.post_fraction {
+            Some(_) if pair_trials > 0 => Some(trials::single_post(
+                &config.physics,
+                config.time_cap,
+                (args.post_radius, args.seed, args.post_trials),
+            )?),
+            _ => None,
+        },
+    };
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..args.runs).map(move |k| (i, k)))
         .collect();
@@ -155,13 +176,13 @@ pub fn run(args: &Args) -> Result<()> {
     let densities: Vec<CrowdStatistics> = setups
         .iter()
         .zip(records.chunks(args.runs as usize))
-        .map(|(setup, runs)| CrowdStatistics::of(setup, runs, &pairs))
+        .map(|(setup, runs)| CrowdStatistics::of(setup, runs, &dilute))
         .collect();
     let edges = setups.first().map_or(Edges::Periodic, |s| s.edges);
     let json = crowd_json(
         &config,
         (args.side, edges, args.duration),
-        &pairs,
+        &dilute,
         &densities,
     );
     emit(args.output.dir(), "crowd.json", &json)?;

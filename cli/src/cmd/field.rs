@@ -19,7 +19,7 @@ use anyhow::{Result, ensure};
 use rayon::prelude::*;
 use sim::experiment::{FieldEnsemble, FieldRecord, FieldSetup, PlacementBox, SinglePostScattering};
 use sim::world::{Density, Lattice, LatticeKind, Post, RandomField};
-use sim::{Config, Ensemble, PostLayout, Servos};
+use sim::{Config, PostLayout, Servos};
 use std::path::Path;
 
 /// The options of `scatter field`.
@@ -147,7 +147,12 @@ fn run_at(args: &Args, base: Config, servos: Option<Servos>, out: Option<&Path>)
         .then(|| base.physics.posts.clone());
     let radii = radii(args, given.as_ref())?;
     // With a range of radii, the single post has the range's middle radius.
-    let single = single_post(args, &base, (radii.0 + radii.1) / 2.0)?;
+    let radius = (radii.0 + radii.1) / 2.0;
+    let single = trials::single_post(
+        &base.physics,
+        base.time_cap,
+        (radius, args.seed, args.single_trials),
+    )?;
     let fractions = if given.is_some() {
         vec![f64::NAN]
     } else {
@@ -338,20 +343,6 @@ fn write_files(dir: &Path, output: &Output, maps: &[DensityMap]) -> Result<()> {
         rgb_png(image, &dir.join(format!("map_{fraction:.3}.png")))?;
     }
     Ok(())
-}
-
-/// The single-post ensemble behind the prediction (see [`SinglePostScattering::plan`]).
-fn single_post(args: &Args, base: &Config, radius: f64) -> Result<SinglePostScattering> {
-    let (plan, width) = SinglePostScattering::plan(
-        &base.physics,
-        base.time_cap,
-        radius,
-        args.seed,
-        args.single_trials,
-    )?;
-    let ensemble: Ensemble = trials::run(&plan, "single post", None)?;
-    SinglePostScattering::of(&ensemble, width, args.seed)
-        .ok_or_else(|| anyhow::anyhow!("the single-post ensemble measured no trials"))
 }
 
 /// The field at `fraction`, its posts' radii from `radius` to `radius_max` (m; a lattice's

@@ -91,19 +91,6 @@ pub fn turn(densities: &[CrowdStatistics]) -> String {
                 .iter()
                 .filter_map(|d| point(d.area_fraction, d.by_gait.as_ref()?[k].turn_per_metre))
                 .collect();
-            // The highest bar's top, and a third above it for the legend: the turn rises
-            // with density, so the densest crowd's points sit under the legend otherwise.
-            let top = points
-                .iter()
-                .map(|&(_, y, e)| e.map_or(y, |e| e.1))
-                .fold(0.0, f64::max);
-            let right = densities
-                .iter()
-                .map(|d| d.area_fraction)
-                .fold(0.0, f64::max);
-            layers.push(Layer::Room {
-                point: (right, 1.45 * top),
-            });
             layers.push(Layer::Points {
                 points,
                 colour: COLOURS[2 + k],
@@ -111,12 +98,35 @@ pub fn turn(densities: &[CrowdStatistics]) -> String {
             });
         }
     }
+    // The turn rises with density, so the densest crowd's points would sit under the legend:
+    // room above the highest bar's top, a third of it again, keeps them clear.
+    let top = layers
+        .iter()
+        .flat_map(|l| match l {
+            Layer::Points { points, .. } => points.as_slice(),
+            _ => &[],
+        })
+        .map(|&(_, y, e)| e.map_or(y, |e| e.1))
+        .chain(predicted.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
+    let right = densities
+        .iter()
+        .map(|d| d.area_fraction)
+        .fold(0.0, f64::max);
+    layers.push(Layer::Room {
+        point: (right, 1.45 * top),
+    });
     if !predicted.is_empty() {
+        let among_posts = densities.iter().any(|d| d.posts.is_some());
         layers.push(Layer::Line {
             points: predicted,
             colour: COLOURS[1],
             dashed: true,
-            label: "dilute limit (pairs)".into(),
+            label: if among_posts {
+                "dilute limit (pairs and posts)".into()
+            } else {
+                "dilute limit (pairs)".into()
+            },
         });
     }
     Plot {

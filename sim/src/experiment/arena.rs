@@ -11,10 +11,11 @@
 //! gait of the crowd's period, and a body of their own if given; each run then measures each
 //! kind's robots apart as well.
 //!
-//! A walled arena may hold posts too ([`ArenaSetup::with_posts`]): a random field of equal
-//! posts laid out afresh for each run from its seed once the robots are placed (less the posts
+//! An arena may hold posts too ([`ArenaSetup::with_posts`]): a random field of equal posts
+//! laid out afresh for each run from its seed once the robots are placed (less the posts
 //! within reach of their starts), which the robots scatter off; each run then counts its
-//! robots' collisions with posts as well.
+//! robots' collisions with posts as well. On a periodic floor the field repeats across the
+//! edges, as the robots do.
 
 pub use super::arena_mix::GaitFigures;
 use super::arena_mix::{self, Mix};
@@ -224,20 +225,13 @@ impl ArenaSetup {
             .map_or(self.free_advance, |m| m.free_advance)
     }
 
-    /// The same arena, walled, with `posts` standing in it (if any; see
-    /// [`ArenaPosts::check`]).
+    /// The same arena with `posts` standing in it (if any; see [`ArenaPosts::check`]).
     pub fn with_posts(self, posts: Option<ArenaPosts>) -> Result<Self, SimError> {
         let Some(posts) = posts else {
             return Ok(self);
         };
-        if self.edges != Edges::Walled {
-            return Err(SimError::Invalid(
-                "posts stand only in a walled arena (a periodic floor's posts would have to \
-                 repeat across its edges)"
-                    .into(),
-            ));
-        }
-        posts.check(self.side, self.physics.posts.posts().len())?;
+        let periodic = self.edges == Edges::Periodic;
+        posts.check((self.side, periodic), self.physics.posts.posts().len())?;
         Ok(Self {
             posts: Some(posts),
             ..self
@@ -260,17 +254,23 @@ impl ArenaSetup {
             .flat_map(|m| Crowd::start_centres(&self.physics, m))
             .collect();
         posts.field(
-            self.side,
+            (self.side, self.edges == Edges::Periodic),
             splitmix(seed ^ 0x706f_7374_7321),
             (&starts, CLEAR),
         )
     }
 
     /// The physics of the run from `seed` with its robots starting as `members`: the walls,
-    /// and the posts of [`Self::field`] after them.
+    /// if any, and the posts of [`Self::field`] after them.
     fn floor(&self, seed: u64, members: &[Member]) -> PhysicsConfig {
         let mut physics = self.physics.clone();
-        arena_posts::stand(&mut physics.posts, &self.field_among(seed, members));
+        let posts = self.field_among(seed, members);
+        if !posts.is_empty() && physics.posts == PostLayout::None {
+            physics.posts = PostLayout::Obstacles {
+                obstacles: Vec::new(),
+            };
+        }
+        arena_posts::stand(&mut physics.posts, &posts);
         physics
     }
 
@@ -351,7 +351,7 @@ impl ArenaSetup {
         let members = self.starts(seed)?;
         match self.edges {
             Edges::Walled => Crowd::new(self.floor(seed, &members), &members),
-            Edges::Periodic => Crowd::periodic(self.physics.clone(), &members, self.side),
+            Edges::Periodic => Crowd::periodic(self.floor(seed, &members), &members, self.side),
         }
     }
 
@@ -385,7 +385,8 @@ impl ArenaSetup {
             let posts = &crowd.config().posts.posts()[walls..];
             record.post_hits = Some(hits);
             record.posts = Some(posts.len());
-            record.post_fraction = Some(ArenaPosts::covered(self.side, posts));
+            let periodic = self.edges == Edges::Periodic;
+            record.post_fraction = Some(ArenaPosts::covered((self.side, periodic), posts));
         }
         Ok(record)
     }
@@ -452,7 +453,8 @@ impl Watch {
         }
         for r in 0..now.len() {
             for c in crowd.contacts(r).iter().filter(|c| c.post >= walls) {
-                if begins(self.post_touch.insert((r, c.post), time)) {
+                // A post across a periodic floor's edge is the post itself.
+                if begins(self.post_touch.insert((r, crowd.post_of(c.post)), time)) {
                     self.post_hits += 1;
                 }
             }
@@ -568,22 +570,6 @@ fn hits(touched: &[Vec<bool>]) -> usize {
                 .count()
         })
         .sum()
-}
-
-/// The dilute limit's turn per metre, rad^2/m: a robot that meets others `collisions_per_metre`
-/// times a metre, each meeting turning it as a pair's does, independently. `pairs` holds, per
-/// crossing angle beta (rad, 0 to pi), the mean squared theta of the pair trials that met and
-/// parted; in a crowd of headings spread evenly, crossing angles are even over 0 to pi and
-/// meetings come in proportion to the robots' speed toward each other, `2 v sin(beta / 2)`, so
-/// each angle is weighted by `sin(beta / 2)`. None without angles.
-pub fn dilute_turn_per_metre(collisions_per_metre: f64, pairs: &[(f64, f64)]) -> Option<f64> {
-    let (weighted, weights) = pairs
-        .iter()
-        .fold((0.0, 0.0), |(s, w), &(beta, mean_square)| {
-            let weight = libm::sin(beta / 2.0);
-            (s + weight * mean_square, w + weight)
-        });
-    (weights > 0.0).then(|| collisions_per_metre * weighted / weights)
 }
 
 #[cfg(test)]

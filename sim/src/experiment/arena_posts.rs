@@ -1,6 +1,7 @@
-//! Posts standing in a crowd's walled arena (`super::arena`, `docs/many-robots.md`): a random
-//! field of equal posts over the floor less a margin along the walls, laid out for each run
-//! once its robots are placed, less the posts within reach of their starts.
+//! Posts standing in a crowd's arena (`super::arena`, `docs/many-robots.md`): a random field of
+//! equal posts over the floor (less a margin along the walls, if walled; repeating across
+//! the edges, if periodic), laid out for each run once its robots are placed, less the posts
+//! within reach of their starts.
 
 use crate::physics::SimError;
 use crate::physics::config::MOST_OBSTACLES;
@@ -17,8 +18,9 @@ const CLEAR_OF_WALLS: f64 = 0.15;
 /// cover once no more fit (random sequential adsorption's jamming limit).
 const JAMMING: f64 = 0.547;
 
-/// Posts standing in a walled arena: a random field of equal posts (random sequential
-/// adsorption, [`POST_GAP`] apart at the least), laid out afresh for each run's seed.
+/// Posts standing in an arena: a random field of equal posts (random sequential adsorption,
+/// [`POST_GAP`] apart at the least, across a periodic floor's edges too), laid out afresh for
+/// each run's seed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ArenaPosts {
     /// The posts' cross-sections' share of the floor they stand on.
@@ -28,11 +30,11 @@ pub struct ArenaPosts {
 }
 
 impl ArenaPosts {
-    /// Whether they can stand in an arena `side` m a side with `walls` pieces of wall, or why
-    /// not: 0.1 to 30 % of its floor, and no more than random placement [`POST_GAP`] apart
-    /// can cover; each 0.5 to 10 cm in radius; and with the walls no more obstacles than a
-    /// layout may hold.
-    pub fn check(&self, side: f64, walls: usize) -> Result<(), SimError> {
+    /// Whether they can stand in an arena `side` m a side (periodic or not) with `walls`
+    /// pieces of wall, or why not: 0.1 to 30 % of its floor, and no more than random
+    /// placement [`POST_GAP`] apart can cover; each 0.5 to 10 cm in radius; and with the walls
+    /// no more obstacles than a layout may hold.
+    pub fn check(&self, arena: (f64, bool), walls: usize) -> Result<(), SimError> {
         if !(0.001..=0.3).contains(&self.area_fraction) {
             return Err(SimError::Invalid(format!(
                 "the posts' area fraction must be 0.001 to 0.3, got {}",
@@ -55,7 +57,7 @@ impl ArenaPosts {
                 self.radius, self.area_fraction
             )));
         }
-        let inner = side - 2.0 * CLEAR_OF_WALLS;
+        let inner = floor_side(arena);
         let most = MOST_OBSTACLES.saturating_sub(walls);
         let asked =
             self.area_fraction * inner * inner / (std::f64::consts::PI * self.radius * self.radius);
@@ -68,10 +70,10 @@ impl ArenaPosts {
         Ok(())
     }
 
-    /// The share of an arena `side` m a side that `posts` (laid out by [`Self::field`]) cover
-    /// of the floor they stand on.
-    pub fn covered(side: f64, posts: &[Post]) -> f64 {
-        let inner = side - 2.0 * CLEAR_OF_WALLS;
+    /// The share of an arena `side` m a side (periodic or not) that `posts` (laid out by
+    /// [`Self::field`]) cover of the floor they stand on.
+    pub fn covered(arena: (f64, bool), posts: &[Post]) -> f64 {
+        let inner = floor_side(arena);
         posts
             .iter()
             .map(|p| std::f64::consts::PI * p.radius * p.radius)
@@ -79,10 +81,16 @@ impl ArenaPosts {
             / (inner * inner)
     }
 
-    /// The posts in an arena `side` m a side about the origin, from `seed`, less those within
-    /// `clear` m of a post's surface of any of `starts` (the robots' segment centres).
-    pub fn field(&self, side: f64, seed: u64, (starts, clear): (&[DVec2], f64)) -> Vec<Post> {
-        let inner = side - 2.0 * CLEAR_OF_WALLS;
+    /// The posts in an arena `side` m a side about the origin (periodic or not), from `seed`,
+    /// less those within `clear` m of a post's surface of any of `starts` (the robots'
+    /// segment centres; across a periodic floor's edges too).
+    pub fn field(
+        &self,
+        (side, periodic): (f64, bool),
+        seed: u64,
+        (starts, clear): (&[DVec2], f64),
+    ) -> Vec<Post> {
+        let inner = floor_side((side, periodic));
         let field = RandomField {
             density: Density::AreaFraction(self.area_fraction),
             radius_min: self.radius,
@@ -93,8 +101,20 @@ impl ArenaPosts {
             seed,
         };
         // The field fills z from 0 to its depth; the arena is centred on the origin.
-        field
-            .posts()
+        let posts = if periodic {
+            field.periodic_posts()
+        } else {
+            field.posts()
+        };
+        let apart = |a: DVec2, b: DVec2| {
+            let d = b - a;
+            if periodic {
+                length(d - side * (d / side).round())
+            } else {
+                length(d)
+            }
+        };
+        posts
             .into_iter()
             .map(|post| Post {
                 centre: post.centre - DVec2::new(0.0, inner / 2.0),
@@ -103,13 +123,23 @@ impl ArenaPosts {
             .filter(|post| {
                 starts
                     .iter()
-                    .all(|c| length(*c - post.centre) > post.radius + clear)
+                    .all(|c| apart(*c, post.centre) > post.radius + clear)
             })
             .collect()
     }
 }
 
-/// Stands `posts` in `layout` (an arena's walls), after the walls.
+/// The side of the square an arena's posts stand in, m: the floor less a margin along its
+/// walls, or the whole of a periodic floor.
+fn floor_side((side, periodic): (f64, bool)) -> f64 {
+    if periodic {
+        side
+    } else {
+        side - 2.0 * CLEAR_OF_WALLS
+    }
+}
+
+/// Stands `posts` in `layout` (an arena's walls, or none), after the walls.
 pub fn stand(layout: &mut PostLayout, posts: &[Post]) {
     if let PostLayout::Obstacles { obstacles } = layout {
         obstacles.extend(posts.iter().map(|p| Obstacle {

@@ -1,10 +1,42 @@
 //! A crowd's figures over its runs (`docs/many-robots.md`): per crowd, the means of the runs'
 //! measures with their standard errors, the mean free path pooled over the runs, and the
-//! dilute limit's turn per metre at the measured collision rate.
+//! dilute limit's turn per metre: at the measured collision rate from a pair ensemble, and
+//! among posts, with what the posts standing there turn a robot by, from a single post's
+//! ensemble.
 
 use super::arena::{self, ArenaRecord, ArenaSetup, GaitFigures};
+use super::field_stats::SinglePostScattering;
 use crate::body::{Gait, Robot};
 use serde::{Deserialize, Serialize};
+
+/// What a crowd's dilute limit is built from.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Dilute {
+    /// Per crossing angle beta (rad), the pair ensemble's mean theta squared (rad^2) over
+    /// the trials that met and parted ([`dilute_turn_per_metre`]); empty for none.
+    pub pairs: Vec<(f64, f64)>,
+    /// Among posts, what one of them does to a passing robot alone.
+    pub post: Option<SinglePostScattering>,
+}
+
+impl Dilute {
+    /// The turn per metre the dilute limit predicts, rad^2/m, for robots meeting each other
+    /// `collisions_per_metre` times a metre among `posts_per_m2` posts (none without posts):
+    /// the pairs' share ([`dilute_turn_per_metre`]) and the posts' (`n w <theta^2>`, as a
+    /// field's, [`SinglePostScattering::spread_rate`]), each collision independent of the
+    /// others. None without pairs, or among posts without a single post's scattering.
+    pub fn turn_per_metre(
+        &self,
+        collisions_per_metre: f64,
+        posts_per_m2: Option<f64>,
+    ) -> Option<f64> {
+        let robots = dilute_turn_per_metre(collisions_per_metre, &self.pairs)?;
+        match posts_per_m2 {
+            None => Some(robots),
+            Some(n) => Some(robots + self.post?.spread_rate(n).value),
+        }
+    }
+}
 
 /// A mean over runs and its standard error (none under two runs).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -46,7 +78,8 @@ pub struct CrowdStatistics {
     pub mean_free_path: Option<f64>,
     /// The heading's squared turn per metre ([`ArenaRecord::turn_per_metre`]), rad^2/m.
     pub turn_per_metre: Option<Mean>,
-    /// The dilute limit's turn per metre at the measured collision rate, rad^2/m.
+    /// The dilute limit's turn per metre at the measured collision rate (and among posts,
+    /// at their mean number per m^2), rad^2/m ([`Dilute::turn_per_metre`]).
     pub dilute_turn_per_metre: Option<f64>,
     /// The heading's autocorrelation at lags of 1, 2, ... gait periods.
     pub autocorrelation: Vec<Mean>,
@@ -60,6 +93,14 @@ pub struct CrowdStatistics {
     /// Collisions with posts per robot per metre, 1/m (among posts only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub post_hits_per_metre: Option<Mean>,
+    /// The posts per m^2 standing in the arena, mean over the runs (among posts only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub posts_per_m2: Option<f64>,
+    /// The dilute limit's collisions with posts per robot per metre, 1/m: `n w`, a single
+    /// post's interaction width at the posts' number per m^2 (among posts, with a single
+    /// post's scattering).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dilute_post_hits_per_metre: Option<f64>,
     /// With a second kind of robot: each kind's robots' figures, the crowd's kind first.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub by_gait: Option<[GaitStatistics; 2]>,
@@ -84,10 +125,14 @@ pub struct GaitStatistics {
 }
 
 impl CrowdStatistics {
-    /// The figures of `runs` of `setup`, the dilute limit from `pairs` (per crossing angle in
-    /// rad, the pair ensemble's mean theta squared; see [`arena::dilute_turn_per_metre`]).
-    pub fn of(setup: &ArenaSetup, runs: &[ArenaRecord], pairs: &[(f64, f64)]) -> Self {
+    /// The figures of `runs` of `setup`, the dilute limit from `dilute`.
+    pub fn of(setup: &ArenaSetup, runs: &[ArenaRecord], dilute: &Dilute) -> Self {
         let rate = Mean::of(runs.iter().map(|r| r.collisions_per_metre));
+        // Equal posts: their number per m^2 is the share they cover over one's cross-section.
+        let posts_per_m2 = setup.posts.and_then(|p| {
+            let section = std::f64::consts::PI * p.radius * p.radius;
+            Mean::of(runs.iter().filter_map(|r| r.post_fraction)).map(|f| f.mean / section)
+        });
         let lags = runs
             .iter()
             .map(|r| r.autocorrelation.len())
@@ -102,7 +147,7 @@ impl CrowdStatistics {
             collisions_per_metre: rate,
             mean_free_path: (collisions > 0).then(|| distance / collisions as f64),
             turn_per_metre: Mean::of(runs.iter().map(|r| r.turn_per_metre)),
-            dilute_turn_per_metre: rate.and_then(|r| arena::dilute_turn_per_metre(r.mean, pairs)),
+            dilute_turn_per_metre: rate.and_then(|r| dilute.turn_per_metre(r.mean, posts_per_m2)),
             autocorrelation: (0..lags)
                 .filter_map(|k| Mean::of(runs.iter().map(|r| r.autocorrelation[k])))
                 .collect(),
@@ -115,6 +160,10 @@ impl CrowdStatistics {
                         .map(|r| r.post_hits.unwrap_or(0) as f64 / r.distance.max(1e-12)),
                 )
             }),
+            posts_per_m2,
+            dilute_post_hits_per_metre: posts_per_m2
+                .zip(dilute.post)
+                .map(|(n, post)| n * post.width * post.interacting.value),
             by_gait: by_gait(setup, runs),
             runs: runs.to_vec(),
         }
@@ -139,4 +188,20 @@ fn by_gait(setup: &ArenaSetup, runs: &[ArenaRecord]) -> Option<[GaitStatistics; 
             turn_per_metre: Mean::of(figures.iter().map(|f| f.turn_per_metre)),
         }
     }))
+}
+
+/// The dilute limit's turn per metre, rad^2/m: a robot that meets others `collisions_per_metre`
+/// times a metre, each meeting turning it as a pair's does, independently. `pairs` holds, per
+/// crossing angle beta (rad, 0 to pi), the mean squared theta of the pair trials that met and
+/// parted; in a crowd of headings spread evenly, crossing angles are even over 0 to pi and
+/// meetings come in proportion to the robots' speed toward each other, `2 v sin(beta / 2)`, so
+/// each angle is weighted by `sin(beta / 2)`. None without angles.
+pub fn dilute_turn_per_metre(collisions_per_metre: f64, pairs: &[(f64, f64)]) -> Option<f64> {
+    let (weighted, weights) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(s, w), &(beta, mean_square)| {
+            let weight = libm::sin(beta / 2.0);
+            (s + weight * mean_square, w + weight)
+        });
+    (weights > 0.0).then(|| collisions_per_metre * weighted / weights)
 }

@@ -246,24 +246,29 @@ pub fn pair_json(
 }
 
 /// The JSON of a crowd study (`"schema": "scatter.crowd/1"`, `scatter crowd`'s `crowd.json`):
-/// the configuration, the arena's side (m), edges and run length (s), the pair ensemble's mean
-/// theta squared per crossing angle (`pairs`, rad and rad^2), and each crowd's figures.
+/// the configuration, the arena's side (m), edges and run length (s), what the dilute limit
+/// was built from (the pair ensemble's mean theta squared per crossing angle, in degrees and
+/// rad^2; among posts, `single_post`), and each crowd's figures.
 pub fn crowd_json(
     config: &crate::io::config::Config,
     arena: (f64, crate::experiment::arena::Edges, f64),
-    pairs: &[(f64, f64)],
+    dilute: &crate::experiment::crowd_stats::Dilute,
     crowds: &[crate::experiment::crowd_stats::CrowdStatistics],
 ) -> serde_json::Value {
     let (side, edges, duration) = arena;
-    serde_json::json!({
+    let mut json = serde_json::json!({
         "schema": "scatter.crowd/1",
         "config": config,
         "side_m": side,
         "edges": edges,
         "duration_s": duration,
-        "pair_mean_square_theta": pairs.iter().map(|&(b, m)| serde_json::json!({
+        "pair_mean_square_theta": dilute.pairs.iter().map(|&(b, m)| serde_json::json!({
             "beta_deg": b.to_degrees(), "rad2": m,
         })).collect::<Vec<_>>(),
         "densities": crowds,
-    })
+    });
+    if let Some(post) = dilute.post {
+        json["single_post"] = serde_json::json!(post);
+    }
+    json
 }

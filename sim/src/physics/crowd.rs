@@ -6,7 +6,9 @@
 //! none is given. Robots meet each other under the posts' contact law and friction.
 //!
 //! Only the ideal engine carries contacts between robots, and only among fixed posts: a
-//! crowd of another engine, or among posts that yield, is refused with a reason.
+//! crowd of another engine, or among posts that yield, is refused with a reason. On a
+//! periodic floor, each robot meets the posts across its edges as well
+//! ([`crate::world::periodic`]).
 
 use super::config::{Engine, PhysicsConfig, SimError, StartPose};
 use super::ideal::IdealBody;
@@ -14,7 +16,7 @@ use super::ideal_state::IdealState;
 use super::simulation::start_shape;
 use super::solver::{Contact, Solver};
 use crate::body::{Gait, Robot, Segment};
-use crate::world::GroundModel;
+use crate::world::{GroundModel, periodic};
 use glam::DVec2;
 use step::IdealCrowd;
 pub use step::Meeting;
@@ -66,6 +68,9 @@ impl Member {
 /// Robots stepped together, each with its own post contacts, and the forces between them.
 pub struct Crowd {
     config: PhysicsConfig,
+    /// On a periodic floor with posts, for each post the robots' contacts name (the floor's,
+    /// then their images across its edges), the floor's post it is; empty otherwise.
+    origin: Vec<usize>,
     pub(super) inner: IdealCrowd,
     time: f64,
     steps: u64,
@@ -77,16 +82,26 @@ impl Crowd {
         Self::build(config, members, None)
     }
 
-    /// The robots of `config`, one for each of `members`, on a periodic floor with no posts,
-    /// `side` m a side about the origin: a robot whose head segment leaves the square comes
-    /// back in across it, and robots meet across its edges.
+    /// The robots of `config`, one for each of `members`, on a periodic floor `side` m a side
+    /// about the origin: a robot whose head segment leaves the square comes back in across
+    /// it, and robots meet each other and the posts across its edges. The posts must stand
+    /// in the square; [`Self::contacts`] names their images ([`Self::post_of`]).
     pub fn periodic(
         config: PhysicsConfig,
         members: &[Member],
         side: f64,
     ) -> Result<Self, SimError> {
-        if !config.posts.posts().is_empty() {
-            return Err(SimError::Invalid("a periodic floor has no posts".into()));
+        let half = side / 2.0;
+        if !config
+            .posts
+            .posts()
+            .iter()
+            .all(|p| p.centre.x.abs() <= half && p.centre.y.abs() <= half)
+        {
+            return Err(SimError::Invalid(format!(
+                "a periodic floor's posts must stand in its square, {side} m a side about the \
+                 origin"
+            )));
         }
         Self::build(config, members, Some(side))
     }
@@ -151,11 +166,30 @@ impl Crowd {
                 )));
             }
         }
+        // On a periodic floor, each robot searches the posts and their images.
+        let (floor, origin) = match period {
+            Some(side) if !posts.is_empty() => {
+                let reach = members
+                    .iter()
+                    .map(|m| super::contacts::body_reach(&m.own(&config).robot.segments()))
+                    .fold(0.0, f64::max);
+                let imaged = periodic::with_images(
+                    &config.posts,
+                    side,
+                    reach + super::contacts::MARGIN + step::SLACK,
+                );
+                let mut floor = config.clone();
+                floor.posts = imaged.layout;
+                (floor, imaged.origin)
+            }
+            _ => (config.clone(), Vec::new()),
+        };
+        let posts = floor.posts.posts();
         let ground = GroundModel::new(config.medium, config.integrator.regularization);
         let bodies = members
             .iter()
             .map(|m| {
-                let own = m.own(&config);
+                let own = m.own(&floor);
                 let shapes = own.robot.segments();
                 let placed = start_shape(&own.robot, &own.gait, &shapes, &m.start);
                 let (origin, angle) = placed[0];
@@ -164,6 +198,7 @@ impl Crowd {
             .collect();
         Ok(Self {
             config,
+            origin,
             inner: IdealCrowd::new(bodies, period),
             time: 0.0,
             steps: 0,
@@ -255,9 +290,17 @@ impl Crowd {
             .sum()
     }
 
-    /// The force from every post on robot `r`'s segments over the last step.
+    /// The force from every post on robot `r`'s segments over the last step. On a periodic
+    /// floor with posts, a contact's post may be an image of one; [`Self::post_of`] says
+    /// which.
     pub fn contacts(&self, r: usize) -> &[Contact] {
         self.inner.bodies[r].forces()
+    }
+
+    /// The configuration's post that a contact's `post` is, or is an image of across a
+    /// periodic floor's edges.
+    pub fn post_of(&self, post: usize) -> usize {
+        self.origin.get(post).copied().unwrap_or(post)
     }
 
     /// The forces between robots over the last step.

@@ -1,12 +1,16 @@
 //! A crowd in an arena: one robot alone goes straight and meets nobody, a crowd's starts
 //! touch nothing, it repeats, an arena too full is refused, a walled arena's posts stand
-//! clear of the walls and the starts and are hit, a second gait like the first runs as one
-//! while each gait's figures add up to the crowd's, and robots of a body of their own are
-//! built of it.
+//! clear of the walls and the starts and are hit, a periodic floor's posts fill it and keep
+//! apart across its edges, a second gait like the first runs as one while each gait's figures
+//! add up to the crowd's, and robots of a body of their own are built of it.
 
-use super::{ArenaPosts, ArenaSetup, Edges, dilute_turn_per_metre};
+use super::{ArenaPosts, ArenaSetup, Edges};
 use crate::body::Robot;
+use crate::experiment::crowd_stats::{Dilute, dilute_turn_per_metre};
+use crate::experiment::field_stats::SinglePostScattering;
 use crate::physics::PhysicsConfig;
+use crate::stats::Estimate;
+use glam::DVec2;
 
 #[test]
 fn a_robot_alone_in_a_wide_arena_meets_nobody_and_keeps_its_heading() {
@@ -84,7 +88,7 @@ fn an_arena_too_full_or_out_of_range_is_refused() {
 }
 
 #[test]
-fn the_dilute_limit_weights_each_angle_by_how_often_robots_meet_at_it() {
+fn the_dilute_limit_weights_each_angle_by_how_often_robots_meet_at_it_and_adds_the_posts() {
     let half_turn = std::f64::consts::PI;
     assert_eq!(dilute_turn_per_metre(2.0, &[]), None);
     let one = dilute_turn_per_metre(2.0, &[(half_turn, 0.1)]).expect("one angle");
@@ -92,6 +96,33 @@ fn the_dilute_limit_weights_each_angle_by_how_often_robots_meet_at_it() {
     // Head-on meetings come sin(90 deg) / sin(30 deg) = twice as often as those at 60 deg.
     let two = dilute_turn_per_metre(1.0, &[(half_turn / 3.0, 0.3), (half_turn, 0.0)]).expect("two");
     assert!((two - 0.1).abs() < 1e-12, "{two}");
+    // Among posts, each post's share adds to the pairs': n w <theta^2>.
+    let post = SinglePostScattering {
+        width: 0.4,
+        interacting: Estimate::wilson(1, 2),
+        width_times_mean_square: Estimate {
+            value: 0.01,
+            low: 0.005,
+            high: 0.02,
+        },
+    };
+    let pairs = Dilute {
+        pairs: vec![(half_turn, 0.1)],
+        post: None,
+    };
+    assert_eq!(pairs.turn_per_metre(2.0, None), Some(one));
+    assert_eq!(
+        pairs.turn_per_metre(2.0, Some(30.0)),
+        None,
+        "no post's share"
+    );
+    let both = Dilute {
+        post: Some(post),
+        ..pairs
+    };
+    let among = both.turn_per_metre(2.0, Some(30.0)).expect("both shares");
+    assert!((among - (0.2 + 30.0 * 0.01)).abs() < 1e-12, "{among}");
+    assert_eq!(Dilute::default().turn_per_metre(2.0, Some(30.0)), None);
 }
 
 #[test]
@@ -163,11 +194,7 @@ fn posts_in_a_walled_arena_stand_clear_of_walls_and_starts_and_robots_hit_them()
     assert!((0.025..=0.03).contains(&covered), "they covered {covered}");
     assert_eq!(setup.run(4).expect("finite"), record, "it repeats");
     assert_eq!(plain.run(4).expect("finite").post_hits, None);
-    // Posts only with walls, and in range.
-    let periodic =
-        ArenaSetup::new(PhysicsConfig::default(), 4, (4.0, Edges::Periodic), 40.0).expect("valid");
-    let why = periodic.with_posts(Some(posts)).expect_err("periodic");
-    assert!(why.to_string().contains("walled"), "{why}");
+    // Posts in range only.
     let crowded = ArenaSetup::new(PhysicsConfig::default(), 4, (10.0, Edges::Walled), 40.0)
         .expect("valid")
         .with_posts(Some(posts))
@@ -190,6 +217,49 @@ fn posts_in_a_walled_arena_stand_clear_of_walls_and_starts_and_robots_hit_them()
     ] {
         assert!(plain.clone().with_posts(Some(bad)).is_err(), "{bad:?}");
     }
+}
+
+#[test]
+fn posts_on_a_periodic_floor_fill_it_keep_apart_across_its_edges_and_are_hit() {
+    let posts = ArenaPosts {
+        area_fraction: 0.03,
+        radius: 0.0225,
+    };
+    let side = 3.5;
+    let setup = ArenaSetup::new(PhysicsConfig::default(), 4, (side, Edges::Periodic), 40.0)
+        .expect("valid")
+        .with_posts(Some(posts))
+        .expect("valid posts");
+    let field = setup.field(4).expect("they fit");
+    // The posts stand up to the floor's edges, and keep their gap across them.
+    let edge = field
+        .iter()
+        .map(|p| p.centre.abs().max_element())
+        .fold(0.0, f64::max);
+    assert!((side / 2.0 - 0.05..side / 2.0).contains(&edge), "{edge}");
+    let across = |a: DVec2, b: DVec2| {
+        let d = b - a;
+        (d - side * (d / side).round()).length()
+    };
+    for (i, a) in field.iter().enumerate() {
+        for b in &field[i + 1..] {
+            assert!(across(a.centre, b.centre) - a.radius - b.radius >= super::POST_GAP - 1e-12);
+        }
+    }
+    for m in setup.starts(4).expect("they fit") {
+        for c in crate::physics::Crowd::start_centres(&setup.physics, &m) {
+            assert!(field.iter().all(|p| across(c, p.centre) > p.radius + 0.05));
+        }
+    }
+    let record = setup.run(4).expect("finite");
+    assert!(
+        record.post_hits.is_some_and(|h| h > 0),
+        "no robot hit a post"
+    );
+    assert_eq!(record.posts, Some(field.len()));
+    let covered = record.post_fraction.expect("among posts");
+    assert!((0.025..=0.03).contains(&covered), "they covered {covered}");
+    assert_eq!(setup.run(4).expect("finite"), record, "it repeats");
 }
 
 #[test]

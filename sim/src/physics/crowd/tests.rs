@@ -1,6 +1,7 @@
 //! The crowd's known answers: robots out of reach run as alone, bit for bit (one of them on a
 //! gait of its own, one on a body of its own); what two robots exchange in a collision
-//! balances, between bodies alike or not; a pair mirrored runs mirrored.
+//! balances, between bodies alike or not; a pair mirrored runs mirrored; robots meet each
+//! other, and a post, across a periodic floor's edge as in its middle.
 
 use super::step::IdealCrowd;
 use super::{Crowd, Member};
@@ -278,7 +279,56 @@ fn robots_meet_across_a_periodic_floors_edge_as_in_its_middle() {
     let least = Crowd::least_periodic_side([config.robot]);
     assert!((3.0..3.5).contains(&least), "{least}");
     assert!(Crowd::periodic(config.clone(), &[start(0.0, 0.0, 0.0).into()], least).is_err());
+    // Posts must stand in the floor's square.
     let mut posts = config;
-    posts.posts = crate::world::PostLayout::Single { radius: 0.03 };
+    posts.posts = crate::world::PostLayout::Custom {
+        posts: vec![crate::world::Post {
+            centre: DVec2::new(1.8, 0.0),
+            radius: 0.03,
+        }],
+    };
     assert!(Crowd::periodic(posts, &[start(0.0, 0.0, 0.0).into()], 3.5).is_err());
+}
+
+#[test]
+fn a_robot_meets_a_post_across_a_periodic_floors_edge_as_in_its_middle() {
+    // A robot running into a post, once in the middle of a 3.5 m floor and once moved by
+    // 1.18 m toward an edge, so that it crosses the edge while it touches the post: it meets
+    // the post and then its image as it met the post, up to rounding, and its contacts name
+    // the post.
+    let at = |by: DVec2| {
+        // On the robot's free path, which heads toward (-1.37, 0.56) in 25 s.
+        let post = DVec2::new(-0.55, 0.22) + by;
+        let wrapped = post - 3.5 * (post / 3.5).round();
+        let config = PhysicsConfig {
+            posts: crate::world::PostLayout::Custom {
+                posts: vec![crate::world::Post {
+                    centre: wrapped,
+                    radius: 0.0225,
+                }],
+            },
+            ..PhysicsConfig::default()
+        };
+        Crowd::periodic(config, &[start(by.x, by.y, 0.0).into()], 3.5).expect("a valid floor")
+    };
+    let by = DVec2::new(-1.18, 0.0);
+    let (mut middle, mut edge) = (at(DVec2::ZERO), at(by));
+    let (mut touched, mut imaged) = (0, 0);
+    for _ in 0..3_000 {
+        middle.step().expect("finite");
+        edge.step().expect("finite");
+        touched += usize::from(!middle.contacts(0).is_empty());
+        for c in edge.contacts(0) {
+            imaged += usize::from(c.post > 0);
+            assert_eq!(edge.post_of(c.post), 0);
+        }
+    }
+    assert!(touched > 20, "it met the post ({touched} steps)");
+    assert!(imaged > 20, "it met the post's image ({imaged} steps)");
+    assert!(
+        edge.unwrapped_head(0) != edge.head(0),
+        "it crossed the edge"
+    );
+    let moved = edge.unwrapped_head(0) - by;
+    assert!((moved - middle.unwrapped_head(0)).length() < 1e-6);
 }
