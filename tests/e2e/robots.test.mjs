@@ -1,7 +1,7 @@
 // End-to-end tests of robots meeting robots: the Robots window runs a pair live and meets,
 // switches to a crowd of twenty on a periodic floor, links run a pair ensemble, a pair of two
-// bodies and an overtaking in the workers to the command line's fingerprints, and Learn's
-// step on robots opens the window.
+// bodies and an overtaking in the workers to the command line's fingerprints, a link runs a
+// crowd of two bodies live, and Learn's step on robots opens the window.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { shots, openLab, canvasData, untilData, buttonAt } from './harness.mjs';
@@ -73,6 +73,25 @@ test('a link to a pair of two bodies runs its ensemble in the workers with the n
       { timeout: 10_000, polling: 200 });
     assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
     await page.screenshot({ path: `${shots}/robots-two-bodies.png` });
+    assert.deepEqual(problems, [], 'no console errors or page errors');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a link to a crowd of two bodies runs it live, half of each', async () => {
+  const { browser, page, problems } = await openLab('?view=robots&robots=crowd:20:4:9');
+  try {
+    await untilData(page, 'robots', 'v === "20"', 60_000);
+    assert.equal(await canvasData(page, 'robots-error'), '', 'no error');
+    assert.equal(await canvasData(page, 'robots-bodies'), '13:10,9:10',
+      'ten robots of the lab\'s thirteen segments, ten of nine');
+    await untilData(page, 'robots-time', 'Number(v) >= 5', 120_000);
+    await untilData(page, 'robots-contact-steps', 'Number(v) > 0', 120_000);
+    await page.waitForFunction(() => location.search.includes('robots=crowd:20:4:9'), null,
+      { timeout: 10_000, polling: 200 });
+    assert.equal(await canvasData(page, 'message'), '', 'no message for a good link');
+    await page.screenshot({ path: `${shots}/robots-crowd-bodies.png` });
     assert.deepEqual(problems, [], 'no console errors or page errors');
   } finally {
     await browser.close();

@@ -24,6 +24,7 @@ pub(super) fn report_robots(
         "robots-contact-steps",
         &f.map_or(String::new(), |f| f.contact_steps.to_string()),
     );
+    sink("robots-bodies", f.map_or("", |f| f.bodies.as_str()));
     sink(
         "robots-error",
         f.and_then(|f| f.error.as_deref()).unwrap_or(""),

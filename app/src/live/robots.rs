@@ -6,6 +6,7 @@ use sim::experiment::arena::{ArenaSetup, Edges};
 use sim::experiment::pair::PairSetup;
 use sim::glam::DVec2;
 use sim::physics::{Crowd, SimError};
+use sim::{Gait, Robot};
 
 /// The largest simulated time advanced per frame, s, so that a slow frame never stalls.
 const MAX_FRAME_ADVANCE: f64 = 0.25;
@@ -56,14 +57,20 @@ impl LiveRobots {
         ))
     }
 
-    /// `robots` robots on a periodic floor `side` m a side, from `seed`.
+    /// `robots` robots on a periodic floor `side` m a side, from `seed`; half of them (the
+    /// last placed) of a second kind if `other` gives one (a gait of the crowd's frequency,
+    /// and a body of their own if given).
     pub fn crowd(
         physics: sim::PhysicsConfig,
-        robots: usize,
-        side: f64,
+        (robots, side): (usize, f64),
+        other: Option<(Gait, Option<Robot>)>,
         seed: u64,
     ) -> Result<Self, SimError> {
         let setup = ArenaSetup::new(physics, robots, (side, Edges::Periodic), CROWD_RUN)?;
+        let setup = match other {
+            Some(kind) => setup.with_mix(kind, 0.5)?,
+            None => setup,
+        };
         let crowd = setup.crowd(seed)?;
         Ok(Self::of(
             Kind::Crowd {

@@ -6,9 +6,10 @@
 //! window. The pair is calibrated (16 free runs) on the page's thread when it first runs and
 //! again when the lab's physics changes; overtaking calibrates robot 1's gait too (16 more)
 //! when it first runs and when its frequency changes, keeping robot 0's; so does robot 1 of a
-//! pair given a number of segments of its own (the lab's body, shorter or longer). A link
-//! carries the window's settings (`robots=pair:90`, `robots=pair:90:9`, `robots=overtake:0.3`,
-//! `robots=crowd:20:4`; [`Settings`]). Overtaking is a pair on one path: robot 1, on a faster
+//! pair given a number of segments of its own (the lab's body, shorter or longer). Half a crowd
+//! may be of the lab's body with another number of segments. A link carries the window's
+//! settings (`robots=pair:90`, `robots=pair:90:9`, `robots=overtake:0.3`, `robots=crowd:20:4`,
+//! `robots=crowd:20:4:9`; [`Settings`]). Overtaking is a pair on one path: robot 1, on a faster
 //! gait of its own, starts behind robot 0's tail.
 
 use super::pairs::{Ask, PairMap};
@@ -62,6 +63,9 @@ pub struct RobotsFigures {
     pub time: f64,
     /// Steps in which two robots touched.
     pub contact_steps: u64,
+    /// The robots' bodies: for each number of segments, in the order robots have them, how
+    /// many robots (`13:10,9:10`).
+    pub bodies: String,
     /// Why nothing runs, if it does not.
     pub error: Option<String>,
 }
@@ -94,12 +98,14 @@ impl RobotsView {
                 robots: live.sim().robots(),
                 time: live.sim().time(),
                 contact_steps: live.contact_steps(),
+                bodies: bodies(live.sim()),
                 error: None,
             },
             Err(why) => RobotsFigures {
                 robots: 0,
                 time: 0.0,
                 contact_steps: 0,
+                bodies: String::new(),
                 error: Some(why.clone()),
             },
         })
@@ -194,7 +200,7 @@ impl RobotsView {
                         .text("crossing angle beta"),
                 );
                 // Both drawn every frame, whichever changed.
-                let segments = segments_ui(ui, &mut s.segments, physics);
+                let segments = segments_ui(ui, &mut s.segments, physics, ROBOT_ONE);
                 restart |= beta.changed() || segments;
             }
             Mode::Overtake => {
@@ -223,10 +229,11 @@ impl RobotsView {
                         .suffix(" m")
                         .text("floor's side (periodic)"),
                 );
+                let segments = segments_ui(ui, &mut s.crowd_segments, physics, HALF_CROWD);
                 // Placed again once a drag ends, not at every frame of it.
                 let settled =
                     |r: &egui::Response| r.drag_stopped() || (r.changed() && !r.dragged());
-                restart |= settled(&robots) || settled(&side);
+                restart |= settled(&robots) || settled(&side) || segments;
             }
         }
         restart |= ui
@@ -263,8 +270,18 @@ impl RobotsView {
             Mode::Crowd => {
                 let mut own = physics.clone();
                 own.posts = sim::PostLayout::None;
-                let Settings { robots, side, .. } = self.settings;
-                LiveRobots::crowd(own, robots, side, 1).map_err(|e| e.to_string())
+                let Settings {
+                    robots,
+                    side,
+                    crowd_segments,
+                    ..
+                } = self.settings;
+                let other = OtherKind {
+                    segments: crowd_segments,
+                    ..OtherKind::default()
+                }
+                .of(&own);
+                LiveRobots::crowd(own, (robots, side), other, 1).map_err(|e| e.to_string())
             }
         }
     }
@@ -295,21 +312,55 @@ impl RobotsView {
     }
 }
 
-/// The pair's robot 1's segments: the lab's body's, or as many of its own (`segments`).
-/// Returns whether they changed once a drag ended.
-fn segments_ui(ui: &mut egui::Ui, segments: &mut Option<usize>, physics: &PhysicsConfig) -> bool {
+/// The segments slider of a pair's robot 1: its label and what it says on hover.
+const ROBOT_ONE: (&str, &str) = (
+    "robot 1's segments",
+    "Robot 1 built of the lab's body with this many segments, shorter or longer than robot \
+     0's (the lab's); its own free run is calibrated when it first runs.",
+);
+/// The segments slider of a crowd's second half.
+const HALF_CROWD: (&str, &str) = (
+    "half the robots' segments",
+    "Half the robots (the last placed) built of the lab's body with this many segments, \
+     shorter or longer than the other half's (the lab's). A floor too narrow for the longer \
+     body says so.",
+);
+
+/// Segments of their own for some robots (`segments`: the lab's body's, or as many of their
+/// own), on a slider of `(label, hover)`. Returns whether they changed once a drag ended.
+fn segments_ui(
+    ui: &mut egui::Ui,
+    segments: &mut Option<usize>,
+    physics: &PhysicsConfig,
+    (label, hover): (&str, &str),
+) -> bool {
     let lab = physics.robot.joints + 1;
     let mut n = segments.unwrap_or(lab);
     // The slider's range holds the lab's count and a link's, so that neither is clamped.
     let range = SEGMENTS.0.min(lab).min(n)..=SEGMENTS.1.max(lab).max(n);
     let slider = ui
-        .add(egui::Slider::new(&mut n, range).text("robot 1's segments"))
-        .on_hover_text(
-            "Robot 1 built of the lab's body with this many segments, shorter or longer than \
-             robot 0's (the lab's); its own free run is calibrated when it first runs.",
-        );
+        .add(egui::Slider::new(&mut n, range).text(label))
+        .on_hover_text(hover);
     *segments = (n != lab).then_some(n);
     slider.drag_stopped() || (slider.changed() && !slider.dragged())
+}
+
+/// The robots' bodies, for the status hook: each number of segments, in the order robots have
+/// them, with how many robots have it (`13:10,9:10`).
+fn bodies(crowd: &sim::physics::Crowd) -> String {
+    let mut counts: Vec<(usize, usize)> = Vec::new();
+    for r in 0..crowd.robots() {
+        let n = crowd.shapes(r).len();
+        match counts.iter_mut().find(|(segments, _)| *segments == n) {
+            Some((_, robots)) => *robots += 1,
+            None => counts.push((n, 1)),
+        }
+    }
+    counts
+        .iter()
+        .map(|(segments, robots)| format!("{segments}:{robots}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// One line on the run: its time, and how long the robots have touched.
@@ -334,9 +385,13 @@ fn summary(live: &LiveRobots) -> String {
             live.sim().time(),
             setup.duration
         ),
-        Kind::Crowd { seed, .. } => format!(
-            "{} robots (seed {seed}): {:.0} s; two or more touching for {touched:.0} s so far.",
+        Kind::Crowd { seed, setup } => format!(
+            "{} robots{} (seed {seed}): {:.0} s; two or more touching for {touched:.0} s so far.",
             live.sim().robots(),
+            match setup.mix.and_then(|m| Some((m.robots, m.robot?))) {
+                Some((n, body)) => format!(", {n} of {} segments", body.joints + 1),
+                None => String::new(),
+            },
             live.sim().time()
         ),
     }
@@ -457,6 +512,19 @@ mod tests {
             [13, 9]
         );
         view.settings.segments = None;
+        // A crowd of two bodies: its last half of nine segments; on a floor too narrow for
+        // the longer body, refused with the reason.
+        view.settings.mode = Mode::Crowd;
+        view.settings.crowd_segments = Some(9);
+        let mixed = view.start(&physics).expect("a crowd of two bodies");
+        assert_eq!(super::bodies(mixed.sim()), "13:6,9:6");
+        view.settings.crowd_segments = Some(25);
+        let why = view
+            .start(&physics)
+            .err()
+            .expect("too narrow for 25 segments");
+        assert!(why.contains("both bodies"), "{why}");
+        view.settings = Settings::default();
         let mut compliant = physics;
         compliant.integrator.engine = Engine::Compliant;
         let why = view.start(&compliant).err().expect("refused");

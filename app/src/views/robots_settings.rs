@@ -1,6 +1,7 @@
 //! The *Robots* window's settings: what it runs (a pair, an overtaking or a crowd) and with
 //! what, as a link carries them (`robots=pair:90`, `robots=pair:90:9` with robot 1 of nine
-//! segments, `robots=overtake:0.3`, `robots=crowd:20:4`).
+//! segments, `robots=overtake:0.3`, `robots=crowd:20:4`, `robots=crowd:20:4:9` with half the
+//! crowd of nine segments).
 
 /// What the window runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,10 +19,11 @@ pub(super) const OTHER_HZ: (f64, f64) = (0.05, 1.0);
 pub(super) const ROBOTS: (usize, usize) = (2, 40);
 /// The periodic floors it offers, m a side.
 pub(super) const SIDE_M: (f64, f64) = (3.5, 8.0);
-/// The segments the window's slider offers robot 1 of a pair, head and tail included (robot
-/// 0 has the lab's body); it reaches the lab's own count and a link's too.
+/// The segments the window's sliders offer robot 1 of a pair and half a crowd, head and tail
+/// included (robot 0 and the crowd's other half have the lab's body); they reach the lab's
+/// own count and a link's too.
 pub(super) const SEGMENTS: (usize, usize) = (5, 25);
-/// The segments a link may give robot 1: as many as a body may have.
+/// The segments a link may give robot 1 or half a crowd: as many as a body may have.
 pub(super) const LINK_SEGMENTS: (usize, usize) = (3, 65);
 
 /// What the window runs and with what: the settings a link carries.
@@ -38,6 +40,9 @@ pub struct Settings {
     /// The crowd's robots, and its floor's side (m).
     pub(super) robots: usize,
     pub(super) side: f64,
+    /// The number of segments of the crowd's second half (the last placed), if it has a body
+    /// of its own: the lab's body with that many.
+    pub(super) crowd_segments: Option<usize>,
 }
 
 impl Default for Settings {
@@ -49,6 +54,7 @@ impl Default for Settings {
             other_hz: 0.3,
             robots: 20,
             side: 4.0,
+            crowd_segments: None,
         }
     }
 }
@@ -56,18 +62,16 @@ impl Default for Settings {
 impl Settings {
     /// The link's value: `pair:<beta in degrees>` (and `:<robot 1's segments>` if it has a
     /// body of its own), `overtake:<robot 1's frequency in Hz>` or `crowd:<robots>:<side in
-    /// m>`.
+    /// m>` (and `:<segments of half the crowd>` if they have a body of their own).
     pub fn to_link(self) -> String {
-        match (self.mode, self.segments) {
-            (Mode::Pair, Some(n)) => format!("pair:{}:{n}", self.beta),
-            (Mode::Pair, None) => format!("pair:{}", self.beta),
-            (Mode::Overtake, _) => format!("overtake:{}", self.other_hz),
-            // The slider's tenths, without its binary fractions' last digits.
-            (Mode::Crowd, _) => format!(
-                "crowd:{}:{}",
-                self.robots,
-                (self.side * 10.0).round() / 10.0
-            ),
+        // The slider's tenths, without its binary fractions' last digits.
+        let side = (self.side * 10.0).round() / 10.0;
+        match (self.mode, self.segments, self.crowd_segments) {
+            (Mode::Pair, Some(n), _) => format!("pair:{}:{n}", self.beta),
+            (Mode::Pair, None, _) => format!("pair:{}", self.beta),
+            (Mode::Overtake, ..) => format!("overtake:{}", self.other_hz),
+            (Mode::Crowd, _, Some(n)) => format!("crowd:{}:{side}:{n}", self.robots),
+            (Mode::Crowd, _, None) => format!("crowd:{}:{side}", self.robots),
         }
     }
 
@@ -108,11 +112,23 @@ impl Settings {
                 side: number(side, SIDE_M, "floor's side (m)")?,
                 ..defaults
             }),
+            ["crowd", robots, side, segments] => Ok(Self {
+                mode: Mode::Crowd,
+                robots: whole(robots, ROBOTS, "robots in a crowd")?,
+                side: number(side, SIDE_M, "floor's side (m)")?,
+                crowd_segments: Some(whole(
+                    segments,
+                    LINK_SEGMENTS,
+                    "segments of half the crowd",
+                )?),
+                ..defaults
+            }),
             _ => Err(format!(
                 "the robots {value:?} are not \"pair:<beta in degrees>\", \
                  \"pair:<beta in degrees>:<robot 1's segments>\", \
-                 \"overtake:<robot 1's frequency in Hz>\" or \
-                 \"crowd:<robots>:<floor's side in m>\""
+                 \"overtake:<robot 1's frequency in Hz>\", \
+                 \"crowd:<robots>:<floor's side in m>\" or \
+                 \"crowd:<robots>:<floor's side in m>:<half the crowd's segments>\""
             )),
         }
     }
@@ -157,6 +173,7 @@ mod tests {
             "overtake:0.3",
             "crowd:20:4",
             "crowd:2:7.5",
+            "crowd:20:4:9",
         ] {
             let settings = Settings::from_link(link).expect("a valid link");
             assert_eq!(settings.to_link(), link);
@@ -174,6 +191,8 @@ mod tests {
             ("crowd:41:4", "whole number from 2 to 40"),
             ("crowd:20:100", "floor's side"),
             ("crowd:20", "are not"),
+            ("crowd:20:4:1", "segments of half the crowd"),
+            ("crowd:20:4:9:1", "are not"),
             ("overtake:0", "overtaking robot's frequency"),
             ("overtake:fast", "overtaking robot's frequency"),
             ("trio:3", "are not"),
