@@ -48,7 +48,7 @@ class Crowd:
 def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", duration=120.0,
           runs=3, seed=None, pair_trials=100, threads=None, progress=None, post_fraction=None,
           post_radius=0.0225, other_amplitude=None, other_waves=None, other_body=None,
-          other_segments=None, other_share=0.5, post_trials=400):
+          other_segments=None, other_share=0.5, post_trials=400, other_frequency=None):
     """Crowds of ``robots`` robots (each number 1 to 60) on a floor ``side`` m a side
     (``edges`` ``"periodic"``, more than 3.1 m for the paper's body, or ``"walled"``), ``runs``
     runs of ``duration`` s each from ``seed`` on, beside the dilute limit from ``pair_trials``
@@ -61,10 +61,11 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     post (``single_post`` in the summary), and predicts the collisions with posts.
 
     A crowd of two kinds: with any of ``other_amplitude`` (rad; ``other_body``'s by default),
-    ``other_waves``, ``other_body`` (``"paper"`` or ``"robot"``) and ``other_segments``,
-    ``other_share`` of the robots (the last placed, 0 to 1) run that gait, of the crowd's
-    frequency, on that body, as ``scatter crowd --other-*`` runs them; the dilute limit is not
-    predicted then. Returns a ``Crowd``; Ctrl-C raises KeyboardInterrupt and keeps nothing."""
+    ``other_frequency`` (Hz), ``other_waves``, ``other_body`` (``"paper"`` or ``"robot"``) and
+    ``other_segments``, ``other_share`` of the robots (the last placed, 0 to 1) run that gait on
+    that body, as ``scatter crowd --other-*`` runs them (each robot's heading read once each of
+    the crowd's gait periods, over its own last period); the dilute limit is not predicted
+    then. Returns a ``Crowd``; Ctrl-C raises KeyboardInterrupt and keeps nothing."""
     text = config_text(config)
     counts = [whole("robots", n, 1, 60) for n in np.atleast_1d(robots).tolist()]
     runs = whole("runs", runs, 1, 1000)
@@ -74,8 +75,8 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     threads = whole("threads", threads, optional=True)
     if edges not in ("periodic", "walled"):
         raise ValueError(f'edges must be "periodic" or "walled", got {edges!r}')
-    other = other_kind(amplitude=other_amplitude, waves=other_waves, body=other_body,
-                       segments=other_segments)
+    other = other_kind(amplitude=other_amplitude, frequency=other_frequency, waves=other_waves,
+                       body=other_body, segments=other_segments)
     mixed = any(o is not None for o in other)
     single = post_fraction is not None and pair_trials > 0 and not mixed
     total = (0 if mixed else pair_trials * 6) + (post_trials if single else 0) + runs * len(counts)

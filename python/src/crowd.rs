@@ -18,12 +18,11 @@ use sim::experiment::pair_stats::mean_square_theta;
 /// `"periodic"` or `"walled"` (with a random field of posts of `post_radius` m covering
 /// `post_fraction` of it, laid out afresh for each run, if given); beside them the dilute
 /// limit from `pair_trials` pair trials at each of 30 to 180 degrees (0: none) and, among
-/// posts, `post_trials` trials of a single post, as `scatter crowd --config` runs them. `other` is `(amplitude, frequency, waves, body,
-/// segments)` of a second kind of robot, each None for the crowd's (all None: one kind; a
-/// frequency of its own is refused), and `other_share` of the robots are of it, as `scatter
-/// crowd --other-*` (no dilute limit then). `threads` and
-/// `progress(finished)` as for `ensemble`, counting pair trials, single-post trials and then
-/// runs.
+/// posts, `post_trials` trials of a single post, as `scatter crowd --config` runs them.
+/// `other` is `(amplitude, frequency, waves, body, segments)` of a second kind of robot, each
+/// None for the crowd's (all None: one kind), and `other_share` of the robots are of it, as
+/// `scatter crowd --other-*` (no dilute limit then). `threads` and `progress(finished)` as
+/// for `ensemble`, counting pair trials, single-post trials and then runs.
 ///
 /// Returns a dict: `summary` (the JSON of `crowd.json`) and `columns` (one row per run, the
 /// columns of `crowd_runs.csv`). Raises ValueError for a bad configuration or arena.
@@ -119,7 +118,10 @@ pub fn crowd<'py>(
         if stopped {
             return Err(stopped_error());
         }
-        (dilute.post, progress) = (single, after);
+        let Some(single) = single else {
+            return Err(value_error("the single-post ensemble measured no trials"));
+        };
+        (dilute.post, progress) = (Some(single), after);
     }
     let jobs: Vec<(usize, u64)> = (0..setups.len())
         .flat_map(|i| (0..runs).map(move |k| (i, k)))

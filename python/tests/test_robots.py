@@ -146,3 +146,18 @@ def test_a_crowd_of_two_bodies_is_scatter_crowd_s(scatter, config_file, tmp_path
         ss.crowd(robots=[3], other_body="sand", duration=5, progress=False)
     with pytest.raises(ValueError, match="second kind"):
         ss.crowd(robots=[3], other_segments=1, duration=5, progress=False)
+
+
+def test_a_crowd_of_two_frequencies_is_scatter_crowd_s(scatter, config_file, tmp_path):
+    path = config_file({})
+    out = tmp_path / "frequencies"
+    code, _, stderr = scatter("crowd", "--config", path, "--robots", "4", "--runs", 1,
+                              "--other-frequency", 0.2, "--other-share", 0.5,
+                              "--duration", 20, "--seed", 3, "--out", out)
+    assert code == 0, stderr
+    theirs = json.loads((out / "crowd.json").read_text())
+    c = ss.crowd(path, robots=[4], runs=1, other_frequency=0.2, duration=20, seed=3,
+                 progress=False)
+    assert c.summary == theirs
+    kinds = c.densities[0]["by_gait"]
+    assert [k["gait"]["frequency"] for k in kinds] == [0.15, 0.2]

@@ -9,11 +9,11 @@
 //! posts per metre; the dilute limit then adds what the posts turn a robot by, from a
 //! single post's ensemble of `--post-trials` trials, and predicts the collisions with posts.
 //!
-//! With `--other-amplitude`, `--other-waves`, `--other-body` or `--other-segments`,
-//! `--other-share` of the robots (the last placed) are of a second kind: a second gait of the
-//! crowd's frequency, on a body of their own if one is given. Each crowd then gives each
-//! kind's collisions per metre and turn per metre as well; the dilute limit, built from pairs
-//! of one kind, is not predicted for it.
+//! With `--other-amplitude`, `--other-frequency`, `--other-waves`, `--other-body` or
+//! `--other-segments`, `--other-share` of the robots (the last placed) are of a second kind: a
+//! second gait, on a body of their own if one is given. Each crowd then gives each kind's
+//! collisions per metre and turn per metre as well; the dilute limit, built from pairs of one
+//! kind, is not predicted for it.
 //!
 //! Writes `crowd.json` to stdout or `--out DIR`; with `--out`, also `crowd_runs.csv` (a row a
 //! run) and `crowd_turn.svg` (the turn per metre, measured and predicted, against the area
@@ -60,6 +60,10 @@ pub struct Args {
     /// --other-body, otherwise the crowd's).
     #[arg(long, allow_negative_numbers = true)]
     other_amplitude: Option<f64>,
+    /// The second kind's gait frequency, Hz (default: the crowd's). Each robot's heading is
+    /// read once each of the crowd's gait periods, over its own last period.
+    #[arg(long, allow_negative_numbers = true)]
+    other_frequency: Option<f64>,
     /// The second kind's waves on the body (default: the crowd's).
     #[arg(long, allow_negative_numbers = true)]
     other_waves: Option<f64>,
@@ -197,7 +201,7 @@ pub fn run(args: &Args) -> Result<()> {
 fn other_kind(args: &Args, config: &Config) -> Option<(sim::Gait, Option<sim::Robot>)> {
     let kind = OtherKind {
         amplitude: args.other_amplitude,
-        frequency: None,
+        frequency: args.other_frequency,
         waves: args.other_waves,
         body: args.other_body,
         segments: args.other_segments,

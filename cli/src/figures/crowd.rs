@@ -45,10 +45,14 @@ fn point(area_fraction: f64, turn: Option<Mean>) -> Option<ErrorPoint> {
 }
 
 /// Kind `k` of a crowd of the two `kinds`, in words short enough for the legend: its gait's
-/// amplitude, and its waves, segments and segment length where the two kinds' differ.
+/// amplitude, and its frequency, waves, segments and segment length where the two kinds'
+/// differ.
 fn kind(k: usize, kinds: &[GaitStatistics; 2]) -> String {
     let g = &kinds[k];
     let mut words = format!("{}: {:.3} rad", ["crowd's", "second"][k], g.gait.amplitude);
+    if kinds[0].gait.frequency != kinds[1].gait.frequency {
+        let _ = write!(words, ", {} Hz", g.gait.frequency);
+    }
     if kinds[0].gait.waves != kinds[1].gait.waves {
         let _ = write!(words, ", {} waves", g.gait.waves);
     }

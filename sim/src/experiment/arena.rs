@@ -8,7 +8,7 @@
 //! than [`JAM_PERIODS`] gait periods).
 //!
 //! Some of its robots may be of a second kind ([`ArenaSetup::with_mix`], [`Mix`]): a second
-//! gait of the crowd's period, and a body of their own if given; each run then measures each
+//! gait of any frequency, and a body of their own if given; each run then measures each
 //! kind's robots apart as well.
 //!
 //! An arena may hold posts too ([`ArenaSetup::with_posts`]): a random field of equal posts
@@ -18,16 +18,17 @@
 //! edges, as the robots do.
 
 pub use super::arena_mix::GaitFigures;
-use super::arena_mix::{self, Mix};
+use super::arena_mix::{self, Lagged, Mix};
 use super::arena_posts;
 pub use super::arena_posts::{ArenaPosts, POST_GAP};
-use super::measure::wrap;
 use crate::body::{Gait, Robot};
 use crate::physics::{Crowd, Member, PhysicsConfig, SimError, StartPose};
 use crate::stats::random::{splitmix, unit};
 use crate::world::vector::length;
 use crate::world::{Post, PostLayout};
 use glam::DVec2;
+use heading::Readings;
+pub use heading::{LAGS, STALLED, TURN_LAG};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -43,12 +44,6 @@ pub const APART_PERIODS: f64 = 0.5;
 pub const JAM_PERIODS: f64 = 3.0;
 /// The crossing angles of the pair ensemble behind the dilute limit, degrees.
 pub const PAIR_ANGLES_DEG: [f64; 6] = [30.0, 60.0, 90.0, 120.0, 150.0, 180.0];
-/// The lag of the turn per metre, gait periods.
-pub const TURN_LAG: usize = 4;
-/// A period whose advance is under this fraction of the free advance is stalled.
-pub const STALLED: f64 = 0.25;
-/// The longest lag of the heading's autocorrelation, gait periods.
-pub const LAGS: usize = 8;
 /// The most robots an arena holds.
 pub const MOST_ROBOTS: usize = 60;
 
@@ -116,7 +111,8 @@ pub struct ArenaRecord {
     /// The mean free path between collisions with other robots, m (none without any).
     pub mean_free_path: Option<f64>,
     /// The heading's squared turn per metre, rad^2/m: the mean squared change of a robot's
-    /// heading (its advance's direction over a gait period) over [`TURN_LAG`] periods, over the
+    /// heading (its course: its advance's direction over its own gait period, read once each
+    /// of the crowd's periods; see `arena/heading.rs`) over [`TURN_LAG`] periods, over the
     /// mean distance it travelled between them; leaving out windows with a period at a wall or
     /// one whose advance is under [`STALLED`] of the free advance.
     pub turn_per_metre: f64,
@@ -185,8 +181,8 @@ impl ArenaSetup {
     }
 
     /// The same arena with `share` (0 to 1) of its robots, the last placed, running `gait`
-    /// on `robot`'s body if given ([`Mix::new`]: of the crowd's period; on a periodic floor,
-    /// one wide enough for both bodies).
+    /// on `robot`'s body if given ([`Mix::new`]; on a periodic floor, one wide enough for
+    /// both bodies).
     pub fn with_mix(
         self,
         (gait, robot): (Gait, Option<Robot>),
@@ -364,6 +360,16 @@ impl ArenaSetup {
         let n = self.robots;
         let mut watch = Watch::new(n, dt, period_steps);
         let mut heads = vec![(0..n).map(|r| crowd.unwrapped_head(r)).collect::<Vec<_>>()];
+        // Each robot's course over its own gait period, read once each of the crowd's.
+        let own_steps = (0..n).map(|r| {
+            let period = self
+                .kind_of(r)
+                .map_or(self.physics.gait, |m| m.gait)
+                .period();
+            ((period / dt).round() as usize).max(1)
+        });
+        let mut lagged = Lagged::new(own_steps, period_steps, &heads[0]);
+        let mut courses = Vec::new();
         // The layout's walls come first, the posts after them.
         let walls = self.physics.posts.posts().len();
         let mut walled = vec![vec![false; n]];
@@ -372,15 +378,19 @@ impl ArenaSetup {
             for _ in 0..period_steps {
                 crowd.step()?;
                 watch.see(&crowd, walls);
+                lagged.see(&crowd);
                 for (r, w) in wall.iter_mut().enumerate() {
                     *w |= crowd.contacts(r).iter().any(|c| c.post < walls);
                 }
             }
-            heads.push((0..n).map(|r| crowd.unwrapped_head(r)).collect());
+            let now: Vec<DVec2> = (0..n).map(|r| crowd.unwrapped_head(r)).collect();
+            let last = heads.last().unwrap_or(&now);
+            courses.push((0..n).map(|r| lagged.course(r, now[r], last[r])).collect());
+            heads.push(now);
             walled.push(wall);
         }
         let hits = watch.post_hits;
-        let mut record = watch.record(self, &heads, &walled);
+        let mut record = watch.record(self, (&heads, &courses), &walled);
         if self.posts.is_some() {
             let posts = &crowd.config().posts.posts()[walls..];
             record.post_hits = Some(hits);
@@ -475,63 +485,28 @@ impl Watch {
     /// The record, from the heads at the end of each period (`heads[k][r]`, the start first)
     /// and whether each robot touched a wall in each period (`walled[k][r]`, for the period
     /// ending at `heads[k]`).
-    fn record(self, setup: &ArenaSetup, heads: &[Vec<DVec2>], walled: &[Vec<bool>]) -> ArenaRecord {
+    fn record(
+        self,
+        setup: &ArenaSetup,
+        (heads, courses): (&[Vec<DVec2>], &[Vec<Option<DVec2>>]),
+        walled: &[Vec<bool>],
+    ) -> ArenaRecord {
         let n = setup.robots;
-        // Per period and robot: the advance, and its direction.
+        // Per period and robot: the advance.
         let steps: Vec<Vec<DVec2>> = heads
             .windows(2)
             .map(|w| (0..n).map(|r| w[1][r] - w[0][r]).collect())
             .collect();
-        let angle = |v: DVec2| libm::atan2(v.x, v.y);
         let distance: f64 = steps.iter().flatten().map(|v| length(*v)).sum();
-        // Over TURN_LAG periods at a time, so that a meeting's turn spread over two periods
-        // counts whole; leaving out windows with a period at a wall (`walled[j + 1]` is period
-        // j's) or a period stalled, whose heading says nothing.
-        let stalled = |v: DVec2, r: usize| length(v) < STALLED * setup.free_advance_of(r);
-        let (mut turn, mut turned_over) = (0.0, 0.0);
-        // Per robot too, for each gait's figures.
-        let (mut own_turn, mut own_over) = (vec![0.0; n], vec![0.0; n]);
-        for k in TURN_LAG..steps.len() {
-            for r in 0..n {
-                let window = k - TURN_LAG..=k;
-                if window
-                    .clone()
-                    .any(|j| walled[j + 1][r] || stalled(steps[j][r], r))
-                {
-                    continue;
-                }
-                let turned = wrap(angle(steps[k][r]) - angle(steps[k - TURN_LAG][r])).powi(2);
-                let over = (k - TURN_LAG + 1..=k)
-                    .map(|j| length(steps[j][r]))
-                    .sum::<f64>();
-                turn += turned;
-                turned_over += over;
-                own_turn[r] += turned;
-                own_over[r] += over;
-            }
-        }
-        let autocorrelation = (1..=LAGS.min(steps.len().saturating_sub(1)))
-            .map(|lag| {
-                let cosines: Vec<f64> = (lag..steps.len())
-                    .flat_map(|k| (0..n).map(move |r| (k, r)))
-                    .map(|(k, r)| libm::cos(angle(steps[k][r]) - angle(steps[k - lag][r])))
-                    .collect();
-                cosines.iter().sum::<f64>() / cosines.len() as f64
-            })
-            .collect();
-        let second_half = &steps[steps.len() / 2..];
-        let polar_order = second_half
-            .iter()
-            .map(|step| {
-                let sum: DVec2 = step
-                    .iter()
-                    .filter(|v| length(**v) > 0.0)
-                    .map(|v| *v / length(*v))
-                    .sum();
-                length(sum) / n as f64
-            })
-            .sum::<f64>()
-            / second_half.len().max(1) as f64;
+        let readings = Readings {
+            steps: &steps,
+            courses,
+        };
+        // `walled[j + 1]` is period j's.
+        let turns = readings.turns(|j, r| walled[j + 1][r], |r| setup.free_advance_of(r));
+        let ((turn, turned_over), (own_turn, own_over)) = (turns.all, turns.own);
+        let autocorrelation = readings.autocorrelation();
+        let polar_order = readings.polar_order(n);
         let wall_hits = hits(walled);
         let by_gait = setup.mix.map(|mix| {
             arena_mix::figures(&mix, &steps, &self.own_collisions, (&own_turn, &own_over))
@@ -572,5 +547,6 @@ fn hits(touched: &[Vec<bool>]) -> usize {
         .sum()
 }
 
+mod heading;
 #[cfg(test)]
 mod tests;

@@ -1,18 +1,20 @@
 //! Robots of a second kind in a crowd ([`Mix`]): a second gait, and a body of their own if
-//! they have one; the last robots placed are of it. It keeps the crowd's gait period (its
-//! frequency), so that every robot's heading is read once a period at the same phase of its
-//! own gait, as a single gait's are; it may change the amplitude, the waves on the body and
-//! the body itself (its segments, their sizes), and with them the robot's speed and reach.
+//! they have one; the last robots placed are of it. It may change the amplitude, the
+//! frequency, the waves on the body and the body itself (its segments, their sizes), and with
+//! them the robot's speed and reach. Every robot's heading is read once each of the crowd's
+//! gait periods, as its course over its own last period (`Lagged`): a whole undulation of
+//! its own gait, whatever the gait.
 //!
 //! Each run measures each kind's robots apart as well ([`GaitFigures`]).
 
 use super::free_run;
 use crate::body::{Gait, Robot};
-use crate::physics::{PhysicsConfig, SimError, StartPose};
+use crate::physics::{Crowd, PhysicsConfig, SimError, StartPose};
 use crate::world::PostLayout;
 use crate::world::vector::length;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 
 /// A second kind of robot in a crowd, and how many robots are of it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,7 +46,7 @@ pub struct GaitFigures {
 impl Mix {
     /// `share` (0 to 1) of `robots` robots of `physics` running `gait` instead of its own,
     /// on `robot`'s body if given (rounded to the nearest whole robot), checked: the gait and
-    /// body must be valid and the gait must keep the crowd's period.
+    /// body must be valid.
     pub fn new(
         physics: &PhysicsConfig,
         robots: usize,
@@ -54,15 +56,6 @@ impl Mix {
         if !(share.is_finite() && (0.0..=1.0).contains(&share)) {
             return Err(SimError::Invalid(format!(
                 "the share of robots of the second kind must be 0 to 1, got {share}"
-            )));
-        }
-        let (own, theirs) = (physics.gait.period(), gait.period());
-        if (own - theirs).abs() > 1e-9 * own {
-            return Err(SimError::Invalid(format!(
-                "the robots of one crowd keep one gait period, so that each robot's heading is \
-                 read once a period: the second gait's frequency must be the crowd's ({} Hz), \
-                 got {} Hz (mix amplitudes, waves on the body or bodies)",
-                physics.gait.frequency, gait.frequency
             )));
         }
         let other = PhysicsConfig {
@@ -112,6 +105,52 @@ pub(crate) fn figures(
             turn_per_metre: sum(turn) / sum(over).max(1e-12),
         }
     })
+}
+
+/// The heads of a crowd's robots over their own last gait period, for those whose period is
+/// not the crowd's, so that each robot's course is read over a whole period of its own gait.
+pub(crate) struct Lagged {
+    /// Per robot of another period: its period in steps, and its heads over the last one
+    /// (the oldest first).
+    own: Vec<Option<(usize, VecDeque<DVec2>)>>,
+}
+
+impl Lagged {
+    /// The robots of gait periods `own_steps` (in steps, per robot) in a crowd of
+    /// `crowd_steps` a period, their heads at the start `starts`.
+    pub(crate) fn new(
+        own_steps: impl Iterator<Item = usize>,
+        crowd_steps: usize,
+        starts: &[DVec2],
+    ) -> Self {
+        let own = own_steps
+            .zip(starts)
+            .map(|(steps, &start)| (steps != crowd_steps).then(|| (steps, VecDeque::from([start]))))
+            .collect();
+        Self { own }
+    }
+
+    /// Keeps the heads of the robots of another period after a step of `crowd`.
+    pub(crate) fn see(&mut self, crowd: &Crowd) {
+        for (r, own) in self.own.iter_mut().enumerate() {
+            if let Some((steps, heads)) = own {
+                heads.push_back(crowd.unwrapped_head(r));
+                if heads.len() > *steps + 1 {
+                    heads.pop_front();
+                }
+            }
+        }
+    }
+
+    /// Robot `r`'s course with its head at `now`: its advance since the last reading, at
+    /// `last`, for a robot of the crowd's period; over its own last period for another, or
+    /// `None` before it has run one.
+    pub(crate) fn course(&self, r: usize, now: DVec2, last: DVec2) -> Option<DVec2> {
+        match &self.own[r] {
+            None => Some(now - last),
+            Some((steps, heads)) => (heads.len() == steps + 1).then(|| now - heads[0]),
+        }
+    }
 }
 
 /// A free robot's advance per gait period for `physics`, m (its posts left out).

@@ -93,7 +93,8 @@ pub struct CrowdStatistics {
     /// Collisions with posts per robot per metre, 1/m (among posts only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub post_hits_per_metre: Option<Mean>,
-    /// The posts per m^2 standing in the arena, mean over the runs (among posts only).
+    /// The posts per m^2 standing in the arena, over its whole floor (walled, the margin
+    /// along the walls where none stand too), mean over the runs (among posts only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub posts_per_m2: Option<f64>,
     /// The dilute limit's collisions with posts per robot per metre, 1/m: `n w`, a single
@@ -128,10 +129,10 @@ impl CrowdStatistics {
     /// The figures of `runs` of `setup`, the dilute limit from `dilute`.
     pub fn of(setup: &ArenaSetup, runs: &[ArenaRecord], dilute: &Dilute) -> Self {
         let rate = Mean::of(runs.iter().map(|r| r.collisions_per_metre));
-        // Equal posts: their number per m^2 is the share they cover over one's cross-section.
-        let posts_per_m2 = setup.posts.and_then(|p| {
-            let section = std::f64::consts::PI * p.radius * p.radius;
-            Mean::of(runs.iter().filter_map(|r| r.post_fraction)).map(|f| f.mean / section)
+        // Over the floor the robots roam (walled, the posts' margin along the walls too).
+        let floor = setup.side * setup.side;
+        let posts_per_m2 = setup.posts.and_then(|_| {
+            Mean::of(runs.iter().filter_map(|r| r.posts).map(|n| n as f64)).map(|n| n.mean / floor)
         });
         let lags = runs
             .iter()

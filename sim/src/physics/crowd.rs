@@ -84,8 +84,11 @@ impl Crowd {
 
     /// The robots of `config`, one for each of `members`, on a periodic floor `side` m a side
     /// about the origin: a robot whose head segment leaves the square comes back in across
-    /// it, and robots meet each other and the posts across its edges. The posts must stand
-    /// in the square; [`Self::contacts`] names their images ([`Self::post_of`]).
+    /// it, and robots meet each other and the posts across its edges. A robot starting with
+    /// its head segment outside the square starts in it, moved by whole sides. The posts must
+    /// stand in the square, as the layout lays them (a random field that keeps its gap across
+    /// the edges is [`crate::world::RandomField::periodic_posts`], as an arena lays them);
+    /// [`Self::contacts`] may name their images ([`Self::post_of`]).
     pub fn periodic(
         config: PhysicsConfig,
         members: &[Member],

@@ -311,9 +311,9 @@ impl RandomField {
     }
 }
 
-/// The cells of a random field's search for the posts near a proposal: square cells of at
-/// least the reach between two posts' centres that can come too close; on a periodic floor, a
-/// whole number of them across the region, counted round.
+/// The cells of a random field's search for the posts near a proposal: cells at least as wide
+/// and deep as the reach between two posts' centres that can come too close (square off a
+/// periodic floor); on one, a whole number of them across the region each way, counted round.
 struct Cells {
     /// The cells' size, m.
     size: DVec2,

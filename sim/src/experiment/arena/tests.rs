@@ -41,6 +41,40 @@ fn a_robot_alone_in_a_wide_arena_meets_nobody_and_keeps_its_heading() {
 }
 
 #[test]
+fn a_robot_of_another_frequency_alone_keeps_its_heading_read_over_its_own_period() {
+    // The crowd's gait is 0.15 Hz; its one robot runs 0.2 Hz, 1.33 of its periods to one of
+    // the crowd's. Read over the crowd's period, its course would swing with the phase at
+    // which each reading falls; read over its own, it is steady.
+    let mut fast = PhysicsConfig::default().gait;
+    fast.frequency = 0.2;
+    let setup = ArenaSetup::new(PhysicsConfig::default(), 1, (12.0, Edges::Walled), 60.0)
+        .expect("valid")
+        .with_mix((fast, None), 1.0)
+        .expect("another frequency");
+    let mut record = setup.run(2).expect("finite");
+    if record.wall_hits > 0 {
+        // A start near a wall: another seed.
+        record = setup.run(3).expect("finite");
+    }
+    assert_eq!(record.wall_hits, 0);
+    assert!(record.distance > 1.0, "it advanced {} m", record.distance);
+    assert_eq!(
+        record.by_gait.map(|g| [g[0].robots, g[1].robots]),
+        Some([0, 1])
+    );
+    assert!(
+        record.autocorrelation[0] > 0.999,
+        "{:?}",
+        record.autocorrelation
+    );
+    assert!(
+        record.turn_per_metre < 1e-3,
+        "{} rad^2/m",
+        record.turn_per_metre
+    );
+}
+
+#[test]
 fn a_crowds_starts_touch_nothing_and_its_run_repeats() {
     let setup =
         ArenaSetup::new(PhysicsConfig::default(), 12, (3.0, Edges::Walled), 20.0).expect("valid");
@@ -311,14 +345,7 @@ fn a_second_gait_like_the_first_runs_as_one_and_each_gaits_figures_add_up() {
     );
     let record = two.run(5).expect("finite");
     assert_eq!(record.by_gait.map(|g| g[1].robots), Some(4));
-    // Another frequency, or a share out of range, is refused with the reason.
-    let mut fast = physics.gait;
-    fast.frequency = 0.3;
-    let why = one
-        .clone()
-        .with_mix((fast, None), 0.5)
-        .expect_err("another period");
-    assert!(why.to_string().contains("one gait period"), "{why}");
+    // A share out of range is refused with the reason.
     let why = one.with_mix((wide, None), 1.5).expect_err("a share past 1");
     assert!(why.to_string().contains("share"), "{why}");
 }

@@ -81,12 +81,15 @@ impl IdealCrowd {
     /// meet each other under its contact law and friction, as they meet posts.
     pub(crate) fn new(bodies: Vec<IdealBody>, period: Option<f64>) -> Self {
         let wraps = vec![DVec2::ZERO; bodies.len()];
-        Self {
+        let mut crowd = Self {
             bodies,
             meetings: Vec::new(),
             period,
             wraps,
-        }
+        };
+        // A start outside a periodic floor's square starts in it.
+        crowd.wrap();
+        crowd
     }
 
     /// What to add to robot `b`'s positions to bring it to its image nearest robot `a` (zero
