@@ -61,7 +61,7 @@ def crowd(config=None, robots=(2, 5, 10, 20), side=4.0, edges="periodic", durati
     post (``single_post`` in the summary), and predicts the collisions with posts.
 
     A crowd of two kinds: with any of ``other_amplitude`` (rad; ``other_body``'s by default),
-    ``other_frequency`` (Hz), ``other_waves``, ``other_body`` (``"paper"`` or ``"robot"``) and
+    ``other_frequency`` (Hz, at least the crowd's), ``other_waves``, ``other_body`` (``"paper"`` or ``"robot"``) and
     ``other_segments``, ``other_share`` of the robots (the last placed, 0 to 1) run that gait on
     that body, as ``scatter crowd --other-*`` runs them (each robot's heading read once each of
     the crowd's gait periods, over its own last period); the dilute limit is not predicted

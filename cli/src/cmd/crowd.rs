@@ -60,8 +60,9 @@ pub struct Args {
     /// --other-body, otherwise the crowd's).
     #[arg(long, allow_negative_numbers = true)]
     other_amplitude: Option<f64>,
-    /// The second kind's gait frequency, Hz (default: the crowd's). Each robot's heading is
-    /// read once each of the crowd's gait periods, over its own last period.
+    /// The second kind's gait frequency, Hz, at least the crowd's (default: the crowd's). Each
+    /// robot's heading is read once each of the crowd's gait periods, over its own last
+    /// period.
     #[arg(long, allow_negative_numbers = true)]
     other_frequency: Option<f64>,
     /// The second kind's waves on the body (default: the crowd's).

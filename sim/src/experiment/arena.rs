@@ -506,7 +506,7 @@ impl Watch {
         let turns = readings.turns(|j, r| walled[j + 1][r], |r| setup.free_advance_of(r));
         let ((turn, turned_over), (own_turn, own_over)) = (turns.all, turns.own);
         let autocorrelation = readings.autocorrelation();
-        let polar_order = readings.polar_order(n);
+        let polar_order = readings.polar_order();
         let wall_hits = hits(walled);
         let by_gait = setup.mix.map(|mix| {
             arena_mix::figures(&mix, &steps, &self.own_collisions, (&own_turn, &own_over))

@@ -46,7 +46,7 @@ pub struct GaitFigures {
 impl Mix {
     /// `share` (0 to 1) of `robots` robots of `physics` running `gait` instead of its own,
     /// on `robot`'s body if given (rounded to the nearest whole robot), checked: the gait and
-    /// body must be valid.
+    /// body must be valid, and the gait at least as fast as the crowd's.
     pub fn new(
         physics: &PhysicsConfig,
         robots: usize,
@@ -56,6 +56,15 @@ impl Mix {
         if !(share.is_finite() && (0.0..=1.0).contains(&share)) {
             return Err(SimError::Invalid(format!(
                 "the share of robots of the second kind must be 0 to 1, got {share}"
+            )));
+        }
+        // A course is read within each of the crowd's periods, over the robot's own.
+        if gait.period() > physics.gait.period() * (1.0 + 1e-9) {
+            return Err(SimError::Invalid(format!(
+                "the second kind's gait must be at least as fast as the crowd's ({} Hz), got {} \
+                 Hz: run the slower gait as the crowd's, so that each robot's heading is read \
+                 over its own period within each of the crowd's",
+                physics.gait.frequency, gait.frequency
             )));
         }
         let other = PhysicsConfig {

@@ -83,23 +83,23 @@ impl Readings<'_> {
 
     /// The heading's autocorrelation, `<cos(psi(t + k T) - psi(t))>` for lags k = 1 to
     /// [`LAGS`] periods (as many as the run is long less one), over every robot and start
-    /// whose courses are known.
+    /// whose courses are known (up to the first lag with none).
     pub fn autocorrelation(&self) -> Vec<f64> {
         let periods = self.courses.len();
         (1..=LAGS.min(periods.saturating_sub(1)))
-            .map(|lag| {
+            .map_while(|lag| {
                 let cosines: Vec<f64> = (lag..periods)
                     .flat_map(|k| self.courses[k].iter().zip(&self.courses[k - lag]))
                     .filter_map(|(now, then)| Some(libm::cos(angle((*now)?) - angle((*then)?))))
                     .collect();
-                cosines.iter().sum::<f64>() / cosines.len() as f64
+                (!cosines.is_empty()).then(|| cosines.iter().sum::<f64>() / cosines.len() as f64)
             })
             .collect()
     }
 
-    /// The polar order, `|<unit heading>|` over the robots (`n` of them), averaged over the
-    /// run's second half.
-    pub fn polar_order(&self, n: usize) -> f64 {
+    /// The polar order, `|<unit heading>|` over the robots whose courses are known, averaged
+    /// over the run's second half.
+    pub fn polar_order(&self) -> f64 {
         let second_half = &self.courses[self.courses.len() / 2..];
         second_half
             .iter()
@@ -110,7 +110,8 @@ impl Readings<'_> {
                     .filter(|v| length(**v) > 0.0)
                     .map(|v| *v / length(*v))
                     .sum();
-                length(sum) / n as f64
+                let known = period.iter().flatten().count();
+                length(sum) / known.max(1) as f64
             })
             .sum::<f64>()
             / second_half.len().max(1) as f64

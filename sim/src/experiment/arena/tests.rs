@@ -345,7 +345,14 @@ fn a_second_gait_like_the_first_runs_as_one_and_each_gaits_figures_add_up() {
     );
     let record = two.run(5).expect("finite");
     assert_eq!(record.by_gait.map(|g| g[1].robots), Some(4));
-    // A share out of range is refused with the reason.
+    // A gait slower than the crowd's, or a share out of range, is refused with the reason.
+    let mut slow = physics.gait;
+    slow.frequency = 0.1;
+    let why = one
+        .clone()
+        .with_mix((slow, None), 0.5)
+        .expect_err("a slower gait");
+    assert!(why.to_string().contains("at least as fast"), "{why}");
     let why = one.with_mix((wide, None), 1.5).expect_err("a share past 1");
     assert!(why.to_string().contains("share"), "{why}");
 }
