@@ -260,13 +260,7 @@ impl ArenaSetup {
     /// if any, and the posts of [`Self::field`] after them.
     fn floor(&self, seed: u64, members: &[Member]) -> PhysicsConfig {
         let mut physics = self.physics.clone();
-        let posts = self.field_among(seed, members);
-        if !posts.is_empty() && physics.posts == PostLayout::None {
-            physics.posts = PostLayout::Obstacles {
-                obstacles: Vec::new(),
-            };
-        }
-        arena_posts::stand(&mut physics.posts, &posts);
+        arena_posts::stand(&mut physics.posts, &self.field_among(seed, members));
         physics
     }
 
@@ -332,14 +326,7 @@ impl ArenaSetup {
 
     /// How far apart two points are on the arena's floor (across its edges, if periodic), m.
     fn apart(&self, a: DVec2, b: DVec2) -> f64 {
-        let d = b - a;
-        match self.edges {
-            Edges::Walled => length(d),
-            Edges::Periodic => {
-                let p = self.side;
-                length(d - p * DVec2::new((d.x / p).round(), (d.y / p).round()))
-            }
-        }
+        arena_posts::apart(a, b, (self.edges == Edges::Periodic).then_some(self.side))
     }
 
     /// The crowd from the starts of `seed`, on the arena's floor.

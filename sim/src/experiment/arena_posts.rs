@@ -5,6 +5,7 @@
 
 use crate::physics::SimError;
 use crate::physics::config::MOST_OBSTACLES;
+use crate::world::periodic::nearest_image;
 use crate::world::vector::length;
 use crate::world::{Density, Obstacle, Post, PostLayout, RandomField, Shape};
 use glam::DVec2;
@@ -106,14 +107,6 @@ impl ArenaPosts {
         } else {
             field.posts()
         };
-        let apart = |a: DVec2, b: DVec2| {
-            let d = b - a;
-            if periodic {
-                length(d - side * (d / side).round())
-            } else {
-                length(d)
-            }
-        };
         posts
             .into_iter()
             .map(|post| Post {
@@ -123,7 +116,7 @@ impl ArenaPosts {
             .filter(|post| {
                 starts
                     .iter()
-                    .all(|c| apart(*c, post.centre) > post.radius + clear)
+                    .all(|c| apart(*c, post.centre, periodic.then_some(side)) > post.radius + clear)
             })
             .collect()
     }
@@ -139,8 +132,24 @@ fn floor_side((side, periodic): (f64, bool)) -> f64 {
     }
 }
 
-/// Stands `posts` in `layout` (an arena's walls, or none), after the walls.
+/// How far apart two points are on an arena's floor, m: across its edges, if it is periodic
+/// with that side.
+pub(crate) fn apart(a: DVec2, b: DVec2, periodic: Option<f64>) -> f64 {
+    let d = b - a;
+    length(periodic.map_or(d, |side| nearest_image(d, side)))
+}
+
+/// Stands `posts` in `layout` (an arena's walls, or none), after the walls: the layout
+/// becomes one of obstacles if it has posts to stand.
 pub fn stand(layout: &mut PostLayout, posts: &[Post]) {
+    if posts.is_empty() {
+        return;
+    }
+    if *layout == PostLayout::None {
+        *layout = PostLayout::Obstacles {
+            obstacles: Vec::new(),
+        };
+    }
     if let PostLayout::Obstacles { obstacles } = layout {
         obstacles.extend(posts.iter().map(|p| Obstacle {
             centre: p.centre,

@@ -18,6 +18,7 @@ use super::solver::{Contact, Solver};
 use crate::body::{Gait, Robot, Segment};
 use crate::world::{GroundModel, periodic};
 use glam::DVec2;
+use std::borrow::Cow;
 use step::IdealCrowd;
 pub use step::Meeting;
 
@@ -113,11 +114,16 @@ impl Crowd {
     /// as two robots' head segments can be and still touch, so that at most one image of a
     /// robot is within reach of another, and none of itself.
     pub fn least_periodic_side(robots: impl IntoIterator<Item = Robot>) -> f64 {
-        let reach = robots
+        2.0 * (2.0 * Self::reach(robots) + super::contacts::MARGIN + step::SLACK)
+    }
+
+    /// How far the farthest-reaching of the bodies `robots` reaches from its head segment's
+    /// centre, m.
+    fn reach(robots: impl IntoIterator<Item = Robot>) -> f64 {
+        robots
             .into_iter()
             .map(|r| super::contacts::body_reach(&r.segments()))
-            .fold(0.0, f64::max);
-        2.0 * (2.0 * reach + super::contacts::MARGIN + step::SLACK)
+            .fold(0.0, f64::max)
     }
 
     fn build(
@@ -157,10 +163,10 @@ impl Crowd {
         {
             m.own(&config).validate()?;
         }
+        let bodies = || members.iter().map(|m| m.robot.unwrap_or(config.robot));
         if let Some(side) = period {
             // The bodies checked first: the least side builds their segments.
-            let least =
-                Self::least_periodic_side(members.iter().map(|m| m.robot.unwrap_or(config.robot)));
+            let least = Self::least_periodic_side(bodies());
             if !(side.is_finite() && side > least) {
                 return Err(SimError::Invalid(format!(
                     "a periodic floor must be more than {least:.2} m a side for robots of \
@@ -172,20 +178,15 @@ impl Crowd {
         // On a periodic floor, each robot searches the posts and their images.
         let (floor, origin) = match period {
             Some(side) if !posts.is_empty() => {
-                let reach = members
-                    .iter()
-                    .map(|m| super::contacts::body_reach(&m.own(&config).robot.segments()))
-                    .fold(0.0, f64::max);
-                let imaged = periodic::with_images(
-                    &config.posts,
-                    side,
-                    reach + super::contacts::MARGIN + step::SLACK,
-                );
-                let mut floor = config.clone();
-                floor.posts = imaged.layout;
-                (floor, imaged.origin)
+                let reach = Self::reach(bodies()) + super::contacts::MARGIN + step::SLACK;
+                let imaged = periodic::with_images(&config.posts, side, reach);
+                let floor = PhysicsConfig {
+                    posts: imaged.layout,
+                    ..config.clone()
+                };
+                (Cow::Owned(floor), imaged.origin)
             }
-            _ => (config.clone(), Vec::new()),
+            _ => (Cow::Borrowed(&config), Vec::new()),
         };
         let posts = floor.posts.posts();
         let ground = GroundModel::new(config.medium, config.integrator.regularization);

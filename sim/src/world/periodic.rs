@@ -7,6 +7,12 @@ use super::layout::PostLayout;
 use super::obstacles::Obstacle;
 use glam::DVec2;
 
+/// The displacement `d` (m) on a periodic floor `side` m a side, taken to its nearest image:
+/// the shortest way from one point to another across the floor's edges.
+pub fn nearest_image(d: DVec2, side: f64) -> DVec2 {
+    d - side * (d / side).round()
+}
+
 /// A periodic floor's obstacles with their images.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Imaged {

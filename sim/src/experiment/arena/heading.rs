@@ -49,20 +49,19 @@ impl Readings<'_> {
     ) -> Turns {
         let n = self.steps.first().map_or(0, Vec::len);
         let moving = |j: usize, r: usize| {
-            self.courses[j][r].filter(|v| length(*v) >= STALLED * free_advance(r))
+            self.courses[j][r].is_some_and(|v| length(v) >= STALLED * free_advance(r))
         };
         let (mut turn, mut turned_over) = (0.0, 0.0);
         let (mut own_turn, mut own_over) = (vec![0.0; n], vec![0.0; n]);
         for k in TURN_LAG..self.steps.len() {
             for r in 0..n {
                 let window = k - TURN_LAG..=k;
-                if window
-                    .clone()
-                    .any(|j| excluded(j, r) || moving(j, r).is_none())
-                {
+                if window.clone().any(|j| excluded(j, r) || !moving(j, r)) {
                     continue;
                 }
-                let (Some(now), Some(then)) = (moving(k, r), moving(k - TURN_LAG, r)) else {
+                // Known, as every course of the window is.
+                let (Some(now), Some(then)) = (self.courses[k][r], self.courses[k - TURN_LAG][r])
+                else {
                     continue;
                 };
                 let turned = wrap(angle(now) - angle(then)).powi(2);

@@ -12,22 +12,17 @@ use crate::physics::PhysicsConfig;
 use crate::stats::Estimate;
 use glam::DVec2;
 
-#[test]
-fn a_robot_alone_in_a_wide_arena_meets_nobody_and_keeps_its_heading() {
-    let setup =
-        ArenaSetup::new(PhysicsConfig::default(), 1, (12.0, Edges::Walled), 60.0).expect("valid");
-    let mut record = setup.run(2).expect("finite");
-    if record.wall_hits > 0 {
-        // A start near a wall: another seed.
-        record = setup.run(3).expect("finite");
+/// A run of `setup`'s one robot from seed 2, or from 3 if the start was near a wall.
+fn run_alone(setup: &ArenaSetup) -> super::ArenaRecord {
+    let record = setup.run(2).expect("finite");
+    if record.wall_hits == 0 {
+        return record;
     }
-    assert_eq!(record.collisions, 0);
-    assert_eq!(record.mean_free_path, None);
-    assert!(record.distance > 1.0, "it advanced {} m", record.distance);
-    assert!(
-        (record.polar_order - 1.0).abs() < 1e-9,
-        "one robot is ordered"
-    );
+    setup.run(3).expect("finite")
+}
+
+/// Checks that a robot alone kept its heading.
+fn assert_keeps_its_heading(record: &super::ArenaRecord) {
     assert!(
         record.autocorrelation[0] > 0.999,
         "{:?}",
@@ -41,6 +36,21 @@ fn a_robot_alone_in_a_wide_arena_meets_nobody_and_keeps_its_heading() {
 }
 
 #[test]
+fn a_robot_alone_in_a_wide_arena_meets_nobody_and_keeps_its_heading() {
+    let setup =
+        ArenaSetup::new(PhysicsConfig::default(), 1, (12.0, Edges::Walled), 60.0).expect("valid");
+    let record = run_alone(&setup);
+    assert_eq!(record.collisions, 0);
+    assert_eq!(record.mean_free_path, None);
+    assert!(record.distance > 1.0, "it advanced {} m", record.distance);
+    assert!(
+        (record.polar_order - 1.0).abs() < 1e-9,
+        "one robot is ordered"
+    );
+    assert_keeps_its_heading(&record);
+}
+
+#[test]
 fn a_robot_of_another_frequency_alone_keeps_its_heading_read_over_its_own_period() {
     // The crowd's gait is 0.15 Hz; its one robot runs 0.2 Hz, 1.33 of its periods to one of
     // the crowd's. Read over the crowd's period, its course would swing with the phase at
@@ -51,27 +61,14 @@ fn a_robot_of_another_frequency_alone_keeps_its_heading_read_over_its_own_period
         .expect("valid")
         .with_mix((fast, None), 1.0)
         .expect("another frequency");
-    let mut record = setup.run(2).expect("finite");
-    if record.wall_hits > 0 {
-        // A start near a wall: another seed.
-        record = setup.run(3).expect("finite");
-    }
+    let record = run_alone(&setup);
     assert_eq!(record.wall_hits, 0);
     assert!(record.distance > 1.0, "it advanced {} m", record.distance);
     assert_eq!(
         record.by_gait.map(|g| [g[0].robots, g[1].robots]),
         Some([0, 1])
     );
-    assert!(
-        record.autocorrelation[0] > 0.999,
-        "{:?}",
-        record.autocorrelation
-    );
-    assert!(
-        record.turn_per_metre < 1e-3,
-        "{} rad^2/m",
-        record.turn_per_metre
-    );
+    assert_keeps_its_heading(&record);
 }
 
 #[test]
